@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(Shroud VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SHROUD_WERROR "Treat warnings as errors" ON)
+option(SHROUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHROUD_BUILD_TESTS "Build the tests" ON)
+option(SHROUD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Every dependency is a Debian 12 package, found with find_package or pkg-config.
+find_package(Threads REQUIRED) # glslang's CMake package needs Threads first
+find_package(Vulkan REQUIRED)
+find_package(glslang REQUIRED)
+find_package(glfw3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+add_library(shroud_warnings INTERFACE)
+target_compile_options(shroud_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                                 -Wno-missing-field-initializers)
+if(SHROUD_WERROR)
+  target_compile_options(shroud_warnings INTERFACE -Werror)
+endif()
+if(SHROUD_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(shaders)
+add_subdirectory(tools)
+add_subdirectory(game)
+
+if(SHROUD_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHROUD_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+add_subdirectory(shaderc)
+add_subdirectory(graph)
