@@ -1,1 +1,2 @@
-# (filled in by its owner)
+add_executable(shroud-graph main.cpp)
+target_link_libraries(shroud-graph PRIVATE shroud_graph shroud_warnings)

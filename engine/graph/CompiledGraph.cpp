@@ -1,0 +1,239 @@
+#include "engine/graph/CompiledGraph.h"
+
+#include "engine/graph/Format.h"
+
+#include <cstdio>
+
+namespace shroud::graph {
+namespace {
+
+template <class Flag, size_t N>
+std::string flag_names(uint64_t flags, const std::pair<Flag, const char*> (&table)[N]) {
+    if (flags == 0) return "NONE";
+    std::string out;
+    for (const auto& [bit, name] : table) {
+        if (!(flags & bit)) continue;
+        if (!out.empty()) out += '|';
+        out += name;
+        flags &= ~uint64_t(bit);
+    }
+    if (flags) {
+        char hex[32];
+        std::snprintf(hex, sizeof hex, "%s0x%llx", out.empty() ? "" : "|", static_cast<unsigned long long>(flags));
+        out += hex;
+    }
+    return out;
+}
+
+const char* load_name(VkAttachmentLoadOp op) {
+    switch (op) {
+    case VK_ATTACHMENT_LOAD_OP_LOAD: return "load";
+    case VK_ATTACHMENT_LOAD_OP_CLEAR: return "clear";
+    case VK_ATTACHMENT_LOAD_OP_DONT_CARE: return "dont_care";
+    default: return "?";
+    }
+}
+
+const char* store_name(VkAttachmentStoreOp op) {
+    switch (op) {
+    case VK_ATTACHMENT_STORE_OP_STORE: return "store";
+    case VK_ATTACHMENT_STORE_OP_DONT_CARE: return "dont_care";
+    case VK_ATTACHMENT_STORE_OP_NONE: return "none";
+    default: return "?";
+    }
+}
+
+std::string format_name(VkFormat f) {
+    const FormatInfo* info = find_format(f);
+    return info ? std::string(info->name) : "format" + std::to_string(static_cast<int>(f));
+}
+
+std::string extent_text(VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); }
+
+std::string usage_names(VkImageUsageFlags usage) {
+    static const std::pair<VkImageUsageFlagBits, const char*> kUsage[] = {
+        {VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "TRANSFER_SRC"},
+        {VK_IMAGE_USAGE_TRANSFER_DST_BIT, "TRANSFER_DST"},
+        {VK_IMAGE_USAGE_SAMPLED_BIT, "SAMPLED"},
+        {VK_IMAGE_USAGE_STORAGE_BIT, "STORAGE"},
+        {VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "COLOR_ATTACHMENT"},
+        {VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "DEPTH_STENCIL_ATTACHMENT"},
+    };
+    return flag_names(usage, kUsage);
+}
+
+std::string barrier_text(const CompiledGraph& plan, const PlanBarrier& b) {
+    std::string s = plan.resources[b.resource].name + ": " + layout_name(b.src.layout) + " -> " +
+                    layout_name(b.dst.layout) + "  src " + stage_names(b.src.stages) + " / " +
+                    access_names(b.src.access) + "  dst " + stage_names(b.dst.stages) + " / " +
+                    access_names(b.dst.access);
+    if (b.aliased_from != kNone) s += "  (aliases " + plan.resources[b.aliased_from].name + ")";
+    return s;
+}
+
+} // namespace
+
+std::string stage_names(VkPipelineStageFlags2 stages) {
+    static const std::pair<VkPipelineStageFlags2, const char*> kStages[] = {
+        {VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, "TOP_OF_PIPE"},
+        {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, "DRAW_INDIRECT"},
+        {VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT, "VERTEX_INPUT"},
+        {VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT, "VERTEX_SHADER"},
+        {VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, "FRAGMENT_SHADER"},
+        {VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT, "EARLY_FRAGMENT_TESTS"},
+        {VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, "LATE_FRAGMENT_TESTS"},
+        {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, "COLOR_ATTACHMENT_OUTPUT"},
+        {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "COMPUTE_SHADER"},
+        {VK_PIPELINE_STAGE_2_COPY_BIT, "COPY"},
+        {VK_PIPELINE_STAGE_2_BLIT_BIT, "BLIT"},
+        {VK_PIPELINE_STAGE_2_CLEAR_BIT, "CLEAR"},
+        {VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, "BOTTOM_OF_PIPE"},
+        {VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, "ALL_GRAPHICS"},
+        {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, "ALL_COMMANDS"},
+    };
+    return flag_names(stages, kStages);
+}
+
+std::string access_names(VkAccessFlags2 access) {
+    static const std::pair<VkAccessFlags2, const char*> kAccess[] = {
+        {VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, "SHADER_SAMPLED_READ"},
+        {VK_ACCESS_2_SHADER_STORAGE_READ_BIT, "SHADER_STORAGE_READ"},
+        {VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, "SHADER_STORAGE_WRITE"},
+        {VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT, "COLOR_ATTACHMENT_READ"},
+        {VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, "COLOR_ATTACHMENT_WRITE"},
+        {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, "DEPTH_STENCIL_ATTACHMENT_READ"},
+        {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, "DEPTH_STENCIL_ATTACHMENT_WRITE"},
+        {VK_ACCESS_2_TRANSFER_READ_BIT, "TRANSFER_READ"},
+        {VK_ACCESS_2_TRANSFER_WRITE_BIT, "TRANSFER_WRITE"},
+        {VK_ACCESS_2_MEMORY_READ_BIT, "MEMORY_READ"},
+        {VK_ACCESS_2_MEMORY_WRITE_BIT, "MEMORY_WRITE"},
+    };
+    return flag_names(access, kAccess);
+}
+
+const char* layout_name(VkImageLayout layout) {
+    switch (layout) {
+    case VK_IMAGE_LAYOUT_UNDEFINED: return "UNDEFINED";
+    case VK_IMAGE_LAYOUT_GENERAL: return "GENERAL";
+    case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL: return "COLOR_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL: return "DEPTH_STENCIL_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL: return "DEPTH_STENCIL_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL: return "SHADER_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL: return "TRANSFER_SRC_OPTIMAL";
+    case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL: return "TRANSFER_DST_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL: return "DEPTH_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL: return "DEPTH_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR: return "PRESENT_SRC_KHR";
+    default: return "?";
+    }
+}
+
+std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry) {
+    std::string s;
+    s += "output " + extent_text(plan.output_extent) + "\n";
+    s += "passes (" + std::to_string(plan.passes.size()) + " in order):\n";
+    for (size_t i = 0; i < plan.passes.size(); ++i) {
+        const PlanPass& p = plan.passes[i];
+        const PassTypeInfo& t = registry.type(p.type);
+        s += "  " + std::to_string(i) + ". " + p.name + " [" + t.name + "] " +
+             (p.queue == QueueKind::compute ? "compute " : "graphics ") + extent_text(p.extent) + "\n";
+        for (const PlanBarrier& b : p.barriers) s += "       barrier " + barrier_text(plan, b) + "\n";
+        for (size_t si = 0; si < p.slots.size(); ++si) {
+            if (p.slots[si].resource == kNone) continue;
+            s += "       " + std::string(access_name(p.slots[si].access)) + " " + t.slots[si].name + " = " +
+                 plan.resources[p.slots[si].resource].name + "\n";
+        }
+        for (const PlanAttachment& a : p.colors)
+            s += "       color attachment " + plan.resources[a.resource].name + " load " + load_name(a.load) +
+                 " store " + store_name(a.store) + "\n";
+        if (p.depth.resource != kNone)
+            s += "       depth attachment " + plan.resources[p.depth.resource].name + " load " +
+                 load_name(p.depth.load) + " store " + store_name(p.depth.store) +
+                 (p.depth.read_only ? " read-only" : "") + "\n";
+    }
+    s += "culled (" + std::to_string(plan.culled.size()) + "):";
+    for (const CulledPass& c : plan.culled) s += " " + c.name;
+    s += "\nresources (" + std::to_string(plan.resources.size()) + "):\n";
+    for (const PlanResource& r : plan.resources) {
+        s += "  " + r.name + " " + format_name(r.format) + " " + extent_text(r.extent) + " " + import_name(r.import) +
+             " usage " + usage_names(r.usage) + " lifetime " + std::to_string(r.first_pass) + ".." +
+             std::to_string(r.last_pass);
+        if (r.memory_block != kNone) s += " block " + std::to_string(r.memory_block);
+        s += " bytes " + std::to_string(r.bytes) + " final " + layout_name(r.final_state.layout) + "\n";
+    }
+    s += "outputs:";
+    for (uint32_t o : plan.outputs) s += " " + plan.resources[o].name;
+    s += "\nmemory blocks (" + std::to_string(plan.memory_blocks.size()) + "):\n";
+    for (size_t i = 0; i < plan.memory_blocks.size(); ++i) {
+        s += "  block " + std::to_string(i) + " bytes " + std::to_string(plan.memory_blocks[i].bytes) + ":";
+        for (uint32_t r : plan.memory_blocks[i].resources) s += " " + plan.resources[r].name;
+        s += "\n";
+    }
+    s += "transient bytes: " + std::to_string(plan.transient_bytes_aliased) + " aliased, " +
+         std::to_string(plan.transient_bytes_unaliased) + " without aliasing\n";
+    s += "final barriers:\n";
+    for (const PlanBarrier& b : plan.final_barriers) s += "  barrier " + barrier_text(plan, b) + "\n";
+    return s;
+}
+
+namespace {
+std::string dot_escape(const std::string& s) {
+    std::string out;
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out;
+}
+} // namespace
+
+std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const PassRegistry& registry) {
+    std::string s = "digraph shroud {\n  rankdir=LR;\n  node [fontname=\"Helvetica\", fontsize=10];\n"
+                    "  edge [fontname=\"Helvetica\", fontsize=8];\n";
+    // Live passes as boxes with their barriers, culled passes greyed out.
+    for (size_t i = 0; i < plan.passes.size(); ++i) {
+        const PlanPass& p = plan.passes[i];
+        std::string label = std::to_string(i) + ". " + p.name + "\\n[" + registry.type(p.type).name + "]";
+        for (const PlanBarrier& b : p.barriers)
+            label += "\\n" + dot_escape(plan.resources[b.resource].name) + ": " + layout_name(b.src.layout) + " -> " +
+                     layout_name(b.dst.layout);
+        s += "  \"pass:" + dot_escape(p.name) + "\" [shape=box, style=filled, fillcolor=\"#cfe3ff\", label=\"" +
+             dot_escape(label) + "\"];\n";
+    }
+    for (const CulledPass& c : plan.culled) {
+        s += "  \"pass:" + dot_escape(c.name) + "\" [shape=box, style=\"dashed\", color=gray, fontcolor=gray, " +
+             "label=\"" + dot_escape(c.name) + "\\n(culled)\"];\n";
+    }
+    // Resources as ellipses, with their memory block.
+    for (const PlanResource& r : plan.resources) {
+        std::string label = r.name + "\\n" + format_name(r.format) + " " + extent_text(r.extent);
+        if (r.memory_block != kNone) label += "\\nblock " + std::to_string(r.memory_block);
+        else label += "\\n" + std::string(import_name(r.import));
+        s += "  \"res:" + dot_escape(r.name) + "\" [shape=ellipse, style=filled, fillcolor=\"#fff3c4\", label=\"" +
+             dot_escape(label) + "\"];\n";
+    }
+    // Edges from the description, so culled passes show their uses too.
+    for (const PassDesc& p : desc.passes) {
+        if (!p.enabled) continue;
+        const bool culled = plan.find_pass(p.name) == kNone;
+        for (const SlotUse& u : p.uses) {
+            const bool live_resource = plan.find_resource(u.resource) != kNone;
+            if (!live_resource) {
+                s += "  \"res:" + dot_escape(u.resource) + "\" [shape=ellipse, style=dashed, color=gray, "
+                     "fontcolor=gray];\n";
+            }
+            const std::string attrs = std::string(" [label=\"") + access_name(u.access) + "\"" +
+                                      (culled || !live_resource ? ", style=dashed, color=gray" : "") + "];\n";
+            if (access_writes(u.access))
+                s += "  \"pass:" + dot_escape(p.name) + "\" -> \"res:" + dot_escape(u.resource) + "\"" + attrs;
+            else s += "  \"res:" + dot_escape(u.resource) + "\" -> \"pass:" + dot_escape(p.name) + "\"" + attrs;
+        }
+        for (const NameRef& a : p.after)
+            s += "  \"pass:" + dot_escape(a.name) + "\" -> \"pass:" + dot_escape(p.name) +
+                 "\" [style=dotted, label=\"after\"];\n";
+    }
+    s += "}\n";
+    return s;
+}
+
+} // namespace shroud::graph

@@ -1,0 +1,32 @@
+// Texel formats a graph file may name, with their Vulkan format and size. Names are lower case and
+// follow Vulkan's component order: "rgba8_unorm", "r16_sfloat", "d32_sfloat", ...
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+#include <vulkan/vulkan_core.h>
+
+namespace shroud::graph {
+
+enum class FormatAspect : uint8_t { color, depth, depth_stencil };
+
+struct FormatInfo {
+    std::string_view name;
+    VkFormat vk;
+    uint32_t texel_bytes; // bytes per texel, used for the memory estimate of transients
+    FormatAspect aspect;
+};
+
+// nullptr when the name is not a known format.
+const FormatInfo* find_format(std::string_view name);
+// nullptr when the Vulkan format is not in the table.
+const FormatInfo* find_format(VkFormat format);
+// A comma-separated list of every accepted name, for diagnostics.
+std::string_view format_names();
+
+inline bool is_depth(VkFormat f) {
+    const FormatInfo* info = find_format(f);
+    return info && info->aspect != FormatAspect::color;
+}
+
+} // namespace shroud::graph

@@ -1,0 +1,951 @@
+#include "engine/graph/GraphCompiler.h"
+
+#include "engine/graph/Format.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <unordered_map>
+
+namespace shroud::graph {
+namespace {
+
+// ----------------------------------------------------------------------------------------------
+// Small helpers
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+    std::vector<size_t> row(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+        size_t diag = row[0];
+        row[0] = i;
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+template <class Names>
+std::string suggestion(std::string_view wrong, const Names& names) {
+    std::string best;
+    size_t best_d = 3; // suggest only close names
+    for (const auto& n : names) {
+        const size_t d = edit_distance(wrong, n);
+        if (d < best_d) best_d = d, best = std::string(n);
+    }
+    return best.empty() ? std::string() : " (did you mean '" + best + "'?)";
+}
+
+std::string accesses_text(uint32_t mask) {
+    std::string out;
+    for (uint32_t i = 0; i < kAccessCount; ++i) {
+        if (!(mask & (1u << i))) continue;
+        if (!out.empty()) out += ", ";
+        out += access_name(static_cast<Access>(i));
+    }
+    return out;
+}
+
+std::string param_value_text(const ParamValue& v) {
+    switch (v.index()) {
+    case 0: return std::get<bool>(v) ? "true" : "false";
+    case 1: return std::to_string(std::get<int64_t>(v));
+    case 2: return std::to_string(std::get<double>(v));
+    case 3: return "\"" + std::get<std::string>(v) + "\"";
+    default: return "[...]";
+    }
+}
+
+bool is_attachment(Access a) { return a == Access::color || a == Access::depth || a == Access::depth_read; }
+
+// The state an image must be in for one use. `loads` says an attachment keeps its old contents.
+ImageState use_state(Access a, QueueKind queue, const SlotInfo& slot, FormatAspect aspect, bool loads) {
+    const VkPipelineStageFlags2 shader =
+        slot.stages ? slot.stages
+                    : (queue == QueueKind::compute ? VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT
+                                                   : VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    const bool stencil = aspect == FormatAspect::depth_stencil;
+    const VkPipelineStageFlags2 tests =
+        VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT;
+    switch (a) {
+    case Access::sampled:
+        return {shader, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                aspect == FormatAspect::color ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
+                : stencil                     ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL
+                                              : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL};
+    case Access::storage_read: return {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
+    case Access::storage: return {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
+    case Access::color:
+        return {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | (loads ? VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT : 0),
+                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+    case Access::depth:
+        return {tests, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL};
+    case Access::depth_read:
+        return {tests, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL};
+    }
+    return {};
+}
+
+VkImageUsageFlags usage_of(Access a) {
+    switch (a) {
+    case Access::sampled: return VK_IMAGE_USAGE_SAMPLED_BIT;
+    case Access::storage_read:
+    case Access::storage: return VK_IMAGE_USAGE_STORAGE_BIT;
+    case Access::color: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    case Access::depth:
+    case Access::depth_read: return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    }
+    return 0;
+}
+
+constexpr VkAccessFlags2 kWriteAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+                                        VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+
+// ----------------------------------------------------------------------------------------------
+// Compiler state
+
+struct Use {
+    uint32_t resource;
+    uint32_t pass; // live pass index
+    uint32_t slot;
+    Access access;
+    SourceLoc loc;
+};
+
+struct Compiler {
+    Compiler(const GraphDesc& d, const PassRegistry& r, const CompileOptions& o, CompiledGraph& c, Diagnostics& g)
+        : desc(d), registry(r), options(o), out(c), diags(g) {}
+
+    const GraphDesc& desc;
+    const PassRegistry& registry;
+    const CompileOptions& options;
+    CompiledGraph& out;
+    Diagnostics& diags;
+
+    // Resources (indexed like desc.resources)
+    std::unordered_map<std::string_view, uint32_t> resource_by_name;
+    std::vector<VkFormat> res_format;
+    std::vector<const FormatInfo*> res_info;
+    std::vector<VkExtent2D> res_extent;
+
+    // Live passes (enabled), in declaration order
+    std::vector<uint32_t> live;          // live index -> desc index
+    std::unordered_map<std::string_view, uint32_t> pass_by_name; // -> live index
+    std::vector<const PassTypeInfo*> pass_type;
+    std::vector<uint32_t> pass_type_index;
+    std::vector<std::vector<PlanSlot>> pass_slots;
+    std::vector<std::vector<ParamValue>> pass_params;
+    std::vector<Use> uses; // valid uses, grouped by pass
+
+    // Edges (live indices), CSR
+    std::vector<uint32_t> edge_begin, edge_target;
+    std::vector<uint32_t> topo;      // live indices in stable topological order
+    std::vector<uint32_t> topo_pos;  // live index -> position in topo
+    std::vector<uint32_t> use_begin; // per resource: range into uses_by_resource
+    std::vector<uint32_t> uses_by_resource;
+
+    void error(SourceLoc loc, std::string msg) { diags.error(loc, std::move(msg)); }
+
+    void resolve_resources() {
+        const size_t n = desc.resources.size();
+        res_format.assign(n, VK_FORMAT_UNDEFINED);
+        res_info.assign(n, nullptr);
+        res_extent.assign(n, VkExtent2D{0, 0});
+        resource_by_name.reserve(n);
+        for (uint32_t i = 0; i < n; ++i) {
+            const ResourceDesc& r = desc.resources[i];
+            if (!resource_by_name.emplace(r.name, i).second)
+                error(r.loc, "resource '" + r.name + "' is declared twice; rename one of them");
+            if (r.import == ImportKind::swapchain) {
+                if (!r.format.empty())
+                    error(r.format_loc, "resource '" + r.name +
+                                            "': the swapchain's format comes from the window; remove 'format'");
+                res_format[i] = options.swapchain_format;
+                res_info[i] = find_format(options.swapchain_format);
+                res_extent[i] = options.output_extent;
+                continue;
+            }
+            if (r.format.empty()) {
+                error(r.loc, "resource '" + r.name + "' has no 'format'; add format = \"rgba8_unorm\" or another of: " +
+                                 std::string(format_names()));
+                continue;
+            }
+            const FormatInfo* f = find_format(r.format);
+            if (!f) {
+                error(r.format_loc, "resource '" + r.name + "': unknown format '" + r.format + "'; expected one of: " +
+                                        std::string(format_names()));
+                continue;
+            }
+            res_format[i] = f->vk;
+            res_info[i] = f;
+            if (r.width && r.height) res_extent[i] = {r.width, r.height};
+            else {
+                const auto scaled = [](uint32_t size, float s) {
+                    return std::max(1u, static_cast<uint32_t>(std::ceil(static_cast<double>(size) * s)));
+                };
+                res_extent[i] = {scaled(options.output_extent.width, r.scale_x),
+                                 scaled(options.output_extent.height, r.scale_y)};
+            }
+        }
+    }
+
+    std::vector<std::string_view> resource_names() const {
+        std::vector<std::string_view> names;
+        names.reserve(desc.resources.size());
+        for (const ResourceDesc& r : desc.resources) names.push_back(r.name);
+        return names;
+    }
+
+    void resolve_params(uint32_t lp, const PassDesc& p, const PassTypeInfo& t) {
+        std::vector<ParamValue>& values = pass_params[lp];
+        values.resize(t.params.size());
+        for (size_t i = 0; i < t.params.size(); ++i) values[i] = t.params[i].default_value;
+        for (const ParamDesc& d : p.params) {
+            const int pi = t.find_param(d.name);
+            if (pi < 0) {
+                std::vector<std::string_view> names;
+                for (const ParamInfo& pinfo : t.params) names.push_back(pinfo.name);
+                std::string known;
+                for (std::string_view s : names) known += (known.empty() ? "" : ", ") + std::string(s);
+                error(d.loc, "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name + "'" +
+                                 suggestion(d.name, names) + "; its parameters are: " +
+                                 (known.empty() ? std::string("(none)") : known));
+                continue;
+            }
+            const ParamInfo& info = t.params[pi];
+            ParamValue v = d.value;
+            bool ok = true;
+            switch (info.type) {
+            case ParamType::boolean: ok = v.index() == 0; break;
+            case ParamType::integer: ok = v.index() == 1; break;
+            case ParamType::number:
+                if (v.index() == 1) v = static_cast<double>(std::get<int64_t>(v));
+                ok = v.index() == 2;
+                break;
+            case ParamType::string: ok = v.index() == 3; break;
+            case ParamType::vector: ok = v.index() == 4; break;
+            }
+            if (!ok) {
+                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be a " +
+                                 param_type_name(info.type) + ", not " + param_value_text(d.value) +
+                                 " (default: " + param_value_text(info.default_value) + ")");
+                continue;
+            }
+            if (v.index() == 1 || v.index() == 2) {
+                const double x = v.index() == 1 ? static_cast<double>(std::get<int64_t>(v)) : std::get<double>(v);
+                if (!(x >= info.min && x <= info.max)) {
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
+                                     " is out of range [" + param_value_text(info.min) + ", " +
+                                     param_value_text(info.max) + "]");
+                    continue;
+                }
+            }
+            if (v.index() == 3 && !info.choices.empty() &&
+                std::find(info.choices.begin(), info.choices.end(), std::get<std::string>(v)) == info.choices.end()) {
+                std::string known;
+                for (const std::string& s : info.choices) known += (known.empty() ? "" : ", ") + s;
+                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
+                                 " is not one of: " + known + suggestion(std::get<std::string>(v), info.choices));
+                continue;
+            }
+            values[pi] = std::move(v);
+        }
+    }
+
+    void resolve_passes() {
+        for (uint32_t i = 0; i < desc.passes.size(); ++i)
+            if (desc.passes[i].enabled) live.push_back(i);
+        const size_t n = live.size();
+        pass_type.assign(n, nullptr);
+        pass_type_index.assign(n, 0);
+        pass_slots.assign(n, {});
+        pass_params.assign(n, {});
+        pass_by_name.reserve(n);
+        for (uint32_t lp = 0; lp < n; ++lp) {
+            const PassDesc& p = desc.passes[live[lp]];
+            if (!pass_by_name.emplace(p.name, lp).second)
+                error(p.loc, "pass '" + p.name + "' is declared twice; rename one of them");
+            uint32_t type_index = 0;
+            const PassTypeInfo* t = registry.find(p.type, &type_index);
+            if (!t && !p.type.empty()) {
+                std::vector<std::string_view> names;
+                for (uint32_t ti = 0; ti < registry.size(); ++ti) names.push_back(registry.type(ti).name);
+                error(p.type_loc, "pass '" + p.name + "': unknown pass type '" + p.type + "'" +
+                                      suggestion(p.type, names) + "; registered types: " + registry.names());
+            }
+            pass_type[lp] = t;
+            pass_type_index[lp] = type_index;
+            if (t) {
+                pass_slots[lp].resize(t->slots.size());
+                resolve_params(lp, p, *t);
+            }
+            resolve_uses(lp, p, t);
+        }
+    }
+
+    void resolve_uses(uint32_t lp, const PassDesc& p, const PassTypeInfo* t) {
+        VkExtent2D attachment_extent{0, 0};
+        std::string attachment_name;
+        for (const SlotUse& u : p.uses) {
+            const auto it = resource_by_name.find(u.resource);
+            if (it == resource_by_name.end()) {
+                error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': unknown resource '" + u.resource +
+                                          "'" + suggestion(u.resource, resource_names()) +
+                                          "; declare it with [resources." + u.resource + "]");
+                continue;
+            }
+            const uint32_t r = it->second;
+            if (!t) continue;
+            const int si = t->find_slot(u.slot);
+            if (si < 0) {
+                std::string known;
+                std::vector<std::string_view> names;
+                for (const SlotInfo& s : t->slots) {
+                    known += (known.empty() ? "" : ", ") + s.name + " (" + accesses_text(s.accesses) + ")";
+                    names.push_back(s.name);
+                }
+                error(u.slot_loc, "pass '" + p.name + "': pass type '" + t->name + "' has no slot '" + u.slot + "'" +
+                                      suggestion(u.slot, names) + "; its slots are: " + known);
+                continue;
+            }
+            const SlotInfo& slot = t->slots[si];
+            if (!(slot.accesses & access_bit(u.access))) {
+                error(u.slot_loc, "pass '" + p.name + "': slot '" + u.slot + "' of pass type '" + t->name +
+                                      "' cannot be used as " + access_name(u.access) + "; it accepts " +
+                                      accesses_text(slot.accesses) + " (move it under that key)");
+                continue;
+            }
+            if (pass_slots[lp][si].resource != kNone) {
+                error(u.slot_loc, "pass '" + p.name + "': slot '" + u.slot + "' is bound twice");
+                continue;
+            }
+            const FormatInfo* f = res_info[r];
+            if (f) {
+                const bool wants_depth = u.access == Access::depth || u.access == Access::depth_read;
+                const bool is_depth_format = f->aspect != FormatAspect::color;
+                if (is_attachment(u.access) && wants_depth != is_depth_format) {
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': resource '" + u.resource +
+                                              "' has format " + std::string(f->name) + ", which cannot be a " +
+                                              (wants_depth ? "depth" : "color") + " attachment; use a " +
+                                              (wants_depth ? "depth format such as d32_sfloat"
+                                                           : "color format such as rgba8_unorm"));
+                    continue;
+                }
+                if ((u.access == Access::storage || u.access == Access::storage_read) && is_depth_format) {
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': depth format " +
+                                              std::string(f->name) + " cannot be a storage image");
+                    continue;
+                }
+                if (!slot.formats.empty() &&
+                    std::find(slot.formats.begin(), slot.formats.end(), f->vk) == slot.formats.end()) {
+                    std::string known;
+                    for (VkFormat vf : slot.formats)
+                        if (const FormatInfo* fi = find_format(vf))
+                            known += (known.empty() ? "" : ", ") + std::string(fi->name);
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': pass type '" + t->name +
+                                              "' cannot accept format " + std::string(f->name) + " of resource '" +
+                                              u.resource + "'; it accepts: " + known);
+                    continue;
+                }
+            }
+            if (t->queue == QueueKind::graphics && is_attachment(u.access) && res_extent[r].width) {
+                if (attachment_extent.width == 0) {
+                    attachment_extent = res_extent[r];
+                    attachment_name = u.resource;
+                } else if (attachment_extent.width != res_extent[r].width ||
+                           attachment_extent.height != res_extent[r].height) {
+                    error(u.resource_loc,
+                          "pass '" + p.name + "': attachment '" + u.resource + "' is " +
+                              std::to_string(res_extent[r].width) + "x" + std::to_string(res_extent[r].height) +
+                              " but attachment '" + attachment_name + "' is " +
+                              std::to_string(attachment_extent.width) + "x" +
+                              std::to_string(attachment_extent.height) +
+                              "; all attachments of a pass must have one size (check 'scale' and 'size')");
+                }
+            }
+            pass_slots[lp][si] = {r, u.access};
+            uses.push_back({r, lp, static_cast<uint32_t>(si), u.access, u.resource_loc});
+        }
+        if (!t) return;
+        for (size_t si = 0; si < t->slots.size(); ++si) {
+            const SlotInfo& s = t->slots[si];
+            if (s.required && pass_slots[lp][si].resource == kNone) {
+                error(p.loc, "pass '" + p.name + "': pass type '" + t->name + "' needs slot '" + s.name +
+                                 "'; bind it, e.g. " + access_name(static_cast<Access>(std::countr_zero(s.accesses))) +
+                                 " = { " + s.name + " = \"<resource>\" }");
+            }
+        }
+        // One resource in two incompatible ways in one pass is a feedback loop.
+        for (size_t a = uses.size(); a-- > 0 && uses[a].pass == lp;) {
+            for (size_t b = a; b-- > 0 && uses[b].pass == lp;) {
+                if (uses[a].resource != uses[b].resource) continue;
+                const bool wa = access_writes(uses[a].access), wb = access_writes(uses[b].access);
+                const bool compatible = !wa && !wb && ((uses[a].access == Access::depth_read) ==
+                                                           (uses[b].access == Access::depth_read) ||
+                                                       res_info[uses[a].resource] == nullptr ||
+                                                       res_info[uses[a].resource]->aspect != FormatAspect::color);
+                if (!compatible) {
+                    error(uses[a].loc, "pass '" + p.name + "' uses resource '" + desc.resources[uses[a].resource].name +
+                                           "' as both " + access_name(uses[b].access) + " and " +
+                                           access_name(uses[a].access) +
+                                           "; a pass cannot read and write one image through two slots (write "
+                                           "to a second resource instead)");
+                }
+            }
+        }
+    }
+
+    // Writers and pure readers of every resource, CSR.
+    void group_uses_by_resource() {
+        const size_t nr = desc.resources.size();
+        use_begin.assign(nr + 1, 0);
+        for (const Use& u : uses) ++use_begin[u.resource + 1];
+        for (size_t i = 0; i < nr; ++i) use_begin[i + 1] += use_begin[i];
+        uses_by_resource.resize(uses.size());
+        std::vector<uint32_t> fill(use_begin.begin(), use_begin.end() - 1);
+        for (uint32_t i = 0; i < uses.size(); ++i) uses_by_resource[fill[uses[i].resource]++] = i;
+    }
+
+    bool pass_writes(uint32_t lp, uint32_t r) const {
+        for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
+            const Use& u = uses[uses_by_resource[k]];
+            if (u.pass == lp && access_writes(u.access)) return true;
+        }
+        return false;
+    }
+
+    void build_edges() {
+        const size_t n = live.size();
+        std::vector<std::pair<uint32_t, uint32_t>> edges;
+        edges.reserve(uses.size() * 2);
+        std::vector<uint32_t> writers;
+        for (uint32_t r = 0; r < desc.resources.size(); ++r) {
+            writers.clear();
+            for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
+                const Use& u = uses[uses_by_resource[k]];
+                if (access_writes(u.access) && (writers.empty() || writers.back() != u.pass)) writers.push_back(u.pass);
+            }
+            const bool history = desc.resources[r].import == ImportKind::history;
+            for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
+                const Use& u = uses[uses_by_resource[k]];
+                if (access_writes(u.access) || pass_writes(u.pass, r)) continue;
+                if (writers.empty() && desc.resources[r].import == ImportKind::none) {
+                    error(u.loc, "pass '" + desc.passes[live[u.pass]].name + "' reads resource '" +
+                                     desc.resources[r].name +
+                                     "' but no pass writes it; add a pass that writes it, or import it with "
+                                     "import = \"external\"");
+                }
+                for (uint32_t w : writers) edges.emplace_back(history ? u.pass : w, history ? w : u.pass);
+            }
+        }
+        for (uint32_t lp = 0; lp < n; ++lp) {
+            const PassDesc& p = desc.passes[live[lp]];
+            for (const NameRef& a : p.after) {
+                const auto it = pass_by_name.find(a.name);
+                if (it == pass_by_name.end()) {
+                    const bool disabled = std::any_of(desc.passes.begin(), desc.passes.end(),
+                                                      [&](const PassDesc& d) { return d.name == a.name; });
+                    if (!disabled) {
+                        std::vector<std::string_view> names;
+                        for (uint32_t q : live) names.push_back(desc.passes[q].name);
+                        error(a.loc, "pass '" + p.name + "': 'after' names unknown pass '" + a.name + "'" +
+                                         suggestion(a.name, names));
+                    }
+                    continue;
+                }
+                if (it->second == lp) error(a.loc, "pass '" + p.name + "' cannot run after itself");
+                else edges.emplace_back(it->second, lp);
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        edge_begin.assign(n + 1, 0);
+        edge_target.resize(edges.size());
+        for (const auto& e : edges) ++edge_begin[e.first + 1];
+        for (size_t i = 0; i < n; ++i) edge_begin[i + 1] += edge_begin[i];
+        for (size_t i = 0; i < edges.size(); ++i) edge_target[i] = edges[i].second;
+    }
+
+    // Kahn's algorithm; declaration order breaks ties. Reports one cycle if there is any.
+    bool order() {
+        const size_t n = live.size();
+        std::vector<uint32_t> indegree(n, 0);
+        for (uint32_t t : edge_target) ++indegree[t];
+        std::priority_queue<uint32_t, std::vector<uint32_t>, std::greater<>> ready;
+        for (uint32_t i = 0; i < n; ++i)
+            if (indegree[i] == 0) ready.push(i);
+        topo.clear();
+        topo.reserve(n);
+        while (!ready.empty()) {
+            const uint32_t p = ready.top();
+            ready.pop();
+            topo.push_back(p);
+            for (uint32_t e = edge_begin[p]; e < edge_begin[p + 1]; ++e)
+                if (--indegree[edge_target[e]] == 0) ready.push(edge_target[e]);
+        }
+        topo_pos.assign(n, kNone);
+        for (uint32_t i = 0; i < topo.size(); ++i) topo_pos[topo[i]] = i;
+        if (topo.size() == n) return true;
+        report_cycle(indegree);
+        return false;
+    }
+
+    void report_cycle(const std::vector<uint32_t>& indegree) {
+        // Every pass left has an unsorted predecessor; walk forward inside the remainder until a repeat.
+        const size_t n = live.size();
+        uint32_t start = 0;
+        while (start < n && indegree[start] == 0) ++start;
+        std::vector<uint32_t> seen_at(n, kNone), path;
+        uint32_t p = start;
+        while (seen_at[p] == kNone) {
+            seen_at[p] = static_cast<uint32_t>(path.size());
+            path.push_back(p);
+            uint32_t next = kNone;
+            for (uint32_t e = edge_begin[p]; e < edge_begin[p + 1] && next == kNone; ++e)
+                if (indegree[edge_target[e]] != 0) next = edge_target[e];
+            if (next == kNone) return; // cannot happen: a node in a cycle has a successor in it
+            p = next;
+        }
+        std::vector<uint32_t> cycle(path.begin() + seen_at[p], path.end());
+        // Report at the first-declared pass of the cycle, listing the cycle from there.
+        const auto first = std::min_element(cycle.begin(), cycle.end());
+        std::rotate(cycle.begin(), first, cycle.end());
+        std::string text;
+        for (uint32_t q : cycle) text += desc.passes[live[q]].name + " -> ";
+        text += desc.passes[live[cycle.front()]].name;
+        error(desc.passes[live[cycle.front()]].loc,
+              "cycle in the graph: " + text +
+                  "; each pass needs another's output, so no order exists (remove a read or an 'after')");
+    }
+
+    bool reaches(uint32_t from, uint32_t to, std::vector<uint32_t>& stamp, uint32_t mark) const {
+        std::vector<uint32_t> stack{from};
+        const uint32_t limit = topo_pos[to];
+        while (!stack.empty()) {
+            const uint32_t p = stack.back();
+            stack.pop_back();
+            if (p == to) return true;
+            for (uint32_t e = edge_begin[p]; e < edge_begin[p + 1]; ++e) {
+                const uint32_t q = edge_target[e];
+                if (stamp[q] == mark || topo_pos[q] > limit) continue;
+                stamp[q] = mark;
+                stack.push_back(q);
+            }
+        }
+        return false;
+    }
+
+    void check_writer_order() {
+        std::vector<uint32_t> stamp(live.size(), 0);
+        uint32_t mark = 0;
+        std::vector<const Use*> writers;
+        for (uint32_t r = 0; r < desc.resources.size(); ++r) {
+            writers.clear();
+            for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
+                const Use& u = uses[uses_by_resource[k]];
+                if (access_writes(u.access)) writers.push_back(&u);
+            }
+            if (writers.size() < 2) continue;
+            std::sort(writers.begin(), writers.end(),
+                      [&](const Use* a, const Use* b) { return topo_pos[a->pass] < topo_pos[b->pass]; });
+            for (size_t i = 0; i + 1 < writers.size(); ++i) {
+                if (writers[i]->pass == writers[i + 1]->pass) continue;
+                if (reaches(writers[i]->pass, writers[i + 1]->pass, stamp, ++mark)) continue;
+                const std::string& a = desc.passes[live[writers[i]->pass]].name;
+                const std::string& b = desc.passes[live[writers[i + 1]->pass]].name;
+                error(writers[i + 1]->loc, "passes '" + a + "' and '" + b + "' both write resource '" +
+                                               desc.resources[r].name +
+                                               "' and nothing orders them; add after = [\"" + a + "\"] to pass '" +
+                                               b + "'");
+            }
+        }
+    }
+
+    // Marks what the outputs need. Returns per live pass whether it is kept.
+    std::vector<uint8_t> cull() {
+        std::vector<uint8_t> keep(live.size(), 0), needed(desc.resources.size(), 0);
+        std::vector<uint32_t> work;
+        const auto need_resource = [&](uint32_t r) {
+            if (needed[r]) return;
+            needed[r] = 1;
+            for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
+                const Use& u = uses[uses_by_resource[k]];
+                if (access_writes(u.access) && !keep[u.pass]) keep[u.pass] = 1, work.push_back(u.pass);
+            }
+        };
+        if (desc.outputs.empty()) {
+            error(desc.outputs_loc.line ? desc.outputs_loc : SourceLoc{0, 1, 1},
+                  "the graph has no output, so every pass would be culled; add outputs = [\"<resource>\"] naming "
+                  "what the frame produces (for example the swapchain)");
+        }
+        for (const NameRef& o : desc.outputs) {
+            const auto it = resource_by_name.find(o.name);
+            if (it == resource_by_name.end()) {
+                error(o.loc, "output '" + o.name + "' is not a declared resource" +
+                                 suggestion(o.name, resource_names()));
+                continue;
+            }
+            out.outputs.push_back(it->second);
+            bool written = false;
+            for (uint32_t k = use_begin[it->second]; k < use_begin[it->second + 1]; ++k)
+                written |= access_writes(uses[uses_by_resource[k]].access);
+            if (!written)
+                error(o.loc, "output '" + o.name + "' is never written by any pass; add a pass that writes it");
+            need_resource(it->second);
+        }
+        for (uint32_t lp = 0; lp < live.size(); ++lp)
+            if (desc.passes[live[lp]].side_effect && !keep[lp]) keep[lp] = 1, work.push_back(lp);
+        std::vector<std::pair<uint32_t, uint32_t>> pass_use_range(live.size(), {0, 0});
+        for (uint32_t i = 0; i < uses.size(); ++i) {
+            auto& rg = pass_use_range[uses[i].pass];
+            if (rg.first == rg.second) rg.first = i;
+            rg.second = i + 1;
+        }
+        while (!work.empty()) {
+            const uint32_t lp = work.back();
+            work.pop_back();
+            for (uint32_t i = pass_use_range[lp].first; i < pass_use_range[lp].second; ++i)
+                need_resource(uses[i].resource);
+        }
+        return keep;
+    }
+
+    void emit(const std::vector<uint8_t>& keep) {
+        // Passes in order; culled ones listed in declaration order.
+        std::vector<uint32_t> position(live.size(), kNone);
+        for (uint32_t lp : topo) {
+            if (!keep[lp]) continue;
+            position[lp] = static_cast<uint32_t>(out.passes.size());
+            PlanPass pp;
+            pp.name = desc.passes[live[lp]].name;
+            pp.desc_index = live[lp];
+            pp.type = pass_type_index[lp];
+            pp.queue = pass_type[lp]->queue;
+            pp.slots = std::move(pass_slots[lp]);
+            pp.params = std::move(pass_params[lp]);
+            out.passes.push_back(std::move(pp));
+        }
+        for (uint32_t lp = 0; lp < live.size(); ++lp)
+            if (!keep[lp]) out.culled.push_back({desc.passes[live[lp]].name, live[lp]});
+
+        // Resources used by kept passes, in declaration order.
+        std::vector<uint32_t> plan_index(desc.resources.size(), kNone);
+        for (const Use& u : uses) {
+            if (position[u.pass] != kNone) plan_index[u.resource] = 0;
+        }
+        for (uint32_t r = 0; r < desc.resources.size(); ++r) {
+            if (plan_index[r] == kNone) continue;
+            plan_index[r] = static_cast<uint32_t>(out.resources.size());
+            const ResourceDesc& d = desc.resources[r];
+            PlanResource pr;
+            pr.name = d.name;
+            pr.desc_index = r;
+            pr.format = res_format[r];
+            pr.extent = res_extent[r];
+            pr.import = d.import;
+            pr.has_clear = d.clear.has_value();
+            if (d.clear) pr.clear = *d.clear;
+            pr.aspect = res_info[r] && res_info[r]->aspect != FormatAspect::color
+                            ? (res_info[r]->aspect == FormatAspect::depth_stencil
+                                   ? VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT
+                                   : VK_IMAGE_ASPECT_DEPTH_BIT)
+                            : VK_IMAGE_ASPECT_COLOR_BIT;
+            pr.bytes = uint64_t(pr.extent.width) * pr.extent.height * (res_info[r] ? res_info[r]->texel_bytes : 4);
+            out.resources.push_back(std::move(pr));
+        }
+        for (uint32_t& o : out.outputs) o = plan_index[o];
+        out.outputs.erase(std::remove(out.outputs.begin(), out.outputs.end(), kNone), out.outputs.end());
+        for (PlanPass& pp : out.passes)
+            for (PlanSlot& s : pp.slots)
+                if (s.resource != kNone) s.resource = plan_index[s.resource];
+
+        // Usage, lifetimes, first writer.
+        std::vector<uint32_t> first_write(out.resources.size(), kNone);
+        for (uint32_t pi = 0; pi < out.passes.size(); ++pi) {
+            for (const PlanSlot& s : out.passes[pi].slots) {
+                if (s.resource == kNone) continue;
+                PlanResource& r = out.resources[s.resource];
+                r.usage |= usage_of(s.access);
+                if (r.first_pass == kNone) r.first_pass = pi;
+                r.last_pass = pi;
+                if (access_writes(s.access) && first_write[s.resource] == kNone) first_write[s.resource] = pi;
+            }
+        }
+        for (uint32_t o : out.outputs) out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        alias();
+        derive_attachments(first_write);
+        derive_barriers();
+    }
+
+    // Transients whose lifetimes do not overlap share a memory block. Linear scan by first use; a free
+    // block of the closest size is reused (grown if none is large enough).
+    void alias() {
+        std::vector<uint32_t> transients;
+        for (uint32_t r = 0; r < out.resources.size(); ++r) {
+            const PlanResource& pr = out.resources[r];
+            out.transient_bytes_unaliased += pr.import == ImportKind::none ? pr.bytes : 0;
+            if (pr.import == ImportKind::none) transients.push_back(r);
+        }
+        std::stable_sort(transients.begin(), transients.end(), [&](uint32_t a, uint32_t b) {
+            return out.resources[a].first_pass < out.resources[b].first_pass;
+        });
+        using Busy = std::pair<uint32_t, uint32_t>; // (last pass, block)
+        std::priority_queue<Busy, std::vector<Busy>, std::greater<>> busy;
+        std::multimap<uint64_t, uint32_t> free_blocks; // bytes -> block
+        for (uint32_t r : transients) {
+            PlanResource& pr = out.resources[r];
+            while (!busy.empty() && busy.top().first < pr.first_pass) {
+                free_blocks.emplace(out.memory_blocks[busy.top().second].bytes, busy.top().second);
+                busy.pop();
+            }
+            uint32_t block = kNone;
+            auto fit = free_blocks.lower_bound(pr.bytes);
+            if (fit == free_blocks.end() && !free_blocks.empty()) fit = std::prev(free_blocks.end());
+            if (fit != free_blocks.end()) {
+                block = fit->second;
+                free_blocks.erase(fit);
+            } else {
+                block = static_cast<uint32_t>(out.memory_blocks.size());
+                out.memory_blocks.push_back({});
+            }
+            MemoryBlock& mb = out.memory_blocks[block];
+            mb.bytes = std::max(mb.bytes, pr.bytes);
+            mb.resources.push_back(r);
+            pr.memory_block = block;
+            busy.emplace(pr.last_pass, block);
+        }
+        for (const MemoryBlock& mb : out.memory_blocks) out.transient_bytes_aliased += mb.bytes;
+    }
+
+    void derive_attachments(const std::vector<uint32_t>& first_write) {
+        std::vector<uint8_t> is_output(out.resources.size(), 0);
+        for (uint32_t o : out.outputs) is_output[o] = 1;
+        for (uint32_t pi = 0; pi < out.passes.size(); ++pi) {
+            PlanPass& pp = out.passes[pi];
+            for (const PlanSlot& s : pp.slots) {
+                if (s.resource == kNone || !is_attachment(s.access)) continue;
+                const PlanResource& r = out.resources[s.resource];
+                PlanAttachment a;
+                a.resource = s.resource;
+                a.read_only = s.access == Access::depth_read;
+                const bool first = first_write[s.resource] == pi;
+                const bool keeps_history = r.import == ImportKind::external || r.import == ImportKind::history;
+                if (a.read_only) a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
+                else if (first && r.has_clear) a.load = VK_ATTACHMENT_LOAD_OP_CLEAR;
+                else if (first && !keeps_history) a.load = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+                else a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
+                const bool needed_later = pi < r.last_pass || is_output[s.resource] || r.import != ImportKind::none;
+                a.store = a.read_only     ? VK_ATTACHMENT_STORE_OP_NONE
+                          : needed_later ? VK_ATTACHMENT_STORE_OP_STORE
+                                         : VK_ATTACHMENT_STORE_OP_DONT_CARE;
+                if (s.access == Access::color) pp.colors.push_back(a);
+                else pp.depth = a;
+                if (pp.extent.width == 0) pp.extent = r.extent;
+            }
+            if (pp.extent.width == 0) {
+                for (const PlanSlot& s : pp.slots)
+                    if (s.resource != kNone && access_writes(s.access)) {
+                        pp.extent = out.resources[s.resource].extent;
+                        break;
+                    }
+            }
+            if (pp.extent.width == 0) pp.extent = out.output_extent;
+        }
+    }
+
+    // Per resource: the last write (stages, access), reads since, and which stages see the write.
+    struct Track {
+        bool touched = false;
+        VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED;
+        VkPipelineStageFlags2 write_stages = 0;
+        VkAccessFlags2 write_access = 0;
+        VkPipelineStageFlags2 read_stages = 0;
+        VkPipelineStageFlags2 visible_stages = 0;
+        VkAccessFlags2 visible_access = 0;
+    };
+
+    void derive_barriers() {
+        std::vector<Track> track(out.resources.size());
+        std::vector<uint32_t> block_owner(out.memory_blocks.size(), kNone);
+        std::vector<uint32_t> history_first_barrier; // (pass, barrier index) pairs, flattened
+        struct Needed {
+            uint32_t resource;
+            ImageState state;
+            bool writes;
+        };
+        std::vector<Needed> needed;
+        const PassRegistry& reg = registry;
+        for (uint32_t pi = 0; pi < out.passes.size(); ++pi) {
+            PlanPass& pp = out.passes[pi];
+            const PassTypeInfo& type = reg.type(pp.type);
+            // Combine the uses of each resource in this pass into one required state.
+            needed.clear();
+            for (size_t si = 0; si < pp.slots.size(); ++si) {
+                const PlanSlot& s = pp.slots[si];
+                if (s.resource == kNone) continue;
+                bool loads = false;
+                for (const PlanAttachment& a : pp.colors)
+                    if (a.resource == s.resource) loads = a.load == VK_ATTACHMENT_LOAD_OP_LOAD;
+                const FormatInfo* fi = find_format(out.resources[s.resource].format);
+                const ImageState st =
+                    use_state(s.access, pp.queue, type.slots[si], fi ? fi->aspect : FormatAspect::color, loads);
+                auto it = std::find_if(needed.begin(), needed.end(),
+                                       [&](const Needed& n) { return n.resource == s.resource; });
+                if (it == needed.end()) needed.push_back({s.resource, st, access_writes(s.access)});
+                else {
+                    it->state.stages |= st.stages;
+                    it->state.access |= st.access;
+                    it->writes |= access_writes(s.access);
+                }
+            }
+            for (const Needed& n : needed) {
+                Track& t = track[n.resource];
+                PlanResource& r = out.resources[n.resource];
+                PlanBarrier b;
+                b.resource = n.resource;
+                b.dst = n.state;
+                bool emit_barrier = true;
+                if (!t.touched) {
+                    if (r.memory_block != kNone && block_owner[r.memory_block] != kNone) {
+                        const uint32_t prev = block_owner[r.memory_block];
+                        const Track& pt = track[prev];
+                        b.src = {pt.write_stages | pt.read_stages, pt.write_access, VK_IMAGE_LAYOUT_UNDEFINED};
+                        b.aliased_from = prev;
+                    } else if (r.import == ImportKind::swapchain) {
+                        // Chains with the acquire semaphore, waited at this stage.
+                        b.src = {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                                 VK_IMAGE_LAYOUT_UNDEFINED};
+                    } else if (r.import == ImportKind::external && !n.writes) {
+                        // The caller hands external inputs over in the layout of their first use.
+                        emit_barrier = false;
+                    } else if (r.import == ImportKind::history) {
+                        history_first_barrier.push_back(pi);
+                        history_first_barrier.push_back(static_cast<uint32_t>(pp.barriers.size()));
+                    }
+                    if (r.memory_block != kNone) block_owner[r.memory_block] = n.resource;
+                } else if (t.layout != n.state.layout || n.writes) {
+                    b.src = {t.write_stages | t.read_stages, t.write_access, t.layout};
+                } else {
+                    const bool visible = (t.visible_stages & n.state.stages) == n.state.stages &&
+                                         (t.visible_access & n.state.access) == n.state.access;
+                    emit_barrier = !visible && t.write_stages != 0;
+                    b.src = {t.write_stages, t.write_access, t.layout};
+                }
+                if (emit_barrier) pp.barriers.push_back(b);
+                // Update the track.
+                const bool transition = !t.touched || t.layout != n.state.layout;
+                t.touched = true;
+                t.layout = n.state.layout;
+                if (n.writes || transition) {
+                    t.write_stages = n.state.stages;
+                    t.write_access = n.state.access & kWriteAccess;
+                    t.read_stages = n.writes ? 0 : n.state.stages;
+                    t.visible_stages = n.writes ? 0 : n.state.stages;
+                    t.visible_access = n.writes ? 0 : n.state.access;
+                    if (!emit_barrier) t.write_stages = 0; // external input: nothing to wait for
+                } else {
+                    t.read_stages |= n.state.stages;
+                    if (emit_barrier) {
+                        t.visible_stages |= n.state.stages;
+                        t.visible_access |= n.state.access;
+                    }
+                }
+            }
+        }
+        // Final states, the swapchain's transition to present, and history hand-over to the next frame.
+        for (uint32_t r = 0; r < out.resources.size(); ++r) {
+            const Track& t = track[r];
+            PlanResource& pr = out.resources[r];
+            pr.final_state = {t.write_stages | t.read_stages, t.write_access, t.layout};
+            if (pr.import == ImportKind::swapchain) {
+                PlanBarrier b;
+                b.resource = r;
+                b.src = pr.final_state;
+                b.dst = {VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR};
+                out.final_barriers.push_back(b);
+                pr.final_state = b.dst;
+            }
+        }
+        for (size_t i = 0; i < history_first_barrier.size(); i += 2) {
+            PlanBarrier& b = out.passes[history_first_barrier[i]].barriers[history_first_barrier[i + 1]];
+            b.src = out.resources[b.resource].final_state;
+        }
+    }
+
+    bool run() {
+        const uint32_t errors_before = diags.error_count();
+        out = CompiledGraph{};
+        out.output_extent = options.output_extent;
+        if (options.output_extent.width == 0 || options.output_extent.height == 0) {
+            error(SourceLoc{0, 1, 1}, "output size is 0x0; the window is minimised or the size is missing");
+            return false;
+        }
+        resolve_resources();
+        resolve_passes();
+        group_uses_by_resource();
+        build_edges();
+        const bool acyclic = order();
+        if (acyclic) check_writer_order();
+        const std::vector<uint8_t> keep = cull();
+        if (diags.error_count() != errors_before) {
+            diags.sort();
+            return false;
+        }
+        emit(keep);
+        return true;
+    }
+};
+
+} // namespace
+
+const char* access_name(Access a) {
+    switch (a) {
+    case Access::sampled: return "sampled";
+    case Access::storage_read: return "storage_read";
+    case Access::storage: return "storage";
+    case Access::color: return "color";
+    case Access::depth: return "depth";
+    case Access::depth_read: return "depth_read";
+    }
+    return "?";
+}
+
+bool access_writes(Access a) { return a == Access::storage || a == Access::color || a == Access::depth; }
+
+const char* import_name(ImportKind k) {
+    switch (k) {
+    case ImportKind::none: return "transient";
+    case ImportKind::swapchain: return "swapchain";
+    case ImportKind::external: return "external";
+    case ImportKind::history: return "history";
+    }
+    return "?";
+}
+
+uint32_t CompiledGraph::find_resource(std::string_view name) const {
+    for (uint32_t i = 0; i < resources.size(); ++i)
+        if (resources[i].name == name) return i;
+    return kNone;
+}
+
+uint32_t CompiledGraph::find_pass(std::string_view name) const {
+    for (uint32_t i = 0; i < passes.size(); ++i)
+        if (passes[i].name == name) return i;
+    return kNone;
+}
+
+bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options, CompiledGraph& out,
+             Diagnostics& diags) {
+    Compiler c(desc, registry, options, out, diags);
+    return c.run();
+}
+
+} // namespace shroud::graph

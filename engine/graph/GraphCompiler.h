@@ -1,0 +1,30 @@
+// compile(): a pure function from a GraphDesc to a CompiledGraph. No Vulkan calls.
+//
+// Steps: resolve names and check types, parameters, formats and sizes; build the dependency edges;
+// detect cycles and unordered writers; cull passes no output needs; order the rest (a stable
+// topological order: declaration order breaks ties); compute lifetimes; alias transients whose
+// lifetimes do not overlap; derive every barrier, layout transition, load and store op.
+//
+// Semantics of edges: a pass that reads a resource runs after every pass that writes it (it sees the
+// resource's final contents), except for `history` resources, whose readers see the previous frame
+// and so run before this frame's writers. `after = [...]` adds an explicit order. Two writers of
+// one resource must be ordered by these edges.
+#pragma once
+
+#include "engine/graph/CompiledGraph.h"
+#include "engine/graph/Diagnostics.h"
+#include "engine/graph/GraphDesc.h"
+#include "engine/graph/PassRegistry.h"
+
+namespace shroud::graph {
+
+struct CompileOptions {
+    VkExtent2D output_extent{1280, 720}; // relative sizes scale this; must be at least 1x1
+    VkFormat swapchain_format = VK_FORMAT_B8G8R8A8_SRGB;
+};
+
+// Returns false when `diags` gained an error; `out` is then unspecified. Every error is reported.
+bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options,
+             CompiledGraph& out, Diagnostics& diags);
+
+} // namespace shroud::graph

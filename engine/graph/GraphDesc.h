@@ -1,0 +1,97 @@
+// GraphDesc: what a graph file says, as plain data, before any checking.
+//
+// Strings live only here, at the data edge. The compiler resolves every name once into indices; the
+// compiled plan and the executor never look a name up. Missing fields mean defaults (sokol style).
+// Every value keeps the SourceLoc it came from, so the compiler can point at it.
+#pragma once
+
+#include "engine/graph/Diagnostics.h"
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace shroud::graph {
+
+// How a pass uses a resource. The file names it; stages, accesses, layouts and usage flags are derived.
+enum class Access : uint8_t {
+    sampled,       // read through a sampler in a shader
+    storage_read,  // read as a storage image
+    storage,       // written (and possibly read) as a storage image
+    color,         // color attachment, written
+    depth,         // depth attachment, tested and written
+    depth_read,    // depth attachment, tested only (read-only layout)
+};
+constexpr uint32_t kAccessCount = 6;
+const char* access_name(Access a);
+bool access_writes(Access a);
+
+// Where an imported resource comes from. Imported resources are not allocated by the graph.
+enum class ImportKind : uint8_t {
+    none,      // transient: owned, allocated and aliased by the graph
+    swapchain, // the image being presented this frame; ends in PRESENT_SRC_KHR
+    external,  // an image the caller provides (a read-back target, a texture); ends in its last-use layout
+    history,   // persistent across frames (owned by the graph, never aliased); contents survive
+};
+const char* import_name(ImportKind k);
+
+struct ResourceDesc {
+    std::string name;
+    SourceLoc loc;
+    std::string format; // a name from Format.h; empty for the swapchain (its format comes at compile time)
+    SourceLoc format_loc;
+    // Size: absolute when width/height are set, else relative to the output extent by scale (>0).
+    uint32_t width = 0, height = 0;
+    float scale_x = 1.0f, scale_y = 1.0f;
+    SourceLoc size_loc;
+    std::optional<std::array<float, 4>> clear; // clear colour, or {depth, stencil, 0, 0}
+    ImportKind import = ImportKind::none;
+    SourceLoc import_loc;
+};
+
+// One `slot = "resource"` entry of a pass, under the access kind's table.
+struct SlotUse {
+    Access access = Access::sampled;
+    std::string slot;
+    SourceLoc slot_loc;
+    std::string resource;
+    SourceLoc resource_loc;
+};
+
+using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
+
+struct ParamDesc {
+    std::string name;
+    ParamValue value;
+    SourceLoc loc;
+};
+
+struct NameRef {
+    std::string name;
+    SourceLoc loc;
+};
+
+struct PassDesc {
+    std::string name;
+    SourceLoc loc;
+    std::string type;
+    SourceLoc type_loc;
+    std::vector<SlotUse> uses;
+    std::vector<ParamDesc> params;
+    std::vector<NameRef> after; // explicit ordering: this pass runs after each named pass
+    bool side_effect = false;   // kept even when no output needs it
+    bool enabled = true;        // a variant may switch a pass off; disabled passes do not exist
+};
+
+struct GraphDesc {
+    std::vector<std::string> files; // SourceLoc::file indexes this; [0] is the top-level file
+    std::vector<ResourceDesc> resources;
+    std::vector<PassDesc> passes; // in declaration order (included files first), which breaks ties
+    std::vector<NameRef> outputs;
+    SourceLoc outputs_loc;
+};
+
+} // namespace shroud::graph

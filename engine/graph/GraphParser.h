@@ -1,0 +1,39 @@
+// Reads a graph file (TOML) into a GraphDesc.
+//
+// The file format is documented in docs/GRAPH_FORMAT.md. In short:
+//
+//   include = "base.toml"                  # or a list; merged first, this file overrides
+//   outputs = ["swapchain"]
+//   [resources.normals]
+//   format = "rg16_snorm"                  # size relative to the output: scale = 0.5 or [0.5, 0.25]
+//   [passes.ssao]                           # or absolute: size = [256, 256]
+//   type = "ssao"
+//   sampled = { depth = "linear_depth", normals = "normals" }
+//   color = { ao = "ao_raw" }
+//   params = { samples = 16 }
+//
+// Includes merge table by table: a variant that only sets `passes.ssao.params.samples = 8` keeps
+// everything else from the file it includes. Every value keeps its own file, line and column.
+#pragma once
+
+#include "engine/graph/Diagnostics.h"
+#include "engine/graph/GraphDesc.h"
+
+#include <string>
+#include <string_view>
+
+namespace shroud::graph {
+
+// Parses `path` and everything it includes. Returns false when any error was reported; `out` then
+// holds whatever could be read (useful for tools), and `diags` holds every error, not only the first.
+bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags);
+
+// The same for text in memory. `name` is the file name used in diagnostics; includes resolve
+// relative to its folder.
+bool parse_graph_string(std::string_view text, const std::string& name, GraphDesc& out, Diagnostics& diags);
+
+// Applies a command-line override `pass.param=value` (value parsed as TOML: 16, 0.5, true, "x").
+// Reports an error at a location in file `override_file` (an index the caller added to out.files).
+bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnostics& diags);
+
+} // namespace shroud::graph

@@ -1,0 +1,68 @@
+// PassRegistry: what each pass type accepts. Pure data, no Vulkan calls, so the compiler and the
+// headless tests know every pass type without a device. The record half of a pass lives in the
+// render layer (engine/render/Pass.h), registered under the same name.
+#pragma once
+
+#include "engine/graph/GraphDesc.h"
+
+#include <string>
+#include <string_view>
+#include <vector>
+#include <vulkan/vulkan_core.h>
+
+namespace shroud::graph {
+
+constexpr uint32_t access_bit(Access a) { return 1u << static_cast<uint32_t>(a); }
+
+struct SlotInfo {
+    std::string name;
+    uint32_t accesses = 0;        // mask of access_bit(): how this slot may be used
+    std::vector<VkFormat> formats; // accepted formats; empty = any format of the right aspect
+    bool required = true;
+    VkPipelineStageFlags2 stages = 0; // shader stages that touch it; 0 = fragment (graphics) or compute
+    std::string doc;
+};
+
+enum class ParamType : uint8_t { boolean, integer, number, string, vector };
+const char* param_type_name(ParamType t);
+
+struct ParamInfo {
+    std::string name;
+    ParamType type = ParamType::number;
+    ParamValue default_value;
+    double min = -1e30, max = 1e30;   // inclusive range for integer and number
+    std::vector<std::string> choices; // for strings: the accepted values (empty = any)
+    std::string doc;                  // with the unit
+};
+
+enum class QueueKind : uint8_t { graphics, compute };
+
+struct PassTypeInfo {
+    std::string name;
+    QueueKind queue = QueueKind::graphics;
+    std::vector<SlotInfo> slots;
+    std::vector<ParamInfo> params;
+    std::string doc;
+
+    int find_slot(std::string_view slot) const;
+    int find_param(std::string_view param) const;
+};
+
+// A set of pass types by name. Registration order gives the type index used in compiled plans.
+class PassRegistry {
+public:
+    // Returns the type index. Asserts on a duplicate name (a programmer error).
+    uint32_t add(PassTypeInfo info);
+    const PassTypeInfo* find(std::string_view name, uint32_t* index = nullptr) const;
+    const PassTypeInfo& type(uint32_t index) const { return types_[index]; }
+    uint32_t size() const { return static_cast<uint32_t>(types_.size()); }
+    std::string names() const; // comma-separated, for diagnostics
+
+private:
+    std::vector<PassTypeInfo> types_;
+};
+
+// The engine's built-in pass types (engine/passes/), declared without Vulkan calls.
+const PassRegistry& builtin_pass_registry();
+
+} // namespace shroud::graph

@@ -1,0 +1,1 @@
+// The graph executor (in progress).

@@ -1,0 +1,433 @@
+#include "engine/shader/ShaderCompiler.h"
+
+#include <glslang/Public/ResourceLimits.h>
+#include <glslang/Public/ShaderLang.h>
+#include <glslang/SPIRV/GlslangToSpv.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "engine/shader/SpirvCache.h"
+
+namespace shroud::shader {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr size_t kMaxIncludeDepth = 32;
+
+void init_glslang_once() {
+    static std::once_flag once;
+    std::call_once(once, [] {
+        glslang::InitializeProcess();
+        std::atexit([] { glslang::FinalizeProcess(); });
+    });
+}
+
+EShLanguage to_glslang(Stage stage) {
+    switch (stage) {
+    case Stage::vertex: return EShLangVertex;
+    case Stage::tess_control: return EShLangTessControl;
+    case Stage::tess_evaluation: return EShLangTessEvaluation;
+    case Stage::geometry: return EShLangGeometry;
+    case Stage::fragment: return EShLangFragment;
+    case Stage::compute: return EShLangCompute;
+    }
+    return EShLangVertex;
+}
+
+bool read_file(const fs::path& path, std::string& out) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    if (in.bad()) return false;
+    out = std::move(ss).str();
+    return true;
+}
+
+fs::path normalise(const fs::path& path) {
+    std::error_code ec;
+    fs::path abs = fs::absolute(path, ec);
+    if (ec) abs = path;
+    return abs.lexically_normal();
+}
+
+bool is_blank(const std::string& text) {
+    for (char c : text)
+        if (c != ' ' && c != '\t' && c != '\r' && c != '\n' && c != '\f' && c != '\v') return false;
+    return true;
+}
+
+bool is_identifier(const std::string& s) {
+    if (s.empty()) return false;
+    for (size_t i = 0; i < s.size(); ++i) {
+        const char c = s[i];
+        const bool alpha = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+        const bool digit = c >= '0' && c <= '9';
+        if (!alpha && !(digit && i > 0)) return false;
+    }
+    return true;
+}
+
+// Every file the compiler read during one compile_file() call, keyed by normalised path. Both the
+// dependency scan and the compile read through it, so they see one snapshot of the files.
+class SourceSet {
+  public:
+    // Returns nullptr when the file cannot be read.
+    const std::string* load(const fs::path& path) {
+        const std::string key = path.string();
+        if (auto it = files_.find(key); it != files_.end()) return &it->second;
+        std::error_code ec;
+        if (!fs::is_regular_file(path, ec)) return nullptr;
+        std::string text;
+        if (!read_file(path, text)) return nullptr;
+        auto [it, inserted] = files_.emplace(key, std::move(text));
+        order_.push_back(path);
+        return &it->second;
+    }
+    const std::vector<fs::path>& order() const { return order_; }
+    const std::string& text(const fs::path& path) const { return files_.at(path.string()); }
+
+  private:
+    std::map<std::string, std::string> files_;
+    std::vector<fs::path> order_;
+};
+
+// GL_GOOGLE_include_directive resolution: "x.h" relative to the including file, then the include
+// directories; <x.h> in the include directories only. glslang asks includeLocal first for "x.h" and
+// falls back to includeSystem when that fails.
+class Includer final : public glslang::TShader::Includer {
+  public:
+    Includer(SourceSet& sources, const std::vector<fs::path>& include_dirs)
+        : sources_(sources), include_dirs_(include_dirs) {}
+
+    IncludeResult* includeLocal(const char* header, const char* includer, size_t depth) override {
+        if (depth > kMaxIncludeDepth) return too_deep(header);
+        const fs::path dir = fs::path(includer ? includer : "").parent_path();
+        last_local_dir_ = dir.string();
+        return try_open(dir / header);
+    }
+
+    IncludeResult* includeSystem(const char* header, const char* includer, size_t depth) override {
+        if (depth > kMaxIncludeDepth) return too_deep(header);
+        for (const fs::path& dir : include_dirs_)
+            if (IncludeResult* r = try_open(normalise(dir) / header)) return r;
+        // includeLocal ran first for a quoted include and searched the includer's directory.
+        std::string searched = std::exchange(last_local_dir_, std::string());
+        for (const fs::path& dir : include_dirs_) searched += (searched.empty() ? "" : ", ") + normalise(dir).string();
+        return error("cannot find the file (searched: " + (searched.empty() ? "no include directories" : searched) +
+                     ")");
+    }
+
+    void releaseInclude(IncludeResult* result) override {
+        if (!result) return;
+        delete static_cast<std::string*>(result->userData);
+        delete result;
+    }
+
+  private:
+    IncludeResult* try_open(const fs::path& candidate) {
+        const fs::path path = normalise(candidate);
+        const std::string* text = sources_.load(path);
+        if (!text) return nullptr;
+        // glslang keeps the name for diagnostics and passes it back as `includer` for nested includes.
+        return new IncludeResult(path.string(), text->data(), text->size(), nullptr);
+    }
+    IncludeResult* too_deep(const char* header) {
+        return error("includes nested deeper than " + std::to_string(kMaxIncludeDepth) + " levels (a cycle? '" +
+                     std::string(header) + "' needs an include guard)");
+    }
+    // An IncludeResult with an empty name is an error; glslang reports its text at the directive.
+    static IncludeResult* error(std::string message) {
+        auto* owned = new std::string(std::move(message));
+        return new IncludeResult(std::string(), owned->data(), owned->size(), owned);
+    }
+
+    SourceSet& sources_;
+    const std::vector<fs::path>& include_dirs_;
+    std::string last_local_dir_;
+};
+
+bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+
+std::string trim(std::string_view s) {
+    size_t b = 0, e = s.size();
+    while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
+    while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+    return std::string(s.substr(b, e - b));
+}
+
+// Reformats glslang's info log ("ERROR: <name>:<line>: message") as "file:line: error: message".
+// Names are the paths we gave glslang (the source's path, each header's resolved path); a location
+// glslang gives by string number (e.g. the preamble) is attributed to the main file.
+void parse_info_log(const char* log, const fs::path& main_file, const SourceSet& sources,
+                    std::vector<std::string>& errors, std::vector<std::string>& warnings) {
+    if (!log) return;
+    std::istringstream in(log);
+    std::string line;
+    while (std::getline(in, line)) {
+        std::string_view rest = line;
+        std::string kind;
+        std::vector<std::string>* sink = nullptr;
+        if (starts_with(rest, "ERROR: ")) {
+            kind = "error", sink = &errors, rest.remove_prefix(7);
+        } else if (starts_with(rest, "INTERNAL ERROR: ")) {
+            kind = "error", sink = &errors, rest.remove_prefix(16);
+        } else if (starts_with(rest, "UNIMPLEMENTED: ")) {
+            kind = "error", sink = &errors, rest.remove_prefix(15);
+        } else if (starts_with(rest, "WARNING: ")) {
+            kind = "warning", sink = &warnings, rest.remove_prefix(9);
+        } else {
+            continue; // continuation or summary text
+        }
+        // Summary lines glslang adds after the real diagnostics.
+        if (rest.find("compilation errors.  No code generated.") != std::string_view::npos) continue;
+        if (rest.find("compilation terminated") != std::string_view::npos) continue;
+
+        std::string file = main_file.string();
+        std::string location;
+        // Longest known name followed by ":<digits>:".
+        size_t best = 0;
+        auto try_name = [&](const std::string& name) {
+            if (name.size() <= best || !starts_with(rest, name) || rest.size() <= name.size() + 1) return;
+            if (rest[name.size()] != ':') return;
+            size_t i = name.size() + 1, digits = 0;
+            while (i < rest.size() && rest[i] >= '0' && rest[i] <= '9') ++i, ++digits;
+            if (digits == 0 || i >= rest.size() || rest[i] != ':') return;
+            best = name.size();
+            file = name;
+            location = std::string(rest.substr(name.size() + 1, digits));
+        };
+        for (const fs::path& p : sources.order()) try_name(p.string());
+        if (best > 0) {
+            rest.remove_prefix(best + 1 + location.size() + 1);
+        } else {
+            // "<string number>:<line>:" (e.g. -1:3: for the preamble) or no location at all.
+            size_t i = 0;
+            if (i < rest.size() && rest[i] == '-') ++i;
+            const size_t num_begin = i;
+            while (i < rest.size() && rest[i] >= '0' && rest[i] <= '9') ++i;
+            if (i > num_begin && i < rest.size() && rest[i] == ':') {
+                size_t j = ++i;
+                while (j < rest.size() && rest[j] >= '0' && rest[j] <= '9') ++j;
+                if (j > i && j < rest.size() && rest[j] == ':') {
+                    location = std::string(rest.substr(i, j - i));
+                    rest.remove_prefix(j + 1);
+                }
+            }
+        }
+        std::string message = trim(rest);
+        if (starts_with(message, "'' :")) message = trim(std::string_view(message).substr(4));
+        if (message.empty()) continue;
+        std::string out = file;
+        if (!location.empty() && location != "0") out += ":" + location;
+        out += ": " + kind + ": " + message;
+        sink->push_back(std::move(out));
+    }
+}
+
+struct Fnv {
+    uint64_t h = 0xcbf29ce484222325ull;
+    void bytes(const void* data, size_t size) { h = fnv1a64(data, size, h); }
+    void u64(uint64_t v) { bytes(&v, sizeof v); }
+    // Length-prefixed, so ("ab","c") and ("a","bc") hash differently.
+    void str(std::string_view s) {
+        u64(s.size());
+        bytes(s.data(), s.size());
+    }
+};
+
+} // namespace
+
+uint64_t fnv1a64(const void* data, size_t size, uint64_t seed) {
+    uint64_t h = seed;
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t i = 0; i < size; ++i) {
+        h ^= p[i];
+        h *= 0x100000001b3ull;
+    }
+    return h;
+}
+
+std::optional<Stage> stage_from_path(const fs::path& path) {
+    fs::path p = path;
+    if (p.extension() == ".glsl") p = p.stem();
+    const std::string ext = p.extension().string();
+    if (ext == ".vert") return Stage::vertex;
+    if (ext == ".tesc") return Stage::tess_control;
+    if (ext == ".tese") return Stage::tess_evaluation;
+    if (ext == ".geom") return Stage::geometry;
+    if (ext == ".frag") return Stage::fragment;
+    if (ext == ".comp") return Stage::compute;
+    return std::nullopt;
+}
+
+VkShaderStageFlagBits to_vk_stage(Stage stage) {
+    switch (stage) {
+    case Stage::vertex: return VK_SHADER_STAGE_VERTEX_BIT;
+    case Stage::tess_control: return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+    case Stage::tess_evaluation: return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+    case Stage::geometry: return VK_SHADER_STAGE_GEOMETRY_BIT;
+    case Stage::fragment: return VK_SHADER_STAGE_FRAGMENT_BIT;
+    case Stage::compute: return VK_SHADER_STAGE_COMPUTE_BIT;
+    }
+    return VK_SHADER_STAGE_VERTEX_BIT;
+}
+
+const char* stage_name(Stage stage) {
+    switch (stage) {
+    case Stage::vertex: return "vertex";
+    case Stage::tess_control: return "tess_control";
+    case Stage::tess_evaluation: return "tess_evaluation";
+    case Stage::geometry: return "geometry";
+    case Stage::fragment: return "fragment";
+    case Stage::compute: return "compute";
+    }
+    return "unknown";
+}
+
+fs::path CompileOptions::default_cache_dir() {
+    if (const char* env = std::getenv("SHROUD_SHADER_CACHE")) return fs::path(env);
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "shroud" / "spirv";
+    if (const char* home = std::getenv("HOME"); home && *home)
+        return fs::path(home) / ".cache" / "shroud" / "spirv";
+    return {};
+}
+
+const std::string& compiler_version() {
+    static const std::string version = [] {
+        const glslang::Version v = glslang::GetVersion();
+        return "glslang " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
+               std::to_string(v.patch) + (v.flavor ? v.flavor : "") + " vulkan1.3 spirv1.6 glsl460core cache" +
+               std::to_string(kSpirvCacheFormatVersion);
+    }();
+    return version;
+}
+
+CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
+    init_glslang_once();
+    CompileResult result;
+    const fs::path path = normalise(input);
+    const std::string path_str = path.string();
+    auto fail = [&](std::string message) {
+        result.errors.push_back(path_str + ": error: " + std::move(message));
+        return result;
+    };
+
+    const std::optional<Stage> stage = stage_from_path(path);
+    if (!stage)
+        return fail("cannot tell the shader stage from the extension '" + path.extension().string() +
+                    "' (use .vert, .tesc, .tese, .geom, .frag or .comp)");
+
+    SourceSet sources;
+    const std::string* source = sources.load(path);
+    if (!source) return fail("cannot read the file");
+    result.dependencies.push_back(path);
+    if (is_blank(*source)) return fail("the file is empty");
+
+    std::string preamble = "#extension GL_GOOGLE_include_directive : require\n";
+    for (const auto& [name, value] : options.defines) {
+        if (!is_identifier(name)) return fail("invalid define name '" + name + "'");
+        if (value.find_first_of("\r\n") != std::string::npos)
+            return fail("the value of define '" + name + "' contains a line break");
+        preamble += "#define " + name + (value.empty() ? "" : " " + value) + "\n";
+    }
+
+    const EShLanguage language = to_glslang(*stage);
+    const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+    const char* source_ptr = source->c_str();
+    const int source_len = static_cast<int>(source->size());
+    const char* source_name = path_str.c_str();
+    auto setup = [&](glslang::TShader& shader) {
+        shader.setStringsWithLengthsAndNames(&source_ptr, &source_len, &source_name, 1);
+        shader.setPreamble(preamble.c_str());
+        shader.setEntryPoint("main");
+        shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientVulkan, 100);
+        shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
+        shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
+    };
+    auto set_dependencies = [&] { result.dependencies = sources.order(); };
+
+    // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
+    SpirvCache cache(options.cache_dir);
+    bool use_cache = cache.enabled();
+    if (use_cache) {
+        glslang::TShader scan(language);
+        setup(scan);
+        Includer includer(sources, options.include_dirs);
+        std::string preprocessed;
+        if (scan.preprocess(GetDefaultResources(), 460, ECoreProfile, false, false, messages, &preprocessed,
+                            includer)) {
+            Fnv key;
+            key.str(compiler_version());
+            key.u64(static_cast<uint64_t>(*stage));
+            key.u64(options.debug_info ? 1 : 0);
+            key.u64(options.defines.size());
+            for (const auto& [name, value] : options.defines) key.str(name), key.str(value);
+            for (const fs::path& dep : sources.order()) {
+                if (options.debug_info) key.str(dep.string()); // debug info embeds the file names
+                key.str(sources.text(dep));
+            }
+            result.cache_key = key.h;
+            if (cache.load(result.cache_key, result.spirv)) {
+                result.ok = true;
+                result.from_cache = true;
+                set_dependencies();
+                return result;
+            }
+        } else {
+            use_cache = false; // the full compile below reports the errors
+        }
+    }
+
+    // 2. Compile and link.
+    glslang::TShader shader(language);
+    setup(shader);
+    Includer includer(sources, options.include_dirs);
+    const bool parsed = shader.parse(GetDefaultResources(), 460, ECoreProfile, false, false, messages, includer);
+    set_dependencies();
+    parse_info_log(shader.getInfoLog(), path, sources, result.errors, result.warnings);
+    if (!parsed) {
+        if (result.errors.empty()) result.errors.push_back(path_str + ": error: compilation failed");
+        return result;
+    }
+    glslang::TProgram program;
+    program.addShader(&shader);
+    const bool linked = program.link(messages);
+    parse_info_log(program.getInfoLog(), path, sources, result.errors, result.warnings);
+    if (!linked || !program.getIntermediate(language)) {
+        if (result.errors.empty()) result.errors.push_back(path_str + ": error: linking failed");
+        return result;
+    }
+
+    glslang::SpvOptions spv_options;
+    spv_options.generateDebugInfo = options.debug_info;
+    spv_options.disableOptimizer = true;
+    spv::SpvBuildLogger logger;
+    std::vector<unsigned int> spirv;
+    glslang::GlslangToSpv(*program.getIntermediate(language), spirv, &logger, &spv_options);
+    const std::string spv_messages = logger.getAllMessages();
+    if (!spv_messages.empty()) {
+        std::istringstream lines(spv_messages);
+        std::string line;
+        while (std::getline(lines, line))
+            if (!trim(line).empty()) result.warnings.push_back(path_str + ": warning: " + trim(line));
+    }
+    if (spirv.empty()) {
+        result.errors.push_back(path_str + ": error: SPIR-V generation produced no code");
+        return result;
+    }
+    if (!result.errors.empty()) return result; // should not happen when parse and link succeeded
+
+    result.spirv.assign(spirv.begin(), spirv.end());
+    result.ok = true;
+    if (use_cache) cache.store(result.cache_key, result.spirv);
+    return result;
+}
+
+} // namespace shroud::shader

@@ -1,0 +1,73 @@
+#pragma once
+// GLSL -> SPIR-V (Vulkan 1.3, SPIR-V 1.6) with glslang, plus a content-keyed on-disk SPIR-V cache.
+//
+// Thread safety: compile_file() may be called from several threads at once; glslang is initialised
+// once per process (std::call_once) and finalised at exit.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <vulkan/vulkan.h>
+
+namespace shroud::shader {
+
+enum class Stage { vertex, tess_control, tess_evaluation, geometry, fragment, compute };
+
+// Stage from the file extension: .vert .tesc .tese .geom .frag .comp (a trailing ".glsl" is ignored,
+// so "blur.comp.glsl" is a compute shader). std::nullopt for anything else.
+std::optional<Stage> stage_from_path(const std::filesystem::path& path);
+VkShaderStageFlagBits to_vk_stage(Stage stage);
+const char* stage_name(Stage stage);
+
+struct CompileOptions {
+    // Searched, in order, after the directory of the including file, for `#include "x.h"`;
+    // the only places searched for `#include <x.h>`. Typically the `shaders/` root.
+    std::vector<std::filesystem::path> include_dirs;
+    // `#define NAME VALUE` for each pair, visible to the shader and every header it includes.
+    // An empty value defines the name with no value.
+    std::vector<std::pair<std::string, std::string>> defines;
+    // Where compiled SPIR-V is cached. Empty disables the cache. See default_cache_dir().
+    std::filesystem::path cache_dir = default_cache_dir();
+    // Emit OpLine/OpSource debug information (for RenderDoc/Nsight source debugging).
+    bool debug_info = false;
+
+    // $SHROUD_SHADER_CACHE if set (an empty value disables the cache), else
+    // $XDG_CACHE_HOME/shroud/spirv, else $HOME/.cache/shroud/spirv, else empty (no cache).
+    static std::filesystem::path default_cache_dir();
+};
+
+struct CompileResult {
+    bool ok = false;
+    std::vector<uint32_t> spirv;
+    // Every diagnostic as "file:line: error: message" (file is the file the error is in, which may be
+    // an included header; line is 1-based). Non-empty whenever ok is false.
+    std::vector<std::string> errors;
+    // Warnings, formatted the same way ("file:line: warning: message"). Never set on a cache hit.
+    std::vector<std::string> warnings;
+    // Every file read (the source first, then the headers in the order they were first included),
+    // as absolute, lexically normal paths: watch these for hot reload. Also filled when ok is false,
+    // as far as the compiler got.
+    std::vector<std::filesystem::path> dependencies;
+    // True when spirv came from the on-disk cache instead of a fresh compile.
+    bool from_cache = false;
+    // The cache key (0 when the cache is disabled or the sources could not be read).
+    uint64_t cache_key = 0;
+};
+
+// Compiles the GLSL file at `path`; the stage comes from the extension (see stage_from_path).
+// `#include` (GL_GOOGLE_include_directive) is always enabled: shaders need no #extension line.
+// Never throws on bad content: unreadable files, empty files, missing includes, include nesting
+// deeper than 32 (e.g. a cycle without include guards) and GLSL errors are reported in `errors`.
+CompileResult compile_file(const std::filesystem::path& path, const CompileOptions& options = {});
+
+// Identifies this compiler (glslang version, targets and the cache format); part of the cache key.
+const std::string& compiler_version();
+
+// 64-bit FNV-1a, the hash used by the cache key. Exposed for tests and other content keys.
+uint64_t fnv1a64(const void* data, size_t size, uint64_t seed = 0xcbf29ce484222325ull);
+
+} // namespace shroud::shader

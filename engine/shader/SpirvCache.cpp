@@ -1,0 +1,100 @@
+#include "engine/shader/SpirvCache.h"
+
+#include <atomic>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <thread>
+
+#include "engine/shader/ShaderCompiler.h"
+
+namespace shroud::shader {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr uint32_t kMagic = 0x43524853; // "SHRC" little-endian
+constexpr uint32_t kSpirvMagic = 0x07230203;
+
+struct Header {
+    uint32_t magic;
+    uint32_t version;
+    uint64_t key;
+    uint32_t word_count;
+    uint32_t reserved;
+    uint64_t checksum;
+};
+static_assert(sizeof(Header) == 32);
+
+uint64_t checksum(const std::vector<uint32_t>& words) {
+    return fnv1a64(words.data(), words.size() * sizeof(uint32_t));
+}
+
+} // namespace
+
+fs::path SpirvCache::path_for(uint64_t key) const {
+    char name[32];
+    std::snprintf(name, sizeof name, "%016llx.spv", static_cast<unsigned long long>(key));
+    return dir_ / name;
+}
+
+bool SpirvCache::load(uint64_t key, std::vector<uint32_t>& spirv) const {
+    if (!enabled()) return false;
+    const fs::path path = path_for(key);
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (ec || size < sizeof(Header) + sizeof(uint32_t)) return false;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    Header header{};
+    if (!in.read(reinterpret_cast<char*>(&header), sizeof header)) return false;
+    if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key) return false;
+    if (size != sizeof(Header) + uint64_t(header.word_count) * sizeof(uint32_t)) return false;
+    std::vector<uint32_t> words(header.word_count);
+    if (!in.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * sizeof(uint32_t))))
+        return false;
+    if (words[0] != kSpirvMagic || checksum(words) != header.checksum) return false;
+    spirv = std::move(words);
+    return true;
+}
+
+bool SpirvCache::store(uint64_t key, const std::vector<uint32_t>& spirv) const {
+    if (!enabled() || spirv.empty()) return false;
+    std::error_code ec;
+    fs::create_directories(dir_, ec);
+    if (ec) return false;
+    const fs::path final_path = path_for(key);
+
+    // A name unique to this process and call: readers only ever see complete files.
+    static std::atomic<uint64_t> counter{0};
+    const uint64_t unique = std::hash<std::thread::id>{}(std::this_thread::get_id()) ^
+                            (std::random_device{}() * 0x9e3779b97f4a7c15ull) ^ counter.fetch_add(1);
+    char suffix[40];
+    std::snprintf(suffix, sizeof suffix, ".tmp%016llx", static_cast<unsigned long long>(unique));
+    fs::path tmp = final_path;
+    tmp += suffix;
+
+    Header header{kMagic, kSpirvCacheFormatVersion, key, static_cast<uint32_t>(spirv.size()), 0, checksum(spirv)};
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) return false;
+        out.write(reinterpret_cast<const char*>(&header), sizeof header);
+        out.write(reinterpret_cast<const char*>(spirv.data()), std::streamsize(spirv.size() * sizeof(uint32_t)));
+        out.close();
+        if (!out) {
+            fs::remove(tmp, ec);
+            return false;
+        }
+    }
+    fs::rename(tmp, final_path, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        return false;
+    }
+    return true;
+}
+
+} // namespace shroud::shader

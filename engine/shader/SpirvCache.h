@@ -1,0 +1,33 @@
+#pragma once
+// On-disk SPIR-V cache used by compile_file(): one file per 64-bit content key, "<key as 16 hex
+// digits>.spv" in the cache directory. The file holds a small header (magic, format version, key,
+// word count, FNV-1a of the words) followed by the SPIR-V words. Files are written to a temporary
+// name and renamed into place, so readers never see a partial file; any file that fails validation
+// (wrong size, magic, version, key or checksum) is treated as a miss and overwritten by store().
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace shroud::shader {
+
+inline constexpr uint32_t kSpirvCacheFormatVersion = 1;
+
+class SpirvCache {
+  public:
+    // An empty directory disables the cache (load() misses, store() does nothing).
+    explicit SpirvCache(std::filesystem::path dir) : dir_(std::move(dir)) {}
+
+    bool enabled() const { return !dir_.empty(); }
+    std::filesystem::path path_for(uint64_t key) const;
+
+    // True and fills `spirv` when a valid entry for `key` exists.
+    bool load(uint64_t key, std::vector<uint32_t>& spirv) const;
+    // Best effort: returns false (and leaves no temporary file) when the entry cannot be written.
+    bool store(uint64_t key, const std::vector<uint32_t>& spirv) const;
+
+  private:
+    std::filesystem::path dir_;
+};
+
+} // namespace shroud::shader

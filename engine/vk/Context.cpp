@@ -1,0 +1,504 @@
+#include "engine/vk/Context.h"
+
+#include "engine/vk/Check.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace shroud::vk {
+namespace {
+
+constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
+
+std::atomic<uint64_t> g_process_message_count{0};
+
+void set_error(std::string* error, std::string message) {
+    if (error) *error = std::move(message);
+}
+
+// Reads a boolean environment variable: 1 for "1", 0 for "0", -1 when unset or anything else.
+int env_flag(const char* name) {
+    const char* value = std::getenv(name);
+    if (!value) return -1;
+    if (std::strcmp(value, "1") == 0) return 1;
+    if (std::strcmp(value, "0") == 0) return 0;
+    return -1;
+}
+
+std::string to_lower(std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+bool has_extension(const std::vector<VkExtensionProperties>& list, const char* name) {
+    return std::any_of(list.begin(), list.end(),
+                       [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+}
+
+std::vector<VkExtensionProperties> instance_extensions(const char* layer) {
+    uint32_t count = 0;
+    if (vkEnumerateInstanceExtensionProperties(layer, &count, nullptr) != VK_SUCCESS) return {};
+    std::vector<VkExtensionProperties> list(count);
+    if (vkEnumerateInstanceExtensionProperties(layer, &count, list.data()) < 0) return {};
+    list.resize(count);
+    return list;
+}
+
+const char* device_type_string(VkPhysicalDeviceType type) {
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+        return "discrete";
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+        return "integrated";
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+        return "virtual";
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+        return "cpu";
+    default:
+        return "other";
+    }
+}
+
+// Lower is preferred: discrete, integrated, virtual, CPU, other.
+int device_type_rank(VkPhysicalDeviceType type) {
+    switch (type) {
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+        return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+        return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+        return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+        return 3;
+    default:
+        return 4;
+    }
+}
+
+struct FeatureChain {
+    VkPhysicalDeviceFeatures2 features2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2};
+    VkPhysicalDeviceVulkan12Features v12{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_2_FEATURES};
+    VkPhysicalDeviceVulkan13Features v13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+    FeatureChain() {
+        features2.pNext = &v12;
+        v12.pNext = &v13;
+    }
+    FeatureChain(const FeatureChain&) = delete;
+    FeatureChain& operator=(const FeatureChain&) = delete;
+};
+
+struct Candidate {
+    VkPhysicalDevice device = VK_NULL_HANDLE;
+    VkPhysicalDeviceProperties properties{};
+    uint32_t queue_family = UINT32_MAX;
+    uint32_t timestamp_valid_bits = 0;
+    std::string unsuitable; // empty when the device meets every requirement
+};
+
+Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
+    Candidate c;
+    c.device = device;
+    vkGetPhysicalDeviceProperties(device, &c.properties);
+    if (c.properties.apiVersion < VK_API_VERSION_1_3) {
+        c.unsuitable = "supports only Vulkan " + std::to_string(VK_API_VERSION_MAJOR(c.properties.apiVersion)) +
+                       "." + std::to_string(VK_API_VERSION_MINOR(c.properties.apiVersion)) + ", 1.3 is required";
+        return c;
+    }
+    FeatureChain f;
+    vkGetPhysicalDeviceFeatures2(device, &f.features2);
+    if (!f.v13.dynamicRendering || !f.v13.synchronization2 || !f.v13.maintenance4) {
+        c.unsuitable = "lacks a required Vulkan 1.3 feature (dynamicRendering, synchronization2, maintenance4)";
+        return c;
+    }
+    uint32_t family_count = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, nullptr);
+    std::vector<VkQueueFamilyProperties> families(family_count);
+    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, families.data());
+    constexpr VkQueueFlags kNeeded = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    for (uint32_t i = 0; i < family_count; ++i) {
+        if ((families[i].queueFlags & kNeeded) != kNeeded || families[i].queueCount == 0) continue;
+        // Prefer a family with timestamps.
+        if (c.queue_family == UINT32_MAX || (c.timestamp_valid_bits == 0 && families[i].timestampValidBits)) {
+            c.queue_family = i;
+            c.timestamp_valid_bits = families[i].timestampValidBits;
+        }
+    }
+    if (c.queue_family == UINT32_MAX) {
+        c.unsuitable = "has no queue family with both graphics and compute";
+        return c;
+    }
+    if (want_swapchain) {
+        uint32_t count = 0;
+        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
+        std::vector<VkExtensionProperties> exts(count);
+        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, exts.data());
+        if (!has_extension(exts, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+            c.unsuitable = "lacks VK_KHR_swapchain";
+            return c;
+        }
+    }
+    return c;
+}
+
+std::string describe(const std::vector<Candidate>& candidates) {
+    std::string out;
+    for (const Candidate& c : candidates) {
+        out += "\n  '";
+        out += c.properties.deviceName;
+        out += "' (";
+        out += device_type_string(c.properties.deviceType);
+        out += ")";
+        if (!c.unsuitable.empty()) out += " - unsuitable: " + c.unsuitable;
+    }
+    return out;
+}
+
+} // namespace
+
+std::unique_ptr<Context> Context::create(const ContextDesc& desc, std::string* error) {
+    std::unique_ptr<Context> context(new Context());
+    if (!context->init(desc, error)) return nullptr; // the destructor releases what init() created
+    return context;
+}
+
+bool Context::init(const ContextDesc& desc, std::string* error) {
+    // ---- Instance --------------------------------------------------------------------------------
+    uint32_t loader_version = VK_API_VERSION_1_0;
+    if (vkEnumerateInstanceVersion(&loader_version) != VK_SUCCESS || loader_version < VK_API_VERSION_1_3) {
+        set_error(error, "the Vulkan loader supports only Vulkan " + std::to_string(VK_API_VERSION_MAJOR(loader_version)) +
+                             "." + std::to_string(VK_API_VERSION_MINOR(loader_version)) +
+                             "; Vulkan 1.3 is required (install libvulkan1 and a driver, e.g. mesa-vulkan-drivers)");
+        return false;
+    }
+
+    validation_ = desc.validation;
+    if (const int env = env_flag("SHROUD_VALIDATION"); env >= 0) validation_ = env == 1;
+
+    std::vector<const char*> layers;
+    std::vector<VkExtensionProperties> available = instance_extensions(nullptr);
+    std::vector<VkExtensionProperties> layer_extensions;
+    if (validation_) {
+        uint32_t count = 0;
+        vkEnumerateInstanceLayerProperties(&count, nullptr);
+        std::vector<VkLayerProperties> props(count);
+        vkEnumerateInstanceLayerProperties(&count, props.data());
+        const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
+            return std::strcmp(p.layerName, kValidationLayer) == 0;
+        });
+        if (!found) {
+            set_error(error, std::string("validation was requested (ContextDesc::validation or SHROUD_VALIDATION=1) but "
+                                         "the layer ") +
+                                 kValidationLayer +
+                                 " is not installed; install the Debian package vulkan-validationlayers or "
+                                 "set SHROUD_VALIDATION=0");
+            return false;
+        }
+        layers.push_back(kValidationLayer);
+        layer_extensions = instance_extensions(kValidationLayer);
+    }
+
+    std::vector<const char*> extensions;
+    for (const char* name : desc.instance_extensions) {
+        if (!has_extension(available, name) && !has_extension(layer_extensions, name)) {
+            set_error(error, std::string("the Vulkan instance extension ") + name + " is not available");
+            return false;
+        }
+        if (std::none_of(extensions.begin(), extensions.end(),
+                         [&](const char* e) { return std::strcmp(e, name) == 0; }))
+            extensions.push_back(name);
+    }
+    const bool debug_utils = has_extension(available, VK_EXT_DEBUG_UTILS_EXTENSION_NAME) ||
+                             has_extension(layer_extensions, VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    if (debug_utils && std::none_of(extensions.begin(), extensions.end(), [](const char* e) {
+            return std::strcmp(e, VK_EXT_DEBUG_UTILS_EXTENSION_NAME) == 0;
+        }))
+        extensions.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+    const bool validation_features =
+        validation_ && has_extension(layer_extensions, VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+    if (validation_features) extensions.push_back(VK_EXT_VALIDATION_FEATURES_EXTENSION_NAME);
+
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = desc.app_name;
+    app.applicationVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
+    app.pEngineName = "shroud";
+    app.engineVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
+    app.apiVersion = VK_API_VERSION_1_3;
+
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    messenger_info.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    messenger_info.pfnUserCallback = &Context::debug_callback;
+    messenger_info.pUserData = this;
+
+    // Synchronization validation on; best practices and GPU-assisted validation stay off (they are
+    // off unless enabled here).
+    const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = enables;
+
+    VkInstanceCreateInfo instance_info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    instance_info.pApplicationInfo = &app;
+    instance_info.enabledLayerCount = static_cast<uint32_t>(layers.size());
+    instance_info.ppEnabledLayerNames = layers.data();
+    instance_info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
+    instance_info.ppEnabledExtensionNames = extensions.data();
+    // The chained messenger reports messages from vkCreateInstance and vkDestroyInstance.
+    const void* chain = nullptr;
+    if (debug_utils) {
+        messenger_info.pNext = chain;
+        chain = &messenger_info;
+    }
+    if (validation_features) {
+        features.pNext = chain;
+        chain = &features;
+    }
+    instance_info.pNext = chain;
+
+    if (const VkResult r = vkCreateInstance(&instance_info, nullptr, &instance_); r != VK_SUCCESS) {
+        instance_ = VK_NULL_HANDLE;
+        set_error(error, std::string("vkCreateInstance failed: ") + result_string(r) +
+                             (r == VK_ERROR_INCOMPATIBLE_DRIVER ? " (no Vulkan driver; install mesa-vulkan-drivers)" : ""));
+        return false;
+    }
+
+    if (debug_utils) {
+        auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
+        messenger_info.pNext = nullptr;
+        if (create_messenger) SHROUD_VK_CHECK(create_messenger(instance_, &messenger_info, nullptr, &messenger_));
+        set_object_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+            vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
+        cmd_begin_label_ = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
+            vkGetInstanceProcAddr(instance_, "vkCmdBeginDebugUtilsLabelEXT"));
+        cmd_end_label_ = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
+            vkGetInstanceProcAddr(instance_, "vkCmdEndDebugUtilsLabelEXT"));
+    }
+
+    // ---- Physical device -------------------------------------------------------------------------
+    uint32_t device_count = 0;
+    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, nullptr));
+    std::vector<VkPhysicalDevice> devices(device_count);
+    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, devices.data()));
+    devices.resize(device_count);
+    if (devices.empty()) {
+        set_error(error, "no Vulkan device found (install a driver, e.g. mesa-vulkan-drivers for lavapipe)");
+        return false;
+    }
+    std::vector<Candidate> candidates;
+    for (VkPhysicalDevice d : devices) candidates.push_back(inspect(d, desc.want_swapchain));
+
+    std::string wanted = desc.gpu;
+    if (const char* env = std::getenv("SHROUD_GPU"); env && *env) wanted = env;
+
+    const Candidate* chosen = nullptr;
+    if (!wanted.empty()) {
+        const std::string needle = to_lower(wanted);
+        for (const Candidate& c : candidates) {
+            if (to_lower(c.properties.deviceName).find(needle) != std::string::npos) {
+                chosen = &c;
+                break;
+            }
+        }
+        if (!chosen) {
+            set_error(error, "no Vulkan device name contains '" + wanted +
+                                 "' (ContextDesc::gpu or SHROUD_GPU); available devices:" + describe(candidates));
+            return false;
+        }
+        if (!chosen->unsuitable.empty()) {
+            set_error(error, std::string("the Vulkan device '") + chosen->properties.deviceName +
+                                 "' cannot be used: it " + chosen->unsuitable + "; available devices:" +
+                                 describe(candidates));
+            return false;
+        }
+    } else {
+        for (const Candidate& c : candidates) {
+            if (!c.unsuitable.empty()) continue;
+            if (!chosen || device_type_rank(c.properties.deviceType) < device_type_rank(chosen->properties.deviceType))
+                chosen = &c;
+        }
+        if (!chosen) {
+            set_error(error, "no Vulkan device meets the requirements; available devices:" + describe(candidates));
+            return false;
+        }
+    }
+    physical_device_ = chosen->device;
+    properties_ = chosen->properties;
+    queue_family_ = chosen->queue_family;
+    timestamp_valid_bits_ = chosen->timestamp_valid_bits;
+    vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_properties_);
+
+    // ---- Device ----------------------------------------------------------------------------------
+    FeatureChain supported;
+    vkGetPhysicalDeviceFeatures2(physical_device_, &supported.features2);
+    FeatureChain enabled;
+    enabled.v13.dynamicRendering = VK_TRUE;
+    enabled.v13.synchronization2 = VK_TRUE;
+    enabled.v13.maintenance4 = VK_TRUE;
+    enabled.v12.hostQueryReset = supported.v12.hostQueryReset;
+    enabled.v12.timelineSemaphore = supported.v12.timelineSemaphore;
+    enabled.v12.scalarBlockLayout = supported.v12.scalarBlockLayout;
+    const VkPhysicalDeviceFeatures& s10 = supported.features2.features;
+    VkPhysicalDeviceFeatures& e10 = enabled.features2.features;
+    e10.samplerAnisotropy = s10.samplerAnisotropy;
+    e10.shaderStorageImageWriteWithoutFormat = s10.shaderStorageImageWriteWithoutFormat;
+    e10.shaderStorageImageReadWithoutFormat = s10.shaderStorageImageReadWithoutFormat;
+    e10.fragmentStoresAndAtomics = s10.fragmentStoresAndAtomics;
+    e10.pipelineStatisticsQuery = s10.pipelineStatisticsQuery;
+    optional_.host_query_reset = enabled.v12.hostQueryReset;
+    optional_.timeline_semaphore = enabled.v12.timelineSemaphore;
+    optional_.scalar_block_layout = enabled.v12.scalarBlockLayout;
+    optional_.sampler_anisotropy = e10.samplerAnisotropy;
+    optional_.storage_image_write_without_format = e10.shaderStorageImageWriteWithoutFormat;
+    optional_.storage_image_read_without_format = e10.shaderStorageImageReadWithoutFormat;
+    optional_.fragment_stores_and_atomics = e10.fragmentStoresAndAtomics;
+    optional_.pipeline_statistics_query = e10.pipelineStatisticsQuery;
+
+    const float priority = 1.0f;
+    VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
+    queue_info.queueFamilyIndex = queue_family_;
+    queue_info.queueCount = 1;
+    queue_info.pQueuePriorities = &priority;
+
+    std::vector<const char*> device_extensions;
+    if (desc.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+
+    VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    device_info.pNext = &enabled.features2;
+    device_info.queueCreateInfoCount = 1;
+    device_info.pQueueCreateInfos = &queue_info;
+    device_info.enabledExtensionCount = static_cast<uint32_t>(device_extensions.size());
+    device_info.ppEnabledExtensionNames = device_extensions.data();
+    if (const VkResult r = vkCreateDevice(physical_device_, &device_info, nullptr, &device_); r != VK_SUCCESS) {
+        device_ = VK_NULL_HANDLE;
+        set_error(error, std::string("vkCreateDevice failed on '") + properties_.deviceName + "': " + result_string(r));
+        return false;
+    }
+    vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
+    set_name(device_, properties_.deviceName);
+    set_name(queue_, "main queue (graphics+compute)");
+
+    // ---- Immediate submission --------------------------------------------------------------------
+    VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+    pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
+    pool_info.queueFamilyIndex = queue_family_;
+    SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &immediate_pool_));
+    set_name(immediate_pool_, "immediate_submit pool");
+    VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+    alloc.commandPool = immediate_pool_;
+    alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    alloc.commandBufferCount = 1;
+    SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &immediate_cmd_));
+    set_name(immediate_cmd_, "immediate_submit commands");
+    VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+    SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &immediate_fence_));
+    set_name(immediate_fence_, "immediate_submit fence");
+    return true;
+}
+
+Context::~Context() {
+    if (device_) {
+        vkDeviceWaitIdle(device_);
+        if (immediate_fence_) vkDestroyFence(device_, immediate_fence_, nullptr);
+        if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
+        vkDestroyDevice(device_, nullptr);
+    }
+    if (messenger_) {
+        auto destroy_messenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
+            vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
+        if (destroy_messenger) destroy_messenger(instance_, messenger_, nullptr);
+    }
+    if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+VKAPI_ATTR VkBool32 VKAPI_CALL Context::debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                      VkDebugUtilsMessageTypeFlagsEXT types,
+                                                      const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                      void* user) {
+    constexpr VkDebugUtilsMessageSeverityFlagsEXT kCounted =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    if (!(severity & kCounted)) return VK_FALSE;
+    auto* self = static_cast<Context*>(user);
+    const char* level = (severity & VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT) ? "error" : "warning";
+    const char* kind = (types & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT)    ? "validation"
+                       : (types & VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT) ? "performance"
+                                                                                   : "general";
+    std::string text = std::string(level) + " (" + kind + "): " +
+                       (data && data->pMessage ? data->pMessage : "<no message>");
+    std::fprintf(stderr, "[vulkan] %s\n", text.c_str());
+    {
+        std::lock_guard<std::mutex> lock(self->messages_mutex_);
+        self->messages_.push_back(std::move(text));
+        self->message_count_.fetch_add(1);
+    }
+    g_process_message_count.fetch_add(1);
+    return VK_FALSE; // never abort the call that triggered the message
+}
+
+std::vector<std::string> Context::validation_messages() const {
+    std::lock_guard<std::mutex> lock(messages_mutex_);
+    return messages_;
+}
+
+void Context::clear_validation_messages() {
+    std::lock_guard<std::mutex> lock(messages_mutex_);
+    messages_.clear();
+    message_count_.store(0);
+}
+
+uint64_t Context::process_message_count() { return g_process_message_count.load(); }
+
+void Context::set_name(VkObjectType type, uint64_t handle, const char* name) const {
+    if (!set_object_name_ || !device_ || handle == 0 || !name) return;
+    VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
+    info.objectType = type;
+    info.objectHandle = handle;
+    info.pObjectName = name;
+    SHROUD_VK_CHECK(set_object_name_(device_, &info));
+}
+
+void Context::begin_label(VkCommandBuffer cmd, const char* name) const {
+    if (!cmd_begin_label_) return;
+    VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
+    label.pLabelName = name ? name : "";
+    cmd_begin_label_(cmd, &label);
+}
+
+void Context::end_label(VkCommandBuffer cmd) const {
+    if (cmd_end_label_) cmd_end_label_(cmd);
+}
+
+uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const {
+    for (uint32_t i = 0; i < memory_properties_.memoryTypeCount; ++i) {
+        if ((type_bits & (1u << i)) && (memory_properties_.memoryTypes[i].propertyFlags & properties) == properties)
+            return i;
+    }
+    return UINT32_MAX;
+}
+
+void Context::immediate_submit(const std::function<void(VkCommandBuffer)>& fn) {
+    SHROUD_VK_CHECK(vkResetCommandBuffer(immediate_cmd_, 0));
+    VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+    begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    SHROUD_VK_CHECK(vkBeginCommandBuffer(immediate_cmd_, &begin));
+    fn(immediate_cmd_);
+    SHROUD_VK_CHECK(vkEndCommandBuffer(immediate_cmd_));
+
+    VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cmd_info.commandBuffer = immediate_cmd_;
+    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.commandBufferInfoCount = 1;
+    submit.pCommandBufferInfos = &cmd_info;
+    SHROUD_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, immediate_fence_));
+    SHROUD_VK_CHECK(vkWaitForFences(device_, 1, &immediate_fence_, VK_TRUE, UINT64_MAX));
+    SHROUD_VK_CHECK(vkResetFences(device_, 1, &immediate_fence_));
+}
+
+} // namespace shroud::vk

@@ -1,0 +1,398 @@
+#include "engine/vk/Resources.h"
+
+#include "engine/vk/Check.h"
+
+#include <cstring>
+#include <utility>
+
+namespace shroud::vk {
+
+uint32_t format_texel_size(VkFormat format) {
+    switch (format) {
+    case VK_FORMAT_R8_UNORM:
+        return 1;
+    case VK_FORMAT_R8G8_SNORM:
+    case VK_FORMAT_R16_SFLOAT:
+    case VK_FORMAT_D16_UNORM:
+        return 2;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_UNORM:
+    case VK_FORMAT_B8G8R8A8_SRGB:
+    case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+    case VK_FORMAT_R16G16_SFLOAT:
+    case VK_FORMAT_R16G16_SNORM:
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_D32_SFLOAT:
+    case VK_FORMAT_D24_UNORM_S8_UINT:
+        return 4;
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+    case VK_FORMAT_R32G32_SFLOAT:
+        return 8;
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        return 16;
+    default:
+        return 0;
+    }
+}
+
+VkImageAspectFlags format_aspects(VkFormat format) {
+    switch (format) {
+    case VK_FORMAT_D16_UNORM:
+    case VK_FORMAT_X8_D24_UNORM_PACK32:
+    case VK_FORMAT_D32_SFLOAT:
+        return VK_IMAGE_ASPECT_DEPTH_BIT;
+    case VK_FORMAT_D16_UNORM_S8_UINT:
+    case VK_FORMAT_D24_UNORM_S8_UINT:
+    case VK_FORMAT_D32_SFLOAT_S8_UINT:
+        return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
+    case VK_FORMAT_S8_UINT:
+        return VK_IMAGE_ASPECT_STENCIL_BIT;
+    default:
+        return VK_IMAGE_ASPECT_COLOR_BIT;
+    }
+}
+
+// ---- Memory ------------------------------------------------------------------------------------
+
+Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index, const char* name) {
+    SHROUD_ASSERT(size > 0, "Memory::allocate: size must be > 0");
+    SHROUD_ASSERT(memory_type_index < context.memory_properties().memoryTypeCount,
+                  "Memory::allocate: memory type index out of range");
+    Memory m;
+    m.context_ = &context;
+    m.size_ = size;
+    m.type_ = memory_type_index;
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = size;
+    info.memoryTypeIndex = memory_type_index;
+    SHROUD_VK_CHECK(vkAllocateMemory(context.device(), &info, nullptr, &m.memory_));
+    context.set_name(m.memory_, name);
+    return m;
+}
+
+Memory Memory::allocate(const Context& context, const VkMemoryRequirements& requirements,
+                        VkMemoryPropertyFlags properties, const char* name) {
+    const uint32_t type = context.find_memory_type(requirements.memoryTypeBits, properties);
+    SHROUD_ASSERT(type != UINT32_MAX, "Memory::allocate: no memory type with the requested properties");
+    return allocate(context, requirements.size, type, name);
+}
+
+Memory::~Memory() { reset(); }
+
+Memory::Memory(Memory&& other) noexcept
+    : context_(other.context_), memory_(std::exchange(other.memory_, VK_NULL_HANDLE)),
+      size_(std::exchange(other.size_, 0)), type_(other.type_) {}
+
+Memory& Memory::operator=(Memory&& other) noexcept {
+    if (this != &other) {
+        reset();
+        context_ = other.context_;
+        memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
+        size_ = std::exchange(other.size_, 0);
+        type_ = other.type_;
+    }
+    return *this;
+}
+
+void Memory::reset() {
+    if (memory_) vkFreeMemory(context_->device(), memory_, nullptr);
+    memory_ = VK_NULL_HANDLE;
+    size_ = 0;
+}
+
+// ---- Image -------------------------------------------------------------------------------------
+
+Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
+    SHROUD_ASSERT(desc.format != VK_FORMAT_UNDEFINED, "Image: format must be set");
+    SHROUD_ASSERT(desc.extent.width > 0 && desc.extent.height > 0, "Image: extent must be > 0");
+    SHROUD_ASSERT(desc.usage != 0, "Image: usage must be set");
+    SHROUD_ASSERT(desc.mip_levels >= 1, "Image: mip_levels must be >= 1");
+    Image img;
+    img.context_ = &context;
+    img.desc_ = desc;
+    if (img.desc_.aspect == 0) {
+        const VkImageAspectFlags all = format_aspects(desc.format);
+        img.desc_.aspect = (all & VK_IMAGE_ASPECT_DEPTH_BIT) ? VK_IMAGE_ASPECT_DEPTH_BIT : all;
+    }
+    img.name_ = desc.name ? desc.name : "";
+    img.desc_.name = nullptr; // the desc's pointer need not outlive the call; name_ keeps a copy
+
+    VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    info.imageType = VK_IMAGE_TYPE_2D;
+    info.format = desc.format;
+    info.extent = {desc.extent.width, desc.extent.height, 1};
+    info.mipLevels = desc.mip_levels;
+    info.arrayLayers = 1;
+    info.samples = desc.samples;
+    info.tiling = VK_IMAGE_TILING_OPTIMAL;
+    info.usage = desc.usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+    SHROUD_VK_CHECK(vkCreateImage(context.device(), &info, nullptr, &img.image_));
+    if (!img.name_.empty()) context.set_name(img.image_, img.name_.c_str());
+    return img;
+}
+
+Image Image::create(const Context& context, const ImageDesc& desc) {
+    Image img = create_unbound(context, desc);
+    const std::string memory_name = img.name_ + " memory";
+    img.owned_memory_ = Memory::allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                         memory_name.c_str());
+    img.bind(img.owned_memory_.memory(), 0);
+    return img;
+}
+
+VkMemoryRequirements Image::memory_requirements() const {
+    SHROUD_ASSERT(valid(), "Image::memory_requirements on an empty image");
+    VkMemoryRequirements req{};
+    vkGetImageMemoryRequirements(context_->device(), image_, &req);
+    return req;
+}
+
+void Image::bind(VkDeviceMemory memory, VkDeviceSize offset) {
+    SHROUD_ASSERT(valid(), "Image::bind on an empty image");
+    SHROUD_ASSERT(!bound(), "Image::bind called twice");
+    SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
+    SHROUD_VK_CHECK(vkBindImageMemory(context_->device(), image_, memory, offset));
+
+    VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    view.image = image_;
+    view.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    view.format = desc_.format;
+    view.subresourceRange.aspectMask = desc_.aspect;
+    view.subresourceRange.levelCount = desc_.mip_levels;
+    view.subresourceRange.layerCount = 1;
+    SHROUD_VK_CHECK(vkCreateImageView(context_->device(), &view, nullptr, &view_));
+    if (!name_.empty()) {
+        const std::string view_name = name_ + " view";
+        context_->set_name(view_, view_name.c_str());
+    }
+}
+
+VkImageSubresourceRange Image::subresource_range() const {
+    VkImageSubresourceRange range{};
+    range.aspectMask = barrier_aspect();
+    range.levelCount = desc_.mip_levels;
+    range.layerCount = 1;
+    return range;
+}
+
+Image::~Image() { reset(); }
+
+Image::Image(Image&& other) noexcept
+    : context_(other.context_), desc_(other.desc_), name_(std::move(other.name_)),
+      image_(std::exchange(other.image_, VK_NULL_HANDLE)), view_(std::exchange(other.view_, VK_NULL_HANDLE)),
+      owned_memory_(std::move(other.owned_memory_)) {}
+
+Image& Image::operator=(Image&& other) noexcept {
+    if (this != &other) {
+        reset();
+        context_ = other.context_;
+        desc_ = other.desc_;
+        name_ = std::move(other.name_);
+        image_ = std::exchange(other.image_, VK_NULL_HANDLE);
+        view_ = std::exchange(other.view_, VK_NULL_HANDLE);
+        owned_memory_ = std::move(other.owned_memory_);
+    }
+    return *this;
+}
+
+void Image::reset() {
+    if (view_) vkDestroyImageView(context_->device(), view_, nullptr);
+    if (image_) vkDestroyImage(context_->device(), image_, nullptr);
+    view_ = VK_NULL_HANDLE;
+    image_ = VK_NULL_HANDLE;
+    owned_memory_ = Memory(); // after the image: memory is freed once nothing is bound to it
+}
+
+// ---- Buffer ------------------------------------------------------------------------------------
+
+Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
+    SHROUD_ASSERT(desc.size > 0, "Buffer: size must be > 0");
+    SHROUD_ASSERT(desc.usage != 0, "Buffer: usage must be set");
+    Buffer b;
+    b.context_ = &context;
+    b.size_ = desc.size;
+    VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    info.size = desc.size;
+    info.usage = desc.usage;
+    info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+    SHROUD_VK_CHECK(vkCreateBuffer(context.device(), &info, nullptr, &b.buffer_));
+    context.set_name(b.buffer_, desc.name);
+
+    VkMemoryRequirements req{};
+    vkGetBufferMemoryRequirements(context.device(), b.buffer_, &req);
+    constexpr VkMemoryPropertyFlags kHost = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    uint32_t type = UINT32_MAX;
+    switch (desc.memory) {
+    case BufferMemory::device_local:
+        type = context.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        break;
+    case BufferMemory::host_upload:
+        type = context.find_memory_type(req.memoryTypeBits, kHost);
+        break;
+    case BufferMemory::host_readback:
+        type = context.find_memory_type(req.memoryTypeBits, kHost | VK_MEMORY_PROPERTY_HOST_CACHED_BIT);
+        if (type == UINT32_MAX) type = context.find_memory_type(req.memoryTypeBits, kHost);
+        break;
+    }
+    SHROUD_ASSERT(type != UINT32_MAX, "Buffer: no memory type fits the requested BufferMemory");
+    const std::string memory_name = std::string(desc.name ? desc.name : "buffer") + " memory";
+    b.memory_ = Memory::allocate(context, req.size, type, memory_name.c_str());
+    SHROUD_VK_CHECK(vkBindBufferMemory(context.device(), b.buffer_, b.memory_.memory(), 0));
+    if (desc.memory != BufferMemory::device_local)
+        SHROUD_VK_CHECK(vkMapMemory(context.device(), b.memory_.memory(), 0, VK_WHOLE_SIZE, 0, &b.mapped_));
+    return b;
+}
+
+Buffer::~Buffer() { reset(); }
+
+Buffer::Buffer(Buffer&& other) noexcept
+    : context_(other.context_), buffer_(std::exchange(other.buffer_, VK_NULL_HANDLE)),
+      size_(std::exchange(other.size_, 0)), mapped_(std::exchange(other.mapped_, nullptr)),
+      memory_(std::move(other.memory_)) {}
+
+Buffer& Buffer::operator=(Buffer&& other) noexcept {
+    if (this != &other) {
+        reset();
+        context_ = other.context_;
+        buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
+        size_ = std::exchange(other.size_, 0);
+        mapped_ = std::exchange(other.mapped_, nullptr);
+        memory_ = std::move(other.memory_);
+    }
+    return *this;
+}
+
+void Buffer::reset() {
+    if (buffer_) vkDestroyBuffer(context_->device(), buffer_, nullptr);
+    buffer_ = VK_NULL_HANDLE;
+    mapped_ = nullptr; // freeing the memory unmaps it
+    memory_ = Memory();
+    size_ = 0;
+}
+
+// ---- Sampler -----------------------------------------------------------------------------------
+
+Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddressMode address_mode,
+                        const char* name) {
+    Sampler s;
+    s.context_ = &context;
+    VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    info.magFilter = filter;
+    info.minFilter = filter;
+    info.mipmapMode = filter == VK_FILTER_LINEAR ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    info.addressModeU = address_mode;
+    info.addressModeV = address_mode;
+    info.addressModeW = address_mode;
+    info.minLod = 0.0f;
+    info.maxLod = VK_LOD_CLAMP_NONE;
+    info.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+    SHROUD_VK_CHECK(vkCreateSampler(context.device(), &info, nullptr, &s.sampler_));
+    context.set_name(s.sampler_, name);
+    return s;
+}
+
+Sampler::~Sampler() { reset(); }
+
+Sampler::Sampler(Sampler&& other) noexcept
+    : context_(other.context_), sampler_(std::exchange(other.sampler_, VK_NULL_HANDLE)) {}
+
+Sampler& Sampler::operator=(Sampler&& other) noexcept {
+    if (this != &other) {
+        reset();
+        context_ = other.context_;
+        sampler_ = std::exchange(other.sampler_, VK_NULL_HANDLE);
+    }
+    return *this;
+}
+
+void Sampler::reset() {
+    if (sampler_) vkDestroySampler(context_->device(), sampler_, nullptr);
+    sampler_ = VK_NULL_HANDLE;
+}
+
+// ---- Read-back ---------------------------------------------------------------------------------
+
+std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat format, VkExtent2D extent,
+                                     VkImageLayout current_layout, VkPipelineStageFlags2 last_stage,
+                                     VkAccessFlags2 last_access, VkImageLayout restore_layout) {
+    const uint32_t texel = format_texel_size(format);
+    SHROUD_ASSERT(texel != 0, "read_back_image: unsupported format (see format_texel_size)");
+    SHROUD_ASSERT(format_aspects(format) == VK_IMAGE_ASPECT_COLOR_BIT, "read_back_image: color formats only");
+    SHROUD_ASSERT(extent.width > 0 && extent.height > 0, "read_back_image: empty extent");
+    SHROUD_ASSERT(restore_layout != VK_IMAGE_LAYOUT_UNDEFINED && restore_layout != VK_IMAGE_LAYOUT_PREINITIALIZED,
+                  "read_back_image: restore_layout must be a layout an image can be transitioned to");
+    const VkDeviceSize size = VkDeviceSize(extent.width) * extent.height * texel;
+    Buffer staging = Buffer::create(context, {.size = size,
+                                              .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                              .memory = BufferMemory::host_readback,
+                                              .name = "read_back_image staging"});
+
+    context.immediate_submit([&](VkCommandBuffer cmd) {
+        VkImageMemoryBarrier2 to_src{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        to_src.srcStageMask = last_stage;
+        to_src.srcAccessMask = last_access;
+        to_src.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        to_src.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
+        to_src.oldLayout = current_layout;
+        to_src.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        to_src.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        to_src.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        to_src.image = image;
+        to_src.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.imageMemoryBarrierCount = 1;
+        dep.pImageMemoryBarriers = &to_src;
+        vkCmdPipelineBarrier2(cmd, &dep);
+
+        VkBufferImageCopy2 region{VK_STRUCTURE_TYPE_BUFFER_IMAGE_COPY_2};
+        region.bufferOffset = 0;
+        region.bufferRowLength = 0; // tightly packed
+        region.bufferImageHeight = 0;
+        region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+        region.imageExtent = {extent.width, extent.height, 1};
+        VkCopyImageToBufferInfo2 copy{VK_STRUCTURE_TYPE_COPY_IMAGE_TO_BUFFER_INFO_2};
+        copy.srcImage = image;
+        copy.srcImageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        copy.dstBuffer = staging.buffer();
+        copy.regionCount = 1;
+        copy.pRegions = &region;
+        vkCmdCopyImageToBuffer2(cmd, &copy);
+
+        // The image goes back to the caller's layout; its destination scope is the caller's last use,
+        // so a later barrier whose source scope is that use chains after this one.
+        VkImageMemoryBarrier2 restore = to_src;
+        restore.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        restore.srcAccessMask = VK_ACCESS_2_NONE; // a read: nothing to make available
+        restore.dstStageMask = last_stage;
+        restore.dstAccessMask = last_stage == VK_PIPELINE_STAGE_2_NONE ? VK_ACCESS_2_NONE : last_access;
+        restore.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        restore.newLayout = restore_layout;
+        // The copy's writes to the staging buffer become visible to the host.
+        VkBufferMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+        to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+        to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+        to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+        to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        to_host.buffer = staging.buffer();
+        to_host.offset = 0;
+        to_host.size = VK_WHOLE_SIZE;
+        VkDependencyInfo dep2{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep2.bufferMemoryBarrierCount = 1;
+        dep2.pBufferMemoryBarriers = &to_host;
+        const bool needs_restore = restore_layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL || last_stage != 0;
+        dep2.imageMemoryBarrierCount = needs_restore ? 1 : 0;
+        dep2.pImageMemoryBarriers = &restore;
+        vkCmdPipelineBarrier2(cmd, &dep2);
+    });
+
+    std::vector<uint8_t> out(size);
+    std::memcpy(out.data(), staging.mapped(), size);
+    return out;
+}
+
+} // namespace shroud::vk

@@ -1,0 +1,200 @@
+#pragma once
+// RAII, move-only owners of Vulkan memory, images, buffers and samplers.
+//
+// Every object borrows the Context it was created from; destroy it before the Context. Destruction
+// is immediate (no deferred deletion): the caller makes sure the GPU no longer uses the object, e.g.
+// by waiting on the frame's fence. A default-constructed or moved-from object is empty (valid() is
+// false) and its destructor does nothing. Creation failures of the driver (out of memory) abort
+// through SHROUD_VK_CHECK; an impossible request (no memory type) is a SHROUD_ASSERT.
+
+#include "engine/vk/Context.h"
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shroud::vk {
+
+// Bytes per texel of the formats the engine uses: R8_UNORM, R8G8_SNORM, R8G8B8A8_UNORM/SRGB,
+// B8G8R8A8_UNORM/SRGB, A2B10G10R10_UNORM_PACK32, R16_SFLOAT, R16G16_SFLOAT, R16G16_SNORM,
+// R16G16B16A16_SFLOAT, R32_SFLOAT, R32G32_SFLOAT, R32G32B32A32_SFLOAT, D16_UNORM, D32_SFLOAT and
+// D24_UNORM_S8_UINT (4: the packed texel). 0 for any other format.
+uint32_t format_texel_size(VkFormat format);
+
+// Every aspect a format has: DEPTH, DEPTH|STENCIL (D24_UNORM_S8_UINT and the other combined formats),
+// STENCIL, or COLOR. Image barriers on a depth/stencil image use all of them.
+VkImageAspectFlags format_aspects(VkFormat format);
+
+// One VkDeviceMemory allocation, e.g. a heap that several transient images alias.
+class Memory {
+public:
+    Memory() = default;
+    // Allocates `size` bytes from memory type `memory_type_index` (see Context::find_memory_type).
+    static Memory allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index, const char* name);
+    // Allocates requirements.size bytes from the first type in requirements.memoryTypeBits that has
+    // `properties`. Asserts when there is none.
+    static Memory allocate(const Context& context, const VkMemoryRequirements& requirements,
+                           VkMemoryPropertyFlags properties, const char* name);
+    ~Memory();
+    Memory(Memory&& other) noexcept;
+    Memory& operator=(Memory&& other) noexcept;
+    Memory(const Memory&) = delete;
+    Memory& operator=(const Memory&) = delete;
+
+    bool valid() const { return memory_ != VK_NULL_HANDLE; }
+    VkDeviceMemory memory() const { return memory_; }
+    VkDeviceSize size() const { return size_; }
+    uint32_t memory_type() const { return type_; }
+
+private:
+    void reset();
+    const Context* context_ = nullptr;
+    VkDeviceMemory memory_ = VK_NULL_HANDLE;
+    VkDeviceSize size_ = 0;
+    uint32_t type_ = 0;
+};
+
+// Description of a 2D image. Zero/default fields mean defaults.
+struct ImageDesc {
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    VkExtent2D extent{};            // texels, both > 0
+    VkImageUsageFlags usage = 0;    // must not be 0
+    VkImageAspectFlags aspect = 0;  // aspect of the view; 0 = DEPTH for depth formats, else COLOR
+    uint32_t mip_levels = 1;        // the view covers all of them
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
+    const char* name = nullptr;     // debug name of the image; the view gets "<name> view"
+};
+
+// A 2D image (optimal tiling, exclusive to Context::queue_family(), created in layout UNDEFINED) and
+// one view of all its mips. The image may own its memory or be bound into memory owned elsewhere.
+class Image {
+public:
+    Image() = default;
+    // Two-step creation for aliasing: creates the VkImage only. Query memory_requirements(), then
+    // bind() into a Memory block at a suitably aligned offset; bind() creates the view.
+    static Image create_unbound(const Context& context, const ImageDesc& desc);
+    // One step: creates the image, allocates its own device-local memory and binds it.
+    static Image create(const Context& context, const ImageDesc& desc);
+    ~Image();
+    Image(Image&& other) noexcept;
+    Image& operator=(Image&& other) noexcept;
+    Image(const Image&) = delete;
+    Image& operator=(const Image&) = delete;
+
+    VkMemoryRequirements memory_requirements() const;
+    // Binds to externally owned `memory` at `offset`, which must be a multiple of
+    // memory_requirements().alignment, with size - offset >= memory_requirements().size, in a memory
+    // type allowed by memoryTypeBits. The memory must outlive this Image. Call once, before any use.
+    // Images aliasing the same bytes have undefined contents on first use: transition them from
+    // VK_IMAGE_LAYOUT_UNDEFINED every time a different alias has written the memory.
+    void bind(VkDeviceMemory memory, VkDeviceSize offset);
+
+    bool valid() const { return image_ != VK_NULL_HANDLE; }
+    bool bound() const { return view_ != VK_NULL_HANDLE; }
+    VkImage image() const { return image_; }
+    VkImageView view() const { return view_; } // VK_NULL_HANDLE until bound
+    VkFormat format() const { return desc_.format; }
+    VkExtent2D extent() const { return desc_.extent; }
+    VkImageUsageFlags usage() const { return desc_.usage; }
+    VkImageAspectFlags view_aspect() const { return desc_.aspect; }
+    // All aspects of the format, for barriers (DEPTH|STENCIL for D24_UNORM_S8_UINT).
+    VkImageAspectFlags barrier_aspect() const { return format_aspects(desc_.format); }
+    uint32_t mip_levels() const { return desc_.mip_levels; }
+    // Full subresource range (all mips, one layer, every aspect), for barriers.
+    VkImageSubresourceRange subresource_range() const;
+
+private:
+    void reset();
+    const Context* context_ = nullptr;
+    ImageDesc desc_{};
+    std::string name_;
+    VkImage image_ = VK_NULL_HANDLE;
+    VkImageView view_ = VK_NULL_HANDLE;
+    Memory owned_memory_; // empty when bound to external memory
+};
+
+enum class BufferMemory {
+    device_local,  // DEVICE_LOCAL, not mapped
+    host_upload,   // HOST_VISIBLE | HOST_COHERENT, persistently mapped; for CPU writes
+    host_readback, // HOST_VISIBLE | HOST_COHERENT (HOST_CACHED when available), persistently mapped
+};
+
+struct BufferDesc {
+    VkDeviceSize size = 0;        // bytes, > 0
+    VkBufferUsageFlags usage = 0; // must not be 0
+    BufferMemory memory = BufferMemory::device_local;
+    const char* name = nullptr;
+};
+
+// A buffer with its own dedicated memory.
+class Buffer {
+public:
+    Buffer() = default;
+    static Buffer create(const Context& context, const BufferDesc& desc);
+    ~Buffer();
+    Buffer(Buffer&& other) noexcept;
+    Buffer& operator=(Buffer&& other) noexcept;
+    Buffer(const Buffer&) = delete;
+    Buffer& operator=(const Buffer&) = delete;
+
+    bool valid() const { return buffer_ != VK_NULL_HANDLE; }
+    VkBuffer buffer() const { return buffer_; }
+    VkDeviceSize size() const { return size_; }
+    // Host pointer to the whole buffer for host_upload/host_readback (coherent: no flush or
+    // invalidate needed), nullptr for device_local. Valid for the buffer's lifetime.
+    void* mapped() const { return mapped_; }
+
+private:
+    void reset();
+    const Context* context_ = nullptr;
+    VkBuffer buffer_ = VK_NULL_HANDLE;
+    VkDeviceSize size_ = 0;
+    void* mapped_ = nullptr;
+    Memory memory_;
+};
+
+// An immutable sampler. Mip filtering follows `filter`; LOD is unclamped; no anisotropy.
+class Sampler {
+public:
+    Sampler() = default;
+    static Sampler create(const Context& context, VkFilter filter,
+                          VkSamplerAddressMode address_mode = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                          const char* name = nullptr);
+    static Sampler linear_clamp(const Context& context) {
+        return create(context, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "linear clamp");
+    }
+    static Sampler nearest_clamp(const Context& context) {
+        return create(context, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "nearest clamp");
+    }
+    ~Sampler();
+    Sampler(Sampler&& other) noexcept;
+    Sampler& operator=(Sampler&& other) noexcept;
+    Sampler(const Sampler&) = delete;
+    Sampler& operator=(const Sampler&) = delete;
+
+    bool valid() const { return sampler_ != VK_NULL_HANDLE; }
+    VkSampler sampler() const { return sampler_; }
+
+private:
+    void reset();
+    const Context* context_ = nullptr;
+    VkSampler sampler_ = VK_NULL_HANDLE;
+};
+
+// Copies mip 0, layer 0 of a 2D color image (usage must include TRANSFER_SRC) into host memory and
+// returns it tightly packed: extent.height rows of extent.width * format_texel_size(format) bytes.
+// Blocks until the copy has completed (uses Context::immediate_submit; not for per-frame use).
+//
+// Synchronisation: `current_layout`, `last_stage` and `last_access` describe the image's last use
+// before this call (e.g. COLOR_ATTACHMENT_OPTIMAL, COLOR_ATTACHMENT_OUTPUT, COLOR_ATTACHMENT_WRITE);
+// pass VK_PIPELINE_STAGE_2_NONE / VK_ACCESS_2_NONE when the last use was already waited for. The image
+// is moved to TRANSFER_SRC_OPTIMAL for the copy and then to `restore_layout`; the final barrier's
+// destination scope is (last_stage, last_access), so later work may synchronise with the image exactly
+// as if its last use were still the one described.
+std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat format, VkExtent2D extent,
+                                     VkImageLayout current_layout, VkPipelineStageFlags2 last_stage,
+                                     VkAccessFlags2 last_access, VkImageLayout restore_layout);
+
+} // namespace shroud::vk

@@ -1,0 +1,101 @@
+// shroud-graph: check, plan and draw graph files without a GPU.
+//
+//   shroud-graph check FILE...            diagnostics; exit 1 on any error
+//   shroud-graph plan FILE [--size WxH]    the compiled plan: order, culling, aliasing, barriers
+//   shroud-graph dot FILE [-o OUT.dot]     GraphViz, plus OUT.svg when `dot` is installed
+#include "engine/graph/GraphCompiler.h"
+#include "engine/graph/GraphParser.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace shroud::graph;
+
+int usage() {
+    std::fprintf(stderr, "usage: shroud-graph check FILE...\n"
+                         "       shroud-graph plan FILE [--size WxH] [--set pass.param=value]...\n"
+                         "       shroud-graph dot FILE [--size WxH] [-o OUT.dot]\n");
+    return 2;
+}
+
+struct Loaded {
+    GraphDesc desc;
+    CompiledGraph plan;
+    bool ok = false;
+};
+
+Loaded load(const std::string& path, VkExtent2D size, const std::vector<std::string>& sets) {
+    Loaded l;
+    Diagnostics diags;
+    bool ok = parse_graph_file(path, l.desc, diags);
+    for (const std::string& s : sets) ok = apply_param_override(l.desc, s, diags) && ok;
+    if (ok) ok = compile(l.desc, builtin_pass_registry(), CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, l.plan, diags);
+    std::fputs(diags.format_all(l.desc.files).c_str(), stderr);
+    l.ok = ok;
+    return l;
+}
+
+bool parse_size(const char* s, VkExtent2D& out) {
+    unsigned w = 0, h = 0;
+    if (std::sscanf(s, "%ux%u", &w, &h) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384) return false;
+    out = {w, h};
+    return true;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    if (argc < 3) return usage();
+    const std::string cmd = argv[1];
+    VkExtent2D size{1280, 720};
+    std::string out_path;
+    std::vector<std::string> files, sets;
+    for (int i = 2; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
+            if (!parse_size(argv[++i], size)) {
+                std::fprintf(stderr, "shroud-graph: --size wants WxH, e.g. 1920x1080\n");
+                return 2;
+            }
+        } else if (!std::strcmp(argv[i], "-o") && i + 1 < argc) out_path = argv[++i];
+        else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
+        else files.push_back(argv[i]);
+    }
+    if (files.empty()) return usage();
+
+    if (cmd == "check") {
+        int failed = 0;
+        for (const std::string& f : files) failed += !load(f, size, sets).ok;
+        if (!failed) std::printf("%zu file(s) ok\n", files.size());
+        return failed ? 1 : 0;
+    }
+    if (files.size() != 1) return usage();
+    Loaded l = load(files[0], size, sets);
+    if (!l.ok) return 1;
+    if (cmd == "plan") {
+        std::fputs(plan_to_text(l.plan, builtin_pass_registry()).c_str(), stdout);
+        return 0;
+    }
+    if (cmd == "dot") {
+        const std::string dot = plan_to_dot(l.plan, l.desc, builtin_pass_registry());
+        if (out_path.empty()) {
+            std::fputs(dot.c_str(), stdout);
+            return 0;
+        }
+        std::ofstream(out_path) << dot;
+        std::printf("wrote %s\n", out_path.c_str());
+        std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
+        if (std::system("command -v dot >/dev/null 2>&1") == 0) {
+            const std::string run = "dot -Tsvg '" + out_path + "' -o '" + svg + "'";
+            if (std::system(run.c_str()) == 0) std::printf("wrote %s\n", svg.c_str());
+            else std::fprintf(stderr, "shroud-graph: dot failed on %s\n", out_path.c_str());
+        }
+        return 0;
+    }
+    return usage();
+}
