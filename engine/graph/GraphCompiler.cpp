@@ -303,9 +303,16 @@ struct Compiler {
                 continue;
             }
             const uint32_t r = it->second;
-            if (!t) continue;
+            // Uses that fail a check below are still recorded (without a slot) so that the edges stay
+            // right and one mistake does not cascade into "nothing writes" errors elsewhere.
+            const Use unchecked{r, lp, kNone, u.access, u.resource_loc};
+            if (!t) {
+                uses.push_back(unchecked);
+                continue;
+            }
             const int si = t->find_slot(u.slot);
             if (si < 0) {
+                uses.push_back(unchecked);
                 std::string known;
                 std::vector<std::string_view> names;
                 for (const SlotInfo& s : t->slots) {
@@ -321,10 +328,12 @@ struct Compiler {
                 error(u.slot_loc, "pass '" + p.name + "': slot '" + u.slot + "' of pass type '" + t->name +
                                       "' cannot be used as " + access_name(u.access) + "; it accepts " +
                                       accesses_text(slot.accesses) + " (move it under that key)");
+                uses.push_back(unchecked);
                 continue;
             }
             if (pass_slots[lp][si].resource != kNone) {
                 error(u.slot_loc, "pass '" + p.name + "': slot '" + u.slot + "' is bound twice");
+                uses.push_back(unchecked);
                 continue;
             }
             const FormatInfo* f = res_info[r];
@@ -337,11 +346,13 @@ struct Compiler {
                                               (wants_depth ? "depth" : "color") + " attachment; use a " +
                                               (wants_depth ? "depth format such as d32_sfloat"
                                                            : "color format such as rgba8_unorm"));
+                    uses.push_back(unchecked);
                     continue;
                 }
                 if ((u.access == Access::storage || u.access == Access::storage_read) && is_depth_format) {
                     error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': depth format " +
                                               std::string(f->name) + " cannot be a storage image");
+                    uses.push_back(unchecked);
                     continue;
                 }
                 if (!slot.formats.empty() &&
@@ -353,6 +364,7 @@ struct Compiler {
                     error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': pass type '" + t->name +
                                               "' cannot accept format " + std::string(f->name) + " of resource '" +
                                               u.resource + "'; it accepts: " + known);
+                    uses.push_back(unchecked);
                     continue;
                 }
             }
@@ -377,7 +389,8 @@ struct Compiler {
         if (!t) return;
         for (size_t si = 0; si < t->slots.size(); ++si) {
             const SlotInfo& s = t->slots[si];
-            if (s.required && pass_slots[lp][si].resource == kNone) {
+            const bool named = std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.slot == s.name; });
+            if (s.required && pass_slots[lp][si].resource == kNone && !named) {
                 error(p.loc, "pass '" + p.name + "': pass type '" + t->name + "' needs slot '" + s.name +
                                  "'; bind it, e.g. " + access_name(static_cast<Access>(std::countr_zero(s.accesses))) +
                                  " = { " + s.name + " = \"<resource>\" }");
@@ -386,7 +399,7 @@ struct Compiler {
         // One resource in two incompatible ways in one pass is a feedback loop.
         for (size_t a = uses.size(); a-- > 0 && uses[a].pass == lp;) {
             for (size_t b = a; b-- > 0 && uses[b].pass == lp;) {
-                if (uses[a].resource != uses[b].resource) continue;
+                if (uses[a].resource != uses[b].resource || uses[a].slot == kNone || uses[b].slot == kNone) continue;
                 const bool wa = access_writes(uses[a].access), wb = access_writes(uses[b].access);
                 const bool compatible = !wa && !wb && ((uses[a].access == Access::depth_read) ==
                                                            (uses[b].access == Access::depth_read) ||

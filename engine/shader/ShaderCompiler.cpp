@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <utility>
 
 #include "engine/shader/SpirvCache.h"
 
@@ -255,9 +256,7 @@ uint64_t fnv1a64(const void* data, size_t size, uint64_t seed) {
 }
 
 std::optional<Stage> stage_from_path(const fs::path& path) {
-    fs::path p = path;
-    if (p.extension() == ".glsl") p = p.stem();
-    const std::string ext = p.extension().string();
+    const std::string ext = path.extension().string();
     if (ext == ".vert") return Stage::vertex;
     if (ext == ".tesc") return Stage::tess_control;
     if (ext == ".tese") return Stage::tess_evaluation;

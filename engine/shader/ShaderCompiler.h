@@ -17,8 +17,7 @@ namespace shroud::shader {
 
 enum class Stage { vertex, tess_control, tess_evaluation, geometry, fragment, compute };
 
-// Stage from the file extension: .vert .tesc .tese .geom .frag .comp (a trailing ".glsl" is ignored,
-// so "blur.comp.glsl" is a compute shader). std::nullopt for anything else.
+// Stage from the file extension: .vert .tesc .tese .geom .frag .comp; std::nullopt for anything else.
 std::optional<Stage> stage_from_path(const std::filesystem::path& path);
 VkShaderStageFlagBits to_vk_stage(Stage stage);
 const char* stage_name(Stage stage);
