@@ -882,7 +882,10 @@ struct Compiler {
                 PlanBarrier b;
                 b.resource = r;
                 b.src = pr.final_state;
-                b.dst = {VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR};
+                if (options.swapchain_final_layout == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)
+                    b.dst = {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
+                             VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
+                else b.dst = {VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, options.swapchain_final_layout};
                 out.final_barriers.push_back(b);
                 pr.final_state = b.dst;
             }

@@ -21,6 +21,9 @@ namespace shroud::graph {
 struct CompileOptions {
     VkExtent2D output_extent{1280, 720}; // relative sizes scale this; must be at least 1x1
     VkFormat swapchain_format = VK_FORMAT_B8G8R8A8_SRGB;
+    // Where the swapchain resource ends. Headless runs, which have no presentation engine, use
+    // TRANSFER_SRC_OPTIMAL so the image can be read back.
+    VkImageLayout swapchain_final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
 };
 
 // Returns false when `diags` gained an error; `out` is then unspecified. Every error is reported.

@@ -1,1 +1,300 @@
-// The graph executor (in progress).
+#include "engine/render/Executor.h"
+
+#include "engine/vk/Check.h"
+
+#include <algorithm>
+
+namespace shroud::render {
+
+using graph::kNone;
+
+struct GraphExecutor::Built {
+    graph::GraphDesc desc;
+    graph::CompiledGraph plan;
+    std::vector<vk::Image> images;      // per plan resource; empty for swapchain and external imports
+    std::vector<vk::Memory> blocks;     // per memory block of the plan
+    std::vector<ImportedImage> current; // per plan resource: the image and view recorded this frame
+    std::vector<std::vector<BoundImage>> slots; // per pass, per slot
+    std::vector<std::unique_ptr<Pass>> passes;
+    // Barriers of pass i are [barrier_begin[i], barrier_begin[i+1]); the final ones come last.
+    std::vector<VkImageMemoryBarrier2> barriers;
+    std::vector<uint32_t> barrier_resource;
+    std::vector<uint32_t> barrier_begin;
+    // Attachments of pass i are [attachment_begin[i], attachment_begin[i+1]); depth last when present.
+    std::vector<VkRenderingAttachmentInfo> attachments;
+    std::vector<uint32_t> attachment_resource;
+    std::vector<uint32_t> attachment_begin;
+    std::vector<uint8_t> has_depth;
+    std::unique_ptr<vk::GpuTimer> timer;
+    uint64_t device_bytes = 0;
+};
+
+void PassFactories::add(const char* type_name, PassFactory factory) {
+    uint32_t index = 0;
+    SHROUD_ASSERT(registry_.find(type_name, &index), "pass factory for a type the registry does not declare");
+    factories_[index] = factory;
+}
+
+shader::NameFn SetupContext::namer() const {
+    vk::Context* context = &vk;
+    return [context](VkObjectType type, uint64_t handle, const char* name) { context->set_name(type, handle, name); };
+}
+
+GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factories, ShaderLibrary& shaders,
+                             const ExecutorDesc& desc)
+    : vk_(context), factories_(factories), shaders_(shaders), desc_(desc),
+      linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {}
+
+GraphExecutor::~GraphExecutor() = default;
+
+const graph::CompiledGraph& GraphExecutor::plan() const { return current_->plan; }
+const graph::GraphDesc& GraphExecutor::desc() const { return current_->desc; }
+
+uint32_t GraphExecutor::import_index(std::string_view resource_name) const {
+    if (!current_) return kNone;
+    const uint32_t r = current_->plan.find_resource(resource_name);
+    if (r == kNone) return kNone;
+    const graph::ImportKind k = current_->plan.resources[r].import;
+    return k == graph::ImportKind::swapchain || k == graph::ImportKind::external ? r : kNone;
+}
+
+void GraphExecutor::set_import(uint32_t index, ImportedImage image) {
+    SHROUD_ASSERT(current_ && index < current_->current.size(), "set_import on a resource the graph does not have");
+    current_->current[index] = image;
+}
+
+const vk::Image* GraphExecutor::image(std::string_view resource_name) const {
+    if (!current_) return nullptr;
+    const uint32_t r = current_->plan.find_resource(resource_name);
+    return r != kNone && current_->images[r].valid() ? &current_->images[r] : nullptr;
+}
+
+uint64_t GraphExecutor::device_bytes() const { return current_ ? current_->device_bytes : 0; }
+
+bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOptions& options,
+                          graph::Diagnostics& diags, std::string* error, const Scene* scene) {
+    auto b = std::make_unique<Built>();
+    b->desc = desc;
+    if (!graph::compile(b->desc, factories_.registry(), options, b->plan, diags)) return false;
+    for (const graph::PlanPass& p : b->plan.passes) {
+        if (!factories_.get(p.type)) {
+            if (error) *error += "pass '" + p.name + "': type '" + factories_.registry().type(p.type).name +
+                                 "' has no implementation in this program\n";
+            return false;
+        }
+    }
+    if (!realize(*b, error, scene)) return false;
+    current_ = std::move(b);
+    return true;
+}
+
+bool GraphExecutor::realize(Built& b, std::string* error, const Scene* scene) {
+    const graph::CompiledGraph& plan = b.plan;
+    const size_t nr = plan.resources.size();
+    b.images.resize(nr);
+    b.current.resize(nr);
+
+    // Images. Transients are created unbound and bound into their memory block; history images own
+    // their memory (they must survive the frame, so they never alias).
+    for (size_t r = 0; r < nr; ++r) {
+        const graph::PlanResource& pr = plan.resources[r];
+        if (pr.import == graph::ImportKind::swapchain || pr.import == graph::ImportKind::external) continue;
+        vk::ImageDesc d;
+        d.format = pr.format;
+        d.extent = pr.extent;
+        d.usage = pr.usage;
+        d.aspect = pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+        d.name = pr.name.c_str();
+        if (pr.import == graph::ImportKind::history) {
+            b.images[r] = vk::Image::create(vk_, d);
+            b.device_bytes += b.images[r].memory_requirements().size;
+        } else {
+            b.images[r] = vk::Image::create_unbound(vk_, d);
+        }
+    }
+    // Memory blocks: the largest member's size and alignment, memory types every member accepts.
+    for (size_t m = 0; m < plan.memory_blocks.size(); ++m) {
+        VkMemoryRequirements req{0, 1, ~0u};
+        for (uint32_t r : plan.memory_blocks[m].resources) {
+            const VkMemoryRequirements ri = b.images[r].memory_requirements();
+            req.size = std::max(req.size, ri.size);
+            req.alignment = std::max(req.alignment, ri.alignment);
+            req.memoryTypeBits &= ri.memoryTypeBits;
+        }
+        const std::string name = "transient block " + std::to_string(m);
+        if (req.memoryTypeBits != 0) {
+            b.blocks.push_back(vk::Memory::allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str()));
+            b.device_bytes += req.size;
+            for (uint32_t r : plan.memory_blocks[m].resources) b.images[r].bind(b.blocks.back().memory(), 0);
+        } else {
+            // No memory type suits every member: give each its own allocation (correct, just larger).
+            b.blocks.emplace_back();
+            for (uint32_t r : plan.memory_blocks[m].resources) {
+                const VkMemoryRequirements ri = b.images[r].memory_requirements();
+                vk::Memory own = vk::Memory::allocate(vk_, ri, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str());
+                b.images[r].bind(own.memory(), 0);
+                b.device_bytes += ri.size;
+                b.blocks.push_back(std::move(own));
+            }
+        }
+    }
+    for (size_t r = 0; r < nr; ++r)
+        if (b.images[r].valid()) b.current[r] = {b.images[r].image(), b.images[r].view()};
+
+    // History images start in the layout their first use expects from the previous frame.
+    std::vector<VkImageMemoryBarrier2> init;
+    for (size_t r = 0; r < nr; ++r) {
+        const graph::PlanResource& pr = plan.resources[r];
+        if (pr.import != graph::ImportKind::history) continue;
+        VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        ib.dstStageMask = pr.final_state.stages;
+        ib.dstAccessMask = VK_ACCESS_2_NONE;
+        ib.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        ib.newLayout = pr.final_state.layout;
+        ib.image = b.images[r].image();
+        ib.subresourceRange = {pr.aspect, 0, 1, 0, 1};
+        init.push_back(ib);
+    }
+    if (!init.empty()) {
+        vk_.immediate_submit([&](VkCommandBuffer cmd) {
+            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+            dep.imageMemoryBarrierCount = static_cast<uint32_t>(init.size());
+            dep.pImageMemoryBarriers = init.data();
+            vkCmdPipelineBarrier2(cmd, &dep);
+        });
+    }
+
+    // Barriers and attachments, flattened; images are filled in per frame (imports change).
+    const auto add_barrier = [&](const graph::PlanBarrier& pb) {
+        VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        ib.srcStageMask = pb.src.stages;
+        ib.srcAccessMask = pb.src.access;
+        ib.dstStageMask = pb.dst.stages;
+        ib.dstAccessMask = pb.dst.access;
+        ib.oldLayout = pb.src.layout;
+        ib.newLayout = pb.dst.layout;
+        ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        ib.subresourceRange = {plan.resources[pb.resource].aspect, 0, 1, 0, 1};
+        b.barriers.push_back(ib);
+        b.barrier_resource.push_back(pb.resource);
+    };
+    const auto add_attachment = [&](const graph::PlanAttachment& a) {
+        const graph::PlanResource& pr = plan.resources[a.resource];
+        VkRenderingAttachmentInfo info{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        const bool depth = pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT;
+        info.imageLayout = depth ? (a.read_only ? (pr.aspect & VK_IMAGE_ASPECT_STENCIL_BIT
+                                                       ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL
+                                                       : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL)
+                                                : (pr.aspect & VK_IMAGE_ASPECT_STENCIL_BIT
+                                                       ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL
+                                                       : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL))
+                                 : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        info.loadOp = a.load;
+        info.storeOp = a.store;
+        if (depth) info.clearValue.depthStencil = {pr.clear[0], static_cast<uint32_t>(pr.clear[1])};
+        else info.clearValue.color = {{pr.clear[0], pr.clear[1], pr.clear[2], pr.clear[3]}};
+        b.attachments.push_back(info);
+        b.attachment_resource.push_back(a.resource);
+    };
+    for (const graph::PlanPass& p : plan.passes) {
+        b.barrier_begin.push_back(static_cast<uint32_t>(b.barriers.size()));
+        for (const graph::PlanBarrier& pb : p.barriers) add_barrier(pb);
+        b.attachment_begin.push_back(static_cast<uint32_t>(b.attachments.size()));
+        for (const graph::PlanAttachment& a : p.colors) add_attachment(a);
+        b.has_depth.push_back(p.depth.resource != kNone);
+        if (p.depth.resource != kNone) add_attachment(p.depth);
+    }
+    b.barrier_begin.push_back(static_cast<uint32_t>(b.barriers.size()));
+    for (const graph::PlanBarrier& pb : plan.final_barriers) add_barrier(pb);
+    b.barrier_begin.push_back(static_cast<uint32_t>(b.barriers.size()));
+    b.attachment_begin.push_back(static_cast<uint32_t>(b.attachments.size()));
+
+    // Passes.
+    b.slots.resize(plan.passes.size());
+    for (size_t i = 0; i < plan.passes.size(); ++i) {
+        const graph::PlanPass& p = plan.passes[i];
+        for (const graph::PlanSlot& s : p.slots) {
+            BoundImage bi;
+            if (s.resource != kNone) {
+                const graph::PlanResource& pr = plan.resources[s.resource];
+                bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent};
+            }
+            b.slots[i].push_back(bi);
+        }
+        std::unique_ptr<Pass> pass = factories_.get(p.type)();
+        SetupContext ctx{vk_,           shaders_,          plan,  p, b.slots[i], linear_.sampler(),
+                         nearest_.sampler(), scene};
+        std::string pass_error;
+        if (!pass->setup(ctx, &pass_error)) {
+            if (error) *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
+            return false;
+        }
+        b.passes.push_back(std::move(pass));
+    }
+    b.timer = std::make_unique<vk::GpuTimer>(vk_, static_cast<uint32_t>(std::max<size_t>(1, plan.passes.size())),
+                                             desc_.frames_in_flight);
+    return true;
+}
+
+void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame) {
+    SHROUD_ASSERT(current_, "record() before a successful build()");
+    Built& b = *current_;
+    const graph::CompiledGraph& plan = b.plan;
+    for (size_t i = 0; i < b.barriers.size(); ++i) b.barriers[i].image = b.current[b.barrier_resource[i]].image;
+    for (size_t i = 0; i < b.attachments.size(); ++i)
+        b.attachments[i].imageView = b.current[b.attachment_resource[i]].view;
+    b.timer->begin_frame(cmd, frame_slot);
+
+    const auto barriers = [&](uint32_t first, uint32_t end) {
+        if (first == end) return;
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.imageMemoryBarrierCount = end - first;
+        dep.pImageMemoryBarriers = &b.barriers[first];
+        vkCmdPipelineBarrier2(cmd, &dep);
+    };
+
+    for (uint32_t i = 0; i < plan.passes.size(); ++i) {
+        const graph::PlanPass& p = plan.passes[i];
+        std::vector<BoundImage>& slots = b.slots[i];
+        for (size_t s = 0; s < p.slots.size(); ++s) {
+            if (p.slots[s].resource == kNone) continue;
+            slots[s].image = b.current[p.slots[s].resource].image;
+            slots[s].view = b.current[p.slots[s].resource].view;
+        }
+        vk_.begin_label(cmd, p.name.c_str());
+        b.timer->begin(cmd, i);
+        barriers(b.barrier_begin[i], b.barrier_begin[i + 1]);
+        const RecordContext ctx{vk_, cmd, p, slots, frame_slot, frame};
+        if (p.queue == graph::QueueKind::graphics) {
+            const uint32_t a0 = b.attachment_begin[i], a1 = b.attachment_begin[i + 1];
+            const uint32_t colors = a1 - a0 - (b.has_depth[i] ? 1 : 0);
+            VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+            ri.renderArea = {{0, 0}, p.extent};
+            ri.layerCount = 1;
+            ri.colorAttachmentCount = colors;
+            ri.pColorAttachments = colors ? &b.attachments[a0] : nullptr;
+            ri.pDepthAttachment = b.has_depth[i] ? &b.attachments[a1 - 1] : nullptr;
+            vkCmdBeginRendering(cmd, &ri);
+            const VkViewport viewport{0, 0, float(p.extent.width), float(p.extent.height), 0, 1};
+            const VkRect2D scissor{{0, 0}, p.extent};
+            vkCmdSetViewport(cmd, 0, 1, &viewport);
+            vkCmdSetScissor(cmd, 0, 1, &scissor);
+            b.passes[i]->record(ctx);
+            vkCmdEndRendering(cmd);
+        } else {
+            b.passes[i]->record(ctx);
+        }
+        b.timer->end(cmd, i);
+        vk_.end_label(cmd);
+    }
+    const uint32_t n = static_cast<uint32_t>(plan.passes.size());
+    barriers(b.barrier_begin[n], b.barrier_begin[n + 1]);
+}
+
+bool GraphExecutor::read_timings(uint32_t frame_slot, std::vector<double>& ms) {
+    if (!current_) return false;
+    ms.resize(current_->plan.passes.size());
+    return current_->timer->read(frame_slot, ms);
+}
+
+} // namespace shroud::render

@@ -1,0 +1,10 @@
+// Registration of the basic pass types (triangle, tint, blit) with a factory table.
+#pragma once
+
+#include "engine/render/Pass.h"
+
+namespace shroud::passes {
+
+void register_basic_passes(render::PassFactories& factories);
+
+} // namespace shroud::passes

@@ -1,0 +1,108 @@
+#include "engine/render/Descriptors.h"
+
+#include "engine/vk/Check.h"
+
+#include <vector>
+
+namespace shroud::render {
+
+DescriptorSet& DescriptorSet::operator=(DescriptorSet&& o) noexcept {
+    if (this != &o) {
+        reset();
+        device_ = std::exchange(o.device_, VK_NULL_HANDLE);
+        pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
+        set_ = std::exchange(o.set_, VK_NULL_HANDLE);
+    }
+    return *this;
+}
+
+void DescriptorSet::reset() {
+    if (pool_) vkDestroyDescriptorPool(device_, pool_, nullptr);
+    pool_ = VK_NULL_HANDLE;
+    set_ = VK_NULL_HANDLE;
+}
+
+bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
+                           std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
+                           std::string* error) {
+    reset();
+    device_ = device;
+    const auto& sets = layout.layout().sets;
+    if (set >= sets.size()) {
+        if (error) *error += "the shaders declare no descriptor set " + std::to_string(set) + "\n";
+        return false;
+    }
+    std::vector<VkDescriptorPoolSize> sizes;
+    for (const shader::DescriptorBinding& b : sets[set].bindings) {
+        bool found = false;
+        for (VkDescriptorPoolSize& s : sizes)
+            if (s.type == b.type) s.descriptorCount += b.count, found = true;
+        if (!found) sizes.push_back({b.type, b.count});
+    }
+    VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    pci.maxSets = 1;
+    pci.poolSizeCount = static_cast<uint32_t>(sizes.size());
+    pci.pPoolSizes = sizes.data();
+    SHROUD_VK_CHECK(vkCreateDescriptorPool(device, &pci, nullptr, &pool_));
+    VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    ai.descriptorPool = pool_;
+    ai.descriptorSetCount = 1;
+    ai.pSetLayouts = &layout.set_layouts()[set];
+    SHROUD_VK_CHECK(vkAllocateDescriptorSets(device, &ai, &set_));
+
+    std::vector<VkDescriptorImageInfo> image_infos(images.size());
+    std::vector<VkDescriptorBufferInfo> buffer_infos(buffers.size());
+    std::vector<VkWriteDescriptorSet> writes;
+    std::vector<uint32_t> written;
+    bool ok = true;
+    const auto find = [&](const char* name) -> const shader::DescriptorBinding* {
+        const shader::DescriptorBinding* b = layout.find_binding(name);
+        if (!b || b->set != set) {
+            if (error) *error += std::string("the shaders have no binding named '") + name + "' in set " +
+                                 std::to_string(set) + "\n";
+            ok = false;
+            return nullptr;
+        }
+        written.push_back(b->binding);
+        return b;
+    };
+    for (size_t i = 0; i < images.size(); ++i) {
+        const shader::DescriptorBinding* b = find(images[i].name);
+        if (!b) continue;
+        image_infos[i] = {images[i].sampler, images[i].view, images[i].layout};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set_;
+        w.dstBinding = b->binding;
+        w.descriptorCount = 1;
+        w.descriptorType = b->type;
+        w.pImageInfo = &image_infos[i];
+        writes.push_back(w);
+    }
+    for (size_t i = 0; i < buffers.size(); ++i) {
+        const shader::DescriptorBinding* b = find(buffers[i].name);
+        if (!b) continue;
+        buffer_infos[i] = {buffers[i].buffer, buffers[i].offset, buffers[i].range};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = set_;
+        w.dstBinding = b->binding;
+        w.descriptorCount = 1;
+        w.descriptorType = b->type;
+        w.pBufferInfo = &buffer_infos[i];
+        writes.push_back(w);
+    }
+    for (const shader::DescriptorBinding& b : sets[set].bindings) {
+        if (std::find(written.begin(), written.end(), b.binding) == written.end()) {
+            if (error) *error += "shader binding '" + b.name + "' (set " + std::to_string(set) + ", binding " +
+                                 std::to_string(b.binding) + ") is not provided by the pass\n";
+            ok = false;
+        }
+    }
+    if (!ok) {
+        reset();
+        return false;
+    }
+    vkUpdateDescriptorSets(device, static_cast<uint32_t>(writes.size()), writes.data(), 0, nullptr);
+    return true;
+}
+
+} // namespace shroud::render

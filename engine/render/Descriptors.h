@@ -1,0 +1,49 @@
+// One descriptor set for a pass, written once when the graph is built (a pass's images do not change
+// between frames, except the swapchain, which passes only render to). Bindings are found by their
+// GLSL name in the reflected layout, never by hand-kept numbers.
+#pragma once
+
+#include "engine/shader/Program.h"
+
+#include <span>
+#include <string>
+
+namespace shroud::render {
+
+struct ImageBinding {
+    const char* name;                 // GLSL variable name
+    VkImageView view;
+    VkImageLayout layout;             // the layout the graph guarantees during the pass
+    VkSampler sampler = VK_NULL_HANDLE; // for combined image samplers
+};
+
+struct BufferBinding {
+    const char* name;
+    VkBuffer buffer;
+    VkDeviceSize offset = 0;
+    VkDeviceSize range = VK_WHOLE_SIZE;
+};
+
+class DescriptorSet {
+public:
+    DescriptorSet() = default;
+    ~DescriptorSet() { reset(); }
+    DescriptorSet(DescriptorSet&& o) noexcept { *this = std::move(o); }
+    DescriptorSet& operator=(DescriptorSet&& o) noexcept;
+    DescriptorSet(const DescriptorSet&) = delete;
+    DescriptorSet& operator=(const DescriptorSet&) = delete;
+
+    // Allocates set `set` of `layout` and writes every binding. Fails (with a message) when a name is
+    // not in the shader or a binding of the set is left unwritten.
+    bool create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
+                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers, std::string* error);
+    VkDescriptorSet handle() const { return set_; }
+    void reset();
+
+private:
+    VkDevice device_ = VK_NULL_HANDLE;
+    VkDescriptorPool pool_ = VK_NULL_HANDLE;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+} // namespace shroud::render

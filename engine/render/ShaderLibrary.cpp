@@ -1,0 +1,41 @@
+#include "engine/render/ShaderLibrary.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+namespace shroud::render {
+
+ShaderLibrary::ShaderLibrary(VkDevice device, shader::NameFn namer, std::filesystem::path root)
+    : device_(device), namer_(std::move(namer)), root_(std::move(root)) {
+    if (root_.empty()) {
+        if (const char* env = std::getenv("SHROUD_SHADER_DIR"); env && *env) root_ = env;
+        else root_ = std::filesystem::path(SHROUD_SOURCE_DIR) / "shaders";
+    }
+}
+
+shader::Program ShaderLibrary::load(std::initializer_list<const char*> files, std::string* error,
+                                    std::vector<std::pair<std::string, std::string>> defines) {
+    std::vector<std::filesystem::path> paths;
+    std::string name;
+    for (const char* f : files) {
+        paths.push_back(root_ / f);
+        name += (name.empty() ? "" : "+") + std::string(f);
+    }
+    shader::ProgramDesc desc;
+    desc.files = paths;
+    desc.compile.include_dirs = {root_};
+    desc.compile.defines = std::move(defines);
+    desc.name = name.c_str();
+    std::vector<std::string> errors;
+    shader::Program program = shader::load_program(device_, desc, namer_, &errors);
+    for (const auto& dep : program.dependencies)
+        if (std::find(dependencies_.begin(), dependencies_.end(), dep) == dependencies_.end())
+            dependencies_.push_back(dep);
+    if (!program && error) {
+        for (const std::string& e : errors) *error += e + "\n";
+        if (errors.empty()) *error += name + ": error: shader program failed to load\n";
+    }
+    return program;
+}
+
+} // namespace shroud::render

@@ -1,0 +1,185 @@
+// Graphs executed on a real Vulkan device (lavapipe in CI) with the Khronos validation layer and
+// synchronization validation on (SHROUD_VALIDATION=1, set by ctest). Every test fails on any message.
+#include "engine/graph/GraphParser.h"
+#include "engine/render/Executor.h"
+#include "engine/vk/Context.h"
+#include "engine/vk/Resources.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace {
+
+using namespace shroud;
+
+class GraphGpuTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        vk::ContextDesc d;
+        d.app_name = "shroud_gpu_tests";
+        std::string error;
+        context_ = vk::Context::create(d, &error).release();
+        ASSERT_NE(context_, nullptr) << error;
+        ASSERT_TRUE(context_->validation_enabled()) << "GPU tests must run with SHROUD_VALIDATION=1";
+    }
+    static void TearDownTestSuite() {
+        delete context_;
+        context_ = nullptr;
+    }
+    void SetUp() override {
+        ASSERT_NE(context_, nullptr);
+        context_->clear_validation_messages();
+        shaders_ = std::make_unique<render::ShaderLibrary>(context_->device(), [](VkObjectType t, uint64_t h, const char* n) {
+            context_->set_name(t, h, n);
+        });
+        executor_ = std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
+    }
+    void TearDown() override {
+        vkDeviceWaitIdle(context_->device());
+        executor_.reset();
+        shaders_.reset();
+        EXPECT_EQ(context_->validation_message_count(), 0u) << join(context_->validation_messages());
+    }
+
+    static std::string join(const std::vector<std::string>& lines) {
+        std::string s;
+        for (const auto& l : lines) s += l + "\n";
+        return s;
+    }
+
+    graph::GraphDesc parse(const std::string& path) {
+        graph::GraphDesc desc;
+        graph::Diagnostics diags;
+        EXPECT_TRUE(graph::parse_graph_file(path, desc, diags)) << diags.format_all(desc.files);
+        return desc;
+    }
+
+    // Builds `desc` at `extent`, renders one frame into an RGBA8 target bound to the import `target`
+    // and reads it back.
+    std::vector<uint8_t> render(const graph::GraphDesc& desc, VkExtent2D extent, const char* target) {
+        graph::CompileOptions options;
+        options.output_extent = extent;
+        options.swapchain_format = VK_FORMAT_R8G8B8A8_UNORM;
+        options.swapchain_final_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+        graph::Diagnostics diags;
+        std::string error;
+        vkDeviceWaitIdle(context_->device());
+        if (!executor_->build(desc, options, diags, &error)) {
+            ADD_FAILURE() << diags.format_all(desc.files) << error;
+            return {};
+        }
+        vk::ImageDesc id;
+        id.format = VK_FORMAT_R8G8B8A8_UNORM;
+        id.extent = extent;
+        id.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
+                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
+        id.name = "test target";
+        target_ = vk::Image::create(*context_, id);
+        const uint32_t index = executor_->import_index(target);
+        EXPECT_NE(index, graph::kNone);
+        executor_->set_import(index, {target_.image(), target_.view()});
+        context_->immediate_submit([&](VkCommandBuffer cmd) { executor_->record(cmd, 0); });
+        const graph::PlanResource& r = executor_->plan().resources[index];
+        return vk::read_back_image(*context_, target_.image(), id.format, extent, r.final_state.layout,
+                                   r.final_state.stages, r.final_state.access, r.final_state.layout);
+    }
+
+    static std::array<int, 4> pixel(const std::vector<uint8_t>& rgba, VkExtent2D e, uint32_t x, uint32_t y) {
+        const uint8_t* p = &rgba[(size_t(y) * e.width + x) * 4];
+        return {p[0], p[1], p[2], p[3]};
+    }
+
+    static void expect_near(std::array<int, 4> got, std::array<float, 4> want, const char* where) {
+        for (int c = 0; c < 4; ++c)
+            EXPECT_NEAR(got[c], std::lround(want[c] * 255.0f), 2) << where << " channel " << c;
+    }
+
+    static vk::Context* context_;
+    std::unique_ptr<render::ShaderLibrary> shaders_;
+    std::unique_ptr<render::GraphExecutor> executor_;
+    vk::Image target_;
+};
+
+vk::Context* GraphGpuTest::context_ = nullptr;
+
+// Render, compute, sample: a triangle, tinted by a compute pass at half resolution, sampled to the output.
+TEST_F(GraphGpuTest, TriangleGraphRendersExpectedPixels) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GRAPHS_DIR) + "/triangle.toml");
+    const VkExtent2D e{256, 160};
+    const std::vector<uint8_t> img = render(desc, e, "swapchain");
+    ASSERT_EQ(img.size(), size_t(e.width) * e.height * 4);
+    EXPECT_EQ(executor_->plan().passes.size(), 3u);
+    ASSERT_EQ(executor_->plan().culled.size(), 1u);
+    EXPECT_EQ(executor_->plan().culled[0].name, "debug_view");
+    // Background: clear (0, 0, 0.25, 1) tinted by (0.5, 1, 1, 1). Triangle: (1, 0.5, 0, 1) * tint.
+    expect_near(pixel(img, e, 4, 4), {0.0f, 0.0f, 0.25f, 1.0f}, "corner");
+    expect_near(pixel(img, e, e.width / 2, e.height / 2), {0.5f, 0.5f, 0.0f, 1.0f}, "centre");
+}
+
+// Resizing recompiles the graph with new image sizes and still renders correctly, with zero messages.
+TEST_F(GraphGpuTest, ResizeRecompiles) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GRAPHS_DIR) + "/triangle.toml");
+    for (VkExtent2D e : {VkExtent2D{64, 64}, VkExtent2D{301, 167}, VkExtent2D{128, 96}, VkExtent2D{1, 1}}) {
+        const std::vector<uint8_t> img = render(desc, e, "swapchain");
+        ASSERT_EQ(img.size(), size_t(e.width) * e.height * 4);
+        EXPECT_EQ(executor_->plan().output_extent.width, e.width);
+        const uint32_t tinted = executor_->plan().find_resource("tinted");
+        EXPECT_EQ(executor_->plan().resources[tinted].extent.width, (e.width + 1) / 2);
+        if (e.width > 8) expect_near(pixel(img, e, e.width / 2, e.height / 2), {0.5f, 0.5f, 0.0f, 1.0f}, "centre");
+    }
+}
+
+// Transients whose lifetimes do not overlap share memory; the hand-over barriers keep it correct.
+TEST_F(GraphGpuTest, AliasedChainRendersExpectedPixels) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/alias_chain.toml");
+    const VkExtent2D e{128, 128};
+    const std::vector<uint8_t> img = render(desc, e, "result");
+    const graph::CompiledGraph& plan = executor_->plan();
+    EXPECT_LT(plan.transient_bytes_aliased, plan.transient_bytes_unaliased);
+    EXPECT_LT(plan.memory_blocks.size(), 4u);
+    bool handover = false;
+    for (const graph::PlanPass& p : plan.passes)
+        for (const graph::PlanBarrier& b : p.barriers) handover |= b.aliased_from != graph::kNone;
+    EXPECT_TRUE(handover);
+    expect_near(pixel(img, e, 2, 2), {0.0f, 0.0f, 0.5f, 1.0f}, "corner");
+    expect_near(pixel(img, e, 64, 64), {0.5f, 0.5f, 0.5f, 1.0f}, "centre");
+}
+
+// Depth written by one pass and tested read-only by the next, in the order `after` gives.
+TEST_F(GraphGpuTest, DepthTestAcrossPasses) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/depth.toml");
+    const VkExtent2D e{96, 96};
+    const std::vector<uint8_t> img = render(desc, e, "result");
+    expect_near(pixel(img, e, 2, 2), {0.0f, 0.0f, 0.0f, 1.0f}, "corner");
+    expect_near(pixel(img, e, 48, 48), {0.0f, 1.0f, 0.0f, 1.0f}, "centre");
+}
+
+// Timestamps: every pass gets a finite, non-negative GPU time.
+TEST_F(GraphGpuTest, PerPassTimestamps) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GRAPHS_DIR) + "/triangle.toml");
+    render(desc, {128, 128}, "swapchain");
+    std::vector<double> ms;
+    ASSERT_TRUE(executor_->read_timings(0, ms));
+    ASSERT_EQ(ms.size(), 3u);
+    for (double t : ms) {
+        EXPECT_TRUE(std::isfinite(t));
+        EXPECT_GE(t, 0.0);
+    }
+}
+
+// A graph that fails to build leaves the previous one in place.
+TEST_F(GraphGpuTest, FailedBuildKeepsPreviousGraph) {
+    const graph::GraphDesc good = parse(std::string(SHROUD_GRAPHS_DIR) + "/triangle.toml");
+    render(good, {64, 64}, "swapchain");
+    graph::GraphDesc bad = good;
+    bad.passes[0].type = "no_such_pass";
+    graph::Diagnostics diags;
+    std::string error;
+    EXPECT_FALSE(executor_->build(bad, {}, diags, &error));
+    EXPECT_TRUE(diags.has_errors());
+    ASSERT_TRUE(executor_->valid());
+    EXPECT_EQ(executor_->plan().passes.size(), 3u);
+}
+
+} // namespace
