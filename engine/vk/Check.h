@@ -29,7 +29,7 @@ namespace detail {
     do {                                                                                                     \
         const VkResult shroud_vk_check_result_ = (call);                                                     \
         if (shroud_vk_check_result_ < 0)                                                                     \
-            ::shroud::vk::detail::vk_check_failed(#call, shroud_vk_check_result_, __FILE__, __LINE__);      \
+            ::shroud::vk::detail::vk_check_failed(#call, shroud_vk_check_result_, __FILE__, __LINE__);       \
     } while (0)
 
 #define SHROUD_ASSERT(cond, msg)                                                                             \

@@ -35,8 +35,9 @@ std::string to_lower(std::string_view s) {
 }
 
 bool has_extension(const std::vector<VkExtensionProperties>& list, const char* name) {
-    return std::any_of(list.begin(), list.end(),
-                       [&](const VkExtensionProperties& e) { return std::strcmp(e.extensionName, name) == 0; });
+    return std::any_of(list.begin(), list.end(), [&](const VkExtensionProperties& e) {
+        return std::strcmp(e.extensionName, name) == 0;
+    });
 }
 
 std::vector<VkExtensionProperties> instance_extensions(const char* layer) {
@@ -104,14 +105,16 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
     c.device = device;
     vkGetPhysicalDeviceProperties(device, &c.properties);
     if (c.properties.apiVersion < VK_API_VERSION_1_3) {
-        c.unsuitable = "supports only Vulkan " + std::to_string(VK_API_VERSION_MAJOR(c.properties.apiVersion)) +
-                       "." + std::to_string(VK_API_VERSION_MINOR(c.properties.apiVersion)) + ", 1.3 is required";
+        c.unsuitable = "supports only Vulkan " +
+                       std::to_string(VK_API_VERSION_MAJOR(c.properties.apiVersion)) + "." +
+                       std::to_string(VK_API_VERSION_MINOR(c.properties.apiVersion)) + ", 1.3 is required";
         return c;
     }
     FeatureChain f;
     vkGetPhysicalDeviceFeatures2(device, &f.features2);
     if (!f.v13.dynamicRendering || !f.v13.synchronization2 || !f.v13.maintenance4) {
-        c.unsuitable = "lacks a required Vulkan 1.3 feature (dynamicRendering, synchronization2, maintenance4)";
+        c.unsuitable =
+            "lacks a required Vulkan 1.3 feature (dynamicRendering, synchronization2, maintenance4)";
         return c;
     }
     uint32_t family_count = 0;
@@ -169,9 +172,11 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     // ---- Instance --------------------------------------------------------------------------------
     uint32_t loader_version = VK_API_VERSION_1_0;
     if (vkEnumerateInstanceVersion(&loader_version) != VK_SUCCESS || loader_version < VK_API_VERSION_1_3) {
-        set_error(error, "the Vulkan loader supports only Vulkan " + std::to_string(VK_API_VERSION_MAJOR(loader_version)) +
-                             "." + std::to_string(VK_API_VERSION_MINOR(loader_version)) +
-                             "; Vulkan 1.3 is required (install libvulkan1 and a driver, e.g. mesa-vulkan-drivers)");
+        set_error(error,
+                  "the Vulkan loader supports only Vulkan " +
+                      std::to_string(VK_API_VERSION_MAJOR(loader_version)) + "." +
+                      std::to_string(VK_API_VERSION_MINOR(loader_version)) +
+                      "; Vulkan 1.3 is required (install libvulkan1 and a driver, e.g. mesa-vulkan-drivers)");
         return false;
     }
 
@@ -190,11 +195,13 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
             return std::strcmp(p.layerName, kValidationLayer) == 0;
         });
         if (!found) {
-            set_error(error, std::string("validation was requested (ContextDesc::validation or SHROUD_VALIDATION=1) but "
-                                         "the layer ") +
-                                 kValidationLayer +
-                                 " is not installed; install the Debian package vulkan-validationlayers or "
-                                 "set SHROUD_VALIDATION=0");
+            set_error(
+                error,
+                std::string("validation was requested (ContextDesc::validation or SHROUD_VALIDATION=1) but "
+                            "the layer ") +
+                    kValidationLayer +
+                    " is not installed; install the Debian package vulkan-validationlayers or "
+                    "set SHROUD_VALIDATION=0");
             return false;
         }
         layers.push_back(kValidationLayer);
@@ -228,7 +235,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     app.engineVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
     app.apiVersion = VK_API_VERSION_1_3;
 
-    VkDebugUtilsMessengerCreateInfoEXT messenger_info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info{
+        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
     messenger_info.messageSeverity =
         VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
@@ -239,7 +247,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
 
     // Synchronization validation on; best practices and GPU-assisted validation stay off (they are
     // off unless enabled here).
-    const VkValidationFeatureEnableEXT enables[] = {VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    const VkValidationFeatureEnableEXT enables[] = {
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
     VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
     features.enabledValidationFeatureCount = 1;
     features.pEnabledValidationFeatures = enables;
@@ -264,8 +273,10 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
 
     if (const VkResult r = vkCreateInstance(&instance_info, nullptr, &instance_); r != VK_SUCCESS) {
         instance_ = VK_NULL_HANDLE;
-        set_error(error, std::string("vkCreateInstance failed: ") + result_string(r) +
-                             (r == VK_ERROR_INCOMPATIBLE_DRIVER ? " (no Vulkan driver; install mesa-vulkan-drivers)" : ""));
+        set_error(error,
+                  std::string("vkCreateInstance failed: ") + result_string(r) +
+                      (r == VK_ERROR_INCOMPATIBLE_DRIVER ? " (no Vulkan driver; install mesa-vulkan-drivers)"
+                                                         : ""));
         return false;
     }
 
@@ -273,7 +284,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
         auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
         messenger_info.pNext = nullptr;
-        if (create_messenger) SHROUD_VK_CHECK(create_messenger(instance_, &messenger_info, nullptr, &messenger_));
+        if (create_messenger)
+            SHROUD_VK_CHECK(create_messenger(instance_, &messenger_info, nullptr, &messenger_));
         set_object_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
             vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
         cmd_begin_label_ = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
@@ -308,24 +320,27 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
             }
         }
         if (!chosen) {
-            set_error(error, "no Vulkan device name contains '" + wanted +
-                                 "' (ContextDesc::gpu or SHROUD_GPU); available devices:" + describe(candidates));
+            set_error(error,
+                      "no Vulkan device name contains '" + wanted +
+                          "' (ContextDesc::gpu or SHROUD_GPU); available devices:" + describe(candidates));
             return false;
         }
         if (!chosen->unsuitable.empty()) {
             set_error(error, std::string("the Vulkan device '") + chosen->properties.deviceName +
-                                 "' cannot be used: it " + chosen->unsuitable + "; available devices:" +
-                                 describe(candidates));
+                                 "' cannot be used: it " + chosen->unsuitable +
+                                 "; available devices:" + describe(candidates));
             return false;
         }
     } else {
         for (const Candidate& c : candidates) {
             if (!c.unsuitable.empty()) continue;
-            if (!chosen || device_type_rank(c.properties.deviceType) < device_type_rank(chosen->properties.deviceType))
+            if (!chosen ||
+                device_type_rank(c.properties.deviceType) < device_type_rank(chosen->properties.deviceType))
                 chosen = &c;
         }
         if (!chosen) {
-            set_error(error, "no Vulkan device meets the requirements; available devices:" + describe(candidates));
+            set_error(error,
+                      "no Vulkan device meets the requirements; available devices:" + describe(candidates));
             return false;
         }
     }
@@ -376,9 +391,11 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     device_info.pQueueCreateInfos = &queue_info;
     device_info.enabledExtensionCount = static_cast<uint32_t>(device_extensions.size());
     device_info.ppEnabledExtensionNames = device_extensions.data();
-    if (const VkResult r = vkCreateDevice(physical_device_, &device_info, nullptr, &device_); r != VK_SUCCESS) {
+    if (const VkResult r = vkCreateDevice(physical_device_, &device_info, nullptr, &device_);
+        r != VK_SUCCESS) {
         device_ = VK_NULL_HANDLE;
-        set_error(error, std::string("vkCreateDevice failed on '") + properties_.deviceName + "': " + result_string(r));
+        set_error(error, std::string("vkCreateDevice failed on '") + properties_.deviceName +
+                             "': " + result_string(r));
         return false;
     }
     vkGetDeviceQueue(device_, queue_family_, 0, &queue_);
@@ -419,9 +436,9 @@ Context::~Context() {
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL Context::debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                      VkDebugUtilsMessageTypeFlagsEXT types,
-                                                      const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                                      void* user) {
+                                                       VkDebugUtilsMessageTypeFlagsEXT types,
+                                                       const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                       void* user) {
     constexpr VkDebugUtilsMessageSeverityFlagsEXT kCounted =
         VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
     if (!(severity & kCounted)) return VK_FALSE;
@@ -430,8 +447,8 @@ VKAPI_ATTR VkBool32 VKAPI_CALL Context::debug_callback(VkDebugUtilsMessageSeveri
     const char* kind = (types & VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT)    ? "validation"
                        : (types & VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT) ? "performance"
                                                                                    : "general";
-    std::string text = std::string(level) + " (" + kind + "): " +
-                       (data && data->pMessage ? data->pMessage : "<no message>");
+    std::string text =
+        std::string(level) + " (" + kind + "): " + (data && data->pMessage ? data->pMessage : "<no message>");
     std::fprintf(stderr, "[vulkan] %s\n", text.c_str());
     {
         std::lock_guard<std::mutex> lock(self->messages_mutex_);
@@ -453,7 +470,9 @@ void Context::clear_validation_messages() {
     message_count_.store(0);
 }
 
-uint64_t Context::process_message_count() { return g_process_message_count.load(); }
+uint64_t Context::process_message_count() {
+    return g_process_message_count.load();
+}
 
 void Context::set_name(VkObjectType type, uint64_t handle, const char* name) const {
     if (!set_object_name_ || !device_ || handle == 0 || !name) return;
@@ -477,7 +496,8 @@ void Context::end_label(VkCommandBuffer cmd) const {
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const {
     for (uint32_t i = 0; i < memory_properties_.memoryTypeCount; ++i) {
-        if ((type_bits & (1u << i)) && (memory_properties_.memoryTypes[i].propertyFlags & properties) == properties)
+        if ((type_bits & (1u << i)) &&
+            (memory_properties_.memoryTypes[i].propertyFlags & properties) == properties)
             return i;
     }
     return UINT32_MAX;

@@ -36,10 +36,10 @@ struct ContextDesc {
 // Features beyond the required Vulkan 1.3 ones (dynamicRendering, synchronization2, maintenance4),
 // enabled when the device supports them. Callers check these before relying on them.
 struct OptionalFeatures {
-    bool host_query_reset = false;     // Vulkan 1.2
-    bool timeline_semaphore = false;   // Vulkan 1.2
-    bool scalar_block_layout = false;  // Vulkan 1.2
-    bool sampler_anisotropy = false;   // Vulkan 1.0
+    bool host_query_reset = false;    // Vulkan 1.2
+    bool timeline_semaphore = false;  // Vulkan 1.2
+    bool scalar_block_layout = false; // Vulkan 1.2
+    bool sampler_anisotropy = false;  // Vulkan 1.0
     bool storage_image_write_without_format = false;
     bool storage_image_read_without_format = false;
     bool fragment_stores_and_atomics = false;
@@ -47,7 +47,7 @@ struct OptionalFeatures {
 };
 
 class Context {
-public:
+  public:
     // Creates everything or nothing. On failure returns nullptr and, when `error` is not null, a
     // message that says what is missing (no Vulkan loader, no Vulkan 1.3 device, no device whose
     // name matches `gpu` - the message lists the available names - or a missing validation layer).
@@ -103,13 +103,13 @@ public:
     // Precondition: not called from inside `fn`; one thread at a time.
     void immediate_submit(const std::function<void(VkCommandBuffer)>& fn);
 
-private:
+  private:
     Context() = default;
     bool init(const ContextDesc& desc, std::string* error);
     static VKAPI_ATTR VkBool32 VKAPI_CALL debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                        VkDebugUtilsMessageTypeFlagsEXT types,
-                                                        const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                                        void* user);
+                                                         VkDebugUtilsMessageTypeFlagsEXT types,
+                                                         const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                         void* user);
 
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;

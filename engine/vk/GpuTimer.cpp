@@ -8,7 +8,8 @@ namespace shroud::vk {
 
 GpuTimer::GpuTimer(Context& context, uint32_t max_regions, uint32_t frames_in_flight)
     : context_(context), max_regions_(max_regions), frames_(frames_in_flight) {
-    SHROUD_ASSERT(max_regions > 0 && frames_in_flight > 0, "GpuTimer: max_regions and frames_in_flight must be > 0");
+    SHROUD_ASSERT(max_regions > 0 && frames_in_flight > 0,
+                  "GpuTimer: max_regions and frames_in_flight must be > 0");
     timed_.assign(size_t(max_regions) * frames_in_flight, 0);
     recorded_.assign(frames_in_flight, 0);
     results_.assign(size_t(max_regions) * 2 * 2, 0);

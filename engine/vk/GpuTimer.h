@@ -26,7 +26,7 @@
 namespace shroud::vk {
 
 class GpuTimer {
-public:
+  public:
     // Creates one query pool of 2 * max_regions * frames_in_flight timestamps. When the queue has no
     // timestamps (Context::timestamp_valid_bits() == 0) the timer records nothing and read() returns
     // false. Preconditions: max_regions > 0, frames_in_flight > 0.
@@ -51,16 +51,16 @@ public:
     // when any timed region's results are not available yet (the GPU has not finished that frame).
     bool read(uint32_t frame_index, std::span<double> ms_out);
 
-private:
+  private:
     Context& context_;
     VkQueryPool pool_ = VK_NULL_HANDLE;
     uint32_t max_regions_ = 0;
     uint32_t frames_ = 0;
     uint32_t current_frame_ = 0;
     uint64_t valid_mask_ = 0;
-    std::vector<uint8_t> timed_;     // [frame * max_regions + region]: 1 when begin() and end() were recorded
-    std::vector<uint8_t> recorded_;  // [frame]: 1 once begin_frame() was recorded for it
-    std::vector<uint64_t> results_;  // scratch: (value, availability) pairs for one frame
+    std::vector<uint8_t> timed_;    // [frame * max_regions + region]: 1 when begin() and end() were recorded
+    std::vector<uint8_t> recorded_; // [frame]: 1 once begin_frame() was recorded for it
+    std::vector<uint64_t> results_; // scratch: (value, availability) pairs for one frame
 };
 
 } // namespace shroud::vk

@@ -37,19 +37,22 @@ bool write_png(const std::string& path, uint32_t w, uint32_t h, uint32_t channel
         return false;
     }
     const int stride = static_cast<int>(w * channels);
-    if (!stbi_write_png(path.c_str(), static_cast<int>(w), static_cast<int>(h), static_cast<int>(channels), data,
-                        stride)) {
+    if (!stbi_write_png(path.c_str(), static_cast<int>(w), static_cast<int>(h), static_cast<int>(channels),
+                        data, stride)) {
         if (error) *error = path + ": cannot write PNG (does the directory exist and is it writable?)";
         return false;
     }
     return true;
 }
 
-bool read_png(const std::string& path, uint32_t* w, uint32_t* h, std::vector<uint8_t>* rgba8, std::string* error) {
+bool read_png(const std::string& path, uint32_t* w, uint32_t* h, std::vector<uint8_t>* rgba8,
+              std::string* error) {
     int width = 0, height = 0, channels = 0;
     stbi_uc* pixels = stbi_load(path.c_str(), &width, &height, &channels, 4);
     if (!pixels) {
-        if (error) *error = path + ": cannot read PNG: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown");
+        if (error)
+            *error =
+                path + ": cannot read PNG: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown");
         return false;
     }
     *w = static_cast<uint32_t>(width);

@@ -14,6 +14,7 @@ bool write_png(const std::string& path, uint32_t w, uint32_t h, uint32_t channel
 
 // Reads any PNG and converts it to 8-bit RGBA: `rgba8` gets w * h * 4 bytes, top row first.
 // False + message on failure; outputs are then unchanged.
-bool read_png(const std::string& path, uint32_t* w, uint32_t* h, std::vector<uint8_t>* rgba8, std::string* error);
+bool read_png(const std::string& path, uint32_t* w, uint32_t* h, std::vector<uint8_t>* rgba8,
+              std::string* error);
 
 } // namespace shroud::vk

@@ -55,7 +55,8 @@ VkImageAspectFlags format_aspects(VkFormat format) {
 
 // ---- Memory ------------------------------------------------------------------------------------
 
-Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index, const char* name) {
+Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index,
+                        const char* name) {
     SHROUD_ASSERT(size > 0, "Memory::allocate: size must be > 0");
     SHROUD_ASSERT(memory_type_index < context.memory_properties().memoryTypeCount,
                   "Memory::allocate: memory type index out of range");
@@ -78,7 +79,9 @@ Memory Memory::allocate(const Context& context, const VkMemoryRequirements& requ
     return allocate(context, requirements.size, type, name);
 }
 
-Memory::~Memory() { reset(); }
+Memory::~Memory() {
+    reset();
+}
 
 Memory::Memory(Memory&& other) noexcept
     : context_(other.context_), memory_(std::exchange(other.memory_, VK_NULL_HANDLE)),
@@ -113,7 +116,8 @@ Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
     img.desc_ = desc;
     if (img.desc_.aspect == 0) {
         const VkImageAspectFlags all = format_aspects(desc.format);
-        img.desc_.aspect = (all & VK_IMAGE_ASPECT_DEPTH_BIT) ? VK_IMAGE_ASPECT_DEPTH_BIT : all;
+        img.desc_.aspect =
+            (all & VK_IMAGE_ASPECT_DEPTH_BIT) ? VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT) : all;
     }
     img.name_ = desc.name ? desc.name : "";
     img.desc_.name = nullptr; // the desc's pointer need not outlive the call; name_ keeps a copy
@@ -137,8 +141,8 @@ Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
 Image Image::create(const Context& context, const ImageDesc& desc) {
     Image img = create_unbound(context, desc);
     const std::string memory_name = img.name_ + " memory";
-    img.owned_memory_ = Memory::allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-                                         memory_name.c_str());
+    img.owned_memory_ = Memory::allocate(context, img.memory_requirements(),
+                                         VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str());
     img.bind(img.owned_memory_.memory(), 0);
     return img;
 }
@@ -155,6 +159,12 @@ void Image::bind(VkDeviceMemory memory, VkDeviceSize offset) {
     SHROUD_ASSERT(!bound(), "Image::bind called twice");
     SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
     SHROUD_VK_CHECK(vkBindImageMemory(context_->device(), image_, memory, offset));
+    bound_ = true;
+    constexpr VkImageUsageFlags kViewUsage =
+        VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
+        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT |
+        VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT;
+    if (!(desc_.usage & kViewUsage)) return; // a transfer-only image has no view
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = image_;
@@ -178,12 +188,14 @@ VkImageSubresourceRange Image::subresource_range() const {
     return range;
 }
 
-Image::~Image() { reset(); }
+Image::~Image() {
+    reset();
+}
 
 Image::Image(Image&& other) noexcept
     : context_(other.context_), desc_(other.desc_), name_(std::move(other.name_)),
       image_(std::exchange(other.image_, VK_NULL_HANDLE)), view_(std::exchange(other.view_, VK_NULL_HANDLE)),
-      owned_memory_(std::move(other.owned_memory_)) {}
+      bound_(std::exchange(other.bound_, false)), owned_memory_(std::move(other.owned_memory_)) {}
 
 Image& Image::operator=(Image&& other) noexcept {
     if (this != &other) {
@@ -193,6 +205,7 @@ Image& Image::operator=(Image&& other) noexcept {
         name_ = std::move(other.name_);
         image_ = std::exchange(other.image_, VK_NULL_HANDLE);
         view_ = std::exchange(other.view_, VK_NULL_HANDLE);
+        bound_ = std::exchange(other.bound_, false);
         owned_memory_ = std::move(other.owned_memory_);
     }
     return *this;
@@ -203,6 +216,7 @@ void Image::reset() {
     if (image_) vkDestroyImage(context_->device(), image_, nullptr);
     view_ = VK_NULL_HANDLE;
     image_ = VK_NULL_HANDLE;
+    bound_ = false;
     owned_memory_ = Memory(); // after the image: memory is freed once nothing is bound to it
 }
 
@@ -223,7 +237,8 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
 
     VkMemoryRequirements req{};
     vkGetBufferMemoryRequirements(context.device(), b.buffer_, &req);
-    constexpr VkMemoryPropertyFlags kHost = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+    constexpr VkMemoryPropertyFlags kHost =
+        VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     uint32_t type = UINT32_MAX;
     switch (desc.memory) {
     case BufferMemory::device_local:
@@ -246,7 +261,9 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
     return b;
 }
 
-Buffer::~Buffer() { reset(); }
+Buffer::~Buffer() {
+    reset();
+}
 
 Buffer::Buffer(Buffer&& other) noexcept
     : context_(other.context_), buffer_(std::exchange(other.buffer_, VK_NULL_HANDLE)),
@@ -282,7 +299,8 @@ Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddres
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = filter;
     info.minFilter = filter;
-    info.mipmapMode = filter == VK_FILTER_LINEAR ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    info.mipmapMode =
+        filter == VK_FILTER_LINEAR ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
     info.addressModeU = address_mode;
     info.addressModeV = address_mode;
     info.addressModeW = address_mode;
@@ -294,7 +312,9 @@ Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddres
     return s;
 }
 
-Sampler::~Sampler() { reset(); }
+Sampler::~Sampler() {
+    reset();
+}
 
 Sampler::Sampler(Sampler&& other) noexcept
     : context_(other.context_), sampler_(std::exchange(other.sampler_, VK_NULL_HANDLE)) {}
@@ -322,7 +342,8 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
     SHROUD_ASSERT(texel != 0, "read_back_image: unsupported format (see format_texel_size)");
     SHROUD_ASSERT(format_aspects(format) == VK_IMAGE_ASPECT_COLOR_BIT, "read_back_image: color formats only");
     SHROUD_ASSERT(extent.width > 0 && extent.height > 0, "read_back_image: empty extent");
-    SHROUD_ASSERT(restore_layout != VK_IMAGE_LAYOUT_UNDEFINED && restore_layout != VK_IMAGE_LAYOUT_PREINITIALIZED,
+    SHROUD_ASSERT(restore_layout != VK_IMAGE_LAYOUT_UNDEFINED &&
+                      restore_layout != VK_IMAGE_LAYOUT_PREINITIALIZED,
                   "read_back_image: restore_layout must be a layout an image can be transitioned to");
     const VkDeviceSize size = VkDeviceSize(extent.width) * extent.height * texel;
     Buffer staging = Buffer::create(context, {.size = size,

@@ -29,10 +29,11 @@ VkImageAspectFlags format_aspects(VkFormat format);
 
 // One VkDeviceMemory allocation, e.g. a heap that several transient images alias.
 class Memory {
-public:
+  public:
     Memory() = default;
     // Allocates `size` bytes from memory type `memory_type_index` (see Context::find_memory_type).
-    static Memory allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index, const char* name);
+    static Memory allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index,
+                           const char* name);
     // Allocates requirements.size bytes from the first type in requirements.memoryTypeBits that has
     // `properties`. Asserts when there is none.
     static Memory allocate(const Context& context, const VkMemoryRequirements& requirements,
@@ -48,7 +49,7 @@ public:
     VkDeviceSize size() const { return size_; }
     uint32_t memory_type() const { return type_; }
 
-private:
+  private:
     void reset();
     const Context* context_ = nullptr;
     VkDeviceMemory memory_ = VK_NULL_HANDLE;
@@ -59,18 +60,18 @@ private:
 // Description of a 2D image. Zero/default fields mean defaults.
 struct ImageDesc {
     VkFormat format = VK_FORMAT_UNDEFINED;
-    VkExtent2D extent{};            // texels, both > 0
-    VkImageUsageFlags usage = 0;    // must not be 0
-    VkImageAspectFlags aspect = 0;  // aspect of the view; 0 = DEPTH for depth formats, else COLOR
-    uint32_t mip_levels = 1;        // the view covers all of them
+    VkExtent2D extent{};           // texels, both > 0
+    VkImageUsageFlags usage = 0;   // must not be 0
+    VkImageAspectFlags aspect = 0; // aspect of the view; 0 = DEPTH for depth formats, else COLOR
+    uint32_t mip_levels = 1;       // the view covers all of them
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-    const char* name = nullptr;     // debug name of the image; the view gets "<name> view"
+    const char* name = nullptr; // debug name of the image; the view gets "<name> view"
 };
 
 // A 2D image (optimal tiling, exclusive to Context::queue_family(), created in layout UNDEFINED) and
 // one view of all its mips. The image may own its memory or be bound into memory owned elsewhere.
 class Image {
-public:
+  public:
     Image() = default;
     // Two-step creation for aliasing: creates the VkImage only. Query memory_requirements(), then
     // bind() into a Memory block at a suitably aligned offset; bind() creates the view.
@@ -87,17 +88,22 @@ public:
     // Binds to externally owned `memory` at `offset`, which must be a multiple of
     // memory_requirements().alignment, with size - offset >= memory_requirements().size, in a memory
     // type allowed by memoryTypeBits. The memory must outlive this Image. Call once, before any use.
-    // Images aliasing the same bytes have undefined contents on first use: transition them from
-    // VK_IMAGE_LAYOUT_UNDEFINED every time a different alias has written the memory.
+    // Creates the view when the usage allows one (sampled, storage or any attachment usage).
+    // Aliasing: images bound to overlapping bytes have undefined contents whenever another alias used
+    // the bytes in between. The first use of an alias after another one must be a barrier from
+    // VK_IMAGE_LAYOUT_UNDEFINED whose source scope is the previous alias's last use (its stages and,
+    // if it wrote, its write access), so the new writes cannot overtake the old accesses.
     void bind(VkDeviceMemory memory, VkDeviceSize offset);
 
     bool valid() const { return image_ != VK_NULL_HANDLE; }
-    bool bound() const { return view_ != VK_NULL_HANDLE; }
+    bool bound() const { return bound_; }
     VkImage image() const { return image_; }
-    VkImageView view() const { return view_; } // VK_NULL_HANDLE until bound
+    // VK_NULL_HANDLE until bound, and when usage has no view usage (only TRANSFER_SRC/DST).
+    VkImageView view() const { return view_; }
     VkFormat format() const { return desc_.format; }
     VkExtent2D extent() const { return desc_.extent; }
     VkImageUsageFlags usage() const { return desc_.usage; }
+    const std::string& name() const { return name_; }
     VkImageAspectFlags view_aspect() const { return desc_.aspect; }
     // All aspects of the format, for barriers (DEPTH|STENCIL for D24_UNORM_S8_UINT).
     VkImageAspectFlags barrier_aspect() const { return format_aspects(desc_.format); }
@@ -105,13 +111,14 @@ public:
     // Full subresource range (all mips, one layer, every aspect), for barriers.
     VkImageSubresourceRange subresource_range() const;
 
-private:
+  private:
     void reset();
     const Context* context_ = nullptr;
     ImageDesc desc_{};
     std::string name_;
     VkImage image_ = VK_NULL_HANDLE;
     VkImageView view_ = VK_NULL_HANDLE;
+    bool bound_ = false;
     Memory owned_memory_; // empty when bound to external memory
 };
 
@@ -130,7 +137,7 @@ struct BufferDesc {
 
 // A buffer with its own dedicated memory.
 class Buffer {
-public:
+  public:
     Buffer() = default;
     static Buffer create(const Context& context, const BufferDesc& desc);
     ~Buffer();
@@ -146,7 +153,7 @@ public:
     // invalidate needed), nullptr for device_local. Valid for the buffer's lifetime.
     void* mapped() const { return mapped_; }
 
-private:
+  private:
     void reset();
     const Context* context_ = nullptr;
     VkBuffer buffer_ = VK_NULL_HANDLE;
@@ -157,7 +164,7 @@ private:
 
 // An immutable sampler. Mip filtering follows `filter`; LOD is unclamped; no anisotropy.
 class Sampler {
-public:
+  public:
     Sampler() = default;
     static Sampler create(const Context& context, VkFilter filter,
                           VkSamplerAddressMode address_mode = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
@@ -177,7 +184,7 @@ public:
     bool valid() const { return sampler_ != VK_NULL_HANDLE; }
     VkSampler sampler() const { return sampler_; }
 
-private:
+  private:
     void reset();
     const Context* context_ = nullptr;
     VkSampler sampler_ = VK_NULL_HANDLE;

@@ -31,7 +31,8 @@ struct GlfwLibrary {
     GlfwLibrary() {
         glfwSetErrorCallback(&glfw_error_callback);
         if (glfwInit() != GLFW_TRUE) {
-            error = "cannot initialise GLFW (no display? set DISPLAY or WAYLAND_DISPLAY): " + last_glfw_error();
+            error =
+                "cannot initialise GLFW (no display? set DISPLAY or WAYLAND_DISPLAY): " + last_glfw_error();
             return;
         }
         if (glfwVulkanSupported() != GLFW_TRUE) {
@@ -55,7 +56,9 @@ GlfwLibrary& glfw() {
 
 // ---- Surface -----------------------------------------------------------------------------------
 
-Surface::~Surface() { reset(); }
+Surface::~Surface() {
+    reset();
+}
 
 Surface::Surface(Surface&& other) noexcept
     : instance_(other.instance_), surface_(std::exchange(other.surface_, VK_NULL_HANDLE)) {}
@@ -76,7 +79,9 @@ void Surface::reset() {
 
 // ---- Window ------------------------------------------------------------------------------------
 
-bool Window::available() { return glfw().ok; }
+bool Window::available() {
+    return glfw().ok;
+}
 
 std::vector<const char*> Window::required_instance_extensions() {
     if (!glfw().ok) return {};
@@ -86,7 +91,8 @@ std::vector<const char*> Window::required_instance_extensions() {
     return std::vector<const char*>(names, names + count);
 }
 
-std::unique_ptr<Window> Window::create(const char* title, uint32_t width, uint32_t height, std::string* error) {
+std::unique_ptr<Window> Window::create(const char* title, uint32_t width, uint32_t height,
+                                       std::string* error) {
     SHROUD_ASSERT(width > 0 && height > 0, "Window::create: size must be > 0");
     if (!glfw().ok) {
         set_error(error, glfw().error);
@@ -96,8 +102,8 @@ std::unique_ptr<Window> Window::create(const char* title, uint32_t width, uint32
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
     std::unique_ptr<Window> window(new Window());
-    window->window_ = glfwCreateWindow(static_cast<int>(width), static_cast<int>(height), title ? title : "shroud",
-                                       nullptr, nullptr);
+    window->window_ = glfwCreateWindow(static_cast<int>(width), static_cast<int>(height),
+                                       title ? title : "shroud", nullptr, nullptr);
     if (!window->window_) {
         set_error(error, "glfwCreateWindow failed: " + last_glfw_error());
         return nullptr;
@@ -111,25 +117,33 @@ Window::~Window() {
 
 Surface Window::create_surface(const Context& context, std::string* error) const {
     VkSurfaceKHR surface = VK_NULL_HANDLE;
-    if (const VkResult r = glfwCreateWindowSurface(context.instance(), window_, nullptr, &surface); r != VK_SUCCESS) {
+    if (const VkResult r = glfwCreateWindowSurface(context.instance(), window_, nullptr, &surface);
+        r != VK_SUCCESS) {
         set_error(error, std::string("glfwCreateWindowSurface failed: ") + result_string(r) +
                              " (was the Context created with Window::required_instance_extensions()?)");
         return {};
     }
     Surface owned(context.instance(), surface);
     VkBool32 supported = VK_FALSE;
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(context.physical_device(), context.queue_family(), surface,
-                                                         &supported));
+    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfaceSupportKHR(context.physical_device(), context.queue_family(),
+                                                         surface, &supported));
     if (!supported) {
-        set_error(error, std::string("the queue of '") + context.device_name() + "' cannot present to this window");
+        set_error(error,
+                  std::string("the queue of '") + context.device_name() + "' cannot present to this window");
         return {};
     }
     return owned;
 }
 
-bool Window::should_close() const { return glfwWindowShouldClose(window_) == GLFW_TRUE; }
-void Window::poll_events() const { glfwPollEvents(); }
-void Window::wait_events() const { glfwWaitEvents(); }
+bool Window::should_close() const {
+    return glfwWindowShouldClose(window_) == GLFW_TRUE;
+}
+void Window::poll_events() const {
+    glfwPollEvents();
+}
+void Window::wait_events() const {
+    glfwWaitEvents();
+}
 
 VkExtent2D Window::framebuffer_extent() const {
     int w = 0, h = 0;
@@ -161,7 +175,9 @@ void Swapchain::destroy_views() {
     images_.clear();
 }
 
-bool Swapchain::recreate(std::string* error) { return build(error); }
+bool Swapchain::recreate(std::string* error) {
+    return build(error);
+}
 
 bool Swapchain::build(std::string* error) {
     VkPhysicalDevice gpu = context_.physical_device();
@@ -222,11 +238,15 @@ bool Swapchain::build(std::string* error) {
     std::vector<VkPresentModeKHR> modes(count);
     SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data()));
     modes.resize(count);
-    auto has_mode = [&](VkPresentModeKHR m) { return std::find(modes.begin(), modes.end(), m) != modes.end(); };
+    auto has_mode = [&](VkPresentModeKHR m) {
+        return std::find(modes.begin(), modes.end(), m) != modes.end();
+    };
     VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR; // always supported
     if (!desc_.vsync) {
-        if (has_mode(VK_PRESENT_MODE_MAILBOX_KHR)) mode = VK_PRESENT_MODE_MAILBOX_KHR;
-        else if (has_mode(VK_PRESENT_MODE_IMMEDIATE_KHR)) mode = VK_PRESENT_MODE_IMMEDIATE_KHR;
+        if (has_mode(VK_PRESENT_MODE_MAILBOX_KHR))
+            mode = VK_PRESENT_MODE_MAILBOX_KHR;
+        else if (has_mode(VK_PRESENT_MODE_IMMEDIATE_KHR))
+            mode = VK_PRESENT_MODE_IMMEDIATE_KHR;
     }
 
     uint32_t image_count = std::max(desc_.image_count, caps.minImageCount);

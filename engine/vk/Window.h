@@ -21,7 +21,7 @@ namespace shroud::vk {
 
 // Owns a VkSurfaceKHR; destroy before the Context.
 class Surface {
-public:
+  public:
     Surface() = default;
     Surface(VkInstance instance, VkSurfaceKHR surface) : instance_(instance), surface_(surface) {}
     ~Surface();
@@ -33,17 +33,18 @@ public:
     bool valid() const { return surface_ != VK_NULL_HANDLE; }
     VkSurfaceKHR surface() const { return surface_; }
 
-private:
+  private:
     void reset();
     VkInstance instance_ = VK_NULL_HANDLE;
     VkSurfaceKHR surface_ = VK_NULL_HANDLE;
 };
 
 class Window {
-public:
+  public:
     // Initialises GLFW (once per process) and opens a resizable window without a client API.
     // Returns nullptr with a message when there is no display (glfwInit fails) or GLFW has no Vulkan.
-    static std::unique_ptr<Window> create(const char* title, uint32_t width, uint32_t height, std::string* error);
+    static std::unique_ptr<Window> create(const char* title, uint32_t width, uint32_t height,
+                                          std::string* error);
     ~Window();
     Window(const Window&) = delete;
     Window& operator=(const Window&) = delete;
@@ -65,7 +66,7 @@ public:
     // Current framebuffer size in pixels; 0x0 while minimised.
     VkExtent2D framebuffer_extent() const;
 
-private:
+  private:
     Window() = default;
     GLFWwindow* window_ = nullptr;
 };
@@ -87,7 +88,7 @@ enum class SwapchainStatus {
 // transitions: a freshly acquired image is in UNDEFINED (first use) or PRESENT_SRC_KHR, and the
 // renderer must move it to PRESENT_SRC_KHR before present().
 class Swapchain {
-public:
+  public:
     // Precondition: the Context was created with want_swapchain = true. nullptr + message on failure.
     static std::unique_ptr<Swapchain> create(Context& context, const Window& window, const Surface& surface,
                                              const SwapchainDesc& desc, std::string* error);
@@ -121,7 +122,7 @@ public:
     // wait on (a per-image semaphore is never reused while its previous present may still wait).
     VkSemaphore render_finished(uint32_t image_index) const { return render_finished_[image_index]; }
 
-private:
+  private:
     Swapchain(Context& context, const Window& window, VkSurfaceKHR surface, const SwapchainDesc& desc)
         : context_(context), window_(window), surface_(surface), desc_(desc) {}
     bool build(std::string* error);

@@ -32,7 +32,8 @@ TEST_F(VkTest, CreatesDeviceQueueAndValidation) {
 TEST_F(VkTest, FindsMemoryTypes) {
     const uint32_t all = (1u << context_->memory_properties().memoryTypeCount) - 1;
     EXPECT_NE(context_->find_memory_type(all, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT), UINT32_MAX);
-    EXPECT_NE(context_->find_memory_type(all, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT),
+    EXPECT_NE(context_->find_memory_type(all, VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
+                                                  VK_MEMORY_PROPERTY_HOST_COHERENT_BIT),
               UINT32_MAX);
     EXPECT_EQ(context_->find_memory_type(0, 0), UINT32_MAX);
 }
@@ -123,6 +124,40 @@ TEST_F(VkTest, WrongLayoutIsCountedAndCleared) {
     context_->clear_validation_messages();
     EXPECT_EQ(context_->validation_message_count(), 0u);
     EXPECT_TRUE(context_->validation_messages().empty());
+}
+
+// Two clears of one image with no barrier between them: a write-after-write hazard that only
+// synchronization validation reports, so this proves it is on.
+TEST_F(VkTest, SynchronizationValidationIsOn) {
+    Image image = Image::create(*context_, {.format = VK_FORMAT_R8G8B8A8_UNORM,
+                                            .extent = {4, 4},
+                                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                            .name = "hazard"});
+    context_->immediate_submit([&](VkCommandBuffer cmd) {
+        VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+        barrier.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+        barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+        barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+        barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+        barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+        barrier.image = image.image();
+        barrier.subresourceRange = image.subresource_range();
+        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dep.imageMemoryBarrierCount = 1;
+        dep.pImageMemoryBarriers = &barrier;
+        vkCmdPipelineBarrier2(cmd, &dep);
+        const VkClearColorValue color{};
+        const VkImageSubresourceRange range = image.subresource_range();
+        vkCmdClearColorImage(cmd, image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1, &range);
+        vkCmdClearColorImage(cmd, image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1, &range);
+    });
+    const std::vector<std::string> messages = context_->validation_messages();
+    const bool hazard = std::any_of(messages.begin(), messages.end(), [](const std::string& m) {
+        return m.find("SYNC-HAZARD-WRITE-AFTER-WRITE") != std::string::npos;
+    });
+    EXPECT_TRUE(hazard) << "synchronization validation did not report the hazard";
+    context_->clear_validation_messages();
 }
 
 TEST(Check, ResultStrings) {

@@ -15,13 +15,13 @@ namespace shroud::vk::test {
 
 // Sets (or, with nullptr, unsets) an environment variable for the scope, then restores it.
 class ScopedEnv {
-public:
+  public:
     ScopedEnv(const char* name, const char* value);
     ~ScopedEnv();
     ScopedEnv(const ScopedEnv&) = delete;
     ScopedEnv& operator=(const ScopedEnv&) = delete;
 
-private:
+  private:
     std::string name_;
     std::optional<std::string> old_;
 };
@@ -36,7 +36,7 @@ void expect_no_validation_messages(const Context& context);
 // destroys it and fails if its destruction reported any (e.g. objects the test leaked). A test that
 // provokes messages on purpose calls context_->clear_validation_messages() afterwards.
 class VkTest : public ::testing::Test {
-protected:
+  protected:
     void SetUp() override;
     void TearDown() override;
     std::unique_ptr<Context> context_;

@@ -1,0 +1,138 @@
+#include "VkTestCommon.h"
+
+#include "engine/vk/Check.h"
+#include "engine/vk/Window.h"
+
+namespace shroud::vk::test {
+namespace {
+
+TEST(Window, FailsCleanlyWithoutDisplay) {
+    if (Window::available()) GTEST_SKIP() << "a display is available";
+    std::string error;
+    auto window = Window::create("no display", 64, 64, &error);
+    EXPECT_EQ(window, nullptr);
+    EXPECT_NE(error.find("GLFW"), std::string::npos) << error;
+    EXPECT_TRUE(Window::required_instance_extensions().empty());
+}
+
+// Acquire, clear and present a few frames, recreating once; no validation message.
+TEST(Window, SwapchainPresentsClearedFrames) {
+    if (!Window::available()) GTEST_SKIP() << "no display (glfwInit fails)";
+    std::string error;
+    auto window = Window::create("shroud_vk_tests", 160, 120, &error);
+    ASSERT_NE(window, nullptr) << error;
+    ContextDesc desc = test_context_desc();
+    desc.instance_extensions = Window::required_instance_extensions();
+    ASSERT_FALSE(desc.instance_extensions.empty());
+    desc.want_swapchain = true;
+    auto context = Context::create(desc, &error);
+    ASSERT_NE(context, nullptr) << error;
+    {
+        Surface surface = window->create_surface(*context, &error);
+        ASSERT_TRUE(surface.valid()) << error;
+        auto swapchain = Swapchain::create(*context, *window, surface, {.vsync = false}, &error);
+        ASSERT_NE(swapchain, nullptr) << error;
+        EXPECT_GT(swapchain->image_count(), 0u);
+        EXPECT_EQ(swapchain->views().size(), swapchain->images().size());
+        EXPECT_TRUE(swapchain->format() == VK_FORMAT_B8G8R8A8_SRGB ||
+                    swapchain->format() == VK_FORMAT_B8G8R8A8_UNORM ||
+                    swapchain->format() == VK_FORMAT_R8G8B8A8_SRGB ||
+                    swapchain->format() == VK_FORMAT_R8G8B8A8_UNORM);
+        EXPECT_TRUE(swapchain->usage() & VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        EXPECT_GT(swapchain->extent().width, 0u);
+
+        VkDevice device = context->device();
+        VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pool_info.queueFamilyIndex = context->queue_family();
+        VkCommandPool pool = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkCreateCommandPool(device, &pool_info, nullptr, &pool));
+        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        alloc.commandPool = pool;
+        alloc.commandBufferCount = 1;
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &cmd));
+        VkSemaphoreCreateInfo sem_info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+        VkSemaphore acquired = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkCreateSemaphore(device, &sem_info, nullptr, &acquired));
+        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        VkFence fence = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkCreateFence(device, &fence_info, nullptr, &fence));
+
+        int presented = 0;
+        for (int frame = 0; frame < 6; ++frame) {
+            if (frame == 3) {
+                ASSERT_TRUE(swapchain->recreate(&error)) << error;
+            }
+            window->poll_events();
+            uint32_t index = 0;
+            const SwapchainStatus acquire = swapchain->acquire(acquired, &index);
+            if (acquire == SwapchainStatus::out_of_date) {
+                ASSERT_TRUE(swapchain->recreate(&error)) << error;
+                continue;
+            }
+            SHROUD_VK_CHECK(vkResetCommandBuffer(cmd, 0));
+            VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+            begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+            SHROUD_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+            VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+            barrier.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT; // chains with the semaphore wait
+            barrier.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+            barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+            barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+            barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            barrier.image = swapchain->images()[index];
+            barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+            dep.imageMemoryBarrierCount = 1;
+            dep.pImageMemoryBarriers = &barrier;
+            vkCmdPipelineBarrier2(cmd, &dep);
+            VkClearColorValue color{};
+            color.float32[0] = float(frame) / 6.0f;
+            color.float32[3] = 1.0f;
+            vkCmdClearColorImage(cmd, barrier.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1,
+                                 &barrier.subresourceRange);
+            barrier.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+            barrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+            barrier.dstStageMask = VK_PIPELINE_STAGE_2_NONE; // the semaphore signal follows
+            barrier.dstAccessMask = VK_ACCESS_2_NONE;
+            barrier.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+            barrier.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+            vkCmdPipelineBarrier2(cmd, &dep);
+            SHROUD_VK_CHECK(vkEndCommandBuffer(cmd));
+
+            VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+            wait.semaphore = acquired;
+            wait.stageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
+            VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+            signal.semaphore = swapchain->render_finished(index);
+            signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+            VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+            cmd_info.commandBuffer = cmd;
+            VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+            submit.waitSemaphoreInfoCount = 1;
+            submit.pWaitSemaphoreInfos = &wait;
+            submit.commandBufferInfoCount = 1;
+            submit.pCommandBufferInfos = &cmd_info;
+            submit.signalSemaphoreInfoCount = 1;
+            submit.pSignalSemaphoreInfos = &signal;
+            SHROUD_VK_CHECK(vkQueueSubmit2(context->queue(), 1, &submit, fence));
+            const SwapchainStatus present = swapchain->present(swapchain->render_finished(index), index);
+            EXPECT_NE(present, SwapchainStatus::out_of_date);
+            ++presented;
+            SHROUD_VK_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
+            SHROUD_VK_CHECK(vkResetFences(device, 1, &fence));
+        }
+        EXPECT_GT(presented, 0);
+        vkDeviceWaitIdle(device);
+        vkDestroyFence(device, fence, nullptr);
+        vkDestroySemaphore(device, acquired, nullptr);
+        vkDestroyCommandPool(device, pool, nullptr);
+    }
+    expect_no_validation_messages(*context);
+}
+
+} // namespace
+} // namespace shroud::vk::test
