@@ -1,6 +1,7 @@
-# Three layers, each a static library; see docs/ARCHITECTURE.md.
+# Four layers, each a static library; see docs/ARCHITECTURE.md.
 #   shroud_graph  - graph description, parser and compiler. Pure CPU: no Vulkan calls (uses Vulkan enums only).
 #   shroud_vk     - Vulkan context, debug names, timestamps, images, shader compilation and reflection.
+#   shroud_scene  - CPU scene (meshes, instances, camera), glTF loader, procedural test scenes. No Vulkan.
 #   shroud_render - graph executor and the built-in pass types.
 
 file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp)
@@ -15,8 +16,19 @@ target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
                       PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
                               shroud_warnings)
 
+# glm is configured once for the whole engine: radians, Vulkan clip depth 0..1.
+# tinygltf: Debian ships it compiled (libtinygltf.so, with its own JSON and stb_image); we link that and
+# only install our own file-system and image callbacks (GltfLoader.cpp).
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+file(GLOB SHROUD_SCENE_SOURCES CONFIGURE_DEPENDS scene/*.cpp)
+add_library(shroud_scene STATIC ${SHROUD_SCENE_SOURCES})
+target_include_directories(shroud_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shroud_scene PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF shroud_warnings)
+target_compile_definitions(shroud_scene PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
+
 file(GLOB SHROUD_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp passes/*.cpp)
 add_library(shroud_render STATIC ${SHROUD_RENDER_SOURCES})
-target_include_directories(shroud_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shroud_render PUBLIC shroud_graph shroud_vk PRIVATE shroud_warnings)
+target_include_directories(shroud_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/shaders)
+target_link_libraries(shroud_render PUBLIC shroud_graph shroud_vk shroud_scene PRIVATE shroud_warnings)
 target_compile_definitions(shroud_render PUBLIC SHROUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

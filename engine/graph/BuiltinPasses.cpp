@@ -10,6 +10,109 @@ constexpr uint32_t kStorage = access_bit(Access::storage);
 constexpr uint32_t kColor = access_bit(Access::color);
 constexpr uint32_t kDepth = access_bit(Access::depth) | access_bit(Access::depth_read);
 
+constexpr uint32_t kDepthRead = access_bit(Access::depth_read);
+const std::vector<VkFormat> kDepthFormats = {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM, VK_FORMAT_D24_UNORM_S8_UINT};
+const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
+const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
+const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
+
+ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
+    return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};
+}
+ParamInfo integer(const char* name, int64_t def, double lo, double hi, const char* doc) {
+    return {.name = name, .type = ParamType::integer, .default_value = def, .min = lo, .max = hi, .doc = doc};
+}
+ParamInfo boolean(const char* name, bool def, const char* doc) {
+    return {.name = name, .type = ParamType::boolean, .default_value = def, .doc = doc};
+}
+
+void add_ssao_types(PassRegistry& r) {
+    r.add({.name = "gbuffer",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "depth", .accesses = access_bit(Access::depth), .formats = kDepthFormats,
+                      .doc = "hardware depth buffer for the depth test"},
+                     {.name = "linear_depth", .accesses = kColor, .formats = kLinearDepth,
+                      .doc = "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
+                             "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
+                             "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"},
+                     {.name = "normals", .accesses = kColor, .formats = kNormals,
+                      .doc = "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)"}},
+           .params = {{.name = "cull",
+                       .type = ParamType::string,
+                       .default_value = std::string("back"),
+                       .choices = {"back", "none"},
+                       .doc = "face culling"}},
+           .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
+    r.add({.name = "ssao",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
+                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
+                     {.name = "ao", .accesses = kColor, .formats = kAo,
+                      .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"}},
+           .params = {integer("samples", 16, 1, 64, "samples per pixel"),
+                      number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),
+                      number("epsilon", 0.02, 0.0, 10.0,
+                             "depth deltas at or below this do not occlude (fraction of the radius)"),
+                      number("full_threshold", 0.1, 0.0, 10.0, "deltas up to this occlude fully (fraction of radius)"),
+                      number("no_threshold", 1.0, 0.0, 100.0,
+                             "deltas beyond this do not occlude (fraction of radius); must exceed full_threshold"),
+                      number("power", 2.0, 0.1, 16.0, "exponent of the fall-off (2: quadratic, as in the SC2 notes)"),
+                      number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
+                      number("normal_influence", 1.0, 0.0, 1.0,
+                             "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
+                      number("max_radius_pixels", 64.0, 1.0, 4096.0,
+                             "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
+                      integer("noise_size", 4, 1, 64, "side of the tiled random-normal texture, texels"),
+                      integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals")},
+           .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
+    r.add({.name = "blur",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "ao", .accesses = kSampled, .formats = kAo, .doc = "AO to blur, any size"},
+                     {.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "full-size linear depth"},
+                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
+                     {.name = "out", .accesses = kColor, .formats = kAo, .doc = "blurred AO, any size"}},
+           .params = {{.name = "direction",
+                       .type = ParamType::string,
+                       .default_value = std::string("x"),
+                       .choices = {"x", "y", "2d"},
+                       .doc = "separable pass along x or y, or one 2D pass"},
+                      integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
+                      number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
+                      number("depth_threshold", 0.1, 0.0, 100.0,
+                             "taps whose depth differs from the centre's by more than this fraction get no weight"),
+                      number("normal_threshold", 0.8, -1.0, 1.0,
+                             "taps whose normal has a smaller dot product with the centre's get no weight"),
+                      integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
+           .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size."});
+    r.add({.name = "phong",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
+                     {.name = "depth", .accesses = kDepthRead, .formats = kDepthFormats,
+                      .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
+                     {.name = "ao", .accesses = kSampled, .formats = kAo, .required = false,
+                      .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled)"}},
+           .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
+                      number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
+                      number("specular", 0.9, 0.0, 10.0, "specular contribution"),
+                      number("shininess", 64.0, 1.0, 4096.0, "Phong exponent"),
+                      number("ao_strength", 1.0, 0.0, 1.0, "0: AO ignored, 1: AO fully applied"),
+                      boolean("occlude_ambient", true, "AO occludes the ambient term"),
+                      boolean("occlude_diffuse", false, "AO occludes the diffuse term too"),
+                      boolean("occlude_specular", false, "AO occludes the specular term too")},
+           .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
+    r.add({.name = "view",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "src", .accesses = kSampled, .doc = "image to show"},
+                     {.name = "out", .accesses = kColor, .doc = "target"}},
+           .params = {{.name = "mode",
+                       .type = ParamType::string,
+                       .default_value = std::string("color"),
+                       .choices = {"color", "depth", "normals", "ao"},
+                       .doc = "how to show src"},
+                      number("depth_scale", 0.05, 0.0, 100.0, "linear depth d is shown as exp(-d * depth_scale)")},
+           .doc = "Shows an image: colour, linear depth, octahedral normals or AO."});
+}
+
 const std::vector<VkFormat> kStorageColor = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_SFLOAT,
                                              VK_FORMAT_R32G32B32A32_SFLOAT};
 
@@ -49,6 +152,7 @@ PassRegistry make_builtin() {
                        .choices = {"rgba", "r", "g", "b", "a"},
                        .doc = "which channels to show; a single channel is shown as grey"}},
            .doc = "Fullscreen pass that samples src into out (scales when sizes differ)."});
+    add_ssao_types(r);
     return r;
 }
 

@@ -295,6 +295,7 @@ struct Compiler {
         VkExtent2D attachment_extent{0, 0};
         std::string attachment_name;
         for (const SlotUse& u : p.uses) {
+            if (u.resource.empty()) continue; // `slot = ""` leaves an optional slot unbound (variants use it)
             const auto it = resource_by_name.find(u.resource);
             if (it == resource_by_name.end()) {
                 error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': unknown resource '" + u.resource +
@@ -389,7 +390,7 @@ struct Compiler {
         if (!t) return;
         for (size_t si = 0; si < t->slots.size(); ++si) {
             const SlotInfo& s = t->slots[si];
-            const bool named = std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.slot == s.name; });
+            const bool named = std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.slot == s.name && !u.resource.empty(); });
             if (s.required && pass_slots[lp][si].resource == kNone && !named) {
                 error(p.loc, "pass '" + p.name + "': pass type '" + t->name + "' needs slot '" + s.name +
                                  "'; bind it, e.g. " + access_name(static_cast<Access>(std::countr_zero(s.accesses))) +
@@ -692,7 +693,11 @@ struct Compiler {
                 if (access_writes(s.access) && first_write[s.resource] == kNone) first_write[s.resource] = pi;
             }
         }
-        for (uint32_t o : out.outputs) out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        // Outputs live to the end of the frame (they are read after it), so their memory is never reused.
+        for (uint32_t o : out.outputs) {
+            out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+            if (!out.passes.empty()) out.resources[o].last_pass = static_cast<uint32_t>(out.passes.size() - 1);
+        }
         alias();
         derive_attachments(first_write);
         derive_barriers();

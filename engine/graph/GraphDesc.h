@@ -86,12 +86,25 @@ struct PassDesc {
     bool enabled = true;        // a variant may switch a pass off; disabled passes do not exist
 };
 
+// A named debug view: rebinds the `src` slot of a pass (the graph's last, usually "present") to a
+// resource and sets parameters. Selected by `view = "name"` in the file or on the command line.
+struct ViewDesc {
+    std::string name;
+    SourceLoc loc;
+    std::string pass = "present";
+    std::string resource; // empty: keep the binding
+    SourceLoc resource_loc;
+    std::vector<std::pair<std::string, ParamDesc>> params; // (pass name, parameter)
+};
+
 struct GraphDesc {
     std::vector<std::string> files; // SourceLoc::file indexes this; [0] is the top-level file
     std::vector<ResourceDesc> resources;
     std::vector<PassDesc> passes; // in declaration order (included files first), which breaks ties
     std::vector<NameRef> outputs;
     SourceLoc outputs_loc;
+    std::vector<ViewDesc> views;
+    NameRef default_view; // empty name: no view applied
 };
 
 } // namespace shroud::graph

@@ -364,6 +364,50 @@ struct Reader {
         ctx.desc.passes.push_back(std::move(p));
     }
 
+    void view(const std::string& name, const toml::key& key, const toml::node& node) {
+        const toml::table* t = node.as_table();
+        if (!t) {
+            error(loc(key, node), "view '" + name + "' must be a table: [views." + name + "]");
+            return;
+        }
+        ViewDesc vd;
+        vd.name = name;
+        vd.loc = loc(key, node);
+        const std::string where = "view '" + name + "'";
+        for (auto&& [k, v] : *t) {
+            const std::string_view ks = k.str();
+            if (ks == "pass") get_string(v, where + ": 'pass'", vd.pass);
+            else if (ks == "resource") {
+                vd.resource_loc = loc(v);
+                get_string(v, where + ": 'resource'", vd.resource);
+            } else if (ks == "set") {
+                const toml::table* sets = v.as_table();
+                if (!sets) {
+                    error(loc(v), where + ": 'set' must be a table of \"pass.param\" = value");
+                    continue;
+                }
+                for (auto&& [pk, pv] : *sets) {
+                    const std::string target(pk.str());
+                    const size_t dot = target.find('.');
+                    if (dot == std::string::npos) {
+                        error(loc(pk, pv), where + ": '" + target + "' must be \"pass.param\"");
+                        continue;
+                    }
+                    PassDesc scratch;
+                    scratch.name = target.substr(0, dot);
+                    param(scratch, toml::key(target.substr(dot + 1), pk.source()), pv);
+                    for (ParamDesc& pd : scratch.params) vd.params.emplace_back(scratch.name, std::move(pd));
+                }
+            } else if (ks == "doc") {
+                std::string ignored;
+                get_string(v, where + ": 'doc'", ignored);
+            } else {
+                unknown_key(k, v, where, "pass, resource, set, doc");
+            }
+        }
+        ctx.desc.views.push_back(std::move(vd));
+    }
+
     void graph(const toml::table& root) {
         for (auto&& [k, v] : root) {
             const std::string_view ks = k.str();
@@ -377,6 +421,16 @@ struct Reader {
                     if (ks == "resources") resource(std::string(name.str()), name, entry);
                     else pass(std::string(name.str()), name, entry);
                 }
+            } else if (ks == "views") {
+                const toml::table* t = v.as_table();
+                if (!t) {
+                    error(loc(k, v), "'views' must be a table: [views.<name>]");
+                    continue;
+                }
+                for (auto&& [name, entry] : *t) view(std::string(name.str()), name, entry);
+            } else if (ks == "view") {
+                ctx.desc.default_view.loc = loc(v);
+                get_string(v, "'view'", ctx.desc.default_view.name);
             } else if (ks == "outputs") {
                 ctx.desc.outputs.clear();
                 ctx.desc.outputs_loc = loc(v);
@@ -385,7 +439,7 @@ struct Reader {
                 std::string ignored;
                 get_string(v, "'" + std::string(ks) + "'", ignored);
             } else {
-                unknown_key(k, v, "the graph file", "include, outputs, resources, passes, name, doc");
+                unknown_key(k, v, "the graph file", "include, outputs, resources, passes, views, view, name, doc");
             }
         }
     }
@@ -408,6 +462,7 @@ bool finish(Context& ctx, toml::table& root, bool ok) {
         if (r == UINT32_MAX) r = static_cast<uint32_t>(ctx.file_rank.size());
     sort_by_declaration(ctx.desc.resources, ctx.file_rank);
     sort_by_declaration(ctx.desc.passes, ctx.file_rank);
+    sort_by_declaration(ctx.desc.views, ctx.file_rank);
     ctx.diags.sort();
     return ok && ctx.diags.error_count() == errors_before;
 }
@@ -471,6 +526,59 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     if (existing != it->params.end()) *existing = std::move(d);
     else it->params.push_back(std::move(d));
     return true;
+}
+
+std::string view_names(const GraphDesc& desc) {
+    std::string out;
+    for (const ViewDesc& v : desc.views) out += (out.empty() ? "" : ", ") + v.name;
+    return out.empty() ? "(none)" : out;
+}
+
+bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags) {
+    SourceLoc at = desc.default_view.loc;
+    if (name.empty()) {
+        if (desc.default_view.name.empty()) return true;
+        name = desc.default_view.name;
+    } else {
+        at = SourceLoc{static_cast<uint32_t>(desc.files.size()), 1, 1};
+        desc.files.push_back("<command line>");
+    }
+    const auto view = std::find_if(desc.views.begin(), desc.views.end(), [&](const ViewDesc& v) { return v.name == name; });
+    if (view == desc.views.end()) {
+        diags.error(at, "unknown view '" + std::string(name) + "'; this graph declares: " + view_names(desc));
+        return false;
+    }
+    const auto find_pass = [&](const std::string& pass) {
+        return std::find_if(desc.passes.begin(), desc.passes.end(), [&](const PassDesc& p) { return p.name == pass; });
+    };
+    bool ok = true;
+    if (!view->resource.empty()) {
+        auto pass = find_pass(view->pass);
+        if (pass == desc.passes.end()) {
+            diags.error(view->loc, "view '" + view->name + "': no pass named '" + view->pass + "' to show it with");
+            return false;
+        }
+        auto use = std::find_if(pass->uses.begin(), pass->uses.end(), [](const SlotUse& u) { return u.slot == "src"; });
+        if (use == pass->uses.end()) {
+            diags.error(view->loc, "view '" + view->name + "': pass '" + view->pass + "' has no 'src' slot to rebind");
+            return false;
+        }
+        use->resource = view->resource;
+        use->resource_loc = view->resource_loc;
+    }
+    for (const auto& [pass_name, param] : view->params) {
+        auto pass = find_pass(pass_name);
+        if (pass == desc.passes.end()) {
+            diags.error(param.loc, "view '" + view->name + "': no pass named '" + pass_name + "'");
+            ok = false;
+            continue;
+        }
+        auto existing = std::find_if(pass->params.begin(), pass->params.end(),
+                                     [&](const ParamDesc& p) { return p.name == param.name; });
+        if (existing != pass->params.end()) *existing = param;
+        else pass->params.push_back(param);
+    }
+    return ok;
 }
 
 } // namespace shroud::graph

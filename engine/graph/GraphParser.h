@@ -36,4 +36,11 @@ bool parse_graph_string(std::string_view text, const std::string& name, GraphDes
 // Reports an error at a location in file `override_file` (an index the caller added to out.files).
 bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnostics& diags);
 
+// Applies the debug view `name` (from the file's [views] table): rebinds the view pass's `src` slot and
+// sets the view's parameters. An empty name applies the file's default `view`, if any.
+bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags);
+
+// Names of the views a graph declares, comma-separated.
+std::string view_names(const GraphDesc& desc);
+
 } // namespace shroud::graph

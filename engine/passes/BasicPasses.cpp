@@ -1,6 +1,7 @@
 // Record halves of the basic pass types declared in engine/graph/BuiltinPasses.cpp: triangle, tint,
 // blit. Slot and parameter indices follow the declaration order there.
 #include "engine/passes/BasicPasses.h"
+#include "engine/passes/SsaoPasses.h"
 
 #include "engine/graph/Format.h"
 #include "engine/render/Descriptors.h"
@@ -171,6 +172,7 @@ const PassFactories& builtin_pass_factories() {
     static const PassFactories factories = [] {
         PassFactories f(graph::builtin_pass_registry());
         passes::register_basic_passes(f);
+        passes::register_ssao_passes(f);
         return f;
     }();
     return factories;

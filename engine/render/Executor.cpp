@@ -27,6 +27,7 @@ struct GraphExecutor::Built {
     std::vector<uint8_t> has_depth;
     std::unique_ptr<vk::GpuTimer> timer;
     uint64_t device_bytes = 0;
+    const GpuScene* scene = nullptr;
 };
 
 void PassFactories::add(const char* type_name, PassFactory factory) {
@@ -43,7 +44,15 @@ shader::NameFn SetupContext::namer() const {
 GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factories, ShaderLibrary& shaders,
                              const ExecutorDesc& desc)
     : vk_(context), factories_(factories), shaders_(shaders), desc_(desc),
-      linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {}
+      linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {
+    for (uint32_t i = 0; i < desc_.frames_in_flight; ++i) {
+        const std::string name = "frame uniforms " + std::to_string(i);
+        frame_buffers_.push_back(vk::Buffer::create(
+            context, {sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::BufferMemory::host_upload, name.c_str()}));
+        *static_cast<FrameData*>(frame_buffers_.back().mapped()) = FrameData{};
+        frame_buffer_handles_.push_back(frame_buffers_.back().buffer());
+    }
+}
 
 GraphExecutor::~GraphExecutor() = default;
 
@@ -72,7 +81,7 @@ const vk::Image* GraphExecutor::image(std::string_view resource_name) const {
 uint64_t GraphExecutor::device_bytes() const { return current_ ? current_->device_bytes : 0; }
 
 bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOptions& options,
-                          graph::Diagnostics& diags, std::string* error, const Scene* scene) {
+                          graph::Diagnostics& diags, std::string* error, const GpuScene* scene) {
     auto b = std::make_unique<Built>();
     b->desc = desc;
     if (!graph::compile(b->desc, factories_.registry(), options, b->plan, diags)) return false;
@@ -88,7 +97,8 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
     return true;
 }
 
-bool GraphExecutor::realize(Built& b, std::string* error, const Scene* scene) {
+bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene) {
+    b.scene = scene;
     const graph::CompiledGraph& plan = b.plan;
     const size_t nr = plan.resources.size();
     b.images.resize(nr);
@@ -222,8 +232,16 @@ bool GraphExecutor::realize(Built& b, std::string* error, const Scene* scene) {
             b.slots[i].push_back(bi);
         }
         std::unique_ptr<Pass> pass = factories_.get(p.type)();
-        SetupContext ctx{vk_,           shaders_,          plan,  p, b.slots[i], linear_.sampler(),
-                         nearest_.sampler(), scene};
+        SetupContext ctx{vk_,
+                         shaders_,
+                         plan,
+                         p,
+                         b.slots[i],
+                         linear_.sampler(),
+                         nearest_.sampler(),
+                         scene,
+                         desc_.frames_in_flight,
+                         frame_buffer_handles_};
         std::string pass_error;
         if (!pass->setup(ctx, &pass_error)) {
             if (error) *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
@@ -240,6 +258,8 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
     SHROUD_ASSERT(current_, "record() before a successful build()");
     Built& b = *current_;
     const graph::CompiledGraph& plan = b.plan;
+    SHROUD_ASSERT(frame_slot < desc_.frames_in_flight, "frame slot out of range");
+    if (frame) *static_cast<FrameData*>(frame_buffers_[frame_slot].mapped()) = *frame;
     for (size_t i = 0; i < b.barriers.size(); ++i) b.barriers[i].image = b.current[b.barrier_resource[i]].image;
     for (size_t i = 0; i < b.attachments.size(); ++i)
         b.attachments[i].imageView = b.current[b.attachment_resource[i]].view;
@@ -264,7 +284,7 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
         vk_.begin_label(cmd, p.name.c_str());
         b.timer->begin(cmd, i);
         barriers(b.barrier_begin[i], b.barrier_begin[i + 1]);
-        const RecordContext ctx{vk_, cmd, p, slots, frame_slot, frame};
+        const RecordContext ctx{vk_, cmd, p, slots, frame_slot, frame, b.scene};
         if (p.queue == graph::QueueKind::graphics) {
             const uint32_t a0 = b.attachment_begin[i], a1 = b.attachment_begin[i + 1];
             const uint32_t colors = a1 - a0 - (b.has_depth[i] ? 1 : 0);

@@ -45,7 +45,7 @@ public:
     // `error` (shader or device errors), and keeps the previous graph. The device must be idle for the
     // old graph's resources (the caller waits before rebuilding).
     bool build(const graph::GraphDesc& desc, const graph::CompileOptions& options, graph::Diagnostics& diags,
-               std::string* error, const Scene* scene = nullptr);
+               std::string* error, const GpuScene* scene = nullptr);
 
     bool valid() const { return current_ != nullptr; }
     const graph::CompiledGraph& plan() const;
@@ -56,8 +56,11 @@ public:
     // Sets the image of an imported resource for the next record(). Call per frame for the swapchain.
     void set_import(uint32_t index, ImportedImage image);
 
-    // Records the whole graph. `frame_slot` selects the timestamp queries (0..frames_in_flight-1).
+    // Records the whole graph. `frame_slot` (0..frames_in_flight-1) selects the timestamp queries and
+    // the copy of the frame uniforms, which `frame` (when not null) is written into before recording:
+    // the caller must have waited for the GPU to finish the slot's previous frame.
     void record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame = nullptr);
+    uint32_t frames_in_flight() const { return desc_.frames_in_flight; }
 
     // GPU milliseconds per pass (plan order) of the frame last recorded in `frame_slot`, once the GPU
     // has finished it. Returns false while the results are not available yet.
@@ -70,13 +73,15 @@ public:
 
 private:
     struct Built;
-    bool realize(Built& b, std::string* error, const Scene* scene);
+    bool realize(Built& b, std::string* error, const GpuScene* scene);
 
     vk::Context& vk_;
     const PassFactories& factories_;
     ShaderLibrary& shaders_;
     ExecutorDesc desc_;
     vk::Sampler linear_, nearest_;
+    std::vector<vk::Buffer> frame_buffers_; // one FrameData uniform buffer per frame slot
+    std::vector<VkBuffer> frame_buffer_handles_;
     std::unique_ptr<Built> current_;
 };
 

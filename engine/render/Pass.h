@@ -9,16 +9,18 @@
 #include "engine/graph/CompiledGraph.h"
 #include "engine/shader/Program.h"
 #include "engine/vk/Context.h"
+#include "shared/scene.h"
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace shroud::render {
 
 class ShaderLibrary;
-struct Scene;
-struct FrameData;
+class GpuScene;
+using FrameData = shared::FrameData;
 
 // What the executor lends a pass for one slot.
 struct BoundImage {
@@ -54,7 +56,9 @@ struct SetupContext {
     const std::vector<BoundImage>& slots; // one per slot of the pass type (swapchain slots: format and extent only)
     VkSampler linear_sampler;
     VkSampler nearest_sampler;
-    const Scene* scene; // may be null
+    const GpuScene* scene; // may be null: passes that draw the scene then fail setup with a message
+    uint32_t frames_in_flight;
+    std::span<const VkBuffer> frame_buffers; // per frame slot: a uniform buffer holding one FrameData
     PassParams params() const { return PassParams(pass.params); }
     shader::NameFn namer() const;
 };
@@ -66,6 +70,7 @@ struct RecordContext {
     const std::vector<BoundImage>& slots; // current images (the swapchain image of this frame)
     uint32_t frame_slot;                   // 0 .. frames_in_flight-1
     const FrameData* frame;                // may be null
+    const GpuScene* scene;                 // as at setup
     PassParams params() const { return PassParams(pass.params); }
 };
 

@@ -1,0 +1,384 @@
+// Record halves of the SSAO pass types declared in engine/graph/BuiltinPasses.cpp. Slot and parameter
+// indices follow the declaration order there. Shaders: shaders/ssao/.
+#include "engine/passes/SsaoPasses.h"
+
+#include "engine/graph/Format.h"
+#include "engine/render/Descriptors.h"
+#include "engine/render/GpuScene.h"
+#include "engine/render/ShaderLibrary.h"
+#include "engine/render/Upload.h"
+#include "shared/ssao.h"
+
+#include <array>
+#include <cmath>
+
+namespace shroud::passes {
+namespace {
+
+using render::RecordContext;
+using render::SetupContext;
+constexpr uint32_t kMaxFrames = 4;
+
+// splitmix64: small, deterministic, good enough for sample patterns.
+struct Random {
+    uint64_t state;
+    uint64_t next() {
+        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    float uniform() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); } // [0, 1)
+    float signed_unit() { return uniform() * 2.0f - 1.0f; }
+};
+
+bool fail(std::string* error, const std::string& message) {
+    *error += message + "\n";
+    return false;
+}
+
+std::string errors_text(const std::vector<std::string>& errors) {
+    std::string s;
+    for (const std::string& e : errors) s += e + "\n";
+    return s;
+}
+
+// Graphics pipeline for a pass that draws the scene with shaders/ssao/scene.vert.
+shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& program,
+                                std::span<const VkFormat> colors, VkFormat depth, bool depth_write, bool cull,
+                                const char* name, std::string* error) {
+    const std::vector<shader::PipelineStage> stages = program.stages();
+    shader::GraphicsPipelineDesc d;
+    d.layout = program.layout.handle();
+    d.stages = stages;
+    d.vertex_bindings = render::GpuScene::vertex_bindings();
+    d.vertex_attributes = render::GpuScene::vertex_attributes();
+    d.cull_mode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+    d.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    d.depth_test = true;
+    d.depth_write = depth_write;
+    d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
+    d.color_formats = colors;
+    d.depth_format = depth;
+    d.name = name;
+    std::vector<std::string> errors;
+    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+    *error += errors_text(errors);
+    return p;
+}
+
+shader::Pipeline fullscreen_pipeline(const SetupContext& ctx, const shader::Program& program, VkFormat color,
+                                     const char* name, std::string* error) {
+    const std::vector<shader::PipelineStage> stages = program.stages();
+    shader::GraphicsPipelineDesc d;
+    d.layout = program.layout.handle();
+    d.stages = stages;
+    d.color_formats = std::span(&color, 1);
+    d.name = name;
+    std::vector<std::string> errors;
+    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+    *error += errors_text(errors);
+    return p;
+}
+
+void bind(const RecordContext& ctx, const shader::Pipeline& pipeline, const shader::Program& program,
+          VkDescriptorSet set) {
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program.layout.handle(), 0, 1, &set, 0,
+                            nullptr);
+}
+
+template <class T>
+void push(const RecordContext& ctx, const shader::Program& program, const T& data) {
+    const VkPushConstantRange& range = program.layout.push_constants();
+    vkCmdPushConstants(ctx.cmd, program.layout.handle(), range.stageFlags, 0, sizeof(T), &data);
+}
+
+VkImageLayout sampled_layout(VkFormat f) {
+    return graph::is_depth(f) ? VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+}
+
+// ------------------------------------------------------------------------------------------------
+
+class GBufferPass final : public render::Pass {
+    enum Slot { kDepth, kLinearDepth, kNormals };
+    enum Param { kCull };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    std::array<render::DescriptorSet, kMaxFrames> sets_;
+
+public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        if (!ctx.scene) return fail(error, "the gbuffer pass draws the scene, but no scene was given");
+        program_ = ctx.shaders.load({"ssao/scene.vert", "ssao/gbuffer.frag"}, error);
+        if (!program_) return false;
+        const VkFormat colors[] = {ctx.slots[kLinearDepth].format, ctx.slots[kNormals].format};
+        pipeline_ = scene_pipeline(ctx, program_, colors, ctx.slots[kDepth].format, true,
+                                   ctx.params().string(kCull) == "back", "gbuffer", error);
+        if (!pipeline_) return false;
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
+                                                     {"Instances", ctx.scene->instance_buffer(f)}};
+            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, {}, buffers, error)) return false;
+        }
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class SsaoPass final : public render::Pass {
+    enum Slot { kDepth, kNormals, kAo };
+    enum Param {
+        kSamples,
+        kRadius,
+        kEpsilon,
+        kFullThreshold,
+        kNoThreshold,
+        kPower,
+        kIntensity,
+        kNormalInfluence,
+        kMaxRadiusPixels,
+        kNoiseSize,
+        kSeed
+    };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    vk::Image noise_;
+    vk::Buffer kernel_;
+    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    shared::SsaoParams params_{};
+
+public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const render::PassParams p = ctx.params();
+        if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
+            return fail(error, "parameter no_threshold must be greater than full_threshold");
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "ssao", error);
+        if (!pipeline_) return false;
+
+        const uint64_t seed = static_cast<uint64_t>(p.integer(kSeed));
+        const uint32_t noise_size = static_cast<uint32_t>(p.integer(kNoiseSize));
+        const std::vector<float> noise = ssao_noise(noise_size, seed);
+        noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
+                                      std::as_bytes(std::span(noise)), "ssao random normals");
+        std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
+        kernel_ = render::upload_uniforms(ctx.vk, std::as_bytes(std::span(kernel)), "ssao kernel");
+
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            const render::ImageBinding images[] = {
+                {"linear_depth", ctx.slots[kDepth].view, sampled_layout(ctx.slots[kDepth].format), ctx.nearest_sampler},
+                {"normals", ctx.slots[kNormals].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+                {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+            };
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]}, {"Kernel", kernel_.buffer()}};
+            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+        }
+        params_.radius = p.number(kRadius);
+        params_.epsilon = p.number(kEpsilon);
+        params_.full_threshold = p.number(kFullThreshold);
+        params_.no_threshold = p.number(kNoThreshold);
+        params_.falloff_power = p.number(kPower);
+        params_.intensity = p.number(kIntensity);
+        params_.normal_influence = p.number(kNormalInfluence);
+        params_.max_radius_pixels = p.number(kMaxRadiusPixels);
+        params_.sample_count = static_cast<uint32_t>(p.integer(kSamples));
+        params_.noise_size = noise_size;
+        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kAo].extent.width);
+        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kAo].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        push(ctx, program_, params_);
+        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class BlurPass final : public render::Pass {
+    enum Slot { kAo, kDepth, kNormals, kOut };
+    enum Param { kDirection, kKernel, kSigma, kDepthThreshold, kNormalThreshold, kInterleave };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::DescriptorSet set_;
+    shared::BlurParams params_{};
+
+public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
+        if (!pipeline_) return false;
+        const render::ImageBinding images[] = {
+            {"ao_src", ctx.slots[kAo].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+            {"linear_depth", ctx.slots[kDepth].view, sampled_layout(ctx.slots[kDepth].format), ctx.nearest_sampler},
+            {"normals", ctx.slots[kNormals].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+        };
+        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        const render::PassParams p = ctx.params();
+        const std::string& dir = p.string(kDirection);
+        const int radius = static_cast<int>(p.integer(kKernel) / 2);
+        params_.step_x = dir == "y" ? 0.0f : 1.0f;
+        params_.step_y = dir == "x" ? 0.0f : 1.0f;
+        params_.radius = radius;
+        params_.interleave = static_cast<int>(p.integer(kInterleave));
+        params_.sigma = p.number(kSigma) > 0 ? p.number(kSigma) : float(2 * radius + 2) / 6.0f;
+        params_.depth_threshold = p.number(kDepthThreshold);
+        params_.normal_threshold = p.number(kNormalThreshold);
+        params_.two_d = dir == "2d" ? 1 : 0;
+        params_.target_w = float(ctx.slots[kOut].extent.width);
+        params_.target_h = float(ctx.slots[kOut].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, set_.handle());
+        push(ctx, program_, params_);
+        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class PhongPass final : public render::Pass {
+    enum Slot { kOut, kDepth, kAo };
+    enum Param {
+        kAmbient,
+        kDiffuse,
+        kSpecular,
+        kShininess,
+        kAoStrength,
+        kOccludeAmbient,
+        kOccludeDiffuse,
+        kOccludeSpecular
+    };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    shared::PhongParams params_{};
+
+public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        if (!ctx.scene) return fail(error, "the phong pass draws the scene, but no scene was given");
+        const bool has_ao = ctx.pass.slots[kAo].resource != graph::kNone;
+        program_ = ctx.shaders.load({"ssao/scene.vert", "ssao/phong.frag"}, error, {{"HAS_AO", has_ao ? "1" : "0"}});
+        if (!program_) return false;
+        const VkFormat color = ctx.slots[kOut].format;
+        pipeline_ = scene_pipeline(ctx, program_, std::span(&color, 1), ctx.slots[kDepth].format, false, true,
+                                   "phong", error);
+        if (!pipeline_) return false;
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            std::vector<render::ImageBinding> images;
+            if (has_ao)
+                images.push_back({"ao_tex", ctx.slots[kAo].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                                  ctx.linear_sampler});
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
+                                                     {"Instances", ctx.scene->instance_buffer(f)}};
+            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+        }
+        const render::PassParams p = ctx.params();
+        params_.ambient = p.number(kAmbient);
+        params_.diffuse = p.number(kDiffuse);
+        params_.specular = p.number(kSpecular);
+        params_.shininess = p.number(kShininess);
+        params_.ao_strength = p.number(kAoStrength);
+        params_.occlude_flags = (p.boolean(kOccludeAmbient) ? 1u : 0u) | (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
+                                (p.boolean(kOccludeSpecular) ? 4u : 0u);
+        params_.has_ao = has_ao ? 1u : 0u;
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        push(ctx, program_, params_);
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class ViewPass final : public render::Pass {
+    enum Slot { kSrc, kOut };
+    enum Param { kMode, kDepthScale };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::DescriptorSet set_;
+    shared::ViewParams params_{};
+
+public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/view.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "view", error);
+        if (!pipeline_) return false;
+        const render::ImageBinding images[] = {
+            {"src", ctx.slots[kSrc].view, sampled_layout(ctx.slots[kSrc].format),
+             ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color" ? ctx.linear_sampler
+                                                                                       : ctx.nearest_sampler}};
+        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        const std::string& mode = ctx.params().string(kMode);
+        params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : mode == "ao" ? 3u : 0u;
+        params_.depth_scale = ctx.params().number(kDepthScale);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, set_.handle());
+        push(ctx, program_, params_);
+        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+    }
+};
+
+template <class T>
+std::unique_ptr<render::Pass> make() {
+    return std::make_unique<T>();
+}
+
+} // namespace
+
+std::vector<float> ssao_kernel(uint32_t count, uint64_t seed) {
+    Random rng{seed * 2654435761ull + 1};
+    std::vector<float> out;
+    out.reserve(size_t(count) * 4);
+    while (out.size() < size_t(count) * 4) {
+        const float x = rng.signed_unit(), y = rng.signed_unit(), z = rng.signed_unit();
+        const float len2 = x * x + y * y + z * z;
+        if (len2 > 1.0f || len2 < 0.01f) continue; // uniform in the ball, not too close to the centre
+        out.insert(out.end(), {x, y, z, 0.0f});
+    }
+    return out;
+}
+
+std::vector<float> ssao_noise(uint32_t size, uint64_t seed) {
+    Random rng{seed * 0x2545f4914f6cdd1dull + 7};
+    std::vector<float> out;
+    out.reserve(size_t(size) * size * 4);
+    while (out.size() < size_t(size) * size * 4) {
+        const float x = rng.signed_unit(), y = rng.signed_unit(), z = rng.signed_unit();
+        const float len2 = x * x + y * y + z * z;
+        if (len2 > 1.0f || len2 < 1e-4f) continue;
+        const float inv = 1.0f / std::sqrt(len2);
+        out.insert(out.end(), {x * inv, y * inv, z * inv, 0.0f});
+    }
+    return out;
+}
+
+void register_ssao_passes(render::PassFactories& factories) {
+    factories.add("gbuffer", &make<GBufferPass>);
+    factories.add("ssao", &make<SsaoPass>);
+    factories.add("blur", &make<BlurPass>);
+    factories.add("phong", &make<PhongPass>);
+    factories.add("view", &make<ViewPass>);
+}
+
+} // namespace shroud::passes

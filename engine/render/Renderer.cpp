@@ -1,0 +1,214 @@
+#include "engine/render/Renderer.h"
+
+#include "engine/graph/GraphParser.h"
+#include "engine/vk/Check.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <cstring>
+
+namespace shroud::render {
+namespace {
+
+float half_to_float(uint16_t h) {
+    const uint32_t sign = (h >> 15) & 1, exp = (h >> 10) & 0x1f, mant = h & 0x3ff;
+    float v;
+    if (exp == 0) v = std::ldexp(static_cast<float>(mant), -24);
+    else if (exp == 31) v = mant ? NAN : INFINITY;
+    else v = std::ldexp(static_cast<float>(mant | 0x400), static_cast<int>(exp) - 25);
+    return sign ? -v : v;
+}
+
+} // namespace
+
+Renderer::Renderer(vk::Context& context, uint32_t frames_in_flight)
+    : vk_(context), frames_in_flight_(frames_in_flight) {
+    vk::Context* ctx = &vk_;
+    shaders_ = std::make_unique<ShaderLibrary>(
+        vk_.device(), [ctx](VkObjectType t, uint64_t h, const char* n) { ctx->set_name(t, h, n); });
+    executor_ = std::make_unique<GraphExecutor>(vk_, builtin_pass_factories(), *shaders_,
+                                                ExecutorDesc{frames_in_flight_});
+}
+
+Renderer::~Renderer() {
+    vkDeviceWaitIdle(vk_.device());
+    executor_.reset();
+}
+
+bool Renderer::set_scene(const scene::SceneData& data, std::string* error) {
+    vkDeviceWaitIdle(vk_.device());
+    std::unique_ptr<GpuScene> gpu = GpuScene::create(vk_, data, frames_in_flight_, error);
+    if (!gpu) return false;
+    // The old graph's passes hold the old scene's buffers in their descriptor sets: drop them first.
+    executor_ = std::make_unique<GraphExecutor>(vk_, builtin_pass_factories(), *shaders_,
+                                                ExecutorDesc{frames_in_flight_});
+    gpu_scene_ = std::move(gpu);
+    scene_data_ = std::make_unique<scene::SceneData>(data);
+    relative_ = scene_data_->instances;
+    return true;
+}
+
+bool Renderer::load_graph(const GraphOptions& options, graph::Diagnostics& diags, std::string* error) {
+    graph::GraphDesc desc;
+    bool ok = graph::parse_graph_file(options.path, desc, diags);
+    if (ok) ok = graph::apply_view(desc, options.view, diags);
+    for (const std::string& o : options.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
+    attempt_files_ = desc.files;
+    if (!ok) return false;
+    return build_graph(desc, options, diags, error);
+}
+
+bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& options, graph::Diagnostics& diags,
+                           std::string* error) {
+    graph::GraphDesc desc = source;
+    for (const std::string& name : options.extra_outputs) desc.outputs.push_back({name, desc.outputs_loc});
+    attempt_files_ = desc.files;
+    graph::CompileOptions co;
+    co.output_extent = options.extent;
+    co.swapchain_format = options.output_format;
+    co.swapchain_final_layout = options.output_final_layout;
+    vkDeviceWaitIdle(vk_.device());
+    if (!executor_->build(desc, co, diags, error, gpu_scene_.get())) return false;
+    options_ = options;
+    files_ = desc.files;
+    return true;
+}
+
+FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent,
+                               float seconds, uint32_t frame) {
+    FrameData f{};
+    const float aspect = float(extent.width) / float(std::max(1u, extent.height));
+    f.view = glm::lookAt(glm::vec3(0.0f), camera.target - camera.position, camera.up);
+    f.proj = camera.projection(aspect);
+    f.view_proj = f.proj * f.view;
+    f.inv_proj = glm::inverse(f.proj);
+    f.camera_pos = glm::vec4(camera.position, 1.0f);
+    const glm::vec3 to_light = glm::mat3(f.view) * -light.direction;
+    f.light_dir_view = glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
+    f.light_color = glm::vec4(light.color, 1.0f);
+    f.proj_scale = glm::vec4(1.0f / f.proj[0][0], 1.0f / f.proj[1][1], camera.near, camera.far);
+    f.viewport = glm::vec4(float(extent.width), float(extent.height), 1.0f / float(extent.width),
+                           1.0f / float(extent.height));
+    f.time = glm::vec4(seconds, float(frame), 0.0f, 0.0f);
+    return f;
+}
+
+void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds,
+                      uint32_t frame) {
+    const FrameData f = frame_data(camera, scene_data_ ? scene_data_->light : scene::Light{}, options_.extent,
+                                   seconds, frame);
+    if (gpu_scene_ && scene_data_) {
+        // Camera-relative transforms, computed in double precision.
+        const glm::dvec3 origin(camera.position);
+        relative_.resize(scene_data_->instances.size());
+        for (size_t i = 0; i < relative_.size(); ++i) {
+            const scene::Instance& in = scene_data_->instances[i];
+            glm::dmat4 m(in.model);
+            m[3] -= glm::dvec4(origin, 0.0);
+            relative_[i] = {in.mesh, glm::mat4(m), in.base_color};
+        }
+        gpu_scene_->update(frame_slot, relative_, f.view_proj);
+    }
+    executor_->record(cmd, frame_slot, &f);
+}
+
+bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t>& rgba, std::string* error) {
+    if (!executor_->valid()) {
+        if (error) *error += "no graph is loaded\n";
+        return false;
+    }
+    const graph::CompiledGraph& plan = executor_->plan();
+    const uint32_t out = executor_->import_index("swapchain");
+    if (out == graph::kNone) {
+        if (error) *error += "the graph has no \"swapchain\" resource to render into\n";
+        return false;
+    }
+    const graph::PlanResource& r = plan.resources[out];
+    if (!target_.valid() || target_.extent().width != r.extent.width || target_.extent().height != r.extent.height ||
+        target_.format() != r.format) {
+        vkDeviceWaitIdle(vk_.device());
+        vk::ImageDesc d;
+        d.format = r.format;
+        d.extent = r.extent;
+        d.usage = r.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+        d.name = "offscreen output";
+        target_ = vk::Image::create(vk_, d);
+    }
+    executor_->set_import(out, {target_.image(), target_.view()});
+    const uint32_t slot = frame_ % frames_in_flight_;
+    vk_.immediate_submit([&](VkCommandBuffer cmd) { record(cmd, slot, camera, float(frame_) / 60.0f, frame_); });
+    ++frame_;
+    std::vector<uint8_t> bytes = vk::read_back_image(vk_, target_.image(), r.format, r.extent, r.final_state.layout,
+                                                     r.final_state.stages, r.final_state.access, r.final_state.layout);
+    const bool bgra = r.format == VK_FORMAT_B8G8R8A8_SRGB || r.format == VK_FORMAT_B8G8R8A8_UNORM;
+    if (bgra)
+        for (size_t i = 0; i + 3 < bytes.size(); i += 4) std::swap(bytes[i], bytes[i + 2]);
+    rgba = std::move(bytes);
+    return true;
+}
+
+bool Renderer::read_resource(std::string_view name, std::vector<float>& values, uint32_t* channels,
+                             VkExtent2D* extent, std::string* error) {
+    const vk::Image* image = executor_->image(name);
+    const uint32_t index = executor_->valid() ? executor_->plan().find_resource(name) : graph::kNone;
+    if (!image || index == graph::kNone) {
+        if (error) *error += "no resource '" + std::string(name) + "' in the built graph\n";
+        return false;
+    }
+    const graph::PlanResource& r = executor_->plan().resources[index];
+    if (!(r.usage & VK_IMAGE_USAGE_TRANSFER_SRC_BIT)) {
+        if (error) *error += "resource '" + std::string(name) + "' is not an output; add it to extra_outputs\n";
+        return false;
+    }
+    const std::vector<uint8_t> bytes = vk::read_back_image(vk_, image->image(), r.format, r.extent,
+                                                           r.final_state.layout, r.final_state.stages,
+                                                           r.final_state.access, r.final_state.layout);
+    const size_t texels = size_t(r.extent.width) * r.extent.height;
+    uint32_t c = 0;
+    values.clear();
+    switch (r.format) {
+    case VK_FORMAT_R8_UNORM:
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_R8G8B8A8_SRGB:
+        c = r.format == VK_FORMAT_R8_UNORM ? 1 : 4;
+        for (uint8_t b : bytes) values.push_back(float(b) / 255.0f);
+        break;
+    case VK_FORMAT_R16_SFLOAT:
+    case VK_FORMAT_R16G16B16A16_SFLOAT: {
+        c = r.format == VK_FORMAT_R16_SFLOAT ? 1 : 4;
+        for (size_t i = 0; i + 1 < bytes.size(); i += 2) {
+            uint16_t h;
+            std::memcpy(&h, &bytes[i], 2);
+            values.push_back(half_to_float(h));
+        }
+        break;
+    }
+    case VK_FORMAT_R16G16_SNORM:
+        c = 2;
+        for (size_t i = 0; i + 1 < bytes.size(); i += 2) {
+            int16_t s;
+            std::memcpy(&s, &bytes[i], 2);
+            values.push_back(std::max(float(s) / 32767.0f, -1.0f));
+        }
+        break;
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        c = r.format == VK_FORMAT_R32_SFLOAT ? 1 : 4;
+        values.resize(bytes.size() / 4);
+        std::memcpy(values.data(), bytes.data(), values.size() * 4);
+        break;
+    default:
+        if (error) *error += "read_resource: unsupported format of '" + std::string(name) + "'\n";
+        return false;
+    }
+    if (values.size() != texels * c) {
+        if (error) *error += "read_resource: unexpected size\n";
+        return false;
+    }
+    if (channels) *channels = c;
+    if (extent) *extent = r.extent;
+    return true;
+}
+
+} // namespace shroud::render

@@ -1,0 +1,87 @@
+// Scene data on the CPU: meshes in one vertex/index pool, instances that place them, a camera and a
+// directional light. Built from glTF files (GltfLoader.h) or by the procedural builders
+// (TestScenes.h). Model only what the renderer needs.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shroud::scene {
+
+struct Vertex {
+    glm::vec3 position; // object space, world units
+    glm::vec3 normal;   // object space; may be zero or non-finite in bad input (shaders cope)
+    glm::vec2 uv;
+};
+static_assert(sizeof(Vertex) == 32);
+
+struct Aabb {
+    glm::vec3 min{1e30f};
+    glm::vec3 max{-1e30f};
+    void extend(glm::vec3 p) {
+        min = glm::min(min, p);
+        max = glm::max(max, p);
+    }
+    bool valid() const { return min.x <= max.x; }
+};
+
+// World-space box around `box` transformed by `m` (the 8 corners, transformed and re-bounded).
+// An invalid box stays invalid.
+Aabb transform_aabb(const Aabb& box, const glm::mat4& m);
+
+struct Mesh {
+    std::string name;
+    uint32_t first_index = 0; // into SceneData::indices
+    uint32_t index_count = 0;
+    int32_t vertex_offset = 0; // added to each index
+    Aabb bounds;               // object space
+};
+
+struct Instance {
+    uint32_t mesh = 0;
+    glm::mat4 model{1.0f};
+    glm::vec4 base_color{0.8f, 0.8f, 0.8f, 1.0f}; // linear RGBA
+};
+
+struct Camera {
+    glm::vec3 position{0.0f, 5.0f, 10.0f};
+    glm::vec3 target{0.0f};
+    glm::vec3 up{0.0f, 1.0f, 0.0f};
+    float fov_y = 0.8f;   // radians
+    float near = 0.1f;    // world units, > 0
+    float far = 200.0f;   // world units, > near
+
+    glm::mat4 view() const;
+    // Vulkan conventions: depth 0..1, y down in framebuffer space.
+    glm::mat4 projection(float aspect) const;
+};
+
+struct Light {
+    glm::vec3 direction{-0.4f, -1.0f, -0.3f}; // world space, the direction light travels
+    glm::vec3 color{1.0f, 1.0f, 1.0f};
+};
+
+struct SceneData {
+    std::vector<Vertex> vertices;
+    std::vector<uint32_t> indices;
+    std::vector<Mesh> meshes;
+    std::vector<Instance> instances;
+    Camera camera;
+    Light light;
+
+    // Appends a mesh (vertices and triangle-list indices relative to its first vertex); returns its index.
+    uint32_t add_mesh(std::string name, const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices);
+    Aabb bounds() const; // world-space bounds of every instance
+    // Appends other's meshes and instances (re-based onto this scene's pools); camera and light stay.
+    void append(const SceneData& other);
+
+    // Points the camera at the centre of bounds() from `direction` (world space, need not be unit),
+    // far enough that the bounding sphere fills the vertical field of view, and sets near/far around
+    // it. No-op on an empty scene.
+    void frame_camera(glm::vec3 direction = {0.6f, 0.5f, 1.0f});
+};
+
+} // namespace shroud::scene

@@ -1,0 +1,121 @@
+#include "game/Options.h"
+
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+namespace shroud::game {
+
+std::string help_text() {
+    return "usage: shroud-rts [options]\n"
+           "  --headless              render without a window, write PNG frames and a CSV of GPU times\n"
+           "  --frames N              frames to render (headless default 1; window: run until closed)\n"
+           "  -w, --width W           output width in pixels (default 1280)\n"
+           "  -h, --height H          output height in pixels (default 720)\n"
+           "  --out DIR               where headless frames go (default out/)\n"
+           "  --graph FILE            render graph file (default assets/graphs/sc2.toml)\n"
+           "  --view NAME             debug view: linear_depth, normals, raw_ao, blurred_ao, final_no_ao, final\n"
+           "  --scene NAME|FILE       rts, showcase, plane, box_on_plane, depth_edge, thin_poles, bad_normals,\n"
+           "                          or a .gltf/.glb file (default showcase)\n"
+           "  --camera px,py,pz,tx,ty,tz[,fov]  camera position and target (world units), fov in degrees\n"
+           "  --set PASS.PARAM=VALUE  override a graph parameter (repeatable)\n"
+           "  --seed N                seed of the scripted session\n"
+           "  -v, --validation        Khronos validation layer with synchronization validation\n"
+           "  -vs, --vsync            toggle vsync (default on)\n"
+           "  -f, --fullscreen        start fullscreen\n"
+           "  -g, --gpu NAME          use the first GPU whose name contains NAME\n"
+           "  -b, --benchmark         headless benchmark: print per-pass GPU times\n"
+           "  --help                  this text\n";
+}
+
+bool parse_options(int argc, char** argv, Options& o, std::string& message, bool& help) {
+    help = false;
+    const auto is = [](const char* a, const char* s, const char* l) {
+        return (s && !std::strcmp(a, s)) || !std::strcmp(a, l);
+    };
+    for (int i = 1; i < argc; ++i) {
+        const char* a = argv[i];
+        const auto value = [&]() -> const char* {
+            if (i + 1 >= argc) {
+                message = std::string("shroud-rts: ") + a + " needs a value (see --help)";
+                return nullptr;
+            }
+            return argv[++i];
+        };
+        const auto number = [&](uint32_t& out, uint32_t lo, uint32_t hi) {
+            const char* v = value();
+            if (!v) return false;
+            char* end = nullptr;
+            const unsigned long n = std::strtoul(v, &end, 10);
+            if (!end || *end || n < lo || n > hi) {
+                message = std::string("shroud-rts: ") + a + " wants a number from " + std::to_string(lo) + " to " +
+                          std::to_string(hi) + ", got '" + v + "'";
+                return false;
+            }
+            out = static_cast<uint32_t>(n);
+            return true;
+        };
+        if (is(a, nullptr, "--help")) {
+            help = true;
+            message = help_text();
+            return false;
+        } else if (is(a, nullptr, "--headless")) o.headless = true;
+        else if (is(a, nullptr, "--frames")) {
+            if (!number(o.frames, 1, 1000000)) return false;
+        } else if (is(a, "-w", "--width")) {
+            if (!number(o.width, 1, 16384)) return false;
+        } else if (is(a, "-h", "--height")) {
+            if (!number(o.height, 1, 16384)) return false;
+        } else if (is(a, nullptr, "--out")) {
+            const char* v = value();
+            if (!v) return false;
+            o.out_dir = v;
+        } else if (is(a, nullptr, "--graph")) {
+            const char* v = value();
+            if (!v) return false;
+            o.graph = v;
+        } else if (is(a, nullptr, "--view")) {
+            const char* v = value();
+            if (!v) return false;
+            o.view = v;
+        } else if (is(a, nullptr, "--scene")) {
+            const char* v = value();
+            if (!v) return false;
+            o.scene = v;
+        } else if (is(a, nullptr, "--camera")) {
+            const char* v = value();
+            if (!v) return false;
+            std::vector<float> c;
+            std::stringstream ss(v);
+            std::string part;
+            while (std::getline(ss, part, ',')) c.push_back(std::strtof(part.c_str(), nullptr));
+            if (c.size() != 6 && c.size() != 7) {
+                message = "shroud-rts: --camera wants px,py,pz,tx,ty,tz[,fov_degrees]";
+                return false;
+            }
+            o.camera = c;
+        } else if (is(a, nullptr, "--set")) {
+            const char* v = value();
+            if (!v) return false;
+            o.overrides.push_back(v);
+        } else if (is(a, nullptr, "--seed")) {
+            uint32_t s = 0;
+            if (!number(s, 0, 0xffffffffu)) return false;
+            o.seed = s;
+        } else if (is(a, "-v", "--validation")) o.validation = true;
+        else if (is(a, "-vs", "--vsync")) o.vsync = !o.vsync;
+        else if (is(a, "-f", "--fullscreen")) o.fullscreen = true;
+        else if (is(a, "-b", "--benchmark")) o.benchmark = true;
+        else if (is(a, "-g", "--gpu")) {
+            const char* v = value();
+            if (!v) return false;
+            o.gpu = v;
+        } else {
+            message = std::string("shroud-rts: unknown option '") + a + "' (see --help)";
+            return false;
+        }
+    }
+    return true;
+}
+
+} // namespace shroud::game

@@ -1,0 +1,70 @@
+// Push constants and limits of the SSAO passes (gbuffer, ssao, blur, phong, view), shared by C++ and
+// GLSL. The algorithm follows Filion and McNaughton, "StarCraft II: Effects & Techniques", SIGGRAPH
+// 2008 course notes, chapter 5 (section "Screen-Space Ambient Occlusion").
+#ifndef SHROUD_SHARED_SSAO_H
+#define SHROUD_SHARED_SSAO_H
+
+#include "shared/common.h"
+#include "shared/scene.h"
+
+SHROUD_SHARED_BEGIN
+
+SHROUD_CONST uint kSsaoMaxSamples = 64; // offsets in the sample kernel UBO
+SHROUD_CONST uint kBlurMaxRadius = 31;  // taps on each side of the centre (kernel size 63)
+
+// ssao.frag. Distances in world units; thresholds are fractions of the radius.
+struct SsaoParams {
+    float radius;            // sampling sphere radius, world units, > 0
+    float epsilon;           // depth delta at or below which a sample does not occlude (fraction of radius)
+    float full_threshold;    // deltas up to here occlude fully (fraction of radius)
+    float no_threshold;      // deltas beyond here do not occlude (fraction of radius)
+    float falloff_power;     // exponent of the fall-off between the thresholds (2: quadratic)
+    float intensity;         // scales the mean occlusion, >= 0
+    float normal_influence;  // 0: normals ignored; 1: occlusion scaled by 1 - dot(n, n_sample)
+    float max_radius_pixels; // the projected radius is clamped to this many AO pixels
+    uint sample_count;       // 1..kSsaoMaxSamples
+    uint noise_size;         // side of the tiled random-normal texture, texels
+    float ratio_x, ratio_y;  // G-buffer size / AO target size (1, 2 or 4 for the usual scales)
+};
+
+// blur.frag: a depth- and normal-aware Gaussian, X, Y or 2D.
+struct BlurParams {
+    float step_x, step_y;   // tap step in AO texels (1, 0), (0, 1) or (1, 1) for 2D
+    int radius;             // taps on each side, 0..kBlurMaxRadius (kernel size = 2 * radius + 1)
+    int interleave;         // 1: every tap; k > 1: every k-th tap, phase from the pixel position
+    float sigma;            // Gaussian sigma, in taps
+    float depth_threshold;  // max |d_tap - d_centre| / d_centre for a tap to count
+    float normal_threshold; // min dot(n_tap, n_centre) for a tap to count
+    int two_d;              // 1: square kernel (radius x radius), else 1D along step
+    float target_w, target_h; // size of the render target, pixels
+    float pad0, pad1;
+};
+
+// phong.frag: forward Phong with the AO in the ambient term (SC2 notes: ambient 0.3, diffuse 0.6,
+// specular 0.9, shininess 64; only ambient is occluded unless the options say more).
+struct PhongParams {
+    float ambient, diffuse, specular, shininess;
+    float ao_strength;  // 0: AO ignored, 1: AO applied
+    uint occlude_flags; // bit 0: ambient, bit 1: diffuse, bit 2: specular
+    uint has_ao;        // 0 when no AO image is bound
+    float pad0;
+    SHROUD_VEC4 sky_color;
+};
+
+// view.frag: debug views.
+struct ViewParams {
+    uint mode;         // 0 colour, 1 linear depth, 2 normals, 3 ao (grey)
+    float depth_scale; // linear depth shown as 1 - exp(-depth * depth_scale)
+    float pad0, pad1;
+};
+
+SHROUD_SHARED_END
+
+#ifdef __cplusplus
+static_assert(sizeof(shroud::shared::SsaoParams) == 48);
+static_assert(sizeof(shroud::shared::BlurParams) == 48);
+static_assert(sizeof(shroud::shared::ViewParams) == 16);
+static_assert(sizeof(shroud::shared::PhongParams) == 48);
+#endif
+
+#endif

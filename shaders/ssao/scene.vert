@@ -1,0 +1,25 @@
+#version 460
+// Scene geometry for the gbuffer and phong passes. Both use this shader so positions match exactly
+// (phong tests against the gbuffer's depth with LESS_OR_EQUAL).
+#define SHROUD_WITH_INSTANCES
+#include "shared/frame.glsl"
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+
+layout(location = 0) out vec3 out_view_pos;
+layout(location = 1) out vec3 out_view_normal;
+layout(location = 2) out vec4 out_color;
+
+
+void main() {
+    const InstanceData inst = instances[gl_InstanceIndex];
+    const vec4 world = inst.model * vec4(in_position, 1.0);
+    const vec4 view = frame.view * world;
+    out_view_pos = view.xyz;
+    // Not normalised here: a zero or non-finite normal is detected in the fragment shader.
+    out_view_normal = mat3(frame.view) * (mat3(inst.normal) * in_normal);
+    out_color = inst.base_color;
+    gl_Position = frame.proj * view;
+}
