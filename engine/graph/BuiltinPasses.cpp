@@ -63,7 +63,12 @@ void add_ssao_types(PassRegistry& r) {
                       number("max_radius_pixels", 64.0, 1.0, 4096.0,
                              "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
                       integer("noise_size", 4, 1, 64, "side of the tiled random-normal texture, texels"),
-                      integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals")},
+                      integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals"),
+                      {.name = "fixed_noise",
+                       .type = ParamType::vector,
+                       .default_value = std::vector<double>{},
+                       .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
+                              "and comparisons); empty = random"}},
            .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
     r.add({.name = "blur",
            .queue = QueueKind::graphics,

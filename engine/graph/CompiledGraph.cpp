@@ -48,6 +48,24 @@ std::string format_name(VkFormat f) {
     return info ? std::string(info->name) : "format" + std::to_string(static_cast<int>(f));
 }
 
+std::string value_text(const ParamValue& v) {
+    char buf[32];
+    switch (v.index()) {
+    case 0: return std::get<bool>(v) ? "true" : "false";
+    case 1: return std::to_string(std::get<int64_t>(v));
+    case 2: std::snprintf(buf, sizeof buf, "%g", std::get<double>(v)); return buf;
+    case 3: return "\"" + std::get<std::string>(v) + "\"";
+    default: {
+        std::string out = "[";
+        for (double x : std::get<std::vector<double>>(v)) {
+            std::snprintf(buf, sizeof buf, "%g", x);
+            out += (out.size() > 1 ? ", " : "") + std::string(buf);
+        }
+        return out + "]";
+    }
+    }
+}
+
 std::string extent_text(VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); }
 
 std::string usage_names(VkImageUsageFlags usage) {
@@ -142,6 +160,11 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
             if (p.slots[si].resource == kNone) continue;
             s += "       " + std::string(access_name(p.slots[si].access)) + " " + t.slots[si].name + " = " +
                  plan.resources[p.slots[si].resource].name + "\n";
+        }
+        if (!p.params.empty()) {
+            s += "       params";
+            for (size_t pi = 0; pi < p.params.size(); ++pi) s += " " + t.params[pi].name + "=" + value_text(p.params[pi]);
+            s += "\n";
         }
         for (const PlanAttachment& a : p.colors)
             s += "       color attachment " + plan.resources[a.resource].name + " load " + load_name(a.load) +

@@ -60,6 +60,7 @@ struct PlanAttachment {
 struct PlanSlot {
     uint32_t resource = kNone; // kNone when an optional slot is unbound
     Access access = Access::sampled;
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED; // the image's layout during the pass (for descriptors)
 };
 
 struct PlanPass {

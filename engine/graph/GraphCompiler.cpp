@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <queue>
 #include <unordered_map>
@@ -51,14 +52,23 @@ std::string accesses_text(uint32_t mask) {
     return out;
 }
 
+std::string number_text(double x);
+
 std::string param_value_text(const ParamValue& v) {
     switch (v.index()) {
     case 0: return std::get<bool>(v) ? "true" : "false";
     case 1: return std::to_string(std::get<int64_t>(v));
-    case 2: return std::to_string(std::get<double>(v));
+    case 2: return number_text(std::get<double>(v));
     case 3: return "\"" + std::get<std::string>(v) + "\"";
     default: return "[...]";
     }
+}
+
+// A number as a person would write it: 64, 0.5, -0.25.
+std::string number_text(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
 }
 
 bool is_attachment(Access a) { return a == Access::color || a == Access::depth || a == Access::depth_read; }
@@ -151,6 +161,7 @@ struct Compiler {
     std::vector<uint32_t> topo_pos;  // live index -> position in topo
     std::vector<uint32_t> use_begin; // per resource: range into uses_by_resource
     std::vector<uint32_t> uses_by_resource;
+    std::vector<uint32_t> unwritten_reads; // uses reading a transient nothing writes; reported if kept
 
     void error(SourceLoc loc, std::string msg) { diags.error(loc, std::move(msg)); }
 
@@ -234,8 +245,10 @@ struct Compiler {
             case ParamType::vector: ok = v.index() == 4; break;
             }
             if (!ok) {
-                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be a " +
-                                 param_type_name(info.type) + ", not " + param_value_text(d.value) +
+                const char* type_name = param_type_name(info.type);
+                const bool vowel = std::string_view("aeiou").find(type_name[0]) != std::string_view::npos;
+                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be " + (vowel ? "an " : "a ") +
+                                 type_name + ", not " + param_value_text(d.value) +
                                  " (default: " + param_value_text(info.default_value) + ")");
                 continue;
             }
@@ -243,8 +256,8 @@ struct Compiler {
                 const double x = v.index() == 1 ? static_cast<double>(std::get<int64_t>(v)) : std::get<double>(v);
                 if (!(x >= info.min && x <= info.max)) {
                     error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
-                                     " is out of range [" + param_value_text(info.min) + ", " +
-                                     param_value_text(info.max) + "]");
+                                     " is out of range [" + number_text(info.min) + ", " +
+                                     number_text(info.max) + "]");
                     continue;
                 }
             }
@@ -275,7 +288,10 @@ struct Compiler {
                 error(p.loc, "pass '" + p.name + "' is declared twice; rename one of them");
             uint32_t type_index = 0;
             const PassTypeInfo* t = registry.find(p.type, &type_index);
-            if (!t && !p.type.empty()) {
+            if (!t && p.type.empty()) {
+                error(p.loc, "pass '" + p.name + "' has no 'type'; add type = \"<pass type>\" naming one of: " +
+                                 registry.names());
+            } else if (!t) {
                 std::vector<std::string_view> names;
                 for (uint32_t ti = 0; ti < registry.size(); ++ti) names.push_back(registry.type(ti).name);
                 error(p.type_loc, "pass '" + p.name + "': unknown pass type '" + p.type + "'" +
@@ -407,11 +423,16 @@ struct Compiler {
                                                        res_info[uses[a].resource] == nullptr ||
                                                        res_info[uses[a].resource]->aspect != FormatAspect::color);
                 if (!compatible) {
-                    error(uses[a].loc, "pass '" + p.name + "' uses resource '" + desc.resources[uses[a].resource].name +
-                                           "' as both " + access_name(uses[b].access) + " and " +
-                                           access_name(uses[a].access) +
-                                           "; a pass cannot read and write one image through two slots (write "
-                                           "to a second resource instead)");
+                    const std::string& rn = desc.resources[uses[a].resource].name;
+                    if (wa && wb)
+                        error(uses[a].loc, "pass '" + p.name + "' binds resource '" + rn +
+                                               "' to two output slots; give each output its own resource");
+                    else
+                        error(uses[a].loc, "pass '" + p.name + "' uses resource '" + rn + "' as both " +
+                                               access_name(uses[b].access) + " and " + access_name(uses[a].access) +
+                                               "; a pass cannot read and write one image through two slots (write "
+                                               "to a second resource instead)");
+                    break;
                 }
             }
         }
@@ -451,12 +472,8 @@ struct Compiler {
             for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
                 const Use& u = uses[uses_by_resource[k]];
                 if (access_writes(u.access) || pass_writes(u.pass, r)) continue;
-                if (writers.empty() && desc.resources[r].import == ImportKind::none) {
-                    error(u.loc, "pass '" + desc.passes[live[u.pass]].name + "' reads resource '" +
-                                     desc.resources[r].name +
-                                     "' but no pass writes it; add a pass that writes it, or import it with "
-                                     "import = \"external\"");
-                }
+                if (writers.empty() && desc.resources[r].import == ImportKind::none)
+                    unwritten_reads.push_back(uses_by_resource[k]);
                 for (uint32_t w : writers) edges.emplace_back(history ? u.pass : w, history ? w : u.pass);
             }
         }
@@ -580,6 +597,26 @@ struct Compiler {
                                                "' and nothing orders them; add after = [\"" + a + "\"] to pass '" +
                                                b + "'");
             }
+        }
+    }
+
+    void report_unwritten_reads(const std::vector<uint8_t>& keep) {
+        for (uint32_t ui : unwritten_reads) {
+            const Use& u = uses[ui];
+            if (!keep[u.pass]) continue; // culled anyway
+            const std::string& rn = desc.resources[u.resource].name;
+            std::string disabled;
+            for (const PassDesc& d : desc.passes) {
+                if (d.enabled) continue;
+                for (const SlotUse& su : d.uses)
+                    if (su.resource == rn && access_writes(su.access)) disabled = d.name;
+            }
+            error(u.loc, "pass '" + desc.passes[live[u.pass]].name + "' reads resource '" + rn +
+                             "' but no pass writes it" +
+                             (disabled.empty() ? "; add a pass that writes it, or import it with import = \"external\""
+                                               : "; its writer '" + disabled +
+                                                     "' is disabled (enabled = false): re-enable it or read another "
+                                                     "resource"));
         }
     }
 
@@ -755,7 +792,9 @@ struct Compiler {
                 a.resource = s.resource;
                 a.read_only = s.access == Access::depth_read;
                 const bool first = first_write[s.resource] == pi;
-                const bool keeps_history = r.import == ImportKind::external || r.import == ImportKind::history;
+                // Only history images keep their contents into the frame; an external image's first
+                // write starts from UNDEFINED, so loading it would read discarded contents.
+                const bool keeps_history = r.import == ImportKind::history;
                 if (a.read_only) a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
                 else if (first && r.has_clear) a.load = VK_ATTACHMENT_LOAD_OP_CLEAR;
                 else if (first && !keeps_history) a.load = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
@@ -812,7 +851,7 @@ struct Compiler {
                 bool loads = false;
                 for (const PlanAttachment& a : pp.colors)
                     if (a.resource == s.resource) loads = a.load == VK_ATTACHMENT_LOAD_OP_LOAD;
-                const FormatInfo* fi = find_format(out.resources[s.resource].format);
+                const FormatInfo* fi = res_info[out.resources[s.resource].desc_index];
                 const ImageState st =
                     use_state(s.access, pp.queue, type.slots[si], fi ? fi->aspect : FormatAspect::color, loads);
                 auto it = std::find_if(needed.begin(), needed.end(),
@@ -822,7 +861,14 @@ struct Compiler {
                     it->state.stages |= st.stages;
                     it->state.access |= st.access;
                     it->writes |= access_writes(s.access);
+                    // Sampled and storage reads of one image in one pass: GENERAL serves both.
+                    if (it->state.layout != st.layout) it->state.layout = VK_IMAGE_LAYOUT_GENERAL;
                 }
+            }
+            for (PlanSlot& s : pp.slots) {
+                if (s.resource == kNone) continue;
+                for (const Needed& n : needed)
+                    if (n.resource == s.resource) s.layout = n.state.layout;
             }
             for (const Needed& n : needed) {
                 Track& t = track[n.resource];
@@ -916,6 +962,7 @@ struct Compiler {
         const bool acyclic = order();
         if (acyclic) check_writer_order();
         const std::vector<uint8_t> keep = cull();
+        report_unwritten_reads(keep);
         if (diags.error_count() != errors_before) {
             diags.sort();
             return false;

@@ -3,7 +3,6 @@
 #include "engine/passes/BasicPasses.h"
 #include "engine/passes/SsaoPasses.h"
 
-#include "engine/graph/Format.h"
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
 
@@ -88,8 +87,8 @@ public:
         for (const std::string& e : errors) *error += e + "\n";
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
-            {"src", ctx.slots[kSrc].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.linear_sampler},
-            {"dst", ctx.slots[kOut].view, VK_IMAGE_LAYOUT_GENERAL},
+            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler},
+            {"dst", ctx.slots[kOut].view, ctx.slots[kOut].layout},
         };
         return set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error);
     }
@@ -133,10 +132,7 @@ public:
         if (!pipeline_) return false;
         const std::string& channel = ctx.params().string(kChannel);
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
-        const VkImageLayout layout = graph::is_depth(ctx.slots[kSrc].format)
-                                         ? VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL
-                                         : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-        const render::ImageBinding images[] = {{"src", ctx.slots[kSrc].view, layout, ctx.linear_sampler}};
+        const render::ImageBinding images[] = {{"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler}};
         return set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error);
     }
 

@@ -2,7 +2,6 @@
 // indices follow the declaration order there. Shaders: shaders/ssao/.
 #include "engine/passes/SsaoPasses.h"
 
-#include "engine/graph/Format.h"
 #include "engine/render/Descriptors.h"
 #include "engine/render/GpuScene.h"
 #include "engine/render/ShaderLibrary.h"
@@ -94,10 +93,6 @@ void push(const RecordContext& ctx, const shader::Program& program, const T& dat
     vkCmdPushConstants(ctx.cmd, program.layout.handle(), range.stageFlags, 0, sizeof(T), &data);
 }
 
-VkImageLayout sampled_layout(VkFormat f) {
-    return graph::is_depth(f) ? VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-}
-
 // ------------------------------------------------------------------------------------------------
 
 class GBufferPass final : public render::Pass {
@@ -145,7 +140,8 @@ class SsaoPass final : public render::Pass {
         kNormalInfluence,
         kMaxRadiusPixels,
         kNoiseSize,
-        kSeed
+        kSeed,
+        kFixedNoise
     };
     shader::Program program_;
     shader::Pipeline pipeline_;
@@ -166,7 +162,10 @@ public:
 
         const uint64_t seed = static_cast<uint64_t>(p.integer(kSeed));
         const uint32_t noise_size = static_cast<uint32_t>(p.integer(kNoiseSize));
-        const std::vector<float> noise = ssao_noise(noise_size, seed);
+        std::vector<float> noise = ssao_noise(noise_size, seed);
+        if (std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3)
+            for (size_t i = 0; i < noise.size(); i += 4)
+                for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(kFixedNoise, c);
         noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
                                       std::as_bytes(std::span(noise)), "ssao random normals");
         std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
@@ -174,8 +173,8 @@ public:
 
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::ImageBinding images[] = {
-                {"linear_depth", ctx.slots[kDepth].view, sampled_layout(ctx.slots[kDepth].format), ctx.nearest_sampler},
-                {"normals", ctx.slots[kNormals].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+                {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
+                {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
                 {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
             };
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]}, {"Kernel", kernel_.buffer()}};
@@ -220,9 +219,9 @@ public:
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
-            {"ao_src", ctx.slots[kAo].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
-            {"linear_depth", ctx.slots[kDepth].view, sampled_layout(ctx.slots[kDepth].format), ctx.nearest_sampler},
-            {"normals", ctx.slots[kNormals].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler},
+            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
+            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
         };
         if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
         const render::PassParams p = ctx.params();
@@ -280,7 +279,7 @@ public:
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             std::vector<render::ImageBinding> images;
             if (has_ao)
-                images.push_back({"ao_tex", ctx.slots[kAo].view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                images.push_back({"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout,
                                   ctx.linear_sampler});
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
@@ -322,7 +321,7 @@ public:
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "view", error);
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
-            {"src", ctx.slots[kSrc].view, sampled_layout(ctx.slots[kSrc].format),
+            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
              ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color" ? ctx.linear_sampler
                                                                                        : ctx.nearest_sampler}};
         if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;

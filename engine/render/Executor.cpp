@@ -227,7 +227,7 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             BoundImage bi;
             if (s.resource != kNone) {
                 const graph::PlanResource& pr = plan.resources[s.resource];
-                bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent};
+                bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent, s.layout};
             }
             b.slots[i].push_back(bi);
         }

@@ -28,6 +28,7 @@ struct BoundImage {
     VkImageView view = VK_NULL_HANDLE;
     VkFormat format = VK_FORMAT_UNDEFINED;
     VkExtent2D extent{0, 0};
+    VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED; // during the pass: use it in descriptor writes
 };
 
 // Typed, index-based access to a pass's compiled parameters (no string lookups per frame).

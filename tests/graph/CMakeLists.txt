@@ -1,1 +1,17 @@
-# (filled in by its owner)
+# Headless tests of the graph compiler (engine/graph): no GPU, no Vulkan calls.
+#   golden plans      assets/graphs/*.toml and data/ok_*.toml compiled and compared to golden/*.plan
+#                     (SHROUD_UPDATE_GOLDEN=1 rewrites golden/ instead of comparing)
+#   adversarial       data/bad_*.toml, each with `# expect: LINE:COL: message` comments
+#   semantics, stress barriers, load/store ops, culling, order, sizes; a 10,000-pass graph
+add_executable(shroud_graph_tests
+  TestRegistry.cpp
+  GoldenTest.cpp
+  BadGraphTest.cpp
+  SemanticsTest.cpp
+  StressTest.cpp)
+target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_warnings GTest::gtest_main)
+target_compile_definitions(shroud_graph_tests PRIVATE
+  SHROUD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SHROUD_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"
+  SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
+gtest_discover_tests(shroud_graph_tests TEST_PREFIX "graph." PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}")

@@ -1,0 +1,320 @@
+#include "engine/render/GpuScene.h"
+
+#include "engine/vk/Check.h"
+
+#include <glm/gtc/matrix_inverse.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstring>
+
+namespace shroud::render {
+namespace {
+
+using shared::InstanceData;
+
+constexpr std::array<VkVertexInputBindingDescription, 1> kBindings{{
+    {0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
+}};
+constexpr std::array<VkVertexInputAttributeDescription, 3> kAttributes{{
+    {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, position)},
+    {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
+    {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
+}};
+
+bool finite(const glm::mat3& m) {
+    for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+            if (!std::isfinite(m[c][r])) {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+// True when the box (object space) lies entirely outside one plane of the clip volume of `mvp`:
+// -w <= x <= w, -w <= y <= w, 0 <= z <= w. Non-finite corners never cull.
+bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
+    uint32_t out_left = 0, out_right = 0, out_bottom = 0, out_top = 0, out_near = 0, out_far = 0;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec4 corner{(i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y,
+                               (i & 4) ? box.max.z : box.min.z, 1.0f};
+        const glm::vec4 c = mvp * corner;
+        out_left += c.x < -c.w;
+        out_right += c.x > c.w;
+        out_bottom += c.y < -c.w;
+        out_top += c.y > c.w;
+        out_near += c.z < 0.0f;
+        out_far += c.z > c.w;
+    }
+    return out_left == 8 || out_right == 8 || out_bottom == 8 || out_top == 8 || out_near == 8 || out_far == 8;
+}
+
+bool fail(std::string* error, std::string message) {
+    if (error) {
+        *error = "GpuScene: " + std::move(message);
+    }
+    return false;
+}
+
+// Every mesh's index range inside the index pool and every index + vertex_offset inside the vertex
+// pool; every instance names a mesh.
+bool validate(const scene::SceneData& data, std::string* error) {
+    if (data.vertices.size() > UINT32_MAX || data.indices.size() > UINT32_MAX) {
+        return fail(error, "the vertex or index pool has more than 2^32 elements");
+    }
+    for (size_t m = 0; m < data.meshes.size(); ++m) {
+        const scene::Mesh& mesh = data.meshes[m];
+        const std::string what = "mesh " + std::to_string(m) + " ('" + mesh.name + "')";
+        if (uint64_t{mesh.first_index} + mesh.index_count > data.indices.size()) {
+            return fail(error, what + " has indices " + std::to_string(mesh.first_index) + " + " +
+                                   std::to_string(mesh.index_count) + " outside the index pool of " +
+                                   std::to_string(data.indices.size()));
+        }
+        for (uint32_t i = 0; i < mesh.index_count; ++i) {
+            const int64_t v = int64_t{data.indices[mesh.first_index + i]} + mesh.vertex_offset;
+            if (v < 0 || static_cast<uint64_t>(v) >= data.vertices.size()) {
+                return fail(error, what + " has index " + std::to_string(i) + " pointing at vertex " +
+                                       std::to_string(v) + ", outside the vertex pool of " +
+                                       std::to_string(data.vertices.size()));
+            }
+        }
+    }
+    for (size_t i = 0; i < data.instances.size(); ++i) {
+        if (data.instances[i].mesh >= data.meshes.size()) {
+            return fail(error, "instance " + std::to_string(i) + " names mesh " +
+                                   std::to_string(data.instances[i].mesh) + " of " + std::to_string(data.meshes.size()));
+        }
+    }
+    return true;
+}
+
+} // namespace
+
+glm::mat4 normal_matrix(const glm::mat4& model) {
+    const glm::mat3 m(model);
+    const float det = glm::determinant(m);
+    if (!std::isfinite(det) || std::abs(det) < 1e-30f || !finite(m)) {
+        return glm::mat4(1.0f);
+    }
+    const glm::mat3 n = glm::inverseTranspose(m);
+    return finite(n) ? glm::mat4(n) : glm::mat4(1.0f);
+}
+
+std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::SceneData& data,
+                                           uint32_t frames_in_flight, std::string* error,
+                                           uint32_t instance_capacity) {
+    if (frames_in_flight == 0) {
+        fail(error, "frames_in_flight must be at least 1");
+        return nullptr;
+    }
+    if (!validate(data, error)) {
+        return nullptr;
+    }
+    std::unique_ptr<GpuScene> scene(new GpuScene(context, data));
+
+    // Vertex and index pools, device local, through one staging buffer. Empty pools get a small
+    // placeholder so the handles are always valid.
+    const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(data.vertices.size() * sizeof(scene::Vertex), 16);
+    const VkDeviceSize index_bytes = std::max<VkDeviceSize>(data.indices.size() * sizeof(uint32_t), 16);
+    scene->vertices_ = vk::Buffer::create(context, {vertex_bytes,
+                                                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                    vk::BufferMemory::device_local, "scene vertices"});
+    scene->indices_ = vk::Buffer::create(context, {index_bytes,
+                                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                   vk::BufferMemory::device_local, "scene indices"});
+    {
+        vk::Buffer staging = vk::Buffer::create(context, {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                          vk::BufferMemory::host_upload, "scene upload staging"});
+        auto* bytes = static_cast<unsigned char*>(staging.mapped());
+        std::memset(bytes, 0, static_cast<size_t>(vertex_bytes + index_bytes));
+        if (!data.vertices.empty()) {
+            std::memcpy(bytes, data.vertices.data(), data.vertices.size() * sizeof(scene::Vertex));
+        }
+        if (!data.indices.empty()) {
+            std::memcpy(bytes + vertex_bytes, data.indices.data(), data.indices.size() * sizeof(uint32_t));
+        }
+        const VkBuffer src = staging.buffer();
+        const VkBuffer vb = scene->vertices_.buffer();
+        const VkBuffer ib = scene->indices_.buffer();
+        context.immediate_submit([&](VkCommandBuffer cmd) {
+            const VkBufferCopy vertex_copy{0, 0, vertex_bytes};
+            const VkBufferCopy index_copy{vertex_bytes, 0, index_bytes};
+            vkCmdCopyBuffer(cmd, src, vb, 1, &vertex_copy);
+            vkCmdCopyBuffer(cmd, src, ib, 1, &index_copy);
+            VkBufferMemoryBarrier2 barriers[2]{};
+            for (VkBufferMemoryBarrier2& b : barriers) {
+                b.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2;
+                b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+                b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+                b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+                b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+                b.offset = 0;
+                b.size = VK_WHOLE_SIZE;
+            }
+            barriers[0].buffer = vb;
+            barriers[0].dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT;
+            barriers[0].dstAccessMask = VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT;
+            barriers[1].buffer = ib;
+            barriers[1].dstStageMask = VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
+            barriers[1].dstAccessMask = VK_ACCESS_2_INDEX_READ_BIT;
+            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+            dep.bufferMemoryBarrierCount = 2;
+            dep.pBufferMemoryBarriers = barriers;
+            vkCmdPipelineBarrier2(cmd, &dep);
+        });
+    } // staging freed: immediate_submit waited for the copy
+
+    const uint32_t capacity =
+        std::max({instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
+    scene->slots_.resize(frames_in_flight);
+    scene->mesh_cursor_.resize(data.meshes.size());
+    for (uint32_t f = 0; f < frames_in_flight; ++f) {
+        scene->slots_[f].batches.reserve(data.meshes.size());
+        scene->grow(f, capacity);
+        scene->slots_[f].generation = 0;
+        scene->fill(f, scene->data_.instances, nullptr);
+    }
+    return scene;
+}
+
+GpuScene::~GpuScene() = default;
+
+void GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
+    Slot& slot = slots_[frame_slot];
+    const std::string name = "scene instances (frame slot " + std::to_string(frame_slot) + ")";
+    slot.instances = vk::Buffer::create(context_, {VkDeviceSize{capacity} * sizeof(InstanceData),
+                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferMemory::host_upload,
+                                                   name.c_str()});
+    slot.capacity = capacity;
+    ++slot.generation;
+    if (visible_.size() < capacity) {
+        visible_.resize(capacity);
+    }
+}
+
+void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj) {
+    fill(frame_slot, instances, &view_proj);
+}
+
+void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj) {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
+    SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
+    const uint32_t count = static_cast<uint32_t>(instances.size());
+    if (count > slots_[frame_slot].capacity) {
+        grow(frame_slot, std::max(count, slots_[frame_slot].capacity * 2));
+    }
+    Slot& slot = slots_[frame_slot];
+    const uint32_t mesh_count = static_cast<uint32_t>(data_.meshes.size());
+
+    // Pass 1: cull, and count the survivors per mesh.
+    std::fill(mesh_cursor_.begin(), mesh_cursor_.end(), 0u);
+    uint32_t drawn = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+        const scene::Instance& inst = instances[i];
+        uint32_t mesh = inst.mesh;
+        if (mesh >= mesh_count || data_.meshes[mesh].index_count == 0 || !data_.meshes[mesh].bounds.valid() ||
+            (view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
+            mesh = UINT32_MAX;
+        } else {
+            ++mesh_cursor_[mesh];
+            ++drawn;
+        }
+        visible_[i] = mesh;
+    }
+
+    // Batches in mesh order; each mesh's cursor becomes the first free element of its batch.
+    slot.batches.clear();
+    uint32_t first = 0;
+    for (uint32_t m = 0; m < mesh_count; ++m) {
+        const uint32_t n = mesh_cursor_[m];
+        mesh_cursor_[m] = first;
+        if (n > 0) {
+            slot.batches.push_back({m, first, n});
+            first += n;
+        }
+    }
+
+    // Pass 2: write the survivors into their batches (coherent memory: no flush).
+    auto* out = static_cast<InstanceData*>(slot.instances.mapped());
+    for (uint32_t i = 0; i < count; ++i) {
+        const uint32_t mesh = visible_[i];
+        if (mesh == UINT32_MAX) {
+            continue;
+        }
+        const scene::Instance& inst = instances[i];
+        InstanceData d;
+        d.model = inst.model;
+        d.normal = normal_matrix(inst.model);
+        d.base_color = inst.base_color;
+        std::memcpy(&out[mesh_cursor_[mesh]++], &d, sizeof(d));
+    }
+    slot.drawn = drawn;
+    slot.culled = count - drawn;
+}
+
+void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::draw: frame_slot out of range");
+    const Slot& slot = slots_[frame_slot];
+    if (slot.batches.empty()) {
+        return;
+    }
+    const VkBuffer vb = vertices_.buffer();
+    const VkDeviceSize offset = 0;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(cmd, indices_.buffer(), 0, VK_INDEX_TYPE_UINT32);
+    for (const Batch& batch : slot.batches) {
+        const scene::Mesh& mesh = data_.meshes[batch.mesh];
+        vkCmdDrawIndexed(cmd, mesh.index_count, batch.instance_count, mesh.first_index, mesh.vertex_offset,
+                         batch.first_instance);
+    }
+}
+
+VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].instances.buffer();
+}
+
+VkDeviceSize GpuScene::instance_buffer_size(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].instances.size();
+}
+
+const shared::InstanceData* GpuScene::mapped_instances(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return static_cast<const InstanceData*>(slots_[frame_slot].instances.mapped());
+}
+
+uint32_t GpuScene::instance_capacity(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].capacity;
+}
+
+uint64_t GpuScene::instance_buffer_generation(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].generation;
+}
+
+std::span<const VkVertexInputBindingDescription> GpuScene::vertex_bindings() { return kBindings; }
+
+std::span<const VkVertexInputAttributeDescription> GpuScene::vertex_attributes() { return kAttributes; }
+
+uint32_t GpuScene::drawn_instances(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].drawn;
+}
+
+uint32_t GpuScene::culled_instances(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].culled;
+}
+
+uint32_t GpuScene::batch_count(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return static_cast<uint32_t>(slots_[frame_slot].batches.size());
+}
+
+} // namespace shroud::render

@@ -1,0 +1,114 @@
+// GpuScene: a SceneData on the GPU. One device-local vertex and index pool for every mesh, and per
+// frame slot a persistently mapped instance storage buffer (shared::InstanceData, std430) that
+// update() refills each frame after frustum culling, grouped into one draw per mesh.
+//
+// Lifetime: borrows the Context, which must outlive it. Destroying it or growing an instance buffer
+// frees Vulkan objects at once: the GPU must be done with them (wait on the slot's fence).
+#pragma once
+
+#include "engine/scene/Scene.h"
+#include "engine/vk/Context.h"
+#include "engine/vk/Resources.h"
+#include "shared/scene.h"
+
+#include <glm/glm.hpp>
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace shroud::render {
+
+class GpuScene {
+  public:
+    // Uploads the vertex and index pools (blocking, through Context::immediate_submit) and creates one
+    // instance buffer per frame slot, large enough for max(instance_capacity, data.instances.size(), 1)
+    // instances, then fills every slot with data.instances, unculled, so the buffers are valid before
+    // the first frame.
+    // Returns nullptr with a message when frames_in_flight is 0 or `data` is inconsistent (a mesh's
+    // index range outside the index pool, an index that leaves the vertex pool, an instance naming a
+    // mesh that does not exist). Not for per-frame use.
+    static std::unique_ptr<GpuScene> create(vk::Context& context, const scene::SceneData& data,
+                                            uint32_t frames_in_flight, std::string* error,
+                                            uint32_t instance_capacity = 0);
+    ~GpuScene();
+    GpuScene(const GpuScene&) = delete;
+    GpuScene& operator=(const GpuScene&) = delete;
+
+    // Fills the instance buffer of `frame_slot` (< frames_in_flight) from `instances` (transforms may
+    // change every frame; mesh indices refer to data().meshes): culls instances whose object-space
+    // bounds lie entirely outside one clip plane of view_proj * model (Vulkan clip space: depth 0..1),
+    // and writes the rest grouped by mesh. Instances naming a mesh that does not exist, or an empty
+    // mesh, count as culled. Precondition: the GPU has finished the slot's previous frame.
+    // No allocation once capacity suffices; when instances.size() exceeds it, the slot's buffer is
+    // replaced by a larger one and instance_buffer_generation(frame_slot) increases: descriptors that
+    // hold instance_buffer(frame_slot) must then be rewritten.
+    void update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj);
+
+    // Binds vertex buffer 0 and the index buffer (uint32) and issues one vkCmdDrawIndexed per batch of
+    // the slot's last update(), with firstInstance = the batch's first element in the instance buffer
+    // (shaders index InstanceData with gl_InstanceIndex). The caller has bound a pipeline whose vertex
+    // input is vertex_bindings() / vertex_attributes() and the descriptor set holding the slot's
+    // instance buffer, inside a render pass instance.
+    void draw(VkCommandBuffer cmd, uint32_t frame_slot) const;
+
+    VkBuffer instance_buffer(uint32_t frame_slot) const;
+    VkDeviceSize instance_buffer_size(uint32_t frame_slot) const; // bytes of the whole buffer
+    uint32_t instance_capacity(uint32_t frame_slot) const;        // elements
+    uint64_t instance_buffer_generation(uint32_t frame_slot) const; // starts at 0, +1 per growth
+    // The slot's persistently mapped instance buffer as written by the last update(): drawn_instances()
+    // elements, batch after batch. For tests and debug views.
+    const shared::InstanceData* mapped_instances(uint32_t frame_slot) const;
+    VkBuffer vertex_buffer() const { return vertices_.buffer(); }
+    VkBuffer index_buffer() const { return indices_.buffer(); }
+    uint32_t frames_in_flight() const { return static_cast<uint32_t>(slots_.size()); }
+
+    // Binding 0: scene::Vertex, per vertex. Locations 0 position vec3, 1 normal vec3, 2 uv vec2.
+    static std::span<const VkVertexInputBindingDescription> vertex_bindings();
+    static std::span<const VkVertexInputAttributeDescription> vertex_attributes();
+
+    // Counts of the slot's last update().
+    uint32_t drawn_instances(uint32_t frame_slot) const;
+    uint32_t culled_instances(uint32_t frame_slot) const;
+    uint32_t batch_count(uint32_t frame_slot) const;
+
+    const scene::SceneData& data() const { return data_; }
+
+  private:
+    struct Batch {
+        uint32_t mesh = 0;
+        uint32_t first_instance = 0;
+        uint32_t instance_count = 0;
+    };
+    struct Slot {
+        vk::Buffer instances;
+        uint32_t capacity = 0;
+        uint64_t generation = 0;
+        std::vector<Batch> batches; // reserved to the mesh count
+        uint32_t drawn = 0;
+        uint32_t culled = 0;
+    };
+
+    GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
+    void grow(uint32_t frame_slot, uint32_t capacity);
+    // update() with culling against *view_proj, or none when view_proj is null.
+    void fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj);
+
+    vk::Context& context_;
+    scene::SceneData data_;
+    vk::Buffer vertices_;
+    vk::Buffer indices_;
+    std::vector<Slot> slots_;
+    // Scratch of update(), sized at creation and when the instance count grows.
+    std::vector<uint32_t> mesh_cursor_; // per mesh
+    std::vector<uint32_t> visible_;     // per input instance: its mesh, or UINT32_MAX when culled
+};
+
+// The normal matrix of `model`: the inverse transpose of its upper 3x3, in a mat4. Identity when that
+// 3x3 is singular or not finite.
+glm::mat4 normal_matrix(const glm::mat4& model);
+
+} // namespace shroud::render
