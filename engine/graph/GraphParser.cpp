@@ -517,8 +517,20 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     else if (v.is_integer()) d.value = **v.as_integer();
     else if (v.is_floating_point()) d.value = **v.as_floating_point();
     else if (v.is_string()) d.value = **v.as_string();
-    else {
-        diags.error(at, "override '" + std::string(assignment) + "': value must be a boolean, number or string");
+    else if (const toml::array* a = v.as_array()) {
+        std::vector<double> values;
+        for (const toml::node& e : *a) {
+            if (e.is_integer()) values.push_back(static_cast<double>(**e.as_integer()));
+            else if (e.is_floating_point()) values.push_back(**e.as_floating_point());
+            else {
+                diags.error(at, "override '" + std::string(assignment) + "': a list must hold numbers");
+                return false;
+            }
+        }
+        d.value = std::move(values);
+    } else {
+        diags.error(at, "override '" + std::string(assignment) +
+                            "': value must be a boolean, number, string or list of numbers");
         return false;
     }
     auto existing =

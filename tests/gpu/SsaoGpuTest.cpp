@@ -1,0 +1,296 @@
+// The StarCraft II SSAO graph on lavapipe, with validation and synchronization validation on: what AO
+// does on flat floors, in creases, across depth edges, in the Phong ambient term, and on hard inputs.
+#include "engine/render/Renderer.h"
+#include "engine/scene/TestScenes.h"
+#include "engine/vk/Context.h"
+#include "engine/vk/Png.h"
+
+#include <gtest/gtest.h>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+namespace {
+
+using namespace shroud;
+
+const std::string kGraphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
+const std::string kData = std::string(SHROUD_GPU_TEST_DATA) + "/";
+
+struct Image {
+    std::vector<float> v;
+    uint32_t channels = 0;
+    VkExtent2D extent{};
+    float at(uint32_t x, uint32_t y, uint32_t c = 0) const { return v[(size_t(y) * extent.width + x) * channels + c]; }
+};
+
+class SsaoGpuTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        vk::ContextDesc d;
+        d.app_name = "shroud_ssao_tests";
+        std::string error;
+        context_ = vk::Context::create(d, &error).release();
+        ASSERT_NE(context_, nullptr) << error;
+        ASSERT_TRUE(context_->validation_enabled()) << "GPU tests must run with SHROUD_VALIDATION=1";
+    }
+    static void TearDownTestSuite() {
+        delete context_;
+        context_ = nullptr;
+    }
+    void SetUp() override {
+        ASSERT_NE(context_, nullptr);
+        context_->clear_validation_messages();
+        renderer_ = std::make_unique<render::Renderer>(*context_);
+    }
+    void TearDown() override {
+        renderer_.reset();
+        std::string all;
+        for (const std::string& m : context_->validation_messages()) all += m + "\n";
+        EXPECT_EQ(context_->validation_message_count(), 0u) << all;
+    }
+
+    // Renders `scene` through `graph` and keeps `outputs` readable.
+    bool render(const scene::SceneData& scene, const std::string& graph, VkExtent2D extent,
+                std::vector<std::string> outputs, std::vector<std::string> overrides = {}, std::string view = {}) {
+        std::string error;
+        if (!renderer_->scene() || renderer_->scene()->instances.size() != scene.instances.size() ||
+            renderer_->scene()->camera.position != scene.camera.position) {
+            if (!renderer_->set_scene(scene, &error)) {
+                ADD_FAILURE() << error;
+                return false;
+            }
+        }
+        render::GraphOptions go;
+        go.path = graph;
+        go.extent = extent;
+        go.extra_outputs = std::move(outputs);
+        go.overrides = std::move(overrides);
+        go.view = std::move(view);
+        go.output_format = VK_FORMAT_R8G8B8A8_UNORM;
+        graph::Diagnostics diags;
+        if (!renderer_->load_graph(go, diags, &error)) {
+            ADD_FAILURE() << diags.format_all(renderer_->diagnostic_files()) << error;
+            return false;
+        }
+        std::vector<uint8_t> rgba;
+        if (!renderer_->render_offscreen(scene.camera, rgba, &error)) {
+            ADD_FAILURE() << error;
+            return false;
+        }
+        last_rgba_ = std::move(rgba);
+        return true;
+    }
+
+    Image read(const char* name) {
+        Image img;
+        std::string error;
+        EXPECT_TRUE(renderer_->read_resource(name, img.v, &img.channels, &img.extent, &error)) << error;
+        return img;
+    }
+
+    // Pixel of a world point for the scene's camera at `extent`.
+    static glm::ivec2 project(const scene::SceneData& s, glm::vec3 world, VkExtent2D extent) {
+        const render::FrameData f = render::Renderer::frame_data(s.camera, s.light, extent, 0, 0);
+        const glm::vec4 clip = f.view_proj * glm::vec4(world - s.camera.position, 1.0f);
+        const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+        return glm::ivec2((ndc * 0.5f + 0.5f) * glm::vec2(extent.width, extent.height));
+    }
+
+    // Mean over a (2r+1)^2 window.
+    static float mean(const Image& img, glm::ivec2 p, int r) {
+        float sum = 0;
+        int n = 0;
+        for (int y = p.y - r; y <= p.y + r; ++y)
+            for (int x = p.x - r; x <= p.x + r; ++x)
+                if (x >= 0 && y >= 0 && x < int(img.extent.width) && y < int(img.extent.height)) sum += img.at(x, y), ++n;
+        return n ? sum / n : NAN;
+    }
+
+    static vk::Context* context_;
+    std::unique_ptr<render::Renderer> renderer_;
+    std::vector<uint8_t> last_rgba_;
+};
+
+vk::Context* SsaoGpuTest::context_ = nullptr;
+
+// An open flat plane is not occluded: neither in the middle nor near the screen edges, nor at grazing
+// angles towards the horizon (SC2's normal term and the epsilon keep coplanar taps from occluding).
+TEST_F(SsaoGpuTest, FlatPlaneIsUnoccluded) {
+    for (int grazing = 0; grazing < 2; ++grazing) {
+        scene::SceneData s = grazing ? scene::far_plane_scene(500.0f) : scene::plane_scene();
+        const VkExtent2D e{192, 108};
+        ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"ao_raw", "ao", "linear_depth"}));
+        const Image raw = read("ao_raw"), blurred = read("ao"), depth = read("linear_depth");
+        float worst_raw = 1, worst_blurred = 1;
+        uint32_t geometry = 0;
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                if (!(depth.at(x, y) > 0)) continue;
+                ++geometry;
+                worst_blurred = std::min(worst_blurred, blurred.at(x, y));
+                worst_raw = std::min(worst_raw, raw.at(x / 2, y / 2));
+            }
+        EXPECT_GT(geometry, e.width * e.height / 3) << "the plane covers the view";
+        EXPECT_GE(worst_raw, 0.98f) << (grazing ? "grazing" : "top-down");
+        EXPECT_GE(worst_blurred, 0.98f) << (grazing ? "grazing" : "top-down");
+    }
+}
+
+// The inside corner of a box on the plane is clearly occluded; the open floor is not.
+TEST_F(SsaoGpuTest, BoxCornerIsOccluded) {
+    const scene::SceneData s = scene::box_on_plane_scene();
+    const VkExtent2D e{256, 144};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"ao"}));
+    const Image ao = read("ao");
+    const glm::ivec2 corner = project(s, {0.0f, 0.03f, 0.53f}, e);
+    const glm::ivec2 open = project(s, {-0.6f, 0.0f, 1.6f}, e);
+    ASSERT_TRUE(corner.x > 2 && corner.y > 2 && corner.x < int(e.width) - 3 && corner.y < int(e.height) - 3);
+    ASSERT_TRUE(open.x > 2 && open.y > 2 && open.x < int(e.width) - 3 && open.y < int(e.height) - 3);
+    const float in_corner = mean(ao, corner, 2), on_floor = mean(ao, open, 2);
+    EXPECT_LT(in_corner, 0.85f);
+    EXPECT_GT(on_floor, 0.97f);
+    EXPECT_GT(on_floor - in_corner, 0.15f);
+}
+
+// Across a depth edge the bilateral blur does not mix the two surfaces: the input is a pattern made
+// from linear depth (one value on the near box, another on the far wall); blurred, each pixel keeps
+// its own surface's value even right at the silhouette.
+TEST_F(SsaoGpuTest, BlurKeepsDepthEdges) {
+    const scene::SceneData s = scene::depth_edge_scene();
+    const VkExtent2D e{160, 120};
+    ASSERT_TRUE(render(s, kData + "blur_edge.toml", e, {"pattern", "ao", "linear_depth"}));
+    const Image pattern = read("pattern"), blurred = read("ao"), depth = read("linear_depth");
+    float near_value = -1, far_value = -1, worst = 0;
+    uint32_t edge_pixels = 0;
+    for (uint32_t y = 1; y + 1 < e.height; ++y)
+        for (uint32_t x = 1; x + 1 < e.width; ++x) {
+            const float d = depth.at(x, y);
+            if (!(d > 0)) continue;
+            (d < 20 ? near_value : far_value) = pattern.at(x, y);
+            // Pixels within the kernel radius of the silhouette.
+            bool edge = false;
+            for (int k = -15; k <= 15 && !edge; k += 3)
+                for (int j = -15; j <= 15 && !edge; j += 3) {
+                    const int xx = std::clamp(int(x) + k, 0, int(e.width) - 1);
+                    const int yy = std::clamp(int(y) + j, 0, int(e.height) - 1);
+                    edge = std::abs(depth.at(xx, yy) - d) > 10.0f && depth.at(xx, yy) > 0;
+                }
+            if (!edge) continue;
+            ++edge_pixels;
+            worst = std::max(worst, std::abs(blurred.at(x, y) - pattern.at(x, y)));
+        }
+    ASSERT_GT(near_value, 0.0f);
+    ASSERT_GT(far_value, 0.0f);
+    ASSERT_GT(std::abs(near_value - far_value), 0.3f) << "the pattern must differ between the surfaces";
+    EXPECT_GT(edge_pixels, 200u);
+    EXPECT_LT(worst, 0.03f) << "blurred values leak across the depth edge";
+}
+
+// Phong with AO off and on differs only through the ambient term: with A = lit(ao off) - lit(ambient 0),
+// the ambient contribution, lit(ao on) = lit(ao off) - A * (1 - ao) at every pixel.
+TEST_F(SsaoGpuTest, AoOnlyChangesAmbient) {
+    const scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{160, 96};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}));
+    const Image on = read("lit"), ao = read("ao");
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}, {"phong.ao_strength=0.0"}));
+    const Image off = read("lit");
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}, {"phong.ao_strength=0.0", "phong.ambient=0.0"}));
+    const Image no_ambient = read("lit");
+    float worst = 0;
+    uint32_t occluded = 0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x) {
+            occluded += ao.at(x, y) < 0.9f;
+            for (uint32_t c = 0; c < 3; ++c) {
+                const float ambient = off.at(x, y, c) - no_ambient.at(x, y, c);
+                const float expected = off.at(x, y, c) - ambient * (1.0f - ao.at(x, y));
+                worst = std::max(worst, std::abs(on.at(x, y, c) - expected));
+            }
+        }
+    EXPECT_GT(occluded, 50u) << "the scene must have occluded pixels for this to mean anything";
+    EXPECT_LT(worst, 4e-3f); // fp16 storage of lit
+}
+
+// Occluding diffuse as well changes lit pixels beyond the ambient term.
+TEST_F(SsaoGpuTest, OccludeDiffuseOptionDarkensMore) {
+    const scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{160, 96};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}));
+    const Image ambient_only = read("lit");
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}, {"phong.occlude_diffuse=true"}));
+    const Image with_diffuse = read("lit");
+    double sum_a = 0, sum_d = 0;
+    for (size_t i = 0; i < ambient_only.v.size(); ++i) sum_a += ambient_only.v[i], sum_d += with_diffuse.v[i];
+    EXPECT_LT(sum_d, sum_a * 0.995);
+}
+
+// Hard inputs: sky pixels, zero/NaN/Inf vertex normals, a random normal parallel to the surface
+// normal, tiny and huge radii, odd sizes. No pass writes NaN or infinity, and AO stays in [0, 1].
+TEST_F(SsaoGpuTest, NoNanOrInfOnHardInputs) {
+    struct Case {
+        scene::SceneData scene;
+        VkExtent2D extent;
+        std::vector<std::string> overrides;
+        const char* what;
+    };
+    scene::SceneData top_down = scene::plane_scene();
+    top_down.camera.position = {0.0f, 20.0f, 0.0f};
+    top_down.camera.target = {0.0f, 0.0f, 0.0f};
+    top_down.camera.up = {0.0f, 0.0f, -1.0f}; // view-space floor normal is +Z
+    std::vector<Case> cases;
+    cases.push_back({scene::bad_normals_scene(), {97, 61}, {}, "bad vertex normals, sky"});
+    cases.push_back({top_down, {64, 64}, {"ssao.fixed_noise=[0.0, 0.0, 1.0]"}, "random normal parallel"});
+    cases.push_back({scene::showcase_scene(), {33, 17}, {"ssao.radius=0.0001"}, "sub-pixel radius"});
+    cases.push_back({scene::showcase_scene(), {64, 36}, {"ssao.radius=500.0"}, "huge radius"});
+    cases.push_back({scene::showcase_scene(), {1, 1}, {}, "1x1"});
+    cases.push_back({scene::showcase_scene(), {3, 3}, {}, "3x3"});
+    for (Case& c : cases) {
+        std::vector<std::string> overrides = c.overrides;
+        // Overrides go through `pass.param=value`; vectors are TOML arrays.
+        ASSERT_TRUE(render(c.scene, kGraphs + "sc2.toml", c.extent,
+                           {"linear_depth", "normals", "ao_raw", "ao_x", "ao", "lit"}, overrides))
+            << c.what;
+        for (const char* name : {"linear_depth", "normals", "ao_raw", "ao_x", "ao", "lit"}) {
+            const Image img = read(name);
+            uint32_t bad = 0;
+            for (float x : img.v) bad += !std::isfinite(x);
+            EXPECT_EQ(bad, 0u) << c.what << ": " << name;
+            if (std::string(name).starts_with("ao")) {
+                uint32_t outside = 0;
+                for (float x : img.v) outside += !(x >= 0.0f && x <= 1.0f);
+                EXPECT_EQ(outside, 0u) << c.what << ": " << name;
+            }
+        }
+    }
+}
+
+// Reduced resolution: the raw AO has the size the graph's scale says, the blurred AO the full size.
+TEST_F(SsaoGpuTest, AoResolutionFollowsTheGraph) {
+    const scene::SceneData s = scene::showcase_scene();
+    for (const char* g : {"sc2.toml", "sc2_fullres.toml"}) {
+        ASSERT_TRUE(render(s, kGraphs + g, {161, 91}, {"ao_raw", "ao"}));
+        const Image raw = read("ao_raw"), ao = read("ao");
+        const bool half = std::string(g) == "sc2.toml";
+        EXPECT_EQ(raw.extent.width, half ? 81u : 161u) << g;
+        EXPECT_EQ(raw.extent.height, half ? 46u : 91u) << g;
+        EXPECT_EQ(ao.extent.width, 161u) << g;
+    }
+}
+
+// Every graph in assets/graphs/ builds and renders a frame that is not blank.
+TEST_F(SsaoGpuTest, EveryAssetGraphRenders) {
+    const scene::SceneData s = scene::showcase_scene();
+    for (const auto& entry : std::filesystem::directory_iterator(kGraphs)) {
+        if (entry.path().extension() != ".toml") continue;
+        if (entry.path().filename() == "triangle.toml") continue; // needs no scene; covered by GraphGpuTest
+        ASSERT_TRUE(render(s, entry.path().string(), {96, 64}, {})) << entry.path();
+        uint32_t lo = 255, hi = 0;
+        for (size_t i = 0; i < last_rgba_.size(); i += 4) lo = std::min<uint32_t>(lo, last_rgba_[i]), hi = std::max<uint32_t>(hi, last_rgba_[i]);
+        EXPECT_GT(hi - lo, 40u) << entry.path() << " rendered a flat image";
+    }
+}
+
+} // namespace
