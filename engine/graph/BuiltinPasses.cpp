@@ -3,6 +3,10 @@
 #include "engine/graph/PassRegistry.h"
 
 namespace shroud::graph {
+
+// Declared in engine/graph/AoBenchPassTypes.cpp: the baseline AO technique and the fetch calibration pass.
+void add_ao_bench_types(PassRegistry& r);
+
 namespace {
 
 constexpr uint32_t kSampled = access_bit(Access::sampled);
@@ -158,6 +162,7 @@ PassRegistry make_builtin() {
                        .doc = "which channels to show; a single channel is shown as grey"}},
            .doc = "Fullscreen pass that samples src into out (scales when sizes differ)."});
     add_ssao_types(r);
+    add_ao_bench_types(r);
     return r;
 }
 

@@ -169,6 +169,7 @@ const PassFactories& builtin_pass_factories() {
         PassFactories f(graph::builtin_pass_registry());
         passes::register_basic_passes(f);
         passes::register_ssao_passes(f);
+        passes::register_ao_bench_passes(f);
         return f;
     }();
     return factories;

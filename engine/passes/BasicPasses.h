@@ -6,5 +6,7 @@
 namespace shroud::passes {
 
 void register_basic_passes(render::PassFactories& factories);
+// engine/passes/AoBenchPasses.cpp: the hemisphere-kernel SSAO baseline and the fetch calibration pass.
+void register_ao_bench_passes(render::PassFactories& factories);
 
 } // namespace shroud::passes

@@ -27,12 +27,14 @@ void name_object(const NameFn& name_fn, VkObjectType type, Handle handle, const 
 
 VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
     VkPipelineColorBlendAttachmentState s{};
-    s.colorWriteMask =
-        VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+    s.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                       VK_COLOR_COMPONENT_A_BIT;
     s.colorBlendOp = VK_BLEND_OP_ADD;
     s.alphaBlendOp = VK_BLEND_OP_ADD;
     switch (mode) {
-    case BlendMode::off: s.blendEnable = VK_FALSE; break;
+    case BlendMode::off:
+        s.blendEnable = VK_FALSE;
+        break;
     case BlendMode::alpha:
         s.blendEnable = VK_TRUE;
         s.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
@@ -62,19 +64,32 @@ VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
 
 const char* vk_result_name(VkResult result) {
     switch (result) {
-    case VK_SUCCESS: return "VK_SUCCESS";
-    case VK_NOT_READY: return "VK_NOT_READY";
-    case VK_TIMEOUT: return "VK_TIMEOUT";
-    case VK_INCOMPLETE: return "VK_INCOMPLETE";
-    case VK_ERROR_OUT_OF_HOST_MEMORY: return "VK_ERROR_OUT_OF_HOST_MEMORY";
-    case VK_ERROR_OUT_OF_DEVICE_MEMORY: return "VK_ERROR_OUT_OF_DEVICE_MEMORY";
-    case VK_ERROR_INITIALIZATION_FAILED: return "VK_ERROR_INITIALIZATION_FAILED";
-    case VK_ERROR_DEVICE_LOST: return "VK_ERROR_DEVICE_LOST";
-    case VK_ERROR_FEATURE_NOT_PRESENT: return "VK_ERROR_FEATURE_NOT_PRESENT";
-    case VK_ERROR_FORMAT_NOT_SUPPORTED: return "VK_ERROR_FORMAT_NOT_SUPPORTED";
-    case VK_ERROR_INVALID_SHADER_NV: return "VK_ERROR_INVALID_SHADER_NV";
-    case VK_PIPELINE_COMPILE_REQUIRED: return "VK_PIPELINE_COMPILE_REQUIRED";
-    default: return "VkResult error";
+    case VK_SUCCESS:
+        return "VK_SUCCESS";
+    case VK_NOT_READY:
+        return "VK_NOT_READY";
+    case VK_TIMEOUT:
+        return "VK_TIMEOUT";
+    case VK_INCOMPLETE:
+        return "VK_INCOMPLETE";
+    case VK_ERROR_OUT_OF_HOST_MEMORY:
+        return "VK_ERROR_OUT_OF_HOST_MEMORY";
+    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
+        return "VK_ERROR_OUT_OF_DEVICE_MEMORY";
+    case VK_ERROR_INITIALIZATION_FAILED:
+        return "VK_ERROR_INITIALIZATION_FAILED";
+    case VK_ERROR_DEVICE_LOST:
+        return "VK_ERROR_DEVICE_LOST";
+    case VK_ERROR_FEATURE_NOT_PRESENT:
+        return "VK_ERROR_FEATURE_NOT_PRESENT";
+    case VK_ERROR_FORMAT_NOT_SUPPORTED:
+        return "VK_ERROR_FORMAT_NOT_SUPPORTED";
+    case VK_ERROR_INVALID_SHADER_NV:
+        return "VK_ERROR_INVALID_SHADER_NV";
+    case VK_PIPELINE_COMPILE_REQUIRED:
+        return "VK_PIPELINE_COMPILE_REQUIRED";
+    default:
+        return "VkResult error";
     }
 }
 
@@ -85,7 +100,8 @@ ShaderModule ShaderModule::create(VkDevice device, std::span<const uint32_t> spi
     assert(device != VK_NULL_HANDLE);
     ShaderModule out;
     if (spirv.empty()) {
-        report(errors, std::string("cannot create shader module '") + (name ? name : "") + "' from empty SPIR-V");
+        report(errors,
+               std::string("cannot create shader module '") + (name ? name : "") + "' from empty SPIR-V");
         return out;
     }
     VkShaderModuleCreateInfo info{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -147,20 +163,22 @@ PipelineLayout PipelineLayout::create(VkDevice device, const PipelineLayoutDesc&
             vb.stageFlags = b.stages;
             VkDescriptorBindingFlags f = 0;
             if (b.runtime_array) {
-                const std::string where = "set " + std::to_string(set.set) + " binding " + std::to_string(b.binding) +
-                                          " ('" + b.name + "')";
+                const std::string where = "set " + std::to_string(set.set) + " binding " +
+                                          std::to_string(b.binding) + " ('" + b.name + "')";
                 if (push) {
                     report(errors, where + ": an unsized array cannot be in a push descriptor set");
                     out.reset();
                     return out;
                 }
                 if (desc.runtime_array_capacity == 0) {
-                    report(errors, where + ": an unsized array needs PipelineLayoutDesc::runtime_array_capacity");
+                    report(errors,
+                           where + ": an unsized array needs PipelineLayoutDesc::runtime_array_capacity");
                     out.reset();
                     return out;
                 }
                 vb.descriptorCount = desc.runtime_array_capacity;
-                f = VK_DESCRIPTOR_BINDING_PARTIALLY_BOUND_BIT | VK_DESCRIPTOR_BINDING_VARIABLE_DESCRIPTOR_COUNT_BIT;
+                f = VK_DESCRIPTOR_BINDING_PARTIALLY_BOUND_BIT |
+                    VK_DESCRIPTOR_BINDING_VARIABLE_DESCRIPTOR_COUNT_BIT;
                 any_flags = true;
             }
             bindings.push_back(vb);
@@ -176,9 +194,10 @@ PipelineLayout PipelineLayout::create(VkDevice device, const PipelineLayoutDesc&
         info.bindingCount = static_cast<uint32_t>(bindings.size());
         info.pBindings = bindings.data();
         VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
-        const std::string set_name = layout_name.empty() ? "" : layout_name + ".set" + std::to_string(set.set);
-        if (!check(vkCreateDescriptorSetLayout(device, &info, nullptr, &set_layout), "vkCreateDescriptorSetLayout",
-                   set_name.c_str(), errors)) {
+        const std::string set_name =
+            layout_name.empty() ? "" : layout_name + ".set" + std::to_string(set.set);
+        if (!check(vkCreateDescriptorSetLayout(device, &info, nullptr, &set_layout),
+                   "vkCreateDescriptorSetLayout", set_name.c_str(), errors)) {
             out.reset();
             return out;
         }
@@ -242,7 +261,8 @@ std::optional<BindingIndex> PipelineLayout::binding_index(std::string_view name)
 
 // --- SpecializationConstants ---
 
-SpecializationConstants& SpecializationConstants::set_bytes(uint32_t constant_id, const unsigned char* bytes) {
+SpecializationConstants& SpecializationConstants::set_bytes(uint32_t constant_id,
+                                                            const unsigned char* bytes) {
     for (const VkSpecializationMapEntry& e : entries_) {
         if (e.constantID == constant_id) {
             std::memcpy(data_.data() + e.offset, bytes, 4);
@@ -285,10 +305,12 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
                                   std::vector<std::string>* errors) {
     assert(device != VK_NULL_HANDLE);
     assert(desc.layout != VK_NULL_HANDLE);
-    const bool has_vertex = std::any_of(desc.stages.begin(), desc.stages.end(),
-                                        [](const PipelineStage& s) { return s.stage == VK_SHADER_STAGE_VERTEX_BIT; });
+    const bool has_vertex = std::any_of(desc.stages.begin(), desc.stages.end(), [](const PipelineStage& s) {
+        return s.stage == VK_SHADER_STAGE_VERTEX_BIT;
+    });
     if (!has_vertex) {
-        report(errors, std::string("graphics pipeline '") + (desc.name ? desc.name : "") + "' has no vertex shader");
+        report(errors,
+               std::string("graphics pipeline '") + (desc.name ? desc.name : "") + "' has no vertex shader");
         return {};
     }
 
@@ -310,7 +332,8 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
         stages.push_back(info);
     }
 
-    VkPipelineVertexInputStateCreateInfo vertex_input{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    VkPipelineVertexInputStateCreateInfo vertex_input{
+        VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
     vertex_input.vertexBindingDescriptionCount = static_cast<uint32_t>(desc.vertex_bindings.size());
     vertex_input.pVertexBindingDescriptions = desc.vertex_bindings.data();
     vertex_input.vertexAttributeDescriptionCount = static_cast<uint32_t>(desc.vertex_attributes.size());
@@ -334,7 +357,8 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
     raster.frontFace = desc.front_face;
     raster.lineWidth = 1.0f;
 
-    VkPipelineMultisampleStateCreateInfo multisample{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    VkPipelineMultisampleStateCreateInfo multisample{
+        VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     multisample.rasterizationSamples = desc.samples;
 
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -402,8 +426,8 @@ Pipeline create_compute_pipeline(VkDevice device, const ComputePipelineDesc& des
     }
     info.layout = desc.layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
-    if (!check(vkCreateComputePipelines(device, desc.cache, 1, &info, nullptr, &pipeline), "vkCreateComputePipelines",
-               desc.name, errors))
+    if (!check(vkCreateComputePipelines(device, desc.cache, 1, &info, nullptr, &pipeline),
+               "vkCreateComputePipelines", desc.name, errors))
         return {};
     name_object(name_fn, VK_OBJECT_TYPE_PIPELINE, pipeline, desc.name);
     return Pipeline(device, pipeline, VK_PIPELINE_BIND_POINT_COMPUTE);
@@ -414,7 +438,8 @@ Pipeline create_compute_pipeline(VkDevice device, const ComputePipelineDesc& des
 std::vector<PipelineStage> Program::stages() const {
     std::vector<PipelineStage> out;
     for (size_t i = 0; i < modules.size() && i < reflections.size(); ++i)
-        out.push_back({reflections[i].stage, modules[i].handle(), reflections[i].entry_point.c_str(), nullptr});
+        out.push_back(
+            {reflections[i].stage, modules[i].handle(), reflections[i].entry_point.c_str(), nullptr});
     return out;
 }
 
@@ -448,7 +473,8 @@ Program load_program(VkDevice device, const ProgramDesc& desc, const NameFn& nam
     const std::string base = desc.name ? desc.name : "";
     for (size_t i = 0; i < program.files.size(); ++i) {
         const std::string module_name = base.empty() ? "" : base + "." + program.files[i].filename().string();
-        ShaderModule module = ShaderModule::create(device, program.spirv[i], module_name.c_str(), name_fn, errors);
+        ShaderModule module =
+            ShaderModule::create(device, program.spirv[i], module_name.c_str(), name_fn, errors);
         if (!module) return Program{{}, {}, {}, {}, {}, std::move(program.dependencies)};
         program.modules.push_back(std::move(module));
     }

@@ -115,8 +115,8 @@ class PipelineLayout {
 class SpecializationConstants {
   public:
     template <class T>
-        requires(std::is_trivially_copyable_v<T> && sizeof(T) == 4)
-    SpecializationConstants& set(uint32_t constant_id, const T& value) {
+    requires(std::is_trivially_copyable_v<T> &&
+             sizeof(T) == 4) SpecializationConstants& set(uint32_t constant_id, const T& value) {
         unsigned char bytes[4];
         std::memcpy(bytes, &value, 4);
         return set_bytes(constant_id, bytes);
@@ -197,8 +197,8 @@ struct GraphicsPipelineDesc {
     const char* name = nullptr;
 };
 
-Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& desc, const NameFn& name_fn = {},
-                                  std::vector<std::string>* errors = nullptr);
+Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& desc,
+                                  const NameFn& name_fn = {}, std::vector<std::string>* errors = nullptr);
 
 struct ComputePipelineDesc {
     VkPipelineLayout layout = VK_NULL_HANDLE;

@@ -1,8 +1,8 @@
 #include "engine/shader/Reflection.h"
 
 #include <algorithm>
+#include <map>
 #include <optional>
-#include <unordered_map>
 
 namespace shroud::shader {
 
@@ -10,13 +10,14 @@ namespace {
 
 // Numbers from the SPIR-V specification (unified1/spirv.core.grammar.json).
 namespace op {
-constexpr uint32_t Name = 5, MemberName = 6, EntryPoint = 15, ExecutionMode = 16, TypeVoid = 19, TypeBool = 20,
-                   TypeInt = 21, TypeFloat = 22, TypeVector = 23, TypeMatrix = 24, TypeImage = 25,
-                   TypeSampler = 26, TypeSampledImage = 27, TypeArray = 28, TypeRuntimeArray = 29,
-                   TypeStruct = 30, TypePointer = 32, ConstantTrue = 41, ConstantFalse = 42, Constant = 43,
-                   ConstantComposite = 44, SpecConstantTrue = 48, SpecConstantFalse = 49, SpecConstant = 50,
-                   SpecConstantComposite = 51, Variable = 59, Decorate = 71, MemberDecorate = 72,
-                   ExecutionModeId = 331, TypeAccelerationStructureKHR = 5341;
+constexpr uint32_t Name = 5, MemberName = 6, EntryPoint = 15, ExecutionMode = 16, TypeVoid = 19,
+                   TypeBool = 20, TypeInt = 21, TypeFloat = 22, TypeVector = 23, TypeMatrix = 24,
+                   TypeImage = 25, TypeSampler = 26, TypeSampledImage = 27, TypeArray = 28,
+                   TypeRuntimeArray = 29, TypeStruct = 30, TypePointer = 32, ConstantTrue = 41,
+                   ConstantFalse = 42, Constant = 43, ConstantComposite = 44, SpecConstantTrue = 48,
+                   SpecConstantFalse = 49, SpecConstant = 50, SpecConstantComposite = 51, Variable = 59,
+                   Decorate = 71, MemberDecorate = 72, ExecutionModeId = 331,
+                   TypeAccelerationStructureKHR = 5341;
 }
 namespace dec {
 constexpr uint32_t SpecId = 1, Block = 2, BufferBlock = 3, RowMajor = 4, ArrayStride = 6, MatrixStride = 7,
@@ -33,6 +34,9 @@ constexpr uint32_t kBuiltInWorkgroupSize = 25;
 constexpr uint32_t kDimBuffer = 5, kDimSubpassData = 6;
 constexpr uint32_t kMaxIdBound = 1u << 22;
 constexpr int kMaxTypeDepth = 64;
+constexpr uint32_t kMaxStructMembers = 16383;
+// Bounds the work of laying out malformed (e.g. self-referencing) struct types.
+constexpr uint32_t kMaxSizeSteps = 1u << 20;
 
 struct MemberInfo {
     std::optional<uint32_t> offset;
@@ -77,23 +81,40 @@ std::optional<std::string> read_string(std::span<const uint32_t> words, size_t& 
 
 std::optional<VkShaderStageFlagBits> stage_of(uint32_t model) {
     switch (model) {
-    case 0: return VK_SHADER_STAGE_VERTEX_BIT;
-    case 1: return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-    case 2: return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    case 3: return VK_SHADER_STAGE_GEOMETRY_BIT;
-    case 4: return VK_SHADER_STAGE_FRAGMENT_BIT;
-    case 5: return VK_SHADER_STAGE_COMPUTE_BIT;
-    case 5267: return VK_SHADER_STAGE_TASK_BIT_NV;
-    case 5268: return VK_SHADER_STAGE_MESH_BIT_NV;
-    case 5313: return VK_SHADER_STAGE_RAYGEN_BIT_KHR;
-    case 5314: return VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
-    case 5315: return VK_SHADER_STAGE_ANY_HIT_BIT_KHR;
-    case 5316: return VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
-    case 5317: return VK_SHADER_STAGE_MISS_BIT_KHR;
-    case 5318: return VK_SHADER_STAGE_CALLABLE_BIT_KHR;
-    case 5364: return VK_SHADER_STAGE_TASK_BIT_EXT;
-    case 5365: return VK_SHADER_STAGE_MESH_BIT_EXT;
-    default: return std::nullopt;
+    case 0:
+        return VK_SHADER_STAGE_VERTEX_BIT;
+    case 1:
+        return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+    case 2:
+        return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+    case 3:
+        return VK_SHADER_STAGE_GEOMETRY_BIT;
+    case 4:
+        return VK_SHADER_STAGE_FRAGMENT_BIT;
+    case 5:
+        return VK_SHADER_STAGE_COMPUTE_BIT;
+    case 5267:
+        return VK_SHADER_STAGE_TASK_BIT_NV;
+    case 5268:
+        return VK_SHADER_STAGE_MESH_BIT_NV;
+    case 5313:
+        return VK_SHADER_STAGE_RAYGEN_BIT_KHR;
+    case 5314:
+        return VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
+    case 5315:
+        return VK_SHADER_STAGE_ANY_HIT_BIT_KHR;
+    case 5316:
+        return VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
+    case 5317:
+        return VK_SHADER_STAGE_MISS_BIT_KHR;
+    case 5318:
+        return VK_SHADER_STAGE_CALLABLE_BIT_KHR;
+    case 5364:
+        return VK_SHADER_STAGE_TASK_BIT_EXT;
+    case 5365:
+        return VK_SHADER_STAGE_MESH_BIT_EXT;
+    default:
+        return std::nullopt;
     }
 }
 
@@ -106,7 +127,7 @@ class Parser {
         if (words_[0] != kSpirvMagic) return fail("not SPIR-V (bad magic number)");
         const uint32_t bound = words_[3];
         if (bound == 0 || bound > kMaxIdBound) return fail("SPIR-V id bound is out of range");
-        ids_.resize(bound);
+        bound_ = bound;
 
         std::vector<EntryPoint> entry_points;
         struct Mode {
@@ -137,8 +158,9 @@ class Parser {
                 size_t used = 0;
                 if (ops.size() < 3 || !valid(ops[0])) return fail("malformed OpMemberName");
                 auto s = read_string(ops.subspan(2), used);
-                if (!s) return fail("malformed OpMemberName string");
-                member(ops[0], ops[1]).name = std::move(*s);
+                MemberInfo* m = member(ops[0], ops[1]);
+                if (!s || !m) return fail("malformed OpMemberName");
+                m->name = std::move(*s);
                 break;
             }
             case op::EntryPoint: {
@@ -154,7 +176,8 @@ class Parser {
             case op::ExecutionMode:
             case op::ExecutionModeId:
                 if (ops.size() < 2) return fail("malformed OpExecutionMode");
-                modes.push_back({ops[0], ops[1], {ops.begin() + 2, ops.end()}, opcode == op::ExecutionModeId});
+                modes.push_back(
+                    {ops[0], ops[1], {ops.begin() + 2, ops.end()}, opcode == op::ExecutionModeId});
                 break;
             case op::Decorate: {
                 if (ops.size() < 2 || !valid(ops[0])) return fail("malformed OpDecorate");
@@ -162,26 +185,47 @@ class Parser {
                 const bool has_arg = ops.size() >= 3;
                 const uint32_t arg = has_arg ? ops[2] : 0;
                 switch (ops[1]) {
-                case dec::SpecId: info.spec_id = arg; break;
-                case dec::Block: info.block = true; break;
-                case dec::BufferBlock: info.buffer_block = true; break;
-                case dec::ArrayStride: info.array_stride = arg; break;
-                case dec::BuiltIn: info.builtin = arg; break;
-                case dec::NonWritable: info.non_writable = true; break;
-                case dec::NonReadable: info.non_readable = true; break;
-                case dec::Binding: info.binding = arg; break;
-                case dec::DescriptorSet: info.set = arg; break;
-                default: break;
+                case dec::SpecId:
+                    info.spec_id = arg;
+                    break;
+                case dec::Block:
+                    info.block = true;
+                    break;
+                case dec::BufferBlock:
+                    info.buffer_block = true;
+                    break;
+                case dec::ArrayStride:
+                    info.array_stride = arg;
+                    break;
+                case dec::BuiltIn:
+                    info.builtin = arg;
+                    break;
+                case dec::NonWritable:
+                    info.non_writable = true;
+                    break;
+                case dec::NonReadable:
+                    info.non_readable = true;
+                    break;
+                case dec::Binding:
+                    info.binding = arg;
+                    break;
+                case dec::DescriptorSet:
+                    info.set = arg;
+                    break;
+                default:
+                    break;
                 }
-                if (!has_arg && (ops[1] == dec::SpecId || ops[1] == dec::ArrayStride || ops[1] == dec::Binding ||
-                                 ops[1] == dec::DescriptorSet || ops[1] == dec::BuiltIn))
+                if (!has_arg &&
+                    (ops[1] == dec::SpecId || ops[1] == dec::ArrayStride || ops[1] == dec::Binding ||
+                     ops[1] == dec::DescriptorSet || ops[1] == dec::BuiltIn))
                     return fail("OpDecorate is missing its literal");
                 break;
             }
             case op::MemberDecorate: {
                 if (ops.size() < 3 || !valid(ops[0])) return fail("malformed OpMemberDecorate");
-                if (ops[1] >= 0xffff) return fail("OpMemberDecorate member index is out of range");
-                MemberInfo& m = member(ops[0], ops[1]);
+                MemberInfo* member_info = member(ops[0], ops[1]);
+                if (!member_info) return fail("OpMemberDecorate member index is out of range");
+                MemberInfo& m = *member_info;
                 const bool has_arg = ops.size() >= 4;
                 switch (ops[2]) {
                 case dec::Offset:
@@ -192,10 +236,17 @@ class Parser {
                     if (!has_arg) return fail("OpMemberDecorate MatrixStride is missing its literal");
                     m.matrix_stride = ops[3];
                     break;
-                case dec::RowMajor: m.row_major = true; break;
-                case dec::NonWritable: m.non_writable = true; break;
-                case dec::NonReadable: m.non_readable = true; break;
-                default: break;
+                case dec::RowMajor:
+                    m.row_major = true;
+                    break;
+                case dec::NonWritable:
+                    m.non_writable = true;
+                    break;
+                case dec::NonReadable:
+                    m.non_readable = true;
+                    break;
+                default:
+                    break;
                 }
                 break;
             }
@@ -213,7 +264,8 @@ class Parser {
             case op::TypeStruct:
             case op::TypePointer:
             case op::TypeAccelerationStructureKHR:
-                if (!define(ops, 0, opcode)) return fail("malformed type declaration (opcode " + std::to_string(opcode) + ")");
+                if (!define(ops, 0, opcode))
+                    return fail("malformed type declaration (opcode " + std::to_string(opcode) + ")");
                 break;
             case op::Constant:
             case op::ConstantTrue:
@@ -224,9 +276,11 @@ class Parser {
             case op::SpecConstantFalse:
             case op::SpecConstantComposite:
             case op::Variable:
-                if (!define(ops, 1, opcode)) return fail("malformed constant or variable (opcode " + std::to_string(opcode) + ")");
+                if (!define(ops, 1, opcode))
+                    return fail("malformed constant or variable (opcode " + std::to_string(opcode) + ")");
                 break;
-            default: break;
+            default:
+                break;
             }
         }
 
@@ -251,7 +305,8 @@ class Parser {
                 out.local_size_from_ids = true;
                 for (int i = 0; i < 3; ++i) {
                     uint32_t value = 0;
-                    if (!scalar_constant(m.args[i], value)) return fail("LocalSizeId operand is not a constant");
+                    if (!scalar_constant(m.args[i], value))
+                        return fail("LocalSizeId operand is not a constant");
                     out.local_size[i] = value;
                     out.local_size_spec_ids[i] = ids_[m.args[i]].spec_id.value_or(kNoSpecId);
                 }
@@ -265,8 +320,8 @@ class Parser {
         if (version >= 0x00010400) {
             variables = entry->interface;
         } else {
-            for (uint32_t id = 0; id < ids_.size(); ++id)
-                if (ids_[id].opcode == op::Variable) variables.push_back(id);
+            for (const auto& [id, info] : ids_)
+                if (info.opcode == op::Variable) variables.push_back(id);
         }
 
         for (uint32_t id : variables) {
@@ -280,7 +335,8 @@ class Parser {
                 if (!push_constant(id, out.push_constants)) return false;
                 continue;
             }
-            if (storage != sc::UniformConstant && storage != sc::Uniform && storage != sc::StorageBuffer) continue;
+            if (storage != sc::UniformConstant && storage != sc::Uniform && storage != sc::StorageBuffer)
+                continue;
             DescriptorBinding b;
             if (!descriptor(id, storage, b)) return false;
             b.stages = out.stage;
@@ -290,13 +346,13 @@ class Parser {
             return a.set != b.set ? a.set < b.set : a.binding < b.binding;
         });
 
-        for (uint32_t id = 0; id < ids_.size(); ++id) {
-            const IdInfo& info = ids_[id];
+        for (const auto& [id, info] : ids_) {
             const bool spec = info.opcode == op::SpecConstant || info.opcode == op::SpecConstantTrue ||
                               info.opcode == op::SpecConstantFalse;
             if (spec && info.spec_id) out.spec_constants.push_back({*info.spec_id, info.name});
             // Pre-1.6 style: a (spec) constant composite decorated BuiltIn WorkgroupSize wins over LocalSize.
-            const bool composite = info.opcode == op::ConstantComposite || info.opcode == op::SpecConstantComposite;
+            const bool composite =
+                info.opcode == op::ConstantComposite || info.opcode == op::SpecConstantComposite;
             if (composite && info.builtin == kBuiltInWorkgroupSize && info.operands.size() >= 5) {
                 for (int i = 0; i < 3; ++i) {
                     const uint32_t c = info.operands[2 + i];
@@ -304,12 +360,21 @@ class Parser {
                     if (!scalar_constant(c, value)) return fail("WorkgroupSize component is not a constant");
                     out.local_size[i] = value;
                     out.local_size_spec_ids[i] = ids_[c].spec_id.value_or(kNoSpecId);
+                    if (out.local_size_spec_ids[i] != kNoSpecId) out.local_size_from_ids = true;
                 }
-                out.local_size_from_ids = true;
             }
         }
-        std::sort(out.spec_constants.begin(), out.spec_constants.end(),
-                  [](const auto& a, const auto& b) { return a.constant_id < b.constant_id; });
+        // glslang may declare several constants with one SpecId (e.g. a hidden one for local_size_x_id):
+        // keep one per id, preferring a named one.
+        std::stable_sort(out.spec_constants.begin(), out.spec_constants.end(),
+                         [](const auto& a, const auto& b) {
+                             return a.constant_id != b.constant_id ? a.constant_id < b.constant_id
+                                                                   : a.name.size() > b.name.size();
+                         });
+        out.spec_constants.erase(
+            std::unique(out.spec_constants.begin(), out.spec_constants.end(),
+                        [](const auto& a, const auto& b) { return a.constant_id == b.constant_id; }),
+            out.spec_constants.end());
         return true;
     }
 
@@ -320,12 +385,14 @@ class Parser {
         error_ = std::move(message);
         return false;
     }
-    bool valid(uint32_t id) const { return id != 0 && id < ids_.size(); }
+    bool valid(uint32_t id) const { return id != 0 && id < bound_; }
 
-    MemberInfo& member(uint32_t struct_id, uint32_t index) {
+    // nullptr for a member index past SPIR-V's limit of 16383 struct members.
+    MemberInfo* member(uint32_t struct_id, uint32_t index) {
+        if (index >= kMaxStructMembers) return nullptr;
         auto& members = ids_[struct_id].members;
         if (members.size() <= index) members.resize(index + 1);
-        return members[index];
+        return &members[index];
     }
 
     bool define(std::span<const uint32_t> ops, size_t result_index, uint32_t opcode) {
@@ -337,13 +404,13 @@ class Parser {
         return true;
     }
 
-    const IdInfo* get(uint32_t id, uint32_t opcode) const {
+    const IdInfo* get(uint32_t id, uint32_t opcode) {
         if (!valid(id) || ids_[id].opcode != opcode) return nullptr;
         return &ids_[id];
     }
 
     // The default value of a 32-bit (spec) constant or bool.
-    bool scalar_constant(uint32_t id, uint32_t& value) const {
+    bool scalar_constant(uint32_t id, uint32_t& value) {
         if (!valid(id)) return false;
         const IdInfo& c = ids_[id];
         switch (c.opcode) {
@@ -354,10 +421,15 @@ class Parser {
             if (c.operands.size() > 3 && c.operands[3] != 0) return false;
             return true;
         case op::ConstantTrue:
-        case op::SpecConstantTrue: value = 1; return true;
+        case op::SpecConstantTrue:
+            value = 1;
+            return true;
         case op::ConstantFalse:
-        case op::SpecConstantFalse: value = 0; return true;
-        default: return false;
+        case op::SpecConstantFalse:
+            value = 0;
+            return true;
+        default:
+            return false;
         }
     }
 
@@ -365,11 +437,15 @@ class Parser {
     // decoration of the enclosing struct.
     bool type_size(uint32_t id, uint32_t matrix_stride, bool row_major, int depth, uint32_t& size) {
         if (depth > kMaxTypeDepth) return fail("SPIR-V type nesting is too deep (cyclic types?)");
+        if (++size_steps_ > kMaxSizeSteps)
+            return fail("SPIR-V types are too large to lay out (cyclic types?)");
         if (!valid(id)) return fail("SPIR-V type id out of range");
         const IdInfo& t = ids_[id];
         const auto& o = t.operands;
         switch (t.opcode) {
-        case op::TypeBool: size = 4; return true;
+        case op::TypeBool:
+            size = 4;
+            return true;
         case op::TypeInt:
         case op::TypeFloat:
             if (o.size() < 2) return fail("malformed scalar type");
@@ -405,7 +481,9 @@ class Parser {
             size = length * stride;
             return true;
         }
-        case op::TypeRuntimeArray: size = 0; return true;
+        case op::TypeRuntimeArray:
+            size = 0;
+            return true;
         case op::TypeStruct: {
             uint32_t end = 0;
             for (size_t i = 1; i < o.size(); ++i) {
@@ -422,12 +500,13 @@ class Parser {
         case op::TypePointer:
             size = 8; // PhysicalStorageBuffer pointers (buffer_reference)
             return true;
-        default: return fail("unexpected type in a block (opcode " + std::to_string(t.opcode) + ")");
+        default:
+            return fail("unexpected type in a block (opcode " + std::to_string(t.opcode) + ")");
         }
     }
 
     // The type a variable's pointer type points to; 0 when malformed.
-    uint32_t pointee(const IdInfo& var) const {
+    uint32_t pointee(const IdInfo& var) {
         const IdInfo* ptr = get(var.operands[0], op::TypePointer);
         if (!ptr || ptr->operands.size() < 3 || !valid(ptr->operands[2])) return 0;
         return ptr->operands[2];
@@ -481,23 +560,37 @@ class Parser {
         b.non_readable = var.non_readable;
 
         switch (type->opcode) {
-        case op::TypeSampledImage: b.type = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER; break;
-        case op::TypeSampler: b.type = VK_DESCRIPTOR_TYPE_SAMPLER; break;
-        case op::TypeAccelerationStructureKHR: b.type = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR; break;
+        case op::TypeSampledImage:
+            b.type = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            break;
+        case op::TypeSampler:
+            b.type = VK_DESCRIPTOR_TYPE_SAMPLER;
+            break;
+        case op::TypeAccelerationStructureKHR:
+            b.type = VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR;
+            break;
         case op::TypeImage: {
             // operands: result, sampled type, Dim, Depth, Arrayed, MS, Sampled, Format
             if (type->operands.size() < 8) return fail("malformed OpTypeImage");
             const uint32_t dim = type->operands[2], sampled = type->operands[6];
-            if (dim == kDimSubpassData) b.type = VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT;
-            else if (sampled == 2) b.type = dim == kDimBuffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
-            else b.type = dim == kDimBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
+            if (dim == kDimSubpassData)
+                b.type = VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT;
+            else if (sampled == 2)
+                b.type = dim == kDimBuffer ? VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER
+                                           : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+            else
+                b.type = dim == kDimBuffer ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER
+                                           : VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE;
             break;
         }
         case op::TypeStruct: {
-            if (storage == sc::Uniform && type->block) b.type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
-            else if ((storage == sc::Uniform && type->buffer_block) || (storage == sc::StorageBuffer && type->block))
+            if (storage == sc::Uniform && type->block)
+                b.type = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+            else if ((storage == sc::Uniform && type->buffer_block) ||
+                     (storage == sc::StorageBuffer && type->block))
                 b.type = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-            else return fail("buffer variable '" + var.name + "' is not a Block or BufferBlock");
+            else
+                return fail("buffer variable '" + var.name + "' is not a Block or BufferBlock");
             if (!type_size(type_id, 0, false, 0, b.block_size)) return false;
             const size_t member_count = type->operands.size() - 1;
             bool all_nw = member_count > 0, all_nr = member_count > 0;
@@ -519,7 +612,11 @@ class Parser {
     }
 
     std::span<const uint32_t> words_;
-    std::vector<IdInfo> ids_;
+    // Sparse: ids are only as many as the instructions that mention them, whatever the header's bound.
+    // A std::map keeps iteration (and so the output) deterministic; its references are stable.
+    std::map<uint32_t, IdInfo> ids_;
+    uint32_t bound_ = 0;
+    uint32_t size_steps_ = 0;
     std::string error_;
 };
 
@@ -544,25 +641,30 @@ MergedLayout merge_layouts(std::span<const Reflection> stages) {
             if (b.set >= merged.sets.size()) {
                 const size_t old = merged.sets.size();
                 merged.sets.resize(b.set + 1);
-                for (size_t i = old; i < merged.sets.size(); ++i) merged.sets[i].set = static_cast<uint32_t>(i);
+                for (size_t i = old; i < merged.sets.size(); ++i)
+                    merged.sets[i].set = static_cast<uint32_t>(i);
             }
             auto& list = merged.sets[b.set].bindings;
-            auto it = std::find_if(list.begin(), list.end(), [&](const auto& x) { return x.binding == b.binding; });
+            auto it =
+                std::find_if(list.begin(), list.end(), [&](const auto& x) { return x.binding == b.binding; });
             if (it == list.end()) {
                 list.push_back(b);
-                list.back().stages = b.stages ? b.stages : r.stage;
+                list.back().stages = b.stages ? b.stages : VkShaderStageFlags(r.stage);
                 continue;
             }
-            const std::string where = "set " + std::to_string(b.set) + " binding " + std::to_string(b.binding);
+            const std::string where =
+                "set " + std::to_string(b.set) + " binding " + std::to_string(b.binding);
             if (it->type != b.type) {
                 merged.errors.push_back(where + ": '" + it->name + "' is " + descriptor_type_name(it->type) +
-                                        " in one stage but '" + b.name + "' is " + descriptor_type_name(b.type) +
+                                        " in one stage but '" + b.name + "' is " +
+                                        descriptor_type_name(b.type) +
                                         " in another; give one of them another binding");
             } else if (it->count != b.count || it->runtime_array != b.runtime_array) {
                 merged.errors.push_back(where + ": '" + it->name + "' has " + std::to_string(it->count) +
-                                        " elements in one stage but " + std::to_string(b.count) + " in another");
+                                        " elements in one stage but " + std::to_string(b.count) +
+                                        " in another");
             }
-            it->stages |= b.stages ? b.stages : r.stage;
+            it->stages |= b.stages ? b.stages : VkShaderStageFlags(r.stage);
             it->block_size = std::max(it->block_size, b.block_size);
             it->non_writable = it->non_writable && b.non_writable;
             it->non_readable = it->non_readable && b.non_readable;
@@ -574,7 +676,8 @@ MergedLayout merge_layouts(std::span<const Reflection> stages) {
         }
     }
     for (SetLayout& s : merged.sets)
-        std::sort(s.bindings.begin(), s.bindings.end(), [](const auto& a, const auto& b) { return a.binding < b.binding; });
+        std::sort(s.bindings.begin(), s.bindings.end(),
+                  [](const auto& a, const auto& b) { return a.binding < b.binding; });
     if (pc_end > 0) {
         merged.push_constants.offset = pc_begin;
         merged.push_constants.size = pc_end - pc_begin;
@@ -584,19 +687,32 @@ MergedLayout merge_layouts(std::span<const Reflection> stages) {
 
 const char* descriptor_type_name(VkDescriptorType type) {
     switch (type) {
-    case VK_DESCRIPTOR_TYPE_SAMPLER: return "a sampler";
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER: return "a combined image sampler";
-    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE: return "a sampled image";
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE: return "a storage image";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER: return "a uniform texel buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER: return "a storage texel buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER: return "a uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER: return "a storage buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC: return "a dynamic uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC: return "a dynamic storage buffer";
-    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT: return "an input attachment";
-    case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR: return "an acceleration structure";
-    default: return "an unknown descriptor type";
+    case VK_DESCRIPTOR_TYPE_SAMPLER:
+        return "a sampler";
+    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER:
+        return "a combined image sampler";
+    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
+        return "a sampled image";
+    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
+        return "a storage image";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER:
+        return "a uniform texel buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER:
+        return "a storage texel buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
+        return "a uniform buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
+        return "a storage buffer";
+    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC:
+        return "a dynamic uniform buffer";
+    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC:
+        return "a dynamic storage buffer";
+    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT:
+        return "an input attachment";
+    case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR:
+        return "an acceleration structure";
+    default:
+        return "an unknown descriptor type";
     }
 }
 

@@ -47,11 +47,13 @@ struct SpecConstant {
 inline constexpr uint32_t kNoSpecId = 0xffffffffu;
 
 struct Reflection {
-    VkShaderStageFlagBits stage = VK_SHADER_STAGE_ALL; // VK_SHADER_STAGE_ALL never survives a successful reflect
+    VkShaderStageFlagBits stage =
+        VK_SHADER_STAGE_ALL; // VK_SHADER_STAGE_ALL never survives a successful reflect
     std::string entry_point;
     // Compute (and mesh/task) workgroup size from LocalSize, or from LocalSizeId / a WorkgroupSize
-    // constant, in which case each component is the constant's (default) value and
-    // local_size_spec_ids names the specialization constant that can override it (kNoSpecId if none).
+    // constant (local_size_from_ids; glslang's SPIR-V 1.6 uses LocalSizeId even for literal sizes), in
+    // which case each component is the constant's default value and local_size_spec_ids names the
+    // specialization constant (layout(local_size_x_id = N)) that overrides it, kNoSpecId if none.
     std::array<uint32_t, 3> local_size = {0, 0, 0};
     bool local_size_from_ids = false;
     std::array<uint32_t, 3> local_size_spec_ids = {kNoSpecId, kNoSpecId, kNoSpecId};

@@ -31,12 +31,18 @@ void init_glslang_once() {
 
 EShLanguage to_glslang(Stage stage) {
     switch (stage) {
-    case Stage::vertex: return EShLangVertex;
-    case Stage::tess_control: return EShLangTessControl;
-    case Stage::tess_evaluation: return EShLangTessEvaluation;
-    case Stage::geometry: return EShLangGeometry;
-    case Stage::fragment: return EShLangFragment;
-    case Stage::compute: return EShLangCompute;
+    case Stage::vertex:
+        return EShLangVertex;
+    case Stage::tess_control:
+        return EShLangTessControl;
+    case Stage::tess_evaluation:
+        return EShLangTessEvaluation;
+    case Stage::geometry:
+        return EShLangGeometry;
+    case Stage::fragment:
+        return EShLangFragment;
+    case Stage::compute:
+        return EShLangCompute;
     }
     return EShLangVertex;
 }
@@ -114,15 +120,16 @@ class Includer final : public glslang::TShader::Includer {
         return try_open(dir / header);
     }
 
-    IncludeResult* includeSystem(const char* header, const char* includer, size_t depth) override {
+    IncludeResult* includeSystem(const char* header, const char* /*includer*/, size_t depth) override {
         if (depth > kMaxIncludeDepth) return too_deep(header);
         for (const fs::path& dir : include_dirs_)
             if (IncludeResult* r = try_open(normalise(dir) / header)) return r;
         // includeLocal ran first for a quoted include and searched the includer's directory.
         std::string searched = std::exchange(last_local_dir_, std::string());
-        for (const fs::path& dir : include_dirs_) searched += (searched.empty() ? "" : ", ") + normalise(dir).string();
-        return error("cannot find the file (searched: " + (searched.empty() ? "no include directories" : searched) +
-                     ")");
+        for (const fs::path& dir : include_dirs_)
+            searched += (searched.empty() ? "" : ", ") + normalise(dir).string();
+        return error("cannot find the file (searched: " +
+                     (searched.empty() ? "no include directories" : searched) + ")");
     }
 
     void releaseInclude(IncludeResult* result) override {
@@ -140,8 +147,8 @@ class Includer final : public glslang::TShader::Includer {
         return new IncludeResult(path.string(), text->data(), text->size(), nullptr);
     }
     IncludeResult* too_deep(const char* header) {
-        return error("includes nested deeper than " + std::to_string(kMaxIncludeDepth) + " levels (a cycle? '" +
-                     std::string(header) + "' needs an include guard)");
+        return error("includes nested deeper than " + std::to_string(kMaxIncludeDepth) +
+                     " levels (a cycle? '" + std::string(header) + "' needs an include guard)");
     }
     // An IncludeResult with an empty name is an error; glslang reports its text at the directive.
     static IncludeResult* error(std::string message) {
@@ -154,7 +161,9 @@ class Includer final : public glslang::TShader::Includer {
     std::string last_local_dir_;
 };
 
-bool starts_with(std::string_view s, std::string_view prefix) { return s.substr(0, prefix.size()) == prefix; }
+bool starts_with(std::string_view s, std::string_view prefix) {
+    return s.substr(0, prefix.size()) == prefix;
+}
 
 std::string trim(std::string_view s) {
     size_t b = 0, e = s.size();
@@ -243,6 +252,92 @@ struct Fnv {
     }
 };
 
+// glslang is built without RTTI, so UBSan's vptr check (which needs the typeinfo of glslang's
+// polymorphic classes) cannot link against it: the functions that call into glslang are exempt.
+#if defined(__GNUC__) || defined(__clang__)
+#define SHROUD_NO_SANITIZE_VPTR __attribute__((no_sanitize("vptr")))
+#else
+#define SHROUD_NO_SANITIZE_VPTR
+#endif
+
+struct GlslangInput {
+    EShLanguage language;
+    const std::string* source;
+    const std::string& name;
+    const std::string& preamble;
+};
+
+constexpr auto kMessages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
+
+SHROUD_NO_SANITIZE_VPTR void setup_shader(glslang::TShader& shader, const GlslangInput& in,
+                                          const char* const* text, const int* length,
+                                          const char* const* name) {
+    shader.setStringsWithLengthsAndNames(text, length, name, 1);
+    shader.setPreamble(in.preamble.c_str());
+    shader.setEntryPoint("main");
+    shader.setEnvInput(glslang::EShSourceGlsl, in.language, glslang::EShClientVulkan, 100);
+    shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
+    shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
+}
+
+// Runs the preprocessor only, which reads every included file into `sources`. False on any error.
+SHROUD_NO_SANITIZE_VPTR bool scan_includes(const GlslangInput& in, SourceSet& sources,
+                                           const std::vector<fs::path>& include_dirs) {
+    const char* text = in.source->c_str();
+    const int length = static_cast<int>(in.source->size());
+    const char* name = in.name.c_str();
+    glslang::TShader scan(in.language);
+    setup_shader(scan, in, &text, &length, &name);
+    Includer includer(sources, include_dirs);
+    std::string preprocessed;
+    return scan.preprocess(GetDefaultResources(), 460, ECoreProfile, false, false, kMessages, &preprocessed,
+                           includer);
+}
+
+SHROUD_NO_SANITIZE_VPTR void compile_glslang(const GlslangInput& in, SourceSet& sources,
+                                             const CompileOptions& options, CompileResult& result) {
+    const fs::path path = in.name;
+    const char* text = in.source->c_str();
+    const int length = static_cast<int>(in.source->size());
+    const char* name = in.name.c_str();
+    glslang::TShader shader(in.language);
+    setup_shader(shader, in, &text, &length, &name);
+    Includer includer(sources, options.include_dirs);
+    const bool parsed =
+        shader.parse(GetDefaultResources(), 460, ECoreProfile, false, false, kMessages, includer);
+    parse_info_log(shader.getInfoLog(), path, sources, result.errors, result.warnings);
+    if (!parsed) {
+        if (result.errors.empty()) result.errors.push_back(in.name + ": error: compilation failed");
+        return;
+    }
+    glslang::TProgram program;
+    program.addShader(&shader);
+    const bool linked = program.link(kMessages);
+    parse_info_log(program.getInfoLog(), path, sources, result.errors, result.warnings);
+    if (!linked || !program.getIntermediate(in.language)) {
+        if (result.errors.empty()) result.errors.push_back(in.name + ": error: linking failed");
+        return;
+    }
+
+    glslang::SpvOptions spv_options;
+    spv_options.generateDebugInfo = options.debug_info;
+    spv_options.disableOptimizer = true;
+    spv::SpvBuildLogger logger;
+    std::vector<unsigned int> spirv;
+    glslang::GlslangToSpv(*program.getIntermediate(in.language), spirv, &logger, &spv_options);
+    std::istringstream lines(logger.getAllMessages());
+    std::string line;
+    while (std::getline(lines, line))
+        if (!trim(line).empty()) result.warnings.push_back(in.name + ": warning: " + trim(line));
+    if (spirv.empty()) {
+        result.errors.push_back(in.name + ": error: SPIR-V generation produced no code");
+        return;
+    }
+    if (!result.errors.empty()) return; // glslang reported an error yet succeeded: trust the error
+    result.spirv.assign(spirv.begin(), spirv.end());
+    result.ok = true;
+}
+
 } // namespace
 
 uint64_t fnv1a64(const void* data, size_t size, uint64_t seed) {
@@ -268,31 +363,44 @@ std::optional<Stage> stage_from_path(const fs::path& path) {
 
 VkShaderStageFlagBits to_vk_stage(Stage stage) {
     switch (stage) {
-    case Stage::vertex: return VK_SHADER_STAGE_VERTEX_BIT;
-    case Stage::tess_control: return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-    case Stage::tess_evaluation: return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    case Stage::geometry: return VK_SHADER_STAGE_GEOMETRY_BIT;
-    case Stage::fragment: return VK_SHADER_STAGE_FRAGMENT_BIT;
-    case Stage::compute: return VK_SHADER_STAGE_COMPUTE_BIT;
+    case Stage::vertex:
+        return VK_SHADER_STAGE_VERTEX_BIT;
+    case Stage::tess_control:
+        return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
+    case Stage::tess_evaluation:
+        return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
+    case Stage::geometry:
+        return VK_SHADER_STAGE_GEOMETRY_BIT;
+    case Stage::fragment:
+        return VK_SHADER_STAGE_FRAGMENT_BIT;
+    case Stage::compute:
+        return VK_SHADER_STAGE_COMPUTE_BIT;
     }
     return VK_SHADER_STAGE_VERTEX_BIT;
 }
 
 const char* stage_name(Stage stage) {
     switch (stage) {
-    case Stage::vertex: return "vertex";
-    case Stage::tess_control: return "tess_control";
-    case Stage::tess_evaluation: return "tess_evaluation";
-    case Stage::geometry: return "geometry";
-    case Stage::fragment: return "fragment";
-    case Stage::compute: return "compute";
+    case Stage::vertex:
+        return "vertex";
+    case Stage::tess_control:
+        return "tess_control";
+    case Stage::tess_evaluation:
+        return "tess_evaluation";
+    case Stage::geometry:
+        return "geometry";
+    case Stage::fragment:
+        return "fragment";
+    case Stage::compute:
+        return "compute";
     }
     return "unknown";
 }
 
 fs::path CompileOptions::default_cache_dir() {
     if (const char* env = std::getenv("SHROUD_SHADER_CACHE")) return fs::path(env);
-    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "shroud" / "spirv";
+    if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+        return fs::path(xdg) / "shroud" / "spirv";
     if (const char* home = std::getenv("HOME"); home && *home)
         return fs::path(home) / ".cache" / "shroud" / "spirv";
     return {};
@@ -302,8 +410,8 @@ const std::string& compiler_version() {
     static const std::string version = [] {
         const glslang::Version v = glslang::GetVersion();
         return "glslang " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
-               std::to_string(v.patch) + (v.flavor ? v.flavor : "") + " vulkan1.3 spirv1.6 glsl460core cache" +
-               std::to_string(kSpirvCacheFormatVersion);
+               std::to_string(v.patch) + (v.flavor ? v.flavor : "") +
+               " vulkan1.3 spirv1.6 glsl460core cache" + std::to_string(kSpirvCacheFormatVersion);
     }();
     return version;
 }
@@ -337,31 +445,12 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
         preamble += "#define " + name + (value.empty() ? "" : " " + value) + "\n";
     }
 
-    const EShLanguage language = to_glslang(*stage);
-    const auto messages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
-    const char* source_ptr = source->c_str();
-    const int source_len = static_cast<int>(source->size());
-    const char* source_name = path_str.c_str();
-    auto setup = [&](glslang::TShader& shader) {
-        shader.setStringsWithLengthsAndNames(&source_ptr, &source_len, &source_name, 1);
-        shader.setPreamble(preamble.c_str());
-        shader.setEntryPoint("main");
-        shader.setEnvInput(glslang::EShSourceGlsl, language, glslang::EShClientVulkan, 100);
-        shader.setEnvClient(glslang::EShClientVulkan, glslang::EShTargetVulkan_1_3);
-        shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
-    };
-    auto set_dependencies = [&] { result.dependencies = sources.order(); };
-
     // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
+    const GlslangInput in{to_glslang(*stage), source, path_str, preamble};
     SpirvCache cache(options.cache_dir);
     bool use_cache = cache.enabled();
     if (use_cache) {
-        glslang::TShader scan(language);
-        setup(scan);
-        Includer includer(sources, options.include_dirs);
-        std::string preprocessed;
-        if (scan.preprocess(GetDefaultResources(), 460, ECoreProfile, false, false, messages, &preprocessed,
-                            includer)) {
+        if (scan_includes(in, sources, options.include_dirs)) {
             Fnv key;
             key.str(compiler_version());
             key.u64(static_cast<uint64_t>(*stage));
@@ -376,7 +465,7 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
             if (cache.load(result.cache_key, result.spirv)) {
                 result.ok = true;
                 result.from_cache = true;
-                set_dependencies();
+                result.dependencies = sources.order();
                 return result;
             }
         } else {
@@ -384,48 +473,10 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
         }
     }
 
-    // 2. Compile and link.
-    glslang::TShader shader(language);
-    setup(shader);
-    Includer includer(sources, options.include_dirs);
-    const bool parsed = shader.parse(GetDefaultResources(), 460, ECoreProfile, false, false, messages, includer);
-    set_dependencies();
-    parse_info_log(shader.getInfoLog(), path, sources, result.errors, result.warnings);
-    if (!parsed) {
-        if (result.errors.empty()) result.errors.push_back(path_str + ": error: compilation failed");
-        return result;
-    }
-    glslang::TProgram program;
-    program.addShader(&shader);
-    const bool linked = program.link(messages);
-    parse_info_log(program.getInfoLog(), path, sources, result.errors, result.warnings);
-    if (!linked || !program.getIntermediate(language)) {
-        if (result.errors.empty()) result.errors.push_back(path_str + ": error: linking failed");
-        return result;
-    }
-
-    glslang::SpvOptions spv_options;
-    spv_options.generateDebugInfo = options.debug_info;
-    spv_options.disableOptimizer = true;
-    spv::SpvBuildLogger logger;
-    std::vector<unsigned int> spirv;
-    glslang::GlslangToSpv(*program.getIntermediate(language), spirv, &logger, &spv_options);
-    const std::string spv_messages = logger.getAllMessages();
-    if (!spv_messages.empty()) {
-        std::istringstream lines(spv_messages);
-        std::string line;
-        while (std::getline(lines, line))
-            if (!trim(line).empty()) result.warnings.push_back(path_str + ": warning: " + trim(line));
-    }
-    if (spirv.empty()) {
-        result.errors.push_back(path_str + ": error: SPIR-V generation produced no code");
-        return result;
-    }
-    if (!result.errors.empty()) return result; // should not happen when parse and link succeeded
-
-    result.spirv.assign(spirv.begin(), spirv.end());
-    result.ok = true;
-    if (use_cache) cache.store(result.cache_key, result.spirv);
+    // 2. Compile, link and generate SPIR-V.
+    compile_glslang(in, sources, options, result);
+    result.dependencies = sources.order();
+    if (result.ok && use_cache) cache.store(result.cache_key, result.spirv);
     return result;
 }
 

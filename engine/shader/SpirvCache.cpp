@@ -51,7 +51,8 @@ bool SpirvCache::load(uint64_t key, std::vector<uint32_t>& spirv) const {
     if (!in) return false;
     Header header{};
     if (!in.read(reinterpret_cast<char*>(&header), sizeof header)) return false;
-    if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key) return false;
+    if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key)
+        return false;
     if (size != sizeof(Header) + uint64_t(header.word_count) * sizeof(uint32_t)) return false;
     std::vector<uint32_t> words(header.word_count);
     if (!in.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * sizeof(uint32_t))))
@@ -77,12 +78,14 @@ bool SpirvCache::store(uint64_t key, const std::vector<uint32_t>& spirv) const {
     fs::path tmp = final_path;
     tmp += suffix;
 
-    Header header{kMagic, kSpirvCacheFormatVersion, key, static_cast<uint32_t>(spirv.size()), 0, checksum(spirv)};
+    Header header{kMagic, kSpirvCacheFormatVersion, key, static_cast<uint32_t>(spirv.size()),
+                  0,      checksum(spirv)};
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) return false;
         out.write(reinterpret_cast<const char*>(&header), sizeof header);
-        out.write(reinterpret_cast<const char*>(spirv.data()), std::streamsize(spirv.size() * sizeof(uint32_t)));
+        out.write(reinterpret_cast<const char*>(spirv.data()),
+                  std::streamsize(spirv.size() * sizeof(uint32_t)));
         out.close();
         if (!out) {
             fs::remove(tmp, ec);

@@ -1,0 +1,104 @@
+#include "engine/scene/Scene.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+namespace shroud::scene {
+
+glm::mat4 Camera::view() const { return glm::lookAt(position, target, up); }
+
+glm::mat4 Camera::projection(float aspect) const {
+    // GLM_FORCE_DEPTH_ZERO_TO_ONE (a PUBLIC definition of shroud_scene) gives Vulkan's 0..1 depth:
+    // the near plane maps to 0, the far plane to 1. Vulkan's framebuffer y points down: flip it.
+    glm::mat4 proj = glm::perspective(fov_y, aspect, near, far);
+    proj[1][1] *= -1.0f;
+    return proj;
+}
+
+Aabb transform_aabb(const Aabb& box, const glm::mat4& m) {
+    Aabb out;
+    if (!box.valid()) {
+        return out;
+    }
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner{(i & 1) ? box.max.x : box.min.x, (i & 2) ? box.max.y : box.min.y,
+                               (i & 4) ? box.max.z : box.min.z};
+        out.extend(glm::vec3(m * glm::vec4(corner, 1.0f)));
+    }
+    return out;
+}
+
+uint32_t SceneData::add_mesh(std::string name, const std::vector<Vertex>& mesh_vertices,
+                             const std::vector<uint32_t>& mesh_indices) {
+    assert(mesh_indices.size() % 3 == 0 && "add_mesh takes a triangle list");
+    Mesh mesh;
+    mesh.name = std::move(name);
+    mesh.first_index = static_cast<uint32_t>(indices.size());
+    mesh.index_count = static_cast<uint32_t>(mesh_indices.size());
+    mesh.vertex_offset = static_cast<int32_t>(vertices.size());
+    for (const Vertex& v : mesh_vertices) {
+        mesh.bounds.extend(v.position);
+    }
+    for ([[maybe_unused]] uint32_t index : mesh_indices) {
+        assert(index < mesh_vertices.size() && "add_mesh: index out of range");
+    }
+    vertices.insert(vertices.end(), mesh_vertices.begin(), mesh_vertices.end());
+    indices.insert(indices.end(), mesh_indices.begin(), mesh_indices.end());
+    meshes.push_back(std::move(mesh));
+    return static_cast<uint32_t>(meshes.size() - 1);
+}
+
+Aabb SceneData::bounds() const {
+    Aabb out;
+    for (const Instance& instance : instances) {
+        if (instance.mesh >= meshes.size()) {
+            continue;
+        }
+        const Aabb world = transform_aabb(meshes[instance.mesh].bounds, instance.model);
+        if (world.valid()) {
+            out.extend(world.min);
+            out.extend(world.max);
+        }
+    }
+    return out;
+}
+
+void SceneData::append(const SceneData& other) {
+    const uint32_t index_base = static_cast<uint32_t>(indices.size());
+    const int32_t vertex_base = static_cast<int32_t>(vertices.size());
+    const uint32_t mesh_base = static_cast<uint32_t>(meshes.size());
+    vertices.insert(vertices.end(), other.vertices.begin(), other.vertices.end());
+    indices.insert(indices.end(), other.indices.begin(), other.indices.end());
+    for (Mesh mesh : other.meshes) {
+        mesh.first_index += index_base;
+        mesh.vertex_offset += vertex_base;
+        meshes.push_back(std::move(mesh));
+    }
+    for (Instance instance : other.instances) {
+        instance.mesh += mesh_base;
+        instances.push_back(instance);
+    }
+}
+
+void SceneData::frame_camera(glm::vec3 direction) {
+    const Aabb box = bounds();
+    if (!box.valid()) {
+        return;
+    }
+    const glm::vec3 centre = 0.5f * (box.min + box.max);
+    const float radius = std::max(0.5f * glm::length(box.max - box.min), 1e-3f);
+    const float len = glm::length(direction);
+    const glm::vec3 dir = len > 0.0f ? direction / len : glm::vec3(0.0f, 0.0f, 1.0f);
+    const float distance = radius / std::sin(0.5f * camera.fov_y);
+    camera.target = centre;
+    camera.position = centre + dir * distance;
+    camera.up = std::abs(dir.y) > 0.99f ? glm::vec3(0.0f, 0.0f, -1.0f) : glm::vec3(0.0f, 1.0f, 0.0f);
+    camera.near = std::max(distance - radius, distance * 1e-3f) * 0.5f;
+    camera.far = (distance + radius) * 1.5f;
+}
+
+} // namespace shroud::scene

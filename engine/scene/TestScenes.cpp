@@ -1,0 +1,187 @@
+#include "engine/scene/TestScenes.h"
+
+#include "engine/scene/MeshBuilders.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <limits>
+#include <utility>
+
+namespace shroud::scene {
+namespace {
+
+uint32_t add(SceneData& scene, const char* name, const MeshData& mesh) {
+    return scene.add_mesh(name, mesh.vertices, mesh.indices);
+}
+
+void place(SceneData& scene, uint32_t mesh, const glm::mat4& model, glm::vec4 color) {
+    scene.instances.push_back({mesh, model, color});
+}
+
+glm::mat4 trs(glm::vec3 t, float angle_y = 0.0f, glm::vec3 s = glm::vec3(1.0f)) {
+    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
+    m = glm::rotate(m, angle_y, glm::vec3(0, 1, 0));
+    return glm::scale(m, s);
+}
+
+constexpr glm::vec4 kFloor{0.75f, 0.75f, 0.72f, 1.0f};
+constexpr glm::vec4 kGrey{0.8f, 0.8f, 0.8f, 1.0f};
+
+SceneData with_ground(float size = 400.0f, uint32_t cells = 64) {
+    SceneData scene;
+    const uint32_t plane = add(scene, "ground", build_plane(size, size, cells, cells));
+    place(scene, plane, glm::mat4(1.0f), kFloor);
+    scene.light.direction = glm::vec3(-0.4f, -1.0f, -0.3f);
+    return scene;
+}
+
+} // namespace
+
+SceneData plane_scene() {
+    SceneData scene = with_ground();
+    scene.camera.position = {0.0f, 3.0f, 10.0f};
+    scene.camera.target = {0.0f, 0.0f, 0.0f};
+    scene.camera.near = 0.1f;
+    scene.camera.far = 500.0f;
+    return scene;
+}
+
+SceneData box_on_plane_scene() {
+    SceneData scene = with_ground();
+    const uint32_t box = add(scene, "box", build_box());
+    place(scene, box, trs({0.0f, 0.5f, 0.0f}), kGrey);
+    // Look at the crease between the box's +Z face and the floor, from the front and slightly right.
+    scene.camera.position = {1.2f, 0.9f, 2.6f};
+    scene.camera.target = {0.0f, 0.15f, 0.5f};
+    scene.camera.near = 0.1f;
+    scene.camera.far = 500.0f;
+    return scene;
+}
+
+SceneData depth_edge_scene() {
+    SceneData scene;
+    const uint32_t box = add(scene, "box", build_box());
+    const uint32_t wall = add(scene, "wall", build_plane(200.0f, 200.0f, 8, 8));
+    place(scene, box, glm::mat4(1.0f), kGrey);
+    // The plane faces +Y; rotating +90 degrees about X turns it to face +Z, towards the camera.
+    const glm::mat4 wall_model = glm::rotate(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -60.0f}),
+                                             glm::radians(90.0f), glm::vec3(1, 0, 0));
+    place(scene, wall, wall_model, kFloor);
+    scene.camera.position = {0.0f, 0.0f, 5.0f};
+    scene.camera.target = {0.0f, 0.0f, 0.0f};
+    scene.camera.near = 0.1f;
+    scene.camera.far = 200.0f;
+    scene.light.direction = glm::vec3(-0.3f, -0.5f, -1.0f);
+    return scene;
+}
+
+SceneData showcase_scene() {
+    SceneData scene = with_ground();
+    const uint32_t box = add(scene, "box", build_box());
+    const uint32_t sphere = add(scene, "sphere", build_uv_sphere(1.0f, 48, 24));
+    const uint32_t cylinder = add(scene, "cylinder", build_cylinder(1.0f, 1.0f, 32));
+    const uint32_t torus = add(scene, "torus", build_torus(0.7f, 0.2f, 48, 16));
+
+    const glm::vec4 sand{0.82f, 0.72f, 0.55f, 1.0f};
+    const glm::vec4 slate{0.45f, 0.50f, 0.58f, 1.0f};
+    const glm::vec4 rust{0.70f, 0.35f, 0.22f, 1.0f};
+    const glm::vec4 moss{0.40f, 0.55f, 0.32f, 1.0f};
+    const glm::vec4 bone{0.90f, 0.88f, 0.82f, 1.0f};
+
+    // Boxes: a plinth with a rotated box stacked on it, a tall block, a small cube, a low slab.
+    place(scene, box, trs({-3.0f, 0.5f, -1.0f}, 0.0f, {2.0f, 1.0f, 2.0f}), sand);
+    place(scene, box, trs({-3.0f, 1.5f, -1.0f}, glm::radians(30.0f)), slate);
+    place(scene, box, trs({2.0f, 1.0f, -2.0f}, glm::radians(-15.0f), {1.0f, 2.0f, 1.0f}), rust);
+    place(scene, box, trs({0.5f, 0.25f, 1.5f}, glm::radians(40.0f), glm::vec3(0.5f)), bone);
+    place(scene, box, trs({3.5f, 0.3f, 1.5f}, glm::radians(10.0f), {1.5f, 0.6f, 1.5f}), slate);
+    // Spheres resting on the floor, one on top of the stacked box.
+    place(scene, sphere, trs({0.0f, 0.6f, 0.0f}, 0.0f, glm::vec3(0.6f)), bone);
+    place(scene, sphere, trs({-3.0f, 2.4f, -1.0f}, 0.0f, glm::vec3(0.4f)), rust);
+    place(scene, sphere, trs({1.0f, 0.3f, 0.2f}, 0.0f, glm::vec3(0.3f)), moss);
+    place(scene, sphere, trs({-1.0f, 0.8f, 2.5f}, 0.0f, glm::vec3(0.8f)), sand);
+    // A torus lying on the floor and one standing upright (turned 90 degrees about X).
+    place(scene, torus, trs({1.8f, 0.2f, 1.8f}), moss);
+    place(scene, torus,
+          glm::rotate(glm::translate(glm::mat4(1.0f), {-1.5f, 0.9f, -3.0f}), glm::radians(90.0f),
+                      glm::vec3(1, 0, 0)),
+          rust);
+    // A colonnade of six columns in front of a back wall.
+    for (int i = 0; i < 6; ++i) {
+        place(scene, cylinder, trs({-5.0f + 2.0f * static_cast<float>(i), 0.0f, -4.0f}, 0.0f, {0.25f, 3.0f, 0.25f}),
+              bone);
+    }
+    // A column lying on its side (turned 90 degrees about Z, so its axis runs along X).
+    place(scene, cylinder,
+          glm::scale(glm::rotate(glm::translate(glm::mat4(1.0f), {1.0f, 0.3f, -0.8f}), glm::radians(90.0f),
+                                 glm::vec3(0, 0, 1)),
+                     {0.3f, 2.0f, 0.3f}),
+          slate);
+    place(scene, box, trs({0.0f, 1.5f, -5.0f}, 0.0f, {12.0f, 3.0f, 0.4f}), sand);
+
+    scene.camera.position = {6.0f, 4.5f, 8.0f};
+    scene.camera.target = {0.0f, 0.6f, -0.5f};
+    scene.camera.near = 0.1f;
+    scene.camera.far = 200.0f;
+    return scene;
+}
+
+SceneData thin_poles_scene() {
+    SceneData scene = with_ground();
+    const uint32_t pole = add(scene, "pole", build_cylinder(0.03f, 3.0f, 12));
+    const uint32_t rail = add(scene, "rail", build_box({12.0f, 0.06f, 0.06f}));
+    const uint32_t picket = add(scene, "picket", build_box({0.04f, 1.2f, 0.04f}));
+    const uint32_t wall = add(scene, "wall", build_box({14.0f, 4.0f, 0.3f}));
+    for (uint32_t i = 0; i < kThinPoles; ++i) {
+        place(scene, pole, trs({-5.5f + static_cast<float>(i), 0.0f, 0.0f}), kGrey);
+    }
+    place(scene, rail, trs({0.0f, 0.4f, -1.0f}), kGrey);
+    place(scene, rail, trs({0.0f, 1.0f, -1.0f}), kGrey);
+    for (uint32_t i = 0; i < kThinPickets; ++i) {
+        place(scene, picket, trs({-5.75f + 0.5f * static_cast<float>(i), 0.6f, -1.0f}), kGrey);
+    }
+    place(scene, wall, trs({0.0f, 2.0f, -2.5f}), kFloor);
+    scene.camera.position = {0.0f, 1.5f, 6.0f};
+    scene.camera.target = {0.0f, 1.2f, 0.0f};
+    scene.camera.near = 0.1f;
+    scene.camera.far = 200.0f;
+    return scene;
+}
+
+SceneData far_plane_scene(float far) {
+    SceneData scene = with_ground(2.0f * far, 256);
+    scene.camera.position = {0.0f, 1.7f, 0.0f};
+    scene.camera.target = {0.0f, 0.0f, -30.0f}; // about 3 degrees below the horizon
+    scene.camera.near = 0.1f;
+    scene.camera.far = far;
+    return scene;
+}
+
+SceneData offset_scene(SceneData scene, glm::vec3 offset) {
+    const glm::mat4 shift = glm::translate(glm::mat4(1.0f), offset);
+    for (Instance& instance : scene.instances) {
+        instance.model = shift * instance.model;
+    }
+    scene.camera.position += offset;
+    scene.camera.target += offset;
+    return scene;
+}
+
+SceneData bad_normals_scene() {
+    SceneData scene = with_ground();
+    MeshData box = build_box();
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    for (size_t face = 0; face + 3 < box.vertices.size(); face += 4) {
+        box.vertices[face + 0].normal = glm::vec3(0.0f);
+        box.vertices[face + 1].normal = glm::vec3(nan, 0.0f, nan);
+        box.vertices[face + 2].normal = glm::vec3(inf, 0.0f, 0.0f);
+    }
+    const uint32_t mesh = add(scene, "bad normals box", box);
+    place(scene, mesh, trs({0.0f, 0.5f, 0.0f}), kGrey);
+    const SceneData reference = box_on_plane_scene();
+    scene.camera = reference.camera;
+    scene.light = reference.light;
+    return scene;
+}
+
+} // namespace shroud::scene
