@@ -1,2 +1,3 @@
 add_subdirectory(shaderc)
 add_subdirectory(graph)
+add_subdirectory(figures)

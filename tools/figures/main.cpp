@@ -1,0 +1,84 @@
+// shroud-figures: regenerates the figures the SSAO seed describes into docs/images/ (or --out DIR):
+//   ao_raw.png, ao_blurred.png       AO before and after the bilateral blur
+//   edges_raw.png, edges_blurred.png a close-up: the blur keeps depth and normal edges sharp
+//   phong_no_ao.png, phong_ao.png    Phong shading without and with SSAO (only ambient occluded)
+// Everything is rendered headless through assets/graphs/sc2.toml with its debug views.
+#include "engine/render/Renderer.h"
+#include "engine/scene/TestScenes.h"
+#include "engine/vk/Png.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace {
+
+using namespace shroud;
+
+struct Figure {
+    const char* file;
+    const char* view;
+    bool close_up;
+};
+
+constexpr Figure kFigures[] = {
+    {"ao_raw.png", "raw_ao", false},          {"ao_blurred.png", "blurred_ao", false},
+    {"edges_raw.png", "raw_ao", true},        {"edges_blurred.png", "blurred_ao", true},
+    {"phong_no_ao.png", "final_no_ao", false}, {"phong_ao.png", "final", false},
+};
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::string out = std::string(SHROUD_SOURCE_DIR) + "/docs/images";
+    uint32_t width = 960, height = 540;
+    for (int i = 1; i < argc; ++i) {
+        if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+        else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
+            if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || !width || !height) {
+                std::fprintf(stderr, "shroud-figures: --size wants WxH\n");
+                return 2;
+            }
+        } else {
+            std::fprintf(stderr, "usage: shroud-figures [--out DIR] [--size WxH]\n");
+            return 2;
+        }
+    }
+    std::string error;
+    std::unique_ptr<vk::Context> context = vk::Context::create({}, &error);
+    if (!context) {
+        std::fprintf(stderr, "shroud-figures: %s\n", error.c_str());
+        return 1;
+    }
+    std::filesystem::create_directories(out);
+    render::Renderer renderer(*context);
+    scene::SceneData s = scene::showcase_scene();
+    if (!renderer.set_scene(s, &error)) {
+        std::fprintf(stderr, "shroud-figures: %s\n", error.c_str());
+        return 1;
+    }
+    // The close-up looks along the colonnade, where poles stand in front of the wall and the floor.
+    scene::Camera close_up = s.camera;
+    close_up.position = s.camera.target + (s.camera.position - s.camera.target) * 0.35f;
+    std::vector<uint8_t> rgba;
+    for (const Figure& f : kFigures) {
+        render::GraphOptions go;
+        go.path = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/sc2.toml";
+        go.view = f.view;
+        go.extent = {width, height};
+        graph::Diagnostics diags;
+        if (!renderer.load_graph(go, diags, &error) ||
+            !renderer.render_offscreen(f.close_up ? close_up : s.camera, rgba, &error)) {
+            std::fputs(diags.format_all(renderer.diagnostic_files()).c_str(), stderr);
+            std::fprintf(stderr, "shroud-figures: %s\n", error.c_str());
+            return 1;
+        }
+        const std::string path = out + "/" + f.file;
+        if (!vk::write_png(path, width, height, 4, rgba.data(), &error)) {
+            std::fprintf(stderr, "shroud-figures: %s\n", error.c_str());
+            return 1;
+        }
+        std::printf("wrote %s\n", path.c_str());
+    }
+    return 0;
+}
