@@ -406,8 +406,10 @@ struct Compiler {
         if (!t) return;
         for (size_t si = 0; si < t->slots.size(); ++si) {
             const SlotInfo& s = t->slots[si];
-            const bool named = std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.slot == s.name && !u.resource.empty(); });
-            if (s.required && pass_slots[lp][si].resource == kNone && !named) {
+            if (!s.required || pass_slots[lp][si].resource != kNone) continue;
+            const bool named = std::any_of(p.uses.begin(), p.uses.end(),
+                                           [&](const SlotUse& u) { return u.slot == s.name && !u.resource.empty(); });
+            if (!named) {
                 error(p.loc, "pass '" + p.name + "': pass type '" + t->name + "' needs slot '" + s.name +
                                  "'; bind it, e.g. " + access_name(static_cast<Access>(std::countr_zero(s.accesses))) +
                                  " = { " + s.name + " = \"<resource>\" }");
