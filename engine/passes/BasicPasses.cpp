@@ -5,6 +5,7 @@
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
+#include "engine/ui/UiPasses.h"
 
 namespace shroud::passes {
 namespace {
@@ -90,7 +91,7 @@ public:
             {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler},
             {"dst", ctx.slots[kOut].view, ctx.slots[kOut].layout},
         };
-        return set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error);
+        return set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str());
     }
 
     void record(const RecordContext& ctx) override {
@@ -133,7 +134,7 @@ public:
         const std::string& channel = ctx.params().string(kChannel);
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
         const render::ImageBinding images[] = {{"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler}};
-        return set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error);
+        return set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str());
     }
 
     void record(const RecordContext& ctx) override {
@@ -170,6 +171,7 @@ const PassFactories& builtin_pass_factories() {
         passes::register_basic_passes(f);
         passes::register_ssao_passes(f);
         passes::register_ao_bench_passes(f);
+        ui::register_ui_passes(f);
         return f;
     }();
     return factories;

@@ -114,7 +114,7 @@ public:
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, {}, buffers, error)) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, {}, buffers, error, ctx.pass.name.c_str())) return false;
         }
         return true;
     }
@@ -178,7 +178,7 @@ public:
                 {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
             };
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]}, {"Kernel", kernel_.buffer()}};
-            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str())) return false;
         }
         params_.radius = p.number(kRadius);
         params_.epsilon = p.number(kEpsilon);
@@ -223,7 +223,7 @@ public:
             {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
             {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
         };
-        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
         const render::PassParams p = ctx.params();
         const std::string& dir = p.string(kDirection);
         const int radius = static_cast<int>(p.integer(kKernel) / 2);
@@ -283,7 +283,7 @@ public:
                                   ctx.linear_sampler});
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str())) return false;
         }
         const render::PassParams p = ctx.params();
         params_.ambient = p.number(kAmbient);
@@ -324,7 +324,7 @@ public:
             {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
              ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color" ? ctx.linear_sampler
                                                                                        : ctx.nearest_sampler}};
-        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
         const std::string& mode = ctx.params().string(kMode);
         params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : mode == "ao" ? 3u : 0u;
         params_.depth_scale = ctx.params().number(kDepthScale);

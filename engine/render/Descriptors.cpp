@@ -22,6 +22,16 @@ void DescriptorSet::reset() {
     set_ = VK_NULL_HANDLE;
 }
 
+bool DescriptorSet::create(const vk::Context& context, const shader::PipelineLayout& layout, uint32_t set,
+                           std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
+                           std::string* error, const char* name) {
+    if (!create(context.device(), layout, set, images, buffers, error)) return false;
+    const std::string pool = std::string(name) + " descriptor pool";
+    context.set_name(pool_, pool.c_str());
+    context.set_name(set_, name);
+    return true;
+}
+
 bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
                            std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
                            std::string* error) {

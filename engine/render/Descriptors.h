@@ -4,6 +4,7 @@
 #pragma once
 
 #include "engine/shader/Program.h"
+#include "engine/vk/Context.h"
 
 #include <span>
 #include <string>
@@ -37,6 +38,10 @@ public:
     // not in the shader or a binding of the set is left unwritten.
     bool create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
                 std::span<const ImageBinding> images, std::span<const BufferBinding> buffers, std::string* error);
+    // The same, naming the pool and the set `name` for debuggers.
+    bool create(const vk::Context& context, const shader::PipelineLayout& layout, uint32_t set,
+                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers, std::string* error,
+                const char* name);
     VkDescriptorSet handle() const { return set_; }
     void reset();
 

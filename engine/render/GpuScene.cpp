@@ -50,7 +50,8 @@ bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
         out_near += c.z < 0.0f;
         out_far += c.z > c.w;
     }
-    return out_left == 8 || out_right == 8 || out_bottom == 8 || out_top == 8 || out_near == 8 || out_far == 8;
+    return out_left == 8 || out_right == 8 || out_bottom == 8 || out_top == 8 || out_near == 8 ||
+           out_far == 8;
 }
 
 bool fail(std::string* error, std::string message) {
@@ -86,7 +87,8 @@ bool validate(const scene::SceneData& data, std::string* error) {
     for (size_t i = 0; i < data.instances.size(); ++i) {
         if (data.instances[i].mesh >= data.meshes.size()) {
             return fail(error, "instance " + std::to_string(i) + " names mesh " +
-                                   std::to_string(data.instances[i].mesh) + " of " + std::to_string(data.meshes.size()));
+                                   std::to_string(data.instances[i].mesh) + " of " +
+                                   std::to_string(data.meshes.size()));
         }
     }
     return true;
@@ -118,17 +120,19 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
 
     // Vertex and index pools, device local, through one staging buffer. Empty pools get a small
     // placeholder so the handles are always valid.
-    const VkDeviceSize vertex_bytes = std::max<VkDeviceSize>(data.vertices.size() * sizeof(scene::Vertex), 16);
+    const VkDeviceSize vertex_bytes =
+        std::max<VkDeviceSize>(data.vertices.size() * sizeof(scene::Vertex), 16);
     const VkDeviceSize index_bytes = std::max<VkDeviceSize>(data.indices.size() * sizeof(uint32_t), 16);
-    scene->vertices_ = vk::Buffer::create(context, {vertex_bytes,
-                                                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                    vk::BufferMemory::device_local, "scene vertices"});
-    scene->indices_ = vk::Buffer::create(context, {index_bytes,
-                                                   VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                                   vk::BufferMemory::device_local, "scene indices"});
+    scene->vertices_ = vk::Buffer::create(
+        context, {vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  vk::BufferMemory::device_local, "scene vertices"});
+    scene->indices_ = vk::Buffer::create(
+        context, {index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                  vk::BufferMemory::device_local, "scene indices"});
     {
-        vk::Buffer staging = vk::Buffer::create(context, {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                                          vk::BufferMemory::host_upload, "scene upload staging"});
+        vk::Buffer staging =
+            vk::Buffer::create(context, {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                         vk::BufferMemory::host_upload, "scene upload staging"});
         auto* bytes = static_cast<unsigned char*>(staging.mapped());
         std::memset(bytes, 0, static_cast<size_t>(vertex_bytes + index_bytes));
         if (!data.vertices.empty()) {
@@ -168,8 +172,8 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
         });
     } // staging freed: immediate_submit waited for the copy
 
-    const uint32_t capacity =
-        std::max({instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
+    const uint32_t capacity = std::max(
+        {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
     scene->slots_.resize(frames_in_flight);
     scene->mesh_cursor_.resize(data.meshes.size());
     for (uint32_t f = 0; f < frames_in_flight; ++f) {
@@ -187,8 +191,8 @@ void GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     Slot& slot = slots_[frame_slot];
     const std::string name = "scene instances (frame slot " + std::to_string(frame_slot) + ")";
     slot.instances = vk::Buffer::create(context_, {VkDeviceSize{capacity} * sizeof(InstanceData),
-                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferMemory::host_upload,
-                                                   name.c_str()});
+                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                                   vk::BufferMemory::host_upload, name.c_str()});
     slot.capacity = capacity;
     ++slot.generation;
     if (visible_.size() < capacity) {
@@ -196,11 +200,13 @@ void GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     }
 }
 
-void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj) {
+void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
+                      const glm::mat4& view_proj) {
     fill(frame_slot, instances, &view_proj);
 }
 
-void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj) {
+void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
+                    const glm::mat4* view_proj) {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
     SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
     const uint32_t count = static_cast<uint32_t>(instances.size());
@@ -298,9 +304,13 @@ uint64_t GpuScene::instance_buffer_generation(uint32_t frame_slot) const {
     return slots_[frame_slot].generation;
 }
 
-std::span<const VkVertexInputBindingDescription> GpuScene::vertex_bindings() { return kBindings; }
+std::span<const VkVertexInputBindingDescription> GpuScene::vertex_bindings() {
+    return kBindings;
+}
 
-std::span<const VkVertexInputAttributeDescription> GpuScene::vertex_attributes() { return kAttributes; }
+std::span<const VkVertexInputAttributeDescription> GpuScene::vertex_attributes() {
+    return kAttributes;
+}
 
 uint32_t GpuScene::drawn_instances(uint32_t frame_slot) const {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");

@@ -56,8 +56,8 @@ class GpuScene {
     void draw(VkCommandBuffer cmd, uint32_t frame_slot) const;
 
     VkBuffer instance_buffer(uint32_t frame_slot) const;
-    VkDeviceSize instance_buffer_size(uint32_t frame_slot) const; // bytes of the whole buffer
-    uint32_t instance_capacity(uint32_t frame_slot) const;        // elements
+    VkDeviceSize instance_buffer_size(uint32_t frame_slot) const;   // bytes of the whole buffer
+    uint32_t instance_capacity(uint32_t frame_slot) const;          // elements
     uint64_t instance_buffer_generation(uint32_t frame_slot) const; // starts at 0, +1 per growth
     // The slot's persistently mapped instance buffer as written by the last update(): drawn_instances()
     // elements, batch after batch. For tests and debug views.

@@ -64,10 +64,10 @@ bool read_file(const fs::path& path, std::vector<unsigned char>& out, std::strin
 
 // State of the file-system callbacks for one load.
 struct FsState {
-    std::string base;                 // canonical folder of the model, as passed to tinygltf
-    fs::path root;                    // the same, as a path
+    std::string base;                            // canonical folder of the model, as passed to tinygltf
+    fs::path root;                               // the same, as a path
     std::map<std::string, std::string> approved; // paths that ExpandFilePath let through -> their uri
-    std::vector<std::string> refused; // why uris were refused, for the error message
+    std::vector<std::string> refused;            // why uris were refused, for the error message
 };
 
 // tinygltf passes JoinPath(folder, uri) for the model's folder and then for "."; only the first is
@@ -204,51 +204,77 @@ uint32_t json_depth(const unsigned char* text, size_t size, uint32_t limit) {
 
 const char* component_name(int type) {
     switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "byte";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "unsigned byte";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "unsigned short";
-    case TINYGLTF_COMPONENT_TYPE_INT: return "int";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "unsigned int";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "float";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "double";
-    default: return "unknown";
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+        return "byte";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return "unsigned byte";
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+        return "short";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return "unsigned short";
+    case TINYGLTF_COMPONENT_TYPE_INT:
+        return "int";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        return "unsigned int";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return "float";
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+        return "double";
+    default:
+        return "unknown";
     }
 }
 
 uint32_t component_size(int type) {
     switch (type) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        return 2;
     case TINYGLTF_COMPONENT_TYPE_INT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+        return 4;
+    default:
+        return 0;
     }
 }
 
 const char* type_name(int type) {
     switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    case TINYGLTF_TYPE_MAT2: return "MAT2";
-    case TINYGLTF_TYPE_MAT3: return "MAT3";
-    case TINYGLTF_TYPE_MAT4: return "MAT4";
-    default: return "unknown";
+    case TINYGLTF_TYPE_SCALAR:
+        return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+        return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+        return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+        return "VEC4";
+    case TINYGLTF_TYPE_MAT2:
+        return "MAT2";
+    case TINYGLTF_TYPE_MAT3:
+        return "MAT3";
+    case TINYGLTF_TYPE_MAT4:
+        return "MAT4";
+    default:
+        return "unknown";
     }
 }
 
 uint32_t type_components(int type) {
     switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+        return 1;
+    case TINYGLTF_TYPE_VEC2:
+        return 2;
+    case TINYGLTF_TYPE_VEC3:
+        return 3;
+    case TINYGLTF_TYPE_VEC4:
+        return 4;
+    default:
+        return 0;
     }
 }
 
@@ -290,19 +316,22 @@ struct View {
             std::memcpy(&v, p, 4);
             return v;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0f : p[0];
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return normalized ? p[0] / 255.0f : p[0];
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             uint16_t v;
             std::memcpy(&v, p, 2);
             return normalized ? v / 65535.0f : v;
         }
-        default: return 0.0f;
+        default:
+            return 0.0f;
         }
     }
     uint32_t index(size_t i) const {
         const unsigned char* p = data + i * stride;
         switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return p[0];
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            return p[0];
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             uint16_t v;
             std::memcpy(&v, p, 2);
@@ -374,8 +403,9 @@ struct Converter {
         const size_t buffer_size = model.buffers[static_cast<size_t>(bv.buffer)].data.size();
         if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset) {
             return fail(view_name + " (used by " + what + ") reads past the end of buffer " +
-                        std::to_string(bv.buffer) + ": offset " + std::to_string(bv.byteOffset) + " + length " +
-                        std::to_string(bv.byteLength) + " > " + std::to_string(buffer_size) + " bytes");
+                        std::to_string(bv.buffer) + ": offset " + std::to_string(bv.byteOffset) +
+                        " + length " + std::to_string(bv.byteLength) + " > " + std::to_string(buffer_size) +
+                        " bytes");
         }
         const size_t element = size_t{type_components(type)} * component_size(acc.componentType);
         const size_t stride = bv.byteStride != 0 ? bv.byteStride : element;
@@ -388,8 +418,8 @@ struct Converter {
                               (acc.count - 1) <= (bv.byteLength - acc.byteOffset - element) / stride;
             if (!fits) {
                 return fail(what + " reads past the end of " + view_name + ": " + std::to_string(acc.count) +
-                            " elements from offset " + std::to_string(acc.byteOffset) + " do not fit in its " +
-                            std::to_string(bv.byteLength) + " bytes");
+                            " elements from offset " + std::to_string(acc.byteOffset) +
+                            " do not fit in its " + std::to_string(bv.byteLength) + " bytes");
             }
         }
         out.data = model.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset + acc.byteOffset;
@@ -416,8 +446,8 @@ struct Converter {
             return fail(prim_label + " has no POSITION attribute");
         }
         View positions;
-        if (!view(position->second, "POSITION of " + label, TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT},
-                  false, positions)) {
+        if (!view(position->second, "POSITION of " + label, TINYGLTF_TYPE_VEC3,
+                  {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, positions)) {
             return false;
         }
         const size_t n = positions.count;
@@ -435,13 +465,14 @@ struct Converter {
         const bool has_normals = normal != prim.attributes.end();
         if (has_normals) {
             View normals;
-            if (!view(normal->second, "NORMAL of " + label, TINYGLTF_TYPE_VEC3, {TINYGLTF_COMPONENT_TYPE_FLOAT},
-                      false, normals)) {
+            if (!view(normal->second, "NORMAL of " + label, TINYGLTF_TYPE_VEC3,
+                      {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, normals)) {
                 return false;
             }
             if (normals.count != n) {
                 return fail("accessor " + std::to_string(normal->second) + " (NORMAL of " + label + ") has " +
-                            std::to_string(normals.count) + " elements but POSITION has " + std::to_string(n));
+                            std::to_string(normals.count) + " elements but POSITION has " +
+                            std::to_string(n));
             }
             for (size_t i = 0; i < n; ++i) {
                 vertices[i].normal = {normals.get(i, 0), normals.get(i, 1), normals.get(i, 2)}; // kept as is
@@ -479,8 +510,8 @@ struct Converter {
                 return false;
             }
             if (idx.count > kGltfMaxIndices) {
-                return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label + ") has more than " +
-                            std::to_string(kGltfMaxIndices) + " indices");
+                return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label +
+                            ") has more than " + std::to_string(kGltfMaxIndices) + " indices");
             }
             if (idx.count % 3 != 0) {
                 return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label + ") has " +
@@ -538,12 +569,14 @@ struct Converter {
             return fail("material " + std::to_string(material) + " does not exist (the file has " +
                         std::to_string(model.materials.size()) + ")");
         }
-        const std::vector<double>& f = model.materials[static_cast<size_t>(material)].pbrMetallicRoughness.baseColorFactor;
+        const std::vector<double>& f =
+            model.materials[static_cast<size_t>(material)].pbrMetallicRoughness.baseColorFactor;
         if (f.size() != 4 || !all_finite(f)) {
-            return fail("material " + std::to_string(material) + " has a baseColorFactor that is not 4 finite numbers");
+            return fail("material " + std::to_string(material) +
+                        " has a baseColorFactor that is not 4 finite numbers");
         }
-        out = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]),
-                                   static_cast<float>(f[3])),
+        out = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]),
+                                   static_cast<float>(f[2]), static_cast<float>(f[3])),
                          0.0f, 1.0f);
         return true;
     }
@@ -613,9 +646,10 @@ struct Converter {
                     return fail("node " + std::to_string(i) + " is its own child");
                 }
                 if (parent[static_cast<size_t>(child)] >= 0) {
-                    return fail("node " + std::to_string(child) + " has more than one parent (listed as a child of nodes " +
-                                std::to_string(parent[static_cast<size_t>(child)]) + " and " + std::to_string(i) +
-                                "); glTF node hierarchies must be trees");
+                    return fail("node " + std::to_string(child) +
+                                " has more than one parent (listed as a child of nodes " +
+                                std::to_string(parent[static_cast<size_t>(child)]) + " and " +
+                                std::to_string(i) + "); glTF node hierarchies must be trees");
                 }
                 parent[static_cast<size_t>(child)] = static_cast<int>(i);
             }
@@ -651,7 +685,8 @@ struct Converter {
                 }
                 std::string cycle = std::to_string(n);
                 size_t shown = 0;
-                for (size_t m = static_cast<size_t>(parent[n]); shown < 8; m = static_cast<size_t>(parent[m]), ++shown) {
+                for (size_t m = static_cast<size_t>(parent[n]); shown < 8;
+                     m = static_cast<size_t>(parent[m]), ++shown) {
                     cycle = std::to_string(m) + " -> " + cycle;
                     if (m == n) {
                         break;
@@ -660,8 +695,8 @@ struct Converter {
                 if (shown == 8) {
                     cycle = "... -> " + cycle;
                 }
-                return fail("node " + std::to_string(n) + " is part of a cycle in the node hierarchy (" + cycle +
-                            ", parent -> child)");
+                return fail("node " + std::to_string(n) + " is part of a cycle in the node hierarchy (" +
+                            cycle + ", parent -> child)");
             }
         }
         return true;
@@ -725,11 +760,13 @@ struct Converter {
                 }
                 if (parent[static_cast<size_t>(node)] >= 0) {
                     return fail("scene " + std::to_string(scene) + " lists node " + std::to_string(node) +
-                                ", which is a child of node " + std::to_string(parent[static_cast<size_t>(node)]) +
+                                ", which is a child of node " +
+                                std::to_string(parent[static_cast<size_t>(node)]) +
                                 "; scenes list root nodes only");
                 }
                 if (listed[static_cast<size_t>(node)]++) {
-                    return fail("scene " + std::to_string(scene) + " lists node " + std::to_string(node) + " twice");
+                    return fail("scene " + std::to_string(scene) + " lists node " + std::to_string(node) +
+                                " twice");
                 }
                 roots.push_back(node);
             }
@@ -759,12 +796,14 @@ struct Converter {
             }
             const glm::mat4 world = item.parent_world * local;
             if (!all_finite(world)) {
-                return fail("node " + std::to_string(item.node) + " has a world transform out of float range");
+                return fail("node " + std::to_string(item.node) +
+                            " has a world transform out of float range");
             }
             if (node.mesh >= 0) {
                 if (static_cast<size_t>(node.mesh) >= model.meshes.size()) {
-                    return fail("node " + std::to_string(item.node) + " refers to mesh " + std::to_string(node.mesh) +
-                                ", which does not exist (the file has " + std::to_string(model.meshes.size()) + ")");
+                    return fail("node " + std::to_string(item.node) + " refers to mesh " +
+                                std::to_string(node.mesh) + ", which does not exist (the file has " +
+                                std::to_string(model.meshes.size()) + ")");
                 }
                 const tinygltf::Mesh& mesh = model.meshes[static_cast<size_t>(node.mesh)];
                 for (size_t p = 0; p < mesh.primitives.size(); ++p) {
@@ -833,13 +872,14 @@ bool load(const std::string& path, SceneData& out, std::string& message) {
         json_size = std::min<size_t>(chunk, bytes.size() - std::min<size_t>(20, bytes.size()));
     }
     if (json_depth(json, json_size, kGltfMaxJsonDepth) > kGltfMaxJsonDepth) {
-        message = "JSON arrays and objects are nested more than " + std::to_string(kGltfMaxJsonDepth) + " levels deep";
+        message = "JSON arrays and objects are nested more than " + std::to_string(kGltfMaxJsonDepth) +
+                  " levels deep";
         return false;
     }
     bool ok = false;
     if (binary) {
-        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
-                                         state.base);
+        ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(),
+                                         static_cast<unsigned int>(bytes.size()), state.base);
     } else {
         ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
                                         static_cast<unsigned int>(bytes.size()), state.base);
@@ -855,7 +895,8 @@ bool load(const std::string& path, SceneData& out, std::string& message) {
             text += (text.empty() || detail.empty() ? "" : "; ") + detail;
         }
         message = text.empty() ? "not a valid glTF file" : text;
-        if (!binary && bytes[0] != '{' && bytes[0] != ' ' && bytes[0] != '\n' && bytes[0] != '\t' && bytes[0] != '\r') {
+        if (!binary && bytes[0] != '{' && bytes[0] != ' ' && bytes[0] != '\n' && bytes[0] != '\t' &&
+            bytes[0] != '\r') {
             message = "not a glTF file (neither JSON nor a binary .glb): " + message;
         }
         return false;

@@ -8,12 +8,12 @@
 namespace shroud::scene {
 
 // Limits beyond which a file is rejected rather than loaded.
-inline constexpr uint64_t kGltfMaxFileBytes = 1ull << 30;  // the model file and each buffer file
-inline constexpr uint32_t kGltfMaxNodeDepth = 64;          // root nodes have depth 1
-inline constexpr uint64_t kGltfMaxInstances = 1ull << 20;  // node x primitive pairs
-inline constexpr uint64_t kGltfMaxVertices = 1ull << 26;   // in `out` after loading
-inline constexpr uint64_t kGltfMaxIndices = 1ull << 28;    // in `out` after loading
-inline constexpr uint32_t kGltfMaxJsonDepth = 128;         // nesting of JSON arrays and objects
+inline constexpr uint64_t kGltfMaxFileBytes = 1ull << 30; // the model file and each buffer file
+inline constexpr uint32_t kGltfMaxNodeDepth = 64;         // root nodes have depth 1
+inline constexpr uint64_t kGltfMaxInstances = 1ull << 20; // node x primitive pairs
+inline constexpr uint64_t kGltfMaxVertices = 1ull << 26;  // in `out` after loading
+inline constexpr uint64_t kGltfMaxIndices = 1ull << 28;   // in `out` after loading
+inline constexpr uint32_t kGltfMaxJsonDepth = 128;        // nesting of JSON arrays and objects
 
 // Appends the meshes and instances of the glTF file at `path` to `out` (camera and light untouched).
 //

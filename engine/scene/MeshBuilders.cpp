@@ -82,7 +82,8 @@ MeshData build_uv_sphere(float radius, uint32_t segments, uint32_t rings) {
         for (uint32_t j = 0; j <= segments; ++j) {
             const float u = static_cast<float>(j) / static_cast<float>(segments);
             const float phi = u * 2.0f * kPi;
-            const glm::vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta), std::sin(theta) * std::sin(phi)};
+            const glm::vec3 n{std::sin(theta) * std::cos(phi), std::cos(theta),
+                              std::sin(theta) * std::sin(phi)};
             push(mesh, n * radius, n, {u, v});
         }
     }
@@ -115,10 +116,10 @@ MeshData build_cylinder(float radius, float height, uint32_t segments, bool capp
         push(mesh, n * radius + glm::vec3(0, height, 0), n, {u, 0.0f});
     }
     for (uint32_t j = 0; j < segments; ++j) {
-        const uint32_t a = 2 * j;  // bottom, phi_j
-        const uint32_t b = a + 1;  // top, phi_j
-        const uint32_t c = a + 3;  // top, phi_j+1
-        const uint32_t d = a + 2;  // bottom, phi_j+1
+        const uint32_t a = 2 * j; // bottom, phi_j
+        const uint32_t b = a + 1; // top, phi_j
+        const uint32_t c = a + 3; // top, phi_j+1
+        const uint32_t d = a + 2; // bottom, phi_j+1
         quad(mesh, a, b, c, d);
     }
     if (capped) {
@@ -163,10 +164,10 @@ MeshData build_torus(float major, float minor, uint32_t segments, uint32_t sides
     const uint32_t row = sides + 1;
     for (uint32_t i = 0; i < segments; ++i) {
         for (uint32_t j = 0; j < sides; ++j) {
-            const uint32_t a = i * row + j;  // (u_i, v_j)
-            const uint32_t b = a + 1;        // (u_i, v_j+1)
-            const uint32_t c = a + row + 1;  // (u_i+1, v_j+1)
-            const uint32_t d = a + row;      // (u_i+1, v_j)
+            const uint32_t a = i * row + j; // (u_i, v_j)
+            const uint32_t b = a + 1;       // (u_i, v_j+1)
+            const uint32_t c = a + row + 1; // (u_i+1, v_j+1)
+            const uint32_t d = a + row;     // (u_i+1, v_j)
             quad(mesh, a, b, c, d);
         }
     }

@@ -9,7 +9,9 @@
 
 namespace shroud::scene {
 
-glm::mat4 Camera::view() const { return glm::lookAt(position, target, up); }
+glm::mat4 Camera::view() const {
+    return glm::lookAt(position, target, up);
+}
 
 glm::mat4 Camera::projection(float aspect) const {
     // GLM_FORCE_DEPTH_ZERO_TO_ONE (a PUBLIC definition of shroud_scene) gives Vulkan's 0..1 depth:

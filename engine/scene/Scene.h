@@ -50,9 +50,9 @@ struct Camera {
     glm::vec3 position{0.0f, 5.0f, 10.0f};
     glm::vec3 target{0.0f};
     glm::vec3 up{0.0f, 1.0f, 0.0f};
-    float fov_y = 0.8f;   // radians
-    float near = 0.1f;    // world units, > 0
-    float far = 200.0f;   // world units, > near
+    float fov_y = 0.8f; // radians
+    float near = 0.1f;  // world units, > 0
+    float far = 200.0f; // world units, > near
 
     glm::mat4 view() const;
     // Vulkan conventions: depth 0..1, y down in framebuffer space.
@@ -73,7 +73,8 @@ struct SceneData {
     Light light;
 
     // Appends a mesh (vertices and triangle-list indices relative to its first vertex); returns its index.
-    uint32_t add_mesh(std::string name, const std::vector<Vertex>& vertices, const std::vector<uint32_t>& indices);
+    uint32_t add_mesh(std::string name, const std::vector<Vertex>& vertices,
+                      const std::vector<uint32_t>& indices);
     Aabb bounds() const; // world-space bounds of every instance
     // Appends other's meshes and instances (re-based onto this scene's pools); camera and light stay.
     void append(const SceneData& other);

@@ -107,8 +107,8 @@ SceneData showcase_scene() {
           rust);
     // A colonnade of six columns in front of a back wall.
     for (int i = 0; i < 6; ++i) {
-        place(scene, cylinder, trs({-5.0f + 2.0f * static_cast<float>(i), 0.0f, -4.0f}, 0.0f, {0.25f, 3.0f, 0.25f}),
-              bone);
+        place(scene, cylinder,
+              trs({-5.0f + 2.0f * static_cast<float>(i), 0.0f, -4.0f}, 0.0f, {0.25f, 3.0f, 0.25f}), bone);
     }
     // A column lying on its side (turned 90 degrees about Z, so its axis runs along X).
     place(scene, cylinder,

@@ -1,0 +1,90 @@
+#include "engine/scene/Scene.h"
+
+#include <gtest/gtest.h>
+
+namespace shroud::scene {
+namespace {
+
+glm::vec3 project(const Camera& camera, float aspect, glm::vec3 world) {
+    const glm::vec4 clip = camera.projection(aspect) * camera.view() * glm::vec4(world, 1.0f);
+    return glm::vec3(clip) / clip.w;
+}
+
+TEST(Camera, TargetProjectsToTheCentreWithDepthInside) {
+    Camera camera;
+    camera.position = {3.0f, 4.0f, 12.0f};
+    camera.target = {-1.0f, 0.5f, 2.0f};
+    const glm::vec3 ndc = project(camera, 16.0f / 9.0f, camera.target);
+    EXPECT_NEAR(ndc.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(ndc.y, 0.0f, 1e-5f);
+    EXPECT_GT(ndc.z, 0.0f);
+    EXPECT_LT(ndc.z, 1.0f);
+}
+
+TEST(Camera, NearMapsToZeroAndFarToOne) {
+    Camera camera;
+    camera.position = {0.0f, 1.0f, 5.0f};
+    camera.target = {0.0f, 1.0f, -5.0f}; // looking down -Z
+    camera.near = 0.25f;
+    camera.far = 300.0f;
+    const glm::vec3 forward{0.0f, 0.0f, -1.0f};
+    EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * camera.near).z, 0.0f, 1e-5f);
+    EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * camera.far).z, 1.0f, 1e-5f);
+    // Depth grows monotonically in between.
+    EXPECT_LT(project(camera, 1.5f, camera.position + forward * 1.0f).z,
+              project(camera, 1.5f, camera.position + forward * 2.0f).z);
+}
+
+TEST(Camera, VulkanYPointsDown) {
+    Camera camera;
+    camera.position = {0.0f, 0.0f, 10.0f};
+    camera.target = {0.0f, 0.0f, 0.0f};
+    // World up is framebuffer up, which is negative y in Vulkan's NDC; world right stays +x.
+    EXPECT_LT(project(camera, 1.0f, {0.0f, 1.0f, 0.0f}).y, 0.0f);
+    EXPECT_GT(project(camera, 1.0f, {1.0f, 0.0f, 0.0f}).x, 0.0f);
+}
+
+TEST(Camera, FieldOfViewAndAspect) {
+    Camera camera;
+    camera.position = {0.0f, 0.0f, 0.0f};
+    camera.target = {0.0f, 0.0f, -1.0f};
+    camera.fov_y = 1.0f;
+    const float d = 10.0f;
+    const float half = d * std::tan(0.5f * camera.fov_y);
+    EXPECT_NEAR(project(camera, 2.0f, {0.0f, half, -d}).y, -1.0f, 1e-4f);
+    EXPECT_NEAR(project(camera, 2.0f, {2.0f * half, 0.0f, -d}).x, 1.0f, 1e-4f);
+}
+
+TEST(SceneData, AddMeshBoundsAndAppend) {
+    SceneData scene;
+    const std::vector<Vertex> tri = {
+        {{0, 0, 0}, {0, 0, 1}, {0, 0}}, {{1, 0, 0}, {0, 0, 1}, {1, 0}}, {{0, 2, 0}, {0, 0, 1}, {0, 1}}};
+    EXPECT_EQ(scene.add_mesh("a", tri, {0, 1, 2}), 0u);
+    EXPECT_EQ(scene.add_mesh("b", tri, {2, 1, 0}), 1u);
+    EXPECT_EQ(scene.meshes[1].first_index, 3u);
+    EXPECT_EQ(scene.meshes[1].vertex_offset, 3);
+    EXPECT_EQ(scene.meshes[0].bounds.max, glm::vec3(1, 2, 0));
+    EXPECT_FALSE(scene.bounds().valid()); // no instance yet
+    Instance inst;
+    inst.mesh = 1;
+    inst.model[3] = glm::vec4(10, 0, 0, 1);
+    scene.instances.push_back(inst);
+    EXPECT_EQ(scene.bounds().min, glm::vec3(10, 0, 0));
+    EXPECT_EQ(scene.bounds().max, glm::vec3(11, 2, 0));
+
+    SceneData other = scene;
+    scene.append(other);
+    ASSERT_EQ(scene.meshes.size(), 4u);
+    EXPECT_EQ(scene.meshes[3].first_index, 9u);
+    EXPECT_EQ(scene.meshes[3].vertex_offset, 9);
+    EXPECT_EQ(scene.instances[1].mesh, 3u);
+
+    scene.frame_camera();
+    const glm::vec3 centre = 0.5f * (scene.bounds().min + scene.bounds().max);
+    EXPECT_EQ(scene.camera.target, centre);
+    EXPECT_GT(scene.camera.near, 0.0f);
+    EXPECT_GT(scene.camera.far, scene.camera.near);
+}
+
+} // namespace
+} // namespace shroud::scene

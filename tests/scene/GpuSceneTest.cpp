@@ -1,0 +1,192 @@
+// GpuScene on lavapipe with validation (SHROUD_VALIDATION=1 from the test environment): uploads,
+// culling, batching and the instance buffer layout; no validation message may appear.
+#include "engine/render/GpuScene.h"
+#include "engine/scene/MeshBuilders.h"
+#include "engine/scene/TestScenes.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <limits>
+
+namespace shroud::render {
+namespace {
+
+class GpuSceneTest : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        messages_before_ = vk::Context::process_message_count();
+        vk::ContextDesc desc;
+        desc.app_name = "shroud scene tests";
+        desc.validation = true;
+        std::string error;
+        context_ = vk::Context::create(desc, &error);
+        ASSERT_NE(context_, nullptr) << error;
+    }
+    void TearDown() override {
+        if (context_) {
+            for (const std::string& m : context_->validation_messages()) {
+                ADD_FAILURE() << m;
+            }
+            EXPECT_EQ(context_->validation_message_count(), 0u);
+        }
+        context_.reset();
+        EXPECT_EQ(vk::Context::process_message_count(), messages_before_) << "messages while destroying";
+    }
+    std::unique_ptr<vk::Context> context_;
+    uint64_t messages_before_ = 0;
+};
+
+// Ten unit boxes on the X axis at x = +-2, +-4, ..., +-10, and two spheres at x = +-3.
+scene::SceneData row_scene() {
+    scene::SceneData s;
+    const scene::MeshData box = scene::build_box();
+    const scene::MeshData sphere = scene::build_uv_sphere(0.5f, 16, 8);
+    const uint32_t box_mesh = s.add_mesh("box", box.vertices, box.indices);
+    const uint32_t sphere_mesh = s.add_mesh("sphere", sphere.vertices, sphere.indices);
+    for (int i = 1; i <= 5; ++i) {
+        for (float side : {1.0f, -1.0f}) {
+            scene::Instance inst;
+            inst.mesh = box_mesh;
+            inst.model = glm::translate(glm::mat4(1.0f), {side * 2.0f * static_cast<float>(i), 0.0f, 0.0f});
+            inst.base_color = glm::vec4(static_cast<float>(i) / 10.0f, side, 0.0f, 1.0f);
+            s.instances.push_back(inst);
+        }
+    }
+    for (float side : {1.0f, -1.0f}) {
+        scene::Instance inst;
+        inst.mesh = sphere_mesh;
+        inst.model = glm::translate(glm::mat4(1.0f), {side * 3.0f, 0.0f, 0.0f});
+        s.instances.push_back(inst);
+    }
+    // A camera at the origin looking down +X sees exactly the instances with x > 0.
+    s.camera.position = {0.0f, 0.0f, 0.0f};
+    s.camera.target = {1.0f, 0.0f, 0.0f};
+    s.camera.near = 0.1f;
+    s.camera.far = 100.0f;
+    return s;
+}
+
+TEST_F(GpuSceneTest, CullsHalfAndBatchesByMesh) {
+    const scene::SceneData data = row_scene();
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 2, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    EXPECT_EQ(gpu->frames_in_flight(), 2u);
+    EXPECT_NE(gpu->vertex_buffer(), VK_NULL_HANDLE);
+    EXPECT_NE(gpu->index_buffer(), VK_NULL_HANDLE);
+    for (uint32_t f = 0; f < 2; ++f) {
+        EXPECT_NE(gpu->instance_buffer(f), VK_NULL_HANDLE);
+        EXPECT_EQ(gpu->instance_buffer_size(f), data.instances.size() * sizeof(shared::InstanceData));
+        EXPECT_EQ(gpu->drawn_instances(f), data.instances.size()); // create() fills every slot unculled
+        EXPECT_EQ(gpu->culled_instances(f), 0u);
+    }
+    EXPECT_NE(gpu->instance_buffer(0), gpu->instance_buffer(1));
+
+    const glm::mat4 view_proj = data.camera.projection(16.0f / 9.0f) * data.camera.view();
+    gpu->update(1, data.instances, view_proj);
+    EXPECT_EQ(gpu->drawn_instances(1), 6u);
+    EXPECT_EQ(gpu->culled_instances(1), 6u);
+    EXPECT_EQ(gpu->drawn_instances(1) + gpu->culled_instances(1), data.instances.size());
+    EXPECT_EQ(gpu->batch_count(1), 2u);
+    EXPECT_EQ(gpu->drawn_instances(0), data.instances.size()); // other slot untouched
+
+    // The slot's buffer holds the visible boxes (in input order), then the visible sphere.
+    shared::InstanceData written[6];
+    std::memcpy(written, gpu->mapped_instances(1), sizeof(written));
+    for (int i = 0; i < 5; ++i) {
+        EXPECT_FLOAT_EQ(written[i].model[3].x, 2.0f * static_cast<float>(i + 1));
+        EXPECT_EQ(written[i].base_color, glm::vec4(static_cast<float>(i + 1) / 10.0f, 1.0f, 0.0f, 1.0f));
+        EXPECT_EQ(written[i].normal, glm::mat4(1.0f));
+    }
+    EXPECT_FLOAT_EQ(written[5].model[3].x, 3.0f);
+
+    // Transforms change per frame: move everything behind the camera.
+    std::vector<scene::Instance> moved = data.instances;
+    for (scene::Instance& inst : moved) {
+        inst.model[3].x = -std::abs(inst.model[3].x);
+    }
+    gpu->update(1, moved, view_proj);
+    EXPECT_EQ(gpu->drawn_instances(1), 0u);
+    EXPECT_EQ(gpu->culled_instances(1), moved.size());
+    EXPECT_EQ(gpu->batch_count(1), 0u);
+
+    // Growing past the capacity replaces the buffer and says so.
+    const uint64_t generation = gpu->instance_buffer_generation(0);
+    std::vector<scene::Instance> many;
+    for (int k = 0; k < 3; ++k) {
+        many.insert(many.end(), data.instances.begin(), data.instances.end());
+    }
+    gpu->update(0, many, view_proj);
+    EXPECT_GT(gpu->instance_buffer_generation(0), generation);
+    EXPECT_GE(gpu->instance_capacity(0), many.size());
+    EXPECT_EQ(gpu->drawn_instances(0), 18u);
+    EXPECT_EQ(gpu->culled_instances(0), 18u);
+    // No growth when it fits.
+    const uint64_t grown = gpu->instance_buffer_generation(0);
+    gpu->update(0, data.instances, view_proj);
+    EXPECT_EQ(gpu->instance_buffer_generation(0), grown);
+}
+
+TEST_F(GpuSceneTest, ShowcaseUploadsAndCulls) {
+    // The upload and its barrier go through validation; drawing needs a pipeline, which the render
+    // pass GPU tests cover.
+    const scene::SceneData data = scene::showcase_scene();
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 3, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    const glm::mat4 view_proj = data.camera.projection(1.0f) * data.camera.view();
+    for (uint32_t f = 0; f < 3; ++f) {
+        gpu->update(f, data.instances, view_proj);
+        EXPECT_EQ(gpu->drawn_instances(f) + gpu->culled_instances(f), data.instances.size());
+        EXPECT_GT(gpu->drawn_instances(f), 0u);
+    }
+    EXPECT_EQ(gpu->data().instances.size(), data.instances.size());
+}
+
+TEST_F(GpuSceneTest, RejectsInconsistentData) {
+    std::string error;
+    scene::SceneData data = row_scene();
+    EXPECT_EQ(GpuScene::create(*context_, data, 0, &error), nullptr);
+    EXPECT_NE(error.find("frames_in_flight"), std::string::npos) << error;
+    data.instances[3].mesh = 9;
+    EXPECT_EQ(GpuScene::create(*context_, data, 2, &error), nullptr);
+    EXPECT_NE(error.find("instance 3 names mesh 9"), std::string::npos) << error;
+    data = row_scene();
+    data.indices[5] = 100000;
+    EXPECT_EQ(GpuScene::create(*context_, data, 2, &error), nullptr);
+    EXPECT_NE(error.find("outside the vertex pool"), std::string::npos) << error;
+    data = row_scene();
+    data.meshes[1].index_count += 3;
+    EXPECT_EQ(GpuScene::create(*context_, data, 2, &error), nullptr);
+    EXPECT_NE(error.find("outside the index pool"), std::string::npos) << error;
+    // An empty scene is fine.
+    auto empty = GpuScene::create(*context_, scene::SceneData{}, 1, &error);
+    ASSERT_NE(empty, nullptr) << error;
+    empty->update(0, {}, glm::mat4(1.0f));
+    EXPECT_EQ(empty->drawn_instances(0), 0u);
+}
+
+TEST(NormalMatrix, InverseTransposeOrIdentity) {
+    const glm::mat4 scale = glm::scale(glm::mat4(1.0f), {2.0f, 4.0f, 0.5f});
+    const glm::mat4 n = normal_matrix(scale);
+    EXPECT_FLOAT_EQ(n[0][0], 0.5f);
+    EXPECT_FLOAT_EQ(n[1][1], 0.25f);
+    EXPECT_FLOAT_EQ(n[2][2], 2.0f);
+    EXPECT_FLOAT_EQ(n[3][3], 1.0f);
+    EXPECT_EQ(normal_matrix(glm::scale(glm::mat4(1.0f), {1.0f, 0.0f, 1.0f})), glm::mat4(1.0f));
+    glm::mat4 bad(1.0f);
+    bad[0][0] = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_EQ(normal_matrix(bad), glm::mat4(1.0f));
+    const glm::mat4 rot = glm::rotate(glm::mat4(1.0f), 0.7f, glm::vec3(0, 1, 0));
+    const glm::mat4 nr = normal_matrix(glm::translate(rot, {5, 6, 7}));
+    for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) {
+            EXPECT_NEAR(nr[c][r], rot[c][r], 1e-6f);
+        }
+    }
+}
+
+} // namespace
+} // namespace shroud::render
