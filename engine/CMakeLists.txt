@@ -12,6 +12,11 @@ target_link_libraries(shroud_graph PUBLIC Vulkan::Headers PRIVATE PkgConfig::TOM
 file(GLOB SHROUD_VK_SOURCES CONFIGURE_DEPENDS vk/*.cpp shader/*.cpp)
 add_library(shroud_vk STATIC ${SHROUD_VK_SOURCES})
 target_include_directories(shroud_vk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# glslang is built without RTTI, so UBSan's vptr check cannot link against it (it needs the typeinfo of
+# glslang's polymorphic classes). Exempt the one file that calls glslang.
+if(SHROUD_SANITIZE)
+  set_source_files_properties(shader/ShaderCompiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
+endif()
 target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
                       PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
                               shroud_warnings)
@@ -32,3 +37,20 @@ add_library(shroud_render STATIC ${SHROUD_RENDER_SOURCES})
 target_include_directories(shroud_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(shroud_render PUBLIC shroud_graph shroud_vk shroud_scene PRIVATE shroud_warnings)
 target_compile_definitions(shroud_render PUBLIC SHROUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# shroud_ui - the Dear ImGui overlay (Debian libimgui-dev: a static library with the GLFW and Vulkan
+# backends). The `imgui` pass itself (ui/ImGuiPass.cpp) is part of shroud_render and does not use
+# ImGui: it draws through the OverlayHook that shroud_ui's Overlay installs.
+target_sources(shroud_render PRIVATE ui/ImGuiPass.cpp)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+add_library(shroud_ui STATIC ui/Overlay.cpp)
+target_include_directories(shroud_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shroud_ui PUBLIC shroud_render PkgConfig::IMGUI glfw PRIVATE shroud_warnings)
+
+# shroud_reference - ray-traced reference AO (Embree 3, CPU) and the error metrics of the AO
+# benchmark (docs/AOBENCH.md). No Vulkan.
+find_package(embree 3 REQUIRED)
+file(GLOB SHROUD_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
+add_library(shroud_reference STATIC ${SHROUD_REFERENCE_SOURCES})
+target_include_directories(shroud_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shroud_reference PUBLIC shroud_scene PRIVATE embree Threads::Threads shroud_warnings)

@@ -19,7 +19,8 @@ shader::Program ShaderLibrary::load(std::initializer_list<const char*> files, st
     std::string name;
     for (const char* f : files) {
         paths.push_back(root_ / f);
-        name += (name.empty() ? "" : "+") + std::string(f);
+        if (!name.empty()) name += '+';
+        name += f;
     }
     shader::ProgramDesc desc;
     desc.files = paths;

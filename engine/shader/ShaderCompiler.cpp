@@ -252,14 +252,6 @@ struct Fnv {
     }
 };
 
-// glslang is built without RTTI, so UBSan's vptr check (which needs the typeinfo of glslang's
-// polymorphic classes) cannot link against it: the functions that call into glslang are exempt.
-#if defined(__GNUC__) || defined(__clang__)
-#define SHROUD_NO_SANITIZE_VPTR __attribute__((no_sanitize("vptr")))
-#else
-#define SHROUD_NO_SANITIZE_VPTR
-#endif
-
 struct GlslangInput {
     EShLanguage language;
     const std::string* source;
@@ -269,9 +261,8 @@ struct GlslangInput {
 
 constexpr auto kMessages = static_cast<EShMessages>(EShMsgSpvRules | EShMsgVulkanRules);
 
-SHROUD_NO_SANITIZE_VPTR void setup_shader(glslang::TShader& shader, const GlslangInput& in,
-                                          const char* const* text, const int* length,
-                                          const char* const* name) {
+void setup_shader(glslang::TShader& shader, const GlslangInput& in, const char* const* text,
+                  const int* length, const char* const* name) {
     shader.setStringsWithLengthsAndNames(text, length, name, 1);
     shader.setPreamble(in.preamble.c_str());
     shader.setEntryPoint("main");
@@ -281,8 +272,7 @@ SHROUD_NO_SANITIZE_VPTR void setup_shader(glslang::TShader& shader, const Glslan
 }
 
 // Runs the preprocessor only, which reads every included file into `sources`. False on any error.
-SHROUD_NO_SANITIZE_VPTR bool scan_includes(const GlslangInput& in, SourceSet& sources,
-                                           const std::vector<fs::path>& include_dirs) {
+bool scan_includes(const GlslangInput& in, SourceSet& sources, const std::vector<fs::path>& include_dirs) {
     const char* text = in.source->c_str();
     const int length = static_cast<int>(in.source->size());
     const char* name = in.name.c_str();
@@ -294,8 +284,8 @@ SHROUD_NO_SANITIZE_VPTR bool scan_includes(const GlslangInput& in, SourceSet& so
                            includer);
 }
 
-SHROUD_NO_SANITIZE_VPTR void compile_glslang(const GlslangInput& in, SourceSet& sources,
-                                             const CompileOptions& options, CompileResult& result) {
+void compile_glslang(const GlslangInput& in, SourceSet& sources, const CompileOptions& options,
+                     CompileResult& result) {
     const fs::path path = in.name;
     const char* text = in.source->c_str();
     const int length = static_cast<int>(in.source->size());

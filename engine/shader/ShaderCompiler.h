@@ -24,7 +24,8 @@ const char* stage_name(Stage stage);
 
 struct CompileOptions {
     // Searched, in order, after the directory of the including file, for `#include "x.h"`;
-    // the only places searched for `#include <x.h>`. Typically the `shaders/` root.
+    // the only places searched for `#include <x.h>`. Typically the `shaders/` root. Relative paths
+    // (here and for the source file) are relative to the current working directory.
     std::vector<std::filesystem::path> include_dirs;
     // `#define NAME VALUE` for each pair, visible to the shader and every header it includes.
     // An empty value defines the name with no value.

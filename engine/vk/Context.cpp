@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <dlfcn.h>
 
 namespace shroud::vk {
 namespace {
@@ -278,6 +279,12 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
                       (r == VK_ERROR_INCOMPATIBLE_DRIVER ? " (no Vulkan driver; install mesa-vulkan-drivers)"
                                                          : ""));
         return false;
+    }
+    if (validation_) {
+        // The Khronos layer (Debian 1.3.239) leaks a few KB per submission with synchronization
+        // validation on. Keep it loaded after the instance is destroyed so LeakSanitizer can name it,
+        // and tests/lsan.supp suppresses that library alone (never the project's code).
+        dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
     }
 
     if (debug_utils) {

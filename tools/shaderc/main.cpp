@@ -25,7 +25,8 @@ bool write_spirv(const std::string& path, const std::vector<uint32_t>& spirv) {
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) return false;
-        out.write(reinterpret_cast<const char*>(spirv.data()), std::streamsize(spirv.size() * sizeof(uint32_t)));
+        out.write(reinterpret_cast<const char*>(spirv.data()),
+                  std::streamsize(spirv.size() * sizeof(uint32_t)));
         if (!out) return false;
     }
     return std::rename(tmp.c_str(), path.c_str()) == 0;
@@ -59,7 +60,8 @@ int main(int argc, char** argv) {
             if (!v) return usage(nullptr);
             const std::string def = v;
             const size_t eq = def.find('=');
-            options.defines.emplace_back(def.substr(0, eq), eq == std::string::npos ? "" : def.substr(eq + 1));
+            options.defines.emplace_back(def.substr(0, eq),
+                                         eq == std::string::npos ? "" : def.substr(eq + 1));
         } else if (arg.rfind("-o", 0) == 0) {
             const char* v = value("-o");
             if (!v) return usage(nullptr);

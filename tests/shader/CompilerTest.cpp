@@ -1,0 +1,311 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <thread>
+
+#include "TestUtil.h"
+#include "engine/shader/SpirvCache.h"
+
+namespace shroud::shader {
+namespace {
+
+namespace fs = std::filesystem;
+using test::data_dir;
+using test::joined;
+using test::test_options;
+
+constexpr uint32_t kSpirvMagic = 0x07230203;
+
+bool any_contains(const std::vector<std::string>& lines, std::string_view needle) {
+    for (const std::string& l : lines)
+        if (l.find(needle) != std::string::npos) return true;
+    return false;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) {
+    return s.rfind(prefix, 0) == 0;
+}
+
+TEST(ShaderCompiler, StageFromExtension) {
+    EXPECT_EQ(stage_from_path("a.vert"), Stage::vertex);
+    EXPECT_EQ(stage_from_path("dir/a.frag"), Stage::fragment);
+    EXPECT_EQ(stage_from_path("a.comp"), Stage::compute);
+    EXPECT_EQ(stage_from_path("a.geom"), Stage::geometry);
+    EXPECT_EQ(stage_from_path("a.tesc"), Stage::tess_control);
+    EXPECT_EQ(stage_from_path("a.tese"), Stage::tess_evaluation);
+    EXPECT_EQ(stage_from_path("a.h"), std::nullopt);
+    EXPECT_EQ(stage_from_path("frag"), std::nullopt);
+    EXPECT_EQ(to_vk_stage(Stage::compute), VK_SHADER_STAGE_COMPUTE_BIT);
+}
+
+TEST(ShaderCompiler, CompilesToSpirv16) {
+    const CompileResult r = compile_file(data_dir() / "ok.frag", test_options());
+    ASSERT_TRUE(r.ok) << joined(r.errors);
+    EXPECT_TRUE(r.errors.empty());
+    ASSERT_GT(r.spirv.size(), 5u);
+    EXPECT_EQ(r.spirv[0], kSpirvMagic);
+    EXPECT_EQ(r.spirv[1], 0x00010600u); // SPIR-V 1.6 for Vulkan 1.3
+    EXPECT_FALSE(r.from_cache);
+    EXPECT_EQ(r.cache_key, 0u);
+    ASSERT_EQ(r.dependencies.size(), 1u);
+    EXPECT_EQ(r.dependencies[0], (data_dir() / "ok.frag").lexically_normal());
+}
+
+TEST(ShaderCompiler, EngineShadersCompile) {
+    for (const char* file : {"fullscreen.vert"}) {
+        const CompileResult r = compile_file(test::shaders_dir() / file, test_options());
+        EXPECT_TRUE(r.ok) << file << "\n" << joined(r.errors);
+    }
+    const CompileResult shared = compile_file(data_dir() / "shared_header.frag", test_options());
+    EXPECT_TRUE(shared.ok) << joined(shared.errors);
+    EXPECT_EQ(shared.dependencies.back(), (test::shaders_dir() / "shared/common.h").lexically_normal());
+}
+
+TEST(ShaderCompiler, NestedRelativeAndSystemIncludes) {
+    const CompileResult r = compile_file(data_dir() / "includes.frag", test_options());
+    ASSERT_TRUE(r.ok) << joined(r.errors);
+    const std::vector<fs::path> expected = {
+        data_dir() / "includes.frag", data_dir() / "lib/a.h", data_dir() / "lib/nested/b.h",
+        data_dir() / "lib/c.h", // "../c.h" from lib/nested/b.h, normalised
+        data_dir() / "include/system.h"};
+    ASSERT_EQ(r.dependencies.size(), expected.size());
+    for (size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(r.dependencies[i], expected[i].lexically_normal());
+}
+
+TEST(ShaderCompiler, ErrorInIncludedFileNamesThatFileAndLine) {
+    const CompileResult r = compile_file(data_dir() / "error_in_include.frag", test_options());
+    EXPECT_FALSE(r.ok);
+    ASSERT_FALSE(r.errors.empty());
+    const std::string header = (data_dir() / "lib/broken.h").lexically_normal().string();
+    EXPECT_TRUE(starts_with(r.errors[0], header + ":4: error: ")) << r.errors[0];
+    EXPECT_NE(r.errors[0].find("undeclared_identifier"), std::string::npos) << r.errors[0];
+    // The dependencies are known even though the compile failed (hot reload watches the broken header).
+    EXPECT_EQ(r.dependencies.size(), 2u);
+}
+
+TEST(ShaderCompiler, ErrorInMainFileAfterInclude) {
+    const CompileResult r = compile_file(data_dir() / "error_main.frag", test_options());
+    EXPECT_FALSE(r.ok);
+    ASSERT_EQ(r.errors.size(), 1u) << joined(r.errors);
+    const std::string file = (data_dir() / "error_main.frag").lexically_normal().string();
+    EXPECT_TRUE(starts_with(r.errors[0], file + ":5: error: ")) << r.errors[0];
+    EXPECT_NE(r.errors[0].find("not_declared"), std::string::npos);
+}
+
+TEST(ShaderCompiler, MissingIncludeIsAnError) {
+    const CompileResult r = compile_file(data_dir() / "missing_include.frag", test_options());
+    EXPECT_FALSE(r.ok);
+    ASSERT_FALSE(r.errors.empty());
+    const std::string file = (data_dir() / "missing_include.frag").lexically_normal().string();
+    EXPECT_TRUE(starts_with(r.errors[0], file + ":2: error: ")) << r.errors[0];
+    EXPECT_NE(r.errors[0].find("does_not_exist.h"), std::string::npos) << r.errors[0];
+}
+
+TEST(ShaderCompiler, IncludeCycleIsAnError) {
+    const CompileResult r = compile_file(data_dir() / "cycle.frag", test_options());
+    EXPECT_FALSE(r.ok);
+    EXPECT_TRUE(any_contains(r.errors, "nested deeper than 32")) << joined(r.errors);
+}
+
+TEST(ShaderCompiler, BadInputsAreErrorsNotCrashes) {
+    const CompileResult empty = compile_file(data_dir() / "empty.frag", test_options());
+    EXPECT_FALSE(empty.ok);
+    EXPECT_TRUE(any_contains(empty.errors, "empty")) << joined(empty.errors);
+
+    const CompileResult missing = compile_file(data_dir() / "no_such_file.frag", test_options());
+    EXPECT_FALSE(missing.ok);
+    EXPECT_TRUE(any_contains(missing.errors, "cannot read")) << joined(missing.errors);
+
+    const CompileResult header = compile_file(data_dir() / "lib/a.h", test_options());
+    EXPECT_FALSE(header.ok);
+    EXPECT_TRUE(any_contains(header.errors, "shader stage")) << joined(header.errors);
+
+    const CompileResult dir = compile_file(data_dir(), test_options());
+    EXPECT_FALSE(dir.ok);
+}
+
+TEST(ShaderCompiler, DefinesReachTheShader) {
+    CompileOptions options = test_options();
+    options.defines = {{"GROUP_X", "64"}, {"WRITE_VALUE", "7u"}};
+    const CompileResult r = compile_file(data_dir() / "defines.comp", options);
+    ASSERT_TRUE(r.ok) << joined(r.errors);
+    const ReflectResult reflected = reflect(r.spirv);
+    ASSERT_TRUE(reflected.ok) << reflected.error;
+    EXPECT_EQ(reflected.reflection.local_size[0], 64u);
+
+    // Without GROUP_X the shader does not compile.
+    const CompileResult undefined = compile_file(data_dir() / "defines.comp", test_options());
+    EXPECT_FALSE(undefined.ok);
+
+    options.defines = {{"BAD NAME", "1"}};
+    EXPECT_FALSE(compile_file(data_dir() / "defines.comp", options).ok);
+    options.defines = {{"GROUP_X", "1\n#error injected"}};
+    EXPECT_FALSE(compile_file(data_dir() / "defines.comp", options).ok);
+}
+
+TEST(ShaderCompiler, ConcurrentCompilesAgree) {
+    std::vector<std::vector<uint32_t>> results(4);
+    std::vector<std::thread> threads;
+    for (size_t i = 0; i < results.size(); ++i)
+        threads.emplace_back(
+            [&, i] { results[i] = compile_file(data_dir() / "includes.frag", test_options()).spirv; });
+    for (std::thread& t : threads) t.join();
+    ASSERT_FALSE(results[0].empty());
+    for (const auto& r : results) EXPECT_EQ(r, results[0]);
+}
+
+// --- SPIR-V cache ---
+
+class ShaderCache : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        // A private copy of a shader and its headers, so the test can edit them.
+        src_ = tmp_.path() / "src";
+        for (const char* file :
+             {"includes.frag", "lib/a.h", "lib/nested/b.h", "lib/c.h", "include/system.h"}) {
+            fs::create_directories((src_ / file).parent_path());
+            fs::copy_file(data_dir() / file, src_ / file);
+        }
+        options_.include_dirs = {src_ / "include"};
+        options_.cache_dir = tmp_.path() / "cache";
+    }
+    CompileResult compile() { return compile_file(src_ / "includes.frag", options_); }
+    size_t cache_files() const {
+        size_t n = 0;
+        if (fs::exists(options_.cache_dir))
+            for ([[maybe_unused]] const auto& e : fs::directory_iterator(options_.cache_dir)) ++n;
+        return n;
+    }
+
+    test::TempDir tmp_;
+    fs::path src_;
+    CompileOptions options_;
+};
+
+TEST_F(ShaderCache, SecondCompileIsAHit) {
+    const CompileResult first = compile();
+    ASSERT_TRUE(first.ok) << joined(first.errors);
+    EXPECT_FALSE(first.from_cache);
+    EXPECT_NE(first.cache_key, 0u);
+    EXPECT_EQ(cache_files(), 1u); // and no temporary file left behind
+
+    const CompileResult second = compile();
+    ASSERT_TRUE(second.ok) << joined(second.errors);
+    EXPECT_TRUE(second.from_cache);
+    EXPECT_EQ(second.cache_key, first.cache_key);
+    EXPECT_EQ(second.spirv, first.spirv);
+    EXPECT_EQ(second.dependencies, first.dependencies);
+}
+
+TEST_F(ShaderCache, EditingAnIncludeInvalidates) {
+    const CompileResult first = compile();
+    ASSERT_TRUE(first.ok) << joined(first.errors);
+
+    test::write_file(src_ / "lib/c.h", "#define VALUE_C 0.75\n"); // two levels down
+    const CompileResult edited = compile();
+    ASSERT_TRUE(edited.ok) << joined(edited.errors);
+    EXPECT_FALSE(edited.from_cache);
+    EXPECT_NE(edited.cache_key, first.cache_key);
+    EXPECT_NE(edited.spirv, first.spirv);
+
+    EXPECT_TRUE(compile().from_cache);
+    test::write_file(src_ / "lib/c.h", "#define VALUE_C 0.25\n"); // back to the original: the old entry
+    const CompileResult restored = compile();
+    EXPECT_TRUE(restored.from_cache);
+    EXPECT_EQ(restored.cache_key, first.cache_key);
+}
+
+TEST_F(ShaderCache, DefinesArePartOfTheKey) {
+    const CompileResult plain = compile();
+    options_.defines = {{"UNUSED_SWITCH", "1"}};
+    const CompileResult defined = compile();
+    ASSERT_TRUE(defined.ok);
+    EXPECT_FALSE(defined.from_cache);
+    EXPECT_NE(defined.cache_key, plain.cache_key);
+}
+
+TEST_F(ShaderCache, CorruptFilesAreIgnoredAndRewritten) {
+    const CompileResult first = compile();
+    ASSERT_TRUE(first.ok) << joined(first.errors);
+    const fs::path entry = SpirvCache(options_.cache_dir).path_for(first.cache_key);
+    ASSERT_TRUE(fs::exists(entry));
+    const auto good_size = fs::file_size(entry);
+
+    const std::vector<std::string> corruptions = {
+        std::string(),                                   // empty
+        std::string("garbage that is not a cache file"), // wrong magic, wrong size
+        std::string(good_size, '\0'),                    // right size, zero magic
+    };
+    for (const std::string& bytes : corruptions) {
+        test::write_file(entry, bytes);
+        const CompileResult r = compile();
+        ASSERT_TRUE(r.ok) << joined(r.errors);
+        EXPECT_FALSE(r.from_cache);
+        EXPECT_EQ(r.spirv, first.spirv);
+        EXPECT_EQ(fs::file_size(entry), good_size); // rewritten
+        EXPECT_TRUE(compile().from_cache);
+    }
+
+    // Truncated, and one flipped SPIR-V word (caught by the checksum).
+    fs::resize_file(entry, good_size - 4);
+    EXPECT_FALSE(compile().from_cache);
+    {
+        std::fstream f(entry, std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(good_size - 8));
+        const uint32_t junk = 0xdeadbeef;
+        f.write(reinterpret_cast<const char*>(&junk), sizeof junk);
+    }
+    const CompileResult flipped = compile();
+    EXPECT_FALSE(flipped.from_cache);
+    EXPECT_EQ(flipped.spirv, first.spirv);
+}
+
+TEST_F(ShaderCache, EmptyDirectoryDisablesTheCache) {
+    options_.cache_dir.clear();
+    const CompileResult a = compile();
+    const CompileResult b = compile();
+    ASSERT_TRUE(a.ok && b.ok);
+    EXPECT_FALSE(b.from_cache);
+    EXPECT_EQ(b.cache_key, 0u);
+}
+
+TEST_F(ShaderCache, ErrorsAreNotCached) {
+    test::write_file(src_ / "lib/c.h", "#define VALUE_C oops\n");
+    const CompileResult bad = compile();
+    EXPECT_FALSE(bad.ok);
+    EXPECT_TRUE(any_contains(bad.errors, "oops")) << joined(bad.errors);
+    EXPECT_EQ(cache_files(), 0u);
+    EXPECT_FALSE(compile().ok);
+}
+
+TEST(ShaderCacheDir, DefaultFromEnvironment) {
+    auto saved = [](const char* name) -> std::optional<std::string> {
+        const char* v = std::getenv(name);
+        return v ? std::optional<std::string>(v) : std::nullopt;
+    };
+    const auto cache = saved("SHROUD_SHADER_CACHE"), xdg = saved("XDG_CACHE_HOME"), home = saved("HOME");
+    auto restore = [](const char* name, const std::optional<std::string>& v) {
+        if (v)
+            setenv(name, v->c_str(), 1);
+        else
+            unsetenv(name);
+    };
+
+    setenv("SHROUD_SHADER_CACHE", "/tmp/explicit", 1);
+    EXPECT_EQ(CompileOptions::default_cache_dir(), fs::path("/tmp/explicit"));
+    unsetenv("SHROUD_SHADER_CACHE");
+    setenv("XDG_CACHE_HOME", "/tmp/xdg", 1);
+    EXPECT_EQ(CompileOptions::default_cache_dir(), fs::path("/tmp/xdg/shroud/spirv"));
+    unsetenv("XDG_CACHE_HOME");
+    setenv("HOME", "/tmp/home", 1);
+    EXPECT_EQ(CompileOptions::default_cache_dir(), fs::path("/tmp/home/.cache/shroud/spirv"));
+    setenv("SHROUD_SHADER_CACHE", "", 1); // explicitly off
+    EXPECT_TRUE(CompileOptions::default_cache_dir().empty());
+
+    restore("SHROUD_SHADER_CACHE", cache);
+    restore("XDG_CACHE_HOME", xdg);
+    restore("HOME", home);
+}
+
+} // namespace
+} // namespace shroud::shader

@@ -1,0 +1,3 @@
+#version 460
+#include "cycle.h"
+void main() {}

@@ -1,0 +1,2 @@
+// Includes itself without an include guard.
+#include "cycle.h"

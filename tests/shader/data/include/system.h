@@ -1,0 +1,1 @@
+#define SYSTEM_VALUE 0.5

@@ -1,0 +1,1 @@
+#define VALUE_C 0.25

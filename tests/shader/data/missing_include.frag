@@ -1,0 +1,3 @@
+#version 460
+#include "does_not_exist.h"
+void main() {}
