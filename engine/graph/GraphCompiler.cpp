@@ -1,14 +1,13 @@
 #include "engine/graph/GraphCompiler.h"
 
 #include "engine/graph/Format.h"
+#include "engine/graph/NameMap.h"
 
 #include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <queue>
-#include <unordered_map>
 
 namespace shroud::graph {
 namespace {
@@ -141,14 +140,16 @@ struct Compiler {
     Diagnostics& diags;
 
     // Resources (indexed like desc.resources)
-    std::unordered_map<std::string_view, uint32_t> resource_by_name;
+    NameMap resource_by_name;
+    NameMap format_cache;                     // format name -> index into format_infos
+    std::vector<const FormatInfo*> format_infos;
     std::vector<VkFormat> res_format;
     std::vector<const FormatInfo*> res_info;
     std::vector<VkExtent2D> res_extent;
 
     // Live passes (enabled), in declaration order
     std::vector<uint32_t> live;          // live index -> desc index
-    std::unordered_map<std::string_view, uint32_t> pass_by_name; // -> live index
+    NameMap pass_by_name; // -> live index
     std::vector<const PassTypeInfo*> pass_type;
     std::vector<uint32_t> pass_type_index;
     std::vector<std::vector<PlanSlot>> pass_slots;
@@ -173,7 +174,7 @@ struct Compiler {
         resource_by_name.reserve(n);
         for (uint32_t i = 0; i < n; ++i) {
             const ResourceDesc& r = desc.resources[i];
-            if (!resource_by_name.emplace(r.name, i).second)
+            if (!resource_by_name.insert(r.name, i))
                 error(r.loc, "resource '" + r.name + "' is declared twice; rename one of them");
             if (r.import == ImportKind::swapchain) {
                 if (!r.format.empty())
@@ -189,7 +190,14 @@ struct Compiler {
                                  std::string(format_names()));
                 continue;
             }
-            const FormatInfo* f = find_format(r.format);
+            // Graphs repeat a handful of formats: look each name up in the table once.
+            uint32_t cached = format_cache.find(r.format);
+            if (cached == NameMap::kMissing) {
+                cached = static_cast<uint32_t>(format_infos.size());
+                format_infos.push_back(find_format(r.format));
+                format_cache.insert(r.format, cached);
+            }
+            const FormatInfo* f = format_infos[cached];
             if (!f) {
                 error(r.format_loc, "resource '" + r.name + "': unknown format '" + r.format + "'; expected one of: " +
                                         std::string(format_names()));
@@ -274,8 +282,13 @@ struct Compiler {
     }
 
     void resolve_passes() {
-        for (uint32_t i = 0; i < desc.passes.size(); ++i)
-            if (desc.passes[i].enabled) live.push_back(i);
+        size_t total_uses = 0;
+        for (uint32_t i = 0; i < desc.passes.size(); ++i) {
+            if (!desc.passes[i].enabled) continue;
+            live.push_back(i);
+            total_uses += desc.passes[i].uses.size();
+        }
+        uses.reserve(total_uses);
         const size_t n = live.size();
         pass_type.assign(n, nullptr);
         pass_type_index.assign(n, 0);
@@ -284,7 +297,7 @@ struct Compiler {
         pass_by_name.reserve(n);
         for (uint32_t lp = 0; lp < n; ++lp) {
             const PassDesc& p = desc.passes[live[lp]];
-            if (!pass_by_name.emplace(p.name, lp).second)
+            if (!pass_by_name.insert(p.name, lp))
                 error(p.loc, "pass '" + p.name + "' is declared twice; rename one of them");
             uint32_t type_index = 0;
             const PassTypeInfo* t = registry.find(p.type, &type_index);
@@ -312,14 +325,13 @@ struct Compiler {
         std::string attachment_name;
         for (const SlotUse& u : p.uses) {
             if (u.resource.empty()) continue; // `slot = ""` leaves an optional slot unbound (variants use it)
-            const auto it = resource_by_name.find(u.resource);
-            if (it == resource_by_name.end()) {
+            const uint32_t r = resource_by_name.find(u.resource);
+            if (r == NameMap::kMissing) {
                 error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': unknown resource '" + u.resource +
                                           "'" + suggestion(u.resource, resource_names()) +
                                           "; declare it with [resources." + u.resource + "]");
                 continue;
             }
-            const uint32_t r = it->second;
             // Uses that fail a check below are still recorded (without a slot) so that the edges stay
             // right and one mistake does not cascade into "nothing writes" errors elsewhere.
             const Use unchecked{r, lp, kNone, u.access, u.resource_loc};
@@ -482,8 +494,8 @@ struct Compiler {
         for (uint32_t lp = 0; lp < n; ++lp) {
             const PassDesc& p = desc.passes[live[lp]];
             for (const NameRef& a : p.after) {
-                const auto it = pass_by_name.find(a.name);
-                if (it == pass_by_name.end()) {
+                const uint32_t target = pass_by_name.find(a.name);
+                if (target == NameMap::kMissing) {
                     const bool disabled = std::any_of(desc.passes.begin(), desc.passes.end(),
                                                       [&](const PassDesc& d) { return d.name == a.name; });
                     if (!disabled) {
@@ -494,8 +506,8 @@ struct Compiler {
                     }
                     continue;
                 }
-                if (it->second == lp) error(a.loc, "pass '" + p.name + "' cannot run after itself");
-                else edges.emplace_back(it->second, lp);
+                if (target == lp) error(a.loc, "pass '" + p.name + "' cannot run after itself");
+                else edges.emplace_back(target, lp);
             }
         }
         std::sort(edges.begin(), edges.end());
@@ -640,19 +652,19 @@ struct Compiler {
                   "what the frame produces (for example the swapchain)");
         }
         for (const NameRef& o : desc.outputs) {
-            const auto it = resource_by_name.find(o.name);
-            if (it == resource_by_name.end()) {
+            const uint32_t output = resource_by_name.find(o.name);
+            if (output == NameMap::kMissing) {
                 error(o.loc, "output '" + o.name + "' is not a declared resource" +
                                  suggestion(o.name, resource_names()));
                 continue;
             }
-            out.outputs.push_back(it->second);
+            out.outputs.push_back(output);
             bool written = false;
-            for (uint32_t k = use_begin[it->second]; k < use_begin[it->second + 1]; ++k)
+            for (uint32_t k = use_begin[output]; k < use_begin[output + 1]; ++k)
                 written |= access_writes(uses[uses_by_resource[k]].access);
             if (!written)
                 error(o.loc, "output '" + o.name + "' is never written by any pass; add a pass that writes it");
-            need_resource(it->second);
+            need_resource(output);
         }
         for (uint32_t lp = 0; lp < live.size(); ++lp)
             if (desc.passes[live[lp]].side_effect && !keep[lp]) keep[lp] = 1, work.push_back(lp);
@@ -674,6 +686,8 @@ struct Compiler {
     void emit(const std::vector<uint8_t>& keep) {
         // Passes in order; culled ones listed in declaration order.
         std::vector<uint32_t> position(live.size(), kNone);
+        out.passes.reserve(topo.size());
+        out.resources.reserve(desc.resources.size());
         for (uint32_t lp : topo) {
             if (!keep[lp]) continue;
             position[lp] = static_cast<uint32_t>(out.passes.size());
@@ -754,20 +768,26 @@ struct Compiler {
         std::stable_sort(transients.begin(), transients.end(), [&](uint32_t a, uint32_t b) {
             return out.resources[a].first_pass < out.resources[b].first_pass;
         });
-        using Busy = std::pair<uint32_t, uint32_t>; // (last pass, block)
-        std::priority_queue<Busy, std::vector<Busy>, std::greater<>> busy;
-        std::multimap<uint64_t, uint32_t> free_blocks; // bytes -> block
+        // Keys packed into integers so the heap and the sorted free list compare plain numbers:
+        // busy = last pass << 32 | block; free = bytes << 24 | block (blocks < 2^24, bytes < 2^40).
+        std::priority_queue<uint64_t, std::vector<uint64_t>, std::greater<>> busy;
+        std::vector<uint64_t> free_blocks; // sorted by size, then block
+        const auto pack_free = [](uint64_t bytes, uint32_t block) {
+            return std::min<uint64_t>(bytes, (1ull << 40) - 1) << 24 | block;
+        };
         for (uint32_t r : transients) {
             PlanResource& pr = out.resources[r];
-            while (!busy.empty() && busy.top().first < pr.first_pass) {
-                free_blocks.emplace(out.memory_blocks[busy.top().second].bytes, busy.top().second);
+            while (!busy.empty() && (busy.top() >> 32) < pr.first_pass) {
+                const uint32_t freed = static_cast<uint32_t>(busy.top() & 0xffffffffu);
+                const uint64_t key = pack_free(out.memory_blocks[freed].bytes, freed);
+                free_blocks.insert(std::upper_bound(free_blocks.begin(), free_blocks.end(), key), key);
                 busy.pop();
             }
             uint32_t block = kNone;
-            auto fit = free_blocks.lower_bound(pr.bytes);
+            auto fit = std::lower_bound(free_blocks.begin(), free_blocks.end(), pack_free(pr.bytes, 0));
             if (fit == free_blocks.end() && !free_blocks.empty()) fit = std::prev(free_blocks.end());
             if (fit != free_blocks.end()) {
-                block = fit->second;
+                block = static_cast<uint32_t>(*fit & 0xffffffu);
                 free_blocks.erase(fit);
             } else {
                 block = static_cast<uint32_t>(out.memory_blocks.size());
@@ -777,7 +797,7 @@ struct Compiler {
             mb.bytes = std::max(mb.bytes, pr.bytes);
             mb.resources.push_back(r);
             pr.memory_block = block;
-            busy.emplace(pr.last_pass, block);
+            busy.push(uint64_t(pr.last_pass) << 32 | block);
         }
         for (const MemoryBlock& mb : out.memory_blocks) out.transient_bytes_aliased += mb.bytes;
     }
@@ -872,6 +892,7 @@ struct Compiler {
                 for (const Needed& n : needed)
                     if (n.resource == s.resource) s.layout = n.state.layout;
             }
+            pp.barriers.reserve(needed.size());
             for (const Needed& n : needed) {
                 Track& t = track[n.resource];
                 PlanResource& r = out.resources[n.resource];
