@@ -22,14 +22,16 @@ const PassRegistry& bench_registry() {
         constexpr uint32_t kStorage = access_bit(Access::storage);
         constexpr uint32_t kColor = access_bit(Access::color);
         PassRegistry r;
-        r.add({.name = "draw",
-               .queue = QueueKind::graphics,
-               .slots = {{.name = "c0", .accesses = kColor},
-                         {.name = "c1", .accesses = kColor, .required = false},
-                         {.name = "s0", .accesses = kSampled, .required = false},
-                         {.name = "s1", .accesses = kSampled, .required = false},
-                         {.name = "s2", .accesses = kSampled, .required = false}},
-               .params = {{.name = "strength", .type = ParamType::number, .default_value = 1.0, .min = 0, .max = 4}}});
+        r.add(
+            {.name = "draw",
+             .queue = QueueKind::graphics,
+             .slots = {{.name = "c0", .accesses = kColor},
+                       {.name = "c1", .accesses = kColor, .required = false},
+                       {.name = "s0", .accesses = kSampled, .required = false},
+                       {.name = "s1", .accesses = kSampled, .required = false},
+                       {.name = "s2", .accesses = kSampled, .required = false}},
+             .params = {
+                 {.name = "strength", .type = ParamType::number, .default_value = 1.0, .min = 0, .max = 4}}});
         r.add({.name = "comp",
                .queue = QueueKind::compute,
                .slots = {{.name = "s0", .accesses = kSampled, .required = false},
@@ -37,7 +39,11 @@ const PassRegistry& bench_registry() {
                          {.name = "s2", .accesses = kSampled, .required = false},
                          {.name = "w0", .accesses = kStorage},
                          {.name = "w1", .accesses = kStorage, .required = false}},
-               .params = {{.name = "radius", .type = ParamType::integer, .default_value = int64_t{4}, .min = 1, .max = 64}}});
+               .params = {{.name = "radius",
+                           .type = ParamType::integer,
+                           .default_value = int64_t{4},
+                           .min = 1,
+                           .max = 64}}});
         return r;
     }();
     return registry;
@@ -73,7 +79,8 @@ GraphDesc make_graph(uint32_t passes) {
             uint32_t pick = static_cast<uint32_t>(readable.size()) - 1 - rng.below(window);
             if (rng.below(20) == 0) pick = rng.below(static_cast<uint32_t>(readable.size()));
             const std::string& name = d.resources[readable[pick]].name;
-            if (std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.resource == name; }))
+            if (std::any_of(p.uses.begin(), p.uses.end(),
+                            [&](const SlotUse& u) { return u.resource == name; }))
                 continue;
             p.uses.push_back({.access = Access::sampled, .slot = "s" + std::to_string(k), .resource = name});
         }
@@ -108,8 +115,10 @@ std::string to_toml(const GraphDesc& d) {
     std::string s = "outputs = [\"swapchain\"]\n\n";
     for (const ResourceDesc& r : d.resources) {
         s += "[resources." + r.name + "]\n";
-        if (r.import == ImportKind::swapchain) s += "import = \"swapchain\"\n";
-        else s += "format = \"" + r.format + "\"\n";
+        if (r.import == ImportKind::swapchain)
+            s += "import = \"swapchain\"\n";
+        else
+            s += "format = \"" + r.format + "\"\n";
         if (r.scale_x != 1.0f) s += "scale = " + std::to_string(r.scale_x) + "\n";
         if (r.clear) s += "clear = [0.0, 0.0, 0.0, 1.0]\n";
         s += "\n";
@@ -147,7 +156,13 @@ void BM_Compile(benchmark::State& state) {
     }
     state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_Compile)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN);
+BENCHMARK(BM_Compile)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity(benchmark::oN);
 
 void BM_Parse(benchmark::State& state) {
     const std::string text = to_toml(make_graph(static_cast<uint32_t>(state.range(0))));
@@ -168,7 +183,13 @@ void BM_Parse(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(text.size()));
     state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_Parse)->Arg(10)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Complexity(benchmark::oN);
+BENCHMARK(BM_Parse)
+    ->Arg(10)
+    ->Arg(100)
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Unit(benchmark::kMicrosecond)
+    ->Complexity(benchmark::oN);
 
 } // namespace
 

@@ -1,3 +1,18 @@
-add_executable(shroud-rts main.cpp Options.cpp)
+# shroud-rts: the game. The simulation (game/sim, library shroud_sim) is built in when it is present;
+# without it --scene rts falls back to the showcase scene.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
+  add_subdirectory(sim)
+  set(SHROUD_HAVE_SIM 1)
+else()
+  set(SHROUD_HAVE_SIM 0)
+endif()
+
+add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Window.cpp OverlayPanel.cpp)
 target_include_directories(shroud-rts PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(shroud-rts PRIVATE shroud_render shroud_warnings)
+target_link_libraries(shroud-rts PRIVATE shroud_render shroud_ui shroud_warnings)
+target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM}
+                                              SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
+add_dependencies(shroud-rts shroud-shaderc)
+if(SHROUD_HAVE_SIM)
+  target_link_libraries(shroud-rts PRIVATE shroud_sim)
+endif()

@@ -12,14 +12,23 @@ std::string help_text() {
            "  --frames N              frames to render (headless default 1; window: run until closed)\n"
            "  -w, --width W           output width in pixels (default 1280)\n"
            "  -h, --height H          output height in pixels (default 720)\n"
-           "  --out DIR               where headless frames go (default out/)\n"
-           "  --graph FILE            render graph file (default assets/graphs/sc2.toml)\n"
-           "  --view NAME             debug view: linear_depth, normals, raw_ao, blurred_ao, final_no_ao, final\n"
-           "  --scene NAME|FILE       rts, showcase, plane, box_on_plane, depth_edge, thin_poles, bad_normals,\n"
-           "                          or a .gltf/.glb file (default showcase)\n"
+           "  --out DIR               where headless frames and screenshots (F12) go (default out/)\n"
+           "  --graph FILE            render graph file (default assets/graphs/rts.toml)\n"
+           "  --view NAME             debug view: linear_depth, normals, raw_ao, blurred_ao, final_no_ao, "
+           "final\n"
+           "  --scene NAME|FILE       rts (the game world, default), showcase, plane, box_on_plane, "
+           "depth_edge,\n"
+           "                          thin_poles, bad_normals, far_plane, or a .gltf/.glb file\n"
+           "  --units N               units in the rts world (default 120)\n"
            "  --camera px,py,pz,tx,ty,tz[,fov]  camera position and target (world units), fov in degrees\n"
            "  --set PASS.PARAM=VALUE  override a graph parameter (repeatable)\n"
-           "  --seed N                seed of the scripted session\n"
+           "  --seed N                seed of the world and the scripted session (default 1)\n"
+           "  --shaders DIR           shader folder (default $SHROUD_SHADER_DIR, else the source tree's "
+           "shaders/)\n"
+           "  --watch                 headless: hot reload edited graph and shader files (windows always "
+           "do)\n"
+           "  --test-script STEPS     window test hooks, comma-separated, run a few frames apart: resize,\n"
+           "                          minimise, fullscreen, vsync, screenshot, select, order\n"
            "  -v, --validation        Khronos validation layer with synchronization validation\n"
            "  -vs, --vsync            toggle vsync (default on)\n"
            "  -f, --fullscreen        start fullscreen\n"
@@ -48,8 +57,8 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             char* end = nullptr;
             const unsigned long n = std::strtoul(v, &end, 10);
             if (!end || *end || n < lo || n > hi) {
-                message = std::string("shroud-rts: ") + a + " wants a number from " + std::to_string(lo) + " to " +
-                          std::to_string(hi) + ", got '" + v + "'";
+                message = std::string("shroud-rts: ") + a + " wants a number from " + std::to_string(lo) +
+                          " to " + std::to_string(hi) + ", got '" + v + "'";
                 return false;
             }
             out = static_cast<uint32_t>(n);
@@ -59,7 +68,8 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             help = true;
             message = help_text();
             return false;
-        } else if (is(a, nullptr, "--headless")) o.headless = true;
+        } else if (is(a, nullptr, "--headless"))
+            o.headless = true;
         else if (is(a, nullptr, "--frames")) {
             if (!number(o.frames, 1, 1000000)) return false;
         } else if (is(a, "-w", "--width")) {
@@ -102,10 +112,39 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             uint32_t s = 0;
             if (!number(s, 0, 0xffffffffu)) return false;
             o.seed = s;
-        } else if (is(a, "-v", "--validation")) o.validation = true;
-        else if (is(a, "-vs", "--vsync")) o.vsync = !o.vsync;
-        else if (is(a, "-f", "--fullscreen")) o.fullscreen = true;
-        else if (is(a, "-b", "--benchmark")) o.benchmark = true;
+        } else if (is(a, nullptr, "--units")) {
+            if (!number(o.units, 1, 100000)) return false;
+        } else if (is(a, nullptr, "--shaders")) {
+            const char* v = value();
+            if (!v) return false;
+            o.shader_dir = v;
+        } else if (is(a, nullptr, "--watch"))
+            o.watch = true;
+        else if (is(a, nullptr, "--test-script")) {
+            const char* v = value();
+            if (!v) return false;
+            std::stringstream ss(v);
+            std::string step;
+            static const char* kSteps[] = {"resize",     "minimise", "fullscreen", "vsync",
+                                           "screenshot", "select",   "order"};
+            while (std::getline(ss, step, ',')) {
+                bool known = false;
+                for (const char* k : kSteps) known = known || step == k;
+                if (!known) {
+                    message = "shroud-rts: unknown --test-script step '" + step +
+                              "' (resize, minimise, fullscreen, vsync, screenshot, select, order)";
+                    return false;
+                }
+                o.test_script.push_back(step);
+            }
+        } else if (is(a, "-v", "--validation"))
+            o.validation = true;
+        else if (is(a, "-vs", "--vsync"))
+            o.vsync = !o.vsync;
+        else if (is(a, "-f", "--fullscreen"))
+            o.fullscreen = true;
+        else if (is(a, "-b", "--benchmark"))
+            o.benchmark = true;
         else if (is(a, "-g", "--gpu")) {
             const char* v = value();
             if (!v) return false;

@@ -14,9 +14,10 @@ struct Options {
     uint32_t frames = 0; // 0 = until closed (window) / 1 (headless)
     uint32_t width = 1280, height = 720;
     std::string out_dir = "out";
-    std::string graph;     // empty: assets/graphs/sc2.toml
-    std::string view;      // debug view
-    std::string scene = "showcase"; // a built-in scene name or a .gltf/.glb file
+    std::string graph;         // empty: assets/graphs/rts.toml
+    std::string view;          // debug view
+    std::string scene = "rts"; // "rts" (the game world), a built-in scene name or a .gltf/.glb file
+    uint32_t units = 120;      // units in the rts world
     std::optional<std::vector<float>> camera; // px,py,pz,tx,ty,tz[,fov_degrees]
     std::vector<std::string> overrides;       // pass.param=value
     bool validation = false;
@@ -25,6 +26,11 @@ struct Options {
     bool benchmark = false;
     std::string gpu;
     uint64_t seed = 1;
+    std::string shader_dir; // shader root (sets SHROUD_SHADER_DIR); empty: $SHROUD_SHADER_DIR or shaders/
+    bool watch = false;     // headless: hot reload graph and shader files while running
+    // Test hooks (window mode): steps run one after another, a few frames apart, e.g.
+    // "resize,minimise,fullscreen,vsync,screenshot,select,order".
+    std::vector<std::string> test_script;
 };
 
 // Parses argv. Returns false with a message (or the help text, with `help` set) when it should exit.

@@ -1,3 +1,5 @@
 add_subdirectory(shaderc)
 add_subdirectory(graph)
 add_subdirectory(figures)
+add_subdirectory(assetgen)
+add_subdirectory(aobench)

@@ -1,9 +1,74 @@
-// Declarations of the AO benchmark's pass types (the hemisphere-kernel baseline, the fetch
-// calibration pass). Filled in with the benchmark (issue: speed against error).
+// Declarations of the AO benchmark's pass types: the hemisphere-kernel SSAO baseline and its box blur
+// (LearnOpenGL and Sascha Willems' Vulkan examples), and the fetch calibration pass that measures the
+// device's texel-fetch floor for an AO pass. Record halves: engine/passes/AoBenchPasses.cpp.
+// See docs/AOBENCH.md.
 #include "engine/graph/PassRegistry.h"
 
 namespace shroud::graph {
+namespace {
 
-void add_ao_bench_types(PassRegistry&) {}
+constexpr uint32_t kSampled = access_bit(Access::sampled);
+constexpr uint32_t kColor = access_bit(Access::color);
+const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
+const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
+const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
+
+ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
+    return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};
+}
+ParamInfo integer(const char* name, int64_t def, double lo, double hi, const char* doc) {
+    return {.name = name, .type = ParamType::integer, .default_value = def, .min = lo, .max = hi, .doc = doc};
+}
+
+} // namespace
+
+void add_ao_bench_types(PassRegistry& r) {
+    r.add(
+        {.name = "hemisphere_ssao",
+         .queue = QueueKind::graphics,
+         .slots =
+             {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
+              {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
+              {.name = "ao", .accesses = kColor, .formats = kAo, .doc = "ambient occlusion, 1 = unoccluded"}},
+         .params = {integer("samples", 64, 1, 64, "kernel samples per pixel (LearnOpenGL: 64)"),
+                    number("radius", 0.5, 1e-4, 1e4, "hemisphere radius, world units (LearnOpenGL: 0.5)"),
+                    number("bias", 0.025, 0.0, 100.0, "depth bias of the occlusion test, world units"),
+                    number("power", 1.0, 0.1, 16.0, "AO is raised to this power, unitless"),
+                    number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
+                    number("max_radius_pixels", 64.0, 1.0, 4096.0,
+                           "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
+                    integer("noise_size", 4, 1, 64, "side of the tiled random-rotation texture, texels"),
+                    integer("seed", 1, 0, 1e9, "seed of the kernel and the rotation texture"),
+                    {.name = "fixed_noise",
+                     .type = ParamType::vector,
+                     .default_value = std::vector<double>{},
+                     .doc = "[x, y, z]: use this view-space vector as every pixel's random rotation vector "
+                            "(for tests); empty = random"}},
+         .doc = "Hemisphere-kernel SSAO (LearnOpenGL; Sascha Willems' Vulkan ssao example): the benchmark's "
+                "baseline."});
+    r.add(
+        {.name = "box_blur",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "ao", .accesses = kSampled, .formats = kAo, .doc = "AO to blur, any size"},
+                   {.name = "out", .accesses = kColor, .formats = kAo, .doc = "blurred AO, any size"}},
+         .params = {integer("size", 4, 1, 16, "side of the box, in source texels (LearnOpenGL: 4)")},
+         .doc = "Box blur of the hemisphere SSAO baseline (not depth aware); resamples to its target size."});
+    r.add({.name = "fetch_calibration",
+           .queue = QueueKind::graphics,
+           .slots =
+               {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
+                {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
+                {.name = "out",
+                 .accesses = kColor,
+                 .formats = kAo,
+                 .doc = "sum of the fetches (meaningless; keeps them alive); size it like the AO target"}},
+           .params = {integer("samples", 16, 1, 64,
+                              "AO samples to mimic: 2 + 2 * samples texelFetch per pixel"),
+                      number("spread_pixels", 16.0, 0.0, 4096.0,
+                             "radius of the fixed spiral of fetch offsets, in G-buffer pixels")},
+           .doc =
+               "Does the texel fetches of an AO pass and no arithmetic: the device's fetch floor, for cost "
+               "ratios."});
+}
 
 } // namespace shroud::graph

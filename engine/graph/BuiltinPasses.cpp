@@ -6,6 +6,8 @@ namespace shroud::graph {
 
 // Declared in engine/graph/AoBenchPassTypes.cpp: the baseline AO technique and the fetch calibration pass.
 void add_ao_bench_types(PassRegistry& r);
+// Declared in engine/graph/UiPassTypes.cpp: the Dear ImGui overlay.
+void add_ui_types(PassRegistry& r);
 
 namespace {
 
@@ -15,7 +17,8 @@ constexpr uint32_t kColor = access_bit(Access::color);
 constexpr uint32_t kDepth = access_bit(Access::depth) | access_bit(Access::depth_read);
 
 constexpr uint32_t kDepthRead = access_bit(Access::depth_read);
-const std::vector<VkFormat> kDepthFormats = {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM, VK_FORMAT_D24_UNORM_S8_UINT};
+const std::vector<VkFormat> kDepthFormats = {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM,
+                                             VK_FORMAT_D24_UNORM_S8_UINT};
 const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
 const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
 const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
@@ -31,74 +34,98 @@ ParamInfo boolean(const char* name, bool def, const char* doc) {
 }
 
 void add_ssao_types(PassRegistry& r) {
-    r.add({.name = "gbuffer",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "depth", .accesses = access_bit(Access::depth), .formats = kDepthFormats,
-                      .doc = "hardware depth buffer for the depth test"},
-                     {.name = "linear_depth", .accesses = kColor, .formats = kLinearDepth,
-                      .doc = "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
-                             "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
-                             "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"},
-                     {.name = "normals", .accesses = kColor, .formats = kNormals,
-                      .doc = "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)"}},
-           .params = {{.name = "cull",
-                       .type = ParamType::string,
-                       .default_value = std::string("back"),
-                       .choices = {"back", "none"},
-                       .doc = "face culling"}},
-           .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
-    r.add({.name = "ssao",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
-                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
-                     {.name = "ao", .accesses = kColor, .formats = kAo,
-                      .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"}},
-           .params = {integer("samples", 16, 1, 64, "samples per pixel"),
-                      number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),
-                      number("epsilon", 0.02, 0.0, 10.0,
-                             "depth deltas at or below this do not occlude (fraction of the radius)"),
-                      number("full_threshold", 0.1, 0.0, 10.0, "deltas up to this occlude fully (fraction of radius)"),
-                      number("no_threshold", 1.0, 0.0, 100.0,
-                             "deltas beyond this do not occlude (fraction of radius); must exceed full_threshold"),
-                      number("power", 2.0, 0.1, 16.0, "exponent of the fall-off (2: quadratic, as in the SC2 notes)"),
-                      number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
-                      number("normal_influence", 1.0, 0.0, 1.0,
-                             "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
-                      number("max_radius_pixels", 64.0, 1.0, 4096.0,
-                             "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
-                      integer("noise_size", 4, 1, 64, "side of the tiled random-normal texture, texels"),
-                      integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals"),
-                      {.name = "fixed_noise",
-                       .type = ParamType::vector,
-                       .default_value = std::vector<double>{},
-                       .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
-                              "and comparisons); empty = random"}},
-           .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
-    r.add({.name = "blur",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "ao", .accesses = kSampled, .formats = kAo, .doc = "AO to blur, any size"},
-                     {.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "full-size linear depth"},
-                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
-                     {.name = "out", .accesses = kColor, .formats = kAo, .doc = "blurred AO, any size"}},
-           .params = {{.name = "direction",
-                       .type = ParamType::string,
-                       .default_value = std::string("x"),
-                       .choices = {"x", "y", "2d"},
-                       .doc = "separable pass along x or y, or one 2D pass"},
-                      integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
-                      number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
-                      number("depth_threshold", 0.1, 0.0, 100.0,
-                             "taps whose depth differs from the centre's by more than this fraction get no weight"),
-                      number("normal_threshold", 0.8, -1.0, 1.0,
-                             "taps whose normal has a smaller dot product with the centre's get no weight"),
-                      integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
-           .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size."});
+    r.add(
+        {.name = "gbuffer",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "depth",
+                    .accesses = access_bit(Access::depth),
+                    .formats = kDepthFormats,
+                    .doc = "hardware depth buffer for the depth test"},
+                   {.name = "linear_depth",
+                    .accesses = kColor,
+                    .formats = kLinearDepth,
+                    .doc =
+                        "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
+                        "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
+                        "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"},
+                   {.name = "normals",
+                    .accesses = kColor,
+                    .formats = kNormals,
+                    .doc = "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)"}},
+         .params = {{.name = "cull",
+                     .type = ParamType::string,
+                     .default_value = std::string("back"),
+                     .choices = {"back", "none"},
+                     .doc = "face culling"}},
+         .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
+    r.add(
+        {.name = "ssao",
+         .queue = QueueKind::graphics,
+         .slots =
+             {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
+              {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
+              {.name = "ao",
+               .accesses = kColor,
+               .formats = kAo,
+               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"}},
+         .params =
+             {integer("samples", 16, 1, 64, "samples per pixel"),
+              number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),
+              number("epsilon", 0.02, 0.0, 10.0,
+                     "depth deltas at or below this do not occlude (fraction of the radius)"),
+              number("full_threshold", 0.1, 0.0, 10.0,
+                     "deltas up to this occlude fully (fraction of radius)"),
+              number("no_threshold", 1.0, 0.0, 100.0,
+                     "deltas beyond this do not occlude (fraction of radius); must exceed full_threshold"),
+              number("power", 2.0, 0.1, 16.0, "exponent of the fall-off (2: quadratic, as in the SC2 notes)"),
+              number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
+              number("normal_influence", 1.0, 0.0, 1.0,
+                     "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
+              number("max_radius_pixels", 64.0, 1.0, 4096.0,
+                     "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
+              integer("noise_size", 4, 1, 64, "side of the tiled random-normal texture, texels"),
+              integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals"),
+              {.name = "fixed_noise",
+               .type = ParamType::vector,
+               .default_value = std::vector<double>{},
+               .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
+                      "and comparisons); empty = random"}},
+         .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
+    r.add(
+        {.name = "blur",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "ao", .accesses = kSampled, .formats = kAo, .doc = "AO to blur, any size"},
+                   {.name = "depth",
+                    .accesses = kSampled,
+                    .formats = kLinearDepth,
+                    .doc = "full-size linear depth"},
+                   {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
+                   {.name = "out", .accesses = kColor, .formats = kAo, .doc = "blurred AO, any size"}},
+         .params =
+             {{.name = "direction",
+               .type = ParamType::string,
+               .default_value = std::string("x"),
+               .choices = {"x", "y", "2d"},
+               .doc = "separable pass along x or y, or one 2D pass"},
+              integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
+              number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
+              number("depth_threshold", 0.1, 0.0, 100.0,
+                     "taps whose depth differs from the centre's by more than this fraction get no weight"),
+              number("normal_threshold", 0.8, -1.0, 1.0,
+                     "taps whose normal has a smaller dot product with the centre's get no weight"),
+              integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
+         .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size."});
     r.add({.name = "phong",
            .queue = QueueKind::graphics,
            .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
-                     {.name = "depth", .accesses = kDepthRead, .formats = kDepthFormats,
+                     {.name = "depth",
+                      .accesses = kDepthRead,
+                      .formats = kDepthFormats,
                       .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
-                     {.name = "ao", .accesses = kSampled, .formats = kAo, .required = false,
+                     {.name = "ao",
+                      .accesses = kSampled,
+                      .formats = kAo,
+                      .required = false,
                       .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled)"}},
            .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
                       number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
@@ -118,7 +145,8 @@ void add_ssao_types(PassRegistry& r) {
                        .default_value = std::string("color"),
                        .choices = {"color", "depth", "normals", "ao"},
                        .doc = "how to show src"},
-                      number("depth_scale", 0.05, 0.0, 100.0, "linear depth d is shown as exp(-d * depth_scale)")},
+                      number("depth_scale", 0.05, 0.0, 100.0,
+                             "linear depth d is shown as exp(-d * depth_scale)")},
            .doc = "Shows an image: colour, linear depth, octahedral normals or AO."});
 }
 
@@ -127,30 +155,33 @@ const std::vector<VkFormat> kStorageColor = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT
 
 PassRegistry make_builtin() {
     PassRegistry r;
-    r.add({.name = "triangle",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "out", .accesses = kColor, .doc = "colour target"},
-                     {.name = "depth", .accesses = kDepth, .required = false, .doc = "optional depth buffer"}},
-           .params = {{.name = "color",
-                       .type = ParamType::vector,
-                       .default_value = std::vector<double>{1.0, 0.5, 0.0, 1.0},
-                       .doc = "RGBA colour of the triangle, linear, 0..1"},
-                      {.name = "depth",
-                       .type = ParamType::number,
-                       .default_value = 0.5,
-                       .min = 0.0,
-                       .max = 1.0,
-                       .doc = "depth of the triangle in NDC, 0..1"}},
-           .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
-    r.add({.name = "tint",
-           .queue = QueueKind::compute,
-           .slots = {{.name = "src", .accesses = kSampled, .doc = "image to read"},
-                     {.name = "out", .accesses = kStorage, .formats = kStorageColor, .doc = "result, src * factor"}},
-           .params = {{.name = "factor",
-                       .type = ParamType::vector,
-                       .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
-                       .doc = "per-channel multiplier, unitless"}},
-           .doc = "Compute pass: out = src * factor, one invocation per texel of out."});
+    r.add(
+        {.name = "triangle",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "out", .accesses = kColor, .doc = "colour target"},
+                   {.name = "depth", .accesses = kDepth, .required = false, .doc = "optional depth buffer"}},
+         .params = {{.name = "color",
+                     .type = ParamType::vector,
+                     .default_value = std::vector<double>{1.0, 0.5, 0.0, 1.0},
+                     .doc = "RGBA colour of the triangle, linear, 0..1"},
+                    {.name = "depth",
+                     .type = ParamType::number,
+                     .default_value = 0.5,
+                     .min = 0.0,
+                     .max = 1.0,
+                     .doc = "depth of the triangle in NDC, 0..1"}},
+         .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
+    r.add(
+        {.name = "tint",
+         .queue = QueueKind::compute,
+         .slots =
+             {{.name = "src", .accesses = kSampled, .doc = "image to read"},
+              {.name = "out", .accesses = kStorage, .formats = kStorageColor, .doc = "result, src * factor"}},
+         .params = {{.name = "factor",
+                     .type = ParamType::vector,
+                     .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
+                     .doc = "per-channel multiplier, unitless"}},
+         .doc = "Compute pass: out = src * factor, one invocation per texel of out."});
     r.add({.name = "blit",
            .queue = QueueKind::graphics,
            .slots = {{.name = "src", .accesses = kSampled, .doc = "image to sample (bilinear, clamped)"},
@@ -163,6 +194,7 @@ PassRegistry make_builtin() {
            .doc = "Fullscreen pass that samples src into out (scales when sizes differ)."});
     add_ssao_types(r);
     add_ao_bench_types(r);
+    add_ui_types(r);
     return r;
 }
 

@@ -19,7 +19,8 @@ std::string flag_names(uint64_t flags, const std::pair<Flag, const char*> (&tabl
     }
     if (flags) {
         char hex[32];
-        std::snprintf(hex, sizeof hex, "%s0x%llx", out.empty() ? "" : "|", static_cast<unsigned long long>(flags));
+        std::snprintf(hex, sizeof hex, "%s0x%llx", out.empty() ? "" : "|",
+                      static_cast<unsigned long long>(flags));
         out += hex;
     }
     return out;
@@ -27,19 +28,27 @@ std::string flag_names(uint64_t flags, const std::pair<Flag, const char*> (&tabl
 
 const char* load_name(VkAttachmentLoadOp op) {
     switch (op) {
-    case VK_ATTACHMENT_LOAD_OP_LOAD: return "load";
-    case VK_ATTACHMENT_LOAD_OP_CLEAR: return "clear";
-    case VK_ATTACHMENT_LOAD_OP_DONT_CARE: return "dont_care";
-    default: return "?";
+    case VK_ATTACHMENT_LOAD_OP_LOAD:
+        return "load";
+    case VK_ATTACHMENT_LOAD_OP_CLEAR:
+        return "clear";
+    case VK_ATTACHMENT_LOAD_OP_DONT_CARE:
+        return "dont_care";
+    default:
+        return "?";
     }
 }
 
 const char* store_name(VkAttachmentStoreOp op) {
     switch (op) {
-    case VK_ATTACHMENT_STORE_OP_STORE: return "store";
-    case VK_ATTACHMENT_STORE_OP_DONT_CARE: return "dont_care";
-    case VK_ATTACHMENT_STORE_OP_NONE: return "none";
-    default: return "?";
+    case VK_ATTACHMENT_STORE_OP_STORE:
+        return "store";
+    case VK_ATTACHMENT_STORE_OP_DONT_CARE:
+        return "dont_care";
+    case VK_ATTACHMENT_STORE_OP_NONE:
+        return "none";
+    default:
+        return "?";
     }
 }
 
@@ -51,10 +60,15 @@ std::string format_name(VkFormat f) {
 std::string value_text(const ParamValue& v) {
     char buf[32];
     switch (v.index()) {
-    case 0: return std::get<bool>(v) ? "true" : "false";
-    case 1: return std::to_string(std::get<int64_t>(v));
-    case 2: std::snprintf(buf, sizeof buf, "%g", std::get<double>(v)); return buf;
-    case 3: return "\"" + std::get<std::string>(v) + "\"";
+    case 0:
+        return std::get<bool>(v) ? "true" : "false";
+    case 1:
+        return std::to_string(std::get<int64_t>(v));
+    case 2:
+        std::snprintf(buf, sizeof buf, "%g", std::get<double>(v));
+        return buf;
+    case 3:
+        return "\"" + std::get<std::string>(v) + "\"";
     default: {
         std::string out = "[";
         for (double x : std::get<std::vector<double>>(v)) {
@@ -66,7 +80,9 @@ std::string value_text(const ParamValue& v) {
     }
 }
 
-std::string extent_text(VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); }
+std::string extent_text(VkExtent2D e) {
+    return std::to_string(e.width) + "x" + std::to_string(e.height);
+}
 
 std::string usage_names(VkImageUsageFlags usage) {
     static const std::pair<VkImageUsageFlagBits, const char*> kUsage[] = {
@@ -131,18 +147,30 @@ std::string access_names(VkAccessFlags2 access) {
 
 const char* layout_name(VkImageLayout layout) {
     switch (layout) {
-    case VK_IMAGE_LAYOUT_UNDEFINED: return "UNDEFINED";
-    case VK_IMAGE_LAYOUT_GENERAL: return "GENERAL";
-    case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL: return "COLOR_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL: return "DEPTH_STENCIL_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL: return "DEPTH_STENCIL_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL: return "SHADER_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL: return "TRANSFER_SRC_OPTIMAL";
-    case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL: return "TRANSFER_DST_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL: return "DEPTH_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL: return "DEPTH_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR: return "PRESENT_SRC_KHR";
-    default: return "?";
+    case VK_IMAGE_LAYOUT_UNDEFINED:
+        return "UNDEFINED";
+    case VK_IMAGE_LAYOUT_GENERAL:
+        return "GENERAL";
+    case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL:
+        return "COLOR_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL:
+        return "DEPTH_STENCIL_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL:
+        return "DEPTH_STENCIL_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL:
+        return "SHADER_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL:
+        return "TRANSFER_SRC_OPTIMAL";
+    case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL:
+        return "TRANSFER_DST_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL:
+        return "DEPTH_ATTACHMENT_OPTIMAL";
+    case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL:
+        return "DEPTH_READ_ONLY_OPTIMAL";
+    case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR:
+        return "PRESENT_SRC_KHR";
+    default:
+        return "?";
     }
 }
 
@@ -163,7 +191,8 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
         }
         if (!p.params.empty()) {
             s += "       params";
-            for (size_t pi = 0; pi < p.params.size(); ++pi) s += " " + t.params[pi].name + "=" + value_text(p.params[pi]);
+            for (size_t pi = 0; pi < p.params.size(); ++pi)
+                s += " " + t.params[pi].name + "=" + value_text(p.params[pi]);
             s += "\n";
         }
         for (const PlanAttachment& a : p.colors)
@@ -178,9 +207,9 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
     for (const CulledPass& c : plan.culled) s += " " + c.name;
     s += "\nresources (" + std::to_string(plan.resources.size()) + "):\n";
     for (const PlanResource& r : plan.resources) {
-        s += "  " + r.name + " " + format_name(r.format) + " " + extent_text(r.extent) + " " + import_name(r.import) +
-             " usage " + usage_names(r.usage) + " lifetime " + std::to_string(r.first_pass) + ".." +
-             std::to_string(r.last_pass);
+        s += "  " + r.name + " " + format_name(r.format) + " " + extent_text(r.extent) + " " +
+             import_name(r.import) + " usage " + usage_names(r.usage) + " lifetime " +
+             std::to_string(r.first_pass) + ".." + std::to_string(r.last_pass);
         if (r.memory_block != kNone) s += " block " + std::to_string(r.memory_block);
         s += " bytes " + std::to_string(r.bytes) + " final " + layout_name(r.final_state.layout) + "\n";
     }
@@ -218,22 +247,26 @@ std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const 
         const PlanPass& p = plan.passes[i];
         std::string label = std::to_string(i) + ". " + p.name + "\\n[" + registry.type(p.type).name + "]";
         for (const PlanBarrier& b : p.barriers)
-            label += "\\n" + dot_escape(plan.resources[b.resource].name) + ": " + layout_name(b.src.layout) + " -> " +
-                     layout_name(b.dst.layout);
-        s += "  \"pass:" + dot_escape(p.name) + "\" [shape=box, style=filled, fillcolor=\"#cfe3ff\", label=\"" +
-             dot_escape(label) + "\"];\n";
+            label += "\\n" + dot_escape(plan.resources[b.resource].name) + ": " + layout_name(b.src.layout) +
+                     " -> " + layout_name(b.dst.layout);
+        s += "  \"pass:" + dot_escape(p.name) +
+             "\" [shape=box, style=filled, fillcolor=\"#cfe3ff\", label=\"" + dot_escape(label) + "\"];\n";
     }
     for (const CulledPass& c : plan.culled) {
-        s += "  \"pass:" + dot_escape(c.name) + "\" [shape=box, style=\"dashed\", color=gray, fontcolor=gray, " +
-             "label=\"" + dot_escape(c.name) + "\\n(culled)\"];\n";
+        s += "  \"pass:" + dot_escape(c.name) +
+             "\" [shape=box, style=\"dashed\", color=gray, fontcolor=gray, " + "label=\"" +
+             dot_escape(c.name) + "\\n(culled)\"];\n";
     }
     // Resources as ellipses, with their memory block.
     for (const PlanResource& r : plan.resources) {
         std::string label = r.name + "\\n" + format_name(r.format) + " " + extent_text(r.extent);
-        if (r.memory_block != kNone) label += "\\nblock " + std::to_string(r.memory_block);
-        else label += "\\n" + std::string(import_name(r.import));
-        s += "  \"res:" + dot_escape(r.name) + "\" [shape=ellipse, style=filled, fillcolor=\"#fff3c4\", label=\"" +
-             dot_escape(label) + "\"];\n";
+        if (r.memory_block != kNone)
+            label += "\\nblock " + std::to_string(r.memory_block);
+        else
+            label += "\\n" + std::string(import_name(r.import));
+        s += "  \"res:" + dot_escape(r.name) +
+             "\" [shape=ellipse, style=filled, fillcolor=\"#fff3c4\", label=\"" + dot_escape(label) +
+             "\"];\n";
     }
     // Edges from the description, so culled passes show their uses too.
     for (const PassDesc& p : desc.passes) {
@@ -242,14 +275,18 @@ std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const 
         for (const SlotUse& u : p.uses) {
             const bool live_resource = plan.find_resource(u.resource) != kNone;
             if (!live_resource) {
-                s += "  \"res:" + dot_escape(u.resource) + "\" [shape=ellipse, style=dashed, color=gray, "
+                s += "  \"res:" + dot_escape(u.resource) +
+                     "\" [shape=ellipse, style=dashed, color=gray, "
                      "fontcolor=gray];\n";
             }
             const std::string attrs = std::string(" [label=\"") + access_name(u.access) + "\"" +
                                       (culled || !live_resource ? ", style=dashed, color=gray" : "") + "];\n";
             if (access_writes(u.access))
-                s += "  \"pass:" + dot_escape(p.name) + "\" -> \"res:" + dot_escape(u.resource) + "\"" + attrs;
-            else s += "  \"res:" + dot_escape(u.resource) + "\" -> \"pass:" + dot_escape(p.name) + "\"" + attrs;
+                s +=
+                    "  \"pass:" + dot_escape(p.name) + "\" -> \"res:" + dot_escape(u.resource) + "\"" + attrs;
+            else
+                s +=
+                    "  \"res:" + dot_escape(u.resource) + "\" -> \"pass:" + dot_escape(p.name) + "\"" + attrs;
         }
         for (const NameRef& a : p.after)
             s += "  \"pass:" + dot_escape(a.name) + "\" -> \"pass:" + dot_escape(p.name) +

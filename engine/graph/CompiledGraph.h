@@ -27,9 +27,9 @@ struct ImageState {
 };
 
 struct PlanBarrier {
-    uint32_t resource = kNone; // index into CompiledGraph::resources
-    ImageState src;            // src.layout is the old layout
-    ImageState dst;            // dst.layout is the new layout
+    uint32_t resource = kNone;     // index into CompiledGraph::resources
+    ImageState src;                // src.layout is the old layout
+    ImageState dst;                // dst.layout is the new layout
     uint32_t aliased_from = kNone; // hand-over: the resource that used this memory before (else kNone)
     bool operator==(const PlanBarrier&) const = default;
 };
@@ -68,12 +68,12 @@ struct PlanPass {
     uint32_t desc_index = 0; // into GraphDesc::passes
     uint32_t type = 0;       // index into the PassRegistry used to compile
     QueueKind queue = QueueKind::graphics;
-    std::vector<PlanSlot> slots;     // one per slot of the pass type, in the type's slot order
-    std::vector<ParamValue> params;  // one per parameter of the pass type, defaults filled in, typed
+    std::vector<PlanSlot> slots;       // one per slot of the pass type, in the type's slot order
+    std::vector<ParamValue> params;    // one per parameter of the pass type, defaults filled in, typed
     std::vector<PlanBarrier> barriers; // recorded before the pass
     std::vector<PlanAttachment> colors;
-    PlanAttachment depth;      // resource == kNone when the pass has no depth attachment
-    VkExtent2D extent{0, 0};   // render area (graphics) or the size of the first written image (compute)
+    PlanAttachment depth;    // resource == kNone when the pass has no depth attachment
+    VkExtent2D extent{0, 0}; // render area (graphics) or the size of the first written image (compute)
 };
 
 struct MemoryBlock {
@@ -88,8 +88,8 @@ struct CulledPass {
 
 struct CompiledGraph {
     VkExtent2D output_extent{0, 0};
-    std::vector<PlanPass> passes;       // execution order
-    std::vector<CulledPass> culled;     // in declaration order
+    std::vector<PlanPass> passes;        // execution order
+    std::vector<CulledPass> culled;      // in declaration order
     std::vector<PlanResource> resources; // every resource some live pass uses, in declaration order
     std::vector<uint32_t> outputs;       // indices into resources
     std::vector<MemoryBlock> memory_blocks;

@@ -16,9 +16,15 @@ std::string Diagnostics::format(const Diagnostic& d, const std::vector<std::stri
     std::string out = d.loc.file < files.size() ? files[d.loc.file] : std::string("<graph>");
     out += ':' + std::to_string(d.loc.line) + ':' + std::to_string(d.loc.column) + ": ";
     switch (d.severity) {
-    case Severity::error: out += "error: "; break;
-    case Severity::warning: out += "warning: "; break;
-    case Severity::note: out += "note: "; break;
+    case Severity::error:
+        out += "error: ";
+        break;
+    case Severity::warning:
+        out += "warning: ";
+        break;
+    case Severity::note:
+        out += "note: ";
+        break;
     }
     out += d.message;
     return out;

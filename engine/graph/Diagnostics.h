@@ -28,11 +28,13 @@ struct Diagnostic {
 
 // Collects diagnostics for one parse or compile. Cheap to pass by reference; never throws.
 class Diagnostics {
-public:
+  public:
     void error(SourceLoc loc, std::string message) { add(Severity::error, loc, std::move(message)); }
     void warning(SourceLoc loc, std::string message) { add(Severity::warning, loc, std::move(message)); }
     void note(SourceLoc loc, std::string message) { add(Severity::note, loc, std::move(message)); }
-    void add(Severity s, SourceLoc loc, std::string message) { items_.push_back({s, loc, std::move(message)}); }
+    void add(Severity s, SourceLoc loc, std::string message) {
+        items_.push_back({s, loc, std::move(message)});
+    }
 
     bool has_errors() const {
         for (const Diagnostic& d : items_)
@@ -45,7 +47,9 @@ public:
         return n;
     }
     const std::vector<Diagnostic>& items() const { return items_; }
-    void append(const Diagnostics& other) { items_.insert(items_.end(), other.items_.begin(), other.items_.end()); }
+    void append(const Diagnostics& other) {
+        items_.insert(items_.end(), other.items_.begin(), other.items_.end());
+    }
     void clear() { items_.clear(); }
 
     // Sorts by file, line, column so output is stable and reads top to bottom.
@@ -56,7 +60,7 @@ public:
     // All of them, one per line.
     std::string format_all(const std::vector<std::string>& files) const;
 
-private:
+  private:
     std::vector<Diagnostic> items_;
 };
 

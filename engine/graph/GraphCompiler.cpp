@@ -55,11 +55,16 @@ std::string number_text(double x);
 
 std::string param_value_text(const ParamValue& v) {
     switch (v.index()) {
-    case 0: return std::get<bool>(v) ? "true" : "false";
-    case 1: return std::to_string(std::get<int64_t>(v));
-    case 2: return number_text(std::get<double>(v));
-    case 3: return "\"" + std::get<std::string>(v) + "\"";
-    default: return "[...]";
+    case 0:
+        return std::get<bool>(v) ? "true" : "false";
+    case 1:
+        return std::to_string(std::get<int64_t>(v));
+    case 2:
+        return number_text(std::get<double>(v));
+    case 3:
+        return "\"" + std::get<std::string>(v) + "\"";
+    default:
+        return "[...]";
     }
 }
 
@@ -70,7 +75,9 @@ std::string number_text(double x) {
     return buf;
 }
 
-bool is_attachment(Access a) { return a == Access::color || a == Access::depth || a == Access::depth_read; }
+bool is_attachment(Access a) {
+    return a == Access::color || a == Access::depth || a == Access::depth_read;
+}
 
 // The state an image must be in for one use. `loads` says an attachment keeps its old contents.
 ImageState use_state(Access a, QueueKind queue, const SlotInfo& slot, FormatAspect aspect, bool loads) {
@@ -87,35 +94,46 @@ ImageState use_state(Access a, QueueKind queue, const SlotInfo& slot, FormatAspe
                 aspect == FormatAspect::color ? VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL
                 : stencil                     ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL
                                               : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL};
-    case Access::storage_read: return {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
-    case Access::storage: return {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
+    case Access::storage_read:
+        return {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
+    case Access::storage:
+        return {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
     case Access::color:
         return {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | (loads ? VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT : 0),
                 VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
     case Access::depth:
-        return {tests, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL};
+        return {tests,
+                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT |
+                    VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL
+                        : VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL};
     case Access::depth_read:
         return {tests, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
-                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL};
+                stencil ? VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL
+                        : VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL};
     }
     return {};
 }
 
 VkImageUsageFlags usage_of(Access a) {
     switch (a) {
-    case Access::sampled: return VK_IMAGE_USAGE_SAMPLED_BIT;
+    case Access::sampled:
+        return VK_IMAGE_USAGE_SAMPLED_BIT;
     case Access::storage_read:
-    case Access::storage: return VK_IMAGE_USAGE_STORAGE_BIT;
-    case Access::color: return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
+    case Access::storage:
+        return VK_IMAGE_USAGE_STORAGE_BIT;
+    case Access::color:
+        return VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT;
     case Access::depth:
-    case Access::depth_read: return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
+    case Access::depth_read:
+        return VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
     }
     return 0;
 }
 
-constexpr VkAccessFlags2 kWriteAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
+constexpr VkAccessFlags2 kWriteAccess = VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT |
+                                        VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT |
                                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
 
 // ----------------------------------------------------------------------------------------------
@@ -130,7 +148,8 @@ struct Use {
 };
 
 struct Compiler {
-    Compiler(const GraphDesc& d, const PassRegistry& r, const CompileOptions& o, CompiledGraph& c, Diagnostics& g)
+    Compiler(const GraphDesc& d, const PassRegistry& r, const CompileOptions& o, CompiledGraph& c,
+             Diagnostics& g)
         : desc(d), registry(r), options(o), out(c), diags(g) {}
 
     const GraphDesc& desc;
@@ -141,15 +160,15 @@ struct Compiler {
 
     // Resources (indexed like desc.resources)
     NameMap resource_by_name;
-    NameMap format_cache;                     // format name -> index into format_infos
+    NameMap format_cache; // format name -> index into format_infos
     std::vector<const FormatInfo*> format_infos;
     std::vector<VkFormat> res_format;
     std::vector<const FormatInfo*> res_info;
     std::vector<VkExtent2D> res_extent;
 
     // Live passes (enabled), in declaration order
-    std::vector<uint32_t> live;          // live index -> desc index
-    NameMap pass_by_name; // -> live index
+    std::vector<uint32_t> live; // live index -> desc index
+    NameMap pass_by_name;       // -> live index
     std::vector<const PassTypeInfo*> pass_type;
     std::vector<uint32_t> pass_type_index;
     std::vector<std::vector<PlanSlot>> pass_slots;
@@ -178,15 +197,17 @@ struct Compiler {
                 error(r.loc, "resource '" + r.name + "' is declared twice; rename one of them");
             if (r.import == ImportKind::swapchain) {
                 if (!r.format.empty())
-                    error(r.format_loc, "resource '" + r.name +
-                                            "': the swapchain's format comes from the window; remove 'format'");
+                    error(r.format_loc,
+                          "resource '" + r.name +
+                              "': the swapchain's format comes from the window; remove 'format'");
                 res_format[i] = options.swapchain_format;
                 res_info[i] = find_format(options.swapchain_format);
                 res_extent[i] = options.output_extent;
                 continue;
             }
             if (r.format.empty()) {
-                error(r.loc, "resource '" + r.name + "' has no 'format'; add format = \"rgba8_unorm\" or another of: " +
+                error(r.loc, "resource '" + r.name +
+                                 "' has no 'format'; add format = \"rgba8_unorm\" or another of: " +
                                  std::string(format_names()));
                 continue;
             }
@@ -199,13 +220,14 @@ struct Compiler {
             }
             const FormatInfo* f = format_infos[cached];
             if (!f) {
-                error(r.format_loc, "resource '" + r.name + "': unknown format '" + r.format + "'; expected one of: " +
-                                        std::string(format_names()));
+                error(r.format_loc, "resource '" + r.name + "': unknown format '" + r.format +
+                                        "'; expected one of: " + std::string(format_names()));
                 continue;
             }
             res_format[i] = f->vk;
             res_info[i] = f;
-            if (r.width && r.height) res_extent[i] = {r.width, r.height};
+            if (r.width && r.height)
+                res_extent[i] = {r.width, r.height};
             else {
                 const auto scaled = [](uint32_t size, float s) {
                     return std::max(1u, static_cast<uint32_t>(std::ceil(static_cast<double>(size) * s)));
@@ -234,47 +256,58 @@ struct Compiler {
                 for (const ParamInfo& pinfo : t.params) names.push_back(pinfo.name);
                 std::string known;
                 for (std::string_view s : names) known += (known.empty() ? "" : ", ") + std::string(s);
-                error(d.loc, "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name + "'" +
-                                 suggestion(d.name, names) + "; its parameters are: " +
-                                 (known.empty() ? std::string("(none)") : known));
+                error(d.loc, "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name +
+                                 "'" + suggestion(d.name, names) +
+                                 "; its parameters are: " + (known.empty() ? std::string("(none)") : known));
                 continue;
             }
             const ParamInfo& info = t.params[pi];
             ParamValue v = d.value;
             bool ok = true;
             switch (info.type) {
-            case ParamType::boolean: ok = v.index() == 0; break;
-            case ParamType::integer: ok = v.index() == 1; break;
+            case ParamType::boolean:
+                ok = v.index() == 0;
+                break;
+            case ParamType::integer:
+                ok = v.index() == 1;
+                break;
             case ParamType::number:
                 if (v.index() == 1) v = static_cast<double>(std::get<int64_t>(v));
                 ok = v.index() == 2;
                 break;
-            case ParamType::string: ok = v.index() == 3; break;
-            case ParamType::vector: ok = v.index() == 4; break;
+            case ParamType::string:
+                ok = v.index() == 3;
+                break;
+            case ParamType::vector:
+                ok = v.index() == 4;
+                break;
             }
             if (!ok) {
                 const char* type_name = param_type_name(info.type);
                 const bool vowel = std::string_view("aeiou").find(type_name[0]) != std::string_view::npos;
-                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be " + (vowel ? "an " : "a ") +
-                                 type_name + ", not " + param_value_text(d.value) +
+                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be " +
+                                 (vowel ? "an " : "a ") + type_name + ", not " + param_value_text(d.value) +
                                  " (default: " + param_value_text(info.default_value) + ")");
                 continue;
             }
             if (v.index() == 1 || v.index() == 2) {
-                const double x = v.index() == 1 ? static_cast<double>(std::get<int64_t>(v)) : std::get<double>(v);
+                const double x =
+                    v.index() == 1 ? static_cast<double>(std::get<int64_t>(v)) : std::get<double>(v);
                 if (!(x >= info.min && x <= info.max)) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
-                                     " is out of range [" + number_text(info.min) + ", " +
-                                     number_text(info.max) + "]");
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                                     "' = " + param_value_text(v) + " is out of range [" +
+                                     number_text(info.min) + ", " + number_text(info.max) + "]");
                     continue;
                 }
             }
             if (v.index() == 3 && !info.choices.empty() &&
-                std::find(info.choices.begin(), info.choices.end(), std::get<std::string>(v)) == info.choices.end()) {
+                std::find(info.choices.begin(), info.choices.end(), std::get<std::string>(v)) ==
+                    info.choices.end()) {
                 std::string known;
                 for (const std::string& s : info.choices) known += (known.empty() ? "" : ", ") + s;
                 error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
-                                 " is not one of: " + known + suggestion(std::get<std::string>(v), info.choices));
+                                 " is not one of: " + known +
+                                 suggestion(std::get<std::string>(v), info.choices));
                 continue;
             }
             values[pi] = std::move(v);
@@ -302,8 +335,9 @@ struct Compiler {
             uint32_t type_index = 0;
             const PassTypeInfo* t = registry.find(p.type, &type_index);
             if (!t && p.type.empty()) {
-                error(p.loc, "pass '" + p.name + "' has no 'type'; add type = \"<pass type>\" naming one of: " +
-                                 registry.names());
+                error(p.loc,
+                      "pass '" + p.name +
+                          "' has no 'type'; add type = \"<pass type>\" naming one of: " + registry.names());
             } else if (!t) {
                 std::vector<std::string_view> names;
                 for (uint32_t ti = 0; ti < registry.size(); ++ti) names.push_back(registry.type(ti).name);
@@ -327,8 +361,8 @@ struct Compiler {
             if (u.resource.empty()) continue; // `slot = ""` leaves an optional slot unbound (variants use it)
             const uint32_t r = resource_by_name.find(u.resource);
             if (r == NameMap::kMissing) {
-                error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': unknown resource '" + u.resource +
-                                          "'" + suggestion(u.resource, resource_names()) +
+                error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': unknown resource '" +
+                                          u.resource + "'" + suggestion(u.resource, resource_names()) +
                                           "; declare it with [resources." + u.resource + "]");
                 continue;
             }
@@ -348,8 +382,8 @@ struct Compiler {
                     known += (known.empty() ? "" : ", ") + s.name + " (" + accesses_text(s.accesses) + ")";
                     names.push_back(s.name);
                 }
-                error(u.slot_loc, "pass '" + p.name + "': pass type '" + t->name + "' has no slot '" + u.slot + "'" +
-                                      suggestion(u.slot, names) + "; its slots are: " + known);
+                error(u.slot_loc, "pass '" + p.name + "': pass type '" + t->name + "' has no slot '" +
+                                      u.slot + "'" + suggestion(u.slot, names) + "; its slots are: " + known);
                 continue;
             }
             const SlotInfo& slot = t->slots[si];
@@ -370,9 +404,10 @@ struct Compiler {
                 const bool wants_depth = u.access == Access::depth || u.access == Access::depth_read;
                 const bool is_depth_format = f->aspect != FormatAspect::color;
                 if (is_attachment(u.access) && wants_depth != is_depth_format) {
-                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': resource '" + u.resource +
-                                              "' has format " + std::string(f->name) + ", which cannot be a " +
-                                              (wants_depth ? "depth" : "color") + " attachment; use a " +
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': resource '" +
+                                              u.resource + "' has format " + std::string(f->name) +
+                                              ", which cannot be a " + (wants_depth ? "depth" : "color") +
+                                              " attachment; use a " +
                                               (wants_depth ? "depth format such as d32_sfloat"
                                                            : "color format such as rgba8_unorm"));
                     uses.push_back(unchecked);
@@ -390,9 +425,9 @@ struct Compiler {
                     for (VkFormat vf : slot.formats)
                         if (const FormatInfo* fi = find_format(vf))
                             known += (known.empty() ? "" : ", ") + std::string(fi->name);
-                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': pass type '" + t->name +
-                                              "' cannot accept format " + std::string(f->name) + " of resource '" +
-                                              u.resource + "'; it accepts: " + known);
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': pass type '" +
+                                              t->name + "' cannot accept format " + std::string(f->name) +
+                                              " of resource '" + u.resource + "'; it accepts: " + known);
                     uses.push_back(unchecked);
                     continue;
                 }
@@ -405,9 +440,9 @@ struct Compiler {
                            attachment_extent.height != res_extent[r].height) {
                     error(u.resource_loc,
                           "pass '" + p.name + "': attachment '" + u.resource + "' is " +
-                              std::to_string(res_extent[r].width) + "x" + std::to_string(res_extent[r].height) +
-                              " but attachment '" + attachment_name + "' is " +
-                              std::to_string(attachment_extent.width) + "x" +
+                              std::to_string(res_extent[r].width) + "x" +
+                              std::to_string(res_extent[r].height) + " but attachment '" + attachment_name +
+                              "' is " + std::to_string(attachment_extent.width) + "x" +
                               std::to_string(attachment_extent.height) +
                               "; all attachments of a pass must have one size (check 'scale' and 'size')");
                 }
@@ -419,33 +454,38 @@ struct Compiler {
         for (size_t si = 0; si < t->slots.size(); ++si) {
             const SlotInfo& s = t->slots[si];
             if (!s.required || pass_slots[lp][si].resource != kNone) continue;
-            const bool named = std::any_of(p.uses.begin(), p.uses.end(),
-                                           [&](const SlotUse& u) { return u.slot == s.name && !u.resource.empty(); });
+            const bool named = std::any_of(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) {
+                return u.slot == s.name && !u.resource.empty();
+            });
             if (!named) {
                 error(p.loc, "pass '" + p.name + "': pass type '" + t->name + "' needs slot '" + s.name +
-                                 "'; bind it, e.g. " + access_name(static_cast<Access>(std::countr_zero(s.accesses))) +
-                                 " = { " + s.name + " = \"<resource>\" }");
+                                 "'; bind it, e.g. " +
+                                 access_name(static_cast<Access>(std::countr_zero(s.accesses))) + " = { " +
+                                 s.name + " = \"<resource>\" }");
             }
         }
         // One resource in two incompatible ways in one pass is a feedback loop.
         for (size_t a = uses.size(); a-- > 0 && uses[a].pass == lp;) {
             for (size_t b = a; b-- > 0 && uses[b].pass == lp;) {
-                if (uses[a].resource != uses[b].resource || uses[a].slot == kNone || uses[b].slot == kNone) continue;
+                if (uses[a].resource != uses[b].resource || uses[a].slot == kNone || uses[b].slot == kNone)
+                    continue;
                 const bool wa = access_writes(uses[a].access), wb = access_writes(uses[b].access);
-                const bool compatible = !wa && !wb && ((uses[a].access == Access::depth_read) ==
-                                                           (uses[b].access == Access::depth_read) ||
-                                                       res_info[uses[a].resource] == nullptr ||
-                                                       res_info[uses[a].resource]->aspect != FormatAspect::color);
+                const bool compatible =
+                    !wa && !wb &&
+                    ((uses[a].access == Access::depth_read) == (uses[b].access == Access::depth_read) ||
+                     res_info[uses[a].resource] == nullptr ||
+                     res_info[uses[a].resource]->aspect != FormatAspect::color);
                 if (!compatible) {
                     const std::string& rn = desc.resources[uses[a].resource].name;
                     if (wa && wb)
                         error(uses[a].loc, "pass '" + p.name + "' binds resource '" + rn +
                                                "' to two output slots; give each output its own resource");
                     else
-                        error(uses[a].loc, "pass '" + p.name + "' uses resource '" + rn + "' as both " +
-                                               access_name(uses[b].access) + " and " + access_name(uses[a].access) +
-                                               "; a pass cannot read and write one image through two slots (write "
-                                               "to a second resource instead)");
+                        error(uses[a].loc,
+                              "pass '" + p.name + "' uses resource '" + rn + "' as both " +
+                                  access_name(uses[b].access) + " and " + access_name(uses[a].access) +
+                                  "; a pass cannot read and write one image through two slots (write "
+                                  "to a second resource instead)");
                     break;
                 }
             }
@@ -480,7 +520,8 @@ struct Compiler {
             writers.clear();
             for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
                 const Use& u = uses[uses_by_resource[k]];
-                if (access_writes(u.access) && (writers.empty() || writers.back() != u.pass)) writers.push_back(u.pass);
+                if (access_writes(u.access) && (writers.empty() || writers.back() != u.pass))
+                    writers.push_back(u.pass);
             }
             const bool history = desc.resources[r].import == ImportKind::history;
             for (uint32_t k = use_begin[r]; k < use_begin[r + 1]; ++k) {
@@ -506,8 +547,10 @@ struct Compiler {
                     }
                     continue;
                 }
-                if (target == lp) error(a.loc, "pass '" + p.name + "' cannot run after itself");
-                else edges.emplace_back(target, lp);
+                if (target == lp)
+                    error(a.loc, "pass '" + p.name + "' cannot run after itself");
+                else
+                    edges.emplace_back(target, lp);
             }
         }
         std::sort(edges.begin(), edges.end());
@@ -606,10 +649,9 @@ struct Compiler {
                 if (reaches(writers[i]->pass, writers[i + 1]->pass, stamp, ++mark)) continue;
                 const std::string& a = desc.passes[live[writers[i]->pass]].name;
                 const std::string& b = desc.passes[live[writers[i + 1]->pass]].name;
-                error(writers[i + 1]->loc, "passes '" + a + "' and '" + b + "' both write resource '" +
-                                               desc.resources[r].name +
-                                               "' and nothing orders them; add after = [\"" + a + "\"] to pass '" +
-                                               b + "'");
+                error(writers[i + 1]->loc,
+                      "passes '" + a + "' and '" + b + "' both write resource '" + desc.resources[r].name +
+                          "' and nothing orders them; add after = [\"" + a + "\"] to pass '" + b + "'");
             }
         }
     }
@@ -627,10 +669,11 @@ struct Compiler {
             }
             error(u.loc, "pass '" + desc.passes[live[u.pass]].name + "' reads resource '" + rn +
                              "' but no pass writes it" +
-                             (disabled.empty() ? "; add a pass that writes it, or import it with import = \"external\""
-                                               : "; its writer '" + disabled +
-                                                     "' is disabled (enabled = false): re-enable it or read another "
-                                                     "resource"));
+                             (disabled.empty()
+                                  ? "; add a pass that writes it, or import it with import = \"external\""
+                                  : "; its writer '" + disabled +
+                                        "' is disabled (enabled = false): re-enable it or read another "
+                                        "resource"));
         }
     }
 
@@ -648,7 +691,8 @@ struct Compiler {
         };
         if (desc.outputs.empty()) {
             error(desc.outputs_loc.line ? desc.outputs_loc : SourceLoc{0, 1, 1},
-                  "the graph has no output, so every pass would be culled; add outputs = [\"<resource>\"] naming "
+                  "the graph has no output, so every pass would be culled; add outputs = [\"<resource>\"] "
+                  "naming "
                   "what the frame produces (for example the swapchain)");
         }
         for (const NameRef& o : desc.outputs) {
@@ -663,7 +707,8 @@ struct Compiler {
             for (uint32_t k = use_begin[output]; k < use_begin[output + 1]; ++k)
                 written |= access_writes(uses[uses_by_resource[k]].access);
             if (!written)
-                error(o.loc, "output '" + o.name + "' is never written by any pass; add a pass that writes it");
+                error(o.loc,
+                      "output '" + o.name + "' is never written by any pass; add a pass that writes it");
             need_resource(output);
         }
         for (uint32_t lp = 0; lp < live.size(); ++lp)
@@ -725,7 +770,8 @@ struct Compiler {
                                    ? VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT
                                    : VK_IMAGE_ASPECT_DEPTH_BIT)
                             : VK_IMAGE_ASPECT_COLOR_BIT;
-            pr.bytes = uint64_t(pr.extent.width) * pr.extent.height * (res_info[r] ? res_info[r]->texel_bytes : 4);
+            pr.bytes =
+                uint64_t(pr.extent.width) * pr.extent.height * (res_info[r] ? res_info[r]->texel_bytes : 4);
             out.resources.push_back(std::move(pr));
         }
         for (uint32_t& o : out.outputs) o = plan_index[o];
@@ -749,7 +795,8 @@ struct Compiler {
         // Outputs live to the end of the frame (they are read after it), so their memory is never reused.
         for (uint32_t o : out.outputs) {
             out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-            if (!out.passes.empty()) out.resources[o].last_pass = static_cast<uint32_t>(out.passes.size() - 1);
+            if (!out.passes.empty())
+                out.resources[o].last_pass = static_cast<uint32_t>(out.passes.size() - 1);
         }
         alias();
         derive_attachments(first_write);
@@ -817,16 +864,23 @@ struct Compiler {
                 // Only history images keep their contents into the frame; an external image's first
                 // write starts from UNDEFINED, so loading it would read discarded contents.
                 const bool keeps_history = r.import == ImportKind::history;
-                if (a.read_only) a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
-                else if (first && r.has_clear) a.load = VK_ATTACHMENT_LOAD_OP_CLEAR;
-                else if (first && !keeps_history) a.load = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-                else a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
-                const bool needed_later = pi < r.last_pass || is_output[s.resource] || r.import != ImportKind::none;
-                a.store = a.read_only     ? VK_ATTACHMENT_STORE_OP_NONE
+                if (a.read_only)
+                    a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
+                else if (first && r.has_clear)
+                    a.load = VK_ATTACHMENT_LOAD_OP_CLEAR;
+                else if (first && !keeps_history)
+                    a.load = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+                else
+                    a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
+                const bool needed_later =
+                    pi < r.last_pass || is_output[s.resource] || r.import != ImportKind::none;
+                a.store = a.read_only    ? VK_ATTACHMENT_STORE_OP_NONE
                           : needed_later ? VK_ATTACHMENT_STORE_OP_STORE
                                          : VK_ATTACHMENT_STORE_OP_DONT_CARE;
-                if (s.access == Access::color) pp.colors.push_back(a);
-                else pp.depth = a;
+                if (s.access == Access::color)
+                    pp.colors.push_back(a);
+                else
+                    pp.depth = a;
                 if (pp.extent.width == 0) pp.extent = r.extent;
             }
             if (pp.extent.width == 0) {
@@ -874,11 +928,12 @@ struct Compiler {
                 for (const PlanAttachment& a : pp.colors)
                     if (a.resource == s.resource) loads = a.load == VK_ATTACHMENT_LOAD_OP_LOAD;
                 const FormatInfo* fi = res_info[out.resources[s.resource].desc_index];
-                const ImageState st =
-                    use_state(s.access, pp.queue, type.slots[si], fi ? fi->aspect : FormatAspect::color, loads);
+                const ImageState st = use_state(s.access, pp.queue, type.slots[si],
+                                                fi ? fi->aspect : FormatAspect::color, loads);
                 auto it = std::find_if(needed.begin(), needed.end(),
                                        [&](const Needed& n) { return n.resource == s.resource; });
-                if (it == needed.end()) needed.push_back({s.resource, st, access_writes(s.access)});
+                if (it == needed.end())
+                    needed.push_back({s.resource, st, access_writes(s.access)});
                 else {
                     it->state.stages |= st.stages;
                     it->state.access |= st.access;
@@ -904,7 +959,8 @@ struct Compiler {
                     if (r.memory_block != kNone && block_owner[r.memory_block] != kNone) {
                         const uint32_t prev = block_owner[r.memory_block];
                         const Track& pt = track[prev];
-                        b.src = {pt.write_stages | pt.read_stages, pt.write_access, VK_IMAGE_LAYOUT_UNDEFINED};
+                        b.src = {pt.write_stages | pt.read_stages, pt.write_access,
+                                 VK_IMAGE_LAYOUT_UNDEFINED};
                         b.aliased_from = prev;
                     } else if (r.import == ImportKind::swapchain) {
                         // Chains with the acquire semaphore, waited at this stage.
@@ -959,7 +1015,8 @@ struct Compiler {
                 if (options.swapchain_final_layout == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL)
                     b.dst = {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT,
                              VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL};
-                else b.dst = {VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, options.swapchain_final_layout};
+                else
+                    b.dst = {VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, options.swapchain_final_layout};
                 out.final_barriers.push_back(b);
                 pr.final_state = b.dst;
             }
@@ -999,24 +1056,36 @@ struct Compiler {
 
 const char* access_name(Access a) {
     switch (a) {
-    case Access::sampled: return "sampled";
-    case Access::storage_read: return "storage_read";
-    case Access::storage: return "storage";
-    case Access::color: return "color";
-    case Access::depth: return "depth";
-    case Access::depth_read: return "depth_read";
+    case Access::sampled:
+        return "sampled";
+    case Access::storage_read:
+        return "storage_read";
+    case Access::storage:
+        return "storage";
+    case Access::color:
+        return "color";
+    case Access::depth:
+        return "depth";
+    case Access::depth_read:
+        return "depth_read";
     }
     return "?";
 }
 
-bool access_writes(Access a) { return a == Access::storage || a == Access::color || a == Access::depth; }
+bool access_writes(Access a) {
+    return a == Access::storage || a == Access::color || a == Access::depth;
+}
 
 const char* import_name(ImportKind k) {
     switch (k) {
-    case ImportKind::none: return "transient";
-    case ImportKind::swapchain: return "swapchain";
-    case ImportKind::external: return "external";
-    case ImportKind::history: return "history";
+    case ImportKind::none:
+        return "transient";
+    case ImportKind::swapchain:
+        return "swapchain";
+    case ImportKind::external:
+        return "external";
+    case ImportKind::history:
+        return "history";
     }
     return "?";
 }
@@ -1033,8 +1102,8 @@ uint32_t CompiledGraph::find_pass(std::string_view name) const {
     return kNone;
 }
 
-bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options, CompiledGraph& out,
-             Diagnostics& diags) {
+bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options,
+             CompiledGraph& out, Diagnostics& diags) {
     Compiler c(desc, registry, options, out, diags);
     return c.run();
 }

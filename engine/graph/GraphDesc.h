@@ -18,12 +18,12 @@ namespace shroud::graph {
 
 // How a pass uses a resource. The file names it; stages, accesses, layouts and usage flags are derived.
 enum class Access : uint8_t {
-    sampled,       // read through a sampler in a shader
-    storage_read,  // read as a storage image
-    storage,       // written (and possibly read) as a storage image
-    color,         // color attachment, written
-    depth,         // depth attachment, tested and written
-    depth_read,    // depth attachment, tested only (read-only layout)
+    sampled,      // read through a sampler in a shader
+    storage_read, // read as a storage image
+    storage,      // written (and possibly read) as a storage image
+    color,        // color attachment, written
+    depth,        // depth attachment, tested and written
+    depth_read,   // depth attachment, tested only (read-only layout)
 };
 constexpr uint32_t kAccessCount = 6;
 const char* access_name(Access a);

@@ -17,8 +17,8 @@ constexpr uint32_t kMaxIncludeDepth = 16;
 struct Context {
     GraphDesc& desc;
     Diagnostics& diags;
-    std::vector<std::string> stack;    // canonical paths being parsed, for include cycles
-    std::vector<uint32_t> file_rank;   // order in which files finished parsing: includes first
+    std::vector<std::string> stack;  // canonical paths being parsed, for include cycles
+    std::vector<uint32_t> file_rank; // order in which files finished parsing: includes first
 };
 
 uint32_t file_index(Context& ctx, const std::string& path) {
@@ -62,8 +62,9 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
 bool load_file(Context& ctx, const std::string& path, uint32_t depth, SourceLoc from, toml::table& out) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-        ctx.diags.error(from, "cannot open graph file '" + path + "'; check the path (includes are relative to the "
-                              "including file)");
+        ctx.diags.error(from, "cannot open graph file '" + path +
+                                  "'; check the path (includes are relative to the "
+                                  "including file)");
         return false;
     }
     std::stringstream ss;
@@ -79,7 +80,8 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
     std::string canonical = fs::weakly_canonical(name, ec).string();
     if (ec) canonical = name;
     if (std::find(ctx.stack.begin(), ctx.stack.end(), canonical) != ctx.stack.end()) {
-        ctx.diags.error(from, "include cycle: '" + name + "' includes itself through its includes; remove one include");
+        ctx.diags.error(from, "include cycle: '" + name +
+                                  "' includes itself through its includes; remove one include");
         return false;
     }
     if (depth > kMaxIncludeDepth) {
@@ -101,11 +103,13 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
     toml::table merged;
     if (toml::node* inc = table.get("include")) {
         std::vector<const toml::node*> names;
-        if (inc->is_string()) names.push_back(inc);
+        if (inc->is_string())
+            names.push_back(inc);
         else if (toml::array* arr = inc->as_array()) {
             for (const toml::node& n : *arr) names.push_back(&n);
         } else {
-            ctx.diags.error(loc_of(ctx, inc->source()), "'include' must be a file name or a list of file names");
+            ctx.diags.error(loc_of(ctx, inc->source()),
+                            "'include' must be a file name or a list of file names");
             ok = false;
         }
         for (const toml::node* n : names) {
@@ -116,16 +120,18 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
             }
             toml::table included;
             const std::string path = join_relative(name, **n->as_string());
-            if (load_file(ctx, path, depth + 1, loc_of(ctx, n->source()), included)) merge_into(merged, included);
-            else ok = false;
+            if (load_file(ctx, path, depth + 1, loc_of(ctx, n->source()), included))
+                merge_into(merged, included);
+            else
+                ok = false;
         }
         table.erase("include");
     }
     merge_into(merged, table);
     out = std::move(merged);
     ctx.stack.pop_back();
-    ctx.file_rank[index] = static_cast<uint32_t>(
-        std::count_if(ctx.file_rank.begin(), ctx.file_rank.end(), [](uint32_t r) { return r != UINT32_MAX; }));
+    ctx.file_rank[index] = static_cast<uint32_t>(std::count_if(ctx.file_rank.begin(), ctx.file_rank.end(),
+                                                               [](uint32_t r) { return r != UINT32_MAX; }));
     return ok;
 }
 
@@ -160,14 +166,19 @@ struct Reader {
     }
 
     bool get_number(const toml::node& n, double& out) {
-        if (n.is_integer()) out = static_cast<double>(**n.as_integer());
-        else if (n.is_floating_point()) out = **n.as_floating_point();
-        else return false;
+        if (n.is_integer())
+            out = static_cast<double>(**n.as_integer());
+        else if (n.is_floating_point())
+            out = **n.as_floating_point();
+        else
+            return false;
         return true;
     }
 
-    void unknown_key(const toml::key& k, const toml::node& v, const std::string& where, const char* expected) {
-        error(loc(k, v), "unknown key '" + std::string(k.str()) + "' in " + where + "; expected one of: " + expected);
+    void unknown_key(const toml::key& k, const toml::node& v, const std::string& where,
+                     const char* expected) {
+        error(loc(k, v),
+              "unknown key '" + std::string(k.str()) + "' in " + where + "; expected one of: " + expected);
     }
 
     void names(const toml::node& n, const std::string& what, std::vector<NameRef>& out) {
@@ -177,8 +188,10 @@ struct Reader {
         }
         if (const toml::array* arr = n.as_array()) {
             for (const toml::node& e : *arr) {
-                if (e.is_string()) out.push_back({**e.as_string(), loc(e)});
-                else error(loc(e), what + " entries must be strings (names)");
+                if (e.is_string())
+                    out.push_back({**e.as_string(), loc(e)});
+                else
+                    error(loc(e), what + " entries must be strings (names)");
             }
             return;
         }
@@ -204,11 +217,13 @@ struct Reader {
             } else if (ks == "scale") {
                 r.size_loc = loc(v);
                 double sx = 0, sy = 0;
-                if (get_number(v, sx)) sy = sx;
-                else if (const toml::array* a = v.as_array(); a && a->size() == 2 && get_number(*a->get(0), sx) &&
-                                                              get_number(*a->get(1), sy)) {
+                if (get_number(v, sx))
+                    sy = sx;
+                else if (const toml::array* a = v.as_array();
+                         a && a->size() == 2 && get_number(*a->get(0), sx) && get_number(*a->get(1), sy)) {
                 } else {
-                    error(loc(v), where + ": 'scale' must be a number or [x, y], relative to the output size");
+                    error(loc(v),
+                          where + ": 'scale' must be a number or [x, y], relative to the output size");
                     continue;
                 }
                 if (!(sx > 0 && sy > 0 && sx <= 16 && sy <= 16)) {
@@ -235,7 +250,8 @@ struct Reader {
                 std::array<float, 4> c{0, 0, 0, 0};
                 const toml::array* a = v.as_array();
                 double d = 0;
-                if (get_number(v, d)) c[0] = static_cast<float>(d);
+                if (get_number(v, d))
+                    c[0] = static_cast<float>(d);
                 else if (a && !a->empty() && a->size() <= 4) {
                     for (size_t i = 0; i < a->size(); ++i) {
                         if (!get_number(*a->get(i), d)) {
@@ -245,7 +261,8 @@ struct Reader {
                         c[i] = static_cast<float>(d);
                     }
                 } else {
-                    error(loc(v), where + ": 'clear' must be a number (depth) or a list of 1 to 4 numbers (colour)");
+                    error(loc(v),
+                          where + ": 'clear' must be a number (depth) or a list of 1 to 4 numbers (colour)");
                     continue;
                 }
                 r.clear = c;
@@ -253,10 +270,15 @@ struct Reader {
                 std::string kind;
                 r.import_loc = loc(v);
                 if (!get_string(v, where + ": 'import'", kind)) continue;
-                if (kind == "swapchain") r.import = ImportKind::swapchain;
-                else if (kind == "external") r.import = ImportKind::external;
-                else if (kind == "history") r.import = ImportKind::history;
-                else error(loc(v), where + ": unknown import '" + kind + "'; expected swapchain, external or history");
+                if (kind == "swapchain")
+                    r.import = ImportKind::swapchain;
+                else if (kind == "external")
+                    r.import = ImportKind::external;
+                else if (kind == "history")
+                    r.import = ImportKind::history;
+                else
+                    error(loc(v),
+                          where + ": unknown import '" + kind + "'; expected swapchain, external or history");
             } else if (ks == "doc") {
                 std::string ignored;
                 get_string(v, where + ": 'doc'", ignored);
@@ -271,16 +293,21 @@ struct Reader {
         ParamDesc d;
         d.name = std::string(k.str());
         d.loc = loc(v);
-        if (v.is_boolean()) d.value = **v.as_boolean();
-        else if (v.is_integer()) d.value = **v.as_integer();
-        else if (v.is_floating_point()) d.value = **v.as_floating_point();
-        else if (v.is_string()) d.value = **v.as_string();
+        if (v.is_boolean())
+            d.value = **v.as_boolean();
+        else if (v.is_integer())
+            d.value = **v.as_integer();
+        else if (v.is_floating_point())
+            d.value = **v.as_floating_point();
+        else if (v.is_string())
+            d.value = **v.as_string();
         else if (const toml::array* a = v.as_array()) {
             std::vector<double> values;
             for (const toml::node& e : *a) {
                 double x = 0;
                 if (!get_number(e, x)) {
-                    error(loc(e), "pass '" + p.name + "': parameter '" + d.name + "' must be a list of numbers");
+                    error(loc(e),
+                          "pass '" + p.name + "': parameter '" + d.name + "' must be a list of numbers");
                     return;
                 }
                 values.push_back(x);
@@ -307,8 +334,9 @@ struct Reader {
         const std::string where = "pass '" + name + "'";
         bool has_type = false;
         static constexpr std::pair<const char*, Access> kAccessKeys[] = {
-            {"sampled", Access::sampled}, {"storage_read", Access::storage_read}, {"storage", Access::storage},
-            {"color", Access::color},     {"depth", Access::depth},               {"depth_read", Access::depth_read},
+            {"sampled", Access::sampled}, {"storage_read", Access::storage_read},
+            {"storage", Access::storage}, {"color", Access::color},
+            {"depth", Access::depth},     {"depth_read", Access::depth_read},
         };
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
@@ -320,8 +348,9 @@ struct Reader {
             } else if (access != std::end(kAccessKeys)) {
                 const toml::table* uses = v.as_table();
                 if (!uses) {
-                    error(loc(v), where + ": '" + std::string(ks) + "' must be a table of slot = \"resource\", e.g. " +
-                                      std::string(ks) + " = { out = \"color\" }");
+                    error(loc(v), where + ": '" + std::string(ks) +
+                                      "' must be a table of slot = \"resource\", e.g. " + std::string(ks) +
+                                      " = { out = \"color\" }");
                     continue;
                 }
                 for (auto&& [slot, res] : *uses) {
@@ -330,7 +359,8 @@ struct Reader {
                     u.slot = std::string(slot.str());
                     u.slot_loc = loc(slot, res);
                     u.resource_loc = loc(res);
-                    if (get_string(res, where + ": slot '" + u.slot + "'", u.resource)) p.uses.push_back(std::move(u));
+                    if (get_string(res, where + ": slot '" + u.slot + "'", u.resource))
+                        p.uses.push_back(std::move(u));
                 }
             } else if (ks == "params") {
                 const toml::table* params = v.as_table();
@@ -376,7 +406,8 @@ struct Reader {
         const std::string where = "view '" + name + "'";
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
-            if (ks == "pass") get_string(v, where + ": 'pass'", vd.pass);
+            if (ks == "pass")
+                get_string(v, where + ": 'pass'", vd.pass);
             else if (ks == "resource") {
                 vd.resource_loc = loc(v);
                 get_string(v, where + ": 'resource'", vd.resource);
@@ -414,12 +445,15 @@ struct Reader {
             if (ks == "resources" || ks == "passes") {
                 const toml::table* t = v.as_table();
                 if (!t) {
-                    error(loc(k, v), "'" + std::string(ks) + "' must be a table: [" + std::string(ks) + ".<name>]");
+                    error(loc(k, v),
+                          "'" + std::string(ks) + "' must be a table: [" + std::string(ks) + ".<name>]");
                     continue;
                 }
                 for (auto&& [name, entry] : *t) {
-                    if (ks == "resources") resource(std::string(name.str()), name, entry);
-                    else pass(std::string(name.str()), name, entry);
+                    if (ks == "resources")
+                        resource(std::string(name.str()), name, entry);
+                    else
+                        pass(std::string(name.str()), name, entry);
                 }
             } else if (ks == "views") {
                 const toml::table* t = v.as_table();
@@ -439,7 +473,8 @@ struct Reader {
                 std::string ignored;
                 get_string(v, "'" + std::string(ks) + "'", ignored);
             } else {
-                unknown_key(k, v, "the graph file", "include, outputs, resources, passes, views, view, name, doc");
+                unknown_key(k, v, "the graph file",
+                            "include, outputs, resources, passes, views, view, name, doc");
             }
         }
     }
@@ -506,22 +541,30 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
         diags.error(at, "override '" + std::string(assignment) + "': " + std::string(e.description()));
         return false;
     }
-    auto it = std::find_if(desc.passes.begin(), desc.passes.end(), [&](const PassDesc& p) { return p.name == pass; });
+    auto it = std::find_if(desc.passes.begin(), desc.passes.end(),
+                           [&](const PassDesc& p) { return p.name == pass; });
     if (it == desc.passes.end()) {
-        diags.error(at, "override '" + std::string(assignment) + "': no pass named '" + pass + "' in the graph");
+        diags.error(at,
+                    "override '" + std::string(assignment) + "': no pass named '" + pass + "' in the graph");
         return false;
     }
     ParamDesc d{param, {}, at};
     const toml::node& v = *t.get("v");
-    if (v.is_boolean()) d.value = **v.as_boolean();
-    else if (v.is_integer()) d.value = **v.as_integer();
-    else if (v.is_floating_point()) d.value = **v.as_floating_point();
-    else if (v.is_string()) d.value = **v.as_string();
+    if (v.is_boolean())
+        d.value = **v.as_boolean();
+    else if (v.is_integer())
+        d.value = **v.as_integer();
+    else if (v.is_floating_point())
+        d.value = **v.as_floating_point();
+    else if (v.is_string())
+        d.value = **v.as_string();
     else if (const toml::array* a = v.as_array()) {
         std::vector<double> values;
         for (const toml::node& e : *a) {
-            if (e.is_integer()) values.push_back(static_cast<double>(**e.as_integer()));
-            else if (e.is_floating_point()) values.push_back(**e.as_floating_point());
+            if (e.is_integer())
+                values.push_back(static_cast<double>(**e.as_integer()));
+            else if (e.is_floating_point())
+                values.push_back(**e.as_floating_point());
             else {
                 diags.error(at, "override '" + std::string(assignment) + "': a list must hold numbers");
                 return false;
@@ -533,10 +576,12 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
                             "': value must be a boolean, number, string or list of numbers");
         return false;
     }
-    auto existing =
-        std::find_if(it->params.begin(), it->params.end(), [&](const ParamDesc& p) { return p.name == param; });
-    if (existing != it->params.end()) *existing = std::move(d);
-    else it->params.push_back(std::move(d));
+    auto existing = std::find_if(it->params.begin(), it->params.end(),
+                                 [&](const ParamDesc& p) { return p.name == param; });
+    if (existing != it->params.end())
+        *existing = std::move(d);
+    else
+        it->params.push_back(std::move(d));
     return true;
 }
 
@@ -555,24 +600,29 @@ bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags) {
         at = SourceLoc{static_cast<uint32_t>(desc.files.size()), 1, 1};
         desc.files.push_back("<command line>");
     }
-    const auto view = std::find_if(desc.views.begin(), desc.views.end(), [&](const ViewDesc& v) { return v.name == name; });
+    const auto view =
+        std::find_if(desc.views.begin(), desc.views.end(), [&](const ViewDesc& v) { return v.name == name; });
     if (view == desc.views.end()) {
         diags.error(at, "unknown view '" + std::string(name) + "'; this graph declares: " + view_names(desc));
         return false;
     }
     const auto find_pass = [&](const std::string& pass) {
-        return std::find_if(desc.passes.begin(), desc.passes.end(), [&](const PassDesc& p) { return p.name == pass; });
+        return std::find_if(desc.passes.begin(), desc.passes.end(),
+                            [&](const PassDesc& p) { return p.name == pass; });
     };
     bool ok = true;
     if (!view->resource.empty()) {
         auto pass = find_pass(view->pass);
         if (pass == desc.passes.end()) {
-            diags.error(view->loc, "view '" + view->name + "': no pass named '" + view->pass + "' to show it with");
+            diags.error(view->loc,
+                        "view '" + view->name + "': no pass named '" + view->pass + "' to show it with");
             return false;
         }
-        auto use = std::find_if(pass->uses.begin(), pass->uses.end(), [](const SlotUse& u) { return u.slot == "src"; });
+        auto use = std::find_if(pass->uses.begin(), pass->uses.end(),
+                                [](const SlotUse& u) { return u.slot == "src"; });
         if (use == pass->uses.end()) {
-            diags.error(view->loc, "view '" + view->name + "': pass '" + view->pass + "' has no 'src' slot to rebind");
+            diags.error(view->loc,
+                        "view '" + view->name + "': pass '" + view->pass + "' has no 'src' slot to rebind");
             return false;
         }
         use->resource = view->resource;
@@ -587,8 +637,10 @@ bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags) {
         }
         auto existing = std::find_if(pass->params.begin(), pass->params.end(),
                                      [&](const ParamDesc& p) { return p.name == param.name; });
-        if (existing != pass->params.end()) *existing = param;
-        else pass->params.push_back(param);
+        if (existing != pass->params.end())
+            *existing = param;
+        else
+            pass->params.push_back(param);
     }
     return ok;
 }

@@ -10,7 +10,7 @@
 namespace shroud::graph {
 
 class NameMap {
-public:
+  public:
     static constexpr uint32_t kMissing = UINT32_MAX;
 
     // Sizes the table for `count` names (load factor at most 1/2).
@@ -45,7 +45,7 @@ public:
         }
     }
 
-private:
+  private:
     struct Slot {
         std::string_view name;
         uint32_t value = kMissing;

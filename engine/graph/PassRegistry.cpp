@@ -6,11 +6,16 @@ namespace shroud::graph {
 
 const char* param_type_name(ParamType t) {
     switch (t) {
-    case ParamType::boolean: return "boolean";
-    case ParamType::integer: return "integer";
-    case ParamType::number: return "number";
-    case ParamType::string: return "string";
-    case ParamType::vector: return "array of numbers";
+    case ParamType::boolean:
+        return "boolean";
+    case ParamType::integer:
+        return "integer";
+    case ParamType::number:
+        return "number";
+    case ParamType::string:
+        return "string";
+    case ParamType::vector:
+        return "array of numbers";
     }
     return "?";
 }

@@ -12,11 +12,13 @@
 
 namespace shroud::graph {
 
-constexpr uint32_t access_bit(Access a) { return 1u << static_cast<uint32_t>(a); }
+constexpr uint32_t access_bit(Access a) {
+    return 1u << static_cast<uint32_t>(a);
+}
 
 struct SlotInfo {
     std::string name;
-    uint32_t accesses = 0;        // mask of access_bit(): how this slot may be used
+    uint32_t accesses = 0;         // mask of access_bit(): how this slot may be used
     std::vector<VkFormat> formats; // accepted formats; empty = any format of the right aspect
     bool required = true;
     VkPipelineStageFlags2 stages = 0; // shader stages that touch it; 0 = fragment (graphics) or compute
@@ -43,6 +45,10 @@ struct PassTypeInfo {
     std::vector<SlotInfo> slots;
     std::vector<ParamInfo> params;
     std::string doc;
+    // Graphics passes only: the pass begins its own render pass (a VkRenderPass, for libraries such
+    // as Dear ImGui 1.86 that need one), so the executor records neither vkCmdBeginRendering nor the
+    // viewport and scissor. Barriers still come from the compiler, with graphics stages.
+    bool custom_rendering = false;
 
     int find_slot(std::string_view slot) const;
     int find_param(std::string_view param) const;
@@ -50,7 +56,7 @@ struct PassTypeInfo {
 
 // A set of pass types by name. Registration order gives the type index used in compiled plans.
 class PassRegistry {
-public:
+  public:
     // Returns the type index. Asserts on a duplicate name (a programmer error).
     uint32_t add(PassTypeInfo info);
     const PassTypeInfo* find(std::string_view name, uint32_t* index = nullptr) const;
@@ -58,7 +64,7 @@ public:
     uint32_t size() const { return static_cast<uint32_t>(types_.size()); }
     std::string names() const; // comma-separated, for diagnostics
 
-private:
+  private:
     std::vector<PassTypeInfo> types_;
 };
 

@@ -1,8 +1,249 @@
-// Record halves of the AO benchmark's pass types; see engine/graph/AoBenchPassTypes.cpp.
+// Record halves of the AO benchmark's pass types; see engine/graph/AoBenchPassTypes.cpp for slots and
+// parameters (indices below follow the declaration order there). Shaders: shaders/aobench/.
 #include "engine/passes/BasicPasses.h"
 
-namespace shroud::passes {
+#include "engine/render/Descriptors.h"
+#include "engine/render/ShaderLibrary.h"
+#include "engine/render/Upload.h"
+#include "shared/aobench.h"
 
-void register_ao_bench_passes(render::PassFactories&) {}
+#include <array>
+#include <cmath>
+
+namespace shroud::passes {
+namespace {
+
+using render::RecordContext;
+using render::SetupContext;
+constexpr uint32_t kMaxFrames = 4;
+
+// splitmix64, for deterministic kernels.
+struct Random {
+    uint64_t state;
+    uint64_t next() {
+        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        return z ^ (z >> 31);
+    }
+    float uniform() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); } // [0, 1)
+};
+
+bool fail(std::string* error, const std::string& message) {
+    *error += message + "\n";
+    return false;
+}
+
+shader::Pipeline fullscreen_pipeline(const SetupContext& ctx, const shader::Program& program, VkFormat color,
+                                     const char* name, std::string* error) {
+    const std::vector<shader::PipelineStage> stages = program.stages();
+    shader::GraphicsPipelineDesc d;
+    d.layout = program.layout.handle();
+    d.stages = stages;
+    d.color_formats = std::span(&color, 1);
+    d.name = name;
+    std::vector<std::string> errors;
+    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+    for (const std::string& e : errors) *error += e + "\n";
+    return p;
+}
+
+template <class T>
+void draw_fullscreen(const RecordContext& ctx, const shader::Pipeline& pipeline,
+                     const shader::Program& program, VkDescriptorSet set, const T& push) {
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program.layout.handle(), 0, 1, &set, 0,
+                            nullptr);
+    const VkPushConstantRange& range = program.layout.push_constants();
+    vkCmdPushConstants(ctx.cmd, program.layout.handle(), range.stageFlags, 0, sizeof(T), &push);
+    vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+}
+
+// LearnOpenGL's kernel: uniform in the +Z hemisphere, scaled by lerp(0.1, 1, (i / n)^2) so samples
+// cluster near the centre. `n` is the sample count the pass uses, so the scale ramp spans them all.
+std::vector<float> hemisphere_kernel(uint32_t n, uint64_t seed) {
+    Random rng{seed * 2654435761ull + 3};
+    std::vector<float> out(size_t(shared::kHemisphereMaxSamples) * 4, 0.0f);
+    for (uint32_t i = 0; i < n && i < shared::kHemisphereMaxSamples; ++i) {
+        float x, y, z, len2;
+        do {
+            x = rng.uniform() * 2.0f - 1.0f;
+            y = rng.uniform() * 2.0f - 1.0f;
+            z = rng.uniform();
+            len2 = x * x + y * y + z * z;
+        } while (len2 > 1.0f || len2 < 1e-6f);
+        const float inv = 1.0f / std::sqrt(len2);
+        const float t = float(i) / float(n);
+        const float scale = (0.1f + 0.9f * t * t) * rng.uniform();
+        const float s = inv * scale;
+        out[size_t(i) * 4 + 0] = x * s;
+        out[size_t(i) * 4 + 1] = y * s;
+        out[size_t(i) * 4 + 2] = z * s;
+    }
+    return out;
+}
+
+// ------------------------------------------------------------------------------------------------
+
+class HemisphereSsaoPass final : public render::Pass {
+    enum Slot { kDepth, kNormals, kAo };
+    enum Param {
+        kSamples,
+        kRadius,
+        kBias,
+        kPower,
+        kIntensity,
+        kMaxRadiusPixels,
+        kNoiseSize,
+        kSeed,
+        kFixedNoise
+    };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    vk::Image noise_;
+    vk::Buffer kernel_;
+    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    shared::HemisphereParams params_{};
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const render::PassParams p = ctx.params();
+        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/hemisphere.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "hemisphere_ssao", error);
+        if (!pipeline_) return false;
+
+        const uint64_t seed = static_cast<uint64_t>(p.integer(kSeed));
+        const uint32_t samples = static_cast<uint32_t>(p.integer(kSamples));
+        const uint32_t noise_size = static_cast<uint32_t>(p.integer(kNoiseSize));
+        // Rotation vectors in the view-space XY plane, as in the originals (z = 0).
+        Random rng{seed * 0x2545f4914f6cdd1dull + 11};
+        std::vector<float> noise(size_t(noise_size) * noise_size * 4, 0.0f);
+        const bool fixed = std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3;
+        for (size_t i = 0; i < noise.size(); i += 4) {
+            for (size_t c = 0; c < 3; ++c)
+                noise[i + c] =
+                    fixed ? p.element(kFixedNoise, c) : (c < 2 ? rng.uniform() * 2.0f - 1.0f : 0.0f);
+        }
+        noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
+                                      std::as_bytes(std::span(noise)), "hemisphere ssao rotations");
+        const std::vector<float> kernel = hemisphere_kernel(samples, seed);
+        kernel_ = render::upload_uniforms(ctx.vk, std::as_bytes(std::span(kernel)), "hemisphere ssao kernel");
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            const render::ImageBinding images[] = {
+                {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
+                {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
+                {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
+            };
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
+                                                     {"Kernel", kernel_.buffer()}};
+            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+        }
+        params_.radius = p.number(kRadius);
+        params_.bias = p.number(kBias);
+        params_.power = p.number(kPower);
+        params_.intensity = p.number(kIntensity);
+        params_.max_radius_pixels = p.number(kMaxRadiusPixels);
+        params_.sample_count = samples;
+        params_.noise_size = noise_size;
+        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kAo].extent.width);
+        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kAo].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle(), params_);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class BoxBlurPass final : public render::Pass {
+    enum Slot { kAo, kOut };
+    enum Param { kSize };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::DescriptorSet set_;
+    shared::BoxBlurParams params_{};
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/box_blur.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "box_blur", error);
+        if (!pipeline_) return false;
+        const render::ImageBinding images[] = {
+            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler}};
+        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        params_.size = static_cast<int>(ctx.params().integer(kSize));
+        params_.target_w = float(ctx.slots[kOut].extent.width);
+        params_.target_h = float(ctx.slots[kOut].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class FetchCalibrationPass final : public render::Pass {
+    enum Slot { kDepth, kNormals, kOut };
+    enum Param { kSamples, kSpread };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    vk::Buffer offsets_;
+    render::DescriptorSet set_;
+    shared::CalibrationParams params_{};
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const render::PassParams p = ctx.params();
+        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/fetch_calibration.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "fetch_calibration", error);
+        if (!pipeline_) return false;
+        // A golden-angle spiral filling a disc of radius `spread_pixels`, like an AO kernel on screen.
+        const uint32_t n = static_cast<uint32_t>(p.integer(kSamples));
+        std::vector<int32_t> offsets(size_t(shared::kCalibrationMaxSamples) * 4, 0);
+        for (uint32_t i = 0; i < n && i < shared::kCalibrationMaxSamples; ++i) {
+            const double r = p.number(kSpread) * std::sqrt((double(i) + 0.5) / double(n));
+            const double a = 2.399963229728653 * double(i);
+            offsets[size_t(i) * 4 + 0] = static_cast<int32_t>(std::lround(r * std::cos(a)));
+            offsets[size_t(i) * 4 + 1] = static_cast<int32_t>(std::lround(r * std::sin(a)));
+        }
+        offsets_ =
+            render::upload_uniforms(ctx.vk, std::as_bytes(std::span(offsets)), "fetch calibration offsets");
+        const render::ImageBinding images[] = {
+            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
+            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
+        };
+        const render::BufferBinding buffers[] = {{"Offsets", offsets_.buffer()}};
+        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+        if (n == 0) return fail(error, "fetch_calibration: samples must be at least 1");
+        params_.sample_count = n;
+        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kOut].extent.width);
+        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kOut].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+};
+
+template <class T>
+std::unique_ptr<render::Pass> make() {
+    return std::make_unique<T>();
+}
+
+} // namespace
+
+void register_ao_bench_passes(render::PassFactories& factories) {
+    factories.add("hemisphere_ssao", &make<HemisphereSsaoPass>);
+    factories.add("box_blur", &make<BoxBlurPass>);
+    factories.add("fetch_calibration", &make<FetchCalibrationPass>);
+}
 
 } // namespace shroud::passes

@@ -15,12 +15,18 @@ using render::SetupContext;
 
 const char* storage_qualifier(VkFormat f) {
     switch (f) {
-    case VK_FORMAT_R16G16B16A16_SFLOAT: return "rgba16f";
-    case VK_FORMAT_R32G32B32A32_SFLOAT: return "rgba32f";
-    case VK_FORMAT_R32_SFLOAT: return "r32f";
-    case VK_FORMAT_R16_SFLOAT: return "r16f";
-    case VK_FORMAT_R8_UNORM: return "r8";
-    default: return "rgba8";
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+        return "rgba16f";
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+        return "rgba32f";
+    case VK_FORMAT_R32_SFLOAT:
+        return "r32f";
+    case VK_FORMAT_R16_SFLOAT:
+        return "r16f";
+    case VK_FORMAT_R8_UNORM:
+        return "r8";
+    default:
+        return "rgba8";
     }
 }
 
@@ -34,7 +40,7 @@ class TrianglePass final : public render::Pass {
     shader::Program program_;
     shader::Pipeline pipeline_;
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/triangle.vert", "passes/triangle.frag"}, error);
         if (!program_) return false;
@@ -58,8 +64,9 @@ public:
 
     void record(const RecordContext& ctx) override {
         const render::PassParams p = ctx.params();
-        Push push{{p.element(kColor, 0), p.element(kColor, 1), p.element(kColor, 2), p.element(kColor, 3, 1.0f)},
-                  p.number(kDepthValue)};
+        Push push{
+            {p.element(kColor, 0), p.element(kColor, 1), p.element(kColor, 2), p.element(kColor, 3, 1.0f)},
+            p.number(kDepthValue)};
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
         vkCmdPushConstants(ctx.cmd, program_.layout.handle(), program_.layout.push_constants().stageFlags, 0,
                            sizeof push, &push);
@@ -74,7 +81,7 @@ class TintPass final : public render::Pass {
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/tint.comp"}, error,
                                     {{"STORAGE_FORMAT", storage_qualifier(ctx.slots[kOut].format)}});
@@ -100,9 +107,10 @@ public:
                                  p.element(kFactor, 3, 1)};
         const VkDescriptorSet set = set_.handle();
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.handle());
-        vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, program_.layout.handle(), 0, 1, &set, 0,
-                                nullptr);
-        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof factor, factor);
+        vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, program_.layout.handle(), 0, 1, &set,
+                                0, nullptr);
+        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof factor,
+                           factor);
         const VkExtent2D e = ctx.slots[kOut].extent;
         vkCmdDispatch(ctx.cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
     }
@@ -116,7 +124,7 @@ class BlitPass final : public render::Pass {
     render::DescriptorSet set_;
     int32_t channel_ = -1;
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "passes/blit.frag"}, error);
         if (!program_) return false;
@@ -133,17 +141,18 @@ public:
         if (!pipeline_) return false;
         const std::string& channel = ctx.params().string(kChannel);
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
-        const render::ImageBinding images[] = {{"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler}};
+        const render::ImageBinding images[] = {
+            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler}};
         return set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str());
     }
 
     void record(const RecordContext& ctx) override {
         const VkDescriptorSet set = set_.handle();
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
-        vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_.layout.handle(), 0, 1, &set, 0,
-                                nullptr);
-        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof channel_,
-                           &channel_);
+        vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_.layout.handle(), 0, 1,
+                                &set, 0, nullptr);
+        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                           sizeof channel_, &channel_);
         vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
     }
 };

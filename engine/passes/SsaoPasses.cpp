@@ -102,7 +102,7 @@ class GBufferPass final : public render::Pass {
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, kMaxFrames> sets_;
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!ctx.scene) return fail(error, "the gbuffer pass draws the scene, but no scene was given");
         program_ = ctx.shaders.load({"ssao/scene.vert", "ssao/gbuffer.frag"}, error);
@@ -114,7 +114,8 @@ public:
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, {}, buffers, error, ctx.pass.name.c_str())) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, {}, buffers, error, ctx.pass.name.c_str()))
+                return false;
         }
         return true;
     }
@@ -150,7 +151,7 @@ class SsaoPass final : public render::Pass {
     std::array<render::DescriptorSet, kMaxFrames> sets_;
     shared::SsaoParams params_{};
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
         if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
@@ -177,8 +178,10 @@ public:
                 {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
                 {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
             };
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]}, {"Kernel", kernel_.buffer()}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str())) return false;
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
+                                                     {"Kernel", kernel_.buffer()}};
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+                return false;
         }
         params_.radius = p.number(kRadius);
         params_.epsilon = p.number(kEpsilon);
@@ -212,7 +215,7 @@ class BlurPass final : public render::Pass {
     render::DescriptorSet set_;
     shared::BlurParams params_{};
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur.frag"}, error);
         if (!program_) return false;
@@ -266,11 +269,12 @@ class PhongPass final : public render::Pass {
     std::array<render::DescriptorSet, kMaxFrames> sets_;
     shared::PhongParams params_{};
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!ctx.scene) return fail(error, "the phong pass draws the scene, but no scene was given");
         const bool has_ao = ctx.pass.slots[kAo].resource != graph::kNone;
-        program_ = ctx.shaders.load({"ssao/scene.vert", "ssao/phong.frag"}, error, {{"HAS_AO", has_ao ? "1" : "0"}});
+        program_ =
+            ctx.shaders.load({"ssao/scene.vert", "ssao/phong.frag"}, error, {{"HAS_AO", has_ao ? "1" : "0"}});
         if (!program_) return false;
         const VkFormat color = ctx.slots[kOut].format;
         pipeline_ = scene_pipeline(ctx, program_, std::span(&color, 1), ctx.slots[kDepth].format, false, true,
@@ -279,11 +283,11 @@ public:
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             std::vector<render::ImageBinding> images;
             if (has_ao)
-                images.push_back({"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout,
-                                  ctx.linear_sampler});
+                images.push_back({"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.linear_sampler});
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str())) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+                return false;
         }
         const render::PassParams p = ctx.params();
         params_.ambient = p.number(kAmbient);
@@ -291,7 +295,8 @@ public:
         params_.specular = p.number(kSpecular);
         params_.shininess = p.number(kShininess);
         params_.ao_strength = p.number(kAoStrength);
-        params_.occlude_flags = (p.boolean(kOccludeAmbient) ? 1u : 0u) | (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
+        params_.occlude_flags = (p.boolean(kOccludeAmbient) ? 1u : 0u) |
+                                (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
                                 (p.boolean(kOccludeSpecular) ? 4u : 0u);
         params_.has_ao = has_ao ? 1u : 0u;
         return true;
@@ -314,7 +319,7 @@ class ViewPass final : public render::Pass {
     render::DescriptorSet set_;
     shared::ViewParams params_{};
 
-public:
+  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/view.frag"}, error);
         if (!program_) return false;
@@ -322,8 +327,9 @@ public:
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
             {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
-             ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color" ? ctx.linear_sampler
-                                                                                       : ctx.nearest_sampler}};
+             ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color"
+                 ? ctx.linear_sampler
+                 : ctx.nearest_sampler}};
         if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
         const std::string& mode = ctx.params().string(kMode);
         params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : mode == "ao" ? 3u : 0u;

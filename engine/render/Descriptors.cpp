@@ -68,8 +68,9 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
     const auto find = [&](const char* name) -> const shader::DescriptorBinding* {
         const shader::DescriptorBinding* b = layout.find_binding(name);
         if (!b || b->set != set) {
-            if (error) *error += std::string("the shaders have no binding named '") + name + "' in set " +
-                                 std::to_string(set) + "\n";
+            if (error)
+                *error += std::string("the shaders have no binding named '") + name + "' in set " +
+                          std::to_string(set) + "\n";
             ok = false;
             return nullptr;
         }
@@ -102,8 +103,9 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
     }
     for (const shader::DescriptorBinding& b : sets[set].bindings) {
         if (std::find(written.begin(), written.end(), b.binding) == written.end()) {
-            if (error) *error += "shader binding '" + b.name + "' (set " + std::to_string(set) + ", binding " +
-                                 std::to_string(b.binding) + ") is not provided by the pass\n";
+            if (error)
+                *error += "shader binding '" + b.name + "' (set " + std::to_string(set) + ", binding " +
+                          std::to_string(b.binding) + ") is not provided by the pass\n";
             ok = false;
         }
     }

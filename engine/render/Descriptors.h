@@ -12,9 +12,9 @@
 namespace shroud::render {
 
 struct ImageBinding {
-    const char* name;                 // GLSL variable name
+    const char* name; // GLSL variable name
     VkImageView view;
-    VkImageLayout layout;             // the layout the graph guarantees during the pass
+    VkImageLayout layout;               // the layout the graph guarantees during the pass
     VkSampler sampler = VK_NULL_HANDLE; // for combined image samplers
 };
 
@@ -26,7 +26,7 @@ struct BufferBinding {
 };
 
 class DescriptorSet {
-public:
+  public:
     DescriptorSet() = default;
     ~DescriptorSet() { reset(); }
     DescriptorSet(DescriptorSet&& o) noexcept { *this = std::move(o); }
@@ -37,15 +37,16 @@ public:
     // Allocates set `set` of `layout` and writes every binding. Fails (with a message) when a name is
     // not in the shader or a binding of the set is left unwritten.
     bool create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
-                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers, std::string* error);
+                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
+                std::string* error);
     // The same, naming the pool and the set `name` for debuggers.
     bool create(const vk::Context& context, const shader::PipelineLayout& layout, uint32_t set,
-                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers, std::string* error,
-                const char* name);
+                std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
+                std::string* error, const char* name);
     VkDescriptorSet handle() const { return set_; }
     void reset();
 
-private:
+  private:
     VkDevice device_ = VK_NULL_HANDLE;
     VkDescriptorPool pool_ = VK_NULL_HANDLE;
     VkDescriptorSet set_ = VK_NULL_HANDLE;

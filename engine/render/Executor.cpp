@@ -11,9 +11,9 @@ using graph::kNone;
 struct GraphExecutor::Built {
     graph::GraphDesc desc;
     graph::CompiledGraph plan;
-    std::vector<vk::Image> images;      // per plan resource; empty for swapchain and external imports
-    std::vector<vk::Memory> blocks;     // per memory block of the plan
-    std::vector<ImportedImage> current; // per plan resource: the image and view recorded this frame
+    std::vector<vk::Image> images;              // per plan resource; empty for swapchain and external imports
+    std::vector<vk::Memory> blocks;             // per memory block of the plan
+    std::vector<ImportedImage> current;         // per plan resource: the image and view recorded this frame
     std::vector<std::vector<BoundImage>> slots; // per pass, per slot
     std::vector<std::unique_ptr<Pass>> passes;
     // Barriers of pass i are [barrier_begin[i], barrier_begin[i+1]); the final ones come last.
@@ -38,7 +38,9 @@ void PassFactories::add(const char* type_name, PassFactory factory) {
 
 shader::NameFn SetupContext::namer() const {
     vk::Context* context = &vk;
-    return [context](VkObjectType type, uint64_t handle, const char* name) { context->set_name(type, handle, name); };
+    return [context](VkObjectType type, uint64_t handle, const char* name) {
+        context->set_name(type, handle, name);
+    };
 }
 
 GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factories, ShaderLibrary& shaders,
@@ -47,8 +49,9 @@ GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factorie
       linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {
     for (uint32_t i = 0; i < desc_.frames_in_flight; ++i) {
         const std::string name = "frame uniforms " + std::to_string(i);
-        frame_buffers_.push_back(vk::Buffer::create(
-            context, {sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, vk::BufferMemory::host_upload, name.c_str()}));
+        frame_buffers_.push_back(
+            vk::Buffer::create(context, {sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                         vk::BufferMemory::host_upload, name.c_str()}));
         *static_cast<FrameData*>(frame_buffers_.back().mapped()) = FrameData{};
         frame_buffer_handles_.push_back(frame_buffers_.back().buffer());
     }
@@ -56,8 +59,12 @@ GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factorie
 
 GraphExecutor::~GraphExecutor() = default;
 
-const graph::CompiledGraph& GraphExecutor::plan() const { return current_->plan; }
-const graph::GraphDesc& GraphExecutor::desc() const { return current_->desc; }
+const graph::CompiledGraph& GraphExecutor::plan() const {
+    return current_->plan;
+}
+const graph::GraphDesc& GraphExecutor::desc() const {
+    return current_->desc;
+}
 
 uint32_t GraphExecutor::import_index(std::string_view resource_name) const {
     if (!current_) return kNone;
@@ -68,7 +75,8 @@ uint32_t GraphExecutor::import_index(std::string_view resource_name) const {
 }
 
 void GraphExecutor::set_import(uint32_t index, ImportedImage image) {
-    SHROUD_ASSERT(current_ && index < current_->current.size(), "set_import on a resource the graph does not have");
+    SHROUD_ASSERT(current_ && index < current_->current.size(),
+                  "set_import on a resource the graph does not have");
     current_->current[index] = image;
 }
 
@@ -78,7 +86,9 @@ const vk::Image* GraphExecutor::image(std::string_view resource_name) const {
     return r != kNone && current_->images[r].valid() ? &current_->images[r] : nullptr;
 }
 
-uint64_t GraphExecutor::device_bytes() const { return current_ ? current_->device_bytes : 0; }
+uint64_t GraphExecutor::device_bytes() const {
+    return current_ ? current_->device_bytes : 0;
+}
 
 bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOptions& options,
                           graph::Diagnostics& diags, std::string* error, const GpuScene* scene) {
@@ -87,8 +97,9 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
     if (!graph::compile(b->desc, factories_.registry(), options, b->plan, diags)) return false;
     for (const graph::PlanPass& p : b->plan.passes) {
         if (!factories_.get(p.type)) {
-            if (error) *error += "pass '" + p.name + "': type '" + factories_.registry().type(p.type).name +
-                                 "' has no implementation in this program\n";
+            if (error)
+                *error += "pass '" + p.name + "': type '" + factories_.registry().type(p.type).name +
+                          "' has no implementation in this program\n";
             return false;
         }
     }
@@ -113,7 +124,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
         d.format = pr.format;
         d.extent = pr.extent;
         d.usage = pr.usage;
-        d.aspect = pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+        d.aspect =
+            pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
         d.name = pr.name.c_str();
         if (pr.import == graph::ImportKind::history) {
             b.images[r] = vk::Image::create(vk_, d);
@@ -133,7 +145,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
         }
         const std::string name = "transient block " + std::to_string(m);
         if (req.memoryTypeBits != 0) {
-            b.blocks.push_back(vk::Memory::allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str()));
+            b.blocks.push_back(
+                vk::Memory::allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str()));
             b.device_bytes += req.size;
             for (uint32_t r : plan.memory_blocks[m].resources) b.images[r].bind(b.blocks.back().memory(), 0);
         } else {
@@ -141,7 +154,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             b.blocks.emplace_back();
             for (uint32_t r : plan.memory_blocks[m].resources) {
                 const VkMemoryRequirements ri = b.images[r].memory_requirements();
-                vk::Memory own = vk::Memory::allocate(vk_, ri, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str());
+                vk::Memory own =
+                    vk::Memory::allocate(vk_, ri, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str());
                 b.images[r].bind(own.memory(), 0);
                 b.device_bytes += ri.size;
                 b.blocks.push_back(std::move(own));
@@ -201,8 +215,10 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                                  : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         info.loadOp = a.load;
         info.storeOp = a.store;
-        if (depth) info.clearValue.depthStencil = {pr.clear[0], static_cast<uint32_t>(pr.clear[1])};
-        else info.clearValue.color = {{pr.clear[0], pr.clear[1], pr.clear[2], pr.clear[3]}};
+        if (depth)
+            info.clearValue.depthStencil = {pr.clear[0], static_cast<uint32_t>(pr.clear[1])};
+        else
+            info.clearValue.color = {{pr.clear[0], pr.clear[1], pr.clear[2], pr.clear[3]}};
         b.attachments.push_back(info);
         b.attachment_resource.push_back(a.resource);
     };
@@ -227,7 +243,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             BoundImage bi;
             if (s.resource != kNone) {
                 const graph::PlanResource& pr = plan.resources[s.resource];
-                bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent, s.layout};
+                bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent,
+                      s.layout};
             }
             b.slots[i].push_back(bi);
         }
@@ -244,13 +261,14 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                          frame_buffer_handles_};
         std::string pass_error;
         if (!pass->setup(ctx, &pass_error)) {
-            if (error) *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
+            if (error)
+                *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
             return false;
         }
         b.passes.push_back(std::move(pass));
     }
-    b.timer = std::make_unique<vk::GpuTimer>(vk_, static_cast<uint32_t>(std::max<size_t>(1, plan.passes.size())),
-                                             desc_.frames_in_flight);
+    b.timer = std::make_unique<vk::GpuTimer>(
+        vk_, static_cast<uint32_t>(std::max<size_t>(1, plan.passes.size())), desc_.frames_in_flight);
     return true;
 }
 
@@ -260,7 +278,8 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
     const graph::CompiledGraph& plan = b.plan;
     SHROUD_ASSERT(frame_slot < desc_.frames_in_flight, "frame slot out of range");
     if (frame) *static_cast<FrameData*>(frame_buffers_[frame_slot].mapped()) = *frame;
-    for (size_t i = 0; i < b.barriers.size(); ++i) b.barriers[i].image = b.current[b.barrier_resource[i]].image;
+    for (size_t i = 0; i < b.barriers.size(); ++i)
+        b.barriers[i].image = b.current[b.barrier_resource[i]].image;
     for (size_t i = 0; i < b.attachments.size(); ++i)
         b.attachments[i].imageView = b.current[b.attachment_resource[i]].view;
     b.timer->begin_frame(cmd, frame_slot);
@@ -285,7 +304,7 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
         b.timer->begin(cmd, i);
         barriers(b.barrier_begin[i], b.barrier_begin[i + 1]);
         const RecordContext ctx{vk_, cmd, p, slots, frame_slot, frame, b.scene};
-        if (p.queue == graph::QueueKind::graphics) {
+        if (p.queue == graph::QueueKind::graphics && !factories_.registry().type(p.type).custom_rendering) {
             const uint32_t a0 = b.attachment_begin[i], a1 = b.attachment_begin[i + 1];
             const uint32_t colors = a1 - a0 - (b.has_depth[i] ? 1 : 0);
             VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};

@@ -34,7 +34,7 @@ struct ExecutorDesc {
 };
 
 class GraphExecutor {
-public:
+  public:
     GraphExecutor(vk::Context& context, const PassFactories& factories, ShaderLibrary& shaders,
                   const ExecutorDesc& desc = {});
     ~GraphExecutor();
@@ -71,7 +71,7 @@ public:
     // Bytes of device memory the graph owns.
     uint64_t device_bytes() const;
 
-private:
+  private:
     struct Built;
     bool realize(Built& b, std::string* error, const GpuScene* scene);
 

@@ -33,7 +33,7 @@ struct BoundImage {
 
 // Typed, index-based access to a pass's compiled parameters (no string lookups per frame).
 class PassParams {
-public:
+  public:
     explicit PassParams(const std::vector<graph::ParamValue>& values) : values_(values) {}
     bool boolean(uint32_t i) const { return std::get<bool>(values_[i]); }
     int64_t integer(uint32_t i) const { return std::get<int64_t>(values_[i]); }
@@ -45,7 +45,7 @@ public:
         return k < v.size() ? static_cast<float>(v[k]) : fallback;
     }
 
-private:
+  private:
     const std::vector<graph::ParamValue>& values_;
 };
 
@@ -54,7 +54,8 @@ struct SetupContext {
     ShaderLibrary& shaders;
     const graph::CompiledGraph& graph;
     const graph::PlanPass& pass;
-    const std::vector<BoundImage>& slots; // one per slot of the pass type (swapchain slots: format and extent only)
+    const std::vector<BoundImage>&
+        slots; // one per slot of the pass type (swapchain slots: format and extent only)
     VkSampler linear_sampler;
     VkSampler nearest_sampler;
     const GpuScene* scene; // may be null: passes that draw the scene then fail setup with a message
@@ -69,14 +70,14 @@ struct RecordContext {
     VkCommandBuffer cmd;
     const graph::PlanPass& pass;
     const std::vector<BoundImage>& slots; // current images (the swapchain image of this frame)
-    uint32_t frame_slot;                   // 0 .. frames_in_flight-1
-    const FrameData* frame;                // may be null
-    const GpuScene* scene;                 // as at setup
+    uint32_t frame_slot;                  // 0 .. frames_in_flight-1
+    const FrameData* frame;               // may be null
+    const GpuScene* scene;                // as at setup
     PassParams params() const { return PassParams(pass.params); }
 };
 
 class Pass {
-public:
+  public:
     virtual ~Pass() = default;
     // Creates pipelines and descriptor sets for the bound resources. Returns false with a message
     // (a shader error in `file:line: error: message` form, for instance); the graph then fails to build.
@@ -90,13 +91,14 @@ using PassFactory = std::unique_ptr<Pass> (*)();
 
 // Factories indexed like the graph::PassRegistry they implement.
 class PassFactories {
-public:
-    explicit PassFactories(const graph::PassRegistry& registry) : registry_(registry), factories_(registry.size()) {}
+  public:
+    explicit PassFactories(const graph::PassRegistry& registry)
+        : registry_(registry), factories_(registry.size()) {}
     void add(const char* type_name, PassFactory factory);
     PassFactory get(uint32_t type_index) const { return factories_[type_index]; }
     const graph::PassRegistry& registry() const { return registry_; }
 
-private:
+  private:
     const graph::PassRegistry& registry_;
     std::vector<PassFactory> factories_;
 };

@@ -14,9 +14,12 @@ namespace {
 float half_to_float(uint16_t h) {
     const uint32_t sign = (h >> 15) & 1, exp = (h >> 10) & 0x1f, mant = h & 0x3ff;
     float v;
-    if (exp == 0) v = std::ldexp(static_cast<float>(mant), -24);
-    else if (exp == 31) v = mant ? NAN : INFINITY;
-    else v = std::ldexp(static_cast<float>(mant | 0x400), static_cast<int>(exp) - 25);
+    if (exp == 0)
+        v = std::ldexp(static_cast<float>(mant), -24);
+    else if (exp == 31)
+        v = mant ? NAN : INFINITY;
+    else
+        v = std::ldexp(static_cast<float>(mant | 0x400), static_cast<int>(exp) - 25);
     return sign ? -v : v;
 }
 
@@ -59,8 +62,8 @@ bool Renderer::load_graph(const GraphOptions& options, graph::Diagnostics& diags
     return build_graph(desc, options, diags, error);
 }
 
-bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& options, graph::Diagnostics& diags,
-                           std::string* error) {
+bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& options,
+                           graph::Diagnostics& diags, std::string* error) {
     graph::GraphDesc desc = source;
     for (const std::string& name : options.extra_outputs) desc.outputs.push_back({name, desc.outputs_loc});
     attempt_files_ = desc.files;
@@ -85,7 +88,8 @@ FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& 
     f.inv_proj = glm::inverse(f.proj);
     f.camera_pos = glm::vec4(camera.position, 1.0f);
     const glm::vec3 to_light = glm::mat3(f.view) * -light.direction;
-    f.light_dir_view = glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
+    f.light_dir_view =
+        glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
     f.light_color = glm::vec4(light.color, 1.0f);
     f.proj_scale = glm::vec4(1.0f / f.proj[0][0], 1.0f / f.proj[1][1], camera.near, camera.far);
     f.viewport = glm::vec4(float(extent.width), float(extent.height), 1.0f / float(extent.width),
@@ -125,8 +129,8 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
         return false;
     }
     const graph::PlanResource& r = plan.resources[out];
-    if (!target_.valid() || target_.extent().width != r.extent.width || target_.extent().height != r.extent.height ||
-        target_.format() != r.format) {
+    if (!target_.valid() || target_.extent().width != r.extent.width ||
+        target_.extent().height != r.extent.height || target_.format() != r.format) {
         vkDeviceWaitIdle(vk_.device());
         vk::ImageDesc d;
         d.format = r.format;
@@ -137,10 +141,12 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
     }
     executor_->set_import(out, {target_.image(), target_.view()});
     const uint32_t slot = frame_ % frames_in_flight_;
-    vk_.immediate_submit([&](VkCommandBuffer cmd) { record(cmd, slot, camera, float(frame_) / 60.0f, frame_); });
+    vk_.immediate_submit(
+        [&](VkCommandBuffer cmd) { record(cmd, slot, camera, float(frame_) / 60.0f, frame_); });
     ++frame_;
-    std::vector<uint8_t> bytes = vk::read_back_image(vk_, target_.image(), r.format, r.extent, r.final_state.layout,
-                                                     r.final_state.stages, r.final_state.access, r.final_state.layout);
+    std::vector<uint8_t> bytes =
+        vk::read_back_image(vk_, target_.image(), r.format, r.extent, r.final_state.layout,
+                            r.final_state.stages, r.final_state.access, r.final_state.layout);
     const bool bgra = r.format == VK_FORMAT_B8G8R8A8_SRGB || r.format == VK_FORMAT_B8G8R8A8_UNORM;
     if (bgra)
         for (size_t i = 0; i + 3 < bytes.size(); i += 4) std::swap(bytes[i], bytes[i + 2]);
@@ -158,12 +164,13 @@ bool Renderer::read_resource(std::string_view name, std::vector<float>& values, 
     }
     const graph::PlanResource& r = executor_->plan().resources[index];
     if (!(r.usage & VK_IMAGE_USAGE_TRANSFER_SRC_BIT)) {
-        if (error) *error += "resource '" + std::string(name) + "' is not an output; add it to extra_outputs\n";
+        if (error)
+            *error += "resource '" + std::string(name) + "' is not an output; add it to extra_outputs\n";
         return false;
     }
-    const std::vector<uint8_t> bytes = vk::read_back_image(vk_, image->image(), r.format, r.extent,
-                                                           r.final_state.layout, r.final_state.stages,
-                                                           r.final_state.access, r.final_state.layout);
+    const std::vector<uint8_t> bytes =
+        vk::read_back_image(vk_, image->image(), r.format, r.extent, r.final_state.layout,
+                            r.final_state.stages, r.final_state.access, r.final_state.layout);
     const size_t texels = size_t(r.extent.width) * r.extent.height;
     uint32_t c = 0;
     values.clear();

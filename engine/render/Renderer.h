@@ -19,9 +19,9 @@
 namespace shroud::render {
 
 struct GraphOptions {
-    std::string path;                   // graph file
-    std::string view;                   // debug view name; empty = the file's default
-    std::vector<std::string> overrides; // "pass.param=value"
+    std::string path;                       // graph file
+    std::string view;                       // debug view name; empty = the file's default
+    std::vector<std::string> overrides;     // "pass.param=value"
     std::vector<std::string> extra_outputs; // resources to keep readable after the frame (tests, benchmarks)
     VkExtent2D extent{1280, 720};
     VkFormat output_format = VK_FORMAT_R8G8B8A8_SRGB; // format of the "swapchain" resource
@@ -29,7 +29,7 @@ struct GraphOptions {
 };
 
 class Renderer {
-public:
+  public:
     explicit Renderer(vk::Context& context, uint32_t frames_in_flight = 2);
     ~Renderer();
 
@@ -54,7 +54,8 @@ public:
                                 float seconds, uint32_t frame);
 
     // Updates instances for this frame slot and records the graph. The caller has waited for the slot.
-    void record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds, uint32_t frame);
+    void record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds,
+                uint32_t frame);
 
     // Headless: renders one frame into an offscreen target (created to match the graph's output) and
     // returns its pixels as tightly packed RGBA8 (sRGB-encoded when output_format is an sRGB format).
@@ -62,14 +63,14 @@ public:
 
     // After render_offscreen(): the contents of an output resource (see extra_outputs), converted to
     // floats, `channels` per texel. Supports r8/r16f/r32f/rg16_snorm/rgba8/rgba16f/rgba32f.
-    bool read_resource(std::string_view name, std::vector<float>& values, uint32_t* channels, VkExtent2D* extent,
-                       std::string* error);
+    bool read_resource(std::string_view name, std::vector<float>& values, uint32_t* channels,
+                       VkExtent2D* extent, std::string* error);
 
     GraphExecutor& executor() { return *executor_; }
     GpuScene* gpu_scene() { return gpu_scene_.get(); }
     ShaderLibrary& shaders() { return *shaders_; }
 
-private:
+  private:
     vk::Context& vk_;
     uint32_t frames_in_flight_;
     std::unique_ptr<ShaderLibrary> shaders_;

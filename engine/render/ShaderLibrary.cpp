@@ -8,8 +8,10 @@ namespace shroud::render {
 ShaderLibrary::ShaderLibrary(VkDevice device, shader::NameFn namer, std::filesystem::path root)
     : device_(device), namer_(std::move(namer)), root_(std::move(root)) {
     if (root_.empty()) {
-        if (const char* env = std::getenv("SHROUD_SHADER_DIR"); env && *env) root_ = env;
-        else root_ = std::filesystem::path(SHROUD_SOURCE_DIR) / "shaders";
+        if (const char* env = std::getenv("SHROUD_SHADER_DIR"); env && *env)
+            root_ = env;
+        else
+            root_ = std::filesystem::path(SHROUD_SOURCE_DIR) / "shaders";
     }
 }
 

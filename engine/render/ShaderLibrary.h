@@ -12,7 +12,7 @@
 namespace shroud::render {
 
 class ShaderLibrary {
-public:
+  public:
     // `root` is the shaders/ folder. Empty: $SHROUD_SHADER_DIR, else the source tree's shaders/.
     ShaderLibrary(VkDevice device, shader::NameFn namer, std::filesystem::path root = {});
 
@@ -25,7 +25,7 @@ public:
     // Every file any load() read, for hot reload.
     const std::vector<std::filesystem::path>& dependencies() const { return dependencies_; }
 
-private:
+  private:
     VkDevice device_;
     shader::NameFn namer_;
     std::filesystem::path root_;

@@ -6,8 +6,8 @@
 
 namespace shroud::render {
 
-vk::Image upload_image(vk::Context& context, VkFormat format, VkExtent2D extent, std::span<const std::byte> texels,
-                       const char* name) {
+vk::Image upload_image(vk::Context& context, VkFormat format, VkExtent2D extent,
+                       std::span<const std::byte> texels, const char* name) {
     SHROUD_ASSERT(texels.size() == size_t(extent.width) * extent.height * vk::format_texel_size(format),
                   "upload_image: texel data does not match the extent and format");
     vk::ImageDesc d;
@@ -16,8 +16,8 @@ vk::Image upload_image(vk::Context& context, VkFormat format, VkExtent2D extent,
     d.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     d.name = name;
     vk::Image image = vk::Image::create(context, d);
-    vk::Buffer staging = vk::Buffer::create(
-        context, {texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::BufferMemory::host_upload, "upload staging"});
+    vk::Buffer staging = vk::Buffer::create(context, {texels.size(), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                      vk::BufferMemory::host_upload, "upload staging"});
     std::memcpy(staging.mapped(), texels.data(), texels.size());
     context.immediate_submit([&](VkCommandBuffer cmd) {
         VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
@@ -36,7 +36,8 @@ vk::Image upload_image(vk::Context& context, VkFormat format, VkExtent2D extent,
         VkBufferImageCopy copy{};
         copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
         copy.imageExtent = {extent.width, extent.height, 1};
-        vkCmdCopyBufferToImage(cmd, staging.buffer(), image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+        vkCmdCopyBufferToImage(cmd, staging.buffer(), image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                               &copy);
         b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
         b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
         b.dstStageMask = VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;

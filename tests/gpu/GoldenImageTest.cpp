@@ -49,7 +49,8 @@ TEST_P(GoldenImages, MatchesWithinTolerance) {
         go.view = view;
         go.extent = kExtent;
         graph::Diagnostics diags;
-        ASSERT_TRUE(renderer.load_graph(go, diags, &error)) << diags.format_all(renderer.diagnostic_files()) << error;
+        ASSERT_TRUE(renderer.load_graph(go, diags, &error))
+            << diags.format_all(renderer.diagnostic_files()) << error;
         ASSERT_TRUE(renderer.render_offscreen(s.camera, actual, &error)) << error;
     }
     EXPECT_EQ(context->validation_message_count(), 0u);
@@ -69,7 +70,8 @@ TEST_P(GoldenImages, MatchesWithinTolerance) {
     uint32_t differing = 0;
     for (size_t p = 0; p < size_t(w) * h; ++p) {
         int worst = 0;
-        for (int c = 0; c < 4; ++c) worst = std::max(worst, std::abs(int(actual[p * 4 + c]) - int(expected[p * 4 + c])));
+        for (int c = 0; c < 4; ++c)
+            worst = std::max(worst, std::abs(int(actual[p * 4 + c]) - int(expected[p * 4 + c])));
         const bool bad = worst > kChannelTolerance;
         differing += bad;
         for (int c = 0; c < 3; ++c) diff[p * 4 + c] = bad ? (c == 0 ? 255 : 0) : actual[p * 4 + c] / 3;
@@ -85,11 +87,13 @@ TEST_P(GoldenImages, MatchesWithinTolerance) {
         << ".diff.png in " << std::filesystem::current_path().string();
     // A view that renders black (or one flat colour) is never right.
     uint32_t lo = 255, hi = 0;
-    for (size_t i = 0; i < actual.size(); i += 4) lo = std::min<uint32_t>(lo, actual[i]), hi = std::max<uint32_t>(hi, actual[i]);
+    for (size_t i = 0; i < actual.size(); i += 4)
+        lo = std::min<uint32_t>(lo, actual[i]), hi = std::max<uint32_t>(hi, actual[i]);
     EXPECT_GT(hi - lo, 30u) << "flat image";
 }
 
 INSTANTIATE_TEST_SUITE_P(Views, GoldenImages,
-                         ::testing::Values("linear_depth", "normals", "raw_ao", "blurred_ao", "final_no_ao", "final"));
+                         ::testing::Values("linear_depth", "normals", "raw_ao", "blurred_ao", "final_no_ao",
+                                           "final"));
 
 } // namespace

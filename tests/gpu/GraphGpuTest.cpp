@@ -14,7 +14,7 @@ namespace {
 using namespace shroud;
 
 class GraphGpuTest : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         vk::ContextDesc d;
         d.app_name = "shroud_gpu_tests";
@@ -30,10 +30,11 @@ protected:
     void SetUp() override {
         ASSERT_NE(context_, nullptr);
         context_->clear_validation_messages();
-        shaders_ = std::make_unique<render::ShaderLibrary>(context_->device(), [](VkObjectType t, uint64_t h, const char* n) {
-            context_->set_name(t, h, n);
-        });
-        executor_ = std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
+        shaders_ = std::make_unique<render::ShaderLibrary>(
+            context_->device(),
+            [](VkObjectType t, uint64_t h, const char* n) { context_->set_name(t, h, n); });
+        executor_ =
+            std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
     }
     void TearDown() override {
         vkDeviceWaitIdle(context_->device());
@@ -126,7 +127,8 @@ TEST_F(GraphGpuTest, ResizeRecompiles) {
         EXPECT_EQ(executor_->plan().output_extent.width, e.width);
         const uint32_t tinted = executor_->plan().find_resource("tinted");
         EXPECT_EQ(executor_->plan().resources[tinted].extent.width, (e.width + 1) / 2);
-        if (e.width > 8) expect_near(pixel(img, e, e.width / 2, e.height / 2), {0.5f, 0.5f, 0.0f, 1.0f}, "centre");
+        if (e.width > 8)
+            expect_near(pixel(img, e, e.width / 2, e.height / 2), {0.5f, 0.5f, 0.0f, 1.0f}, "centre");
     }
 }
 

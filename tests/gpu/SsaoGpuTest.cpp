@@ -5,8 +5,8 @@
 #include "engine/vk/Context.h"
 #include "engine/vk/Png.h"
 
-#include <gtest/gtest.h>
 #include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
@@ -22,11 +22,13 @@ struct Image {
     std::vector<float> v;
     uint32_t channels = 0;
     VkExtent2D extent{};
-    float at(uint32_t x, uint32_t y, uint32_t c = 0) const { return v[(size_t(y) * extent.width + x) * channels + c]; }
+    float at(uint32_t x, uint32_t y, uint32_t c = 0) const {
+        return v[(size_t(y) * extent.width + x) * channels + c];
+    }
 };
 
 class SsaoGpuTest : public ::testing::Test {
-protected:
+  protected:
     static void SetUpTestSuite() {
         vk::ContextDesc d;
         d.app_name = "shroud_ssao_tests";
@@ -53,7 +55,8 @@ protected:
 
     // Renders `scene` through `graph` and keeps `outputs` readable.
     bool render(const scene::SceneData& scene, const std::string& graph, VkExtent2D extent,
-                std::vector<std::string> outputs, std::vector<std::string> overrides = {}, std::string view = {}) {
+                std::vector<std::string> outputs, std::vector<std::string> overrides = {},
+                std::string view = {}) {
         std::string error;
         if (!renderer_->scene() || renderer_->scene()->instances.size() != scene.instances.size() ||
             renderer_->scene()->camera.position != scene.camera.position) {
@@ -104,7 +107,8 @@ protected:
         int n = 0;
         for (int y = p.y - r; y <= p.y + r; ++y)
             for (int x = p.x - r; x <= p.x + r; ++x)
-                if (x >= 0 && y >= 0 && x < int(img.extent.width) && y < int(img.extent.height)) sum += img.at(x, y), ++n;
+                if (x >= 0 && y >= 0 && x < int(img.extent.width) && y < int(img.extent.height))
+                    sum += img.at(x, y), ++n;
         return n ? sum / n : NAN;
     }
 
@@ -197,7 +201,8 @@ TEST_F(SsaoGpuTest, AoOnlyChangesAmbient) {
     const Image on = read("lit"), ao = read("ao");
     ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}, {"phong.ao_strength=0.0"}));
     const Image off = read("lit");
-    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}, {"phong.ao_strength=0.0", "phong.ambient=0.0"}));
+    ASSERT_TRUE(
+        render(s, kGraphs + "sc2.toml", e, {"lit", "ao"}, {"phong.ao_strength=0.0", "phong.ambient=0.0"}));
     const Image no_ambient = read("lit");
     float worst = 0;
     uint32_t occluded = 0;
@@ -288,7 +293,8 @@ TEST_F(SsaoGpuTest, EveryAssetGraphRenders) {
         if (entry.path().filename() == "triangle.toml") continue; // needs no scene; covered by GraphGpuTest
         ASSERT_TRUE(render(s, entry.path().string(), {96, 64}, {})) << entry.path();
         uint32_t lo = 255, hi = 0;
-        for (size_t i = 0; i < last_rgba_.size(); i += 4) lo = std::min<uint32_t>(lo, last_rgba_[i]), hi = std::max<uint32_t>(hi, last_rgba_[i]);
+        for (size_t i = 0; i < last_rgba_.size(); i += 4)
+            lo = std::min<uint32_t>(lo, last_rgba_[i]), hi = std::max<uint32_t>(hi, last_rgba_[i]);
         EXPECT_GT(hi - lo, 40u) << entry.path() << " rendered a flat image";
     }
 }

@@ -56,15 +56,20 @@ std::vector<Expect> expectations(const std::string& text) {
     return out;
 }
 
-std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+std::string base_name(const std::string& path) {
+    return std::filesystem::path(path).filename().string();
+}
 
-bool matches(const Diagnostic& d, const Expect& e, const std::vector<std::string>& files, const std::string& self) {
+bool matches(const Diagnostic& d, const Expect& e, const std::vector<std::string>& files,
+             const std::string& self) {
     const std::string file = d.loc.file < files.size() ? base_name(files[d.loc.file]) : "";
     const std::string want_file = e.file.empty() ? self : e.file;
-    if (d.severity != Severity::error || file != want_file || d.loc.line != e.line || d.loc.column != e.column)
+    if (d.severity != Severity::error || file != want_file || d.loc.line != e.line ||
+        d.loc.column != e.column)
         return false;
     const std::string formatted = Diagnostics::format(d, files);
-    const std::string prefix = file + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": error: ";
+    const std::string prefix =
+        file + ":" + std::to_string(e.line) + ":" + std::to_string(e.column) + ": error: ";
     return base_name(formatted.substr(0, formatted.find(": error: ") + 9)) == prefix &&
            d.message.find(e.text) != std::string::npos;
 }
@@ -88,7 +93,8 @@ TEST(BadGraphs, ReportExactlyTheExpectedErrors) {
                 used[i] = 1;
                 found = true;
             }
-            EXPECT_TRUE(found) << "expected diagnostic not reported: " << e.source << "\nreported:\n" << c.errors();
+            EXPECT_TRUE(found) << "expected diagnostic not reported: " << e.source << "\nreported:\n"
+                               << c.errors();
         }
         EXPECT_EQ(diags.size(), expects.size()) << "reported:\n" << c.errors();
     }
@@ -104,7 +110,8 @@ TEST(BadGraphs, CompilingPartialDescriptionsIsSafe) {
         const bool parsed = parse_graph_file(std::string(SHROUD_TEST_DATA_DIR) + "/" + f, desc, parse_diags);
         // Known bug (KnownBugs.PassWithoutTypeIsAnErrorNotACrash): compile() crashes on a pass
         // without a type. Remove this skip once it is fixed.
-        if (std::any_of(desc.passes.begin(), desc.passes.end(), [](const PassDesc& p) { return p.type.empty(); }))
+        if (std::any_of(desc.passes.begin(), desc.passes.end(),
+                        [](const PassDesc& p) { return p.type.empty(); }))
             continue;
         Diagnostics diags; // fresh: compile() alone must find the errors of a file that parsed
         CompiledGraph plan;
@@ -117,7 +124,8 @@ TEST(BadGraphs, CompilingPartialDescriptionsIsSafe) {
 }
 
 TEST(BadGraphs, ZeroOutputSizeIsAnError) {
-    const Compiled good = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_cull.toml", test_registry(), {0, 720});
+    const Compiled good =
+        compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_cull.toml", test_registry(), {0, 720});
     EXPECT_FALSE(good.ok);
     ASSERT_EQ(good.diags.items().size(), 1u) << good.errors();
     EXPECT_NE(good.diags.items()[0].message.find("output size is 0x0"), std::string::npos);

@@ -44,14 +44,19 @@ std::string diff_text(const std::string& expected, const std::string& actual) {
         const std::string* al = i < a.size() ? &a[i] : nullptr;
         if (el && al && *el == *al) continue;
         out += "@@ line " + std::to_string(i + 1) + "\n";
-        if (el) out += "- " + *el + "\n";
-        else out += "- <end of golden file>\n";
-        if (al) out += "+ " + *al + "\n";
-        else out += "+ <end of plan>\n";
+        if (el)
+            out += "- " + *el + "\n";
+        else
+            out += "- <end of golden file>\n";
+        if (al)
+            out += "+ " + *al + "\n";
+        else
+            out += "+ <end of plan>\n";
         ++shown;
     }
     if (e.size() != a.size())
-        out += "(golden has " + std::to_string(e.size()) + " lines, plan has " + std::to_string(a.size()) + ")\n";
+        out += "(golden has " + std::to_string(e.size()) + " lines, plan has " + std::to_string(a.size()) +
+               ")\n";
     return out;
 }
 
@@ -77,13 +82,16 @@ void check_golden(const std::string& graph_path, const PassRegistry& registry, V
                       << diff_text(expected, actual);
 }
 
-std::string stem(const std::string& file) { return file.substr(0, file.rfind('.')); }
+std::string stem(const std::string& file) {
+    return file.substr(0, file.rfind('.'));
+}
 
 TEST(Golden, AssetGraphs) {
     const std::vector<std::string> files = list_files(SHROUD_GRAPHS_DIR, "", ".toml");
     ASSERT_FALSE(files.empty()) << "no graphs in " << SHROUD_GRAPHS_DIR;
     for (const std::string& f : files)
-        check_golden(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry(), {1280, 720}, stem(f) + ".plan");
+        check_golden(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry(), {1280, 720},
+                     stem(f) + ".plan");
 }
 
 TEST(Golden, TestGraphs) {

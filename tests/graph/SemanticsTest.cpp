@@ -68,9 +68,9 @@ color = { c0 = "swapchain" }
     const std::vector<PlanBarrier> b = barriers_of(c, "r", "a");
     ASSERT_EQ(b.size(), 1u);
     EXPECT_EQ(b[0].src, (ImageState{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kColorOpt}));
-    EXPECT_EQ(b[0].dst,
-              (ImageState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, kReadOnly}));
+                                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kColorOpt}));
+    EXPECT_EQ(b[0].dst, (ImageState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, kReadOnly}));
     EXPECT_EQ(b[0].aliased_from, kNone);
 }
 
@@ -95,10 +95,10 @@ color = { c0 = "swapchain" }
     const std::vector<PlanBarrier> b = barriers_of(c, "r", "a");
     ASSERT_EQ(b.size(), 1u);
     // Same layout on both sides: a memory dependency only.
-    EXPECT_EQ(b[0].src,
-              (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, kGeneral}));
-    EXPECT_EQ(b[0].dst,
-              (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, kGeneral}));
+    EXPECT_EQ(b[0].src, (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, kGeneral}));
+    EXPECT_EQ(b[0].dst, (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, kGeneral}));
     // First use of a storage image: from UNDEFINED.
     const std::vector<PlanBarrier> first = barriers_of(c, "w", "a");
     ASSERT_EQ(first.size(), 1u);
@@ -161,7 +161,8 @@ color = { out = "swapchain" }
 )");
     const std::vector<PlanBarrier> b = barriers_of(c, "present", "a");
     ASSERT_EQ(b.size(), 1u);
-    EXPECT_EQ(b[0].dst.stages, VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
+    EXPECT_EQ(b[0].dst.stages,
+              VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT);
 }
 
 TEST(Barriers, DepthWrittenThenReadOnlyAndSampledInOnePass) {
@@ -177,9 +178,11 @@ TEST(Barriers, DepthWrittenThenReadOnlyAndSampledInOnePass) {
     const std::vector<PlanBarrier> l = barriers_of(c, "lighting", "depth");
     ASSERT_EQ(l.size(), 1u);
     EXPECT_EQ(l[0].dst.layout, VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL);
-    EXPECT_EQ(l[0].dst.stages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
+    EXPECT_EQ(l[0].dst.stages, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                                   VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT |
                                    VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT);
-    EXPECT_EQ(l[0].dst.access, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    EXPECT_EQ(l[0].dst.access,
+              VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
     const PlanPass& lp = pass(c, "lighting");
     EXPECT_EQ(lp.depth.resource, res(c, "depth"));
     EXPECT_TRUE(lp.depth.read_only);
@@ -187,7 +190,8 @@ TEST(Barriers, DepthWrittenThenReadOnlyAndSampledInOnePass) {
     EXPECT_EQ(lp.depth.store, VK_ATTACHMENT_STORE_OP_NONE);
     EXPECT_EQ(pass(c, "prepass").depth.load, VK_ATTACHMENT_LOAD_OP_CLEAR);
     const PlanResource& d = c.plan.resources[res(c, "depth")];
-    EXPECT_EQ(d.usage, VkImageUsageFlags(VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT));
+    EXPECT_EQ(d.usage,
+              VkImageUsageFlags(VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT));
     EXPECT_EQ(d.aspect, VkImageAspectFlags(VK_IMAGE_ASPECT_DEPTH_BIT));
 }
 
@@ -218,9 +222,9 @@ color = { c0 = "swapchain" }
 // a graph-owned or swapchain image starts from UNDEFINED.
 void check_barrier_hygiene(const Compiled& c, const std::string& what) {
     SCOPED_TRACE(what);
-    constexpr VkPipelineStageFlags2 kBroad = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT |
-                                             VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT |
-                                             VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT;
+    constexpr VkPipelineStageFlags2 kBroad =
+        VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT | VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT |
+        VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT | VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT;
     constexpr VkAccessFlags2 kMemory = VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT;
     std::vector<uint8_t> seen(c.plan.resources.size(), 0);
     const auto check = [&](const PlanBarrier& b, const std::string& where) {
@@ -248,11 +252,13 @@ TEST(Barriers, NoBroadStagesOrMemoryAccessAnywhere) {
     for (const std::string& f : list_files(SHROUD_TEST_DATA_DIR, "ok_", ".toml"))
         check_barrier_hygiene(compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/" + f, test_registry()), f);
     for (const std::string& f : list_files(SHROUD_GRAPHS_DIR, "", ".toml"))
-        check_barrier_hygiene(compile_file(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry()), f);
+        check_barrier_hygiene(compile_file(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry()),
+                              f);
 }
 
 TEST(Barriers, AliasedResourcesHandOverTheirMemory) {
-    const Compiled c = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_alias_chain.toml", test_registry());
+    const Compiled c =
+        compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_alias_chain.toml", test_registry());
     ASSERT_TRUE(c.ok) << c.errors();
     EXPECT_LT(c.plan.transient_bytes_aliased, c.plan.transient_bytes_unaliased);
     uint64_t sum = 0;
@@ -322,7 +328,8 @@ color = { c0 = "swapchain" }
     // The loading writer's barrier reads the old contents too.
     const std::vector<PlanBarrier> b = barriers_of(c, "second", "cleared");
     ASSERT_EQ(b.size(), 1u);
-    EXPECT_EQ(b[0].dst.access, VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+    EXPECT_EQ(b[0].dst.access,
+              VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
     EXPECT_EQ(b[0].src.access, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
 }
 
@@ -394,7 +401,8 @@ color = { c0 = "swapchain" }
 )";
     const Compiled c = must_compile(body);
     EXPECT_EQ(c.plan.find_pass("lit_shadowed"), kNone);
-    ASSERT_EQ(c.plan.culled.size(), 1u) << "a disabled pass is not listed as culled; the pass only it needed is";
+    ASSERT_EQ(c.plan.culled.size(), 1u)
+        << "a disabled pass is not listed as culled; the pass only it needed is";
     EXPECT_EQ(c.plan.culled[0].name, "shadow");
     EXPECT_EQ(c.plan.find_resource("shadow"), kNone);
     EXPECT_EQ(color_attachment(c, "lit_plain", "lit")->load, VK_ATTACHMENT_LOAD_OP_DONT_CARE)
@@ -550,14 +558,16 @@ TEST(Params, DefaultsTypesAndIncludesWithOverrides) {
         return pass(c, "blur").params.at(static_cast<size_t>(comp.find_param(name)));
     };
     const Compiled base = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_base.toml", test_registry());
-    const Compiled variant = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_variant.toml", test_registry());
+    const Compiled variant =
+        compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_variant.toml", test_registry());
     ASSERT_TRUE(base.ok && variant.ok) << base.errors() << variant.errors();
     EXPECT_EQ(std::get<int64_t>(param(base, "radius")), 8);
     EXPECT_EQ(std::get<int64_t>(param(variant, "radius")), 2) << "the variant overrides one parameter";
     EXPECT_EQ(std::get<double>(param(variant, "sigma")), 2.0) << "and keeps the others";
     EXPECT_EQ(std::get<std::string>(param(variant, "mode")), "slow");
     EXPECT_EQ(std::get<bool>(param(variant, "sharp")), true);
-    EXPECT_EQ(std::get<std::vector<double>>(param(variant, "weights")), (std::vector<double>{0.25, 0.5, 0.25}));
+    EXPECT_EQ(std::get<std::vector<double>>(param(variant, "weights")),
+              (std::vector<double>{0.25, 0.5, 0.25}));
     EXPECT_NE(base.plan.find_pass("hud"), kNone);
     EXPECT_EQ(variant.plan.find_pass("hud"), kNone) << "disabled by the variant";
     ASSERT_EQ(variant.desc.files.size(), 2u);

@@ -84,10 +84,12 @@ TEST(Stress, TenThousandPasses) {
     CompiledGraph plan;
     Diagnostics diags;
     const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags)) << diags.format_all(desc.files).substr(0, 2000);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("compiled %u passes in %.2f ms: %zu live, %zu culled, %zu resources, %zu memory blocks\n", n, ms,
-                plan.passes.size(), plan.culled.size(), plan.resources.size(), plan.memory_blocks.size());
+    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags))
+        << diags.format_all(desc.files).substr(0, 2000);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("compiled %u passes in %.2f ms: %zu live, %zu culled, %zu resources, %zu memory blocks\n", n,
+                ms, plan.passes.size(), plan.culled.size(), plan.resources.size(), plan.memory_blocks.size());
     EXPECT_EQ(plan.passes.size() + plan.culled.size(), n);
     EXPECT_GT(plan.culled.size(), 0u);
     EXPECT_GT(plan.passes.size(), n / 2);
@@ -105,9 +107,10 @@ TEST(Stress, TenThousandPasses) {
     for (uint32_t pi = 0; pi < plan.passes.size(); ++pi)
         for (const PlanSlot& s : plan.passes[pi].slots) {
             if (s.resource == kNone || access_writes(s.access)) continue;
-            ASSERT_NE(last_writer[s.resource], kNone) << plan.resources[s.resource].name << " is never written";
-            ASSERT_LT(last_writer[s.resource], pi)
-                << plan.passes[pi].name << " reads " << plan.resources[s.resource].name << " before its writer";
+            ASSERT_NE(last_writer[s.resource], kNone)
+                << plan.resources[s.resource].name << " is never written";
+            ASSERT_LT(last_writer[s.resource], pi) << plan.passes[pi].name << " reads "
+                                                   << plan.resources[s.resource].name << " before its writer";
         }
     // Declaration order is a valid order here, so the stable order must be exactly it.
     for (size_t i = 1; i < plan.passes.size(); ++i)
@@ -137,21 +140,26 @@ TEST(Stress, TenThousandPasses) {
             ASSERT_LE(r.bytes, mb.bytes) << r.name;
             if (i) {
                 const PlanResource& prev = plan.resources[mb.resources[i - 1]];
-                ASSERT_LT(prev.last_pass, r.first_pass) << prev.name << " and " << r.name << " share block " << b;
+                ASSERT_LT(prev.last_pass, r.first_pass)
+                    << prev.name << " and " << r.name << " share block " << b;
             }
         }
     }
     for (uint32_t r = 0; r < nr; ++r)
-        ASSERT_EQ(member_count[r], plan.resources[r].import == ImportKind::none ? 1u : 0u) << plan.resources[r].name;
+        ASSERT_EQ(member_count[r], plan.resources[r].import == ImportKind::none ? 1u : 0u)
+            << plan.resources[r].name;
     EXPECT_EQ(aliased, plan.transient_bytes_aliased);
-    EXPECT_LT(plan.transient_bytes_aliased, plan.transient_bytes_unaliased / 4) << "a long chain aliases a lot";
+    EXPECT_LT(plan.transient_bytes_aliased, plan.transient_bytes_unaliased / 4)
+        << "a long chain aliases a lot";
 
     // Barriers only name live resources; no broad stages.
     for (const PlanPass& p : plan.passes)
         for (const PlanBarrier& b : p.barriers) {
             ASSERT_LT(b.resource, nr);
             ASSERT_EQ(b.src.stages & VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, 0u);
-            ASSERT_EQ((b.src.access | b.dst.access) & (VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT), 0u);
+            ASSERT_EQ((b.src.access | b.dst.access) &
+                          (VK_ACCESS_2_MEMORY_READ_BIT | VK_ACCESS_2_MEMORY_WRITE_BIT),
+                      0u);
         }
     ASSERT_EQ(plan.final_barriers.size(), 1u);
 }
@@ -162,7 +170,8 @@ TEST(Stress, ReverseDeclarationOrder) {
     std::reverse(desc.passes.begin(), desc.passes.end());
     CompiledGraph plan;
     Diagnostics diags;
-    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags)) << diags.format_all(desc.files).substr(0, 2000);
+    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags))
+        << diags.format_all(desc.files).substr(0, 2000);
     std::vector<uint32_t> written_at(plan.resources.size(), kNone);
     for (uint32_t pi = 0; pi < plan.passes.size(); ++pi)
         for (const PlanSlot& s : plan.passes[pi].slots)

@@ -34,14 +34,20 @@ PassRegistry make_test_registry() {
                      {.name = "r1", .accesses = kStorageRead, .required = false},
                      {.name = "w0", .accesses = kStorage},
                      {.name = "w1", .accesses = kStorage, .required = false}},
-           .params = {{.name = "radius", .type = ParamType::integer, .default_value = int64_t{4}, .min = 1, .max = 64},
+           .params = {{.name = "radius",
+                       .type = ParamType::integer,
+                       .default_value = int64_t{4},
+                       .min = 1,
+                       .max = 64},
                       {.name = "sigma", .type = ParamType::number, .default_value = 1.5, .min = 0, .max = 10},
                       {.name = "mode",
                        .type = ParamType::string,
                        .default_value = std::string("fast"),
                        .choices = {"fast", "slow"}},
                       {.name = "sharp", .type = ParamType::boolean, .default_value = false},
-                      {.name = "weights", .type = ParamType::vector, .default_value = std::vector<double>{1.0}}},
+                      {.name = "weights",
+                       .type = ParamType::vector,
+                       .default_value = std::vector<double>{1.0}}},
            .doc = "generic compute pass"});
     r.add({.name = "narrow",
            .queue = QueueKind::compute,
@@ -56,7 +62,8 @@ PassRegistry make_test_registry() {
                      {.name = "v0",
                       .accesses = kSampled,
                       .required = false,
-                      .stages = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT}},
+                      .stages =
+                          VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT}},
            .doc = "graphics pass that samples in the vertex shader too"});
     return r;
 }
@@ -68,21 +75,25 @@ const PassRegistry& test_registry() {
     return registry;
 }
 
-Compiled compile_text(std::string_view text, const PassRegistry& registry, VkExtent2D size, const std::string& name) {
+Compiled compile_text(std::string_view text, const PassRegistry& registry, VkExtent2D size,
+                      const std::string& name) {
     Compiled c;
     c.parsed = parse_graph_string(text, name, c.desc, c.diags);
-    if (c.parsed) c.ok = compile(c.desc, registry, CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, c.plan, c.diags);
+    if (c.parsed)
+        c.ok = compile(c.desc, registry, CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, c.plan, c.diags);
     return c;
 }
 
 Compiled compile_file(const std::string& path, const PassRegistry& registry, VkExtent2D size) {
     Compiled c;
     c.parsed = parse_graph_file(path, c.desc, c.diags);
-    if (c.parsed) c.ok = compile(c.desc, registry, CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, c.plan, c.diags);
+    if (c.parsed)
+        c.ok = compile(c.desc, registry, CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, c.plan, c.diags);
     return c;
 }
 
-std::vector<std::string> list_files(const std::string& dir, std::string_view prefix, std::string_view suffix) {
+std::vector<std::string> list_files(const std::string& dir, std::string_view prefix,
+                                    std::string_view suffix) {
     std::vector<std::string> names;
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {

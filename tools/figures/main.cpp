@@ -22,8 +22,8 @@ struct Figure {
 };
 
 constexpr Figure kFigures[] = {
-    {"ao_raw.png", "raw_ao", false},          {"ao_blurred.png", "blurred_ao", false},
-    {"edges_raw.png", "raw_ao", true},        {"edges_blurred.png", "blurred_ao", true},
+    {"ao_raw.png", "raw_ao", false},           {"ao_blurred.png", "blurred_ao", false},
+    {"edges_raw.png", "raw_ao", true},         {"edges_blurred.png", "blurred_ao", true},
     {"phong_no_ao.png", "final_no_ao", false}, {"phong_ao.png", "final", false},
 };
 
@@ -33,7 +33,8 @@ int main(int argc, char** argv) {
     std::string out = std::string(SHROUD_SOURCE_DIR) + "/docs/images";
     uint32_t width = 960, height = 540;
     for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
+        if (!std::strcmp(argv[i], "--out") && i + 1 < argc)
+            out = argv[++i];
         else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
             if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || !width || !height) {
                 std::fprintf(stderr, "shroud-figures: --size wants WxH\n");

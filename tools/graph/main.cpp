@@ -35,7 +35,9 @@ Loaded load(const std::string& path, VkExtent2D size, const std::vector<std::str
     Diagnostics diags;
     bool ok = parse_graph_file(path, l.desc, diags);
     for (const std::string& s : sets) ok = apply_param_override(l.desc, s, diags) && ok;
-    if (ok) ok = compile(l.desc, builtin_pass_registry(), CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, l.plan, diags);
+    if (ok)
+        ok = compile(l.desc, builtin_pass_registry(), CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, l.plan,
+                     diags);
     std::fputs(diags.format_all(l.desc.files).c_str(), stderr);
     l.ok = ok;
     return l;
@@ -62,9 +64,12 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "shroud-graph: --size wants WxH, e.g. 1920x1080\n");
                 return 2;
             }
-        } else if (!std::strcmp(argv[i], "-o") && i + 1 < argc) out_path = argv[++i];
-        else if (!std::strcmp(argv[i], "--set") && i + 1 < argc) sets.push_back(argv[++i]);
-        else files.push_back(argv[i]);
+        } else if (!std::strcmp(argv[i], "-o") && i + 1 < argc)
+            out_path = argv[++i];
+        else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
+            sets.push_back(argv[++i]);
+        else
+            files.push_back(argv[i]);
     }
     if (files.empty()) return usage();
 
@@ -92,8 +97,10 @@ int main(int argc, char** argv) {
         std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
         if (std::system("command -v dot >/dev/null 2>&1") == 0) {
             const std::string run = "dot -Tsvg '" + out_path + "' -o '" + svg + "'";
-            if (std::system(run.c_str()) == 0) std::printf("wrote %s\n", svg.c_str());
-            else std::fprintf(stderr, "shroud-graph: dot failed on %s\n", out_path.c_str());
+            if (std::system(run.c_str()) == 0)
+                std::printf("wrote %s\n", svg.c_str());
+            else
+                std::fprintf(stderr, "shroud-graph: dot failed on %s\n", out_path.c_str());
         }
         return 0;
     }

@@ -1,5 +1,7 @@
 #ifndef LIB_A_H
 #define LIB_A_H
 #include "nested/b.h"
-float value_a() { return value_b() * 2.0; }
+float value_a() {
+    return value_b() * 2.0;
+}
 #endif

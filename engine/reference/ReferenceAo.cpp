@@ -1,0 +1,312 @@
+#include "engine/reference/ReferenceAo.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+namespace shroud::reference {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+uint64_t mix64(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
+struct Rng {
+    uint64_t state;
+    double uniform() { // [0, 1)
+        state += 0x9e3779b97f4a7c15ull;
+        return double(mix64(state) >> 11) * (1.0 / 9007199254740992.0);
+    }
+};
+
+// FNV-1a, 64 bits.
+struct Hasher {
+    uint64_t h = 0xcbf29ce484222325ull;
+    void bytes(const void* data, size_t n) {
+        const auto* p = static_cast<const unsigned char*>(data);
+        for (size_t i = 0; i < n; ++i) h = (h ^ p[i]) * 0x100000001b3ull;
+    }
+    template <class T>
+    void value(const T& v) {
+        bytes(&v, sizeof(T));
+    }
+};
+
+bool check_gbuffer(const GBuffer& g, std::string* error) {
+    const size_t n = size_t(g.width) * g.height;
+    if (n == 0 || g.linear_depth.size() != n || g.normals.size() != 2 * n) {
+        if (error) *error += "reference AO: the G-buffer's sizes do not match its width and height\n";
+        return false;
+    }
+    return true;
+}
+
+// Orthonormal basis around a unit vector (Duff et al. 2017, "Building an orthonormal basis, revisited").
+void basis(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
+    const double s = n.z >= 0.0 ? 1.0 : -1.0;
+    const double a = -1.0 / (s + n.z);
+    const double c = n.x * n.y * a;
+    t = {1.0 + s * n.x * n.x * a, s * c, -s * n.x};
+    b = {c, s + n.y * n.y * a, -n.y};
+}
+
+class Progress {
+  public:
+    Progress(bool on, uint32_t total) : on_(on), total_(total) {}
+    void step() {
+        const uint32_t done = ++done_;
+        if (!on_) return;
+        const uint32_t percent = uint32_t(uint64_t(done) * 100 / total_);
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (percent / 5 == shown_ / 5 && done != total_) return;
+        shown_ = percent;
+        char bar[41];
+        for (uint32_t i = 0; i < 40; ++i) bar[i] = i < percent * 40 / 100 ? '#' : '.';
+        bar[40] = 0;
+        std::fprintf(stderr, "\rreference AO [%s] %3u%%%s", bar, percent, done == total_ ? "\n" : "");
+        std::fflush(stderr);
+    }
+
+  private:
+    bool on_;
+    uint32_t total_;
+    std::atomic<uint32_t> done_{0};
+    std::mutex mutex_;
+    uint32_t shown_ = 1000;
+};
+
+} // namespace
+
+double reference_falloff(double x) {
+    return x >= 1.0 ? 0.0 : x <= 0.0 ? 1.0 : 1.0 - x * x;
+}
+
+glm::dvec3 oct_decode(float x, float y) {
+    glm::dvec3 n(x, y, 1.0 - std::abs(double(x)) - std::abs(double(y)));
+    if (n.z < 0.0) {
+        const double nx = n.x, ny = n.y;
+        n.x = (1.0 - std::abs(ny)) * (nx >= 0.0 ? 1.0 : -1.0);
+        n.y = (1.0 - std::abs(nx)) * (ny >= 0.0 ? 1.0 : -1.0);
+    }
+    const double len = glm::length(n);
+    return len > 0.0 && std::isfinite(len) ? n / len : glm::dvec3(0, 0, 1);
+}
+
+std::vector<float> compute_reference_ao(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
+                                        const ReferenceParams& params, std::string* error) {
+    if (!check_gbuffer(g, error)) return {};
+    if (!(params.radius > 0.0f) || params.rays == 0) {
+        if (error) *error += "reference AO: radius and rays must be positive\n";
+        return {};
+    }
+    RTCDevice device = rtcNewDevice("threads=1");
+    if (!device) {
+        if (error) *error += "reference AO: rtcNewDevice failed\n";
+        return {};
+    }
+    RTCScene rtc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_HIGH);
+
+    // One triangle geometry with every instance's triangles, camera-relative, in double then float.
+    size_t triangle_count = 0;
+    for (const scene::Instance& inst : scene.instances)
+        if (inst.mesh < scene.meshes.size()) triangle_count += scene.meshes[inst.mesh].index_count / 3;
+    if (triangle_count > 0) {
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), triangle_count * 3));
+        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangle_count));
+        size_t t = 0;
+        for (const scene::Instance& inst : scene.instances) {
+            if (inst.mesh >= scene.meshes.size()) continue;
+            const scene::Mesh& m = scene.meshes[inst.mesh];
+            glm::dmat4 model(inst.model);
+            model[3] -= glm::dvec4(view.camera_position, 0.0);
+            for (uint32_t k = 0; k + 2 < m.index_count; k += 3, ++t) {
+                for (uint32_t c = 0; c < 3; ++c) {
+                    const int64_t vi = int64_t(scene.indices[m.first_index + k + c]) + m.vertex_offset;
+                    glm::dvec3 p(0.0);
+                    if (vi >= 0 && size_t(vi) < scene.vertices.size())
+                        p = glm::dvec3(model *
+                                       glm::dvec4(glm::dvec3(scene.vertices[size_t(vi)].position), 1.0));
+                    vb[(t * 3 + c) * 3 + 0] = float(p.x);
+                    vb[(t * 3 + c) * 3 + 1] = float(p.y);
+                    vb[(t * 3 + c) * 3 + 2] = float(p.z);
+                    ib[t * 3 + c] = uint32_t(t * 3 + c);
+                }
+            }
+        }
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(rtc, geom);
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(rtc);
+
+    // View space -> camera-relative world space: the inverse of FrameData::view, in double.
+    const glm::dmat4 inv_view = glm::inverse(glm::dmat4(view.view));
+    const glm::dmat3 inv_rot(inv_view);
+    const uint32_t k = uint32_t(std::ceil(std::sqrt(double(params.rays))));
+    const uint32_t n_rays = k * k;
+    const double R = params.radius;
+    std::vector<float> ao(size_t(g.width) * g.height, 1.0f);
+    std::atomic<uint32_t> next_row{0};
+    Progress progress(params.progress, g.height);
+
+    const auto worker = [&]() {
+        RTCIntersectContext ctx;
+        for (;;) {
+            const uint32_t y = next_row++;
+            if (y >= g.height) break;
+            for (uint32_t x = 0; x < g.width; ++x) {
+                const size_t i = size_t(y) * g.width + x;
+                const double d = g.linear_depth[i];
+                if (!(d > 0.0) || !std::isfinite(d)) continue;
+                const double u = (double(x) + 0.5) / double(g.width),
+                             v = (double(y) + 0.5) / double(g.height);
+                const glm::dvec3 pv((u * 2.0 - 1.0) * double(view.proj_scale.x) * d,
+                                    (v * 2.0 - 1.0) * double(view.proj_scale.y) * d, -d);
+                const glm::dvec3 p = glm::dvec3(inv_view * glm::dvec4(pv, 1.0));
+                glm::dvec3 n = inv_rot * oct_decode(g.normals[2 * i], g.normals[2 * i + 1]);
+                n = glm::normalize(n);
+                glm::dvec3 tx, ty;
+                basis(n, tx, ty);
+                const double eps = 1e-4 + 2e-4 * d;
+                const glm::dvec3 o = p + n * eps;
+                Rng rng{mix64(uint64_t(params.seed) * 0x9e3779b97f4a7c15ull + i)};
+                double occlusion = 0.0;
+                for (uint32_t sy = 0; sy < k; ++sy)
+                    for (uint32_t sx = 0; sx < k; ++sx) {
+                        // Stratified (jittered) over the unit square, mapped cosine-weighted (Malley).
+                        const double u1 = (double(sy) + rng.uniform()) / double(k);
+                        const double u2 = (double(sx) + rng.uniform()) / double(k);
+                        const double r = std::sqrt(u1), phi = 2.0 * kPi * u2;
+                        const glm::dvec3 w = tx * (r * std::cos(phi)) + ty * (r * std::sin(phi)) +
+                                             n * std::sqrt(std::max(0.0, 1.0 - u1));
+                        RTCRayHit rh;
+                        rh.ray.org_x = float(o.x);
+                        rh.ray.org_y = float(o.y);
+                        rh.ray.org_z = float(o.z);
+                        rh.ray.dir_x = float(w.x);
+                        rh.ray.dir_y = float(w.y);
+                        rh.ray.dir_z = float(w.z);
+                        rh.ray.tnear = 0.0f;
+                        rh.ray.tfar = float(R);
+                        rh.ray.time = 0.0f;
+                        rh.ray.mask = 0xffffffffu;
+                        rh.ray.id = 0;
+                        rh.ray.flags = 0;
+                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                        rtcInitIntersectContext(&ctx);
+                        rtcIntersect1(rtc, &ctx, &rh);
+                        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+                            occlusion += reference_falloff(rh.ray.tfar / R);
+                    }
+                ao[i] = float(1.0 - occlusion / double(n_rays));
+            }
+            progress.step();
+        }
+    };
+    uint32_t threads = params.threads ? params.threads : std::max(1u, std::thread::hardware_concurrency());
+    threads = std::min(threads, std::max(1u, g.height));
+    std::vector<std::thread> pool;
+    for (uint32_t t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+
+    rtcReleaseScene(rtc);
+    rtcReleaseDevice(device);
+    return ao;
+}
+
+uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
+                       const ReferenceParams& params) {
+    Hasher h;
+    h.bytes("shroud-reference-ao-v1", 22);
+    for (const scene::Vertex& v : scene.vertices) h.value(v.position);
+    h.bytes(scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
+    for (const scene::Mesh& m : scene.meshes) {
+        h.value(m.first_index);
+        h.value(m.index_count);
+        h.value(m.vertex_offset);
+    }
+    for (const scene::Instance& i : scene.instances) {
+        h.value(i.mesh);
+        h.value(i.model);
+    }
+    h.value(view.view);
+    h.value(view.proj_scale);
+    h.value(view.camera_position);
+    h.value(g.width);
+    h.value(g.height);
+    h.bytes(g.linear_depth.data(), g.linear_depth.size() * sizeof(float));
+    h.bytes(g.normals.data(), g.normals.size() * sizeof(float));
+    h.value(params.radius);
+    h.value(params.rays);
+    h.value(params.seed);
+    return h.h;
+}
+
+std::string default_cache_dir(const std::string& fallback) {
+    if (const char* e = std::getenv("SHROUD_REFERENCE_CACHE"); e && *e) return e;
+    if (const char* e = std::getenv("XDG_CACHE_HOME"); e && *e) return std::string(e) + "/shroud/reference";
+    if (const char* e = std::getenv("HOME"); e && *e) return std::string(e) + "/.cache/shroud/reference";
+    return fallback;
+}
+
+std::vector<float> cached_reference_ao(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
+                                       const ReferenceParams& params, const std::string& cache_dir,
+                                       std::string* error, bool* from_cache) {
+    namespace fs = std::filesystem;
+    if (from_cache) *from_cache = false;
+    if (!check_gbuffer(g, error)) return {};
+    const size_t n = size_t(g.width) * g.height;
+    fs::path file;
+    if (!cache_dir.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof name, "%016llx.ao",
+                      static_cast<unsigned long long>(reference_key(scene, view, g, params)));
+        file = fs::path(cache_dir) / name;
+        std::ifstream in(file, std::ios::binary);
+        uint32_t header[3] = {0, 0, 0};
+        if (in.read(reinterpret_cast<char*>(header), sizeof header) && header[0] == 0x4f415253u &&
+            header[1] == g.width && header[2] == g.height) {
+            std::vector<float> ao(n);
+            if (in.read(reinterpret_cast<char*>(ao.data()), std::streamsize(n * sizeof(float)))) {
+                if (from_cache) *from_cache = true;
+                return ao;
+            }
+        }
+    }
+    std::vector<float> ao = compute_reference_ao(scene, view, g, params, error);
+    if (ao.empty() || file.empty()) return ao;
+    std::error_code ec;
+    fs::create_directories(file.parent_path(), ec);
+    const fs::path tmp = file.string() + ".tmp" + std::to_string(reinterpret_cast<uintptr_t>(&ao));
+    {
+        std::ofstream out(tmp, std::ios::binary);
+        const uint32_t header[3] = {0x4f415253u, g.width, g.height};
+        out.write(reinterpret_cast<const char*>(header), sizeof header);
+        out.write(reinterpret_cast<const char*>(ao.data()), std::streamsize(n * sizeof(float)));
+        if (!out) return ao; // an unwritable cache is not an error
+    }
+    fs::rename(tmp, file, ec);
+    if (ec) fs::remove(tmp, ec);
+    return ao;
+}
+
+} // namespace shroud::reference

@@ -1,0 +1,81 @@
+// Ray-traced reference ambient occlusion (Embree 3, CPU) for the pixels a graph rendered.
+//
+// Definition (docs/AOBENCH.md): for a pixel with linear depth d > 0 and view-space normal n, its
+// world position p is rebuilt from d exactly as the shaders do (FrameData::proj_scale), and
+//
+//     AO(p) = 1 - (1/N) * sum_i V_i * falloff(t_i / R),   falloff(x) = 1 - x^2 on [0, 1]
+//
+// over N cosine-weighted, stratified directions w_i of the hemisphere around n, where V_i = 1 when a
+// ray from p (offset along n by epsilon(d) = 1e-4 + 2e-4 * d) in direction w_i hits a triangle within
+// the AO radius R at distance t_i, else 0. The fall-off is SC2's "full occlusion near, fading to zero
+// at the radius" with the engine's quadratic exponent. Sky pixels (d <= 0 or not finite) are 1.
+//
+// The triangles are the scene's (mesh vertices times instance model matrices, in double), rebased on
+// the camera like Renderer::record does, so a scene far from the origin is traced as precisely as one
+// at it. Pure CPU: no Vulkan.
+#pragma once
+
+#include "engine/scene/Scene.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace shroud::reference {
+
+// The G-buffer a graph rendered, read back to the CPU (Renderer::read_resource).
+struct GBuffer {
+    uint32_t width = 0, height = 0;
+    std::vector<float> linear_depth; // width * height, view units, 0 = sky
+    std::vector<float> normals;      // width * height * 2, octahedral view-space normals (rg16_snorm)
+};
+
+// The camera as the renderer used it: FrameData::view (camera at the origin), FrameData::proj_scale
+// and the camera's world position (FrameData::camera_pos, here in double).
+struct ViewInfo {
+    glm::mat4 view{1.0f};
+    glm::vec4 proj_scale{1.0f};
+    glm::dvec3 camera_position{0.0};
+};
+
+struct ReferenceParams {
+    float radius = 0.6f;   // R, world units, > 0
+    uint32_t rays = 256;   // per pixel; rounded up to a square k*k for stratification
+    uint32_t seed = 1;     // of the per-pixel jitter
+    uint32_t threads = 0;  // 0: std::thread::hardware_concurrency()
+    bool progress = false; // a progress bar on stderr
+};
+
+// falloff(x) of the definition above: 1 - x^2 for x in [0, 1], 0 beyond.
+double reference_falloff(double x);
+
+// Octahedral decode of an rg16_snorm normal, as shaders/shared/gbuffer.glsl does.
+glm::dvec3 oct_decode(float x, float y);
+
+// The reference AO image (width * height, 1 = unoccluded). Returns an empty vector and sets `error`
+// when the G-buffer is inconsistent or Embree fails.
+std::vector<float> compute_reference_ao(const scene::SceneData& scene, const ViewInfo& view,
+                                        const GBuffer& gbuffer, const ReferenceParams& params,
+                                        std::string* error);
+
+// Key of a reference image: a hash of the scene geometry (vertices, indices, meshes, instance
+// matrices), the view, the G-buffer contents (which encode resolution and camera) and the parameters
+// (not threads or progress).
+uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& gbuffer,
+                       const ReferenceParams& params);
+
+// Cache folder: $SHROUD_REFERENCE_CACHE when set, else $XDG_CACHE_HOME/shroud/reference, else
+// $HOME/.cache/shroud/reference, else `fallback` (callers pass their build folder).
+std::string default_cache_dir(const std::string& fallback = {});
+
+// compute_reference_ao() through an on-disk cache in `cache_dir` (created when missing; empty = no
+// cache). `from_cache` says whether the image was read rather than traced.
+std::vector<float> cached_reference_ao(const scene::SceneData& scene, const ViewInfo& view,
+                                       const GBuffer& gbuffer, const ReferenceParams& params,
+                                       const std::string& cache_dir, std::string* error,
+                                       bool* from_cache = nullptr);
+
+} // namespace shroud::reference

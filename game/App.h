@@ -1,0 +1,27 @@
+// The two loops of shroud-rts and what they share.
+#pragma once
+
+#include "engine/vk/Context.h"
+#include "game/Game.h"
+#include "game/Options.h"
+
+#include <filesystem>
+#include <string>
+
+namespace shroud::game {
+
+// The fixed time step of scripted sessions, seconds.
+inline constexpr float kScriptDt = 1.0f / 30.0f;
+
+std::string default_graph(); // assets/graphs/rts.toml in the source tree
+std::string graphs_folder(); // assets/graphs/
+bool quit_requested();       // SIGINT or SIGTERM arrived: finish the frame and exit cleanly
+
+// The scripted session's camera input and orders for a frame (deterministic).
+ControlInput scripted_input(const Game& game, uint32_t frame);
+void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect);
+
+int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc);
+int run_window(const Options& o, Game& game, const std::filesystem::path& shaderc);
+
+} // namespace shroud::game

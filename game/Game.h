@@ -1,0 +1,63 @@
+// Game: what shroud-rts shows. With --scene rts (the default) the RTS world of game/sim (units on a
+// terrain, an RTS camera, selection and move orders); with any other scene a fixed scene under an
+// orbit camera driven by the same controls. Both loops (window and headless) go through this.
+#pragma once
+
+#include "engine/scene/Scene.h"
+#include "game/Options.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace shroud::game {
+
+// Camera controls for one update, in the sim's units: pan in screen directions (-1..1 per axis, x
+// right, y forward), zoom in wheel steps (+ = closer), rotate in -1..1 (+ = counter-clockwise).
+struct ControlInput {
+    glm::vec2 pan{0.0f};
+    float zoom = 0.0f;
+    float rotate = 0.0f;
+};
+
+class Game {
+  public:
+    Game();
+    ~Game();
+    // Builds the world or loads the scene named by o.scene (a built-in name or a .gltf/.glb file).
+    // Returns false with a message naming the file and the problem.
+    bool create(const Options& o, std::string* error);
+
+    const scene::SceneData& scene() const;
+    bool has_world() const;
+
+    // Advances the simulation by dt seconds and moves the camera. A fixed --camera stays fixed.
+    void update(float dt, const ControlInput& input);
+    // This frame's instances (units follow the world), in world space.
+    void write_instances(std::vector<scene::Instance>& instances) const;
+    scene::Camera camera() const;
+
+    // The non-camera-relative view-projection of the current camera for an aspect ratio.
+    glm::mat4 world_view_proj(float aspect) const;
+    // Selection with a rectangle given by two NDC corners (Vulkan NDC: y down); add = keep the
+    // current selection. Selecting nothing-in-rect clears (unless add).
+    void select_rect(glm::vec2 ndc_a, glm::vec2 ndc_b, bool add, float aspect);
+    // Selects the unit nearest to a click at `ndc` (within a few pixels' worth of NDC).
+    void select_at(glm::vec2 ndc, bool add, float aspect);
+    void select_all();
+    // Orders the selected units to the terrain point under NDC position `ndc`. False when the ray misses.
+    bool order_move(glm::vec2 ndc, float aspect);
+
+    uint32_t unit_count() const;
+    uint32_t selected_count() const;
+    uint64_t state_hash() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace shroud::game

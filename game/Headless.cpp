@@ -1,0 +1,112 @@
+// The headless session: a deterministic script (fixed seed, fixed time step, a scripted camera path
+// and scripted orders) rendered offscreen to PNG frames, with a CSV of per-pass GPU times.
+#include "game/App.h"
+#include "game/Game.h"
+#include "game/LiveGraph.h"
+
+#include "engine/render/Renderer.h"
+#include "engine/vk/Png.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+namespace shroud::game {
+
+ControlInput scripted_input(const Game& game, uint32_t frame) {
+    ControlInput in;
+    const float t = float(frame) * kScriptDt;
+    if (game.has_world()) {
+        // A slow drift forward and to the side while turning a little, zooming in at first.
+        in.pan = {0.12f * std::sin(t * 0.7f), 0.05f};
+        in.rotate = 0.15f;
+        in.zoom = frame < 60 ? 0.04f : 0.0f;
+    } else {
+        in.rotate = 0.35f; // orbit the scene
+    }
+    return in;
+}
+
+void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect) {
+    if (!game.has_world()) return;
+    if (frame == 0) {
+        // Box-select the middle of the screen and send the group to the upper right.
+        game.select_rect({-0.6f, -0.6f}, {0.6f, 0.6f}, false, aspect);
+        game.order_move({0.45f, -0.3f}, aspect);
+    } else if (frame == frames / 2 && frames > 2) {
+        game.select_all();
+        game.order_move({-0.3f, 0.1f}, aspect);
+    }
+}
+
+int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
+    render::Renderer renderer(context);
+    std::string error;
+    if (!renderer.set_scene(game.scene(), &error)) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
+    }
+    LiveGraph live(renderer, shaderc);
+    render::GraphOptions go;
+    go.path = o.graph.empty() ? default_graph() : o.graph;
+    go.view = o.view;
+    go.overrides = o.overrides;
+    go.extent = {o.width, o.height};
+    if (!live.load(go)) return 1;
+
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (ec) {
+        std::fprintf(stderr, "shroud-rts: cannot create %s: %s\n", o.out_dir.c_str(), ec.message().c_str());
+        return 1;
+    }
+    const uint32_t frames = o.frames ? o.frames : 1;
+    const std::string csv_path = o.out_dir + "/gpu_times.csv";
+    std::ofstream csv(csv_path);
+    const auto header = [&]() {
+        csv << "frame";
+        for (const graph::PlanPass& p : renderer.executor().plan().passes) csv << "," << p.name << "_ms";
+        csv << ",total_ms\n";
+    };
+    header();
+    std::vector<double> ms;
+    std::vector<uint8_t> rgba;
+    const float aspect = float(o.width) / float(o.height);
+    uint32_t f = 0;
+    for (; f < frames && !quit_requested(); ++f) {
+        if (o.watch && live.poll()) header(); // the passes may have changed
+        scripted_orders(game, f, frames, aspect);
+        game.update(kScriptDt, scripted_input(game, f));
+        game.write_instances(renderer.mutable_scene()->instances);
+        if (!renderer.render_offscreen(game.camera(), rgba, &error)) {
+            std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+            return 1;
+        }
+        char name[64];
+        std::snprintf(name, sizeof name, "/frame_%04u.png", f);
+        if (!o.benchmark && !vk::write_png(o.out_dir + name, o.width, o.height, 4, rgba.data(), &error)) {
+            std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+            return 1;
+        }
+        // render_offscreen waits for its frame, so its slot's timestamps are ready.
+        const uint32_t slot = f % renderer.executor().frames_in_flight();
+        if (renderer.executor().read_timings(slot, ms)) {
+            double total = 0;
+            csv << f;
+            for (double t : ms) csv << "," << t, total += t;
+            csv << "," << total << "\n";
+            if (o.benchmark) std::printf("frame %u: %.3f ms GPU\n", f, total);
+        }
+        if (o.watch && f % 30 == 0) std::fprintf(stderr, "shroud-rts: frame %u\n", f);
+    }
+    if (context.validation_enabled() && context.validation_message_count()) {
+        std::fprintf(stderr, "shroud-rts: %u validation messages\n", context.validation_message_count());
+        return 1;
+    }
+    std::printf("shroud-rts: wrote %u frame(s) to %s/frame_*.png and GPU times to %s (world hash %016llx)\n",
+                f, o.out_dir.c_str(), csv_path.c_str(), static_cast<unsigned long long>(game.state_hash()));
+    return 0;
+}
+
+} // namespace shroud::game

@@ -1,0 +1,111 @@
+#include "game/LiveGraph.h"
+
+#include "engine/graph/GraphParser.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace shroud::game {
+
+namespace fs = std::filesystem;
+
+LiveGraph::LiveGraph(render::Renderer& renderer, fs::path shaderc)
+    : renderer_(renderer), shaderc_(std::move(shaderc)) {}
+
+void LiveGraph::fail(const std::string& what, const std::string& message) {
+    errors_ = message;
+    status_ = what;
+    std::fprintf(stderr, "shroud-rts: %s\n%s", what.c_str(), message.c_str());
+    if (!message.empty() && message.back() != '\n') std::fputc('\n', stderr);
+}
+
+bool LiveGraph::load(const render::GraphOptions& options) {
+    graph::GraphDesc desc;
+    graph::Diagnostics diags;
+    const bool ok = graph::parse_graph_file(options.path, desc, diags);
+    if (!ok) {
+        fail("graph '" + options.path + "' has errors; the previous graph keeps running",
+             diags.format_all(desc.files));
+        // Watch what was read so a fix is picked up.
+        std::vector<fs::path> files(desc.files.begin(), desc.files.end());
+        if (files.empty()) files.push_back(options.path);
+        graph_watch_.watch(files);
+        return false;
+    }
+    const graph::GraphDesc previous_desc = desc_;
+    const render::GraphOptions previous_options = options_;
+    desc_ = std::move(desc);
+    options_ = options;
+    if (!rebuild()) {
+        // Keep editing what runs, not what failed (the file stays watched for a fix).
+        std::vector<fs::path> files(desc_.files.begin(), desc_.files.end());
+        if (!previous_desc.files.empty()) {
+            desc_ = previous_desc;
+            options_ = previous_options;
+        }
+        graph_watch_.watch(files);
+        return false;
+    }
+    return true;
+}
+
+bool LiveGraph::rebuild() {
+    graph::GraphDesc desc = desc_;
+    graph::Diagnostics diags;
+    bool ok = graph::apply_view(desc, options_.view, diags);
+    for (const std::string& o : options_.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
+    std::string error;
+    if (ok) ok = renderer_.build_graph(desc, options_, diags, &error);
+    rewatch();
+    if (!ok) {
+        fail("graph '" + options_.path + "' failed to build; the previous graph keeps running",
+             diags.format_all(desc.files) + error);
+        return false;
+    }
+    errors_.clear();
+    return true;
+}
+
+void LiveGraph::rewatch() {
+    std::vector<fs::path> graphs(desc_.files.begin(), desc_.files.end());
+    graph_watch_.watch(graphs);
+    shader_watch_.watch(renderer_.shaders().dependencies());
+}
+
+bool LiveGraph::poll() {
+    const std::vector<fs::path> graphs = graph_watch_.poll();
+    const std::vector<fs::path> shaders = shader_watch_.poll();
+    if (graphs.empty() && shaders.empty()) return false;
+    if (!shaders.empty()) {
+        // Check every shader stage the graph uses (an edited header reaches several) in a child first.
+        const render::ShaderCheck check =
+            render::check_shaders(shaderc_, render::shader_stage_files(renderer_.shaders().dependencies()),
+                                  renderer_.shaders().root());
+        if (!check.ok) {
+            fail(std::string("shader ") + shaders.front().filename().string() +
+                     (check.signal ? " crashed the shader compiler" : " has errors") +
+                     "; the previous graph keeps running",
+                 check.output);
+            return false;
+        }
+    }
+    bool ok;
+    if (!graphs.empty())
+        ok = load(options_);
+    else
+        ok = rebuild();
+    if (ok) {
+        ++reloads_;
+        status_ = "reloaded " + (graphs.empty() ? shaders.front() : graphs.front()).filename().string();
+        std::fprintf(stderr, "shroud-rts: hot reload: %s\n", status_.c_str());
+    }
+    return ok;
+}
+
+std::vector<std::string> LiveGraph::view_names() const {
+    std::vector<std::string> names;
+    for (const graph::ViewDesc& v : desc_.views) names.push_back(v.name);
+    return names;
+}
+
+} // namespace shroud::game

@@ -1,0 +1,52 @@
+// LiveGraph: the running graph as the game edits it. Keeps the parsed description (the overlay edits
+// its parameters), the chosen view, and watches the graph and shader files for hot reload.
+//
+// Every change goes through rebuild(): the description is copied, the view and --set overrides are
+// applied, and Renderer::build_graph compiles it (after vkDeviceWaitIdle). A failure leaves the last
+// good graph running and keeps the messages in errors() for the overlay and stderr.
+#pragma once
+
+#include "engine/graph/GraphDesc.h"
+#include "engine/render/HotReload.h"
+#include "engine/render/Renderer.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace shroud::game {
+
+class LiveGraph {
+  public:
+    // `shaderc`: the shroud-shaderc tool that checks edited shaders in a child process.
+    LiveGraph(render::Renderer& renderer, std::filesystem::path shaderc);
+
+    // Parses `options.path` and builds it. On failure errors() says why (file:line:col lines).
+    bool load(const render::GraphOptions& options);
+    // Builds the current description again (after edits, a view change, a new extent or format).
+    bool rebuild();
+    // Hot reload: every ~250 ms, checks the graph files and shader sources; reloads what changed
+    // (shaders only once a child shroud-shaderc accepted them). Returns true when the graph changed.
+    bool poll();
+
+    graph::GraphDesc& desc() { return desc_; } // the parsed file; edit, then rebuild()
+    render::GraphOptions& options() { return options_; }
+    const std::string& errors() const { return errors_; }
+    const std::string& status() const { return status_; } // last hot-reload event, for the overlay
+    std::vector<std::string> view_names() const;
+    uint32_t reloads() const { return reloads_; }
+
+  private:
+    void rewatch();
+    void fail(const std::string& what, const std::string& message);
+
+    render::Renderer& renderer_;
+    std::filesystem::path shaderc_;
+    graph::GraphDesc desc_;
+    render::GraphOptions options_;
+    render::FileWatcher graph_watch_, shader_watch_;
+    std::string errors_, status_;
+    uint32_t reloads_ = 0;
+};
+
+} // namespace shroud::game

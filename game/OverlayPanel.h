@@ -1,0 +1,34 @@
+// The overlay's panel: frame and per-pass GPU times, culling counts, the live AO parameters, the
+// debug view, the graph chooser, and the errors of the last failed (hot) reload.
+#pragma once
+
+#include "engine/render/Renderer.h"
+#include "game/LiveGraph.h"
+
+#include <string>
+#include <vector>
+
+namespace shroud::game {
+
+struct FrameStats {
+    double frame_ms = 0.0;       // smoothed CPU frame time
+    std::vector<double> pass_ms; // this frame's read-back (may be empty)
+    uint32_t drawn = 0, culled = 0, batches = 0;
+    uint32_t units = 0, selected = 0;
+    VkExtent2D extent{};
+    bool vsync = true, fullscreen = false;
+    std::string screenshot_message;
+};
+
+// Persists between frames; the window loop reads the requests and clears them.
+struct PanelState {
+    bool visible = true;
+    std::vector<double> pass_ms; // last GPU times read back
+    bool toggle_vsync = false, toggle_fullscreen = false, screenshot = false;
+};
+
+// Draws the panel (between Overlay::begin_frame and end_frame) and applies edits: parameter changes,
+// view and graph choices rebuild the graph through `live` right away.
+void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, const FrameStats& stats);
+
+} // namespace shroud::game

@@ -1,0 +1,474 @@
+// The window loop: GLFW input, the RTS controls, the ImGui overlay, hot reload, resize, minimise,
+// fullscreen (F11), vsync (V) and screenshots (F12).
+#include "game/App.h"
+#include "game/LiveGraph.h"
+#include "game/OverlayPanel.h"
+
+#include "engine/render/Renderer.h"
+#include "engine/ui/Overlay.h"
+#include "engine/vk/Check.h"
+#include "engine/vk/Png.h"
+#include "engine/vk/Resources.h"
+#include "engine/vk/Window.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+namespace shroud::game {
+
+namespace {
+
+constexpr uint32_t kFrames = 2;
+float g_scroll = 0.0f; // wheel steps since the last frame (GLFW callbacks have no context pointer to spare)
+
+void on_scroll(GLFWwindow*, double, double dy) {
+    g_scroll += static_cast<float>(dy);
+}
+
+struct FrameSync {
+    VkCommandBuffer cmd = VK_NULL_HANDLE;
+    VkFence fence = VK_NULL_HANDLE;
+    VkSemaphore acquired = VK_NULL_HANDLE;
+    bool screenshot = false; // this slot's frame copied its swapchain image into the read-back buffer
+};
+
+// Edge-triggered keys.
+struct Keys {
+    bool down[GLFW_KEY_LAST + 1] = {};
+    bool pressed(GLFWwindow* w, int key) {
+        const bool now = glfwGetKey(w, key) == GLFW_PRESS;
+        const bool was = down[key];
+        down[key] = now;
+        return now && !was;
+    }
+};
+
+// Fullscreen on the primary monitor and back to the window's last position and size.
+struct Fullscreen {
+    bool on = false;
+    int x = 100, y = 100, w = 1280, h = 720;
+    void toggle(GLFWwindow* window) {
+        if (!on) {
+            GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+            const GLFWvidmode* mode = monitor ? glfwGetVideoMode(monitor) : nullptr;
+            if (!mode) return;
+            glfwGetWindowPos(window, &x, &y);
+            glfwGetWindowSize(window, &w, &h);
+            glfwSetWindowMonitor(window, monitor, 0, 0, mode->width, mode->height, mode->refreshRate);
+        } else {
+            glfwSetWindowMonitor(window, nullptr, x, y, w, h, 0);
+        }
+        on = !on;
+    }
+};
+
+VkImageMemoryBarrier2 swapchain_barrier(VkImage image, VkImageLayout from, VkImageLayout to,
+                                        VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
+                                        VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = src_stage;
+    b.srcAccessMask = src_access;
+    b.dstStageMask = dst_stage;
+    b.dstAccessMask = dst_access;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    return b;
+}
+
+// Appends to the frame's commands a copy of the presented image into `buffer`: outside the graph,
+// PRESENT_SRC -> TRANSFER_SRC -> PRESENT_SRC, after the graph's final barrier.
+void record_screenshot(VkCommandBuffer cmd, VkImage image, VkExtent2D extent, VkBuffer buffer) {
+    VkImageMemoryBarrier2 to_src =
+        swapchain_barrier(image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
+                          VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = 1;
+    dep.pImageMemoryBarriers = &to_src;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {extent.width, extent.height, 1};
+    vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
+    VkImageMemoryBarrier2 back =
+        swapchain_barrier(image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                          VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
+                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
+    VkBufferMemoryBarrier2 host{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+    host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+    host.srcQueueFamilyIndex = host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    host.buffer = buffer;
+    host.size = VK_WHOLE_SIZE;
+    dep.pImageMemoryBarriers = &back;
+    dep.bufferMemoryBarrierCount = 1;
+    dep.pBufferMemoryBarriers = &host;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+} // namespace
+
+int run_window(const Options& o, Game& game, const std::filesystem::path& shaderc) {
+    std::string error;
+    std::unique_ptr<vk::Window> window = vk::Window::create("Shroud", o.width, o.height, &error);
+    if (!window) {
+        std::fprintf(stderr, "shroud-rts: %s (use --headless without a display)\n", error.c_str());
+        return 1;
+    }
+    GLFWwindow* win = window->handle();
+    vk::ContextDesc cd;
+    cd.app_name = "shroud-rts";
+    cd.validation = o.validation;
+    cd.gpu = o.gpu;
+    cd.instance_extensions = vk::Window::required_instance_extensions();
+    cd.want_swapchain = true;
+    std::unique_ptr<vk::Context> context = vk::Context::create(cd, &error);
+    if (!context) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
+    }
+    const VkDevice device = context->device();
+    vk::Surface surface = window->create_surface(*context, &error);
+    bool vsync = o.vsync;
+    Fullscreen fullscreen;
+    if (o.fullscreen) fullscreen.toggle(win);
+    std::unique_ptr<vk::Swapchain> swapchain =
+        surface.valid() ? vk::Swapchain::create(*context, *window, surface, {vsync, true, 3}, &error)
+                        : nullptr;
+    if (!swapchain) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
+    }
+    int status = 0;
+    {
+        render::Renderer renderer(*context, kFrames);
+        if (!renderer.set_scene(game.scene(), &error)) {
+            std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+            return 1;
+        }
+        glfwSetScrollCallback(win, on_scroll); // before ImGui, which chains to it
+        std::unique_ptr<ui::Overlay> overlay = ui::Overlay::create(
+            *context, win, swapchain->format(), std::max(kFrames + 1, swapchain->image_count()), &error);
+        if (!overlay) {
+            std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+            return 1;
+        }
+        LiveGraph live(renderer, shaderc);
+        render::GraphOptions go;
+        go.path = o.graph.empty() ? default_graph() : o.graph;
+        go.view = o.view;
+        go.overrides = o.overrides;
+        go.output_final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+        go.extent = swapchain->extent();
+        go.output_format = swapchain->format();
+        if (!live.load(go)) return 1;
+        const auto resized = [&]() {
+            live.options().extent = swapchain->extent();
+            live.options().output_format = swapchain->format();
+            return live.rebuild();
+        };
+
+        VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+        pci.queueFamilyIndex = context->queue_family();
+        VkCommandPool pool = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
+        FrameSync sync[kFrames];
+        for (FrameSync& s : sync) {
+            VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+            ai.commandPool = pool;
+            ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+            ai.commandBufferCount = 1;
+            SHROUD_VK_CHECK(vkAllocateCommandBuffers(device, &ai, &s.cmd));
+            VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+            fci.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+            SHROUD_VK_CHECK(vkCreateFence(device, &fci, nullptr, &s.fence));
+            VkSemaphoreCreateInfo sci{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+            SHROUD_VK_CHECK(vkCreateSemaphore(device, &sci, nullptr, &s.acquired));
+        }
+        vk::Buffer shot_buffer;
+        VkExtent2D shot_extent{};
+        uint32_t shots = 0;
+        std::string shot_message;
+        const auto write_screenshot = [&]() {
+            std::vector<uint8_t> rgba(static_cast<const uint8_t*>(shot_buffer.mapped()),
+                                      static_cast<const uint8_t*>(shot_buffer.mapped()) +
+                                          size_t(shot_extent.width) * shot_extent.height * 4);
+            const VkFormat f = swapchain->format();
+            if (f == VK_FORMAT_B8G8R8A8_SRGB || f == VK_FORMAT_B8G8R8A8_UNORM)
+                for (size_t i = 0; i + 3 < rgba.size(); i += 4) std::swap(rgba[i], rgba[i + 2]);
+            for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
+            std::error_code ec;
+            std::filesystem::create_directories(o.out_dir, ec);
+            char name[64];
+            std::snprintf(name, sizeof name, "/screenshot_%04u.png", shots++);
+            const std::string path = o.out_dir + name;
+            std::string png_error;
+            if (vk::write_png(path, shot_extent.width, shot_extent.height, 4, rgba.data(), &png_error))
+                shot_message = "screenshot: " + path;
+            else
+                shot_message = "screenshot failed: " + png_error;
+            std::printf("shroud-rts: %s\n", shot_message.c_str());
+        };
+
+        Keys keys;
+        PanelState panel;
+        bool selecting = false, rmb_was = false;
+        double sel_x0 = 0, sel_y0 = 0;
+        size_t script_step = 0;
+        uint32_t restore_in = 0; // test hook: loop turns until a minimised window is restored
+        uint32_t recreations = 0;
+        auto last = std::chrono::steady_clock::now();
+        const auto start = last;
+        double frame_ms = 0.0;
+        uint32_t frame = 0;
+        bool screenshot_requested = false;
+        while (!window->should_close() && !quit_requested() && (o.frames == 0 || frame < o.frames)) {
+            window->poll_events();
+            // Test hooks: one step every 20 frames.
+            if (script_step < o.test_script.size() && frame == 20 * (script_step + 1)) {
+                const std::string& step = o.test_script[script_step++];
+                std::printf("shroud-rts: test step %s\n", step.c_str());
+                if (step == "resize") {
+                    int w = 0, h = 0;
+                    glfwGetWindowSize(win, &w, &h);
+                    glfwSetWindowSize(win, std::max(64, w * 3 / 4), std::max(64, h * 3 / 4));
+                } else if (step == "minimise") {
+                    glfwIconifyWindow(win);
+                    restore_in = 10;
+                } else if (step == "fullscreen")
+                    fullscreen.toggle(win);
+                else if (step == "vsync")
+                    panel.toggle_vsync = true;
+                else if (step == "screenshot")
+                    screenshot_requested = true;
+                else if (step == "select")
+                    game.select_all();
+                else if (step == "order") {
+                    const VkExtent2D e = swapchain->extent();
+                    game.order_move({0.1f, 0.2f}, float(e.width) / float(std::max(1u, e.height)));
+                }
+            }
+            if (restore_in && --restore_in == 0) glfwRestoreWindow(win);
+            const VkExtent2D fb = window->framebuffer_extent();
+            if (fb.width == 0 || fb.height == 0) {
+                if (restore_in)
+                    glfwWaitEventsTimeout(0.05);
+                else
+                    window->wait_events();
+                continue;
+            }
+            const auto now = std::chrono::steady_clock::now();
+            const float dt = std::min(0.1f, std::chrono::duration<float>(now - last).count());
+            frame_ms = frame_ms * 0.9 + 0.1 * 1000.0 * dt;
+            last = now;
+
+            const uint32_t slot = frame % kFrames;
+            FrameSync& s = sync[slot];
+            SHROUD_VK_CHECK(vkWaitForFences(device, 1, &s.fence, VK_TRUE, UINT64_MAX));
+            if (s.screenshot) {
+                write_screenshot();
+                s.screenshot = false;
+            }
+            FrameStats stats;
+            stats.frame_ms = frame_ms;
+            if (renderer.executor().read_timings(slot, stats.pass_ms)) panel.pass_ms = stats.pass_ms;
+            if (const render::GpuScene* gs = renderer.gpu_scene()) {
+                stats.drawn = gs->drawn_instances(slot);
+                stats.culled = gs->culled_instances(slot);
+                stats.batches = gs->batch_count(slot);
+            }
+            stats.units = game.unit_count();
+            stats.selected = game.selected_count();
+            stats.extent = swapchain->extent();
+            stats.vsync = vsync;
+            stats.fullscreen = fullscreen.on;
+            stats.screenshot_message = shot_message;
+
+            if (live.poll()) {
+                // A reload may have changed the pass list; timings restart.
+                panel.pass_ms.clear();
+            }
+            overlay->begin_frame();
+            draw_panel(panel, live, renderer, stats);
+            const bool ui_mouse = overlay->wants_mouse(), ui_keys = overlay->wants_keyboard();
+
+            // Keys.
+            if (!ui_keys) {
+                if (keys.pressed(win, GLFW_KEY_F11)) panel.toggle_fullscreen = true;
+                if (keys.pressed(win, GLFW_KEY_V)) panel.toggle_vsync = true;
+                if (keys.pressed(win, GLFW_KEY_F12)) screenshot_requested = true;
+                if (keys.pressed(win, GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(win, GLFW_TRUE);
+                if (keys.pressed(win, GLFW_KEY_F1)) panel.visible = !panel.visible;
+            }
+            if (panel.screenshot) screenshot_requested = true, panel.screenshot = false;
+            ControlInput in;
+            const auto key = [&](int k) { return !ui_keys && glfwGetKey(win, k) == GLFW_PRESS; };
+            in.pan.x =
+                float(key(GLFW_KEY_D) || key(GLFW_KEY_RIGHT)) - float(key(GLFW_KEY_A) || key(GLFW_KEY_LEFT));
+            in.pan.y =
+                float(key(GLFW_KEY_W) || key(GLFW_KEY_UP)) - float(key(GLFW_KEY_S) || key(GLFW_KEY_DOWN));
+            in.rotate = float(key(GLFW_KEY_Q)) - float(key(GLFW_KEY_E));
+            int ww = 0, wh = 0;
+            glfwGetWindowSize(win, &ww, &wh);
+            double mx = 0, my = 0;
+            glfwGetCursorPos(win, &mx, &my);
+            const bool hovered =
+                glfwGetWindowAttrib(win, GLFW_HOVERED) && glfwGetWindowAttrib(win, GLFW_FOCUSED);
+            if (hovered && !ui_mouse && !selecting && ww > 0 && wh > 0) {
+                constexpr double kEdge = 6.0; // pixels
+                if (mx <= kEdge) in.pan.x -= 1.0f;
+                if (mx >= ww - 1 - kEdge) in.pan.x += 1.0f;
+                if (my <= kEdge) in.pan.y += 1.0f;
+                if (my >= wh - 1 - kEdge) in.pan.y -= 1.0f;
+            }
+            in.pan = glm::clamp(in.pan, glm::vec2(-1.0f), glm::vec2(1.0f));
+            if (!ui_mouse) in.zoom = g_scroll;
+            g_scroll = 0.0f;
+
+            // Mouse: box select with the left button, move order with the right.
+            const auto ndc = [&](double x, double y) {
+                return glm::vec2(float(2.0 * x / std::max(1, ww) - 1.0),
+                                 float(2.0 * y / std::max(1, wh) - 1.0));
+            };
+            const float aspect = float(fb.width) / float(fb.height);
+            const bool lmb = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+            if (lmb && !selecting && !ui_mouse) selecting = true, sel_x0 = mx, sel_y0 = my;
+            if (selecting && lmb) {
+                ImDrawList* dl = ImGui::GetForegroundDrawList();
+                const ImVec2 a(float(std::min(sel_x0, mx)), float(std::min(sel_y0, my)));
+                const ImVec2 b(float(std::max(sel_x0, mx)), float(std::max(sel_y0, my)));
+                dl->AddRectFilled(a, b, IM_COL32(80, 220, 90, 40));
+                dl->AddRect(a, b, IM_COL32(80, 240, 90, 230), 0.0f, 0, 1.5f);
+            }
+            if (selecting && !lmb) {
+                selecting = false;
+                const bool add = glfwGetKey(win, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
+                                 glfwGetKey(win, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
+                if (std::abs(mx - sel_x0) + std::abs(my - sel_y0) < 4.0)
+                    game.select_at(ndc(mx, my), add, aspect);
+                else
+                    game.select_rect(ndc(sel_x0, sel_y0), ndc(mx, my), add, aspect);
+            }
+            const bool rmb = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+            if (rmb && !rmb_was && !ui_mouse) game.order_move(ndc(mx, my), aspect);
+            rmb_was = rmb;
+            if (!ui_keys && keys.pressed(win, GLFW_KEY_A) &&
+                glfwGetKey(win, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS)
+                game.select_all();
+
+            game.update(dt, in);
+            game.write_instances(renderer.mutable_scene()->instances);
+            overlay->end_frame();
+
+            // Window state changes, each with the swapchain rebuilt (and the graph with it).
+            if (panel.toggle_fullscreen) {
+                panel.toggle_fullscreen = false;
+                fullscreen.toggle(win);
+                continue; // the new size shows up on the next turn
+            }
+            if (panel.toggle_vsync) {
+                panel.toggle_vsync = false;
+                vsync = !vsync;
+                vkDeviceWaitIdle(device);
+                swapchain.reset();
+                swapchain = vk::Swapchain::create(*context, *window, surface, {vsync, true, 3}, &error);
+                if (!swapchain || !resized()) {
+                    std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+                    status = 1;
+                    break;
+                }
+                ++recreations;
+                continue;
+            }
+            if (fb.width != swapchain->extent().width || fb.height != swapchain->extent().height) {
+                if (!swapchain->recreate(&error) || !resized()) break;
+                ++recreations;
+                continue;
+            }
+            uint32_t image = 0;
+            const vk::SwapchainStatus acquired = swapchain->acquire(s.acquired, &image);
+            if (acquired == vk::SwapchainStatus::out_of_date) {
+                if (!swapchain->recreate(&error) || !resized()) break;
+                ++recreations;
+                continue;
+            }
+            SHROUD_VK_CHECK(vkResetFences(device, 1, &s.fence));
+            const float seconds = std::chrono::duration<float>(now - start).count();
+            renderer.executor().set_import(renderer.executor().import_index("swapchain"),
+                                           {swapchain->images()[image], swapchain->views()[image]});
+            SHROUD_VK_CHECK(vkResetCommandBuffer(s.cmd, 0));
+            VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+            bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+            SHROUD_VK_CHECK(vkBeginCommandBuffer(s.cmd, &bi));
+            renderer.record(s.cmd, slot, game.camera(), seconds, frame);
+            if (screenshot_requested && (swapchain->usage() & VK_IMAGE_USAGE_TRANSFER_SRC_BIT)) {
+                screenshot_requested = false;
+                const VkExtent2D e = swapchain->extent();
+                const VkDeviceSize bytes = VkDeviceSize(e.width) * e.height * 4;
+                if (!shot_buffer.valid() || shot_extent.width != e.width || shot_extent.height != e.height) {
+                    vkDeviceWaitIdle(device); // an older frame may still copy into the old buffer
+                    shot_buffer =
+                        vk::Buffer::create(*context, {bytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                                      vk::BufferMemory::host_readback, "screenshot"});
+                    shot_extent = e;
+                }
+                record_screenshot(s.cmd, swapchain->images()[image], e, shot_buffer.buffer());
+                s.screenshot = true;
+            } else if (screenshot_requested) {
+                screenshot_requested = false;
+                shot_message = "screenshot: the swapchain images cannot be copied (no TRANSFER_SRC usage)";
+            }
+            SHROUD_VK_CHECK(vkEndCommandBuffer(s.cmd));
+            VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+            wait.semaphore = s.acquired;
+            wait.stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
+            VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+            signal.semaphore = swapchain->render_finished(image);
+            signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+            VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+            cbi.commandBuffer = s.cmd;
+            VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+            submit.waitSemaphoreInfoCount = 1;
+            submit.pWaitSemaphoreInfos = &wait;
+            submit.commandBufferInfoCount = 1;
+            submit.pCommandBufferInfos = &cbi;
+            submit.signalSemaphoreInfoCount = 1;
+            submit.pSignalSemaphoreInfos = &signal;
+            SHROUD_VK_CHECK(vkQueueSubmit2(context->queue(), 1, &submit, s.fence));
+            ++frame;
+            if (swapchain->present(signal.semaphore, image) != vk::SwapchainStatus::ok) {
+                if (!swapchain->recreate(&error) || !resized()) break;
+                ++recreations;
+            }
+        }
+        vkDeviceWaitIdle(device);
+        for (FrameSync& s : sync)
+            if (s.screenshot) write_screenshot();
+        for (FrameSync& s : sync) {
+            vkDestroyFence(device, s.fence, nullptr);
+            vkDestroySemaphore(device, s.acquired, nullptr);
+        }
+        vkDestroyCommandPool(device, pool, nullptr);
+        std::printf("shroud-rts: %u frame(s), %u swapchain recreation(s), %u hot reload(s)\n", frame,
+                    recreations, live.reloads());
+    }
+    swapchain.reset();
+    if (context->validation_enabled() && context->validation_message_count()) {
+        std::fprintf(stderr, "shroud-rts: %u validation messages\n", context->validation_message_count());
+        status = 1;
+    }
+    return status;
+}
+
+} // namespace shroud::game

@@ -1,0 +1,163 @@
+// The reference tracer and the error metrics, on the CPU only (no GPU).
+#include "engine/reference/Metrics.h"
+#include "engine/reference/ReferenceAo.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace {
+
+using namespace shroud;
+
+// A floor (y = 0) under a ceiling at height `h`, both 200 x 200 quads, seen straight down from
+// y = 10: every pixel of the synthetic G-buffer is the floor at depth 10 with normal +Z (view).
+struct Ceiling {
+    scene::SceneData scene;
+    reference::ViewInfo view;
+    reference::GBuffer gbuffer;
+};
+
+Ceiling ceiling_case(float h, glm::dvec3 offset = glm::dvec3(0.0)) {
+    Ceiling c;
+    const std::vector<scene::Vertex> quad = {{{-100, 0, -100}, {0, 1, 0}, {0, 0}},
+                                             {{100, 0, -100}, {0, 1, 0}, {1, 0}},
+                                             {{100, 0, 100}, {0, 1, 0}, {1, 1}},
+                                             {{-100, 0, 100}, {0, 1, 0}, {0, 1}}};
+    const uint32_t mesh = c.scene.add_mesh("quad", quad, {0, 2, 1, 0, 3, 2});
+    const glm::vec3 o(offset);
+    c.scene.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), o), {1, 1, 1, 1}});
+    c.scene.instances.push_back(
+        {mesh, glm::translate(glm::mat4(1.0f), o + glm::vec3(0, h, 0)), {1, 1, 1, 1}});
+    c.view.camera_position = offset + glm::dvec3(0, 10, 0);
+    c.view.view = glm::lookAt(glm::vec3(0.0f), glm::vec3(0, -1, 0), glm::vec3(0, 0, -1));
+    c.view.proj_scale = glm::vec4(0.5f, -0.5f, 0.1f, 100.0f);
+    c.gbuffer.width = 24;
+    c.gbuffer.height = 16;
+    c.gbuffer.linear_depth.assign(24 * 16, 10.0f);
+    c.gbuffer.normals.assign(24 * 16 * 2, 0.0f); // octahedral (0, 0) = +Z
+    return c;
+}
+
+// Under a ceiling at height h, every cosine-weighted ray hits it at t = h / cos(theta); with
+// a = h / R: AO = 1 - integral_a^1 2c (1 - (a / c)^2) dc = 1 - (1 - a^2 + 2 a^2 ln a).
+double ceiling_ao(double a) {
+    return 1.0 - (1.0 - a * a + 2.0 * a * a * std::log(a));
+}
+
+TEST(Reference, Falloff) {
+    EXPECT_EQ(reference::reference_falloff(0.0), 1.0);
+    EXPECT_DOUBLE_EQ(reference::reference_falloff(0.5), 0.75);
+    EXPECT_EQ(reference::reference_falloff(1.0), 0.0);
+    EXPECT_EQ(reference::reference_falloff(7.0), 0.0);
+}
+
+TEST(Reference, OpenFloorIsUnoccluded) {
+    Ceiling c = ceiling_case(5.0f); // ceiling beyond the radius
+    reference::ReferenceParams p;
+    p.radius = 0.6f;
+    std::string error;
+    const std::vector<float> ao = reference::compute_reference_ao(c.scene, c.view, c.gbuffer, p, &error);
+    ASSERT_EQ(ao.size(), c.gbuffer.linear_depth.size()) << error;
+    for (float v : ao) EXPECT_EQ(v, 1.0f);
+}
+
+TEST(Reference, CeilingMatchesTheIntegral) {
+    for (const glm::dvec3 offset : {glm::dvec3(0.0), glm::dvec3(100000.0, 0.0, -100000.0)}) {
+        Ceiling c = ceiling_case(0.3f, offset);
+        reference::ReferenceParams p;
+        p.radius = 0.6f;
+        std::string error;
+        const std::vector<float> ao = reference::compute_reference_ao(c.scene, c.view, c.gbuffer, p, &error);
+        ASSERT_EQ(ao.size(), c.gbuffer.linear_depth.size()) << error;
+        // The origin is offset by epsilon(10) = 0.0021 along the normal: the ceiling is that much closer.
+        const double expected = ceiling_ao((0.3 - 0.0021) / 0.6);
+        double mean = 0;
+        for (float v : ao) {
+            EXPECT_NEAR(v, expected, 0.03);
+            mean += v;
+        }
+        EXPECT_NEAR(mean / double(ao.size()), expected, 0.004) << "offset " << offset.x;
+    }
+}
+
+TEST(Reference, CacheRoundTrip) {
+    Ceiling c = ceiling_case(0.3f);
+    reference::ReferenceParams p;
+    p.rays = 16;
+    const std::string dir = std::string(SHROUD_AOBENCH_CACHE) + "/roundtrip";
+    std::filesystem::remove_all(dir);
+    std::string error;
+    bool cached = true;
+    const std::vector<float> a =
+        reference::cached_reference_ao(c.scene, c.view, c.gbuffer, p, dir, &error, &cached);
+    EXPECT_FALSE(cached);
+    const std::vector<float> b =
+        reference::cached_reference_ao(c.scene, c.view, c.gbuffer, p, dir, &error, &cached);
+    EXPECT_TRUE(cached);
+    EXPECT_EQ(a, b);
+    const uint64_t k = reference::reference_key(c.scene, c.view, c.gbuffer, p);
+    p.radius = 0.7f;
+    EXPECT_NE(k, reference::reference_key(c.scene, c.view, c.gbuffer, p));
+    c.scene.instances[1].model[3].y += 0.01f;
+    p.radius = 0.6f;
+    EXPECT_NE(k, reference::reference_key(c.scene, c.view, c.gbuffer, p));
+}
+
+TEST(Reference, RejectsInconsistentGBuffer) {
+    Ceiling c = ceiling_case(0.3f);
+    c.gbuffer.normals.pop_back();
+    std::string error;
+    EXPECT_TRUE(reference::compute_reference_ao(c.scene, c.view, c.gbuffer, {}, &error).empty());
+    EXPECT_NE(error.find("sizes"), std::string::npos);
+}
+
+TEST(Metrics, IdenticalAndOffsetImages) {
+    const uint32_t W = 40, H = 30;
+    std::vector<float> depth(W * H, 5.0f), ref(W * H), ao(W * H);
+    for (uint32_t i = 0; i < W * H; ++i) ref[i] = 0.5f + 0.4f * std::sin(float(i) * 0.1f);
+    reference::AoMetrics m = reference::compute_metrics(ref, W, H, ref, depth, W, H);
+    EXPECT_EQ(m.pixels, W * H);
+    EXPECT_EQ(m.rmse, 0.0);
+    EXPECT_NEAR(m.ssim, 1.0, 1e-9);
+    for (uint32_t i = 0; i < W * H; ++i) ao[i] = ref[i] - 0.1f;
+    m = reference::compute_metrics(ao, W, H, ref, depth, W, H);
+    EXPECT_NEAR(m.rmse, 0.1, 1e-6);
+    EXPECT_NEAR(m.mae, 0.1, 1e-6);
+    EXPECT_NEAR(m.p99, 0.1, 1e-6);
+    EXPECT_LT(m.ssim, 1.0);
+    EXPECT_EQ(m.edge_pixels, 0u);
+    EXPECT_EQ(m.border_pixels, W * H - (W - 16) * (H - 16));
+}
+
+TEST(Metrics, SkyIsIgnoredAndNonFiniteCounted) {
+    const uint32_t W = 20, H = 10;
+    std::vector<float> depth(W * H, 3.0f), ref(W * H, 1.0f), ao(W * H, 1.0f);
+    for (uint32_t x = 0; x < W; ++x) depth[x] = 0.0f, ao[x] = 0.0f; // sky row, wrong AO there: ignored
+    ao[W * 5 + 3] = NAN;
+    ao[W * 6 + 3] = INFINITY;
+    const reference::AoMetrics m = reference::compute_metrics(ao, W, H, ref, depth, W, H);
+    EXPECT_EQ(m.pixels, W * (H - 1));
+    EXPECT_EQ(m.nan_count, 1u);
+    EXPECT_EQ(m.inf_count, 1u);
+    EXPECT_NEAR(m.rmse, std::sqrt(2.0 / double(W * (H - 1))), 1e-9); // non-finite = error 1
+}
+
+TEST(Metrics, DepthEdgeBandAndUpsampling) {
+    const uint32_t W = 32, H = 16;
+    std::vector<float> depth(W * H, 10.0f);
+    for (uint32_t y = 0; y < H; ++y)
+        for (uint32_t x = 16; x < W; ++x) depth[y * W + x] = 50.0f;
+    const std::vector<uint8_t> edge = reference::depth_edge_mask(depth, W, H);
+    EXPECT_EQ(edge[0 * W + 10], 0);
+    EXPECT_EQ(edge[0 * W + 11], 1); // 4 px from the discontinuity pixel (15)
+    EXPECT_EQ(edge[0 * W + 20], 1);
+    EXPECT_EQ(edge[0 * W + 21], 0);
+    const std::vector<float> half = {0.f, 1.f, 2.f, 3.f}; // 2 x 2
+    const std::vector<float> up = reference::upsample_nearest(half, 2, 2, 4, 4);
+    EXPECT_EQ(up, (std::vector<float>{0, 0, 1, 1, 0, 0, 1, 1, 2, 2, 3, 3, 2, 2, 3, 3}));
+}
+
+} // namespace

@@ -1,0 +1,144 @@
+// shroud-rts end to end: the headless scripted session on lavapipe with validation, a real window
+// under Xvfb (resize, minimise, fullscreen, vsync, screenshot), and files that must fail cleanly.
+#include "Spawn.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace shroud::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kRts = SHROUD_RTS_PATH;
+
+std::string frame_path(const std::string& dir, int f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%04d.png", f);
+    return dir + name;
+}
+
+void expect_not_blank(const std::string& png) {
+    double mean = 0, var = 0;
+    ASSERT_TRUE(png_stats(png, &mean, &var)) << png;
+    EXPECT_GT(var, 20.0) << png << " looks blank (mean " << mean << ")";
+    EXPECT_GT(mean, 5.0) << png;
+    EXPECT_LT(mean, 254.5) << png;
+}
+
+std::string world_hash(const std::string& out) {
+    std::smatch m;
+    static const std::regex re("world hash ([0-9a-f]+)");
+    return std::regex_search(out, m, re) ? m[1].str() : "";
+}
+
+TEST(App, HelpListsTheFlags) {
+    const std::string dir = temp_dir("help");
+    const Exit e = run({kRts, "--help"}, {}, dir, "help");
+    EXPECT_EQ(e.code, 0);
+    for (const char* flag : {"--headless", "--frames", "--width", "--height", "--out", "--graph", "--view",
+                             "--scene", "--camera", "--validation", "--vsync", "--fullscreen", "--gpu",
+                             "--benchmark", "--seed", "--test-script", "--shaders", "--watch"})
+        EXPECT_NE(e.out.find(flag), std::string::npos) << flag;
+    const Exit bad = run({kRts, "--frobnicate"}, {}, dir, "bad");
+    EXPECT_EQ(bad.code, 2);
+    EXPECT_NE(bad.err.find("--frobnicate"), std::string::npos);
+}
+
+// The README's headless run: scripted RTS session, validation on, frames not blank, per-pass CSV.
+TEST(App, HeadlessSessionIsCleanAndNotBlank) {
+    const std::string dir = temp_dir("headless");
+    const std::string out = dir + "/out";
+    const Exit e =
+        run({kRts, "--headless", "--frames", "4", "--width", "320", "--height", "180", "--out", out},
+            {"SHROUD_VALIDATION=1"}, dir, "run");
+    ASSERT_EQ(e.code, 0) << e.err;
+    EXPECT_EQ(e.err.find("alidation"), std::string::npos) << e.err;
+    EXPECT_NE(e.out.find(out), std::string::npos) << "must print where the images are: " << e.out;
+    for (int f = 0; f < 4; ++f) expect_not_blank(frame_path(out, f));
+    const std::string csv = read_file(out + "/gpu_times.csv");
+    EXPECT_EQ(
+        csv.rfind("frame,gbuffer_ms,ssao_ms,blur_x_ms,blur_y_ms,phong_ms,present_ms,overlay_ms,total_ms\n",
+                  0),
+        0u)
+        << csv;
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+}
+
+// Same seed, same script: same world and the same pixels.
+TEST(App, HeadlessSessionIsDeterministic) {
+    const std::string dir = temp_dir("determinism");
+    std::string hashes[2];
+    for (int i = 0; i < 2; ++i) {
+        const std::string out = dir + "/out" + std::to_string(i);
+        const Exit e = run({kRts, "--headless", "--frames", "6", "--width", "160", "--height", "90", "--out",
+                            out, "--seed", "7"},
+                           {"SHROUD_VALIDATION=0"}, dir, "run" + std::to_string(i));
+        ASSERT_EQ(e.code, 0) << e.err;
+        hashes[i] = world_hash(e.out);
+    }
+    EXPECT_FALSE(hashes[0].empty());
+    EXPECT_EQ(hashes[0], hashes[1]);
+    EXPECT_EQ(read_file(frame_path(dir + "/out0", 5)), read_file(frame_path(dir + "/out1", 5)));
+}
+
+TEST(App, EveryDebugViewRendersHeadless) {
+    const std::string dir = temp_dir("views");
+    for (const char* view : {"linear_depth", "normals", "raw_ao", "blurred_ao", "final_no_ao", "final"}) {
+        const std::string out = dir + "/" + view;
+        const Exit e = run({kRts, "--headless", "--frames", "1", "--width", "160", "--height", "90", "--out",
+                            out, "--view", view},
+                           {"SHROUD_VALIDATION=0"}, dir, view);
+        ASSERT_EQ(e.code, 0) << view << ": " << e.err;
+        expect_not_blank(frame_path(out, 0));
+    }
+}
+
+// A glTF file the user points at: a missing one, garbage, and a truncated JSON all fail with a message
+// naming the file, never a crash.
+TEST(App, BadGltfFilesFailWithAMessage) {
+    const std::string dir = temp_dir("gltf");
+    std::ofstream(dir + "/garbage.gltf") << "\x01\x02 not json at all";
+    std::ofstream(dir + "/truncated.gltf") << R"({"asset": {"version": "2.0"}, "meshes": [{"primitives": [)";
+    std::ofstream(dir + "/nobuffer.gltf")
+        << R"({"asset":{"version":"2.0"},"buffers":[{"uri":"missing.bin","byteLength":64}],)"
+           R"("bufferViews":[{"buffer":0,"byteLength":64}],"accessors":[{"bufferView":0,"componentType":5126,)"
+           R"("count":4,"type":"VEC3"}],"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],)"
+           R"("nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]})";
+    std::ofstream(dir + "/bad.glb") << "glTF\x02\x00\x00\x00";
+    for (const char* name : {"missing.gltf", "garbage.gltf", "truncated.gltf", "nobuffer.gltf", "bad.glb"}) {
+        const std::string path = dir + "/" + name;
+        const Exit e = run({kRts, "--headless", "--scene", path, "--out", dir + "/out"},
+                           {"SHROUD_VALIDATION=0"}, dir, name);
+        EXPECT_EQ(e.signal, 0) << name << " crashed";
+        EXPECT_EQ(e.code, 1) << name;
+        EXPECT_NE(e.err.find(name), std::string::npos) << "the message must name the file: " << e.err;
+    }
+}
+
+// A real window under Xvfb: frames, a resize, a minimise, fullscreen and back, vsync off, a
+// screenshot, selection and an order; zero validation messages.
+TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
+    if (!have_program("xvfb-run")) GTEST_SKIP() << "xvfb-run is not installed (Debian package xvfb)";
+    const std::string dir = temp_dir("window");
+    const std::string out = dir + "/out";
+    const Exit e = run({"/usr/bin/env", "xvfb-run", "-a", "-s", "-screen 0 800x600x24", kRts, "--frames",
+                        "180", "--width", "320", "--height", "200", "--out", out, "--test-script",
+                        "resize,minimise,fullscreen,fullscreen,vsync,select,order,screenshot"},
+                       {"SHROUD_VALIDATION=1"}, dir, "window", std::chrono::seconds(110));
+    ASSERT_FALSE(e.timed_out) << e.out << e.err;
+    ASSERT_EQ(e.code, 0) << e.out << e.err;
+    EXPECT_EQ(e.err.find("alidation"), std::string::npos) << e.err;
+    EXPECT_NE(e.out.find("180 frame(s)"), std::string::npos) << e.out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(e.out, m, std::regex("(\\d+) swapchain recreation")));
+    EXPECT_GE(std::stoi(m[1].str()), 2) << e.out; // the resize and vsync, at least
+    ASSERT_TRUE(fs::exists(out + "/screenshot_0000.png")) << e.out;
+    expect_not_blank(out + "/screenshot_0000.png");
+}
+
+} // namespace
+} // namespace shroud::test

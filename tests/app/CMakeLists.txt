@@ -1,0 +1,8 @@
+# shroud-rts as a user runs it: the headless scripted session, a window under Xvfb, hot reload with
+# broken files, bad glTF files. Each test starts the program as a child process.
+add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp Spawn.cpp)
+target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
+target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
+                                                    SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
+add_dependencies(shroud_app_tests shroud-rts shroud-shaderc)
+gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 120)

@@ -1,0 +1,138 @@
+// Hot reload during a running session: a broken graph file and a broken shader keep the last good
+// graph running and report file:line errors; a fixed file is picked up; a shader compiler that
+// crashes does not take the program down. The session is headless with --watch (the window loop
+// polls the same way), on copies of the graphs and shaders in a temp folder.
+#include "Spawn.h"
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace shroud::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kRts = SHROUD_RTS_PATH;
+
+void write(const std::string& path, const std::string& text) {
+    // Write a new file and rename it over the old one, as editors do; the mtime changes.
+    std::ofstream(path + ".new") << text;
+    fs::rename(path + ".new", path);
+}
+
+size_t count(const std::string& s, const std::string& what) {
+    size_t n = 0;
+    for (size_t p = s.find(what); p != std::string::npos; p = s.find(what, p + 1)) ++n;
+    return n;
+}
+
+struct Session {
+    std::string dir, graphs, shaders;
+    Child child;
+
+    void start(const std::string& name, const std::vector<std::string>& env) {
+        dir = temp_dir(name);
+        graphs = dir + "/graphs";
+        shaders = dir + "/shaders";
+        fs::copy(std::string(SHROUD_SOURCE_DIR) + "/assets/graphs", graphs, fs::copy_options::recursive);
+        fs::copy(std::string(SHROUD_SOURCE_DIR) + "/shaders", shaders, fs::copy_options::recursive);
+        child = spawn({kRts, "--headless", "--watch", "--benchmark", "--frames", "1000000", "--width", "160",
+                       "--height", "90", "--graph", graphs + "/rts.toml", "--shaders", shaders, "--out",
+                       dir + "/out"},
+                      env, dir, "session");
+        ASSERT_TRUE(wait_for(
+            child.err_path, [](const std::string& s) { return s.find("frame 0") != std::string::npos; },
+            std::chrono::seconds(30)))
+            << read_file(child.err_path);
+    }
+    // Waits until `what` appears in stderr, then until at least one more frame was rendered after it.
+    bool expect_and_keep_running(const std::string& what) {
+        size_t frames_before = 0;
+        const bool seen = wait_for(
+            child.err_path,
+            [&](const std::string& s) {
+                const size_t p = s.find(what);
+                if (p == std::string::npos) return false;
+                frames_before = count(s.substr(0, p), "shroud-rts: frame ");
+                return true;
+            },
+            std::chrono::seconds(20));
+        if (!seen) return false;
+        return wait_for(
+            child.err_path,
+            [&](const std::string& s) { return count(s, "shroud-rts: frame ") > frames_before; },
+            std::chrono::seconds(20));
+    }
+    Exit stop() {
+        ::kill(child.pid, SIGTERM);
+        return wait(child, std::chrono::seconds(20));
+    }
+};
+
+TEST(HotReload, BrokenGraphAndShaderKeepTheLastGoodGraph) {
+    Session s;
+    ASSERT_NO_FATAL_FAILURE(
+        s.start("reload", {"SHROUD_VALIDATION=1", std::string("SHROUD_SHADERC=") + SHROUD_SHADERC_PATH}));
+    const std::string graph = s.graphs + "/rts.toml";
+    const std::string good_graph = read_file(graph);
+
+    // A graph naming a resource that does not exist: file:line:col, the old graph keeps rendering.
+    std::string broken = good_graph;
+    broken.replace(broken.find("out = \"swapchain\""), 17, "out = \"swapchian\"");
+    write(graph, broken);
+    EXPECT_TRUE(s.expect_and_keep_running("keeps running")) << read_file(s.child.err_path);
+    EXPECT_TRUE(
+        std::regex_search(read_file(s.child.err_path), std::regex("rts\\.toml:\\d+:\\d+: .*swapchian")))
+        << read_file(s.child.err_path);
+
+    // A TOML syntax error in an included file.
+    const std::string sc2 = s.graphs + "/sc2.toml";
+    const std::string good_sc2 = read_file(sc2);
+    write(graph, good_graph);
+    EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded rts.toml")) << read_file(s.child.err_path);
+    write(sc2, good_sc2 + "\n[passes.blur_x\n");
+    EXPECT_TRUE(s.expect_and_keep_running("sc2.toml:")) << read_file(s.child.err_path);
+    write(sc2, good_sc2);
+    EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded sc2.toml")) << read_file(s.child.err_path);
+
+    // A broken shader: checked in the child compiler, reported with its line, the graph stays.
+    const std::string frag = s.shaders + "/ssao/ssao.frag";
+    const std::string good_frag = read_file(frag);
+    write(frag, "#version 460\nlayout(location = 0) out float ao;\nvoid main() { ao = undefined_thing; }\n");
+    EXPECT_TRUE(s.expect_and_keep_running("ssao.frag has errors")) << read_file(s.child.err_path);
+    EXPECT_TRUE(std::regex_search(read_file(s.child.err_path), std::regex("ssao\\.frag:3: error")))
+        << read_file(s.child.err_path);
+    // Short malformed input, the kind glslang has crash reports on.
+    write(frag, "#version 460\nvoid main( {");
+    EXPECT_TRUE(s.expect_and_keep_running("ssao.frag:2")) << read_file(s.child.err_path);
+    write(frag, good_frag);
+    EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded ssao.frag")) << read_file(s.child.err_path);
+
+    const Exit e = s.stop();
+    EXPECT_EQ(e.code, 0) << e.err;
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
+}
+
+// A shader compiler that crashes (as glslang can on malformed input) is reported; the program runs on.
+TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
+    const std::string tools = temp_dir("crashing_tool");
+    const std::string fake = tools + "/shroud-shaderc";
+    std::ofstream(fake) << "#!/bin/sh\nkill -SEGV $$\n";
+    fs::permissions(fake, fs::perms::owner_all);
+    Session s;
+    ASSERT_NO_FATAL_FAILURE(s.start("crash", {"SHROUD_VALIDATION=0", "SHROUD_SHADERC=" + fake}));
+    const std::string frag = s.shaders + "/ssao/blur.frag";
+    write(frag, read_file(frag) + "\n// edited\n");
+    EXPECT_TRUE(s.expect_and_keep_running("crashed the shader compiler")) << read_file(s.child.err_path);
+    EXPECT_NE(read_file(s.child.err_path).find("signal 11"), std::string::npos)
+        << read_file(s.child.err_path);
+    const Exit e = s.stop();
+    EXPECT_EQ(e.code, 0) << e.err;
+}
+
+} // namespace
+} // namespace shroud::test

@@ -1,0 +1,119 @@
+// Terrain queries on the committed terrain.glb: the map's levels, cliffs and ramps as laid out in
+// game/sim/MapLayout.h, interpolation on the mesh's triangles, ray casts, and bad files.
+#include "game/sim/Terrain.h"
+#include "game/sim/MapLayout.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <string>
+
+namespace shroud::sim {
+namespace {
+
+namespace layout = sim::layout;
+
+const std::string kModels = std::string(SHROUD_ASSETS_DIR) + "/models";
+
+const Terrain& terrain() {
+    static const Terrain t = [] {
+        Terrain loaded;
+        std::string error;
+        EXPECT_TRUE(Terrain::load(kModels + "/terrain.glb", loaded, &error)) << error;
+        return loaded;
+    }();
+    return t;
+}
+
+TEST(Terrain, BoundsAndGridMatchTheLayout) {
+    const Terrain& t = terrain();
+    EXPECT_EQ(t.min(), glm::vec2(layout::kMapMin));
+    EXPECT_EQ(t.max(), glm::vec2(layout::kMapMax));
+    EXPECT_EQ(t.cells_x(), static_cast<uint32_t>(layout::kCells));
+    EXPECT_EQ(t.cells_z(), static_cast<uint32_t>(layout::kCells));
+}
+
+TEST(Terrain, LevelsOfPlateausAndLowGround) {
+    const Terrain& t = terrain();
+    EXPECT_NEAR(t.height(layout::kMainA.x, layout::kMainA.z), layout::kHigh, 0.3f);
+    EXPECT_NEAR(t.height(-layout::kMainA.x, -layout::kMainA.z), layout::kHigh, 0.3f);
+    EXPECT_NEAR(t.height(layout::kNaturalA.x, layout::kNaturalA.z), layout::kMid, 0.3f);
+    EXPECT_NEAR(t.height(layout::kCentralMesa.x, layout::kCentralMesa.z), layout::kMid, 0.3f);
+    EXPECT_NEAR(t.height(-20.0f, -30.0f), layout::kLow, 0.3f);
+    EXPECT_GT(t.height(-63.5f, 0.0f), layout::kRim - 0.5f);
+    EXPECT_TRUE(t.walkable(layout::kMainA.x, layout::kMainA.z));
+    EXPECT_TRUE(t.walkable(-20.0f, -30.0f));
+}
+
+TEST(Terrain, CliffsAreNotWalkableAndRampsAre) {
+    const Terrain& t = terrain();
+    // From the main base's centre straight down (towards -Z) to the natural: a cliff in between.
+    bool cliff = false;
+    for (float z = layout::kMainA.z; z > layout::kNaturalA.z; z -= 0.25f)
+        cliff |= !t.walkable(layout::kMainA.x, z);
+    EXPECT_TRUE(cliff);
+    // Along every ramp's axis, from bottom to top: all walkable, height rising from low to high.
+    for (const layout::Ramp& r :
+         {layout::kMainRampA, layout::kNaturalRampA, layout::mirrored(layout::kMainRampA),
+          layout::mirrored(layout::kNaturalRampA)}) {
+        for (float u = 0.0f; u <= 1.0f; u += 0.02f) {
+            const float x = r.bottom_x + (r.top_x - r.bottom_x) * u,
+                        z = r.bottom_z + (r.top_z - r.bottom_z) * u;
+            EXPECT_TRUE(t.walkable(x, z)) << "ramp at (" << x << ", " << z << ")";
+        }
+        EXPECT_NEAR(t.height(r.bottom_x, r.bottom_z), r.low, 0.35f);
+        EXPECT_NEAR(t.height(r.top_x, r.top_z), r.high, 0.35f);
+    }
+    EXPECT_FALSE(t.walkable(layout::kMapMax + 1.0f, 0.0f));
+    EXPECT_FALSE(t.walkable(std::nanf(""), 0.0f));
+}
+
+TEST(Terrain, HeightFollowsTheMeshTrianglesAndClamps) {
+    // A 2 x 2 grid: one cell whose triangles split along (1,0)-(0,1).
+    const Terrain t = Terrain::from_grid(2, 2, {0.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 1.0f, 1.0f, 4.0f});
+    EXPECT_FLOAT_EQ(t.height(0.0f, 0.0f), 0.0f);
+    EXPECT_FLOAT_EQ(t.height(1.0f, 1.0f), 4.0f);
+    EXPECT_FLOAT_EQ(t.height(0.5f, 0.5f), 1.0f);   // on the diagonal between two vertices of height 1
+    EXPECT_FLOAT_EQ(t.height(0.25f, 0.25f), 0.5f); // lower triangle
+    EXPECT_FLOAT_EQ(t.height(0.75f, 0.75f), 2.5f); // upper triangle: 4 - 3 * 0.25 - 3 * 0.25
+    EXPECT_FLOAT_EQ(t.height(-5.0f, -5.0f), 0.0f); // clamped
+    EXPECT_FLOAT_EQ(t.height(9.0f, 9.0f), 4.0f);
+    const glm::vec3 n = t.normal(0.5f, 0.5f);
+    EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+}
+
+TEST(Terrain, RaycastHitsTheSurface) {
+    const Terrain& t = terrain();
+    for (glm::vec2 p : {glm::vec2(-38.0f, 38.0f), glm::vec2(-20.0f, -30.0f), glm::vec2(10.5f, 3.25f)}) {
+        const auto hit = t.raycast({p.x, 50.0f, p.y}, {0.0f, -1.0f, 0.0f});
+        ASSERT_TRUE(hit.has_value());
+        EXPECT_NEAR(hit->x, p.x, 1e-4f);
+        EXPECT_NEAR(hit->z, p.y, 1e-4f);
+        EXPECT_NEAR(hit->y, t.height(p.x, p.y), 1e-3f);
+    }
+    // At an angle, as from an RTS camera: the hit lies on the surface and on the ray.
+    const glm::vec3 origin{-30.0f, 40.0f, 60.0f}, dir{0.1f, -0.8f, -0.6f};
+    const auto hit = t.raycast(origin, dir);
+    ASSERT_TRUE(hit.has_value());
+    EXPECT_NEAR(hit->y, t.height(hit->x, hit->z), 1e-2f);
+    EXPECT_NEAR(glm::length(glm::cross(glm::normalize(*hit - origin), glm::normalize(dir))), 0.0f, 1e-4f);
+    EXPECT_FALSE(t.raycast(origin, {0.0f, 1.0f, 0.0f}).has_value());
+    EXPECT_FALSE(t.raycast(origin, {0.0f, 0.0f, 0.0f}).has_value());
+    EXPECT_FALSE(t.raycast({200.0f, 10.0f, 0.0f}, {1.0f, -0.1f, 0.0f}).has_value());
+}
+
+TEST(Terrain, RejectsFilesThatAreNotAGrid) {
+    Terrain t;
+    std::string error;
+    EXPECT_FALSE(Terrain::load(kModels + "/crystal.gltf", t, &error));
+    EXPECT_NE(error.find("crystal.gltf: error: "), std::string::npos) << error;
+    EXPECT_NE(error.find("regular grid"), std::string::npos) << error;
+    error.clear();
+    EXPECT_FALSE(Terrain::load(kModels + "/missing.glb", t, &error));
+    EXPECT_NE(error.find("missing.glb"), std::string::npos) << error;
+}
+
+} // namespace
+} // namespace shroud::sim

@@ -1,0 +1,421 @@
+#include "tools/aobench/Sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace shroud::aobench {
+namespace {
+
+std::string fmt(const char* f, double v) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string param_overrides_text(const Technique& t) {
+    std::string s;
+    for (const FreeParam& p : t.params)
+        s += (s.empty() ? "" : " ") + p.pass_param + "=" + fmt("%.4g", p.value);
+    return s;
+}
+
+std::vector<std::string> param_overrides(const Technique& t) {
+    std::vector<std::string> o;
+    for (const FreeParam& p : t.params) o.push_back(p.pass_param + "=" + fmt("%.6f", p.value));
+    return o;
+}
+
+const Technique* find_technique(const std::vector<Technique>& techs, const std::string& name) {
+    for (const Technique& t : techs)
+        if (t.name == name) return &t;
+    return nullptr;
+}
+
+const std::vector<std::string> kOutputs = {"linear_depth", "normals", "ao_raw", "ao", "ao_x", "calib"};
+
+std::vector<std::string> outputs_of(const std::string& graph_path, const std::string& blurred) {
+    // ao_x exists in the SC2 graphs only; calib in every bench graph.
+    std::vector<std::string> o = {"linear_depth", "normals", "ao_raw", blurred, "calib"};
+    if (graph_path.find("hemisphere") == std::string::npos && blurred != "ao_x") o.push_back("ao_x");
+    return o;
+}
+
+reference::AoMetrics metrics_of(const Image& ao, const CameraData& d) {
+    return reference::compute_metrics(ao.v, ao.width, ao.height, d.reference, d.gbuffer.linear_depth,
+                                      d.gbuffer.width, d.gbuffer.height);
+}
+
+} // namespace
+
+reference::AoMetrics pool(const std::vector<reference::AoMetrics>& ms) {
+    reference::AoMetrics p;
+    double se = 0, ae = 0, ss = 0, mean = 0, mref = 0, se_e = 0, se_b = 0, se_i = 0;
+    for (const reference::AoMetrics& m : ms) {
+        const double n = double(m.pixels);
+        p.pixels += m.pixels;
+        se += m.rmse * m.rmse * n, ae += m.mae * n, ss += m.ssim * n, mean += m.mean * n,
+            mref += m.mean_reference * n;
+        se_e += m.rmse_edge * m.rmse_edge * double(m.edge_pixels), p.edge_pixels += m.edge_pixels;
+        se_b += m.rmse_border * m.rmse_border * double(m.border_pixels), p.border_pixels += m.border_pixels;
+        se_i += m.rmse_interior * m.rmse_interior * double(m.interior_pixels),
+            p.interior_pixels += m.interior_pixels;
+        p.p99 = std::max(p.p99, m.p99);
+        p.nan_count += m.nan_count, p.inf_count += m.inf_count;
+    }
+    if (p.pixels) {
+        const double n = double(p.pixels);
+        p.rmse = std::sqrt(se / n), p.mae = ae / n, p.ssim = ss / n, p.mean = mean / n,
+        p.mean_reference = mref / n;
+    }
+    if (p.edge_pixels) p.rmse_edge = std::sqrt(se_e / double(p.edge_pixels));
+    if (p.border_pixels) p.rmse_border = std::sqrt(se_b / double(p.border_pixels));
+    if (p.interior_pixels) p.rmse_interior = std::sqrt(se_i / double(p.interior_pixels));
+    return p;
+}
+
+std::vector<Technique> techniques() {
+    Technique sc2;
+    sc2.name = "sc2";
+    sc2.fit_graph = "bench_sc2_half.toml";
+    // Start values are replaced by the graph's preset (read_preset). epsilon and full_threshold stay.
+    sc2.params = {{"ssao.radius", 0.6, 0.1, 3.0},
+                  {"ssao.intensity", 1.4, 0.2, 4.0},
+                  {"ssao.no_threshold", 1.0, 0.2, 4.0},
+                  {"ssao.power", 2.0, 0.5, 8.0}};
+    Technique hemi;
+    hemi.name = "hemisphere";
+    hemi.fit_graph = "bench_hemisphere.toml";
+    // Start: the LearnOpenGL / Willems values.
+    hemi.params = {{"ssao.radius", 0.5, 0.1, 3.0},
+                   {"ssao.bias", 0.025, 0.001, 0.3},
+                   {"ssao.intensity", 1.0, 0.2, 4.0},
+                   {"ssao.power", 1.0, 0.5, 8.0}};
+    return {sc2, hemi};
+}
+
+std::vector<Config> configurations(bool quick) {
+    std::vector<Config> out;
+    const struct {
+        const char* name;
+        const char* graph;
+    } scales[] = {{"full", "bench_sc2_full.toml"},
+                  {"half", "bench_sc2_half.toml"},
+                  {"quarter", "bench_sc2_quarter.toml"}};
+    const auto samples_overrides = [](uint32_t s) {
+        return std::vector<std::string>{"ssao.samples=" + std::to_string(s),
+                                        "calibration.samples=" + std::to_string(s)};
+    };
+    const uint32_t sample_counts[] = {4, 8, 16, 32};
+    for (uint32_t s : sample_counts) {
+        for (const auto& sc : scales) {
+            if (quick && !(s == 8 && std::string(sc.name) == "half")) continue;
+            Config c;
+            c.technique = "sc2";
+            c.samples = s;
+            c.scale = sc.name;
+            c.graph = sc.graph;
+            c.blur = "sep31";
+            c.overrides = samples_overrides(s);
+            c.calibration_samples = s;
+            c.label = "s" + std::to_string(s) + " " + sc.name + " sep31";
+            out.push_back(c);
+        }
+    }
+    // Blur variants at the default sample count and scale (16, half).
+    const auto variant = [&](const char* label, const char* blur, const char* graph,
+                             std::vector<std::string> o, std::string blurred,
+                             std::vector<std::string> blur_passes) {
+        Config c;
+        c.technique = "sc2";
+        c.samples = 16;
+        c.scale = "half";
+        c.graph = graph;
+        c.blur = blur;
+        c.overrides = samples_overrides(16);
+        c.overrides.insert(c.overrides.end(), o.begin(), o.end());
+        c.blurred = std::move(blurred);
+        c.blur_passes = std::move(blur_passes);
+        c.raw_row = false;
+        c.label = label;
+        out.push_back(c);
+    };
+    if (!quick) {
+        variant("s16 half sep7", "sep7", "bench_sc2_half.toml", {"blur_x.kernel=7", "blur_y.kernel=7"}, "ao",
+                {"blur_x", "blur_y"});
+        variant("s16 half sep15", "sep15", "bench_sc2_half.toml", {"blur_x.kernel=15", "blur_y.kernel=15"},
+                "ao", {"blur_x", "blur_y"});
+        variant("s16 half sep31 interleaved", "sep31/i2", "bench_sc2_half.toml",
+                {"blur_x.interleave=2", "blur_y.interleave=2"}, "ao", {"blur_x", "blur_y"});
+        variant("s16 half 2d7", "2d7", "bench_sc2_blur2d.toml", {"blur_x.kernel=7"}, "ao_x", {"blur_x"});
+        variant("s16 half 2d15", "2d15", "bench_sc2_blur2d.toml", {}, "ao_x", {"blur_x"});
+    }
+    {
+        Config c;
+        c.technique = "sc2";
+        c.samples = 16;
+        c.scale = "half";
+        c.graph = "bench_sc2_r16.toml";
+        c.blur = "sep31";
+        c.depth_format = "r16_sfloat";
+        c.overrides = samples_overrides(16);
+        c.label = "s16 half sep31 r16";
+        out.push_back(c);
+    }
+    {
+        Config c; // the engine's default, sc2.toml as shipped
+        c.technique = "sc2";
+        c.samples = 16;
+        c.scale = "half";
+        c.graph = "bench_sc2_half.toml";
+        c.blur = "sep31";
+        c.fitted = false;
+        c.label = "preset (sc2.toml)";
+        out.push_back(c);
+    }
+    const uint32_t hemi_samples[] = {16, 32, 64};
+    for (uint32_t s : hemi_samples) {
+        if (quick && s != 16) continue;
+        Config c;
+        c.technique = "hemisphere";
+        c.samples = s;
+        c.scale = "full";
+        c.graph = "bench_hemisphere.toml";
+        c.blur = "box4";
+        c.blur_passes = {"blur"};
+        // The hemisphere pass fetches one depth per sample (plus depth, normal and noise at the pixel).
+        c.calibration_samples = (s + 1) / 2;
+        c.overrides = {"ssao.samples=" + std::to_string(s),
+                       "calibration.samples=" + std::to_string((s + 1) / 2)};
+        c.label = "hemisphere s" + std::to_string(s) + " box4";
+        out.push_back(c);
+    }
+    {
+        Config c; // as published (LearnOpenGL / Willems)
+        c.technique = "hemisphere";
+        c.samples = 64;
+        c.scale = "full";
+        c.graph = "bench_hemisphere.toml";
+        c.blur = "box4";
+        c.blur_passes = {"blur"};
+        c.calibration_samples = 32;
+        c.fitted = false;
+        c.label = "hemisphere as published";
+        out.push_back(c);
+    }
+    return out;
+}
+
+bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string* error) {
+    if (!h.load(o.graphs_dir + "/" + t.fit_graph, t.fit_overrides, {}, error)) return false;
+    const graph::CompiledGraph& plan = h.renderer().executor().plan();
+    const graph::PassRegistry& registry = graph::builtin_pass_registry();
+    for (FreeParam& p : t.params) {
+        const size_t dot = p.pass_param.find('.');
+        const uint32_t pass = plan.find_pass(p.pass_param.substr(0, dot));
+        if (pass == graph::kNone) continue;
+        const int index = registry.type(plan.passes[pass].type).find_param(p.pass_param.substr(dot + 1));
+        if (index < 0) continue;
+        if (const double* v = std::get_if<double>(&plan.passes[pass].params[size_t(index)])) p.value = *v;
+    }
+    return true;
+}
+
+double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const std::vector<NamedCamera>& cams,
+                     const std::vector<CameraData>& data, std::vector<std::string>& log, std::string* error) {
+    std::vector<size_t> train;
+    for (size_t i = 0; i < cams.size(); ++i)
+        if (cams[i].train) train.push_back(i);
+    const std::string graph = o.graphs_dir + "/" + t.fit_graph;
+    const auto evaluate = [&](const Technique& cand, double& rmse) {
+        std::vector<std::string> ov = t.fit_overrides;
+        for (const std::string& s : param_overrides(cand)) ov.push_back(s);
+        if (!h.load(graph, ov, outputs_of(graph, t.blurred), error)) return false;
+        std::vector<reference::AoMetrics> ms;
+        for (size_t i : train) {
+            Image ao;
+            if (!h.render(cams[i].camera, error) || !h.read(t.blurred, ao, error)) return false;
+            ms.push_back(metrics_of(ao, data[i]));
+        }
+        rmse = pool(ms).rmse;
+        log.push_back(t.name + ": " + param_overrides_text(cand) + " -> train RMSE " + fmt("%.5f", rmse));
+        std::fprintf(stderr, "fit %s\n", log.back().c_str());
+        return true;
+    };
+    const uint32_t per_eval = uint32_t(std::max<size_t>(1, train.size()));
+    const uint32_t budget = std::max(1u, o.fit_renders / per_eval);
+    double best = 0;
+    if (!evaluate(t, best)) return NAN;
+    uint32_t evals = 1;
+    double step = 1.6;
+    while (evals < budget && step > 1.04) {
+        bool improved = false;
+        for (size_t j = 0; j < t.params.size() && evals < budget; ++j) {
+            for (int dir : {+1, -1}) {
+                if (evals >= budget) break;
+                Technique cand = t;
+                FreeParam& p = cand.params[j];
+                p.value = std::clamp(dir > 0 ? p.value * step : p.value / step, p.lo, p.hi);
+                if (p.value == t.params[j].value) continue;
+                double e = 0;
+                if (!evaluate(cand, e)) return NAN;
+                ++evals;
+                if (e < best) {
+                    best = e;
+                    t = cand;
+                    improved = true;
+                    break;
+                }
+            }
+        }
+        if (!improved) step = std::sqrt(step);
+    }
+    return best;
+}
+
+bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                 std::string* error) {
+    const Technique* t = find_technique(techs, c.technique);
+    std::vector<std::string> ov;
+    if (c.fitted && t) ov = param_overrides(*t);
+    ov.insert(ov.end(), c.overrides.begin(), c.overrides.end());
+    const std::string graph = o.graphs_dir + "/" + c.graph;
+    return h.load(graph, ov, outputs_of(graph, c.blurred), error);
+}
+
+bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                 const std::vector<NamedCamera>& cams, uint32_t frames, Timings& timings,
+                 std::string* error) {
+    if (!load_config(h, o, c, techs, error)) return false;
+    timings.resize(cams.size());
+    for (size_t i = 0; i < cams.size(); ++i)
+        if (!h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)) return false;
+    return true;
+}
+
+bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                const std::vector<NamedCamera>& cams, const std::vector<CameraData>& data,
+                const Timings& timings, std::vector<Row>& rows, std::string* error) {
+    const Technique* t = find_technique(techs, c.technique);
+    const std::string params_text = c.fitted && t ? param_overrides_text(*t) : "preset";
+    if (!load_config(h, o, c, techs, error)) return false;
+    std::vector<reference::AoMetrics> raw_test, raw_train, blur_test, blur_train;
+    std::vector<double> gbuffer_ms, ao_ms, blur_ms, calib_ms;
+    for (size_t i = 0; i < cams.size(); ++i) {
+        std::map<std::string, double> ms;
+        if (i < timings.size())
+            for (const auto& [name, v] : timings[i]) ms[name] = median(v);
+        if (!h.render(cams[i].camera, error)) return false;
+        gbuffer_ms.push_back(ms["gbuffer"]);
+        ao_ms.push_back(ms["ssao"]);
+        double b = 0;
+        for (const std::string& p : c.blur_passes) b += ms[p];
+        blur_ms.push_back(b);
+        calib_ms.push_back(ms["calibration"]);
+        Image raw, blurred;
+        if (!h.read("ao_raw", raw, error) || !h.read(c.blurred, blurred, error)) return false;
+        (cams[i].train ? raw_train : raw_test).push_back(metrics_of(raw, data[i]));
+        (cams[i].train ? blur_train : blur_test).push_back(metrics_of(blurred, data[i]));
+    }
+    if (raw_test.empty()) { // every camera trains: report on them (the report says so)
+        raw_test = raw_train;
+        blur_test = blur_train;
+    }
+    const auto mean = [](const std::vector<double>& v) {
+        double s = 0;
+        for (double x : v) s += x;
+        return v.empty() ? 0.0 : s / double(v.size());
+    };
+    Row base;
+    base.technique = c.technique;
+    base.graph = c.graph;
+    base.params = params_text;
+    base.scale = c.scale;
+    base.depth_format = c.depth_format;
+    base.samples = c.samples;
+    base.fitted = c.fitted;
+    base.gbuffer_ms = mean(gbuffer_ms);
+    base.ao_ms = mean(ao_ms);
+    base.calib_ms = mean(calib_ms);
+    base.fetch_ratio = base.calib_ms > 0 ? base.ao_ms / base.calib_ms : 0.0;
+    if (c.raw_row) {
+        Row r = base;
+        r.label = c.label.substr(0, c.label.rfind(' ')) + " none";
+        if (!c.fitted) r.label = c.label + ", raw";
+        if (c.depth_format != "r32_sfloat") r.label = c.label + ", raw";
+        r.blur = "none";
+        r.total_ms = r.ao_ms;
+        r.test = pool(raw_test);
+        r.train = pool(raw_train);
+        rows.push_back(r);
+    }
+    Row r = base;
+    r.label = c.label;
+    r.blur = c.blur;
+    r.blur_ms = mean(blur_ms);
+    r.total_ms = r.ao_ms + r.blur_ms;
+    r.test = pool(blur_test);
+    r.train = pool(blur_train);
+    rows.push_back(r);
+    std::fprintf(stderr, "%-32s  AO %.3f ms  blur %.3f ms  calib %.3f ms  test RMSE raw %.4f blurred %.4f\n",
+                 c.label.c_str(), base.ao_ms, r.blur_ms, base.calib_ms,
+                 c.raw_row ? rows[rows.size() - 2].test.rmse : NAN, r.test.rmse);
+    return true;
+}
+
+void mark_pareto(std::vector<Row>& rows) {
+    for (Row& a : rows) {
+        a.pareto = true;
+        for (const Row& b : rows) {
+            if (&a == &b) continue;
+            const bool no_worse = b.total_ms <= a.total_ms && b.test.rmse <= a.test.rmse;
+            const bool better = b.total_ms < a.total_ms || b.test.rmse < a.test.rmse;
+            if (no_worse && better) {
+                a.pareto = false;
+                break;
+            }
+        }
+    }
+}
+
+std::string rows_csv(const std::vector<Row>& rows) {
+    std::ostringstream s;
+    s << "technique,config,graph,samples,scale,blur,linear_depth,fitted,params,gbuffer_ms,ao_ms,blur_ms,"
+         "total_ms,"
+         "calib_ms,fetch_ratio,rmse,mae,p99,ssim,rmse_edge,rmse_border,rmse_interior,nan,inf,rmse_train,"
+         "pareto\n";
+    for (const Row& r : rows) {
+        s << r.technique << ',' << '"' << r.label << '"' << ',' << r.graph << ',' << r.samples << ','
+          << r.scale << ',' << r.blur << ',' << r.depth_format << ',' << (r.fitted ? 1 : 0) << ',' << '"'
+          << r.params << '"' << ',' << fmt("%.4f", r.gbuffer_ms) << ',' << fmt("%.4f", r.ao_ms) << ','
+          << fmt("%.4f", r.blur_ms) << ',' << fmt("%.4f", r.total_ms) << ',' << fmt("%.4f", r.calib_ms) << ','
+          << fmt("%.3f", r.fetch_ratio) << ',' << fmt("%.5f", r.test.rmse) << ',' << fmt("%.5f", r.test.mae)
+          << ',' << fmt("%.5f", r.test.p99) << ',' << fmt("%.4f", r.test.ssim) << ','
+          << fmt("%.5f", r.test.rmse_edge) << ',' << fmt("%.5f", r.test.rmse_border) << ','
+          << fmt("%.5f", r.test.rmse_interior) << ',' << r.test.nan_count << ',' << r.test.inf_count << ','
+          << fmt("%.5f", r.train.rmse) << ',' << (r.pareto ? 1 : 0) << '\n';
+    }
+    return s.str();
+}
+
+std::string rows_markdown(const std::vector<Row>& rows) {
+    std::ostringstream s;
+    s << "| technique | configuration | AO ms | blur ms | total ms | x fetch floor | RMSE | MAE | p99 | SSIM "
+         "| "
+         "RMSE edge | RMSE border | NaN/Inf | train RMSE | front |\n";
+    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
+    for (const Row& r : rows) {
+        s << "| " << r.technique << " | " << r.label
+          << (r.blur == "none" && r.label.find("none") == std::string::npos ? "" : "") << " | "
+          << fmt("%.3f", r.ao_ms) << " | " << fmt("%.3f", r.blur_ms) << " | " << fmt("%.3f", r.total_ms)
+          << " | " << fmt("%.2f", r.fetch_ratio) << " | " << fmt("%.4f", r.test.rmse) << " | "
+          << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99) << " | " << fmt("%.3f", r.test.ssim)
+          << " | " << fmt("%.4f", r.test.rmse_edge) << " | " << fmt("%.4f", r.test.rmse_border) << " | "
+          << r.test.nan_count + r.test.inf_count << " | " << fmt("%.4f", r.train.rmse) << " | "
+          << (r.pareto ? "**yes**" : "") << " |\n";
+    }
+    return s.str();
+}
+
+} // namespace shroud::aobench

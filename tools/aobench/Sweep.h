@@ -1,0 +1,107 @@
+// The AO benchmark's sweep: configurations (graph variants + `pass.param=value` overrides), the fit
+// of each technique's free parameters against the reference on training cameras, and the report
+// (CSV, Markdown). See docs/AOBENCH.md.
+#pragma once
+
+#include "tools/aobench/AoHarness.h"
+
+#include <string>
+#include <vector>
+
+namespace shroud::aobench {
+
+struct NamedCamera {
+    std::string name;
+    scene::Camera camera;
+    bool train = true; // used by the fit; the others are held out
+};
+
+// One camera's inputs to the error metrics.
+struct CameraData {
+    reference::GBuffer gbuffer;
+    std::vector<float> reference; // AO, width * height
+};
+
+// A free parameter of a technique, fitted in log space between lo and hi.
+struct FreeParam {
+    std::string pass_param; // "ssao.radius"
+    double value, lo, hi;
+};
+
+struct Technique {
+    std::string name;      // "sc2", "hemisphere"
+    std::string fit_graph; // graph file the fit renders (its default configuration)
+    std::vector<std::string> fit_overrides;
+    std::vector<FreeParam> params; // start values = the preset
+    std::string blurred = "ao";    // resource of the final AO
+};
+
+struct Config {
+    std::string technique; // "sc2", "hemisphere"
+    std::string label;     // "s16 half sep31"
+    std::string graph;     // file name in the graphs folder
+    std::vector<std::string> overrides;
+    bool fitted = true; // apply the technique's fitted parameters
+    uint32_t samples = 16;
+    std::string scale; // "full", "half", "quarter"
+    std::string blur;  // "sep31", "2d15", "sep31/i2", "box4"
+    std::string depth_format = "r32_sfloat";
+    std::string blurred = "ao";
+    std::vector<std::string> blur_passes = {"blur_x", "blur_y"};
+    bool raw_row = true; // also report the raw AO ("none" blur): AO pass time, raw error
+    uint32_t calibration_samples = 16;
+};
+
+struct Row {
+    std::string technique, label, graph, params, scale, blur, depth_format;
+    uint32_t samples = 0;
+    bool fitted = true;
+    double gbuffer_ms = 0, ao_ms = 0, blur_ms = 0, total_ms = 0, calib_ms = 0, fetch_ratio = 0;
+    reference::AoMetrics test, train; // pooled over the held-out / training cameras
+    bool pareto = false;
+};
+
+struct SweepOptions {
+    std::string graphs_dir;
+    uint32_t warmup = 5, frames = 30;
+    uint32_t fit_renders = 40; // per technique, over all training cameras
+    bool fit = true;
+    bool quick = false;  // a handful of configurations (smoke test)
+    uint32_t rounds = 3; // frames are timed in this many round-robin rounds over the configurations,
+                         // so a change of machine load spreads over all of them
+};
+
+// Pools per-camera metrics (RMSE and band RMSEs as root of pixel-weighted mean squares, means and
+// SSIM pixel-weighted, p99 the worst camera's, counts summed).
+reference::AoMetrics pool(const std::vector<reference::AoMetrics>& m);
+
+std::vector<Technique> techniques();
+// Replaces each FreeParam's start value by the value the technique's fit graph sets (its preset).
+bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string* error);
+std::vector<Config> configurations(bool quick);
+
+// Fits `t.params` in place: coordinate descent in log space, at most `max_renders` renders over the
+// training cameras. Returns the best training RMSE; appends a log line per evaluation to `log`.
+double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const std::vector<NamedCamera>& cams,
+                     const std::vector<CameraData>& data, std::vector<std::string>& log, std::string* error);
+
+// GPU ms samples of one configuration: per camera, per pass name.
+using Timings = std::vector<std::map<std::string, std::vector<double>>>;
+
+// Loads a configuration's graph (with the technique's fitted parameters unless the configuration is
+// a preset).
+bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                 std::string* error);
+// One round of timing: loads the configuration and appends o.warmup + frames frames per camera.
+bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                 const std::vector<NamedCamera>& cams, uint32_t frames, Timings& timings, std::string* error);
+// Renders one frame per camera for the errors and appends one or two rows, timed by `timings`.
+bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
+                const std::vector<NamedCamera>& cams, const std::vector<CameraData>& data,
+                const Timings& timings, std::vector<Row>& rows, std::string* error);
+
+void mark_pareto(std::vector<Row>& rows);
+std::string rows_csv(const std::vector<Row>& rows);
+std::string rows_markdown(const std::vector<Row>& rows);
+
+} // namespace shroud::aobench

@@ -1,0 +1,361 @@
+// shroud-aobench: speed against error for every AO configuration (docs/AOBENCH.md).
+//
+//   shroud-aobench --out docs/results            the sample scene, 4 cameras, the full sweep
+//   shroud-aobench --scene level.glb --camera 10,5,10,0,0,0 --camera -8,3,6,0,1,0 --out results
+//
+// Renders each configuration headless, times every pass from GPU timestamps (median of --frames
+// after --warmup), compares the AO with a ray-traced reference (Embree, cached on disk), fits each
+// technique's free parameters on the training cameras, and writes aobench.csv, aobench.md and, via
+// plot.py, aobench_pareto.png.
+#include "engine/scene/GltfLoader.h"
+#include "engine/scene/TestScenes.h"
+#include "tools/aobench/Sweep.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+using namespace shroud;
+using namespace shroud::aobench;
+
+struct Options {
+    std::string out = "aobench-results";
+    std::string scene = "showcase";
+    std::vector<std::vector<float>> cameras;
+    uint32_t width = 320, height = 180;
+    uint32_t rays = 256;
+    float radius = 0.6f;
+    std::string cache;
+    std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs";
+    SweepOptions sweep;
+    bool plot = true;
+};
+
+const char* kHelp =
+    "usage: shroud-aobench [options]\n"
+    "  --out DIR               where aobench.csv, aobench.md and aobench_pareto.png go (default "
+    "aobench-results)\n"
+    "  --scene NAME|FILE       showcase (default), plane, box_on_plane, depth_edge, thin_poles, or a "
+    ".gltf/.glb\n"
+    "  --camera px,py,pz,tx,ty,tz[,fov]  a camera (repeatable; fov in degrees). The first half of the "
+    "cameras\n"
+    "                          train the fit, the rest are held out; one camera does both\n"
+    "  -w, --width W, -h, --height H   render size (default 320x180)\n"
+    "  --frames N, --warmup N  timed frames (median, default 30) after warm-up frames (default 5)\n"
+    "  --rounds N              time in N round-robin rounds over the configurations (default 3)\n"
+    "  --rays N                reference rays per pixel (default 256, rounded up to a square)\n"
+    "  --radius R              AO radius of the reference, world units (default 0.6, sc2.toml's)\n"
+    "  --fit-renders N         renders per technique for the parameter fit (default 40); 0: no fit\n"
+    "  --quick                 a handful of configurations (smoke test)\n"
+    "  --cache DIR             reference cache (default $SHROUD_REFERENCE_CACHE, "
+    "$XDG_CACHE_HOME/shroud/reference)\n"
+    "  --graphs DIR            graph folder (default the source tree's assets/graphs)\n"
+    "  --no-plot               do not run plot.py\n";
+
+bool parse(int argc, char** argv, Options& o, std::string& message) {
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const auto value = [&]() -> const char* {
+            if (i + 1 >= argc) {
+                message = "shroud-aobench: " + a + " needs a value";
+                return nullptr;
+            }
+            return argv[++i];
+        };
+        const auto number = [&](uint32_t& out, uint32_t lo, uint32_t hi) {
+            const char* v = value();
+            if (!v) return false;
+            char* end = nullptr;
+            const unsigned long n = std::strtoul(v, &end, 10);
+            if (!end || *end || n < lo || n > hi) {
+                message = "shroud-aobench: " + a + " wants a number from " + std::to_string(lo) + " to " +
+                          std::to_string(hi) + ", got '" + v + "'";
+                return false;
+            }
+            out = uint32_t(n);
+            return true;
+        };
+        const char* v = nullptr;
+        if (a == "--help") {
+            message = kHelp;
+            return false;
+        } else if (a == "--out") {
+            if (!(v = value())) return false;
+            o.out = v;
+        } else if (a == "--scene") {
+            if (!(v = value())) return false;
+            o.scene = v;
+        } else if (a == "--camera") {
+            if (!(v = value())) return false;
+            std::vector<float> c;
+            std::stringstream ss(v);
+            std::string part;
+            while (std::getline(ss, part, ',')) c.push_back(std::strtof(part.c_str(), nullptr));
+            if (c.size() != 6 && c.size() != 7) {
+                message = "shroud-aobench: --camera wants px,py,pz,tx,ty,tz[,fov_degrees]";
+                return false;
+            }
+            o.cameras.push_back(c);
+        } else if (a == "-w" || a == "--width") {
+            if (!number(o.width, 1, 8192)) return false;
+        } else if (a == "-h" || a == "--height") {
+            if (!number(o.height, 1, 8192)) return false;
+        } else if (a == "--frames") {
+            if (!number(o.sweep.frames, 1, 10000)) return false;
+        } else if (a == "--warmup") {
+            if (!number(o.sweep.warmup, 0, 10000)) return false;
+        } else if (a == "--rounds") {
+            if (!number(o.sweep.rounds, 1, 100)) return false;
+        } else if (a == "--rays") {
+            if (!number(o.rays, 1, 65536)) return false;
+        } else if (a == "--radius") {
+            if (!(v = value())) return false;
+            o.radius = std::strtof(v, nullptr);
+            if (!(o.radius > 0.0f)) {
+                message = "shroud-aobench: --radius wants a positive number";
+                return false;
+            }
+        } else if (a == "--fit-renders") {
+            if (!number(o.sweep.fit_renders, 0, 10000)) return false;
+            o.sweep.fit = o.sweep.fit_renders > 0;
+        } else if (a == "--quick")
+            o.sweep.quick = true;
+        else if (a == "--cache") {
+            if (!(v = value())) return false;
+            o.cache = v;
+        } else if (a == "--graphs") {
+            if (!(v = value())) return false;
+            o.graphs = v;
+        } else if (a == "--no-plot")
+            o.plot = false;
+        else {
+            message = "shroud-aobench: unknown option '" + a + "' (see --help)";
+            return false;
+        }
+    }
+    return true;
+}
+
+bool make_scene(const std::string& name, scene::SceneData& s, std::string& error) {
+    if (name == "showcase")
+        s = scene::showcase_scene();
+    else if (name == "plane")
+        s = scene::plane_scene();
+    else if (name == "box_on_plane")
+        s = scene::box_on_plane_scene();
+    else if (name == "depth_edge")
+        s = scene::depth_edge_scene();
+    else if (name == "thin_poles")
+        s = scene::thin_poles_scene();
+    else {
+        s = scene::SceneData{};
+        if (!scene::load_gltf(name, s, &error)) return false;
+        if (s.instances.empty()) {
+            error = name + ": error: the file has no triangle meshes to render";
+            return false;
+        }
+        s.frame_camera();
+    }
+    return true;
+}
+
+// The sample scene's cameras: two train the fit, two are held out.
+std::vector<NamedCamera> showcase_cameras(const scene::Camera& base) {
+    const auto cam = [&](const char* name, glm::vec3 p, glm::vec3 t, bool train) {
+        scene::Camera c = base;
+        c.position = p;
+        c.target = t;
+        return NamedCamera{name, c, train};
+    };
+    return {cam("overview", {6.0f, 4.5f, 8.0f}, {0.0f, 0.6f, -0.5f}, true),
+            cam("low", {-6.5f, 1.3f, 5.0f}, {0.0f, 0.8f, -2.0f}, true),
+            cam("top", {0.5f, 9.0f, 3.5f}, {0.0f, 0.0f, -0.5f}, false),
+            cam("colonnade", {3.5f, 1.7f, -0.2f}, {-2.0f, 1.0f, -4.0f}, false)};
+}
+
+// Four views of any scene from frame_camera(): two train, two are held out.
+std::vector<NamedCamera> framed_cameras(scene::SceneData s) {
+    const glm::vec3 dirs[] = {
+        {0.6f, 0.5f, 1.0f}, {-1.0f, 0.35f, 0.5f}, {0.3f, 1.2f, -0.8f}, {-0.5f, 0.25f, -1.0f}};
+    std::vector<NamedCamera> out;
+    for (int i = 0; i < 4; ++i) {
+        s.frame_camera(dirs[i]);
+        out.push_back({"framed" + std::to_string(i), s.camera, i < 2});
+    }
+    return out;
+}
+
+std::string now_text() {
+    const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+    return buf;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Options o;
+    std::string message;
+    if (!parse(argc, argv, o, message)) {
+        std::fprintf(message == kHelp ? stdout : stderr, "%s\n", message.c_str());
+        return message == kHelp ? 0 : 2;
+    }
+    o.sweep.graphs_dir = o.graphs;
+    scene::SceneData s;
+    std::string error;
+    if (!make_scene(o.scene, s, error)) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        return 1;
+    }
+    std::vector<NamedCamera> cams;
+    if (!o.cameras.empty()) {
+        for (size_t i = 0; i < o.cameras.size(); ++i) {
+            const std::vector<float>& c = o.cameras[i];
+            scene::Camera cam = s.camera;
+            cam.position = {c[0], c[1], c[2]};
+            cam.target = {c[3], c[4], c[5]};
+            if (c.size() == 7) cam.fov_y = glm::radians(c[6]);
+            cams.push_back(
+                {"camera" + std::to_string(i), cam, o.cameras.size() == 1 || i < (o.cameras.size() + 1) / 2});
+        }
+    } else if (o.scene == "showcase")
+        cams = showcase_cameras(s.camera);
+    else
+        cams = framed_cameras(s);
+
+    vk::ContextDesc d;
+    d.app_name = "shroud-aobench";
+    std::unique_ptr<vk::Context> context = vk::Context::create(d, &error);
+    if (!context) {
+        std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+        return 1;
+    }
+    std::fprintf(stderr, "device: %s, %ux%u, %zu cameras\n", context->device_name(), o.width, o.height,
+                 cams.size());
+    AoHarness h(*context, {o.width, o.height});
+    if (!h.set_scene(s, &error)) {
+        std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+        return 1;
+    }
+
+    // The G-buffer of every camera (32-bit linear depth) and its reference AO.
+    const std::string cache = o.cache.empty() ? reference::default_cache_dir("reference-cache") : o.cache;
+    reference::ReferenceParams rp;
+    rp.radius = o.radius;
+    rp.rays = o.rays;
+    rp.progress = true;
+    std::vector<CameraData> data(cams.size());
+    if (!h.load(o.graphs + "/bench_sc2_half.toml", {}, {"linear_depth", "normals"}, &error)) {
+        std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+        return 1;
+    }
+    for (size_t i = 0; i < cams.size(); ++i) {
+        if (!h.render(cams[i].camera, &error) || !h.gbuffer(data[i].gbuffer, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+        bool cached = false;
+        const auto t0 = std::chrono::steady_clock::now();
+        data[i].reference = reference::cached_reference_ao(h.scene(), h.view_info(cams[i].camera),
+                                                           data[i].gbuffer, rp, cache, &error, &cached);
+        if (data[i].reference.empty()) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+        std::fprintf(stderr, "reference %s: %s (%.1f s)\n", cams[i].name.c_str(),
+                     cached ? "cached" : "traced",
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+
+    std::vector<Technique> techs = techniques();
+    for (Technique& t : techs)
+        if (!read_preset(h, o.sweep, t, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+    std::vector<std::string> fit_log;
+    const std::vector<Technique> presets = techs;
+    if (o.sweep.fit)
+        for (Technique& t : techs) {
+            if (std::isnan(fit_technique(h, o.sweep, t, cams, data, fit_log, &error))) {
+                std::fprintf(stderr, "shroud-aobench: fit of %s: %s\n", t.name.c_str(), error.c_str());
+                return 1;
+            }
+        }
+
+    // Timing in round-robin rounds (frames / rounds each), then one frame per camera for the errors.
+    const std::vector<Config> configs = configurations(o.sweep.quick);
+    std::vector<Timings> timings(configs.size());
+    const uint32_t rounds = std::max(1u, std::min(o.sweep.rounds, o.sweep.frames));
+    for (uint32_t r = 0; r < rounds; ++r) {
+        const uint32_t frames = o.sweep.frames / rounds + (r < o.sweep.frames % rounds ? 1 : 0);
+        std::fprintf(stderr, "timing round %u of %u (%u frames per camera and configuration)\n", r + 1,
+                     rounds, frames);
+        for (size_t i = 0; i < configs.size(); ++i)
+            if (!time_config(h, o.sweep, configs[i], techs, cams, frames, timings[i], &error)) {
+                std::fprintf(stderr, "shroud-aobench: %s: %s\n", configs[i].label.c_str(), error.c_str());
+                return 1;
+            }
+    }
+    std::vector<Row> rows;
+    for (size_t i = 0; i < configs.size(); ++i) {
+        const Config& c = configs[i];
+        if (!run_config(h, o.sweep, c, techs, cams, data, timings[i], rows, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s: %s\n", c.label.c_str(), error.c_str());
+            return 1;
+        }
+    }
+    mark_pareto(rows);
+
+    std::filesystem::create_directories(o.out);
+    const std::string csv = o.out + "/aobench.csv", md = o.out + "/aobench.md",
+                      png = o.out + "/aobench_pareto.png";
+    std::ofstream(csv) << rows_csv(rows);
+    {
+        std::ofstream m(md);
+        m << "# AO benchmark results\n\n"
+          << "Generated by `shroud-aobench` (" << now_text() << ") on " << context->device_name() << ", "
+          << o.width << "x" << o.height << ", scene `" << std::filesystem::path(o.scene).filename().string()
+          << "`, reference " << rp.rays << " rays/pixel, radius " << o.radius << ". GPU times: median of "
+          << o.sweep.frames << " frames per camera, timed in " << rounds
+          << " round-robin rounds over the configurations, each after " << o.sweep.warmup
+          << " warm-up frames, mean over the cameras. Errors on the held-out "
+          << "cameras. Definitions: docs/AOBENCH.md.\n\n";
+        m << "Cameras:";
+        for (const NamedCamera& c : cams)
+            m << " `" << c.name << "` (" << (c.train ? "train" : "held out") << ")";
+        m << "\n\n## Fitted parameters\n\n";
+        for (size_t i = 0; i < techs.size(); ++i) {
+            m << "- " << techs[i].name << ":";
+            for (size_t j = 0; j < techs[i].params.size(); ++j)
+                m << " `" << techs[i].params[j].pass_param << "` " << presets[i].params[j].value << " -> "
+                  << techs[i].params[j].value << (j + 1 < techs[i].params.size() ? "," : "");
+            m << "\n";
+        }
+        m << "\n## All configurations\n\n" << rows_markdown(rows) << "\n## Fit log\n\n```\n";
+        for (const std::string& l : fit_log) m << l << "\n";
+        m << "```\n";
+    }
+    std::fprintf(stderr, "wrote %s and %s\n", csv.c_str(), md.c_str());
+    if (o.plot) {
+        const std::string script = std::string(SHROUD_SOURCE_DIR) + "/tools/aobench/plot.py";
+        // The first of $SHROUD_PYTHON, python3 on PATH and the system python3 that has matplotlib.
+        const std::string cmd = "for py in \"${SHROUD_PYTHON:-python3}\" python3 /usr/bin/python3; do "
+                                "if \"$py\" -c 'import matplotlib' >/dev/null 2>&1; then exec \"$py\" '" +
+                                script + "' '" + csv + "' '" + png + "'; fi; done; exit 1";
+        if (std::system(cmd.c_str()) == 0)
+            std::fprintf(stderr, "wrote %s\n", png.c_str());
+        else
+            std::fprintf(stderr, "shroud-aobench: no plot (needs python3 with matplotlib)\n");
+    }
+    return 0;
+}
