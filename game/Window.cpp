@@ -313,7 +313,13 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             }
             if (panel.screenshot) screenshot_requested = true, panel.screenshot = false;
             ControlInput in;
-            const auto key = [&](int k) { return !ui_keys && glfwGetKey(win, k) == GLFW_PRESS; };
+            // With Ctrl held, letters are shortcuts (Ctrl+A selects all), not camera keys.
+            const bool ctrl = glfwGetKey(win, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
+                              glfwGetKey(win, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+            const auto key = [&](int k) {
+                const bool letter = k >= GLFW_KEY_A && k <= GLFW_KEY_Z;
+                return !ui_keys && !(ctrl && letter) && glfwGetKey(win, k) == GLFW_PRESS;
+            };
             in.pan.x =
                 float(key(GLFW_KEY_D) || key(GLFW_KEY_RIGHT)) - float(key(GLFW_KEY_A) || key(GLFW_KEY_LEFT));
             in.pan.y =
