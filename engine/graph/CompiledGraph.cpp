@@ -245,12 +245,13 @@ std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const 
     // Live passes as boxes with their barriers, culled passes greyed out.
     for (size_t i = 0; i < plan.passes.size(); ++i) {
         const PlanPass& p = plan.passes[i];
-        std::string label = std::to_string(i) + ". " + p.name + "\\n[" + registry.type(p.type).name + "]";
+        std::string label =
+            std::to_string(i) + ". " + dot_escape(p.name) + "\\n[" + registry.type(p.type).name + "]";
         for (const PlanBarrier& b : p.barriers)
             label += "\\n" + dot_escape(plan.resources[b.resource].name) + ": " + layout_name(b.src.layout) +
                      " -> " + layout_name(b.dst.layout);
         s += "  \"pass:" + dot_escape(p.name) +
-             "\" [shape=box, style=filled, fillcolor=\"#cfe3ff\", label=\"" + dot_escape(label) + "\"];\n";
+             "\" [shape=box, style=filled, fillcolor=\"#cfe3ff\", label=\"" + label + "\"];\n";
     }
     for (const CulledPass& c : plan.culled) {
         s += "  \"pass:" + dot_escape(c.name) +
@@ -259,25 +260,24 @@ std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const 
     }
     // Resources as ellipses, with their memory block.
     for (const PlanResource& r : plan.resources) {
-        std::string label = r.name + "\\n" + format_name(r.format) + " " + extent_text(r.extent);
+        std::string label = dot_escape(r.name) + "\\n" + format_name(r.format) + " " + extent_text(r.extent);
         if (r.memory_block != kNone)
             label += "\\nblock " + std::to_string(r.memory_block);
         else
             label += "\\n" + std::string(import_name(r.import));
         s += "  \"res:" + dot_escape(r.name) +
-             "\" [shape=ellipse, style=filled, fillcolor=\"#fff3c4\", label=\"" + dot_escape(label) +
-             "\"];\n";
+             "\" [shape=ellipse, style=filled, fillcolor=\"#fff3c4\", label=\"" + label + "\"];\n";
     }
     // Edges from the description, so culled passes show their uses too.
     for (const PassDesc& p : desc.passes) {
         if (!p.enabled) continue;
         const bool culled = plan.find_pass(p.name) == kNone;
         for (const SlotUse& u : p.uses) {
+            if (u.resource.empty()) continue; // an unbound optional slot
             const bool live_resource = plan.find_resource(u.resource) != kNone;
             if (!live_resource) {
-                s += "  \"res:" + dot_escape(u.resource) +
-                     "\" [shape=ellipse, style=dashed, color=gray, "
-                     "fontcolor=gray];\n";
+                s += "  \"res:" + dot_escape(u.resource) + "\" [shape=ellipse, style=dashed, color=gray, " +
+                     "fontcolor=gray, label=\"" + dot_escape(u.resource) + "\\n(culled)\"];\n";
             }
             const std::string attrs = std::string(" [label=\"") + access_name(u.access) + "\"" +
                                       (culled || !live_resource ? ", style=dashed, color=gray" : "") + "];\n";
