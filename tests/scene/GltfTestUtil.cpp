@@ -1,5 +1,6 @@
 #include "GltfTestUtil.h"
 
+#include <cstring>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -66,10 +67,9 @@ std::vector<uint8_t> make_glb(const std::string& json, const std::vector<uint8_t
     }
     const uint32_t total =
         12 + 8 + static_cast<uint32_t>(j.size()) + (b.empty() ? 0 : 8 + static_cast<uint32_t>(b.size()));
-    std::vector<uint8_t> out;
+    std::vector<uint8_t> out(4);
+    std::memcpy(out.data(), "glTF", 4);
     out.reserve(total);
-    const uint8_t magic[4] = {'g', 'l', 'T', 'F'};
-    out.insert(out.end(), magic, magic + 4);
     append(out, uint32_t{2});
     append(out, total);
     append(out, static_cast<uint32_t>(j.size()));
