@@ -26,6 +26,11 @@ if(SHROUD_WERROR)
   target_compile_options(shroud_warnings INTERFACE -Werror)
 endif()
 if(SHROUD_SANITIZE)
+  # GCC's -Wmaybe-uninitialized misfires on sanitizer-instrumented code (seen in libstdc++'s std::regex
+  # and std::function); the release build keeps the warning as an error.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(shroud_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
