@@ -280,12 +280,13 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
                                                          : ""));
         return false;
     }
-    if (validation_) {
-        // The Khronos layer (Debian 1.3.239) leaks a few KB per submission with synchronization
-        // validation on. Keep it loaded after the instance is destroyed so LeakSanitizer can name it,
-        // and tests/lsan.supp suppresses that library alone (never the project's code).
-        dlopen("libVkLayer_khronos_validation.so", RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
-    }
+    // lavapipe leaks a few KB inside its own library, and the Khronos layer (Debian 1.3.239) a few KB
+    // per submission with synchronization validation on. Both are unloaded when the instance goes, and
+    // LeakSanitizer cannot name an unloaded library: keep them loaded (RTLD_NODELETE; RTLD_NOLOAD makes
+    // this a no-op when they are not in use) so tests/lsan.supp can suppress those libraries alone,
+    // never the project's code.
+    for (const char* library : {"libvulkan_lvp.so", "libVkLayer_khronos_validation.so"})
+        dlopen(library, RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
 
     if (debug_utils) {
         auto create_messenger = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(

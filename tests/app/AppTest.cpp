@@ -56,7 +56,10 @@ TEST(App, HeadlessSessionIsCleanAndNotBlank) {
         run({kRts, "--headless", "--frames", "4", "--width", "320", "--height", "180", "--out", out},
             {"SHROUD_VALIDATION=1"}, dir, "run");
     ASSERT_EQ(e.code, 0) << e.err;
-    EXPECT_EQ(e.err.find("alidation"), std::string::npos) << e.err;
+    // Validation messages are printed with a "[vulkan]" prefix and counted at exit. (Not a search for
+    // "validation": a sanitizer run lists the suppressed validation-layer library on stderr.)
+    EXPECT_EQ(e.err.find("[vulkan]"), std::string::npos) << e.err;
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
     EXPECT_NE(e.out.find(out), std::string::npos) << "must print where the images are: " << e.out;
     for (int f = 0; f < 4; ++f) expect_not_blank(frame_path(out, f));
     const std::string csv = read_file(out + "/gpu_times.csv");
@@ -131,7 +134,10 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
                        {"SHROUD_VALIDATION=1"}, dir, "window", std::chrono::seconds(110));
     ASSERT_FALSE(e.timed_out) << e.out << e.err;
     ASSERT_EQ(e.code, 0) << e.out << e.err;
-    EXPECT_EQ(e.err.find("alidation"), std::string::npos) << e.err;
+    // Validation messages are printed with a "[vulkan]" prefix and counted at exit. (Not a search for
+    // "validation": a sanitizer run lists the suppressed validation-layer library on stderr.)
+    EXPECT_EQ(e.err.find("[vulkan]"), std::string::npos) << e.err;
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
     EXPECT_NE(e.out.find("180 frame(s)"), std::string::npos) << e.out;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(e.out, m, std::regex("(\\d+) swapchain recreation")));
