@@ -3,22 +3,12 @@
 // device's texel-fetch floor for an AO pass. Record halves: engine/passes/AoBenchPasses.cpp.
 // See docs/AOBENCH.md.
 #include "engine/graph/PassRegistry.h"
+#include "engine/graph/PassTypeHelpers.h"
 
 namespace shroud::graph {
 namespace {
 
-constexpr uint32_t kSampled = access_bit(Access::sampled);
-constexpr uint32_t kColor = access_bit(Access::color);
-const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
-const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
-const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
-
-ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};
-}
-ParamInfo integer(const char* name, int64_t def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::integer, .default_value = def, .min = lo, .max = hi, .doc = doc};
-}
+using namespace decl;
 
 } // namespace
 

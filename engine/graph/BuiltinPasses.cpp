@@ -1,6 +1,7 @@
 // Declarations of the built-in pass types: slots, accepted formats and parameters.
 // The record halves live in engine/passes/, registered under the same names.
 #include "engine/graph/PassRegistry.h"
+#include "engine/graph/PassTypeHelpers.h"
 
 namespace shroud::graph {
 
@@ -11,27 +12,7 @@ void add_ui_types(PassRegistry& r);
 
 namespace {
 
-constexpr uint32_t kSampled = access_bit(Access::sampled);
-constexpr uint32_t kStorage = access_bit(Access::storage);
-constexpr uint32_t kColor = access_bit(Access::color);
-constexpr uint32_t kDepth = access_bit(Access::depth) | access_bit(Access::depth_read);
-
-constexpr uint32_t kDepthRead = access_bit(Access::depth_read);
-const std::vector<VkFormat> kDepthFormats = {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM,
-                                             VK_FORMAT_D24_UNORM_S8_UINT};
-const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
-const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
-const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
-
-ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};
-}
-ParamInfo integer(const char* name, int64_t def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::integer, .default_value = def, .min = lo, .max = hi, .doc = doc};
-}
-ParamInfo boolean(const char* name, bool def, const char* doc) {
-    return {.name = name, .type = ParamType::boolean, .default_value = def, .doc = doc};
-}
+using namespace decl;
 
 void add_ssao_types(PassRegistry& r) {
     r.add(

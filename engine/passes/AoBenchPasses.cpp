@@ -1,6 +1,7 @@
 // Record halves of the AO benchmark's pass types; see engine/graph/AoBenchPassTypes.cpp for slots and
 // parameters (indices below follow the declaration order there). Shaders: shaders/aobench/.
 #include "engine/passes/BasicPasses.h"
+#include "engine/passes/PassHelpers.h"
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
@@ -15,50 +16,6 @@ namespace {
 
 using render::RecordContext;
 using render::SetupContext;
-constexpr uint32_t kMaxFrames = 4;
-
-// splitmix64, for deterministic kernels.
-struct Random {
-    uint64_t state;
-    uint64_t next() {
-        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    float uniform() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); } // [0, 1)
-};
-
-bool fail(std::string* error, const std::string& message) {
-    *error += message + "\n";
-    return false;
-}
-
-shader::Pipeline fullscreen_pipeline(const SetupContext& ctx, const shader::Program& program, VkFormat color,
-                                     const char* name, std::string* error) {
-    const std::vector<shader::PipelineStage> stages = program.stages();
-    shader::GraphicsPipelineDesc d;
-    d.layout = program.layout.handle();
-    d.stages = stages;
-    d.color_formats = std::span(&color, 1);
-    d.name = name;
-    std::vector<std::string> errors;
-    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-    for (const std::string& e : errors) *error += e + "\n";
-    return p;
-}
-
-template <class T>
-void draw_fullscreen(const RecordContext& ctx, const shader::Pipeline& pipeline,
-                     const shader::Program& program, VkDescriptorSet set, const T& push) {
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program.layout.handle(), 0, 1, &set, 0,
-                            nullptr);
-    const VkPushConstantRange& range = program.layout.push_constants();
-    vkCmdPushConstants(ctx.cmd, program.layout.handle(), range.stageFlags, 0, sizeof(T), &push);
-    vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
-}
-
 // LearnOpenGL's kernel: uniform in the +Z hemisphere, scaled by lerp(0.1, 1, (i / n)^2) so samples
 // cluster near the centre. `n` is the sample count the pass uses, so the scale ramp spans them all.
 std::vector<float> hemisphere_kernel(uint32_t n, uint64_t seed) {

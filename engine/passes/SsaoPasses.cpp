@@ -2,6 +2,8 @@
 // indices follow the declaration order there. Shaders: shaders/ssao/.
 #include "engine/passes/SsaoPasses.h"
 
+#include "engine/passes/PassHelpers.h"
+
 #include "engine/render/Descriptors.h"
 #include "engine/render/GpuScene.h"
 #include "engine/render/ShaderLibrary.h"
@@ -16,31 +18,6 @@ namespace {
 
 using render::RecordContext;
 using render::SetupContext;
-constexpr uint32_t kMaxFrames = 4;
-
-// splitmix64: small, deterministic, good enough for sample patterns.
-struct Random {
-    uint64_t state;
-    uint64_t next() {
-        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    float uniform() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); } // [0, 1)
-    float signed_unit() { return uniform() * 2.0f - 1.0f; }
-};
-
-bool fail(std::string* error, const std::string& message) {
-    *error += message + "\n";
-    return false;
-}
-
-std::string errors_text(const std::vector<std::string>& errors) {
-    std::string s;
-    for (const std::string& e : errors) s += e + "\n";
-    return s;
-}
 
 // Graphics pipeline for a pass that draws the scene with shaders/ssao/scene.vert.
 shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& program,
@@ -64,33 +41,6 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
     shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
     *error += errors_text(errors);
     return p;
-}
-
-shader::Pipeline fullscreen_pipeline(const SetupContext& ctx, const shader::Program& program, VkFormat color,
-                                     const char* name, std::string* error) {
-    const std::vector<shader::PipelineStage> stages = program.stages();
-    shader::GraphicsPipelineDesc d;
-    d.layout = program.layout.handle();
-    d.stages = stages;
-    d.color_formats = std::span(&color, 1);
-    d.name = name;
-    std::vector<std::string> errors;
-    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-    *error += errors_text(errors);
-    return p;
-}
-
-void bind(const RecordContext& ctx, const shader::Pipeline& pipeline, const shader::Program& program,
-          VkDescriptorSet set) {
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program.layout.handle(), 0, 1, &set, 0,
-                            nullptr);
-}
-
-template <class T>
-void push(const RecordContext& ctx, const shader::Program& program, const T& data) {
-    const VkPushConstantRange& range = program.layout.push_constants();
-    vkCmdPushConstants(ctx.cmd, program.layout.handle(), range.stageFlags, 0, sizeof(T), &data);
 }
 
 // ------------------------------------------------------------------------------------------------
