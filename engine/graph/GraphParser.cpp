@@ -135,6 +135,37 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
     return ok;
 }
 
+// A TOML value as a parameter value. Returns nullptr on success, else the offending node (the value
+// itself, or the first non-number of a list) and sets `list` when a list held something else.
+const toml::node* to_param_value(const toml::node& v, ParamValue& out, bool& list) {
+    list = false;
+    if (v.is_boolean())
+        out = **v.as_boolean();
+    else if (v.is_integer())
+        out = **v.as_integer();
+    else if (v.is_floating_point())
+        out = **v.as_floating_point();
+    else if (v.is_string())
+        out = **v.as_string();
+    else if (const toml::array* a = v.as_array()) {
+        std::vector<double> values;
+        for (const toml::node& e : *a) {
+            if (e.is_integer())
+                values.push_back(static_cast<double>(**e.as_integer()));
+            else if (e.is_floating_point())
+                values.push_back(**e.as_floating_point());
+            else {
+                list = true;
+                return &e;
+            }
+        }
+        out = std::move(values);
+    } else {
+        return &v;
+    }
+    return nullptr;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Conversion of the merged table into a GraphDesc, checking every key and type.
 
@@ -293,29 +324,11 @@ struct Reader {
         ParamDesc d;
         d.name = std::string(k.str());
         d.loc = loc(v);
-        if (v.is_boolean())
-            d.value = **v.as_boolean();
-        else if (v.is_integer())
-            d.value = **v.as_integer();
-        else if (v.is_floating_point())
-            d.value = **v.as_floating_point();
-        else if (v.is_string())
-            d.value = **v.as_string();
-        else if (const toml::array* a = v.as_array()) {
-            std::vector<double> values;
-            for (const toml::node& e : *a) {
-                double x = 0;
-                if (!get_number(e, x)) {
-                    error(loc(e),
-                          "pass '" + p.name + "': parameter '" + d.name + "' must be a list of numbers");
-                    return;
-                }
-                values.push_back(x);
-            }
-            d.value = std::move(values);
-        } else {
-            error(loc(v), "pass '" + p.name + "': parameter '" + d.name +
-                              "' must be a boolean, number, string or list of numbers");
+        bool list = false;
+        if (const toml::node* bad = to_param_value(v, d.value, list)) {
+            error(loc(*bad), "pass '" + p.name + "': parameter '" + d.name +
+                                 (list ? "' must be a list of numbers"
+                                       : "' must be a boolean, number, string or list of numbers"));
             return;
         }
         p.params.push_back(std::move(d));
@@ -550,30 +563,11 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     }
     ParamDesc d{param, {}, at};
     const toml::node& v = *t.get("v");
-    if (v.is_boolean())
-        d.value = **v.as_boolean();
-    else if (v.is_integer())
-        d.value = **v.as_integer();
-    else if (v.is_floating_point())
-        d.value = **v.as_floating_point();
-    else if (v.is_string())
-        d.value = **v.as_string();
-    else if (const toml::array* a = v.as_array()) {
-        std::vector<double> values;
-        for (const toml::node& e : *a) {
-            if (e.is_integer())
-                values.push_back(static_cast<double>(**e.as_integer()));
-            else if (e.is_floating_point())
-                values.push_back(**e.as_floating_point());
-            else {
-                diags.error(at, "override '" + std::string(assignment) + "': a list must hold numbers");
-                return false;
-            }
-        }
-        d.value = std::move(values);
-    } else {
+    bool list = false;
+    if (to_param_value(v, d.value, list)) {
         diags.error(at, "override '" + std::string(assignment) +
-                            "': value must be a boolean, number, string or list of numbers");
+                            (list ? "': a list must hold numbers"
+                                  : "': value must be a boolean, number, string or list of numbers"));
         return false;
     }
     auto existing = std::find_if(it->params.begin(), it->params.end(),
