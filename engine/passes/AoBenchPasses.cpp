@@ -24,8 +24,8 @@ std::vector<float> hemisphere_kernel(uint32_t n, uint64_t seed) {
     for (uint32_t i = 0; i < n && i < shared::kHemisphereMaxSamples; ++i) {
         float x, y, z, len2;
         do {
-            x = rng.uniform() * 2.0f - 1.0f;
-            y = rng.uniform() * 2.0f - 1.0f;
+            x = rng.signed_unit();
+            y = rng.signed_unit();
             z = rng.uniform();
             len2 = x * x + y * y + z * z;
         } while (len2 > 1.0f || len2 < 1e-6f);
@@ -79,8 +79,7 @@ class HemisphereSsaoPass final : public render::Pass {
         const bool fixed = std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3;
         for (size_t i = 0; i < noise.size(); i += 4) {
             for (size_t c = 0; c < 3; ++c)
-                noise[i + c] =
-                    fixed ? p.element(kFixedNoise, c) : (c < 2 ? rng.uniform() * 2.0f - 1.0f : 0.0f);
+                noise[i + c] = fixed ? p.element(kFixedNoise, c) : (c < 2 ? rng.signed_unit() : 0.0f);
         }
         noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
                                       std::as_bytes(std::span(noise)), "hemisphere ssao rotations");
@@ -94,7 +93,8 @@ class HemisphereSsaoPass final : public render::Pass {
             };
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Kernel", kernel_.buffer()}};
-            if (!sets_[f].create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+                return false;
         }
         params_.radius = p.number(kRadius);
         params_.bias = p.number(kBias);
@@ -131,7 +131,7 @@ class BoxBlurPass final : public render::Pass {
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
             {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler}};
-        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, {}, error)) return false;
+        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
         params_.size = static_cast<int>(ctx.params().integer(kSize));
         params_.target_w = float(ctx.slots[kOut].extent.width);
         params_.target_h = float(ctx.slots[kOut].extent.height);
@@ -177,7 +177,8 @@ class FetchCalibrationPass final : public render::Pass {
             {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
         };
         const render::BufferBinding buffers[] = {{"Offsets", offsets_.buffer()}};
-        if (!set_.create(ctx.vk.device(), program_.layout, 0, images, buffers, error)) return false;
+        if (!set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+            return false;
         if (n == 0) return fail(error, "fetch_calibration: samples must be at least 1");
         params_.sample_count = n;
         params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kOut].extent.width);
