@@ -40,6 +40,21 @@ void add_ssao_types(PassRegistry& r) {
                      .doc = "face culling"}},
          .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
     r.add(
+        {.name = "back_depth",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "depth",
+                    .accesses = access_bit(Access::depth),
+                    .formats = kDepthFormats,
+                    .doc = "this pass's own depth buffer (clear it to 1), not the G-buffer's"},
+                   {.name = "back_depth",
+                    .accesses = kColor,
+                    .formats = kLinearDepth,
+                    .doc = "linear depth of the nearest back face, world units; 0 where there is none "
+                           "(clear it to 0)"}},
+         .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
+                "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
+                "behind a thin pole from one inside a wall."});
+    r.add(
         {.name = "ssao",
          .queue = QueueKind::graphics,
          .slots =
@@ -48,7 +63,13 @@ void add_ssao_types(PassRegistry& r) {
               {.name = "ao",
                .accesses = kColor,
                .formats = kAo,
-               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"}},
+               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"},
+              {.name = "back_depth",
+               .accesses = kSampled,
+               .formats = kLinearDepth,
+               .required = false,
+               .doc = "a back_depth pass's output; a sample behind the back face there is in free space "
+                      "and does not occlude. Unbound: every surface is infinitely thick (SC2)"}},
          .params =
              {integer("samples", 16, 1, 64, "samples per pixel"),
               number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),

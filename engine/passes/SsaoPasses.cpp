@@ -21,15 +21,15 @@ using render::SetupContext;
 
 // Graphics pipeline for a pass that draws the scene with shaders/ssao/scene.vert.
 shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& program,
-                                std::span<const VkFormat> colors, VkFormat depth, bool depth_write, bool cull,
-                                const char* name, std::string* error) {
+                                std::span<const VkFormat> colors, VkFormat depth, bool depth_write,
+                                VkCullModeFlags cull, const char* name, std::string* error) {
     const std::vector<shader::PipelineStage> stages = program.stages();
     shader::GraphicsPipelineDesc d;
     d.layout = program.layout.handle();
     d.stages = stages;
     d.vertex_bindings = render::GpuScene::vertex_bindings();
     d.vertex_attributes = render::GpuScene::vertex_attributes();
-    d.cull_mode = cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+    d.cull_mode = cull;
     d.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     d.depth_test = true;
     d.depth_write = depth_write;
@@ -45,41 +45,68 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
 
 // ------------------------------------------------------------------------------------------------
 
-class GBufferPass final : public render::Pass {
-    enum Slot { kDepth, kLinearDepth, kNormals };
-    enum Param { kCull };
+// A pass that draws the scene with shaders/ssao/scene.vert and `fragment`: its program, pipeline and
+// per-frame descriptor sets (Frame, Instances and `images`). Subclasses pick the shader and state.
+class SceneDrawPass : public render::Pass {
+  protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, kMaxFrames> sets_;
 
-  public:
-    bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!ctx.scene) return fail(error, "the gbuffer pass draws the scene, but no scene was given");
-        program_ = ctx.shaders.load({"ssao/scene.vert", "ssao/gbuffer.frag"}, error);
+    bool create(const SetupContext& ctx, const char* fragment, const std::vector<std::pair<std::string, std::string>>& defines,
+                std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
+                std::span<const render::ImageBinding> images, std::string* error) {
+        if (!ctx.scene)
+            return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
+        program_ = ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines);
         if (!program_) return false;
-        const VkFormat colors[] = {ctx.slots[kLinearDepth].format, ctx.slots[kNormals].format};
-        pipeline_ = scene_pipeline(ctx, program_, colors, ctx.slots[kDepth].format, true,
-                                   ctx.params().string(kCull) == "back", "gbuffer", error);
+        pipeline_ = scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
         if (!pipeline_) return false;
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, {}, buffers, error, ctx.pass.name.c_str()))
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
                 return false;
         }
         return true;
     }
 
+  public:
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
         ctx.scene->draw(ctx.cmd, ctx.frame_slot);
     }
 };
 
+class GBufferPass final : public SceneDrawPass {
+    enum Slot { kDepth, kLinearDepth, kNormals };
+    enum Param { kCull };
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const VkFormat colors[] = {ctx.slots[kLinearDepth].format, ctx.slots[kNormals].format};
+        const VkCullModeFlags cull =
+            ctx.params().string(kCull) == "back" ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+        return create(ctx, "ssao/gbuffer.frag", {}, colors, ctx.slots[kDepth].format, true, cull, {}, error);
+    }
+};
+
+// Front faces culled, its own depth buffer: the nearest back face's linear depth.
+class BackDepthPass final : public SceneDrawPass {
+    enum Slot { kDepth, kBackDepth };
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const VkFormat color = ctx.slots[kBackDepth].format;
+        return create(ctx, "ssao/back_depth.frag", {}, std::span(&color, 1), ctx.slots[kDepth].format, true,
+                      VK_CULL_MODE_FRONT_BIT, {}, error);
+    }
+};
+
 // ------------------------------------------------------------------------------------------------
 
 class SsaoPass final : public render::Pass {
-    enum Slot { kDepth, kNormals, kAo };
+    enum Slot { kDepth, kNormals, kAo, kBackDepth };
     enum Param {
         kSamples,
         kRadius,
@@ -106,7 +133,9 @@ class SsaoPass final : public render::Pass {
         const render::PassParams p = ctx.params();
         if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
             return fail(error, "parameter no_threshold must be greater than full_threshold");
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error);
+        const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
+                                    {{"HAS_BACK_DEPTH", has_back ? "1" : "0"}});
         if (!program_) return false;
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "ssao", error);
         if (!pipeline_) return false;
@@ -123,11 +152,14 @@ class SsaoPass final : public render::Pass {
         kernel_ = render::upload_uniforms(ctx.vk, std::as_bytes(std::span(kernel)), "ssao kernel");
 
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            const render::ImageBinding images[] = {
+            std::vector<render::ImageBinding> images = {
                 {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
                 {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
                 {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
             };
+            if (has_back)
+                images.push_back({"back_depth", ctx.slots[kBackDepth].view, ctx.slots[kBackDepth].layout,
+                                  ctx.nearest_sampler});
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
                                                      {"Kernel", kernel_.buffer()}};
             if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
@@ -202,7 +234,7 @@ class BlurPass final : public render::Pass {
 
 // ------------------------------------------------------------------------------------------------
 
-class PhongPass final : public render::Pass {
+class PhongPass final : public SceneDrawPass {
     enum Slot { kOut, kDepth, kAo };
     enum Param {
         kAmbient,
@@ -214,31 +246,18 @@ class PhongPass final : public render::Pass {
         kOccludeDiffuse,
         kOccludeSpecular
     };
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    std::array<render::DescriptorSet, kMaxFrames> sets_;
     shared::PhongParams params_{};
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!ctx.scene) return fail(error, "the phong pass draws the scene, but no scene was given");
         const bool has_ao = ctx.pass.slots[kAo].resource != graph::kNone;
-        program_ =
-            ctx.shaders.load({"ssao/scene.vert", "ssao/phong.frag"}, error, {{"HAS_AO", has_ao ? "1" : "0"}});
-        if (!program_) return false;
         const VkFormat color = ctx.slots[kOut].format;
-        pipeline_ = scene_pipeline(ctx, program_, std::span(&color, 1), ctx.slots[kDepth].format, false, true,
-                                   "phong", error);
-        if (!pipeline_) return false;
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            std::vector<render::ImageBinding> images;
-            if (has_ao)
-                images.push_back({"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.linear_sampler});
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Instances", ctx.scene->instance_buffer(f)}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
-                return false;
-        }
+        const render::ImageBinding ao = {"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout,
+                                         ctx.linear_sampler};
+        if (!create(ctx, "ssao/phong.frag", {{"HAS_AO", has_ao ? "1" : "0"}}, std::span(&color, 1),
+                    ctx.slots[kDepth].format, false, VK_CULL_MODE_BACK_BIT,
+                    has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
+            return false;
         const render::PassParams p = ctx.params();
         params_.ambient = p.number(kAmbient);
         params_.diffuse = p.number(kDiffuse);
@@ -330,6 +349,7 @@ std::vector<float> ssao_noise(uint32_t size, uint64_t seed) {
 
 void register_ssao_passes(render::PassFactories& factories) {
     factories.add("gbuffer", &make<GBufferPass>);
+    factories.add("back_depth", &make<BackDepthPass>);
     factories.add("ssao", &make<SsaoPass>);
     factories.add("blur", &make<BlurPass>);
     factories.add("phong", &make<PhongPass>);

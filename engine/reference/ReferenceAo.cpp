@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -17,6 +18,35 @@ namespace shroud::reference {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxBackFaces = 8; // back faces a reference ray may pass through before it gives up
+
+// The closest hit of the ray o + t w, tnear < t < tfar; geomID is RTC_INVALID_GEOMETRY_ID on a miss.
+RTCRayHit intersect(RTCScene rtc, RTCIntersectContext& ctx, glm::dvec3 o, glm::dvec3 w, float tnear,
+                    float tfar) {
+    RTCRayHit rh;
+    rh.ray.org_x = float(o.x);
+    rh.ray.org_y = float(o.y);
+    rh.ray.org_z = float(o.z);
+    rh.ray.dir_x = float(w.x);
+    rh.ray.dir_y = float(w.y);
+    rh.ray.dir_z = float(w.z);
+    rh.ray.tnear = tnear;
+    rh.ray.tfar = tfar;
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xffffffffu;
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcInitIntersectContext(&ctx);
+    rtcIntersect1(rtc, &ctx, &rh);
+    return rh;
+}
+
+// A hit on a face whose geometry normal points along the ray (counter-clockwise = front, as Embree).
+bool back_face(const RTCRayHit& rh, glm::dvec3 w) {
+    return double(rh.hit.Ng_x) * w.x + double(rh.hit.Ng_y) * w.y + double(rh.hit.Ng_z) * w.z > 0.0;
+}
 
 uint64_t mix64(uint64_t z) {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -136,9 +166,13 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
             const scene::Mesh& m = scene.meshes[inst.mesh];
             glm::dmat4 model(inst.model);
             model[3] -= glm::dvec4(view.camera_position, 0.0);
+            // A mirroring transform turns counter-clockwise (front) triangles clockwise (glTF 2.0,
+            // "Meshes"): swap two corners so the geometry normal still leaves the front face.
+            const bool mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
             for (uint32_t k = 0; k + 2 < m.index_count; k += 3, ++t) {
                 for (uint32_t c = 0; c < 3; ++c) {
-                    const int64_t vi = int64_t(scene.indices[m.first_index + k + c]) + m.vertex_offset;
+                    const uint32_t corner = mirrored && c > 0 ? 3 - c : c;
+                    const int64_t vi = int64_t(scene.indices[m.first_index + k + corner]) + m.vertex_offset;
                     glm::dvec3 p(0.0);
                     if (vi >= 0 && size_t(vi) < scene.vertices.size())
                         p = glm::dvec3(model *
@@ -186,6 +220,13 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                 basis(n, tx, ty);
                 const double eps = 1e-4 + 2e-4 * d;
                 const glm::dvec3 o = p + n * eps;
+                // Is the origin inside a closed mesh? (The G-buffer point of a face seen almost
+                // edge-on, or of a sub-pixel pole, can be rebuilt a hair inside the object.) Then the
+                // ray straight into the surface meets a back face first, and the hemisphere's rays
+                // pass through back faces to the first front face. Elsewhere every face occludes,
+                // so one-sided geometry (a ceiling quad seen from below) still counts.
+                const RTCRayHit into = intersect(rtc, ctx, o, -n, 0.0f, std::numeric_limits<float>::infinity());
+                const bool inside = into.hit.geomID != RTC_INVALID_GEOMETRY_ID && back_face(into, -n);
                 Rng rng{mix64(uint64_t(params.seed) * 0x9e3779b97f4a7c15ull + i)};
                 double occlusion = 0.0;
                 for (uint32_t sy = 0; sy < k; ++sy)
@@ -196,25 +237,16 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                         const double r = std::sqrt(u1), phi = 2.0 * kPi * u2;
                         const glm::dvec3 w = tx * (r * std::cos(phi)) + ty * (r * std::sin(phi)) +
                                              n * std::sqrt(std::max(0.0, 1.0 - u1));
-                        RTCRayHit rh;
-                        rh.ray.org_x = float(o.x);
-                        rh.ray.org_y = float(o.y);
-                        rh.ray.org_z = float(o.z);
-                        rh.ray.dir_x = float(w.x);
-                        rh.ray.dir_y = float(w.y);
-                        rh.ray.dir_z = float(w.z);
-                        rh.ray.tnear = 0.0f;
-                        rh.ray.tfar = float(R);
-                        rh.ray.time = 0.0f;
-                        rh.ray.mask = 0xffffffffu;
-                        rh.ray.id = 0;
-                        rh.ray.flags = 0;
-                        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-                        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-                        rtcInitIntersectContext(&ctx);
-                        rtcIntersect1(rtc, &ctx, &rh);
-                        if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
-                            occlusion += reference_falloff(rh.ray.tfar / R);
+                        float tnear = 0.0f;
+                        for (int pass = 0; pass < (inside ? kMaxBackFaces : 1); ++pass) {
+                            const RTCRayHit rh = intersect(rtc, ctx, o, w, tnear, float(R));
+                            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+                            if (!inside || !back_face(rh, w)) {
+                                occlusion += reference_falloff(rh.ray.tfar / R);
+                                break;
+                            }
+                            tnear = std::nextafter(rh.ray.tfar, float(R)) + float(eps) * 0.01f;
+                        }
                     }
                 ao[i] = float(1.0 - occlusion / double(n_rays));
             }
@@ -236,7 +268,7 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
 uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
                        const ReferenceParams& params) {
     Hasher h;
-    h.bytes("shroud-reference-ao-v1", 22);
+    h.bytes("shroud-reference-ao-v3", 22);
     for (const scene::Vertex& v : scene.vertices) h.value(v.position);
     h.bytes(scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
     for (const scene::Mesh& m : scene.meshes) {

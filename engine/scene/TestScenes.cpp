@@ -139,9 +139,9 @@ SceneData thin_poles_scene() {
     for (uint32_t i = 0; i < kThinPickets; ++i) {
         place(scene, picket, trs({-5.75f + 0.5f * static_cast<float>(i), 0.6f, -1.0f}), kGrey);
     }
-    place(scene, wall, trs({0.0f, 2.0f, -2.5f}), kFloor);
-    scene.camera.position = {0.0f, 1.5f, 6.0f};
-    scene.camera.target = {0.0f, 1.2f, 0.0f};
+    place(scene, wall, trs({0.0f, 2.0f, -12.0f}, 0.0f, {2.0f, 1.0f, 1.0f}), kFloor);
+    scene.camera.position = {0.0f, 3.0f, 7.0f};
+    scene.camera.target = {0.0f, 0.5f, 0.0f};
     scene.camera.near = 0.1f;
     scene.camera.far = 200.0f;
     return scene;

@@ -25,8 +25,10 @@ SceneData depth_edge_scene();
 SceneData showcase_scene();
 inline constexpr uint32_t kShowcaseInstances = 20;
 
-// A row of kThinPoles poles (radius 0.03, 3 high) and a fence (rails and pickets) in front of a
-// wall, on the ground plane: thin geometry where depth-based AO haloes. 5 meshes (plane, pole, rail,
+// A row of kThinPoles poles (radius 0.03, 3 high) and a fence (rails 0.06 thick, pickets 0.04) on the
+// ground plane, seen from 3 units up against the ground and a wall 11 units behind the fence: thin
+// geometry where depth-based AO haloes. The wall's foot (a crease) is far from the fence on screen,
+// so the depth-edge band holds the thin geometry, not the crease. 5 meshes (plane, pole, rail,
 // picket, wall), 1 + kThinPoles + 2 + kThinPickets + 1 instances.
 SceneData thin_poles_scene();
 inline constexpr uint32_t kThinPoles = 12;

@@ -9,6 +9,9 @@
 //    epsilon, full occlusion up to full_threshold, then falling as a power (2: quadratic) to 0 at
 //    no_threshold; scaled by how much the normals differ (a smaller dot gives more occlusion);
 //  - AO = 1 - intensity * mean occlusion.
+// Thickness (not in the SC2 notes): with a back_depth pass's output bound, a sample that lies behind
+// the back face of the object it projects onto is in free space and does not occlude, so thin poles,
+// rails and pickets no longer darken everything behind them within the radius.
 // Robustness: sky pixels give 1; samples off screen or behind the camera are skipped; the projected
 // radius is clamped to max_radius_pixels; a random normal parallel to the surface normal is fine
 // (reflect() only needs it to be unit length).
@@ -20,6 +23,12 @@ layout(set = 0, binding = 1) uniform sampler2D linear_depth;
 layout(set = 0, binding = 2) uniform sampler2D normals;
 layout(set = 0, binding = 3) uniform sampler2D noise; // unit vectors, noise_size x noise_size
 layout(set = 0, binding = 4, std140) uniform Kernel { vec4 offsets[kSsaoMaxSamples]; };
+#ifndef HAS_BACK_DEPTH
+#define HAS_BACK_DEPTH 0
+#endif
+#if HAS_BACK_DEPTH
+layout(set = 0, binding = 5) uniform sampler2D back_depth;
+#endif
 layout(push_constant) uniform Push { SsaoParams p; };
 
 layout(location = 0) out float out_ao;
@@ -71,6 +80,14 @@ void main() {
         if (!(scene_depth > 0.0)) continue; // sky: nothing occludes
         const float delta = -s.z - scene_depth;
         float occ = occlusion_function(delta / radius);
+#if HAS_BACK_DEPTH
+        if (occ > 0.0) {
+            // 0: no back face there; in front of the front face: an open mesh seen from behind. Both
+            // leave the surface solid.
+            const float back = texelFetch(back_depth, st, 0).r;
+            if (back >= scene_depth && -s.z > back + p.epsilon * radius) occ = 0.0;
+        }
+#endif
         const vec3 sample_normal = oct_decode(texelFetch(normals, st, 0).xy);
         occ *= 1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0);
         occlusion += occ;

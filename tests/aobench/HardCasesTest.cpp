@@ -186,9 +186,10 @@ TEST_F(AoHardCases, FarFromTheOriginMatchesTheOrigin) {
 
 // No halo: the RMSE against the reference in the band along depth edges, and in the band along the
 // screen border, are at most 1.5 times the interior RMSE, on thin poles and fences and on a unit in
-// front of a distant wall.
+// front of a distant wall, for the engine's default graph. 384x216 keeps the poles about 2 pixels
+// wide (thin) while the SC2 blur's 31 taps are not a third of the screen.
 TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
-    const VkExtent2D e{192, 108};
+    const VkExtent2D e{384, 216};
     struct Case {
         const char* name;
         scene::SceneData scene;
@@ -202,22 +203,69 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
         const std::vector<float> ref = reference_ao(c.scene, g);
         const reference::AoMetrics m =
             reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
         std::printf(
-            "[aobench] %s: RMSE %.4f interior %.4f (%llu px) edge %.4f (%llu px) border %.4f (%llu px)\n",
+            "[aobench] %s: RMSE %.4f interior %.4f (%llu px) edge %.4f (%llu px, %.2fx) border %.4f (%llu px, "
+            "%.2fx)\n",
             c.name, m.rmse, m.rmse_interior, (unsigned long long)m.interior_pixels, m.rmse_edge,
-            (unsigned long long)m.edge_pixels, m.rmse_border, (unsigned long long)m.border_pixels);
-        EXPECT_GT(m.edge_pixels, 100u) << c.name;
-        // The bound is 1.5x. It holds on depth_edge (no halo at all: both bands match the
-        // reference), but on thin_poles neither technique reaches it (SC2 at 1/2 and full resolution,
-        // and the hemisphere baseline, measure 3.5-4.5x on edges and 1.6-2.6x on the border): a depth
-        // buffer has no thickness for 1-pixel poles. docs/AOBENCH.md, "Hard cases". Until that is
-        // addressed the thin-poles case asserts the measured state, so it catches regressions.
-        const double edge_bound = std::string(c.name) == "thin_poles" ? 4.5 : 1.5;
-        const double border_bound = std::string(c.name) == "thin_poles" ? 3.0 : 1.5;
-        EXPECT_LE(m.rmse_edge, edge_bound * m.rmse_interior) << c.name << ": halo along depth edges";
-        EXPECT_LE(m.rmse_border, border_bound * m.rmse_interior)
-            << c.name << ": error along the screen border";
+            (unsigned long long)m.edge_pixels, ratio(m.rmse_edge), m.rmse_border,
+            (unsigned long long)m.border_pixels, ratio(m.rmse_border));
+        EXPECT_GT(m.edge_pixels, 1000u) << c.name;
+        EXPECT_GT(m.interior_pixels, 1000u) << c.name;
+        EXPECT_LE(m.rmse_edge, 1.5 * m.rmse_interior) << c.name << ": halo along depth edges";
+        EXPECT_LE(m.rmse_border, 1.5 * m.rmse_interior) << c.name << ": error along the screen border";
     }
+}
+
+// The back_depth pass: the unit box 5 units in front of the camera is 1 thick where it is seen face-on
+// (front face at depth 4.5, back face at 5.5), and the one-sided wall behind it has no back face (0).
+TEST_F(AoHardCases, BackDepthIsTheNearestBackFace) {
+    const scene::SceneData s = scene::depth_edge_scene();
+    const VkExtent2D e{97, 61};
+    ASSERT_TRUE(render(s, "sc2.toml", e, {"linear_depth", "back_depth", "ao"}));
+    const Image front = read("linear_depth"), back = read("back_depth");
+    const uint32_t cx = e.width / 2, cy = e.height / 2;
+    EXPECT_NEAR(front.at(cx, cy), 4.5f, 1e-3f);
+    EXPECT_NEAR(back.at(cx, cy), 5.5f, 1e-3f);
+    EXPECT_NEAR(front.at(2, 2), 65.0f, 0.5f); // the wall, near the corner
+    EXPECT_EQ(back.at(2, 2), 0.0f);
+    uint32_t box = 0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x)
+            if (front.at(x, y) < 10.0f) {
+                ++box;
+                // Every ray that enters the box leaves it, 0 to sqrt(3) units further on.
+                EXPECT_GE(back.at(x, y), front.at(x, y)) << x << "," << y;
+                EXPECT_LE(back.at(x, y), front.at(x, y) + 1.7321f) << x << "," << y;
+            }
+    EXPECT_GT(box, 100u);
+}
+
+// What removes the thin-pole halo is the back_depth pass: without it (sc2_classic.toml, the SC2 notes'
+// SSAO) the poles and rails darken the ground behind them and the edge band's error is much larger.
+TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
+    const VkExtent2D e{384, 216};
+    const scene::SceneData s = scene::thin_poles_scene();
+    double edge[2] = {0, 0}, interior[2] = {0, 0}, dark[2] = {0, 0};
+    const char* graphs[2] = {"sc2.toml", "sc2_classic.toml"};
+    for (int i = 0; i < 2; ++i) {
+        ASSERT_TRUE(render(s, graphs[i], e, kSc2Outputs));
+        const Image ao = read("ao");
+        const reference::GBuffer g = gbuffer();
+        const std::vector<float> ref = reference_ao(s, g);
+        const reference::AoMetrics m =
+            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        const std::vector<uint8_t> band = reference::depth_edge_mask(g.linear_depth, g.width, g.height);
+        double signed_sum = 0;
+        uint64_t n = 0;
+        for (size_t p = 0; p < band.size(); ++p)
+            if (band[p]) signed_sum += double(ao.v[p]) - double(ref[p]), ++n;
+        edge[i] = m.rmse_edge, interior[i] = m.rmse_interior, dark[i] = signed_sum / double(n);
+        std::printf("[aobench] thin poles, %s: edge RMSE %.4f (mean signed error %+.4f), interior %.4f\n",
+                    graphs[i], edge[i], dark[i], interior[i]);
+    }
+    EXPECT_LE(edge[0] * 1.25, edge[1]) << "the thickness should cut the edge band's error by a fifth or more";
+    EXPECT_LT(dark[1], dark[0] - 0.01) << "without thickness the edge band should be darker (a halo)";
 }
 
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel

@@ -1,12 +1,14 @@
 // The reference tracer and the error metrics, on the CPU only (no GPU).
 #include "engine/reference/Metrics.h"
 #include "engine/reference/ReferenceAo.h"
+#include "engine/scene/MeshBuilders.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 namespace {
 
@@ -81,6 +83,39 @@ TEST(Reference, CeilingMatchesTheIntegral) {
         }
         EXPECT_NEAR(mean / double(ao.size()), expected, 0.004) << "offset " << offset.x;
     }
+}
+
+// A G-buffer point rebuilt a hair inside a closed mesh (a face seen edge-on, a sub-pixel pole) must not
+// read as fully occluded: its rays pass through back faces. Here every pixel's point lies inside a
+// closed 0.1 box floating in empty space, so the reference must see no occlusion at all; the same
+// box one-sided (its faces kept, winding flipped so they face inwards) occludes from inside.
+TEST(Reference, OriginInsideAClosedMeshPassesThroughBackFaces) {
+    Ceiling c = ceiling_case(5.0f);
+    c.scene = scene::SceneData{};
+    const scene::MeshData box = scene::build_box(glm::vec3(0.1f));
+    const uint32_t mesh = c.scene.add_mesh("box", box.vertices, box.indices);
+    c.scene.instances.push_back({mesh, glm::mat4(1.0f), {1, 1, 1, 1}});
+    c.view.camera_position = glm::dvec3(0, 10.01, 0); // every pixel's point is 0.01 above y = 0
+    c.gbuffer.width = 3, c.gbuffer.height = 3;
+    c.gbuffer.linear_depth.assign(9, 10.0f);
+    c.gbuffer.normals.assign(18, 0.0f);
+    c.view.proj_scale = glm::vec4(0.001f, -0.001f, 0.1f, 100.0f); // the 3x3 pixels lie within the box
+    reference::ReferenceParams p;
+    p.radius = 0.6f;
+    p.rays = 64;
+    std::string error;
+    std::vector<float> ao = reference::compute_reference_ao(c.scene, c.view, c.gbuffer, p, &error);
+    ASSERT_EQ(ao.size(), 9u) << error;
+    for (float v : ao) EXPECT_EQ(v, 1.0f);
+
+    scene::MeshData inward = box;
+    for (size_t t = 0; t + 2 < inward.indices.size(); t += 3) std::swap(inward.indices[t + 1], inward.indices[t + 2]);
+    c.scene = scene::SceneData{};
+    c.scene.instances.push_back(
+        {c.scene.add_mesh("inward box", inward.vertices, inward.indices), glm::mat4(1.0f), {1, 1, 1, 1}});
+    ao = reference::compute_reference_ao(c.scene, c.view, c.gbuffer, p, &error);
+    ASSERT_EQ(ao.size(), 9u) << error;
+    for (float v : ao) EXPECT_LT(v, 0.2f);
 }
 
 TEST(Reference, CacheRoundTrip) {

@@ -164,6 +164,18 @@ std::vector<Config> configurations(bool quick) {
         out.push_back(c);
     }
     {
+        Config c; // the SC2 notes' SSAO without the back_depth thickness (sc2_classic.toml's change)
+        c.technique = "sc2";
+        c.samples = 16;
+        c.scale = "half";
+        c.graph = "bench_sc2_classic.toml";
+        c.blur = "sep31";
+        c.overrides = samples_overrides(16);
+        c.raw_row = false;
+        c.label = "s16 half sep31 no thickness";
+        out.push_back(c);
+    }
+    {
         Config c; // the engine's default, sc2.toml as shipped
         c.technique = "sc2";
         c.samples = 16;
@@ -301,13 +313,14 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     const std::string params_text = c.fitted && t ? param_overrides_text(*t) : "preset";
     if (!load_config(h, o, c, techs, error)) return false;
     std::vector<reference::AoMetrics> raw_test, raw_train, blur_test, blur_train;
-    std::vector<double> gbuffer_ms, ao_ms, blur_ms, calib_ms;
+    std::vector<double> gbuffer_ms, thickness_ms, ao_ms, blur_ms, calib_ms;
     for (size_t i = 0; i < cams.size(); ++i) {
         std::map<std::string, double> ms;
         if (i < timings.size())
             for (const auto& [name, v] : timings[i]) ms[name] = median(v);
         if (!h.render(cams[i].camera, error)) return false;
         gbuffer_ms.push_back(ms["gbuffer"]);
+        thickness_ms.push_back(ms["back_depth"]);
         ao_ms.push_back(ms["ssao"]);
         double b = 0;
         for (const std::string& p : c.blur_passes) b += ms[p];
@@ -336,6 +349,7 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     base.samples = c.samples;
     base.fitted = c.fitted;
     base.gbuffer_ms = mean(gbuffer_ms);
+    base.thickness_ms = mean(thickness_ms);
     base.ao_ms = mean(ao_ms);
     base.calib_ms = mean(calib_ms);
     base.fetch_ratio = base.calib_ms > 0 ? base.ao_ms / base.calib_ms : 0.0;
@@ -345,7 +359,7 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
         if (!c.fitted) r.label = c.label + ", raw";
         if (c.depth_format != "r32_sfloat") r.label = c.label + ", raw";
         r.blur = "none";
-        r.total_ms = r.ao_ms;
+        r.total_ms = r.thickness_ms + r.ao_ms;
         r.test = pool(raw_test);
         r.train = pool(raw_train);
         rows.push_back(r);
@@ -354,7 +368,7 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     r.label = c.label;
     r.blur = c.blur;
     r.blur_ms = mean(blur_ms);
-    r.total_ms = r.ao_ms + r.blur_ms;
+    r.total_ms = r.thickness_ms + r.ao_ms + r.blur_ms;
     r.test = pool(blur_test);
     r.train = pool(blur_train);
     rows.push_back(r);
@@ -381,14 +395,16 @@ void mark_pareto(std::vector<Row>& rows) {
 
 std::string rows_csv(const std::vector<Row>& rows) {
     std::ostringstream s;
-    s << "technique,config,graph,samples,scale,blur,linear_depth,fitted,params,gbuffer_ms,ao_ms,blur_ms,"
+    s << "technique,config,graph,samples,scale,blur,linear_depth,fitted,params,gbuffer_ms,thickness_ms,ao_ms,"
+         "blur_ms,"
          "total_ms,"
          "calib_ms,fetch_ratio,rmse,mae,p99,ssim,rmse_edge,rmse_border,rmse_interior,nan,inf,rmse_train,"
          "pareto\n";
     for (const Row& r : rows) {
         s << r.technique << ',' << '"' << r.label << '"' << ',' << r.graph << ',' << r.samples << ','
           << r.scale << ',' << r.blur << ',' << r.depth_format << ',' << (r.fitted ? 1 : 0) << ',' << '"'
-          << r.params << '"' << ',' << fmt("%.4f", r.gbuffer_ms) << ',' << fmt("%.4f", r.ao_ms) << ','
+          << r.params << '"' << ',' << fmt("%.4f", r.gbuffer_ms) << ',' << fmt("%.4f", r.thickness_ms) << ','
+          << fmt("%.4f", r.ao_ms) << ','
           << fmt("%.4f", r.blur_ms) << ',' << fmt("%.4f", r.total_ms) << ',' << fmt("%.4f", r.calib_ms) << ','
           << fmt("%.3f", r.fetch_ratio) << ',' << fmt("%.5f", r.test.rmse) << ',' << fmt("%.5f", r.test.mae)
           << ',' << fmt("%.5f", r.test.p99) << ',' << fmt("%.4f", r.test.ssim) << ','
@@ -401,14 +417,16 @@ std::string rows_csv(const std::vector<Row>& rows) {
 
 std::string rows_markdown(const std::vector<Row>& rows) {
     std::ostringstream s;
-    s << "| technique | configuration | AO ms | blur ms | total ms | x fetch floor | RMSE | MAE | p99 | SSIM "
+    s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | RMSE | MAE "
+         "| p99 | SSIM "
          "| "
          "RMSE edge | RMSE border | NaN/Inf | train RMSE | front |\n";
-    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
+    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
     for (const Row& r : rows) {
         s << "| " << r.technique << " | " << r.label
           << (r.blur == "none" && r.label.find("none") == std::string::npos ? "" : "") << " | "
-          << fmt("%.3f", r.ao_ms) << " | " << fmt("%.3f", r.blur_ms) << " | " << fmt("%.3f", r.total_ms)
+          << fmt("%.3f", r.thickness_ms) << " | " << fmt("%.3f", r.ao_ms) << " | " << fmt("%.3f", r.blur_ms)
+          << " | " << fmt("%.3f", r.total_ms)
           << " | " << fmt("%.2f", r.fetch_ratio) << " | " << fmt("%.4f", r.test.rmse) << " | "
           << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99) << " | " << fmt("%.3f", r.test.ssim)
           << " | " << fmt("%.4f", r.test.rmse_edge) << " | " << fmt("%.4f", r.test.rmse_border) << " | "

@@ -56,7 +56,10 @@ struct Row {
     std::string technique, label, graph, params, scale, blur, depth_format;
     uint32_t samples = 0;
     bool fitted = true;
-    double gbuffer_ms = 0, ao_ms = 0, blur_ms = 0, total_ms = 0, calib_ms = 0, fetch_ratio = 0;
+    // thickness_ms: the back_depth pass (0 without it); ao_ms: the AO pass alone; total = thickness + AO
+    // + blur (the G-buffer is shared by every configuration and not in the total).
+    double gbuffer_ms = 0, thickness_ms = 0, ao_ms = 0, blur_ms = 0, total_ms = 0, calib_ms = 0,
+           fetch_ratio = 0;
     reference::AoMetrics test, train; // pooled over the held-out / training cameras
     bool pareto = false;
 };
@@ -64,7 +67,7 @@ struct Row {
 struct SweepOptions {
     std::string graphs_dir;
     uint32_t warmup = 5, frames = 30;
-    uint32_t fit_renders = 40; // per technique, over all training cameras
+    uint32_t fit_renders = 100; // per technique, over all training cameras
     bool fit = true;
     bool quick = false;  // a handful of configurations (smoke test)
     uint32_t rounds = 3; // frames are timed in this many round-robin rounds over the configurations,

@@ -9,6 +9,7 @@
 // plot.py, aobench_pareto.png.
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/TestScenes.h"
+#include "engine/vk/Png.h"
 #include "tools/aobench/Sweep.h"
 
 #include <algorithm>
@@ -35,6 +36,8 @@ struct Options {
     float radius = 0.6f;
     std::string cache;
     std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs";
+    std::string inspect;              // a graph to inspect instead of the sweep
+    std::vector<std::string> overrides; // --set pass.param=value, for --inspect
     SweepOptions sweep;
     bool plot = true;
 };
@@ -53,12 +56,17 @@ const char* kHelp =
     "  --rounds N              time in N round-robin rounds over the configurations (default 3)\n"
     "  --rays N                reference rays per pixel (default 256, rounded up to a square)\n"
     "  --radius R              AO radius of the reference, world units (default 0.6, sc2.toml's)\n"
-    "  --fit-renders N         renders per technique for the parameter fit (default 40); 0: no fit\n"
+    "  --fit-renders N         renders per technique for the parameter fit (default 100); 0: no fit\n"
     "  --quick                 a handful of configurations (smoke test)\n"
     "  --cache DIR             reference cache (default $SHROUD_REFERENCE_CACHE, "
     "$XDG_CACHE_HOME/shroud/reference)\n"
     "  --graphs DIR            graph folder (default the source tree's assets/graphs)\n"
-    "  --no-plot               do not run plot.py\n";
+    "  --no-plot               do not run plot.py\n"
+    "  --inspect GRAPH         no sweep: render GRAPH (a file, or a name in --graphs) for every camera,\n"
+    "                          print its error metrics and write <camera>_{ao,reference,error,bands,depth}\n"
+    "                          .png to --out (bands: red depth edges, green border, blue interior;\n"
+    "                          error: red = too dark, blue = too bright, full scale 0.5)\n"
+    "  --set PASS.PARAM=VALUE  a parameter override for --inspect (repeatable)\n";
 
 bool parse(int argc, char** argv, Options& o, std::string& message) {
     for (int i = 1; i < argc; ++i) {
@@ -134,6 +142,12 @@ bool parse(int argc, char** argv, Options& o, std::string& message) {
         } else if (a == "--graphs") {
             if (!(v = value())) return false;
             o.graphs = v;
+        } else if (a == "--inspect") {
+            if (!(v = value())) return false;
+            o.inspect = v;
+        } else if (a == "--set") {
+            if (!(v = value())) return false;
+            o.overrides.push_back(v);
         } else if (a == "--no-plot")
             o.plot = false;
         else {
@@ -191,6 +205,80 @@ std::vector<NamedCamera> framed_cameras(scene::SceneData s) {
         out.push_back({"framed" + std::to_string(i), s.camera, i < 2});
     }
     return out;
+}
+
+uint8_t unorm8(double v) { return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
+
+bool write_grey(const std::string& path, const std::vector<float>& v, uint32_t w, uint32_t h,
+                const std::vector<float>& depth, std::string* error) {
+    std::vector<uint8_t> px(size_t(w) * h * 3);
+    for (size_t i = 0; i < size_t(w) * h; ++i) {
+        const bool geometry = depth[i] > 0.0f;
+        px[3 * i] = px[3 * i + 1] = geometry ? unorm8(v[i]) : 0;
+        px[3 * i + 2] = geometry ? unorm8(v[i]) : 96; // sky in dark blue
+    }
+    return vk::write_png(path, w, h, 3, px.data(), error);
+}
+
+// --inspect: one graph, every camera: metrics on stdout, images in o.out.
+int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
+            const std::vector<CameraData>& data) {
+    std::string error, graph = o.inspect;
+    if (!std::filesystem::exists(graph)) graph = o.graphs + "/" + o.inspect;
+    if (!h.load(graph, o.overrides, {"linear_depth", "normals", "ao_raw", "ao"}, &error)) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        return 1;
+    }
+    std::filesystem::create_directories(o.out);
+    std::printf("%-12s %8s %8s %8s %8s %8s %8s %8s %6s %6s\n", "camera", "rmse", "raw", "interior", "edge",
+                "border", "mean", "ref", "edge/i", "bord/i");
+    for (size_t c = 0; c < cams.size(); ++c) {
+        Image ao, raw;
+        if (!h.render(cams[c].camera, &error) || !h.read("ao", ao, &error) || !h.read("ao_raw", raw, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+        const reference::GBuffer& g = data[c].gbuffer;
+        const std::vector<float>& ref = data[c].reference;
+        const reference::AoMetrics m =
+            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        const reference::AoMetrics mr =
+            reference::compute_metrics(raw.v, raw.width, raw.height, ref, g.linear_depth, g.width, g.height);
+        const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
+        std::printf("%-12s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.2f\n", cams[c].name.c_str(),
+                    m.rmse, mr.rmse, m.rmse_interior, m.rmse_edge, m.rmse_border, m.mean, m.mean_reference,
+                    ratio(m.rmse_edge), ratio(m.rmse_border));
+        const uint32_t W = g.width, H = g.height;
+        const std::vector<float> full = reference::upsample_nearest(ao.v, ao.width, ao.height, W, H);
+        const std::vector<uint8_t> edge = reference::depth_edge_mask(g.linear_depth, W, H);
+        const reference::MetricsOptions mo;
+        std::vector<uint8_t> err(size_t(W) * H * 3), bands(size_t(W) * H * 3);
+        for (uint32_t y = 0; y < H; ++y)
+            for (uint32_t x = 0; x < W; ++x) {
+                const size_t i = size_t(y) * W + x;
+                const bool geometry = g.linear_depth[i] > 0.0f;
+                const double e = geometry ? (double(full[i]) - double(ref[i])) / 0.5 : 0.0;
+                err[3 * i] = unorm8(-e), err[3 * i + 1] = 0, err[3 * i + 2] = unorm8(e);
+                const bool border = x < mo.border_band || y < mo.border_band || x + mo.border_band >= W ||
+                                    y + mo.border_band >= H;
+                bands[3 * i] = geometry && edge[i] ? 255 : 0;
+                bands[3 * i + 1] = geometry && border ? 255 : 0;
+                bands[3 * i + 2] = geometry && !edge[i] && !border ? 160 : 0;
+            }
+        const std::string base = o.out + "/" + cams[c].name;
+        std::vector<float> shade(g.linear_depth.size());
+        for (size_t i = 0; i < shade.size(); ++i) shade[i] = std::exp(-g.linear_depth[i] * 0.1f);
+        if (!write_grey(base + "_ao.png", full, W, H, g.linear_depth, &error) ||
+            !write_grey(base + "_depth.png", shade, W, H, g.linear_depth, &error) ||
+            !write_grey(base + "_reference.png", ref, W, H, g.linear_depth, &error) ||
+            !vk::write_png(base + "_error.png", W, H, 3, err.data(), &error) ||
+            !vk::write_png(base + "_bands.png", W, H, 3, bands.data(), &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "wrote %s/<camera>_{ao,reference,error,bands,depth}.png\n", o.out.c_str());
+    return 0;
 }
 
 std::string now_text() {
@@ -275,6 +363,8 @@ int main(int argc, char** argv) {
                      cached ? "cached" : "traced",
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
+
+    if (!o.inspect.empty()) return inspect(h, o, cams, data);
 
     std::vector<Technique> techs = techniques();
     for (Technique& t : techs)
