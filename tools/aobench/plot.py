@@ -42,7 +42,7 @@ def main(argv):
             ax.annotate(r["config"], (float(r["total_ms"]), float(r["rmse"])), fontsize=7, color="red",
                         xytext=(4, -10), textcoords="offset points")
     ax.set_xscale("log")
-    ax.set_xlabel("GPU ms (AO + blur passes, median of frames, mean over cameras)")
+    ax.set_xlabel("GPU ms (thickness + AO + blur passes, median of frames, mean over cameras)")
     ax.set_ylabel("RMSE against the ray-traced reference (held-out cameras)")
     ax.set_title("AO speed against error (red rings: presets as shipped / published)")
     ax.grid(True, which="both", alpha=0.3)
