@@ -46,11 +46,16 @@ void add_ssao_types(PassRegistry& r) {
                     .accesses = access_bit(Access::depth),
                     .formats = kDepthFormats,
                     .doc = "this pass's own depth buffer (clear it to 1), not the G-buffer's"},
+                   {.name = "front",
+                    .accesses = kSampled,
+                    .formats = kLinearDepth,
+                    .doc = "the G-buffer's linear depth, same size: back faces at or in front of it are "
+                           "not the visible object's and are skipped"},
                    {.name = "back_depth",
                     .accesses = kColor,
                     .formats = kLinearDepth,
-                    .doc = "linear depth of the nearest back face, world units; 0 where there is none "
-                           "(clear it to 0)"}},
+                    .doc = "linear depth of the nearest back face behind the visible surface, world units; "
+                           "0 where there is none (clear it to 0). Same size and format as front"}},
          .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
                 "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
                 "behind a thin pole from one inside a wall."});

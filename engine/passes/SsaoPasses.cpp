@@ -93,13 +93,20 @@ class GBufferPass final : public SceneDrawPass {
 
 // Front faces culled, its own depth buffer: the nearest back face's linear depth.
 class BackDepthPass final : public SceneDrawPass {
-    enum Slot { kDepth, kBackDepth };
+    enum Slot { kDepth, kFront, kBackDepth };
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
+        const VkExtent2D f = ctx.slots[kFront].extent, b = ctx.slots[kBackDepth].extent;
+        if (f.width != b.width || f.height != b.height)
+            return fail(error, "slot back_depth (" + std::to_string(b.width) + "x" + std::to_string(b.height) +
+                                   ") must have the size of slot front (" + std::to_string(f.width) + "x" +
+                                   std::to_string(f.height) + ")");
         const VkFormat color = ctx.slots[kBackDepth].format;
+        const render::ImageBinding front = {"front_depth", ctx.slots[kFront].view, ctx.slots[kFront].layout,
+                                            ctx.nearest_sampler};
         return create(ctx, "ssao/back_depth.frag", {}, std::span(&color, 1), ctx.slots[kDepth].format, true,
-                      VK_CULL_MODE_FRONT_BIT, {}, error);
+                      VK_CULL_MODE_FRONT_BIT, std::span(&front, 1), error);
     }
 };
 
@@ -134,6 +141,13 @@ class SsaoPass final : public render::Pass {
         if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
             return fail(error, "parameter no_threshold must be greater than full_threshold");
         const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
+        if (has_back) {
+            const VkExtent2D d = ctx.slots[kDepth].extent, b = ctx.slots[kBackDepth].extent;
+            if (d.width != b.width || d.height != b.height)
+                return fail(error, "slot back_depth (" + std::to_string(b.width) + "x" +
+                                       std::to_string(b.height) + ") must have the size of slot depth (" +
+                                       std::to_string(d.width) + "x" + std::to_string(d.height) + ")");
+        }
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
                                     {{"HAS_BACK_DEPTH", has_back ? "1" : "0"}});
         if (!program_) return false;

@@ -9,6 +9,9 @@
 // ray from p (offset along n by epsilon(d) = 1e-4 + 2e-4 * d) in direction w_i hits a triangle within
 // the AO radius R at distance t_i, else 0. The fall-off is SC2's "full occlusion near, fading to zero
 // at the radius" with the engine's quadratic exponent. Sky pixels (d <= 0 or not finite) are 1.
+// Any face counts, front or back, except when p is inside a closed mesh (a face seen edge-on or a
+// sub-pixel pole can rebuild p a hair inside it): when the ray from p along -n first meets a back face
+// (counter-clockwise = front, mirrored instances flipped), the rays pass through back faces.
 //
 // The triangles are the scene's (mesh vertices times instance model matrices, in double), rebased on
 // the camera like Renderer::record does, so a scene far from the origin is traced as precisely as one

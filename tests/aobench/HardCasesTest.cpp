@@ -241,15 +241,16 @@ TEST_F(AoHardCases, BackDepthIsTheNearestBackFace) {
     EXPECT_GT(box, 100u);
 }
 
-// What removes the thin-pole halo is the back_depth pass: without it (sc2_classic.toml, the SC2 notes'
-// SSAO) the poles and rails darken the ground behind them and the edge band's error is much larger.
+// What removes the thin-pole halo is the back_depth pass: at sc2.toml's parameters but without it
+// (sc2_classic.toml with sc2.toml's no_threshold), the poles and rails darken the ground behind them
+// and the edge band's error is much larger. sc2_classic.toml as shipped keeps no_threshold small
+// enough to stay within the bound.
 TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
     const VkExtent2D e{384, 216};
     const scene::SceneData s = scene::thin_poles_scene();
-    double edge[2] = {0, 0}, interior[2] = {0, 0}, dark[2] = {0, 0};
-    const char* graphs[2] = {"sc2.toml", "sc2_classic.toml"};
-    for (int i = 0; i < 2; ++i) {
-        ASSERT_TRUE(render(s, graphs[i], e, kSc2Outputs));
+    const auto measure = [&](const char* graph, const std::vector<std::string>& overrides, double& edge,
+                             double& interior, double& dark) {
+        ASSERT_TRUE(render(s, graph, e, kSc2Outputs, overrides));
         const Image ao = read("ao");
         const reference::GBuffer g = gbuffer();
         const std::vector<float> ref = reference_ao(s, g);
@@ -260,12 +261,30 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
         uint64_t n = 0;
         for (size_t p = 0; p < band.size(); ++p)
             if (band[p]) signed_sum += double(ao.v[p]) - double(ref[p]), ++n;
-        edge[i] = m.rmse_edge, interior[i] = m.rmse_interior, dark[i] = signed_sum / double(n);
-        std::printf("[aobench] thin poles, %s: edge RMSE %.4f (mean signed error %+.4f), interior %.4f\n",
-                    graphs[i], edge[i], dark[i], interior[i]);
-    }
-    EXPECT_LE(edge[0] * 1.25, edge[1]) << "the thickness should cut the edge band's error by a fifth or more";
-    EXPECT_LT(dark[1], dark[0] - 0.01) << "without thickness the edge band should be darker (a halo)";
+        ASSERT_GT(n, 1000u);
+        edge = m.rmse_edge, interior = m.rmse_interior, dark = signed_sum / double(n);
+        std::printf("[aobench] thin poles, %s%s%s: edge RMSE %.4f (%.2fx interior %.4f), mean signed error "
+                    "in the band %+.4f\n",
+                    graph, overrides.empty() ? "" : " with ", overrides.empty() ? "" : overrides[0].c_str(),
+                    edge, edge / interior, interior, dark);
+    };
+    double edge = 0, interior = 0, dark = 0;
+    measure("sc2.toml", {}, edge, interior, dark);
+    const graph::CompiledGraph& plan = h_->renderer().executor().plan();
+    const graph::PlanPass& ssao = plan.passes[plan.find_pass("ssao")];
+    const int index = graph::builtin_pass_registry().type(ssao.type).find_param("no_threshold");
+    ASSERT_GE(index, 0);
+    const std::string same =
+        "ssao.no_threshold=" + std::to_string(std::get<double>(ssao.params[size_t(index)]));
+
+    double edge_off = 0, interior_off = 0, dark_off = 0;
+    measure("sc2_classic.toml", {same}, edge_off, interior_off, dark_off);
+    EXPECT_LE(edge * 1.25, edge_off) << "the thickness should cut the edge band's error by a fifth or more";
+    EXPECT_LT(dark_off, dark - 0.01) << "without thickness the edge band should be darker (a halo)";
+
+    double edge_classic = 0, interior_classic = 0, dark_classic = 0;
+    measure("sc2_classic.toml", {}, edge_classic, interior_classic, dark_classic);
+    EXPECT_LE(edge_classic, 1.5 * interior_classic) << "sc2_classic.toml as shipped haloes";
 }
 
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel

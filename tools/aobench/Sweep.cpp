@@ -84,6 +84,11 @@ std::vector<Technique> techniques() {
                   {"ssao.intensity", 1.4, 0.2, 4.0},
                   {"ssao.no_threshold", 1.0, 0.2, 4.0},
                   {"ssao.power", 2.0, 0.5, 8.0}};
+    // The same estimator without the back-face thickness: fitted on its own, since without thickness
+    // a large no_threshold haloes (docs/AOBENCH.md).
+    Technique classic = sc2;
+    classic.name = "sc2_classic";
+    classic.fit_graph = "bench_sc2_classic.toml";
     Technique hemi;
     hemi.name = "hemisphere";
     hemi.fit_graph = "bench_hemisphere.toml";
@@ -92,7 +97,7 @@ std::vector<Technique> techniques() {
                    {"ssao.bias", 0.025, 0.001, 0.3},
                    {"ssao.intensity", 1.0, 0.2, 4.0},
                    {"ssao.power", 1.0, 0.5, 8.0}};
-    return {sc2, hemi};
+    return {sc2, classic, hemi};
 }
 
 std::vector<Config> configurations(bool quick) {
@@ -165,7 +170,7 @@ std::vector<Config> configurations(bool quick) {
     }
     {
         Config c; // the SC2 notes' SSAO without the back_depth thickness (sc2_classic.toml's change)
-        c.technique = "sc2";
+        c.technique = "sc2_classic";
         c.samples = 16;
         c.scale = "half";
         c.graph = "bench_sc2_classic.toml";

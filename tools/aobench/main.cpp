@@ -36,7 +36,8 @@ struct Options {
     float radius = 0.6f;
     std::string cache;
     std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs";
-    std::string inspect;              // a graph to inspect instead of the sweep
+    std::string inspect;                // a graph to inspect instead of the sweep
+    std::string inspect_ao = "ao";      // its final (blurred) AO resource
     std::vector<std::string> overrides; // --set pass.param=value, for --inspect
     SweepOptions sweep;
     bool plot = true;
@@ -55,7 +56,8 @@ const char* kHelp =
     "  --frames N, --warmup N  timed frames (median, default 30) after warm-up frames (default 5)\n"
     "  --rounds N              time in N round-robin rounds over the configurations (default 3)\n"
     "  --rays N                reference rays per pixel (default 256, rounded up to a square)\n"
-    "  --radius R              AO radius of the reference, world units (default 0.6, sc2.toml's)\n"
+    "  --radius R              AO radius of the reference, world units (default 0.6; the SSAO radius is\n"
+    "                          fitted to it)\n"
     "  --fit-renders N         renders per technique for the parameter fit (default 100); 0: no fit\n"
     "  --quick                 a handful of configurations (smoke test)\n"
     "  --cache DIR             reference cache (default $SHROUD_REFERENCE_CACHE, "
@@ -66,7 +68,9 @@ const char* kHelp =
     "                          print its error metrics and write <camera>_{ao,reference,error,bands,depth}\n"
     "                          .png to --out (bands: red depth edges, green border, blue interior;\n"
     "                          error: red = too dark, blue = too bright, full scale 0.5)\n"
-    "  --set PASS.PARAM=VALUE  a parameter override for --inspect (repeatable)\n";
+    "  --set PASS.PARAM=VALUE  a parameter override for --inspect (repeatable)\n"
+    "  --ao RESOURCE           the blurred AO resource --inspect reads (default ao; ao_x for the 2D-blur\n"
+    "                          graphs)\n";
 
 bool parse(int argc, char** argv, Options& o, std::string& message) {
     for (int i = 1; i < argc; ++i) {
@@ -148,12 +152,19 @@ bool parse(int argc, char** argv, Options& o, std::string& message) {
         } else if (a == "--set") {
             if (!(v = value())) return false;
             o.overrides.push_back(v);
+        } else if (a == "--ao") {
+            if (!(v = value())) return false;
+            o.inspect_ao = v;
         } else if (a == "--no-plot")
             o.plot = false;
         else {
             message = "shroud-aobench: unknown option '" + a + "' (see --help)";
             return false;
         }
+    }
+    if (o.inspect.empty() && (!o.overrides.empty() || o.inspect_ao != "ao")) {
+        message = "shroud-aobench: --set and --ao go with --inspect (the sweep sets its own parameters)";
+        return false;
     }
     return true;
 }
@@ -223,9 +234,16 @@ bool write_grey(const std::string& path, const std::vector<float>& v, uint32_t w
 // --inspect: one graph, every camera: metrics on stdout, images in o.out.
 int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
             const std::vector<CameraData>& data) {
+    // A path as given, else a name in the graphs folder.
     std::string error, graph = o.inspect;
-    if (!std::filesystem::exists(graph)) graph = o.graphs + "/" + o.inspect;
-    if (!h.load(graph, o.overrides, {"linear_depth", "normals", "ao_raw", "ao"}, &error)) {
+    if (!std::filesystem::exists(graph) && std::filesystem::exists(o.graphs + "/" + o.inspect))
+        graph = o.graphs + "/" + o.inspect;
+    if (!std::filesystem::exists(graph)) {
+        std::fprintf(stderr, "shroud-aobench: --inspect %s: no such file (nor in %s)\n", o.inspect.c_str(),
+                     o.graphs.c_str());
+        return 1;
+    }
+    if (!h.load(graph, o.overrides, {"linear_depth", "normals", "ao_raw", o.inspect_ao}, &error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
@@ -234,7 +252,8 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 "border", "mean", "ref", "edge/i", "bord/i");
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
-        if (!h.render(cams[c].camera, &error) || !h.read("ao", ao, &error) || !h.read("ao_raw", raw, &error)) {
+        if (!h.render(cams[c].camera, &error) || !h.read(o.inspect_ao, ao, &error) ||
+            !h.read("ao_raw", raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
