@@ -31,6 +31,7 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
     d.vertex_attributes = render::GpuScene::vertex_attributes();
     d.cull_mode = cull;
     d.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    d.dynamic_front_face = true; // GpuScene::draw flips it for mirrored instances
     d.depth_test = true;
     d.depth_write = depth_write;
     d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;

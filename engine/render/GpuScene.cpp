@@ -175,9 +175,9 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     const uint32_t capacity = std::max(
         {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
     scene->slots_.resize(frames_in_flight);
-    scene->mesh_cursor_.resize(data.meshes.size());
+    scene->mesh_cursor_.resize(2 * data.meshes.size());
     for (uint32_t f = 0; f < frames_in_flight; ++f) {
-        scene->slots_[f].batches.reserve(data.meshes.size());
+        scene->slots_[f].batches.reserve(2 * data.meshes.size());
         scene->grow(f, capacity);
         scene->slots_[f].generation = 0;
         scene->fill(f, scene->data_.instances, nullptr);
@@ -216,30 +216,30 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
     Slot& slot = slots_[frame_slot];
     const uint32_t mesh_count = static_cast<uint32_t>(data_.meshes.size());
 
-    // Pass 1: cull, and count the survivors per mesh.
+    // Pass 1: cull, and count the survivors per batch key (2 * mesh + mirrored).
     std::fill(mesh_cursor_.begin(), mesh_cursor_.end(), 0u);
     uint32_t drawn = 0;
     for (uint32_t i = 0; i < count; ++i) {
         const scene::Instance& inst = instances[i];
-        uint32_t mesh = inst.mesh;
-        if (mesh >= mesh_count || data_.meshes[mesh].index_count == 0 || !data_.meshes[mesh].bounds.valid() ||
-            (view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
-            mesh = UINT32_MAX;
-        } else {
-            ++mesh_cursor_[mesh];
+        const uint32_t mesh = inst.mesh;
+        uint32_t key = UINT32_MAX;
+        if (mesh < mesh_count && data_.meshes[mesh].index_count != 0 && data_.meshes[mesh].bounds.valid() &&
+            !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
+            key = 2 * mesh + (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
+            ++mesh_cursor_[key];
             ++drawn;
         }
-        visible_[i] = mesh;
+        visible_[i] = key;
     }
 
-    // Batches in mesh order; each mesh's cursor becomes the first free element of its batch.
+    // Batches in key order; each key's cursor becomes the first free element of its batch.
     slot.batches.clear();
     uint32_t first = 0;
-    for (uint32_t m = 0; m < mesh_count; ++m) {
-        const uint32_t n = mesh_cursor_[m];
-        mesh_cursor_[m] = first;
+    for (uint32_t key = 0; key < 2 * mesh_count; ++key) {
+        const uint32_t n = mesh_cursor_[key];
+        mesh_cursor_[key] = first;
         if (n > 0) {
-            slot.batches.push_back({m, first, n});
+            slot.batches.push_back({key / 2, first, n, (key & 1u) != 0});
             first += n;
         }
     }
@@ -247,8 +247,8 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
     // Pass 2: write the survivors into their batches (coherent memory: no flush).
     auto* out = static_cast<InstanceData*>(slot.instances.mapped());
     for (uint32_t i = 0; i < count; ++i) {
-        const uint32_t mesh = visible_[i];
-        if (mesh == UINT32_MAX) {
+        const uint32_t key = visible_[i];
+        if (key == UINT32_MAX) {
             continue;
         }
         const scene::Instance& inst = instances[i];
@@ -256,7 +256,7 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
         d.model = inst.model;
         d.normal = normal_matrix(inst.model);
         d.base_color = inst.base_color;
-        std::memcpy(&out[mesh_cursor_[mesh]++], &d, sizeof(d));
+        std::memcpy(&out[mesh_cursor_[key]++], &d, sizeof(d));
     }
     slot.drawn = drawn;
     slot.culled = count - drawn;
@@ -272,7 +272,11 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot) const {
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
     vkCmdBindIndexBuffer(cmd, indices_.buffer(), 0, VK_INDEX_TYPE_UINT32);
-    for (const Batch& batch : slot.batches) {
+    for (size_t b = 0; b < slot.batches.size(); ++b) {
+        const Batch& batch = slot.batches[b];
+        if (b == 0 || batch.mirrored != slot.batches[b - 1].mirrored) {
+            vkCmdSetFrontFace(cmd, batch.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+        }
         const scene::Mesh& mesh = data_.meshes[batch.mesh];
         vkCmdDrawIndexed(cmd, mesh.index_count, batch.instance_count, mesh.first_index, mesh.vertex_offset,
                          batch.first_instance);

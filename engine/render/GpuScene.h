@@ -41,7 +41,7 @@ class GpuScene {
     // Fills the instance buffer of `frame_slot` (< frames_in_flight) from `instances` (transforms may
     // change every frame; mesh indices refer to data().meshes): culls instances whose object-space
     // bounds lie entirely outside one clip plane of view_proj * model (Vulkan clip space: depth 0..1),
-    // and writes the rest grouped by mesh. Instances naming a mesh that does not exist, or an empty
+    // and writes the rest grouped by mesh, mirrored instances apart. Instances naming a mesh that does not exist, or an empty
     // mesh, count as culled. Precondition: the GPU has finished the slot's previous frame.
     // No allocation once capacity suffices; when instances.size() exceeds it, the slot's buffer is
     // replaced by a larger one and instance_buffer_generation(frame_slot) increases: descriptors that
@@ -52,7 +52,9 @@ class GpuScene {
     // the slot's last update(), with firstInstance = the batch's first element in the instance buffer
     // (shaders index InstanceData with gl_InstanceIndex). The caller has bound a pipeline whose vertex
     // input is vertex_bindings() / vertex_attributes() and the descriptor set holding the slot's
-    // instance buffer, inside a render pass instance.
+    // instance buffer, inside a render pass instance. Mirrored instances (a model matrix with a negative
+    // determinant) are batched apart and drawn with a clockwise front face (glTF 2.0, "Meshes"), so
+    // the pipeline must have a dynamic front face (GraphicsPipelineDesc::dynamic_front_face).
     void draw(VkCommandBuffer cmd, uint32_t frame_slot) const;
 
     VkBuffer instance_buffer(uint32_t frame_slot) const;
@@ -82,12 +84,13 @@ class GpuScene {
         uint32_t mesh = 0;
         uint32_t first_instance = 0;
         uint32_t instance_count = 0;
+        bool mirrored = false; // model matrices with a negative determinant: clockwise front faces
     };
     struct Slot {
         vk::Buffer instances;
         uint32_t capacity = 0;
         uint64_t generation = 0;
-        std::vector<Batch> batches; // reserved to the mesh count
+        std::vector<Batch> batches; // reserved to twice the mesh count (plain and mirrored)
         uint32_t drawn = 0;
         uint32_t culled = 0;
     };
@@ -103,8 +106,8 @@ class GpuScene {
     vk::Buffer indices_;
     std::vector<Slot> slots_;
     // Scratch of update(), sized at creation and when the instance count grows.
-    std::vector<uint32_t> mesh_cursor_; // per mesh
-    std::vector<uint32_t> visible_;     // per input instance: its mesh, or UINT32_MAX when culled
+    std::vector<uint32_t> mesh_cursor_; // per batch key (2 * mesh + mirrored)
+    std::vector<uint32_t> visible_;     // per input instance: its batch key, or UINT32_MAX when culled
 };
 
 // The normal matrix of `model`: the inverse transpose of its upper 3x3, in a mat4. Identity when that

@@ -183,6 +183,9 @@ struct GraphicsPipelineDesc {
     VkPolygonMode polygon_mode = VK_POLYGON_MODE_FILL;
     VkCullModeFlags cull_mode = VK_CULL_MODE_NONE;
     VkFrontFace front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    // The front face is dynamic state (vkCmdSetFrontFace): render::GpuScene::draw sets it per batch,
+    // clockwise for mirrored instances. Pipelines that draw a GpuScene need it.
+    bool dynamic_front_face = false;
     bool depth_test = false;
     bool depth_write = false;
     VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL; // use GREATER_OR_EQUAL for reverse Z

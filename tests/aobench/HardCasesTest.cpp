@@ -4,6 +4,7 @@
 #include "engine/scene/TestScenes.h"
 #include "tools/aobench/AoHarness.h"
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -96,6 +97,7 @@ class AoHardCases : public ::testing::Test {
         for (float v : img.v) n += !(v >= 0.0f && v <= 1.0f);
         return n;
     }
+    void check_back_depth(const scene::SceneData& s);
     static vk::Context* context_;
     std::unique_ptr<AoHarness> h_;
     const scene::SceneData* scene_ = nullptr;
@@ -219,8 +221,23 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
 
 // The back_depth pass: the unit box 5 units in front of the camera is 1 thick where it is seen face-on
 // (front face at depth 4.5, back face at 5.5), and the one-sided wall behind it has no back face (0).
+// The same with the box mirrored (scale -1 in x: its triangles turn clockwise, and the renderer flips
+// the front face for it, glTF 2.0 "Meshes"), so the G-buffer still shows the outside.
 TEST_F(AoHardCases, BackDepthIsTheNearestBackFace) {
-    const scene::SceneData s = scene::depth_edge_scene();
+    const scene::SceneData plain = scene::depth_edge_scene();
+    scene::SceneData mirrored = plain;
+    mirrored.instances[0].model = glm::scale(mirrored.instances[0].model, glm::vec3(-1.0f, 1.0f, 1.0f));
+    {
+        SCOPED_TRACE("box");
+        check_back_depth(plain);
+    }
+    {
+        SCOPED_TRACE("mirrored box");
+        check_back_depth(mirrored);
+    }
+}
+
+void AoHardCases::check_back_depth(const scene::SceneData& s) {
     const VkExtent2D e{97, 61};
     ASSERT_TRUE(render(s, "sc2.toml", e, {"linear_depth", "back_depth", "ao"}));
     const Image front = read("linear_depth"), back = read("back_depth");

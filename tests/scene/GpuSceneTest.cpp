@@ -129,6 +129,26 @@ TEST_F(GpuSceneTest, CullsHalfAndBatchesByMesh) {
     EXPECT_EQ(gpu->instance_buffer_generation(0), grown);
 }
 
+// Mirrored instances (negative determinant) are batched apart from the others of their mesh, so
+// draw() can give them a clockwise front face.
+TEST_F(GpuSceneTest, MirroredInstancesGetTheirOwnBatch) {
+    scene::SceneData data = row_scene();
+    data.instances[0].model = glm::scale(data.instances[0].model, {-1.0f, 1.0f, 1.0f}); // box at x = 2
+    data.instances[2].model = glm::scale(data.instances[2].model, {1.0f, -2.0f, 1.0f}); // box at x = 4
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 1, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    const glm::mat4 view_proj = data.camera.projection(16.0f / 9.0f) * data.camera.view();
+    gpu->update(0, data.instances, view_proj);
+    EXPECT_EQ(gpu->drawn_instances(0), 6u);
+    EXPECT_EQ(gpu->batch_count(0), 3u); // boxes, mirrored boxes, spheres
+    // Layout: the plain visible boxes (x = 6, 8, 10), then the mirrored ones (x = 2, 4), then the sphere.
+    shared::InstanceData written[6];
+    std::memcpy(written, gpu->mapped_instances(0), sizeof(written));
+    const float xs[6] = {6.0f, 8.0f, 10.0f, 2.0f, 4.0f, 3.0f};
+    for (int i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(written[i].model[3].x, xs[i]) << i;
+}
+
 TEST_F(GpuSceneTest, ShowcaseUploadsAndCulls) {
     // The upload and its barrier go through validation; drawing needs a pipeline, which the render
     // pass GPU tests cover.
