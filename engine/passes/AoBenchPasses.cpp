@@ -57,9 +57,7 @@ class HemisphereSsaoPass final : public render::Pass {
     };
     shader::Program program_;
     shader::Pipeline pipeline_;
-    vk::Image noise_;
-    vk::Buffer kernel_;
-    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    AoSampling sampling_;
     shared::HemisphereParams params_{};
 
   public:
@@ -81,21 +79,10 @@ class HemisphereSsaoPass final : public render::Pass {
             for (size_t c = 0; c < 3; ++c)
                 noise[i + c] = fixed ? p.element(kFixedNoise, c) : (c < 2 ? rng.signed_unit() : 0.0f);
         }
-        noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
-                                      std::as_bytes(std::span(noise)), "hemisphere ssao rotations");
         const std::vector<float> kernel = hemisphere_kernel(samples, seed);
-        kernel_ = render::upload_uniforms(ctx.vk, std::as_bytes(std::span(kernel)), "hemisphere ssao kernel");
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            const render::ImageBinding images[] = {
-                {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
-                {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
-                {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
-            };
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Kernel", kernel_.buffer()}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
-                return false;
-        }
+        if (!sampling_.create(ctx, program_, kDepth, kNormals, noise, noise_size, kernel, {}, "hemisphere ssao",
+                              error))
+            return false;
         params_.radius = p.number(kRadius);
         params_.bias = p.number(kBias);
         params_.power = p.number(kPower);
@@ -109,7 +96,7 @@ class HemisphereSsaoPass final : public render::Pass {
     }
 
     void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle(), params_);
+        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
     }
 };
 

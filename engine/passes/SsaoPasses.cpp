@@ -98,11 +98,7 @@ class BackDepthPass final : public SceneDrawPass {
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const VkExtent2D f = ctx.slots[kFront].extent, b = ctx.slots[kBackDepth].extent;
-        if (f.width != b.width || f.height != b.height)
-            return fail(error, "slot back_depth (" + std::to_string(b.width) + "x" + std::to_string(b.height) +
-                                   ") must have the size of slot front (" + std::to_string(f.width) + "x" +
-                                   std::to_string(f.height) + ")");
+        if (!same_size(ctx, kFront, "front", kBackDepth, "back_depth", error)) return false;
         const VkFormat color = ctx.slots[kBackDepth].format;
         const render::ImageBinding front = {"front_depth", ctx.slots[kFront].view, ctx.slots[kFront].layout,
                                             ctx.nearest_sampler};
@@ -131,9 +127,7 @@ class SsaoPass final : public render::Pass {
     };
     shader::Program program_;
     shader::Pipeline pipeline_;
-    vk::Image noise_;
-    vk::Buffer kernel_;
-    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    AoSampling sampling_;
     shared::SsaoParams params_{};
 
   public:
@@ -142,13 +136,7 @@ class SsaoPass final : public render::Pass {
         if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
             return fail(error, "parameter no_threshold must be greater than full_threshold");
         const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
-        if (has_back) {
-            const VkExtent2D d = ctx.slots[kDepth].extent, b = ctx.slots[kBackDepth].extent;
-            if (d.width != b.width || d.height != b.height)
-                return fail(error, "slot back_depth (" + std::to_string(b.width) + "x" +
-                                       std::to_string(b.height) + ") must have the size of slot depth (" +
-                                       std::to_string(d.width) + "x" + std::to_string(d.height) + ")");
-        }
+        if (has_back && !same_size(ctx, kDepth, "depth", kBackDepth, "back_depth", error)) return false;
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
                                     {{"HAS_BACK_DEPTH", has_back ? "1" : "0"}});
         if (!program_) return false;
@@ -161,25 +149,13 @@ class SsaoPass final : public render::Pass {
         if (std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3)
             for (size_t i = 0; i < noise.size(); i += 4)
                 for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(kFixedNoise, c);
-        noise_ = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
-                                      std::as_bytes(std::span(noise)), "ssao random normals");
-        std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
-        kernel_ = render::upload_uniforms(ctx.vk, std::as_bytes(std::span(kernel)), "ssao kernel");
-
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            std::vector<render::ImageBinding> images = {
-                {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
-                {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
-                {"noise", noise_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler},
-            };
-            if (has_back)
-                images.push_back({"back_depth", ctx.slots[kBackDepth].view, ctx.slots[kBackDepth].layout,
-                                  ctx.nearest_sampler});
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Kernel", kernel_.buffer()}};
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
-                return false;
-        }
+        const std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
+        const render::ImageBinding back = {"back_depth", ctx.slots[kBackDepth].view, ctx.slots[kBackDepth].layout,
+                                           ctx.nearest_sampler};
+        if (!sampling_.create(ctx, program_, kDepth, kNormals, noise, noise_size, kernel,
+                              has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(), "ssao",
+                              error))
+            return false;
         params_.radius = p.number(kRadius);
         params_.epsilon = p.number(kEpsilon);
         params_.full_threshold = p.number(kFullThreshold);
@@ -196,9 +172,7 @@ class SsaoPass final : public render::Pass {
     }
 
     void record(const RecordContext& ctx) override {
-        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
-        push(ctx, program_, params_);
-        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
     }
 };
 

@@ -9,6 +9,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 
 namespace {
 
@@ -256,6 +258,23 @@ void AoHardCases::check_back_depth(const scene::SceneData& s) {
                 EXPECT_LE(back.at(x, y), front.at(x, y) + 1.7321f) << x << "," << y;
             }
     EXPECT_GT(box, 100u);
+}
+
+// A back depth of another size than the linear depth is refused when the graph is built, with the
+// slots named, instead of being sampled at the wrong texels.
+TEST_F(AoHardCases, BackDepthOfAnotherSizeIsRefused) {
+    const std::string path = std::string(SHROUD_AOBENCH_CACHE) + "/half_back_depth.toml";
+    std::filesystem::create_directories(SHROUD_AOBENCH_CACHE);
+    // back_z scaled with it, or the compiler already refuses two attachment sizes in one pass.
+    std::ofstream(path) << "include = \"" << kGraphs
+                        << "sc2.toml\"\n[resources.back_depth]\nscale = 0.5\n[resources.back_z]\nscale = 0.5\n";
+    const scene::SceneData s = scene::depth_edge_scene();
+    std::string error;
+    ASSERT_TRUE(h_->set_scene(s, &error)) << error;
+    h_->set_extent({64, 36});
+    EXPECT_FALSE(h_->load(path, {}, {"ao"}, &error));
+    EXPECT_NE(error.find("slot back_depth (32x18) must have the size of slot front (64x36)"), std::string::npos)
+        << error;
 }
 
 // What removes the thin-pole halo is the back_depth pass: at sc2.toml's parameters but without it
