@@ -2,6 +2,7 @@
 // validation layer on and zero messages asserted. Each test has a numerical bound; the numbers are
 // also printed so docs/AOBENCH.md can quote them. Resolutions are small to keep the suite fast.
 #include "engine/scene/TestScenes.h"
+#include "tests/support/ValidatedGpuTest.h"
 #include "tools/aobench/AoHarness.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -22,30 +23,17 @@ const std::string kGraphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 const std::vector<std::string> kSc2Outputs = {"linear_depth", "normals", "ao_raw", "ao_x", "ao", "lit"};
 const std::vector<std::string> kHemiOutputs = {"linear_depth", "normals", "ao_raw", "ao", "lit"};
 
-class AoHardCases : public ::testing::Test {
+class AoHardCases : public test_support::ValidatedGpuTest {
   protected:
-    static void SetUpTestSuite() {
-        vk::ContextDesc d;
-        d.app_name = "shroud_aobench_tests";
-        std::string error;
-        context_ = vk::Context::create(d, &error).release();
-        ASSERT_NE(context_, nullptr) << error;
-        ASSERT_TRUE(context_->validation_enabled()) << "GPU tests must run with SHROUD_VALIDATION=1";
-    }
-    static void TearDownTestSuite() {
-        delete context_;
-        context_ = nullptr;
-    }
+    static void SetUpTestSuite() { create_context("shroud_aobench_tests"); }
     void SetUp() override {
-        ASSERT_NE(context_, nullptr);
-        context_->clear_validation_messages();
+        ValidatedGpuTest::SetUp();
+        if (HasFatalFailure()) return;
         h_ = std::make_unique<AoHarness>(*context_, VkExtent2D{160, 90});
     }
     void TearDown() override {
         h_.reset();
-        std::string all;
-        for (const std::string& m : context_->validation_messages()) all += m + "\n";
-        EXPECT_EQ(context_->validation_message_count(), 0u) << all;
+        ValidatedGpuTest::TearDown();
     }
 
     // Uploads `s` (when it is not the current scene), loads `graph`, renders one frame of s.camera.
@@ -100,12 +88,10 @@ class AoHardCases : public ::testing::Test {
         return n;
     }
     void check_back_depth(const scene::SceneData& s);
-    static vk::Context* context_;
     std::unique_ptr<AoHarness> h_;
     const scene::SceneData* scene_ = nullptr;
 };
 
-vk::Context* AoHardCases::context_ = nullptr;
 
 // The bench graphs with their preset written out as overrides render exactly what the preset does
 // (the sweep relies on `pass.param=value` meaning the same as the file).

@@ -4,6 +4,7 @@
 #include "engine/render/Executor.h"
 #include "engine/vk/Context.h"
 #include "engine/vk/Resources.h"
+#include "tests/support/ValidatedGpuTest.h"
 
 #include <gtest/gtest.h>
 
@@ -13,23 +14,12 @@ namespace {
 
 using namespace shroud;
 
-class GraphGpuTest : public ::testing::Test {
+class GraphGpuTest : public test_support::ValidatedGpuTest {
   protected:
-    static void SetUpTestSuite() {
-        vk::ContextDesc d;
-        d.app_name = "shroud_gpu_tests";
-        std::string error;
-        context_ = vk::Context::create(d, &error).release();
-        ASSERT_NE(context_, nullptr) << error;
-        ASSERT_TRUE(context_->validation_enabled()) << "GPU tests must run with SHROUD_VALIDATION=1";
-    }
-    static void TearDownTestSuite() {
-        delete context_;
-        context_ = nullptr;
-    }
+    static void SetUpTestSuite() { create_context("shroud_gpu_tests"); }
     void SetUp() override {
-        ASSERT_NE(context_, nullptr);
-        context_->clear_validation_messages();
+        ValidatedGpuTest::SetUp();
+        if (HasFatalFailure()) return;
         shaders_ = std::make_unique<render::ShaderLibrary>(
             context_->device(),
             [](VkObjectType t, uint64_t h, const char* n) { context_->set_name(t, h, n); });
@@ -37,16 +27,10 @@ class GraphGpuTest : public ::testing::Test {
             std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
     }
     void TearDown() override {
-        vkDeviceWaitIdle(context_->device());
+        if (context_) vkDeviceWaitIdle(context_->device());
         executor_.reset();
         shaders_.reset();
-        EXPECT_EQ(context_->validation_message_count(), 0u) << join(context_->validation_messages());
-    }
-
-    static std::string join(const std::vector<std::string>& lines) {
-        std::string s;
-        for (const auto& l : lines) s += l + "\n";
-        return s;
+        ValidatedGpuTest::TearDown();
     }
 
     graph::GraphDesc parse(const std::string& path) {
@@ -96,13 +80,11 @@ class GraphGpuTest : public ::testing::Test {
             EXPECT_NEAR(got[c], std::lround(want[c] * 255.0f), 2) << where << " channel " << c;
     }
 
-    static vk::Context* context_;
     std::unique_ptr<render::ShaderLibrary> shaders_;
     std::unique_ptr<render::GraphExecutor> executor_;
     vk::Image target_;
 };
 
-vk::Context* GraphGpuTest::context_ = nullptr;
 
 // Render, compute, sample: a triangle, tinted by a compute pass at half resolution, sampled to the output.
 TEST_F(GraphGpuTest, TriangleGraphRendersExpectedPixels) {

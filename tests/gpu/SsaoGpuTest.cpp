@@ -4,6 +4,7 @@
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Context.h"
 #include "engine/vk/Png.h"
+#include "tests/support/ValidatedGpuTest.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -27,30 +28,17 @@ struct Image {
     }
 };
 
-class SsaoGpuTest : public ::testing::Test {
+class SsaoGpuTest : public test_support::ValidatedGpuTest {
   protected:
-    static void SetUpTestSuite() {
-        vk::ContextDesc d;
-        d.app_name = "shroud_ssao_tests";
-        std::string error;
-        context_ = vk::Context::create(d, &error).release();
-        ASSERT_NE(context_, nullptr) << error;
-        ASSERT_TRUE(context_->validation_enabled()) << "GPU tests must run with SHROUD_VALIDATION=1";
-    }
-    static void TearDownTestSuite() {
-        delete context_;
-        context_ = nullptr;
-    }
+    static void SetUpTestSuite() { create_context("shroud_ssao_tests"); }
     void SetUp() override {
-        ASSERT_NE(context_, nullptr);
-        context_->clear_validation_messages();
+        ValidatedGpuTest::SetUp();
+        if (HasFatalFailure()) return;
         renderer_ = std::make_unique<render::Renderer>(*context_);
     }
     void TearDown() override {
         renderer_.reset();
-        std::string all;
-        for (const std::string& m : context_->validation_messages()) all += m + "\n";
-        EXPECT_EQ(context_->validation_message_count(), 0u) << all;
+        ValidatedGpuTest::TearDown();
     }
 
     // Renders `scene` through `graph` and keeps `outputs` readable.
@@ -112,12 +100,10 @@ class SsaoGpuTest : public ::testing::Test {
         return n ? sum / n : NAN;
     }
 
-    static vk::Context* context_;
     std::unique_ptr<render::Renderer> renderer_;
     std::vector<uint8_t> last_rgba_;
 };
 
-vk::Context* SsaoGpuTest::context_ = nullptr;
 
 // An open flat plane is not occluded: neither in the middle nor near the screen edges, nor at grazing
 // angles towards the horizon (SC2's normal term and the epsilon keep coplanar taps from occluding).
