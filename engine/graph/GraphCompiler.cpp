@@ -256,7 +256,8 @@ struct Compiler {
                 for (const ParamInfo& pinfo : t.params) names.push_back(pinfo.name);
                 std::string known;
                 for (std::string_view s : names) known += (known.empty() ? "" : ", ") + std::string(s);
-                error(d.loc, "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name +
+                error(d.key_loc.line ? d.key_loc : d.loc,
+                      "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name +
                                  "'" + suggestion(d.name, names) +
                                  "; its parameters are: " + (known.empty() ? std::string("(none)") : known));
                 continue;

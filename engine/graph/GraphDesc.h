@@ -66,7 +66,8 @@ using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<
 struct ParamDesc {
     std::string name;
     ParamValue value;
-    SourceLoc loc;
+    SourceLoc loc;     // the value (type and range errors)
+    SourceLoc key_loc; // the name (unknown parameters); line 0: use loc
 };
 
 struct NameRef {

@@ -324,6 +324,7 @@ struct Reader {
         ParamDesc d;
         d.name = std::string(k.str());
         d.loc = loc(v);
+        d.key_loc = loc(k, v);
         bool list = false;
         if (const toml::node* bad = to_param_value(v, d.value, list)) {
             error(loc(*bad), "pass '" + p.name + "': parameter '" + d.name +
@@ -561,7 +562,7 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
                     "override '" + std::string(assignment) + "': no pass named '" + pass + "' in the graph");
         return false;
     }
-    ParamDesc d{param, {}, at};
+    ParamDesc d{param, {}, at, at};
     const toml::node& v = *t.get("v");
     bool list = false;
     if (to_param_value(v, d.value, list)) {
