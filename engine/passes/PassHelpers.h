@@ -1,11 +1,11 @@
-// Helpers shared by the built-in passes (SsaoPasses.cpp, AoBenchPasses.cpp): a deterministic random
-// generator for sample kernels, error reporting, slot checks, fullscreen pipelines, the resources of an
+// Helpers shared by the built-in passes (SsaoPasses.cpp, AoBenchPasses.cpp): error reporting, slot checks, fullscreen pipelines, the resources of an
 // AO pass and binding.
 #pragma once
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/Pass.h"
 #include "engine/render/Upload.h"
+#include "engine/scene/Random.h"
 
 #include <array>
 #include <span>
@@ -16,19 +16,6 @@ namespace shroud::passes {
 
 // Descriptor sets a pass keeps per frame slot (render::ExecutorDesc::frames_in_flight is at most this).
 inline constexpr uint32_t kMaxFrames = 4;
-
-// splitmix64: small, deterministic, good enough for sample patterns.
-struct Random {
-    uint64_t state;
-    uint64_t next() {
-        uint64_t z = (state += 0x9e3779b97f4a7c15ull);
-        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-        return z ^ (z >> 31);
-    }
-    float uniform() { return static_cast<float>(next() >> 40) / static_cast<float>(1ull << 24); } // [0, 1)
-    float signed_unit() { return uniform() * 2.0f - 1.0f; }                                       // [-1, 1)
-};
 
 // Appends `message` and a newline to `error`; returns false for `return fail(...)`.
 inline bool fail(std::string* error, const std::string& message) {

@@ -1,5 +1,7 @@
 #include "engine/reference/ReferenceAo.h"
 
+#include "engine/scene/Random.h"
+
 #include <embree3/rtcore.h>
 
 #include <algorithm>
@@ -48,19 +50,7 @@ bool back_face(const RTCRayHit& rh, glm::dvec3 w) {
     return double(rh.hit.Ng_x) * w.x + double(rh.hit.Ng_y) * w.y + double(rh.hit.Ng_z) * w.z > 0.0;
 }
 
-uint64_t mix64(uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-}
 
-struct Rng {
-    uint64_t state;
-    double uniform() { // [0, 1)
-        state += 0x9e3779b97f4a7c15ull;
-        return double(mix64(state) >> 11) * (1.0 / 9007199254740992.0);
-    }
-};
 
 // FNV-1a, 64 bits.
 struct Hasher {
@@ -227,13 +217,13 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                 // so one-sided geometry (a ceiling quad seen from below) still counts.
                 const RTCRayHit into = intersect(rtc, ctx, o, -n, 0.0f, std::numeric_limits<float>::infinity());
                 const bool inside = into.hit.geomID != RTC_INVALID_GEOMETRY_ID && back_face(into, -n);
-                Rng rng{mix64(uint64_t(params.seed) * 0x9e3779b97f4a7c15ull + i)};
+                Random rng{mix64(uint64_t(params.seed) * 0x9e3779b97f4a7c15ull + i)};
                 double occlusion = 0.0;
                 for (uint32_t sy = 0; sy < k; ++sy)
                     for (uint32_t sx = 0; sx < k; ++sx) {
                         // Stratified (jittered) over the unit square, mapped cosine-weighted (Malley).
-                        const double u1 = (double(sy) + rng.uniform()) / double(k);
-                        const double u2 = (double(sx) + rng.uniform()) / double(k);
+                        const double u1 = (double(sy) + rng.uniform_double()) / double(k);
+                        const double u2 = (double(sx) + rng.uniform_double()) / double(k);
                         const double r = std::sqrt(u1), phi = 2.0 * kPi * u2;
                         const glm::dvec3 w = tx * (r * std::cos(phi)) + ty * (r * std::sin(phi)) +
                                              n * std::sqrt(std::max(0.0, 1.0 - u1));

@@ -2,6 +2,7 @@
 
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/MeshBuilders.h"
+#include "engine/scene/Random.h"
 #include "game/sim/FlowField.h"
 #include "game/sim/MapLayout.h"
 #include "game/sim/RtsCamera.h"
@@ -39,19 +40,6 @@ struct KindInfo {
 };
 constexpr KindInfo kKinds[3] = {
     {"worker.gltf", 0.45f, 3.2f}, {"marine.gltf", 0.5f, 3.0f}, {"tank.glb", 1.1f, 2.6f}};
-
-// splitmix64: small, fast and the same everywhere (std's distributions are not).
-struct Rng {
-    uint64_t state;
-    uint64_t next() {
-        uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); } // [0, 1)
-    float range(float a, float b) { return a + (b - a) * uniform(); }
-};
 
 glm::vec2 xz(glm::vec3 v) {
     return {v.x, v.z};
@@ -167,7 +155,7 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
 
     place(terrain_parts, {0.0f, 0.0f}, 0.0f, 1.0f, 0.0f, false);
     w.scene_.instances.back().model = terrain_parts[0].model; // the terrain exactly as in its file
-    Rng rng{desc.seed * 0x2545F4914F6CDD1Dull + 7};
+    Random rng{desc.seed * 0x2545F4914F6CDD1Dull + 7};
 
     // Buildings, and a mineral line of crystals behind each command center.
     const glm::vec2 main_a{layout::kMainA.x, layout::kMainA.z},
