@@ -26,10 +26,11 @@ target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
 # only install our own file-system and image callbacks (GltfLoader.cpp).
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED) # levels of detail (scene/Lod.cpp)
 file(GLOB SHROUD_SCENE_SOURCES CONFIGURE_DEPENDS scene/*.cpp)
 add_library(shroud_scene STATIC ${SHROUD_SCENE_SOURCES})
 target_include_directories(shroud_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shroud_scene PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF shroud_warnings)
+target_link_libraries(shroud_scene PUBLIC glm::glm PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer shroud_warnings)
 target_compile_definitions(shroud_scene PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH_ZERO_TO_ONE)
 
 file(GLOB SHROUD_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp passes/*.cpp)

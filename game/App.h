@@ -23,5 +23,7 @@ void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect);
 
 int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc);
 int run_window(const Options& o, Game& game, const std::filesystem::path& shaderc);
+// --perf (game/Perf.cpp): per-pass GPU medians and p90 over the scripted path at each of o.perf_sizes.
+int run_perf(const Options& o, vk::Context& context, const std::filesystem::path& shaderc);
 
 } // namespace shroud::game

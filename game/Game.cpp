@@ -1,5 +1,7 @@
 #include "game/Game.h"
 
+#include "engine/scene/Lod.h"
+
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/TestScenes.h"
 
@@ -19,7 +21,11 @@ namespace shroud::game {
 namespace {
 
 bool make_builtin(const std::string& name, scene::SceneData& out, std::string* error) {
-    if (name.ends_with(".gltf") || name.ends_with(".glb")) return scene::load_gltf(name, out, error);
+    if (name.ends_with(".gltf") || name.ends_with(".glb")) {
+        if (!scene::load_gltf(name, out, error)) return false;
+        scene::build_lods(out); // drawn at the level of detail its size on screen needs
+        return true;
+    }
     if (name == "showcase" || name == "rts")
         out = scene::showcase_scene();
     else if (name == "plane")

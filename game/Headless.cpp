@@ -42,6 +42,7 @@ void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect) 
 
 int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
     render::Renderer renderer(context);
+    renderer.set_lod_error_pixels(o.lod_error_pixels);
     std::string error;
     if (!renderer.set_scene(game.scene(), &error)) {
         std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());

@@ -1,5 +1,6 @@
 #include "game/Options.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -34,6 +35,11 @@ std::string help_text() {
            "  -f, --fullscreen        start fullscreen\n"
            "  -g, --gpu NAME          use the first GPU whose name contains NAME\n"
            "  -b, --benchmark         headless benchmark: print per-pass GPU times\n"
+           "  --perf                  headless: median and p90 GPU ms of every pass over the scripted camera\n"
+           "                          path (--frames, default 30) at each --perf-sizes, to OUT/perf.csv\n"
+           "  --perf-sizes WxH,...    sizes for --perf (default 1280x720,640x360)\n"
+           "  --warmup N              --perf: frames before measuring, reported apart (default 3)\n"
+           "  --lod-error PIXELS      largest projected error of a level of detail (default 1; 0: full meshes)\n"
            "  --help                  this text\n";
 }
 
@@ -145,6 +151,42 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             o.fullscreen = true;
         else if (is(a, "-b", "--benchmark"))
             o.benchmark = true;
+        else if (is(a, nullptr, "--perf"))
+            o.perf = true;
+        else if (is(a, nullptr, "--warmup")) {
+            if (!number(o.perf_warmup, 0, 1000)) return false;
+        } else if (is(a, nullptr, "--perf-sizes")) {
+            const char* v = value();
+            if (!v) return false;
+            o.perf_sizes.clear();
+            std::stringstream ss(v);
+            std::string part;
+            while (std::getline(ss, part, ',')) {
+                unsigned w = 0, h = 0;
+                char x = 0, extra = 0;
+                if (std::sscanf(part.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 ||
+                    h < 1 || w > 16384 || h > 16384) {
+                    message = "shroud-rts: --perf-sizes wants WxH[,WxH...] with sides from 1 to 16384, got '" +
+                              part + "'";
+                    return false;
+                }
+                o.perf_sizes.emplace_back(w, h);
+            }
+            if (o.perf_sizes.empty()) {
+                message = "shroud-rts: --perf-sizes needs at least one size";
+                return false;
+            }
+        } else if (is(a, nullptr, "--lod-error")) {
+            const char* v = value();
+            if (!v) return false;
+            char* end = nullptr;
+            const float px = std::strtof(v, &end);
+            if (!end || *end || !(px >= 0.0f && px <= 1000.0f)) {
+                message = std::string("shroud-rts: --lod-error wants pixels from 0 to 1000, got '") + v + "'";
+                return false;
+            }
+            o.lod_error_pixels = px;
+        }
         else if (is(a, "-g", "--gpu")) {
             const char* v = value();
             if (!v) return false;

@@ -24,6 +24,12 @@ struct Options {
     bool vsync = true;
     bool fullscreen = false;
     bool benchmark = false;
+    // --perf: headless, per-pass GPU medians over the scripted path at each size (game/Perf.cpp).
+    bool perf = false;
+    std::vector<std::pair<uint32_t, uint32_t>> perf_sizes{{1280, 720}, {640, 360}};
+    uint32_t perf_warmup = 3;
+    // Levels of detail: the largest projected error of a coarser mesh level, pixels; 0 = full meshes.
+    float lod_error_pixels = 1.0f;
     std::string gpu;
     uint64_t seed = 1;
     std::string shader_dir; // shader root (sets SHROUD_SHADER_DIR); empty: $SHROUD_SHADER_DIR or shaders/

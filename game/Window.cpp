@@ -152,6 +152,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
     int status = 0;
     {
         render::Renderer renderer(*context, kFrames);
+        renderer.set_lod_error_pixels(o.lod_error_pixels);
         if (!renderer.set_scene(game.scene(), &error)) {
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
             return 1;

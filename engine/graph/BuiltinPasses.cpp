@@ -60,6 +60,21 @@ void add_ssao_types(PassRegistry& r) {
                 "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
                 "behind a thin pole from one inside a wall."});
     r.add(
+        {.name = "depth_only",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "depth",
+                    .accesses = access_bit(Access::depth),
+                    .formats = kDepthFormats,
+                    .doc = "depth buffer (clear it to 1)"}},
+         .params = {{.name = "cull",
+                     .type = ParamType::string,
+                     .default_value = std::string("back"),
+                     .choices = {"back", "front", "none"},
+                     .doc = "face culling"}},
+         .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
+                "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
+                "for benchmarks)."});
+    r.add(
         {.name = "ssao",
          .queue = QueueKind::graphics,
          .slots =
@@ -67,8 +82,10 @@ void add_ssao_types(PassRegistry& r) {
               {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
               {.name = "ao",
                .accesses = kColor,
-               .formats = kAo,
-               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default)"},
+               .formats = kAoOrPacked,
+               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default). "
+                      "rgba16_sfloat: packed with the linear depth and octahedral normal of its texel, "
+                      "for the packed blur and ao_upsample"},
               {.name = "back_depth",
                .accesses = kSampled,
                .formats = kLinearDepth,
@@ -101,13 +118,22 @@ void add_ssao_types(PassRegistry& r) {
     r.add(
         {.name = "blur",
          .queue = QueueKind::graphics,
-         .slots = {{.name = "ao", .accesses = kSampled, .formats = kAo, .doc = "AO to blur, any size"},
+         .slots = {{.name = "ao",
+                    .accesses = kSampled,
+                    .formats = kAoOrPacked,
+                    .doc = "AO to blur, any size; rgba16_sfloat: packed (one fetch per tap), then out must be "
+                           "packed and of the same size, and depth and normals stay unbound"},
                    {.name = "depth",
                     .accesses = kSampled,
                     .formats = kLinearDepth,
-                    .doc = "full-size linear depth"},
-                   {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
-                   {.name = "out", .accesses = kColor, .formats = kAo, .doc = "blurred AO, any size"}},
+                    .required = false,
+                    .doc = "full-size linear depth (required unless ao is packed)"},
+                   {.name = "normals",
+                    .accesses = kSampled,
+                    .formats = kNormals,
+                    .required = false,
+                    .doc = "full-size normals (required unless ao is packed)"},
+                   {.name = "out", .accesses = kColor, .formats = kAoOrPacked, .doc = "blurred AO, any size"}},
          .params =
              {{.name = "direction",
                .type = ParamType::string,
@@ -121,7 +147,24 @@ void add_ssao_types(PassRegistry& r) {
               number("normal_threshold", 0.8, -1.0, 1.0,
                      "taps whose normal has a smaller dot product with the centre's get no weight"),
               integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
-         .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size."});
+         .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size (unpacked AO) "
+                "or blurs packed AO at its own size."});
+    r.add({.name = "ao_upsample",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "ao",
+                      .accesses = kSampled,
+                      .formats = {VK_FORMAT_R16G16B16A16_SFLOAT},
+                      .doc = "packed reduced-size AO (AO, linear depth, octahedral normal)"},
+                     {.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "full-size linear depth"},
+                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
+                     {.name = "out", .accesses = kColor, .formats = kAo, .doc = "AO at the full size"}},
+           .params = {number("depth_threshold", 0.1, 0.0, 100.0,
+                             "AO texels whose depth differs from the pixel's by more than this fraction get no "
+                             "weight"),
+                      number("normal_threshold", 0.8, -1.0, 1.0,
+                             "AO texels whose normal has a smaller dot product with the pixel's get no weight")},
+           .doc = "Joint bilateral upsampling of packed AO to the full size, guided by the full-size depth "
+                  "and normals."});
     r.add({.name = "phong",
            .queue = QueueKind::graphics,
            .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
@@ -131,9 +174,10 @@ void add_ssao_types(PassRegistry& r) {
                       .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
                      {.name = "ao",
                       .accesses = kSampled,
-                      .formats = kAo,
+                      .formats = kAoOrPacked,
                       .required = false,
-                      .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled)"}},
+                      .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
+                             "the packed blur's reduced-size output, upsampled here (joint bilateral)"}},
            .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
                       number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
                       number("specular", 0.9, 0.0, 10.0, "specular contribution"),
@@ -141,7 +185,13 @@ void add_ssao_types(PassRegistry& r) {
                       number("ao_strength", 1.0, 0.0, 1.0, "0: AO ignored, 1: AO fully applied"),
                       boolean("occlude_ambient", true, "AO occludes the ambient term"),
                       boolean("occlude_diffuse", false, "AO occludes the diffuse term too"),
-                      boolean("occlude_specular", false, "AO occludes the specular term too")},
+                      boolean("occlude_specular", false, "AO occludes the specular term too"),
+                      number("ao_depth_threshold", 0.1, 0.0, 100.0,
+                             "packed AO: texels whose depth differs from the pixel's by more than this fraction "
+                             "get no weight when upsampling"),
+                      number("ao_normal_threshold", 0.8, -1.0, 1.0,
+                             "packed AO: texels whose normal has a smaller dot product with the pixel's get no "
+                             "weight when upsampling")},
            .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,

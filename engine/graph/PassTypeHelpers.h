@@ -17,6 +17,9 @@ inline const std::vector<VkFormat> kDepthFormats = {VK_FORMAT_D32_SFLOAT, VK_FOR
 inline const std::vector<VkFormat> kLinearDepth = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
 inline const std::vector<VkFormat> kNormals = {VK_FORMAT_R16G16_SNORM};
 inline const std::vector<VkFormat> kAo = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT};
+// AO packed with what its blur needs, one fetch per tap: (AO, linear depth, octahedral normal x, y).
+inline const std::vector<VkFormat> kAoOrPacked = {VK_FORMAT_R8_UNORM, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT,
+                                                  VK_FORMAT_R16G16B16A16_SFLOAT};
 
 inline ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
     return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};

@@ -11,7 +11,9 @@
 #include "shared/ssao.h"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace shroud::passes {
 namespace {
@@ -59,7 +61,8 @@ class SceneDrawPass : public render::Pass {
                 std::span<const render::ImageBinding> images, std::string* error) {
         if (!ctx.scene)
             return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
-        program_ = ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines);
+        program_ = fragment ? ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines)
+                            : ctx.shaders.load({"ssao/scene.vert"}, error, defines);
         if (!program_) return false;
         pipeline_ = scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
         if (!pipeline_) return false;
@@ -92,11 +95,32 @@ class GBufferPass final : public SceneDrawPass {
     }
 };
 
-// Front faces culled, its own depth buffer: the nearest back face's linear depth.
+// Depth only: scene.vert and no fragment shader.
+class DepthOnlyPass final : public SceneDrawPass {
+    enum Slot { kDepth };
+    enum Param { kCull };
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        const std::string& c = ctx.params().string(kCull);
+        const VkCullModeFlags cull = c == "back"    ? VK_CULL_MODE_BACK_BIT
+                                     : c == "front" ? VK_CULL_MODE_FRONT_BIT
+                                                    : VK_CULL_MODE_NONE;
+        return create(ctx, nullptr, {}, {}, ctx.slots[kDepth].format, true, cull, {}, error);
+    }
+};
+
+// Front faces culled, its own depth buffer: the nearest back face's linear depth. Solid meshes (the
+// terrain) are left out: SSAO treats a pixel with no back face as infinitely thick.
 class BackDepthPass final : public SceneDrawPass {
     enum Slot { kDepth, kFront, kBackDepth };
 
   public:
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::skip_solid);
+    }
+
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!same_size(ctx, kFront, "front", kBackDepth, "back_depth", error)) return false;
         const VkFormat color = ctx.slots[kBackDepth].format;
@@ -137,8 +161,11 @@ class SsaoPass final : public render::Pass {
             return fail(error, "parameter no_threshold must be greater than full_threshold");
         const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
         if (has_back && !same_size(ctx, kDepth, "depth", kBackDepth, "back_depth", error)) return false;
+        const bool packed = ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
-                                    {{"HAS_BACK_DEPTH", has_back ? "1" : "0"}});
+                                    {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
+                                     {"PACKED", packed ? "1" : "0"},
+                                     {"FALLOFF_SQUARE", p.number(kPower) == 2.0f ? "1" : "0"}});
         if (!program_) return false;
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "ssao", error);
         if (!pipeline_) return false;
@@ -185,9 +212,50 @@ class BlurPass final : public render::Pass {
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
     shared::BlurParams params_{};
+    shared::PackedBlurParams packed_params_{};
+    bool packed_ = false;
+
+    // Packed AO: one fetch per tap at the AO's own size, the kernel compiled into the shader.
+    bool setup_packed(const SetupContext& ctx, std::string* error) {
+        if (ctx.slots[kOut].format != VK_FORMAT_R16G16B16A16_SFLOAT)
+            return fail(error, "slot out must be rgba16_sfloat (packed) when slot ao is packed");
+        if (!same_size(ctx, kAo, "ao", kOut, "out", error)) return false;
+        if (ctx.pass.slots[kDepth].resource != graph::kNone || ctx.pass.slots[kNormals].resource != graph::kNone)
+            return fail(error, "packed ao carries its depth and normals: leave slots depth and normals unbound");
+        const render::PassParams p = ctx.params();
+        const std::string& dir = p.string(kDirection);
+        const int radius = std::min(static_cast<int>(p.integer(kKernel) / 2), int(shared::kBlurMaxRadius));
+        const float sigma = p.number(kSigma) > 0 ? p.number(kSigma) : float(2 * radius + 2) / 6.0f;
+        char sigma_text[32];
+        std::snprintf(sigma_text, sizeof sigma_text, "%.9g", double(sigma));
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur_packed.frag"}, error,
+                                    {{"RADIUS", std::to_string(radius)},
+                                     {"SIGMA", sigma_text},
+                                     {"STEP", std::to_string(p.integer(kInterleave))},
+                                     {"DIR_X", dir == "y" ? "0" : "1"},
+                                     {"DIR_Y", dir == "x" ? "0" : "1"}});
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
+        if (!pipeline_) return false;
+        const render::ImageBinding image = {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout,
+                                            ctx.nearest_sampler};
+        if (!set_.create(ctx.vk, program_.layout, 0, std::span(&image, 1), {}, error, ctx.pass.name.c_str()))
+            return false;
+        packed_params_.depth_threshold = p.number(kDepthThreshold);
+        packed_params_.normal_threshold = p.number(kNormalThreshold);
+        packed_params_.target_w = float(ctx.slots[kOut].extent.width);
+        packed_params_.target_h = float(ctx.slots[kOut].extent.height);
+        return true;
+    }
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
+        packed_ = ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
+        if (packed_) return setup_packed(ctx, error);
+        if (ctx.slots[kOut].format == VK_FORMAT_R16G16B16A16_SFLOAT)
+            return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
+        if (ctx.pass.slots[kDepth].resource == graph::kNone || ctx.pass.slots[kNormals].resource == graph::kNone)
+            return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur.frag"}, error);
         if (!program_) return false;
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
@@ -215,9 +283,46 @@ class BlurPass final : public render::Pass {
     }
 
     void record(const RecordContext& ctx) override {
-        bind(ctx, pipeline_, program_, set_.handle());
-        push(ctx, program_, params_);
-        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+        if (packed_)
+            draw_fullscreen(ctx, pipeline_, program_, set_.handle(), packed_params_);
+        else
+            draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+class AoUpsamplePass final : public render::Pass {
+    enum Slot { kAo, kDepth, kNormals, kOut };
+    enum Param { kDepthThreshold, kNormalThreshold };
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::DescriptorSet set_;
+    shared::PackedBlurParams params_{};
+
+  public:
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        if (!same_size(ctx, kDepth, "depth", kNormals, "normals", error)) return false;
+        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ao_upsample.frag"}, error);
+        if (!program_) return false;
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "ao_upsample", error);
+        if (!pipeline_) return false;
+        const render::ImageBinding images[] = {
+            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler},
+            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
+            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
+        };
+        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
+        const render::PassParams p = ctx.params();
+        params_.depth_threshold = p.number(kDepthThreshold);
+        params_.normal_threshold = p.number(kNormalThreshold);
+        params_.target_w = float(ctx.slots[kOut].extent.width);
+        params_.target_h = float(ctx.slots[kOut].extent.height);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
     }
 };
 
@@ -233,7 +338,9 @@ class PhongPass final : public SceneDrawPass {
         kAoStrength,
         kOccludeAmbient,
         kOccludeDiffuse,
-        kOccludeSpecular
+        kOccludeSpecular,
+        kAoDepthThreshold,
+        kAoNormalThreshold
     };
     shared::PhongParams params_{};
 
@@ -241,13 +348,16 @@ class PhongPass final : public SceneDrawPass {
     bool setup(const SetupContext& ctx, std::string* error) override {
         const bool has_ao = ctx.pass.slots[kAo].resource != graph::kNone;
         const VkFormat color = ctx.slots[kOut].format;
+        const bool packed = has_ao && ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
         const render::ImageBinding ao = {"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout,
-                                         ctx.linear_sampler};
-        if (!create(ctx, "ssao/phong.frag", {{"HAS_AO", has_ao ? "1" : "0"}}, std::span(&color, 1),
-                    ctx.slots[kDepth].format, false, VK_CULL_MODE_BACK_BIT,
-                    has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
-            return false;
+                                         packed ? ctx.nearest_sampler : ctx.linear_sampler};
         const render::PassParams p = ctx.params();
+        const std::vector<std::pair<std::string, std::string>> defines = {{"HAS_AO", has_ao ? "1" : "0"},
+                                                                          {"AO_PACKED", packed ? "1" : "0"}};
+        if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.slots[kDepth].format, false,
+                    VK_CULL_MODE_BACK_BIT, has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(),
+                    error))
+            return false;
         params_.ambient = p.number(kAmbient);
         params_.diffuse = p.number(kDiffuse);
         params_.specular = p.number(kSpecular);
@@ -257,6 +367,8 @@ class PhongPass final : public SceneDrawPass {
                                 (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
                                 (p.boolean(kOccludeSpecular) ? 4u : 0u);
         params_.has_ao = has_ao ? 1u : 0u;
+        params_.ao_depth_threshold = p.number(kAoDepthThreshold);
+        params_.ao_normal_threshold = p.number(kAoNormalThreshold);
         return true;
     }
 
@@ -283,15 +395,17 @@ class ViewPass final : public render::Pass {
         if (!program_) return false;
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "view", error);
         if (!pipeline_) return false;
+        const std::string& mode = ctx.params().string(kMode);
+        // Packed AO is never filtered: its sign bit and depth do not interpolate.
+        const bool packed_ao = mode == "ao" && ctx.slots[kSrc].format == VK_FORMAT_R16G16B16A16_SFLOAT;
         const render::ImageBinding images[] = {
             {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
-             ctx.params().string(kMode) == "ao" || ctx.params().string(kMode) == "color"
-                 ? ctx.linear_sampler
-                 : ctx.nearest_sampler}};
+             (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler}};
         if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
-        const std::string& mode = ctx.params().string(kMode);
-        params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : mode == "ao" ? 3u : 0u;
+        params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : packed_ao ? 4u : mode == "ao" ? 3u : 0u;
         params_.depth_scale = ctx.params().number(kDepthScale);
+        params_.target_w = float(ctx.slots[kOut].extent.width);
+        params_.target_h = float(ctx.slots[kOut].extent.height);
         return true;
     }
 
@@ -339,8 +453,10 @@ std::vector<float> ssao_noise(uint32_t size, uint64_t seed) {
 void register_ssao_passes(render::PassFactories& factories) {
     factories.add("gbuffer", &make<GBufferPass>);
     factories.add("back_depth", &make<BackDepthPass>);
+    factories.add("depth_only", &make<DepthOnlyPass>);
     factories.add("ssao", &make<SsaoPass>);
     factories.add("blur", &make<BlurPass>);
+    factories.add("ao_upsample", &make<AoUpsamplePass>);
     factories.add("phong", &make<PhongPass>);
     factories.add("view", &make<ViewPass>);
 }

@@ -1,5 +1,6 @@
 #include "engine/render/GpuScene.h"
 
+#include "engine/scene/Lod.h"
 #include "engine/vk/Check.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -54,6 +55,26 @@ bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
            out_far == 8;
 }
 
+// An instance whose matrix collapses its mesh to a point or a line covers no pixel (a selection ring
+// scaled to 0 while its unit is not selected): nothing to draw. A flat (planar) instance still draws.
+bool degenerate(const glm::mat4& model) {
+    const glm::vec3 x(model[0]), y(model[1]), z(model[2]);
+    const float area = glm::length(glm::cross(x, y)) + glm::length(glm::cross(y, z)) + glm::length(glm::cross(z, x));
+    return area == 0.0f;
+}
+
+// Pixels covered by one object-space unit of an instance whose bounds are `box` under `model`
+// (camera-relative: the eye at the origin), when one unit at distance 1 covers `pixels_at_1`: the
+// largest axis scale over the distance to the nearest point of the world-space box. Inside the box: +inf.
+float pixels_per_unit(const scene::Aabb& box, const glm::mat4& model, float pixels_at_1) {
+    const scene::Aabb world = scene::transform_aabb(box, model);
+    const glm::vec3 nearest = glm::clamp(glm::vec3(0.0f), world.min, world.max);
+    const float distance = glm::length(nearest);
+    const float scale = std::max({glm::length(glm::vec3(model[0])), glm::length(glm::vec3(model[1])),
+                                  glm::length(glm::vec3(model[2]))});
+    return distance > 0.0f ? pixels_at_1 * scale / distance : INFINITY;
+}
+
 bool fail(std::string* error, std::string message) {
     if (error) {
         *error = "GpuScene: " + std::move(message);
@@ -75,12 +96,25 @@ bool validate(const scene::SceneData& data, std::string* error) {
                                    std::to_string(mesh.index_count) + " outside the index pool of " +
                                    std::to_string(data.indices.size()));
         }
-        for (uint32_t i = 0; i < mesh.index_count; ++i) {
-            const int64_t v = int64_t{data.indices[mesh.first_index + i]} + mesh.vertex_offset;
-            if (v < 0 || static_cast<uint64_t>(v) >= data.vertices.size()) {
-                return fail(error, what + " has index " + std::to_string(i) + " pointing at vertex " +
-                                       std::to_string(v) + ", outside the vertex pool of " +
-                                       std::to_string(data.vertices.size()));
+        if (mesh.lods.size() > scene::kMaxLods) {
+            return fail(error, what + " has " + std::to_string(mesh.lods.size()) + " levels of detail, more than " +
+                                   std::to_string(scene::kMaxLods));
+        }
+        for (size_t level = 0; level <= mesh.lods.size(); ++level) {
+            const uint32_t first = level == 0 ? mesh.first_index : mesh.lods[level - 1].first_index;
+            const uint32_t count = level == 0 ? mesh.index_count : mesh.lods[level - 1].index_count;
+            const std::string range = level == 0 ? what : what + " level of detail " + std::to_string(level);
+            if (uint64_t{first} + count > data.indices.size()) {
+                return fail(error, range + " has indices " + std::to_string(first) + " + " + std::to_string(count) +
+                                       " outside the index pool of " + std::to_string(data.indices.size()));
+            }
+            for (uint32_t i = 0; i < count; ++i) {
+                const int64_t v = int64_t{data.indices[first + i]} + mesh.vertex_offset;
+                if (v < 0 || static_cast<uint64_t>(v) >= data.vertices.size()) {
+                    return fail(error, range + " has index " + std::to_string(i) + " pointing at vertex " +
+                                           std::to_string(v) + ", outside the vertex pool of " +
+                                           std::to_string(data.vertices.size()));
+                }
             }
         }
     }
@@ -175,12 +209,12 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     const uint32_t capacity = std::max(
         {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
     scene->slots_.resize(frames_in_flight);
-    scene->mesh_cursor_.resize(2 * data.meshes.size());
+    scene->mesh_cursor_.resize(kKeysPerMesh * data.meshes.size());
     for (uint32_t f = 0; f < frames_in_flight; ++f) {
-        scene->slots_[f].batches.reserve(2 * data.meshes.size());
+        scene->slots_[f].batches.reserve(kKeysPerMesh * data.meshes.size());
         scene->grow(f, capacity);
         scene->slots_[f].generation = 0;
-        scene->fill(f, scene->data_.instances, nullptr);
+        scene->fill(f, scene->data_.instances, nullptr, {});
     }
     return scene;
 }
@@ -201,12 +235,12 @@ void GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
 }
 
 void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                      const glm::mat4& view_proj) {
-    fill(frame_slot, instances, &view_proj);
+                      const glm::mat4& view_proj, const LodSelection& lod) {
+    fill(frame_slot, instances, &view_proj, lod);
 }
 
 void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                    const glm::mat4* view_proj) {
+                    const glm::mat4* view_proj, const LodSelection& lod) {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
     SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
     const uint32_t count = static_cast<uint32_t>(instances.size());
@@ -216,7 +250,8 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
     Slot& slot = slots_[frame_slot];
     const uint32_t mesh_count = static_cast<uint32_t>(data_.meshes.size());
 
-    // Pass 1: cull, and count the survivors per batch key (2 * mesh + mirrored).
+    // Pass 1: cull, pick each survivor's level of detail, and count the survivors per batch key
+    // ((mesh * (kMaxLods + 1) + level) * 2 + mirrored).
     std::fill(mesh_cursor_.begin(), mesh_cursor_.end(), 0u);
     uint32_t drawn = 0;
     for (uint32_t i = 0; i < count; ++i) {
@@ -224,8 +259,13 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
         const uint32_t mesh = inst.mesh;
         uint32_t key = UINT32_MAX;
         if (mesh < mesh_count && data_.meshes[mesh].index_count != 0 && data_.meshes[mesh].bounds.valid() &&
-            !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
-            key = 2 * mesh + (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
+            !degenerate(inst.model) && !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
+            const scene::Mesh& m = data_.meshes[mesh];
+            const uint32_t level =
+                m.lods.empty() || !(lod.pixels_at_1 > 0.0f)
+                    ? 0u
+                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod.pixels_at_1), lod.max_error_pixels);
+            key = (mesh * (scene::kMaxLods + 1) + level) * 2 + (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
             ++mesh_cursor_[key];
             ++drawn;
         }
@@ -234,12 +274,19 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
 
     // Batches in key order; each key's cursor becomes the first free element of its batch.
     slot.batches.clear();
+    slot.triangles = 0;
     uint32_t first = 0;
-    for (uint32_t key = 0; key < 2 * mesh_count; ++key) {
+    for (uint32_t key = 0; key < kKeysPerMesh * mesh_count; ++key) {
         const uint32_t n = mesh_cursor_[key];
         mesh_cursor_[key] = first;
         if (n > 0) {
-            slot.batches.push_back({key / 2, first, n, (key & 1u) != 0});
+            const uint32_t mesh = key / kKeysPerMesh, level = (key / 2) % (scene::kMaxLods + 1);
+            const scene::Mesh& m = data_.meshes[mesh];
+            Batch b{mesh, first, n, (key & 1u) != 0, level,
+                    level == 0 ? m.first_index : m.lods[level - 1].first_index,
+                    level == 0 ? m.index_count : m.lods[level - 1].index_count};
+            slot.batches.push_back(b);
+            slot.triangles += uint64_t{b.index_count / 3} * n;
             first += n;
         }
     }
@@ -262,7 +309,7 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
     slot.culled = count - drawn;
 }
 
-void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot) const {
+void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter) const {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::draw: frame_slot out of range");
     const Slot& slot = slots_[frame_slot];
     if (slot.batches.empty()) {
@@ -272,13 +319,18 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot) const {
     const VkDeviceSize offset = 0;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
     vkCmdBindIndexBuffer(cmd, indices_.buffer(), 0, VK_INDEX_TYPE_UINT32);
-    for (size_t b = 0; b < slot.batches.size(); ++b) {
-        const Batch& batch = slot.batches[b];
-        if (b == 0 || batch.mirrored != slot.batches[b - 1].mirrored) {
-            vkCmdSetFrontFace(cmd, batch.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
-        }
+    bool first = true, mirrored = false;
+    for (const Batch& batch : slot.batches) {
         const scene::Mesh& mesh = data_.meshes[batch.mesh];
-        vkCmdDrawIndexed(cmd, mesh.index_count, batch.instance_count, mesh.first_index, mesh.vertex_offset,
+        if (filter == DrawFilter::skip_solid && mesh.solid) {
+            continue;
+        }
+        if (first || batch.mirrored != mirrored) {
+            vkCmdSetFrontFace(cmd, batch.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            first = false;
+            mirrored = batch.mirrored;
+        }
+        vkCmdDrawIndexed(cmd, batch.index_count, batch.instance_count, batch.first_index, mesh.vertex_offset,
                          batch.first_instance);
     }
 }
@@ -324,6 +376,17 @@ uint32_t GpuScene::drawn_instances(uint32_t frame_slot) const {
 uint32_t GpuScene::culled_instances(uint32_t frame_slot) const {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
     return slots_[frame_slot].culled;
+}
+
+uint64_t GpuScene::drawn_triangles(uint32_t frame_slot) const {
+    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
+    return slots_[frame_slot].triangles;
+}
+
+uint32_t GpuScene::batch_lod(uint32_t frame_slot, uint32_t batch) const {
+    SHROUD_ASSERT(frame_slot < slots_.size() && batch < slots_[frame_slot].batches.size(),
+                  "GpuScene: batch out of range");
+    return slots_[frame_slot].batches[batch].lod;
 }
 
 uint32_t GpuScene::batch_count(uint32_t frame_slot) const {

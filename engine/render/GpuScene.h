@@ -22,6 +22,21 @@
 
 namespace shroud::render {
 
+// How update() picks each instance's level of detail (scene::Mesh::lods, engine/scene/Lod.h).
+struct LodSelection {
+    // Pixels covered by one world unit at distance 1 (half the viewport height times proj[1][1]);
+    // 0: always the full mesh.
+    float pixels_at_1 = 0.0f;
+    // The coarsest level whose error, projected at the instance's nearest point, stays below this.
+    float max_error_pixels = 1.0f;
+};
+
+// Which batches draw() issues.
+enum class DrawFilter {
+    all,
+    skip_solid, // meshes with scene::Mesh::solid set (the back-face thickness pass)
+};
+
 class GpuScene {
   public:
     // Uploads the vertex and index pools (blocking, through Context::immediate_submit) and creates one
@@ -41,12 +56,15 @@ class GpuScene {
     // Fills the instance buffer of `frame_slot` (< frames_in_flight) from `instances` (transforms may
     // change every frame; mesh indices refer to data().meshes): culls instances whose object-space
     // bounds lie entirely outside one clip plane of view_proj * model (Vulkan clip space: depth 0..1),
-    // and writes the rest grouped by mesh, mirrored instances apart. Instances naming a mesh that does not exist, or an empty
-    // mesh, count as culled. Precondition: the GPU has finished the slot's previous frame.
+    // and instances whose matrix collapses the mesh to a point or a line, picks each survivor's level of
+    // detail (`lod`; the instances are camera-relative: the eye at the origin), and writes the rest
+    // grouped by mesh and level, mirrored instances apart. Instances naming a mesh that does not exist,
+    // or an empty mesh, count as culled. Precondition: the GPU has finished the slot's previous frame.
     // No allocation once capacity suffices; when instances.size() exceeds it, the slot's buffer is
     // replaced by a larger one and instance_buffer_generation(frame_slot) increases: descriptors that
     // hold instance_buffer(frame_slot) must then be rewritten.
-    void update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj);
+    void update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj,
+                const LodSelection& lod = {});
 
     // Binds vertex buffer 0 and the index buffer (uint32) and issues one vkCmdDrawIndexed per batch of
     // the slot's last update(), with firstInstance = the batch's first element in the instance buffer
@@ -55,7 +73,8 @@ class GpuScene {
     // instance buffer, inside a render pass instance. Mirrored instances (a model matrix with a negative
     // determinant) are batched apart and drawn with a clockwise front face (glTF 2.0, "Meshes"), so
     // the pipeline must have a dynamic front face (GraphicsPipelineDesc::dynamic_front_face).
-    void draw(VkCommandBuffer cmd, uint32_t frame_slot) const;
+    // `filter` leaves out the batches of solid meshes (for the back-face thickness pass).
+    void draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter = DrawFilter::all) const;
 
     VkBuffer instance_buffer(uint32_t frame_slot) const;
     VkDeviceSize instance_buffer_size(uint32_t frame_slot) const;   // bytes of the whole buffer
@@ -76,6 +95,8 @@ class GpuScene {
     uint32_t drawn_instances(uint32_t frame_slot) const;
     uint32_t culled_instances(uint32_t frame_slot) const;
     uint32_t batch_count(uint32_t frame_slot) const;
+    uint64_t drawn_triangles(uint32_t frame_slot) const;          // over every batch, at its level
+    uint32_t batch_lod(uint32_t frame_slot, uint32_t batch) const; // 0: full mesh
 
     const scene::SceneData& data() const { return data_; }
 
@@ -85,12 +106,16 @@ class GpuScene {
         uint32_t first_instance = 0;
         uint32_t instance_count = 0;
         bool mirrored = false; // model matrices with a negative determinant: clockwise front faces
+        uint32_t lod = 0;      // 0: the full mesh
+        uint32_t first_index = 0, index_count = 0; // of that level
     };
+    static constexpr uint32_t kKeysPerMesh = 2 * (scene::kMaxLods + 1); // levels x mirrored
     struct Slot {
         vk::Buffer instances;
         uint32_t capacity = 0;
         uint64_t generation = 0;
-        std::vector<Batch> batches; // reserved to twice the mesh count (plain and mirrored)
+        std::vector<Batch> batches; // reserved to kKeysPerMesh per mesh
+        uint64_t triangles = 0;
         uint32_t drawn = 0;
         uint32_t culled = 0;
     };
@@ -98,7 +123,8 @@ class GpuScene {
     GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
     void grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
-    void fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj);
+    void fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
+              const LodSelection& lod);
 
     vk::Context& context_;
     scene::SceneData data_;
@@ -106,7 +132,7 @@ class GpuScene {
     vk::Buffer indices_;
     std::vector<Slot> slots_;
     // Scratch of update(), sized at creation and when the instance count grows.
-    std::vector<uint32_t> mesh_cursor_; // per batch key (2 * mesh + mirrored)
+    std::vector<uint32_t> mesh_cursor_; // per batch key ((mesh * (kMaxLods + 1) + level) * 2 + mirrored)
     std::vector<uint32_t> visible_;     // per input instance: its batch key, or UINT32_MAX when culled
 };
 

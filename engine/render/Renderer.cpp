@@ -112,7 +112,10 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             m[3] -= glm::dvec4(origin, 0.0);
             relative_[i] = {in.mesh, glm::mat4(m), in.base_color};
         }
-        gpu_scene_->update(frame_slot, relative_, f.view_proj);
+        LodSelection lod;
+        lod.pixels_at_1 = lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
+        lod.max_error_pixels = lod_error_pixels_;
+        gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
     }
     executor_->record(cmd, frame_slot, &f);
 }

@@ -66,6 +66,11 @@ class Renderer {
     bool read_resource(std::string_view name, std::vector<float>& values, uint32_t* channels,
                        VkExtent2D* extent, std::string* error);
 
+    // Levels of detail (meshes with scene::Mesh::lods): each instance draws the coarsest level whose
+    // error projects to less than `pixels` at its nearest point. 0: always the full meshes. Default 1.
+    void set_lod_error_pixels(float pixels) { lod_error_pixels_ = pixels; }
+    float lod_error_pixels() const { return lod_error_pixels_; }
+
     GraphExecutor& executor() { return *executor_; }
     GpuScene* gpu_scene() { return gpu_scene_.get(); }
     ShaderLibrary& shaders() { return *shaders_; }
@@ -83,6 +88,7 @@ class Renderer {
     std::vector<std::string> attempt_files_;
     vk::Image target_;
     uint32_t frame_ = 0;
+    float lod_error_pixels_ = 1.0f;
 };
 
 } // namespace shroud::render

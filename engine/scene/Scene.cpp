@@ -77,6 +77,7 @@ void SceneData::append(const SceneData& other) {
     indices.insert(indices.end(), other.indices.begin(), other.indices.end());
     for (Mesh mesh : other.meshes) {
         mesh.first_index += index_base;
+        for (MeshLod& lod : mesh.lods) lod.first_index += index_base;
         mesh.vertex_offset += vertex_base;
         meshes.push_back(std::move(mesh));
     }

@@ -32,12 +32,26 @@ struct Aabb {
 // An invalid box stays invalid.
 Aabb transform_aabb(const Aabb& box, const glm::mat4& m);
 
+// A coarser index list of a mesh over the same vertices (engine/scene/Lod.h).
+struct MeshLod {
+    uint32_t first_index = 0; // into SceneData::indices
+    uint32_t index_count = 0;
+    float error = 0.0f; // largest deviation from the full mesh, object-space units
+};
+inline constexpr uint32_t kMaxLods = 4;
+
 struct Mesh {
     std::string name;
     uint32_t first_index = 0; // into SceneData::indices
     uint32_t index_count = 0;
     int32_t vertex_offset = 0; // added to each index
     Aabb bounds;               // object space
+    // Coarser levels, finest first, at most kMaxLods (build_lods); empty: the mesh is always drawn whole.
+    std::vector<MeshLod> lods;
+    // Solid: nothing the camera can see lies behind its back faces (a terrain heightfield is ground all
+    // the way down), so the back-face thickness pass (back_depth) skips it and SSAO treats it as
+    // infinitely thick, as the SC2 technique treats every surface.
+    bool solid = false;
 };
 
 struct Instance {

@@ -1,6 +1,7 @@
 #include "game/sim/World.h"
 
 #include "engine/scene/GltfLoader.h"
+#include "engine/scene/Lod.h"
 #include "engine/scene/MeshBuilders.h"
 #include "engine/scene/Random.h"
 #include "game/sim/FlowField.h"
@@ -314,6 +315,11 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
     w.scene_.camera = camera.camera();
     w.scene_.light.direction = glm::normalize(glm::vec3(-0.45f, -1.0f, -0.3f));
     w.scene_.light.color = glm::vec3(1.0f);
+
+    // What the renderer needs of this scene and no more: the terrain is ground all the way down (the
+    // thickness pass skips it), and every model gets levels of detail for when it is far or flat.
+    w.scene_.meshes[terrain_parts[0].mesh].solid = true;
+    scene::build_lods(w.scene_);
 
     out = std::move(w);
     return true;

@@ -40,6 +40,13 @@ struct BlurParams {
     float pad0, pad1;
 };
 
+// blur_packed.frag and ao_upsample.frag: the bilateral thresholds (the kernel is compiled in).
+struct PackedBlurParams {
+    float depth_threshold;    // max |d_tap - d_centre| / d_centre for a tap to count
+    float normal_threshold;   // min dot(n_tap, n_centre) for a tap to count
+    float target_w, target_h; // size of the render target, pixels
+};
+
 // phong.frag: forward Phong with the AO in the ambient term (SC2 notes: ambient 0.3, diffuse 0.6,
 // specular 0.9, shininess 64; only ambient is occluded unless the options say more).
 struct PhongParams {
@@ -48,14 +55,17 @@ struct PhongParams {
     uint occlude_flags; // bit 0: ambient, bit 1: diffuse, bit 2: specular
     uint has_ao;        // 0 when no AO image is bound
     float pad0;
-    SHROUD_VEC4 sky_color;
+    // Packed reduced-resolution AO only: the upsampling thresholds (see shared/ao_upsample.glsl).
+    float ao_depth_threshold;  // relative
+    float ao_normal_threshold; // dot product
+    float pad1, pad2;
 };
 
 // view.frag: debug views.
 struct ViewParams {
-    uint mode;         // 0 colour, 1 linear depth, 2 normals, 3 ao (grey)
+    uint mode;         // 0 colour, 1 linear depth, 2 normals, 3 ao (grey), 4 packed ao (grey)
     float depth_scale; // linear depth shown as 1 - exp(-depth * depth_scale)
-    float pad0, pad1;
+    float target_w, target_h; // size of the render target, pixels
 };
 
 SHROUD_SHARED_END
@@ -64,6 +74,7 @@ SHROUD_SHARED_END
 static_assert(sizeof(shroud::shared::SsaoParams) == 48);
 static_assert(sizeof(shroud::shared::BlurParams) == 48);
 static_assert(sizeof(shroud::shared::ViewParams) == 16);
+static_assert(sizeof(shroud::shared::PackedBlurParams) == 16);
 static_assert(sizeof(shroud::shared::PhongParams) == 48);
 #endif
 

@@ -10,7 +10,7 @@ layout(location = 2) in vec2 in_uv;
 
 layout(location = 0) out vec3 out_view_pos;
 layout(location = 1) out vec3 out_view_normal;
-layout(location = 2) out vec4 out_color;
+layout(location = 2) flat out vec4 out_color; // per instance
 
 
 void main() {

@@ -17,6 +17,7 @@
 // (reflect() only needs it to be unit length).
 #include "shared/frame.glsl"
 #include "shared/gbuffer.glsl"
+#include "shared/ao_packing.glsl"
 #include "shared/ssao.h"
 
 layout(set = 0, binding = 1) uniform sampler2D linear_depth;
@@ -29,16 +30,32 @@ layout(set = 0, binding = 4, std140) uniform Kernel { vec4 offsets[kSsaoMaxSampl
 #if HAS_BACK_DEPTH
 layout(set = 0, binding = 5) uniform sampler2D back_depth;
 #endif
+#ifndef PACKED
+#define PACKED 0
+#endif
+#ifndef FALLOFF_SQUARE
+#define FALLOFF_SQUARE 0
+#endif
 layout(push_constant) uniform Push { SsaoParams p; };
 
+// PACKED: AO with the texel's linear depth and normal in RGBA16F (shared/ao_packing.glsl), what
+// blur_packed.frag and ao_upsample.frag read in one fetch per tap; otherwise the AO alone.
+#if PACKED
+layout(location = 0) out vec4 out_ao;
+#else
 layout(location = 0) out float out_ao;
+#endif
 
 // x = depth delta / radius.
 float occlusion_function(float x) {
     if (x <= p.epsilon) return 0.0;
     if (x < p.full_threshold) return 1.0;
-    const float t = (x - p.full_threshold) / max(p.no_threshold - p.full_threshold, 1e-6);
-    return max(0.0, 1.0 - pow(min(t, 1.0), p.falloff_power));
+    const float t = min((x - p.full_threshold) / max(p.no_threshold - p.full_threshold, 1e-6), 1.0);
+#if FALLOFF_SQUARE
+    return 1.0 - t * t; // the seed's quadratic, without pow()'s exp2(log2()) per sample
+#else
+    return max(0.0, 1.0 - pow(t, p.falloff_power));
+#endif
 }
 
 void main() {
@@ -47,7 +64,11 @@ void main() {
     const ivec2 texel = min(ivec2(gl_FragCoord.xy * vec2(p.ratio_x, p.ratio_y)), full - 1);
     const float depth = texelFetch(linear_depth, texel, 0).r;
     if (!(depth > 0.0) || !is_finite(depth)) {
+#if PACKED
+        out_ao = packed_sky(); // sky or background
+#else
         out_ao = 1.0; // sky or background
+#endif
         return;
     }
     const vec2 uv = (vec2(texel) + 0.5) / vec2(full);
@@ -63,35 +84,37 @@ void main() {
     const float radius_px = radius / (depth * abs(frame.proj_scale.y)) * 0.5 * ao_height;
     if (radius_px > p.max_radius_pixels) radius *= p.max_radius_pixels / radius_px;
 
+    // Screen position of a view-space point: (xy / (-z * proj_scale.xy) * 0.5 + 0.5) * full, the
+    // inverse of view_position (a symmetric perspective), folded into one scale.
+    const vec2 to_pixels = 0.5 * vec2(full) / frame.proj_scale.xy;
+    const vec2 centre = 0.5 * vec2(full);
+    const float inv_radius = 1.0 / radius;
+
     float occlusion = 0.0;
     uint valid = 0u;
     const uint count = min(p.sample_count, kSsaoMaxSamples);
     for (uint i = 0u; i < count; ++i) {
         vec3 offset = reflect(offsets[i].xyz, rnd);
-        if (dot(offset, normal) < 0.0) offset = -offset;
+        offset = dot(offset, normal) < 0.0 ? -offset : offset;
         const vec3 s = pos + offset * radius;
-        const vec4 clip = frame.proj * vec4(s, 1.0);
-        if (clip.w <= 1e-6) continue;
-        const vec2 suv = clip.xy / clip.w * 0.5 + 0.5;
-        if (any(lessThan(suv, vec2(0.0))) || any(greaterThanEqual(suv, vec2(1.0)))) continue;
-        const ivec2 st = min(ivec2(suv * vec2(full)), full - 1);
+        const vec2 sp = s.xy * (to_pixels / max(-s.z, 1e-6)) + centre;
+        const bool inside = -s.z > 1e-6 && all(greaterThanEqual(sp, vec2(0.0))) && all(lessThan(sp, vec2(full)));
+        const ivec2 st = clamp(ivec2(sp), ivec2(0), full - 1);
         const float scene_depth = texelFetch(linear_depth, st, 0).r;
-        ++valid;
-        if (!(scene_depth > 0.0)) continue; // sky: nothing occludes
-        const float delta = -s.z - scene_depth;
-        float occ = occlusion_function(delta / radius);
+        valid += inside ? 1u : 0u;
+        float occ = occlusion_function((-s.z - scene_depth) * inv_radius);
+        occ = inside && scene_depth > 0.0 ? occ : 0.0;
 #if HAS_BACK_DEPTH
-        if (occ > 0.0) {
-            // 0: no back face there; in front of the front face: an open mesh seen from behind. Both
-            // leave the surface solid.
-            const float back = texelFetch(back_depth, st, 0).r;
-            if (back >= scene_depth && -s.z > back + p.epsilon * radius) occ = 0.0;
-        }
+        const float back = texelFetch(back_depth, st, 0).r;
+        occ = (back >= scene_depth && -s.z > back + p.epsilon * radius) ? 0.0 : occ;
 #endif
         const vec3 sample_normal = oct_decode(texelFetch(normals, st, 0).xy);
-        occ *= 1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0);
-        occlusion += occ;
+        occlusion += occ * (1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0));
     }
     const float ao = valid > 0u ? 1.0 - p.intensity * occlusion / float(valid) : 1.0;
+#if PACKED
+    out_ao = pack_ao(clamp(ao, 0.0, 1.0), depth, normal);
+#else
     out_ao = clamp(ao, 0.0, 1.0);
+#endif
 }

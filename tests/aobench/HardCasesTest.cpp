@@ -54,10 +54,11 @@ class AoHardCases : public test_support::ValidatedGpuTest {
         }
         return true;
     }
+    // AO images ("ao*") come back unpacked to their AO channel (AoHarness::read_ao).
     Image read(const std::string& name) {
         Image img;
         std::string error;
-        EXPECT_TRUE(h_->read(name, img, &error)) << error;
+        EXPECT_TRUE(name.starts_with("ao") ? h_->read_ao(name, img, &error) : h_->read(name, img, &error)) << error;
         return img;
     }
     // The reference AO of the frame just rendered (its G-buffer must be among the outputs).

@@ -125,7 +125,7 @@ TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
     fs::permissions(fake, fs::perms::owner_all);
     Session s;
     ASSERT_NO_FATAL_FAILURE(s.start("crash", {"SHROUD_VALIDATION=0", "SHROUD_SHADERC=" + fake}));
-    const std::string frag = s.shaders + "/ssao/blur.frag";
+    const std::string frag = s.shaders + "/ssao/blur_packed.frag";
     write(frag, read_file(frag) + "\n// edited\n");
     EXPECT_TRUE(s.expect_and_keep_running("crashed the shader compiler")) << read_file(s.child.err_path);
     EXPECT_NE(read_file(s.child.err_path).find("signal 11"), std::string::npos)

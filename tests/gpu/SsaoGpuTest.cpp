@@ -74,10 +74,23 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
         return true;
     }
 
+    // AO images ("ao*") packed with their depth and normal (RGBA16F, shaders/shared/ao_packing.glsl)
+    // come back as their AO channel; a texel with any non-finite channel reads as NaN.
     Image read(const char* name) {
         Image img;
         std::string error;
         EXPECT_TRUE(renderer_->read_resource(name, img.v, &img.channels, &img.extent, &error)) << error;
+        if (std::string_view(name).starts_with("ao") && img.channels == 4) {
+            const size_t n = size_t(img.extent.width) * img.extent.height;
+            for (size_t i = 0; i < n; ++i) {
+                const float* t = &img.v[4 * i];
+                const bool finite =
+                    std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
+                img.v[i] = finite ? std::fabs(t[0]) - 1.0f : NAN;
+            }
+            img.v.resize(n);
+            img.channels = 1;
+        }
         return img;
     }
 
@@ -176,6 +189,155 @@ TEST_F(SsaoGpuTest, BlurKeepsDepthEdges) {
     ASSERT_GT(std::abs(near_value - far_value), 0.3f) << "the pattern must differ between the surfaces";
     EXPECT_GT(edge_pixels, 200u);
     EXPECT_LT(worst, 0.03f) << "blurred values leak across the depth edge";
+}
+
+// The packed blur of sc2.toml (AO, depth and normal in one texel, at the AO's size) against its
+// definition computed here from the same input, for the preset's kernel (15) and the seed's 31: a
+// Gaussian (sigma (kernel + 1) / 6) over the kernel's taps where a tap whose depth differs from the
+// centre's by more than 10% or whose normal's dot product with the centre's is below 0.8 has no
+// weight (SC2 notes, "Blur"). In the showcase scene the bilateral weights matter: a plain Gaussian
+// differs from it at silhouettes and creases.
+TEST_F(SsaoGpuTest, PackedBlurMatchesItsDefinition) {
+    const scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{192, 128};
+    for (const int kernel : {15, 31}) {
+        const std::string k = std::to_string(kernel);
+        ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"ao_raw", "ao_x", "ao_half"},
+                           {"blur_x.kernel=" + k, "blur_y.kernel=" + k}));
+        const auto raw_texels = [&](const char* name) {
+            Image img;
+            std::string error;
+            EXPECT_TRUE(renderer_->read_resource(name, img.v, &img.channels, &img.extent, &error)) << error;
+            EXPECT_EQ(img.channels, 4u) << name << " is packed";
+            return img;
+        };
+        const Image raw = raw_texels("ao_raw"), x = raw_texels("ao_x"), y = raw_texels("ao_half");
+        ASSERT_EQ(raw.extent.width, e.width / 2);
+        ASSERT_EQ(x.extent.width, raw.extent.width);
+        ASSERT_EQ(y.extent.height, raw.extent.height);
+        const auto ao_of = [](const Image& img, int px, int py) { return std::fabs(img.at(px, py, 0)) - 1.0f; };
+        const auto normal_of = [](const Image& img, int px, int py) {
+            const float nx = img.at(px, py, 2), ny = img.at(px, py, 3);
+            const float nz = std::sqrt(std::max(1.0f - nx * nx - ny * ny, 0.0f));
+            return glm::vec3(nx, ny, img.at(px, py, 0) < 0 ? -nz : nz);
+        };
+        const int radius = kernel / 2;
+        const double sigma = double(2 * radius + 2) / 6.0;
+        // One pass of the definition over `in` along (dx, dy); `bilateral` false: a plain Gaussian.
+        const auto blur = [&](const Image& in, int px, int py, int dx, int dy, bool bilateral) {
+            const float d0 = in.at(px, py, 1);
+            if (!(d0 > 0.0f)) return ao_of(in, px, py);
+            const glm::vec3 n0 = normal_of(in, px, py);
+            double sum = 0, wsum = 0;
+            for (int t = -radius; t <= radius; ++t) {
+                const int tx = std::clamp(px + t * dx, 0, int(in.extent.width) - 1);
+                const int ty = std::clamp(py + t * dy, 0, int(in.extent.height) - 1);
+                const float d = in.at(tx, ty, 1);
+                const bool keep = !bilateral || (std::fabs(d - d0) <= 0.1f * d0 &&
+                                                 glm::dot(normal_of(in, tx, ty), n0) >= 0.8f);
+                const double w = std::exp(-double(t * t) / (2.0 * sigma * sigma));
+                if (keep) sum += w * ao_of(in, tx, ty), wsum += w;
+            }
+            return wsum > 1e-6 ? float(sum / wsum) : ao_of(in, px, py);
+        };
+        float worst_x = 0, worst_y = 0;
+        uint32_t differs_from_plain = 0, geometry = 0;
+        for (int py = 0; py < int(raw.extent.height); ++py)
+            for (int px = 0; px < int(raw.extent.width); ++px) {
+                // The packed depth and normal pass through unchanged.
+                EXPECT_EQ(x.at(px, py, 1), raw.at(px, py, 1));
+                EXPECT_EQ(y.at(px, py, 2), raw.at(px, py, 2));
+                if (!(raw.at(px, py, 1) > 0.0f)) continue;
+                ++geometry;
+                const float bx = blur(raw, px, py, 1, 0, true);
+                worst_x = std::max(worst_x, std::fabs(bx - ao_of(x, px, py)));
+                worst_y = std::max(worst_y, std::fabs(blur(x, px, py, 0, 1, true) - ao_of(y, px, py)));
+                differs_from_plain += std::fabs(bx - blur(raw, px, py, 1, 0, false)) > 0.05f;
+            }
+        EXPECT_GT(geometry, 1000u);
+        EXPECT_LT(worst_x, 4e-3f) << "kernel " << kernel << ": blur_x differs from the bilateral Gaussian";
+        EXPECT_LT(worst_y, 4e-3f) << "kernel " << kernel << ": blur_y differs from the bilateral Gaussian";
+        EXPECT_GT(differs_from_plain, 20u) << "the scene must have edges where the bilateral weights matter";
+    }
+}
+
+// The upsample pass against its definition, computed here from the same inputs: the four AO texels
+// of the bilinear footprint of each full-size pixel, bilinear weights, texels whose depth differs from
+// the pixel's by more than 10% or whose normal has a dot product below 0.8 with the pixel's left out,
+// and the texel nearest in depth when none is left. Silhouettes must exercise the rule.
+TEST_F(SsaoGpuTest, UpsampleMatchesItsDefinition) {
+    const scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{192, 128};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"ao_half", "linear_depth", "normals", "ao"}));
+    Image half;
+    std::string error;
+    ASSERT_TRUE(renderer_->read_resource("ao_half", half.v, &half.channels, &half.extent, &error)) << error;
+    ASSERT_EQ(half.channels, 4u);
+    const Image depth = read("linear_depth"), normals = read("normals"), ao = read("ao");
+    const auto oct = [](float x, float y) {
+        glm::vec3 n(x, y, 1.0f - std::fabs(x) - std::fabs(y));
+        if (n.z < 0) n = {(1 - std::fabs(y)) * (x >= 0 ? 1.f : -1.f), (1 - std::fabs(x)) * (y >= 0 ? 1.f : -1.f), n.z};
+        return glm::normalize(n);
+    };
+    float worst = 0;
+    uint32_t rejected = 0, geometry = 0;
+    for (uint32_t py = 0; py < e.height; ++py)
+        for (uint32_t px = 0; px < e.width; ++px) {
+            const float d0 = depth.at(px, py);
+            if (!(d0 > 0.0f)) {
+                worst = std::max(worst, std::fabs(ao.at(px, py) - 1.0f));
+                continue;
+            }
+            ++geometry;
+            const glm::vec3 n0 = oct(normals.at(px, py, 0), normals.at(px, py, 1));
+            const float fx = (float(px) + 0.5f) * 0.5f - 0.5f, fy = (float(py) + 0.5f) * 0.5f - 0.5f;
+            const int bx = int(std::floor(fx)), by = int(std::floor(fy));
+            double sum = 0, wsum = 0, best = 1e30, best_ao = 1;
+            bool any_rejected = false;
+            for (int i = 0; i < 4; ++i) {
+                const int tx = std::clamp(bx + (i & 1), 0, int(half.extent.width) - 1);
+                const int ty = std::clamp(by + (i >> 1), 0, int(half.extent.height) - 1);
+                const float t_ao = std::fabs(half.at(tx, ty, 0)) - 1.0f, t_d = half.at(tx, ty, 1);
+                const float nx = half.at(tx, ty, 2), ny = half.at(tx, ty, 3);
+                const float nz = std::sqrt(std::max(1 - nx * nx - ny * ny, 0.0f));
+                const glm::vec3 n(nx, ny, half.at(tx, ty, 0) < 0 ? -nz : nz);
+                const double wb = ((i & 1) ? fx - bx : 1 - (fx - bx)) * ((i >> 1) ? fy - by : 1 - (fy - by));
+                const float delta = std::fabs(t_d - d0);
+                if (delta < best) best = delta, best_ao = t_ao;
+                if (delta <= 0.1f * d0 && glm::dot(n, n0) >= 0.8f)
+                    sum += wb * t_ao, wsum += wb;
+                else
+                    any_rejected = any_rejected || wb > 0.05;
+            }
+            rejected += any_rejected;
+            const float expected = wsum > 1e-4 ? float(sum / wsum) : float(best_ao);
+            worst = std::max(worst, std::fabs(ao.at(px, py) - expected));
+        }
+    EXPECT_GT(geometry, 5000u);
+    EXPECT_GT(rejected, 50u) << "silhouettes and creases must leave texels out";
+    EXPECT_LT(worst, 1.5f / 255.0f) << "the upsampled AO differs from its definition";
+}
+
+// Phong reading the packed reduced-size AO and upsampling it itself lights the frame as phong reading
+// the upsample pass's full-size AO does (up to that image's 8-bit rounding); without AO it would not.
+TEST_F(SsaoGpuTest, PhongUpsamplesPackedAoLikeTheUpsamplePass) {
+    const scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{192, 128};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}));
+    const Image separate = read("lit");
+    ASSERT_TRUE(render(s, kData + "fused_upsample.toml", e, {"lit"}));
+    const Image fused = read("lit");
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}, {"phong.ao_strength=0.0"}));
+    const Image no_ao = read("lit");
+    double diff = 0, ao_effect = 0;
+    float worst = 0;
+    for (size_t i = 0; i < separate.v.size(); ++i) {
+        diff += std::fabs(separate.v[i] - fused.v[i]);
+        ao_effect += std::fabs(separate.v[i] - no_ao.v[i]);
+        worst = std::max(worst, std::fabs(separate.v[i] - fused.v[i]));
+    }
+    EXPECT_GT(ao_effect, 20.0 * diff) << "the AO must change the picture far more than the two paths differ";
+    EXPECT_LT(worst, 0.02f);
 }
 
 // Phong with AO off and on differs only through the ambient term: with A = lit(ao off) - lit(ambient 0),

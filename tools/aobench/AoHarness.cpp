@@ -65,6 +65,24 @@ bool AoHarness::read(const std::string& resource, Image& out, std::string* error
     return true;
 }
 
+bool AoHarness::read_ao(const std::string& resource, Image& out, std::string* error) {
+    if (!read(resource, out, error)) return false;
+    unpack_ao(out);
+    return true;
+}
+
+void unpack_ao(Image& img) {
+    if (img.channels != 4) return;
+    const size_t n = size_t(img.width) * img.height;
+    for (size_t i = 0; i < n; ++i) {
+        const float* t = &img.v[4 * i];
+        const bool finite = std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
+        img.v[i] = finite ? std::fabs(t[0]) - 1.0f : NAN;
+    }
+    img.v.resize(n);
+    img.channels = 1;
+}
+
 reference::ViewInfo AoHarness::view_info(const scene::Camera& camera) const {
     const render::FrameData f = render::Renderer::frame_data(camera, scene::Light{}, extent_, 0.0f, 0);
     reference::ViewInfo v;

@@ -25,6 +25,10 @@ struct Image {
     }
 };
 
+// Packed AO (4 channels: (1 + AO) * sign, depth, normal xy) to its AO channel, in place; other images
+// are left as they are.
+void unpack_ao(Image& img);
+
 class AoHarness {
   public:
     AoHarness(vk::Context& context, VkExtent2D extent);
@@ -46,6 +50,10 @@ class AoHarness {
     bool time_samples(const scene::Camera& camera, uint32_t warmup, uint32_t frames,
                       std::map<std::string, std::vector<double>>& samples, std::string* error);
     bool read(const std::string& resource, Image& out, std::string* error);
+    // An AO image: single-channel, or packed (RGBA16F, shaders/shared/ao_packing.glsl), which is
+    // unpacked to its AO channel. A packed texel with any non-finite channel gives NaN, so the NaN
+    // count sees a NaN in the packed depth or normal too.
+    bool read_ao(const std::string& resource, Image& out, std::string* error);
 
     // The camera as the renderer uses it (camera-relative view) for the reference tracer.
     reference::ViewInfo view_info(const scene::Camera& camera) const;

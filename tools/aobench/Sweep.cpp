@@ -121,10 +121,10 @@ std::vector<Config> configurations(bool quick) {
             c.samples = s;
             c.scale = sc.name;
             c.graph = sc.graph;
-            c.blur = "sep31";
+            c.blur = "sep15"; // the preset's blur: 15 taps at the AO's size (31 full-size pixels at half)
             c.overrides = samples_overrides(s);
             c.calibration_samples = s;
-            c.label = "s" + std::to_string(s) + " " + sc.name + " sep31";
+            c.label = "s" + std::to_string(s) + " " + sc.name + " sep15";
             out.push_back(c);
         }
     }
@@ -148,13 +148,16 @@ std::vector<Config> configurations(bool quick) {
     };
     if (!quick) {
         variant("s16 half sep7", "sep7", "bench_sc2_half.toml", {"blur_x.kernel=7", "blur_y.kernel=7"}, "ao",
-                {"blur_x", "blur_y"});
-        variant("s16 half sep15", "sep15", "bench_sc2_half.toml", {"blur_x.kernel=15", "blur_y.kernel=15"},
-                "ao", {"blur_x", "blur_y"});
+                {"blur_x", "blur_y", "upsample"});
+        variant("s16 half sep31", "sep31", "bench_sc2_half.toml", {"blur_x.kernel=31", "blur_y.kernel=31"},
+                "ao", {"blur_x", "blur_y", "upsample"});
+        variant("s16 half sep15 interleaved", "sep15/i2", "bench_sc2_half.toml",
+                {"blur_x.interleave=2", "blur_y.interleave=2"}, "ao", {"blur_x", "blur_y", "upsample"});
         variant("s16 half sep31 interleaved", "sep31/i2", "bench_sc2_half.toml",
-                {"blur_x.interleave=2", "blur_y.interleave=2"}, "ao", {"blur_x", "blur_y"});
-        variant("s16 half 2d7", "2d7", "bench_sc2_blur2d.toml", {"blur_x.kernel=7"}, "ao_x", {"blur_x"});
-        variant("s16 half 2d15", "2d15", "bench_sc2_blur2d.toml", {}, "ao_x", {"blur_x"});
+                {"blur_x.kernel=31", "blur_y.kernel=31", "blur_x.interleave=2", "blur_y.interleave=2"}, "ao",
+                {"blur_x", "blur_y", "upsample"});
+        variant("s16 half 2d7", "2d7", "bench_sc2_blur2d.toml", {"blur_x.kernel=7"}, "ao", {"blur_x", "upsample"});
+        variant("s16 half 2d15", "2d15", "bench_sc2_blur2d.toml", {}, "ao", {"blur_x", "upsample"});
     }
     {
         Config c;
@@ -162,10 +165,10 @@ std::vector<Config> configurations(bool quick) {
         c.samples = 16;
         c.scale = "half";
         c.graph = "bench_sc2_r16.toml";
-        c.blur = "sep31";
+        c.blur = "sep15";
         c.depth_format = "r16_sfloat";
         c.overrides = samples_overrides(16);
-        c.label = "s16 half sep31 r16";
+        c.label = "s16 half sep15 r16";
         out.push_back(c);
     }
     {
@@ -174,10 +177,10 @@ std::vector<Config> configurations(bool quick) {
         c.samples = 16;
         c.scale = "half";
         c.graph = "bench_sc2_classic.toml";
-        c.blur = "sep31";
+        c.blur = "sep15";
         c.overrides = samples_overrides(16);
         c.raw_row = false;
-        c.label = "s16 half sep31 no thickness";
+        c.label = "s16 half sep15 no thickness";
         out.push_back(c);
     }
     {
@@ -186,7 +189,7 @@ std::vector<Config> configurations(bool quick) {
         c.samples = 16;
         c.scale = "half";
         c.graph = "bench_sc2_half.toml";
-        c.blur = "sep31";
+        c.blur = "sep15";
         c.fitted = false;
         c.label = "preset (sc2.toml)";
         out.push_back(c);
@@ -252,7 +255,7 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
         std::vector<reference::AoMetrics> ms;
         for (size_t i : train) {
             Image ao;
-            if (!h.render(cams[i].camera, error) || !h.read(t.blurred, ao, error)) return false;
+            if (!h.render(cams[i].camera, error) || !h.read_ao(t.blurred, ao, error)) return false;
             ms.push_back(metrics_of(ao, data[i]));
         }
         rmse = pool(ms).rmse;
@@ -332,7 +335,7 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
         blur_ms.push_back(b);
         calib_ms.push_back(ms["calibration"]);
         Image raw, blurred;
-        if (!h.read("ao_raw", raw, error) || !h.read(c.blurred, blurred, error)) return false;
+        if (!h.read_ao("ao_raw", raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
         (cams[i].train ? raw_train : raw_test).push_back(metrics_of(raw, data[i]));
         (cams[i].train ? blur_train : blur_test).push_back(metrics_of(blurred, data[i]));
     }

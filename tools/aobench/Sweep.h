@@ -47,7 +47,7 @@ struct Config {
     std::string blur;  // "sep31", "2d15", "sep31/i2", "box4"
     std::string depth_format = "r32_sfloat";
     std::string blurred = "ao";
-    std::vector<std::string> blur_passes = {"blur_x", "blur_y"};
+    std::vector<std::string> blur_passes = {"blur_x", "blur_y", "upsample"}; // the AO's way to full size
     bool raw_row = true; // also report the raw AO ("none" blur): AO pass time, raw error
     uint32_t calibration_samples = 16;
 };

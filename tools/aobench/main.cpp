@@ -252,8 +252,8 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 "border", "mean", "ref", "edge/i", "bord/i");
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
-        if (!h.render(cams[c].camera, &error) || !h.read(o.inspect_ao, ao, &error) ||
-            !h.read("ao_raw", raw, &error)) {
+        if (!h.render(cams[c].camera, &error) || !h.read_ao(o.inspect_ao, ao, &error) ||
+            !h.read_ao("ao_raw", raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
