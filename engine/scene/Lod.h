@@ -25,9 +25,17 @@ struct LodOptions {
 };
 
 // Builds up to kMaxLods levels for every mesh of `scene` (replacing levels built before) and appends
-// their indices to scene.indices. Each level records its error in object-space units. Deterministic:
-// the same scene gives the same levels.
+// their indices to scene.indices. Each level records its error in object-space units, measured: the
+// largest distance from a vertex of the full mesh to the level's surface. Deterministic: the same
+// scene gives the same levels.
 void build_lods(SceneData& scene, const LodOptions& options = {});
+
+// Splits mesh `mesh` of `scene` into up to cells x cells chunks by the position of each triangle's
+// centroid on the mesh's bounding box in x and z (a terrain seen from above), for culling and levels
+// of detail per chunk. The chunks share the mesh's vertices, keep its `solid` flag, have lock_border
+// set and are appended to scene.meshes; their indices are appended to scene.indices. The mesh itself
+// is left as it was. Returns the new meshes' indices (none for an empty or invalid mesh).
+std::vector<uint32_t> split_into_chunks(SceneData& scene, uint32_t mesh, uint32_t cells);
 
 // The level of `mesh` to draw when one object-space unit at the instance covers `pixels_per_unit`
 // pixels on screen: the coarsest level whose error stays below `max_error_pixels`. 0 is the full mesh;

@@ -52,6 +52,9 @@ struct Mesh {
     // the way down), so the back-face thickness pass (back_depth) skips it and SSAO treats it as
     // infinitely thick, as the SC2 technique treats every surface.
     bool solid = false;
+    // Its open border is kept when levels of detail are built: a chunk of a larger surface
+    // (split_into_chunks) meets its neighbours without cracks at any pair of levels.
+    bool lock_border = false;
 };
 
 struct Instance {

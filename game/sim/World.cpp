@@ -34,6 +34,7 @@ constexpr float kGiveUpSeconds = 6.0f;     // without progress, near the target 
 constexpr float kGiveUpFarSeconds = 20.0f; // without progress anywhere (queues are slow, not stuck)
 constexpr float kOverlapSlack = 1e-4f;     // what enforce() tolerates; tests allow a little more
 constexpr uint32_t kRelaxIterations = 12;  // at most; stops once nothing overlaps
+constexpr uint32_t kTerrainChunks = 8;    // per side: 16 x 16 cells of the 128 x 128 heightfield each
 
 struct KindInfo {
     const char* model;
@@ -103,6 +104,18 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
         if (!load(kKinds[k].model, kinds[k])) return false;
         w.kind_models_[k] = kinds[k][0]; // units are one primitive each (tools/assetgen)
     }
+    // The terrain is ground all the way down (solid: the thickness pass skips it) and is drawn as
+    // kTerrainChunks^2 chunks, each culled and given levels of detail on its own (flat plateaus far
+    // from the camera need a few triangles, the cliff under it all of them).
+    {
+        const scene::Instance file_instance = terrain_parts[0];
+        w.scene_.meshes[file_instance.mesh].solid = true;
+        const std::vector<uint32_t> chunks = scene::split_into_chunks(w.scene_, file_instance.mesh, kTerrainChunks);
+        if (!chunks.empty()) {
+            terrain_parts.clear();
+            for (uint32_t c : chunks) terrain_parts.push_back({c, file_instance.model, file_instance.base_color});
+        }
+    }
     const scene::MeshData ring = scene::build_torus(1.0f, 0.06f, 40, 6);
     w.ring_mesh_ = w.scene_.add_mesh("selection_ring", ring.vertices, ring.indices);
 
@@ -155,7 +168,8 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
     };
 
     place(terrain_parts, {0.0f, 0.0f}, 0.0f, 1.0f, 0.0f, false);
-    w.scene_.instances.back().model = terrain_parts[0].model; // the terrain exactly as in its file
+    for (size_t k = 0; k < terrain_parts.size(); ++k) // the terrain exactly as in its file
+        w.scene_.instances[w.scene_.instances.size() - terrain_parts.size() + k].model = terrain_parts[k].model;
     Random rng{desc.seed * 0x2545F4914F6CDD1Dull + 7};
 
     // Buildings, and a mineral line of crystals behind each command center.
@@ -316,9 +330,7 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
     w.scene_.light.direction = glm::normalize(glm::vec3(-0.45f, -1.0f, -0.3f));
     w.scene_.light.color = glm::vec3(1.0f);
 
-    // What the renderer needs of this scene and no more: the terrain is ground all the way down (the
-    // thickness pass skips it), and every model gets levels of detail for when it is far or flat.
-    w.scene_.meshes[terrain_parts[0].mesh].solid = true;
+    // Every model gets levels of detail for when it is far or flat.
     scene::build_lods(w.scene_);
 
     out = std::move(w);

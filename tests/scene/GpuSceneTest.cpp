@@ -1,12 +1,14 @@
 // GpuScene on lavapipe with validation (SHROUD_VALIDATION=1 from the test environment): uploads,
 // culling, batching and the instance buffer layout; no validation message may appear.
 #include "engine/render/GpuScene.h"
+#include "engine/scene/Lod.h"
 #include "engine/scene/MeshBuilders.h"
 #include "engine/scene/TestScenes.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -147,6 +149,52 @@ TEST_F(GpuSceneTest, MirroredInstancesGetTheirOwnBatch) {
     std::memcpy(written, gpu->mapped_instances(0), sizeof(written));
     const float xs[6] = {6.0f, 8.0f, 10.0f, 2.0f, 4.0f, 3.0f};
     for (int i = 0; i < 6; ++i) EXPECT_FLOAT_EQ(written[i].model[3].x, xs[i]) << i;
+}
+
+// Levels of detail: each instance is drawn at the coarsest level whose error projects below the bound
+// (the instances are camera-relative: the eye at the origin); near and far copies of one mesh go into
+// separate batches, and a bound of 0 draws every instance whole.
+TEST_F(GpuSceneTest, FarInstancesDrawCoarserLevels) {
+    scene::SceneData data;
+    const scene::MeshData sphere = scene::build_uv_sphere(1.0f, 48, 24);
+    data.add_mesh("sphere", sphere.vertices, sphere.indices);
+    scene::build_lods(data);
+    ASSERT_GE(data.meshes[0].lods.size(), 2u);
+    for (float x : {3.0f, 400.0f}) data.instances.push_back({0, glm::translate(glm::mat4(1.0f), {x, 0.0f, 0.0f}), {}});
+    data.camera.position = {0.0f, 0.0f, 0.0f};
+    data.camera.target = {1.0f, 0.0f, 0.0f};
+    data.camera.far = 1000.0f;
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 1, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    const glm::mat4 proj = data.camera.projection(1.0f);
+    const glm::mat4 view_proj = proj * data.camera.view();
+    const LodSelection lod{0.5f * 720.0f * std::abs(proj[1][1]), 1.0f};
+    gpu->update(0, data.instances, view_proj, lod);
+    ASSERT_EQ(gpu->batch_count(0), 2u);
+    EXPECT_EQ(gpu->batch_lod(0, 0), 0u) << "3 units away the sphere is drawn whole";
+    EXPECT_GT(gpu->batch_lod(0, 1), 0u) << "400 units away a coarser level is enough";
+    const scene::MeshLod& far = data.meshes[0].lods[gpu->batch_lod(0, 1) - 1];
+    EXPECT_EQ(gpu->drawn_triangles(0), data.meshes[0].index_count / 3 + far.index_count / 3);
+    gpu->update(0, data.instances, view_proj, {});
+    EXPECT_EQ(gpu->batch_count(0), 1u);
+    EXPECT_EQ(gpu->drawn_triangles(0), 2u * data.meshes[0].index_count / 3);
+}
+
+// An instance whose matrix collapses its mesh to a point or a line covers no pixel and is culled; a
+// flattened (planar) one still draws.
+TEST_F(GpuSceneTest, CollapsedInstancesAreCulled) {
+    scene::SceneData data = row_scene();
+    data.instances[0].model = glm::scale(data.instances[0].model, glm::vec3(0.0f));            // a point
+    data.instances[2].model = glm::scale(data.instances[2].model, {0.0f, 0.0f, 1.0f});         // a line
+    data.instances[4].model = glm::scale(data.instances[4].model, {1.0f, 0.0f, 1.0f});         // a plane
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 1, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    const glm::mat4 view_proj = data.camera.projection(16.0f / 9.0f) * data.camera.view();
+    gpu->update(0, data.instances, view_proj);
+    EXPECT_EQ(gpu->drawn_instances(0), 4u); // 6 visible, less the point and the line
+    EXPECT_EQ(gpu->culled_instances(0), 8u);
 }
 
 TEST_F(GpuSceneTest, ShowcaseUploadsAndCulls) {
