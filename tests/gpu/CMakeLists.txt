@@ -3,3 +3,11 @@ target_link_libraries(shroud_gpu_tests PRIVATE shroud_render GTest::gtest_main s
 target_compile_definitions(shroud_gpu_tests PRIVATE SHROUD_GPU_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
 gtest_discover_tests(shroud_gpu_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# Its own binary: it replaces the global operator new, and runs without the validation layer (which
+# allocates for every command it tracks).
+add_executable(shroud_frame_allocation_tests FrameAllocationTest.cpp)
+target_link_libraries(shroud_frame_allocation_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
+target_compile_definitions(shroud_frame_allocation_tests PRIVATE SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
+gtest_discover_tests(shroud_frame_allocation_tests PROPERTIES ENVIRONMENT "SHROUD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                     DISCOVERY_TIMEOUT 60)
