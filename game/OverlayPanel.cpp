@@ -138,9 +138,24 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
             }
             ImGui::TableNextRow();
             ImGui::TableNextColumn();
-            ImGui::TextUnformatted("total");
+            ImGui::TextUnformatted("GPU total");
             ImGui::TableNextColumn();
             ImGui::Text("%.3f ms", total);
+            // The rest of the frame, so the rows add up to it. On lavapipe the GPU is the CPU: the
+            // passes and the CPU's own work take turns on the same cores.
+            const struct {
+                const char* name;
+                double ms;
+            } rest[] = {{"CPU: game, overlay, record", stats.cpu_ms},
+                        {"acquire, submit, present", stats.present_ms},
+                        {"frame (present to present)", stats.frame_ms}};
+            for (const auto& r : rest) {
+                ImGui::TableNextRow();
+                ImGui::TableNextColumn();
+                ImGui::TextDisabled("%s", r.name);
+                ImGui::TableNextColumn();
+                ImGui::TextDisabled("%.3f ms", r.ms);
+            }
             ImGui::EndTable();
         }
     }

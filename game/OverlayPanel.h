@@ -11,7 +11,10 @@
 namespace shroud::game {
 
 struct FrameStats {
-    double frame_ms = 0.0;       // smoothed CPU frame time
+    double frame_ms = 0.0;       // smoothed present-to-present time
+    // Smoothed parts of the frame besides the GPU passes, ms: waiting for the frame slot's fence, the
+    // CPU's work (events, game, overlay, recording) and acquire + submit + present.
+    double wait_ms = 0.0, cpu_ms = 0.0, present_ms = 0.0;
     std::vector<double> pass_ms; // this frame's read-back (may be empty)
     uint32_t drawn = 0, culled = 0, batches = 0;
     uint32_t units = 0, selected = 0;

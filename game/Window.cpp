@@ -232,6 +232,14 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         auto last = std::chrono::steady_clock::now();
         const auto start = last;
         double frame_ms = 0.0;
+        // Where the rest of a frame goes (smoothed like frame_ms): the wait for the slot's fence, the
+        // CPU work (events, game, overlay, recording) and acquire + submit + present.
+        double wait_ms = 0.0, cpu_ms = 0.0, present_ms = 0.0;
+        using Clock = std::chrono::steady_clock;
+        const auto ms_since = [](Clock::time_point t) {
+            return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+        };
+        const auto smooth = [](double& avg, double v) { avg = avg * 0.9 + 0.1 * v; };
         uint32_t frame = 0;
         bool screenshot_requested = false;
         while (!window->should_close() && !quit_requested() && (o.frames == 0 || frame < o.frames)) {
@@ -270,19 +278,27 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 continue;
             }
             const auto now = std::chrono::steady_clock::now();
-            const float dt = std::min(0.1f, std::chrono::duration<float>(now - last).count());
-            frame_ms = frame_ms * 0.9 + 0.1 * 1000.0 * dt;
+            // The simulation steps at most 0.1 s a frame; the overlay shows the real present-to-present time.
+            const float elapsed = std::chrono::duration<float>(now - last).count();
+            const float dt = std::min(0.1f, elapsed);
+            frame_ms = frame_ms * 0.9 + 0.1 * 1000.0 * double(elapsed);
             last = now;
 
             const uint32_t slot = frame % kFrames;
             FrameSync& s = sync[slot];
+            const Clock::time_point wait_start = Clock::now();
             SHROUD_VK_CHECK(vkWaitForFences(device, 1, &s.fence, VK_TRUE, UINT64_MAX));
+            smooth(wait_ms, ms_since(wait_start));
+            const Clock::time_point cpu_start = Clock::now();
             if (s.screenshot) {
                 write_screenshot();
                 s.screenshot = false;
             }
             FrameStats stats;
             stats.frame_ms = frame_ms;
+            stats.wait_ms = wait_ms;
+            stats.cpu_ms = cpu_ms;
+            stats.present_ms = present_ms;
             if (renderer.executor().read_timings(slot, stats.pass_ms)) panel.pass_ms = stats.pass_ms;
             if (const render::GpuScene* gs = renderer.gpu_scene()) {
                 stats.drawn = gs->drawn_instances(slot);
@@ -403,6 +419,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 ++recreations;
                 continue;
             }
+            double cpu_part = ms_since(cpu_start);
+            Clock::time_point present_start = Clock::now();
             uint32_t image = 0;
             const vk::SwapchainStatus acquired = swapchain->acquire(s.acquired, &image);
             if (acquired == vk::SwapchainStatus::out_of_date) {
@@ -411,6 +429,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 continue;
             }
             SHROUD_VK_CHECK(vkResetFences(device, 1, &s.fence));
+            double present_part = ms_since(present_start);
+            const Clock::time_point record_start = Clock::now();
             const float seconds = std::chrono::duration<float>(now - start).count();
             renderer.executor().set_import(renderer.executor().import_index("swapchain"),
                                            {swapchain->images()[image], swapchain->views()[image]});
@@ -437,6 +457,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 shot_message = "screenshot: the swapchain images cannot be copied (no TRANSFER_SRC usage)";
             }
             SHROUD_VK_CHECK(vkEndCommandBuffer(s.cmd));
+            cpu_part += ms_since(record_start);
+            present_start = Clock::now();
             VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
             wait.semaphore = s.acquired;
             wait.stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
@@ -454,7 +476,11 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             submit.pSignalSemaphoreInfos = &signal;
             SHROUD_VK_CHECK(vkQueueSubmit2(context->queue(), 1, &submit, s.fence));
             ++frame;
-            if (swapchain->present(signal.semaphore, image) != vk::SwapchainStatus::ok) {
+            const vk::SwapchainStatus presented = swapchain->present(signal.semaphore, image);
+            present_part += ms_since(present_start);
+            smooth(cpu_ms, cpu_part);
+            smooth(present_ms, present_part);
+            if (presented != vk::SwapchainStatus::ok) {
                 if (!swapchain->recreate(&error) || !resized()) break;
                 ++recreations;
             }
