@@ -2,7 +2,8 @@
 // levels of detail, the instance buffer, the graph's commands) and the submit, counted by replacing the
 // global operator new of this test binary. Validation is off here: the validation layer allocates for
 // every command it tracks, and it would be counted too. The driver (lavapipe, C) allocates with
-// malloc, which is not counted: this is the engine's side of the frame.
+// malloc, which is not counted: this is the engine's side of the frame. Under AddressSanitizer, whose
+// allocator owns operator new, the test is skipped (the release run counts).
 #include "engine/render/Renderer.h"
 #include "engine/scene/Lod.h"
 #include "engine/scene/TestScenes.h"
@@ -25,6 +26,10 @@ std::atomic<uint64_t> g_allocations{0};
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #endif
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SHROUD_COUNTING_NEW 0
+#else
+#define SHROUD_COUNTING_NEW 1
 void* operator new(std::size_t n) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     if (void* p = std::malloc(n ? n : 1)) return p;
@@ -47,12 +52,14 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif
 
 namespace {
 
 using namespace shroud;
 
 TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
+    if (!SHROUD_COUNTING_NEW) GTEST_SKIP() << "AddressSanitizer replaces operator new";
     vk::ContextDesc d;
     d.app_name = "shroud_frame_allocation_tests";
     d.validation = false;
