@@ -46,16 +46,15 @@ layout(location = 0) out vec4 out_ao;
 layout(location = 0) out float out_ao;
 #endif
 
-// x = depth delta / radius.
-float occlusion_function(float x) {
-    if (x <= p.epsilon) return 0.0;
-    if (x < p.full_threshold) return 1.0;
-    const float t = min((x - p.full_threshold) / max(p.no_threshold - p.full_threshold, 1e-6), 1.0);
+// x = depth delta / radius; inv_range = 1 / (no_threshold - full_threshold).
+float occlusion_function(float x, float inv_range) {
+    const float t = clamp((x - p.full_threshold) * inv_range, 0.0, 1.0);
 #if FALLOFF_SQUARE
-    return 1.0 - t * t; // the seed's quadratic, without pow()'s exp2(log2()) per sample
+    const float falloff = 1.0 - t * t; // the seed's quadratic, without pow()'s exp2(log2()) per sample
 #else
-    return max(0.0, 1.0 - pow(t, p.falloff_power));
+    const float falloff = max(0.0, 1.0 - pow(t, p.falloff_power));
 #endif
+    return x <= p.epsilon ? 0.0 : falloff; // deltas below full_threshold give t = 0: full occlusion
 }
 
 void main() {
@@ -89,9 +88,10 @@ void main() {
     const vec2 to_pixels = 0.5 * vec2(full) / frame.proj_scale.xy;
     const vec2 centre = 0.5 * vec2(full);
     const float inv_radius = 1.0 / radius;
+    const float inv_range = 1.0 / max(p.no_threshold - p.full_threshold, 1e-6);
+    const float back_margin = p.epsilon * radius;
 
-    float occlusion = 0.0;
-    uint valid = 0u;
+    float occlusion = 0.0, valid = 0.0;
     const uint count = min(p.sample_count, kSsaoMaxSamples);
     for (uint i = 0u; i < count; ++i) {
         vec3 offset = reflect(offsets[i].xyz, rnd);
@@ -101,17 +101,17 @@ void main() {
         const bool inside = -s.z > 1e-6 && all(greaterThanEqual(sp, vec2(0.0))) && all(lessThan(sp, vec2(full)));
         const ivec2 st = clamp(ivec2(sp), ivec2(0), full - 1);
         const float scene_depth = texelFetch(linear_depth, st, 0).r;
-        valid += inside ? 1u : 0u;
-        float occ = occlusion_function((-s.z - scene_depth) * inv_radius);
+        valid += inside ? 1.0 : 0.0;
+        float occ = occlusion_function((-s.z - scene_depth) * inv_radius, inv_range);
         occ = inside && scene_depth > 0.0 ? occ : 0.0;
 #if HAS_BACK_DEPTH
         const float back = texelFetch(back_depth, st, 0).r;
-        occ = (back >= scene_depth && -s.z > back + p.epsilon * radius) ? 0.0 : occ;
+        occ = (back >= scene_depth && -s.z > back + back_margin) ? 0.0 : occ;
 #endif
         const vec3 sample_normal = oct_decode(texelFetch(normals, st, 0).xy);
         occlusion += occ * (1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0));
     }
-    const float ao = valid > 0u ? 1.0 - p.intensity * occlusion / float(valid) : 1.0;
+    const float ao = valid > 0.0 ? 1.0 - p.intensity * occlusion / valid : 1.0;
 #if PACKED
     out_ao = pack_ao(clamp(ao, 0.0, 1.0), depth, normal);
 #else
