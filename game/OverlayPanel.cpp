@@ -202,18 +202,41 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
         rebuild |= param_slider("full threshold", ssao, "full_threshold", 0.0f, 2.0f, false);
         rebuild |= param_slider("no threshold", ssao, "no_threshold", 0.0f, 4.0f, false);
         rebuild |= param_slider("power", ssao, "power", 0.1f, 8.0f, false);
-        // Resolution scale: the size of the resource the (first) ssao pass writes.
+        // Resolution scale: the size of the resource the (first) ssao pass writes, and of what the packed
+        // blur passes write from it (they run at the AO's size).
         if (!ssao.empty()) {
-            for (const graph::SlotUse& u : ssao[0]->uses) {
-                if (u.access != graph::Access::color || u.slot != "ao") continue;
-                for (graph::ResourceDesc& r : desc.resources) {
-                    if (r.name != u.resource) continue;
-                    float scale = r.width ? 1.0f : r.scale_x;
-                    if (ImGui::SliderFloat("resolution scale", &scale, 0.25f, 1.0f, "%.2f")) {
-                        r.width = r.height = 0;
-                        r.scale_x = r.scale_y = scale;
-                        rebuild = true;
+            std::vector<std::string> chain;
+            for (const graph::SlotUse& u : ssao[0]->uses)
+                if (u.access == graph::Access::color && u.slot == "ao") chain.push_back(u.resource);
+            const auto find = [&](const std::string& name) -> graph::ResourceDesc* {
+                for (graph::ResourceDesc& r : desc.resources)
+                    if (r.name == name) return &r;
+                return nullptr;
+            };
+            for (size_t i = 0; i < chain.size(); ++i) {
+                const graph::ResourceDesc* in = find(chain[i]);
+                if (!in || in->format != "rgba16_sfloat") continue; // only packed AO keeps its size
+                for (const graph::PassDesc* b : blur) {
+                    bool reads = false;
+                    for (const graph::SlotUse& u : b->uses)
+                        reads = reads || (u.access == graph::Access::sampled && u.slot == "ao" && u.resource == chain[i]);
+                    if (!reads) continue;
+                    for (const graph::SlotUse& u : b->uses)
+                        if (u.access == graph::Access::color && u.slot == "out" &&
+                            std::find(chain.begin(), chain.end(), u.resource) == chain.end())
+                            chain.push_back(u.resource);
+                }
+            }
+            if (graph::ResourceDesc* first = chain.empty() ? nullptr : find(chain[0])) {
+                float scale = first->width ? 1.0f : first->scale_x;
+                if (ImGui::SliderFloat("resolution scale", &scale, 0.25f, 1.0f, "%.2f")) {
+                    for (const std::string& name : chain) {
+                        if (graph::ResourceDesc* r = find(name)) {
+                            r->width = r->height = 0;
+                            r->scale_x = r->scale_y = scale;
+                        }
                     }
+                    rebuild = true;
                 }
             }
         }
