@@ -205,6 +205,39 @@ class SsaoPass final : public render::Pass {
 
 // ------------------------------------------------------------------------------------------------
 
+// The set-up the fullscreen AO passes share: `fragment` with fullscreen.vert (and `defines`), its
+// pipeline writing slot `out`, and one descriptor set of `images`.
+bool fullscreen_program(const SetupContext& ctx, const char* fragment,
+                        const std::vector<std::pair<std::string, std::string>>& defines, uint32_t out,
+                        std::span<const render::ImageBinding> images, const char* name, shader::Program& program,
+                        shader::Pipeline& pipeline, render::DescriptorSet& set, std::string* error) {
+    program = ctx.shaders.load({"fullscreen.vert", fragment}, error, defines);
+    if (!program) return false;
+    pipeline = fullscreen_pipeline(ctx, program, ctx.slots[out].format, name, error);
+    if (!pipeline) return false;
+    return set.create(ctx.vk, program.layout, 0, images, {}, error, ctx.pass.name.c_str());
+}
+
+// An AO image and the full-size G-buffer that guides it ("ao_src", "linear_depth", "normals"), nearest.
+std::array<render::ImageBinding, 3> guided_ao_images(const SetupContext& ctx, uint32_t ao, uint32_t depth,
+                                                     uint32_t normals) {
+    return {{{"ao_src", ctx.slots[ao].view, ctx.slots[ao].layout, ctx.nearest_sampler},
+             {"linear_depth", ctx.slots[depth].view, ctx.slots[depth].layout, ctx.nearest_sampler},
+             {"normals", ctx.slots[normals].view, ctx.slots[normals].layout, ctx.nearest_sampler}}};
+}
+
+// Thresholds and target size of the packed blur and the upsample.
+shared::PackedBlurParams packed_params(const SetupContext& ctx, uint32_t depth_threshold, uint32_t normal_threshold,
+                                       uint32_t out) {
+    const render::PassParams p = ctx.params();
+    shared::PackedBlurParams b{};
+    b.depth_threshold = p.number(depth_threshold);
+    b.normal_threshold = p.number(normal_threshold);
+    b.target_w = float(ctx.slots[out].extent.width);
+    b.target_h = float(ctx.slots[out].extent.height);
+    return b;
+}
+
 class BlurPass final : public render::Pass {
     enum Slot { kAo, kDepth, kNormals, kOut };
     enum Param { kDirection, kKernel, kSigma, kDepthThreshold, kNormalThreshold, kInterleave };
@@ -228,24 +261,16 @@ class BlurPass final : public render::Pass {
         const float sigma = p.number(kSigma) > 0 ? p.number(kSigma) : float(2 * radius + 2) / 6.0f;
         char sigma_text[32];
         std::snprintf(sigma_text, sizeof sigma_text, "%.9g", double(sigma));
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur_packed.frag"}, error,
-                                    {{"RADIUS", std::to_string(radius)},
-                                     {"SIGMA", sigma_text},
-                                     {"STEP", std::to_string(p.integer(kInterleave))},
-                                     {"DIR_X", dir == "y" ? "0" : "1"},
-                                     {"DIR_Y", dir == "x" ? "0" : "1"}});
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
-        if (!pipeline_) return false;
         const render::ImageBinding image = {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout,
                                             ctx.nearest_sampler};
-        if (!set_.create(ctx.vk, program_.layout, 0, std::span(&image, 1), {}, error, ctx.pass.name.c_str()))
-            return false;
-        packed_params_.depth_threshold = p.number(kDepthThreshold);
-        packed_params_.normal_threshold = p.number(kNormalThreshold);
-        packed_params_.target_w = float(ctx.slots[kOut].extent.width);
-        packed_params_.target_h = float(ctx.slots[kOut].extent.height);
-        return true;
+        packed_params_ = packed_params(ctx, kDepthThreshold, kNormalThreshold, kOut);
+        return fullscreen_program(ctx, "ssao/blur_packed.frag",
+                                  {{"RADIUS", std::to_string(radius)},
+                                   {"SIGMA", sigma_text},
+                                   {"STEP", std::to_string(p.integer(kInterleave))},
+                                   {"DIR_X", dir == "y" ? "0" : "1"},
+                                   {"DIR_Y", dir == "x" ? "0" : "1"}},
+                                  kOut, std::span(&image, 1), "blur", program_, pipeline_, set_, error);
     }
 
   public:
@@ -256,16 +281,9 @@ class BlurPass final : public render::Pass {
             return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
         if (ctx.pass.slots[kDepth].resource == graph::kNone || ctx.pass.slots[kNormals].resource == graph::kNone)
             return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/blur.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blur", error);
-        if (!pipeline_) return false;
-        const render::ImageBinding images[] = {
-            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler},
-            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
-            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
-        };
-        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
+        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals), "blur",
+                                program_, pipeline_, set_, error))
+            return false;
         const render::PassParams p = ctx.params();
         const std::string& dir = p.string(kDirection);
         const int radius = static_cast<int>(p.integer(kKernel) / 2);
@@ -303,22 +321,9 @@ class AoUpsamplePass final : public render::Pass {
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!same_size(ctx, kDepth, "depth", kNormals, "normals", error)) return false;
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ao_upsample.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "ao_upsample", error);
-        if (!pipeline_) return false;
-        const render::ImageBinding images[] = {
-            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler},
-            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
-            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
-        };
-        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
-        const render::PassParams p = ctx.params();
-        params_.depth_threshold = p.number(kDepthThreshold);
-        params_.normal_threshold = p.number(kNormalThreshold);
-        params_.target_w = float(ctx.slots[kOut].extent.width);
-        params_.target_h = float(ctx.slots[kOut].extent.height);
-        return true;
+        params_ = packed_params(ctx, kDepthThreshold, kNormalThreshold, kOut);
+        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals),
+                                  "ao_upsample", program_, pipeline_, set_, error);
     }
 
     void record(const RecordContext& ctx) override {

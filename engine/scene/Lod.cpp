@@ -9,28 +9,6 @@
 namespace shroud::scene {
 namespace {
 
-// Distance from p to triangle abc (Ericson, "Real-Time Collision Detection", 5.1.5).
-float point_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
-    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
-    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
-    const glm::vec3 bp = p - b;
-    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
-    const float vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
-    const glm::vec3 cp = p - c;
-    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
-    const float vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
-    const float va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-        return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-    const float denom = 1.0f / (va + vb + vc);
-    return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
-}
-
 // The largest distance from a vertex of the full mesh to the simplified surface `level` (indices into
 // `positions`), searched within `bound`: distances beyond it count as `bound`. Triangles are bucketed
 // in a grid of cells `bound` wide, so each vertex looks at the 27 cells around it.
@@ -63,9 +41,9 @@ float deviation(const std::vector<glm::vec3>& positions, const std::vector<uint3
                     const auto it = grid.find(key(c + glm::ivec3(x, y, z)));
                     if (it == grid.end()) continue;
                     for (uint32_t t : it->second)
-                        nearest =
-                            std::min(nearest, point_triangle(p, positions[level[t]], positions[level[t + 1]],
-                                                             positions[level[t + 2]]));
+                        nearest = std::min(nearest, point_triangle_distance(p, positions[level[t]],
+                                                                            positions[level[t + 1]],
+                                                                            positions[level[t + 2]]));
                 }
         worst = std::max(worst, nearest);
     }
@@ -74,17 +52,40 @@ float deviation(const std::vector<glm::vec3>& positions, const std::vector<uint3
 
 } // namespace
 
+float point_triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
+    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
+    const glm::vec3 bp = p - b;
+    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
+    const float vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
+    const glm::vec3 cp = p - c;
+    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
+    const float vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
+    const float va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+        return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
+    const float denom = 1.0f / (va + vb + vc);
+    return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
+}
+
 std::vector<uint32_t> split_into_chunks(SceneData& scene, uint32_t mesh_index, uint32_t cells) {
     std::vector<uint32_t> out;
     if (mesh_index >= scene.meshes.size() || cells == 0) return out;
     const Mesh mesh = scene.meshes[mesh_index]; // a copy: push_back below may move the vector
     if (!mesh.bounds.valid() || mesh.index_count < 3 || mesh.vertex_offset < 0) return out;
-    const glm::vec3 lo = mesh.bounds.min, extent = glm::max(mesh.bounds.max - mesh.bounds.min, glm::vec3(1e-30f));
+    const glm::vec3 lo = mesh.bounds.min,
+                    extent = glm::max(mesh.bounds.max - mesh.bounds.min, glm::vec3(1e-30f));
     std::vector<std::vector<uint32_t>> chunks(size_t(cells) * cells);
     for (uint32_t t = 0; t + 2 < mesh.index_count; t += 3) {
         const uint32_t* tri = &scene.indices[mesh.first_index + t];
         glm::vec3 centroid(0.0f);
-        for (int k = 0; k < 3; ++k) centroid += scene.vertices[size_t(mesh.vertex_offset) + tri[k]].position / 3.0f;
+        for (int k = 0; k < 3; ++k)
+            centroid += scene.vertices[size_t(mesh.vertex_offset) + tri[k]].position / 3.0f;
         const glm::vec3 f = (centroid - lo) / extent * float(cells);
         const uint32_t cx = std::min(uint32_t(std::max(f.x, 0.0f)), cells - 1);
         const uint32_t cz = std::min(uint32_t(std::max(f.z, 0.0f)), cells - 1);
@@ -99,7 +100,8 @@ std::vector<uint32_t> split_into_chunks(SceneData& scene, uint32_t mesh_index, u
         chunk.vertex_offset = mesh.vertex_offset;
         chunk.solid = mesh.solid;
         chunk.lock_border = true;
-        for (uint32_t i : chunks[c]) chunk.bounds.extend(scene.vertices[size_t(mesh.vertex_offset) + i].position);
+        for (uint32_t i : chunks[c])
+            chunk.bounds.extend(scene.vertices[size_t(mesh.vertex_offset) + i].position);
         scene.indices.insert(scene.indices.end(), chunks[c].begin(), chunks[c].end());
         scene.meshes.push_back(std::move(chunk));
         out.push_back(static_cast<uint32_t>(scene.meshes.size() - 1));
@@ -135,10 +137,9 @@ void build_lods(SceneData& scene, const LodOptions& options) {
             if (target < 3) break;
             simplified.resize(source.size());
             // Simplify from the full mesh each time, so errors do not compound.
-            const size_t n =
-                meshopt_simplify(simplified.data(), source.data(), source.size(), position_data, vertex_count,
-                                 sizeof(Vertex), target, bound / scale,
-                                 mesh.lock_border ? unsigned(meshopt_SimplifyLockBorder) : 0u, nullptr);
+            const size_t n = meshopt_simplify(
+                simplified.data(), source.data(), source.size(), position_data, vertex_count, sizeof(Vertex),
+                target, bound / scale, mesh.lock_border ? unsigned(meshopt_SimplifyLockBorder) : 0u, nullptr);
             if (n < 3 || float(n) > options.min_reduction * float(previous)) break;
             // The error a level records is measured, not meshopt's quadric estimate (which ran up to
             // 2.3x short of the real deviation on a sphere): the farthest vertex of the full mesh

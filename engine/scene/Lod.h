@@ -37,6 +37,9 @@ void build_lods(SceneData& scene, const LodOptions& options = {});
 // is left as it was. Returns the new meshes' indices (none for an empty or invalid mesh).
 std::vector<uint32_t> split_into_chunks(SceneData& scene, uint32_t mesh, uint32_t cells);
 
+// Distance from p to the triangle abc (Ericson, "Real-Time Collision Detection", 5.1.5).
+float point_triangle_distance(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c);
+
 // The level of `mesh` to draw when one object-space unit at the instance covers `pixels_per_unit`
 // pixels on screen: the coarsest level whose error stays below `max_error_pixels`. 0 is the full mesh;
 // level k > 0 is mesh.lods[k - 1]. A non-finite or negative pixels_per_unit gives 0.

@@ -10,28 +10,6 @@
 namespace shroud::scene {
 namespace {
 
-// Distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-float point_triangle(glm::vec3 p, glm::vec3 a, glm::vec3 b, glm::vec3 c) {
-    const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
-    const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return glm::length(p - a);
-    const glm::vec3 bp = p - b;
-    const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return glm::length(p - b);
-    const float vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return glm::length(p - (a + ab * (d1 / (d1 - d3))));
-    const glm::vec3 cp = p - c;
-    const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return glm::length(p - c);
-    const float vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return glm::length(p - (a + ac * (d2 / (d2 - d6))));
-    const float va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-        return glm::length(p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)))));
-    const float denom = 1.0f / (va + vb + vc);
-    return glm::length(p - (a + ab * (vb * denom) + ac * (vc * denom)));
-}
-
 // The largest distance from a vertex of the full mesh to the level's surface: a lower bound of the
 // level's deviation (the Hausdorff distance one way), which its recorded error must cover.
 float vertex_deviation(const SceneData& s, const Mesh& m, const MeshLod& lod) {
@@ -41,11 +19,20 @@ float vertex_deviation(const SceneData& s, const Mesh& m, const MeshLod& lod) {
         const glm::vec3 p = at(m.first_index + i);
         float nearest = INFINITY;
         for (uint32_t t = 0; t < lod.index_count; t += 3)
-            nearest = std::min(nearest, point_triangle(p, at(lod.first_index + t), at(lod.first_index + t + 1),
+            nearest = std::min(nearest, point_triangle_distance(p, at(lod.first_index + t), at(lod.first_index + t + 1),
                                                        at(lod.first_index + t + 2)));
         worst = std::max(worst, nearest);
     }
     return worst;
+}
+
+TEST(Lod, PointTriangleDistance) {
+    const glm::vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+    EXPECT_FLOAT_EQ(point_triangle_distance({0.5f, 0.5f, 3.0f}, a, b, c), 3.0f); // above the face
+    EXPECT_FLOAT_EQ(point_triangle_distance({-3.0f, -4.0f, 0.0f}, a, b, c), 5.0f); // nearest to vertex a
+    EXPECT_FLOAT_EQ(point_triangle_distance({1.0f, -2.0f, 0.0f}, a, b, c), 2.0f); // nearest to edge ab
+    EXPECT_NEAR(point_triangle_distance({2.0f, 2.0f, 0.0f}, a, b, c), std::sqrt(2.0f), 1e-6f); // edge bc
+    EXPECT_FLOAT_EQ(point_triangle_distance({0.5f, 0.5f, 0.0f}, a, b, c), 0.0f); // inside
 }
 
 TEST(Lod, SphereGetsCoarserLevelsWithGrowingError) {
