@@ -4,6 +4,12 @@
 #   shroud_scene  - CPU scene (meshes, instances, camera), glTF loader, procedural test scenes. No Vulkan.
 #   shroud_render - graph executor and the built-in pass types.
 
+# shroud_platform - the operating system's services the engine and tools use: running a program with
+# an argument vector (never a shell). No Vulkan.
+add_library(shroud_platform STATIC platform/Process.cpp)
+target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shroud_platform PRIVATE shroud_warnings)
+
 file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp)
 add_library(shroud_graph STATIC ${SHROUD_GRAPH_SOURCES})
 target_include_directories(shroud_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -36,7 +42,7 @@ target_compile_definitions(shroud_scene PUBLIC GLM_FORCE_RADIANS GLM_FORCE_DEPTH
 file(GLOB SHROUD_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp passes/*.cpp)
 add_library(shroud_render STATIC ${SHROUD_RENDER_SOURCES})
 target_include_directories(shroud_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/.. ${PROJECT_SOURCE_DIR}/shaders)
-target_link_libraries(shroud_render PUBLIC shroud_graph shroud_vk shroud_scene PRIVATE shroud_warnings)
+target_link_libraries(shroud_render PUBLIC shroud_graph shroud_vk shroud_scene shroud_platform PRIVATE shroud_warnings)
 target_compile_definitions(shroud_render PUBLIC SHROUD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # shroud_ui - the Dear ImGui overlay (Debian libimgui-dev: a static library with the GLFW and Vulkan

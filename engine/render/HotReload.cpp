@@ -1,5 +1,7 @@
 #include "engine/render/HotReload.h"
 
+#include "engine/platform/Process.h"
+
 #include <cerrno>
 #include <csignal>
 #include <cstdlib>
@@ -67,66 +69,20 @@ ShaderCheck check_shaders(const fs::path& shaderc, const std::vector<fs::path>& 
         result.output = "shroud-shaderc was not found (set SHROUD_SHADERC); shaders are not reloaded\n";
         return result;
     }
-    // Arguments are built before fork(): the child only calls async-signal-safe functions.
     std::vector<std::string> args = {shaderc.string(), "-I", include_dir.string()};
     for (const fs::path& f : files) args.push_back(f.string());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
-    int pipefd[2];
-    if (::pipe2(pipefd, O_CLOEXEC) != 0) {
-        result.output =
-            std::string("cannot create a pipe for shroud-shaderc: ") + std::strerror(errno) + "\n";
+    const platform::ProcessResult run = platform::run_process(args, timeout);
+    result.output = run.output;
+    if (!run.started) {
+        result.output = "cannot execute shroud-shaderc\n" + result.output;
         return result;
     }
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-        ::close(pipefd[0]);
-        ::close(pipefd[1]);
-        result.output = std::string("cannot fork shroud-shaderc: ") + std::strerror(errno) + "\n";
-        return result;
-    }
-    if (pid == 0) {
-        ::dup2(pipefd[1], STDOUT_FILENO);
-        ::dup2(pipefd[1], STDERR_FILENO);
-        ::execv(argv[0], argv.data());
-        static const char msg[] = "cannot execute shroud-shaderc\n";
-        (void)!::write(STDERR_FILENO, msg, sizeof msg - 1);
-        ::_exit(127);
-    }
-    ::close(pipefd[1]);
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    char buf[4096];
-    bool killed = false;
-    for (;;) {
-        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-            deadline - std::chrono::steady_clock::now());
-        if (left.count() <= 0) {
-            ::kill(pid, SIGKILL);
-            killed = true;
-            break;
-        }
-        pollfd pfd{pipefd[0], POLLIN, 0};
-        const int r = ::poll(&pfd, 1, static_cast<int>(left.count()));
-        if (r < 0 && errno == EINTR) continue;
-        if (r <= 0) continue;
-        const ssize_t n = ::read(pipefd[0], buf, sizeof buf);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) break; // EOF: the child closed its end (exited)
-        result.output.append(buf, static_cast<size_t>(n));
-    }
-    ::close(pipefd[0]);
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) {
-        result.signal = WTERMSIG(status);
-        result.output += killed ? "shroud-shaderc timed out and was stopped\n"
-                                : "shroud-shaderc crashed (signal " + std::to_string(result.signal) + ": " +
-                                      strsignal(result.signal) + ")\n";
-    }
+    result.exit_code = run.exit_code;
+    result.signal = run.signal;
+    if (run.signal != 0)
+        result.output += run.timed_out ? "shroud-shaderc timed out and was stopped\n"
+                                       : "shroud-shaderc crashed (signal " + std::to_string(run.signal) + ": " +
+                                             strsignal(run.signal) + ")\n";
     result.ok = result.exit_code == 0;
     return result;
 }

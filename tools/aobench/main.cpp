@@ -7,6 +7,7 @@
 // after --warmup), compares the AO with a ray-traced reference (Embree, cached on disk), fits each
 // technique's free parameters on the training cameras, and writes aobench.csv, aobench.md and, via
 // plot.py, aobench_pareto.png.
+#include "engine/platform/Process.h"
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Png.h"
@@ -457,11 +458,21 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "wrote %s and %s\n", csv.c_str(), md.c_str());
     if (o.plot) {
         const std::string script = std::string(SHROUD_SOURCE_DIR) + "/tools/aobench/plot.py";
-        // The first of $SHROUD_PYTHON, python3 on PATH and the system python3 that has matplotlib.
-        const std::string cmd = "for py in \"${SHROUD_PYTHON:-python3}\" python3 /usr/bin/python3; do "
-                                "if \"$py\" -c 'import matplotlib' >/dev/null 2>&1; then exec \"$py\" '" +
-                                script + "' '" + csv + "' '" + png + "'; fi; done; exit 1";
-        if (std::system(cmd.c_str()) == 0)
+        // The first of $SHROUD_PYTHON, python3 on PATH and the system python3 that has matplotlib, each
+        // run by its argument vector (no shell: the output path is never read as a command).
+        std::vector<std::string> pythons;
+        if (const char* py = std::getenv("SHROUD_PYTHON"); py && *py) pythons.push_back(py);
+        pythons.insert(pythons.end(), {"python3", "/usr/bin/python3"});
+        bool plotted = false;
+        for (const std::string& py : pythons) {
+            if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok()) continue;
+            const platform::ProcessResult run =
+                platform::run_process({py, script, csv, png}, std::chrono::minutes(5), true);
+            if (!run.ok()) std::fputs(run.output.c_str(), stderr);
+            plotted = run.ok();
+            break;
+        }
+        if (plotted)
             std::fprintf(stderr, "wrote %s\n", png.c_str());
         else
             std::fprintf(stderr, "shroud-aobench: no plot (needs python3 with matplotlib)\n");

@@ -5,7 +5,9 @@
 //   shroud-graph dot FILE [-o OUT.dot]     GraphViz, plus OUT.svg when `dot` is installed
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
+#include "engine/platform/Process.h"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -92,16 +94,22 @@ int main(int argc, char** argv) {
             std::fputs(dot.c_str(), stdout);
             return 0;
         }
-        std::ofstream(out_path) << dot;
-        std::printf("wrote %s\n", out_path.c_str());
-        std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
-        if (std::system("command -v dot >/dev/null 2>&1") == 0) {
-            const std::string run = "dot -Tsvg '" + out_path + "' -o '" + svg + "'";
-            if (std::system(run.c_str()) == 0)
-                std::printf("wrote %s\n", svg.c_str());
-            else
-                std::fprintf(stderr, "shroud-graph: dot failed on %s\n", out_path.c_str());
+        std::ofstream file(out_path);
+        file << dot;
+        file.close();
+        if (!file) {
+            std::fprintf(stderr, "shroud-graph: error: cannot write %s\n", out_path.c_str());
+            return 1;
         }
+        std::printf("wrote %s\n", out_path.c_str());
+        const std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
+        // GraphViz by its argument vector: a file name is never read as a command.
+        const shroud::platform::ProcessResult run =
+            shroud::platform::run_process({"dot", "-Tsvg", out_path, "-o", svg}, std::chrono::seconds(60), true);
+        if (run.ok())
+            std::printf("wrote %s\n", svg.c_str());
+        else if (run.started)
+            std::fprintf(stderr, "shroud-graph: dot failed on %s\n%s", out_path.c_str(), run.output.c_str());
         return 0;
     }
     return usage();

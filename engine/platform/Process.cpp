@@ -1,0 +1,87 @@
+#include "engine/platform/Process.h"
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace shroud::platform {
+
+ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout, bool search_path) {
+    ProcessResult result;
+    if (args.empty()) {
+        result.output = "run_process: no program given\n";
+        return result;
+    }
+    // Everything is built before fork(): the child only calls async-signal-safe functions.
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    int pipefd[2];
+    int started[2]; // closed on exec: EOF without data means the program started
+    if (::pipe2(pipefd, O_CLOEXEC) != 0 || ::pipe2(started, O_CLOEXEC) != 0) {
+        result.output = std::string("cannot create a pipe for ") + args[0] + ": " + std::strerror(errno) + "\n";
+        return result;
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+        for (int fd : {pipefd[0], pipefd[1], started[0], started[1]}) ::close(fd);
+        result.output = std::string("cannot fork for ") + args[0] + ": " + std::strerror(errno) + "\n";
+        return result;
+    }
+    if (pid == 0) {
+        ::dup2(pipefd[1], STDOUT_FILENO);
+        ::dup2(pipefd[1], STDERR_FILENO);
+        if (search_path)
+            ::execvp(argv[0], argv.data());
+        else
+            ::execv(argv[0], argv.data());
+        const int e = errno;
+        (void)!::write(started[1], &e, sizeof e);
+        ::_exit(127);
+    }
+    ::close(pipefd[1]);
+    ::close(started[1]);
+    int exec_errno = 0;
+    ssize_t got;
+    while ((got = ::read(started[0], &exec_errno, sizeof exec_errno)) < 0 && errno == EINTR) {
+    }
+    ::close(started[0]);
+    result.started = got == 0;
+    if (!result.started)
+        result.output = std::string("cannot execute ") + args[0] + ": " + std::strerror(exec_errno) + "\n";
+
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    char buf[4096];
+    for (;;) {
+        const auto left =
+            std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+        if (left.count() <= 0) {
+            ::kill(pid, SIGKILL);
+            result.timed_out = true;
+            break;
+        }
+        pollfd pfd{pipefd[0], POLLIN, 0};
+        const int r = ::poll(&pfd, 1, static_cast<int>(left.count()));
+        if (r < 0 && errno == EINTR) continue;
+        if (r <= 0) continue;
+        const ssize_t n = ::read(pipefd[0], buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break; // EOF: the child closed its end (exited)
+        result.output.append(buf, static_cast<size_t>(n));
+    }
+    ::close(pipefd[0]);
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+    return result;
+}
+
+} // namespace shroud::platform

@@ -1,0 +1,80 @@
+// run_process (engine/platform/Process.h): arguments reach the program as they are, never through a
+// shell; exit codes, crashes, time-outs and missing programs are told apart. And the tool that used
+// to paste a file name into a shell command: shroud-graph dot with a name that is also a command.
+#include "engine/platform/Process.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace shroud::platform {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / ("shroud_process_test_" + name);
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+TEST(Process, ArgumentsArriveVerbatim) {
+    const fs::path dir = temp_dir("verbatim");
+    const std::string evil = "x';touch " + (dir / "PWNED").string() + ";'$(touch " + (dir / "PWNED2").string() + ")";
+    const ProcessResult r = run_process({"printf", "%s", evil}, std::chrono::seconds(10), true);
+    EXPECT_TRUE(r.ok()) << r.output;
+    EXPECT_EQ(r.output, evil);
+    EXPECT_FALSE(fs::exists(dir / "PWNED"));
+    EXPECT_FALSE(fs::exists(dir / "PWNED2"));
+}
+
+TEST(Process, ExitCodesCrashesAndTimeouts) {
+    const ProcessResult fails = run_process({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, std::chrono::seconds(10));
+    EXPECT_TRUE(fails.started);
+    EXPECT_FALSE(fails.ok());
+    EXPECT_EQ(fails.exit_code, 3);
+    EXPECT_NE(fails.output.find("out"), std::string::npos);
+    EXPECT_NE(fails.output.find("err"), std::string::npos);
+
+    const ProcessResult crash = run_process({"/bin/sh", "-c", "kill -SEGV $$"}, std::chrono::seconds(10));
+    EXPECT_TRUE(crash.started);
+    EXPECT_EQ(crash.signal, SIGSEGV);
+    EXPECT_FALSE(crash.timed_out);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const ProcessResult slow = run_process({"sleep", "30"}, std::chrono::milliseconds(200), true);
+    EXPECT_TRUE(slow.timed_out);
+    EXPECT_EQ(slow.signal, SIGKILL);
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
+
+    const ProcessResult missing = run_process({"/nonexistent/program"}, std::chrono::seconds(10));
+    EXPECT_FALSE(missing.started);
+    EXPECT_NE(missing.output.find("cannot execute /nonexistent/program"), std::string::npos) << missing.output;
+    const ProcessResult not_on_path = run_process({"shroud-no-such-program"}, std::chrono::seconds(10), true);
+    EXPECT_FALSE(not_on_path.started);
+}
+
+// The reproduction: the output name of `shroud-graph dot` ran as a command when it was pasted
+// into `dot -Tsvg '...'` for std::system.
+TEST(ShroudGraph, DotOutputNameIsNotACommand) {
+    const fs::path dir = temp_dir("dot");
+    const std::string name = (dir / "x';touch PWNED;'.dot").string();
+    const ProcessResult r = run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o", name},
+                                        std::chrono::seconds(60));
+    EXPECT_TRUE(r.ok()) << r.output;
+    EXPECT_TRUE(fs::exists(name)) << r.output;
+    EXPECT_GT(fs::file_size(name), 100u);
+    EXPECT_FALSE(fs::exists(dir / "PWNED"));
+    EXPECT_FALSE(fs::exists(fs::current_path() / "PWNED"));
+    // An output that cannot be written is an error, not "wrote".
+    const ProcessResult bad = run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o",
+                                           (dir / "missing" / "g.dot").string()},
+                                          std::chrono::seconds(60));
+    EXPECT_EQ(bad.exit_code, 1) << bad.output;
+    EXPECT_NE(bad.output.find("cannot write"), std::string::npos) << bad.output;
+}
+
+} // namespace
+} // namespace shroud::platform
