@@ -5,8 +5,8 @@
 #   shroud_render - graph executor and the built-in pass types.
 
 # shroud_platform - the operating system's services the engine and tools use: running a program with
-# an argument vector (never a shell). No Vulkan.
-add_library(shroud_platform STATIC platform/Process.cpp)
+# an argument vector (never a shell), writing a file atomically. No Vulkan.
+add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp)
 target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_platform PRIVATE shroud_warnings)
 
@@ -25,7 +25,7 @@ if(SHROUD_SANITIZE)
 endif()
 target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
                       PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
-                              shroud_warnings)
+                              shroud_platform shroud_warnings)
 
 # glm is configured once for the whole engine: radians, Vulkan clip depth 0..1.
 # tinygltf: Debian ships it compiled (libtinygltf.so, with its own JSON and stb_image); we link that and

@@ -4,13 +4,14 @@
 #include "game/Game.h"
 #include "game/LiveGraph.h"
 
+#include "engine/platform/File.h"
 #include "engine/render/Renderer.h"
 #include "engine/vk/Png.h"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+
 
 namespace shroud::game {
 
@@ -63,20 +64,35 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
         return 1;
     }
     const uint32_t frames = o.frames ? o.frames : 1;
+    // The CSV is written a line per frame (kept whole through a kill) and every write is checked; the
+    // PNGs are written atomically (vk::write_png). A file that cannot be written ends the run with an
+    // error, never a report of success.
     const std::string csv_path = o.out_dir + "/gpu_times.csv";
-    std::ofstream csv(csv_path);
+    platform::AppendFile csv;
+    if (!csv.open(csv_path, &error)) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
+    }
+    std::string line;
     const auto header = [&]() {
-        csv << "frame";
-        for (const graph::PlanPass& p : renderer.executor().plan().passes) csv << "," << p.name << "_ms";
-        csv << ",total_ms\n";
+        line = "frame";
+        for (const graph::PlanPass& p : renderer.executor().plan().passes) line += "," + p.name + "_ms";
+        line += ",total_ms\n";
+        return csv.append(line, &error);
     };
-    header();
+    if (!header()) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
+    }
     std::vector<double> ms;
     std::vector<uint8_t> rgba;
     const float aspect = float(o.width) / float(o.height);
     uint32_t f = 0;
     for (; f < frames && !quit_requested(); ++f) {
-        if (o.watch && live.poll()) header(); // the passes may have changed
+        if (o.watch && live.poll() && !header()) { // the passes may have changed
+            std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+            return 1;
+        }
         scripted_orders(game, f, frames, aspect);
         game.update(kScriptDt, scripted_input(game, f));
         game.write_instances(renderer.mutable_scene()->instances);
@@ -94,12 +110,26 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
         const uint32_t slot = f % renderer.executor().frames_in_flight();
         if (renderer.executor().read_timings(slot, ms)) {
             double total = 0;
-            csv << f;
-            for (double t : ms) csv << "," << t, total += t;
-            csv << "," << total << "\n";
+            char number[32];
+            line = std::to_string(f);
+            for (double t : ms) {
+                std::snprintf(number, sizeof number, ",%g", t);
+                line += number;
+                total += t;
+            }
+            std::snprintf(number, sizeof number, ",%g\n", total);
+            line += number;
+            if (!csv.append(line, &error)) {
+                std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+                return 1;
+            }
             if (o.benchmark) std::printf("frame %u: %.3f ms GPU\n", f, total);
         }
         if (o.watch && f % 30 == 0) std::fprintf(stderr, "shroud-rts: frame %u\n", f);
+    }
+    if (!csv.close(&error)) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+        return 1;
     }
     if (context.validation_enabled() && context.validation_message_count()) {
         std::fprintf(stderr, "shroud-rts: %u validation messages\n", context.validation_message_count());

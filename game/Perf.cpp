@@ -8,6 +8,7 @@
 #include "game/Game.h"
 #include "game/LiveGraph.h"
 
+#include "engine/platform/File.h"
 #include "engine/render/GpuScene.h"
 #include "engine/render/Renderer.h"
 
@@ -15,7 +16,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace shroud::game {
 namespace {
@@ -113,7 +114,7 @@ int run_perf(const Options& o, vk::Context& context, const std::filesystem::path
     }
     const std::string graph = o.graph.empty() ? default_graph() : o.graph;
     const std::string summary_path = o.out_dir + "/perf.csv", frames_path = o.out_dir + "/perf_frames.csv";
-    std::ofstream summary(summary_path), frames(frames_path);
+    std::ostringstream summary, frames;
     summary << "width,height,pass,median_ms,p90_ms,first_frame_ms,frames\n";
     frames << "width,height,frame,warmup,pass,ms\n";
     std::printf("shroud-rts --perf: %s, %u measured frames after %u warm-up, scripted camera path, LOD error "
@@ -139,11 +140,10 @@ int run_perf(const Options& o, vk::Context& context, const std::filesystem::path
                 frames << r.width << "," << r.height << "," << r.warmup.size() + f << ",0," << r.passes[p]
                        << "," << r.samples[p][f] << "\n";
     }
-    summary.flush();
-    frames.flush();
-    if (!summary || !frames) {
-        std::fprintf(stderr, "shroud-rts: could not write %s or %s\n", summary_path.c_str(),
-                     frames_path.c_str());
+    std::string error;
+    if (!platform::write_file_atomic(summary_path, summary.str(), &error) ||
+        !platform::write_file_atomic(frames_path, frames.str(), &error)) {
+        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
         return 1;
     }
     if (context.validation_enabled() && context.validation_message_count()) {

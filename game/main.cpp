@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
     if (!o.shader_dir.empty()) setenv("SHROUD_SHADER_DIR", o.shader_dir.c_str(), 1);
     std::signal(SIGINT, game::on_signal);
     std::signal(SIGTERM, game::on_signal);
+    // Past a file-size limit a write fails (EFBIG) and the run reports it, instead of being killed.
+    std::signal(SIGXFSZ, SIG_IGN);
 
     game::Game world;
     std::string error;

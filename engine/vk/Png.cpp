@@ -20,8 +20,11 @@
 #include <stb/stb_image.h>
 #pragma GCC diagnostic pop
 
+#include "engine/platform/File.h"
+
 #include <cstring>
 #include <limits>
+#include <string>
 
 namespace shroud::vk {
 
@@ -37,12 +40,18 @@ bool write_png(const std::string& path, uint32_t w, uint32_t h, uint32_t channel
         return false;
     }
     const int stride = static_cast<int>(w * channels);
-    if (!stbi_write_png(path.c_str(), static_cast<int>(w), static_cast<int>(h), static_cast<int>(channels),
-                        data, stride)) {
-        if (error) *error = path + ": cannot write PNG (does the directory exist and is it writable?)";
+    // Encoded in memory, then written atomically (platform::write_file_atomic): stb's own file writer
+    // ignores write and close errors, so a full disk produced empty PNGs reported as written.
+    std::string bytes;
+    const auto append = [](void* context, void* chunk, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(chunk), static_cast<size_t>(size));
+    };
+    if (!stbi_write_png_to_func(append, &bytes, static_cast<int>(w), static_cast<int>(h), static_cast<int>(channels),
+                                data, stride)) {
+        if (error) *error = path + ": cannot encode PNG";
         return false;
     }
-    return true;
+    return platform::write_file_atomic(path, bytes, error);
 }
 
 bool read_png(const std::string& path, uint32_t* w, uint32_t* h, std::vector<uint8_t>* rgba8,

@@ -72,6 +72,29 @@ TEST(App, HeadlessSessionIsCleanAndNotBlank) {
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
 }
 
+// A frame that cannot be written (here: over the process's file-size limit, as on a full disk) ends
+// the run with an error naming the file, and leaves no partial file and no temporary behind; a good
+// file written before stays as it was. (stb's writer ignored write errors: the run said it wrote every
+// frame and left empty PNGs.)
+TEST(App, AFrameThatCannotBeWrittenFailsTheRunAndLosesNothing) {
+    const std::string dir = temp_dir("fsize");
+    const std::string out = dir + "/out";
+    fs::create_directories(out);
+    const std::string keep = "an earlier frame";
+    std::ofstream(out + "/frame_0000.png") << keep;
+    // dash's ulimit -f counts 512-byte blocks: 60 KB, less than one 640x360 frame.
+    const Exit e = run({"/bin/sh", "-c", "ulimit -f 120 && exec \"$0\" \"$@\"", kRts, "--headless", "--frames", "2",
+                        "--width", "640", "--height", "360", "--out", out},
+                       {}, dir, "fsize");
+    EXPECT_EQ(e.code, 1) << e.out << e.err;
+    EXPECT_NE(e.err.find("frame_0000.png: cannot write"), std::string::npos) << e.err;
+    EXPECT_EQ(e.out.find("wrote"), std::string::npos) << e.out;
+    EXPECT_EQ(read_file(out + "/frame_0000.png"), keep);
+    EXPECT_FALSE(fs::exists(out + "/frame_0001.png"));
+    for (const fs::directory_entry& f : fs::directory_iterator(out))
+        EXPECT_EQ(f.path().filename().string().find(".tmp-"), std::string::npos) << f.path();
+}
+
 // Same seed, same script: same world and the same pixels.
 TEST(App, HeadlessSessionIsDeterministic) {
     const std::string dir = temp_dir("determinism");

@@ -1,5 +1,5 @@
 # The platform layer (running programs) and the tools that run programs.
-add_executable(shroud_platform_tests ProcessTest.cpp)
+add_executable(shroud_platform_tests ProcessTest.cpp FileTest.cpp)
 target_link_libraries(shroud_platform_tests PRIVATE shroud_platform GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_platform_tests PRIVATE SHROUD_GRAPH_PATH="$<TARGET_FILE:shroud-graph>"
                                                          SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")

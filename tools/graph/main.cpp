@@ -5,6 +5,7 @@
 //   shroud-graph dot FILE [-o OUT.dot]     GraphViz, plus OUT.svg when `dot` is installed
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
+#include "engine/platform/File.h"
 #include "engine/platform/Process.h"
 
 #include <chrono>
@@ -94,11 +95,9 @@ int main(int argc, char** argv) {
             std::fputs(dot.c_str(), stdout);
             return 0;
         }
-        std::ofstream file(out_path);
-        file << dot;
-        file.close();
-        if (!file) {
-            std::fprintf(stderr, "shroud-graph: error: cannot write %s\n", out_path.c_str());
+        std::string error;
+        if (!shroud::platform::write_file_atomic(out_path, dot, &error)) {
+            std::fprintf(stderr, "shroud-graph: error: %s\n", error.c_str());
             return 1;
         }
         std::printf("wrote %s\n", out_path.c_str());

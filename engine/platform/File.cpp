@@ -1,0 +1,85 @@
+#include "engine/platform/File.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace shroud::platform {
+
+bool write_file_atomic(const std::string& path, std::string_view bytes, std::string* error) {
+    const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
+    const auto fail = [&](const char* what, int err) {
+        if (error) *error = path + ": cannot write: " + what + ": " + std::strerror(err);
+        ::unlink(tmp.c_str());
+        return false;
+    };
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        if (error) *error = path + ": cannot write: " + std::strerror(errno);
+        return false;
+    }
+    size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int err = n < 0 ? errno : ENOSPC;
+            ::close(fd);
+            return fail("write", err);
+        }
+        done += size_t(n);
+    }
+    if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
+        const int err = errno;
+        ::close(fd);
+        return fail("fsync", err);
+    }
+    if (::close(fd) != 0) return fail("close", errno);
+    if (::rename(tmp.c_str(), path.c_str()) != 0) return fail("rename", errno);
+    return true;
+}
+
+AppendFile::~AppendFile() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+bool AppendFile::open(const std::string& path, std::string* error) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = path;
+    fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
+    if (fd_ < 0 && error) *error = path + ": cannot write: " + std::strerror(errno);
+    return fd_ >= 0;
+}
+
+bool AppendFile::append(std::string_view text, std::string* error) {
+    if (fd_ < 0) {
+        if (error) *error = path_ + ": cannot write: the file is not open";
+        return false;
+    }
+    size_t done = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            if (error) *error = path_ + ": cannot write: " + std::strerror(n < 0 ? errno : ENOSPC);
+            return false;
+        }
+        done += size_t(n);
+    }
+    return true;
+}
+
+bool AppendFile::close(std::string* error) {
+    if (fd_ < 0) return true;
+    const bool synced = ::fsync(fd_) == 0 || errno == EINVAL || errno == EROFS;
+    const int sync_errno = errno;
+    const bool closed = ::close(fd_) == 0;
+    fd_ = -1;
+    if ((!synced || !closed) && error)
+        *error = path_ + ": cannot write: " + std::strerror(!synced ? sync_errno : errno);
+    return synced && closed;
+}
+
+} // namespace shroud::platform
