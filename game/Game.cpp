@@ -119,10 +119,9 @@ bool Game::create(const Options& o, std::string* error) {
     if (!has_world()) m.orbit.init(m.data.camera);
     if (o.camera) {
         scene::Camera c = has_world() ? camera() : m.data.camera;
-        const std::vector<float>& v = *o.camera;
-        c.position = {v[0], v[1], v[2]};
-        c.target = {v[3], v[4], v[5]};
-        if (v.size() == 7) c.fov_y = glm::radians(v[6]);
+        if (!scene::parse_camera(*o.camera, c, error)) return false;
+        // The near and far planes of the scene's own camera were set for its own position.
+        c.fit_depth_range(scene().bounds());
         m.fixed = c;
     }
     return true;
@@ -176,7 +175,7 @@ scene::Camera Game::camera() const {
 
 glm::mat4 Game::world_view_proj(float aspect) const {
     const scene::Camera c = camera();
-    return c.projection(aspect) * glm::lookAt(c.position, c.target, c.up);
+    return c.projection(aspect) * c.view();
 }
 
 void Game::select_rect(glm::vec2 a, glm::vec2 b, bool add, float aspect) {

@@ -1,5 +1,7 @@
 #include "game/Options.h"
 
+#include "engine/scene/Scene.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -101,15 +103,14 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
         } else if (is(a, nullptr, "--camera")) {
             const char* v = value();
             if (!v) return false;
-            std::vector<float> c;
-            std::stringstream ss(v);
-            std::string part;
-            while (std::getline(ss, part, ',')) c.push_back(std::strtof(part.c_str(), nullptr));
-            if (c.size() != 6 && c.size() != 7) {
-                message = "shroud-rts: --camera wants px,py,pz,tx,ty,tz[,fov_degrees]";
+            // Checked here (numbers, finite, a direction, a field of view); applied by Game::create.
+            scene::Camera check;
+            std::string why;
+            if (!scene::parse_camera(v, check, &why)) {
+                message = "shroud-rts: " + why;
                 return false;
             }
-            o.camera = c;
+            o.camera = std::string(v);
         } else if (is(a, nullptr, "--set")) {
             const char* v = value();
             if (!v) return false;

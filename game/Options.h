@@ -18,7 +18,7 @@ struct Options {
     std::string view;          // debug view
     std::string scene = "rts"; // "rts" (the game world), a built-in scene name or a .gltf/.glb file
     uint32_t units = 120;      // units in the rts world
-    std::optional<std::vector<float>> camera; // px,py,pz,tx,ty,tz[,fov_degrees]
+    std::optional<std::string> camera;         // px,py,pz,tx,ty,tz[,fov_degrees], checked by scene::parse_camera
     std::vector<std::string> overrides;       // pass.param=value
     bool validation = false;
     bool vsync = true;

@@ -82,7 +82,7 @@ FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& 
                                float seconds, uint32_t frame) {
     FrameData f{};
     const float aspect = float(extent.width) / float(std::max(1u, extent.height));
-    f.view = glm::lookAt(glm::vec3(0.0f), camera.target - camera.position, camera.up);
+    f.view = glm::lookAt(glm::vec3(0.0f), camera.target - camera.position, camera.view_up());
     f.proj = camera.projection(aspect);
     f.view_proj = f.proj * f.view;
     f.inv_proj = glm::inverse(f.proj);

@@ -5,12 +5,65 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 namespace shroud::scene {
 
 glm::mat4 Camera::view() const {
-    return glm::lookAt(position, target, up);
+    return glm::lookAt(position, target, view_up());
+}
+
+glm::vec3 Camera::view_up() const {
+    const glm::vec3 d = target - position;
+    const float ld = glm::length(d), lu = glm::length(up);
+    if (!(ld > 0.0f) || !(lu > 0.0f) || !std::isfinite(ld) || !std::isfinite(lu)) return up;
+    if (std::abs(glm::dot(d / ld, up / lu)) < 0.9999f) return up;
+    // Looking along up: take the world axis least aligned with the view direction.
+    const glm::vec3 a = glm::abs(d / ld);
+    return a.z <= a.x && a.z <= a.y ? glm::vec3(0, 0, -1) : a.x <= a.y ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+}
+
+void Camera::fit_depth_range(const Aabb& bounds) {
+    if (!bounds.valid()) return;
+    float farthest = 0.0f;
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 c{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                          (i & 4) ? bounds.max.z : bounds.min.z};
+        farthest = std::max(farthest, glm::length(c - position));
+    }
+    if (!std::isfinite(farthest) || !(farthest > 0.0f)) return;
+    far = farthest * 1.05f + 1e-3f;
+    near = std::max(far * 1e-4f, 1e-3f);
+}
+
+bool parse_camera(const std::string& text, Camera& camera, std::string* error) {
+    const auto fail = [&](const std::string& m) {
+        if (error) *error = "--camera '" + text + "': " + m + " (px,py,pz,tx,ty,tz[,fov_degrees])";
+        return false;
+    };
+    std::vector<float> v;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t comma = std::min(text.find(',', start), text.size());
+        const std::string field = text.substr(start, comma - start);
+        char* end = nullptr;
+        const float x = std::strtof(field.c_str(), &end);
+        if (field.empty() || !end || *end != '\0') return fail("'" + field + "' is not a number");
+        if (!std::isfinite(x)) return fail("'" + field + "' is not finite");
+        v.push_back(x);
+        start = comma + 1;
+    }
+    if (v.size() != 6 && v.size() != 7) return fail(std::to_string(v.size()) + " numbers, not 6 or 7");
+    const glm::vec3 position{v[0], v[1], v[2]}, target{v[3], v[4], v[5]};
+    if (glm::length(target - position) <= 1e-6f * std::max(1.0f, glm::length(position)))
+        return fail("the position is the target: there is no direction to look in");
+    if (v.size() == 7 && !(v[6] >= 1.0f && v[6] <= 179.0f))
+        return fail("a field of view of " + text.substr(text.rfind(',') + 1) + " degrees, not 1 to 179");
+    camera.position = position;
+    camera.target = target;
+    if (v.size() == 7) camera.fov_y = glm::radians(v[6]);
+    return true;
 }
 
 glm::mat4 Camera::projection(float aspect) const {

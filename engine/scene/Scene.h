@@ -74,7 +74,19 @@ struct Camera {
     glm::mat4 view() const;
     // Vulkan conventions: depth 0..1, y down in framebuffer space.
     glm::mat4 projection(float aspect) const;
+    // `up`, or another axis when `up` is parallel to the view direction (an RTS camera looking
+    // straight down), so the view matrix stays defined.
+    glm::vec3 view_up() const;
+    // Near and far planes around `bounds` (world space) as seen from `position`: far just past the
+    // farthest corner, near 1/10000 of it (at least 0.001), so every part of the scene in front of the
+    // camera lies between them. An invalid box leaves them as they are.
+    void fit_depth_range(const Aabb& bounds);
 };
+
+// "px,py,pz,tx,ty,tz[,fov_degrees]" into `camera` (position, target and, when given, fov_y). False with
+// a message when a field is not a number, there are not 6 or 7, a value is not finite, the position
+// equals the target, or the field of view is outside 1..179 degrees; `camera` is unchanged then.
+bool parse_camera(const std::string& text, Camera& camera, std::string* error);
 
 struct Light {
     glm::vec3 direction{-0.4f, -1.0f, -0.3f}; // world space, the direction light travels

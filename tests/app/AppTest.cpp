@@ -95,6 +95,21 @@ TEST(App, AFrameThatCannotBeWrittenFailsTheRunAndLosesNothing) {
         EXPECT_EQ(f.path().filename().string().find(".tmp-"), std::string::npos) << f.path();
 }
 
+// Cameras that make no view are refused with a message; a straight-down RTS view renders the ground.
+TEST(App, CamerasAreCheckedAndStraightDownRenders) {
+    const std::string dir = temp_dir("cameras");
+    for (const char* bad : {"nan,0,0,0,0,0", "0,10,0,0,10,0", "a,b,c,d,e,f", "6,4,8,0,0.5,0,0"}) {
+        const Exit e = run({kRts, "--headless", "--camera", bad, "--out", dir + "/bad"}, {}, dir, "bad");
+        EXPECT_EQ(e.code, 2) << bad;
+        EXPECT_NE(e.err.find("--camera"), std::string::npos) << e.err;
+    }
+    const std::string out = dir + "/down";
+    const Exit e = run({kRts, "--headless", "--camera", "0,30,0,0,0,0", "--width", "160", "--height", "90", "--out", out},
+                       {}, dir, "down");
+    ASSERT_EQ(e.code, 0) << e.err;
+    expect_not_blank(frame_path(out, 0));
+}
+
 // Same seed, same script: same world and the same pixels.
 TEST(App, HeadlessSessionIsDeterministic) {
     const std::string dir = temp_dir("determinism");

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace shroud::scene {
 namespace {
 
@@ -17,6 +19,67 @@ TEST(Camera, TargetProjectsToTheCentreWithDepthInside) {
     const glm::vec3 ndc = project(camera, 16.0f / 9.0f, camera.target);
     EXPECT_NEAR(ndc.x, 0.0f, 1e-5f);
     EXPECT_NEAR(ndc.y, 0.0f, 1e-5f);
+    EXPECT_GT(ndc.z, 0.0f);
+    EXPECT_LT(ndc.z, 1.0f);
+}
+
+// An RTS camera looking straight down (up parallel to the view direction): the view is still defined
+// and the target is still in the centre.
+TEST(Camera, StraightDownStaysDefined) {
+    Camera camera;
+    camera.position = {0.0f, 10.0f, 0.0f};
+    camera.target = {0.0f, 0.0f, 0.0f};
+    const glm::mat4 v = camera.view();
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) ASSERT_TRUE(std::isfinite(v[c][r])) << c << "," << r;
+    const glm::vec3 ndc = project(camera, 1.0f, camera.target);
+    EXPECT_NEAR(ndc.x, 0.0f, 1e-5f);
+    EXPECT_NEAR(ndc.y, 0.0f, 1e-5f);
+    EXPECT_GT(ndc.z, 0.0f);
+    EXPECT_LT(ndc.z, 1.0f);
+    EXPECT_EQ(camera.view_up(), glm::vec3(0, 0, -1));
+    camera.position = {0.0f, 10.0f, 3.0f}; // not parallel: up is kept
+    EXPECT_EQ(camera.view_up(), camera.up);
+}
+
+TEST(Camera, ParseAcceptsOnlyWhatMakesAView) {
+    Camera c;
+    std::string error;
+    ASSERT_TRUE(parse_camera("6,4,8,0,0.5,0", c, &error)) << error;
+    EXPECT_EQ(c.position, glm::vec3(6, 4, 8));
+    EXPECT_EQ(c.target, glm::vec3(0, 0.5f, 0));
+    ASSERT_TRUE(parse_camera("1,2,3,0,0,0,45", c, &error)) << error;
+    EXPECT_NEAR(c.fov_y, glm::radians(45.0f), 1e-6f);
+    const Camera before = c;
+    for (const char* bad : {"nan,0,0,0,0,0", "inf,0,0,0,0,0", "1,1,1,1,1,1", "a,b,c,d,e,f", "1,2,3,4,5",
+                            "1,2,3,4,5,6,7,8", "1,2,3,0,0,0,0", "1,2,3,0,0,0,180", "1,2,3,0,0,0,nan",
+                            "1,2,3,0,0,0x", "1,,3,0,0,0", ""}) {
+        EXPECT_FALSE(parse_camera(bad, c, &error)) << bad;
+        EXPECT_NE(error.find(std::string("'") + bad + "'"), std::string::npos) << error;
+        EXPECT_EQ(c.position, before.position) << bad;
+        EXPECT_EQ(c.fov_y, before.fov_y) << bad;
+    }
+}
+
+// A camera placed close to a model keeps it between its planes (the framed camera's near plane was 22
+// units for a 40-unit scene, so a close camera saw only sky).
+TEST(Camera, FitDepthRangeContainsTheScene) {
+    Aabb box;
+    box.extend({-20, 0, -20});
+    box.extend({20, 5, 20});
+    Camera c;
+    c.position = {6, 4, 8};
+    c.target = {0, 0.5f, 0};
+    c.near = 22.0f;
+    c.far = 80.0f;
+    c.fit_depth_range(box);
+    EXPECT_LT(c.near, 0.01f);
+    EXPECT_GT(c.near, 0.0f);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 corner{(i & 1) ? 20.f : -20.f, (i & 2) ? 5.f : 0.f, (i & 4) ? 20.f : -20.f};
+        EXPECT_LT(glm::length(corner - c.position), c.far);
+    }
+    const glm::vec3 ndc = project(c, 1.0f, c.target);
     EXPECT_GT(ndc.z, 0.0f);
     EXPECT_LT(ndc.z, 1.0f);
 }

@@ -32,7 +32,7 @@ using namespace shroud::aobench;
 struct Options {
     std::string out = "aobench-results";
     std::string scene = "showcase";
-    std::vector<std::vector<float>> cameras;
+    std::vector<std::string> cameras; // checked by scene::parse_camera
     uint32_t width = 320, height = 180;
     uint32_t rays = 256;
     float radius = 0.6f;
@@ -109,15 +109,13 @@ bool parse(int argc, char** argv, Options& o, std::string& message) {
             o.scene = v;
         } else if (a == "--camera") {
             if (!(v = value())) return false;
-            std::vector<float> c;
-            std::stringstream ss(v);
-            std::string part;
-            while (std::getline(ss, part, ',')) c.push_back(std::strtof(part.c_str(), nullptr));
-            if (c.size() != 6 && c.size() != 7) {
-                message = "shroud-aobench: --camera wants px,py,pz,tx,ty,tz[,fov_degrees]";
+            scene::Camera check;
+            std::string why;
+            if (!scene::parse_camera(v, check, &why)) {
+                message = "shroud-aobench: " + why;
                 return false;
             }
-            o.cameras.push_back(c);
+            o.cameras.push_back(v);
         } else if (a == "-w" || a == "--width") {
             if (!number(o.width, 1, 8192)) return false;
         } else if (a == "-h" || a == "--height") {
@@ -265,6 +263,12 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         const reference::AoMetrics mr =
             reference::compute_metrics(raw.v, raw.width, raw.height, ref, g.linear_depth, g.width, g.height);
         const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
+        if (m.pixels == 0) {
+            // An RMSE over no pixel is no measurement: say so instead of printing 0.0000.
+            std::fprintf(stderr, "shroud-aobench: error: camera %s sees no geometry (only sky); no error to measure\n",
+                         cams[c].name.c_str());
+            return 1;
+        }
         std::printf("%-12s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.2f\n", cams[c].name.c_str(),
                     m.rmse, mr.rmse, m.rmse_interior, m.rmse_edge, m.rmse_border, m.mean, m.mean_reference,
                     ratio(m.rmse_edge), ratio(m.rmse_border));
@@ -337,11 +341,10 @@ int main(int argc, char** argv) {
     std::vector<NamedCamera> cams;
     if (!o.cameras.empty()) {
         for (size_t i = 0; i < o.cameras.size(); ++i) {
-            const std::vector<float>& c = o.cameras[i];
             scene::Camera cam = s.camera;
-            cam.position = {c[0], c[1], c[2]};
-            cam.target = {c[3], c[4], c[5]};
-            if (c.size() == 7) cam.fov_y = glm::radians(c[6]);
+            scene::parse_camera(o.cameras[i], cam, nullptr); // checked when parsed
+            // framing set near and far for the framed camera: a camera placed near the model saw none of it
+            cam.fit_depth_range(s.bounds());
             cams.push_back(
                 {"camera" + std::to_string(i), cam, o.cameras.size() == 1 || i < (o.cameras.size() + 1) / 2});
         }
