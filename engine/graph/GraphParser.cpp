@@ -3,15 +3,24 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 namespace shroud::graph {
 namespace {
 
 namespace fs = std::filesystem;
 constexpr uint32_t kMaxIncludeDepth = 16;
+// Limits checked before toml++ sees a file: it recurses once per level of nesting (a file of 50,000
+// dotted keys `a.a.a...` overflowed the stack), and includes may fan out (8 includes of 8 files of 8
+// ... kept a program busy for minutes) or name a device (/dev/zero) or a FIFO.
+constexpr uint32_t kMaxNesting = 64;                     // tables, arrays and dotted keys, together
+constexpr uint64_t kMaxGraphFileBytes = 1u << 20;        // one file
+constexpr uint64_t kMaxTotalBytes = 8u << 20;            // a file and everything it includes
+constexpr uint32_t kMaxFilesParsed = 256;                // parses, counting a file included twice twice
 
 // Parsing state shared by a file and everything it includes.
 struct Context {
@@ -19,7 +28,72 @@ struct Context {
     Diagnostics& diags;
     std::vector<std::string> stack;  // canonical paths being parsed, for include cycles
     std::vector<uint32_t> file_rank; // order in which files finished parsing: includes first
+    uint64_t bytes_read = 0;
+    uint32_t files_parsed = 0;
+    bool limit_reported = false; // the size or count limit, said once
 };
+
+// The deepest nesting of `text` as toml++ would recurse into it: the open [ and { (outside strings and
+// comments) plus the dots of the key being read (`a.b.c = 1`, `[a.b.c]`, `{ a.b = 1 }`). When it
+// passes `limit`, returns false with the line and column where it did.
+bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint32_t& column) {
+    std::vector<char> open; // '[' or '{' of values (and headers)
+    uint32_t dots = 0;      // in the current key
+    bool in_key = true;     // at a key position: line start, after '{' or ',' inside a table
+    line = 1;
+    column = 1;
+    const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+    for (size_t i = 0; i < text.size(); ++i, ++column) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+            column = 0;
+            if (open.empty()) in_key = true, dots = 0;
+            continue;
+        }
+        if (c == '#') { // comment to the end of the line
+            while (i + 1 < text.size() && text[i + 1] != '\n') ++i, ++column;
+            continue;
+        }
+        if (c == '"' || c == '\'') { // a string, single or triple quoted; keys may be quoted too
+            const bool triple = text.substr(i, 3) == std::string_view(c == '"' ? "\"\"\"" : "'''");
+            const size_t skip = triple ? 3 : 1;
+            size_t j = i + skip;
+            for (; j < text.size(); ++j) {
+                if (c == '"' && text[j] == '\\') {
+                    ++j;
+                    continue;
+                }
+                if (text[j] == '\n') ++line, column = 0;
+                if (text.substr(j, skip) == text.substr(i, skip)) break;
+                ++column;
+            }
+            column += uint32_t(skip);
+            i = std::min(text.size(), j + skip) - 1;
+            continue;
+        }
+        if (c == '[' || c == '{') {
+            open.push_back(c);
+            in_key = c == '{' || (open.size() == 1 && (column == 1 || in_key)); // inline table or header
+            dots = 0;
+        } else if (c == ']' || c == '}') {
+            if (!open.empty()) open.pop_back();
+            in_key = false;
+            dots = 0;
+        } else if (c == '=') {
+            in_key = false;
+            dots = 0;
+        } else if (c == ',') {
+            in_key = !open.empty() && open.back() == '{';
+            dots = 0;
+        } else if (c == '.' && in_key && i > 0 && (bare(text[i - 1]) || text[i - 1] == '"' || text[i - 1] == ' ' ||
+                                                    text[i - 1] == '\'')) {
+            ++dots;
+        }
+        if (open.size() + dots > limit) return false;
+    }
+    return true;
+}
 
 uint32_t file_index(Context& ctx, const std::string& path) {
     for (size_t i = 0; i < ctx.desc.files.size(); ++i)
@@ -60,16 +134,41 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
                 toml::table& out);
 
 bool load_file(Context& ctx, const std::string& path, uint32_t depth, SourceLoc from, toml::table& out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
+    // Regular files only, checked before opening: a FIFO would block the open, a device never ends.
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (ec || !fs::exists(st)) {
         ctx.diags.error(from, "cannot open graph file '" + path +
                                   "'; check the path (includes are relative to the "
                                   "including file)");
         return false;
     }
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return load_table(ctx, ss.str(), path, depth, from, out);
+    if (!fs::is_regular_file(st)) {
+        ctx.diags.error(from, "graph file '" + path + "' is not a regular file (a folder, device or pipe)");
+        return false;
+    }
+    const uintmax_t size = fs::file_size(path, ec);
+    if (ec || size > kMaxGraphFileBytes) {
+        ctx.diags.error(from, "graph file '" + path + "' is larger than " + std::to_string(kMaxGraphFileBytes >> 20) +
+                                  " MiB");
+        return false;
+    }
+    if (ctx.bytes_read + size > kMaxTotalBytes || ++ctx.files_parsed > kMaxFilesParsed) {
+        if (std::exchange(ctx.limit_reported, true)) return false;
+        ctx.diags.error(from, "the graph and its includes pass " + std::to_string(kMaxTotalBytes >> 20) + " MiB or " +
+                                  std::to_string(kMaxFilesParsed) + " files; is a file included over and over?");
+        return false;
+    }
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        ctx.diags.error(from, "cannot open graph file '" + path + "'");
+        return false;
+    }
+    std::string text(static_cast<size_t>(size), '\0');
+    in.read(text.data(), std::streamsize(size));
+    text.resize(static_cast<size_t>(in.gcount()));
+    ctx.bytes_read += text.size();
+    return load_table(ctx, text, path, depth, from, out);
 }
 
 // Parses one file, then its includes, merging: includes first, this file on top.
@@ -89,6 +188,12 @@ bool load_table(Context& ctx, std::string_view text, const std::string& name, ui
         return false;
     }
 
+    uint32_t line = 0, column = 0;
+    if (!nesting_within(text, kMaxNesting, line, column)) {
+        ctx.diags.error({index, line, column}, "nested deeper than " + std::to_string(kMaxNesting) +
+                                                   " levels (tables, arrays and dotted keys together)");
+        return false;
+    }
     toml::table table;
     try {
         table = toml::parse(text, name);
@@ -548,6 +653,12 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     const std::string pass(assignment.substr(0, dot));
     const std::string param(assignment.substr(dot + 1, eq - dot - 1));
     const std::string text = "v = " + std::string(assignment.substr(eq + 1));
+    uint32_t line = 0, column = 0;
+    if (!nesting_within(text, kMaxNesting, line, column)) {
+        diags.error(at, "override '" + std::string(assignment.substr(0, std::min<size_t>(assignment.size(), 80))) +
+                            "...': nested deeper than " + std::to_string(kMaxNesting) + " levels");
+        return false;
+    }
     toml::table t;
     try {
         t = toml::parse(std::string_view(text), std::string_view("<command line>"));
