@@ -4,7 +4,9 @@
 #include <glslang/Public/ShaderLang.h>
 #include <glslang/SPIRV/GlslangToSpv.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -252,6 +254,24 @@ struct Fnv {
     }
 };
 
+// True when `words` declares an entry point "main" of `stage`'s execution model (Stage's order is
+// SPIR-V's: Vertex 0 ... GLCompute 5).
+bool has_entry_point(const std::vector<uint32_t>& words, Stage stage) {
+    constexpr uint32_t kOpEntryPoint = 15;
+    for (size_t i = 5; i < words.size();) {
+        const uint32_t count = words[i] >> 16, opcode = words[i] & 0xffffu;
+        if (count == 0 || i + count > words.size()) return false;
+        if (opcode == kOpEntryPoint && count >= 4 && words[i + 1] == static_cast<uint32_t>(stage)) {
+            char name[5] = {};
+            std::memcpy(name, &words[i + 3], std::min<size_t>(4, (count - 3) * 4));
+            if (std::string_view(name, 4) == std::string_view("main", 4) && (count < 5 || (words[i + 4] & 0xff) == 0))
+                return true;
+        }
+        i += count;
+    }
+    return false;
+}
+
 struct GlslangInput {
     EShLanguage language;
     const std::string* source;
@@ -439,20 +459,29 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
     const GlslangInput in{to_glslang(*stage), source, path_str, preamble};
     SpirvCache cache(options.cache_dir);
     bool use_cache = cache.enabled();
+    uint32_t cache_check = 0;
     if (use_cache) {
         if (scan_includes(in, sources, options.include_dirs)) {
-            Fnv key;
-            key.str(compiler_version());
-            key.u64(static_cast<uint64_t>(*stage));
-            key.u64(options.debug_info ? 1 : 0);
-            key.u64(options.defines.size());
-            for (const auto& [name, value] : options.defines) key.str(name), key.str(value);
-            for (const fs::path& dep : sources.order()) {
-                if (options.debug_info) key.str(dep.string()); // debug info embeds the file names
-                key.str(sources.text(dep));
+            // The key, and a second hash of the same material from another basis that the entry must
+            // also carry.
+            Fnv key, check;
+            check.h = 0x6c62272e07bb0142ull;
+            for (Fnv* f : {&key, &check}) {
+                f->str(compiler_version());
+                f->u64(static_cast<uint64_t>(*stage));
+                f->u64(options.debug_info ? 1 : 0);
+                f->u64(options.defines.size());
+                for (const auto& [name, value] : options.defines) f->str(name), f->str(value);
+                for (const fs::path& dep : sources.order()) {
+                    if (options.debug_info) f->str(dep.string()); // debug info embeds the file names
+                    f->str(sources.text(dep));
+                }
             }
             result.cache_key = key.h;
-            if (cache.load(result.cache_key, result.spirv)) {
+            cache_check = static_cast<uint32_t>(check.h ^ (check.h >> 32));
+            // What comes back must be this stage's `main`; anything else is a miss, recompiled and
+            // overwritten below.
+            if (cache.load(result.cache_key, cache_check, result.spirv) && has_entry_point(result.spirv, *stage)) {
                 result.ok = true;
                 result.from_cache = true;
                 result.dependencies = sources.order();
@@ -466,7 +495,7 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
     // 2. Compile, link and generate SPIR-V.
     compile_glslang(in, sources, options, result);
     result.dependencies = sources.order();
-    if (result.ok && use_cache) cache.store(result.cache_key, result.spirv);
+    if (result.ok && use_cache) cache.store(result.cache_key, cache_check, result.spirv);
     return result;
 }
 

@@ -24,7 +24,7 @@ struct Header {
     uint32_t version;
     uint64_t key;
     uint32_t word_count;
-    uint32_t reserved;
+    uint32_t check; // the second hash of the sources and compiler
     uint64_t checksum;
 };
 static_assert(sizeof(Header) == 32);
@@ -41,7 +41,7 @@ fs::path SpirvCache::path_for(uint64_t key) const {
     return dir_ / name;
 }
 
-bool SpirvCache::load(uint64_t key, std::vector<uint32_t>& spirv) const {
+bool SpirvCache::load(uint64_t key, uint32_t check, std::vector<uint32_t>& spirv) const {
     if (!enabled()) return false;
     const fs::path path = path_for(key);
     std::error_code ec;
@@ -51,7 +51,8 @@ bool SpirvCache::load(uint64_t key, std::vector<uint32_t>& spirv) const {
     if (!in) return false;
     Header header{};
     if (!in.read(reinterpret_cast<char*>(&header), sizeof header)) return false;
-    if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key)
+    if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key ||
+        header.check != check)
         return false;
     if (size != sizeof(Header) + uint64_t(header.word_count) * sizeof(uint32_t)) return false;
     std::vector<uint32_t> words(header.word_count);
@@ -62,7 +63,7 @@ bool SpirvCache::load(uint64_t key, std::vector<uint32_t>& spirv) const {
     return true;
 }
 
-bool SpirvCache::store(uint64_t key, const std::vector<uint32_t>& spirv) const {
+bool SpirvCache::store(uint64_t key, uint32_t check, const std::vector<uint32_t>& spirv) const {
     if (!enabled() || spirv.empty()) return false;
     std::error_code ec;
     fs::create_directories(dir_, ec);
@@ -79,7 +80,7 @@ bool SpirvCache::store(uint64_t key, const std::vector<uint32_t>& spirv) const {
     tmp += suffix;
 
     Header header{kMagic, kSpirvCacheFormatVersion, key, static_cast<uint32_t>(spirv.size()),
-                  0,      checksum(spirv)};
+                  check,  checksum(spirv)};
     {
         std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
         if (!out) return false;

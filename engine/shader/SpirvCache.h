@@ -1,9 +1,11 @@
 #pragma once
 // On-disk SPIR-V cache used by compile_file(): one file per 64-bit content key, "<key as 16 hex
-// digits>.spv" in the cache directory. The file holds a small header (magic, format version, key,
-// word count, FNV-1a of the words) followed by the SPIR-V words. Files are written to a temporary
-// name and renamed into place, so readers never see a partial file; any file that fails validation
-// (wrong size, magic, version, key or checksum) is treated as a miss and overwritten by store().
+// digits>.spv" in the cache directory. The file holds a small header (magic, format version, key, word
+// count, a second 32-bit hash of the same sources and compiler from another basis, FNV-1a of the
+// words) followed by the SPIR-V words. Files are written to a temporary name and renamed into place, so
+// readers never see a partial file; any file that fails validation (wrong size, magic, version, key,
+// second hash or checksum) is treated as a miss and overwritten by store(). compile_file() also checks
+// that what comes back is an entry point `main` of the stage it asked for.
 
 #include <cstdint>
 #include <filesystem>
@@ -12,7 +14,7 @@
 
 namespace shroud::shader {
 
-inline constexpr uint32_t kSpirvCacheFormatVersion = 1;
+inline constexpr uint32_t kSpirvCacheFormatVersion = 2; // 2: the second hash
 
 class SpirvCache {
   public:
@@ -22,10 +24,10 @@ class SpirvCache {
     bool enabled() const { return !dir_.empty(); }
     std::filesystem::path path_for(uint64_t key) const;
 
-    // True and fills `spirv` when a valid entry for `key` exists.
-    bool load(uint64_t key, std::vector<uint32_t>& spirv) const;
+    // True and fills `spirv` when a valid entry for `key` whose second hash is `check` exists.
+    bool load(uint64_t key, uint32_t check, std::vector<uint32_t>& spirv) const;
     // Best effort: returns false (and leaves no temporary file) when the entry cannot be written.
-    bool store(uint64_t key, const std::vector<uint32_t>& spirv) const;
+    bool store(uint64_t key, uint32_t check, const std::vector<uint32_t>& spirv) const;
 
   private:
     std::filesystem::path dir_;

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <iterator>
+
+#include <cstring>
+
 #include <cstdlib>
 #include <thread>
 
@@ -258,6 +262,40 @@ TEST_F(ShaderCache, CorruptFilesAreIgnoredAndRewritten) {
     const CompileResult flipped = compile();
     EXPECT_FALSE(flipped.from_cache);
     EXPECT_EQ(flipped.spirv, first.spirv);
+}
+
+// A well-formed entry holding another shader (its header's key, and then its second hash too, patched
+// to this shader's) is not trusted: the second hash, then the entry-point check, turn it into a miss,
+// recompiled and rewritten. (Such an entry made every start fail, blaming the pass's bindings.)
+TEST_F(ShaderCache, AWellFormedWrongEntryIsNotTrusted) {
+    const CompileResult first = compile();
+    ASSERT_TRUE(first.ok) << joined(first.errors);
+    const SpirvCache cache(options_.cache_dir);
+    const fs::path entry = cache.path_for(first.cache_key);
+    const CompileResult vert = compile_file(data_dir() / "merge.vert", options_);
+    ASSERT_TRUE(vert.ok) << joined(vert.errors);
+    const fs::path other = cache.path_for(vert.cache_key);
+    ASSERT_TRUE(fs::exists(entry) && fs::exists(other));
+    std::string header_of_first(32, '\0');
+    {
+        std::ifstream in(entry, std::ios::binary);
+        in.read(header_of_first.data(), 32);
+    }
+    const auto plant = [&](bool with_check) {
+        std::ifstream in(other, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        std::memcpy(bytes.data() + 8, header_of_first.data() + 8, 8); // key
+        if (with_check) std::memcpy(bytes.data() + 20, header_of_first.data() + 20, 4); // second hash
+        test::write_file(entry, bytes);
+    };
+    for (const bool with_check : {false, true}) {
+        plant(with_check);
+        const CompileResult r = compile();
+        ASSERT_TRUE(r.ok) << joined(r.errors);
+        EXPECT_FALSE(r.from_cache) << (with_check ? "key and second hash patched" : "key patched");
+        EXPECT_EQ(r.spirv, first.spirv);
+        EXPECT_TRUE(compile().from_cache) << "rewritten";
+    }
 }
 
 TEST_F(ShaderCache, EmptyDirectoryDisablesTheCache) {
