@@ -170,7 +170,9 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
     const Exit e = run({"/usr/bin/env", "xvfb-run", "-a", "-s", "-screen 0 800x600x24", kRts, "--frames",
                         "180", "--width", "320", "--height", "200", "--out", out, "--test-script",
                         "resize,minimise,fullscreen,fullscreen,vsync,select,order,screenshot"},
-                       {"SHROUD_VALIDATION=1"}, dir, "window", std::chrono::seconds(110));
+                       // The script advances by frames, not by time: the bound only catches a hang (it hit
+                       // 110 s with a load of 5 on 2 cores).
+                       {"SHROUD_VALIDATION=1"}, dir, "window", std::chrono::seconds(480));
     ASSERT_FALSE(e.timed_out) << e.out << e.err;
     ASSERT_EQ(e.code, 0) << e.out << e.err;
     // Validation messages are printed with a "[vulkan]" prefix and counted at exit. (Not a search for

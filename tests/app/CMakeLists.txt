@@ -5,4 +5,5 @@ target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main s
 target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
                                                     SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
 add_dependencies(shroud_app_tests shroud-rts shroud-shaderc)
-gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 120)
+# The sessions advance by frames; the time-out only catches a hang, on a loaded machine too.
+gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 600)

@@ -30,7 +30,7 @@ struct Exit {
 Exit wait(Child& child, std::chrono::seconds timeout);
 // Runs to completion.
 Exit run(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& dir,
-         const std::string& tag, std::chrono::seconds timeout = std::chrono::seconds(90));
+         const std::string& tag, std::chrono::seconds timeout = std::chrono::seconds(300)); // a hang guard
 
 std::string read_file(const std::string& path);
 // Polls `path` until `pred(contents)` holds or `timeout` passes.
