@@ -141,12 +141,13 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
             ImGui::TextUnformatted("GPU total");
             ImGui::TableNextColumn();
             ImGui::Text("%.3f ms", total);
-            // The rest of the frame, so the rows add up to it. On lavapipe the GPU is the CPU: the
-            // passes and the CPU's own work take turns on the same cores.
+            // The rest of the frame: waiting, the CPU's work and the present (which, on lavapipe, also
+            // waits for the GPU and copies the image to the window: it overlaps the passes above).
             const struct {
                 const char* name;
                 double ms;
-            } rest[] = {{"CPU: game, overlay, record", stats.cpu_ms},
+            } rest[] = {{"waiting for the frame slot", stats.wait_ms},
+                        {"CPU: game, overlay, record", stats.cpu_ms},
                         {"acquire, submit, present", stats.present_ms},
                         {"frame (present to present)", stats.frame_ms}};
             for (const auto& r : rest) {

@@ -37,9 +37,13 @@ struct Context {
 // comments) plus the dots of the key being read (`a.b.c = 1`, `[a.b.c]`, `{ a.b = 1 }`). When it
 // passes `limit`, returns false with the line and column where it did.
 bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint32_t& column) {
-    std::vector<char> open; // '[' or '{' of values (and headers)
-    uint32_t dots = 0;      // in the current key
-    bool in_key = true;     // at a key position: line start, after '{' or ',' inside a table
+    std::vector<char> open;       // '[' or '{' of values and headers
+    std::vector<uint32_t> carried; // per open '{': the dots of the key it is the value of
+    uint32_t carried_sum = 0;
+    uint32_t dots = 0;             // in the current key
+    bool in_key = true;            // at a key position: line start, after '{' or ',' inside a table
+    bool header = false;           // inside a [table] or [[array of tables]] header
+    bool line_start = true;        // nothing but blanks so far on this line
     line = 1;
     column = 1;
     const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
@@ -48,15 +52,19 @@ bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint3
         if (c == '\n') {
             ++line;
             column = 0;
-            if (open.empty()) in_key = true, dots = 0;
+            if (open.empty()) in_key = true, dots = 0, header = false;
+            line_start = true;
             continue;
         }
+        const bool at_line_start = line_start;
+        if (c != ' ' && c != '\t') line_start = false;
         if (c == '#') { // comment to the end of the line
             while (i + 1 < text.size() && text[i + 1] != '\n') ++i, ++column;
             continue;
         }
         if (c == '"' || c == '\'') { // a string, single or triple quoted; keys may be quoted too
-            const bool triple = text.substr(i, 3) == std::string_view(c == '"' ? "\"\"\"" : "'''");
+            const std::string_view quotes = c == '"' ? "\"\"\"" : "'''";
+            const bool triple = text.substr(i, 3) == quotes;
             const size_t skip = triple ? 3 : 1;
             size_t j = i + skip;
             for (; j < text.size(); ++j) {
@@ -64,25 +72,41 @@ bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint3
                     ++j;
                     continue;
                 }
-                if (text[j] == '\n') ++line, column = 0;
-                if (text.substr(j, skip) == text.substr(i, skip)) break;
+                if (text[j] == '\n') {
+                    if (!triple) break; // a one-line string does not run on (the parser reports it)
+                    ++line, column = 0;
+                }
+                if (text.substr(j, skip) == quotes.substr(0, skip)) break;
                 ++column;
             }
+            // A multi-line string may end with one or two quotes before its closing three.
+            for (int extra = 0; triple && extra < 2 && j + 3 < text.size() && text[j + 3] == c; ++extra) ++j;
             column += uint32_t(skip);
             i = std::min(text.size(), j + skip) - 1;
             continue;
         }
         if (c == '[' || c == '{') {
+            if (c == '[' && open.empty() && at_line_start) header = true; // [table] or [[array]]
             open.push_back(c);
-            in_key = c == '{' || (open.size() == 1 && (column == 1 || in_key)); // inline table or header
-            dots = 0;
+            if (c == '{') { // an inline table: its keys nest under the key it is the value of
+                carried.push_back(dots);
+                carried_sum += dots;
+            }
+            in_key = c == '{' || header;
+            if (c == '{' || !header) dots = 0;
         } else if (c == ']' || c == '}') {
-            if (!open.empty()) open.pop_back();
+            if (!open.empty()) {
+                if (open.back() == '{' && !carried.empty()) {
+                    carried_sum -= carried.back();
+                    carried.pop_back();
+                }
+                open.pop_back();
+            }
+            if (open.empty()) header = false;
             in_key = false;
             dots = 0;
         } else if (c == '=') {
-            in_key = false;
-            dots = 0;
+            in_key = false; // dots stay counted until the value ends: an inline table nests under them
         } else if (c == ',') {
             in_key = !open.empty() && open.back() == '{';
             dots = 0;
@@ -90,7 +114,7 @@ bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint3
                                                     text[i - 1] == '\'')) {
             ++dots;
         }
-        if (open.size() + dots > limit) return false;
+        if (open.size() + carried_sum + dots > limit) return false;
     }
     return true;
 }

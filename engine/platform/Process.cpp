@@ -22,10 +22,12 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
     for (std::string& a : copy) argv.push_back(a.data());
     argv.push_back(nullptr);
 
-    int pipefd[2];
-    int started[2]; // closed on exec: EOF without data means the program started
+    int pipefd[2] = {-1, -1};
+    int started[2] = {-1, -1}; // closed on exec: EOF without data means the program started
     if (::pipe2(pipefd, O_CLOEXEC) != 0 || ::pipe2(started, O_CLOEXEC) != 0) {
         result.output = std::string("cannot create a pipe for ") + args[0] + ": " + std::strerror(errno) + "\n";
+        for (int fd : {pipefd[0], pipefd[1]})
+            if (fd >= 0) ::close(fd);
         return result;
     }
     const pid_t pid = ::fork();
@@ -35,6 +37,7 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         return result;
     }
     if (pid == 0) {
+        ::setpgid(0, 0); // its own process group: a time-out ends what it started too
         ::dup2(pipefd[1], STDOUT_FILENO);
         ::dup2(pipefd[1], STDERR_FILENO);
         if (search_path)
@@ -45,6 +48,7 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         (void)!::write(started[1], &e, sizeof e);
         ::_exit(127);
     }
+    ::setpgid(pid, pid); // also from here, so the group exists before any kill below
     ::close(pipefd[1]);
     ::close(started[1]);
     int exec_errno = 0;
@@ -62,7 +66,7 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         const auto left =
             std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
         if (left.count() <= 0) {
-            ::kill(pid, SIGKILL);
+            ::kill(-pid, SIGKILL);
             result.timed_out = true;
             break;
         }
@@ -76,8 +80,19 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         result.output.append(buf, static_cast<size_t>(n));
     }
     ::close(pipefd[0]);
+    // The output is closed, but the program may run on (it closed its stdout): wait for it until the
+    // deadline too, then end its group.
     int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    for (;;) {
+        const pid_t r = ::waitpid(pid, &status, result.timed_out ? 0 : WNOHANG);
+        if (r == pid) break;
+        if (r < 0 && errno != EINTR) break;
+        if (r == 0 && std::chrono::steady_clock::now() >= deadline) {
+            ::kill(-pid, SIGKILL);
+            result.timed_out = true;
+            continue;
+        }
+        if (r == 0) ::usleep(2000);
     }
     if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
     if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);

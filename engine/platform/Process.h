@@ -15,11 +15,12 @@ struct ProcessResult {
     int signal = 0;        // the signal that ended it (a crash, or the kill at the timeout), 0 if none
     bool timed_out = false;
     std::string output;    // its stdout and stderr, interleaved as written
-    bool ok() const { return started && exit_code == 0; }
+    bool ok() const { return started && !timed_out && exit_code == 0; }
 };
 
 // Runs args[0] with arguments args[1..]: a path, or with `search_path` a name looked up in $PATH
-// (execvp). Waits for it, at most `timeout`. Precondition: args is not empty.
+// (execvp). Waits for it, at most `timeout`, then kills its process group (the program and what it
+// started). Precondition: args is not empty.
 ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout,
                           bool search_path = false);
 

@@ -14,7 +14,13 @@ namespace {
 // in a grid of cells `bound` wide, so each vertex looks at the 27 cells around it.
 float deviation(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& full,
                 const uint32_t* level, size_t level_count, float bound) {
-    const auto cell_of = [&](glm::vec3 p) { return glm::ivec3(glm::floor(p / bound)); };
+    // Cells relative to a vertex of the mesh, so coordinates far from the origin stay small integers;
+    // a non-finite position goes to cell 0 (its distances are not finite and never the largest).
+    const glm::vec3 origin = full.empty() ? glm::vec3(0.0f) : positions[full[0]];
+    const auto cell_of = [&](glm::vec3 p) {
+        const glm::vec3 c = glm::floor((p - origin) / bound);
+        return glm::all(glm::lessThan(glm::abs(c), glm::vec3(1e6f))) ? glm::ivec3(c) : glm::ivec3(0);
+    };
     const auto key = [](glm::ivec3 c) {
         return (uint64_t(uint32_t(c.x) & 0x1fffff) << 42) | (uint64_t(uint32_t(c.y) & 0x1fffff) << 21) |
                uint64_t(uint32_t(c.z) & 0x1fffff);

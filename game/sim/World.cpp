@@ -108,13 +108,15 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
     // kTerrainChunks^2 chunks, each culled and given levels of detail on its own (flat plateaus far
     // from the camera need a few triangles, the cliff under it all of them).
     {
-        const scene::Instance file_instance = terrain_parts[0];
-        w.scene_.meshes[file_instance.mesh].solid = true;
-        const std::vector<uint32_t> chunks = scene::split_into_chunks(w.scene_, file_instance.mesh, kTerrainChunks);
-        if (!chunks.empty()) {
-            terrain_parts.clear();
-            for (uint32_t c : chunks) terrain_parts.push_back({c, file_instance.model, file_instance.base_color});
+        std::vector<scene::Instance> chunked;
+        for (const scene::Instance& file_instance : terrain_parts) { // every primitive of the file
+            w.scene_.meshes[file_instance.mesh].solid = true;
+            const std::vector<uint32_t> chunks =
+                scene::split_into_chunks(w.scene_, file_instance.mesh, kTerrainChunks);
+            if (chunks.empty()) chunked.push_back(file_instance);
+            for (uint32_t c : chunks) chunked.push_back({c, file_instance.model, file_instance.base_color});
         }
+        terrain_parts = std::move(chunked);
     }
     const scene::MeshData ring = scene::build_torus(1.0f, 0.06f, 40, 6);
     w.ring_mesh_ = w.scene_.add_mesh("selection_ring", ring.vertices, ring.indices);

@@ -49,6 +49,17 @@ TEST(Process, ExitCodesCrashesAndTimeouts) {
     EXPECT_EQ(slow.signal, SIGKILL);
     EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(20));
 
+    // A program that closes its output and runs on is still bounded by the time-out, and so is what
+    // it leaves running in the background.
+    const auto t1 = std::chrono::steady_clock::now();
+    const ProcessResult closed = run_process({"/bin/sh", "-c", "exec >&- 2>&-; sleep 30"}, std::chrono::milliseconds(300));
+    EXPECT_TRUE(closed.timed_out);
+    EXPECT_FALSE(closed.ok());
+    EXPECT_LT(std::chrono::steady_clock::now() - t1, std::chrono::seconds(10));
+    const ProcessResult background = run_process({"/bin/sh", "-c", "sleep 30 & echo hi"}, std::chrono::milliseconds(300));
+    EXPECT_TRUE(background.timed_out);
+    EXPECT_FALSE(background.ok()) << "a time-out is never a success";
+
     const ProcessResult missing = run_process({"/nonexistent/program"}, std::chrono::seconds(10));
     EXPECT_FALSE(missing.started);
     EXPECT_NE(missing.output.find("cannot execute /nonexistent/program"), std::string::npos) << missing.output;

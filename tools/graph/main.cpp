@@ -103,8 +103,10 @@ int main(int argc, char** argv) {
         std::printf("wrote %s\n", out_path.c_str());
         const std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
         // GraphViz by its argument vector: a file name is never read as a command.
-        const shroud::platform::ProcessResult run =
-            shroud::platform::run_process({"dot", "-Tsvg", out_path, "-o", svg}, std::chrono::seconds(60), true);
+        // A name that starts with '-' would read as an option of dot: pass it as ./-name.
+        const auto operand = [](const std::string& p) { return !p.empty() && p[0] == '-' ? "./" + p : p; };
+        const shroud::platform::ProcessResult run = shroud::platform::run_process(
+            {"dot", "-Tsvg", operand(out_path), "-o" + operand(svg)}, std::chrono::seconds(60), true);
         if (run.ok())
             std::printf("wrote %s\n", svg.c_str());
         else if (run.started)
