@@ -7,6 +7,22 @@
 #include <unistd.h>
 
 namespace shroud::platform {
+namespace {
+
+// Writes all of `bytes` to `fd`, retrying short writes and EINTR. 0, or the errno of the failure
+// (ENOSPC for a write that wrote nothing).
+int write_all(int fd, std::string_view bytes) {
+    size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) return n < 0 ? errno : ENOSPC;
+        done += size_t(n);
+    }
+    return 0;
+}
+
+} // namespace
 
 bool write_file_atomic(const std::string& path, std::string_view bytes, std::string* error) {
     const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
@@ -20,16 +36,9 @@ bool write_file_atomic(const std::string& path, std::string_view bytes, std::str
         if (error) *error = path + ": cannot write: " + std::strerror(errno);
         return false;
     }
-    size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int err = n < 0 ? errno : ENOSPC;
-            ::close(fd);
-            return fail("write", err);
-        }
-        done += size_t(n);
+    if (const int err = write_all(fd, bytes)) {
+        ::close(fd);
+        return fail("write", err);
     }
     if (::fsync(fd) != 0 && errno != EINVAL && errno != EROFS) {
         const int err = errno;
@@ -58,15 +67,9 @@ bool AppendFile::append(std::string_view text, std::string* error) {
         if (error) *error = path_ + ": cannot write: the file is not open";
         return false;
     }
-    size_t done = 0;
-    while (done < text.size()) {
-        const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            if (error) *error = path_ + ": cannot write: " + std::strerror(n < 0 ? errno : ENOSPC);
-            return false;
-        }
-        done += size_t(n);
+    if (const int err = write_all(fd_, text)) {
+        if (error) *error = path_ + ": cannot write: " + std::strerror(err);
+        return false;
     }
     return true;
 }
