@@ -396,17 +396,15 @@ class ViewPass final : public render::Pass {
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/view.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "view", error);
-        if (!pipeline_) return false;
         const std::string& mode = ctx.params().string(kMode);
         // Packed AO is never filtered: its sign bit and depth do not interpolate.
         const bool packed_ao = mode == "ao" && ctx.slots[kSrc].format == VK_FORMAT_R16G16B16A16_SFLOAT;
-        const render::ImageBinding images[] = {
-            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
-             (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler}};
-        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
+        const render::ImageBinding image = {
+            "src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
+            (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler};
+        if (!fullscreen_program(ctx, "ssao/view.frag", {}, kOut, std::span(&image, 1), "view", program_, pipeline_,
+                                set_, error))
+            return false;
         params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : packed_ao ? 4u : mode == "ao" ? 3u : 0u;
         params_.depth_scale = ctx.params().number(kDepthScale);
         params_.target_w = float(ctx.slots[kOut].extent.width);
@@ -415,9 +413,7 @@ class ViewPass final : public render::Pass {
     }
 
     void record(const RecordContext& ctx) override {
-        bind(ctx, pipeline_, program_, set_.handle());
-        push(ctx, program_, params_);
-        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
     }
 };
 
