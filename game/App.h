@@ -7,6 +7,11 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
+
+namespace shroud::render {
+class Renderer;
+}
 
 namespace shroud::game {
 
@@ -20,6 +25,11 @@ bool quit_requested();       // SIGINT or SIGTERM arrived: finish the frame and 
 // The scripted session's camera input and orders for a frame (deterministic).
 ControlInput scripted_input(const Game& game, uint32_t frame);
 void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect);
+// One frame of the scripted session: its orders and input, the world's instances into the renderer's
+// scene, and the frame rendered offscreen into `rgba` (render_offscreen waits for it, so its slot's
+// timestamps are ready). False with a message in *error.
+bool render_scripted_frame(Game& game, render::Renderer& renderer, uint32_t frame, uint32_t frames, float aspect,
+                           std::vector<uint8_t>& rgba, std::string* error);
 
 int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc);
 int run_window(const Options& o, Game& game, const std::filesystem::path& shaderc);

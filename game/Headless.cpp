@@ -41,6 +41,14 @@ void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect) 
     }
 }
 
+bool render_scripted_frame(Game& game, render::Renderer& renderer, uint32_t frame, uint32_t frames, float aspect,
+                           std::vector<uint8_t>& rgba, std::string* error) {
+    scripted_orders(game, frame, frames, aspect);
+    game.update(kScriptDt, scripted_input(game, frame));
+    game.write_instances(renderer.mutable_scene()->instances);
+    return renderer.render_offscreen(game.camera(), rgba, error);
+}
+
 int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
     render::Renderer renderer(context);
     renderer.set_lod_error_pixels(o.lod_error_pixels);
@@ -93,10 +101,7 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
             return 1;
         }
-        scripted_orders(game, f, frames, aspect);
-        game.update(kScriptDt, scripted_input(game, f));
-        game.write_instances(renderer.mutable_scene()->instances);
-        if (!renderer.render_offscreen(game.camera(), rgba, &error)) {
+        if (!render_scripted_frame(game, renderer, f, frames, aspect, rgba, &error)) {
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
             return 1;
         }

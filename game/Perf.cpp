@@ -72,10 +72,7 @@ bool run_size(const Options& o, vk::Context& context, const std::filesystem::pat
     std::vector<uint8_t> rgba;
     std::vector<double> ms;
     for (uint32_t f = 0; f < total && !quit_requested(); ++f) {
-        scripted_orders(game, f, total, aspect);
-        game.update(kScriptDt, scripted_input(game, f));
-        game.write_instances(renderer.mutable_scene()->instances);
-        if (!renderer.render_offscreen(game.camera(), rgba, &error)) {
+        if (!render_scripted_frame(game, renderer, f, total, aspect, rgba, &error)) {
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
             return false;
         }

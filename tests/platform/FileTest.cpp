@@ -2,6 +2,8 @@
 // the old file and no temporary; a good one replaces the file whole.
 #include "engine/platform/File.h"
 
+#include "tests/platform/TempDir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -20,15 +22,9 @@ std::string slurp(const fs::path& p) {
     return ss.str();
 }
 
-fs::path fresh(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("shroud_file_test_" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
 
 TEST(File, AtomicWriteReplacesWholeOrNotAtAll) {
-    const fs::path dir = fresh("atomic");
+    const fs::path dir = test::fresh_dir("atomic");
     const std::string path = (dir / "out.csv").string();
     std::string error;
     ASSERT_TRUE(write_file_atomic(path, "first\n", &error)) << error;
@@ -49,7 +45,7 @@ TEST(File, AtomicWriteReplacesWholeOrNotAtAll) {
 }
 
 TEST(File, AppendFileKeepsEveryLineAndReportsFailures) {
-    const fs::path dir = fresh("append");
+    const fs::path dir = test::fresh_dir("append");
     const std::string path = (dir / "log.csv").string();
     std::string error;
     {

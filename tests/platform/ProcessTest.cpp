@@ -3,6 +3,8 @@
 // to paste a file name into a shell command: shroud-graph dot with a name that is also a command.
 #include "engine/platform/Process.h"
 
+#include "tests/platform/TempDir.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -13,15 +15,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / ("shroud_process_test_" + name);
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
 
 TEST(Process, ArgumentsArriveVerbatim) {
-    const fs::path dir = temp_dir("verbatim");
+    const fs::path dir = test::fresh_dir("verbatim");
     const std::string evil = "x';touch " + (dir / "PWNED").string() + ";'$(touch " + (dir / "PWNED2").string() + ")";
     const ProcessResult r = run_process({"printf", "%s", evil}, std::chrono::seconds(10), true);
     EXPECT_TRUE(r.ok()) << r.output;
@@ -70,7 +66,7 @@ TEST(Process, ExitCodesCrashesAndTimeouts) {
 // The reproduction: the output name of `shroud-graph dot` ran as a command when it was pasted
 // into `dot -Tsvg '...'` for std::system.
 TEST(ShroudGraph, DotOutputNameIsNotACommand) {
-    const fs::path dir = temp_dir("dot");
+    const fs::path dir = test::fresh_dir("dot");
     const std::string name = (dir / "x';touch PWNED;'.dot").string();
     const ProcessResult r = run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o", name},
                                         std::chrono::seconds(60));
