@@ -18,6 +18,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <numeric>
+#include <vector>
 
 namespace shroud::game {
 
@@ -81,6 +83,24 @@ VkImageMemoryBarrier2 swapchain_barrier(VkImage image, VkImageLayout from, VkIma
     b.image = image;
     b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
     return b;
+}
+
+// Median of a copy (the inputs keep their order).
+float median(std::vector<float> v) {
+    if (v.empty()) return 0.0f;
+    const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+}
+
+// The window's frame against its GPU work: present-to-present is the GPU passes plus the CPU's work,
+// the wait for the swapchain and the present itself.
+void print_frame_summary(const std::vector<float>& present_to_present, const std::vector<float>& gpu_total) {
+    if (present_to_present.empty()) return;
+    const float p2p = median(present_to_present), gpu = median(gpu_total);
+    std::printf("shroud-rts: %zu timed frame(s): present-to-present median %.1f ms, GPU passes median %.1f ms "
+                "(%.2fx)\n",
+                present_to_present.size(), double(p2p), double(gpu), gpu > 0.0f ? double(p2p / gpu) : 0.0);
 }
 
 // Appends to the frame's commands a copy of the presented image into `buffer`: outside the graph,
@@ -232,6 +252,12 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         auto last = std::chrono::steady_clock::now();
         const auto start = last;
         double frame_ms = 0.0;
+        // Every frame's present-to-present time and GPU pass total, for the summary printed at exit (the
+        // window goal compares their medians). Reserved up front: no allocation in the frame loop.
+        constexpr size_t kLoggedFrames = size_t(1) << 16;
+        std::vector<float> present_to_present, gpu_total;
+        present_to_present.reserve(kLoggedFrames);
+        gpu_total.reserve(kLoggedFrames);
         // Where the rest of a frame goes (smoothed like frame_ms): the wait for the slot's fence, the
         // CPU work (events, game, overlay, recording) and acquire + submit + present.
         double wait_ms = 0.0, cpu_ms = 0.0, present_ms = 0.0;
@@ -299,7 +325,13 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             stats.wait_ms = wait_ms;
             stats.cpu_ms = cpu_ms;
             stats.present_ms = present_ms;
-            if (renderer.executor().read_timings(slot, stats.pass_ms)) panel.pass_ms = stats.pass_ms;
+            if (renderer.executor().read_timings(slot, stats.pass_ms)) {
+                panel.pass_ms = stats.pass_ms;
+                if (frame >= kFrames && gpu_total.size() < kLoggedFrames) {
+                    present_to_present.push_back(1000.0f * elapsed);
+                    gpu_total.push_back(float(std::accumulate(stats.pass_ms.begin(), stats.pass_ms.end(), 0.0)));
+                }
+            }
             if (const render::GpuScene* gs = renderer.gpu_scene()) {
                 stats.drawn = gs->drawn_instances(slot);
                 stats.culled = gs->culled_instances(slot);
@@ -495,6 +527,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         vkDestroyCommandPool(device, pool, nullptr);
         std::printf("shroud-rts: %u frame(s), %u swapchain recreation(s), %u hot reload(s)\n", frame,
                     recreations, live.reloads());
+        print_frame_summary(present_to_present, gpu_total);
     }
     swapchain.reset();
     if (context->validation_enabled() && context->validation_message_count()) {

@@ -241,7 +241,11 @@ bool Swapchain::build(std::string* error) {
     auto has_mode = [&](VkPresentModeKHR m) {
         return std::find(modes.begin(), modes.end(), m) != modes.end();
     };
-    VkPresentModeKHR mode = VK_PRESENT_MODE_FIFO_KHR; // always supported
+    // vsync: FIFO_RELAXED where offered (adaptive vsync: a frame that misses its vertical blank is shown
+    // at once instead of waiting for the next one, so a slow frame is not rounded up to whole refresh
+    // periods), else FIFO, which every surface supports.
+    VkPresentModeKHR mode = has_mode(VK_PRESENT_MODE_FIFO_RELAXED_KHR) ? VK_PRESENT_MODE_FIFO_RELAXED_KHR
+                                                                         : VK_PRESENT_MODE_FIFO_KHR;
     if (!desc_.vsync) {
         if (has_mode(VK_PRESENT_MODE_MAILBOX_KHR))
             mode = VK_PRESENT_MODE_MAILBOX_KHR;

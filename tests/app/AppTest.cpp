@@ -183,6 +183,15 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
     std::smatch m;
     ASSERT_TRUE(std::regex_search(e.out, m, std::regex("(\\d+) swapchain recreation")));
     EXPECT_GE(std::stoi(m[1].str()), 2) << e.out; // the resize and vsync, at least
+    // The summary the window goal is measured with: every presented frame timed, GPU passes > 0, and the
+    // present-to-present time holds the GPU work (a 2-frame pipeline cannot hide it on one queue).
+    ASSERT_TRUE(std::regex_search(e.out, m,
+                                  std::regex("(\\d+) timed frame\\(s\\): present-to-present median ([0-9.]+) ms, "
+                                             "GPU passes median ([0-9.]+) ms")))
+        << e.out;
+    EXPECT_GE(std::stoi(m[1].str()), 150) << e.out;
+    EXPECT_GT(std::stod(m[3].str()), 0.0) << e.out;
+    EXPECT_GE(std::stod(m[2].str()), 0.5 * std::stod(m[3].str())) << e.out;
     ASSERT_TRUE(fs::exists(out + "/screenshot_0000.png")) << e.out;
     expect_not_blank(out + "/screenshot_0000.png");
 }
