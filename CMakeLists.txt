@@ -10,6 +10,7 @@ option(SHROUD_WERROR "Treat warnings as errors" ON)
 option(SHROUD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHROUD_BUILD_TESTS "Build the tests" ON)
 option(SHROUD_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SHROUD_FUZZ "Build the libFuzzer targets (clang; see docs/FUZZING.md)" OFF)
 
 # Every dependency is a Debian 12 package, found with find_package or pkg-config.
 find_package(Threads REQUIRED) # glslang's CMake package needs Threads first
@@ -33,6 +34,13 @@ if(SHROUD_SANITIZE)
   endif()
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(SHROUD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SHROUD_FUZZ needs clang (libFuzzer): configure with the `fuzz` preset")
+  endif()
+  # Coverage for libFuzzer in every library; the fuzz targets link the fuzzer's main (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 add_subdirectory(engine)

@@ -6,7 +6,7 @@
 
 # shroud_platform - the operating system's services the engine and tools use: running a program with
 # an argument vector (never a shell), writing a file atomically. No Vulkan.
-add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp)
+add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp platform/Signals.cpp)
 target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_platform PRIVATE shroud_warnings)
 

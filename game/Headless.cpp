@@ -5,6 +5,7 @@
 #include "game/LiveGraph.h"
 
 #include "engine/platform/File.h"
+#include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
 #include "engine/vk/Png.h"
 
@@ -62,6 +63,7 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
     go.path = o.graph.empty() ? default_graph() : o.graph;
     go.view = o.view;
     go.overrides = o.overrides;
+    go.include_roots = o.include_roots;
     go.extent = {o.width, o.height};
     if (!live.load(go)) return 1;
 
@@ -142,6 +144,11 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
     }
     std::printf("shroud-rts: wrote %u frame(s) to %s/frame_*.png and GPU times to %s (world hash %016llx)\n",
                 f, o.out_dir.c_str(), csv_path.c_str(), static_cast<unsigned long long>(game.state_hash()));
+    if (quit_requested()) {
+        std::fprintf(stderr, "shroud-rts: interrupted by signal %d after %u of %u frame(s)\n",
+                     platform::quit_signal(), f, frames);
+        return platform::quit_status();
+    }
     return 0;
 }
 

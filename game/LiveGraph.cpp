@@ -19,12 +19,17 @@ void LiveGraph::fail(const std::string& what, const std::string& message) {
     if (!message.empty() && message.back() != '\n') std::fputc('\n', stderr);
 }
 
+// What the messages add when a graph was running before the failure (and none at start-up).
+std::string LiveGraph::still_running() const {
+    return renderer_.executor().valid() ? "; the previous graph keeps running" : "";
+}
+
 bool LiveGraph::load(const render::GraphOptions& options) {
     graph::GraphDesc desc;
     graph::Diagnostics diags;
-    const bool ok = graph::parse_graph_file(options.path, desc, diags);
+    const bool ok = graph::parse_graph_file(options.path, desc, diags, {options.include_roots});
     if (!ok) {
-        fail("graph '" + options.path + "' has errors; the previous graph keeps running",
+        fail("graph '" + options.path + "' has errors" + still_running(),
              diags.format_all(desc.files));
         // Watch what was read so a fix is picked up.
         std::vector<fs::path> files(desc.files.begin(), desc.files.end());
@@ -58,7 +63,7 @@ bool LiveGraph::rebuild() {
     if (ok) ok = renderer_.build_graph(desc, options_, diags, &error);
     rewatch();
     if (!ok) {
-        fail("graph '" + options_.path + "' failed to build; the previous graph keeps running",
+        fail("graph '" + options_.path + "' failed to build" + still_running(),
              diags.format_all(desc.files) + error);
         return false;
     }
@@ -83,8 +88,7 @@ bool LiveGraph::poll() {
                                   renderer_.shaders().root());
         if (!check.ok) {
             fail(std::string("shader ") + shaders.front().filename().string() +
-                     (check.signal ? " crashed the shader compiler" : " has errors") +
-                     "; the previous graph keeps running",
+                     (check.signal ? " crashed the shader compiler" : " has errors") + still_running(),
                  check.output);
             return false;
         }

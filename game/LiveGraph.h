@@ -39,6 +39,7 @@ class LiveGraph {
   private:
     void rewatch();
     void fail(const std::string& what, const std::string& message);
+    std::string still_running() const;
 
     render::Renderer& renderer_;
     std::filesystem::path shaderc_;

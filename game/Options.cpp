@@ -25,6 +25,8 @@ std::string help_text() {
            "  --units N               units in the rts world (default 120)\n"
            "  --camera px,py,pz,tx,ty,tz[,fov]  camera position and target (world units), fov in degrees\n"
            "  --set PASS.PARAM=VALUE  override a graph parameter (repeatable)\n"
+           "  --include-root DIR      let graph includes come from DIR too, besides the graph file's folder\n"
+           "                          tree (repeatable)\n"
            "  --seed N                seed of the world and the scripted session (default 1)\n"
            "  --shaders DIR           shader folder (default $SHROUD_SHADER_DIR, else the source tree's "
            "shaders/)\n"
@@ -115,6 +117,10 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             const char* v = value();
             if (!v) return false;
             o.overrides.push_back(v);
+        } else if (is(a, nullptr, "--include-root")) {
+            const char* v = value();
+            if (!v) return false;
+            o.include_roots.push_back(v);
         } else if (is(a, nullptr, "--seed")) {
             uint32_t s = 0;
             if (!number(s, 0, 0xffffffffu)) return false;

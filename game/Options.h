@@ -20,6 +20,7 @@ struct Options {
     uint32_t units = 120;      // units in the rts world
     std::optional<std::string> camera;         // px,py,pz,tx,ty,tz[,fov_degrees], checked by scene::parse_camera
     std::vector<std::string> overrides;       // pass.param=value
+    std::vector<std::string> include_roots;   // --include-root: more folders graph includes may use
     bool validation = false;
     bool vsync = true;
     bool fullscreen = false;

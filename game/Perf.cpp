@@ -5,6 +5,8 @@
 // and of the frame, and writes them to OUT/perf.csv (one row per size and pass) and every frame to
 // OUT/perf_frames.csv. docs/PERFORMANCE.md explains the numbers.
 #include "game/App.h"
+
+#include "engine/platform/Signals.h"
 #include "game/Game.h"
 #include "game/LiveGraph.h"
 
@@ -58,6 +60,7 @@ bool run_size(const Options& o, vk::Context& context, const std::filesystem::pat
     go.path = o.graph.empty() ? default_graph() : o.graph;
     go.view = o.view;
     go.overrides = o.overrides;
+    go.include_roots = o.include_roots;
     go.extent = {width, height};
     if (!live.load(go)) return false;
 
@@ -106,7 +109,11 @@ int run_perf(const Options& o, vk::Context& context, const std::filesystem::path
     std::vector<SizeResult> results;
     for (const auto& [w, h] : o.perf_sizes) {
         SizeResult r;
-        if (!run_size(o, context, shaderc, w, h, r)) return 1;
+        if (!run_size(o, context, shaderc, w, h, r)) {
+            if (!quit_requested()) return 1;
+            std::fprintf(stderr, "shroud-rts: --perf interrupted by signal %d; nothing written\n", platform::quit_signal());
+            return platform::quit_status();
+        }
         results.push_back(std::move(r));
     }
     const std::string graph = o.graph.empty() ? default_graph() : o.graph;

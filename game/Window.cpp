@@ -189,6 +189,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         go.path = o.graph.empty() ? default_graph() : o.graph;
         go.view = o.view;
         go.overrides = o.overrides;
+        go.include_roots = o.include_roots;
         go.output_final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
         go.extent = swapchain->extent();
         go.output_format = swapchain->format();

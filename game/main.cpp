@@ -1,5 +1,6 @@
 // shroud-rts: the RTS scene with StarCraft II SSAO, in a window (with the ImGui overlay and hot
 // reload) or headless (a deterministic scripted session written to PNG frames). See docs/GAME.md.
+#include "engine/platform/Signals.h"
 #include "engine/render/HotReload.h"
 #include "game/App.h"
 
@@ -9,14 +10,6 @@
 
 namespace shroud::game {
 
-namespace {
-volatile std::sig_atomic_t g_quit = 0;
-} // namespace
-void on_signal(int) {
-    g_quit = 1;
-}
-namespace {} // namespace
-
 std::string default_graph() {
     return graphs_folder() + "rts.toml";
 }
@@ -24,7 +17,7 @@ std::string graphs_folder() {
     return std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 }
 bool quit_requested() {
-    return g_quit != 0;
+    return platform::quit_requested();
 }
 
 } // namespace shroud::game
@@ -39,8 +32,8 @@ int main(int argc, char** argv) {
         return help ? 0 : 2;
     }
     if (!o.shader_dir.empty()) setenv("SHROUD_SHADER_DIR", o.shader_dir.c_str(), 1);
-    std::signal(SIGINT, game::on_signal);
-    std::signal(SIGTERM, game::on_signal);
+    // SIGINT and SIGTERM stop the frame loop between frames, and any phase within a second.
+    platform::install_quit_handlers();
     // Past a file-size limit a write fails (EFBIG) and the run reports it, instead of being killed.
     std::signal(SIGXFSZ, SIG_IGN);
 

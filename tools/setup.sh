@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Shroud needs (only those missing), then configures and builds a
-# CMake preset. Usage: tools/setup.sh [release|debug|asan]
+# CMake preset. Usage: tools/setup.sh [release|debug|asan|fuzz|--list-packages]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
@@ -13,6 +13,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth graphviz python3-matplotlib
 )
+# The fuzz preset builds with clang and links libFuzzer (tools/fuzz.sh).
+[ "$preset" != fuzz ] || packages+=(clang libclang-rt-14-dev python3)
+# --list-packages: print them (.ci/fresh-machine.sh removes them to start from scratch).
+if [ "$preset" = --list-packages ]; then
+  printf '%s\n' "${packages[@]}"
+  exit 0
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -301,6 +301,14 @@ struct Compiler {
                     continue;
                 }
             }
+            if (v.index() == 4) {
+                const std::vector<double>& xs = std::get<4>(v);
+                if (std::any_of(xs.begin(), xs.end(), [](double x) { return !std::isfinite(x); })) {
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
+                                     " has a value that is not a finite number");
+                    continue;
+                }
+            }
             if (v.index() == 3 && !info.choices.empty() &&
                 std::find(info.choices.begin(), info.choices.end(), std::get<std::string>(v)) ==
                     info.choices.end()) {

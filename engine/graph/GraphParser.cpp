@@ -6,6 +6,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <utility>
 
@@ -31,7 +32,31 @@ struct Context {
     uint64_t bytes_read = 0;
     uint32_t files_parsed = 0;
     bool limit_reported = false; // the size or count limit, said once
+    std::vector<fs::path> roots;  // canonical folders includes may come from (ParseOptions)
 };
+
+// The top-level file's folder and the options' include roots, canonical (symbolic links resolved).
+std::vector<fs::path> include_roots(const std::string& top, const ParseOptions& options) {
+    std::vector<fs::path> roots;
+    const auto add = [&](const fs::path& folder) {
+        std::error_code ec;
+        fs::path canonical = fs::weakly_canonical(folder.empty() ? fs::path(".") : folder, ec);
+        if (!ec) roots.push_back(std::move(canonical));
+    };
+    add(fs::path(top).parent_path());
+    for (const std::string& r : options.include_roots) add(r);
+    return roots;
+}
+
+// True when the canonical `file` lies in one of `roots` (or below it).
+bool inside_roots(const fs::path& file, const std::vector<fs::path>& roots) {
+    for (const fs::path& root : roots) {
+        const auto [r, f] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
+        // An empty last element is the trailing separator of a root like "/a/b/".
+        if (r == root.end() || (std::next(r) == root.end() && r->empty())) return true;
+    }
+    return false;
+}
 
 // The deepest nesting of `text` as toml++ would recurse into it: the open [ and { (outside strings and
 // comments) plus the dots of the key being read (`a.b.c = 1`, `[a.b.c]`, `{ a.b = 1 }`). When it
@@ -170,6 +195,16 @@ bool load_file(Context& ctx, const std::string& path, uint32_t depth, SourceLoc 
     if (!fs::is_regular_file(st)) {
         ctx.diags.error(from, "graph file '" + path + "' is not a regular file (a folder, device or pipe)");
         return false;
+    }
+    if (depth > 0) {
+        const fs::path canonical = fs::canonical(path, ec);
+        if (ec || !inside_roots(canonical, ctx.roots)) {
+            std::string allowed;
+            for (const fs::path& r : ctx.roots) allowed += (allowed.empty() ? "'" : ", '") + r.string() + "'";
+            ctx.diags.error(from, "include '" + path + "' is outside the graph's folders (" + allowed +
+                                      "); move it there, or allow its folder with --include-root");
+            return false;
+        }
     }
     const uintmax_t size = fs::file_size(path, ec);
     if (ec || size > kMaxGraphFileBytes) {
@@ -647,18 +682,21 @@ bool finish(Context& ctx, toml::table& root, bool ok) {
 
 } // namespace
 
-bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags) {
+bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags, const ParseOptions& options) {
     out = GraphDesc{};
     Context ctx{out, diags, {}, {}};
+    ctx.roots = include_roots(path, options);
     file_index(ctx, path);
     toml::table root;
     const bool ok = load_file(ctx, path, 0, SourceLoc{0, 0, 0}, root);
     return finish(ctx, root, ok);
 }
 
-bool parse_graph_string(std::string_view text, const std::string& name, GraphDesc& out, Diagnostics& diags) {
+bool parse_graph_string(std::string_view text, const std::string& name, GraphDesc& out, Diagnostics& diags,
+                        const ParseOptions& options) {
     out = GraphDesc{};
     Context ctx{out, diags, {}, {}};
+    ctx.roots = include_roots(name, options);
     toml::table root;
     const bool ok = load_table(ctx, text, name, 0, SourceLoc{0, 0, 0}, root);
     return finish(ctx, root, ok);
@@ -765,8 +803,9 @@ bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags) {
             ok = false;
             continue;
         }
+        const std::string& param_name = param.name; // (clang 14 cannot capture a structured binding)
         auto existing = std::find_if(pass->params.begin(), pass->params.end(),
-                                     [&](const ParamDesc& p) { return p.name == param.name; });
+                                     [&](const ParamDesc& p) { return p.name == param_name; });
         if (existing != pass->params.end())
             *existing = param;
         else

@@ -21,16 +21,26 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace shroud::graph {
 
+struct ParseOptions {
+    // Folders that included files may come from besides the top-level file's own folder tree (its
+    // folder and everything under it), which is always allowed. An include that resolves (after
+    // symbolic links) anywhere else, such as "/etc/passwd" or "../../elsewhere.toml", is an error.
+    std::vector<std::string> include_roots;
+};
+
 // Parses `path` and everything it includes. Returns false when any error was reported; `out` then
 // holds whatever could be read (useful for tools), and `diags` holds every error, not only the first.
-bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags);
+bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags,
+                      const ParseOptions& options = {});
 
 // The same for text in memory. `name` is the file name used in diagnostics; includes resolve
-// relative to its folder.
-bool parse_graph_string(std::string_view text, const std::string& name, GraphDesc& out, Diagnostics& diags);
+// relative to its folder, which is the top-level folder tree.
+bool parse_graph_string(std::string_view text, const std::string& name, GraphDesc& out, Diagnostics& diags,
+                        const ParseOptions& options = {});
 
 // Applies a command-line override `pass.param=value` (value parsed as TOML: 16, 0.5, true, "x").
 // Reports an error at a location in file `override_file` (an index the caller added to out.files).

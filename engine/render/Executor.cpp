@@ -1,5 +1,6 @@
 #include "engine/render/Executor.h"
 
+#include "engine/shader/Program.h"
 #include "engine/vk/Check.h"
 
 #include <algorithm>
@@ -108,6 +109,27 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
     return true;
 }
 
+namespace {
+
+// "out of device memory (VK_ERROR_OUT_OF_DEVICE_MEMORY) for image 'ao' (1280x720 r8_unorm, 0.9 MiB)
+// with 512.0 MiB held: use a smaller size, fewer or smaller images"
+std::string memory_error(const vk::Context& context, VkResult r, const std::string& what, VkDeviceSize bytes) {
+    const char* why = r == VK_ERROR_OUT_OF_DEVICE_MEMORY   ? "out of device memory"
+                      : r == VK_ERROR_OUT_OF_HOST_MEMORY   ? "out of host memory"
+                      : r == VK_ERROR_FORMAT_NOT_SUPPORTED ? "larger than the device allows"
+                                                           : "cannot be created";
+    char sizes[96];
+    std::snprintf(sizes, sizeof sizes, "%.1f MiB, with %.1f MiB held", double(bytes) / (1 << 20),
+                  double(context.memory_allocated()) / (1 << 20));
+    std::string budget;
+    if (context.memory_budget() != ~VkDeviceSize(0))
+        budget = " of a " + std::to_string(context.memory_budget() >> 20) + " MiB budget";
+    return what + ": " + why + " (" + shader::vk_result_name(r) + "; " + sizes + budget +
+           "): use a smaller output size or fewer, smaller images\n";
+}
+
+} // namespace
+
 bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene) {
     b.scene = scene;
     const graph::CompiledGraph& plan = b.plan;
@@ -127,11 +149,22 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
         d.aspect =
             pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
         d.name = pr.name.c_str();
+        VkResult result = VK_SUCCESS;
         if (pr.import == graph::ImportKind::history) {
-            b.images[r] = vk::Image::create(vk_, d);
-            b.device_bytes += b.images[r].memory_requirements().size;
+            b.images[r] = vk::Image::try_create(vk_, d, &result);
+            if (result == VK_SUCCESS) b.device_bytes += b.images[r].memory_requirements().size;
         } else {
-            b.images[r] = vk::Image::create_unbound(vk_, d);
+            b.images[r] = vk::Image::try_create_unbound(vk_, d, &result);
+        }
+        if (result != VK_SUCCESS) {
+            const VkDeviceSize bytes = VkDeviceSize(pr.extent.width) * pr.extent.height *
+                                       std::max(1u, vk::format_texel_size(pr.format));
+            if (error)
+                *error += memory_error(vk_, result,
+                                       "image '" + pr.name + "' (" + std::to_string(pr.extent.width) + "x" +
+                                           std::to_string(pr.extent.height) + ")",
+                                       bytes);
+            return false;
         }
     }
     // Memory blocks: the largest member's size and alignment, memory types every member accepts.
@@ -144,9 +177,14 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             req.memoryTypeBits &= ri.memoryTypeBits;
         }
         const std::string name = "transient block " + std::to_string(m);
+        VkResult result = VK_SUCCESS;
         if (req.memoryTypeBits != 0) {
             b.blocks.push_back(
-                vk::Memory::allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str()));
+                vk::Memory::try_allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str(), &result));
+            if (result != VK_SUCCESS) {
+                if (error) *error += memory_error(vk_, result, name, req.size);
+                return false;
+            }
             b.device_bytes += req.size;
             for (uint32_t r : plan.memory_blocks[m].resources) b.images[r].bind(b.blocks.back().memory(), 0);
         } else {
@@ -154,8 +192,12 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             b.blocks.emplace_back();
             for (uint32_t r : plan.memory_blocks[m].resources) {
                 const VkMemoryRequirements ri = b.images[r].memory_requirements();
-                vk::Memory own =
-                    vk::Memory::allocate(vk_, ri, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str());
+                vk::Memory own = vk::Memory::try_allocate(vk_, ri, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                                          name.c_str(), &result);
+                if (result != VK_SUCCESS) {
+                    if (error) *error += memory_error(vk_, result, name, ri.size);
+                    return false;
+                }
                 b.images[r].bind(own.memory(), 0);
                 b.device_bytes += ri.size;
                 b.blocks.push_back(std::move(own));

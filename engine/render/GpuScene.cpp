@@ -1,6 +1,7 @@
 #include "engine/render/GpuScene.h"
 
 #include "engine/scene/Lod.h"
+#include "engine/shader/Program.h"
 #include "engine/vk/Check.h"
 
 #include <glm/gtc/matrix_inverse.hpp>
@@ -157,16 +158,31 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     const VkDeviceSize vertex_bytes =
         std::max<VkDeviceSize>(data.vertices.size() * sizeof(scene::Vertex), 16);
     const VkDeviceSize index_bytes = std::max<VkDeviceSize>(data.indices.size() * sizeof(uint32_t), 16);
-    scene->vertices_ = vk::Buffer::create(
-        context, {vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                  vk::BufferMemory::device_local, "scene vertices"});
-    scene->indices_ = vk::Buffer::create(
-        context, {index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                  vk::BufferMemory::device_local, "scene indices"});
+    // Out of memory is an error, not an abort: a scene too large for the device is refused.
+    VkResult result = VK_SUCCESS;
+    const auto out_of_memory = [&](const char* what, VkDeviceSize bytes) {
+        fail(error, std::string("the scene's ") + what + " (" + std::to_string(bytes >> 10) +
+                        " KiB) cannot be allocated: " + shader::vk_result_name(result));
+        return nullptr;
+    };
+    scene->vertices_ = vk::Buffer::try_create(
+        context,
+        {vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+         vk::BufferMemory::device_local, "scene vertices"},
+        &result);
+    if (result != VK_SUCCESS) return out_of_memory("vertices", vertex_bytes);
+    scene->indices_ = vk::Buffer::try_create(
+        context,
+        {index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+         vk::BufferMemory::device_local, "scene indices"},
+        &result);
+    if (result != VK_SUCCESS) return out_of_memory("indices", index_bytes);
     {
-        vk::Buffer staging =
-            vk::Buffer::create(context, {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                         vk::BufferMemory::host_upload, "scene upload staging"});
+        vk::Buffer staging = vk::Buffer::try_create(context,
+                                                    {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                     vk::BufferMemory::host_upload, "scene upload staging"},
+                                                    &result);
+        if (result != VK_SUCCESS) return out_of_memory("upload staging buffer", vertex_bytes + index_bytes);
         auto* bytes = static_cast<unsigned char*>(staging.mapped());
         std::memset(bytes, 0, static_cast<size_t>(vertex_bytes + index_bytes));
         if (!data.vertices.empty()) {

@@ -54,7 +54,7 @@ bool Renderer::set_scene(const scene::SceneData& data, std::string* error) {
 
 bool Renderer::load_graph(const GraphOptions& options, graph::Diagnostics& diags, std::string* error) {
     graph::GraphDesc desc;
-    bool ok = graph::parse_graph_file(options.path, desc, diags);
+    bool ok = graph::parse_graph_file(options.path, desc, diags, {options.include_roots});
     if (ok) ok = graph::apply_view(desc, options.view, diags);
     for (const std::string& o : options.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
     attempt_files_ = desc.files;
@@ -140,7 +140,15 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
         d.extent = r.extent;
         d.usage = r.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
         d.name = "offscreen output";
-        target_ = vk::Image::create(vk_, d);
+        VkResult result = VK_SUCCESS;
+        target_ = vk::Image::try_create(vk_, d, &result);
+        if (result != VK_SUCCESS) {
+            if (error)
+                *error += "the offscreen output (" + std::to_string(r.extent.width) + "x" +
+                          std::to_string(r.extent.height) + ") cannot be created: " + shader::vk_result_name(result) +
+                          "\n";
+            return false;
+        }
     }
     executor_->set_import(out, {target_.image(), target_.view()});
     const uint32_t slot = frame_ % frames_in_flight_;
@@ -150,6 +158,10 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
     std::vector<uint8_t> bytes =
         vk::read_back_image(vk_, target_.image(), r.format, r.extent, r.final_state.layout,
                             r.final_state.stages, r.final_state.access, r.final_state.layout);
+    if (bytes.empty()) {
+        if (error) *error += "out of memory reading back the frame\n";
+        return false;
+    }
     const bool bgra = r.format == VK_FORMAT_B8G8R8A8_SRGB || r.format == VK_FORMAT_B8G8R8A8_UNORM;
     if (bgra)
         for (size_t i = 0; i + 3 < bytes.size(); i += 4) std::swap(bytes[i], bytes[i + 2]);
@@ -174,6 +186,10 @@ bool Renderer::read_resource(std::string_view name, std::vector<float>& values, 
     const std::vector<uint8_t> bytes =
         vk::read_back_image(vk_, image->image(), r.format, r.extent, r.final_state.layout,
                             r.final_state.stages, r.final_state.access, r.final_state.layout);
+    if (bytes.empty()) {
+        if (error) *error += "out of memory reading back '" + std::string(name) + "'\n";
+        return false;
+    }
     const size_t texels = size_t(r.extent.width) * r.extent.height;
     uint32_t c = 0;
     values.clear();

@@ -22,6 +22,7 @@ struct GraphOptions {
     std::string path;                       // graph file
     std::string view;                       // debug view name; empty = the file's default
     std::vector<std::string> overrides;     // "pass.param=value"
+    std::vector<std::string> include_roots; // folders includes may come from besides the graph's own
     std::vector<std::string> extra_outputs; // resources to keep readable after the frame (tests, benchmarks)
     VkExtent2D extent{1280, 720};
     VkFormat output_format = VK_FORMAT_R8G8B8A8_SRGB; // format of the "swapchain" resource

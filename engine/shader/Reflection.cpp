@@ -25,8 +25,7 @@ constexpr uint32_t SpecId = 1, Block = 2, BufferBlock = 3, RowMajor = 4, ArraySt
                    Offset = 35;
 }
 namespace sc {
-constexpr uint32_t UniformConstant = 0, Uniform = 2, PushConstant = 9, StorageBuffer = 12,
-                   PhysicalStorageBuffer = 5349;
+constexpr uint32_t UniformConstant = 0, Uniform = 2, PushConstant = 9, StorageBuffer = 12;
 }
 constexpr uint32_t kSpirvMagic = 0x07230203;
 constexpr uint32_t kExecModeLocalSize = 17, kExecModeLocalSizeId = 38;

@@ -254,24 +254,6 @@ struct Fnv {
     }
 };
 
-// True when `words` declares an entry point "main" of `stage`'s execution model (Stage's order is
-// SPIR-V's: Vertex 0 ... GLCompute 5).
-bool has_entry_point(const std::vector<uint32_t>& words, Stage stage) {
-    constexpr uint32_t kOpEntryPoint = 15;
-    for (size_t i = 5; i < words.size();) {
-        const uint32_t count = words[i] >> 16, opcode = words[i] & 0xffffu;
-        if (count == 0 || i + count > words.size()) return false;
-        if (opcode == kOpEntryPoint && count >= 4 && words[i + 1] == static_cast<uint32_t>(stage)) {
-            char name[5] = {};
-            std::memcpy(name, &words[i + 3], std::min<size_t>(4, (count - 3) * 4));
-            if (std::string_view(name, 4) == std::string_view("main", 4) && (count < 5 || (words[i + 4] & 0xff) == 0))
-                return true;
-        }
-        i += count;
-    }
-    return false;
-}
-
 struct GlslangInput {
     EShLanguage language;
     const std::string* source;
@@ -291,8 +273,10 @@ void setup_shader(glslang::TShader& shader, const GlslangInput& in, const char* 
     shader.setEnvTarget(glslang::EShTargetSpv, glslang::EShTargetSpv_1_6);
 }
 
-// Runs the preprocessor only, which reads every included file into `sources`. False on any error.
-bool scan_includes(const GlslangInput& in, SourceSet& sources, const std::vector<fs::path>& include_dirs) {
+// Runs the preprocessor only, which reads every included file into `sources`. False on any error;
+// the errors and warnings go to `result` when it is given.
+bool scan_includes(const GlslangInput& in, SourceSet& sources, const std::vector<fs::path>& include_dirs,
+                   CompileResult* result = nullptr) {
     const char* text = in.source->c_str();
     const int length = static_cast<int>(in.source->size());
     const char* name = in.name.c_str();
@@ -300,8 +284,13 @@ bool scan_includes(const GlslangInput& in, SourceSet& sources, const std::vector
     setup_shader(scan, in, &text, &length, &name);
     Includer includer(sources, include_dirs);
     std::string preprocessed;
-    return scan.preprocess(GetDefaultResources(), 460, ECoreProfile, false, false, kMessages, &preprocessed,
-                           includer);
+    const bool ok = scan.preprocess(GetDefaultResources(), 460, ECoreProfile, false, false, kMessages,
+                                    &preprocessed, includer);
+    if (result) {
+        parse_info_log(scan.getInfoLog(), fs::path(in.name), sources, result->errors, result->warnings);
+        if (!ok && result->errors.empty()) result->errors.push_back(in.name + ": error: preprocessing failed");
+    }
+    return ok;
 }
 
 void compile_glslang(const GlslangInput& in, SourceSet& sources, const CompileOptions& options,
@@ -426,37 +415,67 @@ const std::string& compiler_version() {
     return version;
 }
 
-CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
+namespace {
+
+// What compile_file and scan_file read before glslang runs: the stage, the source and the preamble of
+// defines. False (with the error in `result`) when any of them is wrong.
+struct Prepared {
+    fs::path path;
+    std::string path_str;
+    Stage stage = Stage::vertex;
+    const std::string* source = nullptr;
+    std::string preamble;
+};
+
+bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& sources, Prepared& p,
+             CompileResult& result) {
     init_glslang_once();
-    CompileResult result;
-    const fs::path path = normalise(input);
-    const std::string path_str = path.string();
+    p.path = normalise(input);
+    p.path_str = p.path.string();
     auto fail = [&](std::string message) {
-        result.errors.push_back(path_str + ": error: " + std::move(message));
-        return result;
+        result.errors.push_back(p.path_str + ": error: " + std::move(message));
+        return false;
     };
-
-    const std::optional<Stage> stage = stage_from_path(path);
+    const std::optional<Stage> stage = stage_from_path(p.path);
     if (!stage)
-        return fail("cannot tell the shader stage from the extension '" + path.extension().string() +
+        return fail("cannot tell the shader stage from the extension '" + p.path.extension().string() +
                     "' (use .vert, .tesc, .tese, .geom, .frag or .comp)");
-
-    SourceSet sources;
-    const std::string* source = sources.load(path);
-    if (!source) return fail("cannot read the file");
-    result.dependencies.push_back(path);
-    if (is_blank(*source)) return fail("the file is empty");
-
-    std::string preamble = "#extension GL_GOOGLE_include_directive : require\n";
+    p.stage = *stage;
+    p.source = sources.load(p.path);
+    if (!p.source) return fail("cannot read the file");
+    result.dependencies.push_back(p.path);
+    if (is_blank(*p.source)) return fail("the file is empty");
+    p.preamble = "#extension GL_GOOGLE_include_directive : require\n";
     for (const auto& [name, value] : options.defines) {
         if (!is_identifier(name)) return fail("invalid define name '" + name + "'");
         if (value.find_first_of("\r\n") != std::string::npos)
             return fail("the value of define '" + name + "' contains a line break");
-        preamble += "#define " + name + (value.empty() ? "" : " " + value) + "\n";
+        p.preamble += "#define " + name + (value.empty() ? "" : " " + value) + "\n";
     }
+    return true;
+}
+
+} // namespace
+
+CompileResult scan_file(const fs::path& input, const CompileOptions& options) {
+    CompileResult result;
+    SourceSet sources;
+    Prepared p;
+    if (!prepare(input, options, sources, p, result)) return result;
+    const GlslangInput in{to_glslang(p.stage), p.source, p.path_str, p.preamble};
+    result.ok = scan_includes(in, sources, options.include_dirs, &result);
+    result.dependencies = sources.order();
+    return result;
+}
+
+CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
+    CompileResult result;
+    SourceSet sources;
+    Prepared p;
+    if (!prepare(input, options, sources, p, result)) return result;
 
     // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
-    const GlslangInput in{to_glslang(*stage), source, path_str, preamble};
+    const GlslangInput in{to_glslang(p.stage), p.source, p.path_str, p.preamble};
     SpirvCache cache(options.cache_dir);
     bool use_cache = cache.enabled();
     uint32_t cache_check = 0;
@@ -468,7 +487,7 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
             check.h = 0x6c62272e07bb0142ull;
             for (Fnv* f : {&key, &check}) {
                 f->str(compiler_version());
-                f->u64(static_cast<uint64_t>(*stage));
+                f->u64(static_cast<uint64_t>(p.stage));
                 f->u64(options.debug_info ? 1 : 0);
                 f->u64(options.defines.size());
                 for (const auto& [name, value] : options.defines) f->str(name), f->str(value);
@@ -481,7 +500,7 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
             cache_check = static_cast<uint32_t>(check.h ^ (check.h >> 32));
             // What comes back must be this stage's `main`; anything else is a miss, recompiled and
             // overwritten below.
-            if (cache.load(result.cache_key, cache_check, result.spirv) && has_entry_point(result.spirv, *stage)) {
+            if (cache.load(result.cache_key, cache_check, result.spirv) && spirv_has_entry_point(result.spirv, static_cast<uint32_t>(p.stage))) {
                 result.ok = true;
                 result.from_cache = true;
                 result.dependencies = sources.order();

@@ -64,6 +64,11 @@ struct CompileResult {
 // deeper than 32 (e.g. a cycle without include guards) and GLSL errors are reported in `errors`.
 CompileResult compile_file(const std::filesystem::path& path, const CompileOptions& options = {});
 
+// Runs the preprocessor only: resolves every `#include` exactly as compile_file does and reports the
+// files read (`dependencies`) and the errors, without compiling or touching the cache. `ok` is true when
+// preprocessing succeeded; `spirv` stays empty.
+CompileResult scan_file(const std::filesystem::path& path, const CompileOptions& options = {});
+
 // Identifies this compiler (glslang version, targets and the cache format); part of the cache key.
 const std::string& compiler_version();
 

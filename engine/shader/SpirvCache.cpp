@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <string_view>
 #include <thread>
 
 #include "engine/shader/ShaderCompiler.h"
@@ -99,6 +100,23 @@ bool SpirvCache::store(uint64_t key, uint32_t check, const std::vector<uint32_t>
         return false;
     }
     return true;
+}
+
+bool spirv_has_entry_point(const std::vector<uint32_t>& words, uint32_t execution_model) {
+    constexpr uint32_t kOpEntryPoint = 15;
+    constexpr size_t kHeaderWords = 5;
+    for (size_t i = kHeaderWords; i < words.size();) {
+        const uint32_t count = words[i] >> 16, opcode = words[i] & 0xffffu;
+        if (count == 0 || count > words.size() - i) return false;
+        // OpEntryPoint: execution model, function id, name (a nul-terminated string), interface ids.
+        if (opcode == kOpEntryPoint && count >= 5 && words[i + 1] == execution_model) {
+            char name[4];
+            std::memcpy(name, &words[i + 3], sizeof name);
+            if (std::string_view(name, 4) == "main" && (words[i + 4] & 0xffu) == 0) return true;
+        }
+        i += count;
+    }
+    return false;
 }
 
 } // namespace shroud::shader

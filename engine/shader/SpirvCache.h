@@ -33,4 +33,9 @@ class SpirvCache {
     std::filesystem::path dir_;
 };
 
+// True when `words` (a SPIR-V module) declares an entry point "main" of the execution model
+// `execution_model` (SPIR-V's numbering: Vertex 0 ... GLCompute 5, Stage's order). Reads only inside
+// `words`, whatever they hold.
+bool spirv_has_entry_point(const std::vector<uint32_t>& words, uint32_t execution_model);
+
 } // namespace shroud::shader

@@ -357,6 +357,15 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     queue_family_ = chosen->queue_family;
     timestamp_valid_bits_ = chosen->timestamp_valid_bits;
     vkGetPhysicalDeviceMemoryProperties(physical_device_, &memory_properties_);
+    if (const char* budget = std::getenv("SHROUD_DEVICE_MEMORY_BUDGET_MB"); budget && *budget) {
+        char* end = nullptr;
+        const unsigned long long mb = std::strtoull(budget, &end, 10);
+        if (!end || *end || mb > (1ull << 40)) {
+            if (error) *error = "SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got '" + std::string(budget) + "'";
+            return false;
+        }
+        memory_budget_ = VkDeviceSize(mb) << 20;
+    }
 
     // ---- Device ----------------------------------------------------------------------------------
     FeatureChain supported;

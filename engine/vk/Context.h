@@ -94,6 +94,13 @@ class Context {
     void begin_label(VkCommandBuffer cmd, const char* name) const;
     void end_label(VkCommandBuffer cmd) const;
 
+    // Device memory this program may hold at once: $SHROUD_DEVICE_MEMORY_BUDGET_MB when set (a fault
+    // test's simulated budget; Memory::try_allocate refuses past it as the driver would, with
+    // VK_ERROR_OUT_OF_DEVICE_MEMORY), else no limit but the driver's. memory_allocated() is what the
+    // Memory objects of this context hold now.
+    VkDeviceSize memory_budget() const { return memory_budget_; }
+    VkDeviceSize memory_allocated() const { return memory_allocated_.load(); }
+
     // The first memory type allowed by `type_bits` (VkMemoryRequirements::memoryTypeBits) with all of
     // `properties`; UINT32_MAX when none.
     uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const;
@@ -122,6 +129,9 @@ class Context {
     VkPhysicalDeviceMemoryProperties memory_properties_{};
     OptionalFeatures optional_{};
     bool validation_ = false;
+    VkDeviceSize memory_budget_ = ~VkDeviceSize(0);
+    mutable std::atomic<VkDeviceSize> memory_allocated_{0};
+    friend class Memory;
 
     VkCommandPool immediate_pool_ = VK_NULL_HANDLE;
     VkCommandBuffer immediate_cmd_ = VK_NULL_HANDLE;

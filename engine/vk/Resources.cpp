@@ -55,6 +55,25 @@ VkImageAspectFlags format_aspects(VkFormat format) {
 
 // ---- Memory ------------------------------------------------------------------------------------
 
+namespace {
+
+// The one place device memory is allocated: the budget is checked and counted here.
+VkResult allocate_memory(const Context& context, VkDeviceSize size, uint32_t type, VkDeviceMemory* out,
+                         std::atomic<VkDeviceSize>& allocated, VkDeviceSize budget) {
+    VkDeviceSize before = allocated.load();
+    do {
+        if (size > budget || before > budget - size) return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+    } while (!allocated.compare_exchange_weak(before, before + size));
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = size;
+    info.memoryTypeIndex = type;
+    const VkResult r = vkAllocateMemory(context.device(), &info, nullptr, out);
+    if (r != VK_SUCCESS) allocated.fetch_sub(size);
+    return r;
+}
+
+} // namespace
+
 Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index,
                         const char* name) {
     SHROUD_ASSERT(size > 0, "Memory::allocate: size must be > 0");
@@ -64,10 +83,8 @@ Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memo
     m.context_ = &context;
     m.size_ = size;
     m.type_ = memory_type_index;
-    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    info.allocationSize = size;
-    info.memoryTypeIndex = memory_type_index;
-    SHROUD_VK_CHECK(vkAllocateMemory(context.device(), &info, nullptr, &m.memory_));
+    SHROUD_VK_CHECK(allocate_memory(context, size, memory_type_index, &m.memory_, context.memory_allocated_,
+                                    context.memory_budget_));
     context.set_name(m.memory_, name);
     return m;
 }
@@ -77,6 +94,27 @@ Memory Memory::allocate(const Context& context, const VkMemoryRequirements& requ
     const uint32_t type = context.find_memory_type(requirements.memoryTypeBits, properties);
     SHROUD_ASSERT(type != UINT32_MAX, "Memory::allocate: no memory type with the requested properties");
     return allocate(context, requirements.size, type, name);
+}
+
+Memory Memory::try_allocate(const Context& context, const VkMemoryRequirements& requirements,
+                            VkMemoryPropertyFlags properties, const char* name, VkResult* result) {
+    Memory m;
+    const uint32_t type = context.find_memory_type(requirements.memoryTypeBits, properties);
+    if (type == UINT32_MAX || requirements.size == 0) {
+        *result = VK_ERROR_FEATURE_NOT_PRESENT;
+        return m;
+    }
+    *result = allocate_memory(context, requirements.size, type, &m.memory_, context.memory_allocated_,
+                              context.memory_budget_);
+    if (*result != VK_SUCCESS) {
+        m.memory_ = VK_NULL_HANDLE;
+        return m;
+    }
+    m.context_ = &context;
+    m.size_ = requirements.size;
+    m.type_ = type;
+    context.set_name(m.memory_, name);
+    return m;
 }
 
 Memory::~Memory() {
@@ -99,14 +137,17 @@ Memory& Memory::operator=(Memory&& other) noexcept {
 }
 
 void Memory::reset() {
-    if (memory_) vkFreeMemory(context_->device(), memory_, nullptr);
+    if (memory_) {
+        vkFreeMemory(context_->device(), memory_, nullptr);
+        context_->memory_allocated_.fetch_sub(size_);
+    }
     memory_ = VK_NULL_HANDLE;
     size_ = 0;
 }
 
 // ---- Image -------------------------------------------------------------------------------------
 
-Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
+Image Image::try_create_unbound(const Context& context, const ImageDesc& desc, VkResult* result) {
     SHROUD_ASSERT(desc.format != VK_FORMAT_UNDEFINED, "Image: format must be set");
     SHROUD_ASSERT(desc.extent.width > 0 && desc.extent.height > 0, "Image: extent must be > 0");
     SHROUD_ASSERT(desc.usage != 0, "Image: usage must be set");
@@ -133,8 +174,25 @@ Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
     info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-    SHROUD_VK_CHECK(vkCreateImage(context.device(), &info, nullptr, &img.image_));
+    // Larger than the device allows: an error, not a call the validation layer would flag.
+    const uint32_t max = context.properties().limits.maxImageDimension2D;
+    if (desc.extent.width > max || desc.extent.height > max) {
+        *result = VK_ERROR_FORMAT_NOT_SUPPORTED;
+        return Image{};
+    }
+    *result = vkCreateImage(context.device(), &info, nullptr, &img.image_);
+    if (*result != VK_SUCCESS) {
+        img.image_ = VK_NULL_HANDLE;
+        return Image{};
+    }
     if (!img.name_.empty()) context.set_name(img.image_, img.name_.c_str());
+    return img;
+}
+
+Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
+    VkResult r = VK_SUCCESS;
+    Image img = try_create_unbound(context, desc, &r);
+    SHROUD_VK_CHECK(r);
     return img;
 }
 
@@ -143,6 +201,17 @@ Image Image::create(const Context& context, const ImageDesc& desc) {
     const std::string memory_name = img.name_ + " memory";
     img.owned_memory_ = Memory::allocate(context, img.memory_requirements(),
                                          VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str());
+    img.bind(img.owned_memory_.memory(), 0);
+    return img;
+}
+
+Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult* result) {
+    Image img = try_create_unbound(context, desc, result);
+    if (*result != VK_SUCCESS) return img;
+    const std::string memory_name = img.name_ + " memory";
+    img.owned_memory_ = Memory::try_allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                             memory_name.c_str(), result);
+    if (*result != VK_SUCCESS) return Image{};
     img.bind(img.owned_memory_.memory(), 0);
     return img;
 }
@@ -222,7 +291,7 @@ void Image::reset() {
 
 // ---- Buffer ------------------------------------------------------------------------------------
 
-Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
+Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResult* result) {
     SHROUD_ASSERT(desc.size > 0, "Buffer: size must be > 0");
     SHROUD_ASSERT(desc.usage != 0, "Buffer: usage must be set");
     Buffer b;
@@ -232,7 +301,11 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
     info.size = desc.size;
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    SHROUD_VK_CHECK(vkCreateBuffer(context.device(), &info, nullptr, &b.buffer_));
+    *result = vkCreateBuffer(context.device(), &info, nullptr, &b.buffer_);
+    if (*result != VK_SUCCESS) {
+        b.buffer_ = VK_NULL_HANDLE;
+        return Buffer{};
+    }
     context.set_name(b.buffer_, desc.name);
 
     VkMemoryRequirements req{};
@@ -254,10 +327,21 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
     }
     SHROUD_ASSERT(type != UINT32_MAX, "Buffer: no memory type fits the requested BufferMemory");
     const std::string memory_name = std::string(desc.name ? desc.name : "buffer") + " memory";
-    b.memory_ = Memory::allocate(context, req.size, type, memory_name.c_str());
+    req.memoryTypeBits = 1u << type;
+    b.memory_ = Memory::try_allocate(context, req, 0, memory_name.c_str(), result);
+    if (*result != VK_SUCCESS) return Buffer{};
     SHROUD_VK_CHECK(vkBindBufferMemory(context.device(), b.buffer_, b.memory_.memory(), 0));
-    if (desc.memory != BufferMemory::device_local)
-        SHROUD_VK_CHECK(vkMapMemory(context.device(), b.memory_.memory(), 0, VK_WHOLE_SIZE, 0, &b.mapped_));
+    if (desc.memory != BufferMemory::device_local) {
+        *result = vkMapMemory(context.device(), b.memory_.memory(), 0, VK_WHOLE_SIZE, 0, &b.mapped_);
+        if (*result != VK_SUCCESS) return Buffer{};
+    }
+    return b;
+}
+
+Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
+    VkResult r = VK_SUCCESS;
+    Buffer b = try_create(context, desc, &r);
+    SHROUD_VK_CHECK(r);
     return b;
 }
 
@@ -346,10 +430,14 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
                       restore_layout != VK_IMAGE_LAYOUT_PREINITIALIZED,
                   "read_back_image: restore_layout must be a layout an image can be transitioned to");
     const VkDeviceSize size = VkDeviceSize(extent.width) * extent.height * texel;
-    Buffer staging = Buffer::create(context, {.size = size,
-                                              .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                                              .memory = BufferMemory::host_readback,
-                                              .name = "read_back_image staging"});
+    VkResult result = VK_SUCCESS;
+    Buffer staging = Buffer::try_create(context,
+                                        {.size = size,
+                                         .usage = VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                         .memory = BufferMemory::host_readback,
+                                         .name = "read_back_image staging"},
+                                        &result);
+    if (result != VK_SUCCESS) return {}; // out of memory: the caller reports it
 
     context.immediate_submit([&](VkCommandBuffer cmd) {
         VkImageMemoryBarrier2 to_src{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};

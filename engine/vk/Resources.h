@@ -38,6 +38,11 @@ class Memory {
     // `properties`. Asserts when there is none.
     static Memory allocate(const Context& context, const VkMemoryRequirements& requirements,
                            VkMemoryPropertyFlags properties, const char* name);
+    // Like allocate(), but a failure is returned instead of aborting: an invalid Memory, with `result`
+    // set to the driver's error, VK_ERROR_OUT_OF_DEVICE_MEMORY past Context::memory_budget(), or
+    // VK_ERROR_FEATURE_NOT_PRESENT when no memory type has `properties`.
+    static Memory try_allocate(const Context& context, const VkMemoryRequirements& requirements,
+                               VkMemoryPropertyFlags properties, const char* name, VkResult* result);
     ~Memory();
     Memory(Memory&& other) noexcept;
     Memory& operator=(Memory&& other) noexcept;
@@ -78,6 +83,10 @@ class Image {
     static Image create_unbound(const Context& context, const ImageDesc& desc);
     // One step: creates the image, allocates its own device-local memory and binds it.
     static Image create(const Context& context, const ImageDesc& desc);
+    // The same, returning an invalid Image and the VkResult instead of aborting when the image or its
+    // memory cannot be had (out of memory, or too large for the device).
+    static Image try_create(const Context& context, const ImageDesc& desc, VkResult* result);
+    static Image try_create_unbound(const Context& context, const ImageDesc& desc, VkResult* result);
     ~Image();
     Image(Image&& other) noexcept;
     Image& operator=(Image&& other) noexcept;
@@ -140,6 +149,8 @@ class Buffer {
   public:
     Buffer() = default;
     static Buffer create(const Context& context, const BufferDesc& desc);
+    // The same, returning an invalid Buffer and the VkResult instead of aborting when it cannot be had.
+    static Buffer try_create(const Context& context, const BufferDesc& desc, VkResult* result);
     ~Buffer();
     Buffer(Buffer&& other) noexcept;
     Buffer& operator=(Buffer&& other) noexcept;
@@ -199,7 +210,8 @@ class Sampler {
 // pass VK_PIPELINE_STAGE_2_NONE / VK_ACCESS_2_NONE when the last use was already waited for. The image
 // is moved to TRANSFER_SRC_OPTIMAL for the copy and then to `restore_layout`; the final barrier's
 // destination scope is (last_stage, last_access), so later work may synchronise with the image exactly
-// as if its last use were still the one described.
+// as if its last use were still the one described. Returns an empty vector, copying nothing, when the
+// staging buffer cannot be allocated (out of memory).
 std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat format, VkExtent2D extent,
                                      VkImageLayout current_layout, VkPipelineStageFlags2 last_stage,
                                      VkAccessFlags2 last_access, VkImageLayout restore_layout);

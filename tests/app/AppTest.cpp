@@ -7,6 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <sstream>
+#include <thread>
+
+#include <csignal>
 
 namespace shroud::test {
 namespace {
@@ -93,6 +97,69 @@ TEST(App, AFrameThatCannotBeWrittenFailsTheRunAndLosesNothing) {
     EXPECT_FALSE(fs::exists(out + "/frame_0001.png"));
     for (const fs::directory_entry& f : fs::directory_iterator(out))
         EXPECT_EQ(f.path().filename().string().find(".tmp-"), std::string::npos) << f.path();
+}
+
+// Every PNG in `out` decodes, no temporary file is left, and the CSV holds whole lines with as many
+// fields as its header.
+void expect_outputs_intact(const std::string& out) {
+    size_t frames = 0;
+    for (const fs::directory_entry& f : fs::directory_iterator(out)) {
+        const std::string name = f.path().filename().string();
+        EXPECT_EQ(name.find(".tmp"), std::string::npos) << f.path();
+        if (f.path().extension() == ".png") {
+            double mean = 0, var = 0;
+            EXPECT_TRUE(png_stats(f.path().string(), &mean, &var)) << f.path() << " does not decode";
+            ++frames;
+        }
+    }
+    const std::string csv = read_file(out + "/gpu_times.csv");
+    if (csv.empty()) return;
+    EXPECT_EQ(csv.back(), '\n') << "the CSV ends in a partial line";
+    std::istringstream lines(csv);
+    std::string header, line;
+    std::getline(lines, header);
+    const auto fields = [](const std::string& l) { return std::count(l.begin(), l.end(), ','); };
+    size_t rows = 0;
+    while (std::getline(lines, line)) EXPECT_EQ(fields(line), fields(header)) << line, ++rows;
+    EXPECT_LE(rows, frames + 1); // a row is written after its frame
+}
+
+// SIGINT or SIGTERM ends a run within a second, in the frame loop (between frames, closing the CSV) or
+// earlier (start-up: the grace timer), with the status a shell reports for the signal and every file
+// written so far intact.
+TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
+    using Clock = std::chrono::steady_clock;
+    const std::string dir = temp_dir("signals");
+    {
+        const std::string out = dir + "/loop";
+        Child c = spawn({kRts, "--headless", "--frames", "100000", "--width", "160", "--height", "90", "--out", out},
+                        {"SHROUD_VALIDATION=0"}, dir, "loop");
+        ASSERT_TRUE(wait_for(frame_path(out, 2), [](const std::string& s) { return !s.empty(); },
+                             std::chrono::seconds(240)));
+        const Clock::time_point sent = Clock::now();
+        ::kill(c.pid, SIGINT);
+        const Exit e = wait(c, std::chrono::seconds(30));
+        const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
+        EXPECT_EQ(e.code, 128 + SIGINT) << e.err;
+        EXPECT_LT(seconds, 1.5) << "the run took that long to stop";
+        EXPECT_NE(e.err.find("interrupted by signal 2"), std::string::npos) << e.err;
+        expect_outputs_intact(out);
+    }
+    {
+        // Before the first frame: device, world and pipelines being created.
+        const std::string out = dir + "/start";
+        Child c = spawn({kRts, "--headless", "--frames", "5", "--width", "160", "--height", "90", "--out", out},
+                        {"SHROUD_VALIDATION=1"}, dir, "start");
+        std::this_thread::sleep_for(std::chrono::milliseconds(150));
+        const Clock::time_point sent = Clock::now();
+        ::kill(c.pid, SIGTERM);
+        const Exit e = wait(c, std::chrono::seconds(30));
+        const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
+        // (Killed by the signal itself if it came before main() installed its handlers.)
+        EXPECT_TRUE(e.code == 128 + SIGTERM || e.signal == SIGTERM) << e.code << " " << e.err;
+        EXPECT_LT(seconds, 1.5) << "the run took that long to stop";
+        if (fs::exists(out)) expect_outputs_intact(out);
+    }
 }
 
 // Cameras that make no view are refused with a message; a straight-down RTS view renders the ground.

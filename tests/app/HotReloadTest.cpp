@@ -113,7 +113,8 @@ TEST(HotReload, BrokenGraphAndShaderKeepTheLastGoodGraph) {
     EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded ssao.frag")) << read_file(s.child.err_path);
 
     const Exit e = s.stop();
-    EXPECT_EQ(e.code, 0) << e.err;
+    EXPECT_EQ(e.code, 128 + SIGTERM) << e.err; // stopped by the signal, between frames
+    EXPECT_NE(e.err.find("interrupted by signal 15"), std::string::npos) << e.err;
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
 }
 
@@ -131,7 +132,8 @@ TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
     EXPECT_NE(read_file(s.child.err_path).find("signal 11"), std::string::npos)
         << read_file(s.child.err_path);
     const Exit e = s.stop();
-    EXPECT_EQ(e.code, 0) << e.err;
+    EXPECT_EQ(e.code, 128 + SIGTERM) << e.err; // stopped by the signal, between frames
+    EXPECT_NE(e.err.find("interrupted by signal 15"), std::string::npos) << e.err;
 }
 
 } // namespace

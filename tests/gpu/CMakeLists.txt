@@ -11,3 +11,9 @@ target_link_libraries(shroud_frame_allocation_tests PRIVATE shroud_render GTest:
 target_compile_definitions(shroud_frame_allocation_tests PRIVATE SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
 gtest_discover_tests(shroud_frame_allocation_tests PROPERTIES ENVIRONMENT "SHROUD_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                      DISCOVERY_TIMEOUT 60)
+
+# Its own binary: the device memory budget is read when the context is created.
+add_executable(shroud_memory_budget_tests MemoryBudgetTest.cpp)
+target_link_libraries(shroud_memory_budget_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
+target_compile_definitions(shroud_memory_budget_tests PRIVATE SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
+gtest_discover_tests(shroud_memory_budget_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)

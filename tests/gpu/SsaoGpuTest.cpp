@@ -60,6 +60,8 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
         go.overrides = std::move(overrides);
         go.view = std::move(view);
         go.output_format = VK_FORMAT_R8G8B8A8_UNORM;
+        // The test graphs in tests/gpu/data include the stock graphs.
+        go.include_roots = {std::string(SHROUD_SOURCE_DIR) + "/assets/graphs"};
         graph::Diagnostics diags;
         if (!renderer_->load_graph(go, diags, &error)) {
             ADD_FAILURE() << diags.format_all(renderer_->diagnostic_files()) << error;

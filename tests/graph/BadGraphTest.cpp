@@ -11,6 +11,9 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 #include <sstream>
 
 namespace shroud::graph::test {
@@ -108,11 +111,6 @@ TEST(BadGraphs, CompilingPartialDescriptionsIsSafe) {
         GraphDesc desc;
         Diagnostics parse_diags;
         const bool parsed = parse_graph_file(std::string(SHROUD_TEST_DATA_DIR) + "/" + f, desc, parse_diags);
-        // Known bug (KnownBugs.PassWithoutTypeIsAnErrorNotACrash): compile() crashes on a pass
-        // without a type. Remove this skip once it is fixed.
-        if (std::any_of(desc.passes.begin(), desc.passes.end(),
-                        [](const PassDesc& p) { return p.type.empty(); }))
-            continue;
         Diagnostics diags; // fresh: compile() alone must find the errors of a file that parsed
         CompiledGraph plan;
         const bool ok = compile(desc, test_registry(), CompileOptions{}, plan, diags);
@@ -121,6 +119,46 @@ TEST(BadGraphs, CompilingPartialDescriptionsIsSafe) {
             EXPECT_FALSE(ok) << diags.format_all(desc.files);
         }
     }
+}
+
+// Includes stay in the graph's folder tree: a symbolic link inside it that points out is refused
+// like a path that leads out; a folder given in ParseOptions::include_roots (--include-root) is allowed.
+TEST(BadGraphs, IncludesStayInTheGraphsFolderTreeUnlessAllowed) {
+    namespace fs = std::filesystem;
+    const fs::path root = fs::temp_directory_path() / ("shroud-include-roots-" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    fs::create_directories(root / "graphs/sub");
+    fs::create_directories(root / "elsewhere");
+    const auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p) << text; };
+    write(root / "elsewhere/base.toml", "outputs = [\"swapchain\"]\n");
+    write(root / "graphs/sub/inside.toml", "outputs = [\"swapchain\"]\n");
+    fs::create_symlink(root / "elsewhere/base.toml", root / "graphs/link.toml");
+    write(root / "graphs/uses_sub.toml", "include = \"sub/inside.toml\"\n");
+    write(root / "graphs/uses_link.toml", "include = \"link.toml\"\n");
+    write(root / "graphs/uses_parent.toml", "include = \"../elsewhere/base.toml\"\n");
+    const auto parse = [&](const char* name, const ParseOptions& options, std::string& errors) {
+        GraphDesc desc;
+        Diagnostics diags;
+        const bool ok = parse_graph_file((root / "graphs" / name).string(), desc, diags, options);
+        errors = diags.format_all(desc.files);
+        return ok;
+    };
+    std::string errors;
+    EXPECT_TRUE(parse("uses_sub.toml", {}, errors)) << errors;
+    EXPECT_FALSE(parse("uses_link.toml", {}, errors));
+    EXPECT_NE(errors.find("uses_link.toml:1:11: error: include"), std::string::npos) << errors;
+    EXPECT_NE(errors.find("is outside the graph's folders"), std::string::npos) << errors;
+    EXPECT_FALSE(parse("uses_parent.toml", {}, errors));
+    EXPECT_NE(errors.find("is outside the graph's folders"), std::string::npos) << errors;
+    const ParseOptions allow{{(root / "elsewhere").string()}};
+    EXPECT_TRUE(parse("uses_parent.toml", allow, errors)) << errors;
+    EXPECT_TRUE(parse("uses_link.toml", allow, errors)) << errors;
+    // A folder whose name only starts like an allowed one is not inside it.
+    fs::create_directories(root / "elsewhere2");
+    write(root / "elsewhere2/base.toml", "outputs = [\"swapchain\"]\n");
+    write(root / "graphs/uses_prefix.toml", "include = \"../elsewhere2/base.toml\"\n");
+    EXPECT_FALSE(parse("uses_prefix.toml", allow, errors));
+    fs::remove_all(root);
 }
 
 TEST(BadGraphs, ZeroOutputSizeIsAnError) {

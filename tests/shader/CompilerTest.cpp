@@ -111,6 +111,45 @@ TEST(ShaderCompiler, IncludeCycleIsAnError) {
     EXPECT_TRUE(any_contains(r.errors, "nested deeper than 32")) << joined(r.errors);
 }
 
+// scan_file resolves includes exactly as compile_file does, without compiling: the same files in the
+// same order, the same located errors, and a GLSL error past the includes is not its business.
+TEST(ShaderScan, SameDependenciesAndIncludeErrorsAsTheCompile) {
+    for (const char* name : {"includes.frag", "error_in_include.frag", "missing_include.frag", "cycle.frag"}) {
+        const CompileResult compiled = compile_file(data_dir() / name, test_options());
+        const CompileResult scanned = scan_file(data_dir() / name, test_options());
+        EXPECT_EQ(scanned.dependencies, compiled.dependencies) << name;
+        EXPECT_TRUE(scanned.spirv.empty()) << name;
+    }
+    EXPECT_TRUE(scan_file(data_dir() / "includes.frag", test_options()).ok);
+    // A type error in an included header is the compiler's to find; the includes resolve.
+    EXPECT_TRUE(scan_file(data_dir() / "error_in_include.frag", test_options()).ok);
+    const CompileResult missing = scan_file(data_dir() / "missing_include.frag", test_options());
+    EXPECT_FALSE(missing.ok);
+    ASSERT_FALSE(missing.errors.empty());
+    const std::string file = (data_dir() / "missing_include.frag").lexically_normal().string();
+    EXPECT_TRUE(starts_with(missing.errors[0], file + ":2: error: ")) << missing.errors[0];
+    EXPECT_NE(missing.errors[0].find("does_not_exist.h"), std::string::npos) << missing.errors[0];
+    const CompileResult cycle = scan_file(data_dir() / "cycle.frag", test_options());
+    EXPECT_FALSE(cycle.ok);
+    EXPECT_TRUE(any_contains(cycle.errors, "nested deeper than 32")) << joined(cycle.errors);
+}
+
+TEST(SpirvEntryPoint, FindsMainOfTheStageAndNeverReadsPastTheEnd) {
+    const CompileResult r = compile_file(data_dir() / "ok.frag", test_options());
+    ASSERT_TRUE(r.ok) << joined(r.errors);
+    EXPECT_TRUE(spirv_has_entry_point(r.spirv, 4)); // Fragment
+    EXPECT_FALSE(spirv_has_entry_point(r.spirv, 0)); // not a vertex shader
+    // Every truncation, and an instruction whose word count runs past the end: false, no overread
+    // (the sanitizer run would catch one).
+    for (size_t n = 0; n < r.spirv.size(); ++n) {
+        std::vector<uint32_t> cut(r.spirv.begin(), r.spirv.begin() + std::ptrdiff_t(n));
+        spirv_has_entry_point(cut, 4);
+    }
+    std::vector<uint32_t> bad = r.spirv;
+    bad[5] = (0xffffu << 16) | 15u;
+    EXPECT_FALSE(spirv_has_entry_point(bad, 4));
+}
+
 TEST(ShaderCompiler, BadInputsAreErrorsNotCrashes) {
     const CompileResult empty = compile_file(data_dir() / "empty.frag", test_options());
     EXPECT_FALSE(empty.ok);

@@ -19,6 +19,7 @@ bool AoHarness::load(const std::string& graph_path, const std::vector<std::strin
     go.extent = extent_;
     go.overrides = overrides;
     go.extra_outputs = outputs;
+    go.include_roots = include_roots_;
     go.output_format = VK_FORMAT_R8G8B8A8_UNORM;
     graph::Diagnostics diags;
     if (!renderer_.load_graph(go, diags, error)) {

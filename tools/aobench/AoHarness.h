@@ -38,6 +38,10 @@ class AoHarness {
     VkExtent2D extent() const { return extent_; }
     void set_extent(VkExtent2D e) { extent_ = e; }
 
+    // Folders a loaded graph's includes may come from besides its own folder tree (GraphOptions).
+    // Default: the source tree's stock graphs, which the benchmark's own graphs build on.
+    void set_include_roots(std::vector<std::string> roots) { include_roots_ = std::move(roots); }
+
     // Loads a graph with `pass.param=value` overrides, keeping `outputs` readable.
     bool load(const std::string& graph_path, const std::vector<std::string>& overrides,
               const std::vector<std::string>& outputs, std::string* error);
@@ -63,6 +67,7 @@ class AoHarness {
     render::Renderer& renderer() { return renderer_; }
 
   private:
+    std::vector<std::string> include_roots_ = {std::string(SHROUD_SOURCE_DIR) + "/assets/graphs"};
     vk::Context& vk_;
     render::Renderer renderer_;
     VkExtent2D extent_;

@@ -79,11 +79,11 @@ std::vector<Technique> techniques() {
     Technique sc2;
     sc2.name = "sc2";
     sc2.fit_graph = "bench_sc2_half.toml";
-    // Start values are replaced by the graph's preset (read_preset). epsilon and full_threshold stay.
+    // Start values are replaced by the graph's preset (read_preset). epsilon and full_threshold stay, and
+    // so does power: the seed's occlusion "drops along a quadratic function of depth delta" (power 2).
     sc2.params = {{"ssao.radius", 0.6, 0.1, 3.0},
                   {"ssao.intensity", 1.4, 0.2, 4.0},
-                  {"ssao.no_threshold", 1.0, 0.2, 4.0},
-                  {"ssao.power", 2.0, 0.5, 8.0}};
+                  {"ssao.no_threshold", 1.0, 0.2, 4.0}};
     // The same estimator without the back-face thickness: fitted on its own, since without thickness
     // a large no_threshold haloes (docs/AOBENCH.md).
     Technique classic = sc2;
@@ -312,6 +312,23 @@ bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
     for (size_t i = 0; i < cams.size(); ++i)
         if (!h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)) return false;
     return true;
+}
+
+std::string cost_key(const Config& c) {
+    return c.technique + '|' + c.graph + '|' + std::to_string(c.samples) + '|' + c.scale + '|' + c.blur + '|' +
+           c.depth_format + '|' + c.blurred;
+}
+
+void pool_timings(const std::vector<Config>& configs, std::vector<Timings>& timings) {
+    std::map<std::string, Timings> pooled;
+    for (size_t i = 0; i < configs.size(); ++i) {
+        Timings& p = pooled[cost_key(configs[i])];
+        p.resize(std::max(p.size(), timings[i].size()));
+        for (size_t cam = 0; cam < timings[i].size(); ++cam)
+            for (const auto& [pass, samples] : timings[i][cam])
+                p[cam][pass].insert(p[cam][pass].end(), samples.begin(), samples.end());
+    }
+    for (size_t i = 0; i < configs.size(); ++i) timings[i] = pooled[cost_key(configs[i])];
 }
 
 bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,

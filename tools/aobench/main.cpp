@@ -363,6 +363,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "device: %s, %ux%u, %zu cameras\n", context->device_name(), o.width, o.height,
                  cams.size());
     AoHarness h(*context, {o.width, o.height});
+    h.set_include_roots({o.graphs}); // a graph given to --inspect may build on the stock graphs
     if (!h.set_scene(s, &error)) {
         std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
         return 1;
@@ -429,6 +430,7 @@ int main(int argc, char** argv) {
                 return 1;
             }
     }
+    pool_timings(configs, timings);
     std::vector<Row> rows;
     for (size_t i = 0; i < configs.size(); ++i) {
         const Config& c = configs[i];

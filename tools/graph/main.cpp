@@ -23,7 +23,9 @@ using namespace shroud::graph;
 int usage() {
     std::fprintf(stderr, "usage: shroud-graph check FILE...\n"
                          "       shroud-graph plan FILE [--size WxH] [--set pass.param=value]...\n"
-                         "       shroud-graph dot FILE [--size WxH] [-o OUT.dot]\n");
+                         "       shroud-graph dot FILE [--size WxH] [-o OUT.dot]\n"
+                         "Includes must stay in the graph file's folder tree; --include-root DIR allows another\n"
+                         "folder (repeatable).\n");
     return 2;
 }
 
@@ -33,10 +35,11 @@ struct Loaded {
     bool ok = false;
 };
 
-Loaded load(const std::string& path, VkExtent2D size, const std::vector<std::string>& sets) {
+Loaded load(const std::string& path, VkExtent2D size, const std::vector<std::string>& sets,
+            const ParseOptions& parse) {
     Loaded l;
     Diagnostics diags;
-    bool ok = parse_graph_file(path, l.desc, diags);
+    bool ok = parse_graph_file(path, l.desc, diags, parse);
     for (const std::string& s : sets) ok = apply_param_override(l.desc, s, diags) && ok;
     if (ok)
         ok = compile(l.desc, builtin_pass_registry(), CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, l.plan,
@@ -61,6 +64,7 @@ int main(int argc, char** argv) {
     VkExtent2D size{1280, 720};
     std::string out_path;
     std::vector<std::string> files, sets;
+    ParseOptions parse;
     for (int i = 2; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
             if (!parse_size(argv[++i], size)) {
@@ -71,6 +75,8 @@ int main(int argc, char** argv) {
             out_path = argv[++i];
         else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
             sets.push_back(argv[++i]);
+        else if (!std::strcmp(argv[i], "--include-root") && i + 1 < argc)
+            parse.include_roots.push_back(argv[++i]);
         else
             files.push_back(argv[i]);
     }
@@ -78,12 +84,12 @@ int main(int argc, char** argv) {
 
     if (cmd == "check") {
         int failed = 0;
-        for (const std::string& f : files) failed += !load(f, size, sets).ok;
+        for (const std::string& f : files) failed += !load(f, size, sets, parse).ok;
         if (!failed) std::printf("%zu file(s) ok\n", files.size());
         return failed ? 1 : 0;
     }
     if (files.size() != 1) return usage();
-    Loaded l = load(files[0], size, sets);
+    Loaded l = load(files[0], size, sets, parse);
     if (!l.ok) return 1;
     if (cmd == "plan") {
         std::fputs(plan_to_text(l.plan, builtin_pass_registry()).c_str(), stdout);

@@ -1,0 +1,104 @@
+// The sweep's bookkeeping on the CPU: configurations that run the same passes share one cost, and the
+// Pareto front is "no other row is both no slower and no worse, and better in one".
+#include "tools/aobench/AoHarness.h"
+#include "tools/aobench/Sweep.h"
+
+#include "engine/graph/CompiledGraph.h"
+#include "engine/graph/GraphCompiler.h"
+#include "engine/graph/GraphParser.h"
+#include "engine/graph/PassRegistry.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace shroud::aobench {
+namespace {
+
+Config config(const char* label, const char* blur, bool fitted) {
+    Config c;
+    c.technique = "sc2";
+    c.label = label;
+    c.graph = "bench_sc2_half.toml";
+    c.scale = "half";
+    c.blur = blur;
+    c.fitted = fitted;
+    return c;
+}
+
+TEST(Sweep, ConfigurationsRunningTheSamePassesShareTheirTimings) {
+    // The preset and the fit of its shape differ in parameter values only; sep7 runs another blur.
+    const std::vector<Config> configs = {config("fit", "sep15", true), config("preset", "sep15", false),
+                                         config("sep7", "sep7", true)};
+    EXPECT_EQ(cost_key(configs[0]), cost_key(configs[1]));
+    EXPECT_NE(cost_key(configs[0]), cost_key(configs[2]));
+    std::vector<Timings> t(3, Timings(2));
+    t[0][0]["ssao"] = {1.0, 2.0};
+    t[0][1]["ssao"] = {5.0};
+    t[1][0]["ssao"] = {3.0};
+    t[1][1]["blur_x"] = {7.0};
+    t[2][0]["ssao"] = {9.0};
+    pool_timings(configs, t);
+    EXPECT_EQ(t[0], t[1]);
+    EXPECT_EQ(t[0][0].at("ssao"), (std::vector<double>{1.0, 2.0, 3.0}));
+    EXPECT_EQ(t[0][1].at("ssao"), (std::vector<double>{5.0}));
+    EXPECT_EQ(t[0][1].at("blur_x"), (std::vector<double>{7.0}));
+    EXPECT_EQ(t[2][0].at("ssao"), (std::vector<double>{9.0})); // untouched
+    EXPECT_TRUE(t[2][1].empty());
+}
+
+Row row(double ms, double rmse) {
+    Row r;
+    r.total_ms = ms;
+    r.test.rmse = rmse;
+    return r;
+}
+
+TEST(Sweep, ParetoFrontKeepsTiesAndDropsDominatedRows) {
+    std::vector<Row> rows = {row(8.4, 0.057), row(8.4, 0.057), row(8.4, 0.0572), row(3.6, 0.061),
+                             row(10.1, 0.054), row(11.0, 0.065)};
+    mark_pareto(rows);
+    EXPECT_TRUE(rows[0].pareto); // an exact tie dominates neither
+    EXPECT_TRUE(rows[1].pareto);
+    EXPECT_FALSE(rows[2].pareto); // same cost, worse error
+    EXPECT_TRUE(rows[3].pareto);  // cheapest
+    EXPECT_TRUE(rows[4].pareto);  // most accurate
+    EXPECT_FALSE(rows[5].pareto); // slower and worse than row 4
+}
+
+// The NaN/Inf column can only count what reaches it: every AO image the benchmark reads (the raw AO and
+// the blurred one of every technique) is a float format, so a NaN is not quantised into a byte, and
+// unpacking the packed AO keeps a non-finite texel non-finite.
+TEST(Sweep, NonFiniteAoReachesTheCount) {
+    const std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
+    for (const char* name : {"bench_sc2_half.toml", "bench_sc2_full.toml", "bench_sc2_quarter.toml",
+                             "bench_sc2_classic.toml", "bench_sc2_blur2d.toml", "bench_sc2_r16.toml",
+                             "bench_hemisphere.toml"}) {
+        graph::GraphDesc desc;
+        graph::Diagnostics diags;
+        ASSERT_TRUE(graph::parse_graph_file(graphs + name, desc, diags)) << diags.format_all(desc.files);
+        graph::CompiledGraph plan;
+        graph::CompileOptions options;
+        options.output_extent = {320, 180};
+        ASSERT_TRUE(graph::compile(desc, graph::builtin_pass_registry(), options, plan, diags))
+            << diags.format_all(desc.files);
+        for (const char* ao : {"ao_raw", "ao"}) {
+            const uint32_t r = plan.find_resource(ao);
+            ASSERT_NE(r, graph::kNone) << name << ": " << ao;
+            const VkFormat f = plan.resources[r].format;
+            EXPECT_TRUE(f == VK_FORMAT_R16_SFLOAT || f == VK_FORMAT_R32_SFLOAT || f == VK_FORMAT_R16G16B16A16_SFLOAT)
+                << name << ": " << ao << " is not a float format";
+        }
+    }
+    Image packed;
+    packed.width = 3, packed.height = 1, packed.channels = 4;
+    packed.v = {1.25f, 2.0f, 0.0f, 0.0f, NAN, 2.0f, 0.0f, 0.0f, -1.5f, INFINITY, 0.0f, 0.0f};
+    unpack_ao(packed);
+    ASSERT_EQ(packed.channels, 1u);
+    EXPECT_FLOAT_EQ(packed.v[0], 0.25f);
+    EXPECT_TRUE(std::isnan(packed.v[1]));
+    EXPECT_FALSE(std::isfinite(packed.v[2]));
+}
+
+} // namespace
+} // namespace shroud::aobench

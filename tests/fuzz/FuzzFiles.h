@@ -1,0 +1,33 @@
+// Shared by the fuzz targets: turns one fuzz input into a few small files in a private folder, so a
+// target can exercise what reads several files (includes, glTF buffers) through the same paths users
+// hit. Parts are separated by a line holding exactly "#~~~"; part 0 is the main file.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace shroud::fuzz {
+
+inline constexpr std::string_view kPartSeparator = "\n#~~~\n";
+
+// Splits `data` at each separator, keeping at most `max_parts` parts (the last keeps the rest).
+std::vector<std::string_view> split_parts(const uint8_t* data, size_t size, size_t max_parts);
+
+// A folder made once per process (removed at exit). write() replaces the files named in `names`
+// with `parts` (a name without a part is removed, so a missing include is exercised too).
+class FuzzFolder {
+  public:
+    FuzzFolder();
+    ~FuzzFolder();
+    const std::string& path() const { return path_; }
+    // Returns false when a file could not be written (the input is then skipped).
+    bool write(const std::vector<std::string>& names, const std::vector<std::string_view>& parts);
+
+  private:
+    std::string path_;
+};
+
+} // namespace shroud::fuzz

@@ -1,0 +1,24 @@
+// Fuzz target: the shader include resolver (scan_file: glslang's preprocessor with Shroud's
+// includer). Part 0 is main.frag; parts 1-3 are lib.glsl beside it, inc/a.h in the include folder and
+// inc/sub/b.h, which may include each other with "..." or <...>, in cycles or not at all.
+#include "tests/fuzz/FuzzFiles.h"
+
+#include "engine/shader/ShaderCompiler.h"
+
+#include <filesystem>
+
+using namespace shroud;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+    static fuzz::FuzzFolder folder;
+    static const bool made = std::filesystem::create_directories(folder.path() + "/inc/sub");
+    (void)made;
+    static const std::vector<std::string> names = {"main.frag", "lib.glsl", "inc/a.h", "inc/sub/b.h"};
+    if (!folder.write(names, fuzz::split_parts(data, size, names.size()))) return 0;
+    shader::CompileOptions options;
+    options.include_dirs = {folder.path() + "/inc"};
+    options.cache_dir.clear();
+    options.defines = {{"FUZZ", "1"}};
+    shader::scan_file(folder.path() + "/main.frag", options);
+    return 0;
+}

@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Writes the fuzz targets' seed inputs (docs/FUZZING.md) from the project's own files.
+
+Usage: seeds.py SOURCE_DIR OUT_DIR [SPIRV_CACHE_DIR]
+
+Each target's input is one or more files joined by the separator line of tests/fuzz/FuzzFiles.h.
+A seed is a real file as it is, and, for files that include others, the same file with its includes
+renamed to the names the target writes (main.toml's "a.toml", main.frag's "lib.glsl", <a.h>, the
+model's "buffer.bin") followed by the included files, so the fuzzer starts from inputs that resolve.
+"""
+import hashlib
+import pathlib
+import re
+import sys
+
+SEP = b"\n#~~~\n"
+
+
+def write(out: pathlib.Path, data: bytes) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    (out / hashlib.sha1(data).hexdigest()).write_bytes(data)
+
+
+def graph_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
+    files = sorted((src / "assets/graphs").glob("*.toml")) + sorted((src / "tests/graph/data").glob("*.toml"))
+    for f in files:
+        text = f.read_bytes()
+        write(out, text)
+        names = re.findall(rb'include\s*=\s*"([^"]+)"', text)
+        if names:
+            target = f.parent / names[0].decode()
+            if target.is_file():
+                renamed = text.replace(b'"' + names[0] + b'"', b'"a.toml"', 1)
+                write(out, renamed + SEP + target.read_bytes())
+
+
+def gltf_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
+    for f in sorted((src / "assets/models").iterdir()):
+        if f.suffix == ".glb":
+            write(out, f.read_bytes())
+        elif f.suffix == ".gltf":
+            text = f.read_bytes()
+            m = re.search(rb'"uri"\s*:\s*"([^"]+\.bin)"', text)
+            if m and (f.parent / m.group(1).decode()).is_file():
+                buffer = (f.parent / m.group(1).decode()).read_bytes()
+                write(out, text.replace(m.group(1), b"buffer.bin") + SEP + buffer)
+            else:
+                write(out, text)
+
+
+def shader_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
+    root = src / "shaders"
+    targets = [b'"lib.glsl"', b"<a.h>", b"<sub/b.h>"]
+    for f in sorted(root.rglob("*")):
+        if f.suffix not in (".frag", ".vert", ".comp"):
+            continue
+        text = f.read_bytes()
+        write(out, text)
+        parts = [text]
+        includes = re.findall(rb'#include\s+"([^"]+)"', text)
+        for name, target in zip(dict.fromkeys(includes), targets):
+            header = root / name.decode()
+            if header.is_file():
+                parts[0] = parts[0].replace(b'"' + name + b'"', target)
+                parts.append(header.read_bytes())
+        if len(parts) > 1:
+            write(out, SEP.join(parts))
+
+
+def spirv_seeds(cache: pathlib.Path, out: pathlib.Path) -> None:
+    if cache.is_dir():
+        for f in sorted(cache.glob("*.spv"), key=lambda p: p.stat().st_size)[:16]:
+            write(out, f.read_bytes())
+    out.mkdir(parents=True, exist_ok=True)
+
+
+def main() -> int:
+    if len(sys.argv) < 3:
+        print(__doc__, file=sys.stderr)
+        return 2
+    src, out = pathlib.Path(sys.argv[1]), pathlib.Path(sys.argv[2])
+    graph_seeds(src, out / "graph")
+    gltf_seeds(src, out / "gltf")
+    shader_seeds(src, out / "shader_include")
+    spirv_seeds(pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else pathlib.Path(), out / "spirv_cache")
+    for t in ("graph", "gltf", "shader_include", "spirv_cache"):
+        print(f"seeds: {t}: {len(list((out / t).iterdir()))}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
