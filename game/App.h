@@ -35,5 +35,8 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
 int run_window(const Options& o, Game& game, const std::filesystem::path& shaderc);
 // --perf (game/Perf.cpp): per-pass GPU medians and p90 over the scripted path at each of o.perf_sizes.
 int run_perf(const Options& o, vk::Context& context, const std::filesystem::path& shaderc);
+// --soak (game/Soak.cpp): a long headless session with graph reloads and resizes; leaks and validation
+// messages fail it.
+int run_soak(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc);
 
 } // namespace shroud::game

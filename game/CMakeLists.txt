@@ -7,7 +7,7 @@ else()
   set(SHROUD_HAVE_SIM 0)
 endif()
 
-add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Perf.cpp Window.cpp OverlayPanel.cpp)
+add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Perf.cpp Soak.cpp Window.cpp OverlayPanel.cpp)
 target_include_directories(shroud-rts PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud-rts PRIVATE shroud_render shroud_ui shroud_warnings)
 target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM}

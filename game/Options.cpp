@@ -43,6 +43,9 @@ std::string help_text() {
            "                          path (--frames, default 30) at each --perf-sizes, to OUT/perf.csv\n"
            "  --perf-sizes WxH,...    sizes for --perf (default 1280x720,640x360)\n"
            "  --warmup N              --perf: frames before measuring, reported apart (default 3)\n"
+           "  --soak N                headless: N frames, the graph reloaded every --soak-reload (500) and\n"
+           "                          resized every --soak-resize (1000) frames; prints validation messages\n"
+           "                          and resident memory growth after warm-up, fails past 2 MiB\n"
            "  --lod-error PIXELS      largest projected error of a level of detail (default 1; 0: full meshes)\n"
            "  --help                  this text\n";
 }
@@ -160,7 +163,13 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             o.benchmark = true;
         else if (is(a, nullptr, "--perf"))
             o.perf = true;
-        else if (is(a, nullptr, "--warmup")) {
+        else if (is(a, nullptr, "--soak")) {
+            if (!number(o.soak_frames, 1, 100000000)) return false;
+        } else if (is(a, nullptr, "--soak-reload")) {
+            if (!number(o.soak_reload, 1, 100000000)) return false;
+        } else if (is(a, nullptr, "--soak-resize")) {
+            if (!number(o.soak_resize, 1, 100000000)) return false;
+        } else if (is(a, nullptr, "--warmup")) {
             if (!number(o.perf_warmup, 0, 1000)) return false;
         } else if (is(a, nullptr, "--perf-sizes")) {
             const char* v = value();
@@ -202,6 +211,10 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             message = std::string("shroud-rts: unknown option '") + a + "' (see --help)";
             return false;
         }
+    }
+    if (o.soak_frames && o.perf) {
+        message = "shroud-rts: --soak and --perf are two different runs; choose one";
+        return false;
     }
     return true;
 }

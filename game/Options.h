@@ -29,6 +29,10 @@ struct Options {
     bool perf = false;
     std::vector<std::pair<uint32_t, uint32_t>> perf_sizes{{1280, 720}, {640, 360}};
     uint32_t perf_warmup = 3;
+    // --soak N: N headless frames, the graph reloaded every soak_reload and resized every soak_resize
+    // frames; prints the validation messages and the resident memory's growth (game/Soak.cpp).
+    uint32_t soak_frames = 0;
+    uint32_t soak_reload = 500, soak_resize = 1000;
     // Levels of detail: the largest projected error of a coarser mesh level, pixels; 0 = full meshes.
     float lod_error_pixels = 1.0f;
     std::string gpu;

@@ -4,6 +4,7 @@
 #include "game/LiveGraph.h"
 #include "game/OverlayPanel.h"
 
+#include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
 #include "engine/ui/Overlay.h"
 #include "engine/vk/Check.h"
@@ -535,6 +536,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         std::fprintf(stderr, "shroud-rts: %u validation messages\n", context->validation_message_count());
         status = 1;
     }
+    // Stopped by SIGINT or SIGTERM: the status a shell reports for the signal.
+    if (status == 0 && quit_requested()) return platform::quit_status();
     return status;
 }
 

@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
 #else
     const std::filesystem::path shaderc = render::find_shaderc(argv[0]);
 #endif
-    if (!o.headless && !o.perf) return game::run_window(o, world, shaderc);
+    if (!o.headless && !o.perf && !o.soak_frames) return game::run_window(o, world, shaderc);
 
     vk::ContextDesc cd;
     cd.app_name = "shroud-rts";
@@ -59,6 +59,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
         return 1;
     }
+    if (o.soak_frames) return game::run_soak(o, *context, world, shaderc);
     if (o.perf) {
         if (o.frames == 0) o.frames = 30;
         return game::run_perf(o, *context, shaderc);

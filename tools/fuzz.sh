@@ -18,7 +18,9 @@ jobs="${SHROUD_FUZZ_JOBS:-2}"
 runs="${SHROUD_FUZZ_RUNS:--1}"
 
 bash tools/setup.sh fuzz
-python3 tools/fuzz/seeds.py . build/fuzz/seeds build/release/spirv-cache >/dev/null
+spirv_cache_dir=()
+[ -d build/release/spirv-cache ] && spirv_cache_dir=(build/release/spirv-cache)
+python3 tools/fuzz/seeds.py . build/fuzz/seeds "${spirv_cache_dir[@]}" >/dev/null
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
@@ -34,9 +36,11 @@ run_one() {
   set -e
 }
 
-running=0
 for t in "${targets[@]}"; do
   [ -x "build/fuzz/tests/fuzz/shroud_fuzz_$t" ] || { echo "fuzz: no target '$t'" >&2; exit 2; }
+done
+running=0
+for t in "${targets[@]}"; do
   run_one "$t" &
   running=$((running + 1))
   if ((running >= jobs)); then wait -n; running=$((running - 1)); fi

@@ -182,9 +182,24 @@ std::string join_relative(const std::string& including_file, const std::string& 
 bool load_table(Context& ctx, std::string_view text, const std::string& name, uint32_t depth, SourceLoc from,
                 toml::table& out);
 
-bool load_file(Context& ctx, const std::string& path, uint32_t depth, SourceLoc from, toml::table& out) {
-    // Regular files only, checked before opening: a FIFO would block the open, a device never ends.
+bool load_file(Context& ctx, const std::string& given, uint32_t depth, SourceLoc from, toml::table& out) {
     std::error_code ec;
+    // An include must lie in the graph's folders, checked before anything else touches the path (so an
+    // error never tells whether a file outside exists), and is then read through its resolved path (a
+    // link swapped in between cannot lead out).
+    std::string path = given;
+    if (depth > 0) {
+        const fs::path resolved = fs::weakly_canonical(given, ec);
+        if (ec || !inside_roots(resolved, ctx.roots)) {
+            std::string allowed;
+            for (const fs::path& r : ctx.roots) allowed += (allowed.empty() ? "'" : ", '") + r.string() + "'";
+            ctx.diags.error(from, "include '" + given + "' is outside the graph's folders (" + allowed +
+                                      "); move it there, or allow its folder with --include-root");
+            return false;
+        }
+        path = resolved.string();
+    }
+    // Regular files only, checked before opening: a FIFO would block the open, a device never ends.
     const fs::file_status st = fs::status(path, ec);
     if (ec || !fs::exists(st)) {
         ctx.diags.error(from, "cannot open graph file '" + path +
@@ -195,16 +210,6 @@ bool load_file(Context& ctx, const std::string& path, uint32_t depth, SourceLoc 
     if (!fs::is_regular_file(st)) {
         ctx.diags.error(from, "graph file '" + path + "' is not a regular file (a folder, device or pipe)");
         return false;
-    }
-    if (depth > 0) {
-        const fs::path canonical = fs::canonical(path, ec);
-        if (ec || !inside_roots(canonical, ctx.roots)) {
-            std::string allowed;
-            for (const fs::path& r : ctx.roots) allowed += (allowed.empty() ? "'" : ", '") + r.string() + "'";
-            ctx.diags.error(from, "include '" + path + "' is outside the graph's folders (" + allowed +
-                                      "); move it there, or allow its folder with --include-root");
-            return false;
-        }
     }
     const uintmax_t size = fs::file_size(path, ec);
     if (ec || size > kMaxGraphFileBytes) {

@@ -1,4 +1,5 @@
 #include "engine/platform/Process.h"
+#include "engine/platform/Signals.h"
 
 #include <cerrno>
 #include <csignal>
@@ -38,6 +39,7 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
     }
     if (pid == 0) {
         ::setpgid(0, 0); // its own process group: a time-out ends what it started too
+        reset_quit_handlers_in_child();
         ::dup2(pipefd[1], STDOUT_FILENO);
         ::dup2(pipefd[1], STDERR_FILENO);
         if (search_path)

@@ -186,7 +186,11 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                 return false;
             }
             b.device_bytes += req.size;
-            for (uint32_t r : plan.memory_blocks[m].resources) b.images[r].bind(b.blocks.back().memory(), 0);
+            for (uint32_t r : plan.memory_blocks[m].resources)
+                if ((result = b.images[r].try_bind(b.blocks.back().memory(), 0)) != VK_SUCCESS) {
+                    if (error) *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
+                    return false;
+                }
         } else {
             // No memory type suits every member: give each its own allocation (correct, just larger).
             b.blocks.emplace_back();
@@ -198,7 +202,10 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                     if (error) *error += memory_error(vk_, result, name, ri.size);
                     return false;
                 }
-                b.images[r].bind(own.memory(), 0);
+                if ((result = b.images[r].try_bind(own.memory(), 0)) != VK_SUCCESS) {
+                    if (error) *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
+                    return false;
+                }
                 b.device_bytes += ri.size;
                 b.blocks.push_back(std::move(own));
             }

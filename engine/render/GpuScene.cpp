@@ -228,7 +228,8 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     scene->mesh_cursor_.resize(kKeysPerMesh * data.meshes.size());
     for (uint32_t f = 0; f < frames_in_flight; ++f) {
         scene->slots_[f].batches.reserve(kKeysPerMesh * data.meshes.size());
-        scene->grow(f, capacity);
+        if ((result = scene->grow(f, capacity)) != VK_SUCCESS)
+            return out_of_memory("instance buffer", VkDeviceSize{capacity} * sizeof(InstanceData));
         scene->slots_[f].generation = 0;
         scene->fill(f, scene->data_.instances, nullptr, {});
     }
@@ -237,17 +238,23 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
 
 GpuScene::~GpuScene() = default;
 
-void GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
+VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     Slot& slot = slots_[frame_slot];
     const std::string name = "scene instances (frame slot " + std::to_string(frame_slot) + ")";
-    slot.instances = vk::Buffer::create(context_, {VkDeviceSize{capacity} * sizeof(InstanceData),
-                                                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                                   vk::BufferMemory::host_upload, name.c_str()});
+    VkResult result = VK_SUCCESS;
+    vk::Buffer bigger = vk::Buffer::try_create(context_,
+                                               {VkDeviceSize{capacity} * sizeof(InstanceData),
+                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferMemory::host_upload,
+                                                name.c_str()},
+                                               &result);
+    if (result != VK_SUCCESS) return result; // the slot keeps its buffer
+    slot.instances = std::move(bigger);
     slot.capacity = capacity;
     ++slot.generation;
     if (visible_.size() < capacity) {
         visible_.resize(capacity);
     }
+    return VK_SUCCESS;
 }
 
 void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
@@ -259,10 +266,11 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
                     const glm::mat4* view_proj, const LodSelection& lod) {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
     SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
-    const uint32_t count = static_cast<uint32_t>(instances.size());
-    if (count > slots_[frame_slot].capacity) {
-        grow(frame_slot, std::max(count, slots_[frame_slot].capacity * 2));
-    }
+    uint32_t count = static_cast<uint32_t>(instances.size());
+    // Out of memory for a larger instance buffer: the instances that fit are drawn.
+    if (count > slots_[frame_slot].capacity &&
+        grow(frame_slot, std::max(count, slots_[frame_slot].capacity * 2)) != VK_SUCCESS)
+        count = slots_[frame_slot].capacity;
     Slot& slot = slots_[frame_slot];
     const uint32_t mesh_count = static_cast<uint32_t>(data_.meshes.size());
 

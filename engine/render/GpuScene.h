@@ -121,7 +121,7 @@ class GpuScene {
     };
 
     GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
-    void grow(uint32_t frame_slot, uint32_t capacity);
+    VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
     void fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
               const LodSelection& lod);

@@ -140,6 +140,7 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
         d.extent = r.extent;
         d.usage = r.usage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
         d.name = "offscreen output";
+        target_ = vk::Image(); // freed first: the old and the new need not fit at once
         VkResult result = VK_SUCCESS;
         target_ = vk::Image::try_create(vk_, d, &result);
         if (result != VK_SUCCESS) {

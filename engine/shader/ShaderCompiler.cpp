@@ -22,6 +22,10 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr size_t kMaxIncludeDepth = 32;
+// Includes one compile may expand, counting a header included twice twice: without it a header that
+// includes itself twice (no include guard) expands 2^32 times before the depth limit (found by fuzzing).
+constexpr size_t kMaxIncludes = 4096;
+constexpr size_t kMaxIncludedBytes = size_t(64) << 20;
 
 void init_glslang_once() {
     static std::once_flag once;
@@ -117,6 +121,7 @@ class Includer final : public glslang::TShader::Includer {
 
     IncludeResult* includeLocal(const char* header, const char* includer, size_t depth) override {
         if (depth > kMaxIncludeDepth) return too_deep(header);
+        if (IncludeResult* r = too_many(header)) return r;
         const fs::path dir = fs::path(includer ? includer : "").parent_path();
         last_local_dir_ = dir.string();
         return try_open(dir / header);
@@ -124,6 +129,7 @@ class Includer final : public glslang::TShader::Includer {
 
     IncludeResult* includeSystem(const char* header, const char* /*includer*/, size_t depth) override {
         if (depth > kMaxIncludeDepth) return too_deep(header);
+        if (IncludeResult* r = too_many(header)) return r;
         for (const fs::path& dir : include_dirs_)
             if (IncludeResult* r = try_open(normalise(dir) / header)) return r;
         // includeLocal ran first for a quoted include and searched the includer's directory.
@@ -145,8 +151,15 @@ class Includer final : public glslang::TShader::Includer {
         const fs::path path = normalise(candidate);
         const std::string* text = sources_.load(path);
         if (!text) return nullptr;
+        ++expanded_, expanded_bytes_ += text->size();
         // glslang keeps the name for diagnostics and passes it back as `includer` for nested includes.
         return new IncludeResult(path.string(), text->data(), text->size(), nullptr);
+    }
+    IncludeResult* too_many(const char* header) {
+        if (expanded_ < kMaxIncludes && expanded_bytes_ < kMaxIncludedBytes) return nullptr;
+        return error("more than " + std::to_string(kMaxIncludes) + " includes or " +
+                     std::to_string(kMaxIncludedBytes >> 20) + " MiB of included text in one shader ('" +
+                     std::string(header) + "' included over and over? give it an include guard)");
     }
     IncludeResult* too_deep(const char* header) {
         return error("includes nested deeper than " + std::to_string(kMaxIncludeDepth) +
@@ -161,6 +174,7 @@ class Includer final : public glslang::TShader::Includer {
     SourceSet& sources_;
     const std::vector<fs::path>& include_dirs_;
     std::string last_local_dir_;
+    size_t expanded_ = 0, expanded_bytes_ = 0;
 };
 
 bool starts_with(std::string_view s, std::string_view prefix) {

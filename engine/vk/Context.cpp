@@ -113,10 +113,21 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
     }
     FeatureChain f;
     vkGetPhysicalDeviceFeatures2(device, &f.features2);
-    if (!f.v13.dynamicRendering || !f.v13.synchronization2 || !f.v13.maintenance4) {
-        c.unsuitable =
-            "lacks a required Vulkan 1.3 feature (dynamicRendering, synchronization2, maintenance4)";
-        return c;
+    const struct {
+        const char* name;
+        VkBool32& supported;
+    } required[] = {{"dynamicRendering", f.v13.dynamicRendering},
+                    {"synchronization2", f.v13.synchronization2},
+                    {"maintenance4", f.v13.maintenance4}};
+    // Fault injection for tests: SHROUD_DEVICE_HIDE_FEATURE=NAME makes every device lack that feature.
+    const char* hidden = std::getenv("SHROUD_DEVICE_HIDE_FEATURE");
+    for (const auto& r : required) {
+        if (hidden && std::strcmp(hidden, r.name) == 0) r.supported = VK_FALSE;
+        if (!r.supported) {
+            c.unsuitable = std::string("lacks the Vulkan 1.3 feature ") + r.name +
+                           " (Shroud needs dynamicRendering, synchronization2 and maintenance4)";
+            return c;
+        }
     }
     uint32_t family_count = 0;
     vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, nullptr);

@@ -212,7 +212,8 @@ Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult*
     img.owned_memory_ = Memory::try_allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
                                              memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Image{};
-    img.bind(img.owned_memory_.memory(), 0);
+    *result = img.try_bind(img.owned_memory_.memory(), 0);
+    if (*result != VK_SUCCESS) return Image{};
     return img;
 }
 
@@ -224,16 +225,20 @@ VkMemoryRequirements Image::memory_requirements() const {
 }
 
 void Image::bind(VkDeviceMemory memory, VkDeviceSize offset) {
+    SHROUD_VK_CHECK(try_bind(memory, offset));
+}
+
+VkResult Image::try_bind(VkDeviceMemory memory, VkDeviceSize offset) {
     SHROUD_ASSERT(valid(), "Image::bind on an empty image");
     SHROUD_ASSERT(!bound(), "Image::bind called twice");
     SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
-    SHROUD_VK_CHECK(vkBindImageMemory(context_->device(), image_, memory, offset));
+    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS) return r;
     bound_ = true;
     constexpr VkImageUsageFlags kViewUsage =
         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
         VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT |
         VK_IMAGE_USAGE_INPUT_ATTACHMENT_BIT;
-    if (!(desc_.usage & kViewUsage)) return; // a transfer-only image has no view
+    if (!(desc_.usage & kViewUsage)) return VK_SUCCESS; // a transfer-only image has no view
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     view.image = image_;
@@ -242,11 +247,15 @@ void Image::bind(VkDeviceMemory memory, VkDeviceSize offset) {
     view.subresourceRange.aspectMask = desc_.aspect;
     view.subresourceRange.levelCount = desc_.mip_levels;
     view.subresourceRange.layerCount = 1;
-    SHROUD_VK_CHECK(vkCreateImageView(context_->device(), &view, nullptr, &view_));
+    if (const VkResult r = vkCreateImageView(context_->device(), &view, nullptr, &view_); r != VK_SUCCESS) {
+        view_ = VK_NULL_HANDLE;
+        return r;
+    }
     if (!name_.empty()) {
         const std::string view_name = name_ + " view";
         context_->set_name(view_, view_name.c_str());
     }
+    return VK_SUCCESS;
 }
 
 VkImageSubresourceRange Image::subresource_range() const {
@@ -330,7 +339,8 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
     req.memoryTypeBits = 1u << type;
     b.memory_ = Memory::try_allocate(context, req, 0, memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Buffer{};
-    SHROUD_VK_CHECK(vkBindBufferMemory(context.device(), b.buffer_, b.memory_.memory(), 0));
+    *result = vkBindBufferMemory(context.device(), b.buffer_, b.memory_.memory(), 0);
+    if (*result != VK_SUCCESS) return Buffer{};
     if (desc.memory != BufferMemory::device_local) {
         *result = vkMapMemory(context.device(), b.memory_.memory(), 0, VK_WHOLE_SIZE, 0, &b.mapped_);
         if (*result != VK_SUCCESS) return Buffer{};

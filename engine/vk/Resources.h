@@ -103,6 +103,9 @@ class Image {
     // VK_IMAGE_LAYOUT_UNDEFINED whose source scope is the previous alias's last use (its stages and,
     // if it wrote, its write access), so the new writes cannot overtake the old accesses.
     void bind(VkDeviceMemory memory, VkDeviceSize offset);
+    // The same, returning the driver's error (out of memory for the bind or the view) instead of
+    // aborting; the image is then left unbound.
+    VkResult try_bind(VkDeviceMemory memory, VkDeviceSize offset);
 
     bool valid() const { return image_ != VK_NULL_HANDLE; }
     bool bound() const { return bound_; }

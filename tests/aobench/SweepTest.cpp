@@ -32,6 +32,16 @@ TEST(Sweep, ConfigurationsRunningTheSamePassesShareTheirTimings) {
                                          config("sep7", "sep7", true)};
     EXPECT_EQ(cost_key(configs[0]), cost_key(configs[1]));
     EXPECT_NE(cost_key(configs[0]), cost_key(configs[2]));
+    // Another blur kernel or calibration count is another cost; the sample-count overrides are not.
+    Config kernel = configs[0];
+    kernel.overrides = {"blur_x.kernel=7"};
+    EXPECT_NE(cost_key(kernel), cost_key(configs[0]));
+    Config calibration = configs[0];
+    calibration.calibration_samples = 8;
+    EXPECT_NE(cost_key(calibration), cost_key(configs[0]));
+    Config samples = configs[0];
+    samples.overrides = {"ssao.samples=16", "calibration.samples=16"};
+    EXPECT_EQ(cost_key(samples), cost_key(configs[0]));
     std::vector<Timings> t(3, Timings(2));
     t[0][0]["ssao"] = {1.0, 2.0};
     t[0][1]["ssao"] = {5.0};

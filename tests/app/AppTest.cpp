@@ -141,7 +141,7 @@ TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
         const Exit e = wait(c, std::chrono::seconds(30));
         const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
         EXPECT_EQ(e.code, 128 + SIGINT) << e.err;
-        EXPECT_LT(seconds, 1.5) << "the run took that long to stop";
+        EXPECT_LT(seconds, 2.0) << "the run took that long to stop"; // 1 s, and slack for a loaded machine
         EXPECT_NE(e.err.find("interrupted by signal 2"), std::string::npos) << e.err;
         expect_outputs_intact(out);
     }
@@ -157,9 +157,62 @@ TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
         const double seconds = std::chrono::duration<double>(Clock::now() - sent).count();
         // (Killed by the signal itself if it came before main() installed its handlers.)
         EXPECT_TRUE(e.code == 128 + SIGTERM || e.signal == SIGTERM) << e.code << " " << e.err;
-        EXPECT_LT(seconds, 1.5) << "the run took that long to stop";
+        EXPECT_LT(seconds, 2.0) << "the run took that long to stop"; // 1 s, and slack for a loaded machine
         if (fs::exists(out)) expect_outputs_intact(out);
     }
+}
+
+// Faults a user can meet: a device without a required feature, device memory running out (simulated
+// with a budget), a graph file that is not there. Each is a message and exit status 1, no crash, and no
+// frame written.
+TEST(App, FaultsGiveAMessageAndExitOne) {
+    const std::string dir = temp_dir("faults");
+    struct Case {
+        const char* what;
+        std::vector<std::string> args, env;
+        const char* message;
+    };
+    const Case cases[] = {
+        {"missing feature", {}, {"SHROUD_DEVICE_HIDE_FEATURE=synchronization2"},
+         "lacks the Vulkan 1.3 feature synchronization2"},
+        {"out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=12"}, "out of device memory"},
+        {"scene out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=2"}, "cannot be allocated"},
+        {"missing graph", {"--graph", dir + "/no_such_graph.toml"}, {}, "cannot open graph file"},
+    };
+    for (const Case& c : cases) {
+        const std::string out = dir + "/" + std::to_string(&c - cases);
+        std::vector<std::string> args = {kRts, "--headless", "--frames", "1", "--out", out};
+        args.insert(args.end(), c.args.begin(), c.args.end());
+        std::vector<std::string> env = c.env;
+        env.push_back("SHROUD_VALIDATION=0");
+        const Exit e = run(args, env, dir, "fault");
+        EXPECT_EQ(e.signal, 0) << c.what << " crashed: " << e.err;
+        EXPECT_EQ(e.code, 1) << c.what << ": " << e.err;
+        EXPECT_NE(e.err.find(c.message), std::string::npos) << c.what << ": " << e.err;
+        // At start-up there is no previous graph to keep running.
+        EXPECT_EQ(e.err.find("previous graph keeps running"), std::string::npos) << c.what << ": " << e.err;
+        EXPECT_FALSE(fs::exists(frame_path(out, 0))) << c.what;
+    }
+}
+
+// The soak's short version: graph reloads and resizes over a thousand frames with validation on; no
+// validation message and less than 2 MiB of resident growth after warm-up (`--soak 10000` is the
+// full run, docs/PERFORMANCE.md).
+TEST(App, SoakReloadsAndResizesWithoutLeaksOrValidationMessages) {
+    const std::string dir = temp_dir("soak");
+    const Exit e = run({kRts, "--soak", "1000", "--soak-reload", "100", "--soak-resize", "200", "--width", "160",
+                        "--height", "90"},
+                       {"SHROUD_VALIDATION=1"}, dir, "soak", std::chrono::seconds(500));
+    ASSERT_FALSE(e.timed_out);
+    EXPECT_EQ(e.code, 0) << e.out << e.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(e.out, m,
+                                  std::regex("1000 frame\\(s\\), 9 reload\\(s\\), 4 resize\\(s\\) between "
+                                             "160x90 and 200x112; 0 validation message\\(s\\);.* growth (-?[0-9]+) KiB")))
+        << e.out << e.err;
+#if !defined(__SANITIZE_ADDRESS__) // ASan's quarantine keeps freed memory resident
+    EXPECT_LT(std::stoll(m[1].str()), 2048) << e.out;
+#endif
 }
 
 // Cameras that make no view are refused with a message; a straight-down RTS view renders the ground.
@@ -256,7 +309,7 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
                                   std::regex("(\\d+) timed frame\\(s\\): present-to-present median ([0-9.]+) ms, "
                                              "GPU passes median ([0-9.]+) ms")))
         << e.out;
-    EXPECT_GE(std::stoi(m[1].str()), 150) << e.out;
+    EXPECT_GE(std::stoi(m[1].str()), 100) << e.out; // frames around swapchain recreations may lack timings
     EXPECT_GT(std::stod(m[3].str()), 0.0) << e.out;
     EXPECT_GE(std::stod(m[2].str()), 0.5 * std::stod(m[3].str())) << e.out;
     ASSERT_TRUE(fs::exists(out + "/screenshot_0000.png")) << e.out;

@@ -114,7 +114,10 @@ TEST(HotReload, BrokenGraphAndShaderKeepTheLastGoodGraph) {
 
     const Exit e = s.stop();
     EXPECT_EQ(e.code, 128 + SIGTERM) << e.err; // stopped by the signal, between frames
-    EXPECT_NE(e.err.find("interrupted by signal 15"), std::string::npos) << e.err;
+    // Between frames, or by the one-second alarm when a rebuild was under way.
+    EXPECT_TRUE(e.err.find("interrupted by signal 15") != std::string::npos ||
+                e.err.find("still running a second after the signal") != std::string::npos)
+        << e.err;
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
 }
 
@@ -133,7 +136,10 @@ TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
         << read_file(s.child.err_path);
     const Exit e = s.stop();
     EXPECT_EQ(e.code, 128 + SIGTERM) << e.err; // stopped by the signal, between frames
-    EXPECT_NE(e.err.find("interrupted by signal 15"), std::string::npos) << e.err;
+    // Between frames, or by the one-second alarm when a rebuild was under way.
+    EXPECT_TRUE(e.err.find("interrupted by signal 15") != std::string::npos ||
+                e.err.find("still running a second after the signal") != std::string::npos)
+        << e.err;
 }
 
 } // namespace

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <sstream>
 
@@ -158,6 +159,11 @@ TEST(BadGraphs, IncludesStayInTheGraphsFolderTreeUnlessAllowed) {
     write(root / "elsewhere2/base.toml", "outputs = [\"swapchain\"]\n");
     write(root / "graphs/uses_prefix.toml", "include = \"../elsewhere2/base.toml\"\n");
     EXPECT_FALSE(parse("uses_prefix.toml", allow, errors));
+    // Inside the tree only regular files are read: a FIFO would block the open.
+    ASSERT_EQ(::mkfifo((root / "graphs/pipe.toml").c_str(), 0600), 0);
+    write(root / "graphs/uses_pipe.toml", "include = \"pipe.toml\"\n");
+    EXPECT_FALSE(parse("uses_pipe.toml", {}, errors));
+    EXPECT_NE(errors.find("is not a regular file"), std::string::npos) << errors;
     fs::remove_all(root);
 }
 

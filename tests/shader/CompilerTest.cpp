@@ -139,15 +139,29 @@ TEST(SpirvEntryPoint, FindsMainOfTheStageAndNeverReadsPastTheEnd) {
     ASSERT_TRUE(r.ok) << joined(r.errors);
     EXPECT_TRUE(spirv_has_entry_point(r.spirv, 4)); // Fragment
     EXPECT_FALSE(spirv_has_entry_point(r.spirv, 0)); // not a vertex shader
-    // Every truncation, and an instruction whose word count runs past the end: false, no overread
-    // (the sanitizer run would catch one).
-    for (size_t n = 0; n < r.spirv.size(); ++n) {
+    // Every truncation: false until the OpEntryPoint instruction is whole, true after; never an
+    // overread (the sanitizer run would catch one).
+    size_t entry_end = 0;
+    for (size_t i = 5; i < r.spirv.size() && !entry_end; i += r.spirv[i] >> 16)
+        if ((r.spirv[i] & 0xffffu) == 15u) entry_end = i + (r.spirv[i] >> 16);
+    ASSERT_GT(entry_end, 5u);
+    for (size_t n = 0; n <= r.spirv.size(); ++n) {
         std::vector<uint32_t> cut(r.spirv.begin(), r.spirv.begin() + std::ptrdiff_t(n));
-        spirv_has_entry_point(cut, 4);
+        EXPECT_EQ(spirv_has_entry_point(cut, 4), n >= entry_end) << n << " words";
     }
     std::vector<uint32_t> bad = r.spirv;
     bad[5] = (0xffffu << 16) | 15u;
     EXPECT_FALSE(spirv_has_entry_point(bad, 4));
+}
+
+// A header that includes itself twice without a guard would expand 2^32 times within the depth limit
+// (found by the include resolver's fuzz target): the count of includes stops it, quickly.
+TEST(ShaderCompiler, IncludeBombIsAnError) {
+    for (const CompileResult& r : {compile_file(data_dir() / "bomb.frag", test_options()),
+                                   scan_file(data_dir() / "bomb.frag", test_options())}) {
+        EXPECT_FALSE(r.ok);
+        EXPECT_TRUE(any_contains(r.errors, "more than 4096 includes")) << joined(r.errors);
+    }
 }
 
 TEST(ShaderCompiler, BadInputsAreErrorsNotCrashes) {

@@ -82,6 +82,25 @@ TEST(ContextSelection, UnknownNameFailsAndListsDevices) {
     EXPECT_NE(lower(error).find("llvmpipe"), std::string::npos) << "the message lists the devices: " << error;
 }
 
+// A device without a feature Shroud needs is refused with a message naming the feature (simulated: the
+// driver here has them all), and a budget that is not a number is an error, not ignored.
+TEST(ContextSelection, DeviceWithoutARequiredFeatureIsRefusedByName) {
+    ScopedEnv no_override("SHROUD_GPU", nullptr);
+    for (const char* feature : {"dynamicRendering", "synchronization2", "maintenance4"}) {
+        ScopedEnv hide("SHROUD_DEVICE_HIDE_FEATURE", feature);
+        std::string error;
+        auto context = Context::create(test_context_desc(), &error);
+        EXPECT_EQ(context, nullptr);
+        EXPECT_NE(error.find("no Vulkan device meets the requirements"), std::string::npos) << error;
+        EXPECT_NE(error.find(std::string("lacks the Vulkan 1.3 feature ") + feature), std::string::npos) << error;
+    }
+    ScopedEnv budget("SHROUD_DEVICE_MEMORY_BUDGET_MB", "lots");
+    std::string error;
+    EXPECT_EQ(Context::create(test_context_desc(), &error), nullptr);
+    EXPECT_NE(error.find("SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got 'lots'"), std::string::npos)
+        << error;
+}
+
 TEST(ContextValidation, EnvironmentTurnsValidationOff) {
     ScopedEnv off("SHROUD_VALIDATION", "0");
     std::string error;

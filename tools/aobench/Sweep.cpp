@@ -315,8 +315,17 @@ bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
 }
 
 std::string cost_key(const Config& c) {
-    return c.technique + '|' + c.graph + '|' + std::to_string(c.samples) + '|' + c.scale + '|' + c.blur + '|' +
-           c.depth_format + '|' + c.blurred;
+    std::string key = c.technique + '|' + c.graph + '|' + std::to_string(c.samples) + '|' +
+                      std::to_string(c.calibration_samples) + '|' + c.scale + '|' + c.blur + '|' + c.depth_format +
+                      '|' + c.blurred;
+    for (const std::string& p : c.blur_passes) key += '|' + p;
+    // Overrides other than the sample counts (which the fields above carry) may change the passes.
+    std::vector<std::string> overrides;
+    for (const std::string& o : c.overrides)
+        if (!o.starts_with("ssao.samples=") && !o.starts_with("calibration.samples=")) overrides.push_back(o);
+    std::sort(overrides.begin(), overrides.end());
+    for (const std::string& o : overrides) key += '|' + o;
+    return key;
 }
 
 void pool_timings(const std::vector<Config>& configs, std::vector<Timings>& timings) {

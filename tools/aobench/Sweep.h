@@ -98,9 +98,10 @@ bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
 // One round of timing: loads the configuration and appends o.warmup + frames frames per camera.
 bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
                  const std::vector<NamedCamera>& cams, uint32_t frames, Timings& timings, std::string* error);
-// Configurations with the same key run the same passes (they differ only in parameter values, as the
-// preset and the fit of its shape do), so they cost the same: pool_timings gives each the timings of
-// all of them, and timing noise cannot put one before the other on the front.
+// Configurations with the same key run the same passes with the same sample counts and shader
+// variants (they differ only in the fitted push-constant values, as the preset and the fit of its shape
+// do), so they cost the same but for where the radius makes the fetches land: pool_timings gives each
+// the timings of all of them, and timing noise cannot put one before the other on the front.
 std::string cost_key(const Config& c);
 void pool_timings(const std::vector<Config>& configs, std::vector<Timings>& timings);
 // Renders one frame per camera for the errors and appends one or two rows, timed by `timings`.

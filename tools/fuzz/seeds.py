@@ -50,25 +50,28 @@ def gltf_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
 
 def shader_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
     root = src / "shaders"
-    targets = [b'"lib.glsl"', b"<a.h>", b"<sub/b.h>"]
+    targets = [b'"lib.glsl"', b"<a.h>", b"<sub/b.h>"]  # the parts' names, in order (ShaderIncludeFuzz.cpp)
     for f in sorted(root.rglob("*")):
         if f.suffix not in (".frag", ".vert", ".comp"):
             continue
         text = f.read_bytes()
         write(out, text)
         parts = [text]
-        includes = re.findall(rb'#include\s+"([^"]+)"', text)
-        for name, target in zip(dict.fromkeys(includes), targets):
-            header = root / name.decode()
-            if header.is_file():
-                parts[0] = parts[0].replace(b'"' + name + b'"', target)
-                parts.append(header.read_bytes())
+        for name in dict.fromkeys(re.findall(rb'#include\s+"([^"]+)"', text)):
+            if len(parts) > len(targets):
+                break
+            # As the compiler looks: beside the including file, then in the shaders folder.
+            header = next((h for h in (f.parent / name.decode(), root / name.decode()) if h.is_file()), None)
+            if header is None:
+                continue
+            parts[0] = parts[0].replace(b'"' + name + b'"', targets[len(parts) - 1])
+            parts.append(header.read_bytes())
         if len(parts) > 1:
             write(out, SEP.join(parts))
 
 
-def spirv_seeds(cache: pathlib.Path, out: pathlib.Path) -> None:
-    if cache.is_dir():
+def spirv_seeds(cache, out: pathlib.Path) -> None:
+    if cache is not None and cache.is_dir():
         for f in sorted(cache.glob("*.spv"), key=lambda p: p.stat().st_size)[:16]:
             write(out, f.read_bytes())
     out.mkdir(parents=True, exist_ok=True)
@@ -82,7 +85,7 @@ def main() -> int:
     graph_seeds(src, out / "graph")
     gltf_seeds(src, out / "gltf")
     shader_seeds(src, out / "shader_include")
-    spirv_seeds(pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else pathlib.Path(), out / "spirv_cache")
+    spirv_seeds(pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else None, out / "spirv_cache")
     for t in ("graph", "gltf", "shader_include", "spirv_cache"):
         print(f"seeds: {t}: {len(list((out / t).iterdir()))}")
     return 0

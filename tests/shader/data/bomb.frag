@@ -1,0 +1,3 @@
+#version 460
+#include "bomb.h"
+void main() {}
