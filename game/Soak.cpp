@@ -1,7 +1,7 @@
 // shroud-rts --soak N: a long headless session that looks for leaks and validation messages. Every
 // --soak-reload frames the graph file is parsed and built again (as an edit would), every --soak-resize
 // frames the output alternates between two sizes (as a window resize would). After warm-up (two resize
-// periods: both sizes and a reload have been through) the resident memory is sampled every 50 frames;
+// periods: both sizes and a reload have been through) the resident memory is sampled every 10 frames;
 // more than 2 MiB of growth, any validation message or any failed frame fails the run.
 #include "game/App.h"
 
@@ -66,7 +66,7 @@ int run_soak(const Options& o, vk::Context& context, Game& game, const std::file
     // the rebuilds' large image allocations leave behind, is not a leak. Growth compares the median of
     // the last quarter of the samples with that of the first quarter, so one sample's noise (a few MiB
     // of fragmentation either way) does not decide.
-    constexpr uint32_t kSampleEvery = 50;
+    constexpr uint32_t kSampleEvery = 10;
     std::vector<double> samples;
     samples.reserve(frames / kSampleEvery + 1);
     for (; f < frames && !quit_requested(); ++f) {

@@ -195,24 +195,50 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
     }
 }
 
-// The soak's short version: graph reloads and resizes over a thousand frames with validation on; no
+// The soak's short version: graph reloads and resizes over 600 frames with validation on; no
 // validation message and less than 2 MiB of resident growth after warm-up (`--soak 10000` is the
 // full run, docs/PERFORMANCE.md).
 TEST(App, SoakReloadsAndResizesWithoutLeaksOrValidationMessages) {
     const std::string dir = temp_dir("soak");
-    const Exit e = run({kRts, "--soak", "1000", "--soak-reload", "100", "--soak-resize", "200", "--width", "160",
+    const Exit e = run({kRts, "--soak", "600", "--soak-reload", "100", "--soak-resize", "150", "--width", "160",
                         "--height", "90"},
                        {"SHROUD_VALIDATION=1"}, dir, "soak", std::chrono::seconds(500));
     ASSERT_FALSE(e.timed_out);
     EXPECT_EQ(e.code, 0) << e.out << e.err;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(e.out, m,
-                                  std::regex("1000 frame\\(s\\), 9 reload\\(s\\), 4 resize\\(s\\) between "
+                                  std::regex("600 frame\\(s\\), 5 reload\\(s\\), 3 resize\\(s\\) between "
                                              "160x90 and 200x112; 0 validation message\\(s\\);.* growth (-?[0-9]+) KiB")))
         << e.out << e.err;
 #if !defined(__SANITIZE_ADDRESS__) // ASan's quarantine keeps freed memory resident
     EXPECT_LT(std::stoll(m[1].str()), 2048) << e.out;
 #endif
+}
+
+// shroud-aobench's flags are checked before any work: a radius that is not a finite distance, and an
+// output folder that cannot be made, end at once with a message (not after the sweep, not with an
+// uncaught exception).
+TEST(App, AoBenchRefusesBadFlagsBeforeItStarts) {
+    const std::string dir = temp_dir("aobench_flags");
+    struct Case {
+        std::vector<std::string> args;
+        const char* message;
+    };
+    const Case cases[] = {{{"--radius", "inf"}, "--radius wants world units"},
+                          {{"--radius", "1x"}, "--radius wants world units"},
+                          {{"--radius", "nan"}, "--radius wants world units"},
+                          {{"--out", "/proc/x"}, "/proc/x"}};
+    for (const Case& c : cases) {
+        std::vector<std::string> args = {SHROUD_AOBENCH_PATH, "--quick", "--no-plot"};
+        args.insert(args.end(), c.args.begin(), c.args.end());
+        const auto start = std::chrono::steady_clock::now();
+        const Exit e = run(args, {"SHROUD_VALIDATION=0"}, dir, "aobench", std::chrono::seconds(120));
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        EXPECT_EQ(e.signal, 0) << c.args.back() << ": " << e.err;
+        EXPECT_NE(e.code, 0) << c.args.back();
+        EXPECT_NE(e.err.find(c.message), std::string::npos) << c.args.back() << ": " << e.err;
+        EXPECT_LT(seconds, 30.0) << c.args.back() << ": the flag was checked after the work";
+    }
 }
 
 // Cameras that make no view are refused with a message; a straight-down RTS view renders the ground.

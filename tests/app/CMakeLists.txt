@@ -3,7 +3,8 @@
 add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp Spawn.cpp)
 target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
-                                                    SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
-add_dependencies(shroud_app_tests shroud-rts shroud-shaderc)
+                                                    SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>"
+                                                    SHROUD_AOBENCH_PATH="$<TARGET_FILE:shroud-aobench>")
+add_dependencies(shroud_app_tests shroud-rts shroud-shaderc shroud-aobench)
 # The sessions advance by frames; the time-out only catches a hang, on a loaded machine too.
 gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 600)

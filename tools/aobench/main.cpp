@@ -130,9 +130,11 @@ bool parse(int argc, char** argv, Options& o, std::string& message) {
             if (!number(o.rays, 1, 65536)) return false;
         } else if (a == "--radius") {
             if (!(v = value())) return false;
-            o.radius = std::strtof(v, nullptr);
-            if (!(o.radius > 0.0f)) {
-                message = "shroud-aobench: --radius wants a positive number";
+            char* end = nullptr;
+            o.radius = std::strtof(v, &end);
+            // A finite world distance: inf or "1x" would trace a reference nobody asked for.
+            if (!end || *end || !(o.radius > 0.0f && o.radius <= 1000.0f)) {
+                message = std::string("shroud-aobench: --radius wants world units from 0 to 1000, got '") + v + "'";
                 return false;
             }
         } else if (a == "--fit-renders") {
