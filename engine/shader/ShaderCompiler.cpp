@@ -24,8 +24,8 @@ namespace {
 constexpr size_t kMaxIncludeDepth = 32;
 // Includes one compile may expand, counting a header included twice twice: without it a header that
 // includes itself twice (no include guard) expands 2^32 times before the depth limit (found by fuzzing).
-constexpr size_t kMaxIncludes = 4096;
-constexpr size_t kMaxIncludedBytes = size_t(64) << 20;
+constexpr size_t kMaxIncludes = 1024;
+constexpr size_t kMaxIncludedBytes = size_t(16) << 20;
 
 void init_glslang_once() {
     static std::once_flag once;

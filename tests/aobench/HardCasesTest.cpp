@@ -344,37 +344,35 @@ TEST_F(AoHardCases, NoNanOrInfInAnyPass) {
     }
 }
 
-// AO radius from sub-pixel to far beyond a quarter of the screen: finite, in [0, 1], and the cost
-// bounded by the max_radius_pixels clamp: a huge radius costs at most 3x a normal one (medians of a
-// few frames, same run).
-TEST_F(AoHardCases, RadiusRangeIsFiniteAndTimeBounded) {
+// AO radius from sub-pixel to far beyond a quarter of the screen: finite, in [0, 1], and bounded by the
+// max_radius_pixels clamp: past it the pass samples the same footprint whatever the radius (the AO of
+// radius 500 and of 5000 agree), so its cost is bounded too. (Its cost is measured by shroud-aobench,
+// not here: timings in a test fail under load.)
+TEST_F(AoHardCases, RadiusRangeIsFiniteAndClamped) {
     const scene::SceneData s = scene::showcase_scene();
     const VkExtent2D e{160, 90};
     for (const char* g : {"sc2.toml", "bench_hemisphere.toml"}) {
         const bool hemi = std::string(g).find("hemisphere") != std::string::npos;
-        for (const char* radius : {"0.0001", "0.6", "40.0", "500.0"}) {
+        std::map<std::string, Image> raws;
+        for (const char* radius : {"0.0001", "0.6", "40.0", "500.0", "5000.0"}) {
             ASSERT_TRUE(
                 render(s, g, e, hemi ? kHemiOutputs : kSc2Outputs, {std::string("ssao.radius=") + radius}));
             const Image raw = read("ao_raw"), ao = read("ao");
             EXPECT_EQ(non_finite(raw) + non_finite(ao), 0u) << g << " radius " << radius;
             EXPECT_EQ(outside_unit(raw) + outside_unit(ao), 0u) << g << " radius " << radius;
+            raws[radius] = raw;
         }
-        // Timing: normal and huge radius alternate over 3 rounds, so a change of machine load hits both.
-        std::map<std::string, std::vector<double>> normal, huge;
-        for (int round = 0; round < 3; ++round)
-            for (const char* radius : {"0.6", "500.0"}) {
-                ASSERT_TRUE(render(s, g, e, hemi ? kHemiOutputs : kSc2Outputs,
-                                   {std::string("ssao.radius=") + radius}));
-                std::string error;
-                ASSERT_TRUE(
-                    h_->time_samples(s.camera, 1, 5, std::string(radius) == "0.6" ? normal : huge, &error))
-                    << error;
-            }
-        const double normal_ms = aobench::median(normal["ssao"]), huge_ms = aobench::median(huge["ssao"]);
-        std::printf("[aobench] %s: ssao pass %.3f ms at radius 0.6, %.3f ms at radius 500 (ratio %.2f)\n", g,
-                    normal_ms, huge_ms, huge_ms / normal_ms);
-        EXPECT_GT(normal_ms, 0.0);
-        EXPECT_LE(huge_ms, 3.0 * normal_ms) << g;
+        const Image& a = raws["500.0"];
+        const Image& b = raws["5000.0"];
+        ASSERT_EQ(a.v.size(), b.v.size());
+        float worst = 0.0f;
+        for (size_t i = 0; i < a.v.size(); ++i) worst = std::max(worst, std::abs(a.v[i] - b.v[i]));
+        EXPECT_LE(worst, 2e-3f) << g << ": a radius past the clamp still changed the AO";
+        // And the clamp is what makes them agree: below it the radius matters.
+        const Image& c = raws["0.6"];
+        float moved = 0.0f;
+        for (size_t i = 0; i < a.v.size(); ++i) moved = std::max(moved, std::abs(a.v[i] - c.v[i]));
+        EXPECT_GT(moved, 0.05f) << g;
     }
 }
 
