@@ -1,6 +1,7 @@
 // The two loops of shroud-rts and what they share.
 #pragma once
 
+#include "engine/render/Renderer.h"
 #include "engine/vk/Context.h"
 #include "game/Game.h"
 #include "game/Options.h"
@@ -9,10 +10,6 @@
 #include <string>
 #include <vector>
 
-namespace shroud::render {
-class Renderer;
-}
-
 namespace shroud::game {
 
 // The fixed time step of scripted sessions, seconds.
@@ -20,6 +17,9 @@ inline constexpr float kScriptDt = 1.0f / 30.0f;
 
 std::string default_graph(); // assets/graphs/rts.toml in the source tree
 std::string graphs_folder(); // assets/graphs/
+// The graph options every mode takes from the command line (--graph, --view, --set, --include-root),
+// at `extent`.
+render::GraphOptions graph_options(const Options& o, VkExtent2D extent);
 bool quit_requested();       // SIGINT or SIGTERM arrived: finish the frame and exit cleanly
 
 // The scripted session's camera input and orders for a frame (deterministic).

@@ -59,12 +59,7 @@ int run_headless(const Options& o, vk::Context& context, Game& game, const std::
         return 1;
     }
     LiveGraph live(renderer, shaderc);
-    render::GraphOptions go;
-    go.path = o.graph.empty() ? default_graph() : o.graph;
-    go.view = o.view;
-    go.overrides = o.overrides;
-    go.include_roots = o.include_roots;
-    go.extent = {o.width, o.height};
+    const render::GraphOptions go = graph_options(o, {o.width, o.height});
     if (!live.load(go)) return 1;
 
     std::error_code ec;

@@ -56,12 +56,7 @@ bool run_size(const Options& o, vk::Context& context, const std::filesystem::pat
         return false;
     }
     LiveGraph live(renderer, shaderc);
-    render::GraphOptions go;
-    go.path = o.graph.empty() ? default_graph() : o.graph;
-    go.view = o.view;
-    go.overrides = o.overrides;
-    go.include_roots = o.include_roots;
-    go.extent = {width, height};
+    const render::GraphOptions go = graph_options(o, {width, height});
     if (!live.load(go)) return false;
 
     out.width = width;

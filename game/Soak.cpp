@@ -42,14 +42,9 @@ int run_soak(const Options& o, vk::Context& context, Game& game, const std::file
         return 1;
     }
     LiveGraph live(renderer, shaderc);
-    render::GraphOptions go;
-    go.path = o.graph.empty() ? default_graph() : o.graph;
-    go.view = o.view;
-    go.overrides = o.overrides;
-    go.include_roots = o.include_roots;
     const VkExtent2D sizes[2] = {{o.width, o.height},
                                  {std::max(1u, o.width * 5 / 4), std::max(1u, o.height * 5 / 4)}};
-    go.extent = sizes[0];
+    const render::GraphOptions go = graph_options(o, sizes[0]);
     if (!live.load(go)) return 1;
 
     const uint32_t frames = o.soak_frames;
@@ -96,21 +91,25 @@ int run_soak(const Options& o, vk::Context& context, Game& game, const std::file
         std::nth_element(v.begin(), v.begin() + std::ptrdiff_t(v.size() / 2), v.end());
         return v[v.size() / 2];
     };
-    const double first = median_of({samples.begin(), samples.begin() + std::ptrdiff_t(std::min(quarter, samples.size()))});
-    const double last = median_of({samples.end() - std::ptrdiff_t(std::min(quarter, samples.size())), samples.end()});
+    const double first =
+        median_of({samples.begin(), samples.begin() + std::ptrdiff_t(std::min(quarter, samples.size()))});
+    const double last =
+        median_of({samples.end() - std::ptrdiff_t(std::min(quarter, samples.size())), samples.end()});
     const double peak = samples.empty() ? 0.0 : *std::max_element(samples.begin(), samples.end());
     const long long growth = (long long)(last - first);
     const uint32_t messages = context.validation_message_count();
-    std::printf("shroud-rts: soak: %u frame(s), %u reload(s), %u resize(s) between %ux%u and %ux%u; "
-                "%u validation message(s)%s; resident memory after warm-up (frame %u, %zu samples): %.2f MiB "
-                "in the first quarter, %.2f MiB in the last, peak %.2f MiB: growth %lld KiB (limit %lld KiB)\n",
-                f, reloads, resizes, sizes[0].width, sizes[0].height, sizes[1].width, sizes[1].height, messages,
-                context.validation_enabled() ? "" : " (validation off)", warmup, samples.size(),
-                first / (1 << 20), last / (1 << 20), peak / (1 << 20), growth / 1024, kGrowthLimitBytes / 1024);
+    std::printf(
+        "shroud-rts: soak: %u frame(s), %u reload(s), %u resize(s) between %ux%u and %ux%u; "
+        "%u validation message(s)%s; resident memory after warm-up (frame %u, %zu samples): %.2f MiB "
+        "in the first quarter, %.2f MiB in the last, peak %.2f MiB: growth %lld KiB (limit %lld KiB)\n",
+        f, reloads, resizes, sizes[0].width, sizes[0].height, sizes[1].width, sizes[1].height, messages,
+        context.validation_enabled() ? "" : " (validation off)", warmup, samples.size(), first / (1 << 20),
+        last / (1 << 20), peak / (1 << 20), growth / 1024, kGrowthLimitBytes / 1024);
     if (quit_requested()) return platform::quit_status();
     if (messages) return 1;
     if (samples.size() < 4) {
-        std::fprintf(stderr, "shroud-rts: soak: %u frames leave too few samples after the warm-up (%u frames)\n", f,
+        std::fprintf(stderr,
+                     "shroud-rts: soak: %u frames leave too few samples after the warm-up (%u frames)\n", f,
                      warmup);
         return 1;
     }
@@ -121,7 +120,8 @@ int run_soak(const Options& o, vk::Context& context, Game& game, const std::file
     return 0;
 #endif
     if (growth >= kGrowthLimitBytes) {
-        std::fprintf(stderr, "shroud-rts: soak: resident memory grew by %lld KiB after warm-up\n", growth / 1024);
+        std::fprintf(stderr, "shroud-rts: soak: resident memory grew by %lld KiB after warm-up\n",
+                     growth / 1024);
         return 1;
     }
     return 0;

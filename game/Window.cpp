@@ -186,13 +186,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             return 1;
         }
         LiveGraph live(renderer, shaderc);
-        render::GraphOptions go;
-        go.path = o.graph.empty() ? default_graph() : o.graph;
-        go.view = o.view;
-        go.overrides = o.overrides;
-        go.include_roots = o.include_roots;
+        render::GraphOptions go = graph_options(o, swapchain->extent());
         go.output_final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-        go.extent = swapchain->extent();
         go.output_format = swapchain->format();
         if (!live.load(go)) return 1;
         const auto resized = [&]() {

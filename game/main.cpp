@@ -13,6 +13,15 @@ namespace shroud::game {
 std::string default_graph() {
     return graphs_folder() + "rts.toml";
 }
+render::GraphOptions graph_options(const Options& o, VkExtent2D extent) {
+    render::GraphOptions go;
+    go.path = o.graph.empty() ? default_graph() : o.graph;
+    go.view = o.view;
+    go.overrides = o.overrides;
+    go.include_roots = o.include_roots;
+    go.extent = extent;
+    return go;
+}
 std::string graphs_folder() {
     return std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 }

@@ -5,12 +5,14 @@
 #include <glslang/SPIRV/GlslangToSpv.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 #include "engine/shader/SpirvCache.h"
@@ -87,6 +89,52 @@ bool is_identifier(const std::string& s) {
     return true;
 }
 
+// The line of the first `#else`, `#elif` or `#endif` in `text` with no `#if` of the same file open, 0
+// when there is none. Comments are skipped; a directive may have blanks after its '#'. glslang 12
+// (Debian 12) corrupts its memory on such stray directives in included files (its #else tracking goes
+// below zero: found by fuzzing the include resolver), so they are refused before glslang sees them.
+uint32_t stray_conditional_line(std::string_view text) {
+    uint32_t line = 1, depth = 0;
+    bool block_comment = false, line_start = true;
+    for (size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (c == '\n') {
+            ++line;
+            line_start = true;
+            continue;
+        }
+        if (block_comment) {
+            if (c == '*' && i + 1 < text.size() && text[i + 1] == '/') block_comment = false, ++i;
+            continue;
+        }
+        if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
+            block_comment = true, ++i;
+            continue;
+        }
+        if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
+            while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+            continue;
+        }
+        if (c == ' ' || c == '\t' || c == '\r') continue;
+        if (c == '#' && line_start) {
+            size_t j = i + 1;
+            while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+            size_t k = j;
+            while (k < text.size() && std::isalpha(static_cast<unsigned char>(text[k]))) ++k;
+            const std::string_view word = text.substr(j, k - j);
+            if (word == "if" || word == "ifdef" || word == "ifndef") {
+                ++depth;
+            } else if (word == "else" || word == "elif" || word == "endif") {
+                if (depth == 0) return line;
+                if (word == "endif") --depth;
+            }
+            i = k - 1;
+        }
+        line_start = false;
+    }
+    return 0;
+}
+
 // Every file the compiler read during one compile_file() call, keyed by normalised path. Both the
 // dependency scan and the compile read through it, so they see one snapshot of the files.
 class SourceSet {
@@ -130,8 +178,10 @@ class Includer final : public glslang::TShader::Includer {
     IncludeResult* includeSystem(const char* header, const char* /*includer*/, size_t depth) override {
         if (depth > kMaxIncludeDepth) return too_deep(header);
         if (IncludeResult* r = too_many(header)) return r;
+        if (!stray_error_.empty()) return error(std::exchange(stray_error_, std::string()));
         for (const fs::path& dir : include_dirs_)
             if (IncludeResult* r = try_open(normalise(dir) / header)) return r;
+        if (!stray_error_.empty()) return error(std::exchange(stray_error_, std::string()));
         // includeLocal ran first for a quoted include and searched the includer's directory.
         std::string searched = std::exchange(last_local_dir_, std::string());
         for (const fs::path& dir : include_dirs_)
@@ -151,6 +201,12 @@ class Includer final : public glslang::TShader::Includer {
         const fs::path path = normalise(candidate);
         const std::string* text = sources_.load(path);
         if (!text) return nullptr;
+        if (const uint32_t line = stray_conditional_line(*text)) {
+            // Reported by includeSystem, which glslang asks after a failed includeLocal.
+            stray_error_ = path.string() + ", line " + std::to_string(line) +
+                           ": #else, #elif or #endif without an #if in that file";
+            return nullptr;
+        }
         ++expanded_, expanded_bytes_ += text->size();
         // glslang keeps the name for diagnostics and passes it back as `includer` for nested includes.
         return new IncludeResult(path.string(), text->data(), text->size(), nullptr);
@@ -174,6 +230,7 @@ class Includer final : public glslang::TShader::Includer {
     SourceSet& sources_;
     const std::vector<fs::path>& include_dirs_;
     std::string last_local_dir_;
+    std::string stray_error_; // a file found but refused (stray_conditional_line)
     size_t expanded_ = 0, expanded_bytes_ = 0;
 };
 
@@ -459,6 +516,11 @@ bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& so
     if (!p.source) return fail("cannot read the file");
     result.dependencies.push_back(p.path);
     if (is_blank(*p.source)) return fail("the file is empty");
+    if (const uint32_t line = stray_conditional_line(*p.source)) {
+        result.errors.push_back(p.path_str + ":" + std::to_string(line) +
+                                ": error: #else, #elif or #endif without an #if in the same file");
+        return false;
+    }
     p.preamble = "#extension GL_GOOGLE_include_directive : require\n";
     for (const auto& [name, value] : options.defines) {
         if (!is_identifier(name)) return fail("invalid define name '" + name + "'");

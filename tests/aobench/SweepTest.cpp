@@ -1,7 +1,7 @@
 // The sweep's bookkeeping on the CPU: configurations that run the same passes share one cost, and the
 // Pareto front is "no other row is both no slower and no worse, and better in one".
-#include "tools/aobench/AoHarness.h"
 #include "tools/aobench/Sweep.h"
+#include "tools/aobench/AoHarness.h"
 
 #include "engine/graph/CompiledGraph.h"
 #include "engine/graph/GraphCompiler.h"
@@ -65,8 +65,8 @@ Row row(double ms, double rmse) {
 }
 
 TEST(Sweep, ParetoFrontKeepsTiesAndDropsDominatedRows) {
-    std::vector<Row> rows = {row(8.4, 0.057), row(8.4, 0.057), row(8.4, 0.0572), row(3.6, 0.061),
-                             row(10.1, 0.054), row(11.0, 0.065)};
+    std::vector<Row> rows = {row(8.4, 0.057), row(8.4, 0.057),  row(8.4, 0.0572),
+                             row(3.6, 0.061), row(10.1, 0.054), row(11.0, 0.065)};
     mark_pareto(rows);
     EXPECT_TRUE(rows[0].pareto); // an exact tie dominates neither
     EXPECT_TRUE(rows[1].pareto);
@@ -81,9 +81,9 @@ TEST(Sweep, ParetoFrontKeepsTiesAndDropsDominatedRows) {
 // unpacking the packed AO keeps a non-finite texel non-finite.
 TEST(Sweep, NonFiniteAoReachesTheCount) {
     const std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
-    for (const char* name : {"bench_sc2_half.toml", "bench_sc2_full.toml", "bench_sc2_quarter.toml",
-                             "bench_sc2_classic.toml", "bench_sc2_blur2d.toml", "bench_sc2_r16.toml",
-                             "bench_hemisphere.toml"}) {
+    for (const char* name :
+         {"bench_sc2_half.toml", "bench_sc2_full.toml", "bench_sc2_quarter.toml", "bench_sc2_classic.toml",
+          "bench_sc2_blur2d.toml", "bench_sc2_r16.toml", "bench_hemisphere.toml"}) {
         graph::GraphDesc desc;
         graph::Diagnostics diags;
         ASSERT_TRUE(graph::parse_graph_file(graphs + name, desc, diags)) << diags.format_all(desc.files);
@@ -96,7 +96,8 @@ TEST(Sweep, NonFiniteAoReachesTheCount) {
             const uint32_t r = plan.find_resource(ao);
             ASSERT_NE(r, graph::kNone) << name << ": " << ao;
             const VkFormat f = plan.resources[r].format;
-            EXPECT_TRUE(f == VK_FORMAT_R16_SFLOAT || f == VK_FORMAT_R32_SFLOAT || f == VK_FORMAT_R16G16B16A16_SFLOAT)
+            EXPECT_TRUE(f == VK_FORMAT_R16_SFLOAT || f == VK_FORMAT_R32_SFLOAT ||
+                        f == VK_FORMAT_R16G16B16A16_SFLOAT)
                 << name << ": " << ao << " is not a float format";
         }
     }

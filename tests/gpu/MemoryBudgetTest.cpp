@@ -1,7 +1,7 @@
 // Device memory running out, simulated with a budget (SHROUD_DEVICE_MEMORY_BUDGET_MB, which the context
-// reads when it is created, so this suite has a binary of its own): a graph whose images do not fit is refused with a message that says so, the graph
-// that ran before keeps running, nothing it tried to allocate is kept, and a scene too large for the
-// device is an error, not an abort.
+// reads when it is created, so this suite has a binary of its own): a graph whose images do not fit is
+// refused with a message that says so, the graph that ran before keeps running, nothing it tried to allocate
+// is kept, and a scene too large for the device is an error, not an abort.
 #include "tests/support/ValidatedGpuTest.h"
 
 #include "engine/render/Renderer.h"

@@ -164,6 +164,21 @@ TEST(ShaderCompiler, IncludeBombIsAnError) {
     }
 }
 
+// A stray #else, #elif or #endif (no #if open in its file) is refused before glslang 12 sees it: in
+// included files it corrupts glslang's memory (a crash found by fuzzing). Comments do not count.
+TEST(ShaderCompiler, StrayConditionalIsAnErrorNotACrash) {
+    const CompileResult in_header = compile_file(data_dir() / "stray_else.frag", test_options());
+    EXPECT_FALSE(in_header.ok);
+    EXPECT_TRUE(any_contains(in_header.errors, "stray_else.h, line 3: #else, #elif or #endif without an #if"))
+        << joined(in_header.errors);
+    const CompileResult in_main = compile_file(data_dir() / "stray_endif.frag", test_options());
+    EXPECT_FALSE(in_main.ok);
+    ASSERT_FALSE(in_main.errors.empty());
+    const std::string file = (data_dir() / "stray_endif.frag").lexically_normal().string();
+    EXPECT_TRUE(starts_with(in_main.errors[0], file + ":4: error: #else, #elif or #endif without an #if"))
+        << joined(in_main.errors);
+}
+
 TEST(ShaderCompiler, BadInputsAreErrorsNotCrashes) {
     const CompileResult empty = compile_file(data_dir() / "empty.frag", test_options());
     EXPECT_FALSE(empty.ok);

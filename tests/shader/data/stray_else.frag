@@ -1,0 +1,3 @@
+#version 460
+#include "stray_else.h"
+void main() {}

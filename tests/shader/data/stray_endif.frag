@@ -1,0 +1,5 @@
+#version 460
+#if 1
+#endif
+#endif
+void main() {}
