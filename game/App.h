@@ -22,6 +22,12 @@ std::string graphs_folder(); // assets/graphs/
 render::GraphOptions graph_options(const Options& o, VkExtent2D extent);
 bool quit_requested();       // SIGINT or SIGTERM arrived: finish the frame and exit cleanly
 
+class LiveGraph;
+// What every headless mode does before its first frame: the levels of detail, the world's scene
+// uploaded, the graph loaded at `extent`. False after printing what went wrong.
+bool start_session(const Options& o, const Game& game, render::Renderer& renderer, LiveGraph& live,
+                   VkExtent2D extent);
+
 // The scripted session's camera input and orders for a frame (deterministic).
 ControlInput scripted_input(const Game& game, uint32_t frame);
 void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect);

@@ -50,17 +50,22 @@ bool render_scripted_frame(Game& game, render::Renderer& renderer, uint32_t fram
     return renderer.render_offscreen(game.camera(), rgba, error);
 }
 
-int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
-    render::Renderer renderer(context);
+bool start_session(const Options& o, const Game& game, render::Renderer& renderer, LiveGraph& live,
+                   VkExtent2D extent) {
     renderer.set_lod_error_pixels(o.lod_error_pixels);
     std::string error;
     if (!renderer.set_scene(game.scene(), &error)) {
         std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
-        return 1;
+        return false;
     }
+    return live.load(graph_options(o, extent)); // LiveGraph prints its own diagnostics
+}
+
+int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
+    render::Renderer renderer(context);
     LiveGraph live(renderer, shaderc);
-    const render::GraphOptions go = graph_options(o, {o.width, o.height});
-    if (!live.load(go)) return 1;
+    if (!start_session(o, game, renderer, live, {o.width, o.height})) return 1;
+    std::string error;
 
     std::error_code ec;
     std::filesystem::create_directories(o.out_dir, ec);

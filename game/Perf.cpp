@@ -50,14 +50,8 @@ bool run_size(const Options& o, vk::Context& context, const std::filesystem::pat
         return false;
     }
     render::Renderer renderer(context);
-    renderer.set_lod_error_pixels(o.lod_error_pixels);
-    if (!renderer.set_scene(game.scene(), &error)) {
-        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
-        return false;
-    }
     LiveGraph live(renderer, shaderc);
-    const render::GraphOptions go = graph_options(o, {width, height});
-    if (!live.load(go)) return false;
+    if (!start_session(o, game, renderer, live, {width, height})) return false;
 
     out.width = width;
     out.height = height;

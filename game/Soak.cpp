@@ -35,17 +35,11 @@ long long resident_bytes() {
 
 int run_soak(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
     render::Renderer renderer(context);
-    renderer.set_lod_error_pixels(o.lod_error_pixels);
-    std::string error;
-    if (!renderer.set_scene(game.scene(), &error)) {
-        std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
-        return 1;
-    }
     LiveGraph live(renderer, shaderc);
     const VkExtent2D sizes[2] = {{o.width, o.height},
                                  {std::max(1u, o.width * 5 / 4), std::max(1u, o.height * 5 / 4)}};
-    const render::GraphOptions go = graph_options(o, sizes[0]);
-    if (!live.load(go)) return 1;
+    if (!start_session(o, game, renderer, live, sizes[0])) return 1;
+    std::string error;
 
     const uint32_t frames = o.soak_frames;
     const uint32_t warmup = std::min(frames, 2 * o.soak_resize);

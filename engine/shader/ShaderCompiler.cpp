@@ -93,6 +93,8 @@ bool is_identifier(const std::string& s) {
 // when there is none. Comments are skipped; a directive may have blanks after its '#'. glslang 12
 // (Debian 12) corrupts its memory on such stray directives in included files (its #else tracking goes
 // below zero: found by fuzzing the include resolver), so they are refused before glslang sees them.
+constexpr const char* kStrayConditional = "#else, #elif or #endif without an #if in the same file";
+
 uint32_t stray_conditional_line(std::string_view text) {
     uint32_t line = 1, depth = 0;
     bool block_comment = false, line_start = true;
@@ -203,8 +205,7 @@ class Includer final : public glslang::TShader::Includer {
         if (!text) return nullptr;
         if (const uint32_t line = stray_conditional_line(*text)) {
             // Reported by includeSystem, which glslang asks after a failed includeLocal.
-            stray_error_ = path.string() + ", line " + std::to_string(line) +
-                           ": #else, #elif or #endif without an #if in that file";
+            stray_error_ = path.string() + ", line " + std::to_string(line) + ": " + kStrayConditional;
             return nullptr;
         }
         ++expanded_, expanded_bytes_ += text->size();
@@ -517,8 +518,7 @@ bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& so
     result.dependencies.push_back(p.path);
     if (is_blank(*p.source)) return fail("the file is empty");
     if (const uint32_t line = stray_conditional_line(*p.source)) {
-        result.errors.push_back(p.path_str + ":" + std::to_string(line) +
-                                ": error: #else, #elif or #endif without an #if in the same file");
+        result.errors.push_back(p.path_str + ":" + std::to_string(line) + ": error: " + kStrayConditional);
         return false;
     }
     p.preamble = "#extension GL_GOOGLE_include_directive : require\n";

@@ -197,11 +197,9 @@ Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
 }
 
 Image Image::create(const Context& context, const ImageDesc& desc) {
-    Image img = create_unbound(context, desc);
-    const std::string memory_name = img.name_ + " memory";
-    img.owned_memory_ = Memory::allocate(context, img.memory_requirements(),
-                                         VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str());
-    img.bind(img.owned_memory_.memory(), 0);
+    VkResult r = VK_SUCCESS;
+    Image img = try_create(context, desc, &r);
+    SHROUD_VK_CHECK(r);
     return img;
 }
 
