@@ -3,6 +3,8 @@
 // callbacks below, which confine it to the model's folder.
 #include "engine/scene/GltfLoader.h"
 
+#include "engine/scene/GltfJson.h"
+
 #include <tiny_gltf.h>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -172,31 +174,6 @@ std::string one_line(std::string text) {
         }
     }
     return text;
-}
-
-// Deepest nesting of arrays and objects in JSON text (strings skipped), without parsing it: the
-// JSON library must never see input deep enough to exhaust the stack. Stops counting past `limit`.
-uint32_t json_depth(const unsigned char* text, size_t size, uint32_t limit) {
-    uint32_t depth = 0;
-    uint32_t deepest = 0;
-    bool in_string = false;
-    for (size_t i = 0; i < size && deepest <= limit; ++i) {
-        const unsigned char c = text[i];
-        if (in_string) {
-            if (c == '\\') {
-                ++i;
-            } else if (c == '"') {
-                in_string = false;
-            }
-        } else if (c == '"') {
-            in_string = true;
-        } else if (c == '[' || c == '{') {
-            deepest = std::max(deepest, ++depth);
-        } else if ((c == ']' || c == '}') && depth > 0) {
-            --depth;
-        }
-    }
-    return deepest;
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -832,7 +809,44 @@ struct Converter {
     }
 };
 
-bool load(const std::string& path, SceneData& out, std::string& message) {
+uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t at) {
+    uint32_t value = 0;
+    std::memcpy(&value, bytes.data() + at, 4);
+    return value; // glb is little-endian, like every target of this engine
+}
+
+// The JSON chunk of a .glb, after checking the container's header and the chunk's length.
+bool glb_json_chunk(const std::vector<unsigned char>& bytes, std::string_view& json, std::string& message) {
+    if (bytes.size() < 20) {
+        message = "a .glb needs at least 20 bytes (header and first chunk header), the file has " +
+                  std::to_string(bytes.size());
+        return false;
+    }
+    if (read_u32(bytes, 4) != 2) {
+        message = "the .glb container is version " + std::to_string(read_u32(bytes, 4)) + ", not 2";
+        return false;
+    }
+    if (read_u32(bytes, 8) != bytes.size()) {
+        message = "the .glb header says the file has " + std::to_string(read_u32(bytes, 8)) +
+                  " bytes, but it has " + std::to_string(bytes.size());
+        return false;
+    }
+    const uint32_t length = read_u32(bytes, 12);
+    if (read_u32(bytes, 16) != 0x4E4F534Au) { // "JSON"
+        message = "the first chunk of a .glb must be its JSON";
+        return false;
+    }
+    if (length > bytes.size() - 20) {
+        message = "the .glb's JSON chunk says it has " + std::to_string(length) + " bytes, but only " +
+                  std::to_string(bytes.size() - 20) + " follow";
+        return false;
+    }
+    json = std::string_view(reinterpret_cast<const char*>(bytes.data()) + 20, length);
+    return true;
+}
+
+// On failure sets `message`, and `location` (":line:column") when the problem has one in the JSON.
+bool load(const std::string& path, SceneData& out, std::string& message, std::string& location) {
     std::vector<unsigned char> bytes;
     std::string why;
     if (!read_file(path, bytes, why)) {
@@ -860,20 +874,19 @@ bool load(const std::string& path, SceneData& out, std::string& message) {
     std::string err;
     std::string warn;
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
-    // The JSON text: the whole file, or a .glb's first chunk (tinygltf checks the container itself).
-    const unsigned char* json = bytes.data();
-    size_t json_size = bytes.size();
-    if (binary) {
-        uint32_t chunk = 0;
-        if (bytes.size() >= 20) {
-            std::memcpy(&chunk, bytes.data() + 12, 4);
-        }
-        json = bytes.data() + std::min<size_t>(20, bytes.size());
-        json_size = std::min<size_t>(chunk, bytes.size() - std::min<size_t>(20, bytes.size()));
+    // The JSON text: the whole file, or a .glb's first chunk.
+    std::string_view json(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    if (binary && !glb_json_chunk(bytes, json, message)) {
+        return false;
     }
-    if (json_depth(json, json_size, kGltfMaxJsonDepth) > kGltfMaxJsonDepth) {
-        message = "JSON arrays and objects are nested more than " + std::to_string(kGltfMaxJsonDepth) +
-                  " levels deep";
+    // Before tinygltf, which would default a field of the wrong type and whose JSON library recurses
+    // without a limit.
+    if (const std::optional<JsonProblem> problem = check_gltf_json(json, kGltfMaxJsonDepth)) {
+        location = ":" + std::to_string(problem->line) + ":" + std::to_string(problem->column);
+        message = problem->message;
+        if (!binary && problem->line == 1 && problem->column == 1) {
+            message = "not a glTF file (neither JSON nor a binary .glb): " + message;
+        }
         return false;
     }
     bool ok = false;
@@ -895,10 +908,6 @@ bool load(const std::string& path, SceneData& out, std::string& message) {
             text += (text.empty() || detail.empty() ? "" : "; ") + detail;
         }
         message = text.empty() ? "not a valid glTF file" : text;
-        if (!binary && bytes[0] != '{' && bytes[0] != ' ' && bytes[0] != '\n' && bytes[0] != '\t' &&
-            bytes[0] != '\r') {
-            message = "not a glTF file (neither JSON nor a binary .glb): " + message;
-        }
         return false;
     }
 
@@ -922,16 +931,17 @@ bool load(const std::string& path, SceneData& out, std::string& message) {
 
 bool load_gltf(const std::string& path, SceneData& out, std::string* error) {
     std::string message;
+    std::string location;
     bool ok = false;
     try {
-        ok = load(path, out, message);
+        ok = load(path, out, message, location);
     } catch (const std::exception& e) {
         // tinygltf and the standard library may throw (e.g. bad_alloc on absurd sizes).
         message = std::string("unexpected failure: ") + e.what();
         ok = false;
     }
     if (!ok && error) {
-        *error = path + ": error: " + message;
+        *error = path + location + ": error: " + message;
     }
     return ok;
 }

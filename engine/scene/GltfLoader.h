@@ -32,7 +32,9 @@ inline constexpr uint32_t kGltfMaxJsonDepth = 128;        // nesting of JSON arr
 //
 // Never reads out of bounds and never crashes on malformed input: returns false, leaves `out`
 // unchanged and, when `error` is not null, sets it to one line "<path>: error: <what is wrong>", e.g.
-// "rock.gltf: error: accessor 3 (POSITION of mesh 'rock') reads past the end of buffer view 1".
+// "rock.gltf: error: accessor 3 (POSITION of mesh 'rock') reads past the end of buffer view 1", or,
+// for a problem in the JSON itself (see check_gltf_json), "<path>:<line>:<column>: error: ...", e.g.
+// "rock.gltf:12:18: error: accessors[0].count: expected a whole number from 1 to 2^53-1, found -1".
 bool load_gltf(const std::string& path, SceneData& out, std::string* error);
 
 } // namespace shroud::scene

@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <regex>
 #include <unistd.h>
 
 namespace shroud::scene {
@@ -17,7 +19,8 @@ namespace {
 using namespace test;
 
 // Loads `path` into a scene that already holds one mesh and expects failure with a message that
-// starts with "<path>: error: " and contains every one of `needles`.
+// starts with "<path>: error: " (or "<path>:<line>:<column>: error: " for a problem in the JSON) and
+// contains every one of `needles`.
 void expect_fails(const std::string& path, std::initializer_list<std::string> needles) {
     SceneData s;
     s.add_mesh("existing", {Vertex{}, Vertex{}, Vertex{}}, {0, 1, 2});
@@ -25,7 +28,10 @@ void expect_fails(const std::string& path, std::initializer_list<std::string> ne
     std::string error;
     const bool ok = load_gltf(path, s, &error);
     EXPECT_FALSE(ok) << path << " loaded";
-    EXPECT_EQ(error.rfind(path + ": error: ", 0), 0u) << error;
+    ASSERT_EQ(error.rfind(path, 0), 0u) << error;
+    EXPECT_TRUE(
+        std::regex_search(error.substr(path.size()), std::regex("^(:[1-9][0-9]*:[1-9][0-9]*)?: error: ")))
+        << error;
     EXPECT_EQ(error.find('\n'), std::string::npos) << "one line: " << error;
     for (const std::string& needle : needles) {
         EXPECT_NE(error.find(needle), std::string::npos) << "'" << needle << "' not in: " << error;
@@ -87,7 +93,7 @@ TEST(GltfBadFiles, AccessorPastItsBufferView) {
                           return replace(j, R"("componentType": 5126, "count": 3)",
                                          R"("componentType": 5126, "count": 4611686018427387904)");
                       },
-                      {"huge.gltf: error:"});
+                      {"huge.gltf"});
 }
 
 TEST(GltfBadFiles, BufferViewPastItsBuffer) {
@@ -103,7 +109,7 @@ TEST(GltfBadFiles, BufferViewPastItsBuffer) {
                           return replace(j, R"("byteOffset": 36, "byteLength": 6)",
                                          R"("byteOffset": 18446744073709551610, "byteLength": 6)");
                       },
-                      {"view-offset.gltf: error:"});
+                      {"view-offset.gltf"});
     expect_gltf_fails(
         dir, "no-view.gltf", triangle_bytes(),
         [](std::string j) { return replace(j, R"({"bufferView": 0, )", R"({"bufferView": 9, )"); },
@@ -172,7 +178,7 @@ TEST(GltfBadFiles, NonFiniteOrHugeTransforms) {
                           return replace(j, R"("nodes": [{"mesh": 0}])",
                                          R"("nodes": [{"mesh": 0, "matrix": [1,0,0]}])");
                       },
-                      {"node 0"});
+                      {"nodes[0].matrix: expected an array of 16 numbers, found an array of 3"});
     expect_gltf_fails(dir, "quat.gltf", triangle_bytes(),
                       [](std::string j) {
                           return replace(j, R"("nodes": [{"mesh": 0}])",
@@ -201,7 +207,7 @@ TEST(GltfBadFiles, NodeCycles) {
   "scene": 0)",
                                          R"("extras": {})");
                       },
-                      {"cycle.gltf: error:", "part of a cycle", "0 -> 1", "1 -> 0"});
+                      {"cycle.gltf", "part of a cycle", "0 -> 1", "1 -> 0"});
     // The same with a scene that lists node 0.
     expect_gltf_fails(dir, "cycle-scene.gltf", triangle_bytes(),
                       [](std::string j) {
@@ -281,11 +287,11 @@ TEST(GltfBadFiles, BufferFileOfTheWrongSize) {
     write_file(dir.file("short.bin"), std::vector<uint8_t>(10, 0));
     const std::string path = dir.file("short.gltf");
     write_file(path, triangle_gltf("short.bin"));
-    expect_fails(path, {"short.gltf: error:", "short.bin"});
+    expect_fails(path, {"short.gltf", "short.bin"});
     // A data: URI whose length disagrees with byteLength.
     const std::string path2 = dir.file("short-data.gltf");
     write_file(path2, triangle_gltf(data_uri(std::vector<uint8_t>(10, 0)), 44));
-    expect_fails(path2, {"short-data.gltf: error:"});
+    expect_fails(path2, {"short-data.gltf"});
 }
 
 TEST(GltfBadFiles, AbsoluteUri) {
@@ -299,7 +305,7 @@ TEST(GltfBadFiles, AbsoluteUri) {
     expect_fails(path, {"absolute path"});
     const std::string path2 = dir.file("model/file-scheme.gltf");
     write_file(path2, triangle_gltf("file://" + outside));
-    expect_fails(path2, {"file-scheme.gltf: error:"});
+    expect_fails(path2, {"file-scheme.gltf"});
 }
 
 TEST(GltfBadFiles, UriEscapingTheFolder) {
@@ -333,7 +339,10 @@ TEST(GltfBadFiles, UrisAreNeverExecuted) {
         SceneData s;
         std::string error;
         EXPECT_FALSE(load_gltf(path, s, &error));
-        EXPECT_EQ(error.rfind(path + ": error: ", 0), 0u) << error;
+        ASSERT_EQ(error.rfind(path, 0), 0u) << error;
+        EXPECT_TRUE(
+            std::regex_search(error.substr(path.size()), std::regex("^(:[1-9][0-9]*:[1-9][0-9]*)?: error: ")))
+            << error;
         EXPECT_FALSE(std::filesystem::exists(dir.path() / "pwned"));
         EXPECT_FALSE(std::filesystem::exists(dir.path() / "model" / "pwned"));
     }
@@ -354,13 +363,13 @@ TEST(GltfBadFiles, NotGltfAtAll) {
     write_file(dir.file("empty.gltf"), std::string());
     expect_fails(dir.file("empty.gltf"), {"empty"});
     write_file(dir.file("text.gltf"), std::string("hello, I am not JSON"));
-    expect_fails(dir.file("text.gltf"), {"text.gltf: error:"});
+    expect_fails(dir.file("text.gltf"), {"text.gltf"});
     write_file(dir.file("broken.gltf"), std::string("{\"asset\": {\"version\": \"2.0\"}, \"nodes\": [ {"));
-    expect_fails(dir.file("broken.gltf"), {"broken.gltf: error:"});
+    expect_fails(dir.file("broken.gltf"), {"broken.gltf"});
     write_file(dir.file("array.gltf"), std::string("[1, 2, 3]"));
-    expect_fails(dir.file("array.gltf"), {"array.gltf: error:"});
+    expect_fails(dir.file("array.gltf"), {"array.gltf"});
     write_file(dir.file("binary.gltf"), std::string("\x00\x01\x02\xff\xfe", 5));
-    expect_fails(dir.file("binary.gltf"), {"binary.gltf: error:"});
+    expect_fails(dir.file("binary.gltf"), {"binary.gltf"});
     expect_fails(dir.file("does-not-exist.gltf"), {"file not found"});
     expect_fails(dir.path().string(), {"not a regular file"});
 }
@@ -383,7 +392,7 @@ TEST(GltfBadFiles, DeeplyNestedJson) {
     write_file(
         dir.file("deep.glb"),
         make_glb(replace(triangle_gltf(""), R"("scene": 0)", R"("scene": 0, "extras": )" + extras), bin));
-    expect_fails(dir.file("deep.glb"), {"deep.glb: error:", "nested more than 128 levels"});
+    expect_fails(dir.file("deep.glb"), {"deep.glb", "nested more than 128 levels"});
     // Brackets inside strings do not count.
     const std::string quoted = replace(
         triangle_gltf(data_uri(bin)), R"("name": "rock")",
@@ -403,26 +412,145 @@ TEST(GltfBadFiles, TruncatedGlb) {
         SCOPED_TRACE(size);
         const std::string path = dir.file("truncated.glb");
         write_file(path, std::vector<uint8_t>(glb.begin(), glb.begin() + static_cast<std::ptrdiff_t>(size)));
-        expect_fails(path, {"truncated.glb: error:"});
+        expect_fails(path, {"truncated.glb"});
     }
     // Header lengths that lie.
     std::vector<uint8_t> lying = glb;
     lying[8] = 0xff; // total length
     lying[9] = 0xff;
     write_file(dir.file("lying-total.glb"), lying);
-    expect_fails(dir.file("lying-total.glb"), {"lying-total.glb: error:"});
+    expect_fails(dir.file("lying-total.glb"), {"lying-total.glb"});
     lying = glb;
     lying[12] = 0xf0; // JSON chunk length
     lying[13] = 0xff;
     lying[14] = 0xff;
     write_file(dir.file("lying-chunk.glb"), lying);
-    expect_fails(dir.file("lying-chunk.glb"), {"lying-chunk.glb: error:"});
+    expect_fails(dir.file("lying-chunk.glb"), {"lying-chunk.glb"});
     // A BIN chunk shorter than buffer 0's byteLength.
     write_file(dir.file("short-bin.glb"), make_glb(triangle_gltf("", 400), bin));
-    expect_fails(dir.file("short-bin.glb"), {"short-bin.glb: error:"});
+    expect_fails(dir.file("short-bin.glb"), {"short-bin.glb"});
     // No BIN chunk at all.
     write_file(dir.file("no-bin.glb"), make_glb(triangle_gltf(""), {}));
-    expect_fails(dir.file("no-bin.glb"), {"no-bin.glb: error:"});
+    expect_fails(dir.file("no-bin.glb"), {"no-bin.glb"});
+}
+
+// tinygltf would read each of these as the field's default, or wrap it: an error here instead, at the
+// line and column of the value.
+TEST(GltfBadFiles, NumbersAFieldCannotHoldAreErrorsAtTheirPlace) {
+    TempDir dir;
+    const std::vector<uint8_t> bin = triangle_bytes();
+    struct Case {
+        std::string from, to, value; // `value` is where the error must point, inside `to`
+        std::vector<std::string> needles;
+    };
+    const std::vector<Case> cases = {
+        {R"("nodes": [{"mesh": 0}])",
+         R"("nodes": [{"mesh": 4294967296}])",
+         "4294967296",
+         {"nodes[0].mesh: expected a whole number from 0 to 2^31-1, found 4294967296"}},
+        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": -1}])", "-1", {"nodes[0].mesh", "found -1"}},
+        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": 0.5}])", "0.5", {"nodes[0].mesh", "found 0.5"}},
+        {R"("nodes": [{"mesh": 0}])",
+         R"("nodes": [{"mesh": "x"}])",
+         "\"x\"",
+         {"nodes[0].mesh", "found the string \"x\""}},
+        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": NaN}])", "NaN", {"not a JSON value"}},
+        {R"("nodes": [{"mesh": 0}])",
+         R"("nodes": [{"mesh": 0, "scale": [1, 1e999, 1]}])",
+         "1e999",
+         {"the number 1e999 is out of range"}},
+        {R"("nodes": [{"mesh": 0}])",
+         R"("nodes": [{"mesh": 0, "rotation": [0, 0, 2, 1]}])",
+         "2, 1]",
+         {"nodes[0].rotation[2]: expected a number from -1 to 1, found 2"}},
+        {R"("count": 3, "type": "VEC3")",
+         R"("count": "3", "type": "VEC3")",
+         "\"3\"",
+         {"accessors[0].count: expected a whole number from 1 to 2^53-1"}},
+        {R"("count": 3, "type": "VEC3")",
+         R"("count": 0, "type": "VEC3")",
+         "0, \"type\"",
+         {"accessors[0].count", "found 0"}},
+        {R"("componentType": 5126, "count": 3)",
+         R"("componentType": 5124, "count": 3)",
+         "5124",
+         {"accessors[0].componentType: expected one of 5120, 5121, 5122, 5123, 5125, 5126, found 5124"}},
+        {R"("type": "SCALAR")", R"("type": "scalar")", "\"scalar\"", {"accessors[1].type: expected one of"}},
+        {R"({"bufferView": 1, )",
+         R"({"bufferView": 1, "normalized": 1, )",
+         "1, \"componentType",
+         {"accessors[1].normalized: expected true or false, found 1"}},
+        {R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0])",
+         R"("baseColorFactor": [2, 0.5, 0.75, 1.0])",
+         "2, 0.5",
+         {"materials[0].pbrMetallicRoughness.baseColorFactor[0]: expected a number from 0 to 1, found 2"}},
+        {R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0])",
+         R"("baseColorFactor": [0.25, 0.5])",
+         "[0.25, 0.5]",
+         {"baseColorFactor: expected an array of 4 numbers, found an array of 2"}},
+        {R"("indices": 1, "material": 0})",
+         R"("indices": 1, "material": 0, "mode": 7})",
+         "7}",
+         {"meshes[0].primitives[0].mode: expected one of 0, 1, 2, 3, 4, 5, 6, found 7"}},
+        {R"("attributes": {"POSITION": 0})",
+         R"("attributes": {"POSITION": true})",
+         "true",
+         {"meshes[0].primitives[0].attributes.POSITION", "found true"}},
+        {R"("scenes": [{"nodes": [0]}])",
+         R"("scenes": [{"nodes": [0, 2147483648]}])",
+         "2147483648",
+         {"scenes[0].nodes[1]: expected a whole number from 0 to 2^31-1"}},
+        {R"("scene": 0)",
+         R"("scene": [0])",
+         "[0]",
+         {"scene: expected a whole number", "found an array of 1"}},
+        {R"({"buffer": 0, "byteOffset": 36, "byteLength": 6})",
+         R"({"buffer": 0, "byteOffset": 36})",
+         "{\"buffer\": 0, \"byteOffset\": 36}",
+         {"bufferViews[1].byteLength is missing"}},
+        {R"({"buffer": 0, "byteOffset": 0, "byteLength": 36})",
+         R"({"buffer": 0, "byteOffset": 0, "byteLength": 36, "byteStride": 2})",
+         "2}",
+         {"bufferViews[0].byteStride: expected a whole number from 4 to 252, found 2"}},
+    };
+    int n = 0;
+    for (const Case& c : cases) {
+        SCOPED_TRACE(c.to);
+        const std::string json = replace(triangle_gltf(data_uri(bin), bin.size()), c.from, c.to);
+        const size_t at = json.find(c.value, json.find(c.to));
+        ASSERT_NE(at, std::string::npos) << "test bug: '" << c.value << "' not in '" << c.to << "'";
+        const size_t line_start = json.rfind('\n', at) == std::string::npos ? 0 : json.rfind('\n', at) + 1;
+        const size_t line = 1 + size_t(std::count(json.begin(), json.begin() + std::ptrdiff_t(at), '\n'));
+        const std::string path = dir.file("typed" + std::to_string(n++) + ".gltf");
+        write_file(path, json);
+        std::vector<std::string> needles = c.needles;
+        needles.push_back(path + ":" + std::to_string(line) + ":" + std::to_string(at - line_start + 1) +
+                          ": error: ");
+        SceneData s;
+        std::string error;
+        EXPECT_FALSE(load_gltf(path, s, &error));
+        for (const std::string& needle : needles)
+            EXPECT_NE(error.find(needle), std::string::npos) << "'" << needle << "' not in: " << error;
+        EXPECT_TRUE(s.meshes.empty());
+    }
+}
+
+TEST(GltfBadFiles, StringsEscapesAndUnusedFieldsStillLoad) {
+    TempDir dir;
+    const std::vector<uint8_t> bin = triangle_bytes();
+    // Escapes in names, fields the loader never reads with any type, and extras are all fine.
+    const std::string json = replace(
+        replace(triangle_gltf(data_uri(bin), bin.size()), R"("name": "rock")",
+                R"("name": "r\u00f6ck \"\ud83e\udea8\"\n", "extras": {"x": [null, true, "y", -0.5e-3]})"),
+        R"("asset": {"version": "2.0"})", R"("asset": {"version": "2.0", "generator": 7})");
+    const std::string path = dir.file("escapes.gltf");
+    write_file(path, json);
+    SceneData s;
+    std::string error;
+    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_EQ(s.meshes.size(), 1u);
+    EXPECT_EQ(s.meshes[0].name, "r\xc3\xb6"
+                                "ck \"\xf0\x9f\xaa\xa8\"\n");
 }
 
 TEST(GltfBadFiles, NoErrorPointerIsFine) {
