@@ -26,8 +26,8 @@ namespace {
 constexpr size_t kMaxIncludeDepth = 32;
 // Includes one compile may expand, counting a header included twice twice: without it a header that
 // includes itself twice (no include guard) expands 2^32 times before the depth limit (found by fuzzing).
-constexpr size_t kMaxIncludes = 1024;
-constexpr size_t kMaxIncludedBytes = size_t(16) << 20;
+constexpr size_t kMaxIncludes = 256; // the sample shaders expand at most a dozen
+constexpr size_t kMaxIncludedBytes = size_t(4) << 20;
 
 void init_glslang_once() {
     static std::once_flag once;
@@ -141,23 +141,28 @@ uint32_t stray_conditional_line(std::string_view text) {
 // dependency scan and the compile read through it, so they see one snapshot of the files.
 class SourceSet {
   public:
+    struct File {
+        std::string text;
+        uint32_t stray_line = 0; // stray_conditional_line(text), found once per file
+    };
     // Returns nullptr when the file cannot be read.
-    const std::string* load(const fs::path& path) {
+    const File* load(const fs::path& path) {
         const std::string key = path.string();
         if (auto it = files_.find(key); it != files_.end()) return &it->second;
         std::error_code ec;
         if (!fs::is_regular_file(path, ec)) return nullptr;
-        std::string text;
-        if (!read_file(path, text)) return nullptr;
-        auto [it, inserted] = files_.emplace(key, std::move(text));
+        File file;
+        if (!read_file(path, file.text)) return nullptr;
+        file.stray_line = stray_conditional_line(file.text);
+        auto [it, inserted] = files_.emplace(key, std::move(file));
         order_.push_back(path);
         return &it->second;
     }
     const std::vector<fs::path>& order() const { return order_; }
-    const std::string& text(const fs::path& path) const { return files_.at(path.string()); }
+    const std::string& text(const fs::path& path) const { return files_.at(path.string()).text; }
 
   private:
-    std::map<std::string, std::string> files_;
+    std::map<std::string, File> files_;
     std::vector<fs::path> order_;
 };
 
@@ -201,16 +206,17 @@ class Includer final : public glslang::TShader::Includer {
   private:
     IncludeResult* try_open(const fs::path& candidate) {
         const fs::path path = normalise(candidate);
-        const std::string* text = sources_.load(path);
-        if (!text) return nullptr;
-        if (const uint32_t line = stray_conditional_line(*text)) {
+        const SourceSet::File* file = sources_.load(path);
+        if (!file) return nullptr;
+        if (file->stray_line) {
             // Reported by includeSystem, which glslang asks after a failed includeLocal.
-            stray_error_ = path.string() + ", line " + std::to_string(line) + ": " + kStrayConditional;
+            stray_error_ =
+                path.string() + ", line " + std::to_string(file->stray_line) + ": " + kStrayConditional;
             return nullptr;
         }
-        ++expanded_, expanded_bytes_ += text->size();
+        ++expanded_, expanded_bytes_ += file->text.size();
         // glslang keeps the name for diagnostics and passes it back as `includer` for nested includes.
-        return new IncludeResult(path.string(), text->data(), text->size(), nullptr);
+        return new IncludeResult(path.string(), file->text.data(), file->text.size(), nullptr);
     }
     IncludeResult* too_many(const char* header) {
         if (expanded_ < kMaxIncludes && expanded_bytes_ < kMaxIncludedBytes) return nullptr;
@@ -360,7 +366,8 @@ bool scan_includes(const GlslangInput& in, SourceSet& sources, const std::vector
                                     &preprocessed, includer);
     if (result) {
         parse_info_log(scan.getInfoLog(), fs::path(in.name), sources, result->errors, result->warnings);
-        if (!ok && result->errors.empty()) result->errors.push_back(in.name + ": error: preprocessing failed");
+        if (!ok && result->errors.empty())
+            result->errors.push_back(in.name + ": error: preprocessing failed");
     }
     return ok;
 }
@@ -513,12 +520,14 @@ bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& so
         return fail("cannot tell the shader stage from the extension '" + p.path.extension().string() +
                     "' (use .vert, .tesc, .tese, .geom, .frag or .comp)");
     p.stage = *stage;
-    p.source = sources.load(p.path);
-    if (!p.source) return fail("cannot read the file");
+    const SourceSet::File* file = sources.load(p.path);
+    if (!file) return fail("cannot read the file");
+    p.source = &file->text;
     result.dependencies.push_back(p.path);
     if (is_blank(*p.source)) return fail("the file is empty");
-    if (const uint32_t line = stray_conditional_line(*p.source)) {
-        result.errors.push_back(p.path_str + ":" + std::to_string(line) + ": error: " + kStrayConditional);
+    if (file->stray_line) {
+        result.errors.push_back(p.path_str + ":" + std::to_string(file->stray_line) +
+                                ": error: " + kStrayConditional);
         return false;
     }
     p.preamble = "#extension GL_GOOGLE_include_directive : require\n";
@@ -576,7 +585,8 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
             cache_check = static_cast<uint32_t>(check.h ^ (check.h >> 32));
             // What comes back must be this stage's `main`; anything else is a miss, recompiled and
             // overwritten below.
-            if (cache.load(result.cache_key, cache_check, result.spirv) && spirv_has_entry_point(result.spirv, static_cast<uint32_t>(p.stage))) {
+            if (cache.load(result.cache_key, cache_check, result.spirv) &&
+                spirv_has_entry_point(result.spirv, static_cast<uint32_t>(p.stage))) {
                 result.ok = true;
                 result.from_cache = true;
                 result.dependencies = sources.order();

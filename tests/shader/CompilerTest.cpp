@@ -160,7 +160,7 @@ TEST(ShaderCompiler, IncludeBombIsAnError) {
     for (const CompileResult& r : {compile_file(data_dir() / "bomb.frag", test_options()),
                                    scan_file(data_dir() / "bomb.frag", test_options())}) {
         EXPECT_FALSE(r.ok);
-        EXPECT_TRUE(any_contains(r.errors, "more than 1024 includes")) << joined(r.errors);
+        EXPECT_TRUE(any_contains(r.errors, "more than 256 includes")) << joined(r.errors);
     }
 }
 
