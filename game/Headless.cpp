@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <filesystem>
 
-
 namespace shroud::game {
 
 ControlInput scripted_input(const Game& game, uint32_t frame) {
@@ -42,12 +41,20 @@ void scripted_orders(Game& game, uint32_t frame, uint32_t frames, float aspect) 
     }
 }
 
-bool render_scripted_frame(Game& game, render::Renderer& renderer, uint32_t frame, uint32_t frames, float aspect,
-                           std::vector<uint8_t>& rgba, std::string* error) {
+bool render_scripted_frame(Game& game, render::Renderer& renderer, uint32_t frame, uint32_t frames,
+                           float aspect, std::vector<uint8_t>& rgba, std::string* error) {
     scripted_orders(game, frame, frames, aspect);
     game.update(kScriptDt, scripted_input(game, frame));
     game.write_instances(renderer.mutable_scene()->instances);
-    return renderer.render_offscreen(game.camera(), rgba, error);
+    if (!renderer.render_offscreen(game.camera(), rgba, error)) return false;
+    // A written frame missing units would be lost data, not a warning.
+    if (const uint32_t left_out = renderer.instances_left_out()) {
+        if (error)
+            *error += "out of device memory for a larger instance buffer: " + std::to_string(left_out) +
+                      " instance(s) would be missing from the frame\n";
+        return false;
+    }
+    return true;
 }
 
 bool start_session(const Options& o, const Game& game, render::Renderer& renderer, LiveGraph& live,

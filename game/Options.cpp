@@ -33,20 +33,22 @@ std::string help_text() {
            "  --watch                 headless: hot reload edited graph and shader files (windows always "
            "do)\n"
            "  --test-script STEPS     window test hooks, comma-separated, run a few frames apart: resize,\n"
-           "                          minimise, fullscreen, vsync, screenshot, select, order\n"
+           "                          minimise, fullscreen, vsync, screenshot, select, order, lose-surface\n"
            "  -v, --validation        Khronos validation layer with synchronization validation\n"
            "  -vs, --vsync            toggle vsync (default on)\n"
            "  -f, --fullscreen        start fullscreen\n"
            "  -g, --gpu NAME          use the first GPU whose name contains NAME\n"
            "  -b, --benchmark         headless benchmark: print per-pass GPU times\n"
-           "  --perf                  headless: median and p90 GPU ms of every pass over the scripted camera\n"
+           "  --perf                  headless: median and p90 GPU ms of every pass over the scripted "
+           "camera\n"
            "                          path (--frames, default 30) at each --perf-sizes, to OUT/perf.csv\n"
            "  --perf-sizes WxH,...    sizes for --perf (default 1280x720,640x360)\n"
            "  --warmup N              --perf: frames before measuring, reported apart (default 3)\n"
            "  --soak N                headless: N frames, the graph reloaded every --soak-reload (500) and\n"
            "                          resized every --soak-resize (1000) frames; prints validation messages\n"
            "                          and resident memory growth after warm-up, fails past 2 MiB\n"
-           "  --lod-error PIXELS      largest projected error of a level of detail (default 1; 0: full meshes)\n"
+           "  --lod-error PIXELS      largest projected error of a level of detail (default 1; 0: full "
+           "meshes)\n"
            "  --help                  this text\n";
 }
 
@@ -142,13 +144,14 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
             std::stringstream ss(v);
             std::string step;
             static const char* kSteps[] = {"resize",     "minimise", "fullscreen", "vsync",
-                                           "screenshot", "select",   "order"};
+                                           "screenshot", "select",   "order",      "lose-surface"};
             while (std::getline(ss, step, ',')) {
                 bool known = false;
                 for (const char* k : kSteps) known = known || step == k;
                 if (!known) {
-                    message = "shroud-rts: unknown --test-script step '" + step +
-                              "' (resize, minimise, fullscreen, vsync, screenshot, select, order)";
+                    message =
+                        "shroud-rts: unknown --test-script step '" + step +
+                        "' (resize, minimise, fullscreen, vsync, screenshot, select, order, lose-surface)";
                     return false;
                 }
                 o.test_script.push_back(step);
@@ -182,8 +185,9 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
                 char x = 0, extra = 0;
                 if (std::sscanf(part.c_str(), "%u%c%u%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 1 ||
                     h < 1 || w > 16384 || h > 16384) {
-                    message = "shroud-rts: --perf-sizes wants WxH[,WxH...] with sides from 1 to 16384, got '" +
-                              part + "'";
+                    message =
+                        "shroud-rts: --perf-sizes wants WxH[,WxH...] with sides from 1 to 16384, got '" +
+                        part + "'";
                     return false;
                 }
                 o.perf_sizes.emplace_back(w, h);
@@ -202,8 +206,7 @@ bool parse_options(int argc, char** argv, Options& o, std::string& message, bool
                 return false;
             }
             o.lod_error_pixels = px;
-        }
-        else if (is(a, "-g", "--gpu")) {
+        } else if (is(a, "-g", "--gpu")) {
             const char* v = value();
             if (!v) return false;
             o.gpu = v;

@@ -99,9 +99,10 @@ float median(std::vector<float> v) {
 void print_frame_summary(const std::vector<float>& present_to_present, const std::vector<float>& gpu_total) {
     if (present_to_present.empty()) return;
     const float p2p = median(present_to_present), gpu = median(gpu_total);
-    std::printf("shroud-rts: %zu timed frame(s): present-to-present median %.1f ms, GPU passes median %.1f ms "
-                "(%.2fx)\n",
-                present_to_present.size(), double(p2p), double(gpu), gpu > 0.0f ? double(p2p / gpu) : 0.0);
+    std::printf(
+        "shroud-rts: %zu timed frame(s): present-to-present median %.1f ms, GPU passes median %.1f ms "
+        "(%.2fx)\n",
+        present_to_present.size(), double(p2p), double(gpu), gpu > 0.0f ? double(p2p / gpu) : 0.0);
 }
 
 // Appends to the frame's commands a copy of the presented image into `buffer`: outside the graph,
@@ -195,6 +196,38 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             live.options().output_format = swapchain->format();
             return live.rebuild();
         };
+        uint32_t recreations = 0;
+        // A new swapchain after out_of_date, suboptimal or a resize (recreate), after a vsync toggle
+        // (fresh), or on a new surface after the old one was lost; then the graph for it. False ends
+        // the loop, with status 1 and the message unless the window was closed meanwhile.
+        enum class Renew { recreate, fresh, new_surface };
+        const auto renew = [&](Renew how) {
+            bool ok = true;
+            if (how == Renew::recreate) {
+                ok = swapchain->recreate(&error);
+            } else {
+                vkDeviceWaitIdle(device);
+                swapchain.reset();
+                if (how == Renew::new_surface) {
+                    std::printf("shroud-rts: the window's surface was lost; making a new one\n");
+                    surface = window->create_surface(*context, &error);
+                }
+                if (surface.valid())
+                    swapchain = vk::Swapchain::create(*context, *window, surface, {vsync, true, 3}, &error);
+                ok = swapchain != nullptr;
+            }
+            if (ok && !resized()) {
+                ok = false;
+                error = "the graph could not be rebuilt for the new swapchain";
+            }
+            if (ok) {
+                ++recreations;
+            } else if (!window->should_close()) {
+                std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
+                status = 1;
+            }
+            return ok;
+        };
 
         VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
         pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
@@ -245,7 +278,6 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         double sel_x0 = 0, sel_y0 = 0;
         size_t script_step = 0;
         uint32_t restore_in = 0; // test hook: loop turns until a minimised window is restored
-        uint32_t recreations = 0;
         auto last = std::chrono::steady_clock::now();
         const auto start = last;
         double frame_ms = 0.0;
@@ -264,6 +296,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         };
         const auto smooth = [](double& avg, double v) { avg = avg * 0.9 + 0.1 * v; };
         uint32_t frame = 0;
+        uint32_t left_out = 0; // instances the renderer could not fit, reported when it changes
         bool screenshot_requested = false;
         while (!window->should_close() && !quit_requested() && (o.frames == 0 || frame < o.frames)) {
             window->poll_events();
@@ -284,6 +317,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                     panel.toggle_vsync = true;
                 else if (step == "screenshot")
                     screenshot_requested = true;
+                else if (step == "lose-surface")
+                    swapchain->simulate_surface_lost();
                 else if (step == "select")
                     game.select_all();
                 else if (step == "order") {
@@ -326,7 +361,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 panel.pass_ms = stats.pass_ms;
                 if (frame >= kFrames && gpu_total.size() < kLoggedFrames) {
                     present_to_present.push_back(1000.0f * elapsed);
-                    gpu_total.push_back(float(std::accumulate(stats.pass_ms.begin(), stats.pass_ms.end(), 0.0)));
+                    gpu_total.push_back(
+                        float(std::accumulate(stats.pass_ms.begin(), stats.pass_ms.end(), 0.0)));
                 }
             }
             if (const render::GpuScene* gs = renderer.gpu_scene()) {
@@ -432,29 +468,22 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             if (panel.toggle_vsync) {
                 panel.toggle_vsync = false;
                 vsync = !vsync;
-                vkDeviceWaitIdle(device);
-                swapchain.reset();
-                swapchain = vk::Swapchain::create(*context, *window, surface, {vsync, true, 3}, &error);
-                if (!swapchain || !resized()) {
-                    std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
-                    status = 1;
-                    break;
-                }
-                ++recreations;
+                if (!renew(Renew::fresh)) break;
                 continue;
             }
             if (fb.width != swapchain->extent().width || fb.height != swapchain->extent().height) {
-                if (!swapchain->recreate(&error) || !resized()) break;
-                ++recreations;
+                if (!renew(Renew::recreate)) break;
                 continue;
             }
             double cpu_part = ms_since(cpu_start);
             Clock::time_point present_start = Clock::now();
             uint32_t image = 0;
             const vk::SwapchainStatus acquired = swapchain->acquire(s.acquired, &image);
-            if (acquired == vk::SwapchainStatus::out_of_date) {
-                if (!swapchain->recreate(&error) || !resized()) break;
-                ++recreations;
+            if (acquired == vk::SwapchainStatus::out_of_date ||
+                acquired == vk::SwapchainStatus::surface_lost) {
+                if (!renew(acquired == vk::SwapchainStatus::surface_lost ? Renew::new_surface
+                                                                         : Renew::recreate))
+                    break;
                 continue;
             }
             SHROUD_VK_CHECK(vkResetFences(device, 1, &s.fence));
@@ -468,6 +497,16 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
             SHROUD_VK_CHECK(vkBeginCommandBuffer(s.cmd, &bi));
             renderer.record(s.cmd, slot, game.camera(), seconds, frame);
+            if (renderer.instances_left_out() != left_out) {
+                left_out = renderer.instances_left_out();
+                if (left_out)
+                    std::fprintf(stderr,
+                                 "shroud-rts: warning: out of device memory for a larger instance buffer: %u "
+                                 "instance(s) are not drawn\n",
+                                 left_out);
+                else
+                    std::fprintf(stderr, "shroud-rts: every instance is drawn again\n");
+            }
             if (screenshot_requested && (swapchain->usage() & VK_IMAGE_USAGE_TRANSFER_SRC_BIT)) {
                 screenshot_requested = false;
                 const VkExtent2D e = swapchain->extent();
@@ -509,10 +548,9 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             present_part += ms_since(present_start);
             smooth(cpu_ms, cpu_part);
             smooth(present_ms, present_part);
-            if (presented != vk::SwapchainStatus::ok) {
-                if (!swapchain->recreate(&error) || !resized()) break;
-                ++recreations;
-            }
+            if (presented != vk::SwapchainStatus::ok &&
+                !renew(presented == vk::SwapchainStatus::surface_lost ? Renew::new_surface : Renew::recreate))
+                break;
         }
         vkDeviceWaitIdle(device);
         for (FrameSync& s : sync)

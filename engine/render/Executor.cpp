@@ -113,7 +113,8 @@ namespace {
 
 // "out of device memory (VK_ERROR_OUT_OF_DEVICE_MEMORY) for image 'ao' (1280x720 r8_unorm, 0.9 MiB)
 // with 512.0 MiB held: use a smaller size, fewer or smaller images"
-std::string memory_error(const vk::Context& context, VkResult r, const std::string& what, VkDeviceSize bytes) {
+std::string memory_error(const vk::Context& context, VkResult r, const std::string& what,
+                         VkDeviceSize bytes) {
     const char* why = r == VK_ERROR_OUT_OF_DEVICE_MEMORY   ? "out of device memory"
                       : r == VK_ERROR_OUT_OF_HOST_MEMORY   ? "out of host memory"
                       : r == VK_ERROR_FORMAT_NOT_SUPPORTED ? "larger than the device allows"
@@ -179,8 +180,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
         const std::string name = "transient block " + std::to_string(m);
         VkResult result = VK_SUCCESS;
         if (req.memoryTypeBits != 0) {
-            b.blocks.push_back(
-                vk::Memory::try_allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, name.c_str(), &result));
+            b.blocks.push_back(vk::Memory::try_allocate(vk_, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                                        name.c_str(), &result));
             if (result != VK_SUCCESS) {
                 if (error) *error += memory_error(vk_, result, name, req.size);
                 return false;
@@ -188,7 +189,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             b.device_bytes += req.size;
             for (uint32_t r : plan.memory_blocks[m].resources)
                 if ((result = b.images[r].try_bind(b.blocks.back().memory(), 0)) != VK_SUCCESS) {
-                    if (error) *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
+                    if (error)
+                        *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
                     return false;
                 }
         } else {
@@ -203,7 +205,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                     return false;
                 }
                 if ((result = b.images[r].try_bind(own.memory(), 0)) != VK_SUCCESS) {
-                    if (error) *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
+                    if (error)
+                        *error += memory_error(vk_, result, "image '" + plan.resources[r].name + "'", 0);
                     return false;
                 }
                 b.device_bytes += ri.size;

@@ -60,7 +60,8 @@ bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
 // scaled to 0 while its unit is not selected): nothing to draw. A flat (planar) instance still draws.
 bool degenerate(const glm::mat4& model) {
     const glm::vec3 x(model[0]), y(model[1]), z(model[2]);
-    const float area = glm::length(glm::cross(x, y)) + glm::length(glm::cross(y, z)) + glm::length(glm::cross(z, x));
+    const float area =
+        glm::length(glm::cross(x, y)) + glm::length(glm::cross(y, z)) + glm::length(glm::cross(z, x));
     return area == 0.0f;
 }
 
@@ -98,16 +99,17 @@ bool validate(const scene::SceneData& data, std::string* error) {
                                    std::to_string(data.indices.size()));
         }
         if (mesh.lods.size() > scene::kMaxLods) {
-            return fail(error, what + " has " + std::to_string(mesh.lods.size()) + " levels of detail, more than " +
-                                   std::to_string(scene::kMaxLods));
+            return fail(error, what + " has " + std::to_string(mesh.lods.size()) +
+                                   " levels of detail, more than " + std::to_string(scene::kMaxLods));
         }
         for (size_t level = 0; level <= mesh.lods.size(); ++level) {
             const uint32_t first = level == 0 ? mesh.first_index : mesh.lods[level - 1].first_index;
             const uint32_t count = level == 0 ? mesh.index_count : mesh.lods[level - 1].index_count;
             const std::string range = level == 0 ? what : what + " level of detail " + std::to_string(level);
             if (uint64_t{first} + count > data.indices.size()) {
-                return fail(error, range + " has indices " + std::to_string(first) + " + " + std::to_string(count) +
-                                       " outside the index pool of " + std::to_string(data.indices.size()));
+                return fail(error, range + " has indices " + std::to_string(first) + " + " +
+                                       std::to_string(count) + " outside the index pool of " +
+                                       std::to_string(data.indices.size()));
             }
             for (uint32_t i = 0; i < count; ++i) {
                 const int64_t v = int64_t{data.indices[first + i]} + mesh.vertex_offset;
@@ -178,10 +180,11 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
         &result);
     if (result != VK_SUCCESS) return out_of_memory("indices", index_bytes);
     {
-        vk::Buffer staging = vk::Buffer::try_create(context,
-                                                    {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                                     vk::BufferMemory::host_upload, "scene upload staging"},
-                                                    &result);
+        vk::Buffer staging =
+            vk::Buffer::try_create(context,
+                                   {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                    vk::BufferMemory::host_upload, "scene upload staging"},
+                                   &result);
         if (result != VK_SUCCESS) return out_of_memory("upload staging buffer", vertex_bytes + index_bytes);
         auto* bytes = static_cast<unsigned char*>(staging.mapped());
         std::memset(bytes, 0, static_cast<size_t>(vertex_bytes + index_bytes));
@@ -244,8 +247,8 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     VkResult result = VK_SUCCESS;
     vk::Buffer bigger = vk::Buffer::try_create(context_,
                                                {VkDeviceSize{capacity} * sizeof(InstanceData),
-                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferMemory::host_upload,
-                                                name.c_str()},
+                                                VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                                vk::BufferMemory::host_upload, name.c_str()},
                                                &result);
     if (result != VK_SUCCESS) return result; // the slot keeps its buffer
     slot.instances = std::move(bigger);
@@ -257,17 +260,17 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     return VK_SUCCESS;
 }
 
-void GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                      const glm::mat4& view_proj, const LodSelection& lod) {
-    fill(frame_slot, instances, &view_proj, lod);
+uint32_t GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
+                          const glm::mat4& view_proj, const LodSelection& lod) {
+    return fill(frame_slot, instances, &view_proj, lod);
 }
 
-void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                    const glm::mat4* view_proj, const LodSelection& lod) {
+uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
+                        const glm::mat4* view_proj, const LodSelection& lod) {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
     SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
     uint32_t count = static_cast<uint32_t>(instances.size());
-    // Out of memory for a larger instance buffer: the instances that fit are drawn.
+    // Out of memory for a larger instance buffer: the instances that fit are drawn, the caller told.
     if (count > slots_[frame_slot].capacity &&
         grow(frame_slot, std::max(count, slots_[frame_slot].capacity * 2)) != VK_SUCCESS)
         count = slots_[frame_slot].capacity;
@@ -283,13 +286,16 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
         const uint32_t mesh = inst.mesh;
         uint32_t key = UINT32_MAX;
         if (mesh < mesh_count && data_.meshes[mesh].index_count != 0 && data_.meshes[mesh].bounds.valid() &&
-            !degenerate(inst.model) && !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
+            !degenerate(inst.model) &&
+            !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
             const scene::Mesh& m = data_.meshes[mesh];
             const uint32_t level =
                 m.lods.empty() || !(lod.pixels_at_1 > 0.0f)
                     ? 0u
-                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod.pixels_at_1), lod.max_error_pixels);
-            key = (mesh * (scene::kMaxLods + 1) + level) * 2 + (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
+                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod.pixels_at_1),
+                                        lod.max_error_pixels);
+            key = (mesh * (scene::kMaxLods + 1) + level) * 2 +
+                  (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
             ++mesh_cursor_[key];
             ++drawn;
         }
@@ -306,7 +312,11 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
         if (n > 0) {
             const uint32_t mesh = key / kKeysPerMesh, level = (key / 2) % (scene::kMaxLods + 1);
             const scene::Mesh& m = data_.meshes[mesh];
-            Batch b{mesh, first, n, (key & 1u) != 0, level,
+            Batch b{mesh,
+                    first,
+                    n,
+                    (key & 1u) != 0,
+                    level,
                     level == 0 ? m.first_index : m.lods[level - 1].first_index,
                     level == 0 ? m.index_count : m.lods[level - 1].index_count};
             slot.batches.push_back(b);
@@ -331,6 +341,7 @@ void GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instan
     }
     slot.drawn = drawn;
     slot.culled = count - drawn;
+    return static_cast<uint32_t>(instances.size()) - count;
 }
 
 void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter) const {
@@ -350,7 +361,8 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter)
             continue;
         }
         if (first || batch.mirrored != mirrored) {
-            vkCmdSetFrontFace(cmd, batch.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
+            vkCmdSetFrontFace(cmd,
+                              batch.mirrored ? VK_FRONT_FACE_CLOCKWISE : VK_FRONT_FACE_COUNTER_CLOCKWISE);
             first = false;
             mirrored = batch.mirrored;
         }

@@ -62,9 +62,11 @@ class GpuScene {
     // or an empty mesh, count as culled. Precondition: the GPU has finished the slot's previous frame.
     // No allocation once capacity suffices; when instances.size() exceeds it, the slot's buffer is
     // replaced by a larger one and instance_buffer_generation(frame_slot) increases: descriptors that
-    // hold instance_buffer(frame_slot) must then be rewritten.
-    void update(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4& view_proj,
-                const LodSelection& lod = {});
+    // hold instance_buffer(frame_slot) must then be rewritten. When the larger buffer cannot be
+    // allocated (out of device memory) the slot keeps its buffer and the instances past its capacity
+    // are left out: returns how many, 0 when all were considered.
+    uint32_t update(uint32_t frame_slot, std::span<const scene::Instance> instances,
+                    const glm::mat4& view_proj, const LodSelection& lod = {});
 
     // Binds vertex buffer 0 and the index buffer (uint32) and issues one vkCmdDrawIndexed per batch of
     // the slot's last update(), with firstInstance = the batch's first element in the instance buffer
@@ -95,7 +97,7 @@ class GpuScene {
     uint32_t drawn_instances(uint32_t frame_slot) const;
     uint32_t culled_instances(uint32_t frame_slot) const;
     uint32_t batch_count(uint32_t frame_slot) const;
-    uint64_t drawn_triangles(uint32_t frame_slot) const;          // over every batch, at its level
+    uint64_t drawn_triangles(uint32_t frame_slot) const;           // over every batch, at its level
     uint32_t batch_lod(uint32_t frame_slot, uint32_t batch) const; // 0: full mesh
 
     const scene::SceneData& data() const { return data_; }
@@ -123,8 +125,8 @@ class GpuScene {
     GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
     VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
-    void fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
-              const LodSelection& lod);
+    uint32_t fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
+                  const LodSelection& lod);
 
     vk::Context& context_;
     scene::SceneData data_;

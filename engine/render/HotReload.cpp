@@ -81,8 +81,8 @@ ShaderCheck check_shaders(const fs::path& shaderc, const std::vector<fs::path>& 
     result.signal = run.signal;
     if (run.signal != 0)
         result.output += run.timed_out ? "shroud-shaderc timed out and was stopped\n"
-                                       : "shroud-shaderc crashed (signal " + std::to_string(run.signal) + ": " +
-                                             strsignal(run.signal) + ")\n";
+                                       : "shroud-shaderc crashed (signal " + std::to_string(run.signal) +
+                                             ": " + strsignal(run.signal) + ")\n";
     result.ok = result.exit_code == 0;
     return result;
 }

@@ -113,9 +113,10 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             relative_[i] = {in.mesh, glm::mat4(m), in.base_color};
         }
         LodSelection lod;
-        lod.pixels_at_1 = lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
+        lod.pixels_at_1 =
+            lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
         lod.max_error_pixels = lod_error_pixels_;
-        gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
+        instances_left_out_ = gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
     }
     executor_->record(cmd, frame_slot, &f);
 }
@@ -146,8 +147,8 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
         if (result != VK_SUCCESS) {
             if (error)
                 *error += "the offscreen output (" + std::to_string(r.extent.width) + "x" +
-                          std::to_string(r.extent.height) + ") cannot be created: " + shader::vk_result_name(result) +
-                          "\n";
+                          std::to_string(r.extent.height) +
+                          ") cannot be created: " + shader::vk_result_name(result) + "\n";
             return false;
         }
     }

@@ -71,6 +71,9 @@ class Renderer {
     // error projects to less than `pixels` at its nearest point. 0: always the full meshes. Default 1.
     void set_lod_error_pixels(float pixels) { lod_error_pixels_ = pixels; }
     float lod_error_pixels() const { return lod_error_pixels_; }
+    // Instances the last record() left out because a larger instance buffer could not be allocated
+    // (out of device memory); 0 normally. The frame draws the rest.
+    uint32_t instances_left_out() const { return instances_left_out_; }
 
     GraphExecutor& executor() { return *executor_; }
     GpuScene* gpu_scene() { return gpu_scene_.get(); }
@@ -90,6 +93,7 @@ class Renderer {
     vk::Image target_;
     uint32_t frame_ = 0;
     float lod_error_pixels_ = 1.0f;
+    uint32_t instances_left_out_ = 0;
 };
 
 } // namespace shroud::render

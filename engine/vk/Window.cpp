@@ -195,7 +195,15 @@ bool Swapchain::build(std::string* error) {
     }
 
     VkSurfaceCapabilitiesKHR caps{};
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(gpu, surface_, &caps));
+    // The surface queries fail with VK_ERROR_SURFACE_LOST_KHR once the window system has dropped it.
+    const auto query = [&](VkResult r, const char* what) {
+        if (r != VK_SUCCESS && r != VK_INCOMPLETE)
+            set_error(error, std::string(what) + " failed: " + result_string(r));
+        return r == VK_SUCCESS || r == VK_INCOMPLETE;
+    };
+    if (!query(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(gpu, surface_, &caps),
+               "vkGetPhysicalDeviceSurfaceCapabilitiesKHR"))
+        return false;
     VkExtent2D extent = caps.currentExtent;
     if (extent.width == UINT32_MAX) {
         extent.width = std::clamp(fb.width, caps.minImageExtent.width, caps.maxImageExtent.width);
@@ -207,9 +215,13 @@ bool Swapchain::build(std::string* error) {
     }
 
     uint32_t count = 0;
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, nullptr));
+    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, nullptr),
+               "vkGetPhysicalDeviceSurfaceFormatsKHR"))
+        return false;
     std::vector<VkSurfaceFormatKHR> formats(count);
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, formats.data()));
+    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, formats.data()),
+               "vkGetPhysicalDeviceSurfaceFormatsKHR"))
+        return false;
     formats.resize(count);
     if (formats.empty()) {
         set_error(error, "the surface reports no formats");
@@ -234,9 +246,13 @@ bool Swapchain::build(std::string* error) {
         if (found) break;
     }
 
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, nullptr));
+    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, nullptr),
+               "vkGetPhysicalDeviceSurfacePresentModesKHR"))
+        return false;
     std::vector<VkPresentModeKHR> modes(count);
-    SHROUD_VK_CHECK(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data()));
+    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data()),
+               "vkGetPhysicalDeviceSurfacePresentModesKHR"))
+        return false;
     modes.resize(count);
     auto has_mode = [&](VkPresentModeKHR m) {
         return std::find(modes.begin(), modes.end(), m) != modes.end();
@@ -245,7 +261,7 @@ bool Swapchain::build(std::string* error) {
     // at once instead of waiting for the next one, so a slow frame is not rounded up to whole refresh
     // periods), else FIFO, which every surface supports.
     VkPresentModeKHR mode = has_mode(VK_PRESENT_MODE_FIFO_RELAXED_KHR) ? VK_PRESENT_MODE_FIFO_RELAXED_KHR
-                                                                         : VK_PRESENT_MODE_FIFO_KHR;
+                                                                       : VK_PRESENT_MODE_FIFO_KHR;
     if (!desc_.vsync) {
         if (has_mode(VK_PRESENT_MODE_MAILBOX_KHR))
             mode = VK_PRESENT_MODE_MAILBOX_KHR;
@@ -331,9 +347,11 @@ bool Swapchain::build(std::string* error) {
 }
 
 SwapchainStatus Swapchain::acquire(VkSemaphore signal, uint32_t* image_index) {
+    if (std::exchange(simulate_surface_lost_, false)) return SwapchainStatus::surface_lost;
     const VkResult r =
         vkAcquireNextImageKHR(context_.device(), swapchain_, UINT64_MAX, signal, VK_NULL_HANDLE, image_index);
     if (r == VK_ERROR_OUT_OF_DATE_KHR) return SwapchainStatus::out_of_date;
+    if (r == VK_ERROR_SURFACE_LOST_KHR) return SwapchainStatus::surface_lost;
     if (r == VK_SUBOPTIMAL_KHR) return SwapchainStatus::suboptimal;
     SHROUD_VK_CHECK(r);
     return SwapchainStatus::ok;
@@ -348,6 +366,7 @@ SwapchainStatus Swapchain::present(VkSemaphore wait, uint32_t image_index) {
     info.pImageIndices = &image_index;
     const VkResult r = vkQueuePresentKHR(context_.queue(), &info);
     if (r == VK_ERROR_OUT_OF_DATE_KHR) return SwapchainStatus::out_of_date;
+    if (r == VK_ERROR_SURFACE_LOST_KHR) return SwapchainStatus::surface_lost;
     if (r == VK_SUBOPTIMAL_KHR) return SwapchainStatus::suboptimal;
     SHROUD_VK_CHECK(r);
     return SwapchainStatus::ok;

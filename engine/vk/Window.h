@@ -81,6 +81,9 @@ enum class SwapchainStatus {
     ok,
     out_of_date, // recreate() before the next acquire; nothing was acquired/presented
     suboptimal,  // acquired/presented, but recreate() soon
+    // The window system dropped the surface (VK_ERROR_SURFACE_LOST_KHR): nothing was acquired or
+    // presented; destroy this swapchain, make a new Surface from the Window and a swapchain on it.
+    surface_lost,
 };
 
 // The swapchain of one Window's Surface. Images have COLOR_ATTACHMENT | TRANSFER_DST | TRANSFER_SRC
@@ -108,6 +111,9 @@ class Swapchain {
     SwapchainStatus acquire(VkSemaphore signal, uint32_t* image_index);
     // Presents `image_index` after `wait` is signalled (use render_finished(image_index)).
     SwapchainStatus present(VkSemaphore wait, uint32_t image_index);
+    // Test hook: the next acquire() returns surface_lost without acquiring, as it would after the
+    // window system dropped the surface (which no test can make lavapipe's surfaces do).
+    void simulate_surface_lost() { simulate_surface_lost_ = true; }
 
     VkSwapchainKHR swapchain() const { return swapchain_; }
     VkFormat format() const { return format_; }
@@ -138,6 +144,7 @@ class Swapchain {
     VkExtent2D extent_{};
     VkImageUsageFlags usage_ = 0;
     VkPresentModeKHR present_mode_ = VK_PRESENT_MODE_FIFO_KHR;
+    bool simulate_surface_lost_ = false;
     std::vector<VkImage> images_;
     std::vector<VkImageView> views_;
     std::vector<VkSemaphore> render_finished_;

@@ -67,11 +67,11 @@ TEST(App, HeadlessSessionIsCleanAndNotBlank) {
     EXPECT_NE(e.out.find(out), std::string::npos) << "must print where the images are: " << e.out;
     for (int f = 0; f < 4; ++f) expect_not_blank(frame_path(out, f));
     const std::string csv = read_file(out + "/gpu_times.csv");
-    EXPECT_EQ(
-        csv.rfind("frame,gbuffer_ms,back_depth_ms,ssao_ms,blur_x_ms,blur_y_ms,upsample_ms,phong_ms,present_ms,overlay_ms,"
-                  "total_ms\n",
-                  0),
-        0u)
+    EXPECT_EQ(csv.rfind("frame,gbuffer_ms,back_depth_ms,ssao_ms,blur_x_ms,blur_y_ms,upsample_ms,phong_ms,"
+                        "present_ms,overlay_ms,"
+                        "total_ms\n",
+                        0),
+              0u)
         << csv;
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
 }
@@ -87,8 +87,8 @@ TEST(App, AFrameThatCannotBeWrittenFailsTheRunAndLosesNothing) {
     const std::string keep = "an earlier frame";
     std::ofstream(out + "/frame_0000.png") << keep;
     // dash's ulimit -f counts 512-byte blocks: 60 KB, less than one 640x360 frame.
-    const Exit e = run({"/bin/sh", "-c", "ulimit -f 120 && exec \"$0\" \"$@\"", kRts, "--headless", "--frames", "2",
-                        "--width", "640", "--height", "360", "--out", out},
+    const Exit e = run({"/bin/sh", "-c", "ulimit -f 120 && exec \"$0\" \"$@\"", kRts, "--headless",
+                        "--frames", "2", "--width", "640", "--height", "360", "--out", out},
                        {}, dir, "fsize");
     EXPECT_EQ(e.code, 1) << e.out << e.err;
     EXPECT_NE(e.err.find("frame_0000.png: cannot write"), std::string::npos) << e.err;
@@ -132,10 +132,11 @@ TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
     const std::string dir = temp_dir("signals");
     {
         const std::string out = dir + "/loop";
-        Child c = spawn({kRts, "--headless", "--frames", "100000", "--width", "160", "--height", "90", "--out", out},
-                        {"SHROUD_VALIDATION=0"}, dir, "loop");
-        ASSERT_TRUE(wait_for(frame_path(out, 2), [](const std::string& s) { return !s.empty(); },
-                             std::chrono::seconds(240)));
+        Child c = spawn(
+            {kRts, "--headless", "--frames", "100000", "--width", "160", "--height", "90", "--out", out},
+            {"SHROUD_VALIDATION=0"}, dir, "loop");
+        ASSERT_TRUE(wait_for(
+            frame_path(out, 2), [](const std::string& s) { return !s.empty(); }, std::chrono::seconds(240)));
         const Clock::time_point sent = Clock::now();
         ::kill(c.pid, SIGINT);
         const Exit e = wait(c, std::chrono::seconds(30));
@@ -148,8 +149,9 @@ TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
     {
         // Before the first frame: device, world and pipelines being created.
         const std::string out = dir + "/start";
-        Child c = spawn({kRts, "--headless", "--frames", "5", "--width", "160", "--height", "90", "--out", out},
-                        {"SHROUD_VALIDATION=1"}, dir, "start");
+        Child c =
+            spawn({kRts, "--headless", "--frames", "5", "--width", "160", "--height", "90", "--out", out},
+                  {"SHROUD_VALIDATION=1"}, dir, "start");
         std::this_thread::sleep_for(std::chrono::milliseconds(150));
         const Clock::time_point sent = Clock::now();
         ::kill(c.pid, SIGTERM);
@@ -173,7 +175,9 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
         const char* message;
     };
     const Case cases[] = {
-        {"missing feature", {}, {"SHROUD_DEVICE_HIDE_FEATURE=synchronization2"},
+        {"missing feature",
+         {},
+         {"SHROUD_DEVICE_HIDE_FEATURE=synchronization2"},
          "lacks the Vulkan 1.3 feature synchronization2"},
         {"out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=12"}, "out of device memory"},
         {"scene out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=2"}, "cannot be allocated"},
@@ -200,15 +204,16 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
 // full run, docs/PERFORMANCE.md).
 TEST(App, SoakReloadsAndResizesWithoutLeaksOrValidationMessages) {
     const std::string dir = temp_dir("soak");
-    const Exit e = run({kRts, "--soak", "600", "--soak-reload", "100", "--soak-resize", "150", "--width", "160",
-                        "--height", "90"},
+    const Exit e = run({kRts, "--soak", "600", "--soak-reload", "100", "--soak-resize", "150", "--width",
+                        "160", "--height", "90"},
                        {"SHROUD_VALIDATION=1"}, dir, "soak", std::chrono::seconds(500));
     ASSERT_FALSE(e.timed_out);
     EXPECT_EQ(e.code, 0) << e.out << e.err;
     std::smatch m;
-    ASSERT_TRUE(std::regex_search(e.out, m,
-                                  std::regex("600 frame\\(s\\), 5 reload\\(s\\), 3 resize\\(s\\) between "
-                                             "160x90 and 200x112; 0 validation message\\(s\\);.* growth (-?[0-9]+) KiB")))
+    ASSERT_TRUE(std::regex_search(
+        e.out, m,
+        std::regex("600 frame\\(s\\), 5 reload\\(s\\), 3 resize\\(s\\) between "
+                   "160x90 and 200x112; 0 validation message\\(s\\);.* growth (-?[0-9]+) KiB")))
         << e.out << e.err;
 #if !defined(__SANITIZE_ADDRESS__) // ASan's quarantine keeps freed memory resident
     EXPECT_LT(std::stoll(m[1].str()), 2048) << e.out;
@@ -233,7 +238,8 @@ TEST(App, AoBenchRefusesBadFlagsBeforeItStarts) {
         args.insert(args.end(), c.args.begin(), c.args.end());
         const auto start = std::chrono::steady_clock::now();
         const Exit e = run(args, {"SHROUD_VALIDATION=0"}, dir, "aobench", std::chrono::seconds(120));
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         EXPECT_EQ(e.signal, 0) << c.args.back() << ": " << e.err;
         EXPECT_NE(e.code, 0) << c.args.back();
         EXPECT_NE(e.err.find(c.message), std::string::npos) << c.args.back() << ": " << e.err;
@@ -250,8 +256,9 @@ TEST(App, CamerasAreCheckedAndStraightDownRenders) {
         EXPECT_NE(e.err.find("--camera"), std::string::npos) << e.err;
     }
     const std::string out = dir + "/down";
-    const Exit e = run({kRts, "--headless", "--camera", "0,30,0,0,0,0", "--width", "160", "--height", "90", "--out", out},
-                       {}, dir, "down");
+    const Exit e = run(
+        {kRts, "--headless", "--camera", "0,30,0,0,0,0", "--width", "160", "--height", "90", "--out", out},
+        {}, dir, "down");
     ASSERT_EQ(e.code, 0) << e.err;
     expect_not_blank(frame_path(out, 0));
 }
@@ -314,8 +321,8 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
     const std::string dir = temp_dir("window");
     const std::string out = dir + "/out";
     const Exit e = run({"/usr/bin/env", "xvfb-run", "-a", "-s", "-screen 0 800x600x24", kRts, "--frames",
-                        "180", "--width", "320", "--height", "200", "--out", out, "--test-script",
-                        "resize,minimise,fullscreen,fullscreen,vsync,select,order,screenshot"},
+                        "200", "--width", "320", "--height", "200", "--out", out, "--test-script",
+                        "resize,minimise,fullscreen,fullscreen,vsync,select,order,lose-surface,screenshot"},
                        // The script advances by frames, not by time: the bound only catches a hang (it hit
                        // 110 s with a load of 5 on 2 cores).
                        {"SHROUD_VALIDATION=1"}, dir, "window", std::chrono::seconds(480));
@@ -325,15 +332,17 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
     // "validation": a sanitizer run lists the suppressed validation-layer library on stderr.)
     EXPECT_EQ(e.err.find("[vulkan]"), std::string::npos) << e.err;
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
-    EXPECT_NE(e.out.find("180 frame(s)"), std::string::npos) << e.out;
+    EXPECT_NE(e.out.find("200 frame(s)"), std::string::npos) << e.out;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(e.out, m, std::regex("(\\d+) swapchain recreation")));
-    EXPECT_GE(std::stoi(m[1].str()), 2) << e.out; // the resize and vsync, at least
+    EXPECT_GE(std::stoi(m[1].str()), 3) << e.out; // the resize, vsync and the lost surface, at least
+    EXPECT_NE(e.out.find("the window's surface was lost; making a new one"), std::string::npos) << e.out;
     // The summary the window goal is measured with: every presented frame timed, GPU passes > 0, and the
     // present-to-present time holds the GPU work (a 2-frame pipeline cannot hide it on one queue).
-    ASSERT_TRUE(std::regex_search(e.out, m,
-                                  std::regex("(\\d+) timed frame\\(s\\): present-to-present median ([0-9.]+) ms, "
-                                             "GPU passes median ([0-9.]+) ms")))
+    ASSERT_TRUE(
+        std::regex_search(e.out, m,
+                          std::regex("(\\d+) timed frame\\(s\\): present-to-present median ([0-9.]+) ms, "
+                                     "GPU passes median ([0-9.]+) ms")))
         << e.out;
     EXPECT_GE(std::stoi(m[1].str()), 100) << e.out; // frames around swapchain recreations may lack timings
     EXPECT_GT(std::stod(m[3].str()), 0.0) << e.out;

@@ -4,6 +4,7 @@
 // is kept, and a scene too large for the device is an error, not an abort.
 #include "tests/support/ValidatedGpuTest.h"
 
+#include "engine/render/GpuScene.h"
 #include "engine/render/Renderer.h"
 #include "engine/scene/TestScenes.h"
 
@@ -64,6 +65,22 @@ TEST_F(MemoryBudgetTest, ASceneThatDoesNotFitIsAnError) {
     // And a scene that fits still loads afterwards.
     error.clear();
     EXPECT_TRUE(renderer.set_scene(scene::plane_scene(), &error)) << error;
+}
+
+TEST_F(MemoryBudgetTest, InstancesPastAnInstanceBufferThatCannotGrowAreCountedNotLostSilently) {
+    const scene::SceneData scene = scene::showcase_scene();
+    std::string error;
+    std::unique_ptr<render::GpuScene> gpu = render::GpuScene::create(*context_, scene, 1, &error);
+    ASSERT_TRUE(gpu) << error;
+    const uint32_t capacity = gpu->instance_capacity(0);
+    // More instances than 24 MiB of instance buffer can hold: the buffer cannot grow.
+    const size_t wanted = (size_t(32) << 20) / sizeof(shared::InstanceData);
+    std::vector<scene::Instance> many(wanted, scene.instances.front());
+    const glm::mat4 view_proj = scene.camera.projection(1.0f) * scene.camera.view();
+    EXPECT_EQ(gpu->update(0, many, view_proj), uint32_t(wanted - capacity));
+    EXPECT_EQ(gpu->instance_capacity(0), capacity) << "the slot keeps its buffer";
+    // A count that fits again is drawn whole.
+    EXPECT_EQ(gpu->update(0, std::span(many).first(capacity), view_proj), 0u);
 }
 
 } // namespace
