@@ -32,6 +32,7 @@ void add_ao_bench_types(PassRegistry& r) {
                     {.name = "fixed_noise",
                      .type = ParamType::vector,
                      .default_value = std::vector<double>{},
+                     .sizes = {0, 3},
                      .doc = "[x, y, z]: use this view-space vector as every pixel's random rotation vector "
                             "(for tests); empty = random"}},
          .doc = "Hemisphere-kernel SSAO (LearnOpenGL; Sascha Willems' Vulkan ssao example): the benchmark's "

@@ -39,41 +39,39 @@ void add_ssao_types(PassRegistry& r) {
                      .choices = {"back", "none"},
                      .doc = "face culling"}},
          .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
-    r.add(
-        {.name = "back_depth",
-         .queue = QueueKind::graphics,
-         .slots = {{.name = "depth",
-                    .accesses = access_bit(Access::depth),
-                    .formats = kDepthFormats,
-                    .doc = "this pass's own depth buffer (clear it to 1), not the G-buffer's"},
-                   {.name = "front",
-                    .accesses = kSampled,
-                    .formats = kLinearDepth,
-                    .doc = "the G-buffer's linear depth, same size: back faces at or in front of it are "
-                           "not the visible object's and are skipped"},
-                   {.name = "back_depth",
-                    .accesses = kColor,
-                    .formats = kLinearDepth,
-                    .doc = "linear depth of the nearest back face behind the visible surface, world units; "
-                           "0 where there is none (clear it to 0). Same size and format as front"}},
-         .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
-                "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
-                "behind a thin pole from one inside a wall."});
-    r.add(
-        {.name = "depth_only",
-         .queue = QueueKind::graphics,
-         .slots = {{.name = "depth",
-                    .accesses = access_bit(Access::depth),
-                    .formats = kDepthFormats,
-                    .doc = "depth buffer (clear it to 1)"}},
-         .params = {{.name = "cull",
-                     .type = ParamType::string,
-                     .default_value = std::string("back"),
-                     .choices = {"back", "front", "none"},
-                     .doc = "face culling"}},
-         .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
-                "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
-                "for benchmarks)."});
+    r.add({.name = "back_depth",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "depth",
+                      .accesses = access_bit(Access::depth),
+                      .formats = kDepthFormats,
+                      .doc = "this pass's own depth buffer (clear it to 1), not the G-buffer's"},
+                     {.name = "front",
+                      .accesses = kSampled,
+                      .formats = kLinearDepth,
+                      .doc = "the G-buffer's linear depth, same size: back faces at or in front of it are "
+                             "not the visible object's and are skipped"},
+                     {.name = "back_depth",
+                      .accesses = kColor,
+                      .formats = kLinearDepth,
+                      .doc = "linear depth of the nearest back face behind the visible surface, world units; "
+                             "0 where there is none (clear it to 0). Same size and format as front"}},
+           .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
+                  "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
+                  "behind a thin pole from one inside a wall."});
+    r.add({.name = "depth_only",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "depth",
+                      .accesses = access_bit(Access::depth),
+                      .formats = kDepthFormats,
+                      .doc = "depth buffer (clear it to 1)"}},
+           .params = {{.name = "cull",
+                       .type = ParamType::string,
+                       .default_value = std::string("back"),
+                       .choices = {"back", "front", "none"},
+                       .doc = "face culling"}},
+           .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
+                  "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
+                  "for benchmarks)."});
     r.add(
         {.name = "ssao",
          .queue = QueueKind::graphics,
@@ -112,87 +110,96 @@ void add_ssao_types(PassRegistry& r) {
               {.name = "fixed_noise",
                .type = ParamType::vector,
                .default_value = std::vector<double>{},
+               .sizes = {0, 3},
                .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
                       "and comparisons); empty = random"}},
          .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
+    r.add({.name = "blur",
+           .queue = QueueKind::graphics,
+           .slots =
+               {{.name = "ao",
+                 .accesses = kSampled,
+                 .formats = kAoOrPacked,
+                 .doc = "AO to blur, any size; rgba16_sfloat: packed (one fetch per tap), then out must be "
+                        "packed and of the same size, and depth and normals stay unbound"},
+                {.name = "depth",
+                 .accesses = kSampled,
+                 .formats = kLinearDepth,
+                 .required = false,
+                 .doc = "full-size linear depth (required unless ao is packed)"},
+                {.name = "normals",
+                 .accesses = kSampled,
+                 .formats = kNormals,
+                 .required = false,
+                 .doc = "full-size normals (required unless ao is packed)"},
+                {.name = "out", .accesses = kColor, .formats = kAoOrPacked, .doc = "blurred AO, any size"}},
+           .params =
+               {{.name = "direction",
+                 .type = ParamType::string,
+                 .default_value = std::string("x"),
+                 .choices = {"x", "y", "2d"},
+                 .doc = "separable pass along x or y, or one 2D pass"},
+                integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
+                number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
+                number("depth_threshold", 0.1, 0.0, 100.0,
+                       "taps whose depth differs from the centre's by more than this fraction get no weight"),
+                number("normal_threshold", 0.8, -1.0, 1.0,
+                       "taps whose normal has a smaller dot product with the centre's get no weight"),
+                integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
+           .doc =
+               "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size (unpacked AO) "
+               "or blurs packed AO at its own size."});
     r.add(
-        {.name = "blur",
+        {.name = "ao_upsample",
          .queue = QueueKind::graphics,
          .slots = {{.name = "ao",
                     .accesses = kSampled,
-                    .formats = kAoOrPacked,
-                    .doc = "AO to blur, any size; rgba16_sfloat: packed (one fetch per tap), then out must be "
-                           "packed and of the same size, and depth and normals stay unbound"},
+                    .formats = {VK_FORMAT_R16G16B16A16_SFLOAT},
+                    .doc = "packed reduced-size AO (AO, linear depth, octahedral normal)"},
                    {.name = "depth",
                     .accesses = kSampled,
                     .formats = kLinearDepth,
-                    .required = false,
-                    .doc = "full-size linear depth (required unless ao is packed)"},
-                   {.name = "normals",
+                    .doc = "full-size linear depth"},
+                   {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
+                   {.name = "out", .accesses = kColor, .formats = kAo, .doc = "AO at the full size"}},
+         .params = {number("depth_threshold", 0.1, 0.0, 100.0,
+                           "AO texels whose depth differs from the pixel's by more than this fraction get no "
+                           "weight"),
+                    number(
+                        "normal_threshold", 0.8, -1.0, 1.0,
+                        "AO texels whose normal has a smaller dot product with the pixel's get no weight")},
+         .doc = "Joint bilateral upsampling of packed AO to the full size, guided by the full-size depth "
+                "and normals."});
+    r.add(
+        {.name = "phong",
+         .queue = QueueKind::graphics,
+         .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
+                   {.name = "depth",
+                    .accesses = kDepthRead,
+                    .formats = kDepthFormats,
+                    .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
+                   {.name = "ao",
                     .accesses = kSampled,
-                    .formats = kNormals,
+                    .formats = kAoOrPacked,
                     .required = false,
-                    .doc = "full-size normals (required unless ao is packed)"},
-                   {.name = "out", .accesses = kColor, .formats = kAoOrPacked, .doc = "blurred AO, any size"}},
-         .params =
-             {{.name = "direction",
-               .type = ParamType::string,
-               .default_value = std::string("x"),
-               .choices = {"x", "y", "2d"},
-               .doc = "separable pass along x or y, or one 2D pass"},
-              integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
-              number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
-              number("depth_threshold", 0.1, 0.0, 100.0,
-                     "taps whose depth differs from the centre's by more than this fraction get no weight"),
-              number("normal_threshold", 0.8, -1.0, 1.0,
-                     "taps whose normal has a smaller dot product with the centre's get no weight"),
-              integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
-         .doc = "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size (unpacked AO) "
-                "or blurs packed AO at its own size."});
-    r.add({.name = "ao_upsample",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "ao",
-                      .accesses = kSampled,
-                      .formats = {VK_FORMAT_R16G16B16A16_SFLOAT},
-                      .doc = "packed reduced-size AO (AO, linear depth, octahedral normal)"},
-                     {.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "full-size linear depth"},
-                     {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
-                     {.name = "out", .accesses = kColor, .formats = kAo, .doc = "AO at the full size"}},
-           .params = {number("depth_threshold", 0.1, 0.0, 100.0,
-                             "AO texels whose depth differs from the pixel's by more than this fraction get no "
-                             "weight"),
-                      number("normal_threshold", 0.8, -1.0, 1.0,
-                             "AO texels whose normal has a smaller dot product with the pixel's get no weight")},
-           .doc = "Joint bilateral upsampling of packed AO to the full size, guided by the full-size depth "
-                  "and normals."});
-    r.add({.name = "phong",
-           .queue = QueueKind::graphics,
-           .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
-                     {.name = "depth",
-                      .accesses = kDepthRead,
-                      .formats = kDepthFormats,
-                      .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
-                     {.name = "ao",
-                      .accesses = kSampled,
-                      .formats = kAoOrPacked,
-                      .required = false,
-                      .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
-                             "the packed blur's reduced-size output, upsampled here (joint bilateral)"}},
-           .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
-                      number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
-                      number("specular", 0.9, 0.0, 10.0, "specular contribution"),
-                      number("shininess", 64.0, 1.0, 4096.0, "Phong exponent"),
-                      number("ao_strength", 1.0, 0.0, 1.0, "0: AO ignored, 1: AO fully applied"),
-                      boolean("occlude_ambient", true, "AO occludes the ambient term"),
-                      boolean("occlude_diffuse", false, "AO occludes the diffuse term too"),
-                      boolean("occlude_specular", false, "AO occludes the specular term too"),
-                      number("ao_depth_threshold", 0.1, 0.0, 100.0,
-                             "packed AO: texels whose depth differs from the pixel's by more than this fraction "
-                             "get no weight when upsampling"),
-                      number("ao_normal_threshold", 0.8, -1.0, 1.0,
-                             "packed AO: texels whose normal has a smaller dot product with the pixel's get no "
-                             "weight when upsampling")},
-           .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
+                    .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
+                           "the packed blur's reduced-size output, upsampled here (joint bilateral)"}},
+         .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
+                    number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
+                    number("specular", 0.9, 0.0, 10.0, "specular contribution"),
+                    number("shininess", 64.0, 1.0, 4096.0, "Phong exponent"),
+                    number("ao_strength", 1.0, 0.0, 1.0, "0: AO ignored, 1: AO fully applied"),
+                    boolean("occlude_ambient", true, "AO occludes the ambient term"),
+                    boolean("occlude_diffuse", false, "AO occludes the diffuse term too"),
+                    boolean("occlude_specular", false, "AO occludes the specular term too"),
+                    number(
+                        "ao_depth_threshold", 0.1, 0.0, 100.0,
+                        "packed AO: texels whose depth differs from the pixel's by more than this fraction "
+                        "get no weight when upsampling"),
+                    number("ao_normal_threshold", 0.8, -1.0, 1.0,
+                           "packed AO: texels whose normal has a smaller dot product with the pixel's get no "
+                           "weight when upsampling")},
+         .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,
            .slots = {{.name = "src", .accesses = kSampled, .doc = "image to show"},
@@ -220,6 +227,9 @@ PassRegistry make_builtin() {
          .params = {{.name = "color",
                      .type = ParamType::vector,
                      .default_value = std::vector<double>{1.0, 0.5, 0.0, 1.0},
+                     .min = 0.0,
+                     .max = 1.0,
+                     .sizes = {4},
                      .doc = "RGBA colour of the triangle, linear, 0..1"},
                     {.name = "depth",
                      .type = ParamType::number,
@@ -237,6 +247,7 @@ PassRegistry make_builtin() {
          .params = {{.name = "factor",
                      .type = ParamType::vector,
                      .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
+                     .sizes = {4},
                      .doc = "per-channel multiplier, unitless"}},
          .doc = "Compute pass: out = src * factor, one invocation per texel of out."});
     r.add({.name = "blit",

@@ -257,9 +257,9 @@ struct Compiler {
                 std::string known;
                 for (std::string_view s : names) known += (known.empty() ? "" : ", ") + std::string(s);
                 error(d.key_loc.line ? d.key_loc : d.loc,
-                      "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name +
-                                 "'" + suggestion(d.name, names) +
-                                 "; its parameters are: " + (known.empty() ? std::string("(none)") : known));
+                      "pass '" + p.name + "': pass type '" + t.name + "' has no parameter '" + d.name + "'" +
+                          suggestion(d.name, names) +
+                          "; its parameters are: " + (known.empty() ? std::string("(none)") : known));
                 continue;
             }
             const ParamInfo& info = t.params[pi];
@@ -304,8 +304,29 @@ struct Compiler {
             if (v.index() == 4) {
                 const std::vector<double>& xs = std::get<4>(v);
                 if (std::any_of(xs.begin(), xs.end(), [](double x) { return !std::isfinite(x); })) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
-                                     " has a value that is not a finite number");
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " +
+                                     param_value_text(v) + " has a value that is not a finite number");
+                    continue;
+                }
+                if (!info.sizes.empty() && std::find(info.sizes.begin(), info.sizes.end(),
+                                                     uint32_t(xs.size())) == info.sizes.end()) {
+                    std::string counts;
+                    for (size_t k = 0; k < info.sizes.size(); ++k)
+                        counts += (k == 0                       ? ""
+                                   : k + 1 == info.sizes.size() ? " or "
+                                                                : ", ") +
+                                  std::to_string(info.sizes[k]);
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                                     "' = " + param_value_text(v) + " has " + std::to_string(xs.size()) +
+                                     " element(s); it takes " + counts);
+                    continue;
+                }
+                const auto outside = [&](double x) { return !(x >= info.min && x <= info.max); };
+                if (const auto it = std::find_if(xs.begin(), xs.end(), outside); it != xs.end()) {
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " +
+                                     param_value_text(v) + ": element " + std::to_string(it - xs.begin()) +
+                                     " (" + number_text(*it) + ") is out of range [" + number_text(info.min) +
+                                     ", " + number_text(info.max) + "]");
                     continue;
                 }
             }

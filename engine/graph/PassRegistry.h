@@ -32,8 +32,9 @@ struct ParamInfo {
     std::string name;
     ParamType type = ParamType::number;
     ParamValue default_value;
-    double min = -1e30, max = 1e30;   // inclusive range for integer and number
+    double min = -1e30, max = 1e30;   // inclusive range for integer and number, and each vector element
     std::vector<std::string> choices; // for strings: the accepted values (empty = any)
+    std::vector<uint32_t> sizes;      // for vectors: the element counts accepted (empty = any)
     std::string doc;                  // with the unit
 };
 
