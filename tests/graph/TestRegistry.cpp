@@ -47,14 +47,18 @@ PassRegistry make_test_registry() {
                       {.name = "sharp", .type = ParamType::boolean, .default_value = false},
                       {.name = "weights",
                        .type = ParamType::vector,
-                       .default_value = std::vector<double>{1.0}},
-                      {.name = "tint",
+                       .default_value = std::vector<double>{1.0}}},
+           .doc = "generic compute pass"});
+    r.add({.name = "tinted",
+           .queue = QueueKind::compute,
+           .slots = {{.name = "w0", .accesses = kStorage}},
+           .params = {{.name = "tint",
                        .type = ParamType::vector,
                        .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
                        .min = 0,
                        .max = 1,
                        .sizes = {3, 4}}},
-           .doc = "generic compute pass"});
+           .doc = "compute pass with a vector parameter of 3 or 4 elements in [0, 1]"});
     r.add({.name = "narrow",
            .queue = QueueKind::compute,
            .slots = {{.name = "src", .accesses = kSampled},
