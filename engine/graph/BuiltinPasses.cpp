@@ -219,6 +219,19 @@ const std::vector<VkFormat> kStorageColor = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT
 
 PassRegistry make_builtin() {
     PassRegistry r;
+    // Placeholders: each graph gets one type per shader (render::derive_shader_pass_types).
+    r.add({.name = "fullscreen",
+           .queue = QueueKind::graphics,
+           .doc = "A fragment shader drawn over its colour outputs, declared in the graph file: shader = "
+                  "\"file.frag\"; its sampler2D and image2D uniforms and its outputs are the slots, its push "
+                  "constant members the parameters (docs/writing-a-pass.md).",
+           .from_shader = true});
+    r.add({.name = "compute",
+           .queue = QueueKind::compute,
+           .doc = "A compute shader over its first written storage image, declared in the graph file: shader "
+                  "= \"file.comp\"; its sampler2D and image2D uniforms are the slots, its push constant "
+                  "members the parameters (docs/writing-a-pass.md).",
+           .from_shader = true});
     r.add(
         {.name = "triangle",
          .queue = QueueKind::graphics,

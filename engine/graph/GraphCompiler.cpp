@@ -249,6 +249,7 @@ struct Compiler {
         std::vector<ParamValue>& values = pass_params[lp];
         values.resize(t.params.size());
         for (size_t i = 0; i < t.params.size(); ++i) values[i] = t.params[i].default_value;
+        std::vector<bool> set(t.params.size(), false);
         for (const ParamDesc& d : p.params) {
             const int pi = t.find_param(d.name);
             if (pi < 0) {
@@ -263,6 +264,7 @@ struct Compiler {
                 continue;
             }
             const ParamInfo& info = t.params[pi];
+            set[pi] = true; // reported here when wrong, not again as missing
             ParamValue v = d.value;
             bool ok = true;
             switch (info.type) {
@@ -342,6 +344,11 @@ struct Compiler {
             }
             values[pi] = std::move(v);
         }
+        for (size_t i = 0; i < t.params.size(); ++i)
+            if (t.params[i].required && !set[i])
+                error(p.loc, "pass '" + p.name + "': parameter '" + t.params[i].name + "' (" +
+                                 param_type_name(t.params[i].type) + ") is not set, and has no default" +
+                                 (t.params[i].doc.empty() ? "" : " (" + t.params[i].doc + ")"));
     }
 
     void resolve_passes() {
@@ -373,6 +380,17 @@ struct Compiler {
                 for (uint32_t ti = 0; ti < registry.size(); ++ti) names.push_back(registry.type(ti).name);
                 error(p.type_loc, "pass '" + p.name + "': unknown pass type '" + p.type + "'" +
                                       suggestion(p.type, names) + "; registered types: " + registry.names());
+            }
+            if (t && t->from_shader && t->shader.empty()) {
+                error(p.type_loc, "pass '" + p.name + "': a '" + t->name +
+                                      "' pass takes its slots and parameters from its shader, which this "
+                                      "program did not read (render::derive_shader_pass_types)");
+                t = nullptr;
+            } else if (t && !t->from_shader && !p.shader.empty()) {
+                error(p.shader_loc, "pass '" + p.name +
+                                        "': 'shader' is for pass types declared by their "
+                                        "shader (fullscreen, compute); type '" +
+                                        t->name + "' has its own");
             }
             pass_type[lp] = t;
             pass_type_index[lp] = type_index;

@@ -80,6 +80,10 @@ struct PassDesc {
     SourceLoc loc;
     std::string type;
     SourceLoc type_loc;
+    // Pass types declared by their shader (`fullscreen`, `compute`): the shader file, relative to the
+    // graph file that names it, else to the shader folder.
+    std::string shader;
+    SourceLoc shader_loc;
     std::vector<SlotUse> uses;
     std::vector<ParamDesc> params;
     std::vector<NameRef> after; // explicit ordering: this pass runs after each named pass

@@ -552,6 +552,9 @@ struct Reader {
                     continue;
                 }
                 for (auto&& [pk, pv] : *params) param(p, pk, pv);
+            } else if (ks == "shader") {
+                get_string(v, where + ": 'shader'", p.shader);
+                p.shader_loc = loc(v);
             } else if (ks == "after") {
                 names(v, where + ": 'after'", p.after);
             } else if (ks == "side_effect") {
@@ -563,8 +566,8 @@ struct Reader {
                 get_string(v, where + ": 'doc'", ignored);
             } else {
                 unknown_key(k, v, where,
-                            "type, sampled, storage_read, storage, color, depth, depth_read, params, after, "
-                            "side_effect, enabled, doc");
+                            "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
+                            "after, side_effect, enabled, doc");
             }
         }
         if (!has_type && p.type.empty())

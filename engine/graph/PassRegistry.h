@@ -35,6 +35,7 @@ struct ParamInfo {
     double min = -1e30, max = 1e30;   // inclusive range for integer and number, and each vector element
     std::vector<std::string> choices; // for strings: the accepted values (empty = any)
     std::vector<uint32_t> sizes;      // for vectors: the element counts accepted (empty = any)
+    bool required = false;            // no default: a pass of this type must set it
     std::string doc;                  // with the unit
 };
 
@@ -50,6 +51,11 @@ struct PassTypeInfo {
     // as Dear ImGui 1.86 that need one), so the executor records neither vkCmdBeginRendering nor the
     // viewport and scissor. Barriers still come from the compiler, with graphics stages.
     bool custom_rendering = false;
+    // Declared by a shader: `fullscreen` and `compute` as registered are placeholders, which
+    // render::derive_shader_pass_types() replaces for each graph by one type per shader (then
+    // `shader` is the shader's resolved path), with the slots and parameters its reflection shows.
+    bool from_shader = false;
+    std::string shader;
 
     int find_slot(std::string_view slot) const;
     int find_param(std::string_view param) const;

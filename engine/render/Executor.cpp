@@ -1,5 +1,7 @@
 #include "engine/render/Executor.h"
 
+#include "engine/render/ShaderPassTypes.h"
+
 #include "engine/shader/Program.h"
 #include "engine/vk/Check.h"
 
@@ -11,6 +13,7 @@ using graph::kNone;
 
 struct GraphExecutor::Built {
     graph::GraphDesc desc;
+    graph::PassRegistry registry; // the factories' registry plus this graph's shader-declared types
     graph::CompiledGraph plan;
     std::vector<vk::Image> images;              // per plan resource; empty for swapchain and external imports
     std::vector<vk::Memory> blocks;             // per memory block of the plan
@@ -39,8 +42,8 @@ void PassFactories::add(const char* type_name, PassFactory factory) {
 
 shader::NameFn SetupContext::namer() const {
     vk::Context* context = &vk;
-    return [context](VkObjectType type, uint64_t handle, const char* name) {
-        context->set_name(type, handle, name);
+    return [context](VkObjectType object_type, uint64_t handle, const char* name) {
+        context->set_name(object_type, handle, name);
     };
 }
 
@@ -91,15 +94,28 @@ uint64_t GraphExecutor::device_bytes() const {
     return current_ ? current_->device_bytes : 0;
 }
 
+PassFactory GraphExecutor::factory(const graph::PassRegistry& registry, uint32_t type) const {
+    if (type < factories_.registry().size()) return factories_.get(type);
+    const graph::PassTypeInfo& t = registry.type(type);
+    if (!t.from_shader) return nullptr;
+    return t.queue == graph::QueueKind::compute ? shader_compute_pass_factory()
+                                                : shader_fullscreen_pass_factory();
+}
+
 bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOptions& options,
                           graph::Diagnostics& diags, std::string* error, const GpuScene* scene) {
     auto b = std::make_unique<Built>();
     b->desc = desc;
-    if (!graph::compile(b->desc, factories_.registry(), options, b->plan, diags)) return false;
+    std::vector<std::filesystem::path> shader_files;
+    const ShaderPassOptions spo{shaders_.root(), shader::CompileOptions::default_cache_dir(), &shader_files};
+    const bool derived = derive_shader_pass_types(b->desc, factories_.registry(), spo, b->registry, diags);
+    shaders_.watch(shader_files); // a broken shader is watched too, so fixing it reloads
+    if (!derived) return false;
+    if (!graph::compile(b->desc, b->registry, options, b->plan, diags)) return false;
     for (const graph::PlanPass& p : b->plan.passes) {
-        if (!factories_.get(p.type)) {
+        if (!factory(b->registry, p.type)) {
             if (error)
-                *error += "pass '" + p.name + "': type '" + factories_.registry().type(p.type).name +
+                *error += "pass '" + p.name + "': type '" + b->registry.type(p.type).name +
                           "' has no implementation in this program\n";
             return false;
         }
@@ -300,11 +316,12 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             }
             b.slots[i].push_back(bi);
         }
-        std::unique_ptr<Pass> pass = factories_.get(p.type)();
+        std::unique_ptr<Pass> pass = factory(b.registry, p.type)();
         SetupContext ctx{vk_,
                          shaders_,
                          plan,
                          p,
+                         b.registry.type(p.type),
                          b.slots[i],
                          linear_.sampler(),
                          nearest_.sampler(),
@@ -356,7 +373,7 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
         b.timer->begin(cmd, i);
         barriers(b.barrier_begin[i], b.barrier_begin[i + 1]);
         const RecordContext ctx{vk_, cmd, p, slots, frame_slot, frame, b.scene};
-        if (p.queue == graph::QueueKind::graphics && !factories_.registry().type(p.type).custom_rendering) {
+        if (p.queue == graph::QueueKind::graphics && !b.registry.type(p.type).custom_rendering) {
             const uint32_t a0 = b.attachment_begin[i], a1 = b.attachment_begin[i + 1];
             const uint32_t colors = a1 - a0 - (b.has_depth[i] ? 1 : 0);
             VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};

@@ -74,6 +74,8 @@ class GraphExecutor {
   private:
     struct Built;
     bool realize(Built& b, std::string* error, const GpuScene* scene);
+    // The factory of a type of `registry`: the built-in's, or the generic one of a shader-declared type.
+    PassFactory factory(const graph::PassRegistry& registry, uint32_t type) const;
 
     vk::Context& vk_;
     const PassFactories& factories_;

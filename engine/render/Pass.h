@@ -54,6 +54,7 @@ struct SetupContext {
     ShaderLibrary& shaders;
     const graph::CompiledGraph& graph;
     const graph::PlanPass& pass;
+    const graph::PassTypeInfo& type; // the pass's type: its slots and parameters, in plan order
     const std::vector<BoundImage>&
         slots; // one per slot of the pass type (swapchain slots: format and extent only)
     VkSampler linear_sampler;
@@ -105,5 +106,10 @@ class PassFactories {
 
 // Factories for every built-in pass type of graph::builtin_pass_registry().
 const PassFactories& builtin_pass_factories();
+
+// The record halves of the types render::derive_shader_pass_types() declares
+// (engine/passes/ShaderPasses.cpp).
+PassFactory shader_fullscreen_pass_factory();
+PassFactory shader_compute_pass_factory();
 
 } // namespace shroud::render

@@ -1,18 +1,14 @@
 #include "engine/render/ShaderLibrary.h"
 
+#include "engine/render/ShaderPassTypes.h"
+
 #include <algorithm>
-#include <cstdlib>
 
 namespace shroud::render {
 
 ShaderLibrary::ShaderLibrary(VkDevice device, shader::NameFn namer, std::filesystem::path root)
     : device_(device), namer_(std::move(namer)), root_(std::move(root)) {
-    if (root_.empty()) {
-        if (const char* env = std::getenv("SHROUD_SHADER_DIR"); env && *env)
-            root_ = env;
-        else
-            root_ = std::filesystem::path(SHROUD_SOURCE_DIR) / "shaders";
-    }
+    if (root_.empty()) root_ = default_shader_root();
 }
 
 shader::Program ShaderLibrary::load(std::initializer_list<const char*> files, std::string* error,
@@ -39,6 +35,12 @@ shader::Program ShaderLibrary::load(std::initializer_list<const char*> files, st
         if (errors.empty()) *error += name + ": error: shader program failed to load\n";
     }
     return program;
+}
+
+void ShaderLibrary::watch(const std::vector<std::filesystem::path>& files) {
+    for (const auto& f : files)
+        if (std::find(dependencies_.begin(), dependencies_.end(), f) == dependencies_.end())
+            dependencies_.push_back(f);
 }
 
 } // namespace shroud::render

@@ -24,6 +24,8 @@ class ShaderLibrary {
     const std::filesystem::path& root() const { return root_; }
     // Every file any load() read, for hot reload.
     const std::vector<std::filesystem::path>& dependencies() const { return dependencies_; }
+    // Adds files read outside load() (shader-declared pass types read their shader at graph build).
+    void watch(const std::vector<std::filesystem::path>& files);
 
   private:
     VkDevice device_;

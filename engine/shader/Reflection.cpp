@@ -21,11 +21,11 @@ constexpr uint32_t Name = 5, MemberName = 6, EntryPoint = 15, ExecutionMode = 16
 }
 namespace dec {
 constexpr uint32_t SpecId = 1, Block = 2, BufferBlock = 3, RowMajor = 4, ArrayStride = 6, MatrixStride = 7,
-                   BuiltIn = 11, NonWritable = 24, NonReadable = 25, Binding = 33, DescriptorSet = 34,
-                   Offset = 35;
+                   BuiltIn = 11, NonWritable = 24, NonReadable = 25, Location = 30, Binding = 33,
+                   DescriptorSet = 34, Offset = 35;
 }
 namespace sc {
-constexpr uint32_t UniformConstant = 0, Uniform = 2, PushConstant = 9, StorageBuffer = 12;
+constexpr uint32_t UniformConstant = 0, Output = 3, Uniform = 2, PushConstant = 9, StorageBuffer = 12;
 }
 constexpr uint32_t kSpirvMagic = 0x07230203;
 constexpr uint32_t kExecModeLocalSize = 17, kExecModeLocalSizeId = 38;
@@ -50,7 +50,7 @@ struct IdInfo {
     uint32_t opcode = 0;
     std::vector<uint32_t> operands; // the instruction's words after the opcode word
     std::string name;
-    std::optional<uint32_t> set, binding, spec_id, array_stride, builtin;
+    std::optional<uint32_t> set, binding, spec_id, array_stride, builtin, location;
     bool block = false, buffer_block = false, non_writable = false, non_readable = false;
     std::vector<MemberInfo> members;
 };
@@ -211,12 +211,15 @@ class Parser {
                 case dec::DescriptorSet:
                     info.set = arg;
                     break;
+                case dec::Location:
+                    info.location = arg;
+                    break;
                 default:
                     break;
                 }
                 if (!has_arg &&
                     (ops[1] == dec::SpecId || ops[1] == dec::ArrayStride || ops[1] == dec::Binding ||
-                     ops[1] == dec::DescriptorSet || ops[1] == dec::BuiltIn))
+                     ops[1] == dec::DescriptorSet || ops[1] == dec::BuiltIn || ops[1] == dec::Location))
                     return fail("OpDecorate is missing its literal");
                 break;
             }
@@ -334,6 +337,10 @@ class Parser {
                 if (!push_constant(id, out.push_constants)) return false;
                 continue;
             }
+            if (storage == sc::Output) {
+                if (var.location) out.outputs.push_back({*var.location, var.name, value_type(pointee(var))});
+                continue;
+            }
             if (storage != sc::UniformConstant && storage != sc::Uniform && storage != sc::StorageBuffer)
                 continue;
             DescriptorBinding b;
@@ -344,6 +351,8 @@ class Parser {
         std::sort(out.bindings.begin(), out.bindings.end(), [](const auto& a, const auto& b) {
             return a.set != b.set ? a.set < b.set : a.binding < b.binding;
         });
+        std::sort(out.outputs.begin(), out.outputs.end(),
+                  [](const auto& a, const auto& b) { return a.location < b.location; });
 
         for (const auto& [id, info] : ids_) {
             const bool spec = info.opcode == op::SpecConstant || info.opcode == op::SpecConstantTrue ||
@@ -526,7 +535,36 @@ class Parser {
         out.offset = begin;
         out.size = end - begin;
         out.name = !var.name.empty() ? var.name : block->name;
+        for (size_t i = 0; i + 1 < block->operands.size(); ++i) {
+            const MemberInfo* m = i < block->members.size() ? &block->members[i] : nullptr;
+            out.members.push_back({m ? m->name : std::string(), m && m->offset ? *m->offset : 0u,
+                                   value_type(block->operands[i + 1])});
+        }
         return true;
+    }
+
+    // Scalars and vectors of 32-bit floats and integers, and bools; anything else is `other`.
+    ValueType value_type(uint32_t type_id) {
+        ValueType t;
+        if (!valid(type_id)) return t;
+        const IdInfo* type = &ids_[type_id];
+        uint32_t components = 1;
+        if (type->opcode == op::TypeVector) {
+            if (type->operands.size() < 3 || !valid(type->operands[1])) return t;
+            components = type->operands[2];
+            type = &ids_[type->operands[1]];
+        }
+        if (type->opcode == op::TypeFloat && type->operands.size() >= 2 && type->operands[1] == 32)
+            t.kind = ValueType::Kind::float32;
+        else if (type->opcode == op::TypeInt && type->operands.size() >= 3 && type->operands[1] == 32)
+            t.kind = type->operands[2] ? ValueType::Kind::int32 : ValueType::Kind::uint32;
+        else if (type->opcode == op::TypeBool)
+            t.kind = ValueType::Kind::boolean;
+        else
+            return t;
+        t.components = components >= 1 && components <= 4 ? components : 0;
+        if (t.components == 0) t.kind = ValueType::Kind::other;
+        return t;
     }
 
     bool descriptor(uint32_t var_id, uint32_t storage, DescriptorBinding& b) {
@@ -682,6 +720,16 @@ MergedLayout merge_layouts(std::span<const Reflection> stages) {
         merged.push_constants.size = pc_end - pc_begin;
     }
     return merged;
+}
+
+const char* value_type_name(const ValueType& t) {
+    static const char* const kNames[4][4] = {{"float", "vec2", "vec3", "vec4"},
+                                             {"int", "ivec2", "ivec3", "ivec4"},
+                                             {"uint", "uvec2", "uvec3", "uvec4"},
+                                             {"bool", "bvec2", "bvec3", "bvec4"}};
+    const auto kind = static_cast<size_t>(t.kind);
+    if (kind >= 4 || t.components < 1 || t.components > 4) return "other";
+    return kNames[kind][t.components - 1];
 }
 
 const char* descriptor_type_name(VkDescriptorType type) {

@@ -33,10 +33,31 @@ struct DescriptorBinding {
     VkShaderStageFlags stages = 0;
 };
 
+// The scalar or vector type of a block member or a stage output, as far as a pass maps values to it.
+struct ValueType {
+    enum class Kind : uint8_t { float32, int32, uint32, boolean, other } kind = Kind::other;
+    uint32_t components = 1; // 1 for a scalar, 2-4 for a vector; 0 for `other`
+};
+const char* value_type_name(const ValueType& t); // "float", "vec3", "int", "uvec2", "bool", "other"
+
+struct BlockMember {
+    std::string name; // OpMemberName; empty when the module was stripped
+    uint32_t offset = 0;
+    ValueType type;
+};
+
 struct PushConstantBlock {
     uint32_t offset = 0; // bytes; the lowest member Offset
     uint32_t size = 0;   // bytes from `offset` to the end of the last member; 0 when there is no block
     std::string name;
+    std::vector<BlockMember> members; // in declaration order
+};
+
+// A user-declared output of the entry point (fragment colour outputs), sorted by location.
+struct StageOutput {
+    uint32_t location = 0;
+    std::string name;
+    ValueType type;
 };
 
 struct SpecConstant {
@@ -60,6 +81,7 @@ struct Reflection {
     // Sorted by (set, binding).
     std::vector<DescriptorBinding> bindings;
     PushConstantBlock push_constants;
+    std::vector<StageOutput> outputs;         // Output variables with a Location (not built-ins)
     std::vector<SpecConstant> spec_constants; // sorted by constant_id
 };
 

@@ -13,6 +13,9 @@
 // fails the test until the golden file is generated this way and committed.
 #include "TestRegistry.h"
 
+#include "engine/graph/GraphParser.h"
+#include "engine/render/ShaderPassTypes.h"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -60,13 +63,25 @@ std::string diff_text(const std::string& expected, const std::string& actual) {
     return out;
 }
 
+// With `shaders`, the passes a shader declares get their types from it first (as the programs do), and
+// the plan names them from the registry that results.
 void check_golden(const std::string& graph_path, const PassRegistry& registry, VkExtent2D size,
-                  const std::string& golden_name) {
+                  const std::string& golden_name, bool shaders = false) {
     SCOPED_TRACE(graph_path + " at " + std::to_string(size.width) + "x" + std::to_string(size.height));
-    const Compiled c = compile_file(graph_path, registry, size);
+    Compiled c;
+    PassRegistry derived;
+    c.parsed = parse_graph_file(graph_path, c.desc, c.diags);
+    ASSERT_TRUE(c.parsed) << c.errors();
+    const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+    if (shaders) {
+        ASSERT_TRUE(render::derive_shader_pass_types(c.desc, registry, options, derived, c.diags))
+            << c.errors();
+    }
+    const PassRegistry& used = shaders ? derived : registry;
+    c.ok = compile(c.desc, used, CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, c.plan, c.diags);
     ASSERT_TRUE(c.ok) << c.errors();
     EXPECT_EQ(c.diags.items().size(), 0u) << c.errors();
-    const std::string actual = plan_to_text(c.plan, registry);
+    const std::string actual = plan_to_text(c.plan, used);
     const std::string golden_path = std::string(SHROUD_GOLDEN_DIR) + "/" + golden_name;
     if (update_golden()) {
         std::ofstream(golden_path, std::ios::binary) << actual;
@@ -91,7 +106,7 @@ TEST(Golden, AssetGraphs) {
     ASSERT_FALSE(files.empty()) << "no graphs in " << SHROUD_GRAPHS_DIR;
     for (const std::string& f : files)
         check_golden(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry(), {1280, 720},
-                     stem(f) + ".plan");
+                     stem(f) + ".plan", true);
 }
 
 TEST(Golden, TestGraphs) {

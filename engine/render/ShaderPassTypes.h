@@ -1,0 +1,48 @@
+// Pass types declared by their shader, so a user adds a pass with a shader and a few lines of graph
+// file and no C++:
+//
+//   [passes.fog]
+//   type = "fullscreen"            # a fragment shader over its colour outputs; or "compute"
+//   shader = "fog.frag"            # beside the graph file, else in the shader folder
+//   sampled = { scene = "lit", depth = "linear_depth" }
+//   color = { out = "fogged" }
+//   params = { density = 0.05, color = [0.6, 0.65, 0.7] }
+//
+// The shader's reflection is the declaration: every sampled image (`sampler2D`) is a sampled slot,
+// every storage image a storage slot (`readonly`: storage_read), every fragment output a colour slot,
+// each by its GLSL name; every member of the push constant block is a parameter of its type (float:
+// number, int and uint: integer, bool: boolean, vecN: vector of N numbers), none with a default. A
+// uniform block named `Frame` receives the engine's FrameData (shaders/shared/scene.h). A compute
+// pass dispatches one invocation per texel of its first written storage image, in workgroups of the
+// shader's local size. Everything is on descriptor set 0. docs/writing-a-pass.md walks through one
+// of each.
+#pragma once
+
+#include "engine/graph/Diagnostics.h"
+#include "engine/graph/GraphDesc.h"
+#include "engine/graph/PassRegistry.h"
+
+#include <filesystem>
+#include <vector>
+
+namespace shroud::render {
+
+struct ShaderPassOptions {
+    std::filesystem::path shader_root; // include folder and the second place looked in
+    std::filesystem::path cache_dir;   // SPIR-V cache; empty: none
+    std::vector<std::filesystem::path>* dependencies = nullptr; // files read, appended (hot reload)
+};
+
+// For every enabled pass whose type is a from_shader placeholder (`fullscreen`, `compute`): finds and
+// compiles its shader, derives a pass type from the reflection and points the pass at it. `out`
+// becomes `base` plus one type per distinct shader. A shader's own errors are reported at their line
+// in the shader (the file is added to desc.files) with a note at the graph line that names it.
+// Returns false when `diags` gained an error.
+bool derive_shader_pass_types(graph::GraphDesc& desc, const graph::PassRegistry& base,
+                              const ShaderPassOptions& options, graph::PassRegistry& out,
+                              graph::Diagnostics& diags);
+
+// The shader folder a program uses when none is given: $SHROUD_SHADER_DIR, else the source tree's.
+std::filesystem::path default_shader_root();
+
+} // namespace shroud::render
