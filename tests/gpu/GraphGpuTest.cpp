@@ -1,10 +1,6 @@
 // Graphs executed on a real Vulkan device (lavapipe in CI) with the Khronos validation layer and
 // synchronization validation on (SHROUD_VALIDATION=1, set by ctest). Every test fails on any message.
-#include "engine/graph/GraphParser.h"
-#include "engine/render/Executor.h"
-#include "engine/vk/Context.h"
-#include "engine/vk/Resources.h"
-#include "tests/support/ValidatedGpuTest.h"
+#include "tests/support/GraphRenderTest.h"
 
 #include <gtest/gtest.h>
 
@@ -14,77 +10,10 @@ namespace {
 
 using namespace shroud;
 
-class GraphGpuTest : public test_support::ValidatedGpuTest {
+class GraphGpuTest : public test_support::GraphRenderTest {
   protected:
     static void SetUpTestSuite() { create_context("shroud_gpu_tests"); }
-    void SetUp() override {
-        ValidatedGpuTest::SetUp();
-        if (HasFatalFailure()) return;
-        shaders_ = std::make_unique<render::ShaderLibrary>(
-            context_->device(),
-            [](VkObjectType t, uint64_t h, const char* n) { context_->set_name(t, h, n); });
-        executor_ =
-            std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
-    }
-    void TearDown() override {
-        if (context_) vkDeviceWaitIdle(context_->device());
-        executor_.reset();
-        shaders_.reset();
-        ValidatedGpuTest::TearDown();
-    }
-
-    graph::GraphDesc parse(const std::string& path) {
-        graph::GraphDesc desc;
-        graph::Diagnostics diags;
-        EXPECT_TRUE(graph::parse_graph_file(path, desc, diags)) << diags.format_all(desc.files);
-        return desc;
-    }
-
-    // Builds `desc` at `extent`, renders one frame into an RGBA8 target bound to the import `target`
-    // and reads it back.
-    std::vector<uint8_t> render(const graph::GraphDesc& desc, VkExtent2D extent, const char* target) {
-        graph::CompileOptions options;
-        options.output_extent = extent;
-        options.swapchain_format = VK_FORMAT_R8G8B8A8_UNORM;
-        options.swapchain_final_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        graph::Diagnostics diags;
-        std::string error;
-        vkDeviceWaitIdle(context_->device());
-        if (!executor_->build(desc, options, diags, &error)) {
-            ADD_FAILURE() << diags.format_all(desc.files) << error;
-            return {};
-        }
-        vk::ImageDesc id;
-        id.format = VK_FORMAT_R8G8B8A8_UNORM;
-        id.extent = extent;
-        id.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT |
-                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT;
-        id.name = "test target";
-        target_ = vk::Image::create(*context_, id);
-        const uint32_t index = executor_->import_index(target);
-        EXPECT_NE(index, graph::kNone);
-        executor_->set_import(index, {target_.image(), target_.view()});
-        context_->immediate_submit([&](VkCommandBuffer cmd) { executor_->record(cmd, 0); });
-        const graph::PlanResource& r = executor_->plan().resources[index];
-        return vk::read_back_image(*context_, target_.image(), id.format, extent, r.final_state.layout,
-                                   r.final_state.stages, r.final_state.access, r.final_state.layout);
-    }
-
-    static std::array<int, 4> pixel(const std::vector<uint8_t>& rgba, VkExtent2D e, uint32_t x, uint32_t y) {
-        const uint8_t* p = &rgba[(size_t(y) * e.width + x) * 4];
-        return {p[0], p[1], p[2], p[3]};
-    }
-
-    static void expect_near(std::array<int, 4> got, std::array<float, 4> want, const char* where) {
-        for (int c = 0; c < 4; ++c)
-            EXPECT_NEAR(got[c], std::lround(want[c] * 255.0f), 2) << where << " channel " << c;
-    }
-
-    std::unique_ptr<render::ShaderLibrary> shaders_;
-    std::unique_ptr<render::GraphExecutor> executor_;
-    vk::Image target_;
 };
-
 
 // Render, compute, sample: a triangle, tinted by a compute pass at half resolution, sampled to the output.
 TEST_F(GraphGpuTest, TriangleGraphRendersExpectedPixels) {

@@ -1,0 +1,65 @@
+// The pass types a shader declares, rendered: the fog example (type "fullscreen") and the vignette
+// example (type "compute") from shaders/examples/, checked pixel by pixel against their formulas
+// computed here, under validation and synchronization validation.
+#include "tests/support/GraphRenderTest.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace shroud {
+namespace {
+
+class ShaderPassTest : public test_support::GraphRenderTest {
+  protected:
+    static void SetUpTestSuite() { create_context("shroud_shader_pass_tests"); }
+};
+
+float smoothstep(float e0, float e1, float x) {
+    const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+TEST_F(ShaderPassTest, FogAndVignetteMatchTheirFormulas) {
+    const VkExtent2D e{64, 48};
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/shader_passes.toml");
+    const std::vector<std::vector<uint8_t>> images = render(desc, e, {"fogged", "vignetted"});
+    ASSERT_EQ(images[0].size(), size_t(e.width) * e.height * 4);
+    ASSERT_EQ(images[1].size(), size_t(e.width) * e.height * 4);
+    const std::array<float, 4> background = {0.2f, 0.4f, 0.6f, 1.0f}, orange = {1.0f, 0.5f, 0.0f, 1.0f};
+
+    // Fog: none where the depth is 0 (the corner), 1 - exp(-2 * (0.75 - 0.25)) inside the triangle.
+    expect_near(pixel(images[0], e, 0, 0), background, "fog, corner (sky)");
+    const float fog = 1.0f - std::exp(-2.0f * (0.75f - 0.25f));
+    const std::array<float, 3> fog_color = {0.9f, 0.9f, 1.0f};
+    std::array<float, 4> fogged{};
+    for (int c = 0; c < 3; ++c) fogged[c] = orange[c] + (fog_color[c] - orange[c]) * fog;
+    fogged[3] = 1.0f;
+    expect_near(pixel(images[0], e, e.width / 2, e.height / 2), fogged, "fog, centre");
+
+    // Vignette: untouched at the centre, darkened towards the corners by 1 - 0.8 * smoothstep(...).
+    expect_near(pixel(images[1], e, e.width / 2, e.height / 2), orange, "vignette, centre");
+    for (const auto& [x, y] : {std::pair{0u, 0u}, std::pair{e.width - 1, 0u}, std::pair{4u, e.height - 3}}) {
+        const float u = (float(x) + 0.5f) / float(e.width) - 0.5f,
+                    v = (float(y) + 0.5f) / float(e.height) - 0.5f;
+        const float fade = 1.0f - 0.8f * smoothstep(0.25f, 0.7072f, std::sqrt(u * u + v * v));
+        const std::array<float, 4> want = {background[0] * fade, background[1] * fade, background[2] * fade,
+                                           1.0f};
+        expect_near(pixel(images[1], e, x, y), want,
+                    ("vignette at " + std::to_string(x) + "," + std::to_string(y)).c_str());
+    }
+}
+
+// Parameters are push constants: a rebuild with other values changes the picture (and no C++ knows
+// the pass).
+TEST_F(ShaderPassTest, ParametersReachTheShader) {
+    const VkExtent2D e{32, 32};
+    graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/shader_passes.toml");
+    graph::Diagnostics diags;
+    ASSERT_TRUE(graph::apply_param_override(desc, "fog.density=0.0", diags)) << diags.format_all(desc.files);
+    const std::vector<uint8_t> clear = render(desc, e, std::vector<std::string>{"fogged", "vignetted"})[0];
+    ASSERT_FALSE(clear.empty());
+    expect_near(pixel(clear, e, 16, 16), {1.0f, 0.5f, 0.0f, 1.0f}, "no fog at density 0");
+}
+
+} // namespace
+} // namespace shroud
