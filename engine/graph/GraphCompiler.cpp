@@ -71,7 +71,7 @@ std::string param_value_text(const ParamValue& v) {
 // A number as a person would write it: 64, 0.5, -0.25.
 std::string number_text(double x) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
+    std::snprintf(buf, sizeof buf, "%.10g", x);
     return buf;
 }
 

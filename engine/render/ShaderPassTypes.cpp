@@ -180,7 +180,7 @@ class Deriver {
             } else if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name == "Frame") {
                 continue; // the engine's FrameData
             } else {
-                problem(b.name, "'" + b.name + "' is a " + shader::descriptor_type_name(b.type) + "; a " +
+                problem(b.name, "'" + b.name + "' is " + shader::descriptor_type_name(b.type) + "; a " +
                                     placeholder.name +
                                     " pass binds sampler2D and image2D uniforms and the Frame block only");
                 continue;

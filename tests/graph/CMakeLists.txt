@@ -8,7 +8,8 @@ add_executable(shroud_graph_tests
   GoldenTest.cpp
   BadGraphTest.cpp
   SemanticsTest.cpp
-  StressTest.cpp)
+  StressTest.cpp
+  ShaderPassTypesTest.cpp)
 # shroud_render for the pass types shaders declare (render/ShaderPassTypes: glslang, no device).
 target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_render shroud_warnings GTest::gtest_main)
 target_compile_definitions(shroud_graph_tests PRIVATE

@@ -1,0 +1,223 @@
+// Pass types declared by their shader (engine/render/ShaderPassTypes.h), derived without a GPU: what the
+// reflection gives the type, and a file:line:col error for each mistake, in the graph file or in the
+// shader, with a note at the graph line that names the shader.
+#include "TestRegistry.h"
+
+#include "engine/graph/GraphParser.h"
+#include "engine/render/ShaderPassTypes.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+namespace shroud::graph::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Folder {
+    fs::path path =
+        fs::temp_directory_path() / ("shroud-shader-pass-" + std::to_string(getpid()) + "-" +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    Folder() { fs::create_directories(path); }
+    ~Folder() { fs::remove_all(path); }
+    std::string write(const std::string& name, const std::string& text) const {
+        std::ofstream(path / name, std::ios::binary) << text;
+        return (path / name).string();
+    }
+};
+
+constexpr const char* kGraph = R"(outputs = ["out"]
+[resources.src]
+format = "rgba8_unorm"
+clear = [0.0, 0.0, 0.0, 1.0]
+[resources.out]
+import = "external"
+format = "rgba8_unorm"
+[passes.draw]
+type = "triangle"
+color = { out = "src" }
+[passes.mine]
+type = "fullscreen"
+shader = "mine.frag"
+sampled = { image = "src" }
+color = { result = "out" }
+)";
+
+constexpr const char* kShader = R"(#version 460
+layout(set = 0, binding = 0) uniform sampler2D image;
+layout(push_constant) uniform Params {
+    vec3 tint;
+    float gain;
+    int steps;
+    uint mask;
+    uint enabled; // a bool in a block is a uint in SPIR-V: an integer parameter, 0 or 1
+} params;
+layout(location = 0) in vec2 in_uv;
+layout(location = 0) out vec4 result;
+void main() { result = params.enabled != 0u ? texture(image, in_uv) * params.gain : vec4(params.tint, 1.0); }
+)";
+
+struct Derived {
+    GraphDesc desc;
+    PassRegistry registry;
+    Diagnostics diags;
+    bool ok = false;
+    std::string text() const { return diags.format_all(desc.files); }
+};
+
+Derived derive(const Folder& folder, const std::string& graph, const std::string& shader) {
+    Derived d;
+    const std::string path = folder.write("graph.toml", graph);
+    if (!shader.empty()) folder.write("mine.frag", shader);
+    EXPECT_TRUE(parse_graph_file(path, d.desc, d.diags)) << d.text();
+    const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+    d.ok = render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags);
+    return d;
+}
+
+std::string params(const std::string& values) {
+    return std::string(kGraph) + "params = " + values + "\n";
+}
+
+TEST(ShaderPassTypes, TheReflectionIsTheDeclaration) {
+    Folder folder;
+    Derived d = derive(
+        folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), kShader);
+    ASSERT_TRUE(d.ok) << d.text();
+    const PassTypeInfo* t = d.registry.find("fullscreen(mine.frag)");
+    ASSERT_NE(t, nullptr);
+    EXPECT_EQ(d.desc.passes[1].type, "fullscreen(mine.frag)");
+    ASSERT_EQ(t->slots.size(), 2u);
+    EXPECT_EQ(t->slots[0].name, "image");
+    EXPECT_EQ(t->slots[0].accesses, access_bit(Access::sampled));
+    EXPECT_EQ(t->slots[1].name, "result");
+    EXPECT_EQ(t->slots[1].accesses, access_bit(Access::color));
+    ASSERT_EQ(t->params.size(), 5u);
+    EXPECT_EQ(t->params[0].name, "tint");
+    EXPECT_EQ(t->params[0].type, ParamType::vector);
+    EXPECT_EQ(t->params[0].sizes, std::vector<uint32_t>{3});
+    EXPECT_EQ(t->params[1].type, ParamType::number);
+    EXPECT_EQ(t->params[2].type, ParamType::integer);
+    EXPECT_EQ(t->params[3].type, ParamType::integer);
+    EXPECT_EQ(t->params[3].min, 0.0);
+    EXPECT_EQ(t->params[4].type, ParamType::integer);
+    for (const ParamInfo& p : t->params) EXPECT_TRUE(p.required) << p.name;
+
+    CompiledGraph plan;
+    EXPECT_TRUE(compile(d.desc, d.registry, {}, plan, d.diags)) << d.text();
+}
+
+// Expects exactly one error, at `file` (a base name) line:col, containing `text`.
+void expect_error(const Derived& d, const std::string& file, uint32_t line, uint32_t column,
+                  const std::string& text) {
+    uint32_t errors = 0;
+    bool found = false;
+    for (const Diagnostic& g : d.diags.items()) {
+        if (g.severity != Severity::error) continue;
+        ++errors;
+        found = found || (fs::path(d.desc.files[g.loc.file]).filename() == file && g.loc.line == line &&
+                          g.loc.column == column && g.message.find(text) != std::string::npos);
+    }
+    EXPECT_EQ(errors, 1u) << d.text();
+    EXPECT_TRUE(found) << "wanted " << file << ":" << line << ":" << column << ": ..." << text << "\ngot:\n"
+                       << d.text();
+}
+
+TEST(ShaderPassTypes, ParametersAreCheckedAgainstTheShader) {
+    Folder folder;
+    {
+        Derived d = derive(
+            folder, params("{ tint = [1, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), kShader);
+        ASSERT_TRUE(d.ok) << d.text();
+        CompiledGraph plan;
+        EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
+        expect_error(d, "graph.toml", 16, 19, "parameter 'tint' = [...] has 2 element(s); it takes 3");
+    }
+    {
+        Derived d =
+            derive(folder, params("{ tint = [1, 0, 0], steps = 3, mask = -1, enabled = 1 }"), kShader);
+        ASSERT_TRUE(d.ok) << d.text();
+        CompiledGraph plan;
+        EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
+        EXPECT_NE(d.text().find("graph.toml:11:9: error: pass 'mine': parameter 'gain' (number) is not set"),
+                  std::string::npos)
+            << d.text();
+        EXPECT_NE(d.text().find("parameter 'mask' = -1 is out of range [0, 4294967295]"), std::string::npos)
+            << d.text();
+    }
+}
+
+TEST(ShaderPassTypes, ShaderMistakesAreReportedInTheShaderWithANoteInTheGraph) {
+    Folder folder;
+    {
+        std::string broken = kShader;
+        broken.replace(broken.find("void main()"), 11, "void main() { nope; }\nvoid other()");
+        Derived d = derive(folder, params("{}"), broken);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 12, 1, "nope");
+        EXPECT_NE(d.text().find("graph.toml:13:10: note: pass 'mine' uses this shader"), std::string::npos)
+            << d.text();
+    }
+    {
+        std::string buffer = kShader;
+        buffer.replace(buffer.find("layout(push_constant)"), 0,
+                       "layout(set = 0, binding = 1) buffer Data { float values[]; } data;\n");
+        Derived d = derive(folder, params("{}"), buffer);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 3, 62, "'data' is a storage buffer");
+    }
+    {
+        std::string matrix = kShader;
+        matrix.replace(matrix.find("    vec3 tint;"), 0, "    mat4 transform;\n");
+        Derived d = derive(folder, params("{}"), matrix);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 4, 10,
+                     "push constant 'transform' is not a float, int, uint, bool or vecN");
+    }
+}
+
+TEST(ShaderPassTypes, TheShaderFileMustBeFoundInsideItsFolders) {
+    Folder folder;
+    std::string graph = kGraph;
+    {
+        graph.replace(graph.find("\"mine.frag\""), 11, "\"../../etc/x.frag\"");
+        Derived d = derive(folder, graph, kShader);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 13, 10, "shader '../../etc/x.frag' not found");
+    }
+    {
+        graph = kGraph;
+        graph.replace(graph.find("\"mine.frag\""), 11, "\"mine.comp\"");
+        Derived d = derive(folder, graph, kShader);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 13, 10, "is a fragment shader, named *.frag");
+    }
+    {
+        graph = kGraph;
+        graph.erase(graph.find("shader = \"mine.frag\"\n"), 21);
+        Derived d = derive(folder, graph, kShader);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 12, 8, "a 'fullscreen' pass needs its shader");
+    }
+}
+
+TEST(ShaderPassTypes, AShaderKeyOnABuiltInTypeIsAnError) {
+    Folder folder;
+    std::string graph = kGraph;
+    graph.replace(graph.find("type = \"triangle\""), 17, "type = \"triangle\"\nshader = \"mine.frag\"");
+    Derived d = derive(folder, graph, kShader);
+    ASSERT_TRUE(d.ok) << d.text();
+    CompiledGraph plan;
+    EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
+    EXPECT_NE(
+        d.text().find(
+            "graph.toml:10:10: error: pass 'draw': 'shader' is for pass types declared by their shader"),
+        std::string::npos)
+        << d.text();
+}
+
+} // namespace
+} // namespace shroud::graph::test
