@@ -1,6 +1,9 @@
 #include "game/LiveGraph.h"
 
+#include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
+#include "engine/render/ShaderPassTypes.h"
+#include "engine/shader/ShaderCompiler.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -29,8 +32,7 @@ bool LiveGraph::load(const render::GraphOptions& options) {
     graph::Diagnostics diags;
     const bool ok = graph::parse_graph_file(options.path, desc, diags, {options.include_roots});
     if (!ok) {
-        fail("graph '" + options.path + "' has errors" + still_running(),
-             diags.format_all(desc.files));
+        fail("graph '" + options.path + "' has errors" + still_running(), diags.format_all(desc.files));
         // Watch what was read so a fix is picked up.
         std::vector<fs::path> files(desc.files.begin(), desc.files.end());
         if (files.empty()) files.push_back(options.path);
@@ -54,9 +56,30 @@ bool LiveGraph::load(const render::GraphOptions& options) {
     return true;
 }
 
+// A view that culls a pass the plain graph runs (a pass the user added, say) is told, never silent.
+void LiveGraph::warn_view_culls() const {
+    if (!options_.view.empty()) return; // a debug view asked for by name culls by design
+    graph::GraphDesc plain = desc_;
+    graph::Diagnostics diags;
+    for (const std::string& o : options_.overrides) graph::apply_param_override(plain, o, diags);
+    graph::PassRegistry registry;
+    const render::ShaderPassOptions shaders{renderer_.shaders().root(),
+                                            shader::CompileOptions::default_cache_dir(), nullptr};
+    if (!render::derive_shader_pass_types(plain, render::builtin_pass_factories().registry(), shaders,
+                                          registry, diags))
+        return; // the build reports it
+    graph::Diagnostics warnings;
+    graph::CompileOptions co;
+    co.output_extent = options_.extent;
+    co.swapchain_format = options_.output_format;
+    if (graph::warn_view_culls(plain, registry, co, warnings))
+        std::fprintf(stderr, "%s", warnings.format_all(plain.files).c_str());
+}
+
 bool LiveGraph::rebuild() {
     graph::GraphDesc desc = desc_;
     graph::Diagnostics diags;
+    warn_view_culls();
     bool ok = graph::apply_view(desc, options_.view, diags);
     for (const std::string& o : options_.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
     std::string error;

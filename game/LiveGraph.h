@@ -25,6 +25,7 @@ class LiveGraph {
     bool load(const render::GraphOptions& options);
     // Builds the current description again (after edits, a view change, a new extent or format).
     bool rebuild();
+    void warn_view_culls() const;
     // Hot reload: every ~250 ms, checks the graph files and shader sources; reloads what changed
     // (shaders only once a child shroud-shaderc accepted them). Returns true when the graph changed.
     bool poll();

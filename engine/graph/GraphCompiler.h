@@ -16,6 +16,8 @@
 #include "engine/graph/GraphDesc.h"
 #include "engine/graph/PassRegistry.h"
 
+#include <string_view>
+
 namespace shroud::graph {
 
 struct CompileOptions {
@@ -29,5 +31,12 @@ struct CompileOptions {
 // Returns false when `diags` gained an error; `out` is then unspecified. Every error is reported.
 bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options,
              CompiledGraph& out, Diagnostics& diags);
+
+// Warns, at each pass, about passes that `plain` runs and `plain` with its file's default view applied
+// culls, so the view a graph opens with never drops a pass the user added without a word (a debug
+// view asked for by name culls what it does not show by design). Returns how many; 0 when there is
+// no default view or either graph does not compile (the caller reports that).
+uint32_t warn_view_culls(const GraphDesc& plain, const PassRegistry& registry, const CompileOptions& options,
+                         Diagnostics& diags);
 
 } // namespace shroud::graph

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace shroud::graph::test {
@@ -84,8 +85,8 @@ std::string params(const std::string& values) {
 
 TEST(ShaderPassTypes, TheReflectionIsTheDeclaration) {
     Folder folder;
-    Derived d = derive(
-        folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), kShader);
+    Derived d =
+        derive(folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), kShader);
     ASSERT_TRUE(d.ok) << d.text();
     const PassTypeInfo* t = d.registry.find("fullscreen(mine.frag)");
     ASSERT_NE(t, nullptr);
@@ -129,8 +130,8 @@ void expect_error(const Derived& d, const std::string& file, uint32_t line, uint
 TEST(ShaderPassTypes, ParametersAreCheckedAgainstTheShader) {
     Folder folder;
     {
-        Derived d = derive(
-            folder, params("{ tint = [1, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), kShader);
+        Derived d = derive(folder, params("{ tint = [1, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"),
+                           kShader);
         ASSERT_TRUE(d.ok) << d.text();
         CompiledGraph plan;
         EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
@@ -217,6 +218,41 @@ TEST(ShaderPassTypes, AShaderKeyOnABuiltInTypeIsAnError) {
             "graph.toml:10:10: error: pass 'draw': 'shader' is for pass types declared by their shader"),
         std::string::npos)
         << d.text();
+}
+
+// assets/graphs/fog.toml without its [views.final]: sc2.toml's default view shows "lit", so nothing
+// reads what the fog pass writes and the view culls it. That is a warning at the pass, never silent.
+TEST(ShaderPassTypes, AViewThatCullsAnAddedPassIsAWarning) {
+    std::ifstream in(std::string(SHROUD_GRAPHS_DIR) + "/fog.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t views = text.find("[views.final]");
+    ASSERT_NE(views, std::string::npos);
+    for (const bool with_fix : {false, true}) {
+        SCOPED_TRACE(with_fix ? "with its view" : "without its view");
+        GraphDesc desc;
+        Diagnostics diags;
+        // Named inside assets/graphs/, so its include of sc2.toml resolves there.
+        ASSERT_TRUE(parse_graph_string(with_fix ? text : text.substr(0, views),
+                                       std::string(SHROUD_GRAPHS_DIR) + "/fog_test.toml", desc, diags))
+            << diags.format_all(desc.files);
+        PassRegistry registry;
+        const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+        ASSERT_TRUE(render::derive_shader_pass_types(desc, builtin_pass_registry(), options, registry, diags))
+            << diags.format_all(desc.files);
+        const uint32_t warned = warn_view_culls(desc, registry, {}, diags);
+        if (with_fix) {
+            EXPECT_EQ(warned, 0u) << diags.format_all(desc.files);
+            continue;
+        }
+        EXPECT_EQ(warned, 1u);
+        ASSERT_EQ(diags.items().size(), 1u) << diags.format_all(desc.files);
+        EXPECT_EQ(diags.items()[0].severity, Severity::warning);
+        EXPECT_EQ(diags.items()[0].loc.line, 9u);
+        EXPECT_NE(diags.items()[0].message.find(
+                      "pass 'fog' is culled by view 'final', which shows 'lit' in present.src"),
+                  std::string::npos)
+            << diags.items()[0].message;
+    }
 }
 
 } // namespace

@@ -15,10 +15,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 TEST(Process, ArgumentsArriveVerbatim) {
     const fs::path dir = test::fresh_dir("verbatim");
-    const std::string evil = "x';touch " + (dir / "PWNED").string() + ";'$(touch " + (dir / "PWNED2").string() + ")";
+    const std::string evil =
+        "x';touch " + (dir / "PWNED").string() + ";'$(touch " + (dir / "PWNED2").string() + ")";
     const ProcessResult r = run_process({"printf", "%s", evil}, std::chrono::seconds(10), true);
     EXPECT_TRUE(r.ok()) << r.output;
     EXPECT_EQ(r.output, evil);
@@ -27,7 +27,8 @@ TEST(Process, ArgumentsArriveVerbatim) {
 }
 
 TEST(Process, ExitCodesCrashesAndTimeouts) {
-    const ProcessResult fails = run_process({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, std::chrono::seconds(10));
+    const ProcessResult fails =
+        run_process({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, std::chrono::seconds(10));
     EXPECT_TRUE(fails.started);
     EXPECT_FALSE(fails.ok());
     EXPECT_EQ(fails.exit_code, 3);
@@ -48,17 +49,20 @@ TEST(Process, ExitCodesCrashesAndTimeouts) {
     // A program that closes its output and runs on is still bounded by the time-out, and so is what
     // it leaves running in the background.
     const auto t1 = std::chrono::steady_clock::now();
-    const ProcessResult closed = run_process({"/bin/sh", "-c", "exec >&- 2>&-; sleep 30"}, std::chrono::milliseconds(300));
+    const ProcessResult closed =
+        run_process({"/bin/sh", "-c", "exec >&- 2>&-; sleep 30"}, std::chrono::milliseconds(300));
     EXPECT_TRUE(closed.timed_out);
     EXPECT_FALSE(closed.ok());
     EXPECT_LT(std::chrono::steady_clock::now() - t1, std::chrono::seconds(10));
-    const ProcessResult background = run_process({"/bin/sh", "-c", "sleep 30 & echo hi"}, std::chrono::milliseconds(300));
+    const ProcessResult background =
+        run_process({"/bin/sh", "-c", "sleep 30 & echo hi"}, std::chrono::milliseconds(300));
     EXPECT_TRUE(background.timed_out);
     EXPECT_FALSE(background.ok()) << "a time-out is never a success";
 
     const ProcessResult missing = run_process({"/nonexistent/program"}, std::chrono::seconds(10));
     EXPECT_FALSE(missing.started);
-    EXPECT_NE(missing.output.find("cannot execute /nonexistent/program"), std::string::npos) << missing.output;
+    EXPECT_NE(missing.output.find("cannot execute /nonexistent/program"), std::string::npos)
+        << missing.output;
     const ProcessResult not_on_path = run_process({"shroud-no-such-program"}, std::chrono::seconds(10), true);
     EXPECT_FALSE(not_on_path.started);
 }
@@ -68,19 +72,45 @@ TEST(Process, ExitCodesCrashesAndTimeouts) {
 TEST(ShroudGraph, DotOutputNameIsNotACommand) {
     const fs::path dir = test::fresh_dir("dot");
     const std::string name = (dir / "x';touch PWNED;'.dot").string();
-    const ProcessResult r = run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o", name},
-                                        std::chrono::seconds(60));
+    const ProcessResult r =
+        run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o", name},
+                    std::chrono::seconds(60));
     EXPECT_TRUE(r.ok()) << r.output;
     EXPECT_TRUE(fs::exists(name)) << r.output;
     EXPECT_GT(fs::file_size(name), 100u);
     EXPECT_FALSE(fs::exists(dir / "PWNED"));
     EXPECT_FALSE(fs::exists(fs::current_path() / "PWNED"));
     // An output that cannot be written is an error, not "wrote".
-    const ProcessResult bad = run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o",
-                                           (dir / "missing" / "g.dot").string()},
-                                          std::chrono::seconds(60));
+    const ProcessResult bad =
+        run_process({SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o",
+                     (dir / "missing" / "g.dot").string()},
+                    std::chrono::seconds(60));
     EXPECT_EQ(bad.exit_code, 1) << bad.output;
     EXPECT_NE(bad.output.find("cannot write"), std::string::npos) << bad.output;
+}
+
+// `plan` shows what shroud-rts runs: the file's default view applied (sc2.toml's "final" shows lit),
+// another with --view; and the passes a shader declares, typed from it.
+TEST(ShroudGraph, PlanAppliesTheViewTheProgramRuns) {
+    const std::string graph = std::string(SHROUD_GRAPHS_DIR) + "/fog.toml";
+    const auto plan = [&](std::vector<std::string> extra) {
+        std::vector<std::string> argv = {SHROUD_GRAPH_PATH, "plan", graph};
+        argv.insert(argv.end(), extra.begin(), extra.end());
+        return run_process(argv, std::chrono::seconds(60));
+    };
+    const ProcessResult by_default = plan({});
+    ASSERT_TRUE(by_default.ok()) << by_default.output;
+    EXPECT_NE(by_default.output.find("fog [fullscreen(examples/fog.frag)] graphics"), std::string::npos)
+        << by_default.output;
+    EXPECT_NE(by_default.output.find("sampled src = fogged"), std::string::npos) << by_default.output;
+    const ProcessResult depth = plan({"--view", "linear_depth"});
+    ASSERT_TRUE(depth.ok()) << depth.output;
+    EXPECT_NE(depth.output.find("sampled src = linear_depth"), std::string::npos) << depth.output;
+    EXPECT_EQ(depth.output.find("fog [fullscreen"), std::string::npos) << "the depth view needs no fog";
+    EXPECT_EQ(depth.output.find("warning:"), std::string::npos) << "a view asked for by name culls by design";
+    const ProcessResult unknown = plan({"--view", "nope"});
+    EXPECT_EQ(unknown.exit_code, 1) << unknown.output;
+    EXPECT_NE(unknown.output.find("unknown view 'nope'"), std::string::npos) << unknown.output;
 }
 
 } // namespace

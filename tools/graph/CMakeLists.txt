@@ -1,2 +1,3 @@
 add_executable(shroud-graph main.cpp)
-target_link_libraries(shroud-graph PRIVATE shroud_graph shroud_platform shroud_warnings)
+# shroud_render: the pass types shaders declare (glslang and reflection; no device is created).
+target_link_libraries(shroud-graph PRIVATE shroud_graph shroud_render shroud_platform shroud_warnings)

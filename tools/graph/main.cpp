@@ -3,15 +3,22 @@
 //   shroud-graph check FILE...            diagnostics; exit 1 on any error
 //   shroud-graph plan FILE [--size WxH]    the compiled plan: order, culling, aliasing, barriers
 //   shroud-graph dot FILE [-o OUT.dot]     GraphViz, plus OUT.svg when `dot` is installed
+//
+// Each applies the file's default view, as shroud-rts does (--view NAME another, --no-view none), and
+// reads the shaders of the passes they declare (--shaders DIR: the shader folder), so what it shows is
+// what the program runs. A view that culls a pass the plain graph runs is a warning.
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
 #include "engine/platform/File.h"
 #include "engine/platform/Process.h"
+#include "engine/render/ShaderPassTypes.h"
+#include "engine/shader/ShaderCompiler.h"
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -21,29 +28,53 @@ namespace {
 using namespace shroud::graph;
 
 int usage() {
-    std::fprintf(stderr, "usage: shroud-graph check FILE...\n"
-                         "       shroud-graph plan FILE [--size WxH] [--set pass.param=value]...\n"
-                         "       shroud-graph dot FILE [--size WxH] [-o OUT.dot]\n"
-                         "Includes must stay in the graph file's folder tree; --include-root DIR allows another\n"
-                         "folder (repeatable).\n");
+    std::fprintf(stderr,
+                 "usage: shroud-graph check FILE...\n"
+                 "       shroud-graph plan FILE [--size WxH] [--set pass.param=value]...\n"
+                 "       shroud-graph dot FILE [--size WxH] [-o OUT.dot]\n"
+                 "Options: --view NAME (default: the file's view), --no-view, --shaders DIR (default:\n"
+                 "$SHROUD_SHADER_DIR, else the source tree's shaders/), --include-root DIR.\n"
+                 "Includes must stay in the graph file's folder tree; --include-root DIR allows another\n"
+                 "folder (repeatable).\n");
     return 2;
 }
 
+struct Settings {
+    VkExtent2D size{1280, 720};
+    std::vector<std::string> sets;
+    ParseOptions parse;
+    std::string view;     // empty: the file's default view
+    bool no_view = false; // the plain graph
+    std::string shaders;  // empty: render::default_shader_root()
+};
+
 struct Loaded {
     GraphDesc desc;
+    PassRegistry registry; // the built-in types and those the graph's shaders declare
     CompiledGraph plan;
     bool ok = false;
 };
 
-Loaded load(const std::string& path, VkExtent2D size, const std::vector<std::string>& sets,
-            const ParseOptions& parse) {
+// What shroud-rts does with a graph file, without a device: parse, overrides, shader-declared types,
+// the view, compile.
+Loaded load(const std::string& path, const Settings& s) {
     Loaded l;
     Diagnostics diags;
-    bool ok = parse_graph_file(path, l.desc, diags, parse);
-    for (const std::string& s : sets) ok = apply_param_override(l.desc, s, diags) && ok;
+    bool ok = parse_graph_file(path, l.desc, diags, s.parse);
+    for (const std::string& set : s.sets) ok = apply_param_override(l.desc, set, diags) && ok;
+    const shroud::render::ShaderPassOptions shader_options{
+        s.shaders.empty() ? shroud::render::default_shader_root() : std::filesystem::path(s.shaders),
+        shroud::shader::CompileOptions::default_cache_dir(), nullptr};
     if (ok)
-        ok = compile(l.desc, builtin_pass_registry(), CompileOptions{size, VK_FORMAT_B8G8R8A8_SRGB}, l.plan,
-                     diags);
+        ok = shroud::render::derive_shader_pass_types(l.desc, builtin_pass_registry(), shader_options,
+                                                      l.registry, diags);
+    const CompileOptions options{s.size, VK_FORMAT_B8G8R8A8_SRGB};
+    if (ok && !s.no_view) {
+        if (s.view.empty()) warn_view_culls(l.desc, l.registry, options, diags);
+        ok = apply_view(l.desc, s.view, diags);
+    }
+    if (ok) ok = compile(l.desc, l.registry, options, l.plan, diags);
+    diags.sort();
     std::fputs(diags.format_all(l.desc.files).c_str(), stderr);
     l.ok = ok;
     return l;
@@ -61,22 +92,27 @@ bool parse_size(const char* s, VkExtent2D& out) {
 int main(int argc, char** argv) {
     if (argc < 3) return usage();
     const std::string cmd = argv[1];
-    VkExtent2D size{1280, 720};
+    Settings settings;
     std::string out_path;
-    std::vector<std::string> files, sets;
-    ParseOptions parse;
+    std::vector<std::string> files;
     for (int i = 2; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
-            if (!parse_size(argv[++i], size)) {
+            if (!parse_size(argv[++i], settings.size)) {
                 std::fprintf(stderr, "shroud-graph: --size wants WxH, e.g. 1920x1080\n");
                 return 2;
             }
         } else if (!std::strcmp(argv[i], "-o") && i + 1 < argc)
             out_path = argv[++i];
         else if (!std::strcmp(argv[i], "--set") && i + 1 < argc)
-            sets.push_back(argv[++i]);
+            settings.sets.push_back(argv[++i]);
         else if (!std::strcmp(argv[i], "--include-root") && i + 1 < argc)
-            parse.include_roots.push_back(argv[++i]);
+            settings.parse.include_roots.push_back(argv[++i]);
+        else if (!std::strcmp(argv[i], "--view") && i + 1 < argc)
+            settings.view = argv[++i];
+        else if (!std::strcmp(argv[i], "--no-view"))
+            settings.no_view = true;
+        else if (!std::strcmp(argv[i], "--shaders") && i + 1 < argc)
+            settings.shaders = argv[++i];
         else
             files.push_back(argv[i]);
     }
@@ -84,19 +120,19 @@ int main(int argc, char** argv) {
 
     if (cmd == "check") {
         int failed = 0;
-        for (const std::string& f : files) failed += !load(f, size, sets, parse).ok;
+        for (const std::string& f : files) failed += !load(f, settings).ok;
         if (!failed) std::printf("%zu file(s) ok\n", files.size());
         return failed ? 1 : 0;
     }
     if (files.size() != 1) return usage();
-    Loaded l = load(files[0], size, sets, parse);
+    Loaded l = load(files[0], settings);
     if (!l.ok) return 1;
     if (cmd == "plan") {
-        std::fputs(plan_to_text(l.plan, builtin_pass_registry()).c_str(), stdout);
+        std::fputs(plan_to_text(l.plan, l.registry).c_str(), stdout);
         return 0;
     }
     if (cmd == "dot") {
-        const std::string dot = plan_to_dot(l.plan, l.desc, builtin_pass_registry());
+        const std::string dot = plan_to_dot(l.plan, l.desc, l.registry);
         if (out_path.empty()) {
             std::fputs(dot.c_str(), stdout);
             return 0;
