@@ -34,14 +34,15 @@ struct Session {
     std::string dir, graphs, shaders;
     Child child;
 
-    void start(const std::string& name, const std::vector<std::string>& env) {
+    void start(const std::string& name, const std::vector<std::string>& env,
+               const std::string& graph = "rts.toml") {
         dir = temp_dir(name);
         graphs = dir + "/graphs";
         shaders = dir + "/shaders";
         fs::copy(std::string(SHROUD_SOURCE_DIR) + "/assets/graphs", graphs, fs::copy_options::recursive);
         fs::copy(std::string(SHROUD_SOURCE_DIR) + "/shaders", shaders, fs::copy_options::recursive);
         child = spawn({kRts, "--headless", "--watch", "--benchmark", "--frames", "1000000", "--width", "160",
-                       "--height", "90", "--graph", graphs + "/rts.toml", "--shaders", shaders, "--out",
+                       "--height", "90", "--graph", graphs + "/" + graph, "--shaders", shaders, "--out",
                        dir + "/out"},
                       env, dir, "session");
         ASSERT_TRUE(wait_for(
@@ -118,6 +119,35 @@ TEST(HotReload, BrokenGraphAndShaderKeepTheLastGoodGraph) {
     EXPECT_TRUE(e.err.find("interrupted by signal 15") != std::string::npos ||
                 e.err.find("still running a second after the signal") != std::string::npos)
         << e.err;
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
+}
+
+// A pass declared by its shader reloads with it: the shader is its declaration, so a parameter renamed
+// in the shader is an error at the graph line that still sets the old name, the last good graph runs
+// on, and the graph edited to match is picked up.
+TEST(HotReload, AShaderDeclaredPassReloadsWithItsShader) {
+    Session s;
+    ASSERT_NO_FATAL_FAILURE(
+        s.start("reload-fog", {"SHROUD_VALIDATION=1", std::string("SHROUD_SHADERC=") + SHROUD_SHADERC_PATH},
+                "fog.toml"));
+    const std::string frag = s.shaders + "/examples/fog.frag";
+    const std::string good_frag = read_file(frag);
+    std::string renamed = good_frag;
+    for (size_t p = renamed.find("density"); p != std::string::npos; p = renamed.find("density", p))
+        renamed.replace(p, 7, "thickness");
+    write(frag, renamed);
+    EXPECT_TRUE(s.expect_and_keep_running("keeps running")) << read_file(s.child.err_path);
+    EXPECT_TRUE(
+        std::regex_search(read_file(s.child.err_path),
+                          std::regex("fog\\.toml:\\d+:\\d+: error: pass 'fog': pass type "
+                                     "'fullscreen\\(examples/fog\\.frag\\)' has no parameter 'density'")))
+        << read_file(s.child.err_path);
+    const std::string graph = s.graphs + "/fog.toml";
+    std::string edited = read_file(graph);
+    edited.replace(edited.find("density ="), 9, "thickness =");
+    write(graph, edited);
+    EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded fog.toml")) << read_file(s.child.err_path);
+    const Exit e = s.stop();
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
 }
 
