@@ -6,6 +6,8 @@
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
 
+#include <array>
+#include <cstdio>
 #include <cstring>
 
 namespace shroud::passes {
@@ -25,9 +27,11 @@ class ShaderPass final : public render::Pass {
         if (!program_) return false;
         const shader::Reflection& r = program_.reflections.back();
         if (!map_params(ctx, r, error)) return false;
+        frame_buffers_ = ctx.frame_buffers;
 
-        std::vector<render::ImageBinding> images;
         std::vector<VkFormat> colors;
+        images_.clear();
+        imported_.clear();
         for (size_t i = 0; i < ctx.type.slots.size(); ++i) {
             const graph::SlotInfo& slot = ctx.type.slots[i];
             const render::BoundImage& b = ctx.slots[i];
@@ -35,26 +39,21 @@ class ShaderPass final : public render::Pass {
                 colors.push_back(b.format);
                 continue;
             }
-            if (b.view == VK_NULL_HANDLE)
-                return fail(error,
-                            "slot '" + slot.name + "' is bound to an imported image ('" +
-                                ctx.graph.resources[ctx.pass.slots[i].resource].name +
-                                "'), which a shader-declared pass can only render to as a colour output");
             const bool sampled = slot.accesses == graph::access_bit(graph::Access::sampled);
-            images.push_back(
+            // An imported image (swapchain, external) has its view only when a frame is recorded.
+            if (b.view == VK_NULL_HANDLE) imported_.push_back({uint32_t(i), uint32_t(images_.size())});
+            images_.push_back(
                 {slot.name.c_str(), b.view, b.layout, sampled ? ctx.linear_sampler : VK_NULL_HANDLE});
         }
-        bool frame_block = false;
-        for (const shader::DescriptorBinding& b : r.bindings) frame_block = frame_block || b.name == "Frame";
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            const render::BufferBinding frame[] = {{"Frame", ctx.frame_buffers[f]}};
-            if (!r.bindings.empty() &&
-                !sets_[f].create(ctx.vk, program_.layout, 0, images,
-                                 frame_block ? std::span<const render::BufferBinding>(frame)
-                                             : std::span<const render::BufferBinding>(),
-                                 error, ctx.pass.name.c_str()))
-                return false;
-        }
+        frame_block_ = false;
+        for (const shader::DescriptorBinding& b : r.bindings)
+            frame_block_ = frame_block_ || b.name == "Frame";
+        has_sets_ = !r.bindings.empty();
+        if (imported_.size() > kMaxImported)
+            return fail(error, "more than " + std::to_string(kMaxImported) +
+                                   " imported images to sample or store to");
+        for (uint32_t f = 0; has_sets_ && imported_.empty() && f < ctx.frames_in_flight; ++f)
+            if (!create_set(ctx.vk, f, sets_[f], error, ctx.pass.name)) return false;
 
         std::vector<std::string> errors;
         if (compute_) {
@@ -81,7 +80,8 @@ class ShaderPass final : public render::Pass {
         const VkPipelineBindPoint point =
             compute_ ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_GRAPHICS;
         vkCmdBindPipeline(ctx.cmd, point, pipeline_.handle());
-        if (const VkDescriptorSet set = sets_[ctx.frame_slot].handle())
+        if (const VkDescriptorSet set =
+                imported_.empty() ? sets_[ctx.frame_slot].handle() : imported_set(ctx))
             vkCmdBindDescriptorSets(ctx.cmd, point, program_.layout.handle(), 0, 1, &set, 0, nullptr);
         const VkPushConstantRange& range = program_.layout.push_constants();
         if (range.size) {
@@ -99,6 +99,39 @@ class ShaderPass final : public render::Pass {
     }
 
   private:
+    static constexpr size_t kMaxImported = 4;
+    using ImportKey = std::array<VkImageView, kMaxImported>;
+
+    bool create_set(const vk::Context& vk, uint32_t frame_slot, render::DescriptorSet& set,
+                    std::string* error, const std::string& name) const {
+        const render::BufferBinding frame[] = {{"Frame", frame_buffers_[frame_slot]}};
+        return set.create(vk, program_.layout, 0, images_,
+                          frame_block_ ? std::span<const render::BufferBinding>(frame)
+                                       : std::span<const render::BufferBinding>(),
+                          error, name.c_str());
+    }
+
+    // The set for this frame's imported views: made the first time a frame slot sees a combination (a
+    // swapchain has a few images), then reused, so the steady state allocates nothing.
+    VkDescriptorSet imported_set(const RecordContext& ctx) {
+        ImportKey key{};
+        for (size_t k = 0; k < imported_.size(); ++k) {
+            key[k] = ctx.slots[imported_[k].slot].view;
+            images_[imported_[k].image].view = key[k];
+        }
+        std::vector<std::pair<ImportKey, render::DescriptorSet>>& cache = imported_sets_[ctx.frame_slot];
+        for (const auto& entry : cache)
+            if (entry.first == key) return entry.second.handle();
+        cache.emplace_back(key, render::DescriptorSet());
+        std::string error;
+        if (!create_set(ctx.vk, ctx.frame_slot, cache.back().second, &error, ctx.pass.name)) {
+            std::fprintf(stderr, "shroud: pass '%s': %s", ctx.pass.name.c_str(), error.c_str());
+            cache.pop_back();
+            return VK_NULL_HANDLE;
+        }
+        return cache.back().second.handle();
+    }
+
     struct Member {
         uint32_t offset = 0;
         shader::ValueType type;
@@ -156,6 +189,14 @@ class ShaderPass final : public render::Pass {
     shader::Program program_;
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, kMaxFrames> sets_;
+    struct Imported {
+        uint32_t slot = 0, image = 0; // index into the type's slots, and into images_
+    };
+    std::vector<render::ImageBinding> images_; // what the sets bind, by name
+    std::vector<Imported> imported_;
+    std::array<std::vector<std::pair<ImportKey, render::DescriptorSet>>, kMaxFrames> imported_sets_;
+    std::span<const VkBuffer> frame_buffers_;
+    bool frame_block_ = false, has_sets_ = false;
     std::vector<uint8_t> push_;
     std::vector<Member> members_;
     uint32_t local_size_[3] = {1, 1, 1};

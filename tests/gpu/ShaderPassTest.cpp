@@ -61,5 +61,21 @@ TEST_F(ShaderPassTest, ParametersReachTheShader) {
     expect_near(pixel(clear, e, 16, 16), {1.0f, 0.5f, 0.0f, 1.0f}, "no fog at density 0");
 }
 
+// An imported image has a view only at record time: the pass binds it then (one descriptor set per frame
+// slot and view, made once), so a compute pass can store straight into one.
+TEST_F(ShaderPassTest, AComputePassStoresIntoAnImportedImage) {
+    const VkExtent2D e{20, 12};
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/compute_to_import.toml");
+    for (int round = 0; round < 2; ++round) { // the second frame reuses the set made in the first
+        const std::vector<uint8_t> img = render(desc, e, "result");
+        ASSERT_EQ(img.size(), size_t(e.width) * e.height * 4);
+        for (const auto& [x, y] : {std::pair{0u, 0u}, std::pair{19u, 11u}, std::pair{7u, 5u}})
+            expect_near(
+                pixel(img, e, x, y),
+                {(float(x) + 0.5f) / float(e.width), (float(y) + 0.5f) / float(e.height), 0.25f, 1.0f},
+                ("texel " + std::to_string(x) + "," + std::to_string(y)).c_str());
+    }
+}
+
 } // namespace
 } // namespace shroud
