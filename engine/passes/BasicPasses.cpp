@@ -6,6 +6,7 @@
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/ui/UiPasses.h"
+#include "engine/vk/Check.h"
 
 namespace shroud::passes {
 namespace {
@@ -181,6 +182,8 @@ const PassFactories& builtin_pass_factories() {
         passes::register_ssao_passes(f);
         passes::register_ao_bench_passes(f);
         ui::register_ui_passes(f);
+        // Every built-in declaration has its record half, checked once at start-up (a test too).
+        SHROUD_ASSERT(f.missing().empty(), "built-in pass types declared without an implementation");
         return f;
     }();
     return factories;

@@ -40,6 +40,14 @@ void PassFactories::add(const char* type_name, PassFactory factory) {
     factories_[index] = factory;
 }
 
+std::string PassFactories::missing() const {
+    std::string names;
+    for (uint32_t i = 0; i < registry_.size(); ++i)
+        if (!factories_[i] && !registry_.type(i).from_shader)
+            names += (names.empty() ? "" : ", ") + registry_.type(i).name;
+    return names;
+}
+
 shader::NameFn SetupContext::namer() const {
     vk::Context* context = &vk;
     return [context](VkObjectType object_type, uint64_t handle, const char* name) {

@@ -96,6 +96,9 @@ class PassFactories {
     explicit PassFactories(const graph::PassRegistry& registry)
         : registry_(registry), factories_(registry.size()) {}
     void add(const char* type_name, PassFactory factory);
+    // The declared types that have no factory (comma-separated; shader-declared placeholders excepted):
+    // empty once registration is complete. A graph using one fails to build, naming it.
+    std::string missing() const;
     PassFactory get(uint32_t type_index) const { return factories_[type_index]; }
     const graph::PassRegistry& registry() const { return registry_; }
 

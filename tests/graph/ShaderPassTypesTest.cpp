@@ -4,6 +4,7 @@
 #include "TestRegistry.h"
 
 #include "engine/graph/GraphParser.h"
+#include "engine/render/Pass.h"
 #include "engine/render/ShaderPassTypes.h"
 
 #include <gtest/gtest.h>
@@ -253,6 +254,19 @@ TEST(ShaderPassTypes, AViewThatCullsAnAddedPassIsAWarning) {
                   std::string::npos)
             << diags.items()[0].message;
     }
+}
+
+std::unique_ptr<render::Pass> no_pass() {
+    return nullptr;
+}
+
+// A declared type with no record half is found when the types are registered, by name.
+TEST(PassRegistration, ADeclaredTypeWithoutAnImplementationIsNamed) {
+    EXPECT_EQ(render::builtin_pass_factories().missing(), "");
+    render::PassFactories partial(test_registry());
+    EXPECT_EQ(partial.missing(), "draw, comp, tinted, narrow, vsdraw");
+    partial.add("draw", &no_pass);
+    EXPECT_EQ(partial.missing(), "comp, tinted, narrow, vsdraw");
 }
 
 } // namespace
