@@ -113,6 +113,10 @@ void add_ssao_types(PassRegistry& r) {
                .sizes = {0, 3},
                .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
                       "and comparisons); empty = random"}},
+         .rules = {{.lower = "full_threshold",
+                    .upper = "no_threshold",
+                    .why =
+                        "the fall-off runs from full occlusion at full_threshold to none at no_threshold"}},
          .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
     r.add({.name = "blur",
            .queue = QueueKind::graphics,

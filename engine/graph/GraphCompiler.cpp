@@ -245,6 +245,32 @@ struct Compiler {
         return names;
     }
 
+    // The type's rules between parameters, on the values after defaults; reported at a parameter the
+    // file set, else at the pass.
+    void check_rules(const PassDesc& p, const PassTypeInfo& t, const std::vector<ParamValue>& values) {
+        const auto number = [](const ParamValue& v) {
+            return v.index() == 1 ? double(std::get<int64_t>(v)) : v.index() == 2 ? std::get<double>(v) : 0.0;
+        };
+        for (const ParamRule& rule : t.rules) {
+            const int lo = t.find_param(rule.lower), hi = t.find_param(rule.upper);
+            if (lo < 0 || hi < 0) continue; // a declaration mistake, caught by the registry test
+            const double a = number(values[lo]), b = number(values[hi]);
+            if (rule.strict ? a < b : a <= b) continue;
+            // At a parameter the graph sets: the one in the file nearest the top (the one the user edits;
+            // file 0 is the top-level file), the upper one on a tie.
+            SourceLoc at = p.loc;
+            bool found = false;
+            for (const char* which : {"upper", "lower"})
+                for (const ParamDesc& d : p.params)
+                    if (d.name == (which[0] == 'u' ? rule.upper : rule.lower) &&
+                        (!found || d.loc.file < at.file))
+                        at = d.loc, found = true;
+            error(at, "pass '" + p.name + "': parameter '" + rule.lower + "' (" + number_text(a) +
+                          ") must be " + (rule.strict ? "less than" : "at most") + " '" + rule.upper + "' (" +
+                          number_text(b) + ")" + (rule.why.empty() ? "" : ": " + rule.why));
+        }
+    }
+
     void resolve_params(uint32_t lp, const PassDesc& p, const PassTypeInfo& t) {
         std::vector<ParamValue>& values = pass_params[lp];
         values.resize(t.params.size());
@@ -344,6 +370,7 @@ struct Compiler {
             }
             values[pi] = std::move(v);
         }
+        check_rules(p, t, values);
         for (size_t i = 0; i < t.params.size(); ++i)
             if (t.params[i].required && !set[i])
                 error(p.loc, "pass '" + p.name + "': parameter '" + t.params[i].name + "' (" +

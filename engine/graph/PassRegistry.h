@@ -39,6 +39,14 @@ struct ParamInfo {
     std::string doc;                  // with the unit
 };
 
+// A rule between two number or integer parameters of one pass, checked by the compiler (so by
+// `shroud-graph check`) at the parameter the graph file set.
+struct ParamRule {
+    std::string lower, upper; // parameter names: lower < upper (or <= when !strict)
+    bool strict = true;
+    std::string why; // said with the error
+};
+
 enum class QueueKind : uint8_t { graphics, compute };
 
 struct PassTypeInfo {
@@ -46,6 +54,7 @@ struct PassTypeInfo {
     QueueKind queue = QueueKind::graphics;
     std::vector<SlotInfo> slots;
     std::vector<ParamInfo> params;
+    std::vector<ParamRule> rules;
     std::string doc;
     // Graphics passes only: the pass begins its own render pass (a VkRenderPass, for libraries such
     // as Dear ImGui 1.86 that need one), so the executor records neither vkCmdBeginRendering nor the

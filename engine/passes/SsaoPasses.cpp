@@ -10,8 +10,8 @@
 #include "engine/render/Upload.h"
 #include "shared/ssao.h"
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -56,7 +56,8 @@ class SceneDrawPass : public render::Pass {
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, kMaxFrames> sets_;
 
-    bool create(const SetupContext& ctx, const char* fragment, const std::vector<std::pair<std::string, std::string>>& defines,
+    bool create(const SetupContext& ctx, const char* fragment,
+                const std::vector<std::pair<std::string, std::string>>& defines,
                 std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
                 std::span<const render::ImageBinding> images, std::string* error) {
         if (!ctx.scene)
@@ -64,7 +65,8 @@ class SceneDrawPass : public render::Pass {
         program_ = fragment ? ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines)
                             : ctx.shaders.load({"ssao/scene.vert"}, error, defines);
         if (!program_) return false;
-        pipeline_ = scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
+        pipeline_ =
+            scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
         if (!pipeline_) return false;
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
@@ -157,8 +159,6 @@ class SsaoPass final : public render::Pass {
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
-        if (!(p.number(kNoThreshold) > p.number(kFullThreshold)))
-            return fail(error, "parameter no_threshold must be greater than full_threshold");
         const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
         if (has_back && !same_size(ctx, kDepth, "depth", kBackDepth, "back_depth", error)) return false;
         const bool packed = ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -177,11 +177,11 @@ class SsaoPass final : public render::Pass {
             for (size_t i = 0; i < noise.size(); i += 4)
                 for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(kFixedNoise, c);
         const std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
-        const render::ImageBinding back = {"back_depth", ctx.slots[kBackDepth].view, ctx.slots[kBackDepth].layout,
-                                           ctx.nearest_sampler};
+        const render::ImageBinding back = {"back_depth", ctx.slots[kBackDepth].view,
+                                           ctx.slots[kBackDepth].layout, ctx.nearest_sampler};
         if (!sampling_.create(ctx, program_, kDepth, kNormals, noise, noise_size, kernel,
-                              has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(), "ssao",
-                              error))
+                              has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(),
+                              "ssao", error))
             return false;
         params_.radius = p.number(kRadius);
         params_.epsilon = p.number(kEpsilon);
@@ -209,8 +209,9 @@ class SsaoPass final : public render::Pass {
 // pipeline writing slot `out`, and one descriptor set of `images`.
 bool fullscreen_program(const SetupContext& ctx, const char* fragment,
                         const std::vector<std::pair<std::string, std::string>>& defines, uint32_t out,
-                        std::span<const render::ImageBinding> images, const char* name, shader::Program& program,
-                        shader::Pipeline& pipeline, render::DescriptorSet& set, std::string* error) {
+                        std::span<const render::ImageBinding> images, const char* name,
+                        shader::Program& program, shader::Pipeline& pipeline, render::DescriptorSet& set,
+                        std::string* error) {
     program = ctx.shaders.load({"fullscreen.vert", fragment}, error, defines);
     if (!program) return false;
     pipeline = fullscreen_pipeline(ctx, program, ctx.slots[out].format, name, error);
@@ -227,8 +228,8 @@ std::array<render::ImageBinding, 3> guided_ao_images(const SetupContext& ctx, ui
 }
 
 // Thresholds and target size of the packed blur and the upsample.
-shared::PackedBlurParams packed_params(const SetupContext& ctx, uint32_t depth_threshold, uint32_t normal_threshold,
-                                       uint32_t out) {
+shared::PackedBlurParams packed_params(const SetupContext& ctx, uint32_t depth_threshold,
+                                       uint32_t normal_threshold, uint32_t out) {
     const render::PassParams p = ctx.params();
     shared::PackedBlurParams b{};
     b.depth_threshold = p.number(depth_threshold);
@@ -253,8 +254,10 @@ class BlurPass final : public render::Pass {
         if (ctx.slots[kOut].format != VK_FORMAT_R16G16B16A16_SFLOAT)
             return fail(error, "slot out must be rgba16_sfloat (packed) when slot ao is packed");
         if (!same_size(ctx, kAo, "ao", kOut, "out", error)) return false;
-        if (ctx.pass.slots[kDepth].resource != graph::kNone || ctx.pass.slots[kNormals].resource != graph::kNone)
-            return fail(error, "packed ao carries its depth and normals: leave slots depth and normals unbound");
+        if (ctx.pass.slots[kDepth].resource != graph::kNone ||
+            ctx.pass.slots[kNormals].resource != graph::kNone)
+            return fail(error,
+                        "packed ao carries its depth and normals: leave slots depth and normals unbound");
         const render::PassParams p = ctx.params();
         const std::string& dir = p.string(kDirection);
         const int radius = std::min(static_cast<int>(p.integer(kKernel) / 2), int(shared::kBlurMaxRadius));
@@ -279,10 +282,11 @@ class BlurPass final : public render::Pass {
         if (packed_) return setup_packed(ctx, error);
         if (ctx.slots[kOut].format == VK_FORMAT_R16G16B16A16_SFLOAT)
             return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
-        if (ctx.pass.slots[kDepth].resource == graph::kNone || ctx.pass.slots[kNormals].resource == graph::kNone)
+        if (ctx.pass.slots[kDepth].resource == graph::kNone ||
+            ctx.pass.slots[kNormals].resource == graph::kNone)
             return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
-        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals), "blur",
-                                program_, pipeline_, set_, error))
+        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals),
+                                "blur", program_, pipeline_, set_, error))
             return false;
         const render::PassParams p = ctx.params();
         const std::string& dir = p.string(kDirection);
@@ -322,8 +326,9 @@ class AoUpsamplePass final : public render::Pass {
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!same_size(ctx, kDepth, "depth", kNormals, "normals", error)) return false;
         params_ = packed_params(ctx, kDepthThreshold, kNormalThreshold, kOut);
-        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals),
-                                  "ao_upsample", program_, pipeline_, set_, error);
+        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, kOut,
+                                  guided_ao_images(ctx, kAo, kDepth, kNormals), "ao_upsample", program_,
+                                  pipeline_, set_, error);
     }
 
     void record(const RecordContext& ctx) override {
@@ -360,8 +365,8 @@ class PhongPass final : public SceneDrawPass {
         const std::vector<std::pair<std::string, std::string>> defines = {{"HAS_AO", has_ao ? "1" : "0"},
                                                                           {"AO_PACKED", packed ? "1" : "0"}};
         if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.slots[kDepth].format, false,
-                    VK_CULL_MODE_BACK_BIT, has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(),
-                    error))
+                    VK_CULL_MODE_BACK_BIT,
+                    has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
             return false;
         params_.ambient = p.number(kAmbient);
         params_.diffuse = p.number(kDiffuse);
@@ -402,10 +407,14 @@ class ViewPass final : public render::Pass {
         const render::ImageBinding image = {
             "src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
             (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler};
-        if (!fullscreen_program(ctx, "ssao/view.frag", {}, kOut, std::span(&image, 1), "view", program_, pipeline_,
-                                set_, error))
+        if (!fullscreen_program(ctx, "ssao/view.frag", {}, kOut, std::span(&image, 1), "view", program_,
+                                pipeline_, set_, error))
             return false;
-        params_.mode = mode == "depth" ? 1u : mode == "normals" ? 2u : packed_ao ? 4u : mode == "ao" ? 3u : 0u;
+        params_.mode = mode == "depth"     ? 1u
+                       : mode == "normals" ? 2u
+                       : packed_ao         ? 4u
+                       : mode == "ao"      ? 3u
+                                           : 0u;
         params_.depth_scale = ctx.params().number(kDepthScale);
         params_.target_w = float(ctx.slots[kOut].extent.width);
         params_.target_h = float(ctx.slots[kOut].extent.height);

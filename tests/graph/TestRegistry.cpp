@@ -57,8 +57,11 @@ PassRegistry make_test_registry() {
                        .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
                        .min = 0,
                        .max = 1,
-                       .sizes = {3, 4}}},
-           .doc = "compute pass with a vector parameter of 3 or 4 elements in [0, 1]"});
+                       .sizes = {3, 4}},
+                      {.name = "low", .type = ParamType::number, .default_value = 0.25, .min = 0, .max = 1},
+                      {.name = "high", .type = ParamType::number, .default_value = 0.75, .min = 0, .max = 1}},
+           .rules = {{.lower = "low", .upper = "high", .why = "the band runs from low to high"}},
+           .doc = "compute pass with a vector parameter of 3 or 4 elements in [0, 1], and low < high"});
     r.add({.name = "narrow",
            .queue = QueueKind::compute,
            .slots = {{.name = "src", .accesses = kSampled},
