@@ -53,6 +53,7 @@ bool LiveGraph::load(const render::GraphOptions& options) {
         graph_watch_.watch(files);
         return false;
     }
+    warn_view_culls(); // once per graph loaded, not per resize
     return true;
 }
 
@@ -79,7 +80,6 @@ void LiveGraph::warn_view_culls() const {
 bool LiveGraph::rebuild() {
     graph::GraphDesc desc = desc_;
     graph::Diagnostics diags;
-    warn_view_culls();
     bool ok = graph::apply_view(desc, options_.view, diags);
     for (const std::string& o : options_.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
     std::string error;

@@ -16,6 +16,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -205,11 +206,16 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             bool ok = true;
             if (how == Renew::recreate) {
                 ok = swapchain->recreate(&error);
-            } else {
+                // The surface may be lost in the rebuild itself (a resize at the wrong moment).
+                if (!ok && !window->should_close() && error.find("SURFACE_LOST") != std::string::npos)
+                    how = Renew::new_surface;
+            }
+            if (how != Renew::recreate) {
                 vkDeviceWaitIdle(device);
                 swapchain.reset();
                 if (how == Renew::new_surface) {
                     std::printf("shroud-rts: the window's surface was lost; making a new one\n");
+                    surface = vk::Surface(); // the lost one goes before the new one is made
                     surface = window->create_surface(*context, &error);
                 }
                 if (surface.valid())
@@ -249,13 +255,15 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         }
         vk::Buffer shot_buffer;
         VkExtent2D shot_extent{};
+        VkFormat shot_format =
+            VK_FORMAT_UNDEFINED; // of the image copied: the swapchain may change before the write
         uint32_t shots = 0;
         std::string shot_message;
         const auto write_screenshot = [&]() {
             std::vector<uint8_t> rgba(static_cast<const uint8_t*>(shot_buffer.mapped()),
                                       static_cast<const uint8_t*>(shot_buffer.mapped()) +
                                           size_t(shot_extent.width) * shot_extent.height * 4);
-            const VkFormat f = swapchain->format();
+            const VkFormat f = shot_format;
             if (f == VK_FORMAT_B8G8R8A8_SRGB || f == VK_FORMAT_B8G8R8A8_UNORM)
                 for (size_t i = 0; i + 3 < rgba.size(); i += 4) std::swap(rgba[i], rgba[i + 2]);
             for (size_t i = 3; i < rgba.size(); i += 4) rgba[i] = 255;
@@ -296,7 +304,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
         };
         const auto smooth = [](double& avg, double v) { avg = avg * 0.9 + 0.1 * v; };
         uint32_t frame = 0;
-        uint32_t left_out = 0; // instances the renderer could not fit, reported when it changes
+        std::array<uint32_t, kFrames> left_out{}; // instances the renderer could not fit, per frame slot
         bool screenshot_requested = false;
         while (!window->should_close() && !quit_requested() && (o.frames == 0 || frame < o.frames)) {
             window->poll_events();
@@ -497,13 +505,16 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
             SHROUD_VK_CHECK(vkBeginCommandBuffer(s.cmd, &bi));
             renderer.record(s.cmd, slot, game.camera(), seconds, frame);
-            if (renderer.instances_left_out() != left_out) {
-                left_out = renderer.instances_left_out();
-                if (left_out)
+            // Per frame slot (each has its own instance buffer), reported when the worst of them changes.
+            const uint32_t worst_before = *std::max_element(left_out.begin(), left_out.end());
+            left_out[slot] = renderer.instances_left_out();
+            if (const uint32_t worst = *std::max_element(left_out.begin(), left_out.end());
+                worst != worst_before) {
+                if (worst)
                     std::fprintf(stderr,
                                  "shroud-rts: warning: out of device memory for a larger instance buffer: %u "
                                  "instance(s) are not drawn\n",
-                                 left_out);
+                                 worst);
                 else
                     std::fprintf(stderr, "shroud-rts: every instance is drawn again\n");
             }
@@ -519,6 +530,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                     shot_extent = e;
                 }
                 record_screenshot(s.cmd, swapchain->images()[image], e, shot_buffer.buffer());
+                shot_format = swapchain->format();
                 s.screenshot = true;
             } else if (screenshot_requested) {
                 screenshot_requested = false;

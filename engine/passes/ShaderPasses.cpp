@@ -80,9 +80,12 @@ class ShaderPass final : public render::Pass {
         const VkPipelineBindPoint point =
             compute_ ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_GRAPHICS;
         vkCmdBindPipeline(ctx.cmd, point, pipeline_.handle());
-        if (const VkDescriptorSet set =
-                imported_.empty() ? sets_[ctx.frame_slot].handle() : imported_set(ctx))
+        if (has_sets_) {
+            const VkDescriptorSet set =
+                imported_.empty() ? sets_[ctx.frame_slot].handle() : imported_set(ctx);
+            if (!set) return; // reported once by imported_set(): nothing valid to draw with
             vkCmdBindDescriptorSets(ctx.cmd, point, program_.layout.handle(), 0, 1, &set, 0, nullptr);
+        }
         const VkPushConstantRange& range = program_.layout.push_constants();
         if (range.size) {
             write_params(ctx.params());
@@ -100,6 +103,7 @@ class ShaderPass final : public render::Pass {
 
   private:
     static constexpr size_t kMaxImported = 4;
+    static constexpr size_t kMaxCachedSets = 8; // per frame slot: a swapchain's images, with room
     using ImportKey = std::array<VkImageView, kMaxImported>;
 
     bool create_set(const vk::Context& vk, uint32_t frame_slot, render::DescriptorSet& set,
@@ -117,19 +121,27 @@ class ShaderPass final : public render::Pass {
         ImportKey key{};
         for (size_t k = 0; k < imported_.size(); ++k) {
             key[k] = ctx.slots[imported_[k].slot].view;
+            if (!key[k]) return report(ctx, "an imported image has no view this frame (set_import?)\n");
             images_[imported_[k].image].view = key[k];
         }
         std::vector<std::pair<ImportKey, render::DescriptorSet>>& cache = imported_sets_[ctx.frame_slot];
         for (const auto& entry : cache)
             if (entry.first == key) return entry.second.handle();
+        // Views that keep changing (a caller's new image every frame): start over rather than grow.
+        if (cache.size() >= kMaxCachedSets) cache.clear();
         cache.emplace_back(key, render::DescriptorSet());
         std::string error;
         if (!create_set(ctx.vk, ctx.frame_slot, cache.back().second, &error, ctx.pass.name)) {
-            std::fprintf(stderr, "shroud: pass '%s': %s", ctx.pass.name.c_str(), error.c_str());
             cache.pop_back();
-            return VK_NULL_HANDLE;
+            return report(ctx, error);
         }
         return cache.back().second.handle();
+    }
+    VkDescriptorSet report(const RecordContext& ctx, const std::string& error) {
+        if (!reported_)
+            std::fprintf(stderr, "shroud: pass '%s' is skipped: %s", ctx.pass.name.c_str(), error.c_str());
+        reported_ = true;
+        return VK_NULL_HANDLE;
     }
 
     struct Member {
@@ -148,6 +160,19 @@ class ShaderPass final : public render::Pass {
                                          [&](const shader::BlockMember& m) { return m.name == p.name; });
             if (it == r.push_constants.members.end())
                 return fail(error, "parameter '" + p.name + "' is no longer in the shader's push constants");
+            // The type was derived from an earlier read of the file: it must still fit.
+            using Kind = shader::ValueType::Kind;
+            const shader::ValueType& t = it->type;
+            const bool fits =
+                (p.type == graph::ParamType::number && t.kind == Kind::float32 && t.components == 1) ||
+                (p.type == graph::ParamType::vector && t.kind == Kind::float32 &&
+                 p.sizes == std::vector<uint32_t>{t.components}) ||
+                (p.type == graph::ParamType::integer && (t.kind == Kind::int32 || t.kind == Kind::uint32) &&
+                 t.components == 1) ||
+                (p.type == graph::ParamType::boolean && t.kind == Kind::boolean);
+            if (!fits)
+                return fail(error, "parameter '" + p.name +
+                                       "' changed type in the shader since the graph was checked");
             members_.push_back({it->offset, it->type});
         }
         return true;
@@ -196,7 +221,7 @@ class ShaderPass final : public render::Pass {
     std::vector<Imported> imported_;
     std::array<std::vector<std::pair<ImportKey, render::DescriptorSet>>, kMaxFrames> imported_sets_;
     std::span<const VkBuffer> frame_buffers_;
-    bool frame_block_ = false, has_sets_ = false;
+    bool frame_block_ = false, has_sets_ = false, reported_ = false;
     std::vector<uint8_t> push_;
     std::vector<Member> members_;
     uint32_t local_size_[3] = {1, 1, 1};

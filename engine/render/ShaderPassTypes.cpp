@@ -71,9 +71,10 @@ class Deriver {
                                            " shader, named *" + extension + ", not '" + p.shader + "'");
             return;
         }
-        const fs::path graph_folder = p.shader_loc.file < desc_.files.size()
-                                          ? fs::path(desc_.files[p.shader_loc.file]).parent_path()
-                                          : fs::path();
+        fs::path graph_folder = p.shader_loc.file < desc_.files.size()
+                                    ? fs::path(desc_.files[p.shader_loc.file]).parent_path()
+                                    : fs::path();
+        if (graph_folder.empty()) graph_folder = "."; // a graph named without a folder
         fs::path path = written.is_absolute() ? fs::path() : inside(graph_folder, written);
         if (path.empty() && !written.is_absolute()) path = inside(options_.shader_root, written);
         if (path.empty()) {

@@ -11,7 +11,8 @@
 // The shader's reflection is the declaration: every sampled image (`sampler2D`) is a sampled slot,
 // every storage image a storage slot (`readonly`: storage_read), every fragment output a colour slot,
 // each by its GLSL name; every member of the push constant block is a parameter of its type (float:
-// number, int and uint: integer, bool: boolean, vecN: vector of N numbers), none with a default. A
+// number, int and uint: integer, vecN: vector of N numbers; a bool is a uint in SPIR-V, so an
+// integer 0 or 1), none with a default. A
 // uniform block named `Frame` receives the engine's FrameData (shaders/shared/scene.h). A compute
 // pass dispatches one invocation per texel of its first written storage image, in workgroups of the
 // shader's local size. Everything is on descriptor set 0. docs/writing-a-pass.md walks through one

@@ -103,7 +103,14 @@ class Reader {
         for (;;) {
             if (peek() != '"') return fail("expected a member name in quotes");
             std::string key;
+            const uint32_t key_line = line_, key_column = column_;
             if (!string(key)) return false;
+            // tinygltf's JSON library keeps the last of two equal keys; this check would read the first.
+            for (const auto& member : out.members)
+                if (member.first == key) {
+                    problem_ = {key_line, key_column, "the key \"" + key + "\" appears twice in one object"};
+                    return false;
+                }
             skip_space();
             if (peek() != ':') return fail("expected ':' after the member name");
             advance();
@@ -366,10 +373,15 @@ class Rules {
         return v;
     }
 
+    // An integer as JSON writes one: tinygltf reads 1.0 or 1e0 in an integer field as absent.
     void whole_value(const Value& v, const std::string& at, double low, double high) {
-        if (v.kind != Value::Kind::Number || std::floor(v.number) != v.number || v.number < low ||
-            v.number > high)
-            expected(v, at, "a whole number from " + number_text(low) + " to " + number_text(high));
+        const bool number = v.kind == Value::Kind::Number;
+        const bool written_whole = number && v.text.find_first_of(".eE") == std::string::npos;
+        if (written_whole && v.number >= low && v.number <= high) return;
+        const bool whole_but_decimal = number && !written_whole && std::floor(v.number) == v.number;
+        fail(v, at + ": expected a whole number from " + number_text(low) + " to " + number_text(high) +
+                    ", found " + describe(v) +
+                    (whole_but_decimal ? " (write a whole number without a decimal point or exponent)" : ""));
     }
     void whole(const Value& object, const std::string& at, std::string_view name, double low, double high,
                bool required = false) {

@@ -61,7 +61,6 @@ Loaded load(const std::string& path, const Settings& s) {
     Loaded l;
     Diagnostics diags;
     bool ok = parse_graph_file(path, l.desc, diags, s.parse);
-    for (const std::string& set : s.sets) ok = apply_param_override(l.desc, set, diags) && ok;
     const shroud::render::ShaderPassOptions shader_options{
         s.shaders.empty() ? shroud::render::default_shader_root() : std::filesystem::path(s.shaders),
         shroud::shader::CompileOptions::default_cache_dir(), nullptr};
@@ -69,10 +68,15 @@ Loaded load(const std::string& path, const Settings& s) {
         ok = shroud::render::derive_shader_pass_types(l.desc, builtin_pass_registry(), shader_options,
                                                       l.registry, diags);
     const CompileOptions options{s.size, VK_FORMAT_B8G8R8A8_SRGB};
-    if (ok && !s.no_view) {
-        if (s.view.empty()) warn_view_culls(l.desc, l.registry, options, diags);
-        ok = apply_view(l.desc, s.view, diags);
+    if (ok && !s.no_view && s.view.empty()) {
+        GraphDesc plain = l.desc;
+        Diagnostics scratch; // reported below, on the graph itself
+        for (const std::string& set : s.sets) apply_param_override(plain, set, scratch);
+        warn_view_culls(plain, l.registry, options, diags);
     }
+    // In the program's order: the view, then the overrides.
+    if (ok && !s.no_view) ok = apply_view(l.desc, s.view, diags);
+    for (const std::string& set : s.sets) ok = apply_param_override(l.desc, set, diags) && ok;
     if (ok) ok = compile(l.desc, l.registry, options, l.plan, diags);
     diags.sort();
     std::fputs(diags.format_all(l.desc.files).c_str(), stderr);
