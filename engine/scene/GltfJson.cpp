@@ -18,13 +18,14 @@ struct Value {
     uint32_t line = 1, column = 1;
     bool boolean = false;
     double number = 0.0;
-    std::string text; // a string's decoded value, or a number as written
-    std::vector<Value> items;
-    std::vector<std::pair<std::string, Value>> members;
+    std::string text;              // a string's decoded value, or a number as written
+    std::vector<Value> items;      // an array's elements, or an object's member values
+    std::vector<std::string> keys; // an object's member names, one per item (a vector of pairs would
+                                   // need Value complete here)
 
     const Value* member(std::string_view name) const {
-        for (const auto& [key, value] : members)
-            if (key == name) return &value;
+        for (size_t i = 0; i < keys.size(); ++i)
+            if (keys[i] == name) return &items[i];
         return nullptr;
     }
 };
@@ -71,6 +72,11 @@ class Reader {
 
     bool value(Value& out, uint32_t depth) {
         out.line = line_, out.column = column_;
+        // Each value costs about a hundred bytes here: a limit keeps a huge array of numbers from
+        // exhausting memory (glTF keeps bulk data in buffers, not in JSON).
+        if (++values_ > kMaxValues)
+            return fail("the JSON has more than " + std::to_string(kMaxValues) +
+                        " values; glTF keeps bulk data in buffers");
         switch (peek()) {
         case '{':
         case '[':
@@ -106,8 +112,8 @@ class Reader {
             const uint32_t key_line = line_, key_column = column_;
             if (!string(key)) return false;
             // tinygltf's JSON library keeps the last of two equal keys; this check would read the first.
-            for (const auto& member : out.members)
-                if (member.first == key) {
+            for (const std::string& other : out.keys)
+                if (other == key) {
                     problem_ = {key_line, key_column, "the key \"" + key + "\" appears twice in one object"};
                     return false;
                 }
@@ -115,8 +121,9 @@ class Reader {
             if (peek() != ':') return fail("expected ':' after the member name");
             advance();
             skip_space();
-            out.members.emplace_back(std::move(key), Value{});
-            if (!value(out.members.back().second, depth)) return false;
+            out.keys.push_back(std::move(key));
+            out.items.emplace_back();
+            if (!value(out.items.back(), depth)) return false;
             skip_space();
             if (peek() == '}') return advance(), true;
             if (peek() != ',') return fail("expected ',' or '}' in the object");
@@ -267,8 +274,10 @@ class Reader {
         return true;
     }
 
+    static constexpr size_t kMaxValues = size_t(1) << 22;
     std::string_view text_;
     uint32_t max_depth_;
+    size_t values_ = 0;
     size_t pos_ = 0;
     uint32_t line_ = 1, column_ = 1;
     JsonProblem problem_;
@@ -496,8 +505,9 @@ class Rules {
             return expected(*primitives, at + ".primitives", "an array of at least one primitive");
         each(m, at, "primitives", [&](const Value& p, const std::string& here) {
             if (const Value* attributes = object_member(p, here, "attributes", true))
-                for (const auto& [name, index] : attributes->members)
-                    whole_value(index, here + ".attributes." + name, 0, kMaxIndex);
+                for (size_t i = 0; i < attributes->keys.size(); ++i)
+                    whole_value(attributes->items[i], here + ".attributes." + attributes->keys[i], 0,
+                                kMaxIndex);
             optional_index(p, here, "indices");
             optional_index(p, here, "material");
             one_of(p, here, "mode", {0, 1, 2, 3, 4, 5, 6}, false);
