@@ -108,6 +108,14 @@ TEST(ShroudGraph, PlanAppliesTheViewTheProgramRuns) {
     EXPECT_NE(depth.output.find("sampled src = linear_depth"), std::string::npos) << depth.output;
     EXPECT_EQ(depth.output.find("fog [fullscreen"), std::string::npos) << "the depth view needs no fog";
     EXPECT_EQ(depth.output.find("warning:"), std::string::npos) << "a view asked for by name culls by design";
+    // A size a number cannot hold is an error, not a wrapped 1x1.
+    for (const char* size : {"4294967297x1", "20x10junk", "0x5", "16385x1", "x9"}) {
+        const ProcessResult bad = plan({"--size", size});
+        EXPECT_EQ(bad.exit_code, 2) << size << ": " << bad.output;
+        EXPECT_NE(bad.output.find("--size wants WxH"), std::string::npos) << bad.output;
+    }
+    const ProcessResult sized = plan({"--size", "20x10"});
+    EXPECT_NE(sized.output.find("output 20x10"), std::string::npos) << sized.output;
     const ProcessResult unknown = plan({"--view", "nope"});
     EXPECT_EQ(unknown.exit_code, 1) << unknown.output;
     EXPECT_NE(unknown.output.find("unknown view 'nope'"), std::string::npos) << unknown.output;

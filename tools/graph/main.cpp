@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace {
@@ -84,9 +85,22 @@ Loaded load(const std::string& path, const Settings& s) {
     return l;
 }
 
+// "WxH", each a whole number from 1 to 16384 and nothing else ("4294967297x1" is not 1x1).
 bool parse_size(const char* s, VkExtent2D& out) {
-    unsigned w = 0, h = 0;
-    if (std::sscanf(s, "%ux%u", &w, &h) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384) return false;
+    const auto number = [](std::string_view text, uint32_t& value) {
+        if (text.empty() || text.size() > 5) return false;
+        value = 0;
+        for (const char c : text) {
+            if (c < '0' || c > '9') return false;
+            value = value * 10 + uint32_t(c - '0');
+        }
+        return value >= 1 && value <= 16384;
+    };
+    const std::string_view text(s);
+    const size_t x = text.find('x');
+    uint32_t w = 0, h = 0;
+    if (x == std::string_view::npos || !number(text.substr(0, x), w) || !number(text.substr(x + 1), h))
+        return false;
     out = {w, h};
     return true;
 }
@@ -102,7 +116,10 @@ int main(int argc, char** argv) {
     for (int i = 2; i < argc; ++i) {
         if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
             if (!parse_size(argv[++i], settings.size)) {
-                std::fprintf(stderr, "shroud-graph: --size wants WxH, e.g. 1920x1080\n");
+                std::fprintf(
+                    stderr,
+                    "shroud-graph: --size wants WxH, each from 1 to 16384, e.g. 1920x1080; got '%s'\n",
+                    argv[i]);
                 return 2;
             }
         } else if (!std::strcmp(argv[i], "-o") && i + 1 < argc)
