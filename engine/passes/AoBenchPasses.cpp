@@ -1,7 +1,7 @@
 // Record halves of the AO benchmark's pass types; see engine/graph/AoBenchPassTypes.cpp for slots and
 // parameters (indices below follow the declaration order there). Shaders: shaders/aobench/.
 #include "engine/passes/BasicPasses.h"
-#include "engine/passes/PassHelpers.h"
+#include "engine/passes/AoSampling.h"
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"

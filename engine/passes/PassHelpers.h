@@ -1,11 +1,10 @@
-// Helpers shared by the built-in passes (SsaoPasses.cpp, AoBenchPasses.cpp): error reporting, slot checks, fullscreen pipelines, the resources of an
-// AO pass and binding.
+// Helpers shared by the built-in passes: error reporting, slot checks, fullscreen pipelines, binding
+// and push constants. What AO passes share is in AoSampling.h.
 #pragma once
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/Pass.h"
 #include "engine/render/Upload.h"
-#include "engine/scene/Random.h"
 
 #include <array>
 #include <span>
@@ -29,8 +28,8 @@ inline bool same_size(const render::SetupContext& ctx, uint32_t a, const char* a
     const VkExtent2D ea = ctx.slots[a].extent, eb = ctx.slots[b].extent;
     if (ea.width == eb.width && ea.height == eb.height) return true;
     const auto size = [](VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); };
-    return fail(error, std::string("slot ") + b_name + " (" + size(eb) + ") must have the size of slot " + a_name +
-                           " (" + size(ea) + ")");
+    return fail(error, std::string("slot ") + b_name + " (" + size(eb) + ") must have the size of slot " +
+                           a_name + " (" + size(ea) + ")");
 }
 
 inline std::string errors_text(const std::vector<std::string>& errors) {
@@ -53,37 +52,6 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
     *error += errors_text(errors);
     return p;
 }
-
-// What a screen-space AO pass samples besides its slots: a tiled texture of random vectors ("noise",
-// RGBA32F, nearest), the sample kernel (uniform buffer "Kernel"), and per-frame descriptor sets that
-// bind linear_depth and normals (slots `depth` and `normals`), the noise, `extra` images and the Frame
-// and Kernel buffers.
-struct AoSampling {
-    vk::Image noise;
-    vk::Buffer kernel;
-    std::array<render::DescriptorSet, kMaxFrames> sets;
-
-    bool create(const render::SetupContext& ctx, const shader::Program& program, uint32_t depth,
-                uint32_t normals, std::span<const float> noise_rgba, uint32_t noise_size,
-                std::span<const float> kernel_xyzw, std::span<const render::ImageBinding> extra,
-                const std::string& label, std::string* error) {
-        noise = render::upload_image(ctx.vk, VK_FORMAT_R32G32B32A32_SFLOAT, {noise_size, noise_size},
-                                     std::as_bytes(noise_rgba), (label + " random vectors").c_str());
-        kernel = render::upload_uniforms(ctx.vk, std::as_bytes(kernel_xyzw), (label + " kernel").c_str());
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            std::vector<render::ImageBinding> images = {
-                {"linear_depth", ctx.slots[depth].view, ctx.slots[depth].layout, ctx.nearest_sampler},
-                {"normals", ctx.slots[normals].view, ctx.slots[normals].layout, ctx.nearest_sampler},
-                {"noise", noise.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, ctx.nearest_sampler}};
-            for (const render::ImageBinding& b : extra) images.push_back(b);
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Kernel", kernel.buffer()}};
-            if (!sets[f].create(ctx.vk, program.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
-                return false;
-        }
-        return true;
-    }
-};
 
 inline void bind(const render::RecordContext& ctx, const shader::Pipeline& pipeline,
                  const shader::Program& program, VkDescriptorSet set) {

@@ -2,7 +2,7 @@
 // indices follow the declaration order there. Shaders: shaders/ssao/.
 #include "engine/passes/SsaoPasses.h"
 
-#include "engine/passes/PassHelpers.h"
+#include "engine/passes/AoSampling.h"
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/GpuScene.h"
@@ -376,7 +376,6 @@ class PhongPass final : public SceneDrawPass {
         params_.occlude_flags = (p.boolean(kOccludeAmbient) ? 1u : 0u) |
                                 (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
                                 (p.boolean(kOccludeSpecular) ? 4u : 0u);
-        params_.has_ao = has_ao ? 1u : 0u;
         params_.ao_depth_threshold = p.number(kAoDepthThreshold);
         params_.ao_normal_threshold = p.number(kAoNormalThreshold);
         return true;

@@ -16,7 +16,7 @@
 //
 // and in GLSL: `layout(push_constant) uniform Push { TonemapParams params; };`. Use only 4-byte
 // scalars and vec4-sized/aligned members (no vec3 in blocks) so std140/std430 and C++ layouts agree;
-// vector types need a math library on the C++ side (none is a dependency yet).
+// on the C++ side vector and matrix members are glm's (shared/scene.h maps vec4 and mat4 to them).
 #ifndef SHROUD_SHARED_COMMON_H
 #define SHROUD_SHARED_COMMON_H
 

@@ -53,12 +53,11 @@ struct PhongParams {
     float ambient, diffuse, specular, shininess;
     float ao_strength;  // 0: AO ignored, 1: AO applied
     uint occlude_flags; // bit 0: ambient, bit 1: diffuse, bit 2: specular
-    uint has_ao;        // 0 when no AO image is bound
-    float pad0;
+    float pad0, pad1;   // (whether an AO image is bound is the HAS_AO define)
     // Packed reduced-resolution AO only: the upsampling thresholds (see shared/ao_upsample.glsl).
     float ao_depth_threshold;  // relative
     float ao_normal_threshold; // dot product
-    float pad1, pad2;
+    float pad2, pad3;
 };
 
 // view.frag: debug views.
