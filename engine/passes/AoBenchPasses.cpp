@@ -149,7 +149,7 @@ class FetchCalibrationPass final : public render::Pass {
         pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "fetch_calibration", error);
         if (!pipeline_) return false;
         // A golden-angle spiral filling a disc of radius `spread_pixels`, like an AO kernel on screen.
-        const uint32_t n = static_cast<uint32_t>(p.integer(kSamples));
+        const uint32_t n = static_cast<uint32_t>(p.integer(kSamples)); // 1..64, as declared
         std::vector<int32_t> offsets(size_t(shared::kCalibrationMaxSamples) * 4, 0);
         for (uint32_t i = 0; i < n && i < shared::kCalibrationMaxSamples; ++i) {
             const double r = p.number(kSpread) * std::sqrt((double(i) + 0.5) / double(n));
@@ -166,7 +166,6 @@ class FetchCalibrationPass final : public render::Pass {
         const render::BufferBinding buffers[] = {{"Offsets", offsets_.buffer()}};
         if (!set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
             return false;
-        if (n == 0) return fail(error, "fetch_calibration: samples must be at least 1");
         params_.sample_count = n;
         params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kOut].extent.width);
         params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kOut].extent.height);
