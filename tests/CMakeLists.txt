@@ -1,8 +1,10 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Shared by every test binary: the validation switch and paths to the source tree.
-set(SHROUD_TEST_ENV "SHROUD_VALIDATION=1" "SHROUD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+# Shared by every test binary: the validation switch. One variable only: gtest_discover_tests
+# splits a list here into separate properties, so a second entry never reached the tests (paths to
+# the source tree are compile definitions instead).
+set(SHROUD_TEST_ENV "SHROUD_VALIDATION=1")
 
 add_subdirectory(graph)
 add_subdirectory(vk)
