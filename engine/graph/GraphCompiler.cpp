@@ -68,6 +68,13 @@ std::string param_value_text(const ParamValue& v) {
     }
 }
 
+// An integer or number parameter's value as a double (0 for other types).
+double as_number(const ParamValue& v) {
+    return v.index() == 1   ? static_cast<double>(std::get<int64_t>(v))
+           : v.index() == 2 ? std::get<double>(v)
+                            : 0.0;
+}
+
 // A number as a person would write it: 64, 0.5, -0.25.
 std::string number_text(double x) {
     char buf[32];
@@ -248,23 +255,18 @@ struct Compiler {
     // The type's rules between parameters, on the values after defaults; reported at a parameter the
     // file set, else at the pass.
     void check_rules(const PassDesc& p, const PassTypeInfo& t, const std::vector<ParamValue>& values) {
-        const auto number = [](const ParamValue& v) {
-            return v.index() == 1 ? double(std::get<int64_t>(v)) : v.index() == 2 ? std::get<double>(v) : 0.0;
-        };
         for (const ParamRule& rule : t.rules) {
             const int lo = t.find_param(rule.lower), hi = t.find_param(rule.upper);
             if (lo < 0 || hi < 0) continue; // a declaration mistake, caught by the registry test
-            const double a = number(values[lo]), b = number(values[hi]);
+            const double a = as_number(values[lo]), b = as_number(values[hi]);
             if (rule.strict ? a < b : a <= b) continue;
             // At a parameter the graph sets: the one in the file nearest the top (the one the user edits;
             // file 0 is the top-level file), the upper one on a tie.
-            SourceLoc at = p.loc;
-            bool found = false;
-            for (const char* which : {"upper", "lower"})
+            const ParamDesc* chosen = nullptr;
+            for (const std::string* name : {&rule.upper, &rule.lower})
                 for (const ParamDesc& d : p.params)
-                    if (d.name == (which[0] == 'u' ? rule.upper : rule.lower) &&
-                        (!found || d.loc.file < at.file))
-                        at = d.loc, found = true;
+                    if (d.name == *name && (!chosen || d.loc.file < chosen->loc.file)) chosen = &d;
+            const SourceLoc at = chosen ? chosen->loc : p.loc;
             error(at, "pass '" + p.name + "': parameter '" + rule.lower + "' (" + number_text(a) +
                           ") must be " + (rule.strict ? "less than" : "at most") + " '" + rule.upper + "' (" +
                           number_text(b) + ")" + (rule.why.empty() ? "" : ": " + rule.why));
@@ -320,8 +322,7 @@ struct Compiler {
                 continue;
             }
             if (v.index() == 1 || v.index() == 2) {
-                const double x =
-                    v.index() == 1 ? static_cast<double>(std::get<int64_t>(v)) : std::get<double>(v);
+                const double x = as_number(v);
                 if (!(x >= info.min && x <= info.max)) {
                     error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
                                      "' = " + param_value_text(v) + " is out of range [" +

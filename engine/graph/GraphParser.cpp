@@ -1,5 +1,7 @@
 #include "engine/graph/GraphParser.h"
 
+#include "engine/platform/File.h"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -18,10 +20,10 @@ constexpr uint32_t kMaxIncludeDepth = 16;
 // Limits checked before toml++ sees a file: it recurses once per level of nesting (a file of 50,000
 // dotted keys `a.a.a...` overflowed the stack), and includes may fan out (8 includes of 8 files of 8
 // ... kept a program busy for minutes) or name a device (/dev/zero) or a FIFO.
-constexpr uint32_t kMaxNesting = 64;                     // tables, arrays and dotted keys, together
-constexpr uint64_t kMaxGraphFileBytes = 1u << 20;        // one file
-constexpr uint64_t kMaxTotalBytes = 8u << 20;            // a file and everything it includes
-constexpr uint32_t kMaxFilesParsed = 256;                // parses, counting a file included twice twice
+constexpr uint32_t kMaxNesting = 64;              // tables, arrays and dotted keys, together
+constexpr uint64_t kMaxGraphFileBytes = 1u << 20; // one file
+constexpr uint64_t kMaxTotalBytes = 8u << 20;     // a file and everything it includes
+constexpr uint32_t kMaxFilesParsed = 256;         // parses, counting a file included twice twice
 
 // Parsing state shared by a file and everything it includes.
 struct Context {
@@ -32,7 +34,7 @@ struct Context {
     uint64_t bytes_read = 0;
     uint32_t files_parsed = 0;
     bool limit_reported = false; // the size or count limit, said once
-    std::vector<fs::path> roots;  // canonical folders includes may come from (ParseOptions)
+    std::vector<fs::path> roots; // canonical folders includes may come from (ParseOptions)
 };
 
 // The top-level file's folder and the options' include roots, canonical (symbolic links resolved).
@@ -50,28 +52,26 @@ std::vector<fs::path> include_roots(const std::string& top, const ParseOptions& 
 
 // True when the canonical `file` lies in one of `roots` (or below it).
 bool inside_roots(const fs::path& file, const std::vector<fs::path>& roots) {
-    for (const fs::path& root : roots) {
-        const auto [r, f] = std::mismatch(root.begin(), root.end(), file.begin(), file.end());
-        // An empty last element is the trailing separator of a root like "/a/b/".
-        if (r == root.end() || (std::next(r) == root.end() && r->empty())) return true;
-    }
-    return false;
+    return std::any_of(roots.begin(), roots.end(),
+                       [&](const fs::path& root) { return platform::is_within(file, root); });
 }
 
 // The deepest nesting of `text` as toml++ would recurse into it: the open [ and { (outside strings and
 // comments) plus the dots of the key being read (`a.b.c = 1`, `[a.b.c]`, `{ a.b = 1 }`). When it
 // passes `limit`, returns false with the line and column where it did.
 bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint32_t& column) {
-    std::vector<char> open;       // '[' or '{' of values and headers
+    std::vector<char> open;        // '[' or '{' of values and headers
     std::vector<uint32_t> carried; // per open '{': the dots of the key it is the value of
     uint32_t carried_sum = 0;
-    uint32_t dots = 0;             // in the current key
-    bool in_key = true;            // at a key position: line start, after '{' or ',' inside a table
-    bool header = false;           // inside a [table] or [[array of tables]] header
-    bool line_start = true;        // nothing but blanks so far on this line
+    uint32_t dots = 0;      // in the current key
+    bool in_key = true;     // at a key position: line start, after '{' or ',' inside a table
+    bool header = false;    // inside a [table] or [[array of tables]] header
+    bool line_start = true; // nothing but blanks so far on this line
     line = 1;
     column = 1;
-    const auto bare = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+    const auto bare = [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+    };
     for (size_t i = 0; i < text.size(); ++i, ++column) {
         const char c = text[i];
         if (c == '\n') {
@@ -135,8 +135,8 @@ bool nesting_within(std::string_view text, uint32_t limit, uint32_t& line, uint3
         } else if (c == ',') {
             in_key = !open.empty() && open.back() == '{';
             dots = 0;
-        } else if (c == '.' && in_key && i > 0 && (bare(text[i - 1]) || text[i - 1] == '"' || text[i - 1] == ' ' ||
-                                                    text[i - 1] == '\'')) {
+        } else if (c == '.' && in_key && i > 0 &&
+                   (bare(text[i - 1]) || text[i - 1] == '"' || text[i - 1] == ' ' || text[i - 1] == '\'')) {
             ++dots;
         }
         if (open.size() + carried_sum + dots > limit) return false;
@@ -213,14 +213,15 @@ bool load_file(Context& ctx, const std::string& given, uint32_t depth, SourceLoc
     }
     const uintmax_t size = fs::file_size(path, ec);
     if (ec || size > kMaxGraphFileBytes) {
-        ctx.diags.error(from, "graph file '" + path + "' is larger than " + std::to_string(kMaxGraphFileBytes >> 20) +
-                                  " MiB");
+        ctx.diags.error(from, "graph file '" + path + "' is larger than " +
+                                  std::to_string(kMaxGraphFileBytes >> 20) + " MiB");
         return false;
     }
     if (ctx.bytes_read + size > kMaxTotalBytes || ++ctx.files_parsed > kMaxFilesParsed) {
         if (std::exchange(ctx.limit_reported, true)) return false;
-        ctx.diags.error(from, "the graph and its includes pass " + std::to_string(kMaxTotalBytes >> 20) + " MiB or " +
-                                  std::to_string(kMaxFilesParsed) + " files; is a file included over and over?");
+        ctx.diags.error(from, "the graph and its includes pass " + std::to_string(kMaxTotalBytes >> 20) +
+                                  " MiB or " + std::to_string(kMaxFilesParsed) +
+                                  " files; is a file included over and over?");
         return false;
     }
     std::ifstream in(path, std::ios::binary);
@@ -690,7 +691,8 @@ bool finish(Context& ctx, toml::table& root, bool ok) {
 
 } // namespace
 
-bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags, const ParseOptions& options) {
+bool parse_graph_file(const std::string& path, GraphDesc& out, Diagnostics& diags,
+                      const ParseOptions& options) {
     out = GraphDesc{};
     Context ctx{out, diags, {}, {}};
     ctx.roots = include_roots(path, options);
@@ -725,7 +727,8 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     const std::string text = "v = " + std::string(assignment.substr(eq + 1));
     uint32_t line = 0, column = 0;
     if (!nesting_within(text, kMaxNesting, line, column)) {
-        diags.error(at, "override '" + std::string(assignment.substr(0, std::min<size_t>(assignment.size(), 80))) +
+        diags.error(at, "override '" +
+                            std::string(assignment.substr(0, std::min<size_t>(assignment.size(), 80))) +
                             "...': nested deeper than " + std::to_string(kMaxNesting) + " levels");
         return false;
     }

@@ -1,6 +1,7 @@
 // Record halves of the basic pass types declared in engine/graph/BuiltinPasses.cpp: triangle, tint,
 // blit. Slot and parameter indices follow the declaration order there.
 #include "engine/passes/BasicPasses.h"
+#include "engine/passes/PassHelpers.h"
 #include "engine/passes/SsaoPasses.h"
 
 #include "engine/render/Descriptors.h"
@@ -129,16 +130,7 @@ class BlitPass final : public render::Pass {
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "passes/blit.frag"}, error);
         if (!program_) return false;
-        const std::vector<shader::PipelineStage> stages = program_.stages();
-        const VkFormat color = ctx.slots[kOut].format;
-        shader::GraphicsPipelineDesc d;
-        d.layout = program_.layout.handle();
-        d.stages = stages;
-        d.color_formats = std::span(&color, 1);
-        d.name = "blit";
-        std::vector<std::string> errors;
-        pipeline_ = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-        for (const std::string& e : errors) *error += e + "\n";
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blit", error);
         if (!pipeline_) return false;
         const std::string& channel = ctx.params().string(kChannel);
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));

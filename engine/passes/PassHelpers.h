@@ -38,19 +38,25 @@ inline std::string errors_text(const std::vector<std::string>& errors) {
     return s;
 }
 
-// A pipeline for shaders/fullscreen.vert + a fragment shader, writing one colour attachment.
+// A pipeline for shaders/fullscreen.vert + a fragment shader, writing colour attachments of `colors`.
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
-                                            VkFormat color, const char* name, std::string* error) {
+                                            std::span<const VkFormat> colors, const char* name,
+                                            std::string* error) {
     const std::vector<shader::PipelineStage> stages = program.stages();
     shader::GraphicsPipelineDesc d;
     d.layout = program.layout.handle();
     d.stages = stages;
-    d.color_formats = std::span(&color, 1);
+    d.color_formats = colors;
     d.name = name;
     std::vector<std::string> errors;
     shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
     *error += errors_text(errors);
     return p;
+}
+// The same with one colour attachment.
+inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
+                                            VkFormat color, const char* name, std::string* error) {
+    return fullscreen_pipeline(ctx, program, std::span(&color, 1), name, error);
 }
 
 inline void bind(const render::RecordContext& ctx, const shader::Pipeline& pipeline,

@@ -55,24 +55,18 @@ class ShaderPass final : public render::Pass {
         for (uint32_t f = 0; has_sets_ && imported_.empty() && f < ctx.frames_in_flight; ++f)
             if (!create_set(ctx.vk, f, sets_[f], error, ctx.pass.name)) return false;
 
-        std::vector<std::string> errors;
         if (compute_) {
             shader::ComputePipelineDesc d;
             d.layout = program_.layout.handle();
             d.module = program_.modules[0].handle();
             d.name = ctx.pass.name.c_str();
+            std::vector<std::string> errors;
             pipeline_ = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+            *error += errors_text(errors);
             for (int k = 0; k < 3; ++k) local_size_[k] = std::max(1u, r.local_size[k]);
         } else {
-            const std::vector<shader::PipelineStage> stages = program_.stages();
-            shader::GraphicsPipelineDesc d;
-            d.layout = program_.layout.handle();
-            d.stages = stages;
-            d.color_formats = colors;
-            d.name = ctx.pass.name.c_str();
-            pipeline_ = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+            pipeline_ = fullscreen_pipeline(ctx, program_, colors, ctx.pass.name.c_str(), error);
         }
-        *error += errors_text(errors);
         return static_cast<bool>(pipeline_);
     }
 

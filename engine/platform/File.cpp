@@ -1,5 +1,8 @@
 #include "engine/platform/File.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -7,6 +10,12 @@
 #include <unistd.h>
 
 namespace shroud::platform {
+
+bool is_within(const std::filesystem::path& path, const std::filesystem::path& folder) {
+    const auto [f, p] = std::mismatch(folder.begin(), folder.end(), path.begin(), path.end());
+    // An empty last element is the trailing separator of a folder like "/a/b/".
+    return f == folder.end() || (std::next(f) == folder.end() && f->empty());
+}
 namespace {
 
 // Writes all of `bytes` to `fd`, retrying short writes and EINTR. 0, or the errno of the failure

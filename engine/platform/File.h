@@ -4,10 +4,16 @@
 // or a kill half-way leave the old file as it was and (but for the kill) report an error.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 
 namespace shroud::platform {
+
+// True when `path` is `folder` or lies below it. Both must already be canonical (symbolic links
+// resolved: std::filesystem::weakly_canonical); a trailing separator on `folder` is fine. Confines
+// what a user's file may name (graph includes, glTF buffers, shaders of a graph) to its folder.
+bool is_within(const std::filesystem::path& path, const std::filesystem::path& folder);
 
 // Writes `bytes` to `path` as above. On failure returns false with "PATH: cannot write: REASON" in
 // *error and removes the temporary file.

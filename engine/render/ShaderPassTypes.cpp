@@ -1,5 +1,6 @@
 #include "engine/render/ShaderPassTypes.h"
 
+#include "engine/platform/File.h"
 #include "engine/shader/Reflection.h"
 #include "engine/shader/ShaderCompiler.h"
 
@@ -7,9 +8,9 @@
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <regex>
-#include <sstream>
 
 namespace shroud::render {
 namespace {
@@ -28,9 +29,7 @@ fs::path inside(const fs::path& folder, const fs::path& relative) {
     const fs::path base = fs::weakly_canonical(fs::absolute(folder, ec), ec);
     if (ec) return {};
     const fs::path path = fs::weakly_canonical(base / relative, ec);
-    if (ec) return {};
-    const auto [end, _] = std::mismatch(base.begin(), base.end(), path.begin(), path.end());
-    if (end != base.end()) return {};
+    if (ec || !platform::is_within(path, base)) return {};
     return fs::is_regular_file(path, ec) ? path : fs::path();
 }
 
@@ -79,8 +78,8 @@ class Deriver {
         if (path.empty() && !written.is_absolute()) path = inside(options_.shader_root, written);
         if (path.empty()) {
             diags_.error(p.shader_loc, "pass '" + p.name + "': shader '" + p.shader + "' not found in " +
-                                           (graph_folder.empty() ? std::string(".") : graph_folder.string()) +
-                                           " (the graph's folder) or " + options_.shader_root.string() +
+                                           graph_folder.string() + " (the graph's folder) or " +
+                                           options_.shader_root.string() +
                                            " (the shader folder); it must be a file inside one of them");
             return;
         }
@@ -141,14 +140,14 @@ class Deriver {
             return false;
         }
         const shader::Reflection& r = reflected.reflection;
-        std::ifstream file(path, std::ios::binary);
-        std::ostringstream buffer;
-        buffer << file.rdbuf();
-        const std::string text = buffer.str(); // already read once by the compiler: small
-        const auto at = [&](const std::string& name) { return find_word(text, name); };
         bool ok = true;
+        std::string text; // the source, read only to place a problem (SPIR-V carries no lines)
         const auto problem = [&](const std::string& name, const std::string& message) {
-            const auto [line, column] = at(name);
+            if (ok) {
+                std::ifstream file(path, std::ios::binary);
+                text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
+            }
+            const auto [line, column] = find_word(text, name);
             shader_error(p, path, line, column, message);
             ok = false;
         };
@@ -212,6 +211,10 @@ class Deriver {
             problem("main", "the shader writes no storage image, so the pass has no size to dispatch over");
         }
         for (const shader::BlockMember& m : r.push_constants.members) {
+            if (m.name.empty()) {
+                problem("push_constant", "a push constant member has no name (was the SPIR-V stripped?)");
+                continue;
+            }
             ParamInfo param{.name = m.name, .required = true};
             const std::string declared = std::string(shader::value_type_name(m.type)) + " " + m.name;
             param.doc = "push constant " + declared;
@@ -246,10 +249,6 @@ class Deriver {
             case shader::ValueType::Kind::other:
                 problem(m.name, "push constant '" + m.name +
                                     "' is not a float, int, uint, bool or vecN, so no parameter can set it");
-                continue;
-            }
-            if (m.name.empty()) {
-                problem("push_constant", "a push constant member has no name (was the SPIR-V stripped?)");
                 continue;
             }
             type.params.push_back(std::move(param));

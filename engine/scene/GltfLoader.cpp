@@ -3,6 +3,7 @@
 // callbacks below, which confine it to the model's folder.
 #include "engine/scene/GltfLoader.h"
 
+#include "engine/platform/File.h"
 #include "engine/scene/GltfJson.h"
 
 #include <tiny_gltf.h>
@@ -116,8 +117,7 @@ std::string expand_file_path(const std::string& joined, void* user) {
     if (ec) {
         return refuse("cannot be resolved: " + ec.message());
     }
-    const fs::path relative = resolved.lexically_relative(state.root);
-    if (relative.empty() || *relative.begin() == "..") {
+    if (!platform::is_within(resolved, state.root)) {
         return refuse("resolves to a file outside the model's folder");
     }
     state.approved[resolved.string()] = uri;

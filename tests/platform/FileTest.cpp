@@ -23,6 +23,16 @@ std::string slurp(const fs::path& p) {
 }
 
 
+// The one check that confines graph includes, glTF buffers and a graph's shaders to their folders.
+TEST(File, IsWithinComparesWholePathElements) {
+    EXPECT_TRUE(is_within("/a/b/c.toml", "/a/b"));
+    EXPECT_TRUE(is_within("/a/b/c/d.toml", "/a/b/"));
+    EXPECT_TRUE(is_within("/a/b", "/a/b"));
+    EXPECT_FALSE(is_within("/a/bc/d.toml", "/a/b")); // a sibling that shares a prefix
+    EXPECT_FALSE(is_within("/a", "/a/b"));
+    EXPECT_FALSE(is_within("/etc/passwd", "/a/b"));
+}
+
 TEST(File, AtomicWriteReplacesWholeOrNotAtAll) {
     const fs::path dir = test::fresh_dir("atomic");
     const std::string path = (dir / "out.csv").string();
