@@ -7,9 +7,14 @@ else()
   set(SHROUD_HAVE_SIM 0)
 endif()
 
+# The game's own pass types (game/passes/GamePasses.h), a library so shroud-graph checks graphs with them.
+add_library(shroud_game_passes STATIC passes/GamePasses.cpp passes/GradePass.cpp)
+target_include_directories(shroud_game_passes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(shroud_game_passes PUBLIC shroud_render PRIVATE shroud_warnings)
+
 add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Perf.cpp Soak.cpp Window.cpp OverlayPanel.cpp)
 target_include_directories(shroud-rts PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(shroud-rts PRIVATE shroud_render shroud_ui shroud_warnings)
+target_link_libraries(shroud-rts PRIVATE shroud_game_passes shroud_render shroud_ui shroud_warnings)
 target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM}
                                               SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
 add_dependencies(shroud-rts shroud-shaderc)

@@ -7,6 +7,7 @@
 #include "engine/platform/File.h"
 #include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
+#include "game/passes/GamePasses.h"
 #include "engine/vk/Png.h"
 
 #include <cmath>
@@ -69,7 +70,7 @@ bool start_session(const Options& o, const Game& game, render::Renderer& rendere
 }
 
 int run_headless(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
-    render::Renderer renderer(context);
+    render::Renderer renderer(context, 2, &game_pass_factories());
     LiveGraph live(renderer, shaderc);
     if (!start_session(o, game, renderer, live, {o.width, o.height})) return 1;
     std::string error;

@@ -66,7 +66,7 @@ void LiveGraph::warn_view_culls() const {
     graph::PassRegistry registry;
     const render::ShaderPassOptions shaders{renderer_.shaders().root(),
                                             shader::CompileOptions::default_cache_dir(), nullptr};
-    if (!render::derive_shader_pass_types(plain, render::builtin_pass_factories().registry(), shaders,
+    if (!render::derive_shader_pass_types(plain, renderer_.executor().factories().registry(), shaders,
                                           registry, diags))
         return; // the build reports it
     graph::Diagnostics warnings;

@@ -1,4 +1,5 @@
 #include "game/OverlayPanel.h"
+#include "game/passes/GamePasses.h"
 
 #include "engine/graph/PassRegistry.h"
 #include "game/App.h"
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 
 // The registry's declaration of a parameter, for defaults and ranges.
 const graph::ParamInfo* param_info(const graph::PassDesc& pass, const std::string& name) {
-    const graph::PassTypeInfo* type = graph::builtin_pass_registry().find(pass.type);
+    const graph::PassTypeInfo* type = game_pass_factories().registry().find(pass.type);
     if (!type) return nullptr;
     const int i = type->find_param(name);
     return i < 0 ? nullptr : &type->params[size_t(i)];
@@ -220,7 +221,8 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
                 for (const graph::PassDesc* b : blur) {
                     bool reads = false;
                     for (const graph::SlotUse& u : b->uses)
-                        reads = reads || (u.access == graph::Access::sampled && u.slot == "ao" && u.resource == chain[i]);
+                        reads = reads || (u.access == graph::Access::sampled && u.slot == "ao" &&
+                                          u.resource == chain[i]);
                     if (!reads) continue;
                     for (const graph::SlotUse& u : b->uses)
                         if (u.access == graph::Access::color && u.slot == "out" &&

@@ -13,6 +13,7 @@
 #include "engine/platform/File.h"
 #include "engine/render/GpuScene.h"
 #include "engine/render/Renderer.h"
+#include "game/passes/GamePasses.h"
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +50,7 @@ bool run_size(const Options& o, vk::Context& context, const std::filesystem::pat
         std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
         return false;
     }
-    render::Renderer renderer(context);
+    render::Renderer renderer(context, 2, &game_pass_factories());
     LiveGraph live(renderer, shaderc);
     if (!start_session(o, game, renderer, live, {width, height})) return false;
 

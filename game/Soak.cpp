@@ -10,6 +10,7 @@
 
 #include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
+#include "game/passes/GamePasses.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -34,7 +35,7 @@ long long resident_bytes() {
 } // namespace
 
 int run_soak(const Options& o, vk::Context& context, Game& game, const std::filesystem::path& shaderc) {
-    render::Renderer renderer(context);
+    render::Renderer renderer(context, 2, &game_pass_factories());
     LiveGraph live(renderer, shaderc);
     const VkExtent2D sizes[2] = {{o.width, o.height},
                                  {std::max(1u, o.width * 5 / 4), std::max(1u, o.height * 5 / 4)}};

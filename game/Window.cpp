@@ -6,6 +6,7 @@
 
 #include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
+#include "game/passes/GamePasses.h"
 #include "engine/ui/Overlay.h"
 #include "engine/vk/Check.h"
 #include "engine/vk/Png.h"
@@ -174,7 +175,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
     }
     int status = 0;
     {
-        render::Renderer renderer(*context, kFrames);
+        render::Renderer renderer(*context, kFrames, &game_pass_factories());
         renderer.set_lod_error_pixels(o.lod_error_pixels);
         if (!renderer.set_scene(game.scene(), &error)) {
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());

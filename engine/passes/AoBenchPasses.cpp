@@ -1,7 +1,8 @@
-// Record halves of the AO benchmark's pass types; see engine/graph/AoBenchPassTypes.cpp for slots and
-// parameters (indices below follow the declaration order there). Shaders: shaders/aobench/.
-#include "engine/passes/BasicPasses.h"
+// Record halves of the AO benchmark's pass types, declared in engine/graph/AoBenchPassTypes.cpp (their
+// handles are checked against those declarations when the built-ins are first used). Shaders:
+// shaders/aobench/.
 #include "engine/passes/AoSampling.h"
+#include "engine/passes/BasicPasses.h"
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/ShaderLibrary.h"
@@ -43,18 +44,18 @@ std::vector<float> hemisphere_kernel(uint32_t n, uint64_t seed) {
 // ------------------------------------------------------------------------------------------------
 
 class HemisphereSsaoPass final : public render::Pass {
-    enum Slot { kDepth, kNormals, kAo };
-    enum Param {
-        kSamples,
-        kRadius,
-        kBias,
-        kPower,
-        kIntensity,
-        kMaxRadiusPixels,
-        kNoiseSize,
-        kSeed,
-        kFixedNoise
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"}, normals{this, "normals"}, ao{this, "ao"};
+        render::Param<int64_t> samples{this, "samples"}, noise_size{this, "noise_size"}, seed{this, "seed"};
+        render::Param<float> radius{this, "radius"}, bias{this, "bias"}, power{this, "power"},
+            intensity{this, "intensity"}, max_radius_pixels{this, "max_radius_pixels"};
+        render::Param<render::Vector> fixed_noise{this, "fixed_noise"};
     };
+    explicit HemisphereSsaoPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     AoSampling sampling_;
@@ -65,33 +66,33 @@ class HemisphereSsaoPass final : public render::Pass {
         const render::PassParams p = ctx.params();
         program_ = ctx.shaders.load({"fullscreen.vert", "aobench/hemisphere.frag"}, error);
         if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "hemisphere_ssao", error);
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.ao).format, "hemisphere_ssao", error);
         if (!pipeline_) return false;
 
-        const uint64_t seed = static_cast<uint64_t>(p.integer(kSeed));
-        const uint32_t samples = static_cast<uint32_t>(p.integer(kSamples));
-        const uint32_t noise_size = static_cast<uint32_t>(p.integer(kNoiseSize));
+        const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
+        const uint32_t samples = static_cast<uint32_t>(p[h_.samples]);
+        const uint32_t noise_size = static_cast<uint32_t>(p[h_.noise_size]);
         // Rotation vectors in the view-space XY plane, as in the originals (z = 0).
         Random rng{seed * 0x2545f4914f6cdd1dull + 11};
         std::vector<float> noise(size_t(noise_size) * noise_size * 4, 0.0f);
-        const bool fixed = std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3;
+        const bool fixed = p[h_.fixed_noise].size() >= 3;
         for (size_t i = 0; i < noise.size(); i += 4) {
             for (size_t c = 0; c < 3; ++c)
-                noise[i + c] = fixed ? p.element(kFixedNoise, c) : (c < 2 ? rng.signed_unit() : 0.0f);
+                noise[i + c] = fixed ? p.element(h_.fixed_noise, c) : (c < 2 ? rng.signed_unit() : 0.0f);
         }
         const std::vector<float> kernel = hemisphere_kernel(samples, seed);
-        if (!sampling_.create(ctx, program_, kDepth, kNormals, noise, noise_size, kernel, {}, "hemisphere ssao",
-                              error))
+        if (!sampling_.create(ctx, program_, h_.depth.index(), h_.normals.index(), noise, noise_size, kernel,
+                              {}, "hemisphere ssao", error))
             return false;
-        params_.radius = p.number(kRadius);
-        params_.bias = p.number(kBias);
-        params_.power = p.number(kPower);
-        params_.intensity = p.number(kIntensity);
-        params_.max_radius_pixels = p.number(kMaxRadiusPixels);
+        params_.radius = p[h_.radius];
+        params_.bias = p[h_.bias];
+        params_.power = p[h_.power];
+        params_.intensity = p[h_.intensity];
+        params_.max_radius_pixels = p[h_.max_radius_pixels];
         params_.sample_count = samples;
         params_.noise_size = noise_size;
-        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kAo].extent.width);
-        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kAo].extent.height);
+        params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.ao).extent.width);
+        params_.ratio_y = float(ctx.image(h_.depth).extent.height) / float(ctx.image(h_.ao).extent.height);
         return true;
     }
 
@@ -103,8 +104,15 @@ class HemisphereSsaoPass final : public render::Pass {
 // ------------------------------------------------------------------------------------------------
 
 class BoxBlurPass final : public render::Pass {
-    enum Slot { kAo, kOut };
-    enum Param { kSize };
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot ao{this, "ao"}, out{this, "out"};
+        render::Param<int64_t> size{this, "size"};
+    };
+    explicit BoxBlurPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
@@ -114,14 +122,14 @@ class BoxBlurPass final : public render::Pass {
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "aobench/box_blur.frag"}, error);
         if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "box_blur", error);
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "box_blur", error);
         if (!pipeline_) return false;
         const render::ImageBinding images[] = {
-            {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout, ctx.nearest_sampler}};
+            {"ao_src", ctx.image(h_.ao).view, ctx.image(h_.ao).layout, ctx.nearest_sampler}};
         if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
-        params_.size = static_cast<int>(ctx.params().integer(kSize));
-        params_.target_w = float(ctx.slots[kOut].extent.width);
-        params_.target_h = float(ctx.slots[kOut].extent.height);
+        params_.size = static_cast<int>(ctx.params()[h_.size]);
+        params_.target_w = float(ctx.image(h_.out).extent.width);
+        params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
 
@@ -133,8 +141,16 @@ class BoxBlurPass final : public render::Pass {
 // ------------------------------------------------------------------------------------------------
 
 class FetchCalibrationPass final : public render::Pass {
-    enum Slot { kDepth, kNormals, kOut };
-    enum Param { kSamples, kSpread };
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+        render::Param<int64_t> samples{this, "samples"};
+        render::Param<float> spread{this, "spread_pixels"};
+    };
+    explicit FetchCalibrationPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     vk::Buffer offsets_;
@@ -146,13 +162,13 @@ class FetchCalibrationPass final : public render::Pass {
         const render::PassParams p = ctx.params();
         program_ = ctx.shaders.load({"fullscreen.vert", "aobench/fetch_calibration.frag"}, error);
         if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "fetch_calibration", error);
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "fetch_calibration", error);
         if (!pipeline_) return false;
         // A golden-angle spiral filling a disc of radius `spread_pixels`, like an AO kernel on screen.
-        const uint32_t n = static_cast<uint32_t>(p.integer(kSamples)); // 1..64, as declared
+        const uint32_t n = static_cast<uint32_t>(p[h_.samples]); // 1..64, as declared
         std::vector<int32_t> offsets(size_t(shared::kCalibrationMaxSamples) * 4, 0);
         for (uint32_t i = 0; i < n && i < shared::kCalibrationMaxSamples; ++i) {
-            const double r = p.number(kSpread) * std::sqrt((double(i) + 0.5) / double(n));
+            const double r = p[h_.spread] * std::sqrt((double(i) + 0.5) / double(n));
             const double a = 2.399963229728653 * double(i);
             offsets[size_t(i) * 4 + 0] = static_cast<int32_t>(std::lround(r * std::cos(a)));
             offsets[size_t(i) * 4 + 1] = static_cast<int32_t>(std::lround(r * std::sin(a)));
@@ -160,15 +176,15 @@ class FetchCalibrationPass final : public render::Pass {
         offsets_ =
             render::upload_uniforms(ctx.vk, std::as_bytes(std::span(offsets)), "fetch calibration offsets");
         const render::ImageBinding images[] = {
-            {"linear_depth", ctx.slots[kDepth].view, ctx.slots[kDepth].layout, ctx.nearest_sampler},
-            {"normals", ctx.slots[kNormals].view, ctx.slots[kNormals].layout, ctx.nearest_sampler},
+            {"linear_depth", ctx.image(h_.depth).view, ctx.image(h_.depth).layout, ctx.nearest_sampler},
+            {"normals", ctx.image(h_.normals).view, ctx.image(h_.normals).layout, ctx.nearest_sampler},
         };
         const render::BufferBinding buffers[] = {{"Offsets", offsets_.buffer()}};
         if (!set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
             return false;
         params_.sample_count = n;
-        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kOut].extent.width);
-        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kOut].extent.height);
+        params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.out).extent.width);
+        params_.ratio_y = float(ctx.image(h_.depth).extent.height) / float(ctx.image(h_.out).extent.height);
         return true;
     }
 
@@ -177,17 +193,12 @@ class FetchCalibrationPass final : public render::Pass {
     }
 };
 
-template <class T>
-std::unique_ptr<render::Pass> make() {
-    return std::make_unique<T>();
-}
-
 } // namespace
 
 void register_ao_bench_passes(render::PassFactories& factories) {
-    factories.add("hemisphere_ssao", &make<HemisphereSsaoPass>);
-    factories.add("box_blur", &make<BoxBlurPass>);
-    factories.add("fetch_calibration", &make<FetchCalibrationPass>);
+    factories.implement<HemisphereSsaoPass>("hemisphere_ssao");
+    factories.implement<BoxBlurPass>("box_blur");
+    factories.implement<FetchCalibrationPass>("fetch_calibration");
 }
 
 } // namespace shroud::passes

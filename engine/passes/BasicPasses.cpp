@@ -1,10 +1,10 @@
 // Record halves of the basic pass types declared in engine/graph/BuiltinPasses.cpp: triangle, tint,
-// blit. Slot and parameter indices follow the declaration order there.
+// blit. Their handles are checked against those declarations when the built-ins are first used.
 #include "engine/passes/BasicPasses.h"
 #include "engine/passes/PassHelpers.h"
 #include "engine/passes/SsaoPasses.h"
 
-#include "engine/render/Descriptors.h"
+#include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/ui/UiPasses.h"
 #include "engine/vk/Check.h"
@@ -33,60 +33,68 @@ const char* storage_qualifier(VkFormat f) {
 }
 
 class TrianglePass final : public render::Pass {
-    enum Slot { kOut, kDepth };
-    enum Param { kColor, kDepthValue };
-    struct Push {
-        float color[4];
-        float depth;
-    };
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot out{this, "out"}, depth{this, "depth"};
+        render::Param<render::Vector> color{this, "color"};
+        render::Param<float> depth_value{this, "depth"};
+    };
+    explicit TrianglePass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/triangle.vert", "passes/triangle.frag"}, error);
         if (!program_) return false;
         const std::vector<shader::PipelineStage> stages = program_.stages();
-        const VkFormat color = ctx.slots[kOut].format;
+        const VkFormat color = ctx.image(h_.out).format;
         shader::GraphicsPipelineDesc d;
         d.layout = program_.layout.handle();
         d.stages = stages;
         d.color_formats = std::span(&color, 1);
-        if (ctx.pass.slots[kDepth].resource != graph::kNone) {
-            d.depth_format = ctx.slots[kDepth].format;
+        if (ctx.bound(h_.depth)) {
+            d.depth_format = ctx.image(h_.depth).format;
             d.depth_test = true;
-            d.depth_write = ctx.pass.slots[kDepth].access == graph::Access::depth;
+            d.depth_write = ctx.access(h_.depth) == graph::Access::depth;
         }
         d.name = "triangle";
         std::vector<std::string> errors;
         pipeline_ = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-        for (const std::string& e : errors) *error += e + "\n";
+        *error += errors_text(errors);
         return static_cast<bool>(pipeline_);
     }
 
     void record(const RecordContext& ctx) override {
         const render::PassParams p = ctx.params();
-        Push push{
-            {p.element(kColor, 0), p.element(kColor, 1), p.element(kColor, 2), p.element(kColor, 3, 1.0f)},
-            p.number(kDepthValue)};
+        const Push data{{p.element(h_.color, 0), p.element(h_.color, 1), p.element(h_.color, 2),
+                         p.element(h_.color, 3, 1.0f)},
+                        p[h_.depth_value]};
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
-        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), program_.layout.push_constants().stageFlags, 0,
-                           sizeof push, &push);
+        push(ctx, program_, data);
         vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
     }
-};
 
-class TintPass final : public render::Pass {
-    enum Slot { kSrc, kOut };
-    enum Param { kFactor };
+  private:
+    struct Push {
+        float color[4];
+        float depth;
+    };
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
+};
 
+// out = src * factor. Either image may be imported (an external image, the swapchain where it allows
+// storage): SlotSets makes their descriptor sets when a frame brings their views.
+class TintPass final : public render::Pass {
   public:
+    struct Handles : render::PassHandles {
+        render::Slot src{this, "src"}, out{this, "out"};
+        render::Param<render::Vector> factor{this, "factor"};
+    };
+    explicit TintPass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/tint.comp"}, error,
-                                    {{"STORAGE_FORMAT", storage_qualifier(ctx.slots[kOut].format)}});
+                                    {{"STORAGE_FORMAT", storage_qualifier(ctx.image(h_.out).format)}});
         if (!program_) return false;
         shader::ComputePipelineDesc d;
         d.layout = program_.layout.handle();
@@ -94,73 +102,74 @@ class TintPass final : public render::Pass {
         d.name = "tint";
         std::vector<std::string> errors;
         pipeline_ = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-        for (const std::string& e : errors) *error += e + "\n";
+        *error += errors_text(errors);
         if (!pipeline_) return false;
-        const render::ImageBinding images[] = {
-            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler},
-            {"dst", ctx.slots[kOut].view, ctx.slots[kOut].layout},
-        };
-        return set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str());
+        return sets_.create(ctx, program_.layout,
+                            {{h_.src.index(), "src", ctx.linear_sampler}, {h_.out.index(), "dst"}}, false,
+                            error);
     }
 
     void record(const RecordContext& ctx) override {
+        const VkDescriptorSet set = sets_.get(ctx);
+        if (!set) return;
         const render::PassParams p = ctx.params();
-        const float factor[4] = {p.element(kFactor, 0, 1), p.element(kFactor, 1, 1), p.element(kFactor, 2, 1),
-                                 p.element(kFactor, 3, 1)};
-        const VkDescriptorSet set = set_.handle();
+        const float factor[4] = {p.element(h_.factor, 0, 1), p.element(h_.factor, 1, 1),
+                                 p.element(h_.factor, 2, 1), p.element(h_.factor, 3, 1)};
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_.handle());
         vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_COMPUTE, program_.layout.handle(), 0, 1, &set,
                                 0, nullptr);
         vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof factor,
                            factor);
-        const VkExtent2D e = ctx.slots[kOut].extent;
+        const VkExtent2D e = ctx.image(h_.out).extent;
         vkCmdDispatch(ctx.cmd, (e.width + 7) / 8, (e.height + 7) / 8, 1);
     }
+
+  private:
+    const Handles& h_;
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::SlotSets sets_;
 };
 
 class BlitPass final : public render::Pass {
-    enum Slot { kSrc, kOut };
-    enum Param { kChannel };
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
-    int32_t channel_ = -1;
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot src{this, "src"}, out{this, "out"};
+        render::Param<std::string> channel{this, "channel"};
+    };
+    explicit BlitPass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"fullscreen.vert", "passes/blit.frag"}, error);
         if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kOut].format, "blit", error);
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "blit", error);
         if (!pipeline_) return false;
-        const std::string& channel = ctx.params().string(kChannel);
+        const std::string& channel = ctx.params()[h_.channel];
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
-        const render::ImageBinding images[] = {
-            {"src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout, ctx.linear_sampler}};
-        return set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str());
+        return sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.linear_sampler}}, false,
+                            error);
     }
 
     void record(const RecordContext& ctx) override {
-        const VkDescriptorSet set = set_.handle();
-        vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.handle());
-        vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, program_.layout.handle(), 0, 1,
-                                &set, 0, nullptr);
-        vkCmdPushConstants(ctx.cmd, program_.layout.handle(), VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                           sizeof channel_, &channel_);
-        vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
+        const VkDescriptorSet set = sets_.get(ctx);
+        if (!set) return;
+        draw_fullscreen(ctx, pipeline_, program_, set, channel_);
     }
-};
 
-template <class T>
-std::unique_ptr<render::Pass> make() {
-    return std::make_unique<T>();
-}
+  private:
+    const Handles& h_;
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::SlotSets sets_;
+    int32_t channel_ = -1;
+};
 
 } // namespace
 
 void register_basic_passes(render::PassFactories& factories) {
-    factories.add("triangle", &make<TrianglePass>);
-    factories.add("tint", &make<TintPass>);
-    factories.add("blit", &make<BlitPass>);
+    factories.implement<TrianglePass>("triangle");
+    factories.implement<TintPass>("tint");
+    factories.implement<BlitPass>("blit");
 }
 
 } // namespace shroud::passes

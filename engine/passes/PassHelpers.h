@@ -22,14 +22,14 @@ inline bool fail(std::string* error, const std::string& message) {
     return false;
 }
 
-// Fails unless slot `b` (named b_name) has the size of slot `a` (named a_name).
-inline bool same_size(const render::SetupContext& ctx, uint32_t a, const char* a_name, uint32_t b,
-                      const char* b_name, std::string* error) {
-    const VkExtent2D ea = ctx.slots[a].extent, eb = ctx.slots[b].extent;
+// Fails unless slot `b` has the size of slot `a`.
+inline bool same_size(const render::SetupContext& ctx, const render::Slot& a, const render::Slot& b,
+                      std::string* error) {
+    const VkExtent2D ea = ctx.image(a).extent, eb = ctx.image(b).extent;
     if (ea.width == eb.width && ea.height == eb.height) return true;
     const auto size = [](VkExtent2D e) { return std::to_string(e.width) + "x" + std::to_string(e.height); };
-    return fail(error, std::string("slot ") + b_name + " (" + size(eb) + ") must have the size of slot " +
-                           a_name + " (" + size(ea) + ")");
+    return fail(error, std::string("slot ") + b.name() + " (" + size(eb) + ") must have the size of slot " +
+                           a.name() + " (" + size(ea) + ")");
 }
 
 inline std::string errors_text(const std::vector<std::string>& errors) {

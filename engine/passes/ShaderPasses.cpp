@@ -3,7 +3,7 @@
 // dispatches its compute shader over its first written storage image. Slots are bound by their GLSL
 // names and parameters written into the push constant block by member name, as the type was derived.
 #include "engine/passes/PassHelpers.h"
-#include "engine/render/Descriptors.h"
+#include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"
 
 #include <array>
@@ -27,33 +27,23 @@ class ShaderPass final : public render::Pass {
         if (!program_) return false;
         const shader::Reflection& r = program_.reflections.back();
         if (!map_params(ctx, r, error)) return false;
-        frame_buffers_ = ctx.frame_buffers;
 
         std::vector<VkFormat> colors;
-        images_.clear();
-        imported_.clear();
+        std::vector<render::SlotSets::Image> images;
         for (size_t i = 0; i < ctx.type.slots.size(); ++i) {
             const graph::SlotInfo& slot = ctx.type.slots[i];
-            const render::BoundImage& b = ctx.slots[i];
             if (slot.accesses == graph::access_bit(graph::Access::color)) {
-                colors.push_back(b.format);
+                colors.push_back(ctx.slots[i].format);
                 continue;
             }
             const bool sampled = slot.accesses == graph::access_bit(graph::Access::sampled);
-            // An imported image (swapchain, external) has its view only when a frame is recorded.
-            if (b.view == VK_NULL_HANDLE) imported_.push_back({uint32_t(i), uint32_t(images_.size())});
-            images_.push_back(
-                {slot.name.c_str(), b.view, b.layout, sampled ? ctx.linear_sampler : VK_NULL_HANDLE});
+            images.push_back({uint32_t(i), slot.name, sampled ? ctx.linear_sampler : VK_NULL_HANDLE});
         }
-        frame_block_ = false;
-        for (const shader::DescriptorBinding& b : r.bindings)
-            frame_block_ = frame_block_ || b.name == "Frame";
+        bool frame_block = false;
+        for (const shader::DescriptorBinding& b : r.bindings) frame_block = frame_block || b.name == "Frame";
         has_sets_ = !r.bindings.empty();
-        if (imported_.size() > kMaxImported)
-            return fail(error, "more than " + std::to_string(kMaxImported) +
-                                   " imported images to sample or store to");
-        for (uint32_t f = 0; has_sets_ && imported_.empty() && f < ctx.frames_in_flight; ++f)
-            if (!create_set(ctx.vk, f, sets_[f], error, ctx.pass.name)) return false;
+        if (has_sets_ && !sets_.create(ctx, program_.layout, std::move(images), frame_block, error))
+            return false;
 
         if (compute_) {
             shader::ComputePipelineDesc d;
@@ -75,9 +65,8 @@ class ShaderPass final : public render::Pass {
             compute_ ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_GRAPHICS;
         vkCmdBindPipeline(ctx.cmd, point, pipeline_.handle());
         if (has_sets_) {
-            const VkDescriptorSet set =
-                imported_.empty() ? sets_[ctx.frame_slot].handle() : imported_set(ctx);
-            if (!set) return; // reported once by imported_set(): nothing valid to draw with
+            const VkDescriptorSet set = sets_.get(ctx);
+            if (!set) return; // said once by SlotSets: nothing valid to draw with
             vkCmdBindDescriptorSets(ctx.cmd, point, program_.layout.handle(), 0, 1, &set, 0, nullptr);
         }
         const VkPushConstantRange& range = program_.layout.push_constants();
@@ -96,48 +85,6 @@ class ShaderPass final : public render::Pass {
     }
 
   private:
-    static constexpr size_t kMaxImported = 4;
-    static constexpr size_t kMaxCachedSets = 8; // per frame slot: a swapchain's images, with room
-    using ImportKey = std::array<VkImageView, kMaxImported>;
-
-    bool create_set(const vk::Context& vk, uint32_t frame_slot, render::DescriptorSet& set,
-                    std::string* error, const std::string& name) const {
-        const render::BufferBinding frame[] = {{"Frame", frame_buffers_[frame_slot]}};
-        return set.create(vk, program_.layout, 0, images_,
-                          frame_block_ ? std::span<const render::BufferBinding>(frame)
-                                       : std::span<const render::BufferBinding>(),
-                          error, name.c_str());
-    }
-
-    // The set for this frame's imported views: made the first time a frame slot sees a combination (a
-    // swapchain has a few images), then reused, so the steady state allocates nothing.
-    VkDescriptorSet imported_set(const RecordContext& ctx) {
-        ImportKey key{};
-        for (size_t k = 0; k < imported_.size(); ++k) {
-            key[k] = ctx.slots[imported_[k].slot].view;
-            if (!key[k]) return report(ctx, "an imported image has no view this frame (set_import?)\n");
-            images_[imported_[k].image].view = key[k];
-        }
-        std::vector<std::pair<ImportKey, render::DescriptorSet>>& cache = imported_sets_[ctx.frame_slot];
-        for (const auto& entry : cache)
-            if (entry.first == key) return entry.second.handle();
-        // Views that keep changing (a caller's new image every frame): start over rather than grow.
-        if (cache.size() >= kMaxCachedSets) cache.clear();
-        cache.emplace_back(key, render::DescriptorSet());
-        std::string error;
-        if (!create_set(ctx.vk, ctx.frame_slot, cache.back().second, &error, ctx.pass.name)) {
-            cache.pop_back();
-            return report(ctx, error);
-        }
-        return cache.back().second.handle();
-    }
-    VkDescriptorSet report(const RecordContext& ctx, const std::string& error) {
-        if (!reported_)
-            std::fprintf(stderr, "shroud: pass '%s' is skipped: %s", ctx.pass.name.c_str(), error.c_str());
-        reported_ = true;
-        return VK_NULL_HANDLE;
-    }
-
     struct Member {
         uint32_t offset = 0;
         shader::ValueType type;
@@ -172,34 +119,28 @@ class ShaderPass final : public render::Pass {
         return true;
     }
 
+    // Values by index: this pass's type was derived from its shader, member by member, in this order.
     void write_params(const render::PassParams& params) {
         for (uint32_t i = 0; i < members_.size(); ++i) {
             const Member& m = members_[i];
             uint8_t* at = push_.data() + m.offset;
-            switch (m.type.kind) {
-            case shader::ValueType::Kind::float32:
-                for (uint32_t c = 0; c < m.type.components; ++c) {
-                    const float x = m.type.components == 1 ? params.number(i) : params.element(i, c);
-                    std::memcpy(at + 4 * c, &x, 4);
+            const graph::ParamValue& v = params.value(i);
+            uint32_t word = 0;
+            if (const double* x = std::get_if<double>(&v)) {
+                const float f = static_cast<float>(*x);
+                std::memcpy(at, &f, 4);
+            } else if (const auto* xs = std::get_if<std::vector<double>>(&v)) {
+                for (size_t c = 0; c < xs->size() && c < m.type.components; ++c) {
+                    const float f = static_cast<float>((*xs)[c]);
+                    std::memcpy(at + 4 * c, &f, 4);
                 }
-                break;
-            case shader::ValueType::Kind::int32: {
-                const int32_t x = static_cast<int32_t>(params.integer(i));
-                std::memcpy(at, &x, 4);
-                break;
-            }
-            case shader::ValueType::Kind::uint32: {
-                const uint32_t x = static_cast<uint32_t>(params.integer(i));
-                std::memcpy(at, &x, 4);
-                break;
-            }
-            case shader::ValueType::Kind::boolean: {
-                const uint32_t x = params.boolean(i) ? 1u : 0u;
-                std::memcpy(at, &x, 4);
-                break;
-            }
-            case shader::ValueType::Kind::other:
-                break;
+            } else if (const int64_t* n = std::get_if<int64_t>(&v)) {
+                // int32 and uint32 members: the value was range-checked for the member's type.
+                word = m.type.kind == shader::ValueType::Kind::int32 ? uint32_t(int32_t(*n)) : uint32_t(*n);
+                std::memcpy(at, &word, 4);
+            } else if (const bool* b = std::get_if<bool>(&v)) {
+                word = *b ? 1u : 0u;
+                std::memcpy(at, &word, 4);
             }
         }
     }
@@ -207,15 +148,8 @@ class ShaderPass final : public render::Pass {
     bool compute_;
     shader::Program program_;
     shader::Pipeline pipeline_;
-    std::array<render::DescriptorSet, kMaxFrames> sets_;
-    struct Imported {
-        uint32_t slot = 0, image = 0; // index into the type's slots, and into images_
-    };
-    std::vector<render::ImageBinding> images_; // what the sets bind, by name
-    std::vector<Imported> imported_;
-    std::array<std::vector<std::pair<ImportKey, render::DescriptorSet>>, kMaxFrames> imported_sets_;
-    std::span<const VkBuffer> frame_buffers_;
-    bool frame_block_ = false, has_sets_ = false, reported_ = false;
+    render::SlotSets sets_;
+    bool has_sets_ = false;
     std::vector<uint8_t> push_;
     std::vector<Member> members_;
     uint32_t local_size_[3] = {1, 1, 1};

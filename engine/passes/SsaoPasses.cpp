@@ -1,5 +1,5 @@
-// Record halves of the SSAO pass types declared in engine/graph/BuiltinPasses.cpp. Slot and parameter
-// indices follow the declaration order there. Shaders: shaders/ssao/.
+// Record halves of the SSAO pass types declared in engine/graph/BuiltinPasses.cpp (their handles are
+// checked against those declarations when the built-ins are first used). Shaders: shaders/ssao/.
 #include "engine/passes/SsaoPasses.h"
 
 #include "engine/passes/AoSampling.h"
@@ -85,72 +85,91 @@ class SceneDrawPass : public render::Pass {
 };
 
 class GBufferPass final : public SceneDrawPass {
-    enum Slot { kDepth, kLinearDepth, kNormals };
-    enum Param { kCull };
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"};
+        render::Param<std::string> cull{this, "cull"};
+    };
+    explicit GBufferPass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const VkFormat colors[] = {ctx.slots[kLinearDepth].format, ctx.slots[kNormals].format};
+        const VkFormat colors[] = {ctx.image(h_.linear_depth).format, ctx.image(h_.normals).format};
         const VkCullModeFlags cull =
-            ctx.params().string(kCull) == "back" ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-        return create(ctx, "ssao/gbuffer.frag", {}, colors, ctx.slots[kDepth].format, true, cull, {}, error);
+            ctx.params()[h_.cull] == "back" ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+        return create(ctx, "ssao/gbuffer.frag", {}, colors, ctx.image(h_.depth).format, true, cull, {},
+                      error);
     }
+
+  private:
+    const Handles& h_;
 };
 
 // Depth only: scene.vert and no fragment shader.
 class DepthOnlyPass final : public SceneDrawPass {
-    enum Slot { kDepth };
-    enum Param { kCull };
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"};
+        render::Param<std::string> cull{this, "cull"};
+    };
+    explicit DepthOnlyPass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const std::string& c = ctx.params().string(kCull);
+        const std::string& c = ctx.params()[h_.cull];
         const VkCullModeFlags cull = c == "back"    ? VK_CULL_MODE_BACK_BIT
                                      : c == "front" ? VK_CULL_MODE_FRONT_BIT
                                                     : VK_CULL_MODE_NONE;
-        return create(ctx, nullptr, {}, {}, ctx.slots[kDepth].format, true, cull, {}, error);
+        return create(ctx, nullptr, {}, {}, ctx.image(h_.depth).format, true, cull, {}, error);
     }
+
+  private:
+    const Handles& h_;
 };
 
 // Front faces culled, its own depth buffer: the nearest back face's linear depth. Solid meshes (the
 // terrain) are left out: SSAO treats a pixel with no back face as infinitely thick.
 class BackDepthPass final : public SceneDrawPass {
-    enum Slot { kDepth, kFront, kBackDepth };
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"}, front{this, "front"}, back_depth{this, "back_depth"};
+    };
+    explicit BackDepthPass(const Handles& h) : h_(h) {}
+
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
         ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::skip_solid);
     }
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!same_size(ctx, kFront, "front", kBackDepth, "back_depth", error)) return false;
-        const VkFormat color = ctx.slots[kBackDepth].format;
-        const render::ImageBinding front = {"front_depth", ctx.slots[kFront].view, ctx.slots[kFront].layout,
-                                            ctx.nearest_sampler};
-        return create(ctx, "ssao/back_depth.frag", {}, std::span(&color, 1), ctx.slots[kDepth].format, true,
+        if (!same_size(ctx, h_.front, h_.back_depth, error)) return false;
+        const VkFormat color = ctx.image(h_.back_depth).format;
+        const render::ImageBinding front = {"front_depth", ctx.image(h_.front).view,
+                                            ctx.image(h_.front).layout, ctx.nearest_sampler};
+        return create(ctx, "ssao/back_depth.frag", {}, std::span(&color, 1), ctx.image(h_.depth).format, true,
                       VK_CULL_MODE_FRONT_BIT, std::span(&front, 1), error);
     }
+
+  private:
+    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
 class SsaoPass final : public render::Pass {
-    enum Slot { kDepth, kNormals, kAo, kBackDepth };
-    enum Param {
-        kSamples,
-        kRadius,
-        kEpsilon,
-        kFullThreshold,
-        kNoThreshold,
-        kPower,
-        kIntensity,
-        kNormalInfluence,
-        kMaxRadiusPixels,
-        kNoiseSize,
-        kSeed,
-        kFixedNoise
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot depth{this, "depth"}, normals{this, "normals"}, ao{this, "ao"},
+            back_depth{this, "back_depth"};
+        render::Param<int64_t> samples{this, "samples"}, noise_size{this, "noise_size"}, seed{this, "seed"};
+        render::Param<float> radius{this, "radius"}, epsilon{this, "epsilon"},
+            full_threshold{this, "full_threshold"}, no_threshold{this, "no_threshold"}, power{this, "power"},
+            intensity{this, "intensity"}, normal_influence{this, "normal_influence"},
+            max_radius_pixels{this, "max_radius_pixels"};
+        render::Param<render::Vector> fixed_noise{this, "fixed_noise"};
     };
+    explicit SsaoPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     AoSampling sampling_;
@@ -159,42 +178,42 @@ class SsaoPass final : public render::Pass {
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
-        const bool has_back = ctx.pass.slots[kBackDepth].resource != graph::kNone;
-        if (has_back && !same_size(ctx, kDepth, "depth", kBackDepth, "back_depth", error)) return false;
-        const bool packed = ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
+        const bool has_back = ctx.bound(h_.back_depth);
+        if (has_back && !same_size(ctx, h_.depth, h_.back_depth, error)) return false;
+        const bool packed = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
                                     {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
                                      {"PACKED", packed ? "1" : "0"},
-                                     {"FALLOFF_SQUARE", p.number(kPower) == 2.0f ? "1" : "0"}});
+                                     {"FALLOFF_SQUARE", p[h_.power] == 2.0f ? "1" : "0"}});
         if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.slots[kAo].format, "ssao", error);
+        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.ao).format, "ssao", error);
         if (!pipeline_) return false;
 
-        const uint64_t seed = static_cast<uint64_t>(p.integer(kSeed));
-        const uint32_t noise_size = static_cast<uint32_t>(p.integer(kNoiseSize));
+        const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
+        const uint32_t noise_size = static_cast<uint32_t>(p[h_.noise_size]);
         std::vector<float> noise = ssao_noise(noise_size, seed);
-        if (std::get<std::vector<double>>(ctx.pass.params[kFixedNoise]).size() >= 3)
+        if (p[h_.fixed_noise].size() >= 3)
             for (size_t i = 0; i < noise.size(); i += 4)
-                for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(kFixedNoise, c);
+                for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(h_.fixed_noise, c);
         const std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
-        const render::ImageBinding back = {"back_depth", ctx.slots[kBackDepth].view,
-                                           ctx.slots[kBackDepth].layout, ctx.nearest_sampler};
-        if (!sampling_.create(ctx, program_, kDepth, kNormals, noise, noise_size, kernel,
+        const render::ImageBinding back = {"back_depth", ctx.image(h_.back_depth).view,
+                                           ctx.image(h_.back_depth).layout, ctx.nearest_sampler};
+        if (!sampling_.create(ctx, program_, h_.depth.index(), h_.normals.index(), noise, noise_size, kernel,
                               has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(),
                               "ssao", error))
             return false;
-        params_.radius = p.number(kRadius);
-        params_.epsilon = p.number(kEpsilon);
-        params_.full_threshold = p.number(kFullThreshold);
-        params_.no_threshold = p.number(kNoThreshold);
-        params_.falloff_power = p.number(kPower);
-        params_.intensity = p.number(kIntensity);
-        params_.normal_influence = p.number(kNormalInfluence);
-        params_.max_radius_pixels = p.number(kMaxRadiusPixels);
-        params_.sample_count = static_cast<uint32_t>(p.integer(kSamples));
+        params_.radius = p[h_.radius];
+        params_.epsilon = p[h_.epsilon];
+        params_.full_threshold = p[h_.full_threshold];
+        params_.no_threshold = p[h_.no_threshold];
+        params_.falloff_power = p[h_.power];
+        params_.intensity = p[h_.intensity];
+        params_.normal_influence = p[h_.normal_influence];
+        params_.max_radius_pixels = p[h_.max_radius_pixels];
+        params_.sample_count = static_cast<uint32_t>(p[h_.samples]);
         params_.noise_size = noise_size;
-        params_.ratio_x = float(ctx.slots[kDepth].extent.width) / float(ctx.slots[kAo].extent.width);
-        params_.ratio_y = float(ctx.slots[kDepth].extent.height) / float(ctx.slots[kAo].extent.height);
+        params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.ao).extent.width);
+        params_.ratio_y = float(ctx.image(h_.depth).extent.height) / float(ctx.image(h_.ao).extent.height);
         return true;
     }
 
@@ -208,40 +227,51 @@ class SsaoPass final : public render::Pass {
 // The set-up the fullscreen AO passes share: `fragment` with fullscreen.vert (and `defines`), its
 // pipeline writing slot `out`, and one descriptor set of `images`.
 bool fullscreen_program(const SetupContext& ctx, const char* fragment,
-                        const std::vector<std::pair<std::string, std::string>>& defines, uint32_t out,
-                        std::span<const render::ImageBinding> images, const char* name,
-                        shader::Program& program, shader::Pipeline& pipeline, render::DescriptorSet& set,
-                        std::string* error) {
+                        const std::vector<std::pair<std::string, std::string>>& defines,
+                        const render::Slot& out, std::span<const render::ImageBinding> images,
+                        const char* name, shader::Program& program, shader::Pipeline& pipeline,
+                        render::DescriptorSet& set, std::string* error) {
     program = ctx.shaders.load({"fullscreen.vert", fragment}, error, defines);
     if (!program) return false;
-    pipeline = fullscreen_pipeline(ctx, program, ctx.slots[out].format, name, error);
+    pipeline = fullscreen_pipeline(ctx, program, ctx.image(out).format, name, error);
     if (!pipeline) return false;
     return set.create(ctx.vk, program.layout, 0, images, {}, error, ctx.pass.name.c_str());
 }
 
 // An AO image and the full-size G-buffer that guides it ("ao_src", "linear_depth", "normals"), nearest.
-std::array<render::ImageBinding, 3> guided_ao_images(const SetupContext& ctx, uint32_t ao, uint32_t depth,
-                                                     uint32_t normals) {
-    return {{{"ao_src", ctx.slots[ao].view, ctx.slots[ao].layout, ctx.nearest_sampler},
-             {"linear_depth", ctx.slots[depth].view, ctx.slots[depth].layout, ctx.nearest_sampler},
-             {"normals", ctx.slots[normals].view, ctx.slots[normals].layout, ctx.nearest_sampler}}};
+std::array<render::ImageBinding, 3> guided_ao_images(const SetupContext& ctx, const render::Slot& ao,
+                                                     const render::Slot& depth, const render::Slot& normals) {
+    return {{{"ao_src", ctx.image(ao).view, ctx.image(ao).layout, ctx.nearest_sampler},
+             {"linear_depth", ctx.image(depth).view, ctx.image(depth).layout, ctx.nearest_sampler},
+             {"normals", ctx.image(normals).view, ctx.image(normals).layout, ctx.nearest_sampler}}};
 }
 
 // Thresholds and target size of the packed blur and the upsample.
-shared::PackedBlurParams packed_params(const SetupContext& ctx, uint32_t depth_threshold,
-                                       uint32_t normal_threshold, uint32_t out) {
+shared::PackedBlurParams packed_params(const SetupContext& ctx, const render::Param<float>& depth_threshold,
+                                       const render::Param<float>& normal_threshold,
+                                       const render::Slot& out) {
     const render::PassParams p = ctx.params();
     shared::PackedBlurParams b{};
-    b.depth_threshold = p.number(depth_threshold);
-    b.normal_threshold = p.number(normal_threshold);
-    b.target_w = float(ctx.slots[out].extent.width);
-    b.target_h = float(ctx.slots[out].extent.height);
+    b.depth_threshold = p[depth_threshold];
+    b.normal_threshold = p[normal_threshold];
+    b.target_w = float(ctx.image(out).extent.width);
+    b.target_h = float(ctx.image(out).extent.height);
     return b;
 }
 
 class BlurPass final : public render::Pass {
-    enum Slot { kAo, kDepth, kNormals, kOut };
-    enum Param { kDirection, kKernel, kSigma, kDepthThreshold, kNormalThreshold, kInterleave };
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+        render::Param<std::string> direction{this, "direction"};
+        render::Param<int64_t> kernel{this, "kernel"}, interleave{this, "interleave"};
+        render::Param<float> sigma{this, "sigma"}, depth_threshold{this, "depth_threshold"},
+            normal_threshold{this, "normal_threshold"};
+    };
+    explicit BlurPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
@@ -251,56 +281,55 @@ class BlurPass final : public render::Pass {
 
     // Packed AO: one fetch per tap at the AO's own size, the kernel compiled into the shader.
     bool setup_packed(const SetupContext& ctx, std::string* error) {
-        if (ctx.slots[kOut].format != VK_FORMAT_R16G16B16A16_SFLOAT)
+        if (ctx.image(h_.out).format != VK_FORMAT_R16G16B16A16_SFLOAT)
             return fail(error, "slot out must be rgba16_sfloat (packed) when slot ao is packed");
-        if (!same_size(ctx, kAo, "ao", kOut, "out", error)) return false;
-        if (ctx.pass.slots[kDepth].resource != graph::kNone ||
-            ctx.pass.slots[kNormals].resource != graph::kNone)
+        if (!same_size(ctx, h_.ao, h_.out, error)) return false;
+        if (ctx.bound(h_.depth) || ctx.bound(h_.normals))
             return fail(error,
                         "packed ao carries its depth and normals: leave slots depth and normals unbound");
         const render::PassParams p = ctx.params();
-        const std::string& dir = p.string(kDirection);
-        const int radius = std::min(static_cast<int>(p.integer(kKernel) / 2), int(shared::kBlurMaxRadius));
-        const float sigma = p.number(kSigma) > 0 ? p.number(kSigma) : float(2 * radius + 2) / 6.0f;
+        const std::string& dir = p[h_.direction];
+        const int radius = std::min(static_cast<int>(p[h_.kernel] / 2), int(shared::kBlurMaxRadius));
+        const float sigma = p[h_.sigma] > 0 ? p[h_.sigma] : float(2 * radius + 2) / 6.0f;
         char sigma_text[32];
         std::snprintf(sigma_text, sizeof sigma_text, "%.9g", double(sigma));
-        const render::ImageBinding image = {"ao_src", ctx.slots[kAo].view, ctx.slots[kAo].layout,
+        const render::ImageBinding image = {"ao_src", ctx.image(h_.ao).view, ctx.image(h_.ao).layout,
                                             ctx.nearest_sampler};
-        packed_params_ = packed_params(ctx, kDepthThreshold, kNormalThreshold, kOut);
+        packed_params_ = packed_params(ctx, h_.depth_threshold, h_.normal_threshold, h_.out);
         return fullscreen_program(ctx, "ssao/blur_packed.frag",
                                   {{"RADIUS", std::to_string(radius)},
                                    {"SIGMA", sigma_text},
-                                   {"STEP", std::to_string(p.integer(kInterleave))},
+                                   {"STEP", std::to_string(p[h_.interleave])},
                                    {"DIR_X", dir == "y" ? "0" : "1"},
                                    {"DIR_Y", dir == "x" ? "0" : "1"}},
-                                  kOut, std::span(&image, 1), "blur", program_, pipeline_, set_, error);
+                                  h_.out, std::span(&image, 1), "blur", program_, pipeline_, set_, error);
     }
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        packed_ = ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
+        packed_ = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         if (packed_) return setup_packed(ctx, error);
-        if (ctx.slots[kOut].format == VK_FORMAT_R16G16B16A16_SFLOAT)
+        if (ctx.image(h_.out).format == VK_FORMAT_R16G16B16A16_SFLOAT)
             return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
-        if (ctx.pass.slots[kDepth].resource == graph::kNone ||
-            ctx.pass.slots[kNormals].resource == graph::kNone)
+        if (!ctx.bound(h_.depth) || !ctx.bound(h_.normals))
             return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
-        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, kOut, guided_ao_images(ctx, kAo, kDepth, kNormals),
-                                "blur", program_, pipeline_, set_, error))
+        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, h_.out,
+                                guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), "blur", program_,
+                                pipeline_, set_, error))
             return false;
         const render::PassParams p = ctx.params();
-        const std::string& dir = p.string(kDirection);
-        const int radius = static_cast<int>(p.integer(kKernel) / 2);
+        const std::string& dir = p[h_.direction];
+        const int radius = static_cast<int>(p[h_.kernel] / 2);
         params_.step_x = dir == "y" ? 0.0f : 1.0f;
         params_.step_y = dir == "x" ? 0.0f : 1.0f;
         params_.radius = radius;
-        params_.interleave = static_cast<int>(p.integer(kInterleave));
-        params_.sigma = p.number(kSigma) > 0 ? p.number(kSigma) : float(2 * radius + 2) / 6.0f;
-        params_.depth_threshold = p.number(kDepthThreshold);
-        params_.normal_threshold = p.number(kNormalThreshold);
+        params_.interleave = static_cast<int>(p[h_.interleave]);
+        params_.sigma = p[h_.sigma] > 0 ? p[h_.sigma] : float(2 * radius + 2) / 6.0f;
+        params_.depth_threshold = p[h_.depth_threshold];
+        params_.normal_threshold = p[h_.normal_threshold];
         params_.two_d = dir == "2d" ? 1 : 0;
-        params_.target_w = float(ctx.slots[kOut].extent.width);
-        params_.target_h = float(ctx.slots[kOut].extent.height);
+        params_.target_w = float(ctx.image(h_.out).extent.width);
+        params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
 
@@ -315,8 +344,16 @@ class BlurPass final : public render::Pass {
 // ------------------------------------------------------------------------------------------------
 
 class AoUpsamplePass final : public render::Pass {
-    enum Slot { kAo, kDepth, kNormals, kOut };
-    enum Param { kDepthThreshold, kNormalThreshold };
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+        render::Param<float> depth_threshold{this, "depth_threshold"},
+            normal_threshold{this, "normal_threshold"};
+    };
+    explicit AoUpsamplePass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
@@ -324,10 +361,10 @@ class AoUpsamplePass final : public render::Pass {
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!same_size(ctx, kDepth, "depth", kNormals, "normals", error)) return false;
-        params_ = packed_params(ctx, kDepthThreshold, kNormalThreshold, kOut);
-        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, kOut,
-                                  guided_ao_images(ctx, kAo, kDepth, kNormals), "ao_upsample", program_,
+        if (!same_size(ctx, h_.depth, h_.normals, error)) return false;
+        params_ = packed_params(ctx, h_.depth_threshold, h_.normal_threshold, h_.out);
+        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, h_.out,
+                                  guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), "ao_upsample", program_,
                                   pipeline_, set_, error);
     }
 
@@ -339,45 +376,39 @@ class AoUpsamplePass final : public render::Pass {
 // ------------------------------------------------------------------------------------------------
 
 class PhongPass final : public SceneDrawPass {
-    enum Slot { kOut, kDepth, kAo };
-    enum Param {
-        kAmbient,
-        kDiffuse,
-        kSpecular,
-        kShininess,
-        kAoStrength,
-        kOccludeAmbient,
-        kOccludeDiffuse,
-        kOccludeSpecular,
-        kAoDepthThreshold,
-        kAoNormalThreshold
-    };
-    shared::PhongParams params_{};
-
   public:
+    struct Handles : render::PassHandles {
+        render::Slot out{this, "out"}, depth{this, "depth"}, ao{this, "ao"};
+        render::Param<float> ambient{this, "ambient"}, diffuse{this, "diffuse"}, specular{this, "specular"},
+            shininess{this, "shininess"}, ao_strength{this, "ao_strength"},
+            ao_depth_threshold{this, "ao_depth_threshold"}, ao_normal_threshold{this, "ao_normal_threshold"};
+        render::Param<bool> occlude_ambient{this, "occlude_ambient"},
+            occlude_diffuse{this, "occlude_diffuse"}, occlude_specular{this, "occlude_specular"};
+    };
+    explicit PhongPass(const Handles& h) : h_(h) {}
+
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const bool has_ao = ctx.pass.slots[kAo].resource != graph::kNone;
-        const VkFormat color = ctx.slots[kOut].format;
-        const bool packed = has_ao && ctx.slots[kAo].format == VK_FORMAT_R16G16B16A16_SFLOAT;
-        const render::ImageBinding ao = {"ao_tex", ctx.slots[kAo].view, ctx.slots[kAo].layout,
+        const bool has_ao = ctx.bound(h_.ao);
+        const VkFormat color = ctx.image(h_.out).format;
+        const bool packed = has_ao && ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
+        const render::ImageBinding ao = {"ao_tex", ctx.image(h_.ao).view, ctx.image(h_.ao).layout,
                                          packed ? ctx.nearest_sampler : ctx.linear_sampler};
         const render::PassParams p = ctx.params();
         const std::vector<std::pair<std::string, std::string>> defines = {{"HAS_AO", has_ao ? "1" : "0"},
                                                                           {"AO_PACKED", packed ? "1" : "0"}};
-        if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.slots[kDepth].format, false,
+        if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.image(h_.depth).format, false,
                     VK_CULL_MODE_BACK_BIT,
                     has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
             return false;
-        params_.ambient = p.number(kAmbient);
-        params_.diffuse = p.number(kDiffuse);
-        params_.specular = p.number(kSpecular);
-        params_.shininess = p.number(kShininess);
-        params_.ao_strength = p.number(kAoStrength);
-        params_.occlude_flags = (p.boolean(kOccludeAmbient) ? 1u : 0u) |
-                                (p.boolean(kOccludeDiffuse) ? 2u : 0u) |
-                                (p.boolean(kOccludeSpecular) ? 4u : 0u);
-        params_.ao_depth_threshold = p.number(kAoDepthThreshold);
-        params_.ao_normal_threshold = p.number(kAoNormalThreshold);
+        params_.ambient = p[h_.ambient];
+        params_.diffuse = p[h_.diffuse];
+        params_.specular = p[h_.specular];
+        params_.shininess = p[h_.shininess];
+        params_.ao_strength = p[h_.ao_strength];
+        params_.occlude_flags = (p[h_.occlude_ambient] ? 1u : 0u) | (p[h_.occlude_diffuse] ? 2u : 0u) |
+                                (p[h_.occlude_specular] ? 4u : 0u);
+        params_.ao_depth_threshold = p[h_.ao_depth_threshold];
+        params_.ao_normal_threshold = p[h_.ao_normal_threshold];
         return true;
     }
 
@@ -386,13 +417,25 @@ class PhongPass final : public SceneDrawPass {
         push(ctx, program_, params_);
         ctx.scene->draw(ctx.cmd, ctx.frame_slot);
     }
+
+  private:
+    const Handles& h_;
+    shared::PhongParams params_{};
 };
 
 // ------------------------------------------------------------------------------------------------
 
 class ViewPass final : public render::Pass {
-    enum Slot { kSrc, kOut };
-    enum Param { kMode, kDepthScale };
+  public:
+    struct Handles : render::PassHandles {
+        render::Slot src{this, "src"}, out{this, "out"};
+        render::Param<std::string> mode{this, "mode"};
+        render::Param<float> depth_scale{this, "depth_scale"};
+    };
+    explicit ViewPass(const Handles& h) : h_(h) {}
+
+  private:
+    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::DescriptorSet set_;
@@ -400,13 +443,13 @@ class ViewPass final : public render::Pass {
 
   public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const std::string& mode = ctx.params().string(kMode);
+        const std::string& mode = ctx.params()[h_.mode];
         // Packed AO is never filtered: its sign bit and depth do not interpolate.
-        const bool packed_ao = mode == "ao" && ctx.slots[kSrc].format == VK_FORMAT_R16G16B16A16_SFLOAT;
+        const bool packed_ao = mode == "ao" && ctx.image(h_.src).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         const render::ImageBinding image = {
-            "src", ctx.slots[kSrc].view, ctx.slots[kSrc].layout,
+            "src", ctx.image(h_.src).view, ctx.image(h_.src).layout,
             (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler};
-        if (!fullscreen_program(ctx, "ssao/view.frag", {}, kOut, std::span(&image, 1), "view", program_,
+        if (!fullscreen_program(ctx, "ssao/view.frag", {}, h_.out, std::span(&image, 1), "view", program_,
                                 pipeline_, set_, error))
             return false;
         params_.mode = mode == "depth"     ? 1u
@@ -414,9 +457,9 @@ class ViewPass final : public render::Pass {
                        : packed_ao         ? 4u
                        : mode == "ao"      ? 3u
                                            : 0u;
-        params_.depth_scale = ctx.params().number(kDepthScale);
-        params_.target_w = float(ctx.slots[kOut].extent.width);
-        params_.target_h = float(ctx.slots[kOut].extent.height);
+        params_.depth_scale = ctx.params()[h_.depth_scale];
+        params_.target_w = float(ctx.image(h_.out).extent.width);
+        params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
 
@@ -424,11 +467,6 @@ class ViewPass final : public render::Pass {
         draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
     }
 };
-
-template <class T>
-std::unique_ptr<render::Pass> make() {
-    return std::make_unique<T>();
-}
 
 } // namespace
 
@@ -460,14 +498,14 @@ std::vector<float> ssao_noise(uint32_t size, uint64_t seed) {
 }
 
 void register_ssao_passes(render::PassFactories& factories) {
-    factories.add("gbuffer", &make<GBufferPass>);
-    factories.add("back_depth", &make<BackDepthPass>);
-    factories.add("depth_only", &make<DepthOnlyPass>);
-    factories.add("ssao", &make<SsaoPass>);
-    factories.add("blur", &make<BlurPass>);
-    factories.add("ao_upsample", &make<AoUpsamplePass>);
-    factories.add("phong", &make<PhongPass>);
-    factories.add("view", &make<ViewPass>);
+    factories.implement<GBufferPass>("gbuffer");
+    factories.implement<BackDepthPass>("back_depth");
+    factories.implement<DepthOnlyPass>("depth_only");
+    factories.implement<SsaoPass>("ssao");
+    factories.implement<BlurPass>("blur");
+    factories.implement<AoUpsamplePass>("ao_upsample");
+    factories.implement<PhongPass>("phong");
+    factories.implement<ViewPass>("view");
 }
 
 } // namespace shroud::passes

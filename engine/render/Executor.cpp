@@ -34,10 +34,20 @@ struct GraphExecutor::Built {
     const GpuScene* scene = nullptr;
 };
 
-void PassFactories::add(const char* type_name, PassFactory factory) {
+void PassFactories::set(const char* type_name, PassFactory factory) {
     uint32_t index = 0;
     SHROUD_ASSERT(registry_.find(type_name, &index), "pass factory for a type the registry does not declare");
-    factories_[index] = factory;
+    factories_[index] = std::move(factory);
+}
+
+bool PassFactories::add_type(graph::PassTypeInfo info, PassFactory factory, std::string* error) {
+    if (registry_.find(info.name)) {
+        if (error) *error += "pass type '" + info.name + "' is already registered\n";
+        return false;
+    }
+    registry_.add(std::move(info));
+    factories_.push_back(std::move(factory));
+    return true;
 }
 
 std::string PassFactories::missing() const {

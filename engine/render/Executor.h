@@ -48,6 +48,7 @@ class GraphExecutor {
                std::string* error, const GpuScene* scene = nullptr);
 
     bool valid() const { return current_ != nullptr; }
+    const PassFactories& factories() const { return factories_; }
     const graph::CompiledGraph& plan() const;
     const graph::GraphDesc& desc() const;
 

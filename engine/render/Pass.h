@@ -7,10 +7,14 @@
 #pragma once
 
 #include "engine/graph/CompiledGraph.h"
+#include "engine/render/PassHandles.h"
 #include "engine/shader/Program.h"
+#include "engine/vk/Check.h"
 #include "engine/vk/Context.h"
 #include "shared/scene.h"
 
+#include <cstdio>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -31,21 +35,34 @@ struct BoundImage {
     VkImageLayout layout = VK_IMAGE_LAYOUT_UNDEFINED; // during the pass: use it in descriptor writes
 };
 
-// Typed, index-based access to a pass's compiled parameters (no string lookups per frame).
+// A pass's compiled parameters, read through typed handles (PassHandles.h) or, for passes whose type
+// is derived per graph (ShaderPasses.cpp), by index and value. No string lookups per frame, and no
+// read can throw: the compiler gives every parameter a value of its declared type, and a handle's type
+// was checked against the declaration when the pass type was registered.
 class PassParams {
   public:
     explicit PassParams(const std::vector<graph::ParamValue>& values) : values_(values) {}
-    bool boolean(uint32_t i) const { return std::get<bool>(values_[i]); }
-    int64_t integer(uint32_t i) const { return std::get<int64_t>(values_[i]); }
-    float number(uint32_t i) const { return static_cast<float>(std::get<double>(values_[i])); }
-    const std::string& string(uint32_t i) const { return std::get<std::string>(values_[i]); }
+
+    bool operator[](const Param<bool>& p) const { return get<bool>(p.index()); }
+    int64_t operator[](const Param<int64_t>& p) const { return get<int64_t>(p.index()); }
+    float operator[](const Param<float>& p) const { return static_cast<float>(get<double>(p.index())); }
+    const std::string& operator[](const Param<std::string>& p) const { return get<std::string>(p.index()); }
+    Vector operator[](const Param<Vector>& p) const { return get<std::vector<double>>(p.index()); }
     // Element k of a vector parameter, or `fallback` when it is shorter.
-    float element(uint32_t i, size_t k, float fallback = 0.0f) const {
-        const auto& v = std::get<std::vector<double>>(values_[i]);
+    float element(const Param<Vector>& p, size_t k, float fallback = 0.0f) const {
+        const Vector v = (*this)[p];
         return k < v.size() ? static_cast<float>(v[k]) : fallback;
     }
 
+    const graph::ParamValue& value(uint32_t i) const { return values_[i]; }
+
   private:
+    template <class T>
+    const T& get(uint32_t i) const {
+        const T* v = i < values_.size() ? std::get_if<T>(&values_[i]) : nullptr;
+        SHROUD_ASSERT(v, "a parameter read as another type than the compiler gave it");
+        return *v;
+    }
     const std::vector<graph::ParamValue>& values_;
 };
 
@@ -64,6 +81,10 @@ struct SetupContext {
     std::span<const VkBuffer> frame_buffers; // per frame slot: a uniform buffer holding one FrameData
     PassParams params() const { return PassParams(pass.params); }
     shader::NameFn namer() const;
+    const BoundImage& image(const Slot& s) const { return slots[s.index()]; }
+    // Whether the graph binds the slot (optional slots may be left out), and how.
+    bool bound(const Slot& s) const { return pass.slots[s.index()].resource != graph::kNone; }
+    graph::Access access(const Slot& s) const { return pass.slots[s.index()].access; }
 };
 
 struct RecordContext {
@@ -75,6 +96,7 @@ struct RecordContext {
     const FrameData* frame;               // may be null
     const GpuScene* scene;                // as at setup
     PassParams params() const { return PassParams(pass.params); }
+    const BoundImage& image(const Slot& s) const { return slots[s.index()]; }
 };
 
 class Pass {
@@ -88,22 +110,64 @@ class Pass {
     virtual void record(const RecordContext& ctx) = 0;
 };
 
-using PassFactory = std::unique_ptr<Pass> (*)();
+using PassFactory = std::function<std::unique_ptr<Pass>()>;
 
-// Factories indexed like the graph::PassRegistry they implement.
+// The pass types a graph may use: their declarations (a graph::PassRegistry) and their record halves.
+// Copyable, so a program or a test extends the built-in set with types of its own:
+//
+//     render::PassFactories passes = render::builtin_pass_factories();
+//     std::string error;
+//     if (!passes.add<MyPass>(&error)) ...          // MyPass::declaration(), MyPass::Handles
+//     render::Renderer renderer(context, 2, &passes);
+//
+// A PassFactories must outlive the executors and renderers built with it (passes refer to its handles).
 class PassFactories {
   public:
-    explicit PassFactories(const graph::PassRegistry& registry)
-        : registry_(registry), factories_(registry.size()) {}
-    void add(const char* type_name, PassFactory factory);
+    explicit PassFactories(graph::PassRegistry registry)
+        : registry_(std::move(registry)), factories_(registry_.size()) {}
+
+    // A type declared and implemented in one place (one file): P::declaration() gives its PassTypeInfo,
+    // P::Handles (a PassHandles) its handles, which must match the declaration, and P(const Handles&)
+    // makes a pass. False, with the reasons, when the name is taken or the handles do not match.
+    template <class P>
+    bool add(std::string* error) {
+        graph::PassTypeInfo info = P::declaration();
+        PassFactory f = handle_factory<P>(info, error);
+        return f && add_type(std::move(info), std::move(f), error);
+    }
+    // The record half of a type the registry already declares (the built-ins, whose declarations live
+    // in the graph layer so the compiler needs no device). A mismatch between the declaration and
+    // P::Handles is a programmer error: it stops the program when the built-ins are first used.
+    template <class P>
+    void implement(const char* type_name) {
+        std::string error;
+        const graph::PassTypeInfo* info = registry_.find(type_name);
+        SHROUD_ASSERT(info, "pass factory for a type the registry does not declare");
+        PassFactory f = handle_factory<P>(*info, &error);
+        if (!f) std::fprintf(stderr, "shroud: %s", error.c_str());
+        SHROUD_ASSERT(f, "a built-in pass's handles do not match its declaration");
+        set(type_name, std::move(f));
+    }
+    // The same for a record half without handles (its own way of reading its slots).
+    void set(const char* type_name, PassFactory factory);
+    // A declaration and a record half without handles. False when the name is taken.
+    bool add_type(graph::PassTypeInfo info, PassFactory factory, std::string* error);
+
     // The declared types that have no factory (comma-separated; shader-declared placeholders excepted):
     // empty once registration is complete. A graph using one fails to build, naming it.
     std::string missing() const;
-    PassFactory get(uint32_t type_index) const { return factories_[type_index]; }
+    const PassFactory& get(uint32_t type_index) const { return factories_[type_index]; }
     const graph::PassRegistry& registry() const { return registry_; }
 
   private:
-    const graph::PassRegistry& registry_;
+    template <class P>
+    static PassFactory handle_factory(const graph::PassTypeInfo& info, std::string* error) {
+        auto handles = std::make_shared<typename P::Handles>();
+        if (!handles->resolve(info, error)) return {};
+        return [handles]() -> std::unique_ptr<Pass> { return std::make_unique<P>(*handles); };
+    }
+
+    graph::PassRegistry registry_;
     std::vector<PassFactory> factories_;
 };
 

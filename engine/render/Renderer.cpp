@@ -25,13 +25,13 @@ float half_to_float(uint16_t h) {
 
 } // namespace
 
-Renderer::Renderer(vk::Context& context, uint32_t frames_in_flight)
-    : vk_(context), frames_in_flight_(frames_in_flight) {
+Renderer::Renderer(vk::Context& context, uint32_t frames_in_flight, const PassFactories* passes)
+    : vk_(context), frames_in_flight_(frames_in_flight),
+      passes_(passes ? *passes : builtin_pass_factories()) {
     vk::Context* ctx = &vk_;
     shaders_ = std::make_unique<ShaderLibrary>(
         vk_.device(), [ctx](VkObjectType t, uint64_t h, const char* n) { ctx->set_name(t, h, n); });
-    executor_ = std::make_unique<GraphExecutor>(vk_, builtin_pass_factories(), *shaders_,
-                                                ExecutorDesc{frames_in_flight_});
+    executor_ = std::make_unique<GraphExecutor>(vk_, passes_, *shaders_, ExecutorDesc{frames_in_flight_});
 }
 
 Renderer::~Renderer() {
@@ -44,8 +44,7 @@ bool Renderer::set_scene(const scene::SceneData& data, std::string* error) {
     std::unique_ptr<GpuScene> gpu = GpuScene::create(vk_, data, frames_in_flight_, error);
     if (!gpu) return false;
     // The old graph's passes hold the old scene's buffers in their descriptor sets: drop them first.
-    executor_ = std::make_unique<GraphExecutor>(vk_, builtin_pass_factories(), *shaders_,
-                                                ExecutorDesc{frames_in_flight_});
+    executor_ = std::make_unique<GraphExecutor>(vk_, passes_, *shaders_, ExecutorDesc{frames_in_flight_});
     gpu_scene_ = std::move(gpu);
     scene_data_ = std::make_unique<scene::SceneData>(data);
     relative_ = scene_data_->instances;

@@ -31,7 +31,9 @@ struct GraphOptions {
 
 class Renderer {
   public:
-    explicit Renderer(vk::Context& context, uint32_t frames_in_flight = 2);
+    // `passes`: the pass types graphs may use (default: the built-ins); it must outlive the renderer.
+    explicit Renderer(vk::Context& context, uint32_t frames_in_flight = 2,
+                      const PassFactories* passes = nullptr);
     ~Renderer();
 
     // Uploads a scene (replacing the previous one). The graph must be rebuilt afterwards.
@@ -82,6 +84,7 @@ class Renderer {
   private:
     vk::Context& vk_;
     uint32_t frames_in_flight_;
+    const PassFactories& passes_;
     std::unique_ptr<ShaderLibrary> shaders_;
     std::unique_ptr<GraphExecutor> executor_;
     std::unique_ptr<scene::SceneData> scene_data_;

@@ -16,6 +16,10 @@ OverlayHook* g_hook = nullptr;
 
 class ImGuiPass final : public render::Pass {
   public:
+    struct Handles : render::PassHandles {
+        render::Slot out{this, "out"};
+    };
+    explicit ImGuiPass(const Handles& h) : h_(h) {}
     ~ImGuiPass() override {
         for (auto& [view, fb] : framebuffers_)
             if (fb) vkDestroyFramebuffer(device_, fb, nullptr);
@@ -24,7 +28,7 @@ class ImGuiPass final : public render::Pass {
     bool setup(const render::SetupContext& ctx, std::string* error) override {
         device_ = ctx.vk.device();
         if (!g_hook) return true;
-        const render::BoundImage& out = ctx.slots[0];
+        const render::BoundImage& out = ctx.image(h_.out);
         render_pass_ = g_hook->render_pass(out.format);
         if (!render_pass_) {
             *error = "the overlay cannot draw to format " + std::to_string(out.format) +
@@ -36,7 +40,7 @@ class ImGuiPass final : public render::Pass {
 
     void record(const render::RecordContext& ctx) override {
         if (!g_hook || !render_pass_) return;
-        const render::BoundImage& out = ctx.slots[0];
+        const render::BoundImage& out = ctx.image(h_.out);
         VkFramebuffer fb = framebuffer(out);
         VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
         bi.renderPass = render_pass_;
@@ -66,6 +70,7 @@ class ImGuiPass final : public render::Pass {
         return fb;
     }
 
+    const Handles& h_;
     VkDevice device_ = VK_NULL_HANDLE;
     VkRenderPass render_pass_ = VK_NULL_HANDLE; // borrowed from the hook
     std::vector<std::pair<VkImageView, VkFramebuffer>> framebuffers_;
@@ -81,7 +86,7 @@ OverlayHook* overlay_hook() {
 }
 
 void register_ui_passes(render::PassFactories& factories) {
-    factories.add("imgui", []() -> std::unique_ptr<render::Pass> { return std::make_unique<ImGuiPass>(); });
+    factories.implement<ImGuiPass>("imgui");
 }
 
 } // namespace shroud::ui

@@ -4,6 +4,7 @@
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Context.h"
 #include "engine/vk/Png.h"
+#include "game/passes/GamePasses.h"
 #include "tests/support/ValidatedGpuTest.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -34,7 +35,8 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
     void SetUp() override {
         ValidatedGpuTest::SetUp();
         if (HasFatalFailure()) return;
-        renderer_ = std::make_unique<render::Renderer>(*context_);
+        // The game's pass types too: assets/graphs/ are the game's graphs.
+        renderer_ = std::make_unique<render::Renderer>(*context_, 2, &game::game_pass_factories());
     }
     void TearDown() override {
         renderer_.reset();
@@ -118,7 +120,6 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
     std::unique_ptr<render::Renderer> renderer_;
     std::vector<uint8_t> last_rgba_;
 };
-
 
 // An open flat plane is not occluded: neither in the middle nor near the screen edges, nor at grazing
 // angles towards the horizon (SC2's normal term and the epsilon keep coplanar taps from occluding).
@@ -217,7 +218,9 @@ TEST_F(SsaoGpuTest, PackedBlurMatchesItsDefinition) {
         ASSERT_EQ(raw.extent.width, e.width / 2);
         ASSERT_EQ(x.extent.width, raw.extent.width);
         ASSERT_EQ(y.extent.height, raw.extent.height);
-        const auto ao_of = [](const Image& img, int px, int py) { return std::fabs(img.at(px, py, 0)) - 1.0f; };
+        const auto ao_of = [](const Image& img, int px, int py) {
+            return std::fabs(img.at(px, py, 0)) - 1.0f;
+        };
         const auto normal_of = [](const Image& img, int px, int py) {
             const float nx = img.at(px, py, 2), ny = img.at(px, py, 3);
             const float nz = std::sqrt(std::max(1.0f - nx * nx - ny * ny, 0.0f));
@@ -278,7 +281,8 @@ TEST_F(SsaoGpuTest, UpsampleMatchesItsDefinition) {
     const Image depth = read("linear_depth"), normals = read("normals"), ao = read("ao");
     const auto oct = [](float x, float y) {
         glm::vec3 n(x, y, 1.0f - std::fabs(x) - std::fabs(y));
-        if (n.z < 0) n = {(1 - std::fabs(y)) * (x >= 0 ? 1.f : -1.f), (1 - std::fabs(x)) * (y >= 0 ? 1.f : -1.f), n.z};
+        if (n.z < 0)
+            n = {(1 - std::fabs(y)) * (x >= 0 ? 1.f : -1.f), (1 - std::fabs(x)) * (y >= 0 ? 1.f : -1.f), n.z};
         return glm::normalize(n);
     };
     float worst = 0;

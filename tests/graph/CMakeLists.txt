@@ -9,9 +9,12 @@ add_executable(shroud_graph_tests
   BadGraphTest.cpp
   SemanticsTest.cpp
   StressTest.cpp
-  ShaderPassTypesTest.cpp)
-# shroud_render for the pass types shaders declare (render/ShaderPassTypes: glslang, no device).
-target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_render shroud_warnings GTest::gtest_main)
+  ShaderPassTypesTest.cpp
+  PassHandlesTest.cpp)
+# shroud_render for the pass types shaders declare (render/ShaderPassTypes: glslang, no device);
+# shroud_game_passes for the game's own types, which assets/graphs/ use.
+target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_render shroud_game_passes shroud_warnings
+                                                 GTest::gtest_main)
 target_compile_definitions(shroud_graph_tests PRIVATE
   SHROUD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SHROUD_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden"

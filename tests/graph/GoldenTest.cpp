@@ -15,6 +15,7 @@
 
 #include "engine/graph/GraphParser.h"
 #include "engine/render/ShaderPassTypes.h"
+#include "game/passes/GamePasses.h"
 
 #include <gtest/gtest.h>
 
@@ -105,8 +106,8 @@ TEST(Golden, AssetGraphs) {
     const std::vector<std::string> files = list_files(SHROUD_GRAPHS_DIR, "", ".toml");
     ASSERT_FALSE(files.empty()) << "no graphs in " << SHROUD_GRAPHS_DIR;
     for (const std::string& f : files)
-        check_golden(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry(), {1280, 720},
-                     stem(f) + ".plan", true);
+        check_golden(std::string(SHROUD_GRAPHS_DIR) + "/" + f, game::game_pass_factories().registry(),
+                     {1280, 720}, stem(f) + ".plan", true);
 }
 
 TEST(Golden, TestGraphs) {

@@ -1,6 +1,7 @@
 // Semantics of compile() on small graphs written in the test: barriers (stages, accesses, layouts),
 // load and store ops, culling, order, sizes, determinism. Uses the test registry (TestRegistry.h).
 #include "TestRegistry.h"
+#include "game/passes/GamePasses.h"
 
 #include <gtest/gtest.h>
 
@@ -252,8 +253,9 @@ TEST(Barriers, NoBroadStagesOrMemoryAccessAnywhere) {
     for (const std::string& f : list_files(SHROUD_TEST_DATA_DIR, "ok_", ".toml"))
         check_barrier_hygiene(compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/" + f, test_registry()), f);
     for (const std::string& f : list_files(SHROUD_GRAPHS_DIR, "", ".toml"))
-        check_barrier_hygiene(compile_file(std::string(SHROUD_GRAPHS_DIR) + "/" + f, builtin_pass_registry()),
-                              f);
+        check_barrier_hygiene(
+            compile_file(std::string(SHROUD_GRAPHS_DIR) + "/" + f, game::game_pass_factories().registry()),
+            f);
 }
 
 TEST(Barriers, AliasedResourcesHandOverTheirMemory) {

@@ -265,7 +265,7 @@ TEST(PassRegistration, ADeclaredTypeWithoutAnImplementationIsNamed) {
     EXPECT_EQ(render::builtin_pass_factories().missing(), "");
     render::PassFactories partial(test_registry());
     EXPECT_EQ(partial.missing(), "draw, comp, tinted, narrow, vsdraw");
-    partial.add("draw", &no_pass);
+    partial.set("draw", &no_pass);
     EXPECT_EQ(partial.missing(), "comp, tinted, narrow, vsdraw");
 }
 

@@ -32,9 +32,10 @@ class GraphRenderTest : public ValidatedGpuTest {
         shaders_ = std::make_unique<render::ShaderLibrary>(
             context_->device(),
             [](VkObjectType t, uint64_t h, const char* n) { context_->set_name(t, h, n); });
-        executor_ =
-            std::make_unique<render::GraphExecutor>(*context_, render::builtin_pass_factories(), *shaders_);
+        executor_ = std::make_unique<render::GraphExecutor>(*context_, pass_types(), *shaders_);
     }
+    // The pass types graphs may use: a suite that registers its own overrides this.
+    virtual const render::PassFactories& pass_types() const { return render::builtin_pass_factories(); }
     void TearDown() override {
         if (context_) vkDeviceWaitIdle(context_->device());
         executor_.reset();

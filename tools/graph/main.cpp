@@ -13,6 +13,7 @@
 #include "engine/platform/Process.h"
 #include "engine/render/ShaderPassTypes.h"
 #include "engine/shader/ShaderCompiler.h"
+#include "game/passes/GamePasses.h"
 
 #include <chrono>
 #include <cstdio>
@@ -51,7 +52,7 @@ struct Settings {
 
 struct Loaded {
     GraphDesc desc;
-    PassRegistry registry; // the built-in types and those the graph's shaders declare
+    PassRegistry registry; // the built-in types, the game's and those the graph's shaders declare
     CompiledGraph plan;
     bool ok = false;
 };
@@ -66,7 +67,7 @@ Loaded load(const std::string& path, const Settings& s) {
         s.shaders.empty() ? shroud::render::default_shader_root() : std::filesystem::path(s.shaders),
         shroud::shader::CompileOptions::default_cache_dir(), nullptr};
     if (ok)
-        ok = shroud::render::derive_shader_pass_types(l.desc, builtin_pass_registry(), shader_options,
+        ok = shroud::render::derive_shader_pass_types(l.desc, shroud::game::game_pass_factories().registry(), shader_options,
                                                       l.registry, diags);
     const CompileOptions options{s.size, VK_FORMAT_B8G8R8A8_SRGB};
     if (ok && !s.no_view && s.view.empty()) {

@@ -1,0 +1,93 @@
+// The `grade` pass type: the game's colour grade, declared and implemented in this one file and
+// registered from the game (game/passes/GamePasses.cpp), as a user's own pass would be. It is C++
+// rather than a shader-declared pass because it wants what a shader cannot declare: defaults, ranges
+// and a choice of tone curves compiled into the shader. Shader: shaders/game/grade.frag.
+#include "game/passes/GamePasses.h"
+
+#include "engine/graph/PassTypeHelpers.h"
+#include "engine/passes/PassHelpers.h"
+#include "engine/render/PassSets.h"
+#include "engine/render/ShaderLibrary.h"
+
+#include <cmath>
+
+namespace shroud::game {
+namespace {
+
+class GradePass final : public render::Pass {
+  public:
+    static graph::PassTypeInfo declaration() {
+        using namespace graph::decl;
+        return {.name = "grade",
+                .queue = graph::QueueKind::graphics,
+                .slots = {{.name = "src", .accesses = kSampled, .doc = "linear colour to grade"},
+                          {.name = "out", .accesses = kColor, .doc = "graded colour, the size of src"}},
+                .params = {number("exposure", 0.0, -8.0, 8.0, "stops: the colour is scaled by 2^exposure"),
+                           {.name = "tint",
+                            .type = graph::ParamType::vector,
+                            .default_value = std::vector<double>{1.0, 1.0, 1.0},
+                            .min = 0.0,
+                            .max = 4.0,
+                            .sizes = {3},
+                            .doc = "white balance: per-channel gains, linear RGB"},
+                           number("contrast", 1.0, 0.0, 4.0, "power about middle grey (0.18); 1 = none"),
+                           number("saturation", 1.0, 0.0, 4.0, "0 = grey, 1 = none, 2 = doubled chroma"),
+                           {.name = "curve",
+                            .type = graph::ParamType::string,
+                            .default_value = std::string("none"),
+                            .choices = {"none", "reinhard", "aces"},
+                            .doc = "tone curve after the grade"}},
+                .doc = "Colour grade: exposure, white balance, contrast, saturation and a tone curve."};
+    }
+
+    struct Handles : render::PassHandles {
+        render::Slot src{this, "src"}, out{this, "out"};
+        render::Param<float> exposure{this, "exposure"}, contrast{this, "contrast"},
+            saturation{this, "saturation"};
+        render::Param<render::Vector> tint{this, "tint"};
+        render::Param<std::string> curve{this, "curve"};
+    };
+    explicit GradePass(const Handles& h) : h_(h) {}
+
+    bool setup(const render::SetupContext& ctx, std::string* error) override {
+        if (!passes::same_size(ctx, h_.src, h_.out, error)) return false;
+        const std::string& curve = ctx.params()[h_.curve];
+        program_ = ctx.shaders.load({"fullscreen.vert", "game/grade.frag"}, error,
+                                    {{"CURVE", curve == "reinhard" ? "1"
+                                               : curve == "aces"   ? "2"
+                                                                   : "0"}});
+        if (!program_) return false;
+        pipeline_ = passes::fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "grade", error);
+        return pipeline_ && sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.nearest_sampler}},
+                                         false, error);
+    }
+
+    void record(const render::RecordContext& ctx) override {
+        const VkDescriptorSet set = sets_.get(ctx);
+        if (!set) return;
+        const render::PassParams p = ctx.params();
+        const Push push{
+            {p.element(h_.tint, 0), p.element(h_.tint, 1), p.element(h_.tint, 2), std::exp2(p[h_.exposure])},
+            p[h_.contrast],
+            p[h_.saturation]};
+        passes::draw_fullscreen(ctx, pipeline_, program_, set, push);
+    }
+
+  private:
+    struct Push {
+        float tint_exposure[4];
+        float contrast, saturation;
+    };
+    const Handles& h_;
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::SlotSets sets_;
+};
+
+} // namespace
+
+bool register_grade_pass(render::PassFactories& passes, std::string* error) {
+    return passes.add<GradePass>(error);
+}
+
+} // namespace shroud::game
