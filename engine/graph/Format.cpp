@@ -43,6 +43,14 @@ const FormatInfo* find_format(VkFormat format) {
     return nullptr;
 }
 
+std::span<const FormatInfo> all_formats() {
+    return kFormats;
+}
+
+bool is_integer(const FormatInfo& f) {
+    return f.aspect == FormatAspect::color && (f.name.ends_with("_uint") || f.name.ends_with("_sint"));
+}
+
 std::string_view format_names() {
     return "r8_unorm, rg8_unorm, rg8_snorm, rgba8_unorm, rgba8_srgb, rgba8_snorm, bgra8_unorm, bgra8_srgb, "
            "a2b10g10r10_unorm, r16_unorm, r16_sfloat, rg16_sfloat, rg16_snorm, rgba16_sfloat, r32_sfloat, "

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vulkan/vulkan_core.h>
 
@@ -21,6 +22,10 @@ struct FormatInfo {
 const FormatInfo* find_format(std::string_view name);
 // nullptr when the Vulkan format is not in the table.
 const FormatInfo* find_format(VkFormat format);
+// Every format a graph file may name.
+std::span<const FormatInfo> all_formats();
+// Whether shaders read the format as integers (usampler2D, uimage2D): *_uint and *_sint colour formats.
+bool is_integer(const FormatInfo& f);
 // A comma-separated list of every accepted name, for diagnostics.
 std::string_view format_names();
 

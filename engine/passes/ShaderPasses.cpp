@@ -27,6 +27,16 @@ class ShaderPass final : public render::Pass {
         if (!program_) return false;
         const shader::Reflection& r = program_.reflections.back();
         if (!map_params(ctx, r, error)) return false;
+        // Parameters change only with a rebuild: their bytes are written once, here.
+        write_params(ctx.params());
+        std::vector<render::SlotSets::Buffer> buffers;
+        if (params_block_) {
+            uniforms_ = vk::Buffer::create(
+                ctx.vk, {params_block_->block_size, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                         vk::BufferMemory::host_upload, (ctx.pass.name + " parameters").c_str()});
+            std::memcpy(uniforms_.mapped(), uniform_bytes_.data(), uniform_bytes_.size());
+            buffers.push_back({params_block_->name, uniforms_.buffer()});
+        }
 
         std::vector<VkFormat> colors;
         std::vector<render::SlotSets::Image> images;
@@ -37,12 +47,19 @@ class ShaderPass final : public render::Pass {
                 continue;
             }
             const bool sampled = slot.accesses == graph::access_bit(graph::Access::sampled);
-            images.push_back({uint32_t(i), slot.name, sampled ? ctx.linear_sampler : VK_NULL_HANDLE});
+            // An integer image (usampler2D) cannot be filtered: nearest.
+            const shader::DescriptorBinding* b = program_.layout.find_binding(slot.name.c_str());
+            const bool integer = b && b->sampled_kind == shader::ValueType::Kind::uint32;
+            images.push_back({uint32_t(i), slot.name,
+                              !sampled  ? VK_NULL_HANDLE
+                              : integer ? ctx.nearest_sampler
+                                        : ctx.linear_sampler});
         }
         bool frame_block = false;
         for (const shader::DescriptorBinding& b : r.bindings) frame_block = frame_block || b.name == "Frame";
         has_sets_ = !r.bindings.empty();
-        if (has_sets_ && !sets_.create(ctx, program_.layout, std::move(images), frame_block, error))
+        if (has_sets_ &&
+            !sets_.create(ctx, program_.layout, std::move(images), frame_block, error, std::move(buffers)))
             return false;
 
         if (compute_) {
@@ -71,7 +88,6 @@ class ShaderPass final : public render::Pass {
         }
         const VkPushConstantRange& range = program_.layout.push_constants();
         if (range.size) {
-            write_params(ctx.params());
             vkCmdPushConstants(ctx.cmd, program_.layout.handle(), range.stageFlags, range.offset, range.size,
                                push_.data() + range.offset);
         }
@@ -88,6 +104,7 @@ class ShaderPass final : public render::Pass {
     struct Member {
         uint32_t offset = 0;
         shader::ValueType type;
+        bool uniform = false; // in the uniform block (else the push constants)
     };
 
     // Each parameter's place in the push constant block, found by name (the type was derived from
@@ -96,11 +113,25 @@ class ShaderPass final : public render::Pass {
         const VkPushConstantRange& range = program_.layout.push_constants();
         push_.assign(range.offset + range.size, 0);
         members_.clear();
+        params_block_ = nullptr;
+        for (const shader::DescriptorBinding& b : r.bindings)
+            if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name != "Frame") params_block_ = &b;
+        uniform_bytes_.assign(params_block_ ? params_block_->block_size : 0, 0);
+        const auto find = [&](const std::vector<shader::BlockMember>& members, const std::string& name) {
+            return std::find_if(members.begin(), members.end(),
+                                [&](const shader::BlockMember& m) { return m.name == name; });
+        };
         for (const graph::ParamInfo& p : ctx.type.params) {
-            const auto it = std::find_if(r.push_constants.members.begin(), r.push_constants.members.end(),
-                                         [&](const shader::BlockMember& m) { return m.name == p.name; });
-            if (it == r.push_constants.members.end())
-                return fail(error, "parameter '" + p.name + "' is no longer in the shader's push constants");
+            auto it = find(r.push_constants.members, p.name);
+            bool uniform = false;
+            if (it == r.push_constants.members.end() && params_block_) {
+                it = find(params_block_->members, p.name);
+                uniform = it != params_block_->members.end();
+            }
+            if (!uniform && it == r.push_constants.members.end())
+                return fail(error, "parameter '" + p.name +
+                                       "' is no longer in the shader's push constants or "
+                                       "uniform block");
             // The type was derived from an earlier read of the file: it must still fit.
             using Kind = shader::ValueType::Kind;
             const shader::ValueType& t = it->type;
@@ -114,7 +145,10 @@ class ShaderPass final : public render::Pass {
             if (!fits)
                 return fail(error, "parameter '" + p.name +
                                        "' changed type in the shader since the graph was checked");
-            members_.push_back({it->offset, it->type});
+            if (it->offset + 4 * std::max(1u, it->type.components) >
+                (uniform ? uniform_bytes_.size() : push_.size()))
+                return fail(error, "parameter '" + p.name + "' lies outside its block");
+            members_.push_back({it->offset, it->type, uniform});
         }
         return true;
     }
@@ -123,7 +157,7 @@ class ShaderPass final : public render::Pass {
     void write_params(const render::PassParams& params) {
         for (uint32_t i = 0; i < members_.size(); ++i) {
             const Member& m = members_[i];
-            uint8_t* at = push_.data() + m.offset;
+            uint8_t* at = (m.uniform ? uniform_bytes_.data() : push_.data()) + m.offset;
             const graph::ParamValue& v = params.value(i);
             uint32_t word = 0;
             if (const double* x = std::get_if<double>(&v)) {
@@ -151,6 +185,9 @@ class ShaderPass final : public render::Pass {
     render::SlotSets sets_;
     bool has_sets_ = false;
     std::vector<uint8_t> push_;
+    std::vector<uint8_t> uniform_bytes_;
+    const shader::DescriptorBinding* params_block_ = nullptr; // in program_'s reflection
+    vk::Buffer uniforms_;
     std::vector<Member> members_;
     uint32_t local_size_[3] = {1, 1, 1};
 };

@@ -87,6 +87,9 @@ const graph::CompiledGraph& GraphExecutor::plan() const {
 const graph::GraphDesc& GraphExecutor::desc() const {
     return current_->desc;
 }
+const graph::PassRegistry& GraphExecutor::registry() const {
+    return current_->registry;
+}
 
 uint32_t GraphExecutor::import_index(std::string_view resource_name) const {
     if (!current_) return kNone;

@@ -51,6 +51,8 @@ class GraphExecutor {
     const PassFactories& factories() const { return factories_; }
     const graph::CompiledGraph& plan() const;
     const graph::GraphDesc& desc() const;
+    // The pass types of the current plan: the factories' and those its shaders declared.
+    const graph::PassRegistry& registry() const;
 
     // Resolves an imported resource (swapchain, external) by name; kNone when the graph has no such import.
     uint32_t import_index(std::string_view resource_name) const;

@@ -5,8 +5,10 @@
 namespace shroud::render {
 
 bool SlotSets::create(const SetupContext& ctx, const shader::PipelineLayout& layout,
-                      std::vector<Image> images, bool frame_block, std::string* error) {
+                      std::vector<Image> images, bool frame_block, std::string* error,
+                      std::vector<Buffer> buffers) {
     layout_ = &layout;
+    buffers_ = std::move(buffers);
     images_ = std::move(images);
     frame_block_ = frame_block;
     frame_buffers_ = ctx.frame_buffers;
@@ -35,10 +37,10 @@ bool SlotSets::create(const SetupContext& ctx, const shader::PipelineLayout& lay
 
 bool SlotSets::write(const vk::Context& vk, uint32_t frame_slot, DescriptorSet& set,
                      std::string* error) const {
-    const BufferBinding frame[] = {{"Frame", frame_buffers_[frame_slot]}};
-    return set.create(vk, *layout_, 0, bindings_,
-                      frame_block_ ? std::span<const BufferBinding>(frame) : std::span<const BufferBinding>(),
-                      error, name_.c_str());
+    std::vector<BufferBinding> buffers;
+    if (frame_block_) buffers.push_back({"Frame", frame_buffers_[frame_slot]});
+    for (const Buffer& b : buffers_) buffers.push_back({b.name.c_str(), b.buffer});
+    return set.create(vk, *layout_, 0, bindings_, buffers, error, name_.c_str());
 }
 
 VkDescriptorSet SlotSets::get(const RecordContext& ctx) {

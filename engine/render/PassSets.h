@@ -29,10 +29,16 @@ class SlotSets {
         VkSampler sampler = VK_NULL_HANDLE; // for a combined image sampler
     };
 
+    struct Buffer {
+        std::string name; // the GLSL block
+        VkBuffer buffer;  // bound whole; must outlive this object
+    };
+
     // `layout` must outlive this object (it is the pass's own program's). `frame_block`: also bind the
-    // frame uniforms to the block named "Frame". Unbound optional slots must not be in `images`.
+    // frame uniforms to the block named "Frame"; `buffers`: the pass's own. Unbound optional slots must
+    // not be in `images`.
     bool create(const SetupContext& ctx, const shader::PipelineLayout& layout, std::vector<Image> images,
-                bool frame_block, std::string* error);
+                bool frame_block, std::string* error, std::vector<Buffer> buffers = {});
     // The set to bind for this frame; VK_NULL_HANDLE when an imported image has no view this frame or
     // its set cannot be made (said once on stderr: the pass should then record nothing).
     VkDescriptorSet get(const RecordContext& ctx);
@@ -46,6 +52,7 @@ class SlotSets {
     std::vector<Image> images_;
     std::vector<ImageBinding> bindings_; // images_ as written, views filled in per frame for imports
     std::vector<uint32_t> imported_;     // indices into images_
+    std::vector<Buffer> buffers_;
     std::span<const VkBuffer> frame_buffers_;
     bool frame_block_ = false, reported_ = false;
     std::string name_;

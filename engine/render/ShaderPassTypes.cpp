@@ -1,5 +1,6 @@
 #include "engine/render/ShaderPassTypes.h"
 
+#include "engine/graph/Format.h"
 #include "engine/platform/File.h"
 #include "engine/shader/Reflection.h"
 #include "engine/shader/ShaderCompiler.h"
@@ -14,6 +15,14 @@
 
 namespace shroud::render {
 namespace {
+
+template <class Pred>
+std::vector<VkFormat> formats_where(Pred pred) {
+    std::vector<VkFormat> out;
+    for (const graph::FormatInfo& f : graph::all_formats())
+        if (pred(f)) out.push_back(f.vk);
+    return out;
+}
 
 namespace fs = std::filesystem;
 using graph::Access;
@@ -158,6 +167,7 @@ class Deriver {
         type.doc = "declared by " + p.shader;
         const bool compute = placeholder.queue == graph::QueueKind::compute;
         bool writes = false;
+        const shader::DescriptorBinding* params_block = nullptr; // a uniform block other than Frame
         for (const shader::DescriptorBinding& b : r.bindings) {
             if (b.set != 0) {
                 problem(b.name, "'" + b.name + "' is on descriptor set " + std::to_string(b.set) + "; a " +
@@ -170,19 +180,54 @@ class Deriver {
                 continue;
             }
             SlotInfo s{.name = b.name};
+            using Kind = shader::ValueType::Kind;
             if (b.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
                 s.accesses = graph::access_bit(Access::sampled);
-                s.doc = "sampler2D " + b.name + " (bilinear, clamped)";
+                if (b.sampled_kind == Kind::int32) {
+                    problem(b.name,
+                            "'" + b.name + "' is an isampler2D; no graph format holds signed integers");
+                    continue;
+                }
+                // usampler2D reads integer formats, nearest; sampler2D every other format, bilinear.
+                const bool uint = b.sampled_kind == Kind::uint32;
+                s.formats =
+                    formats_where([&](const graph::FormatInfo& f) { return graph::is_integer(f) == uint; });
+                s.doc = uint ? "usampler2D " + b.name + " (nearest, clamped)"
+                             : "sampler2D " + b.name + " (bilinear, clamped)";
             } else if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE) {
                 s.accesses = graph::access_bit(b.non_writable ? Access::storage_read : Access::storage);
                 writes = writes || !b.non_writable;
+                // The format qualifier (rgba16f, r32ui) is the resource's format; without one, any format
+                // the shader's image type can read (float or integer).
+                if (b.image_format != VK_FORMAT_UNDEFINED) {
+                    if (!graph::find_format(b.image_format)) {
+                        problem(b.name, "'" + b.name + "' has a format qualifier no graph format matches");
+                        continue;
+                    }
+                    s.formats = {b.image_format};
+                } else {
+                    const bool integer = b.sampled_kind == Kind::uint32 || b.sampled_kind == Kind::int32;
+                    s.formats = formats_where([&](const graph::FormatInfo& f) {
+                        return f.aspect == graph::FormatAspect::color && graph::is_integer(f) == integer;
+                    });
+                }
                 s.doc = std::string(b.non_writable ? "readonly " : "") + "image2D " + b.name;
             } else if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name == "Frame") {
                 continue; // the engine's FrameData
+            } else if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
+                if (params_block) {
+                    problem(b.name, "'" + b.name +
+                                        "' is a second uniform block of parameters (the first is '" +
+                                        params_block->name + "'); declare them in one block");
+                    continue;
+                }
+                params_block = &b; // its members are parameters, below
+                continue;
             } else {
                 problem(b.name, "'" + b.name + "' is " + shader::descriptor_type_name(b.type) + "; a " +
                                     placeholder.name +
-                                    " pass binds sampler2D and image2D uniforms and the Frame block only");
+                                    " pass binds sampler2D and image2D uniforms, the Frame block and one "
+                                    "uniform block of parameters only");
                 continue;
             }
             type.slots.push_back(std::move(s));
@@ -196,6 +241,9 @@ class Deriver {
             }
             type.slots.push_back({.name = o.name,
                                   .accesses = graph::access_bit(Access::color),
+                                  .formats = formats_where([](const graph::FormatInfo& f) {
+                                      return f.aspect == graph::FormatAspect::color && !graph::is_integer(f);
+                                  }),
                                   .doc = "layout(location = " + std::to_string(o.location) + ") out " +
                                          shader::value_type_name(o.type)});
         }
@@ -210,49 +258,62 @@ class Deriver {
         } else if (!writes) {
             problem("main", "the shader writes no storage image, so the pass has no size to dispatch over");
         }
-        for (const shader::BlockMember& m : r.push_constants.members) {
-            if (m.name.empty()) {
-                problem("push_constant", "a push constant member has no name (was the SPIR-V stripped?)");
-                continue;
-            }
-            ParamInfo param{.name = m.name, .required = true};
-            const std::string declared = std::string(shader::value_type_name(m.type)) + " " + m.name;
-            param.doc = "push constant " + declared;
-            switch (m.type.kind) {
-            case shader::ValueType::Kind::float32:
-                param.type = m.type.components == 1 ? ParamType::number : ParamType::vector;
-                if (m.type.components > 1) param.sizes = {m.type.components};
-                param.default_value = m.type.components == 1
-                                          ? graph::ParamValue(0.0)
-                                          : graph::ParamValue(std::vector<double>(m.type.components));
-                break;
-            case shader::ValueType::Kind::int32:
-            case shader::ValueType::Kind::uint32:
-                if (m.type.components != 1) {
+        // Parameters: the members of the push constant block and of the uniform block, by name.
+        const auto add_params = [&](const std::vector<shader::BlockMember>& members, const std::string& where,
+                                    const std::string& block_word) {
+            for (const shader::BlockMember& m : members) {
+                if (m.name.empty()) {
+                    problem(block_word, "a member of " + where + " has no name (was the SPIR-V stripped?)");
+                    continue;
+                }
+                if (type.find_param(m.name) >= 0) {
+                    problem(m.name, "parameter '" + m.name +
+                                        "' is declared twice (push constants and uniform block)");
+                    continue;
+                }
+                ParamInfo param{.name = m.name, .required = true};
+                const std::string declared = std::string(shader::value_type_name(m.type)) + " " + m.name;
+                param.doc = where + " " + declared;
+                switch (m.type.kind) {
+                case shader::ValueType::Kind::float32:
+                    param.type = m.type.components == 1 ? ParamType::number : ParamType::vector;
+                    if (m.type.components > 1) param.sizes = {m.type.components};
+                    param.default_value = m.type.components == 1
+                                              ? graph::ParamValue(0.0)
+                                              : graph::ParamValue(std::vector<double>(m.type.components));
+                    break;
+                case shader::ValueType::Kind::int32:
+                case shader::ValueType::Kind::uint32:
+                    if (m.type.components != 1) {
+                        problem(m.name,
+                                where + " " + declared + ": integer vectors are not parameters; use vecN");
+                        continue;
+                    }
+                    param.type = ParamType::integer;
+                    param.default_value = int64_t{0};
+                    param.min = m.type.kind == shader::ValueType::Kind::uint32 ? 0.0 : -2147483648.0;
+                    param.max = m.type.kind == shader::ValueType::Kind::uint32 ? 4294967295.0 : 2147483647.0;
+                    break;
+                case shader::ValueType::Kind::boolean:
+                    if (m.type.components != 1) {
+                        problem(m.name, where + " " + declared + ": bool vectors are not parameters");
+                        continue;
+                    }
+                    param.type = ParamType::boolean;
+                    param.default_value = false;
+                    break;
+                case shader::ValueType::Kind::other:
                     problem(m.name,
-                            "push constant " + declared + ": integer vectors are not parameters; use vecN");
+                            where + " member '" + m.name +
+                                "' is not a float, int, uint, bool or vecN, so no parameter can set it");
                     continue;
                 }
-                param.type = ParamType::integer;
-                param.default_value = int64_t{0};
-                param.min = m.type.kind == shader::ValueType::Kind::uint32 ? 0.0 : -2147483648.0;
-                param.max = m.type.kind == shader::ValueType::Kind::uint32 ? 4294967295.0 : 2147483647.0;
-                break;
-            case shader::ValueType::Kind::boolean:
-                if (m.type.components != 1) {
-                    problem(m.name, "push constant " + declared + ": bool vectors are not parameters");
-                    continue;
-                }
-                param.type = ParamType::boolean;
-                param.default_value = false;
-                break;
-            case shader::ValueType::Kind::other:
-                problem(m.name, "push constant '" + m.name +
-                                    "' is not a float, int, uint, bool or vecN, so no parameter can set it");
-                continue;
+                type.params.push_back(std::move(param));
             }
-            type.params.push_back(std::move(param));
-        }
+        };
+        add_params(r.push_constants.members, "push constant", "push_constant");
+        if (params_block)
+            add_params(params_block->members, "uniform " + params_block->name, params_block->name);
         return ok;
     }
 

@@ -1,6 +1,8 @@
+// Over 700 lines for one reason: it is one parser of one SPIR-V module, whose steps share its id table.
 #include "engine/shader/Reflection.h"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <optional>
 
@@ -61,6 +63,53 @@ struct EntryPoint {
     std::string name;
     std::vector<uint32_t> interface;
 };
+
+// A storage image's SPIR-V Image Format (the GLSL qualifier) as a Vulkan format; UNDEFINED for Unknown.
+VkFormat vk_format(uint32_t spirv_format) {
+    static constexpr VkFormat kFormats[] = {
+        VK_FORMAT_UNDEFINED,                // Unknown
+        VK_FORMAT_R32G32B32A32_SFLOAT,      // Rgba32f
+        VK_FORMAT_R16G16B16A16_SFLOAT,      // Rgba16f
+        VK_FORMAT_R32_SFLOAT,               // R32f
+        VK_FORMAT_R8G8B8A8_UNORM,           // Rgba8
+        VK_FORMAT_R8G8B8A8_SNORM,           // Rgba8Snorm
+        VK_FORMAT_R32G32_SFLOAT,            // Rg32f
+        VK_FORMAT_R16G16_SFLOAT,            // Rg16f
+        VK_FORMAT_B10G11R11_UFLOAT_PACK32,  // R11fG11fB10f
+        VK_FORMAT_R16_SFLOAT,               // R16f
+        VK_FORMAT_R16G16B16A16_UNORM,       // Rgba16
+        VK_FORMAT_A2B10G10R10_UNORM_PACK32, // Rgb10A2
+        VK_FORMAT_R16G16_UNORM,             // Rg16
+        VK_FORMAT_R8G8_UNORM,               // Rg8
+        VK_FORMAT_R16_UNORM,                // R16
+        VK_FORMAT_R8_UNORM,                 // R8
+        VK_FORMAT_R16G16B16A16_SNORM,       // Rgba16Snorm
+        VK_FORMAT_R16G16_SNORM,             // Rg16Snorm
+        VK_FORMAT_R8G8_SNORM,               // Rg8Snorm
+        VK_FORMAT_R16_SNORM,                // R16Snorm
+        VK_FORMAT_R8_SNORM,                 // R8Snorm
+        VK_FORMAT_R32G32B32A32_SINT,        // Rgba32i
+        VK_FORMAT_R16G16B16A16_SINT,        // Rgba16i
+        VK_FORMAT_R8G8B8A8_SINT,            // Rgba8i
+        VK_FORMAT_R32_SINT,                 // R32i
+        VK_FORMAT_R32G32_SINT,              // Rg32i
+        VK_FORMAT_R16G16_SINT,              // Rg16i
+        VK_FORMAT_R8G8_SINT,                // Rg8i
+        VK_FORMAT_R16_SINT,                 // R16i
+        VK_FORMAT_R8_SINT,                  // R8i
+        VK_FORMAT_R32G32B32A32_UINT,        // Rgba32ui
+        VK_FORMAT_R16G16B16A16_UINT,        // Rgba16ui
+        VK_FORMAT_R8G8B8A8_UINT,            // Rgba8ui
+        VK_FORMAT_R32_UINT,                 // R32ui
+        VK_FORMAT_A2B10G10R10_UINT_PACK32,  // Rgb10a2ui
+        VK_FORMAT_R32G32_UINT,              // Rg32ui
+        VK_FORMAT_R16G16_UINT,              // Rg16ui
+        VK_FORMAT_R8G8_UINT,                // Rg8ui
+        VK_FORMAT_R16_UINT,                 // R16ui
+        VK_FORMAT_R8_UINT,                  // R8ui
+    };
+    return spirv_format < std::size(kFormats) ? kFormats[spirv_format] : VK_FORMAT_UNDEFINED;
+}
 
 // A null-terminated string packed into words; nullopt when the terminator is missing.
 std::optional<std::string> read_string(std::span<const uint32_t> words, size_t& consumed) {
@@ -597,9 +646,13 @@ class Parser {
         b.non_readable = var.non_readable;
 
         switch (type->opcode) {
-        case op::TypeSampledImage:
+        case op::TypeSampledImage: {
             b.type = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+            const IdInfo* image =
+                type->operands.size() >= 2 ? get(type->operands[1], op::TypeImage) : nullptr;
+            if (image && image->operands.size() >= 2) b.sampled_kind = value_type(image->operands[1]).kind;
             break;
+        }
         case op::TypeSampler:
             b.type = VK_DESCRIPTOR_TYPE_SAMPLER;
             break;
@@ -610,6 +663,8 @@ class Parser {
             // operands: result, sampled type, Dim, Depth, Arrayed, MS, Sampled, Format
             if (type->operands.size() < 8) return fail("malformed OpTypeImage");
             const uint32_t dim = type->operands[2], sampled = type->operands[6];
+            b.image_format = vk_format(type->operands[7]);
+            b.sampled_kind = value_type(type->operands[1]).kind;
             if (dim == kDimSubpassData)
                 b.type = VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT;
             else if (sampled == 2)
@@ -630,6 +685,12 @@ class Parser {
                 return fail("buffer variable '" + var.name + "' is not a Block or BufferBlock");
             if (!type_size(type_id, 0, false, 0, b.block_size)) return false;
             const size_t member_count = type->operands.size() - 1;
+            if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER)
+                for (size_t i = 0; i < member_count; ++i) {
+                    const MemberInfo* m = i < type->members.size() ? &type->members[i] : nullptr;
+                    b.members.push_back({m ? m->name : std::string(), m && m->offset ? *m->offset : 0u,
+                                         value_type(type->operands[i + 1])});
+                }
             bool all_nw = member_count > 0, all_nr = member_count > 0;
             for (size_t i = 0; i < member_count; ++i) {
                 const MemberInfo* m = i < type->members.size() ? &type->members[i] : nullptr;
@@ -668,99 +729,6 @@ ReflectResult reflect(std::span<const uint32_t> spirv, std::string_view entry_po
         result.reflection = {};
     }
     return result;
-}
-
-MergedLayout merge_layouts(std::span<const Reflection> stages) {
-    MergedLayout merged;
-    uint32_t pc_begin = UINT32_MAX, pc_end = 0;
-    for (const Reflection& r : stages) {
-        for (const DescriptorBinding& b : r.bindings) {
-            if (b.set >= merged.sets.size()) {
-                const size_t old = merged.sets.size();
-                merged.sets.resize(b.set + 1);
-                for (size_t i = old; i < merged.sets.size(); ++i)
-                    merged.sets[i].set = static_cast<uint32_t>(i);
-            }
-            auto& list = merged.sets[b.set].bindings;
-            auto it =
-                std::find_if(list.begin(), list.end(), [&](const auto& x) { return x.binding == b.binding; });
-            if (it == list.end()) {
-                list.push_back(b);
-                list.back().stages = b.stages ? b.stages : VkShaderStageFlags(r.stage);
-                continue;
-            }
-            const std::string where =
-                "set " + std::to_string(b.set) + " binding " + std::to_string(b.binding);
-            if (it->type != b.type) {
-                merged.errors.push_back(where + ": '" + it->name + "' is " + descriptor_type_name(it->type) +
-                                        " in one stage but '" + b.name + "' is " +
-                                        descriptor_type_name(b.type) +
-                                        " in another; give one of them another binding");
-            } else if (it->count != b.count || it->runtime_array != b.runtime_array) {
-                merged.errors.push_back(where + ": '" + it->name + "' has " + std::to_string(it->count) +
-                                        " elements in one stage but " + std::to_string(b.count) +
-                                        " in another");
-            }
-            it->stages |= b.stages ? b.stages : VkShaderStageFlags(r.stage);
-            it->block_size = std::max(it->block_size, b.block_size);
-            it->non_writable = it->non_writable && b.non_writable;
-            it->non_readable = it->non_readable && b.non_readable;
-        }
-        if (r.push_constants.size > 0) {
-            pc_begin = std::min(pc_begin, r.push_constants.offset);
-            pc_end = std::max(pc_end, r.push_constants.offset + r.push_constants.size);
-            merged.push_constants.stageFlags |= r.stage;
-        }
-    }
-    for (SetLayout& s : merged.sets)
-        std::sort(s.bindings.begin(), s.bindings.end(),
-                  [](const auto& a, const auto& b) { return a.binding < b.binding; });
-    if (pc_end > 0) {
-        merged.push_constants.offset = pc_begin;
-        merged.push_constants.size = pc_end - pc_begin;
-    }
-    return merged;
-}
-
-const char* value_type_name(const ValueType& t) {
-    static const char* const kNames[4][4] = {{"float", "vec2", "vec3", "vec4"},
-                                             {"int", "ivec2", "ivec3", "ivec4"},
-                                             {"uint", "uvec2", "uvec3", "uvec4"},
-                                             {"bool", "bvec2", "bvec3", "bvec4"}};
-    const auto kind = static_cast<size_t>(t.kind);
-    if (kind >= 4 || t.components < 1 || t.components > 4) return "other";
-    return kNames[kind][t.components - 1];
-}
-
-const char* descriptor_type_name(VkDescriptorType type) {
-    switch (type) {
-    case VK_DESCRIPTOR_TYPE_SAMPLER:
-        return "a sampler";
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER:
-        return "a combined image sampler";
-    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
-        return "a sampled image";
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
-        return "a storage image";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER:
-        return "a uniform texel buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER:
-        return "a storage texel buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
-        return "a uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
-        return "a storage buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC:
-        return "a dynamic uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC:
-        return "a dynamic storage buffer";
-    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT:
-        return "an input attachment";
-    case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR:
-        return "an acceleration structure";
-    default:
-        return "an unknown descriptor type";
-    }
 }
 
 } // namespace shroud::shader

@@ -14,6 +14,19 @@
 
 namespace shroud::shader {
 
+// The scalar or vector type of a block member or a stage output, as far as a pass maps values to it.
+struct ValueType {
+    enum class Kind : uint8_t { float32, int32, uint32, boolean, other } kind = Kind::other;
+    uint32_t components = 1; // 1 for a scalar, 2-4 for a vector; 0 for `other`
+};
+const char* value_type_name(const ValueType& t); // "float", "vec3", "int", "uvec2", "bool", "other"
+
+struct BlockMember {
+    std::string name; // OpMemberName; empty when the module was stripped
+    uint32_t offset = 0;
+    ValueType type;
+};
+
 struct DescriptorBinding {
     uint32_t set = 0;
     uint32_t binding = 0;
@@ -29,21 +42,15 @@ struct DescriptorBinding {
     // Storage images/buffers declared `readonly` / `writeonly` (for buffers: every member is).
     bool non_writable = false;
     bool non_readable = false;
+    // Images: the format qualifier of a storage image (`rgba16f`), VK_FORMAT_UNDEFINED when it has none
+    // or one Vulkan has no format for; and what a fetch returns (float32 for sampler2D, int32 for
+    // isampler2D, uint32 for usampler2D and uimage2D).
+    VkFormat image_format = VK_FORMAT_UNDEFINED;
+    ValueType::Kind sampled_kind = ValueType::Kind::other;
+    // Uniform buffers: the block's members, in declaration order (nested structs and arrays are `other`).
+    std::vector<BlockMember> members;
     // The stage of the reflected module; after merge_layouts(), every stage that uses the binding.
     VkShaderStageFlags stages = 0;
-};
-
-// The scalar or vector type of a block member or a stage output, as far as a pass maps values to it.
-struct ValueType {
-    enum class Kind : uint8_t { float32, int32, uint32, boolean, other } kind = Kind::other;
-    uint32_t components = 1; // 1 for a scalar, 2-4 for a vector; 0 for `other`
-};
-const char* value_type_name(const ValueType& t); // "float", "vec3", "int", "uvec2", "bool", "other"
-
-struct BlockMember {
-    std::string name; // OpMemberName; empty when the module was stripped
-    uint32_t offset = 0;
-    ValueType type;
 };
 
 struct PushConstantBlock {

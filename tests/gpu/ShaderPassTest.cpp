@@ -78,4 +78,19 @@ TEST_F(ShaderPassTest, AComputePassStoresIntoAnImportedImage) {
 }
 
 } // namespace
+// Parameters in a uniform block reach the shader through a buffer the pass writes once per build; a
+// rebuild with another value changes the picture.
+TEST_F(ShaderPassTest, UniformBlockParametersReachTheShader) {
+    const VkExtent2D e{8, 8};
+    graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/uniform_params.toml");
+    std::vector<uint8_t> img = render(desc, e, "result");
+    ASSERT_EQ(img.size(), size_t(e.width) * e.height * 4);
+    expect_near(pixel(img, e, 3, 5), {0.4f, 0.2f, 0.1f, 0.5f}, "flipped, scaled, alpha from the block");
+    graph::Diagnostics diags;
+    ASSERT_TRUE(graph::apply_param_override(desc, "fill.flip=0", diags)) << diags.format_all(desc.files);
+    img = render(desc, e, "result");
+    ASSERT_FALSE(img.empty());
+    expect_near(pixel(img, e, 3, 5), {0.1f, 0.2f, 0.4f, 0.5f}, "not flipped");
+}
+
 } // namespace shroud

@@ -177,7 +177,7 @@ TEST(ShaderPassTypes, ShaderMistakesAreReportedInTheShaderWithANoteInTheGraph) {
         Derived d = derive(folder, params("{}"), matrix);
         EXPECT_FALSE(d.ok);
         expect_error(d, "mine.frag", 4, 10,
-                     "push constant 'transform' is not a float, int, uint, bool or vecN");
+                     "push constant member 'transform' is not a float, int, uint, bool or vecN");
     }
 }
 
@@ -253,6 +253,110 @@ TEST(ShaderPassTypes, AViewThatCullsAnAddedPassIsAWarning) {
                       "pass 'fog' is culled by view 'final', which shows 'lit' in present.src"),
                   std::string::npos)
             << diags.items()[0].message;
+    }
+}
+
+// Parameters may be the members of a uniform block instead of (or besides) push constants: the pass
+// writes them into a buffer of its own. One such block; a second is an error at its declaration.
+TEST(ShaderPassTypes, ParametersMayBeMembersOfAUniformBlock) {
+    Folder folder;
+    constexpr const char* kUniform = R"(#version 460
+layout(set = 0, binding = 0) uniform sampler2D image;
+layout(set = 0, binding = 1, std140) uniform Params {
+    vec3 tint;
+    float gain;
+} params;
+layout(push_constant) uniform Push { int steps; } push;
+layout(location = 0) in vec2 in_uv;
+layout(location = 0) out vec4 result;
+void main() { result = texture(image, in_uv) * params.gain * float(push.steps) + vec4(params.tint, 0.0); }
+)";
+    {
+        Derived d = derive(folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3 }"), kUniform);
+        ASSERT_TRUE(d.ok) << d.text();
+        const PassTypeInfo* t = d.registry.find("fullscreen(mine.frag)");
+        ASSERT_NE(t, nullptr);
+        ASSERT_EQ(t->params.size(), 3u);
+        EXPECT_EQ(t->params[0].name, "steps"); // push constants first, then the block's members
+        EXPECT_EQ(t->params[1].name, "tint");
+        EXPECT_EQ(t->params[1].sizes, std::vector<uint32_t>{3});
+        EXPECT_EQ(t->params[2].name, "gain");
+        EXPECT_EQ(t->params[2].doc, "uniform params float gain");
+        ASSERT_EQ(t->slots.size(), 2u); // the block is no slot
+        CompiledGraph plan;
+        EXPECT_TRUE(compile(d.desc, d.registry, {}, plan, d.diags)) << d.text();
+    }
+    {
+        std::string second = kUniform;
+        second.replace(second.find("layout(push_constant)"), 0,
+                       "layout(set = 0, binding = 2) uniform More { float extra; } more;\n");
+        second.replace(second.find("float(push.steps)"), 0, "more.extra * ");
+        const Derived d = derive(folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3 }"), second);
+        expect_error(d, "mine.frag", 7, 60,
+                     "is a second uniform block of parameters (the first is 'params')");
+    }
+}
+
+constexpr const char* kStoreGraph = R"(outputs = ["out"]
+[resources.src]
+format = "rgba8_unorm"
+clear = [0.0, 0.0, 0.0, 1.0]
+[resources.out]
+format = "FORMAT"
+[passes.draw]
+type = "triangle"
+color = { out = "src" }
+[passes.mine]
+type = "compute"
+shader = "mine.comp"
+sampled = { image = "src" }
+storage = { dst = "out" }
+)";
+
+Derived derive_compute(const Folder& folder, const std::string& format, const std::string& shader) {
+    std::string graph = kStoreGraph;
+    graph.replace(graph.find("FORMAT"), 6, format);
+    Derived d;
+    const std::string path = folder.write("graph.toml", graph);
+    folder.write("mine.comp", shader);
+    EXPECT_TRUE(parse_graph_file(path, d.desc, d.diags)) << d.text();
+    const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+    d.ok = render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags);
+    if (d.ok) {
+        CompiledGraph plan;
+        d.ok = compile(d.desc, d.registry, {}, plan, d.diags);
+    }
+    return d;
+}
+
+// A storage image's format qualifier is the format its resource must have (writing rgba16f data into an
+// rgba8 image is undefined); a usampler2D reads integer formats only, and a sampler2D none of them.
+TEST(ShaderPassTypes, FormatQualifiersAndSamplerTypesConstrainTheResources) {
+    Folder folder;
+    constexpr const char* kStore = R"(#version 460
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform sampler2D image;
+layout(set = 0, binding = 1, rgba16f) uniform writeonly image2D dst;
+void main() { imageStore(dst, ivec2(gl_GlobalInvocationID.xy), texelFetch(image, ivec2(0), 0)); }
+)";
+    EXPECT_TRUE(derive_compute(folder, "rgba16_sfloat", kStore).ok);
+    {
+        const Derived d = derive_compute(folder, "rgba8_unorm", kStore);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 14, 19, "dst");
+    }
+    constexpr const char* kInteger = R"(#version 460
+layout(local_size_x = 8, local_size_y = 8) in;
+layout(set = 0, binding = 0) uniform usampler2D image;
+layout(set = 0, binding = 1, r32ui) uniform writeonly uimage2D dst;
+void main() { imageStore(dst, ivec2(gl_GlobalInvocationID.xy), texelFetch(image, ivec2(0), 0)); }
+)";
+    {
+        // src is rgba8_unorm: a usampler2D cannot read it.
+        const Derived d = derive_compute(folder, "r32_uint", kInteger);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 13, 21,
+                     "cannot accept format rgba8_unorm of resource 'src'; it accepts: r32_uint");
     }
 }
 

@@ -33,11 +33,11 @@ const Technique* find_technique(const std::vector<Technique>& techs, const std::
     return nullptr;
 }
 
-const std::vector<std::string> kOutputs = {"linear_depth", "normals", "ao_raw", "ao", "ao_x", "calib"};
-
-std::vector<std::string> outputs_of(const std::string& graph_path, const std::string& blurred) {
+// What a configuration reads back. Only these: an output keeps its writer (and what that reads) running.
+std::vector<std::string> outputs_of(const std::string& graph_path, const std::string& raw,
+                                    const std::string& blurred) {
     // ao_x exists in the SC2 graphs only; calib in every bench graph.
-    std::vector<std::string> o = {"linear_depth", "normals", "ao_raw", blurred, "calib"};
+    std::vector<std::string> o = {"linear_depth", "normals", raw, blurred, "calib"};
     if (graph_path.find("hemisphere") == std::string::npos && blurred != "ao_x") o.push_back("ao_x");
     return o;
 }
@@ -97,7 +97,14 @@ std::vector<Technique> techniques() {
                    {"ssao.bias", 0.025, 0.001, 0.3},
                    {"ssao.intensity", 1.0, 0.2, 4.0},
                    {"ssao.power", 1.0, 0.5, 8.0}};
-    return {sc2, classic, hemi};
+    // GTAO (assets/graphs/gtao.toml, a pass its shader declares): its radius and the power on its
+    // visibility; slices, steps and the fall-off range stay as configured.
+    Technique gtao;
+    gtao.name = "gtao";
+    gtao.fit_graph = "bench_gtao.toml";
+    gtao.raw = "gtao_raw";
+    gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0}, {"gtao.power", 1.5, 0.3, 4.0}};
+    return {sc2, classic, hemi, gtao};
 }
 
 std::vector<Config> configurations(bool quick) {
@@ -156,7 +163,8 @@ std::vector<Config> configurations(bool quick) {
         variant("s16 half sep31 interleaved", "sep31/i2", "bench_sc2_half.toml",
                 {"blur_x.kernel=31", "blur_y.kernel=31", "blur_x.interleave=2", "blur_y.interleave=2"}, "ao",
                 {"blur_x", "blur_y", "upsample"});
-        variant("s16 half 2d7", "2d7", "bench_sc2_blur2d.toml", {"blur_x.kernel=7"}, "ao", {"blur_x", "upsample"});
+        variant("s16 half 2d7", "2d7", "bench_sc2_blur2d.toml", {"blur_x.kernel=7"}, "ao",
+                {"blur_x", "upsample"});
         variant("s16 half 2d15", "2d15", "bench_sc2_blur2d.toml", {}, "ao", {"blur_x", "upsample"});
     }
     {
@@ -192,6 +200,41 @@ std::vector<Config> configurations(bool quick) {
         c.blur = "sep15";
         c.fitted = false;
         c.label = "preset (sc2.toml)";
+        out.push_back(c);
+    }
+    // GTAO at half resolution through the preset's blur: slices x steps, 2 depth samples per step.
+    const struct { uint32_t slices, steps; } gtao_shapes[] = {{1, 4}, {2, 2}, {2, 4}, {2, 8}, {4, 4}};
+    for (const auto& g : gtao_shapes) {
+        if (quick && !(g.slices == 2 && g.steps == 4)) continue;
+        Config c;
+        c.technique = "gtao";
+        c.samples = 2 * g.slices * g.steps;
+        c.scale = "half";
+        c.graph = "bench_gtao.toml";
+        c.blur = "sep15";
+        c.ao_pass = "gtao";
+        c.raw = "gtao_raw";
+        c.calibration_samples = g.slices * g.steps; // 2 + 2 * samples fetches, as the pass makes
+        c.overrides = {"gtao.slices=" + std::to_string(g.slices), "gtao.steps=" + std::to_string(g.steps),
+                       "calibration.samples=" + std::to_string(c.calibration_samples)};
+        c.label = "gtao " + std::to_string(g.slices) + "x" + std::to_string(g.steps) + " half sep15";
+        out.push_back(c);
+    }
+    if (!quick) {
+        Config c; // gtao.toml as shipped
+        c.technique = "gtao";
+        c.samples = 16;
+        c.scale = "half";
+        c.graph = "bench_gtao.toml";
+        c.blur = "sep15";
+        c.ao_pass = "gtao";
+        c.raw = "gtao_raw";
+        c.calibration_samples = 8;
+        // gtao.toml's own slices and steps, spelled out so it is timed with the fitted 2x4 row.
+        c.overrides = {"gtao.slices=2", "gtao.steps=4", "calibration.samples=8"};
+        c.fitted = false;
+        c.raw_row = false;
+        c.label = "preset (gtao.toml)";
         out.push_back(c);
     }
     const uint32_t hemi_samples[] = {16, 32, 64};
@@ -230,7 +273,7 @@ std::vector<Config> configurations(bool quick) {
 bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string* error) {
     if (!h.load(o.graphs_dir + "/" + t.fit_graph, t.fit_overrides, {}, error)) return false;
     const graph::CompiledGraph& plan = h.renderer().executor().plan();
-    const graph::PassRegistry& registry = graph::builtin_pass_registry();
+    const graph::PassRegistry& registry = h.renderer().executor().registry();
     for (FreeParam& p : t.params) {
         const size_t dot = p.pass_param.find('.');
         const uint32_t pass = plan.find_pass(p.pass_param.substr(0, dot));
@@ -251,7 +294,7 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
     const auto evaluate = [&](const Technique& cand, double& rmse) {
         std::vector<std::string> ov = t.fit_overrides;
         for (const std::string& s : param_overrides(cand)) ov.push_back(s);
-        if (!h.load(graph, ov, outputs_of(graph, t.blurred), error)) return false;
+        if (!h.load(graph, ov, outputs_of(graph, t.raw, t.blurred), error)) return false;
         std::vector<reference::AoMetrics> ms;
         for (size_t i : train) {
             Image ao;
@@ -301,7 +344,7 @@ bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
     if (c.fitted && t) ov = param_overrides(*t);
     ov.insert(ov.end(), c.overrides.begin(), c.overrides.end());
     const std::string graph = o.graphs_dir + "/" + c.graph;
-    return h.load(graph, ov, outputs_of(graph, c.blurred), error);
+    return h.load(graph, ov, outputs_of(graph, c.raw, c.blurred), error);
 }
 
 bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
@@ -316,8 +359,8 @@ bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
 
 std::string cost_key(const Config& c) {
     std::string key = c.technique + '|' + c.graph + '|' + std::to_string(c.samples) + '|' +
-                      std::to_string(c.calibration_samples) + '|' + c.scale + '|' + c.blur + '|' + c.depth_format +
-                      '|' + c.blurred;
+                      std::to_string(c.calibration_samples) + '|' + c.scale + '|' + c.blur + '|' +
+                      c.depth_format + '|' + c.blurred;
     for (const std::string& p : c.blur_passes) key += '|' + p;
     // Overrides other than the sample counts (which the fields above carry) may change the passes.
     std::vector<std::string> overrides;
@@ -355,13 +398,13 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
         if (!h.render(cams[i].camera, error)) return false;
         gbuffer_ms.push_back(ms["gbuffer"]);
         thickness_ms.push_back(ms["back_depth"]);
-        ao_ms.push_back(ms["ssao"]);
+        ao_ms.push_back(ms[c.ao_pass]);
         double b = 0;
         for (const std::string& p : c.blur_passes) b += ms[p];
         blur_ms.push_back(b);
         calib_ms.push_back(ms["calibration"]);
         Image raw, blurred;
-        if (!h.read_ao("ao_raw", raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
+        if (!h.read_ao(c.raw, raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
         (cams[i].train ? raw_train : raw_test).push_back(metrics_of(raw, data[i]));
         (cams[i].train ? blur_train : blur_test).push_back(metrics_of(blurred, data[i]));
     }
@@ -438,20 +481,21 @@ std::string rows_csv(const std::vector<Row>& rows) {
         s << r.technique << ',' << '"' << r.label << '"' << ',' << r.graph << ',' << r.samples << ','
           << r.scale << ',' << r.blur << ',' << r.depth_format << ',' << (r.fitted ? 1 : 0) << ',' << '"'
           << r.params << '"' << ',' << fmt("%.4f", r.gbuffer_ms) << ',' << fmt("%.4f", r.thickness_ms) << ','
-          << fmt("%.4f", r.ao_ms) << ','
-          << fmt("%.4f", r.blur_ms) << ',' << fmt("%.4f", r.total_ms) << ',' << fmt("%.4f", r.calib_ms) << ','
-          << fmt("%.3f", r.fetch_ratio) << ',' << fmt("%.5f", r.test.rmse) << ',' << fmt("%.5f", r.test.mae)
-          << ',' << fmt("%.5f", r.test.p99) << ',' << fmt("%.4f", r.test.ssim) << ','
-          << fmt("%.5f", r.test.rmse_edge) << ',' << fmt("%.5f", r.test.rmse_border) << ','
-          << fmt("%.5f", r.test.rmse_interior) << ',' << r.test.nan_count << ',' << r.test.inf_count << ','
-          << fmt("%.5f", r.train.rmse) << ',' << (r.pareto ? 1 : 0) << '\n';
+          << fmt("%.4f", r.ao_ms) << ',' << fmt("%.4f", r.blur_ms) << ',' << fmt("%.4f", r.total_ms) << ','
+          << fmt("%.4f", r.calib_ms) << ',' << fmt("%.3f", r.fetch_ratio) << ',' << fmt("%.5f", r.test.rmse)
+          << ',' << fmt("%.5f", r.test.mae) << ',' << fmt("%.5f", r.test.p99) << ','
+          << fmt("%.4f", r.test.ssim) << ',' << fmt("%.5f", r.test.rmse_edge) << ','
+          << fmt("%.5f", r.test.rmse_border) << ',' << fmt("%.5f", r.test.rmse_interior) << ','
+          << r.test.nan_count << ',' << r.test.inf_count << ',' << fmt("%.5f", r.train.rmse) << ','
+          << (r.pareto ? 1 : 0) << '\n';
     }
     return s.str();
 }
 
 std::string rows_markdown(const std::vector<Row>& rows) {
     std::ostringstream s;
-    s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | RMSE | MAE "
+    s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | RMSE | "
+         "MAE "
          "| p99 | SSIM "
          "| "
          "RMSE edge | RMSE border | NaN/Inf | train RMSE | front |\n";
@@ -460,12 +504,11 @@ std::string rows_markdown(const std::vector<Row>& rows) {
         s << "| " << r.technique << " | " << r.label
           << (r.blur == "none" && r.label.find("none") == std::string::npos ? "" : "") << " | "
           << fmt("%.3f", r.thickness_ms) << " | " << fmt("%.3f", r.ao_ms) << " | " << fmt("%.3f", r.blur_ms)
-          << " | " << fmt("%.3f", r.total_ms)
-          << " | " << fmt("%.2f", r.fetch_ratio) << " | " << fmt("%.4f", r.test.rmse) << " | "
-          << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99) << " | " << fmt("%.3f", r.test.ssim)
-          << " | " << fmt("%.4f", r.test.rmse_edge) << " | " << fmt("%.4f", r.test.rmse_border) << " | "
-          << r.test.nan_count + r.test.inf_count << " | " << fmt("%.4f", r.train.rmse) << " | "
-          << (r.pareto ? "**yes**" : "") << " |\n";
+          << " | " << fmt("%.3f", r.total_ms) << " | " << fmt("%.2f", r.fetch_ratio) << " | "
+          << fmt("%.4f", r.test.rmse) << " | " << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99)
+          << " | " << fmt("%.3f", r.test.ssim) << " | " << fmt("%.4f", r.test.rmse_edge) << " | "
+          << fmt("%.4f", r.test.rmse_border) << " | " << r.test.nan_count + r.test.inf_count << " | "
+          << fmt("%.4f", r.train.rmse) << " | " << (r.pareto ? "**yes**" : "") << " |\n";
     }
     return s.str();
 }

@@ -34,10 +34,11 @@ struct Technique {
     std::vector<std::string> fit_overrides;
     std::vector<FreeParam> params; // start values = the preset
     std::string blurred = "ao";    // resource of the final AO
+    std::string raw = "ao_raw";    // resource the AO estimator writes
 };
 
 struct Config {
-    std::string technique; // "sc2", "hemisphere"
+    std::string technique; // "sc2", "sc2_classic", "hemisphere", "gtao"
     std::string label;     // "s16 half sep31"
     std::string graph;     // file name in the graphs folder
     std::vector<std::string> overrides;
@@ -48,6 +49,8 @@ struct Config {
     std::string depth_format = "r32_sfloat";
     std::string blurred = "ao";
     std::vector<std::string> blur_passes = {"blur_x", "blur_y", "upsample"}; // the AO's way to full size
+    std::string ao_pass = "ssao";                                            // the AO estimator's pass
+    std::string raw = "ao_raw";                                              // and what it writes
     bool raw_row = true; // also report the raw AO ("none" blur): AO pass time, raw error
     uint32_t calibration_samples = 16;
 };

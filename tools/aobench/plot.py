@@ -19,7 +19,8 @@ def main(argv):
     with open(argv[1], newline="") as f:
         rows = list(csv.DictReader(f))
     fig, ax = plt.subplots(figsize=(9, 6), dpi=110)
-    styles = {"sc2": ("tab:blue", "o"), "sc2_classic": ("tab:green", "^"), "hemisphere": ("tab:orange", "s")}
+    styles = {"sc2": ("tab:blue", "o"), "sc2_classic": ("tab:green", "^"), "hemisphere": ("tab:orange", "s"),
+              "gtao": ("tab:red", "D")}
     for tech, (color, marker) in styles.items():
         pts = [r for r in rows if r["technique"] == tech]
         for blur_none in (True, False):
