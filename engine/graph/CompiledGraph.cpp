@@ -57,29 +57,6 @@ std::string format_name(VkFormat f) {
     return info ? std::string(info->name) : "format" + std::to_string(static_cast<int>(f));
 }
 
-std::string value_text(const ParamValue& v) {
-    char buf[32];
-    switch (v.index()) {
-    case 0:
-        return std::get<bool>(v) ? "true" : "false";
-    case 1:
-        return std::to_string(std::get<int64_t>(v));
-    case 2:
-        std::snprintf(buf, sizeof buf, "%g", std::get<double>(v));
-        return buf;
-    case 3:
-        return "\"" + std::get<std::string>(v) + "\"";
-    default: {
-        std::string out = "[";
-        for (double x : std::get<std::vector<double>>(v)) {
-            std::snprintf(buf, sizeof buf, "%g", x);
-            out += (out.size() > 1 ? ", " : "") + std::string(buf);
-        }
-        return out + "]";
-    }
-    }
-}
-
 std::string extent_text(VkExtent2D e) {
     return std::to_string(e.width) + "x" + std::to_string(e.height);
 }
@@ -106,6 +83,18 @@ std::string barrier_text(const CompiledGraph& plan, const PlanBarrier& b) {
 }
 
 } // namespace
+
+uint32_t CompiledGraph::find_resource(std::string_view name) const {
+    for (uint32_t i = 0; i < resources.size(); ++i)
+        if (resources[i].name == name) return i;
+    return kNone;
+}
+
+uint32_t CompiledGraph::find_pass(std::string_view name) const {
+    for (uint32_t i = 0; i < passes.size(); ++i)
+        if (passes[i].name == name) return i;
+    return kNone;
+}
 
 std::string stage_names(VkPipelineStageFlags2 stages) {
     static const std::pair<VkPipelineStageFlags2, const char*> kStages[] = {
@@ -192,7 +181,7 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
         if (!p.params.empty()) {
             s += "       params";
             for (size_t pi = 0; pi < p.params.size(); ++pi)
-                s += " " + t.params[pi].name + "=" + value_text(p.params[pi]);
+                s += " " + t.params[pi].name + "=" + param_value_text(p.params[pi], ValueText::plan);
             s += "\n";
         }
         for (const PlanAttachment& a : p.colors)

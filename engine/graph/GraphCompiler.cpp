@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <queue>
+#include <variant>
 
 namespace shroud::graph {
 namespace {
@@ -51,35 +52,11 @@ std::string accesses_text(uint32_t mask) {
     return out;
 }
 
-std::string number_text(double x);
-
-std::string param_value_text(const ParamValue& v) {
-    switch (v.index()) {
-    case 0:
-        return std::get<bool>(v) ? "true" : "false";
-    case 1:
-        return std::to_string(std::get<int64_t>(v));
-    case 2:
-        return number_text(std::get<double>(v));
-    case 3:
-        return "\"" + std::get<std::string>(v) + "\"";
-    default:
-        return "[...]";
-    }
-}
-
 // An integer or number parameter's value as a double (0 for other types).
 double as_number(const ParamValue& v) {
-    return v.index() == 1   ? static_cast<double>(std::get<int64_t>(v))
-           : v.index() == 2 ? std::get<double>(v)
-                            : 0.0;
-}
-
-// A number as a person would write it: 64, 0.5, -0.25.
-std::string number_text(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", x);
-    return buf;
+    if (const int64_t* i = std::get_if<int64_t>(&v)) return static_cast<double>(*i);
+    if (const double* x = std::get_if<double>(&v)) return *x;
+    return 0.0;
 }
 
 bool is_attachment(Access a) {
@@ -273,6 +250,23 @@ struct Compiler {
         }
     }
 
+    // Whether `v` (an integer already widened for a number parameter) has the parameter's type.
+    static bool has_type(const ParamValue& v, ParamType type) {
+        switch (type) {
+        case ParamType::boolean:
+            return std::holds_alternative<bool>(v);
+        case ParamType::integer:
+            return std::holds_alternative<int64_t>(v);
+        case ParamType::number:
+            return std::holds_alternative<double>(v);
+        case ParamType::string:
+            return std::holds_alternative<std::string>(v);
+        case ParamType::vector:
+            return std::holds_alternative<std::vector<double>>(v);
+        }
+        return false;
+    }
+
     void resolve_params(uint32_t lp, const PassDesc& p, const PassTypeInfo& t) {
         std::vector<ParamValue>& values = pass_params[lp];
         values.resize(t.params.size());
@@ -294,47 +288,33 @@ struct Compiler {
             const ParamInfo& info = t.params[pi];
             set[pi] = true; // reported here when wrong, not again as missing
             ParamValue v = d.value;
-            bool ok = true;
-            switch (info.type) {
-            case ParamType::boolean:
-                ok = v.index() == 0;
-                break;
-            case ParamType::integer:
-                ok = v.index() == 1;
-                break;
-            case ParamType::number:
-                if (v.index() == 1) v = static_cast<double>(std::get<int64_t>(v));
-                ok = v.index() == 2;
-                break;
-            case ParamType::string:
-                ok = v.index() == 3;
-                break;
-            case ParamType::vector:
-                ok = v.index() == 4;
-                break;
-            }
-            if (!ok) {
+            // A number parameter accepts an integer (`sigma = 2`).
+            if (const int64_t* i = std::get_if<int64_t>(&v); i && info.type == ParamType::number)
+                v = static_cast<double>(*i);
+            if (!has_type(v, info.type)) {
                 const char* type_name = param_type_name(info.type);
                 const bool vowel = std::string_view("aeiou").find(type_name[0]) != std::string_view::npos;
-                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' must be " +
-                                 (vowel ? "an " : "a ") + type_name + ", not " + param_value_text(d.value) +
-                                 " (default: " + param_value_text(info.default_value) + ")");
+                error(d.loc,
+                      "pass '" + p.name + "': parameter '" + d.name + "' must be " + (vowel ? "an " : "a ") +
+                          type_name + ", not " + param_value_text(d.value, ValueText::message) +
+                          " (default: " + param_value_text(info.default_value, ValueText::message) + ")");
                 continue;
             }
-            if (v.index() == 1 || v.index() == 2) {
+            if (std::holds_alternative<int64_t>(v) || std::holds_alternative<double>(v)) {
                 const double x = as_number(v);
                 if (!(x >= info.min && x <= info.max)) {
                     error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
-                                     "' = " + param_value_text(v) + " is out of range [" +
+                                     "' = " + param_value_text(v, ValueText::message) + " is out of range [" +
                                      number_text(info.min) + ", " + number_text(info.max) + "]");
                     continue;
                 }
             }
-            if (v.index() == 4) {
-                const std::vector<double>& xs = std::get<4>(v);
+            if (const std::vector<double>* vector = std::get_if<std::vector<double>>(&v)) {
+                const std::vector<double>& xs = *vector;
                 if (std::any_of(xs.begin(), xs.end(), [](double x) { return !std::isfinite(x); })) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " +
-                                     param_value_text(v) + " has a value that is not a finite number");
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                                     "' = " + param_value_text(v, ValueText::message) +
+                                     " has a value that is not a finite number");
                     continue;
                 }
                 if (!info.sizes.empty() && std::find(info.sizes.begin(), info.sizes.end(),
@@ -346,27 +326,28 @@ struct Compiler {
                                                                 : ", ") +
                                   std::to_string(info.sizes[k]);
                     error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
-                                     "' = " + param_value_text(v) + " has " + std::to_string(xs.size()) +
-                                     " element(s); it takes " + counts);
+                                     "' = " + param_value_text(v, ValueText::message) + " has " +
+                                     std::to_string(xs.size()) + " element(s); it takes " + counts);
                     continue;
                 }
                 const auto outside = [&](double x) { return !(x >= info.min && x <= info.max); };
                 if (const auto it = std::find_if(xs.begin(), xs.end(), outside); it != xs.end()) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " +
-                                     param_value_text(v) + ": element " + std::to_string(it - xs.begin()) +
-                                     " (" + number_text(*it) + ") is out of range [" + number_text(info.min) +
-                                     ", " + number_text(info.max) + "]");
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                                     "' = " + param_value_text(v, ValueText::message) + ": element " +
+                                     std::to_string(it - xs.begin()) + " (" + number_text(*it) +
+                                     ") is out of range [" + number_text(info.min) + ", " +
+                                     number_text(info.max) + "]");
                     continue;
                 }
             }
-            if (v.index() == 3 && !info.choices.empty() &&
-                std::find(info.choices.begin(), info.choices.end(), std::get<std::string>(v)) ==
-                    info.choices.end()) {
+            if (const std::string* s = std::get_if<std::string>(&v);
+                s && !info.choices.empty() &&
+                std::find(info.choices.begin(), info.choices.end(), *s) == info.choices.end()) {
                 std::string known;
-                for (const std::string& s : info.choices) known += (known.empty() ? "" : ", ") + s;
-                error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' = " + param_value_text(v) +
-                                 " is not one of: " + known +
-                                 suggestion(std::get<std::string>(v), info.choices));
+                for (const std::string& c : info.choices) known += (known.empty() ? "" : ", ") + c;
+                error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                                 "' = " + param_value_text(v, ValueText::message) +
+                                 " is not one of: " + known + suggestion(*s, info.choices));
                 continue;
             }
             values[pi] = std::move(v);
@@ -1129,54 +1110,6 @@ struct Compiler {
 };
 
 } // namespace
-
-const char* access_name(Access a) {
-    switch (a) {
-    case Access::sampled:
-        return "sampled";
-    case Access::storage_read:
-        return "storage_read";
-    case Access::storage:
-        return "storage";
-    case Access::color:
-        return "color";
-    case Access::depth:
-        return "depth";
-    case Access::depth_read:
-        return "depth_read";
-    }
-    return "?";
-}
-
-bool access_writes(Access a) {
-    return a == Access::storage || a == Access::color || a == Access::depth;
-}
-
-const char* import_name(ImportKind k) {
-    switch (k) {
-    case ImportKind::none:
-        return "transient";
-    case ImportKind::swapchain:
-        return "swapchain";
-    case ImportKind::external:
-        return "external";
-    case ImportKind::history:
-        return "history";
-    }
-    return "?";
-}
-
-uint32_t CompiledGraph::find_resource(std::string_view name) const {
-    for (uint32_t i = 0; i < resources.size(); ++i)
-        if (resources[i].name == name) return i;
-    return kNone;
-}
-
-uint32_t CompiledGraph::find_pass(std::string_view name) const {
-    for (uint32_t i = 0; i < passes.size(); ++i)
-        if (passes[i].name == name) return i;
-    return kNone;
-}
 
 bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileOptions& options,
              CompiledGraph& out, Diagnostics& diags) {

@@ -27,7 +27,10 @@ enum class Access : uint8_t {
 };
 constexpr uint32_t kAccessCount = 6;
 const char* access_name(Access a);
-bool access_writes(Access a);
+// Inline: the compiler asks it in its inner loops.
+constexpr bool access_writes(Access a) {
+    return a == Access::storage || a == Access::color || a == Access::depth;
+}
 
 // Where an imported resource comes from. Imported resources are not allocated by the graph.
 enum class ImportKind : uint8_t {
@@ -62,6 +65,14 @@ struct SlotUse {
 };
 
 using ParamValue = std::variant<bool, int64_t, double, std::string, std::vector<double>>;
+
+// How param_value_text writes a value. `plan`: the plan's text, the golden-file format (numbers as
+// %g, arrays in full). `message`: diagnostics (numbers as number_text; arrays as [...], the message
+// names the element at fault).
+enum class ValueText : uint8_t { plan, message };
+std::string param_value_text(const ParamValue& v, ValueText style);
+// A number in a diagnostic as a person would write it: 64, 0.5, -0.25 (up to 10 significant digits).
+std::string number_text(double x);
 
 struct ParamDesc {
     std::string name;
