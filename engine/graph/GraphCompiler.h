@@ -3,7 +3,8 @@
 // Steps: resolve names and check types, parameters, formats and sizes; build the dependency edges;
 // detect cycles and unordered writers; cull passes no output needs; order the rest (a stable
 // topological order: declaration order breaks ties); compute lifetimes; alias transients whose
-// lifetimes do not overlap; derive every barrier, layout transition, load and store op.
+// lifetimes do not overlap; derive every barrier, layout transition, load and store op. Each step is a
+// phase of its own in engine/graph/compiler/ (CompilerPhases.h).
 //
 // Semantics of edges: a pass that reads a resource runs after every pass that writes it (it sees the
 // resource's final contents), except for `history` resources, whose readers see the previous frame
