@@ -3,13 +3,15 @@
 #                     (SHROUD_UPDATE_GOLDEN=1 rewrites golden/ instead of comparing)
 #   adversarial       data/bad_*.toml, each with `# expect: LINE:COL: message` comments
 #   semantics, stress barriers, load/store ops, culling, order, sizes; a 10,000-pass graph
+#   phases            each phase of the compiler (engine/graph/compiler/) on its own
 add_executable(shroud_graph_tests
   TestRegistry.cpp
   GoldenTest.cpp
   BadGraphTest.cpp
   SemanticsTest.cpp
   StressTest.cpp
-  ShaderPassTypesTest.cpp)
+  ShaderPassTypesTest.cpp
+  CompilerPhasesTest.cpp)
 # shroud_render for the pass types shaders declare (render/ShaderPassTypes: glslang, no device).
 target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_render shroud_warnings GTest::gtest_main)
 target_compile_definitions(shroud_graph_tests PRIVATE
