@@ -17,6 +17,7 @@ find_package(Threads REQUIRED) # glslang's CMake package needs Threads first
 find_package(Vulkan REQUIRED)
 find_package(glslang REQUIRED)
 find_package(glfw3 REQUIRED)
+find_package(CLI11 CONFIG REQUIRED) # every program's command line (engine/platform/CommandLine.h)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
 

@@ -5,10 +5,11 @@
 #   shroud_render - graph executor and the built-in pass types.
 
 # shroud_platform - the operating system's services the engine and tools use: running a program with
-# an argument vector (never a shell), writing a file atomically. No Vulkan.
-add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp platform/Signals.cpp)
+# an argument vector (never a shell), writing a file atomically, the command line (CLI11). No Vulkan.
+add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp platform/Signals.cpp
+                                   platform/CommandLine.cpp)
 target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shroud_platform PRIVATE shroud_warnings)
+target_link_libraries(shroud_platform PUBLIC CLI11::CLI11 PRIVATE shroud_warnings)
 
 file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp)
 add_library(shroud_graph STATIC ${SHROUD_GRAPH_SOURCES})

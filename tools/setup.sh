@@ -9,7 +9,7 @@ packages=(
   build-essential cmake pkg-config git
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers vulkan-tools
   glslang-dev glslang-tools libglfw3-dev libglm-dev libtinygltf-dev libmeshoptimizer-dev libtomlplusplus-dev libstb-dev
-  libimgui-dev libembree-dev
+  libimgui-dev libembree-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   xvfb xauth graphviz python3-matplotlib
 )

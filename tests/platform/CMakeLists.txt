@@ -1,5 +1,5 @@
-# The platform layer (running programs) and the tools that run programs.
-add_executable(shroud_platform_tests ProcessTest.cpp FileTest.cpp)
+# The platform layer (running programs, files, the command line) and the tools that run programs.
+add_executable(shroud_platform_tests ProcessTest.cpp FileTest.cpp CommandLineTest.cpp)
 target_link_libraries(shroud_platform_tests PRIVATE shroud_platform GTest::gtest_main shroud_warnings)
 target_include_directories(shroud_platform_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(shroud_platform_tests PRIVATE SHROUD_GRAPH_PATH="$<TARGET_FILE:shroud-graph>"
