@@ -14,13 +14,13 @@ struct Options {
     uint32_t frames = 0; // 0 = until closed (window) / 1 (headless)
     uint32_t width = 1280, height = 720;
     std::string out_dir = "out";
-    std::string graph;         // empty: assets/graphs/rts.toml
-    std::string view;          // debug view
-    std::string scene = "rts"; // "rts" (the game world), a built-in scene name or a .gltf/.glb file
-    uint32_t units = 120;      // units in the rts world
-    std::optional<std::string> camera;         // px,py,pz,tx,ty,tz[,fov_degrees], checked by scene::parse_camera
-    std::vector<std::string> overrides;       // pass.param=value
-    std::vector<std::string> include_roots;   // --include-root: more folders graph includes may use
+    std::string graph;                  // empty: assets/graphs/rts.toml
+    std::string view;                   // debug view
+    std::string scene = "rts";          // "rts" (the game world), a built-in scene name or a .gltf/.glb file
+    uint32_t units = 120;               // units in the rts world
+    std::optional<std::string> camera;  // px,py,pz,tx,ty,tz[,fov_degrees], checked by scene::parse_camera
+    std::vector<std::string> overrides; // pass.param=value
+    std::vector<std::string> include_roots; // --include-root: more folders graph includes may use
     bool validation = false;
     bool vsync = true;
     bool fullscreen = false;
@@ -44,7 +44,8 @@ struct Options {
     std::vector<std::string> test_script;
 };
 
-// Parses argv. Returns false with a message (or the help text, with `help` set) when it should exit.
+// Parses argv with CLI11 (platform::parse_command_line). Returns false when the program should exit:
+// with the help text and `help` set (print on stdout, exit 0), or with CLI11's error (stderr, exit 2).
 bool parse_options(int argc, char** argv, Options& out, std::string& message, bool& help);
 std::string help_text();
 

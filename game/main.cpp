@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     std::string message;
     bool help = false;
     if (!game::parse_options(argc, argv, o, message, help)) {
-        std::fputs((message + "\n").c_str(), help ? stdout : stderr);
+        std::fputs(message.c_str(), help ? stdout : stderr);
         return help ? 0 : 2;
     }
     if (!o.shader_dir.empty()) setenv("SHROUD_SHADER_DIR", o.shader_dir.c_str(), 1);

@@ -21,7 +21,9 @@ glm::vec3 Camera::view_up() const {
     if (std::abs(glm::dot(d / ld, up / lu)) < 0.9999f) return up;
     // Looking along up: take the world axis least aligned with the view direction.
     const glm::vec3 a = glm::abs(d / ld);
-    return a.z <= a.x && a.z <= a.y ? glm::vec3(0, 0, -1) : a.x <= a.y ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+    return a.z <= a.x && a.z <= a.y ? glm::vec3(0, 0, -1)
+           : a.x <= a.y             ? glm::vec3(1, 0, 0)
+                                    : glm::vec3(0, 1, 0);
 }
 
 void Camera::fit_depth_range(const Aabb& bounds) {
@@ -39,7 +41,8 @@ void Camera::fit_depth_range(const Aabb& bounds) {
 
 bool parse_camera(const std::string& text, Camera& camera, std::string* error) {
     const auto fail = [&](const std::string& m) {
-        if (error) *error = "--camera '" + text + "': " + m + " (px,py,pz,tx,ty,tz[,fov_degrees])";
+        // No flag name: the command line puts it in front ("--camera: ...").
+        if (error) *error = "'" + text + "': " + m + " (px,py,pz,tx,ty,tz[,fov_degrees])";
         return false;
     };
     std::vector<float> v;

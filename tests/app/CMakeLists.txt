@@ -1,6 +1,9 @@
 # shroud-rts as a user runs it: the headless scripted session, a window under Xvfb, hot reload with
-# broken files, bad glTF files. Each test starts the program as a child process.
-add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp Spawn.cpp)
+# broken files, bad glTF files. Each test starts the program as a child process; OptionsTest.cpp
+# parses shroud-rts's options in-process (game/Options.cpp).
+add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp OptionsTest.cpp Spawn.cpp
+                                ${PROJECT_SOURCE_DIR}/game/Options.cpp)
+target_include_directories(shroud_app_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
                                                     SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>"
