@@ -112,7 +112,8 @@ TEST(ShroudGraph, PlanAppliesTheViewTheProgramRuns) {
     for (const char* size : {"4294967297x1", "20x10junk", "0x5", "16385x1", "x9"}) {
         const ProcessResult bad = plan({"--size", size});
         EXPECT_EQ(bad.exit_code, 2) << size << ": " << bad.output;
-        EXPECT_NE(bad.output.find("--size wants WxH"), std::string::npos) << bad.output;
+        EXPECT_NE(bad.output.find("--size: '" + std::string(size) + "' is not WxH"), std::string::npos)
+            << bad.output;
     }
     const ProcessResult sized = plan({"--size", "20x10"});
     EXPECT_NE(sized.output.find("output 20x10"), std::string::npos) << sized.output;
