@@ -229,9 +229,9 @@ TEST(App, AoBenchRefusesBadFlagsBeforeItStarts) {
         std::vector<std::string> args;
         const char* message;
     };
-    const Case cases[] = {{{"--radius", "inf"}, "--radius wants world units"},
-                          {{"--radius", "1x"}, "--radius wants world units"},
-                          {{"--radius", "nan"}, "--radius wants world units"},
+    const Case cases[] = {{{"--radius", "inf"}, "--radius: 'inf' is not a number above 0"},
+                          {{"--radius", "1x"}, "--radius: '1x' is not a number above 0"},
+                          {{"--radius", "nan"}, "--radius: 'nan' is not a number above 0"},
                           {{"--out", "/proc/x"}, "/proc/x"}};
     for (const Case& c : cases) {
         std::vector<std::string> args = {SHROUD_AOBENCH_PATH, "--quick", "--no-plot"};

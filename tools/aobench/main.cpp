@@ -7,6 +7,7 @@
 // after --warmup), compares the AO with a ray-traced reference (Embree, cached on disk), fits each
 // technique's free parameters on the training cameras, and writes aobench.csv, aobench.md and, via
 // plot.py, aobench_pareto.png.
+#include "engine/platform/CommandLine.h"
 #include "engine/platform/File.h"
 #include "engine/platform/Process.h"
 #include "engine/scene/GltfLoader.h"
@@ -45,130 +46,86 @@ struct Options {
     bool plot = true;
 };
 
-const char* kHelp =
-    "usage: shroud-aobench [options]\n"
-    "  --out DIR               where aobench.csv, aobench.md and aobench_pareto.png go (default "
-    "aobench-results)\n"
-    "  --scene NAME|FILE       showcase (default), plane, box_on_plane, depth_edge, thin_poles, or a "
-    ".gltf/.glb\n"
-    "  --camera px,py,pz,tx,ty,tz[,fov]  a camera (repeatable; fov in degrees). The first half of the "
-    "cameras\n"
-    "                          train the fit, the rest are held out; one camera does both\n"
-    "  -w, --width W, -h, --height H   render size (default 320x180)\n"
-    "  --frames N, --warmup N  timed frames (median, default 30) after warm-up frames (default 5)\n"
-    "  --rounds N              time in N round-robin rounds over the configurations (default 3)\n"
-    "  --rays N                reference rays per pixel (default 256, rounded up to a square)\n"
-    "  --radius R              AO radius of the reference, world units (default 0.6; the SSAO radius is\n"
-    "                          fitted to it)\n"
-    "  --fit-renders N         renders per technique for the parameter fit (default 100); 0: no fit\n"
-    "  --quick                 a handful of configurations (smoke test)\n"
-    "  --cache DIR             reference cache (default $SHROUD_REFERENCE_CACHE, "
-    "$XDG_CACHE_HOME/shroud/reference)\n"
-    "  --graphs DIR            graph folder (default the source tree's assets/graphs)\n"
-    "  --no-plot               do not run plot.py\n"
-    "  --inspect GRAPH         no sweep: render GRAPH (a file, or a name in --graphs) for every camera,\n"
-    "                          print its error metrics and write <camera>_{ao,reference,error,bands,depth}\n"
-    "                          .png to --out (bands: red depth edges, green border, blue interior;\n"
-    "                          error: red = too dark, blue = too bright, full scale 0.5)\n"
-    "  --set PASS.PARAM=VALUE  a parameter override for --inspect (repeatable)\n"
-    "  --ao RESOURCE           the blurred AO resource --inspect reads (default ao; ao_x for the 2D-blur\n"
-    "                          graphs)\n";
-
-bool parse(int argc, char** argv, Options& o, std::string& message) {
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        const auto value = [&]() -> const char* {
-            if (i + 1 >= argc) {
-                message = "shroud-aobench: " + a + " needs a value";
-                return nullptr;
-            }
-            return argv[++i];
-        };
-        const auto number = [&](uint32_t& out, uint32_t lo, uint32_t hi) {
-            const char* v = value();
-            if (!v) return false;
-            char* end = nullptr;
-            const unsigned long n = std::strtoul(v, &end, 10);
-            if (!end || *end || n < lo || n > hi) {
-                message = "shroud-aobench: " + a + " wants a number from " + std::to_string(lo) + " to " +
-                          std::to_string(hi) + ", got '" + v + "'";
-                return false;
-            }
-            out = uint32_t(n);
-            return true;
-        };
-        const char* v = nullptr;
-        if (a == "--help") {
-            message = kHelp;
-            return false;
-        } else if (a == "--out") {
-            if (!(v = value())) return false;
-            o.out = v;
-        } else if (a == "--scene") {
-            if (!(v = value())) return false;
-            o.scene = v;
-        } else if (a == "--camera") {
-            if (!(v = value())) return false;
+// Every flag, in the order --help lists them, each with its check.
+void add_options(CLI::App& app, Options& o) {
+    using platform::finite_number;
+    using platform::whole_number;
+    platform::configure_app(app);
+    app.add_option("--out", o.out, "where aobench.csv, aobench.md and aobench_pareto.png go")
+        ->type_name("DIR")
+        ->capture_default_str();
+    app.add_option("--scene", o.scene,
+                   "showcase, plane, box_on_plane, depth_edge, thin_poles, or a .gltf/.glb")
+        ->type_name("NAME|FILE")
+        ->capture_default_str();
+    app.add_option("--camera", o.cameras,
+                   "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
+                   "rest are held out; one camera does both")
+        ->type_name("px,py,pz,tx,ty,tz[,fov]")
+        ->check([](const std::string& v) {
             scene::Camera check;
             std::string why;
-            if (!scene::parse_camera(v, check, &why)) {
-                message = "shroud-aobench: " + why;
-                return false;
-            }
-            o.cameras.push_back(v);
-        } else if (a == "-w" || a == "--width") {
-            if (!number(o.width, 1, 8192)) return false;
-        } else if (a == "-h" || a == "--height") {
-            if (!number(o.height, 1, 8192)) return false;
-        } else if (a == "--frames") {
-            if (!number(o.sweep.frames, 1, 10000)) return false;
-        } else if (a == "--warmup") {
-            if (!number(o.sweep.warmup, 0, 10000)) return false;
-        } else if (a == "--rounds") {
-            if (!number(o.sweep.rounds, 1, 100)) return false;
-        } else if (a == "--rays") {
-            if (!number(o.rays, 1, 65536)) return false;
-        } else if (a == "--radius") {
-            if (!(v = value())) return false;
-            char* end = nullptr;
-            o.radius = std::strtof(v, &end);
-            // A finite world distance: inf or "1x" would trace a reference nobody asked for.
-            if (!end || *end || !(o.radius > 0.0f && o.radius <= 1000.0f)) {
-                message = std::string("shroud-aobench: --radius wants world units from 0 to 1000, got '") + v + "'";
-                return false;
-            }
-        } else if (a == "--fit-renders") {
-            if (!number(o.sweep.fit_renders, 0, 10000)) return false;
-            o.sweep.fit = o.sweep.fit_renders > 0;
-        } else if (a == "--quick")
-            o.sweep.quick = true;
-        else if (a == "--cache") {
-            if (!(v = value())) return false;
-            o.cache = v;
-        } else if (a == "--graphs") {
-            if (!(v = value())) return false;
-            o.graphs = v;
-        } else if (a == "--inspect") {
-            if (!(v = value())) return false;
-            o.inspect = v;
-        } else if (a == "--set") {
-            if (!(v = value())) return false;
-            o.overrides.push_back(v);
-        } else if (a == "--ao") {
-            if (!(v = value())) return false;
-            o.inspect_ao = v;
-        } else if (a == "--no-plot")
-            o.plot = false;
-        else {
-            message = "shroud-aobench: unknown option '" + a + "' (see --help)";
-            return false;
-        }
-    }
-    if (o.inspect.empty() && (!o.overrides.empty() || o.inspect_ao != "ao")) {
-        message = "shroud-aobench: --set and --ao go with --inspect (the sweep sets its own parameters)";
-        return false;
-    }
-    return true;
+            return scene::parse_camera(v, check, &why) ? std::string() : why;
+        });
+    app.add_option("-w,--width", o.width, "render width")
+        ->type_name("W")
+        ->transform(whole_number(1, 8192))
+        ->capture_default_str();
+    app.add_option("-h,--height", o.height, "render height")
+        ->type_name("H")
+        ->transform(whole_number(1, 8192))
+        ->capture_default_str();
+    app.add_option("--frames", o.sweep.frames, "timed frames (median)")
+        ->type_name("N")
+        ->transform(whole_number(1, 10000))
+        ->capture_default_str();
+    app.add_option("--warmup", o.sweep.warmup, "warm-up frames before the timed ones")
+        ->type_name("N")
+        ->transform(whole_number(0, 10000))
+        ->capture_default_str();
+    app.add_option("--rounds", o.sweep.rounds, "time in N round-robin rounds over the configurations")
+        ->type_name("N")
+        ->transform(whole_number(1, 100))
+        ->capture_default_str();
+    app.add_option("--rays", o.rays, "reference rays per pixel (rounded up to a square)")
+        ->type_name("N")
+        ->transform(whole_number(1, 65536))
+        ->capture_default_str();
+    // A finite world distance: inf or "1x" would trace a reference nobody asked for.
+    app.add_option("--radius", o.radius,
+                   "AO radius of the reference, world units (the SSAO radius is fitted to it)")
+        ->type_name("R")
+        ->check(finite_number(0, 1000, true))
+        ->capture_default_str();
+    app.add_option("--fit-renders", o.sweep.fit_renders,
+                   "renders per technique for the parameter fit; 0: no fit")
+        ->type_name("N")
+        ->transform(whole_number(0, 10000))
+        ->capture_default_str();
+    app.add_flag("--quick", o.sweep.quick, "a handful of configurations (smoke test)");
+    app.add_option("--cache", o.cache,
+                   "reference cache (default $SHROUD_REFERENCE_CACHE, $XDG_CACHE_HOME/shroud/reference)")
+        ->type_name("DIR");
+    app.add_option("--graphs", o.graphs, "graph folder (default the source tree's assets/graphs)")
+        ->type_name("DIR");
+    app.add_flag_callback(
+        "--no-plot", [&o] { o.plot = false; }, "do not run plot.py");
+    CLI::Option* inspect =
+        app.add_option("--inspect", o.inspect,
+                       "no sweep: render GRAPH (a file, or a name in --graphs) for every camera, print its "
+                       "error metrics and write <camera>_{ao,reference,error,bands,depth}.png to --out "
+                       "(bands: red depth edges, green border, blue interior; error: red = too dark, blue = "
+                       "too bright, full scale 0.5)")
+            ->type_name("GRAPH");
+    // The sweep sets its own parameters: these go with --inspect only.
+    app.add_option("--set", o.overrides, "a parameter override for --inspect (repeatable)")
+        ->type_name("PASS.PARAM=VALUE")
+        ->needs(inspect);
+    app.add_option("--ao", o.inspect_ao,
+                   "the blurred AO resource --inspect reads (ao_x for the 2D-blur graphs)")
+        ->type_name("RESOURCE")
+        ->capture_default_str()
+        ->needs(inspect);
 }
 
 bool make_scene(const std::string& name, scene::SceneData& s, std::string& error) {
@@ -220,7 +177,9 @@ std::vector<NamedCamera> framed_cameras(scene::SceneData s) {
     return out;
 }
 
-uint8_t unorm8(double v) { return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
+uint8_t unorm8(double v) {
+    return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+}
 
 bool write_grey(const std::string& path, const std::vector<float>& v, uint32_t w, uint32_t h,
                 const std::vector<float>& depth, std::string* error) {
@@ -267,8 +226,9 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
         if (m.pixels == 0) {
             // An RMSE over no pixel is no measurement: say so instead of printing 0.0000.
-            std::fprintf(stderr, "shroud-aobench: error: camera %s sees no geometry (only sky); no error to measure\n",
-                         cams[c].name.c_str());
+            std::fprintf(
+                stderr, "shroud-aobench: error: camera %s sees no geometry (only sky); no error to measure\n",
+                cams[c].name.c_str());
             return 1;
         }
         std::printf("%-12s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.2f\n", cams[c].name.c_str(),
@@ -318,19 +278,18 @@ std::string now_text() {
 
 int main(int argc, char** argv) {
     Options o;
-    std::string message;
-    if (!parse(argc, argv, o, message)) {
-        std::fprintf(message == kHelp ? stdout : stderr, "%s\n", message.c_str());
-        return message == kHelp ? 0 : 2;
-    }
+    CLI::App app("Speed against error for every AO configuration (docs/AOBENCH.md).", "shroud-aobench");
+    add_options(app, o);
+    if (const std::optional<int> status = platform::parse_or_exit(app, argc, argv)) return *status;
+    o.sweep.fit = o.sweep.fit_renders > 0;
     o.sweep.graphs_dir = o.graphs;
     // The output folder is made (or refused) before any work: a sweep takes minutes.
     {
         std::error_code ec;
         std::filesystem::create_directories(o.out, ec);
         if (ec || !std::filesystem::is_directory(o.out, ec)) {
-            std::fprintf(stderr, "shroud-aobench: error: cannot create the output folder %s: %s\n", o.out.c_str(),
-                         ec ? ec.message().c_str() : "not a folder");
+            std::fprintf(stderr, "shroud-aobench: error: cannot create the output folder %s: %s\n",
+                         o.out.c_str(), ec ? ec.message().c_str() : "not a folder");
             return 1;
         }
     }
@@ -488,7 +447,8 @@ int main(int argc, char** argv) {
         pythons.insert(pythons.end(), {"python3", "/usr/bin/python3"});
         bool plotted = false;
         for (const std::string& py : pythons) {
-            if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok()) continue;
+            if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok())
+                continue;
             const platform::ProcessResult run =
                 platform::run_process({py, script, csv, png}, std::chrono::minutes(5), true);
             if (!run.ok()) std::fputs(run.output.c_str(), stderr);
