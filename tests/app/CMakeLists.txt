@@ -1,13 +1,17 @@
 # shroud-rts as a user runs it: the headless scripted session, a window under Xvfb, hot reload with
-# broken files, bad glTF files. Each test starts the program as a child process; OptionsTest.cpp
-# parses shroud-rts's options in-process (game/Options.cpp).
+# broken files, bad glTF files. Each test starts the program as a child process. And the command line
+# of every program (OptionsTest.cpp; shroud-rts's options also parsed in-process, from game/).
 add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp OptionsTest.cpp Spawn.cpp
                                 ${PROJECT_SOURCE_DIR}/game/Options.cpp)
 target_include_directories(shroud_app_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
                                                     SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>"
-                                                    SHROUD_AOBENCH_PATH="$<TARGET_FILE:shroud-aobench>")
-add_dependencies(shroud_app_tests shroud-rts shroud-shaderc shroud-aobench)
+                                                    SHROUD_AOBENCH_PATH="$<TARGET_FILE:shroud-aobench>"
+                                                    SHROUD_GRAPH_PATH="$<TARGET_FILE:shroud-graph>"
+                                                    SHROUD_FIGURES_PATH="$<TARGET_FILE:shroud-figures>"
+                                                    SHROUD_ASSETGEN_PATH="$<TARGET_FILE:shroud-assetgen>")
+add_dependencies(shroud_app_tests shroud-rts shroud-shaderc shroud-aobench shroud-graph shroud-figures
+                 shroud-assetgen)
 # The sessions advance by frames; the time-out only catches a hang, on a loaded machine too.
 gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 600)

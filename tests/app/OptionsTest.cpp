@@ -1,11 +1,95 @@
-// shroud-rts's options (game/Options.cpp, CLI11) parsed in this process: defaults, the forms the docs
+// Every program's command line is CLI11's (engine/platform/CommandLine.h): --help prints usage on
+// stdout and exits 0, an unknown flag or a bad value is an error on stderr that names it, exit 2.
+// And shroud-rts's options (game/Options.cpp) parsed in this process: defaults, the forms the docs
 // use and the checks beside each option.
 #include "game/Options.h"
+#include "Spawn.h"
 
 #include <gtest/gtest.h>
 
 namespace shroud::test {
 namespace {
+
+struct Program {
+    const char* path;
+    const char* name;
+    std::vector<std::string> args;      // a command line that would run (a missing file or folder is
+                                        // CLI11's first complaint, before an unknown flag)
+    std::vector<std::string> bad_value; // one with a bad value
+};
+
+const Program kPrograms[] = {
+    {SHROUD_RTS_PATH, "shroud-rts", {"--headless"}, {"--width", "0"}},
+    {SHROUD_GRAPH_PATH, "shroud-graph", {"plan", "x.toml"}, {"plan", "x.toml", "--size", "4294967297x1"}},
+    {SHROUD_AOBENCH_PATH, "shroud-aobench", {}, {"--rays", "many"}},
+    {SHROUD_SHADERC_PATH, "shroud-shaderc", {"a.frag"}, {"-o", "a.spv", "a.frag", "b.frag"}},
+    {SHROUD_FIGURES_PATH, "shroud-figures", {}, {"--size", "0x5"}},
+    {SHROUD_ASSETGEN_PATH, "shroud-assetgen", {"models"}, {"models", "more"}},
+};
+
+std::vector<std::string> command(const Program& p, const std::vector<std::string>& args,
+                                 const char* extra = nullptr) {
+    std::vector<std::string> c = {p.path};
+    c.insert(c.end(), args.begin(), args.end());
+    if (extra) c.push_back(extra);
+    return c;
+}
+
+TEST(CommandLine, EveryProgramHasTheSameHelpAndErrors) {
+    const std::string dir = temp_dir("command_line");
+    for (const Program& p : kPrograms) {
+        const Exit help = run(command(p, {}, "--help"), {}, dir, "help");
+        EXPECT_EQ(help.code, 0) << p.name << ": " << help.err;
+        EXPECT_NE(help.out.find(std::string("Usage: ") + p.name + " [OPTIONS]"), std::string::npos)
+            << p.name << ": " << help.out;
+        EXPECT_NE(help.out.find("\nOptions:\n"), std::string::npos) << p.name << ": " << help.out;
+        EXPECT_NE(help.out.find("--help "), std::string::npos) << p.name << ": " << help.out;
+        EXPECT_NE(help.out.find(" print this help and exit\n"), std::string::npos)
+            << p.name << ": " << help.out;
+        EXPECT_EQ(help.err, "") << p.name;
+
+        const Exit unknown = run(command(p, p.args, "--frobnicate"), {}, dir, "unknown");
+        EXPECT_EQ(unknown.code, 2) << p.name << ": " << unknown.err;
+        EXPECT_NE(
+            unknown.err.find(std::string(p.name) + ": The following argument was not expected: --frobnicate"),
+            std::string::npos)
+            << p.name << ": " << unknown.err;
+        EXPECT_NE(unknown.err.find("Run with --help for more information."), std::string::npos)
+            << unknown.err;
+        EXPECT_EQ(unknown.out, "") << p.name;
+
+        const Exit bad = run(command(p, p.bad_value), {}, dir, "bad");
+        EXPECT_EQ(bad.code, 2) << p.name << ": " << bad.err;
+        EXPECT_EQ(bad.err.rfind(std::string(p.name) + ": ", 0), 0u) << bad.err;
+        EXPECT_NE(bad.err.find("Run with --help for more information."), std::string::npos) << bad.err;
+        EXPECT_EQ(bad.out, "") << p.name;
+    }
+}
+
+// shroud-graph's commands share the options, given before or after the command.
+TEST(CommandLine, GraphCommandsTakeTheOptionsAnywhere) {
+    const std::string dir = temp_dir("graph_cli");
+    const std::string graph = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/sc2.toml";
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{SHROUD_GRAPH_PATH, "plan", graph, "--size", "20x10"},
+          std::vector<std::string>{SHROUD_GRAPH_PATH, "--size=20x10", "plan", graph}}) {
+        const Exit e = run(args, {}, dir, "plan");
+        EXPECT_EQ(e.code, 0) << e.err;
+        EXPECT_NE(e.out.find("output 20x10"), std::string::npos) << e.out;
+    }
+    const Exit none = run({SHROUD_GRAPH_PATH}, {}, dir, "none");
+    EXPECT_EQ(none.code, 2);
+    EXPECT_NE(none.err.find("subcommand"), std::string::npos) << none.err;
+    const Exit two = run({SHROUD_GRAPH_PATH, "plan", graph, graph}, {}, dir, "two");
+    EXPECT_EQ(two.code, 2) << two.err;
+    const Exit both =
+        run({SHROUD_GRAPH_PATH, "check", graph, "--view", "final", "--no-view"}, {}, dir, "both");
+    EXPECT_EQ(both.code, 2) << both.err;
+    EXPECT_NE(both.err.find("--no-view"), std::string::npos) << both.err;
+    const Exit help = run({SHROUD_GRAPH_PATH, "dot", "--help"}, {}, dir, "help");
+    EXPECT_EQ(help.code, 0);
+    EXPECT_NE(help.out.find("-o OUT.dot"), std::string::npos) << help.out;
+}
 
 struct Parsed {
     bool go_on = false, help = false;

@@ -4,5 +4,5 @@
 find_package(glm REQUIRED)
 add_executable(shroud-assetgen main.cpp GltfWriter.cpp Mesh.cpp Models.cpp Terrain.cpp)
 target_include_directories(shroud-assetgen PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(shroud-assetgen PRIVATE glm::glm shroud_warnings)
+target_link_libraries(shroud-assetgen PRIVATE glm::glm shroud_platform shroud_warnings)
 target_compile_options(shroud-assetgen PRIVATE -ffp-contract=off)

@@ -3,6 +3,7 @@
 //
 //   shroud-assetgen <output folder>
 #include "Models.h"
+#include "engine/platform/CommandLine.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -21,11 +22,12 @@ struct Output {
 
 int main(int argc, char** argv) {
     using namespace shroud::assetgen;
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: shroud-assetgen <output folder>\n");
-        return 2;
-    }
-    const std::string folder = argv[1];
+    std::string folder;
+    CLI::App app("Writes every model of the RTS scene as glTF 2.0 into a folder (docs/ASSETS.md).",
+                 "shroud-assetgen");
+    shroud::platform::configure_app(app);
+    app.add_option("folder", folder, "the output folder, e.g. assets/models")->required();
+    if (const std::optional<int> status = shroud::platform::parse_or_exit(app, argc, argv)) return *status;
     std::error_code ec;
     std::filesystem::create_directories(folder, ec);
     if (ec) {

@@ -3,12 +3,12 @@
 //   edges_raw.png, edges_blurred.png a close-up: the blur keeps depth and normal edges sharp
 //   phong_no_ao.png, phong_ao.png    Phong shading without and with SSAO (only ambient occluded)
 // Everything is rendered headless through assets/graphs/sc2.toml with its debug views.
+#include "engine/platform/CommandLine.h"
 #include "engine/render/Renderer.h"
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Png.h"
 
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 
 namespace {
@@ -32,19 +32,18 @@ constexpr Figure kFigures[] = {
 int main(int argc, char** argv) {
     std::string out = std::string(SHROUD_SOURCE_DIR) + "/docs/images";
     uint32_t width = 960, height = 540;
-    for (int i = 1; i < argc; ++i) {
-        if (!std::strcmp(argv[i], "--out") && i + 1 < argc)
-            out = argv[++i];
-        else if (!std::strcmp(argv[i], "--size") && i + 1 < argc) {
-            if (std::sscanf(argv[++i], "%ux%u", &width, &height) != 2 || !width || !height) {
-                std::fprintf(stderr, "shroud-figures: --size wants WxH\n");
-                return 2;
-            }
-        } else {
-            std::fprintf(stderr, "usage: shroud-figures [--out DIR] [--size WxH]\n");
-            return 2;
-        }
-    }
+    CLI::App app("Regenerates the SSAO figures of the docs, rendered headless through sc2.toml.",
+                 "shroud-figures");
+    platform::configure_app(app);
+    app.add_option("--out", out, "the folder they go to (default the source tree's docs/images)")
+        ->type_name("DIR");
+    app.add_option_function<std::string>(
+           "--size", [&](const std::string& v) { platform::parse_extent(v, 16384, width, height); },
+           "the size of each figure")
+        ->type_name("WxH")
+        ->check(platform::extent(16384))
+        ->default_str(std::to_string(width) + "x" + std::to_string(height));
+    if (const std::optional<int> status = platform::parse_or_exit(app, argc, argv)) return *status;
     std::string error;
     std::unique_ptr<vk::Context> context = vk::Context::create({}, &error);
     if (!context) {

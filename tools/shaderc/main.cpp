@@ -1,24 +1,18 @@
 // shroud-shaderc [-I dir]... [-D NAME[=VALUE]]... [-o out.spv] file...
 //
 // Compiles each GLSL file with the engine's compiler (no SPIR-V cache) and prints every diagnostic as
-// "file:line: error: message". Exits 1 if any file fails, 2 on bad usage. -o writes the SPIR-V of
-// the (single) input file; without it the files are only checked.
+// "file:line: error: message". Exits 1 if any file fails, 2 on bad usage (CLI11's message). -o writes
+// the SPIR-V of the (single) input file; without it the files are only checked.
 
 #include <cstdio>
-#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "engine/platform/CommandLine.h"
 #include "engine/shader/ShaderCompiler.h"
 
 namespace {
-
-int usage(const char* message) {
-    if (message) std::fprintf(stderr, "shroud-shaderc: %s\n", message);
-    std::fprintf(stderr, "usage: shroud-shaderc [-I dir]... [-D NAME[=VALUE]]... [-o out.spv] file...\n");
-    return 2;
-}
 
 bool write_spirv(const std::string& path, const std::vector<uint32_t>& spirv) {
     const std::string tmp = path + ".tmp";
@@ -40,43 +34,40 @@ int main(int argc, char** argv) {
     options.cache_dir.clear(); // a build step must not depend on a user cache
     std::string output;
     std::vector<std::string> inputs;
-
-    for (int i = 1; i < argc; ++i) {
-        const std::string arg = argv[i];
-        auto value = [&](const char* flag) -> const char* {
-            if (arg.size() > 2) return argv[i] + 2; // -Idir
-            if (i + 1 >= argc) {
-                std::fprintf(stderr, "shroud-shaderc: %s needs a value\n", flag);
-                return nullptr;
-            }
-            return argv[++i];
-        };
-        if (arg.rfind("-I", 0) == 0) {
-            const char* v = value("-I");
-            if (!v) return usage(nullptr);
-            options.include_dirs.emplace_back(v);
-        } else if (arg.rfind("-D", 0) == 0) {
-            const char* v = value("-D");
-            if (!v) return usage(nullptr);
-            const std::string def = v;
-            const size_t eq = def.find('=');
-            options.defines.emplace_back(def.substr(0, eq),
-                                         eq == std::string::npos ? "" : def.substr(eq + 1));
-        } else if (arg.rfind("-o", 0) == 0) {
-            const char* v = value("-o");
-            if (!v) return usage(nullptr);
-            output = v;
-        } else if (arg == "-h" || arg == "--help") {
-            usage(nullptr);
-            return 0;
-        } else if (!arg.empty() && arg[0] == '-') {
-            return usage(("unknown option " + arg).c_str());
-        } else {
-            inputs.push_back(arg);
-        }
-    }
-    if (inputs.empty()) return usage("no input files");
-    if (!output.empty() && inputs.size() != 1) return usage("-o needs exactly one input file");
+    CLI::App app("Compiles GLSL with the engine's compiler and prints every diagnostic as\n"
+                 "\"file:line: error: message\". Exit status 1 if any file fails, 2 on bad usage.",
+                 "shroud-shaderc");
+    shroud::platform::configure_app(app);
+    app.set_help_flag("-h,--help", "print this help and exit"); // -h is free here
+    app.add_option_function<std::vector<std::string>>(
+           "-I",
+           [&](const std::vector<std::string>& dirs) {
+               options.include_dirs.assign(dirs.begin(), dirs.end());
+           },
+           "an include folder (repeatable; -Idir too)")
+        ->type_name("DIR");
+    app.add_option_function<std::vector<std::string>>(
+           "-D",
+           [&](const std::vector<std::string>& defines) {
+               for (const std::string& def : defines) {
+                   const size_t eq = def.find('=');
+                   options.defines.emplace_back(def.substr(0, eq),
+                                                eq == std::string::npos ? "" : def.substr(eq + 1));
+               }
+           },
+           "a preprocessor definition (repeatable; -DNAME too)")
+        ->type_name("NAME[=VALUE]");
+    CLI::Option* out = app.add_option("-o", output,
+                                      "write the SPIR-V of the (single) input file; without it the files are "
+                                      "only checked")
+                           ->type_name("out.spv");
+    CLI::Option* files = app.add_option("file", inputs, "GLSL files")->required();
+    // Checked once both are known; the error reads as CLI11's others do.
+    app.callback([&] {
+        if (out->count() && files->count() != 1)
+            throw CLI::ValidationError("-o", "needs exactly one input file");
+    });
+    if (const std::optional<int> status = shroud::platform::parse_or_exit(app, argc, argv)) return *status;
 
     bool failed = false;
     for (const std::string& input : inputs) {
