@@ -6,6 +6,9 @@
 // cosine-weighted visible arc between the two horizons analytically, with the normal projected into
 // the slice. The result is written packed with the texel's depth and normal (shared/ao_packing.glsl),
 // so the SC2 frame's bilateral blur and upsampling take it as they take the ssao pass's output.
+// The sum over slices is divided by the same integral with both horizons on the tangent plane (what
+// the slices see of an open surface): a few slices of a tilted normal do not integrate its hemisphere
+// to exactly 1, and without the ratio an open plane came out 4% darker on average, 18% at worst.
 // Robustness: sky gives 1; samples off screen or on sky keep the tangent-plane horizon; the screen
 // radius is clamped to max_radius_pixels; a normal facing away from the viewer gives no occlusion.
 #include "shared/frame.glsl"
@@ -61,7 +64,7 @@ void main() {
 
     const int slices = clamp(params.slices, 1, 8), steps = clamp(params.steps, 1, 16);
     const float jitter_slice = ign(gl_FragCoord.xy), jitter_step = ign(gl_FragCoord.yx + 17.0);
-    float visibility = 0.0;
+    float visibility = 0.0, open = 0.0;
     for (int i = 0; i < slices; ++i) {
         const float phi = (float(i) + jitter_slice) * kPi / float(slices);
         const vec2 omega = vec2(cos(phi), sin(phi)); // screen direction, pixels
@@ -106,7 +109,8 @@ void main() {
         const float arc0 = (cos_n + 2.0 * h0 * sin_n - cos(2.0 * h0 - angle_n)) * 0.25;
         const float arc1 = (cos_n + 2.0 * h1 * sin_n - cos(2.0 * h1 - angle_n)) * 0.25;
         visibility += pn_len * (arc0 + arc1);
+        open += pn_len * (cos_n + angle_n * sin_n); // arc0 + arc1 with h0, h1 = angle_n -+ pi/2
     }
-    visibility = clamp(visibility / float(slices), 0.0, 1.0);
+    visibility = open > 1e-6 ? clamp(visibility / open, 0.0, 1.0) : 1.0;
     ao = pack_ao(pow(visibility, params.power), d, n);
 }

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace {
 
@@ -54,11 +55,12 @@ class AoHardCases : public test_support::ValidatedGpuTest {
         }
         return true;
     }
-    // AO images ("ao*") come back unpacked to their AO channel (AoHarness::read_ao).
+    // AO images ("ao*", "gtao_raw") come back unpacked to their AO channel (AoHarness::read_ao).
     Image read(const std::string& name) {
         Image img;
         std::string error;
-        EXPECT_TRUE(name.starts_with("ao") ? h_->read_ao(name, img, &error) : h_->read(name, img, &error)) << error;
+        const bool ao = name.starts_with("ao") || name == "gtao_raw";
+        EXPECT_TRUE(ao ? h_->read_ao(name, img, &error) : h_->read(name, img, &error)) << error;
         return img;
     }
     // The reference AO of the frame just rendered (its G-buffer must be among the outputs).
@@ -92,7 +94,6 @@ class AoHardCases : public test_support::ValidatedGpuTest {
     std::unique_ptr<AoHarness> h_;
     const scene::SceneData* scene_ = nullptr;
 };
-
 
 // The bench graphs with their preset written out as overrides render exactly what the preset does
 // (the sweep relies on `pass.param=value` meaning the same as the file).
@@ -195,12 +196,12 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
         const reference::AoMetrics m =
             reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
         const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
-        std::printf(
-            "[aobench] %s: RMSE %.4f interior %.4f (%llu px) edge %.4f (%llu px, %.2fx) border %.4f (%llu px, "
-            "%.2fx)\n",
-            c.name, m.rmse, m.rmse_interior, (unsigned long long)m.interior_pixels, m.rmse_edge,
-            (unsigned long long)m.edge_pixels, ratio(m.rmse_edge), m.rmse_border,
-            (unsigned long long)m.border_pixels, ratio(m.rmse_border));
+        std::printf("[aobench] %s: RMSE %.4f interior %.4f (%llu px) edge %.4f (%llu px, %.2fx) border %.4f "
+                    "(%llu px, "
+                    "%.2fx)\n",
+                    c.name, m.rmse, m.rmse_interior, (unsigned long long)m.interior_pixels, m.rmse_edge,
+                    (unsigned long long)m.edge_pixels, ratio(m.rmse_edge), m.rmse_border,
+                    (unsigned long long)m.border_pixels, ratio(m.rmse_border));
         EXPECT_GT(m.edge_pixels, 1000u) << c.name;
         EXPECT_GT(m.interior_pixels, 1000u) << c.name;
         EXPECT_LE(m.rmse_edge, 1.5 * m.rmse_interior) << c.name << ": halo along depth edges";
@@ -253,14 +254,16 @@ TEST_F(AoHardCases, BackDepthOfAnotherSizeIsRefused) {
     const std::string path = std::string(SHROUD_AOBENCH_CACHE) + "/half_back_depth.toml";
     std::filesystem::create_directories(SHROUD_AOBENCH_CACHE);
     // back_z scaled with it, or the compiler already refuses two attachment sizes in one pass.
-    std::ofstream(path) << "include = \"" << kGraphs
-                        << "sc2.toml\"\n[resources.back_depth]\nscale = 0.5\n[resources.back_z]\nscale = 0.5\n";
+    std::ofstream(path)
+        << "include = \"" << kGraphs
+        << "sc2.toml\"\n[resources.back_depth]\nscale = 0.5\n[resources.back_z]\nscale = 0.5\n";
     const scene::SceneData s = scene::depth_edge_scene();
     std::string error;
     ASSERT_TRUE(h_->set_scene(s, &error)) << error;
     h_->set_extent({64, 36});
     EXPECT_FALSE(h_->load(path, {}, {"ao"}, &error));
-    EXPECT_NE(error.find("slot back_depth (32x18) must have the size of slot front (64x36)"), std::string::npos)
+    EXPECT_NE(error.find("slot back_depth (32x18) must have the size of slot front (64x36)"),
+              std::string::npos)
         << error;
 }
 
@@ -438,3 +441,66 @@ TEST_F(AoHardCases, Depth16Against32) {
 }
 
 } // namespace
+
+// GTAO (assets/graphs/gtao.toml, a pass declared by its shader) on the same hard cases: no NaN or
+// infinity and AO in [0, 1] on bad normals, sky and depth edges; a plane seen at a grazing angle out to
+// 5000 units is not darkened (nothing occludes it, so the horizon search must find the tangent plane);
+// and a radius past the max_radius_pixels clamp costs and changes nothing more.
+TEST_F(AoHardCases, GtaoIsFiniteAndLeavesAnOpenPlaneUnoccluded) {
+    const std::vector<std::string> outputs = {"linear_depth", "normals", "gtao_raw", "ao", "lit"};
+    const scene::SceneData bad = scene::bad_normals_scene();
+    const scene::SceneData edge = scene::depth_edge_scene();
+    for (const scene::SceneData* s : {&bad, &edge}) {
+        ASSERT_TRUE(render(*s, "bench_gtao.toml", {97, 61}, outputs));
+        for (const std::string& name : outputs) {
+            const Image img = read(name);
+            EXPECT_EQ(non_finite(img), 0u) << name;
+            if (name.starts_with("ao") || name.starts_with("gtao")) {
+                EXPECT_EQ(outside_unit(img), 0u) << name;
+            }
+        }
+    }
+
+    const scene::SceneData plane = scene::far_plane_scene(5000.0f);
+    const VkExtent2D e{192, 108};
+    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs));
+    const Image depth = read("linear_depth"), blurred = read("ao");
+    double sum = 0;
+    float worst = 1;
+    uint32_t geometry = 0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x) {
+            if (!(depth.at(x, y) > 0)) continue;
+            ++geometry, sum += blurred.at(x, y), worst = std::min(worst, blurred.at(x, y));
+        }
+    std::printf("[aobench] gtao, grazing plane: %u geometry px, mean AO %.4f, min %.4f\n", geometry,
+                sum / std::max(geometry, 1u), worst);
+    EXPECT_GT(geometry, e.width * e.height / 3);
+    EXPECT_GE(sum / geometry, 0.97);
+    // The worst pixels are near the horizon, where a sample snapped to its texel's centre lies up to half
+    // a pixel off the slice, and the depth across that half pixel is large (the SC2 pass: 0.98).
+    EXPECT_GE(worst, 0.85f);
+
+    const scene::SceneData s = scene::showcase_scene();
+    std::map<std::string, Image> raws;
+    for (const char* radius : {"0.0001", "1.2", "500.0", "5000.0"}) {
+        ASSERT_TRUE(render(s, "gtao.toml", {160, 90}, outputs, {std::string("gtao.radius=") + radius}));
+        const Image raw = read("gtao_raw");
+        EXPECT_EQ(non_finite(raw), 0u) << radius;
+        EXPECT_EQ(outside_unit(raw), 0u) << radius;
+        raws[radius] = raw;
+    }
+    const auto max_difference = [](const Image& a, const Image& b) {
+        float worst_difference = 0.0f;
+        for (size_t i = 0; i < a.v.size() && i < b.v.size(); ++i)
+            worst_difference = std::max(worst_difference, std::abs(a.v[i] - b.v[i]));
+        return worst_difference;
+    };
+    EXPECT_LE(max_difference(raws["500.0"], raws["5000.0"]), 0.02f)
+        << "a radius past the clamp changed the AO";
+    EXPECT_GT(max_difference(raws["1.2"], raws["500.0"]), 0.05f) << "below the clamp the radius matters";
+    // A sub-pixel radius finds no occluder: open everywhere.
+    float darkest = 1.0f;
+    for (float v : raws["0.0001"].v) darkest = std::min(darkest, v);
+    EXPECT_GE(darkest, 0.95f);
+}
