@@ -48,6 +48,34 @@ TEST(Reflection, ComputeStorageImageAndLocalSize) {
     EXPECT_EQ(r.push_constants.size, 0u);
 }
 
+// What the pass types a shader declares are derived from: a storage image's format qualifier (the
+// format its resource must have), what a sampler or image returns, and a uniform block's members.
+TEST(Reflection, ImageFormatsSampledTypesAndUniformMembers) {
+    const Reflection r = reflect_or_fail("formats.comp");
+    ASSERT_EQ(r.bindings.size(), 7u);
+    using Kind = ValueType::Kind;
+    EXPECT_EQ(r.bindings[0].sampled_kind, Kind::float32);
+    EXPECT_EQ(r.bindings[1].sampled_kind, Kind::uint32);
+    EXPECT_EQ(r.bindings[2].image_format, VK_FORMAT_R16G16B16A16_SFLOAT);
+    EXPECT_EQ(r.bindings[3].image_format, VK_FORMAT_R32_UINT);
+    EXPECT_EQ(r.bindings[3].sampled_kind, Kind::uint32);
+    EXPECT_EQ(r.bindings[4].image_format, VK_FORMAT_R16G16_UNORM);
+    EXPECT_EQ(r.bindings[5].image_format, VK_FORMAT_UNDEFINED); // no qualifier
+    EXPECT_EQ(r.bindings[0].image_format, VK_FORMAT_UNDEFINED); // a sampler has none
+    const DescriptorBinding& block = r.bindings[6];
+    expect_binding(block, 0, 6, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, "params");
+    ASSERT_EQ(block.members.size(), 4u);
+    EXPECT_EQ(block.members[0].name, "tint");
+    EXPECT_EQ(block.members[0].offset, 0u);
+    EXPECT_EQ(block.members[0].type.components, 3u);
+    EXPECT_EQ(block.members[1].name, "gain");
+    EXPECT_EQ(block.members[1].offset, 12u);
+    EXPECT_EQ(block.members[2].type.kind, Kind::int32);
+    EXPECT_EQ(block.members[2].offset, 16u);
+    EXPECT_EQ(block.members[3].type.kind, Kind::other);
+    EXPECT_EQ(block.members[3].offset, 32u);
+}
+
 TEST(Reflection, ArraysTexelBuffersAndStorageBuffers) {
     const Reflection r = reflect_or_fail("arrays.frag");
     ASSERT_EQ(r.bindings.size(), 7u);
