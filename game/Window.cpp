@@ -6,12 +6,12 @@
 
 #include "engine/platform/Signals.h"
 #include "engine/render/Renderer.h"
-#include "game/passes/GamePasses.h"
 #include "engine/ui/Overlay.h"
 #include "engine/vk/Check.h"
 #include "engine/vk/Png.h"
 #include "engine/vk/Resources.h"
 #include "engine/vk/Window.h"
+#include "game/passes/GamePasses.h"
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -72,22 +72,6 @@ struct Fullscreen {
     }
 };
 
-VkImageMemoryBarrier2 swapchain_barrier(VkImage image, VkImageLayout from, VkImageLayout to,
-                                        VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access,
-                                        VkPipelineStageFlags2 dst_stage, VkAccessFlags2 dst_access) {
-    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.srcStageMask = src_stage;
-    b.srcAccessMask = src_access;
-    b.dstStageMask = dst_stage;
-    b.dstAccessMask = dst_access;
-    b.oldLayout = from;
-    b.newLayout = to;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-    return b;
-}
-
 // Median of a copy (the inputs keep their order).
 float median(std::vector<float> v) {
     if (v.empty()) return 0.0f;
@@ -110,34 +94,21 @@ void print_frame_summary(const std::vector<float>& present_to_present, const std
 // Appends to the frame's commands a copy of the presented image into `buffer`: outside the graph,
 // PRESENT_SRC -> TRANSFER_SRC -> PRESENT_SRC, after the graph's final barrier.
 void record_screenshot(VkCommandBuffer cmd, VkImage image, VkExtent2D extent, VkBuffer buffer) {
-    VkImageMemoryBarrier2 to_src =
-        swapchain_barrier(image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT,
-                          VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &to_src;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    vk::pipeline_barrier(
+        cmd, vk::image_barrier(image, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                               {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_MEMORY_WRITE_BIT},
+                               {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT}));
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
     region.imageExtent = {extent.width, extent.height, 1};
     vkCmdCopyImageToBuffer(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, buffer, 1, &region);
-    VkImageMemoryBarrier2 back =
-        swapchain_barrier(image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
-                          VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                          VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, VK_ACCESS_2_NONE);
-    VkBufferMemoryBarrier2 host{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-    host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-    host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-    host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-    host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-    host.srcQueueFamilyIndex = host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    host.buffer = buffer;
-    host.size = VK_WHOLE_SIZE;
-    dep.pImageMemoryBarriers = &back;
-    dep.bufferMemoryBarrierCount = 1;
-    dep.pBufferMemoryBarriers = &host;
-    vkCmdPipelineBarrier2(cmd, &dep);
+    const VkImageMemoryBarrier2 back =
+        vk::image_barrier(image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                          {VK_PIPELINE_STAGE_2_COPY_BIT}, {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT});
+    const VkBufferMemoryBarrier2 host =
+        vk::buffer_barrier(buffer, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                           {VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT});
+    vk::pipeline_barrier(cmd, std::span(&back, 1), std::span(&host, 1));
 }
 
 } // namespace

@@ -259,36 +259,19 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
     for (size_t r = 0; r < nr; ++r) {
         const graph::PlanResource& pr = plan.resources[r];
         if (pr.import != graph::ImportKind::history) continue;
-        VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        ib.dstStageMask = pr.final_state.stages;
-        ib.dstAccessMask = VK_ACCESS_2_NONE;
-        ib.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        ib.newLayout = pr.final_state.layout;
-        ib.image = b.images[r].image();
-        ib.subresourceRange = {pr.aspect, 0, 1, 0, 1};
-        init.push_back(ib);
+        init.push_back(vk::image_barrier(b.images[r].image(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                         pr.final_state.layout, {}, {pr.final_state.stages},
+                                         {pr.aspect, 0, 1, 0, 1}));
     }
     if (!init.empty()) {
-        vk_.immediate_submit([&](VkCommandBuffer cmd) {
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.imageMemoryBarrierCount = static_cast<uint32_t>(init.size());
-            dep.pImageMemoryBarriers = init.data();
-            vkCmdPipelineBarrier2(cmd, &dep);
-        });
+        vk_.immediate_submit([&](VkCommandBuffer cmd) { vk::pipeline_barrier(cmd, init); });
     }
 
     // Barriers and attachments, flattened; images are filled in per frame (imports change).
     const auto add_barrier = [&](const graph::PlanBarrier& pb) {
-        VkImageMemoryBarrier2 ib{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        ib.srcStageMask = pb.src.stages;
-        ib.srcAccessMask = pb.src.access;
-        ib.dstStageMask = pb.dst.stages;
-        ib.dstAccessMask = pb.dst.access;
-        ib.oldLayout = pb.src.layout;
-        ib.newLayout = pb.dst.layout;
-        ib.srcQueueFamilyIndex = ib.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        ib.subresourceRange = {plan.resources[pb.resource].aspect, 0, 1, 0, 1};
-        b.barriers.push_back(ib);
+        b.barriers.push_back(vk::image_barrier(VK_NULL_HANDLE, pb.src.layout, pb.dst.layout,
+                                               {pb.src.stages, pb.src.access}, {pb.dst.stages, pb.dst.access},
+                                               {plan.resources[pb.resource].aspect, 0, 1, 0, 1}));
         b.barrier_resource.push_back(pb.resource);
     };
     const auto add_attachment = [&](const graph::PlanAttachment& a) {
@@ -375,11 +358,7 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
     b.timer->begin_frame(cmd, frame_slot);
 
     const auto barriers = [&](uint32_t first, uint32_t end) {
-        if (first == end) return;
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = end - first;
-        dep.pImageMemoryBarriers = &b.barriers[first];
-        vkCmdPipelineBarrier2(cmd, &dep);
+        if (first != end) vk::pipeline_barrier(cmd, std::span(&b.barriers[first], end - first));
     };
 
     for (uint32_t i = 0; i < plan.passes.size(); ++i) {

@@ -202,26 +202,14 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
             const VkBufferCopy index_copy{vertex_bytes, 0, index_bytes};
             vkCmdCopyBuffer(cmd, src, vb, 1, &vertex_copy);
             vkCmdCopyBuffer(cmd, src, ib, 1, &index_copy);
-            VkBufferMemoryBarrier2 barriers[2]{};
-            for (VkBufferMemoryBarrier2& b : barriers) {
-                b.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2;
-                b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-                b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-                b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-                b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-                b.offset = 0;
-                b.size = VK_WHOLE_SIZE;
-            }
-            barriers[0].buffer = vb;
-            barriers[0].dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT;
-            barriers[0].dstAccessMask = VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT;
-            barriers[1].buffer = ib;
-            barriers[1].dstStageMask = VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
-            barriers[1].dstAccessMask = VK_ACCESS_2_INDEX_READ_BIT;
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.bufferMemoryBarrierCount = 2;
-            dep.pBufferMemoryBarriers = barriers;
-            vkCmdPipelineBarrier2(cmd, &dep);
+            constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
+            const VkBufferMemoryBarrier2 barriers[] = {
+                vk::buffer_barrier(
+                    vb, copied,
+                    {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
+                vk::buffer_barrier(ib, copied,
+                                   {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
+            vk::pipeline_barrier(cmd, {}, barriers);
         });
     } // staging freed: immediate_submit waited for the copy
 

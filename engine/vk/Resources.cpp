@@ -425,6 +425,46 @@ void Sampler::reset() {
     sampler_ = VK_NULL_HANDLE;
 }
 
+// ---- Barriers ----------------------------------------------------------------------------------
+
+VkImageMemoryBarrier2 image_barrier(VkImage image, VkImageLayout from, VkImageLayout to, SyncScope src,
+                                    SyncScope dst, const VkImageSubresourceRange& range) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = src.stages;
+    b.srcAccessMask = src.access;
+    b.dstStageMask = dst.stages;
+    b.dstAccessMask = dst.access;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = range;
+    return b;
+}
+
+VkBufferMemoryBarrier2 buffer_barrier(VkBuffer buffer, SyncScope src, SyncScope dst) {
+    VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    b.srcStageMask = src.stages;
+    b.srcAccessMask = src.access;
+    b.dstStageMask = dst.stages;
+    b.dstAccessMask = dst.access;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = buffer;
+    b.offset = 0;
+    b.size = VK_WHOLE_SIZE;
+    return b;
+}
+
+void pipeline_barrier(VkCommandBuffer cmd, std::span<const VkImageMemoryBarrier2> images,
+                      std::span<const VkBufferMemoryBarrier2> buffers) {
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = static_cast<uint32_t>(images.size());
+    dep.pImageMemoryBarriers = images.data();
+    dep.bufferMemoryBarrierCount = static_cast<uint32_t>(buffers.size());
+    dep.pBufferMemoryBarriers = buffers.data();
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
 // ---- Read-back ---------------------------------------------------------------------------------
 
 std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat format, VkExtent2D extent,
@@ -448,21 +488,10 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
     if (result != VK_SUCCESS) return {}; // out of memory: the caller reports it
 
     context.immediate_submit([&](VkCommandBuffer cmd) {
-        VkImageMemoryBarrier2 to_src{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        to_src.srcStageMask = last_stage;
-        to_src.srcAccessMask = last_access;
-        to_src.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        to_src.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-        to_src.oldLayout = current_layout;
-        to_src.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        to_src.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_src.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_src.image = image;
-        to_src.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = 1;
-        dep.pImageMemoryBarriers = &to_src;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        const VkImageMemoryBarrier2 to_src = image_barrier(
+            image, current_layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {last_stage, last_access},
+            {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        pipeline_barrier(cmd, to_src);
 
         VkBufferImageCopy2 region{VK_STRUCTURE_TYPE_BUFFER_IMAGE_COPY_2};
         region.bufferOffset = 0;
@@ -480,31 +509,16 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
 
         // The image goes back to the caller's layout; its destination scope is the caller's last use,
         // so a later barrier whose source scope is that use chains after this one.
-        VkImageMemoryBarrier2 restore = to_src;
-        restore.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        restore.srcAccessMask = VK_ACCESS_2_NONE; // a read: nothing to make available
-        restore.dstStageMask = last_stage;
-        restore.dstAccessMask = last_stage == VK_PIPELINE_STAGE_2_NONE ? VK_ACCESS_2_NONE : last_access;
-        restore.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        restore.newLayout = restore_layout;
+        const VkImageMemoryBarrier2 restore = image_barrier(
+            image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, restore_layout,
+            {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE}, // a read: nothing to make available
+            {last_stage, last_stage == VK_PIPELINE_STAGE_2_NONE ? VK_ACCESS_2_NONE : last_access});
         // The copy's writes to the staging buffer become visible to the host.
-        VkBufferMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-        to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-        to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-        to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-        to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_host.buffer = staging.buffer();
-        to_host.offset = 0;
-        to_host.size = VK_WHOLE_SIZE;
-        VkDependencyInfo dep2{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep2.bufferMemoryBarrierCount = 1;
-        dep2.pBufferMemoryBarriers = &to_host;
+        const VkBufferMemoryBarrier2 to_host =
+            buffer_barrier(staging.buffer(), {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                           {VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT});
         const bool needs_restore = restore_layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL || last_stage != 0;
-        dep2.imageMemoryBarrierCount = needs_restore ? 1 : 0;
-        dep2.pImageMemoryBarriers = &restore;
-        vkCmdPipelineBarrier2(cmd, &dep2);
+        pipeline_barrier(cmd, std::span(&restore, needs_restore ? 1 : 0), std::span(&to_host, 1));
     });
 
     std::vector<uint8_t> out(size);

@@ -12,6 +12,7 @@
 #include <vulkan/vulkan.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -203,6 +204,32 @@ class Sampler {
     const Context* context_ = nullptr;
     VkSampler sampler_ = VK_NULL_HANDLE;
 };
+
+// ---- Barriers (synchronization2) -----------------------------------------------------------------
+
+// One side of a barrier: the stages and accesses it waits for (source) or that wait for it
+// (destination). {} is none: nothing to wait for, or nothing that waits.
+struct SyncScope {
+    VkPipelineStageFlags2 stages = VK_PIPELINE_STAGE_2_NONE;
+    VkAccessFlags2 access = VK_ACCESS_2_NONE;
+};
+
+// Mip 0, layer 0 of a color image: what the engine's single-level images and the swapchain's have.
+inline constexpr VkImageSubresourceRange kColorRange{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+
+// Moves `range` of `image` from layout `from` to `to`, after `src` and before `dst`; queue families
+// are ignored (one queue).
+VkImageMemoryBarrier2 image_barrier(VkImage image, VkImageLayout from, VkImageLayout to, SyncScope src,
+                                    SyncScope dst, const VkImageSubresourceRange& range = kColorRange);
+// Makes `src`'s writes to the whole of `buffer` visible to `dst`.
+VkBufferMemoryBarrier2 buffer_barrier(VkBuffer buffer, SyncScope src, SyncScope dst);
+
+// Records one vkCmdPipelineBarrier2 with these barriers.
+void pipeline_barrier(VkCommandBuffer cmd, std::span<const VkImageMemoryBarrier2> images,
+                      std::span<const VkBufferMemoryBarrier2> buffers = {});
+inline void pipeline_barrier(VkCommandBuffer cmd, const VkImageMemoryBarrier2& image) {
+    pipeline_barrier(cmd, std::span(&image, 1));
+}
 
 // Copies mip 0, layer 0 of a 2D color image (usage must include TRANSFER_SRC) into host memory and
 // returns it tightly packed: extent.height rows of extent.width * format_texel_size(format) bytes.

@@ -92,12 +92,14 @@ TEST(ContextSelection, DeviceWithoutARequiredFeatureIsRefusedByName) {
         auto context = Context::create(test_context_desc(), &error);
         EXPECT_EQ(context, nullptr);
         EXPECT_NE(error.find("no Vulkan device meets the requirements"), std::string::npos) << error;
-        EXPECT_NE(error.find(std::string("lacks the Vulkan 1.3 feature ") + feature), std::string::npos) << error;
+        EXPECT_NE(error.find(std::string("lacks the Vulkan 1.3 feature ") + feature), std::string::npos)
+            << error;
     }
     ScopedEnv budget("SHROUD_DEVICE_MEMORY_BUDGET_MB", "lots");
     std::string error;
     EXPECT_EQ(Context::create(test_context_desc(), &error), nullptr);
-    EXPECT_NE(error.find("SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got 'lots'"), std::string::npos)
+    EXPECT_NE(error.find("SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got 'lots'"),
+              std::string::npos)
         << error;
 }
 
@@ -153,19 +155,10 @@ TEST_F(VkTest, SynchronizationValidationIsOn) {
                                             .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
                                             .name = "hazard"});
     context_->immediate_submit([&](VkCommandBuffer cmd) {
-        VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        barrier.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-        barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-        barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-        barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-        barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        barrier.image = image.image();
-        barrier.subresourceRange = image.subresource_range();
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = 1;
-        dep.pImageMemoryBarriers = &barrier;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        pipeline_barrier(cmd, image_barrier(image.image(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {},
+                                            {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                                            image.subresource_range()));
         const VkClearColorValue color{};
         const VkImageSubresourceRange range = image.subresource_range();
         vkCmdClearColorImage(cmd, image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1, &range);

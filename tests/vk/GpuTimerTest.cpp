@@ -27,20 +27,12 @@ TEST_F(VkTest, GpuTimerTimesAClear) {
         context_->immediate_submit([&](VkCommandBuffer cmd) {
             timer.begin_frame(cmd, slot);
             timer.begin(cmd, 1);
-            VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-            barrier.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT; // the previous frame's clear
-            barrier.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-            barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-            barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-            barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-            barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            barrier.image = image.image();
-            barrier.subresourceRange = image.subresource_range();
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.imageMemoryBarrierCount = 1;
-            dep.pImageMemoryBarriers = &barrier;
-            vkCmdPipelineBarrier2(cmd, &dep);
+            pipeline_barrier(cmd,
+                             image_barrier(image.image(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                           {VK_PIPELINE_STAGE_2_CLEAR_BIT}, // the previous frame's clear
+                                           {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                                           image.subresource_range()));
             VkClearColorValue color{};
             color.float32[1] = 1.0f;
             const VkImageSubresourceRange range = image.subresource_range();
