@@ -6,6 +6,18 @@
 #include <utility>
 
 namespace shroud::vk {
+namespace {
+
+// What create() adds to try_create(): a failure of the driver aborts (see Resources.h).
+template <class TryCreate>
+auto or_abort(TryCreate&& try_create) {
+    VkResult r = VK_SUCCESS;
+    auto object = try_create(&r);
+    SHROUD_VK_CHECK(r);
+    return object;
+}
+
+} // namespace
 
 uint32_t format_texel_size(VkFormat format) {
     switch (format) {
@@ -190,25 +202,19 @@ Image Image::try_create_unbound(const Context& context, const ImageDesc& desc, V
 }
 
 Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Image img = try_create_unbound(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return img;
+    return or_abort([&](VkResult* r) { return try_create_unbound(context, desc, r); });
 }
 
 Image Image::create(const Context& context, const ImageDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Image img = try_create(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return img;
+    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult* result) {
     Image img = try_create_unbound(context, desc, result);
     if (*result != VK_SUCCESS) return img;
     const std::string memory_name = img.name_ + " memory";
-    img.owned_memory_ = Memory::try_allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-                                             memory_name.c_str(), result);
+    img.owned_memory_ = Memory::try_allocate(
+        context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Image{};
     *result = img.try_bind(img.owned_memory_.memory(), 0);
     if (*result != VK_SUCCESS) return Image{};
@@ -230,7 +236,8 @@ VkResult Image::try_bind(VkDeviceMemory memory, VkDeviceSize offset) {
     SHROUD_ASSERT(valid(), "Image::bind on an empty image");
     SHROUD_ASSERT(!bound(), "Image::bind called twice");
     SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
-    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS) return r;
+    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS)
+        return r;
     bound_ = true;
     constexpr VkImageUsageFlags kViewUsage =
         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
@@ -347,10 +354,7 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
 }
 
 Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Buffer b = try_create(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return b;
+    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 Buffer::~Buffer() {
