@@ -511,24 +511,11 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             SHROUD_VK_CHECK(vkEndCommandBuffer(s.cmd));
             cpu_part += ms_since(record_start);
             present_start = Clock::now();
-            VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-            wait.semaphore = s.acquired;
-            wait.stageMask = VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT;
-            VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-            signal.semaphore = swapchain->render_finished(image);
-            signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-            VkCommandBufferSubmitInfo cbi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-            cbi.commandBuffer = s.cmd;
-            VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-            submit.waitSemaphoreInfoCount = 1;
-            submit.pWaitSemaphoreInfos = &wait;
-            submit.commandBufferInfoCount = 1;
-            submit.pCommandBufferInfos = &cbi;
-            submit.signalSemaphoreInfoCount = 1;
-            submit.pSignalSemaphoreInfos = &signal;
-            SHROUD_VK_CHECK(vkQueueSubmit2(context->queue(), 1, &submit, s.fence));
+            swapchain->submit(s.cmd, s.acquired, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, image,
+                              s.fence);
             ++frame;
-            const vk::SwapchainStatus presented = swapchain->present(signal.semaphore, image);
+            const vk::SwapchainStatus presented =
+                swapchain->present(swapchain->render_finished(image), image);
             present_part += ms_since(present_start);
             smooth(cpu_ms, cpu_part);
             smooth(present_ms, present_part);

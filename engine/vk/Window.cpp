@@ -357,6 +357,26 @@ SwapchainStatus Swapchain::acquire(VkSemaphore signal, uint32_t* image_index) {
     return SwapchainStatus::ok;
 }
 
+void Swapchain::submit(VkCommandBuffer cmd, VkSemaphore acquired, VkPipelineStageFlags2 wait_stage,
+                       uint32_t image_index, VkFence fence) const {
+    VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    wait.semaphore = acquired;
+    wait.stageMask = wait_stage;
+    VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
+    signal.semaphore = render_finished(image_index);
+    signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+    VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+    cmd_info.commandBuffer = cmd;
+    VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+    submit.waitSemaphoreInfoCount = 1;
+    submit.pWaitSemaphoreInfos = &wait;
+    submit.commandBufferInfoCount = 1;
+    submit.pCommandBufferInfos = &cmd_info;
+    submit.signalSemaphoreInfoCount = 1;
+    submit.pSignalSemaphoreInfos = &signal;
+    SHROUD_VK_CHECK(vkQueueSubmit2(context_.queue(), 1, &submit, fence));
+}
+
 SwapchainStatus Swapchain::present(VkSemaphore wait, uint32_t image_index) {
     VkPresentInfoKHR info{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
     info.waitSemaphoreCount = wait ? 1 : 0;

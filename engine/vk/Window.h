@@ -109,6 +109,11 @@ class Swapchain {
     // vkAcquireNextImageKHR without timeout; `signal` is signalled when the image may be written.
     // On out_of_date nothing is acquired and `signal` is left unsignalled.
     SwapchainStatus acquire(VkSemaphore signal, uint32_t* image_index);
+    // Submits `cmd`, which renders into image `image_index`, to the context's queue: it waits for
+    // `acquired` (acquire()'s semaphore) at `wait_stage`, then signals render_finished(image_index)
+    // and `fence`.
+    void submit(VkCommandBuffer cmd, VkSemaphore acquired, VkPipelineStageFlags2 wait_stage,
+                uint32_t image_index, VkFence fence) const;
     // Presents `image_index` after `wait` is signalled (use render_finished(image_index)).
     SwapchainStatus present(VkSemaphore wait, uint32_t image_index);
     // Test hook: the next acquire() returns surface_lost without acquiring, as it would after the

@@ -1,6 +1,7 @@
 #include "VkTestCommon.h"
 
 #include "engine/vk/Check.h"
+#include "engine/vk/Resources.h"
 #include "engine/vk/Window.h"
 
 namespace shroud::vk::test {
@@ -75,50 +76,23 @@ TEST(Window, SwapchainPresentsClearedFrames) {
             VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
             begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
             SHROUD_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
-            VkImageMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-            barrier.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT; // chains with the semaphore wait
-            barrier.dstStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-            barrier.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-            barrier.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-            barrier.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-            barrier.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            barrier.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-            barrier.image = swapchain->images()[index];
-            barrier.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.imageMemoryBarrierCount = 1;
-            dep.pImageMemoryBarriers = &barrier;
-            vkCmdPipelineBarrier2(cmd, &dep);
+            const VkImage image = swapchain->images()[index];
+            pipeline_barrier(
+                cmd, image_barrier(image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                   {VK_PIPELINE_STAGE_2_CLEAR_BIT}, // chains with the semaphore wait
+                                   {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}));
             VkClearColorValue color{};
             color.float32[0] = float(frame) / 6.0f;
             color.float32[3] = 1.0f;
-            vkCmdClearColorImage(cmd, barrier.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1,
-                                 &barrier.subresourceRange);
-            barrier.srcStageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-            barrier.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-            barrier.dstStageMask = VK_PIPELINE_STAGE_2_NONE; // the semaphore signal follows
-            barrier.dstAccessMask = VK_ACCESS_2_NONE;
-            barrier.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-            barrier.newLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-            vkCmdPipelineBarrier2(cmd, &dep);
+            vkCmdClearColorImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1, &kColorRange);
+            pipeline_barrier(cmd,
+                             image_barrier(image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                           VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
+                                           {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                                           {})); // the semaphore signal follows
             SHROUD_VK_CHECK(vkEndCommandBuffer(cmd));
 
-            VkSemaphoreSubmitInfo wait{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-            wait.semaphore = acquired;
-            wait.stageMask = VK_PIPELINE_STAGE_2_CLEAR_BIT;
-            VkSemaphoreSubmitInfo signal{VK_STRUCTURE_TYPE_SEMAPHORE_SUBMIT_INFO};
-            signal.semaphore = swapchain->render_finished(index);
-            signal.stageMask = VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
-            VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-            cmd_info.commandBuffer = cmd;
-            VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-            submit.waitSemaphoreInfoCount = 1;
-            submit.pWaitSemaphoreInfos = &wait;
-            submit.commandBufferInfoCount = 1;
-            submit.pCommandBufferInfos = &cmd_info;
-            submit.signalSemaphoreInfoCount = 1;
-            submit.pSignalSemaphoreInfos = &signal;
-            SHROUD_VK_CHECK(vkQueueSubmit2(context->queue(), 1, &submit, fence));
+            swapchain->submit(cmd, acquired, VK_PIPELINE_STAGE_2_CLEAR_BIT, index, fence);
             const SwapchainStatus present = swapchain->present(swapchain->render_finished(index), index);
             EXPECT_NE(present, SwapchainStatus::out_of_date);
             ++presented;
