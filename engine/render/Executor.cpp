@@ -162,7 +162,7 @@ std::string memory_error(const vk::Context& context, VkResult r, const std::stri
     std::string budget;
     if (context.memory_budget() != ~VkDeviceSize(0))
         budget = " of a " + std::to_string(context.memory_budget() >> 20) + " MiB budget";
-    return what + ": " + why + " (" + shader::vk_result_name(r) + "; " + sizes + budget +
+    return what + ": " + why + " (" + vk::result_string(r) + "; " + sizes + budget +
            "): use a smaller output size or fewer, smaller images\n";
 }
 

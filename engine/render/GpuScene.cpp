@@ -164,7 +164,7 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     VkResult result = VK_SUCCESS;
     const auto out_of_memory = [&](const char* what, VkDeviceSize bytes) {
         fail(error, std::string("the scene's ") + what + " (" + std::to_string(bytes >> 10) +
-                        " KiB) cannot be allocated: " + shader::vk_result_name(result));
+                        " KiB) cannot be allocated: " + vk::result_string(result));
         return nullptr;
     };
     scene->vertices_ = vk::Buffer::try_create(

@@ -147,7 +147,7 @@ bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t
             if (error)
                 *error += "the offscreen output (" + std::to_string(r.extent.width) + "x" +
                           std::to_string(r.extent.height) +
-                          ") cannot be created: " + shader::vk_result_name(result) + "\n";
+                          ") cannot be created: " + vk::result_string(result) + "\n";
             return false;
         }
     }

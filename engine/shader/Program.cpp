@@ -1,5 +1,7 @@
 #include "engine/shader/Program.h"
 
+#include "engine/vk/Check.h"
+
 #include <algorithm>
 #include <cassert>
 #include <utility>
@@ -15,7 +17,7 @@ void report(std::vector<std::string>* errors, std::string message) {
 // Returns true on VK_SUCCESS; otherwise reports "<call> failed: <result> (<what>)".
 bool check(VkResult result, const char* call, const char* what, std::vector<std::string>* errors) {
     if (result == VK_SUCCESS) return true;
-    report(errors, std::string(call) + " failed: " + vk_result_name(result) +
+    report(errors, std::string(call) + " failed: " + vk::result_string(result) +
                        (what && *what ? std::string(" (") + what + ")" : std::string()));
     return false;
 }
@@ -61,37 +63,6 @@ VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
 }
 
 } // namespace
-
-const char* vk_result_name(VkResult result) {
-    switch (result) {
-    case VK_SUCCESS:
-        return "VK_SUCCESS";
-    case VK_NOT_READY:
-        return "VK_NOT_READY";
-    case VK_TIMEOUT:
-        return "VK_TIMEOUT";
-    case VK_INCOMPLETE:
-        return "VK_INCOMPLETE";
-    case VK_ERROR_OUT_OF_HOST_MEMORY:
-        return "VK_ERROR_OUT_OF_HOST_MEMORY";
-    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
-        return "VK_ERROR_OUT_OF_DEVICE_MEMORY";
-    case VK_ERROR_INITIALIZATION_FAILED:
-        return "VK_ERROR_INITIALIZATION_FAILED";
-    case VK_ERROR_DEVICE_LOST:
-        return "VK_ERROR_DEVICE_LOST";
-    case VK_ERROR_FEATURE_NOT_PRESENT:
-        return "VK_ERROR_FEATURE_NOT_PRESENT";
-    case VK_ERROR_FORMAT_NOT_SUPPORTED:
-        return "VK_ERROR_FORMAT_NOT_SUPPORTED";
-    case VK_ERROR_INVALID_SHADER_NV:
-        return "VK_ERROR_INVALID_SHADER_NV";
-    case VK_PIPELINE_COMPILE_REQUIRED:
-        return "VK_PIPELINE_COMPILE_REQUIRED";
-    default:
-        return "VkResult error";
-    }
-}
 
 // --- ShaderModule ---
 

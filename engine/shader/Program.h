@@ -33,8 +33,6 @@ namespace shroud::shader {
 // Called once for each object created with a non-null name: (object type, handle as uint64_t, name).
 using NameFn = std::function<void(VkObjectType, uint64_t, const char*)>;
 
-const char* vk_result_name(VkResult result);
-
 class ShaderModule {
   public:
     ShaderModule() = default;
