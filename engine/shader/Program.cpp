@@ -33,30 +33,26 @@ VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
                        VK_COLOR_COMPONENT_A_BIT;
     s.colorBlendOp = VK_BLEND_OP_ADD;
     s.alphaBlendOp = VK_BLEND_OP_ADD;
+    // Alpha accumulates like coverage: its source factor is always ONE, its destination the colour's.
+    const auto blend = [&s](VkBlendFactor src_color, VkBlendFactor dst) {
+        s.blendEnable = VK_TRUE;
+        s.srcColorBlendFactor = src_color;
+        s.dstColorBlendFactor = dst;
+        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        s.dstAlphaBlendFactor = dst;
+    };
     switch (mode) {
     case BlendMode::off:
         s.blendEnable = VK_FALSE;
         break;
     case BlendMode::alpha:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend(VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA);
         break;
     case BlendMode::premultiplied:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend(VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA);
         break;
     case BlendMode::additive:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blend(VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_ONE);
         break;
     }
     return s;
