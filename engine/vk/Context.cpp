@@ -174,6 +174,29 @@ std::string describe(const std::vector<Candidate>& candidates) {
 
 } // namespace
 
+VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
+                                                             void* user) {
+    VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
+    info.messageSeverity =
+        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
+    info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
+                       VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
+    info.pfnUserCallback = callback;
+    info.pUserData = user;
+    return info;
+}
+
+VkValidationFeaturesEXT synchronization_validation_features() {
+    // Best practices and GPU-assisted validation stay off: they are off unless enabled here.
+    static constexpr VkValidationFeatureEnableEXT kEnables[] = {
+        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
+    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
+    features.enabledValidationFeatureCount = 1;
+    features.pEnabledValidationFeatures = kEnables;
+    return features;
+}
+
 std::unique_ptr<Context> Context::create(const ContextDesc& desc, std::string* error) {
     std::unique_ptr<Context> context(new Context());
     if (!context->init(desc, error)) return nullptr; // the destructor releases what init() created
@@ -247,23 +270,9 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     app.engineVersion = VK_MAKE_API_VERSION(0, 0, 1, 0);
     app.apiVersion = VK_API_VERSION_1_3;
 
-    VkDebugUtilsMessengerCreateInfoEXT messenger_info{
-        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    messenger_info.messageSeverity =
-        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-    messenger_info.pfnUserCallback = &Context::debug_callback;
-    messenger_info.pUserData = this;
-
-    // Synchronization validation on; best practices and GPU-assisted validation stay off (they are
-    // off unless enabled here).
-    const VkValidationFeatureEnableEXT enables[] = {
-        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
-    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
-    features.enabledValidationFeatureCount = 1;
-    features.pEnabledValidationFeatures = enables;
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info =
+        validation_messenger_info(&Context::debug_callback, this);
+    VkValidationFeaturesEXT features = synchronization_validation_features();
 
     VkInstanceCreateInfo instance_info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
     instance_info.pApplicationInfo = &app;
@@ -372,7 +381,9 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
         char* end = nullptr;
         const unsigned long long mb = std::strtoull(budget, &end, 10);
         if (!end || *end || mb > (1ull << 40)) {
-            if (error) *error = "SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got '" + std::string(budget) + "'";
+            if (error)
+                *error =
+                    "SHROUD_DEVICE_MEMORY_BUDGET_MB wants a number of MiB, got '" + std::string(budget) + "'";
             return false;
         }
         memory_budget_ = VkDeviceSize(mb) << 20;

@@ -17,6 +17,14 @@
 
 namespace shroud::vk {
 
+// What every instance the project makes (a Context, the shader tests' own) asks of the Khronos
+// validation layer: a messenger for warnings and errors of the general, validation and performance
+// types, sent to `callback` with `user`; and synchronization validation, to chain into
+// VkInstanceCreateInfo (its pNext is left null).
+VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
+                                                             void* user);
+VkValidationFeaturesEXT synchronization_validation_features();
+
 struct ContextDesc {
     const char* app_name = "shroud";
     // Khronos validation with synchronization validation. The environment variable SHROUD_VALIDATION

@@ -1,5 +1,7 @@
 #include "VulkanDevice.h"
 
+#include "engine/vk/Context.h"
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,21 +61,10 @@ VulkanDevice::VulkanDevice() {
     app.pApplicationName = "shroud_shader_tests";
     app.apiVersion = VK_API_VERSION_1_3;
 
-    VkDebugUtilsMessengerCreateInfoEXT messenger_info{
-        VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
-    messenger_info.messageSeverity =
-        VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
-    messenger_info.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
-                                 VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-    messenger_info.pfnUserCallback = &VulkanDevice::on_message;
-    messenger_info.pUserData = this;
-
-    const VkValidationFeatureEnableEXT enables[] = {
-        VK_VALIDATION_FEATURE_ENABLE_SYNCHRONIZATION_VALIDATION_EXT};
-    VkValidationFeaturesEXT features{VK_STRUCTURE_TYPE_VALIDATION_FEATURES_EXT};
-    features.enabledValidationFeatureCount = 1;
-    features.pEnabledValidationFeatures = enables;
+    // The engine's settings, so these tests validate as strictly as vk::Context does.
+    VkDebugUtilsMessengerCreateInfoEXT messenger_info =
+        vk::validation_messenger_info(&VulkanDevice::on_message, this);
+    VkValidationFeaturesEXT features = vk::synchronization_validation_features();
     features.pNext = &messenger_info; // also report messages from vkCreateInstance itself
 
     const char* layers[] = {kValidation};

@@ -1,7 +1,9 @@
 #pragma once
-// A minimal Vulkan 1.3 instance and device for the shader tests (lavapipe in CI), independent of
-// vk::Context. With SHROUD_VALIDATION=1 the Khronos validation layer (with synchronization validation)
-// is enabled and every warning or error it reports is counted; tests assert the count stays zero.
+// A minimal Vulkan 1.3 instance and device for the shader tests (lavapipe in CI), apart from
+// vk::Context (it enables VK_KHR_push_descriptor, which a Context does not). With SHROUD_VALIDATION=1
+// the Khronos validation layer is enabled as a Context enables it (vk::validation_messenger_info,
+// vk::synchronization_validation_features) and every warning or error it reports is counted; tests
+// assert the count stays zero.
 
 #include <vulkan/vulkan.h>
 
