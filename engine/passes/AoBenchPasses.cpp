@@ -41,69 +41,45 @@ std::vector<float> hemisphere_kernel(uint32_t n, uint64_t seed) {
     return out;
 }
 
+// Rotation vectors in the view-space XY plane, as in the originals (z = 0).
+std::vector<float> hemisphere_noise(uint32_t size, uint64_t seed) {
+    Random rng{seed * 0x2545f4914f6cdd1dull + 11};
+    std::vector<float> out(size_t(size) * size * 4, 0.0f);
+    for (size_t i = 0; i < out.size(); i += 4) {
+        out[i + 0] = rng.signed_unit();
+        out[i + 1] = rng.signed_unit();
+    }
+    return out;
+}
+
 // ------------------------------------------------------------------------------------------------
 
-class HemisphereSsaoPass final : public render::Pass {
+class HemisphereSsaoPass final : public AoPass<shared::HemisphereParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"}, normals{this, "normals"}, ao{this, "ao"};
-        render::Param<int64_t> samples{this, "samples"}, noise_size{this, "noise_size"}, seed{this, "seed"};
-        render::Param<float> radius{this, "radius"}, bias{this, "bias"}, power{this, "power"},
-            intensity{this, "intensity"}, max_radius_pixels{this, "max_radius_pixels"};
-        render::Param<render::Vector> fixed_noise{this, "fixed_noise"};
+    struct Handles : AoHandles {
+        render::Param<float> bias{this, "bias"}, power{this, "power"};
     };
     explicit HemisphereSsaoPass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    AoSampling sampling_;
-    shared::HemisphereParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
-        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/hemisphere.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.ao).format, "hemisphere_ssao", error);
-        if (!pipeline_) return false;
-
         const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
-        const uint32_t samples = static_cast<uint32_t>(p[h_.samples]);
-        const uint32_t noise_size = static_cast<uint32_t>(p[h_.noise_size]);
-        // Rotation vectors in the view-space XY plane, as in the originals (z = 0).
-        Random rng{seed * 0x2545f4914f6cdd1dull + 11};
-        std::vector<float> noise(size_t(noise_size) * noise_size * 4, 0.0f);
-        const bool fixed = p[h_.fixed_noise].size() >= 3;
-        for (size_t i = 0; i < noise.size(); i += 4) {
-            for (size_t c = 0; c < 3; ++c)
-                noise[i + c] = fixed ? p.element(h_.fixed_noise, c) : (c < 2 ? rng.signed_unit() : 0.0f);
-        }
-        const std::vector<float> kernel = hemisphere_kernel(samples, seed);
-        if (!sampling_.create(ctx, program_, h_.depth.index(), h_.normals.index(), noise, noise_size, kernel,
-                              {}, "hemisphere ssao", error))
+        if (!create(ctx, "aobench/hemisphere.frag", {}, h_, "hemisphere_ssao",
+                    hemisphere_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
+                    hemisphere_kernel(static_cast<uint32_t>(p[h_.samples]), seed), {}, error))
             return false;
-        params_.radius = p[h_.radius];
         params_.bias = p[h_.bias];
         params_.power = p[h_.power];
-        params_.intensity = p[h_.intensity];
-        params_.max_radius_pixels = p[h_.max_radius_pixels];
-        params_.sample_count = samples;
-        params_.noise_size = noise_size;
-        params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.ao).extent.width);
-        params_.ratio_y = float(ctx.image(h_.depth).extent.height) / float(ctx.image(h_.ao).extent.height);
         return true;
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
-    }
+  private:
+    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class BoxBlurPass final : public render::Pass {
+class BoxBlurPass final : public FullscreenPass<shared::BoxBlurParams> {
   public:
     struct Handles : render::PassHandles {
         render::Slot ao{this, "ao"}, out{this, "out"};
@@ -111,36 +87,23 @@ class BoxBlurPass final : public render::Pass {
     };
     explicit BoxBlurPass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
-    shared::BoxBlurParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
-        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/box_blur.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "box_blur", error);
-        if (!pipeline_) return false;
         const render::ImageBinding images[] = {
             {"ao_src", ctx.image(h_.ao).view, ctx.image(h_.ao).layout, ctx.nearest_sampler}};
-        if (!set_.create(ctx.vk, program_.layout, 0, images, {}, error, ctx.pass.name.c_str())) return false;
+        if (!create(ctx, "aobench/box_blur.frag", {}, h_.out, images, {}, "box_blur", error)) return false;
         params_.size = static_cast<int>(ctx.params()[h_.size]);
         params_.target_w = float(ctx.image(h_.out).extent.width);
         params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
-    }
+  private:
+    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class FetchCalibrationPass final : public render::Pass {
+class FetchCalibrationPass final : public FullscreenPass<shared::CalibrationParams> {
   public:
     struct Handles : render::PassHandles {
         render::Slot depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
@@ -149,21 +112,8 @@ class FetchCalibrationPass final : public render::Pass {
     };
     explicit FetchCalibrationPass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    vk::Buffer offsets_;
-    render::DescriptorSet set_;
-    shared::CalibrationParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
-        program_ = ctx.shaders.load({"fullscreen.vert", "aobench/fetch_calibration.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "fetch_calibration", error);
-        if (!pipeline_) return false;
         // A golden-angle spiral filling a disc of radius `spread_pixels`, like an AO kernel on screen.
         const uint32_t n = static_cast<uint32_t>(p[h_.samples]); // 1..64, as declared
         std::vector<int32_t> offsets(size_t(shared::kCalibrationMaxSamples) * 4, 0);
@@ -180,7 +130,8 @@ class FetchCalibrationPass final : public render::Pass {
             {"normals", ctx.image(h_.normals).view, ctx.image(h_.normals).layout, ctx.nearest_sampler},
         };
         const render::BufferBinding buffers[] = {{"Offsets", offsets_.buffer()}};
-        if (!set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+        if (!create(ctx, "aobench/fetch_calibration.frag", {}, h_.out, images, buffers, "fetch_calibration",
+                    error))
             return false;
         params_.sample_count = n;
         params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.out).extent.width);
@@ -188,9 +139,9 @@ class FetchCalibrationPass final : public render::Pass {
         return true;
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
-    }
+  private:
+    const Handles& h_;
+    vk::Buffer offsets_;
 };
 
 } // namespace

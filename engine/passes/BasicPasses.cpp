@@ -56,9 +56,7 @@ class TrianglePass final : public render::Pass {
             d.depth_write = ctx.access(h_.depth) == graph::Access::depth;
         }
         d.name = "triangle";
-        std::vector<std::string> errors;
-        pipeline_ = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-        *error += errors_text(errors);
+        pipeline_ = graphics_pipeline(ctx, d, error);
         return static_cast<bool>(pipeline_);
     }
 
@@ -96,13 +94,7 @@ class TintPass final : public render::Pass {
         program_ = ctx.shaders.load({"passes/tint.comp"}, error,
                                     {{"STORAGE_FORMAT", storage_qualifier(ctx.image(h_.out).format)}});
         if (!program_) return false;
-        shader::ComputePipelineDesc d;
-        d.layout = program_.layout.handle();
-        d.module = program_.modules[0].handle();
-        d.name = "tint";
-        std::vector<std::string> errors;
-        pipeline_ = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-        *error += errors_text(errors);
+        pipeline_ = compute_pipeline(ctx, program_, "tint", error);
         if (!pipeline_) return false;
         return sets_.create(ctx, program_.layout,
                             {{h_.src.index(), "src", ctx.linear_sampler}, {h_.out.index(), "dst"}}, false,
@@ -140,10 +132,8 @@ class BlitPass final : public render::Pass {
     explicit BlitPass(const Handles& h) : h_(h) {}
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        program_ = ctx.shaders.load({"fullscreen.vert", "passes/blit.frag"}, error);
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "blit", error);
-        if (!pipeline_) return false;
+        if (!fullscreen_program(ctx, "passes/blit.frag", {}, h_.out, "blit", program_, pipeline_, error))
+            return false;
         const std::string& channel = ctx.params()[h_.channel];
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
         return sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.linear_sampler}}, false,

@@ -1,14 +1,16 @@
-// Helpers shared by the built-in passes: error reporting, slot checks, fullscreen pipelines, binding
-// and push constants. What AO passes share is in AoSampling.h.
+// Helpers shared by the built-in passes: error reporting, slot checks, pipelines, binding, push
+// constants and the common fullscreen pass (FullscreenPass). What AO passes share is in AoSampling.h.
 #pragma once
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/Pass.h"
+#include "engine/render/ShaderLibrary.h"
 #include "engine/render/Upload.h"
 
 #include <array>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shroud::passes {
@@ -38,6 +40,28 @@ inline std::string errors_text(const std::vector<std::string>& errors) {
     return s;
 }
 
+// The pipeline `d` describes, named for debuggers; its errors are appended to `error`.
+inline shader::Pipeline graphics_pipeline(const render::SetupContext& ctx,
+                                          const shader::GraphicsPipelineDesc& d, std::string* error) {
+    std::vector<std::string> errors;
+    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+    *error += errors_text(errors);
+    return p;
+}
+
+// The compute pipeline of `program`, whose one shader is a compute shader.
+inline shader::Pipeline compute_pipeline(const render::SetupContext& ctx, const shader::Program& program,
+                                         const char* name, std::string* error) {
+    shader::ComputePipelineDesc d;
+    d.layout = program.layout.handle();
+    d.module = program.modules[0].handle();
+    d.name = name;
+    std::vector<std::string> errors;
+    shader::Pipeline p = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
+    *error += errors_text(errors);
+    return p;
+}
+
 // A pipeline for shaders/fullscreen.vert + a fragment shader, writing colour attachments of `colors`.
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
                                             std::span<const VkFormat> colors, const char* name,
@@ -48,10 +72,7 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
     d.stages = stages;
     d.color_formats = colors;
     d.name = name;
-    std::vector<std::string> errors;
-    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-    *error += errors_text(errors);
-    return p;
+    return graphics_pipeline(ctx, d, error);
 }
 // The same with one colour attachment.
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
@@ -59,6 +80,18 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
     return fullscreen_pipeline(ctx, program, std::span(&color, 1), name, error);
 }
 
+using ShaderDefines = std::vector<std::pair<std::string, std::string>>;
+
+// The set-up every fullscreen pass starts with: `fragment` with fullscreen.vert (and `defines`) and its
+// pipeline writing slot `out`.
+inline bool fullscreen_program(const render::SetupContext& ctx, const char* fragment,
+                               const ShaderDefines& defines, const render::Slot& out, const char* name,
+                               shader::Program& program, shader::Pipeline& pipeline, std::string* error) {
+    program = ctx.shaders.load({"fullscreen.vert", fragment}, error, defines);
+    if (!program) return false;
+    pipeline = fullscreen_pipeline(ctx, program, ctx.image(out).format, name, error);
+    return static_cast<bool>(pipeline);
+}
 inline void bind(const render::RecordContext& ctx, const shader::Pipeline& pipeline,
                  const shader::Program& program, VkDescriptorSet set) {
     vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline.handle());
@@ -80,5 +113,29 @@ void draw_fullscreen(const render::RecordContext& ctx, const shader::Pipeline& p
     push(ctx, program, data);
     vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
 }
+
+// The record half most fullscreen passes are: `fragment` with fullscreen.vert, one descriptor set and
+// push constants `Params`. A subclass reads its handles, calls create() and fills params_.
+template <class Params>
+class FullscreenPass : public render::Pass {
+  protected:
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::DescriptorSet set_;
+    Params params_{};
+
+    // fullscreen_program() and the set of `images` and `buffers` (the pass binds no imported image).
+    bool create(const render::SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
+                const render::Slot& out, std::span<const render::ImageBinding> images,
+                std::span<const render::BufferBinding> buffers, const char* name, std::string* error) {
+        return fullscreen_program(ctx, fragment, defines, out, name, program_, pipeline_, error) &&
+               set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str());
+    }
+
+  public:
+    void record(const render::RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+};
 
 } // namespace shroud::passes

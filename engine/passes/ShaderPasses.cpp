@@ -63,13 +63,7 @@ class ShaderPass final : public render::Pass {
             return false;
 
         if (compute_) {
-            shader::ComputePipelineDesc d;
-            d.layout = program_.layout.handle();
-            d.module = program_.modules[0].handle();
-            d.name = ctx.pass.name.c_str();
-            std::vector<std::string> errors;
-            pipeline_ = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-            *error += errors_text(errors);
+            pipeline_ = compute_pipeline(ctx, program_, ctx.pass.name.c_str(), error);
             for (int k = 0; k < 3; ++k) local_size_[k] = std::max(1u, r.local_size[k]);
         } else {
             pipeline_ = fullscreen_pipeline(ctx, program_, colors, ctx.pass.name.c_str(), error);

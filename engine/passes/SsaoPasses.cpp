@@ -40,10 +40,7 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
     d.color_formats = colors;
     d.depth_format = depth;
     d.name = name;
-    std::vector<std::string> errors;
-    shader::Pipeline p = shader::create_graphics_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
-    *error += errors_text(errors);
-    return p;
+    return graphics_pipeline(ctx, d, error);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -56,8 +53,7 @@ class SceneDrawPass : public render::Pass {
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, kMaxFrames> sets_;
 
-    bool create(const SetupContext& ctx, const char* fragment,
-                const std::vector<std::pair<std::string, std::string>>& defines,
+    bool create(const SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
                 std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
                 std::span<const render::ImageBinding> images, std::string* error) {
         if (!ctx.scene)
@@ -154,89 +150,45 @@ class BackDepthPass final : public SceneDrawPass {
 
 // ------------------------------------------------------------------------------------------------
 
-class SsaoPass final : public render::Pass {
+class SsaoPass final : public AoPass<shared::SsaoParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"}, normals{this, "normals"}, ao{this, "ao"},
-            back_depth{this, "back_depth"};
-        render::Param<int64_t> samples{this, "samples"}, noise_size{this, "noise_size"}, seed{this, "seed"};
-        render::Param<float> radius{this, "radius"}, epsilon{this, "epsilon"},
-            full_threshold{this, "full_threshold"}, no_threshold{this, "no_threshold"}, power{this, "power"},
-            intensity{this, "intensity"}, normal_influence{this, "normal_influence"},
-            max_radius_pixels{this, "max_radius_pixels"};
-        render::Param<render::Vector> fixed_noise{this, "fixed_noise"};
+    struct Handles : AoHandles {
+        render::Slot back_depth{this, "back_depth"};
+        render::Param<float> epsilon{this, "epsilon"}, full_threshold{this, "full_threshold"},
+            no_threshold{this, "no_threshold"}, power{this, "power"},
+            normal_influence{this, "normal_influence"};
     };
     explicit SsaoPass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    AoSampling sampling_;
-    shared::SsaoParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
         const bool has_back = ctx.bound(h_.back_depth);
         if (has_back && !same_size(ctx, h_.depth, h_.back_depth, error)) return false;
         const bool packed = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
-        program_ = ctx.shaders.load({"fullscreen.vert", "ssao/ssao.frag"}, error,
-                                    {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
-                                     {"PACKED", packed ? "1" : "0"},
-                                     {"FALLOFF_SQUARE", p[h_.power] == 2.0f ? "1" : "0"}});
-        if (!program_) return false;
-        pipeline_ = fullscreen_pipeline(ctx, program_, ctx.image(h_.ao).format, "ssao", error);
-        if (!pipeline_) return false;
-
         const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
-        const uint32_t noise_size = static_cast<uint32_t>(p[h_.noise_size]);
-        std::vector<float> noise = ssao_noise(noise_size, seed);
-        if (p[h_.fixed_noise].size() >= 3)
-            for (size_t i = 0; i < noise.size(); i += 4)
-                for (size_t c = 0; c < 3; ++c) noise[i + c] = p.element(h_.fixed_noise, c);
-        const std::vector<float> kernel = ssao_kernel(shared::kSsaoMaxSamples, seed);
         const render::ImageBinding back = {"back_depth", ctx.image(h_.back_depth).view,
                                            ctx.image(h_.back_depth).layout, ctx.nearest_sampler};
-        if (!sampling_.create(ctx, program_, h_.depth.index(), h_.normals.index(), noise, noise_size, kernel,
-                              has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(),
-                              "ssao", error))
+        if (!create(ctx, "ssao/ssao.frag",
+                    {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
+                     {"PACKED", packed ? "1" : "0"},
+                     {"FALLOFF_SQUARE", p[h_.power] == 2.0f ? "1" : "0"}},
+                    h_, "ssao", ssao_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
+                    ssao_kernel(shared::kSsaoMaxSamples, seed),
+                    has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(), error))
             return false;
-        params_.radius = p[h_.radius];
         params_.epsilon = p[h_.epsilon];
         params_.full_threshold = p[h_.full_threshold];
         params_.no_threshold = p[h_.no_threshold];
         params_.falloff_power = p[h_.power];
-        params_.intensity = p[h_.intensity];
         params_.normal_influence = p[h_.normal_influence];
-        params_.max_radius_pixels = p[h_.max_radius_pixels];
-        params_.sample_count = static_cast<uint32_t>(p[h_.samples]);
-        params_.noise_size = noise_size;
-        params_.ratio_x = float(ctx.image(h_.depth).extent.width) / float(ctx.image(h_.ao).extent.width);
-        params_.ratio_y = float(ctx.image(h_.depth).extent.height) / float(ctx.image(h_.ao).extent.height);
         return true;
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
-    }
+  private:
+    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
-
-// The set-up the fullscreen AO passes share: `fragment` with fullscreen.vert (and `defines`), its
-// pipeline writing slot `out`, and one descriptor set of `images`.
-bool fullscreen_program(const SetupContext& ctx, const char* fragment,
-                        const std::vector<std::pair<std::string, std::string>>& defines,
-                        const render::Slot& out, std::span<const render::ImageBinding> images,
-                        const char* name, shader::Program& program, shader::Pipeline& pipeline,
-                        render::DescriptorSet& set, std::string* error) {
-    program = ctx.shaders.load({"fullscreen.vert", fragment}, error, defines);
-    if (!program) return false;
-    pipeline = fullscreen_pipeline(ctx, program, ctx.image(out).format, name, error);
-    if (!pipeline) return false;
-    return set.create(ctx.vk, program.layout, 0, images, {}, error, ctx.pass.name.c_str());
-}
 
 // An AO image and the full-size G-buffer that guides it ("ao_src", "linear_depth", "normals"), nearest.
 std::array<render::ImageBinding, 3> guided_ao_images(const SetupContext& ctx, const render::Slot& ao,
@@ -259,7 +211,7 @@ shared::PackedBlurParams packed_params(const SetupContext& ctx, const render::Pa
     return b;
 }
 
-class BlurPass final : public render::Pass {
+class BlurPass final : public FullscreenPass<shared::BlurParams> {
   public:
     struct Handles : render::PassHandles {
         render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
@@ -272,10 +224,6 @@ class BlurPass final : public render::Pass {
 
   private:
     const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
-    shared::BlurParams params_{};
     shared::PackedBlurParams packed_params_{};
     bool packed_ = false;
 
@@ -296,13 +244,13 @@ class BlurPass final : public render::Pass {
         const render::ImageBinding image = {"ao_src", ctx.image(h_.ao).view, ctx.image(h_.ao).layout,
                                             ctx.nearest_sampler};
         packed_params_ = packed_params(ctx, h_.depth_threshold, h_.normal_threshold, h_.out);
-        return fullscreen_program(ctx, "ssao/blur_packed.frag",
-                                  {{"RADIUS", std::to_string(radius)},
-                                   {"SIGMA", sigma_text},
-                                   {"STEP", std::to_string(p[h_.interleave])},
-                                   {"DIR_X", dir == "y" ? "0" : "1"},
-                                   {"DIR_Y", dir == "x" ? "0" : "1"}},
-                                  h_.out, std::span(&image, 1), "blur", program_, pipeline_, set_, error);
+        return create(ctx, "ssao/blur_packed.frag",
+                      {{"RADIUS", std::to_string(radius)},
+                       {"SIGMA", sigma_text},
+                       {"STEP", std::to_string(p[h_.interleave])},
+                       {"DIR_X", dir == "y" ? "0" : "1"},
+                       {"DIR_Y", dir == "x" ? "0" : "1"}},
+                      h_.out, std::span(&image, 1), {}, "blur", error);
     }
 
   public:
@@ -313,9 +261,8 @@ class BlurPass final : public render::Pass {
             return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
         if (!ctx.bound(h_.depth) || !ctx.bound(h_.normals))
             return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
-        if (!fullscreen_program(ctx, "ssao/blur.frag", {}, h_.out,
-                                guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), "blur", program_,
-                                pipeline_, set_, error))
+        if (!create(ctx, "ssao/blur.frag", {}, h_.out, guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), {},
+                    "blur", error))
             return false;
         const render::PassParams p = ctx.params();
         const std::string& dir = p[h_.direction];
@@ -343,7 +290,7 @@ class BlurPass final : public render::Pass {
 
 // ------------------------------------------------------------------------------------------------
 
-class AoUpsamplePass final : public render::Pass {
+class AoUpsamplePass final : public FullscreenPass<shared::PackedBlurParams> {
   public:
     struct Handles : render::PassHandles {
         render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
@@ -352,25 +299,15 @@ class AoUpsamplePass final : public render::Pass {
     };
     explicit AoUpsamplePass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
-    shared::PackedBlurParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!same_size(ctx, h_.depth, h_.normals, error)) return false;
         params_ = packed_params(ctx, h_.depth_threshold, h_.normal_threshold, h_.out);
-        return fullscreen_program(ctx, "ssao/ao_upsample.frag", {}, h_.out,
-                                  guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), "ao_upsample", program_,
-                                  pipeline_, set_, error);
+        return create(ctx, "ssao/ao_upsample.frag", {}, h_.out,
+                      guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), {}, "ao_upsample", error);
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
-    }
+  private:
+    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -394,8 +331,7 @@ class PhongPass final : public SceneDrawPass {
         const render::ImageBinding ao = {"ao_tex", ctx.image(h_.ao).view, ctx.image(h_.ao).layout,
                                          packed ? ctx.nearest_sampler : ctx.linear_sampler};
         const render::PassParams p = ctx.params();
-        const std::vector<std::pair<std::string, std::string>> defines = {{"HAS_AO", has_ao ? "1" : "0"},
-                                                                          {"AO_PACKED", packed ? "1" : "0"}};
+        const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"}, {"AO_PACKED", packed ? "1" : "0"}};
         if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.image(h_.depth).format, false,
                     VK_CULL_MODE_BACK_BIT,
                     has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
@@ -425,7 +361,7 @@ class PhongPass final : public SceneDrawPass {
 
 // ------------------------------------------------------------------------------------------------
 
-class ViewPass final : public render::Pass {
+class ViewPass final : public FullscreenPass<shared::ViewParams> {
   public:
     struct Handles : render::PassHandles {
         render::Slot src{this, "src"}, out{this, "out"};
@@ -434,14 +370,6 @@ class ViewPass final : public render::Pass {
     };
     explicit ViewPass(const Handles& h) : h_(h) {}
 
-  private:
-    const Handles& h_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::DescriptorSet set_;
-    shared::ViewParams params_{};
-
-  public:
     bool setup(const SetupContext& ctx, std::string* error) override {
         const std::string& mode = ctx.params()[h_.mode];
         // Packed AO is never filtered: its sign bit and depth do not interpolate.
@@ -449,9 +377,7 @@ class ViewPass final : public render::Pass {
         const render::ImageBinding image = {
             "src", ctx.image(h_.src).view, ctx.image(h_.src).layout,
             (mode == "ao" || mode == "color") && !packed_ao ? ctx.linear_sampler : ctx.nearest_sampler};
-        if (!fullscreen_program(ctx, "ssao/view.frag", {}, h_.out, std::span(&image, 1), "view", program_,
-                                pipeline_, set_, error))
-            return false;
+        if (!create(ctx, "ssao/view.frag", {}, h_.out, std::span(&image, 1), {}, "view", error)) return false;
         params_.mode = mode == "depth"     ? 1u
                        : mode == "normals" ? 2u
                        : packed_ao         ? 4u
@@ -463,9 +389,8 @@ class ViewPass final : public render::Pass {
         return true;
     }
 
-    void record(const RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
-    }
+  private:
+    const Handles& h_;
 };
 
 } // namespace

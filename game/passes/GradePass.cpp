@@ -52,14 +52,13 @@ class GradePass final : public render::Pass {
     bool setup(const render::SetupContext& ctx, std::string* error) override {
         if (!passes::same_size(ctx, h_.src, h_.out, error)) return false;
         const std::string& curve = ctx.params()[h_.curve];
-        program_ = ctx.shaders.load({"fullscreen.vert", "game/grade.frag"}, error,
-                                    {{"CURVE", curve == "reinhard" ? "1"
-                                               : curve == "aces"   ? "2"
-                                                                   : "0"}});
-        if (!program_) return false;
-        pipeline_ = passes::fullscreen_pipeline(ctx, program_, ctx.image(h_.out).format, "grade", error);
-        return pipeline_ && sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.nearest_sampler}},
-                                         false, error);
+        return passes::fullscreen_program(ctx, "game/grade.frag",
+                                          {{"CURVE", curve == "reinhard" ? "1"
+                                                     : curve == "aces"   ? "2"
+                                                                         : "0"}},
+                                          h_.out, "grade", program_, pipeline_, error) &&
+               sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.nearest_sampler}}, false,
+                            error);
     }
 
     void record(const render::RecordContext& ctx) override {
