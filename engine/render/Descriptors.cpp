@@ -65,7 +65,9 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
     std::vector<VkWriteDescriptorSet> writes;
     std::vector<uint32_t> written;
     bool ok = true;
-    const auto find = [&](const char* name) -> const shader::DescriptorBinding* {
+    // A write of the binding named `name`, its info left for the caller to point at (valid until the
+    // next call); null, with an error, when the set has no such binding.
+    const auto write = [&](const char* name) -> VkWriteDescriptorSet* {
         const shader::DescriptorBinding* b = layout.find_binding(name);
         if (!b || b->set != set) {
             if (error)
@@ -75,31 +77,25 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
             return nullptr;
         }
         written.push_back(b->binding);
-        return b;
+        VkWriteDescriptorSet& w =
+            writes.emplace_back(VkWriteDescriptorSet{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET});
+        w.dstSet = set_;
+        w.dstBinding = b->binding;
+        w.descriptorCount = 1;
+        w.descriptorType = b->type;
+        return &w;
     };
     for (size_t i = 0; i < images.size(); ++i) {
-        const shader::DescriptorBinding* b = find(images[i].name);
-        if (!b) continue;
-        image_infos[i] = {images[i].sampler, images[i].view, images[i].layout};
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstSet = set_;
-        w.dstBinding = b->binding;
-        w.descriptorCount = 1;
-        w.descriptorType = b->type;
-        w.pImageInfo = &image_infos[i];
-        writes.push_back(w);
+        if (VkWriteDescriptorSet* w = write(images[i].name)) {
+            image_infos[i] = {images[i].sampler, images[i].view, images[i].layout};
+            w->pImageInfo = &image_infos[i];
+        }
     }
     for (size_t i = 0; i < buffers.size(); ++i) {
-        const shader::DescriptorBinding* b = find(buffers[i].name);
-        if (!b) continue;
-        buffer_infos[i] = {buffers[i].buffer, buffers[i].offset, buffers[i].range};
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstSet = set_;
-        w.dstBinding = b->binding;
-        w.descriptorCount = 1;
-        w.descriptorType = b->type;
-        w.pBufferInfo = &buffer_infos[i];
-        writes.push_back(w);
+        if (VkWriteDescriptorSet* w = write(buffers[i].name)) {
+            buffer_infos[i] = {buffers[i].buffer, buffers[i].offset, buffers[i].range};
+            w->pBufferInfo = &buffer_infos[i];
+        }
     }
     for (const shader::DescriptorBinding& b : sets[set].bindings) {
         if (std::find(written.begin(), written.end(), b.binding) == written.end()) {
