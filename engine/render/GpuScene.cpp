@@ -359,29 +359,29 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter)
     }
 }
 
-VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
+const GpuScene::Slot& GpuScene::slot(uint32_t frame_slot) const {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].instances.buffer();
+    return slots_[frame_slot];
+}
+
+VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
+    return slot(frame_slot).instances.buffer();
 }
 
 VkDeviceSize GpuScene::instance_buffer_size(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].instances.size();
+    return slot(frame_slot).instances.size();
 }
 
 const shared::InstanceData* GpuScene::mapped_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return static_cast<const InstanceData*>(slots_[frame_slot].instances.mapped());
+    return static_cast<const InstanceData*>(slot(frame_slot).instances.mapped());
 }
 
 uint32_t GpuScene::instance_capacity(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].capacity;
+    return slot(frame_slot).capacity;
 }
 
 uint64_t GpuScene::instance_buffer_generation(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].generation;
+    return slot(frame_slot).generation;
 }
 
 std::span<const VkVertexInputBindingDescription> GpuScene::vertex_bindings() {
@@ -393,29 +393,24 @@ std::span<const VkVertexInputAttributeDescription> GpuScene::vertex_attributes()
 }
 
 uint32_t GpuScene::drawn_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].drawn;
+    return slot(frame_slot).drawn;
 }
 
 uint32_t GpuScene::culled_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].culled;
+    return slot(frame_slot).culled;
 }
 
 uint64_t GpuScene::drawn_triangles(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].triangles;
+    return slot(frame_slot).triangles;
 }
 
 uint32_t GpuScene::batch_lod(uint32_t frame_slot, uint32_t batch) const {
-    SHROUD_ASSERT(frame_slot < slots_.size() && batch < slots_[frame_slot].batches.size(),
-                  "GpuScene: batch out of range");
-    return slots_[frame_slot].batches[batch].lod;
+    SHROUD_ASSERT(batch < slot(frame_slot).batches.size(), "GpuScene: batch out of range");
+    return slot(frame_slot).batches[batch].lod;
 }
 
 uint32_t GpuScene::batch_count(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return static_cast<uint32_t>(slots_[frame_slot].batches.size());
+    return static_cast<uint32_t>(slot(frame_slot).batches.size());
 }
 
 } // namespace shroud::render

@@ -123,6 +123,8 @@ class GpuScene {
     };
 
     GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
+    // The slot of `frame_slot`, asserted to exist: what every per-slot accessor reads.
+    const Slot& slot(uint32_t frame_slot) const;
     VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
     uint32_t fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
