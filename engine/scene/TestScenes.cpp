@@ -24,6 +24,14 @@ glm::mat4 trs(glm::vec3 t, float angle_y = 0.0f, glm::vec3 s = glm::vec3(1.0f)) 
     return glm::scale(m, s);
 }
 
+// The test scenes' camera: from `position` towards `target`, near plane 0.1.
+void aim(Camera& camera, glm::vec3 position, glm::vec3 target, float far) {
+    camera.position = position;
+    camera.target = target;
+    camera.near = 0.1f;
+    camera.far = far;
+}
+
 constexpr glm::vec4 kFloor{0.75f, 0.75f, 0.72f, 1.0f};
 constexpr glm::vec4 kGrey{0.8f, 0.8f, 0.8f, 1.0f};
 
@@ -39,10 +47,7 @@ SceneData with_ground(float size = 400.0f, uint32_t cells = 64) {
 
 SceneData plane_scene() {
     SceneData scene = with_ground();
-    scene.camera.position = {0.0f, 3.0f, 10.0f};
-    scene.camera.target = {0.0f, 0.0f, 0.0f};
-    scene.camera.near = 0.1f;
-    scene.camera.far = 500.0f;
+    aim(scene.camera, {0.0f, 3.0f, 10.0f}, {0.0f, 0.0f, 0.0f}, 500.0f);
     return scene;
 }
 
@@ -51,10 +56,7 @@ SceneData box_on_plane_scene() {
     const uint32_t box = add(scene, "box", build_box());
     place(scene, box, trs({0.0f, 0.5f, 0.0f}), kGrey);
     // Look at the crease between the box's +Z face and the floor, from the front and slightly right.
-    scene.camera.position = {1.2f, 0.9f, 2.6f};
-    scene.camera.target = {0.0f, 0.15f, 0.5f};
-    scene.camera.near = 0.1f;
-    scene.camera.far = 500.0f;
+    aim(scene.camera, {1.2f, 0.9f, 2.6f}, {0.0f, 0.15f, 0.5f}, 500.0f);
     return scene;
 }
 
@@ -67,10 +69,7 @@ SceneData depth_edge_scene() {
     const glm::mat4 wall_model = glm::rotate(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -60.0f}),
                                              glm::radians(90.0f), glm::vec3(1, 0, 0));
     place(scene, wall, wall_model, kFloor);
-    scene.camera.position = {0.0f, 0.0f, 5.0f};
-    scene.camera.target = {0.0f, 0.0f, 0.0f};
-    scene.camera.near = 0.1f;
-    scene.camera.far = 200.0f;
+    aim(scene.camera, {0.0f, 0.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, 200.0f);
     scene.light.direction = glm::vec3(-0.3f, -0.5f, -1.0f);
     return scene;
 }
@@ -118,10 +117,7 @@ SceneData showcase_scene() {
           slate);
     place(scene, box, trs({0.0f, 1.5f, -5.0f}, 0.0f, {12.0f, 3.0f, 0.4f}), sand);
 
-    scene.camera.position = {6.0f, 4.5f, 8.0f};
-    scene.camera.target = {0.0f, 0.6f, -0.5f};
-    scene.camera.near = 0.1f;
-    scene.camera.far = 200.0f;
+    aim(scene.camera, {6.0f, 4.5f, 8.0f}, {0.0f, 0.6f, -0.5f}, 200.0f);
     return scene;
 }
 
@@ -140,19 +136,13 @@ SceneData thin_poles_scene() {
         place(scene, picket, trs({-5.75f + 0.5f * static_cast<float>(i), 0.6f, -1.0f}), kGrey);
     }
     place(scene, wall, trs({0.0f, 2.0f, -12.0f}, 0.0f, {2.0f, 1.0f, 1.0f}), kFloor);
-    scene.camera.position = {0.0f, 3.0f, 7.0f};
-    scene.camera.target = {0.0f, 0.5f, 0.0f};
-    scene.camera.near = 0.1f;
-    scene.camera.far = 200.0f;
+    aim(scene.camera, {0.0f, 3.0f, 7.0f}, {0.0f, 0.5f, 0.0f}, 200.0f);
     return scene;
 }
 
 SceneData far_plane_scene(float far) {
     SceneData scene = with_ground(2.0f * far, 256);
-    scene.camera.position = {0.0f, 1.7f, 0.0f};
-    scene.camera.target = {0.0f, 0.0f, -30.0f}; // about 3 degrees below the horizon
-    scene.camera.near = 0.1f;
-    scene.camera.far = far;
+    aim(scene.camera, {0.0f, 1.7f, 0.0f}, {0.0f, 0.0f, -30.0f}, far); // about 3 degrees below the horizon
     return scene;
 }
 
