@@ -47,6 +47,19 @@ reference::AoMetrics metrics_of(const Image& ao, const CameraData& d) {
                                       d.gbuffer.width, d.gbuffer.height);
 }
 
+// What names a configuration; the caller sets what else differs from Config's defaults.
+Config config(const char* technique, uint32_t samples, const char* scale, std::string graph, std::string blur,
+              std::string label) {
+    Config c;
+    c.technique = technique;
+    c.samples = samples;
+    c.scale = scale;
+    c.graph = std::move(graph);
+    c.blur = std::move(blur);
+    c.label = std::move(label);
+    return c;
+}
+
 } // namespace
 
 reference::AoMetrics pool(const std::vector<reference::AoMetrics>& ms) {
@@ -123,15 +136,11 @@ std::vector<Config> configurations(bool quick) {
     for (uint32_t s : sample_counts) {
         for (const auto& sc : scales) {
             if (quick && !(s == 8 && std::string(sc.name) == "half")) continue;
-            Config c;
-            c.technique = "sc2";
-            c.samples = s;
-            c.scale = sc.name;
-            c.graph = sc.graph;
-            c.blur = "sep15"; // the preset's blur: 15 taps at the AO's size (31 full-size pixels at half)
+            // The preset's blur: 15 taps at the AO's size (31 full-size pixels at half).
+            Config c = config("sc2", s, sc.name, sc.graph, "sep15",
+                              "s" + std::to_string(s) + " " + sc.name + " sep15");
             c.overrides = samples_overrides(s);
             c.calibration_samples = s;
-            c.label = "s" + std::to_string(s) + " " + sc.name + " sep15";
             out.push_back(c);
         }
     }
@@ -139,18 +148,12 @@ std::vector<Config> configurations(bool quick) {
     const auto variant = [&](const char* label, const char* blur, const char* graph,
                              std::vector<std::string> o, std::string blurred,
                              std::vector<std::string> blur_passes) {
-        Config c;
-        c.technique = "sc2";
-        c.samples = 16;
-        c.scale = "half";
-        c.graph = graph;
-        c.blur = blur;
+        Config c = config("sc2", 16, "half", graph, blur, label);
         c.overrides = samples_overrides(16);
         c.overrides.insert(c.overrides.end(), o.begin(), o.end());
         c.blurred = std::move(blurred);
         c.blur_passes = std::move(blur_passes);
         c.raw_row = false;
-        c.label = label;
         out.push_back(c);
     };
     if (!quick) {
@@ -168,103 +171,70 @@ std::vector<Config> configurations(bool quick) {
         variant("s16 half 2d15", "2d15", "bench_sc2_blur2d.toml", {}, "ao", {"blur_x", "upsample"});
     }
     {
-        Config c;
-        c.technique = "sc2";
-        c.samples = 16;
-        c.scale = "half";
-        c.graph = "bench_sc2_r16.toml";
-        c.blur = "sep15";
+        Config c = config("sc2", 16, "half", "bench_sc2_r16.toml", "sep15", "s16 half sep15 r16");
         c.depth_format = "r16_sfloat";
         c.overrides = samples_overrides(16);
-        c.label = "s16 half sep15 r16";
         out.push_back(c);
     }
     {
-        Config c; // the SC2 notes' SSAO without the back_depth thickness (sc2_classic.toml's change)
-        c.technique = "sc2_classic";
-        c.samples = 16;
-        c.scale = "half";
-        c.graph = "bench_sc2_classic.toml";
-        c.blur = "sep15";
+        // The SC2 notes' SSAO without the back_depth thickness (sc2_classic.toml's change).
+        Config c = config("sc2_classic", 16, "half", "bench_sc2_classic.toml", "sep15",
+                          "s16 half sep15 no thickness");
         c.overrides = samples_overrides(16);
         c.raw_row = false;
-        c.label = "s16 half sep15 no thickness";
         out.push_back(c);
     }
     {
-        Config c; // the engine's default, sc2.toml as shipped
-        c.technique = "sc2";
-        c.samples = 16;
-        c.scale = "half";
-        c.graph = "bench_sc2_half.toml";
-        c.blur = "sep15";
+        // The engine's default, sc2.toml as shipped.
+        Config c = config("sc2", 16, "half", "bench_sc2_half.toml", "sep15", "preset (sc2.toml)");
         c.fitted = false;
-        c.label = "preset (sc2.toml)";
         out.push_back(c);
     }
     // GTAO at half resolution through the preset's blur: slices x steps, 2 depth samples per step.
+    const auto gtao = [](uint32_t samples, std::string label) {
+        Config c = config("gtao", samples, "half", "bench_gtao.toml", "sep15", std::move(label));
+        c.ao_pass = "gtao";
+        c.raw = "gtao_raw";
+        return c;
+    };
     const struct { uint32_t slices, steps; } gtao_shapes[] = {{1, 4}, {2, 2}, {2, 4}, {2, 8}, {4, 4}};
     for (const auto& g : gtao_shapes) {
         if (quick && !(g.slices == 2 && g.steps == 4)) continue;
-        Config c;
-        c.technique = "gtao";
-        c.samples = 2 * g.slices * g.steps;
-        c.scale = "half";
-        c.graph = "bench_gtao.toml";
-        c.blur = "sep15";
-        c.ao_pass = "gtao";
-        c.raw = "gtao_raw";
+        Config c = gtao(2 * g.slices * g.steps,
+                        "gtao " + std::to_string(g.slices) + "x" + std::to_string(g.steps) + " half sep15");
         c.calibration_samples = g.slices * g.steps; // 2 + 2 * samples fetches, as the pass makes
         c.overrides = {"gtao.slices=" + std::to_string(g.slices), "gtao.steps=" + std::to_string(g.steps),
                        "calibration.samples=" + std::to_string(c.calibration_samples)};
-        c.label = "gtao " + std::to_string(g.slices) + "x" + std::to_string(g.steps) + " half sep15";
         out.push_back(c);
     }
     if (!quick) {
-        Config c; // gtao.toml as shipped
-        c.technique = "gtao";
-        c.samples = 16;
-        c.scale = "half";
-        c.graph = "bench_gtao.toml";
-        c.blur = "sep15";
-        c.ao_pass = "gtao";
-        c.raw = "gtao_raw";
+        Config c = gtao(16, "preset (gtao.toml)"); // gtao.toml as shipped
         c.calibration_samples = 8;
         // gtao.toml's own slices and steps, spelled out so it is timed with the fitted 2x4 row.
         c.overrides = {"gtao.slices=2", "gtao.steps=4", "calibration.samples=8"};
         c.fitted = false;
         c.raw_row = false;
-        c.label = "preset (gtao.toml)";
         out.push_back(c);
     }
+    const auto hemisphere = [](uint32_t samples, std::string label) {
+        Config c = config("hemisphere", samples, "full", "bench_hemisphere.toml", "box4", std::move(label));
+        c.blur_passes = {"blur"};
+        return c;
+    };
     const uint32_t hemi_samples[] = {16, 32, 64};
     for (uint32_t s : hemi_samples) {
         if (quick && s != 16) continue;
-        Config c;
-        c.technique = "hemisphere";
-        c.samples = s;
-        c.scale = "full";
-        c.graph = "bench_hemisphere.toml";
-        c.blur = "box4";
-        c.blur_passes = {"blur"};
+        Config c = hemisphere(s, "hemisphere s" + std::to_string(s) + " box4");
         // The hemisphere pass fetches one depth per sample (plus depth, normal and noise at the pixel).
         c.calibration_samples = (s + 1) / 2;
         c.overrides = {"ssao.samples=" + std::to_string(s),
                        "calibration.samples=" + std::to_string((s + 1) / 2)};
-        c.label = "hemisphere s" + std::to_string(s) + " box4";
         out.push_back(c);
     }
     {
-        Config c; // as published (LearnOpenGL / Willems)
-        c.technique = "hemisphere";
-        c.samples = 64;
-        c.scale = "full";
-        c.graph = "bench_hemisphere.toml";
-        c.blur = "box4";
-        c.blur_passes = {"blur"};
+        Config c = hemisphere(64, "hemisphere as published"); // LearnOpenGL / Willems
         c.calibration_samples = 32;
         c.fitted = false;
-        c.label = "hemisphere as published";
         out.push_back(c);
     }
     return out;
