@@ -6,6 +6,7 @@
 // feeds nothing (culled), every 50th is a side effect; the last pass writes the swapchain.
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
+#include "engine/graph/PassTypeHelpers.h"
 
 #include <benchmark/benchmark.h>
 
@@ -18,32 +19,27 @@ using namespace shroud::graph;
 
 const PassRegistry& bench_registry() {
     static const PassRegistry registry = [] {
-        constexpr uint32_t kSampled = access_bit(Access::sampled);
-        constexpr uint32_t kStorage = access_bit(Access::storage);
-        constexpr uint32_t kColor = access_bit(Access::color);
+        using namespace decl;
+        const auto optional = [](const char* name, uint32_t accesses) {
+            return SlotInfo{.name = name, .accesses = accesses, .required = false};
+        };
         PassRegistry r;
-        r.add(
-            {.name = "draw",
-             .queue = QueueKind::graphics,
-             .slots = {{.name = "c0", .accesses = kColor},
-                       {.name = "c1", .accesses = kColor, .required = false},
-                       {.name = "s0", .accesses = kSampled, .required = false},
-                       {.name = "s1", .accesses = kSampled, .required = false},
-                       {.name = "s2", .accesses = kSampled, .required = false}},
-             .params = {
-                 {.name = "strength", .type = ParamType::number, .default_value = 1.0, .min = 0, .max = 4}}});
+        r.add({.name = "draw",
+               .queue = QueueKind::graphics,
+               .slots = {{.name = "c0", .accesses = kColor},
+                         optional("c1", kColor),
+                         optional("s0", kSampled),
+                         optional("s1", kSampled),
+                         optional("s2", kSampled)},
+               .params = {number("strength", 1.0, 0, 4, "")}});
         r.add({.name = "comp",
                .queue = QueueKind::compute,
-               .slots = {{.name = "s0", .accesses = kSampled, .required = false},
-                         {.name = "s1", .accesses = kSampled, .required = false},
-                         {.name = "s2", .accesses = kSampled, .required = false},
+               .slots = {optional("s0", kSampled),
+                         optional("s1", kSampled),
+                         optional("s2", kSampled),
                          {.name = "w0", .accesses = kStorage},
-                         {.name = "w1", .accesses = kStorage, .required = false}},
-               .params = {{.name = "radius",
-                           .type = ParamType::integer,
-                           .default_value = int64_t{4},
-                           .min = 1,
-                           .max = 64}}});
+                         optional("w1", kStorage)},
+               .params = {integer("radius", 4, 1, 64, "")}});
         return r;
     }();
     return registry;
@@ -157,10 +153,8 @@ void BM_Compile(benchmark::State& state) {
     state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_Compile)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000) // 10, 100, 1000 and 10000 passes
     ->Unit(benchmark::kMicrosecond)
     ->Complexity(benchmark::oN);
 
@@ -184,10 +178,8 @@ void BM_Parse(benchmark::State& state) {
     state.SetComplexityN(state.range(0));
 }
 BENCHMARK(BM_Parse)
-    ->Arg(10)
-    ->Arg(100)
-    ->Arg(1000)
-    ->Arg(10000)
+    ->RangeMultiplier(10)
+    ->Range(10, 10000) // 10, 100, 1000 and 10000 passes
     ->Unit(benchmark::kMicrosecond)
     ->Complexity(benchmark::oN);
 
