@@ -9,9 +9,9 @@ namespace shroud::game {
 
 namespace {
 
+using platform::add_whole_number;
 using platform::extent_list;
 using platform::finite_number;
-using platform::whole_number;
 
 std::string sizes_text(const std::vector<std::pair<uint32_t, uint32_t>>& sizes) {
     std::string text;
@@ -28,17 +28,10 @@ void add_options(CLI::App& app, Options& o) {
     platform::configure_app(app);
     app.add_flag("--headless", o.headless,
                  "render without a window, write PNG frames and a CSV of GPU times");
-    app.add_option("--frames", o.frames, "frames to render (headless default 1; window: run until closed)")
-        ->type_name("N")
-        ->transform(whole_number(1, 1000000));
-    app.add_option("-w,--width", o.width, "output width in pixels")
-        ->type_name("W")
-        ->transform(whole_number(1, 16384))
-        ->capture_default_str();
-    app.add_option("-h,--height", o.height, "output height in pixels")
-        ->type_name("H")
-        ->transform(whole_number(1, 16384))
-        ->capture_default_str();
+    add_whole_number(app, "--frames", o.frames,
+                     "frames to render (headless default 1; window: run until closed)", 1, 1000000);
+    platform::add_size_options(app, o.width, o.height, 16384, "output width in pixels",
+                               "output height in pixels");
     app.add_option("--out", o.out_dir, "where headless frames and screenshots (F12) go")
         ->type_name("DIR")
         ->capture_default_str();
@@ -52,28 +45,19 @@ void add_options(CLI::App& app, Options& o) {
                    "bad_normals, far_plane, or a .gltf/.glb file")
         ->type_name("NAME|FILE")
         ->capture_default_str();
-    app.add_option("--units", o.units, "units in the rts world")
-        ->type_name("N")
-        ->transform(whole_number(1, 100000))
-        ->capture_default_str();
+    add_whole_number(app, "--units", o.units, "units in the rts world", 1, 100000)->capture_default_str();
     // Checked here (numbers, finite, a direction, a field of view); applied by Game::create.
     app.add_option_function<std::string>(
            "--camera", [&o](const std::string& v) { o.camera = v; },
            "camera position and target (world units), fov in degrees")
         ->type_name("px,py,pz,tx,ty,tz[,fov]")
-        ->check([](const std::string& v) {
-            scene::Camera check;
-            std::string why;
-            return scene::parse_camera(v, check, &why) ? std::string() : why;
-        });
+        ->check(scene::camera_error);
     app.add_option("--set", o.overrides, "override a graph parameter (repeatable)")
         ->type_name("PASS.PARAM=VALUE");
     app.add_option("--include-root", o.include_roots,
                    "let graph includes come from DIR too, besides the graph file's folder tree (repeatable)")
         ->type_name("DIR");
-    app.add_option("--seed", o.seed, "seed of the world and the scripted session")
-        ->type_name("N")
-        ->transform(whole_number(0, 0xffffffffu))
+    add_whole_number(app, "--seed", o.seed, "seed of the world and the scripted session", 0, 0xffffffffu)
         ->capture_default_str();
     app.add_option("--shaders", o.shader_dir,
                    "shader folder (default $SHROUD_SHADER_DIR, else the source tree's shaders/)")
@@ -113,24 +97,19 @@ void add_options(CLI::App& app, Options& o) {
         ->type_name("WxH,...")
         ->check(extent_list(16384))
         ->default_str(sizes_text(o.perf_sizes));
-    app.add_option("--warmup", o.perf_warmup, "--perf: frames before measuring, reported apart")
-        ->type_name("N")
-        ->transform(whole_number(0, 1000))
+    add_whole_number(app, "--warmup", o.perf_warmup, "--perf: frames before measuring, reported apart", 0,
+                     1000)
         ->capture_default_str();
-    app.add_option("--soak", o.soak_frames,
-                   "headless: N frames, the graph reloaded every --soak-reload and resized every "
-                   "--soak-resize frames; prints validation messages and resident memory growth after "
-                   "warm-up, fails past 2 MiB")
-        ->type_name("N")
-        ->transform(whole_number(1, 100000000))
+    add_whole_number(app, "--soak", o.soak_frames,
+                     "headless: N frames, the graph reloaded every --soak-reload and resized every "
+                     "--soak-resize frames; prints validation messages and resident memory growth after "
+                     "warm-up, fails past 2 MiB",
+                     1, 100000000)
         ->excludes(perf); // two different runs
-    app.add_option("--soak-reload", o.soak_reload, "--soak: frames between graph reloads")
-        ->type_name("N")
-        ->transform(whole_number(1, 100000000))
+    add_whole_number(app, "--soak-reload", o.soak_reload, "--soak: frames between graph reloads", 1,
+                     100000000)
         ->capture_default_str();
-    app.add_option("--soak-resize", o.soak_resize, "--soak: frames between resizes")
-        ->type_name("N")
-        ->transform(whole_number(1, 100000000))
+    add_whole_number(app, "--soak-resize", o.soak_resize, "--soak: frames between resizes", 1, 100000000)
         ->capture_default_str();
     app.add_option("--lod-error", o.lod_error_pixels,
                    "largest projected error of a level of detail (0: full meshes)")

@@ -119,6 +119,18 @@ CLI::Validator whole_number(uint64_t lo, uint64_t hi) {
         range_text(std::to_string(lo), std::to_string(hi)), "whole_number");
 }
 
+void add_size_options(CLI::App& app, uint32_t& width, uint32_t& height, uint32_t max,
+                      const std::string& width_description, const std::string& height_description) {
+    app.add_option("-w,--width", width, width_description)
+        ->type_name("W")
+        ->transform(whole_number(1, max))
+        ->capture_default_str();
+    app.add_option("-h,--height", height, height_description)
+        ->type_name("H")
+        ->transform(whole_number(1, max))
+        ->capture_default_str();
+}
+
 CLI::Validator finite_number(double lo, double hi, bool lo_open) {
     return CLI::Validator(
         [lo, hi, lo_open](std::string& text) -> std::string {

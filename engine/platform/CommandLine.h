@@ -33,6 +33,17 @@ std::optional<int> parse_or_exit(CLI::App& app, int argc, const char* const* arg
 // take 0x10 and read 010 as octal, which a frame count or a seed never meant, so it rewrites 010 as
 // 10: give it with ->transform(), since ->check() throws the rewrite away.
 CLI::Validator whole_number(uint64_t lo, uint64_t hi);
+// An option taking whole_number(lo, hi), named N in --help; the caller adds the rest (its default
+// shown, what it excludes).
+template <class T>
+CLI::Option* add_whole_number(CLI::App& app, const std::string& flags, T& value,
+                              const std::string& description, uint64_t lo, uint64_t hi) {
+    return app.add_option(flags, value, description)->type_name("N")->transform(whole_number(lo, hi));
+}
+// -w,--width and -h,--height: the image a program makes, each side from 1 to `max` pixels, defaults
+// shown.
+void add_size_options(CLI::App& app, uint32_t& width, uint32_t& height, uint32_t max,
+                      const std::string& width_description, const std::string& height_description);
 // A finite number from lo to hi (above lo when lo_open): nan and inf are never a size or a distance.
 CLI::Validator finite_number(double lo, double hi, bool lo_open = false);
 

@@ -69,6 +69,12 @@ bool parse_camera(const std::string& text, Camera& camera, std::string* error) {
     return true;
 }
 
+std::string camera_error(const std::string& text) {
+    Camera camera;
+    std::string why;
+    return parse_camera(text, camera, &why) ? std::string() : why;
+}
+
 glm::mat4 Camera::projection(float aspect) const {
     // GLM_FORCE_DEPTH_ZERO_TO_ONE (a PUBLIC definition of shroud_scene) gives Vulkan's 0..1 depth:
     // the near plane maps to 0, the far plane to 1. Vulkan's framebuffer y points down: flip it.

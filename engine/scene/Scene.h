@@ -87,6 +87,8 @@ struct Camera {
 // a message when a field is not a number, there are not 6 or 7, a value is not finite, the position
 // equals the target, or the field of view is outside 1..179 degrees; `camera` is unchanged then.
 bool parse_camera(const std::string& text, Camera& camera, std::string* error);
+// Why parse_camera() rejects `text`; empty when it reads a camera (a command-line option's check).
+std::string camera_error(const std::string& text);
 
 struct Light {
     glm::vec3 direction{-0.4f, -1.0f, -0.3f}; // world space, the direction light travels

@@ -48,8 +48,8 @@ struct Options {
 
 // Every flag, in the order --help lists them, each with its check.
 void add_options(CLI::App& app, Options& o) {
+    using platform::add_whole_number;
     using platform::finite_number;
-    using platform::whole_number;
     platform::configure_app(app);
     app.add_option("--out", o.out, "where aobench.csv, aobench.md and aobench_pareto.png go")
         ->type_name("DIR")
@@ -62,34 +62,16 @@ void add_options(CLI::App& app, Options& o) {
                    "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
                    "rest are held out; one camera does both")
         ->type_name("px,py,pz,tx,ty,tz[,fov]")
-        ->check([](const std::string& v) {
-            scene::Camera check;
-            std::string why;
-            return scene::parse_camera(v, check, &why) ? std::string() : why;
-        });
-    app.add_option("-w,--width", o.width, "render width")
-        ->type_name("W")
-        ->transform(whole_number(1, 8192))
+        ->check(scene::camera_error);
+    platform::add_size_options(app, o.width, o.height, 8192, "render width", "render height");
+    add_whole_number(app, "--frames", o.sweep.frames, "timed frames (median)", 1, 10000)
         ->capture_default_str();
-    app.add_option("-h,--height", o.height, "render height")
-        ->type_name("H")
-        ->transform(whole_number(1, 8192))
+    add_whole_number(app, "--warmup", o.sweep.warmup, "warm-up frames before the timed ones", 0, 10000)
         ->capture_default_str();
-    app.add_option("--frames", o.sweep.frames, "timed frames (median)")
-        ->type_name("N")
-        ->transform(whole_number(1, 10000))
+    add_whole_number(app, "--rounds", o.sweep.rounds, "time in N round-robin rounds over the configurations",
+                     1, 100)
         ->capture_default_str();
-    app.add_option("--warmup", o.sweep.warmup, "warm-up frames before the timed ones")
-        ->type_name("N")
-        ->transform(whole_number(0, 10000))
-        ->capture_default_str();
-    app.add_option("--rounds", o.sweep.rounds, "time in N round-robin rounds over the configurations")
-        ->type_name("N")
-        ->transform(whole_number(1, 100))
-        ->capture_default_str();
-    app.add_option("--rays", o.rays, "reference rays per pixel (rounded up to a square)")
-        ->type_name("N")
-        ->transform(whole_number(1, 65536))
+    add_whole_number(app, "--rays", o.rays, "reference rays per pixel (rounded up to a square)", 1, 65536)
         ->capture_default_str();
     // A finite world distance: inf or "1x" would trace a reference nobody asked for.
     app.add_option("--radius", o.radius,
@@ -97,10 +79,8 @@ void add_options(CLI::App& app, Options& o) {
         ->type_name("R")
         ->check(finite_number(0, 1000, true))
         ->capture_default_str();
-    app.add_option("--fit-renders", o.sweep.fit_renders,
-                   "renders per technique for the parameter fit; 0: no fit")
-        ->type_name("N")
-        ->transform(whole_number(0, 10000))
+    add_whole_number(app, "--fit-renders", o.sweep.fit_renders,
+                     "renders per technique for the parameter fit; 0: no fit", 0, 10000)
         ->capture_default_str();
     app.add_flag("--quick", o.sweep.quick, "a handful of configurations (smoke test)");
     app.add_option("--cache", o.cache,
