@@ -164,7 +164,7 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     VkResult result = VK_SUCCESS;
     const auto out_of_memory = [&](const char* what, VkDeviceSize bytes) {
         fail(error, std::string("the scene's ") + what + " (" + std::to_string(bytes >> 10) +
-                        " KiB) cannot be allocated: " + shader::vk_result_name(result));
+                        " KiB) cannot be allocated: " + vk::result_string(result));
         return nullptr;
     };
     scene->vertices_ = vk::Buffer::try_create(
@@ -202,26 +202,14 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
             const VkBufferCopy index_copy{vertex_bytes, 0, index_bytes};
             vkCmdCopyBuffer(cmd, src, vb, 1, &vertex_copy);
             vkCmdCopyBuffer(cmd, src, ib, 1, &index_copy);
-            VkBufferMemoryBarrier2 barriers[2]{};
-            for (VkBufferMemoryBarrier2& b : barriers) {
-                b.sType = VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2;
-                b.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-                b.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-                b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-                b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-                b.offset = 0;
-                b.size = VK_WHOLE_SIZE;
-            }
-            barriers[0].buffer = vb;
-            barriers[0].dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT;
-            barriers[0].dstAccessMask = VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT;
-            barriers[1].buffer = ib;
-            barriers[1].dstStageMask = VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT;
-            barriers[1].dstAccessMask = VK_ACCESS_2_INDEX_READ_BIT;
-            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-            dep.bufferMemoryBarrierCount = 2;
-            dep.pBufferMemoryBarriers = barriers;
-            vkCmdPipelineBarrier2(cmd, &dep);
+            constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
+            const VkBufferMemoryBarrier2 barriers[] = {
+                vk::buffer_barrier(
+                    vb, copied,
+                    {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
+                vk::buffer_barrier(ib, copied,
+                                   {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
+            vk::pipeline_barrier(cmd, {}, barriers);
         });
     } // staging freed: immediate_submit waited for the copy
 
@@ -371,29 +359,29 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter)
     }
 }
 
-VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
+const GpuScene::Slot& GpuScene::slot(uint32_t frame_slot) const {
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].instances.buffer();
+    return slots_[frame_slot];
+}
+
+VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
+    return slot(frame_slot).instances.buffer();
 }
 
 VkDeviceSize GpuScene::instance_buffer_size(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].instances.size();
+    return slot(frame_slot).instances.size();
 }
 
 const shared::InstanceData* GpuScene::mapped_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return static_cast<const InstanceData*>(slots_[frame_slot].instances.mapped());
+    return static_cast<const InstanceData*>(slot(frame_slot).instances.mapped());
 }
 
 uint32_t GpuScene::instance_capacity(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].capacity;
+    return slot(frame_slot).capacity;
 }
 
 uint64_t GpuScene::instance_buffer_generation(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].generation;
+    return slot(frame_slot).generation;
 }
 
 std::span<const VkVertexInputBindingDescription> GpuScene::vertex_bindings() {
@@ -405,29 +393,24 @@ std::span<const VkVertexInputAttributeDescription> GpuScene::vertex_attributes()
 }
 
 uint32_t GpuScene::drawn_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].drawn;
+    return slot(frame_slot).drawn;
 }
 
 uint32_t GpuScene::culled_instances(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].culled;
+    return slot(frame_slot).culled;
 }
 
 uint64_t GpuScene::drawn_triangles(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot].triangles;
+    return slot(frame_slot).triangles;
 }
 
 uint32_t GpuScene::batch_lod(uint32_t frame_slot, uint32_t batch) const {
-    SHROUD_ASSERT(frame_slot < slots_.size() && batch < slots_[frame_slot].batches.size(),
-                  "GpuScene: batch out of range");
-    return slots_[frame_slot].batches[batch].lod;
+    SHROUD_ASSERT(batch < slot(frame_slot).batches.size(), "GpuScene: batch out of range");
+    return slot(frame_slot).batches[batch].lod;
 }
 
 uint32_t GpuScene::batch_count(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return static_cast<uint32_t>(slots_[frame_slot].batches.size());
+    return static_cast<uint32_t>(slot(frame_slot).batches.size());
 }
 
 } // namespace shroud::render

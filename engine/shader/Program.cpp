@@ -1,5 +1,7 @@
 #include "engine/shader/Program.h"
 
+#include "engine/vk/Check.h"
+
 #include <algorithm>
 #include <cassert>
 #include <utility>
@@ -15,7 +17,7 @@ void report(std::vector<std::string>* errors, std::string message) {
 // Returns true on VK_SUCCESS; otherwise reports "<call> failed: <result> (<what>)".
 bool check(VkResult result, const char* call, const char* what, std::vector<std::string>* errors) {
     if (result == VK_SUCCESS) return true;
-    report(errors, std::string(call) + " failed: " + vk_result_name(result) +
+    report(errors, std::string(call) + " failed: " + vk::result_string(result) +
                        (what && *what ? std::string(" (") + what + ")" : std::string()));
     return false;
 }
@@ -31,67 +33,32 @@ VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
                        VK_COLOR_COMPONENT_A_BIT;
     s.colorBlendOp = VK_BLEND_OP_ADD;
     s.alphaBlendOp = VK_BLEND_OP_ADD;
+    // Alpha accumulates like coverage: its source factor is always ONE, its destination the colour's.
+    const auto blend = [&s](VkBlendFactor src_color, VkBlendFactor dst) {
+        s.blendEnable = VK_TRUE;
+        s.srcColorBlendFactor = src_color;
+        s.dstColorBlendFactor = dst;
+        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        s.dstAlphaBlendFactor = dst;
+    };
     switch (mode) {
     case BlendMode::off:
         s.blendEnable = VK_FALSE;
         break;
     case BlendMode::alpha:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend(VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA);
         break;
     case BlendMode::premultiplied:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        blend(VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA);
         break;
     case BlendMode::additive:
-        s.blendEnable = VK_TRUE;
-        s.srcColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-        s.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        blend(VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_ONE);
         break;
     }
     return s;
 }
 
 } // namespace
-
-const char* vk_result_name(VkResult result) {
-    switch (result) {
-    case VK_SUCCESS:
-        return "VK_SUCCESS";
-    case VK_NOT_READY:
-        return "VK_NOT_READY";
-    case VK_TIMEOUT:
-        return "VK_TIMEOUT";
-    case VK_INCOMPLETE:
-        return "VK_INCOMPLETE";
-    case VK_ERROR_OUT_OF_HOST_MEMORY:
-        return "VK_ERROR_OUT_OF_HOST_MEMORY";
-    case VK_ERROR_OUT_OF_DEVICE_MEMORY:
-        return "VK_ERROR_OUT_OF_DEVICE_MEMORY";
-    case VK_ERROR_INITIALIZATION_FAILED:
-        return "VK_ERROR_INITIALIZATION_FAILED";
-    case VK_ERROR_DEVICE_LOST:
-        return "VK_ERROR_DEVICE_LOST";
-    case VK_ERROR_FEATURE_NOT_PRESENT:
-        return "VK_ERROR_FEATURE_NOT_PRESENT";
-    case VK_ERROR_FORMAT_NOT_SUPPORTED:
-        return "VK_ERROR_FORMAT_NOT_SUPPORTED";
-    case VK_ERROR_INVALID_SHADER_NV:
-        return "VK_ERROR_INVALID_SHADER_NV";
-    case VK_PIPELINE_COMPILE_REQUIRED:
-        return "VK_PIPELINE_COMPILE_REQUIRED";
-    default:
-        return "VkResult error";
-    }
-}
 
 // --- ShaderModule ---
 

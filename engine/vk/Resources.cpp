@@ -6,6 +6,18 @@
 #include <utility>
 
 namespace shroud::vk {
+namespace {
+
+// What create() adds to try_create(): a failure of the driver aborts (see Resources.h).
+template <class TryCreate>
+auto or_abort(TryCreate&& try_create) {
+    VkResult r = VK_SUCCESS;
+    auto object = try_create(&r);
+    SHROUD_VK_CHECK(r);
+    return object;
+}
+
+} // namespace
 
 uint32_t format_texel_size(VkFormat format) {
     switch (format) {
@@ -190,25 +202,19 @@ Image Image::try_create_unbound(const Context& context, const ImageDesc& desc, V
 }
 
 Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Image img = try_create_unbound(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return img;
+    return or_abort([&](VkResult* r) { return try_create_unbound(context, desc, r); });
 }
 
 Image Image::create(const Context& context, const ImageDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Image img = try_create(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return img;
+    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult* result) {
     Image img = try_create_unbound(context, desc, result);
     if (*result != VK_SUCCESS) return img;
     const std::string memory_name = img.name_ + " memory";
-    img.owned_memory_ = Memory::try_allocate(context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
-                                             memory_name.c_str(), result);
+    img.owned_memory_ = Memory::try_allocate(
+        context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Image{};
     *result = img.try_bind(img.owned_memory_.memory(), 0);
     if (*result != VK_SUCCESS) return Image{};
@@ -230,7 +236,8 @@ VkResult Image::try_bind(VkDeviceMemory memory, VkDeviceSize offset) {
     SHROUD_ASSERT(valid(), "Image::bind on an empty image");
     SHROUD_ASSERT(!bound(), "Image::bind called twice");
     SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
-    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS) return r;
+    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS)
+        return r;
     bound_ = true;
     constexpr VkImageUsageFlags kViewUsage =
         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT |
@@ -347,10 +354,7 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
 }
 
 Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
-    VkResult r = VK_SUCCESS;
-    Buffer b = try_create(context, desc, &r);
-    SHROUD_VK_CHECK(r);
-    return b;
+    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 Buffer::~Buffer() {
@@ -425,6 +429,46 @@ void Sampler::reset() {
     sampler_ = VK_NULL_HANDLE;
 }
 
+// ---- Barriers ----------------------------------------------------------------------------------
+
+VkImageMemoryBarrier2 image_barrier(VkImage image, VkImageLayout from, VkImageLayout to, SyncScope src,
+                                    SyncScope dst, const VkImageSubresourceRange& range) {
+    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
+    b.srcStageMask = src.stages;
+    b.srcAccessMask = src.access;
+    b.dstStageMask = dst.stages;
+    b.dstAccessMask = dst.access;
+    b.oldLayout = from;
+    b.newLayout = to;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.image = image;
+    b.subresourceRange = range;
+    return b;
+}
+
+VkBufferMemoryBarrier2 buffer_barrier(VkBuffer buffer, SyncScope src, SyncScope dst) {
+    VkBufferMemoryBarrier2 b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    b.srcStageMask = src.stages;
+    b.srcAccessMask = src.access;
+    b.dstStageMask = dst.stages;
+    b.dstAccessMask = dst.access;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = buffer;
+    b.offset = 0;
+    b.size = VK_WHOLE_SIZE;
+    return b;
+}
+
+void pipeline_barrier(VkCommandBuffer cmd, std::span<const VkImageMemoryBarrier2> images,
+                      std::span<const VkBufferMemoryBarrier2> buffers) {
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.imageMemoryBarrierCount = static_cast<uint32_t>(images.size());
+    dep.pImageMemoryBarriers = images.data();
+    dep.bufferMemoryBarrierCount = static_cast<uint32_t>(buffers.size());
+    dep.pBufferMemoryBarriers = buffers.data();
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
 // ---- Read-back ---------------------------------------------------------------------------------
 
 std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat format, VkExtent2D extent,
@@ -448,21 +492,10 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
     if (result != VK_SUCCESS) return {}; // out of memory: the caller reports it
 
     context.immediate_submit([&](VkCommandBuffer cmd) {
-        VkImageMemoryBarrier2 to_src{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        to_src.srcStageMask = last_stage;
-        to_src.srcAccessMask = last_access;
-        to_src.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        to_src.dstAccessMask = VK_ACCESS_2_TRANSFER_READ_BIT;
-        to_src.oldLayout = current_layout;
-        to_src.newLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        to_src.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_src.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_src.image = image;
-        to_src.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = 1;
-        dep.pImageMemoryBarriers = &to_src;
-        vkCmdPipelineBarrier2(cmd, &dep);
+        const VkImageMemoryBarrier2 to_src = image_barrier(
+            image, current_layout, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {last_stage, last_access},
+            {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT});
+        pipeline_barrier(cmd, to_src);
 
         VkBufferImageCopy2 region{VK_STRUCTURE_TYPE_BUFFER_IMAGE_COPY_2};
         region.bufferOffset = 0;
@@ -480,31 +513,16 @@ std::vector<uint8_t> read_back_image(Context& context, VkImage image, VkFormat f
 
         // The image goes back to the caller's layout; its destination scope is the caller's last use,
         // so a later barrier whose source scope is that use chains after this one.
-        VkImageMemoryBarrier2 restore = to_src;
-        restore.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        restore.srcAccessMask = VK_ACCESS_2_NONE; // a read: nothing to make available
-        restore.dstStageMask = last_stage;
-        restore.dstAccessMask = last_stage == VK_PIPELINE_STAGE_2_NONE ? VK_ACCESS_2_NONE : last_access;
-        restore.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-        restore.newLayout = restore_layout;
+        const VkImageMemoryBarrier2 restore = image_barrier(
+            image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, restore_layout,
+            {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE}, // a read: nothing to make available
+            {last_stage, last_stage == VK_PIPELINE_STAGE_2_NONE ? VK_ACCESS_2_NONE : last_access});
         // The copy's writes to the staging buffer become visible to the host.
-        VkBufferMemoryBarrier2 to_host{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
-        to_host.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
-        to_host.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
-        to_host.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
-        to_host.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
-        to_host.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_host.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        to_host.buffer = staging.buffer();
-        to_host.offset = 0;
-        to_host.size = VK_WHOLE_SIZE;
-        VkDependencyInfo dep2{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep2.bufferMemoryBarrierCount = 1;
-        dep2.pBufferMemoryBarriers = &to_host;
+        const VkBufferMemoryBarrier2 to_host =
+            buffer_barrier(staging.buffer(), {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                           {VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT});
         const bool needs_restore = restore_layout != VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL || last_stage != 0;
-        dep2.imageMemoryBarrierCount = needs_restore ? 1 : 0;
-        dep2.pImageMemoryBarriers = &restore;
-        vkCmdPipelineBarrier2(cmd, &dep2);
+        pipeline_barrier(cmd, std::span(&restore, needs_restore ? 1 : 0), std::span(&to_host, 1));
     });
 
     std::vector<uint8_t> out(size);
