@@ -463,7 +463,8 @@ TEST_F(AoHardCases, GtaoIsFiniteAndLeavesAnOpenPlaneUnoccluded) {
 
     const scene::SceneData plane = scene::far_plane_scene(5000.0f);
     const VkExtent2D e{192, 108};
-    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs));
+    // The estimator itself: power 1 (the preset's fitted 1.25 darkens every value below 1 a little more).
+    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs, {"gtao.power=1.0"}));
     const Image depth = read("linear_depth"), blurred = read("ao");
     double sum = 0;
     float worst = 1;
