@@ -30,7 +30,7 @@ target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
 
 # glm is configured once for the whole engine: radians, Vulkan clip depth 0..1.
 # tinygltf: Debian ships it compiled (libtinygltf.so, with its own JSON and stb_image); we link that and
-# only install our own file-system and image callbacks (GltfLoader.cpp).
+# only install our own file-system and image callbacks (GltfFiles.cpp).
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED) # levels of detail (scene/Lod.cpp)

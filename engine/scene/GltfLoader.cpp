@@ -1,9 +1,12 @@
 // glTF parsing is tinygltf's (Debian's compiled libtinygltf); everything it hands back is validated
-// here before one byte of a buffer is read. tinygltf reaches the file system only through the
-// callbacks below, which confine it to the model's folder.
+// before one byte of a buffer is read. This file loads a model and builds the scene from it: the node
+// hierarchy, transforms, materials and instances. tinygltf reaches the file system only through the
+// callbacks of GltfFiles.cpp, which confine it to the model's folder; GltfAccessors.cpp reads the
+// meshes' primitives.
 #include "engine/scene/GltfLoader.h"
 
-#include "engine/platform/File.h"
+#include "engine/scene/GltfAccessors.h"
+#include "engine/scene/GltfFiles.h"
 #include "engine/scene/GltfJson.h"
 
 #include <tiny_gltf.h>
@@ -17,9 +20,6 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
-#include <fstream>
-#include <map>
-#include <sstream>
 #include <utility>
 #include <vector>
 
@@ -27,141 +27,6 @@ namespace shroud::scene {
 namespace {
 
 namespace fs = std::filesystem;
-
-// ---------------------------------------------------------------------------------------------------
-// File access
-
-// Reads a whole regular file of at most kGltfMaxFileBytes. On failure returns false and a reason.
-bool read_file(const fs::path& path, std::vector<unsigned char>& out, std::string& why) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) {
-        why = "file not found";
-        return false;
-    }
-    if (!fs::is_regular_file(status)) {
-        why = "not a regular file";
-        return false;
-    }
-    const uintmax_t size = fs::file_size(path, ec);
-    if (ec) {
-        why = "cannot read its size: " + ec.message();
-        return false;
-    }
-    if (size > kGltfMaxFileBytes) {
-        why = "file is larger than " + std::to_string(kGltfMaxFileBytes) + " bytes";
-        return false;
-    }
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-        why = "cannot open the file";
-        return false;
-    }
-    out.resize(static_cast<size_t>(size));
-    if (size > 0 && !file.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size))) {
-        why = "read error";
-        return false;
-    }
-    return true;
-}
-
-// State of the file-system callbacks for one load.
-struct FsState {
-    std::string base;                            // canonical folder of the model, as passed to tinygltf
-    fs::path root;                               // the same, as a path
-    std::map<std::string, std::string> approved; // paths that ExpandFilePath let through -> their uri
-    std::vector<std::string> refused;            // why uris were refused, for the error message
-};
-
-// tinygltf passes JoinPath(folder, uri) for the model's folder and then for "."; only the first is
-// ever accepted. Returns the resolved path, or "" (which FileExists rejects) with the reason noted.
-std::string expand_file_path(const std::string& joined, void* user) {
-    FsState& state = *static_cast<FsState*>(user);
-    std::string prefix = state.base;
-    if (prefix.empty() || prefix.back() != '/') {
-        prefix += '/';
-    }
-    if (joined.compare(0, prefix.size(), prefix) != 0) {
-        return {}; // the "." fallback: never look in the current directory
-    }
-    const std::string uri = joined.substr(prefix.size());
-    auto refuse = [&](const std::string& why) {
-        state.refused.push_back("buffer uri '" + uri + "' " + why);
-        return std::string();
-    };
-    if (uri.empty()) {
-        return refuse("is empty");
-    }
-    if (uri.front() == '/') {
-        return refuse("is an absolute path; uris must be relative to the model's folder");
-    }
-    if (uri.find('\0') != std::string::npos || uri.find('\\') != std::string::npos) {
-        return refuse("contains a NUL or backslash character");
-    }
-    // Lexically: no component may climb above the folder.
-    int depth = 0;
-    std::stringstream parts(uri);
-    std::string part;
-    while (std::getline(parts, part, '/')) {
-        if (part == "..") {
-            if (--depth < 0) {
-                return refuse("leaves the model's folder ('..' above it)");
-            }
-        } else if (!part.empty() && part != ".") {
-            ++depth;
-        }
-    }
-    // Physically: symbolic links must not lead out of it either.
-    std::error_code ec;
-    const fs::path resolved = fs::weakly_canonical(state.root / fs::path(uri), ec);
-    if (ec) {
-        return refuse("cannot be resolved: " + ec.message());
-    }
-    if (!platform::is_within(resolved, state.root)) {
-        return refuse("resolves to a file outside the model's folder");
-    }
-    state.approved[resolved.string()] = uri;
-    return resolved.string();
-}
-
-bool file_exists(const std::string& path, void* user) {
-    FsState& state = *static_cast<FsState*>(user);
-    const auto it = state.approved.find(path);
-    if (path.empty() || it == state.approved.end()) {
-        return false;
-    }
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec)) {
-        state.refused.push_back("buffer uri '" + it->second + "' names no file in the model's folder");
-        return false;
-    }
-    return true;
-}
-
-bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    const FsState& state = *static_cast<const FsState*>(user);
-    std::string why = "not inside the model's folder";
-    if (state.approved.count(path) != 0 && read_file(path, *out, why)) {
-        return true;
-    }
-    if (err) {
-        *err += why;
-    }
-    return false;
-}
-
-bool write_whole_file(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-    if (err) {
-        *err += "the glTF loader never writes files";
-    }
-    return false;
-}
-
-// Images are not decoded: the renderer uses base colour factors only.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                void*) {
-    return true;
-}
 
 // tinygltf's messages end with newlines; make them one line.
 std::string one_line(std::string text) {
@@ -174,85 +39,6 @@ std::string one_line(std::string text) {
         }
     }
     return text;
-}
-
-// ---------------------------------------------------------------------------------------------------
-// Conversion
-
-const char* component_name(int type) {
-    switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-        return "byte";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return "unsigned byte";
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-        return "short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return "unsigned short";
-    case TINYGLTF_COMPONENT_TYPE_INT:
-        return "int";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        return "unsigned int";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-        return "float";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
-        return "double";
-    default:
-        return "unknown";
-    }
-}
-
-uint32_t component_size(int type) {
-    switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-        return 4;
-    default:
-        return 0;
-    }
-}
-
-const char* type_name(int type) {
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-        return "SCALAR";
-    case TINYGLTF_TYPE_VEC2:
-        return "VEC2";
-    case TINYGLTF_TYPE_VEC3:
-        return "VEC3";
-    case TINYGLTF_TYPE_VEC4:
-        return "VEC4";
-    case TINYGLTF_TYPE_MAT2:
-        return "MAT2";
-    case TINYGLTF_TYPE_MAT3:
-        return "MAT3";
-    case TINYGLTF_TYPE_MAT4:
-        return "MAT4";
-    default:
-        return "unknown";
-    }
-}
-
-uint32_t type_components(int type) {
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-        return 1;
-    case TINYGLTF_TYPE_VEC2:
-        return 2;
-    case TINYGLTF_TYPE_VEC3:
-        return 3;
-    case TINYGLTF_TYPE_VEC4:
-        return 4;
-    default:
-        return 0;
-    }
 }
 
 bool all_finite(const std::vector<double>& values) {
@@ -275,54 +61,6 @@ bool all_finite(const glm::mat4& m) {
     return true;
 }
 
-// A validated accessor: `count` elements of `components` components, `stride` bytes apart.
-struct View {
-    const unsigned char* data = nullptr;
-    size_t count = 0;
-    size_t stride = 0;
-    uint32_t components = 0;
-    int component_type = 0;
-    bool normalized = false;
-
-    // Component c of element i, converted to float (normalised integers to [0,1]).
-    float get(size_t i, uint32_t c) const {
-        const unsigned char* p = data + i * stride + c * component_size(component_type);
-        switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-            float v;
-            std::memcpy(&v, p, 4);
-            return v;
-        }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            return normalized ? p[0] / 255.0f : p[0];
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t v;
-            std::memcpy(&v, p, 2);
-            return normalized ? v / 65535.0f : v;
-        }
-        default:
-            return 0.0f;
-        }
-    }
-    uint32_t index(size_t i) const {
-        const unsigned char* p = data + i * stride;
-        switch (component_type) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-            return p[0];
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-            uint16_t v;
-            std::memcpy(&v, p, 2);
-            return v;
-        }
-        default: {
-            uint32_t v;
-            std::memcpy(&v, p, 4);
-            return v;
-        }
-        }
-    }
-};
-
 struct Converter {
     const tinygltf::Model& model;
     std::string message; // set by fail()
@@ -330,212 +68,6 @@ struct Converter {
     bool fail(std::string what) {
         message = std::move(what);
         return false;
-    }
-
-    static std::string mesh_label(const tinygltf::Model& m, size_t mesh) {
-        const std::string& name = m.meshes[mesh].name;
-        return name.empty() ? "mesh " + std::to_string(mesh) : "mesh '" + name + "'";
-    }
-
-    // Validates accessor `index`, used as `role` (e.g. "POSITION of mesh 'rock'"), against its buffer
-    // view and buffer, and the allowed types.
-    bool view(int index, const std::string& role, int type, std::initializer_list<int> component_types,
-              bool allow_normalized, View& out) {
-        const std::string what = "accessor " + std::to_string(index) + " (" + role + ")";
-        if (index < 0 || static_cast<size_t>(index) >= model.accessors.size()) {
-            return fail(what + " does not exist: the file has " + std::to_string(model.accessors.size()) +
-                        " accessors");
-        }
-        const tinygltf::Accessor& acc = model.accessors[static_cast<size_t>(index)];
-        if (acc.sparse.isSparse) {
-            return fail(what + " is sparse, which is not supported");
-        }
-        if (acc.type != type) {
-            return fail(what + " has type " + type_name(acc.type) + ", expected " + type_name(type));
-        }
-        bool allowed = false;
-        std::string expected;
-        for (int t : component_types) {
-            allowed = allowed || acc.componentType == t;
-            expected += (expected.empty() ? "" : " or ") + std::string(component_name(t));
-        }
-        if (!allowed) {
-            return fail(what + " has component type " + component_name(acc.componentType) + " (" +
-                        std::to_string(acc.componentType) + "), expected " + expected);
-        }
-        if (acc.normalized && !allow_normalized) {
-            return fail(what + " is normalized, which this attribute does not allow");
-        }
-        if (acc.bufferView < 0 || static_cast<size_t>(acc.bufferView) >= model.bufferViews.size()) {
-            return fail(what + " refers to buffer view " + std::to_string(acc.bufferView) +
-                        ", which does not exist (the file has " + std::to_string(model.bufferViews.size()) +
-                        ")");
-        }
-        const tinygltf::BufferView& bv = model.bufferViews[static_cast<size_t>(acc.bufferView)];
-        const std::string view_name = "buffer view " + std::to_string(acc.bufferView);
-        if (bv.buffer < 0 || static_cast<size_t>(bv.buffer) >= model.buffers.size()) {
-            return fail(view_name + " (used by " + what + ") refers to buffer " + std::to_string(bv.buffer) +
-                        ", which does not exist");
-        }
-        const size_t buffer_size = model.buffers[static_cast<size_t>(bv.buffer)].data.size();
-        if (bv.byteOffset > buffer_size || bv.byteLength > buffer_size - bv.byteOffset) {
-            return fail(view_name + " (used by " + what + ") reads past the end of buffer " +
-                        std::to_string(bv.buffer) + ": offset " + std::to_string(bv.byteOffset) +
-                        " + length " + std::to_string(bv.byteLength) + " > " + std::to_string(buffer_size) +
-                        " bytes");
-        }
-        const size_t element = size_t{type_components(type)} * component_size(acc.componentType);
-        const size_t stride = bv.byteStride != 0 ? bv.byteStride : element;
-        if (stride < element) {
-            return fail(view_name + " (used by " + what + ") has byteStride " + std::to_string(stride) +
-                        ", smaller than one element (" + std::to_string(element) + " bytes)");
-        }
-        if (acc.count > 0) {
-            const bool fits = acc.byteOffset <= bv.byteLength && bv.byteLength - acc.byteOffset >= element &&
-                              (acc.count - 1) <= (bv.byteLength - acc.byteOffset - element) / stride;
-            if (!fits) {
-                return fail(what + " reads past the end of " + view_name + ": " + std::to_string(acc.count) +
-                            " elements from offset " + std::to_string(acc.byteOffset) +
-                            " do not fit in its " + std::to_string(bv.byteLength) + " bytes");
-            }
-        }
-        out.data = model.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset + acc.byteOffset;
-        out.count = acc.count;
-        out.stride = stride;
-        out.components = type_components(type);
-        out.component_type = acc.componentType;
-        out.normalized = acc.normalized;
-        return true;
-    }
-
-    // One primitive into vertices + indices; `skip` is set for non-triangle primitives.
-    bool primitive(size_t mesh_index, size_t prim_index, std::vector<Vertex>& vertices,
-                   std::vector<uint32_t>& indices, bool& skip) {
-        const tinygltf::Primitive& prim = model.meshes[mesh_index].primitives[prim_index];
-        const std::string label = mesh_label(model, mesh_index);
-        const std::string prim_label = "primitive " + std::to_string(prim_index) + " of " + label;
-        skip = prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != -1;
-        if (skip) {
-            return true;
-        }
-        const auto position = prim.attributes.find("POSITION");
-        if (position == prim.attributes.end()) {
-            return fail(prim_label + " has no POSITION attribute");
-        }
-        View positions;
-        if (!view(position->second, "POSITION of " + label, TINYGLTF_TYPE_VEC3,
-                  {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, positions)) {
-            return false;
-        }
-        const size_t n = positions.count;
-        vertices.assign(n, Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)});
-        for (size_t i = 0; i < n; ++i) {
-            const glm::vec3 p{positions.get(i, 0), positions.get(i, 1), positions.get(i, 2)};
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-                return fail("accessor " + std::to_string(position->second) + " (POSITION of " + label +
-                            ") has a non-finite position at element " + std::to_string(i));
-            }
-            vertices[i].position = p;
-        }
-
-        const auto normal = prim.attributes.find("NORMAL");
-        const bool has_normals = normal != prim.attributes.end();
-        if (has_normals) {
-            View normals;
-            if (!view(normal->second, "NORMAL of " + label, TINYGLTF_TYPE_VEC3,
-                      {TINYGLTF_COMPONENT_TYPE_FLOAT}, false, normals)) {
-                return false;
-            }
-            if (normals.count != n) {
-                return fail("accessor " + std::to_string(normal->second) + " (NORMAL of " + label + ") has " +
-                            std::to_string(normals.count) + " elements but POSITION has " +
-                            std::to_string(n));
-            }
-            for (size_t i = 0; i < n; ++i) {
-                vertices[i].normal = {normals.get(i, 0), normals.get(i, 1), normals.get(i, 2)}; // kept as is
-            }
-        }
-        const auto texcoord = prim.attributes.find("TEXCOORD_0");
-        if (texcoord != prim.attributes.end()) {
-            View uvs;
-            if (!view(texcoord->second, "TEXCOORD_0 of " + label, TINYGLTF_TYPE_VEC2,
-                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                      true, uvs)) {
-                return false;
-            }
-            if (uvs.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !uvs.normalized) {
-                return fail("accessor " + std::to_string(texcoord->second) + " (TEXCOORD_0 of " + label +
-                            ") has integer components that are not normalized");
-            }
-            if (uvs.count != n) {
-                return fail("accessor " + std::to_string(texcoord->second) + " (TEXCOORD_0 of " + label +
-                            ") has " + std::to_string(uvs.count) + " elements but POSITION has " +
-                            std::to_string(n));
-            }
-            for (size_t i = 0; i < n; ++i) {
-                vertices[i].uv = {uvs.get(i, 0), uvs.get(i, 1)};
-            }
-        }
-
-        if (prim.indices >= 0) {
-            View idx;
-            if (!view(prim.indices, "indices of " + label, TINYGLTF_TYPE_SCALAR,
-                      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                      false, idx)) {
-                return false;
-            }
-            if (idx.count > kGltfMaxIndices) {
-                return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label +
-                            ") has more than " + std::to_string(kGltfMaxIndices) + " indices");
-            }
-            if (idx.count % 3 != 0) {
-                return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label + ") has " +
-                            std::to_string(idx.count) + " indices, not a multiple of 3 (a triangle list)");
-            }
-            indices.resize(idx.count);
-            for (size_t i = 0; i < idx.count; ++i) {
-                const uint32_t v = idx.index(i);
-                if (v >= n) {
-                    return fail("accessor " + std::to_string(prim.indices) + " (indices of " + label +
-                                ") has index " + std::to_string(v) + " at element " + std::to_string(i) +
-                                ", out of range: POSITION has " + std::to_string(n) + " vertices");
-                }
-                indices[i] = v;
-            }
-        } else {
-            if (n % 3 != 0) {
-                return fail(prim_label + " has no indices and " + std::to_string(n) +
-                            " vertices, not a multiple of 3 (a triangle list)");
-            }
-            indices.resize(n);
-            for (size_t i = 0; i < n; ++i) {
-                indices[i] = static_cast<uint32_t>(i);
-            }
-        }
-
-        if (!has_normals) {
-            // Area-weighted face normals summed at shared vertices: smooth where the file shares
-            // vertices, flat where it does not. Degenerate triangles add nothing; a vertex with no
-            // area around it keeps a zero normal (shaders cope).
-            for (size_t t = 0; t + 2 < indices.size(); t += 3) {
-                Vertex& a = vertices[indices[t]];
-                Vertex& b = vertices[indices[t + 1]];
-                Vertex& c = vertices[indices[t + 2]];
-                const glm::vec3 face = glm::cross(b.position - a.position, c.position - a.position);
-                if (std::isfinite(face.x) && std::isfinite(face.y) && std::isfinite(face.z)) {
-                    a.normal += face;
-                    b.normal += face;
-                    c.normal += face;
-                }
-            }
-            for (Vertex& v : vertices) {
-                const float len = glm::length(v.normal);
-                v.normal = len > 0.0f && std::isfinite(len) ? v.normal / len : glm::vec3(0.0f);
-            }
-        }
-        return true;
     }
 
     bool color(int material, glm::vec4& out) {
@@ -692,7 +224,7 @@ struct Converter {
                 bool skip = false;
                 vertices.clear();
                 indices.clear();
-                if (!primitive(m, p, vertices, indices, skip)) {
+                if (!gltf::read_primitive(model, m, p, vertices, indices, skip, message)) {
                     return false;
                 }
                 if (skip) {
@@ -709,7 +241,8 @@ struct Converter {
                 }
                 std::string name = mesh.name.empty() ? "mesh " + std::to_string(m) : mesh.name;
                 if (mesh.primitives.size() > 1) {
-                    name += "#" + std::to_string(p);
+                    name += '#'; // not "#" + std::to_string(p), on which GCC 12 misfires -Wrestrict
+                    name += std::to_string(p);
                 }
                 prim_mesh[m].push_back(staged.add_mesh(std::move(name), vertices, indices));
             }
@@ -809,47 +342,11 @@ struct Converter {
     }
 };
 
-uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t at) {
-    uint32_t value = 0;
-    std::memcpy(&value, bytes.data() + at, 4);
-    return value; // glb is little-endian, like every target of this engine
-}
-
-// The JSON chunk of a .glb, after checking the container's header and the chunk's length.
-bool glb_json_chunk(const std::vector<unsigned char>& bytes, std::string_view& json, std::string& message) {
-    if (bytes.size() < 20) {
-        message = "a .glb needs at least 20 bytes (header and first chunk header), the file has " +
-                  std::to_string(bytes.size());
-        return false;
-    }
-    if (read_u32(bytes, 4) != 2) {
-        message = "the .glb container is version " + std::to_string(read_u32(bytes, 4)) + ", not 2";
-        return false;
-    }
-    if (read_u32(bytes, 8) != bytes.size()) {
-        message = "the .glb header says the file has " + std::to_string(read_u32(bytes, 8)) +
-                  " bytes, but it has " + std::to_string(bytes.size());
-        return false;
-    }
-    const uint32_t length = read_u32(bytes, 12);
-    if (read_u32(bytes, 16) != 0x4E4F534Au) { // "JSON"
-        message = "the first chunk of a .glb must be its JSON";
-        return false;
-    }
-    if (length > bytes.size() - 20) {
-        message = "the .glb's JSON chunk says it has " + std::to_string(length) + " bytes, but only " +
-                  std::to_string(bytes.size() - 20) + " follow";
-        return false;
-    }
-    json = std::string_view(reinterpret_cast<const char*>(bytes.data()) + 20, length);
-    return true;
-}
-
 // On failure sets `message`, and `location` (":line:column") when the problem has one in the JSON.
 bool load(const std::string& path, SceneData& out, std::string& message, std::string& location) {
     std::vector<unsigned char> bytes;
     std::string why;
-    if (!read_file(path, bytes, why)) {
+    if (!gltf::read_file(path, bytes, why)) {
         message = why;
         return false;
     }
@@ -863,20 +360,19 @@ bool load(const std::string& path, SceneData& out, std::string& message, std::st
         message = "cannot resolve the model's folder: " + ec.message();
         return false;
     }
-    FsState state;
+    gltf::FsState state;
     state.root = folder;
     state.base = folder.string();
 
     tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks({&file_exists, &expand_file_path, &read_whole_file, &write_whole_file, &state});
-    loader.SetImageLoader(&skip_image, nullptr);
+    gltf::install_file_callbacks(loader, state);
     tinygltf::Model model;
     std::string err;
     std::string warn;
     const bool binary = bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0;
     // The JSON text: the whole file, or a .glb's first chunk.
     std::string_view json(reinterpret_cast<const char*>(bytes.data()), bytes.size());
-    if (binary && !glb_json_chunk(bytes, json, message)) {
+    if (binary && !gltf::glb_json_chunk(bytes, json, message)) {
         return false;
     }
     // Before tinygltf, which would default a field of the wrong type and whose JSON library recurses

@@ -1,0 +1,25 @@
+// Reading a mesh primitive of a glTF model: every accessor it uses is validated against its buffer
+// view and buffer, and the types its attribute allows, before one byte is read. Internal to the glTF
+// loader (GltfLoader.cpp).
+#pragma once
+
+#include "engine/scene/Scene.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace shroud::scene::gltf {
+
+// Primitive `prim_index` of mesh `mesh_index` into vertices + indices (normals computed when the file
+// has none); `skip` is set for non-triangle primitives. On failure returns false and sets `message`.
+bool read_primitive(const tinygltf::Model& model, size_t mesh_index, size_t prim_index,
+                    std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, bool& skip,
+                    std::string& message);
+
+} // namespace shroud::scene::gltf
