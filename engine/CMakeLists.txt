@@ -11,7 +11,7 @@ add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp platfo
 target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_platform PUBLIC CLI11::CLI11 PRIVATE shroud_warnings)
 
-file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp graph/compiler/*.cpp)
+file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp graph/compiler/*.cpp graph/parser/*.cpp)
 add_library(shroud_graph STATIC ${SHROUD_GRAPH_SOURCES})
 target_include_directories(shroud_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_graph PUBLIC Vulkan::Headers PRIVATE PkgConfig::TOMLPP shroud_platform shroud_warnings)

@@ -1,0 +1,380 @@
+// The merged TOML table of a graph into a GraphDesc: every key and type checked, every value keeping
+// its file, line and column.
+#include "engine/graph/parser/ParseContext.h"
+
+#include <algorithm>
+#include <array>
+#include <iterator>
+#include <utility>
+
+namespace shroud::graph::parser {
+namespace {
+
+struct Reader {
+    Context& ctx;
+
+    SourceLoc loc(const toml::node& n) { return loc_of(ctx, n.source()); }
+    SourceLoc loc(const toml::key& k, const toml::node& fallback) {
+        return k.source().begin.line ? loc_of(ctx, k.source()) : loc(fallback);
+    }
+    void error(SourceLoc l, std::string msg) { ctx.diags.error(l, std::move(msg)); }
+
+    bool get_string(const toml::node& n, const std::string& what, std::string& out) {
+        if (!n.is_string()) {
+            error(loc(n), what + " must be a string");
+            return false;
+        }
+        out = **n.as_string();
+        return true;
+    }
+
+    bool get_bool(const toml::node& n, const std::string& what, bool& out) {
+        if (!n.is_boolean()) {
+            error(loc(n), what + " must be true or false");
+            return false;
+        }
+        out = **n.as_boolean();
+        return true;
+    }
+
+    bool get_number(const toml::node& n, double& out) {
+        if (n.is_integer())
+            out = static_cast<double>(**n.as_integer());
+        else if (n.is_floating_point())
+            out = **n.as_floating_point();
+        else
+            return false;
+        return true;
+    }
+
+    void unknown_key(const toml::key& k, const toml::node& v, const std::string& where,
+                     const char* expected) {
+        error(loc(k, v),
+              "unknown key '" + std::string(k.str()) + "' in " + where + "; expected one of: " + expected);
+    }
+
+    void names(const toml::node& n, const std::string& what, std::vector<NameRef>& out) {
+        if (n.is_string()) {
+            out.push_back({**n.as_string(), loc(n)});
+            return;
+        }
+        if (const toml::array* arr = n.as_array()) {
+            for (const toml::node& e : *arr) {
+                if (e.is_string())
+                    out.push_back({**e.as_string(), loc(e)});
+                else
+                    error(loc(e), what + " entries must be strings (names)");
+            }
+            return;
+        }
+        error(loc(n), what + " must be a name or a list of names");
+    }
+
+    void resource(const std::string& name, const toml::key& key, const toml::node& node) {
+        const toml::table* t = node.as_table();
+        if (!t) {
+            error(loc(key, node), "resource '" + name + "' must be a table: [resources." + name + "]");
+            return;
+        }
+        ResourceDesc r;
+        r.name = name;
+        r.loc = loc(key, node);
+        r.format_loc = r.size_loc = r.import_loc = r.loc;
+        const std::string where = "resource '" + name + "'";
+        for (auto&& [k, v] : *t) {
+            const std::string_view ks = k.str();
+            if (ks == "format") {
+                get_string(v, where + ": 'format'", r.format);
+                r.format_loc = loc(v);
+            } else if (ks == "scale") {
+                r.size_loc = loc(v);
+                double sx = 0, sy = 0;
+                if (get_number(v, sx))
+                    sy = sx;
+                else if (const toml::array* a = v.as_array();
+                         a && a->size() == 2 && get_number(*a->get(0), sx) && get_number(*a->get(1), sy)) {
+                } else {
+                    error(loc(v),
+                          where + ": 'scale' must be a number or [x, y], relative to the output size");
+                    continue;
+                }
+                if (!(sx > 0 && sy > 0 && sx <= 16 && sy <= 16)) {
+                    error(loc(v), where + ": 'scale' must be greater than 0 and at most 16");
+                    continue;
+                }
+                r.scale_x = static_cast<float>(sx);
+                r.scale_y = static_cast<float>(sy);
+            } else if (ks == "size") {
+                r.size_loc = loc(v);
+                const toml::array* a = v.as_array();
+                if (!a || a->size() != 2 || !a->get(0)->is_integer() || !a->get(1)->is_integer()) {
+                    error(loc(v), where + ": 'size' must be [width, height] in texels");
+                    continue;
+                }
+                const int64_t w = **a->get(0)->as_integer(), h = **a->get(1)->as_integer();
+                if (w < 1 || h < 1 || w > 16384 || h > 16384) {
+                    error(loc(v), where + ": 'size' must be between 1 and 16384 texels on each side");
+                    continue;
+                }
+                r.width = static_cast<uint32_t>(w);
+                r.height = static_cast<uint32_t>(h);
+            } else if (ks == "clear") {
+                std::array<float, 4> c{0, 0, 0, 0};
+                const toml::array* a = v.as_array();
+                double d = 0;
+                if (get_number(v, d))
+                    c[0] = static_cast<float>(d);
+                else if (a && !a->empty() && a->size() <= 4) {
+                    for (size_t i = 0; i < a->size(); ++i) {
+                        if (!get_number(*a->get(i), d)) {
+                            error(loc(*a->get(i)), where + ": 'clear' values must be numbers");
+                            break;
+                        }
+                        c[i] = static_cast<float>(d);
+                    }
+                } else {
+                    error(loc(v),
+                          where + ": 'clear' must be a number (depth) or a list of 1 to 4 numbers (colour)");
+                    continue;
+                }
+                r.clear = c;
+            } else if (ks == "import") {
+                std::string kind;
+                r.import_loc = loc(v);
+                if (!get_string(v, where + ": 'import'", kind)) continue;
+                if (kind == "swapchain")
+                    r.import = ImportKind::swapchain;
+                else if (kind == "external")
+                    r.import = ImportKind::external;
+                else if (kind == "history")
+                    r.import = ImportKind::history;
+                else
+                    error(loc(v),
+                          where + ": unknown import '" + kind + "'; expected swapchain, external or history");
+            } else if (ks == "doc") {
+                std::string ignored;
+                get_string(v, where + ": 'doc'", ignored);
+            } else {
+                unknown_key(k, v, where, "format, scale, size, clear, import, doc");
+            }
+        }
+        ctx.desc.resources.push_back(std::move(r));
+    }
+
+    void param(PassDesc& p, const toml::key& k, const toml::node& v) {
+        ParamDesc d;
+        d.name = std::string(k.str());
+        d.loc = loc(v);
+        d.key_loc = loc(k, v);
+        bool list = false;
+        if (const toml::node* bad = to_param_value(v, d.value, list)) {
+            error(loc(*bad), "pass '" + p.name + "': parameter '" + d.name +
+                                 (list ? "' must be a list of numbers"
+                                       : "' must be a boolean, number, string or list of numbers"));
+            return;
+        }
+        p.params.push_back(std::move(d));
+    }
+
+    void pass(const std::string& name, const toml::key& key, const toml::node& node) {
+        const toml::table* t = node.as_table();
+        if (!t) {
+            error(loc(key, node), "pass '" + name + "' must be a table: [passes." + name + "]");
+            return;
+        }
+        PassDesc p;
+        p.name = name;
+        p.loc = loc(key, node);
+        p.type_loc = p.loc;
+        const std::string where = "pass '" + name + "'";
+        bool has_type = false;
+        static constexpr std::pair<const char*, Access> kAccessKeys[] = {
+            {"sampled", Access::sampled}, {"storage_read", Access::storage_read},
+            {"storage", Access::storage}, {"color", Access::color},
+            {"depth", Access::depth},     {"depth_read", Access::depth_read},
+        };
+        for (auto&& [k, v] : *t) {
+            const std::string_view ks = k.str();
+            const auto access = std::find_if(std::begin(kAccessKeys), std::end(kAccessKeys),
+                                             [&](const auto& a) { return ks == a.first; });
+            if (ks == "type") {
+                has_type = get_string(v, where + ": 'type'", p.type);
+                p.type_loc = loc(v);
+            } else if (access != std::end(kAccessKeys)) {
+                const toml::table* uses = v.as_table();
+                if (!uses) {
+                    error(loc(v), where + ": '" + std::string(ks) +
+                                      "' must be a table of slot = \"resource\", e.g. " + std::string(ks) +
+                                      " = { out = \"color\" }");
+                    continue;
+                }
+                for (auto&& [slot, res] : *uses) {
+                    SlotUse u;
+                    u.access = access->second;
+                    u.slot = std::string(slot.str());
+                    u.slot_loc = loc(slot, res);
+                    u.resource_loc = loc(res);
+                    if (get_string(res, where + ": slot '" + u.slot + "'", u.resource))
+                        p.uses.push_back(std::move(u));
+                }
+            } else if (ks == "params") {
+                const toml::table* params = v.as_table();
+                if (!params) {
+                    error(loc(v), where + ": 'params' must be a table of name = value");
+                    continue;
+                }
+                for (auto&& [pk, pv] : *params) param(p, pk, pv);
+            } else if (ks == "shader") {
+                get_string(v, where + ": 'shader'", p.shader);
+                p.shader_loc = loc(v);
+            } else if (ks == "after") {
+                names(v, where + ": 'after'", p.after);
+            } else if (ks == "side_effect") {
+                get_bool(v, where + ": 'side_effect'", p.side_effect);
+            } else if (ks == "enabled") {
+                get_bool(v, where + ": 'enabled'", p.enabled);
+            } else if (ks == "doc") {
+                std::string ignored;
+                get_string(v, where + ": 'doc'", ignored);
+            } else {
+                unknown_key(k, v, where,
+                            "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
+                            "after, side_effect, enabled, doc");
+            }
+        }
+        if (!has_type && p.type.empty())
+            error(p.loc, where + " has no 'type'; add type = \"<pass type>\" naming a registered pass type");
+        // Uses in a stable order: by source position.
+        std::stable_sort(p.uses.begin(), p.uses.end(), [](const SlotUse& a, const SlotUse& b) {
+            return std::tie(a.slot_loc.file, a.slot_loc.line, a.slot_loc.column) <
+                   std::tie(b.slot_loc.file, b.slot_loc.line, b.slot_loc.column);
+        });
+        ctx.desc.passes.push_back(std::move(p));
+    }
+
+    void view(const std::string& name, const toml::key& key, const toml::node& node) {
+        const toml::table* t = node.as_table();
+        if (!t) {
+            error(loc(key, node), "view '" + name + "' must be a table: [views." + name + "]");
+            return;
+        }
+        ViewDesc vd;
+        vd.name = name;
+        vd.loc = loc(key, node);
+        const std::string where = "view '" + name + "'";
+        for (auto&& [k, v] : *t) {
+            const std::string_view ks = k.str();
+            if (ks == "pass")
+                get_string(v, where + ": 'pass'", vd.pass);
+            else if (ks == "resource") {
+                vd.resource_loc = loc(v);
+                get_string(v, where + ": 'resource'", vd.resource);
+            } else if (ks == "set") {
+                const toml::table* sets = v.as_table();
+                if (!sets) {
+                    error(loc(v), where + ": 'set' must be a table of \"pass.param\" = value");
+                    continue;
+                }
+                for (auto&& [pk, pv] : *sets) {
+                    const std::string target(pk.str());
+                    const size_t dot = target.find('.');
+                    if (dot == std::string::npos) {
+                        error(loc(pk, pv), where + ": '" + target + "' must be \"pass.param\"");
+                        continue;
+                    }
+                    PassDesc scratch;
+                    scratch.name = target.substr(0, dot);
+                    param(scratch, toml::key(target.substr(dot + 1), pk.source()), pv);
+                    for (ParamDesc& pd : scratch.params) vd.params.emplace_back(scratch.name, std::move(pd));
+                }
+            } else if (ks == "doc") {
+                std::string ignored;
+                get_string(v, where + ": 'doc'", ignored);
+            } else {
+                unknown_key(k, v, where, "pass, resource, set, doc");
+            }
+        }
+        ctx.desc.views.push_back(std::move(vd));
+    }
+
+    void graph(const toml::table& root) {
+        for (auto&& [k, v] : root) {
+            const std::string_view ks = k.str();
+            if (ks == "resources" || ks == "passes") {
+                const toml::table* t = v.as_table();
+                if (!t) {
+                    const std::string key(ks); // an lvalue: GCC 12 misfires -Wrestrict on "'" + rvalue
+                    error(loc(k, v), "'" + key + "' must be a table: [" + key + ".<name>]");
+                    continue;
+                }
+                for (auto&& [name, entry] : *t) {
+                    if (ks == "resources")
+                        resource(std::string(name.str()), name, entry);
+                    else
+                        pass(std::string(name.str()), name, entry);
+                }
+            } else if (ks == "views") {
+                const toml::table* t = v.as_table();
+                if (!t) {
+                    error(loc(k, v), "'views' must be a table: [views.<name>]");
+                    continue;
+                }
+                for (auto&& [name, entry] : *t) view(std::string(name.str()), name, entry);
+            } else if (ks == "view") {
+                ctx.desc.default_view.loc = loc(v);
+                get_string(v, "'view'", ctx.desc.default_view.name);
+            } else if (ks == "outputs") {
+                ctx.desc.outputs.clear();
+                ctx.desc.outputs_loc = loc(v);
+                names(v, "'outputs'", ctx.desc.outputs);
+            } else if (ks == "name" || ks == "doc") {
+                std::string ignored;
+                const std::string key(ks);
+                get_string(v, "'" + key + "'", ignored);
+            } else {
+                unknown_key(k, v, "the graph file",
+                            "include, outputs, resources, passes, views, view, name, doc");
+            }
+        }
+    }
+};
+
+} // namespace
+
+// A TOML value as a parameter value. Returns nullptr on success, else the offending node (the value
+// itself, or the first non-number of a list) and sets `list` when a list held something else.
+const toml::node* to_param_value(const toml::node& v, ParamValue& out, bool& list) {
+    list = false;
+    if (v.is_boolean())
+        out = **v.as_boolean();
+    else if (v.is_integer())
+        out = **v.as_integer();
+    else if (v.is_floating_point())
+        out = **v.as_floating_point();
+    else if (v.is_string())
+        out = **v.as_string();
+    else if (const toml::array* a = v.as_array()) {
+        std::vector<double> values;
+        for (const toml::node& e : *a) {
+            if (e.is_integer())
+                values.push_back(static_cast<double>(**e.as_integer()));
+            else if (e.is_floating_point())
+                values.push_back(**e.as_floating_point());
+            else {
+                list = true;
+                return &e;
+            }
+        }
+        out = std::move(values);
+    } else {
+        return &v;
+    }
+    return nullptr;
+}
+
+void read_desc(Context& ctx, const toml::table& root) {
+    Reader reader{ctx};
+    reader.graph(root);
+}
+
+} // namespace shroud::graph::parser
