@@ -102,12 +102,19 @@ struct PassDesc {
     bool enabled = true;        // a variant may switch a pass off; disabled passes do not exist
 };
 
-// A named debug view: rebinds the `src` slot of a pass (the graph's last, usually "present") to a
-// resource and sets parameters. Selected by `view = "name"` in the file or on the command line.
+// `pass.slot` in a graph file: a slot of a pass, by name. The parser checks that the pass binds it.
+struct SlotRef {
+    std::string pass, slot; // both empty when not declared, or not well formed (reported when read)
+    SourceLoc loc;          // of the declaration; line 0 when there is none
+};
+
+// A named debug view: rebinds a slot of the pass that presents (its own `slot`, else the graph's
+// `view_slot`) to a resource and sets parameters. Selected by `view = "name"` in the file or on the
+// command line.
 struct ViewDesc {
     std::string name;
     SourceLoc loc;
-    std::string pass = "present";
+    SlotRef slot;         // after parsing, the graph's view_slot unless the view names its own
     std::string resource; // empty: keep the binding
     SourceLoc resource_loc;
     std::vector<std::pair<std::string, ParamDesc>> params; // (pass name, parameter)
@@ -121,6 +128,7 @@ struct GraphDesc {
     SourceLoc outputs_loc;
     std::vector<ViewDesc> views;
     NameRef default_view; // empty name: no view applied
+    SlotRef view_slot;    // `view_slot = "pass.slot"`: what views rebind unless they name their own
 };
 
 } // namespace shroud::graph

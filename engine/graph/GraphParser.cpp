@@ -1,5 +1,6 @@
 // parse_graph_file() and parse_graph_string(): the files read and merged (parser/TomlFiles.cpp), the
-// merged table read into a GraphDesc (parser/DescReader.cpp), then put in declaration order.
+// merged table read into a GraphDesc (parser/DescReader.cpp), the views' slots resolved
+// (parser/ViewsAndOverrides.cpp), then put in declaration order.
 #include "engine/graph/GraphParser.h"
 
 #include "engine/graph/parser/ParseContext.h"
@@ -24,6 +25,7 @@ void sort_by_declaration(std::vector<T>& items, const std::vector<uint32_t>& ran
 bool finish(Context& ctx, toml::table& root, bool ok) {
     const uint32_t errors_before = ctx.diags.error_count();
     read_desc(ctx, root);
+    resolve_view_slots(ctx.desc, ctx.diags);
     for (uint32_t& r : ctx.file_rank)
         if (r == UINT32_MAX) r = static_cast<uint32_t>(ctx.file_rank.size());
     sort_by_declaration(ctx.desc.resources, ctx.file_rank);

@@ -46,8 +46,9 @@ bool parse_graph_string(std::string_view text, const std::string& name, GraphDes
 // Reports an error at a location in file `override_file` (an index the caller added to out.files).
 bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnostics& diags);
 
-// Applies the debug view `name` (from the file's [views] table): rebinds the view pass's `src` slot and
-// sets the view's parameters. An empty name applies the file's default `view`, if any.
+// Applies the debug view `name` (from the file's [views] table): rebinds the slot it names (its own
+// `slot`, else the file's `view_slot`, "pass.slot") and sets the view's parameters. An empty name
+// applies the file's default `view`, if any.
 bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags);
 
 // Names of the views a graph declares, comma-separated.

@@ -19,9 +19,10 @@ uint32_t warn_view_culls(const GraphDesc& plain, const PassRegistry& registry, c
         return 0;
     const auto shown = std::find_if(plain.views.begin(), plain.views.end(),
                                     [&](const ViewDesc& v) { return v.name == name; });
-    const std::string what = shown != plain.views.end() && !shown->resource.empty()
-                                 ? "shows '" + shown->resource + "' in " + shown->pass + ".src"
-                                 : "sets other parameters";
+    const std::string what =
+        shown != plain.views.end() && !shown->resource.empty()
+            ? "shows '" + shown->resource + "' in " + shown->slot.pass + "." + shown->slot.slot
+            : "sets other parameters";
     uint32_t warned = 0;
     for (const CulledPass& c : with_view.culled) {
         const bool runs_without =

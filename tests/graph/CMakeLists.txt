@@ -4,6 +4,7 @@
 #   adversarial       data/bad_*.toml, each with `# expect: LINE:COL: message` comments
 #   semantics, stress barriers, load/store ops, culling, order, sizes; a 10,000-pass graph
 #   phases            each phase of the compiler (engine/graph/compiler/) on its own
+#   views             the slot a graph file declares for its debug views (view_slot), of any name
 add_executable(shroud_graph_tests
   TestRegistry.cpp
   GoldenTest.cpp
@@ -12,7 +13,8 @@ add_executable(shroud_graph_tests
   StressTest.cpp
   ShaderPassTypesTest.cpp
   PassHandlesTest.cpp
-  CompilerPhasesTest.cpp)
+  CompilerPhasesTest.cpp
+  ViewsTest.cpp)
 # shroud_render for the pass types shaders declare (render/ShaderPassTypes: glslang, no device);
 # shroud_game_passes for the game's own types, which assets/graphs/ use.
 target_link_libraries(shroud_graph_tests PRIVATE shroud_graph shroud_render shroud_game_passes shroud_warnings

@@ -70,6 +70,20 @@ struct Reader {
         error(loc(n), what + " must be a name or a list of names");
     }
 
+    // `pass.slot`, both parts non-empty; else an error at the value (`out` then only has its loc).
+    void slot_ref(const toml::node& n, const std::string& what, const std::string& purpose, SlotRef& out) {
+        out.loc = loc(n);
+        std::string text;
+        if (!get_string(n, what, text)) return;
+        const size_t dot = text.find('.');
+        if (dot == std::string::npos || dot == 0 || dot + 1 == text.size()) {
+            error(loc(n), what + " must be \"pass.slot\": " + purpose);
+            return;
+        }
+        out.pass = text.substr(0, dot);
+        out.slot = text.substr(dot + 1);
+    }
+
     void resource(const std::string& name, const toml::key& key, const toml::node& node) {
         const toml::table* t = node.as_table();
         if (!t) {
@@ -264,9 +278,10 @@ struct Reader {
         const std::string where = "view '" + name + "'";
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
-            if (ks == "pass")
-                get_string(v, where + ": 'pass'", vd.pass);
-            else if (ks == "resource") {
+            if (ks == "slot") {
+                slot_ref(v, where + ": 'slot'", "the pass that shows this view and the slot it rebinds",
+                         vd.slot);
+            } else if (ks == "resource") {
                 vd.resource_loc = loc(v);
                 get_string(v, where + ": 'resource'", vd.resource);
             } else if (ks == "set") {
@@ -291,7 +306,7 @@ struct Reader {
                 std::string ignored;
                 get_string(v, where + ": 'doc'", ignored);
             } else {
-                unknown_key(k, v, where, "pass, resource, set, doc");
+                unknown_key(k, v, where, "slot, resource, set, doc");
             }
         }
         ctx.desc.views.push_back(std::move(vd));
@@ -323,6 +338,9 @@ struct Reader {
             } else if (ks == "view") {
                 ctx.desc.default_view.loc = loc(v);
                 get_string(v, "'view'", ctx.desc.default_view.name);
+            } else if (ks == "view_slot") {
+                slot_ref(v, "'view_slot'", "the pass that shows the views and the slot they rebind",
+                         ctx.desc.view_slot);
             } else if (ks == "outputs") {
                 ctx.desc.outputs.clear();
                 ctx.desc.outputs_loc = loc(v);
@@ -333,7 +351,7 @@ struct Reader {
                 get_string(v, "'" + key + "'", ignored);
             } else {
                 unknown_key(k, v, "the graph file",
-                            "include, outputs, resources, passes, views, view, name, doc");
+                            "include, outputs, resources, passes, views, view, view_slot, name, doc");
             }
         }
     }

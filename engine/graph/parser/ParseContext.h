@@ -1,7 +1,8 @@
 // What the parser's source files share (GraphParser.cpp runs them in this order):
 //   1. TomlFiles.cpp: each file read within the limits below, its includes, all merged into one table
 //   2. DescReader.cpp: the merged table into a GraphDesc, every key and type checked
-//   3. ViewsAndOverrides.cpp: what is applied to a parsed GraphDesc (a view, a command-line override)
+//   3. ViewsAndOverrides.cpp: the views' slots checked; what is applied to a parsed GraphDesc (a view,
+//      a command-line override)
 #pragma once
 
 #include "engine/graph/Diagnostics.h"
@@ -64,5 +65,10 @@ const toml::node* to_param_value(const toml::node& v, ParamValue& out, bool& lis
 
 // Reads the merged table `root` into ctx.desc, reporting every mistake to ctx.diags.
 void read_desc(Context& ctx, const toml::table& root);
+
+// Gives every view that names no slot of its own the graph's view_slot, and reports a view that
+// rebinds a resource with no slot to rebind, and every declared slot that names no pass or no slot
+// the pass binds (ViewsAndOverrides.cpp).
+void resolve_view_slots(GraphDesc& desc, Diagnostics& diags);
 
 } // namespace shroud::graph::parser

@@ -1,9 +1,71 @@
-// Applied to a parsed GraphDesc: a command-line override of a parameter, and a debug view.
+// The views' slots, checked when a graph is parsed; and what is applied to a parsed GraphDesc: a
+// command-line override of a parameter, and a debug view.
 #include "engine/graph/parser/ParseContext.h"
 
 #include <algorithm>
 
 namespace shroud::graph {
+namespace {
+
+std::string text_of(const SlotRef& ref) {
+    return ref.pass + "." + ref.slot;
+}
+
+// The use of the slot `ref` names, or nullptr after reporting at ref.loc why there is none. `what`
+// begins the message: "view_slot 'a.b'", "view 'x': slot 'a.b'".
+SlotUse* find_slot(GraphDesc& desc, const SlotRef& ref, const std::string& what, Diagnostics& diags) {
+    const auto pass = std::find_if(desc.passes.begin(), desc.passes.end(),
+                                   [&](const PassDesc& p) { return p.name == ref.pass; });
+    if (pass == desc.passes.end()) {
+        diags.error(ref.loc, what + ": no pass named '" + ref.pass + "' in the graph");
+        return nullptr;
+    }
+    const auto use = std::find_if(pass->uses.begin(), pass->uses.end(),
+                                  [&](const SlotUse& u) { return u.slot == ref.slot; });
+    if (use == pass->uses.end()) {
+        std::string bound;
+        for (const SlotUse& u : pass->uses) bound += (bound.empty() ? "" : ", ") + u.slot;
+        diags.error(ref.loc, what + ": pass '" + ref.pass + "' binds no slot '" + ref.slot + "' (" +
+                                 (bound.empty() ? "it binds none" : "it binds " + bound) + ")");
+        return nullptr;
+    }
+    return &*use;
+}
+
+std::string view_slot_what(const ViewDesc& v) {
+    return "view '" + v.name + "': slot '" + text_of(v.slot) + "'";
+}
+
+// A view that rebinds a resource in a graph that names no slot for it.
+void report_no_slot(const ViewDesc& v, Diagnostics& diags) {
+    diags.error(v.loc, "view '" + v.name + "' shows '" + v.resource +
+                           "' but the graph names no slot to show it in: add view_slot = "
+                           "\"<pass>.<slot>\" at the top of the graph file (the pass that presents and "
+                           "the slot the views rebind), or slot = \"<pass>.<slot>\" to [views." +
+                           v.name + "]");
+}
+
+} // namespace
+
+namespace parser {
+
+void resolve_view_slots(GraphDesc& desc, Diagnostics& diags) {
+    const auto declared = [](const SlotRef& ref) { return ref.loc.line != 0; };
+    // Checked once where it is declared, not at every view that uses it.
+    if (!desc.view_slot.pass.empty())
+        find_slot(desc, desc.view_slot, "view_slot '" + text_of(desc.view_slot) + "'", diags);
+    for (ViewDesc& v : desc.views) {
+        if (declared(v.slot)) {
+            if (!v.slot.pass.empty()) find_slot(desc, v.slot, view_slot_what(v), diags);
+        } else if (declared(desc.view_slot)) {
+            v.slot = desc.view_slot;
+        } else if (!v.resource.empty()) {
+            report_no_slot(v, diags);
+        }
+    }
+}
+
+} // namespace parser
 
 using parser::kMaxNesting;
 using parser::nesting_within;
@@ -88,19 +150,13 @@ bool apply_view(GraphDesc& desc, std::string_view name, Diagnostics& diags) {
     };
     bool ok = true;
     if (!view->resource.empty()) {
-        auto pass = find_pass(view->pass);
-        if (pass == desc.passes.end()) {
-            diags.error(view->loc,
-                        "view '" + view->name + "': no pass named '" + view->pass + "' to show it with");
+        // Parsing checked this already; a GraphDesc made another way (or a partial one) may not pass.
+        if (view->slot.pass.empty()) {
+            report_no_slot(*view, diags);
             return false;
         }
-        auto use = std::find_if(pass->uses.begin(), pass->uses.end(),
-                                [](const SlotUse& u) { return u.slot == "src"; });
-        if (use == pass->uses.end()) {
-            diags.error(view->loc,
-                        "view '" + view->name + "': pass '" + view->pass + "' has no 'src' slot to rebind");
-            return false;
-        }
+        SlotUse* use = find_slot(desc, view->slot, view_slot_what(*view), diags);
+        if (!use) return false;
         use->resource = view->resource;
         use->resource_loc = view->resource_loc;
     }
