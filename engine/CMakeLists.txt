@@ -11,7 +11,7 @@ add_library(shroud_platform STATIC platform/Process.cpp platform/File.cpp platfo
 target_include_directories(shroud_platform PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_platform PUBLIC CLI11::CLI11 PRIVATE shroud_warnings)
 
-file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp graph/compiler/*.cpp)
+file(GLOB SHROUD_GRAPH_SOURCES CONFIGURE_DEPENDS graph/*.cpp graph/compiler/*.cpp graph/parser/*.cpp)
 add_library(shroud_graph STATIC ${SHROUD_GRAPH_SOURCES})
 target_include_directories(shroud_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_graph PUBLIC Vulkan::Headers PRIVATE PkgConfig::TOMLPP shroud_platform shroud_warnings)
@@ -30,7 +30,7 @@ target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
 
 # glm is configured once for the whole engine: radians, Vulkan clip depth 0..1.
 # tinygltf: Debian ships it compiled (libtinygltf.so, with its own JSON and stb_image); we link that and
-# only install our own file-system and image callbacks (GltfLoader.cpp).
+# only install our own file-system and image callbacks (GltfFiles.cpp).
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(meshoptimizer REQUIRED) # levels of detail (scene/Lod.cpp)
