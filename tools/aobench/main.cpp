@@ -41,6 +41,7 @@ struct Options {
     std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs";
     std::string inspect;                // a graph to inspect instead of the sweep
     std::string inspect_ao = "ao";      // its final (blurred) AO resource
+    std::string inspect_raw = "ao_raw"; // and what its AO estimator writes
     std::vector<std::string> overrides; // --set pass.param=value, for --inspect
     SweepOptions sweep;
     bool plot = true;
@@ -103,6 +104,11 @@ void add_options(CLI::App& app, Options& o) {
         ->needs(inspect);
     app.add_option("--ao", o.inspect_ao,
                    "the blurred AO resource --inspect reads (ao_x for the 2D-blur graphs)")
+        ->type_name("RESOURCE")
+        ->capture_default_str()
+        ->needs(inspect);
+    app.add_option("--raw", o.inspect_raw,
+                   "the raw AO resource --inspect reads (gtao_raw for the GTAO graphs)")
         ->type_name("RESOURCE")
         ->capture_default_str()
         ->needs(inspect);
@@ -184,7 +190,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                      o.graphs.c_str());
         return 1;
     }
-    if (!h.load(graph, o.overrides, {"linear_depth", "normals", "ao_raw", o.inspect_ao}, &error)) {
+    if (!h.load(graph, o.overrides, {"linear_depth", "normals", o.inspect_raw, o.inspect_ao}, &error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
@@ -193,7 +199,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
         if (!h.render(cams[c].camera, &error) || !h.read_ao(o.inspect_ao, ao, &error) ||
-            !h.read_ao("ao_raw", raw, &error)) {
+            !h.read_ao(o.inspect_raw, raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
