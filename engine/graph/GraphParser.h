@@ -11,6 +11,9 @@
 //   sampled = { depth = "linear_depth", normals = "normals" }
 //   color = { ao = "ao_raw" }
 //   params = { samples = 16 }
+//   view_slot = "present.src"              # the pass.slot that debug views rebind
+//   [views.raw_ao]
+//   resource = "ao_raw"                    # --view raw_ao shows this resource in view_slot
 //
 // Includes merge table by table: a variant that only sets `passes.ssao.params.samples = 8` keeps
 // everything else from the file it includes. Every value keeps its own file, line and column.
