@@ -4,6 +4,7 @@
 //
 //   include = "base.toml"                  # or a list; merged first, this file overrides
 //   outputs = ["swapchain"]
+//   view_slot = "present.src"              # the pass.slot that debug views rebind (top level)
 //   [resources.normals]
 //   format = "rg16_snorm"                  # size relative to the output: scale = 0.5 or [0.5, 0.25]
 //   [passes.ssao]                           # or absolute: size = [256, 256]
@@ -11,7 +12,6 @@
 //   sampled = { depth = "linear_depth", normals = "normals" }
 //   color = { ao = "ao_raw" }
 //   params = { samples = 16 }
-//   view_slot = "present.src"              # the pass.slot that debug views rebind
 //   [views.raw_ao]
 //   resource = "ao_raw"                    # --view raw_ao shows this resource in view_slot
 //
