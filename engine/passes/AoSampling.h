@@ -28,7 +28,7 @@ struct AoHandles : render::PassHandles {
 struct AoSampling {
     vk::Image noise;
     vk::Buffer kernel;
-    std::array<render::DescriptorSet, kMaxFrames> sets;
+    std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets;
 
     // `noise_rgba` holds noise_size² texels; where the graph gives fixed_noise (tests pin one rotation
     // for every pixel) its xyz replace every texel's.

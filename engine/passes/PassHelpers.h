@@ -15,9 +15,6 @@
 
 namespace shroud::passes {
 
-// Descriptor sets a pass keeps per frame slot (render::ExecutorDesc::frames_in_flight is at most this).
-inline constexpr uint32_t kMaxFrames = 4;
-
 // Appends `message` and a newline to `error`; returns false for `return fail(...)`.
 inline bool fail(std::string* error, const std::string& message) {
     *error += message + "\n";

@@ -1,7 +1,8 @@
 // Record halves of the pass types a shader declares (engine/render/ShaderPassTypes.h): `fullscreen`
 // draws shaders/fullscreen.vert and the pass's fragment shader over its colour outputs; `compute`
 // dispatches its compute shader over its first written storage image. Slots are bound by their GLSL
-// names and parameters written into the push constant block by member name, as the type was derived.
+// names and parameters written by member name into the push constant block or the uniform block (a
+// buffer of the pass's own, written once per build), as the type was derived.
 #include "engine/passes/PassHelpers.h"
 #include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"

@@ -51,7 +51,7 @@ class SceneDrawPass : public render::Pass {
   protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
-    std::array<render::DescriptorSet, kMaxFrames> sets_;
+    std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets_;
 
     bool create(const SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
                 std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,

@@ -69,6 +69,8 @@ GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factorie
                              const ExecutorDesc& desc)
     : vk_(context), factories_(factories), shaders_(shaders), desc_(desc),
       linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {
+    SHROUD_ASSERT(desc_.frames_in_flight >= 1 && desc_.frames_in_flight <= kMaxFramesInFlight,
+                  "frames in flight out of range (passes keep per-frame arrays of kMaxFramesInFlight)");
     for (uint32_t i = 0; i < desc_.frames_in_flight; ++i) {
         const std::string name = "frame uniforms " + std::to_string(i);
         frame_buffers_.push_back(

@@ -30,7 +30,7 @@ struct ImportedImage {
 };
 
 struct ExecutorDesc {
-    uint32_t frames_in_flight = 2;
+    uint32_t frames_in_flight = 2; // 1 .. kMaxFramesInFlight
 };
 
 class GraphExecutor {

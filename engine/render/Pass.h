@@ -26,6 +26,9 @@ class ShaderLibrary;
 class GpuScene;
 using FrameData = shared::FrameData;
 
+// ExecutorDesc::frames_in_flight is at most this, so passes size their per-frame-slot arrays by it.
+inline constexpr uint32_t kMaxFramesInFlight = 4;
+
 // What the executor lends a pass for one slot.
 struct BoundImage {
     VkImage image = VK_NULL_HANDLE;

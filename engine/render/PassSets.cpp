@@ -26,10 +26,6 @@ bool SlotSets::create(const SetupContext& ctx, const shader::PipelineLayout& lay
         *error += "more than " + std::to_string(kMaxImported) + " imported images to sample or store to\n";
         return false;
     }
-    if (ctx.frames_in_flight > kMaxFrames) {
-        *error += "more than " + std::to_string(kMaxFrames) + " frames in flight\n";
-        return false;
-    }
     for (uint32_t f = 0; imported_.empty() && f < ctx.frames_in_flight; ++f)
         if (!write(ctx.vk, f, sets_[f], error)) return false;
     return true;

@@ -19,7 +19,6 @@ namespace shroud::render {
 
 class SlotSets {
   public:
-    static constexpr uint32_t kMaxFrames = 4;   // frames in flight
     static constexpr size_t kMaxImported = 4;   // imported images one pass may bind
     static constexpr size_t kMaxCachedSets = 8; // per frame slot: a swapchain's images, with room
 
@@ -56,8 +55,8 @@ class SlotSets {
     std::span<const VkBuffer> frame_buffers_;
     bool frame_block_ = false, reported_ = false;
     std::string name_;
-    std::array<DescriptorSet, kMaxFrames> sets_;
-    std::array<std::vector<std::pair<ImportKey, DescriptorSet>>, kMaxFrames> imported_sets_;
+    std::array<DescriptorSet, kMaxFramesInFlight> sets_;
+    std::array<std::vector<std::pair<ImportKey, DescriptorSet>>, kMaxFramesInFlight> imported_sets_;
 };
 
 } // namespace shroud::render
