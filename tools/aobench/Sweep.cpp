@@ -115,6 +115,7 @@ std::vector<Technique> techniques() {
     Technique gtao;
     gtao.name = "gtao";
     gtao.fit_graph = "bench_gtao.toml";
+    gtao.ao_pass = "gtao";
     gtao.raw = "gtao_raw";
     gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0}, {"gtao.power", 1.5, 0.3, 4.0}};
     return {sc2, classic, hemi, gtao};
@@ -192,10 +193,7 @@ std::vector<Config> configurations(bool quick) {
     }
     // GTAO at half resolution through the preset's blur: slices x steps, 2 depth samples per step.
     const auto gtao = [](uint32_t samples, std::string label) {
-        Config c = config("gtao", samples, "half", "bench_gtao.toml", "sep15", std::move(label));
-        c.ao_pass = "gtao";
-        c.raw = "gtao_raw";
-        return c;
+        return config("gtao", samples, "half", "bench_gtao.toml", "sep15", std::move(label));
     };
     const struct { uint32_t slices, steps; } gtao_shapes[] = {{1, 4}, {2, 2}, {2, 4}, {2, 8}, {4, 4}};
     for (const auto& g : gtao_shapes) {
@@ -310,11 +308,15 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
 bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
                  std::string* error) {
     const Technique* t = find_technique(techs, c.technique);
+    if (!t) {
+        if (error) *error = "configuration '" + c.label + "': unknown technique '" + c.technique + "'";
+        return false;
+    }
     std::vector<std::string> ov;
-    if (c.fitted && t) ov = param_overrides(*t);
+    if (c.fitted) ov = param_overrides(*t);
     ov.insert(ov.end(), c.overrides.begin(), c.overrides.end());
     const std::string graph = o.graphs_dir + "/" + c.graph;
-    return h.load(graph, ov, outputs_of(graph, c.raw, c.blurred), error);
+    return h.load(graph, ov, outputs_of(graph, t->raw, c.blurred), error);
 }
 
 bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
@@ -356,9 +358,9 @@ void pool_timings(const std::vector<Config>& configs, std::vector<Timings>& timi
 bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
                 const std::vector<NamedCamera>& cams, const std::vector<CameraData>& data,
                 const Timings& timings, std::vector<Row>& rows, std::string* error) {
-    const Technique* t = find_technique(techs, c.technique);
-    const std::string params_text = c.fitted && t ? param_overrides_text(*t) : "preset";
     if (!load_config(h, o, c, techs, error)) return false;
+    const Technique& t = *find_technique(techs, c.technique); // load_config checked it
+    const std::string params_text = c.fitted ? param_overrides_text(t) : "preset";
     std::vector<reference::AoMetrics> raw_test, raw_train, blur_test, blur_train;
     std::vector<double> gbuffer_ms, thickness_ms, ao_ms, blur_ms, calib_ms;
     for (size_t i = 0; i < cams.size(); ++i) {
@@ -368,13 +370,13 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
         if (!h.render(cams[i].camera, error)) return false;
         gbuffer_ms.push_back(ms["gbuffer"]);
         thickness_ms.push_back(ms["back_depth"]);
-        ao_ms.push_back(ms[c.ao_pass]);
+        ao_ms.push_back(ms[t.ao_pass]);
         double b = 0;
         for (const std::string& p : c.blur_passes) b += ms[p];
         blur_ms.push_back(b);
         calib_ms.push_back(ms["calibration"]);
         Image raw, blurred;
-        if (!h.read_ao(c.raw, raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
+        if (!h.read_ao(t.raw, raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
         (cams[i].train ? raw_train : raw_test).push_back(metrics_of(raw, data[i]));
         (cams[i].train ? blur_train : blur_test).push_back(metrics_of(blurred, data[i]));
     }

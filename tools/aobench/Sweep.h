@@ -34,7 +34,8 @@ struct Technique {
     std::vector<std::string> fit_overrides;
     std::vector<FreeParam> params; // start values = the preset
     std::string blurred = "ao";    // resource of the final AO
-    std::string raw = "ao_raw";    // resource the AO estimator writes
+    std::string ao_pass = "ssao";  // the AO estimator's pass
+    std::string raw = "ao_raw";    // and the resource it writes
 };
 
 struct Config {
@@ -49,8 +50,6 @@ struct Config {
     std::string depth_format = "r32_sfloat";
     std::string blurred = "ao";
     std::vector<std::string> blur_passes = {"blur_x", "blur_y", "upsample"}; // the AO's way to full size
-    std::string ao_pass = "ssao";                                            // the AO estimator's pass
-    std::string raw = "ao_raw";                                              // and what it writes
     bool raw_row = true; // also report the raw AO ("none" blur): AO pass time, raw error
     uint32_t calibration_samples = 16;
 };
