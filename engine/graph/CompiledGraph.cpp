@@ -1,6 +1,7 @@
 #include "engine/graph/CompiledGraph.h"
 
 #include "engine/graph/Format.h"
+#include "engine/platform/LookupTable.h"
 
 #include <cstdio>
 
@@ -8,7 +9,7 @@ namespace shroud::graph {
 namespace {
 
 template <class Flag, size_t N>
-std::string flag_names(uint64_t flags, const std::pair<Flag, const char*> (&table)[N]) {
+std::string flag_names(uint64_t flags, const platform::KeyName<Flag> (&table)[N]) {
     if (flags == 0) return "NONE";
     std::string out;
     for (const auto& [bit, name] : table) {
@@ -26,30 +27,73 @@ std::string flag_names(uint64_t flags, const std::pair<Flag, const char*> (&tabl
     return out;
 }
 
-const char* load_name(VkAttachmentLoadOp op) {
-    switch (op) {
-    case VK_ATTACHMENT_LOAD_OP_LOAD:
-        return "load";
-    case VK_ATTACHMENT_LOAD_OP_CLEAR:
-        return "clear";
-    case VK_ATTACHMENT_LOAD_OP_DONT_CARE:
-        return "dont_care";
-    default:
-        return "?";
-    }
-}
+// The names the plan prints (tests/graph/golden/ holds them); flag_names joins flags in table order.
+constexpr platform::KeyName<VkImageLayout> kLayouts[] = {
+    {VK_IMAGE_LAYOUT_UNDEFINED, "UNDEFINED"},
+    {VK_IMAGE_LAYOUT_GENERAL, "GENERAL"},
+    {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, "COLOR_ATTACHMENT_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, "DEPTH_STENCIL_ATTACHMENT_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL, "DEPTH_STENCIL_READ_ONLY_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, "SHADER_READ_ONLY_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, "TRANSFER_SRC_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, "TRANSFER_DST_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, "DEPTH_ATTACHMENT_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL, "DEPTH_READ_ONLY_OPTIMAL"},
+    {VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, "PRESENT_SRC_KHR"},
+};
+constexpr platform::KeyName<VkImageUsageFlagBits> kUsage[] = {
+    {VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "TRANSFER_SRC"},
+    {VK_IMAGE_USAGE_TRANSFER_DST_BIT, "TRANSFER_DST"},
+    {VK_IMAGE_USAGE_SAMPLED_BIT, "SAMPLED"},
+    {VK_IMAGE_USAGE_STORAGE_BIT, "STORAGE"},
+    {VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "COLOR_ATTACHMENT"},
+    {VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "DEPTH_STENCIL_ATTACHMENT"},
+};
+constexpr platform::KeyName<VkPipelineStageFlags2> kStages[] = {
+    {VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, "TOP_OF_PIPE"},
+    {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, "DRAW_INDIRECT"},
+    {VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT, "VERTEX_INPUT"},
+    {VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT, "VERTEX_SHADER"},
+    {VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, "FRAGMENT_SHADER"},
+    {VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT, "EARLY_FRAGMENT_TESTS"},
+    {VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, "LATE_FRAGMENT_TESTS"},
+    {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, "COLOR_ATTACHMENT_OUTPUT"},
+    {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "COMPUTE_SHADER"},
+    {VK_PIPELINE_STAGE_2_COPY_BIT, "COPY"},
+    {VK_PIPELINE_STAGE_2_BLIT_BIT, "BLIT"},
+    {VK_PIPELINE_STAGE_2_CLEAR_BIT, "CLEAR"},
+    {VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, "BOTTOM_OF_PIPE"},
+    {VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, "ALL_GRAPHICS"},
+    {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, "ALL_COMMANDS"},
+};
+constexpr platform::KeyName<VkAccessFlags2> kAccess[] = {
+    {VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, "SHADER_SAMPLED_READ"},
+    {VK_ACCESS_2_SHADER_STORAGE_READ_BIT, "SHADER_STORAGE_READ"},
+    {VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, "SHADER_STORAGE_WRITE"},
+    {VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT, "COLOR_ATTACHMENT_READ"},
+    {VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, "COLOR_ATTACHMENT_WRITE"},
+    {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, "DEPTH_STENCIL_ATTACHMENT_READ"},
+    {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, "DEPTH_STENCIL_ATTACHMENT_WRITE"},
+    {VK_ACCESS_2_TRANSFER_READ_BIT, "TRANSFER_READ"},
+    {VK_ACCESS_2_TRANSFER_WRITE_BIT, "TRANSFER_WRITE"},
+    {VK_ACCESS_2_MEMORY_READ_BIT, "MEMORY_READ"},
+    {VK_ACCESS_2_MEMORY_WRITE_BIT, "MEMORY_WRITE"},
+};
+constexpr platform::KeyName<VkAttachmentLoadOp> kLoadOps[] = {
+    {VK_ATTACHMENT_LOAD_OP_LOAD, "load"},
+    {VK_ATTACHMENT_LOAD_OP_CLEAR, "clear"},
+    {VK_ATTACHMENT_LOAD_OP_DONT_CARE, "dont_care"},
+};
+constexpr platform::KeyName<VkAttachmentStoreOp> kStoreOps[] = {
+    {VK_ATTACHMENT_STORE_OP_STORE, "store"},
+    {VK_ATTACHMENT_STORE_OP_DONT_CARE, "dont_care"},
+    {VK_ATTACHMENT_STORE_OP_NONE, "none"},
+};
 
-const char* store_name(VkAttachmentStoreOp op) {
-    switch (op) {
-    case VK_ATTACHMENT_STORE_OP_STORE:
-        return "store";
-    case VK_ATTACHMENT_STORE_OP_DONT_CARE:
-        return "dont_care";
-    case VK_ATTACHMENT_STORE_OP_NONE:
-        return "none";
-    default:
-        return "?";
-    }
+// "NAME load OP store OP" for one attachment of a pass.
+std::string attachment_text(const CompiledGraph& plan, const PlanAttachment& a) {
+    return plan.resources[a.resource].name + " load " + platform::name_of(kLoadOps, a.load, "?") + " store " +
+           platform::name_of(kStoreOps, a.store, "?");
 }
 
 std::string format_name(VkFormat f) {
@@ -62,14 +106,6 @@ std::string extent_text(VkExtent2D e) {
 }
 
 std::string usage_names(VkImageUsageFlags usage) {
-    static const std::pair<VkImageUsageFlagBits, const char*> kUsage[] = {
-        {VK_IMAGE_USAGE_TRANSFER_SRC_BIT, "TRANSFER_SRC"},
-        {VK_IMAGE_USAGE_TRANSFER_DST_BIT, "TRANSFER_DST"},
-        {VK_IMAGE_USAGE_SAMPLED_BIT, "SAMPLED"},
-        {VK_IMAGE_USAGE_STORAGE_BIT, "STORAGE"},
-        {VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, "COLOR_ATTACHMENT"},
-        {VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, "DEPTH_STENCIL_ATTACHMENT"},
-    };
     return flag_names(usage, kUsage);
 }
 
@@ -97,70 +133,15 @@ uint32_t CompiledGraph::find_pass(std::string_view name) const {
 }
 
 std::string stage_names(VkPipelineStageFlags2 stages) {
-    static const std::pair<VkPipelineStageFlags2, const char*> kStages[] = {
-        {VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, "TOP_OF_PIPE"},
-        {VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT, "DRAW_INDIRECT"},
-        {VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT, "VERTEX_INPUT"},
-        {VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT, "VERTEX_SHADER"},
-        {VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, "FRAGMENT_SHADER"},
-        {VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT, "EARLY_FRAGMENT_TESTS"},
-        {VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, "LATE_FRAGMENT_TESTS"},
-        {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, "COLOR_ATTACHMENT_OUTPUT"},
-        {VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "COMPUTE_SHADER"},
-        {VK_PIPELINE_STAGE_2_COPY_BIT, "COPY"},
-        {VK_PIPELINE_STAGE_2_BLIT_BIT, "BLIT"},
-        {VK_PIPELINE_STAGE_2_CLEAR_BIT, "CLEAR"},
-        {VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, "BOTTOM_OF_PIPE"},
-        {VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT, "ALL_GRAPHICS"},
-        {VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, "ALL_COMMANDS"},
-    };
     return flag_names(stages, kStages);
 }
 
 std::string access_names(VkAccessFlags2 access) {
-    static const std::pair<VkAccessFlags2, const char*> kAccess[] = {
-        {VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, "SHADER_SAMPLED_READ"},
-        {VK_ACCESS_2_SHADER_STORAGE_READ_BIT, "SHADER_STORAGE_READ"},
-        {VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, "SHADER_STORAGE_WRITE"},
-        {VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT, "COLOR_ATTACHMENT_READ"},
-        {VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, "COLOR_ATTACHMENT_WRITE"},
-        {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT, "DEPTH_STENCIL_ATTACHMENT_READ"},
-        {VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT, "DEPTH_STENCIL_ATTACHMENT_WRITE"},
-        {VK_ACCESS_2_TRANSFER_READ_BIT, "TRANSFER_READ"},
-        {VK_ACCESS_2_TRANSFER_WRITE_BIT, "TRANSFER_WRITE"},
-        {VK_ACCESS_2_MEMORY_READ_BIT, "MEMORY_READ"},
-        {VK_ACCESS_2_MEMORY_WRITE_BIT, "MEMORY_WRITE"},
-    };
     return flag_names(access, kAccess);
 }
 
 const char* layout_name(VkImageLayout layout) {
-    switch (layout) {
-    case VK_IMAGE_LAYOUT_UNDEFINED:
-        return "UNDEFINED";
-    case VK_IMAGE_LAYOUT_GENERAL:
-        return "GENERAL";
-    case VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL:
-        return "COLOR_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL:
-        return "DEPTH_STENCIL_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL:
-        return "DEPTH_STENCIL_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL:
-        return "SHADER_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL:
-        return "TRANSFER_SRC_OPTIMAL";
-    case VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL:
-        return "TRANSFER_DST_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL:
-        return "DEPTH_ATTACHMENT_OPTIMAL";
-    case VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL:
-        return "DEPTH_READ_ONLY_OPTIMAL";
-    case VK_IMAGE_LAYOUT_PRESENT_SRC_KHR:
-        return "PRESENT_SRC_KHR";
-    default:
-        return "?";
-    }
+    return platform::name_of(kLayouts, layout, "?");
 }
 
 std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry) {
@@ -185,11 +166,9 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
             s += "\n";
         }
         for (const PlanAttachment& a : p.colors)
-            s += "       color attachment " + plan.resources[a.resource].name + " load " + load_name(a.load) +
-                 " store " + store_name(a.store) + "\n";
+            s += "       color attachment " + attachment_text(plan, a) + "\n";
         if (p.depth.resource != kNone)
-            s += "       depth attachment " + plan.resources[p.depth.resource].name + " load " +
-                 load_name(p.depth.load) + " store " + store_name(p.depth.store) +
+            s += "       depth attachment " + attachment_text(plan, p.depth) +
                  (p.depth.read_only ? " read-only" : "") + "\n";
     }
     s += "culled (" + std::to_string(plan.culled.size()) + "):";

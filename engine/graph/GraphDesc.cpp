@@ -1,6 +1,9 @@
 #include "engine/graph/GraphDesc.h"
 
+#include "engine/platform/LookupTable.h"
+
 #include <cstdio>
+#include <iterator>
 
 namespace shroud::graph {
 namespace {
@@ -18,38 +21,31 @@ std::string plan_number_text(double x) {
     return buf;
 }
 
+constexpr platform::KeyName<Access> kAccessNames[] = {
+    {Access::sampled, "sampled"}, {Access::storage_read, "storage_read"},
+    {Access::storage, "storage"}, {Access::color, "color"},
+    {Access::depth, "depth"},     {Access::depth_read, "depth_read"},
+};
+static_assert(platform::rows_follow_enum(kAccessNames, Access::depth_read) &&
+                  std::size(kAccessNames) == kAccessCount,
+              "a name per Access");
+
+constexpr platform::KeyName<ImportKind> kImportNames[] = {
+    {ImportKind::none, "transient"},
+    {ImportKind::swapchain, "swapchain"},
+    {ImportKind::external, "external"},
+    {ImportKind::history, "history"},
+};
+static_assert(platform::rows_follow_enum(kImportNames, ImportKind::history), "a name per ImportKind");
+
 } // namespace
 
 const char* access_name(Access a) {
-    switch (a) {
-    case Access::sampled:
-        return "sampled";
-    case Access::storage_read:
-        return "storage_read";
-    case Access::storage:
-        return "storage";
-    case Access::color:
-        return "color";
-    case Access::depth:
-        return "depth";
-    case Access::depth_read:
-        return "depth_read";
-    }
-    return "?";
+    return platform::name_of(kAccessNames, a, "?");
 }
 
 const char* import_name(ImportKind k) {
-    switch (k) {
-    case ImportKind::none:
-        return "transient";
-    case ImportKind::swapchain:
-        return "swapchain";
-    case ImportKind::external:
-        return "external";
-    case ImportKind::history:
-        return "history";
-    }
-    return "?";
+    return platform::name_of(kImportNames, k, "?");
 }
 
 std::string number_text(double x) {

@@ -17,6 +17,7 @@
 namespace shroud::graph {
 
 // How a pass uses a resource. The file names it; stages, accesses, layouts and usage flags are derived.
+// A new enumerator needs kAccessCount raised and a row in kAccessNames (GraphDesc.cpp).
 enum class Access : uint8_t {
     sampled,      // read through a sampler in a shader
     storage_read, // read as a storage image
@@ -33,6 +34,7 @@ constexpr bool access_writes(Access a) {
 }
 
 // Where an imported resource comes from. Imported resources are not allocated by the graph.
+// A new enumerator needs a row in kImportNames (GraphDesc.cpp).
 enum class ImportKind : uint8_t {
     none,      // transient: owned, allocated and aliased by the graph
     swapchain, // the image being presented this frame; ends in PRESENT_SRC_KHR

@@ -1,23 +1,23 @@
 #include "engine/graph/PassRegistry.h"
 
+#include "engine/platform/LookupTable.h"
+
 #include <cassert>
 
 namespace shroud::graph {
 
+namespace {
+
+constexpr platform::KeyName<ParamType> kParamTypeNames[] = {
+    {ParamType::boolean, "boolean"}, {ParamType::integer, "integer"},         {ParamType::number, "number"},
+    {ParamType::string, "string"},   {ParamType::vector, "array of numbers"},
+};
+static_assert(platform::rows_follow_enum(kParamTypeNames, ParamType::vector), "a name per ParamType");
+
+} // namespace
+
 const char* param_type_name(ParamType t) {
-    switch (t) {
-    case ParamType::boolean:
-        return "boolean";
-    case ParamType::integer:
-        return "integer";
-    case ParamType::number:
-        return "number";
-    case ParamType::string:
-        return "string";
-    case ParamType::vector:
-        return "array of numbers";
-    }
-    return "?";
+    return platform::name_of(kParamTypeNames, t, "?");
 }
 
 int PassTypeInfo::find_slot(std::string_view slot) const {
