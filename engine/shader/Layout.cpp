@@ -2,6 +2,8 @@
 // into set layouts and a push constant range, and the names diagnostics use.
 #include "engine/shader/Reflection.h"
 
+#include "engine/platform/LookupTable.h"
+
 #include <algorithm>
 
 namespace shroud::shader {
@@ -69,34 +71,21 @@ const char* value_type_name(const ValueType& t) {
 }
 
 const char* descriptor_type_name(VkDescriptorType type) {
-    switch (type) {
-    case VK_DESCRIPTOR_TYPE_SAMPLER:
-        return "a sampler";
-    case VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER:
-        return "a combined image sampler";
-    case VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE:
-        return "a sampled image";
-    case VK_DESCRIPTOR_TYPE_STORAGE_IMAGE:
-        return "a storage image";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER:
-        return "a uniform texel buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER:
-        return "a storage texel buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER:
-        return "a uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER:
-        return "a storage buffer";
-    case VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC:
-        return "a dynamic uniform buffer";
-    case VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC:
-        return "a dynamic storage buffer";
-    case VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT:
-        return "an input attachment";
-    case VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR:
-        return "an acceleration structure";
-    default:
-        return "an unknown descriptor type";
-    }
+    static constexpr platform::KeyName<VkDescriptorType> kNames[] = {
+        {VK_DESCRIPTOR_TYPE_SAMPLER, "a sampler"},
+        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, "a combined image sampler"},
+        {VK_DESCRIPTOR_TYPE_SAMPLED_IMAGE, "a sampled image"},
+        {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, "a storage image"},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, "a uniform texel buffer"},
+        {VK_DESCRIPTOR_TYPE_STORAGE_TEXEL_BUFFER, "a storage texel buffer"},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, "a uniform buffer"},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, "a storage buffer"},
+        {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER_DYNAMIC, "a dynamic uniform buffer"},
+        {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER_DYNAMIC, "a dynamic storage buffer"},
+        {VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT, "an input attachment"},
+        {VK_DESCRIPTOR_TYPE_ACCELERATION_STRUCTURE_KHR, "an acceleration structure"},
+    };
+    return platform::name_of(kNames, type, "an unknown descriptor type");
 }
 
 } // namespace shroud::shader

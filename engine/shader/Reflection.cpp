@@ -1,6 +1,8 @@
 // Over 700 lines for one reason: it is one parser of one SPIR-V module, whose steps share its id table.
 #include "engine/shader/Reflection.h"
 
+#include "engine/platform/LookupTable.h"
+
 #include <algorithm>
 #include <iterator>
 #include <map>
@@ -127,40 +129,98 @@ std::optional<std::string> read_string(std::span<const uint32_t> words, size_t& 
     return std::nullopt;
 }
 
+// The Vulkan stage of each SPIR-V execution model (the numbers of the specification's ExecutionModel).
+struct ExecutionModel {
+    uint32_t key;
+    VkShaderStageFlagBits stage;
+};
+constexpr ExecutionModel kExecutionModels[] = {
+    {0, VK_SHADER_STAGE_VERTEX_BIT},
+    {1, VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT},
+    {2, VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT},
+    {3, VK_SHADER_STAGE_GEOMETRY_BIT},
+    {4, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {5, VK_SHADER_STAGE_COMPUTE_BIT},
+    {5267, VK_SHADER_STAGE_TASK_BIT_NV},
+    {5268, VK_SHADER_STAGE_MESH_BIT_NV},
+    {5313, VK_SHADER_STAGE_RAYGEN_BIT_KHR},
+    {5314, VK_SHADER_STAGE_INTERSECTION_BIT_KHR},
+    {5315, VK_SHADER_STAGE_ANY_HIT_BIT_KHR},
+    {5316, VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR},
+    {5317, VK_SHADER_STAGE_MISS_BIT_KHR},
+    {5318, VK_SHADER_STAGE_CALLABLE_BIT_KHR},
+    {5364, VK_SHADER_STAGE_TASK_BIT_EXT},
+    {5365, VK_SHADER_STAGE_MESH_BIT_EXT},
+};
+
 std::optional<VkShaderStageFlagBits> stage_of(uint32_t model) {
-    switch (model) {
-    case 0:
-        return VK_SHADER_STAGE_VERTEX_BIT;
-    case 1:
-        return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-    case 2:
-        return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    case 3:
-        return VK_SHADER_STAGE_GEOMETRY_BIT;
-    case 4:
-        return VK_SHADER_STAGE_FRAGMENT_BIT;
-    case 5:
-        return VK_SHADER_STAGE_COMPUTE_BIT;
-    case 5267:
-        return VK_SHADER_STAGE_TASK_BIT_NV;
-    case 5268:
-        return VK_SHADER_STAGE_MESH_BIT_NV;
-    case 5313:
-        return VK_SHADER_STAGE_RAYGEN_BIT_KHR;
-    case 5314:
-        return VK_SHADER_STAGE_INTERSECTION_BIT_KHR;
-    case 5315:
-        return VK_SHADER_STAGE_ANY_HIT_BIT_KHR;
-    case 5316:
-        return VK_SHADER_STAGE_CLOSEST_HIT_BIT_KHR;
-    case 5317:
-        return VK_SHADER_STAGE_MISS_BIT_KHR;
-    case 5318:
-        return VK_SHADER_STAGE_CALLABLE_BIT_KHR;
-    case 5364:
-        return VK_SHADER_STAGE_TASK_BIT_EXT;
-    case 5365:
-        return VK_SHADER_STAGE_MESH_BIT_EXT;
+    const ExecutionModel* row = platform::find_row(kExecutionModels, model);
+    if (!row) return std::nullopt;
+    return row->stage;
+}
+
+// The decorations of an id that the reflection reads: those with a literal operand, and flags.
+// OpMemberDecorate's two with a literal (Offset, MatrixStride) are read where it is parsed.
+struct LiteralDecoration {
+    uint32_t key; // dec::*
+    std::optional<uint32_t> IdInfo::*field;
+};
+constexpr LiteralDecoration kLiteralDecorations[] = {
+    {dec::SpecId, &IdInfo::spec_id},    {dec::ArrayStride, &IdInfo::array_stride},
+    {dec::BuiltIn, &IdInfo::builtin},   {dec::Binding, &IdInfo::binding},
+    {dec::DescriptorSet, &IdInfo::set}, {dec::Location, &IdInfo::location},
+};
+// A decoration that is a flag, and the field of `Info` (IdInfo or MemberInfo) it sets.
+template <class Info>
+struct FlagDecoration {
+    uint32_t key; // dec::*
+    bool Info::*field;
+};
+constexpr FlagDecoration<IdInfo> kFlagDecorations[] = {
+    {dec::Block, &IdInfo::block},
+    {dec::BufferBlock, &IdInfo::buffer_block},
+    {dec::NonWritable, &IdInfo::non_writable},
+    {dec::NonReadable, &IdInfo::non_readable},
+};
+constexpr FlagDecoration<MemberInfo> kMemberFlagDecorations[] = {
+    {dec::RowMajor, &MemberInfo::row_major},
+    {dec::NonWritable, &MemberInfo::non_writable},
+    {dec::NonReadable, &MemberInfo::non_readable},
+};
+
+// An instruction whose result goes into the parser's id table: which operand is the id it defines (a
+// type's first; a constant's or variable's second, after its result type) and what it is, for the error.
+struct Definition {
+    size_t result_index;
+    const char* what;
+};
+std::optional<Definition> definition_of(uint32_t opcode) {
+    switch (opcode) {
+    case op::TypeVoid:
+    case op::TypeBool:
+    case op::TypeInt:
+    case op::TypeFloat:
+    case op::TypeVector:
+    case op::TypeMatrix:
+    case op::TypeImage:
+    case op::TypeSampler:
+    case op::TypeSampledImage:
+    case op::TypeArray:
+    case op::TypeRuntimeArray:
+    case op::TypeStruct:
+    case op::TypePointer:
+    case op::TypeAccelerationStructureKHR:
+        return Definition{0, "type declaration"};
+    case op::Constant:
+    case op::ConstantTrue:
+    case op::ConstantFalse:
+    case op::ConstantComposite:
+    case op::SpecConstant:
+    case op::SpecConstantTrue:
+    case op::SpecConstantFalse:
+    case op::SpecConstantComposite:
+    case op::Variable:
+        return Definition{1, "constant or variable"};
     default:
         return std::nullopt;
     }
@@ -230,46 +290,12 @@ class Parser {
             case op::Decorate: {
                 if (ops.size() < 2 || !valid(ops[0])) return fail("malformed OpDecorate");
                 IdInfo& info = ids_[ops[0]];
-                const bool has_arg = ops.size() >= 3;
-                const uint32_t arg = has_arg ? ops[2] : 0;
-                switch (ops[1]) {
-                case dec::SpecId:
-                    info.spec_id = arg;
-                    break;
-                case dec::Block:
-                    info.block = true;
-                    break;
-                case dec::BufferBlock:
-                    info.buffer_block = true;
-                    break;
-                case dec::ArrayStride:
-                    info.array_stride = arg;
-                    break;
-                case dec::BuiltIn:
-                    info.builtin = arg;
-                    break;
-                case dec::NonWritable:
-                    info.non_writable = true;
-                    break;
-                case dec::NonReadable:
-                    info.non_readable = true;
-                    break;
-                case dec::Binding:
-                    info.binding = arg;
-                    break;
-                case dec::DescriptorSet:
-                    info.set = arg;
-                    break;
-                case dec::Location:
-                    info.location = arg;
-                    break;
-                default:
-                    break;
+                if (const auto* d = platform::find_row(kLiteralDecorations, ops[1])) {
+                    if (ops.size() < 3) return fail("OpDecorate is missing its literal");
+                    info.*(d->field) = ops[2];
+                } else if (const auto* f = platform::find_row(kFlagDecorations, ops[1])) {
+                    info.*(f->field) = true;
                 }
-                if (!has_arg &&
-                    (ops[1] == dec::SpecId || ops[1] == dec::ArrayStride || ops[1] == dec::Binding ||
-                     ops[1] == dec::DescriptorSet || ops[1] == dec::BuiltIn || ops[1] == dec::Location))
-                    return fail("OpDecorate is missing its literal");
                 break;
             }
             case op::MemberDecorate: {
@@ -287,51 +313,20 @@ class Parser {
                     if (!has_arg) return fail("OpMemberDecorate MatrixStride is missing its literal");
                     m.matrix_stride = ops[3];
                     break;
-                case dec::RowMajor:
-                    m.row_major = true;
-                    break;
-                case dec::NonWritable:
-                    m.non_writable = true;
-                    break;
-                case dec::NonReadable:
-                    m.non_readable = true;
-                    break;
                 default:
+                    if (const auto* f = platform::find_row(kMemberFlagDecorations, ops[2]))
+                        m.*(f->field) = true;
                     break;
                 }
                 break;
             }
-            case op::TypeVoid:
-            case op::TypeBool:
-            case op::TypeInt:
-            case op::TypeFloat:
-            case op::TypeVector:
-            case op::TypeMatrix:
-            case op::TypeImage:
-            case op::TypeSampler:
-            case op::TypeSampledImage:
-            case op::TypeArray:
-            case op::TypeRuntimeArray:
-            case op::TypeStruct:
-            case op::TypePointer:
-            case op::TypeAccelerationStructureKHR:
-                if (!define(ops, 0, opcode))
-                    return fail("malformed type declaration (opcode " + std::to_string(opcode) + ")");
+            default: {
+                const std::optional<Definition> d = definition_of(opcode);
+                if (d && !define(ops, d->result_index, opcode))
+                    return fail(std::string("malformed ") + d->what + " (opcode " + std::to_string(opcode) +
+                                ")");
                 break;
-            case op::Constant:
-            case op::ConstantTrue:
-            case op::ConstantFalse:
-            case op::ConstantComposite:
-            case op::SpecConstant:
-            case op::SpecConstantTrue:
-            case op::SpecConstantFalse:
-            case op::SpecConstantComposite:
-            case op::Variable:
-                if (!define(ops, 1, opcode))
-                    return fail("malformed constant or variable (opcode " + std::to_string(opcode) + ")");
-                break;
-            default:
-                break;
+            }
             }
         }
 

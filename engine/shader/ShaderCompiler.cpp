@@ -15,6 +15,7 @@
 #include <string_view>
 #include <utility>
 
+#include "engine/platform/LookupTable.h"
 #include "engine/shader/SpirvCache.h"
 
 namespace shroud::shader {
@@ -37,22 +38,30 @@ void init_glslang_once() {
     });
 }
 
+// What each stage is called and what it is to the file system, glslang and Vulkan: a row per Stage, in
+// declaration order.
+struct StageFacts {
+    Stage key;
+    const char* name;      // stage_name()
+    const char* extension; // of its source files (stage_from_path())
+    EShLanguage glslang;
+    VkShaderStageFlagBits vk;
+};
+constexpr StageFacts kStages[] = {
+    {Stage::vertex, "vertex", ".vert", EShLangVertex, VK_SHADER_STAGE_VERTEX_BIT},
+    {Stage::tess_control, "tess_control", ".tesc", EShLangTessControl,
+     VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT},
+    {Stage::tess_evaluation, "tess_evaluation", ".tese", EShLangTessEvaluation,
+     VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT},
+    {Stage::geometry, "geometry", ".geom", EShLangGeometry, VK_SHADER_STAGE_GEOMETRY_BIT},
+    {Stage::fragment, "fragment", ".frag", EShLangFragment, VK_SHADER_STAGE_FRAGMENT_BIT},
+    {Stage::compute, "compute", ".comp", EShLangCompute, VK_SHADER_STAGE_COMPUTE_BIT},
+};
+static_assert(platform::rows_follow_enum(kStages, Stage::compute), "a row per Stage");
+
 EShLanguage to_glslang(Stage stage) {
-    switch (stage) {
-    case Stage::vertex:
-        return EShLangVertex;
-    case Stage::tess_control:
-        return EShLangTessControl;
-    case Stage::tess_evaluation:
-        return EShLangTessEvaluation;
-    case Stage::geometry:
-        return EShLangGeometry;
-    case Stage::fragment:
-        return EShLangFragment;
-    case Stage::compute:
-        return EShLangCompute;
-    }
-    return EShLangVertex;
+    const StageFacts* facts = platform::find_row(kStages, stage);
+    return facts ? facts->glslang : EShLangVertex;
 }
 
 bool read_file(const fs::path& path, std::string& out) {
@@ -430,49 +439,19 @@ uint64_t fnv1a64(const void* data, size_t size, uint64_t seed) {
 
 std::optional<Stage> stage_from_path(const fs::path& path) {
     const std::string ext = path.extension().string();
-    if (ext == ".vert") return Stage::vertex;
-    if (ext == ".tesc") return Stage::tess_control;
-    if (ext == ".tese") return Stage::tess_evaluation;
-    if (ext == ".geom") return Stage::geometry;
-    if (ext == ".frag") return Stage::fragment;
-    if (ext == ".comp") return Stage::compute;
+    for (const StageFacts& facts : kStages)
+        if (ext == facts.extension) return facts.key;
     return std::nullopt;
 }
 
 VkShaderStageFlagBits to_vk_stage(Stage stage) {
-    switch (stage) {
-    case Stage::vertex:
-        return VK_SHADER_STAGE_VERTEX_BIT;
-    case Stage::tess_control:
-        return VK_SHADER_STAGE_TESSELLATION_CONTROL_BIT;
-    case Stage::tess_evaluation:
-        return VK_SHADER_STAGE_TESSELLATION_EVALUATION_BIT;
-    case Stage::geometry:
-        return VK_SHADER_STAGE_GEOMETRY_BIT;
-    case Stage::fragment:
-        return VK_SHADER_STAGE_FRAGMENT_BIT;
-    case Stage::compute:
-        return VK_SHADER_STAGE_COMPUTE_BIT;
-    }
-    return VK_SHADER_STAGE_VERTEX_BIT;
+    const StageFacts* facts = platform::find_row(kStages, stage);
+    return facts ? facts->vk : VK_SHADER_STAGE_VERTEX_BIT;
 }
 
 const char* stage_name(Stage stage) {
-    switch (stage) {
-    case Stage::vertex:
-        return "vertex";
-    case Stage::tess_control:
-        return "tess_control";
-    case Stage::tess_evaluation:
-        return "tess_evaluation";
-    case Stage::geometry:
-        return "geometry";
-    case Stage::fragment:
-        return "fragment";
-    case Stage::compute:
-        return "compute";
-    }
-    return "unknown";
+    const StageFacts* facts = platform::find_row(kStages, stage);
+    return facts ? facts->name : "unknown";
 }
 
 fs::path CompileOptions::default_cache_dir() {
@@ -504,6 +483,9 @@ struct Prepared {
     Stage stage = Stage::vertex;
     const std::string* source = nullptr;
     std::string preamble;
+
+    // What glslang reads; it refers to this object's strings.
+    GlslangInput glslang_input() const { return {to_glslang(stage), source, path_str, preamble}; }
 };
 
 bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& sources, Prepared& p,
@@ -547,7 +529,7 @@ CompileResult scan_file(const fs::path& input, const CompileOptions& options) {
     SourceSet sources;
     Prepared p;
     if (!prepare(input, options, sources, p, result)) return result;
-    const GlslangInput in{to_glslang(p.stage), p.source, p.path_str, p.preamble};
+    const GlslangInput in = p.glslang_input();
     result.ok = scan_includes(in, sources, options.include_dirs, &result);
     result.dependencies = sources.order();
     return result;
@@ -560,7 +542,7 @@ CompileResult compile_file(const fs::path& input, const CompileOptions& options)
     if (!prepare(input, options, sources, p, result)) return result;
 
     // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
-    const GlslangInput in{to_glslang(p.stage), p.source, p.path_str, p.preamble};
+    const GlslangInput in = p.glslang_input();
     SpirvCache cache(options.cache_dir);
     bool use_cache = cache.enabled();
     uint32_t cache_check = 0;

@@ -15,6 +15,7 @@
 
 namespace shroud::shader {
 
+// A new enumerator needs a row in kStages (ShaderCompiler.cpp).
 enum class Stage { vertex, tess_control, tess_evaluation, geometry, fragment, compute };
 
 // Stage from the file extension: .vert .tesc .tese .geom .frag .comp; std::nullopt for anything else.
