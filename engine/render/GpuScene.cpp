@@ -1,5 +1,6 @@
 #include "engine/render/GpuScene.h"
 
+#include "engine/scene/Finite.h"
 #include "engine/scene/Lod.h"
 #include "engine/shader/Program.h"
 #include "engine/vk/Check.h"
@@ -25,17 +26,6 @@ constexpr std::array<VkVertexInputAttributeDescription, 3> kAttributes{{
     {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
     {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
 }};
-
-bool finite(const glm::mat3& m) {
-    for (int c = 0; c < 3; ++c) {
-        for (int r = 0; r < 3; ++r) {
-            if (!std::isfinite(m[c][r])) {
-                return false;
-            }
-        }
-    }
-    return true;
-}
 
 // True when the box (object space) lies entirely outside one plane of the clip volume of `mvp`:
 // -w <= x <= w, -w <= y <= w, 0 <= z <= w. Non-finite corners never cull.
@@ -136,11 +126,11 @@ bool validate(const scene::SceneData& data, std::string* error) {
 glm::mat4 normal_matrix(const glm::mat4& model) {
     const glm::mat3 m(model);
     const float det = glm::determinant(m);
-    if (!std::isfinite(det) || std::abs(det) < 1e-30f || !finite(m)) {
+    if (!std::isfinite(det) || std::abs(det) < 1e-30f || !scene::all_finite(m)) {
         return glm::mat4(1.0f);
     }
     const glm::mat3 n = glm::inverseTranspose(m);
-    return finite(n) ? glm::mat4(n) : glm::mat4(1.0f);
+    return scene::all_finite(n) ? glm::mat4(n) : glm::mat4(1.0f);
 }
 
 std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::SceneData& data,
@@ -167,17 +157,14 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
                         " KiB) cannot be allocated: " + vk::result_string(result));
         return nullptr;
     };
-    scene->vertices_ = vk::Buffer::try_create(
-        context,
-        {vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-         vk::BufferMemory::device_local, "scene vertices"},
-        &result);
+    const auto create_pool = [&](VkDeviceSize bytes, VkBufferUsageFlags usage, const char* name) {
+        return vk::Buffer::try_create(
+            context, {bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, vk::BufferMemory::device_local, name},
+            &result);
+    };
+    scene->vertices_ = create_pool(vertex_bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "scene vertices");
     if (result != VK_SUCCESS) return out_of_memory("vertices", vertex_bytes);
-    scene->indices_ = vk::Buffer::try_create(
-        context,
-        {index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-         vk::BufferMemory::device_local, "scene indices"},
-        &result);
+    scene->indices_ = create_pool(index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "scene indices");
     if (result != VK_SUCCESS) return out_of_memory("indices", index_bytes);
     {
         vk::Buffer staging =

@@ -1,5 +1,6 @@
 #include "engine/scene/GltfAccessors.h"
 
+#include "engine/platform/LookupTable.h"
 #include "engine/scene/GltfLoader.h"
 
 #include <tiny_gltf.h>
@@ -12,80 +13,43 @@
 namespace shroud::scene::gltf {
 namespace {
 
-const char* component_name(int type) {
-    switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-        return "byte";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return "unsigned byte";
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-        return "short";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return "unsigned short";
-    case TINYGLTF_COMPONENT_TYPE_INT:
-        return "int";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-        return "unsigned int";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-        return "float";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
-        return "double";
-    default:
-        return "unknown";
-    }
+// An accessor's componentType (glTF 2.0, "Accessor Data Types"; tinygltf's codes).
+struct ComponentType {
+    int key; // TINYGLTF_COMPONENT_TYPE_*
+    const char* name;
+    uint32_t bytes;
+};
+constexpr ComponentType kComponentTypes[] = {
+    {TINYGLTF_COMPONENT_TYPE_BYTE, "byte", 1},
+    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, "unsigned byte", 1},
+    {TINYGLTF_COMPONENT_TYPE_SHORT, "short", 2},
+    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT, "unsigned short", 2},
+    {TINYGLTF_COMPONENT_TYPE_INT, "int", 4},
+    {TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, "unsigned int", 4},
+    {TINYGLTF_COMPONENT_TYPE_FLOAT, "float", 4},
+    {TINYGLTF_COMPONENT_TYPE_DOUBLE, "double", 8},
+};
+
+// The row of a componentType; for a code glTF does not define, one named "unknown" of 0 bytes.
+ComponentType component_type(int code) {
+    return platform::find_row_or(kComponentTypes, code, {code, "unknown", 0});
 }
 
-uint32_t component_size(int type) {
-    switch (type) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-        return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
-        return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT:
-        return 4;
-    default:
-        return 0;
-    }
-}
+// An accessor's type: how many components an element has.
+struct ElementType {
+    int key; // TINYGLTF_TYPE_*
+    const char* name;
+    uint32_t components;
+};
+constexpr ElementType kElementTypes[] = {
+    {TINYGLTF_TYPE_SCALAR, "SCALAR", 1}, {TINYGLTF_TYPE_VEC2, "VEC2", 2}, {TINYGLTF_TYPE_VEC3, "VEC3", 3},
+    {TINYGLTF_TYPE_VEC4, "VEC4", 4},     {TINYGLTF_TYPE_MAT2, "MAT2", 4}, {TINYGLTF_TYPE_MAT3, "MAT3", 9},
+    {TINYGLTF_TYPE_MAT4, "MAT4", 16},
+};
 
-const char* type_name(int type) {
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-        return "SCALAR";
-    case TINYGLTF_TYPE_VEC2:
-        return "VEC2";
-    case TINYGLTF_TYPE_VEC3:
-        return "VEC3";
-    case TINYGLTF_TYPE_VEC4:
-        return "VEC4";
-    case TINYGLTF_TYPE_MAT2:
-        return "MAT2";
-    case TINYGLTF_TYPE_MAT3:
-        return "MAT3";
-    case TINYGLTF_TYPE_MAT4:
-        return "MAT4";
-    default:
-        return "unknown";
-    }
-}
-
-uint32_t type_components(int type) {
-    switch (type) {
-    case TINYGLTF_TYPE_SCALAR:
-        return 1;
-    case TINYGLTF_TYPE_VEC2:
-        return 2;
-    case TINYGLTF_TYPE_VEC3:
-        return 3;
-    case TINYGLTF_TYPE_VEC4:
-        return 4;
-    default:
-        return 0;
-    }
+// The row of a type; for a code glTF does not define, one named "unknown" of 0 components.
+ElementType element_type(int code) {
+    return platform::find_row_or(kElementTypes, code, {code, "unknown", 0});
 }
 
 // A validated accessor: `count` elements of `components` components, `stride` bytes apart.
@@ -95,11 +59,12 @@ struct View {
     size_t stride = 0;
     uint32_t components = 0;
     int component_type = 0;
+    uint32_t component_bytes = 0;
     bool normalized = false;
 
     // Component c of element i, converted to float (normalised integers to [0,1]).
     float get(size_t i, uint32_t c) const {
-        const unsigned char* p = data + i * stride + c * component_size(component_type);
+        const unsigned char* p = data + i * stride + c * component_bytes;
         switch (component_type) {
         case TINYGLTF_COMPONENT_TYPE_FLOAT: {
             float v;
@@ -136,14 +101,8 @@ struct View {
     }
 };
 
-struct AccessorReader {
-    const tinygltf::Model& model;
-    std::string message; // set by fail()
-
-    bool fail(std::string what) {
-        message = std::move(what);
-        return false;
-    }
+struct AccessorReader : ModelReader {
+    using ModelReader::ModelReader;
 
     static std::string mesh_label(const tinygltf::Model& m, size_t mesh) {
         const std::string& name = m.meshes[mesh].name;
@@ -164,16 +123,17 @@ struct AccessorReader {
             return fail(what + " is sparse, which is not supported");
         }
         if (acc.type != type) {
-            return fail(what + " has type " + type_name(acc.type) + ", expected " + type_name(type));
+            return fail(what + " has type " + element_type(acc.type).name + ", expected " +
+                        element_type(type).name);
         }
         bool allowed = false;
         std::string expected;
         for (int t : component_types) {
             allowed = allowed || acc.componentType == t;
-            expected += (expected.empty() ? "" : " or ") + std::string(component_name(t));
+            expected += (expected.empty() ? "" : " or ") + std::string(component_type(t).name);
         }
         if (!allowed) {
-            return fail(what + " has component type " + component_name(acc.componentType) + " (" +
+            return fail(what + " has component type " + component_type(acc.componentType).name + " (" +
                         std::to_string(acc.componentType) + "), expected " + expected);
         }
         if (acc.normalized && !allow_normalized) {
@@ -197,7 +157,8 @@ struct AccessorReader {
                         " + length " + std::to_string(bv.byteLength) + " > " + std::to_string(buffer_size) +
                         " bytes");
         }
-        const size_t element = size_t{type_components(type)} * component_size(acc.componentType);
+        const size_t element =
+            size_t{element_type(type).components} * component_type(acc.componentType).bytes;
         const size_t stride = bv.byteStride != 0 ? bv.byteStride : element;
         if (stride < element) {
             return fail(view_name + " (used by " + what + ") has byteStride " + std::to_string(stride) +
@@ -215,8 +176,9 @@ struct AccessorReader {
         out.data = model.buffers[static_cast<size_t>(bv.buffer)].data.data() + bv.byteOffset + acc.byteOffset;
         out.count = acc.count;
         out.stride = stride;
-        out.components = type_components(type);
+        out.components = element_type(type).components;
         out.component_type = acc.componentType;
+        out.component_bytes = component_type(acc.componentType).bytes;
         out.normalized = acc.normalized;
         return true;
     }
@@ -357,7 +319,7 @@ struct AccessorReader {
 bool read_primitive(const tinygltf::Model& model, size_t mesh_index, size_t prim_index,
                     std::vector<Vertex>& vertices, std::vector<uint32_t>& indices, bool& skip,
                     std::string& message) {
-    AccessorReader reader{model, {}};
+    AccessorReader reader(model);
     const bool ok = reader.primitive(mesh_index, prim_index, vertices, indices, skip);
     if (!ok) message = std::move(reader.message);
     return ok;

@@ -101,51 +101,57 @@ class Reader {
         }
     }
 
-    bool object(Value& out, uint32_t depth) {
-        out.kind = Value::Kind::Object;
-        advance();
+    // The items of an array or object whose opening bracket was just read, each read by `item`, with
+    // commas between them, up to the closing bracket `close`; `expected` is the error for anything else
+    // after an item.
+    template <class ReadItem>
+    bool items(char close, const char* expected, ReadItem item) {
         skip_space();
-        if (peek() == '}') return advance(), true;
+        if (peek() == close) return advance(), true;
         for (;;) {
-            if (peek() != '"') return fail("expected a member name in quotes");
-            std::string key;
-            const uint32_t key_line = line_, key_column = column_;
-            if (!string(key)) return false;
-            // tinygltf's JSON library keeps the last of two equal keys; this check would read the first.
-            for (const std::string& other : out.keys)
-                if (other == key) {
-                    problem_ = {key_line, key_column, "the key \"" + key + "\" appears twice in one object"};
-                    return false;
-                }
+            if (!item()) return false;
             skip_space();
-            if (peek() != ':') return fail("expected ':' after the member name");
-            advance();
-            skip_space();
-            out.keys.push_back(std::move(key));
-            out.items.emplace_back();
-            if (!value(out.items.back(), depth)) return false;
-            skip_space();
-            if (peek() == '}') return advance(), true;
-            if (peek() != ',') return fail("expected ',' or '}' in the object");
+            if (peek() == close) return advance(), true;
+            if (peek() != ',') return fail(expected);
             advance();
             skip_space();
         }
     }
 
+    bool object(Value& out, uint32_t depth) {
+        out.kind = Value::Kind::Object;
+        advance();
+        return items('}', "expected ',' or '}' in the object", [&] { return member(out, depth); });
+    }
+
+    // One member of an object: its name, a colon and its value.
+    bool member(Value& out, uint32_t depth) {
+        if (peek() != '"') return fail("expected a member name in quotes");
+        std::string key;
+        const uint32_t key_line = line_, key_column = column_;
+        if (!string(key)) return false;
+        // tinygltf's JSON library keeps the last of two equal keys; this check would read the first.
+        for (const std::string& other : out.keys)
+            if (other == key) {
+                problem_ = {key_line, key_column, "the key \"" + key + "\" appears twice in one object"};
+                return false;
+            }
+        skip_space();
+        if (peek() != ':') return fail("expected ':' after the member name");
+        advance();
+        skip_space();
+        out.keys.push_back(std::move(key));
+        out.items.emplace_back();
+        return value(out.items.back(), depth);
+    }
+
     bool array(Value& out, uint32_t depth) {
         out.kind = Value::Kind::Array;
         advance();
-        skip_space();
-        if (peek() == ']') return advance(), true;
-        for (;;) {
+        return items(']', "expected ',' or ']' in the array", [&] {
             out.items.emplace_back();
-            if (!value(out.items.back(), depth)) return false;
-            skip_space();
-            if (peek() == ']') return advance(), true;
-            if (peek() != ',') return fail("expected ',' or ']' in the array");
-            advance();
-            skip_space();
-        }
+            return value(out.items.back(), depth);
+        });
     }
 
     static int hex(char c) {

@@ -5,6 +5,7 @@
 // meshes' primitives.
 #include "engine/scene/GltfLoader.h"
 
+#include "engine/scene/Finite.h"
 #include "engine/scene/GltfAccessors.h"
 #include "engine/scene/GltfFiles.h"
 #include "engine/scene/GltfJson.h"
@@ -41,34 +42,8 @@ std::string one_line(std::string text) {
     return text;
 }
 
-bool all_finite(const std::vector<double>& values) {
-    for (double v : values) {
-        if (!std::isfinite(v)) {
-            return false;
-        }
-    }
-    return true;
-}
-
-bool all_finite(const glm::mat4& m) {
-    for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 4; ++r) {
-            if (!std::isfinite(m[c][r])) {
-                return false;
-            }
-        }
-    }
-    return true;
-}
-
-struct Converter {
-    const tinygltf::Model& model;
-    std::string message; // set by fail()
-
-    bool fail(std::string what) {
-        message = std::move(what);
-        return false;
-    }
+struct Converter : gltf::ModelReader {
+    using ModelReader::ModelReader;
 
     bool color(int material, glm::vec4& out) {
         if (material < 0) {
@@ -408,7 +383,7 @@ bool load(const std::string& path, SceneData& out, std::string& message, std::st
     }
 
     SceneData staged;
-    Converter converter{model, {}};
+    Converter converter(model);
     if (!converter.convert(staged)) {
         message = converter.message;
         return false;
