@@ -475,12 +475,13 @@ const std::string& compiler_version() {
 
 namespace {
 
-// What compile_file and scan_file read before glslang runs: the stage, the source and the preamble of
-// defines. False (with the error in `result`) when any of them is wrong.
+// What compile_file and scan_file read before glslang runs: the stage, the source files (the input
+// first, its includes as they are read; `source` is the input's text in it) and the preamble of defines.
 struct Prepared {
     fs::path path;
     std::string path_str;
     Stage stage = Stage::vertex;
+    SourceSet sources;
     const std::string* source = nullptr;
     std::string preamble;
 
@@ -488,8 +489,8 @@ struct Prepared {
     GlslangInput glslang_input() const { return {to_glslang(stage), source, path_str, preamble}; }
 };
 
-bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& sources, Prepared& p,
-             CompileResult& result) {
+// False (with the error in `result`) when the stage, the input file or a define is wrong.
+bool prepare(const fs::path& input, const CompileOptions& options, Prepared& p, CompileResult& result) {
     init_glslang_once();
     p.path = normalise(input);
     p.path_str = p.path.string();
@@ -502,7 +503,7 @@ bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& so
         return fail("cannot tell the shader stage from the extension '" + p.path.extension().string() +
                     "' (use .vert, .tesc, .tese, .geom, .frag or .comp)");
     p.stage = *stage;
-    const SourceSet::File* file = sources.load(p.path);
+    const SourceSet::File* file = p.sources.load(p.path);
     if (!file) return fail("cannot read the file");
     p.source = &file->text;
     result.dependencies.push_back(p.path);
@@ -526,20 +527,18 @@ bool prepare(const fs::path& input, const CompileOptions& options, SourceSet& so
 
 CompileResult scan_file(const fs::path& input, const CompileOptions& options) {
     CompileResult result;
-    SourceSet sources;
     Prepared p;
-    if (!prepare(input, options, sources, p, result)) return result;
-    const GlslangInput in = p.glslang_input();
-    result.ok = scan_includes(in, sources, options.include_dirs, &result);
-    result.dependencies = sources.order();
+    if (!prepare(input, options, p, result)) return result;
+    result.ok = scan_includes(p.glslang_input(), p.sources, options.include_dirs, &result);
+    result.dependencies = p.sources.order();
     return result;
 }
 
 CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
     CompileResult result;
-    SourceSet sources;
     Prepared p;
-    if (!prepare(input, options, sources, p, result)) return result;
+    if (!prepare(input, options, p, result)) return result;
+    SourceSet& sources = p.sources;
 
     // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
     const GlslangInput in = p.glslang_input();
