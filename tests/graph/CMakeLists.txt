@@ -7,6 +7,7 @@
 #   views             the slot a graph file declares for its debug views (view_slot), of any name
 add_executable(shroud_graph_tests
   TestRegistry.cpp
+  GraphText.cpp
   GoldenTest.cpp
   BadGraphTest.cpp
   SemanticsTest.cpp

@@ -1,5 +1,6 @@
 // Each phase of the compiler (engine/graph/compiler/CompilerPhases.h) on its own: small graphs run
 // through the phases before it, or plans built by hand, and the phase's plain-data output checked.
+#include "GraphText.h"
 #include "TestRegistry.h"
 
 #include "engine/graph/compiler/CompilerPhases.h"
@@ -66,30 +67,15 @@ bool has_error(const Run& r, std::string_view text) {
 // 1. resolve
 
 TEST(ResolvePhase, NamesBecomeIndicesSizesAndDefaultsAreFilledIn) {
-    const auto r = run_to(1, R"(
-outputs = ["swapchain"]
-[resources.swapchain]
-import = "swapchain"
-[resources.half]
-format = "rgba16_sfloat"
-scale = 0.5
-[resources.fixed]
-format = "d32_sfloat"
-size = [64, 32]
-[passes.off]
-type = "comp"
-enabled = false
-storage = { w0 = "half" }
-[passes.blur]
-type = "comp"
-storage = { w0 = "half" }
-params = { sigma = 2, mode = "slow" }
-[passes.show]
-type = "draw"
-sampled = { s0 = "half" }
-color = { c0 = "swapchain" }
-)",
-                          {101, 51});
+    const auto r = run_to(
+        1,
+        to_swapchain()
+            .image("half", "rgba16_sfloat", {.scale = "0.5"})
+            .image("fixed", "d32_sfloat", {.size = "[64, 32]"})
+            .pass("off", "comp", {.storage = {{"w0", "half"}}, .enabled = false})
+            .pass("blur", "comp", {.storage = {{"w0", "half"}}, .params = R"(sigma = 2, mode = "slow")"})
+            .present({"half"}, "show"),
+        {101, 51});
     EXPECT_EQ(r->diags.error_count(), 0u) << r->errors();
     const ResolvedGraph& g = r->graph;
     // The disabled pass does not exist: live indices skip it.
@@ -129,18 +115,12 @@ color = { c0 = "swapchain" }
 }
 
 TEST(ResolvePhase, ReportsEveryMistakeAndKeepsAFailedUseWithoutItsSlot) {
-    const auto r = run_to(1, R"(
-outputs = ["swapchain"]
-[resources.swapchain]
-import = "swapchain"
-[resources.image]
-format = "rgba16_sfloat"
-[passes.a]
-type = "comp"
-storage = { w0 = "image" }
-sampled = { nope = "image", s0 = "imag" }
-params = { radius = 100 }
-)");
+    const auto r = run_to(1, to_swapchain()
+                                 .image("image", "rgba16_sfloat")
+                                 .pass("a", "comp",
+                                       {.sampled = {{"nope", "image"}, {"s0", "imag"}},
+                                        .storage = {{"w0", "image"}},
+                                        .params = "radius = 100"}));
     EXPECT_EQ(r->diags.error_count(), 3u) << r->errors();
     EXPECT_TRUE(has_error(*r, "pass 'a': pass type 'comp' has no slot 'nope'")) << r->errors();
     EXPECT_TRUE(has_error(*r, "unknown resource 'imag' (did you mean 'image'?)")) << r->errors();
@@ -159,55 +139,31 @@ params = { radius = 100 }
 }
 
 TEST(ResolvePhase, RulesBetweenParametersAreCheckedAfterDefaults) {
-    const auto r = run_to(1, R"(
-outputs = ["swapchain"]
-[resources.swapchain]
-import = "swapchain"
-[resources.image]
-format = "rgba16_sfloat"
-[passes.band]
-type = "tinted"
-storage = { w0 = "image" }
-params = { low = 0.8 }
-)");
+    const GraphText graph =
+        to_swapchain()
+            .image("image", "rgba16_sfloat")
+            .pass("band", "tinted", {.storage = {{"w0", "image"}}, .params = "low = 0.8"});
+    const auto r = run_to(1, graph);
     // high keeps its default 0.75, so the rule fails at the parameter the file set.
     ASSERT_EQ(r->diags.error_count(), 1u) << r->errors();
     EXPECT_EQ(r->diags.items()[0].message, "pass 'band': parameter 'low' (0.8) must be less than 'high' "
                                            "(0.75): the band runs from low to high");
-    EXPECT_EQ(r->diags.items()[0].loc.line, 10u);
+    EXPECT_EQ(r->diags.items()[0].loc.line, line_of(graph, "params = { low = 0.8 }"));
 }
 
 // ---------------------------------------------------------------------------------------------
 // 2. build_edges
-
-constexpr const char* kHeader = R"(
-outputs = ["swapchain"]
-[resources.swapchain]
-import = "swapchain"
-)";
 
 std::vector<uint32_t> successors(const Edges& e, uint32_t p) {
     return {e.target.begin() + e.begin[p], e.target.begin() + e.begin[p + 1]};
 }
 
 TEST(EdgesPhase, AChainOfThreePassesHasTwoEdges) {
-    const auto r = run_to(2, std::string(kHeader) + R"(
-[resources.x]
-format = "rgba16_sfloat"
-[resources.y]
-format = "rgba16_sfloat"
-[passes.a]
-type = "comp"
-storage = { w0 = "x" }
-[passes.b]
-type = "comp"
-sampled = { s0 = "x" }
-storage = { w0 = "y" }
-[passes.c]
-type = "draw"
-sampled = { s0 = "y", s1 = "x" }
-color = { c0 = "swapchain" }
-)");
+    const auto r = run_to(2, to_swapchain()
+                                 .images("rgba16_sfloat", {"x", "y"})
+                                 .pass("a", "comp", {.storage = {{"w0", "x"}}})
+                                 .pass("b", "comp", {.sampled = {{"s0", "x"}}, .storage = {{"w0", "y"}}})
+                                 .present({"y", "x"}, "c"));
     EXPECT_EQ(r->diags.error_count(), 0u) << r->errors();
     const Edges& e = r->edges;
     ASSERT_EQ(e.begin.size(), 4u);
@@ -221,21 +177,11 @@ color = { c0 = "swapchain" }
 }
 
 TEST(EdgesPhase, HistoryReadersGoFirstAndDeclarationOrderBreaksTies) {
-    const auto r = run_to(2, std::string(kHeader) + R"(
-[resources.h]
-format = "rgba16_sfloat"
-import = "history"
-[passes.write]
-type = "comp"
-storage = { w0 = "h" }
-[passes.free]
-type = "draw"
-color = { c0 = "swapchain" }
-[passes.read]
-type = "draw"
-sampled = { s0 = "h" }
-side_effect = true
-)");
+    const auto r = run_to(2, to_swapchain()
+                                 .image("h", "rgba16_sfloat", {.import = "history"})
+                                 .pass("write", "comp", {.storage = {{"w0", "h"}}})
+                                 .present({}, "free")
+                                 .pass("read", "draw", {.sampled = {{"s0", "h"}}, .side_effect = true}));
     EXPECT_EQ(r->diags.error_count(), 0u) << r->errors();
     const Edges& e = r->edges;
     EXPECT_EQ(successors(e, 2), (std::vector<uint32_t>{0})); // read -> write: last frame's contents
@@ -245,21 +191,11 @@ side_effect = true
 }
 
 TEST(EdgesPhase, ACycleIsReportedOnceFromItsFirstDeclaredPass) {
-    const auto r = run_to(2, std::string(kHeader) + R"(
-[resources.x]
-format = "rgba16_sfloat"
-[passes.first]
-type = "draw"
-color = { c0 = "swapchain" }
-[passes.b]
-type = "comp"
-storage = { w0 = "x" }
-after = ["c"]
-[passes.c]
-type = "draw"
-sampled = { s0 = "x" }
-side_effect = true
-)");
+    const auto r = run_to(2, to_swapchain()
+                                 .image("x", "rgba16_sfloat")
+                                 .present({}, "first")
+                                 .pass("b", "comp", {.storage = {{"w0", "x"}}, .after = {"c"}})
+                                 .pass("c", "draw", {.sampled = {{"s0", "x"}}, .side_effect = true}));
     EXPECT_FALSE(r->edges.acyclic);
     EXPECT_EQ(r->edges.topo, (std::vector<uint32_t>{0})); // only the pass outside the cycle is sorted
     EXPECT_EQ(r->edges.topo_pos[1], kNone);
@@ -269,29 +205,20 @@ side_effect = true
 }
 
 TEST(EdgesPhase, TwoWritersNothingOrdersAreReportedAndAfterOrdersThem) {
-    const std::string body = std::string(kHeader) + R"(
-[resources.x]
-format = "rgba16_sfloat"
-[passes.one]
-type = "comp"
-storage = { w0 = "x" }
-[passes.two]
-type = "comp"
-storage = { w0 = "x" }
-AFTER
-[passes.show]
-type = "draw"
-sampled = { s0 = "x" }
-color = { c0 = "swapchain" }
-)";
-    std::string unordered = body, ordered = body;
-    unordered.replace(unordered.find("AFTER"), 5, "");
-    ordered.replace(ordered.find("AFTER"), 5, "after = [\"one\"]");
-    const auto bad = run_to(2, unordered);
+    // The graph, pass two ordered after the passes in `after`.
+    const auto graph = [](const std::vector<std::string>& after) {
+        return to_swapchain()
+            .image("x", "rgba16_sfloat")
+            .pass("one", "comp", {.storage = {{"w0", "x"}}})
+            .pass("two", "comp", {.storage = {{"w0", "x"}}, .after = after})
+            .present({"x"}, "show")
+            .str();
+    };
+    const auto bad = run_to(2, graph({}));
     ASSERT_EQ(bad->diags.error_count(), 1u) << bad->errors();
     EXPECT_EQ(bad->diags.items()[0].message, "passes 'one' and 'two' both write resource 'x' and nothing "
                                              "orders them; add after = [\"one\"] to pass 'two'");
-    const auto good = run_to(2, ordered);
+    const auto good = run_to(2, graph({"one"}));
     EXPECT_EQ(good->diags.error_count(), 0u) << good->errors();
     EXPECT_EQ(successors(good->edges, 0), (std::vector<uint32_t>{1, 2}));
 }
@@ -300,28 +227,12 @@ color = { c0 = "swapchain" }
 // 3. cull, order
 
 TEST(CullPhase, APassNoOutputNeedsIsCulledAndTheRestFollowTheEdges) {
-    const auto r = run_to(3, std::string(kHeader) + R"(
-[resources.x]
-format = "rgba16_sfloat"
-[resources.unread]
-format = "rgba16_sfloat"
-[resources.log]
-format = "rgba16_sfloat"
-[passes.late]
-type = "draw"
-sampled = { s0 = "x" }
-color = { c0 = "swapchain" }
-[passes.early]
-type = "comp"
-storage = { w0 = "x" }
-[passes.unused]
-type = "comp"
-storage = { w0 = "unread" }
-[passes.logger]
-type = "comp"
-storage = { w0 = "log" }
-side_effect = true
-)");
+    const auto r = run_to(3, to_swapchain()
+                                 .images("rgba16_sfloat", {"x", "unread", "log"})
+                                 .present({"x"}, "late")
+                                 .pass("early", "comp", {.storage = {{"w0", "x"}}})
+                                 .pass("unused", "comp", {.storage = {{"w0", "unread"}}})
+                                 .pass("logger", "comp", {.storage = {{"w0", "log"}}, .side_effect = true}));
     ASSERT_EQ(r->diags.error_count(), 0u) << r->errors();
     EXPECT_EQ(r->culling.keep, (std::vector<uint8_t>{1, 1, 0, 1}));
     EXPECT_EQ(r->culling.outputs, (std::vector<uint32_t>{r->resource("swapchain")}));
@@ -338,28 +249,20 @@ side_effect = true
 }
 
 TEST(CullPhase, AReadOfAnImageNothingWritesIsAnErrorOnlyInAKeptPass) {
-    const std::string body = std::string(kHeader) + R"(
-[resources.never]
-format = "rgba16_sfloat"
-[resources.sink]
-format = "rgba16_sfloat"
-[passes.reader]
-type = "comp"
-sampled = { s0 = "never" }
-storage = { w0 = "sink" }
-KEEP
-[passes.show]
-type = "draw"
-color = { c0 = "swapchain" }
-)";
-    std::string culled = body, kept = body;
-    culled.replace(culled.find("KEEP"), 4, "");
-    kept.replace(kept.find("KEEP"), 4, "side_effect = true");
-    const auto a = run_to(3, culled);
+    // The graph, pass reader kept as a side effect when `keep`.
+    const auto graph = [](bool keep) {
+        return to_swapchain()
+            .images("rgba16_sfloat", {"never", "sink"})
+            .pass("reader", "comp",
+                  {.sampled = {{"s0", "never"}}, .storage = {{"w0", "sink"}}, .side_effect = keep})
+            .present({}, "show")
+            .str();
+    };
+    const auto a = run_to(3, graph(false));
     EXPECT_EQ(a->edges.unwritten_reads.size(), 1u);
     EXPECT_EQ(a->culling.keep, (std::vector<uint8_t>{0, 1}));
     EXPECT_EQ(a->diags.error_count(), 0u) << a->errors();
-    const auto b = run_to(3, kept);
+    const auto b = run_to(3, graph(true));
     ASSERT_EQ(b->diags.error_count(), 1u) << b->errors();
     EXPECT_EQ(b->diags.items()[0].message,
               "pass 'reader' reads resource 'never' but no pass writes it; add a pass that writes it, or "
@@ -367,16 +270,11 @@ color = { c0 = "swapchain" }
 }
 
 TEST(CullPhase, OutputsMustExistAndBeWritten) {
-    const auto r = run_to(3, R"(
-outputs = ["swapchian", "idle"]
-[resources.swapchain]
-import = "swapchain"
-[resources.idle]
-format = "rgba8_unorm"
-[passes.show]
-type = "draw"
-color = { c0 = "swapchain" }
-)");
+    const auto r = run_to(3, GraphText()
+                                 .outputs({"swapchian", "idle"})
+                                 .imported("swapchain", "swapchain")
+                                 .image("idle", "rgba8_unorm")
+                                 .present({}, "show"));
     EXPECT_TRUE(has_error(*r, "output 'swapchian' is not a declared resource (did you mean 'swapchain'?)"))
         << r->errors();
     EXPECT_TRUE(has_error(*r, "output 'idle' is never written by any pass")) << r->errors();

@@ -1,6 +1,7 @@
 // C++ pass types in one file (engine/render/PassHandles.h): handles are checked against the declaration
 // when the type is registered, so a misspelt, mistyped, doubled or forgotten slot or parameter fails
 // there with its name, never later as a wrong picture or a terminate. No GPU: a pass is never set up.
+#include "GraphText.h"
 #include "TestRegistry.h"
 
 #include "engine/graph/PassTypeHelpers.h"
@@ -33,59 +34,49 @@ struct NoRecord : render::Pass {
     void record(const render::RecordContext&) override {}
 };
 
-struct Glow : NoRecord {
+// The type glow_declaration() declares, its record half reading it through `H`: registering it checks
+// H against the declaration.
+template <class H>
+struct GlowWith : NoRecord {
     static PassTypeInfo declaration() { return glow_declaration(); }
-    // Declared in another order than the declaration: handles go by name.
-    struct Handles : render::PassHandles {
-        render::Param<std::string> mode{this, "mode"};
-        render::Param<int64_t> taps{this, "taps"};
-        render::Param<float> strength{this, "strength"};
-        render::Slot out{this, "out"}, src{this, "src"};
-    };
-    explicit Glow(const Handles&) {}
+    using Handles = H;
+    explicit GlowWith(const Handles&) {}
 };
 
-struct MisspeltSlot : NoRecord {
-    static PassTypeInfo declaration() { return glow_declaration(); }
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "source"}, out{this, "out"};
-        render::Param<float> strength{this, "strength"};
-        render::Param<int64_t> taps{this, "taps"};
-        render::Param<std::string> mode{this, "mode"};
-    };
-    explicit MisspeltSlot(const Handles&) {}
+// Declared in another order than the declaration: handles go by name.
+struct GlowHandles : render::PassHandles {
+    render::Param<std::string> mode{this, "mode"};
+    render::Param<int64_t> taps{this, "taps"};
+    render::Param<float> strength{this, "strength"};
+    render::Slot out{this, "out"}, src{this, "src"};
+};
+using Glow = GlowWith<GlowHandles>;
+
+struct MisspeltSlot : render::PassHandles {
+    render::Slot src{this, "source"}, out{this, "out"};
+    render::Param<float> strength{this, "strength"};
+    render::Param<int64_t> taps{this, "taps"};
+    render::Param<std::string> mode{this, "mode"};
 };
 
-struct WrongType : NoRecord {
-    static PassTypeInfo declaration() { return glow_declaration(); }
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"};
-        render::Param<float> strength{this, "strength"};
-        render::Param<float> taps{this, "taps"}; // an integer in the declaration
-        render::Param<std::string> mode{this, "mode"};
-    };
-    explicit WrongType(const Handles&) {}
+struct WrongType : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"};
+    render::Param<float> strength{this, "strength"};
+    render::Param<float> taps{this, "taps"}; // an integer in the declaration
+    render::Param<std::string> mode{this, "mode"};
 };
 
-struct Forgotten : NoRecord {
-    static PassTypeInfo declaration() { return glow_declaration(); }
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"};
-        render::Param<float> strength{this, "strength"};
-        render::Param<int64_t> taps{this, "taps"};
-    };
-    explicit Forgotten(const Handles&) {}
+struct Forgotten : render::PassHandles {
+    render::Slot src{this, "src"};
+    render::Param<float> strength{this, "strength"};
+    render::Param<int64_t> taps{this, "taps"};
 };
 
-struct Doubled : NoRecord {
-    static PassTypeInfo declaration() { return glow_declaration(); }
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"}, again{this, "src"};
-        render::Param<float> strength{this, "strength"};
-        render::Param<int64_t> taps{this, "taps"};
-        render::Param<std::string> mode{this, "mode"};
-    };
-    explicit Doubled(const Handles&) {}
+struct Doubled : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"}, again{this, "src"};
+    render::Param<float> strength{this, "strength"};
+    render::Param<int64_t> taps{this, "taps"};
+    render::Param<std::string> mode{this, "mode"};
 };
 
 struct TakenName : NoRecord {
@@ -94,7 +85,7 @@ struct TakenName : NoRecord {
         t.name = "blur"; // a built-in
         return t;
     }
-    using Handles = Glow::Handles;
+    using Handles = GlowHandles;
     explicit TakenName(const Handles&) {}
 };
 
@@ -111,19 +102,14 @@ TEST(PassHandles, APassTypeInOneFileRegistersAndGraphsUseItByName) {
     EXPECT_EQ(passes.registry().size(), render::builtin_pass_factories().registry().size() + 1);
     EXPECT_EQ(render::builtin_pass_factories().registry().find("glow"), nullptr);
 
-    const Compiled c = compile_text(R"(outputs = ["out"]
-[resources.src]
-import = "external"
-format = "rgba8_unorm"
-[resources.out]
-import = "external"
-format = "rgba8_unorm"
-[passes.g]
-type = "glow"
-sampled = { src = "src" }
-color = { out = "out" }
-params = { taps = 9, mode = "screen" }
-)",
+    const Compiled c = compile_text(GraphText()
+                                        .outputs({"out"})
+                                        .image("src", "rgba8_unorm", {.import = "external"})
+                                        .image("out", "rgba8_unorm", {.import = "external"})
+                                        .pass("g", "glow",
+                                              {.sampled = {{"src", "src"}},
+                                               .color = {{"out", "out"}},
+                                               .params = R"(taps = 9, mode = "screen")"}),
                                     passes.registry());
     ASSERT_TRUE(c.ok) << c.errors();
     ASSERT_EQ(c.plan.passes.size(), 1u);
@@ -142,7 +128,7 @@ params = { taps = 9, mode = "screen" }
 TEST(PassHandles, AMisspeltHandleFailsRegistrationNamingIt) {
     render::PassFactories passes = render::builtin_pass_factories();
     std::string error;
-    EXPECT_FALSE(passes.add<MisspeltSlot>(&error));
+    EXPECT_FALSE(passes.add<GlowWith<MisspeltSlot>>(&error));
     EXPECT_NE(error.find("pass type 'glow': the declaration has no slot named 'source'"), std::string::npos)
         << error;
     EXPECT_NE(error.find("slot 'src' has no handle"), std::string::npos) << error;
@@ -152,7 +138,7 @@ TEST(PassHandles, AMisspeltHandleFailsRegistrationNamingIt) {
 TEST(PassHandles, AHandleOfTheWrongTypeFailsRegistration) {
     render::PassFactories passes = render::builtin_pass_factories();
     std::string error;
-    EXPECT_FALSE(passes.add<WrongType>(&error));
+    EXPECT_FALSE(passes.add<GlowWith<WrongType>>(&error));
     EXPECT_NE(error.find("parameter 'taps' is an integer in the declaration, but its handle reads a number"),
               std::string::npos)
         << error;
@@ -161,7 +147,7 @@ TEST(PassHandles, AHandleOfTheWrongTypeFailsRegistration) {
 TEST(PassHandles, ADeclaredSlotOrParameterWithoutAHandleFailsRegistration) {
     render::PassFactories passes = render::builtin_pass_factories();
     std::string error;
-    EXPECT_FALSE(passes.add<Forgotten>(&error));
+    EXPECT_FALSE(passes.add<GlowWith<Forgotten>>(&error));
     EXPECT_NE(error.find("slot 'out' has no handle"), std::string::npos) << error;
     EXPECT_NE(error.find("parameter 'mode' has no handle"), std::string::npos) << error;
 }
@@ -169,7 +155,7 @@ TEST(PassHandles, ADeclaredSlotOrParameterWithoutAHandleFailsRegistration) {
 TEST(PassHandles, TwoHandlesForOneSlotFailRegistration) {
     render::PassFactories passes = render::builtin_pass_factories();
     std::string error;
-    EXPECT_FALSE(passes.add<Doubled>(&error));
+    EXPECT_FALSE(passes.add<GlowWith<Doubled>>(&error));
     EXPECT_NE(error.find("two handles for slot 'src'"), std::string::npos) << error;
 }
 

@@ -1,5 +1,6 @@
 // Semantics of compile() on small graphs written in the test: barriers (stages, accesses, layouts),
 // load and store ops, culling, order, sizes, determinism. Uses the test registry (TestRegistry.h).
+#include "GraphText.h"
 #include "TestRegistry.h"
 #include "game/passes/GamePasses.h"
 
@@ -13,14 +14,18 @@ constexpr VkImageLayout kColorOpt = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
 constexpr VkImageLayout kReadOnly = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
 constexpr VkImageLayout kGeneral = VK_IMAGE_LAYOUT_GENERAL;
 
-constexpr const char* kHeader = R"(
-outputs = ["swapchain"]
-[resources.swapchain]
-import = "swapchain"
-)";
+// The state of an image in each kind of use, as the barriers must name it.
+constexpr ImageState kColorWrite{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kColorOpt};
+constexpr ImageState kFragmentSampled{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                      VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, kReadOnly};
+constexpr ImageState kComputeStorageWrite{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, kGeneral};
+constexpr ImageState kComputeStorageRead{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT, kGeneral};
 
-Compiled must_compile(const std::string& body, VkExtent2D size = {1280, 720}) {
-    Compiled c = compile_text(std::string(kHeader) + body, test_registry(), size);
+Compiled must_compile(const std::string& text) {
+    Compiled c = compile_text(text);
     EXPECT_TRUE(c.ok) << c.errors();
     return c;
 }
@@ -55,51 +60,30 @@ const PlanAttachment* color_attachment(const Compiled& c, std::string_view p, st
 }
 
 TEST(Barriers, ColorWriteThenFragmentSample) {
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba8_unorm"
-[passes.w]
-type = "draw"
-color = { c0 = "a" }
-[passes.r]
-type = "draw"
-sampled = { s0 = "a" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c =
+        must_compile(to_swapchain()
+                         .image("a", "rgba8_unorm")
+                         .pass("w", "draw", {.color = {{"c0", "a"}}})
+                         .pass("r", "draw", {.sampled = {{"s0", "a"}}, .color = {{"c0", "swapchain"}}}));
     const std::vector<PlanBarrier> b = barriers_of(c, "r", "a");
     ASSERT_EQ(b.size(), 1u);
-    EXPECT_EQ(b[0].src, (ImageState{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                    VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kColorOpt}));
-    EXPECT_EQ(b[0].dst, (ImageState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
-                                    VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, kReadOnly}));
+    EXPECT_EQ(b[0].src, kColorWrite);
+    EXPECT_EQ(b[0].dst, kFragmentSampled);
     EXPECT_EQ(b[0].aliased_from, kNone);
 }
 
 TEST(Barriers, ComputeStorageWriteThenStorageRead) {
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba16_sfloat"
-[resources.b]
-format = "rgba16_sfloat"
-[passes.w]
-type = "comp"
-storage = { w0 = "a" }
-[passes.r]
-type = "comp"
-storage_read = { r0 = "a" }
-storage = { w0 = "b" }
-[passes.present]
-type = "draw"
-sampled = { s0 = "b" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c =
+        must_compile(to_swapchain()
+                         .images("rgba16_sfloat", {"a", "b"})
+                         .pass("w", "comp", {.storage = {{"w0", "a"}}})
+                         .pass("r", "comp", {.storage_read = {{"r0", "a"}}, .storage = {{"w0", "b"}}})
+                         .present({"b"}));
     const std::vector<PlanBarrier> b = barriers_of(c, "r", "a");
     ASSERT_EQ(b.size(), 1u);
     // Same layout on both sides: a memory dependency only.
-    EXPECT_EQ(b[0].src, (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                    VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, kGeneral}));
-    EXPECT_EQ(b[0].dst, (ImageState{VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                    VK_ACCESS_2_SHADER_STORAGE_READ_BIT, kGeneral}));
+    EXPECT_EQ(b[0].src, kComputeStorageWrite);
+    EXPECT_EQ(b[0].dst, kComputeStorageRead);
     // First use of a storage image: from UNDEFINED.
     const std::vector<PlanBarrier> first = barriers_of(c, "w", "a");
     ASSERT_EQ(first.size(), 1u);
@@ -108,35 +92,15 @@ color = { c0 = "swapchain" }
 }
 
 TEST(Barriers, SecondReadInTheSameStageNeedsNoBarrierANewStageDoes) {
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba8_unorm"
-[resources.x]
-format = "rgba8_unorm"
-[resources.y]
-format = "rgba8_unorm"
-[passes.w]
-type = "draw"
-color = { c0 = "a" }
-[passes.r1]
-type = "draw"
-sampled = { s0 = "a" }
-color = { c0 = "x" }
-[passes.r2]
-type = "draw"
-sampled = { s0 = "a", s1 = "x" }
-color = { c0 = "y" }
-[passes.r3]
-type = "comp"
-sampled = { s0 = "a" }
-storage = { w0 = "swapchain_copy" }
-[resources.swapchain_copy]
-format = "rgba8_unorm"
-[passes.present]
-type = "draw"
-sampled = { s0 = "y", s1 = "swapchain_copy", s2 = "a" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c = must_compile(
+        to_swapchain()
+            .images("rgba8_unorm", {"a", "x", "y"})
+            .pass("w", "draw", {.color = {{"c0", "a"}}})
+            .pass("r1", "draw", {.sampled = {{"s0", "a"}}, .color = {{"c0", "x"}}})
+            .pass("r2", "draw", {.sampled = {{"s0", "a"}, {"s1", "x"}}, .color = {{"c0", "y"}}})
+            .pass("r3", "comp", {.sampled = {{"s0", "a"}}, .storage = {{"w0", "swapchain_copy"}}})
+            .image("swapchain_copy", "rgba8_unorm")
+            .present({"y", "swapchain_copy", "a"}));
     ASSERT_EQ(barriers_of(c, "r1", "a").size(), 1u);
     EXPECT_TRUE(barriers_of(c, "r2", "a").empty()) << "fragment already sees a after r1's barrier";
     const std::vector<PlanBarrier> b3 = barriers_of(c, "r3", "a");
@@ -149,17 +113,11 @@ color = { c0 = "swapchain" }
 }
 
 TEST(Barriers, SlotStagesAreUsed) {
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba8_unorm"
-[passes.w]
-type = "draw"
-color = { c0 = "a" }
-[passes.present]
-type = "vsdraw"
-sampled = { v0 = "a" }
-color = { out = "swapchain" }
-)");
+    const Compiled c = must_compile(
+        to_swapchain()
+            .image("a", "rgba8_unorm")
+            .pass("w", "draw", {.color = {{"c0", "a"}}})
+            .pass("present", "vsdraw", {.sampled = {{"v0", "a"}}, .color = {{"out", "swapchain"}}}));
     const std::vector<PlanBarrier> b = barriers_of(c, "present", "a");
     ASSERT_EQ(b.size(), 1u);
     EXPECT_EQ(b[0].dst.stages,
@@ -197,11 +155,7 @@ TEST(Barriers, DepthWrittenThenReadOnlyAndSampledInOnePass) {
 }
 
 TEST(Barriers, SwapchainStartsUndefinedAndEndsInPresent) {
-    const Compiled c = must_compile(R"(
-[passes.present]
-type = "draw"
-color = { c0 = "swapchain" }
-)");
+    const Compiled c = must_compile(to_swapchain().present());
     const uint32_t sc = res(c, "swapchain");
     const std::vector<PlanBarrier> first = barriers_of(c, "present", "swapchain");
     ASSERT_EQ(first.size(), 1u);
@@ -211,8 +165,7 @@ color = { c0 = "swapchain" }
     ASSERT_EQ(c.plan.final_barriers.size(), 1u);
     const PlanBarrier& f = c.plan.final_barriers[0];
     EXPECT_EQ(f.resource, sc);
-    EXPECT_EQ(f.src, (ImageState{VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, kColorOpt}));
+    EXPECT_EQ(f.src, kColorWrite);
     EXPECT_EQ(f.dst.layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
     EXPECT_EQ(c.plan.resources[sc].final_state.layout, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR);
     EXPECT_EQ(pass(c, "present").colors.at(0).load, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
@@ -296,26 +249,13 @@ TEST(Barriers, AliasedResourcesHandOverTheirMemory) {
 }
 
 TEST(LoadStore, ClearDontCareLoad) {
-    const Compiled c = must_compile(R"(
-[resources.cleared]
-format = "rgba8_unorm"
-clear = [0.0, 0.0, 0.0, 1.0]
-[resources.plain]
-format = "rgba8_unorm"
-[resources.scratch]
-format = "rgba8_unorm"
-[passes.first]
-type = "draw"
-color = { c0 = "cleared", c1 = "plain" }
-[passes.second]
-type = "draw"
-color = { c0 = "cleared", c1 = "scratch" }
-after = ["first"]
-[passes.present]
-type = "draw"
-sampled = { s0 = "cleared", s1 = "plain" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c = must_compile(
+        to_swapchain()
+            .image("cleared", "rgba8_unorm", {.clear = "[0.0, 0.0, 0.0, 1.0]"})
+            .images("rgba8_unorm", {"plain", "scratch"})
+            .pass("first", "draw", {.color = {{"c0", "cleared"}, {"c1", "plain"}}})
+            .pass("second", "draw", {.color = {{"c0", "cleared"}, {"c1", "scratch"}}, .after = {"first"}})
+            .present({"cleared", "plain"}));
     ASSERT_NE(color_attachment(c, "first", "cleared"), nullptr);
     EXPECT_EQ(color_attachment(c, "first", "cleared")->load, VK_ATTACHMENT_LOAD_OP_CLEAR);
     EXPECT_EQ(color_attachment(c, "first", "cleared")->store, VK_ATTACHMENT_STORE_OP_STORE);
@@ -378,30 +318,16 @@ TEST(Culling, UnreadBranchesAreCulledSideEffectsKept) {
 }
 
 TEST(Culling, DisabledPassesVanishAndTheirProducersAreCulled) {
-    const std::string body = R"(
-[resources.shadow]
-format = "d32_sfloat"
-size = [512, 512]
-[resources.lit]
-format = "rgba16_sfloat"
-[passes.shadow]
-type = "draw"
-depth = { depth = "shadow" }
-[passes.lit_shadowed]
-type = "draw"
-sampled = { s0 = "shadow" }
-color = { c0 = "lit" }
-enabled = false
-[passes.lit_plain]
-type = "draw"
-color = { c0 = "lit" }
-after = ["lit_shadowed"]   # names a disabled pass: ignored
-[passes.present]
-type = "draw"
-sampled = { s0 = "lit" }
-color = { c0 = "swapchain" }
-)";
-    const Compiled c = must_compile(body);
+    const Compiled c =
+        must_compile(to_swapchain()
+                         .image("shadow", "d32_sfloat", {.size = "[512, 512]"})
+                         .image("lit", "rgba16_sfloat")
+                         .pass("shadow", "draw", {.depth = {{"depth", "shadow"}}})
+                         .pass("lit_shadowed", "draw",
+                               {.sampled = {{"s0", "shadow"}}, .color = {{"c0", "lit"}}, .enabled = false})
+                         // Its after names a disabled pass: ignored.
+                         .pass("lit_plain", "draw", {.color = {{"c0", "lit"}}, .after = {"lit_shadowed"}})
+                         .present({"lit"}));
     EXPECT_EQ(c.plan.find_pass("lit_shadowed"), kNone);
     ASSERT_EQ(c.plan.culled.size(), 1u)
         << "a disabled pass is not listed as culled; the pass only it needed is";
@@ -412,27 +338,12 @@ color = { c0 = "swapchain" }
 }
 
 TEST(Order, IndependentPassesKeepDeclarationOrder) {
-    const Compiled c = must_compile(R"(
-[resources.z]
-format = "rgba8_unorm"
-[resources.a]
-format = "rgba8_unorm"
-[resources.m]
-format = "rgba8_unorm"
-[passes.present]
-type = "draw"
-sampled = { s0 = "z", s1 = "a", s2 = "m" }
-color = { c0 = "swapchain" }
-[passes.zz]
-type = "draw"
-color = { c0 = "z" }
-[passes.aa]
-type = "comp"
-storage = { w0 = "a" }
-[passes.mm]
-type = "draw"
-color = { c0 = "m" }
-)");
+    const Compiled c = must_compile(to_swapchain()
+                                        .images("rgba8_unorm", {"z", "a", "m"})
+                                        .present({"z", "a", "m"})
+                                        .pass("zz", "draw", {.color = {{"c0", "z"}}})
+                                        .pass("aa", "comp", {.storage = {{"w0", "a"}}})
+                                        .pass("mm", "draw", {.color = {{"c0", "m"}}}));
     ASSERT_EQ(c.plan.passes.size(), 4u);
     EXPECT_EQ(c.plan.passes[0].name, "zz");
     EXPECT_EQ(c.plan.passes[1].name, "aa");
@@ -465,38 +376,18 @@ std::string shape_of(const CompiledGraph& plan) {
 }
 
 TEST(Sizes, RecompilingAtANewSizeChangesOnlyExtents) {
-    const std::string text = std::string(kHeader) + R"(
-[resources.full]
-format = "rgba8_unorm"
-[resources.half]
-format = "rgba16_sfloat"
-scale = 0.5
-[resources.quarter_y]
-format = "r16_sfloat"
-scale = [1.0, 0.25]
-[resources.fixed]
-format = "rgba8_unorm"
-size = [100, 50]
-[passes.a]
-type = "draw"
-color = { c0 = "full" }
-[passes.b]
-type = "comp"
-sampled = { s0 = "full" }
-storage = { w0 = "half", w1 = "quarter_y" }
-[passes.c]
-type = "narrow"
-sampled = { src = "half" }
-storage = { out = "quarter_y" }
-[passes.d]
-type = "draw"
-sampled = { s0 = "quarter_y" }
-color = { c0 = "fixed" }
-[passes.present]
-type = "draw"
-sampled = { s0 = "fixed", s1 = "half" }
-color = { c0 = "swapchain" }
-)";
+    const std::string text =
+        to_swapchain()
+            .image("full", "rgba8_unorm")
+            .image("half", "rgba16_sfloat", {.scale = "0.5"})
+            .image("quarter_y", "r16_sfloat", {.scale = "[1.0, 0.25]"})
+            .image("fixed", "rgba8_unorm", {.size = "[100, 50]"})
+            .pass("a", "draw", {.color = {{"c0", "full"}}})
+            .pass("b", "comp",
+                  {.sampled = {{"s0", "full"}}, .storage = {{"w0", "half"}, {"w1", "quarter_y"}}})
+            .pass("c", "narrow", {.sampled = {{"src", "half"}}, .storage = {{"out", "quarter_y"}}})
+            .pass("d", "draw", {.sampled = {{"s0", "quarter_y"}}, .color = {{"c0", "fixed"}}})
+            .present({"fixed", "half"});
     GraphDesc desc;
     Diagnostics diags;
     ASSERT_TRUE(parse_graph_string(text, "sizes.toml", desc, diags)) << diags.format_all(desc.files);
@@ -522,18 +413,10 @@ color = { c0 = "swapchain" }
 }
 
 TEST(Sizes, TinyOutputsNeverGiveZeroExtents) {
-    const Compiled c = compile_text(std::string(kHeader) + R"(
-[resources.small]
-format = "rgba8_unorm"
-scale = 0.125
-[passes.a]
-type = "draw"
-color = { c0 = "small" }
-[passes.present]
-type = "draw"
-sampled = { s0 = "small" }
-color = { c0 = "swapchain" }
-)",
+    const Compiled c = compile_text(to_swapchain()
+                                        .image("small", "rgba8_unorm", {.scale = "0.125"})
+                                        .pass("a", "draw", {.color = {{"c0", "small"}}})
+                                        .present({"small"}),
                                     test_registry(), {1, 1});
     ASSERT_TRUE(c.ok) << c.errors();
     const VkExtent2D e = c.plan.resources[c.plan.find_resource("small")].extent;
@@ -575,18 +458,11 @@ TEST(Params, DefaultsTypesAndIncludesWithOverrides) {
     ASSERT_EQ(variant.desc.files.size(), 2u);
 
     // Defaults are filled in; an integer given for a number parameter becomes a number.
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba16_sfloat"
-[passes.blur]
-type = "comp"
-storage = { w0 = "a" }
-params = { sigma = 3 }
-[passes.present]
-type = "draw"
-sampled = { s0 = "a" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c =
+        must_compile(to_swapchain()
+                         .image("a", "rgba16_sfloat")
+                         .pass("blur", "comp", {.storage = {{"w0", "a"}}, .params = "sigma = 3"})
+                         .present({"a"}));
     EXPECT_EQ(std::get<double>(param(c, "sigma")), 3.0);
     EXPECT_EQ(std::get<int64_t>(param(c, "radius")), 4);
     EXPECT_EQ(std::get<std::string>(param(c, "mode")), "fast");
@@ -650,24 +526,13 @@ TEST(KnownBugs, PassWithoutTypeIsAnErrorNotACrash) {
 // layout of whichever slot comes first, so the storage read happens in SHADER_READ_ONLY_OPTIMAL
 // (invalid). Expected: GENERAL, which serves both.
 TEST(KnownBugs, SampledAndStorageReadInOnePassUseGeneral) {
-    const Compiled c = must_compile(R"(
-[resources.a]
-format = "rgba16_sfloat"
-[resources.b]
-format = "rgba16_sfloat"
-[passes.w]
-type = "draw"
-color = { c0 = "a" }
-[passes.r]
-type = "comp"
-sampled = { s0 = "a" }
-storage_read = { r0 = "a" }
-storage = { w0 = "b" }
-[passes.present]
-type = "draw"
-sampled = { s0 = "b" }
-color = { c0 = "swapchain" }
-)");
+    const Compiled c = must_compile(
+        to_swapchain()
+            .images("rgba16_sfloat", {"a", "b"})
+            .pass("w", "draw", {.color = {{"c0", "a"}}})
+            .pass("r", "comp",
+                  {.sampled = {{"s0", "a"}}, .storage_read = {{"r0", "a"}}, .storage = {{"w0", "b"}}})
+            .present({"b"}));
     const std::vector<PlanBarrier> b = barriers_of(c, "r", "a");
     ASSERT_EQ(b.size(), 1u);
     EXPECT_EQ(b[0].dst.layout, kGeneral);

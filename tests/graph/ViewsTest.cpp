@@ -1,6 +1,7 @@
 // Debug views rebind the slot the graph file declares (`view_slot = "pass.slot"`, or a view's own
 // `slot`), whatever the presenting pass and its slot are called. The mistakes a file can make in
 // declaring it are the adversarial files data/bad_view_*.toml. Uses the test registry (TestRegistry.h).
+#include "GraphText.h"
 #include "TestRegistry.h"
 
 #include <gtest/gtest.h>
@@ -12,43 +13,19 @@ namespace {
 
 // The frame shows `lit` through a pass named `show`; the view `raw` shows `raw` instead, and the view
 // `toned` rebinds the tone pass's input rather than what `show` samples.
-constexpr const char* kGraph = R"(
-outputs = ["swapchain"]
-view_slot = "show.s1"
-view = "raw"
-
-[resources.swapchain]
-import = "swapchain"
-[resources.raw]
-format = "rgba16_sfloat"
-[resources.lit]
-format = "rgba16_sfloat"
-[resources.toned]
-format = "rgba16_sfloat"
-
-[passes.scene]
-type = "draw"
-color = { c0 = "raw" }
-[passes.light]
-type = "comp"
-sampled = { s0 = "raw" }
-storage = { w0 = "lit" }
-[passes.tone]
-type = "comp"
-sampled = { s0 = "lit" }
-storage = { w0 = "toned" }
-[passes.show]
-type = "draw"
-sampled = { s1 = "toned" }
-color = { c0 = "swapchain" }
-
-[views.raw]
-resource = "raw"
-[views.toned]
-slot = "tone.s0"
-resource = "raw"
-set = { "light.radius" = 8 }
-)";
+const std::string kGraph =
+    GraphText()
+        .outputs({"swapchain"})
+        .line(R"(view_slot = "show.s1")")
+        .line(R"(view = "raw")")
+        .imported("swapchain", "swapchain")
+        .images("rgba16_sfloat", {"raw", "lit", "toned"})
+        .pass("scene", "draw", {.color = {{"c0", "raw"}}})
+        .pass("light", "comp", {.sampled = {{"s0", "raw"}}, .storage = {{"w0", "lit"}}})
+        .pass("tone", "comp", {.sampled = {{"s0", "lit"}}, .storage = {{"w0", "toned"}}})
+        .pass("show", "draw", {.sampled = {{"s1", "toned"}}, .color = {{"c0", "swapchain"}}})
+        .view("raw", "raw")
+        .view("toned", "raw", "tone.s0", R"("light.radius" = 8)");
 
 const SlotUse& use(const GraphDesc& desc, std::string_view pass, std::string_view slot) {
     const auto p = std::find_if(desc.passes.begin(), desc.passes.end(),
