@@ -14,26 +14,27 @@ constexpr uint32_t kStorage = access_bit(Access::storage);
 constexpr uint32_t kColor = access_bit(Access::color);
 constexpr uint32_t kDepth = access_bit(Access::depth) | access_bit(Access::depth_read);
 
+// A slot a graph may leave unbound.
+SlotInfo optional(const char* name, uint32_t accesses) {
+    return {.name = name, .accesses = accesses, .required = false};
+}
+
 PassRegistry make_test_registry() {
     PassRegistry r;
     r.add({.name = "draw",
            .queue = QueueKind::graphics,
-           .slots = {{.name = "c0", .accesses = kColor, .required = false},
-                     {.name = "c1", .accesses = kColor, .required = false},
-                     {.name = "depth", .accesses = kDepth, .required = false},
-                     {.name = "s0", .accesses = kSampled, .required = false},
-                     {.name = "s1", .accesses = kSampled, .required = false},
-                     {.name = "s2", .accesses = kSampled, .required = false}},
+           .slots = {optional("c0", kColor), optional("c1", kColor), optional("depth", kDepth),
+                     optional("s0", kSampled), optional("s1", kSampled), optional("s2", kSampled)},
            .doc = "generic graphics pass"});
     r.add({.name = "comp",
            .queue = QueueKind::compute,
-           .slots = {{.name = "s0", .accesses = kSampled, .required = false},
-                     {.name = "s1", .accesses = kSampled, .required = false},
-                     {.name = "s2", .accesses = kSampled, .required = false},
-                     {.name = "r0", .accesses = kStorageRead, .required = false},
-                     {.name = "r1", .accesses = kStorageRead, .required = false},
+           .slots = {optional("s0", kSampled),
+                     optional("s1", kSampled),
+                     optional("s2", kSampled),
+                     optional("r0", kStorageRead),
+                     optional("r1", kStorageRead),
                      {.name = "w0", .accesses = kStorage},
-                     {.name = "w1", .accesses = kStorage, .required = false}},
+                     optional("w1", kStorage)},
            .params = {{.name = "radius",
                        .type = ParamType::integer,
                        .default_value = int64_t{4},
@@ -62,21 +63,18 @@ PassRegistry make_test_registry() {
                       {.name = "high", .type = ParamType::number, .default_value = 0.75, .min = 0, .max = 1}},
            .rules = {{.lower = "low", .upper = "high", .why = "the band runs from low to high"}},
            .doc = "compute pass with a vector parameter of 3 or 4 elements in [0, 1], and low < high"});
+    const std::vector<VkFormat> narrow_formats = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16_SFLOAT};
     r.add({.name = "narrow",
            .queue = QueueKind::compute,
            .slots = {{.name = "src", .accesses = kSampled},
-                     {.name = "out",
-                      .accesses = kStorage,
-                      .formats = {VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R16_SFLOAT}}},
+                     {.name = "out", .accesses = kStorage, .formats = narrow_formats}},
            .doc = "compute pass with restricted output formats"});
+    constexpr VkPipelineStageFlags2 kVertexAndFragment =
+        VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
     r.add({.name = "vsdraw",
            .queue = QueueKind::graphics,
            .slots = {{.name = "out", .accesses = kColor},
-                     {.name = "v0",
-                      .accesses = kSampled,
-                      .required = false,
-                      .stages =
-                          VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT}},
+                     {.name = "v0", .accesses = kSampled, .required = false, .stages = kVertexAndFragment}},
            .doc = "graphics pass that samples in the vertex shader too"});
     return r;
 }
