@@ -51,6 +51,17 @@ void expect_gltf_fails(const TempDir& dir, const std::string& name, std::vector<
     expect_fails(path, needles);
 }
 
+// The same for triangle_gltf() with `from` replaced by `to`.
+void expect_gltf_fails(const TempDir& dir, const std::string& name, const std::string& from,
+                       const std::string& to, std::initializer_list<std::string> needles) {
+    expect_gltf_fails(
+        dir, name, triangle_bytes(), [&](const std::string& json) { return replace(json, from, to); },
+        needles);
+}
+
+// triangle_gltf()'s node list, which many tests replace.
+const std::string kNodes = R"("nodes": [{"mesh": 0}])";
+
 std::string same(std::string json) {
     return json;
 }
@@ -61,8 +72,7 @@ TEST(GltfBadFiles, ValidBaselineLoads) {
     const std::string path = dir.file("ok.gltf");
     write_file(path, triangle_gltf(data_uri(bin)));
     SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_TRUE(loads(path, s));
     EXPECT_EQ(s.instances.size(), 1u);
     EXPECT_EQ(s.instances[0].base_color, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
 }
@@ -76,83 +86,46 @@ TEST(GltfBadFiles, IndexOutOfRange) {
 
 TEST(GltfBadFiles, AccessorPastItsBufferView) {
     TempDir dir;
-    expect_gltf_fails(dir, "count.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("componentType": 5126, "count": 3)",
-                                         R"("componentType": 5126, "count": 4)");
-                      },
+    expect_gltf_fails(dir, "count.gltf", R"("componentType": 5126, "count": 3)",
+                      R"("componentType": 5126, "count": 4)",
                       {"accessor 0 (POSITION of mesh 'rock') reads past the end of buffer view 0"});
-    expect_gltf_fails(dir, "offset.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"({"bufferView": 0, )",
-                                         R"({"bufferView": 0, "byteOffset": 4, )");
-                      },
+    expect_gltf_fails(dir, "offset.gltf", R"({"bufferView": 0, )", R"({"bufferView": 0, "byteOffset": 4, )",
                       {"accessor 0 (POSITION of mesh 'rock') reads past the end of buffer view 0"});
-    expect_gltf_fails(dir, "huge.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("componentType": 5126, "count": 3)",
-                                         R"("componentType": 5126, "count": 4611686018427387904)");
-                      },
-                      {"huge.gltf"});
+    expect_gltf_fails(dir, "huge.gltf", R"("componentType": 5126, "count": 3)",
+                      R"("componentType": 5126, "count": 4611686018427387904)", {"huge.gltf"});
 }
 
 TEST(GltfBadFiles, BufferViewPastItsBuffer) {
     TempDir dir;
-    expect_gltf_fails(dir, "view.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("byteOffset": 36, "byteLength": 6)",
-                                         R"("byteOffset": 36, "byteLength": 600)");
-                      },
+    expect_gltf_fails(dir, "view.gltf", R"("byteOffset": 36, "byteLength": 6)",
+                      R"("byteOffset": 36, "byteLength": 600)",
                       {"buffer view 1", "reads past the end of buffer 0"});
-    expect_gltf_fails(dir, "view-offset.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("byteOffset": 36, "byteLength": 6)",
-                                         R"("byteOffset": 18446744073709551610, "byteLength": 6)");
-                      },
-                      {"view-offset.gltf"});
-    expect_gltf_fails(
-        dir, "no-view.gltf", triangle_bytes(),
-        [](std::string j) { return replace(j, R"({"bufferView": 0, )", R"({"bufferView": 9, )"); },
-        {"buffer view 9", "does not exist"});
-    expect_gltf_fails(dir, "stride.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("byteOffset": 0, "byteLength": 36})",
-                                         R"("byteOffset": 0, "byteLength": 36, "byteStride": 16})");
-                      },
+    expect_gltf_fails(dir, "view-offset.gltf", R"("byteOffset": 36, "byteLength": 6)",
+                      R"("byteOffset": 18446744073709551610, "byteLength": 6)", {"view-offset.gltf"});
+    expect_gltf_fails(dir, "no-view.gltf", R"({"bufferView": 0, )", R"({"bufferView": 9, )",
+                      {"buffer view 9", "does not exist"});
+    expect_gltf_fails(dir, "stride.gltf", R"("byteOffset": 0, "byteLength": 36})",
+                      R"("byteOffset": 0, "byteLength": 36, "byteStride": 16})",
                       {"accessor 0 (POSITION of mesh 'rock') reads past the end of buffer view 0"});
 }
 
 TEST(GltfBadFiles, WrongTypes) {
     TempDir dir;
     expect_gltf_fails(
-        dir, "ushort-positions.gltf", triangle_bytes(),
-        [](std::string j) {
-            return replace(j, R"("componentType": 5126, "count": 3, "type": "VEC3")",
-                           R"("componentType": 5123, "count": 3, "type": "VEC3")");
-        },
+        dir, "ushort-positions.gltf", R"("componentType": 5126, "count": 3, "type": "VEC3")",
+        R"("componentType": 5123, "count": 3, "type": "VEC3")",
         {"accessor 0 (POSITION of mesh 'rock')", "component type unsigned short", "expected float"});
-    expect_gltf_fails(dir, "vec2-positions.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("count": 3, "type": "VEC3")", R"("count": 3, "type": "VEC2")");
-                      },
+    expect_gltf_fails(dir, "vec2-positions.gltf", R"("count": 3, "type": "VEC3")",
+                      R"("count": 3, "type": "VEC2")",
                       {"accessor 0 (POSITION of mesh 'rock') has type VEC2, expected VEC3"});
-    expect_gltf_fails(dir, "float-indices.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("componentType": 5123, "count": 3, "type": "SCALAR")",
-                                         R"("componentType": 5126, "count": 1, "type": "SCALAR")");
-                      },
+    expect_gltf_fails(dir, "float-indices.gltf", R"("componentType": 5123, "count": 3, "type": "SCALAR")",
+                      R"("componentType": 5126, "count": 1, "type": "SCALAR")",
                       {"indices of mesh 'rock'", "component type float"});
-    expect_gltf_fails(dir, "no-position.gltf", triangle_bytes(),
-                      [](std::string j) { return replace(j, R"("POSITION": 0)", R"("NORMAL": 0)"); },
+    expect_gltf_fails(dir, "no-position.gltf", R"("POSITION": 0)", R"("NORMAL": 0)",
                       {"primitive 0 of mesh 'rock' has no POSITION attribute"});
-    expect_gltf_fails(dir, "two-indices.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("componentType": 5123, "count": 3)",
-                                         R"("componentType": 5123, "count": 2)");
-                      },
-                      {"not a multiple of 3"});
-    expect_gltf_fails(dir, "material.gltf", triangle_bytes(),
-                      [](std::string j) { return replace(j, R"("material": 0)", R"("material": 5)"); },
+    expect_gltf_fails(dir, "two-indices.gltf", R"("componentType": 5123, "count": 3)",
+                      R"("componentType": 5123, "count": 2)", {"not a multiple of 3"});
+    expect_gltf_fails(dir, "material.gltf", R"("material": 0)", R"("material": 5)",
                       {"material 5 does not exist"});
 }
 
@@ -166,33 +139,17 @@ TEST(GltfBadFiles, NonFinitePositions) {
 
 TEST(GltfBadFiles, NonFiniteOrHugeTransforms) {
     TempDir dir;
-    expect_gltf_fails(dir, "matrix.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(
-                              j, R"("nodes": [{"mesh": 0}])",
-                              R"("nodes": [{"mesh": 0, "matrix": [1e39,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}])");
-                      },
+    expect_gltf_fails(dir, "matrix.gltf", kNodes,
+                      R"("nodes": [{"mesh": 0, "matrix": [1e39,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]}])",
                       {"node 0 has a matrix out of float range"});
-    expect_gltf_fails(dir, "short-matrix.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("nodes": [{"mesh": 0}])",
-                                         R"("nodes": [{"mesh": 0, "matrix": [1,0,0]}])");
-                      },
+    expect_gltf_fails(dir, "short-matrix.gltf", kNodes, R"("nodes": [{"mesh": 0, "matrix": [1,0,0]}])",
                       {"nodes[0].matrix: expected an array of 16 numbers, found an array of 3"});
-    expect_gltf_fails(dir, "quat.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("nodes": [{"mesh": 0}])",
-                                         R"("nodes": [{"mesh": 0, "rotation": [0,0,0,0]}])");
-                      },
+    expect_gltf_fails(dir, "quat.gltf", kNodes, R"("nodes": [{"mesh": 0, "rotation": [0,0,0,0]}])",
                       {"node 0 has a zero-length rotation quaternion"});
     // Each scale is finite, their product overflows float.
     expect_gltf_fails(
-        dir, "product.gltf", triangle_bytes(),
-        [](std::string j) {
-            return replace(
-                j, R"("nodes": [{"mesh": 0}])",
-                R"("nodes": [{"scale": [1e20, 1e20, 1e20], "children": [1]}, {"mesh": 0, "scale": [1e20, 1e20, 1e20]}])");
-        },
+        dir, "product.gltf", kNodes,
+        R"("nodes": [{"scale": [1e20, 1e20, 1e20], "children": [1]}, {"mesh": 0, "scale": [1e20, 1e20, 1e20]}])",
         {"node 1 has a world transform out of float range"});
 }
 
@@ -201,7 +158,7 @@ TEST(GltfBadFiles, NodeCycles) {
     // Node 0 child of 1 and 1 child of 0, no scene: neither is a root.
     expect_gltf_fails(dir, "cycle.gltf", triangle_bytes(),
                       [](std::string j) {
-                          j = replace(j, R"("nodes": [{"mesh": 0}])",
+                          j = replace(j, kNodes,
                                       R"("nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}])");
                           return replace(j, R"("scenes": [{"nodes": [0]}],
   "scene": 0)",
@@ -209,41 +166,23 @@ TEST(GltfBadFiles, NodeCycles) {
                       },
                       {"cycle.gltf", "part of a cycle", "0 -> 1", "1 -> 0"});
     // The same with a scene that lists node 0.
-    expect_gltf_fails(dir, "cycle-scene.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("nodes": [{"mesh": 0}])",
-                                         R"("nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}])");
-                      },
-                      {"cycle"});
-    expect_gltf_fails(dir, "self.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("nodes": [{"mesh": 0}])",
-                                         R"("nodes": [{"mesh": 0, "children": [0]}])");
-                      },
+    expect_gltf_fails(dir, "cycle-scene.gltf", kNodes,
+                      R"("nodes": [{"mesh": 0, "children": [1]}, {"children": [0]}])", {"cycle"});
+    expect_gltf_fails(dir, "self.gltf", kNodes, R"("nodes": [{"mesh": 0, "children": [0]}])",
                       {"node 0 is its own child"});
-    expect_gltf_fails(dir, "two-parents.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          j = replace(j, R"("nodes": [{"mesh": 0}])",
-                                      R"("nodes": [{"children": [2]}, {"children": [2]}, {"mesh": 0}])");
-                          return replace(j, R"("scenes": [{"nodes": [0]}])",
-                                         R"("scenes": [{"nodes": [0, 1]}])");
-                      },
-                      {"node 2 has more than one parent"});
-    expect_gltf_fails(dir, "child-range.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("nodes": [{"mesh": 0}])",
-                                         R"("nodes": [{"mesh": 0, "children": [42]}])");
-                      },
-                      {"node 0 has child 42, which does not exist"});
-    expect_gltf_fails(dir, "scene-range.gltf", triangle_bytes(),
-                      [](std::string j) {
-                          return replace(j, R"("scenes": [{"nodes": [0]}])", R"("scenes": [{"nodes": [3]}])");
-                      },
-                      {"scene 0 lists node 3, which does not exist"});
     expect_gltf_fails(
-        dir, "mesh-range.gltf", triangle_bytes(),
-        [](std::string j) { return replace(j, R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": 7}])"); },
-        {"node 0 refers to mesh 7, which does not exist"});
+        dir, "two-parents.gltf", triangle_bytes(),
+        [](std::string j) {
+            j = replace(j, kNodes, R"("nodes": [{"children": [2]}, {"children": [2]}, {"mesh": 0}])");
+            return replace(j, R"("scenes": [{"nodes": [0]}])", R"("scenes": [{"nodes": [0, 1]}])");
+        },
+        {"node 2 has more than one parent"});
+    expect_gltf_fails(dir, "child-range.gltf", kNodes, R"("nodes": [{"mesh": 0, "children": [42]}])",
+                      {"node 0 has child 42, which does not exist"});
+    expect_gltf_fails(dir, "scene-range.gltf", R"("scenes": [{"nodes": [0]}])",
+                      R"("scenes": [{"nodes": [3]}])", {"scene 0 lists node 3, which does not exist"});
+    expect_gltf_fails(dir, "mesh-range.gltf", kNodes, R"("nodes": [{"mesh": 7}])",
+                      {"node 0 refers to mesh 7, which does not exist"});
 }
 
 TEST(GltfBadFiles, DeepHierarchy) {
@@ -254,10 +193,9 @@ TEST(GltfBadFiles, DeepHierarchy) {
                  std::string(i < 69 ? R"({"mesh": 0, "children": [)" + std::to_string(i + 1) + "]}"
                                     : R"({"mesh": 0})");
     }
-    expect_gltf_fails(
-        dir, "deep.gltf", triangle_bytes(),
-        [&](std::string j) { return replace(j, R"("nodes": [{"mesh": 0}])", R"("nodes": [)" + nodes + "]"); },
-        {"nested 65 levels deep", "at most 64"});
+    expect_gltf_fails(dir, "deep.gltf", triangle_bytes(),
+                      [&](std::string j) { return replace(j, kNodes, R"("nodes": [)" + nodes + "]"); },
+                      {"nested 65 levels deep", "at most 64"});
     // 64 levels load.
     nodes.clear();
     for (int i = 0; i < 64; ++i) {
@@ -267,11 +205,9 @@ TEST(GltfBadFiles, DeepHierarchy) {
     }
     const std::vector<uint8_t> bin = triangle_bytes();
     const std::string path = dir.file("deep64.gltf");
-    write_file(path, replace(triangle_gltf(data_uri(bin)), R"("nodes": [{"mesh": 0}])",
-                             R"("nodes": [)" + nodes + "]"));
+    write_file(path, replace(triangle_gltf(data_uri(bin)), kNodes, R"("nodes": [)" + nodes + "]"));
     SceneData s;
-    std::string error;
-    EXPECT_TRUE(load_gltf(path, s, &error)) << error;
+    EXPECT_TRUE(loads(path, s));
     EXPECT_EQ(s.instances.size(), 64u);
 }
 
@@ -351,8 +287,7 @@ TEST(GltfBadFiles, UrisAreNeverExecuted) {
     const std::string path = (dir.path() / "model" / "literal.gltf").string();
     write_file(path, triangle_gltf("$(touch pwned).bin"));
     SceneData s;
-    std::string error;
-    EXPECT_TRUE(load_gltf(path, s, &error)) << error;
+    EXPECT_TRUE(loads(path, s));
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "pwned"));
     EXPECT_FALSE(std::filesystem::exists(dir.path() / "model" / "pwned"));
     std::filesystem::current_path(old_cwd);
@@ -399,8 +334,7 @@ TEST(GltfBadFiles, DeeplyNestedJson) {
         R"("name": "[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\\\"[[[")");
     write_file(dir.file("quoted.gltf"), quoted);
     SceneData s;
-    std::string error;
-    EXPECT_TRUE(load_gltf(dir.file("quoted.gltf"), s, &error)) << error;
+    EXPECT_TRUE(loads(dir.file("quoted.gltf"), s));
 }
 
 TEST(GltfBadFiles, TruncatedGlb) {
@@ -444,30 +378,27 @@ TEST(GltfBadFiles, NumbersAFieldCannotHoldAreErrorsAtTheirPlace) {
         std::vector<std::string> needles;
     };
     const std::vector<Case> cases = {
-        {R"("nodes": [{"mesh": 0}])",
+        {kNodes,
          R"("nodes": [{"mesh": 4294967296}])",
          "4294967296",
          {"nodes[0].mesh: expected a whole number from 0 to 2^31-1, found 4294967296"}},
-        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": -1}])", "-1", {"nodes[0].mesh", "found -1"}},
-        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": 0.5}])", "0.5", {"nodes[0].mesh", "found 0.5"}},
-        {R"("nodes": [{"mesh": 0}])",
+        {kNodes, R"("nodes": [{"mesh": -1}])", "-1", {"nodes[0].mesh", "found -1"}},
+        {kNodes, R"("nodes": [{"mesh": 0.5}])", "0.5", {"nodes[0].mesh", "found 0.5"}},
+        {kNodes,
          R"("nodes": [{"mesh": 0.0}])",
          "0.0",
          {"nodes[0].mesh", "write a whole number without a decimal point or exponent"}},
-        {R"("nodes": [{"mesh": 0}])",
+        {kNodes,
          R"("nodes": [{"mesh": 0, "mesh": 2}])",
          "\"mesh\": 2",
          {"the key \"mesh\" appears twice in one object"}},
-        {R"("nodes": [{"mesh": 0}])",
-         R"("nodes": [{"mesh": "x"}])",
-         "\"x\"",
-         {"nodes[0].mesh", "found the string \"x\""}},
-        {R"("nodes": [{"mesh": 0}])", R"("nodes": [{"mesh": NaN}])", "NaN", {"not a JSON value"}},
-        {R"("nodes": [{"mesh": 0}])",
+        {kNodes, R"("nodes": [{"mesh": "x"}])", "\"x\"", {"nodes[0].mesh", "found the string \"x\""}},
+        {kNodes, R"("nodes": [{"mesh": NaN}])", "NaN", {"not a JSON value"}},
+        {kNodes,
          R"("nodes": [{"mesh": 0, "scale": [1, 1e999, 1]}])",
          "1e999",
          {"the number 1e999 is out of range"}},
-        {R"("nodes": [{"mesh": 0}])",
+        {kNodes,
          R"("nodes": [{"mesh": 0, "rotation": [0, 0, 2, 1]}])",
          "2, 1]",
          {"nodes[0].rotation[2]: expected a number from -1 to 1, found 2"}},
@@ -554,8 +485,7 @@ TEST(GltfBadFiles, StringsEscapesAndUnusedFieldsStillLoad) {
     const std::string path = dir.file("escapes.gltf");
     write_file(path, json);
     SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_TRUE(loads(path, s));
     ASSERT_EQ(s.meshes.size(), 1u);
     EXPECT_EQ(s.meshes[0].name, "r\xc3\xb6"
                                 "ck \"\xf0\x9f\xaa\xa8\"\n");

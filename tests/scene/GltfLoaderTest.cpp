@@ -122,26 +122,26 @@ void expect_hierarchy(const SceneData& s) {
     EXPECT_EQ(s.instances[1].base_color, Instance{}.base_color);
 }
 
+// Writes `bytes` (a .gltf's text or a .glb's bytes) to `path`, loads it into an empty scene and
+// expects hierarchy_model()'s contents.
+template <class Bytes>
+void expect_hierarchy_loads(const std::string& path, const Bytes& bytes) {
+    write_file(path, bytes);
+    SceneData s;
+    ASSERT_TRUE(loads(path, s));
+    expect_hierarchy(s);
+}
+
 TEST(GltfLoader, GltfWithDataUri) {
     TempDir dir;
     const Model m = hierarchy_model();
-    const std::string path = dir.file("model.gltf");
-    write_file(path, with_uri(m.json, data_uri(m.bin)));
-    SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
-    expect_hierarchy(s);
+    expect_hierarchy_loads(dir.file("model.gltf"), with_uri(m.json, data_uri(m.bin)));
 }
 
 TEST(GltfLoader, Glb) {
     TempDir dir;
     const Model m = hierarchy_model();
-    const std::string path = dir.file("model.glb");
-    write_file(path, make_glb(with_uri(m.json, ""), m.bin));
-    SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
-    expect_hierarchy(s);
+    expect_hierarchy_loads(dir.file("model.glb"), make_glb(with_uri(m.json, ""), m.bin));
 }
 
 TEST(GltfLoader, ExternalBufferInsideTheFolder) {
@@ -151,12 +151,7 @@ TEST(GltfLoader, ExternalBufferInsideTheFolder) {
     write_file(dir.file("data/model.bin"), m.bin);
     for (const char* uri : {"data/model.bin", "./data/../data/model.bin", "data%2Fmodel.bin"}) {
         SCOPED_TRACE(uri);
-        const std::string path = dir.file("model.gltf");
-        write_file(path, with_uri(m.json, uri));
-        SceneData s;
-        std::string error;
-        ASSERT_TRUE(load_gltf(path, s, &error)) << error;
-        expect_hierarchy(s);
+        expect_hierarchy_loads(dir.file("model.gltf"), with_uri(m.json, uri));
     }
 }
 
@@ -167,9 +162,8 @@ TEST(GltfLoader, AppendsToExistingScene) {
     write_file(path, make_glb(with_uri(m.json, ""), m.bin));
     SceneData s;
     s.camera.position = {1, 2, 3};
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_TRUE(loads(path, s));
+    ASSERT_TRUE(loads(path, s));
     ASSERT_EQ(s.meshes.size(), 4u);
     EXPECT_EQ(s.meshes[2].first_index, 9u);
     EXPECT_EQ(s.meshes[2].vertex_offset, 7);
@@ -198,8 +192,7 @@ TEST(GltfLoader, NonFiniteNormalsAreKept) {
     const std::string path = dir.file("normals.gltf");
     write_file(path, json);
     SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_TRUE(loads(path, s));
     ASSERT_EQ(s.vertices.size(), 3u);
     EXPECT_TRUE(std::isnan(s.vertices[0].normal.x));
     EXPECT_TRUE(std::isinf(s.vertices[1].normal.y));
@@ -220,8 +213,7 @@ TEST(GltfLoader, SkipsNonTrianglePrimitivesAndLoadsRootsWithoutScenes) {
     const std::string path = dir.file("lines.gltf");
     write_file(path, json);
     SceneData s;
-    std::string error;
-    ASSERT_TRUE(load_gltf(path, s, &error)) << error;
+    ASSERT_TRUE(loads(path, s));
     ASSERT_EQ(s.meshes.size(), 1u); // the line primitive is skipped
     EXPECT_EQ(s.meshes[0].name, "rock#0");
     ASSERT_EQ(s.instances.size(), 2u); // both root nodes

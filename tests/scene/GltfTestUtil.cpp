@@ -118,6 +118,12 @@ std::string triangle_gltf(const std::string& uri, size_t byte_length) {
 })";
 }
 
+::testing::AssertionResult loads(const std::string& path, SceneData& scene) {
+    std::string error;
+    if (load_gltf(path, scene, &error)) return ::testing::AssertionSuccess();
+    return ::testing::AssertionFailure() << error;
+}
+
 std::string replace(std::string text, const std::string& from, const std::string& to) {
     const size_t at = text.find(from);
     EXPECT_NE(at, std::string::npos) << "test bug: '" << from << "' not in the template";

@@ -1,6 +1,10 @@
 #pragma once
-// Helpers of the glTF tests: a fresh temporary folder per test, raw file writing, base64, and a
-// small glTF writer for one-triangle files that tests then break in one place.
+// Helpers of the glTF tests: a fresh temporary folder per test, raw file writing, base64, a small
+// glTF writer for one-triangle files that tests then break in one place, and loading with the error.
+
+#include "engine/scene/GltfLoader.h"
+
+#include <gtest/gtest.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -45,6 +49,9 @@ std::vector<uint8_t> triangle_bytes(float x0 = 0.0f, uint16_t i2 = 2);
 // A valid one-triangle .gltf ("mesh 'rock'", node 0 in scene 0), buffer 0 at `uri` of
 // `byte_length` bytes. Tests break it with replace().
 std::string triangle_gltf(const std::string& uri, size_t byte_length = 44);
+
+// load_gltf(path, scene) as an assertion: ASSERT_TRUE(loads(path, s)) fails with the loader's error.
+::testing::AssertionResult loads(const std::string& path, SceneData& scene);
 
 // Replaces the first occurrence of `from` (which must exist) by `to`.
 std::string replace(std::string text, const std::string& from, const std::string& to);

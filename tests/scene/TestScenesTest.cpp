@@ -12,6 +12,11 @@ bool finite(glm::vec3 v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// Where instance `i` of `s` stands: its mesh's bounds in world space.
+Aabb world_bounds(const SceneData& s, size_t i) {
+    return transform_aabb(s.meshes[s.instances[i].mesh].bounds, s.instances[i].model);
+}
+
 // Positions finite, index ranges inside the pools, instances naming meshes, and a camera that sees
 // its target inside the depth range.
 void expect_sane(const SceneData& s) {
@@ -63,7 +68,7 @@ TEST(TestScenes, BoxOnPlane) {
     EXPECT_EQ(s.meshes.size(), 2u);
     EXPECT_EQ(s.instances.size(), 2u);
     // The box rests on the floor.
-    const Aabb box = transform_aabb(s.meshes[s.instances[1].mesh].bounds, s.instances[1].model);
+    const Aabb box = world_bounds(s, 1);
     EXPECT_NEAR(box.min.y, 0.0f, 1e-6f);
     EXPECT_NEAR(box.max.y, 1.0f, 1e-6f);
 }
@@ -73,7 +78,7 @@ TEST(TestScenes, DepthEdge) {
     expect_sane(s);
     EXPECT_EQ(s.meshes.size(), 2u);
     EXPECT_EQ(s.instances.size(), 2u);
-    const Aabb wall = transform_aabb(s.meshes[s.instances[1].mesh].bounds, s.instances[1].model);
+    const Aabb wall = world_bounds(s, 1);
     EXPECT_NEAR(wall.min.z, -60.0f, 1e-3f);
     EXPECT_NEAR(wall.max.z, -60.0f, 1e-3f);
 }
@@ -85,7 +90,7 @@ TEST(TestScenes, Showcase) {
     EXPECT_EQ(s.instances.size(), kShowcaseInstances);
     // Everything but the floor stands on or above it.
     for (size_t i = 1; i < s.instances.size(); ++i) {
-        const Aabb b = transform_aabb(s.meshes[s.instances[i].mesh].bounds, s.instances[i].model);
+        const Aabb b = world_bounds(s, i);
         EXPECT_GE(b.min.y, -1e-4f) << "instance " << i;
     }
 }
