@@ -61,4 +61,10 @@ bool FuzzFolder::write(const std::vector<std::string>& names, const std::vector<
     return true;
 }
 
+FuzzFiles::FuzzFiles(std::vector<std::string> names) : names_(std::move(names)) {
+    for (const std::string& name : names_)
+        std::filesystem::create_directories(std::filesystem::path(folder()) /
+                                            std::filesystem::path(name).parent_path());
+}
+
 } // namespace shroud::fuzz

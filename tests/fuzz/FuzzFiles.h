@@ -30,4 +30,22 @@ class FuzzFolder {
     std::string path_;
 };
 
+// A FuzzFolder for a target whose input is a fixed list of files (which may name subfolders, made
+// once): write() splits each input into one part per name and writes them.
+class FuzzFiles {
+  public:
+    explicit FuzzFiles(std::vector<std::string> names);
+    const std::string& folder() const { return folder_.path(); }
+    // The path of the file named names[i].
+    std::string path(size_t i) const { return folder_.path() + "/" + names_[i]; }
+    // Returns false when a file could not be written (the input is then skipped).
+    bool write(const uint8_t* data, size_t size) {
+        return folder_.write(names_, split_parts(data, size, names_.size()));
+    }
+
+  private:
+    FuzzFolder folder_;
+    std::vector<std::string> names_;
+};
+
 } // namespace shroud::fuzz

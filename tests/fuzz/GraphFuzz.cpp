@@ -8,20 +8,15 @@
 #include "engine/graph/GraphParser.h"
 #include "engine/graph/PassRegistry.h"
 
-#include <filesystem>
-
 using namespace shroud;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static fuzz::FuzzFolder folder;
-    static const bool made = std::filesystem::create_directories(folder.path() + "/sub");
-    (void)made;
-    static const std::vector<std::string> names = {"main.toml", "a.toml", "b.toml", "sub/c.toml"};
-    if (!folder.write(names, fuzz::split_parts(data, size, names.size()))) return 0;
+    static fuzz::FuzzFiles files({"main.toml", "a.toml", "b.toml", "sub/c.toml"});
+    if (!files.write(data, size)) return 0;
 
     graph::GraphDesc desc;
     graph::Diagnostics diags;
-    if (!graph::parse_graph_file(folder.path() + "/main.toml", desc, diags)) return 0;
+    if (!graph::parse_graph_file(files.path(0), desc, diags)) return 0;
     graph::CompileOptions options;
     // A small output keeps allocations small; odd sizes reach the rounding of relative sizes.
     options.output_extent = {1 + uint32_t(size % 97), 1 + uint32_t(size % 61)};

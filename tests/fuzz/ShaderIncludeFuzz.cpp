@@ -5,20 +5,15 @@
 
 #include "engine/shader/ShaderCompiler.h"
 
-#include <filesystem>
-
 using namespace shroud;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-    static fuzz::FuzzFolder folder;
-    static const bool made = std::filesystem::create_directories(folder.path() + "/inc/sub");
-    (void)made;
-    static const std::vector<std::string> names = {"main.frag", "lib.glsl", "inc/a.h", "inc/sub/b.h"};
-    if (!folder.write(names, fuzz::split_parts(data, size, names.size()))) return 0;
+    static fuzz::FuzzFiles files({"main.frag", "lib.glsl", "inc/a.h", "inc/sub/b.h"});
+    if (!files.write(data, size)) return 0;
     shader::CompileOptions options;
-    options.include_dirs = {folder.path() + "/inc"};
+    options.include_dirs = {files.folder() + "/inc"};
     options.cache_dir.clear();
     options.defines = {{"FUZZ", "1"}};
-    shader::scan_file(folder.path() + "/main.frag", options);
+    shader::scan_file(files.path(0), options);
     return 0;
 }
