@@ -1,5 +1,5 @@
-// Texel formats a graph file may name, with their Vulkan format and size. Names are lower case and
-// follow Vulkan's component order: "rgba8_unorm", "r16_sfloat", "d32_sfloat", ...
+// Texel formats a graph file may name, with their Vulkan format, size and GLSL image qualifier. Names
+// are lower case and follow Vulkan's component order: "rgba8_unorm", "r16_sfloat", "d32_sfloat", ...
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,9 @@ struct FormatInfo {
     VkFormat vk;
     uint32_t texel_bytes; // bytes per texel, used for the memory estimate of transients
     FormatAspect aspect;
+    // The GLSL image format qualifier of a storage image of this format (layout(rgba16f) uniform
+    // image2D); empty where GLSL has none (sRGB, BGRA and depth formats).
+    std::string_view storage_qualifier;
 };
 
 // nullptr when the name is not a known format.

@@ -4,6 +4,7 @@
 #include "engine/passes/PassHelpers.h"
 #include "engine/passes/SsaoPasses.h"
 
+#include "engine/graph/Format.h"
 #include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/ui/UiPasses.h"
@@ -15,21 +16,11 @@ namespace {
 using render::RecordContext;
 using render::SetupContext;
 
-const char* storage_qualifier(VkFormat f) {
-    switch (f) {
-    case VK_FORMAT_R16G16B16A16_SFLOAT:
-        return "rgba16f";
-    case VK_FORMAT_R32G32B32A32_SFLOAT:
-        return "rgba32f";
-    case VK_FORMAT_R32_SFLOAT:
-        return "r32f";
-    case VK_FORMAT_R16_SFLOAT:
-        return "r16f";
-    case VK_FORMAT_R8_UNORM:
-        return "r8";
-    default:
-        return "rgba8";
-    }
+// The image format qualifier tint.comp declares `dst` with (STORAGE_FORMAT): the format's, or the
+// shader's default rgba8 for a format GLSL has none for.
+std::string storage_qualifier(VkFormat f) {
+    const graph::FormatInfo* info = graph::find_format(f);
+    return std::string(info && !info->storage_qualifier.empty() ? info->storage_qualifier : "rgba8");
 }
 
 class TrianglePass final : public render::Pass {
