@@ -49,10 +49,8 @@ inline shader::Pipeline graphics_pipeline(const render::SetupContext& ctx,
 // The compute pipeline of `program`, whose one shader is a compute shader.
 inline shader::Pipeline compute_pipeline(const render::SetupContext& ctx, const shader::Program& program,
                                          const char* name, std::string* error) {
-    shader::ComputePipelineDesc d;
-    d.layout = program.layout.handle();
-    d.module = program.modules[0].handle();
-    d.name = name;
+    const shader::ComputePipelineDesc d{
+        .layout = program.layout.handle(), .module = program.modules[0].handle(), .name = name};
     std::vector<std::string> errors;
     shader::Pipeline p = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
     *error += errors_text(errors);
@@ -64,12 +62,9 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
                                             std::span<const VkFormat> colors, const char* name,
                                             std::string* error) {
     const std::vector<shader::PipelineStage> stages = program.stages();
-    shader::GraphicsPipelineDesc d;
-    d.layout = program.layout.handle();
-    d.stages = stages;
-    d.color_formats = colors;
-    d.name = name;
-    return graphics_pipeline(ctx, d, error);
+    return graphics_pipeline(
+        ctx, {.layout = program.layout.handle(), .stages = stages, .color_formats = colors, .name = name},
+        error);
 }
 // The same with one colour attachment.
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,

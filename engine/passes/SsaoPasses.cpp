@@ -26,20 +26,21 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
                                 std::span<const VkFormat> colors, VkFormat depth, bool depth_write,
                                 VkCullModeFlags cull, const char* name, std::string* error) {
     const std::vector<shader::PipelineStage> stages = program.stages();
-    shader::GraphicsPipelineDesc d;
-    d.layout = program.layout.handle();
-    d.stages = stages;
-    d.vertex_bindings = render::GpuScene::vertex_bindings();
-    d.vertex_attributes = render::GpuScene::vertex_attributes();
-    d.cull_mode = cull;
-    d.front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-    d.dynamic_front_face = true; // GpuScene::draw flips it for mirrored instances
-    d.depth_test = true;
-    d.depth_write = depth_write;
-    d.depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL;
-    d.color_formats = colors;
-    d.depth_format = depth;
-    d.name = name;
+    const shader::GraphicsPipelineDesc d{
+        .layout = program.layout.handle(),
+        .stages = stages,
+        .vertex_bindings = render::GpuScene::vertex_bindings(),
+        .vertex_attributes = render::GpuScene::vertex_attributes(),
+        .cull_mode = cull,
+        .front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE,
+        .dynamic_front_face = true, // GpuScene::draw flips it for mirrored instances
+        .depth_test = true,
+        .depth_write = depth_write,
+        .depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL,
+        .color_formats = colors,
+        .depth_format = depth,
+        .name = name,
+    };
     return graphics_pipeline(ctx, d, error);
 }
 
@@ -336,15 +337,17 @@ class PhongPass final : public SceneDrawPass {
                     VK_CULL_MODE_BACK_BIT,
                     has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
             return false;
-        params_.ambient = p[h_.ambient];
-        params_.diffuse = p[h_.diffuse];
-        params_.specular = p[h_.specular];
-        params_.shininess = p[h_.shininess];
-        params_.ao_strength = p[h_.ao_strength];
-        params_.occlude_flags = (p[h_.occlude_ambient] ? 1u : 0u) | (p[h_.occlude_diffuse] ? 2u : 0u) |
-                                (p[h_.occlude_specular] ? 4u : 0u);
-        params_.ao_depth_threshold = p[h_.ao_depth_threshold];
-        params_.ao_normal_threshold = p[h_.ao_normal_threshold];
+        params_ = {
+            .ambient = p[h_.ambient],
+            .diffuse = p[h_.diffuse],
+            .specular = p[h_.specular],
+            .shininess = p[h_.shininess],
+            .ao_strength = p[h_.ao_strength],
+            .occlude_flags = (p[h_.occlude_ambient] ? 1u : 0u) | (p[h_.occlude_diffuse] ? 2u : 0u) |
+                             (p[h_.occlude_specular] ? 4u : 0u),
+            .ao_depth_threshold = p[h_.ao_depth_threshold],
+            .ao_normal_threshold = p[h_.ao_normal_threshold],
+        };
         return true;
     }
 

@@ -14,13 +14,14 @@ bool AoHarness::set_scene(const scene::SceneData& scene, std::string* error) {
 
 bool AoHarness::load(const std::string& graph_path, const std::vector<std::string>& overrides,
                      const std::vector<std::string>& outputs, std::string* error) {
-    render::GraphOptions go;
-    go.path = graph_path;
-    go.extent = extent_;
-    go.overrides = overrides;
-    go.extra_outputs = outputs;
-    go.include_roots = include_roots_;
-    go.output_format = VK_FORMAT_R8G8B8A8_UNORM;
+    const render::GraphOptions go{
+        .path = graph_path,
+        .overrides = overrides,
+        .include_roots = include_roots_,
+        .extra_outputs = outputs,
+        .extent = extent_,
+        .output_format = VK_FORMAT_R8G8B8A8_UNORM,
+    };
     graph::Diagnostics diags;
     if (!renderer_.load_graph(go, diags, error)) {
         if (error) *error += diags.format_all(renderer_.diagnostic_files());
@@ -77,7 +78,8 @@ void unpack_ao(Image& img) {
     const size_t n = size_t(img.width) * img.height;
     for (size_t i = 0; i < n; ++i) {
         const float* t = &img.v[4 * i];
-        const bool finite = std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
+        const bool finite =
+            std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
         img.v[i] = finite ? std::fabs(t[0]) - 1.0f : NAN;
     }
     img.v.resize(n);
