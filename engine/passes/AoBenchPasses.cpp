@@ -54,17 +54,18 @@ std::vector<float> hemisphere_noise(uint32_t size, uint64_t seed) {
 
 // ------------------------------------------------------------------------------------------------
 
-class HemisphereSsaoPass final : public AoPass<shared::HemisphereParams> {
+struct HemisphereSsaoHandles : AoHandles {
+    render::Param<float> bias{this, "bias"}, power{this, "power"};
+};
+
+class HemisphereSsaoPass final : public AoPass<HemisphereSsaoHandles, shared::HemisphereParams> {
   public:
-    struct Handles : AoHandles {
-        render::Param<float> bias{this, "bias"}, power{this, "power"};
-    };
-    explicit HemisphereSsaoPass(const Handles& h) : h_(h) {}
+    using AoPass::AoPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
         const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
-        if (!create(ctx, "aobench/hemisphere.frag", {}, h_, "hemisphere_ssao",
+        if (!create(ctx, "aobench/hemisphere.frag", {}, "hemisphere_ssao",
                     hemisphere_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
                     hemisphere_kernel(static_cast<uint32_t>(p[h_.samples]), seed), {}, error))
             return false;
@@ -72,20 +73,18 @@ class HemisphereSsaoPass final : public AoPass<shared::HemisphereParams> {
         params_.power = p[h_.power];
         return true;
     }
-
-  private:
-    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class BoxBlurPass final : public FullscreenPass<shared::BoxBlurParams> {
+struct BoxBlurHandles : render::PassHandles {
+    render::Slot ao{this, "ao"}, out{this, "out"};
+    render::Param<int64_t> size{this, "size"};
+};
+
+class BoxBlurPass final : public FullscreenPass<BoxBlurHandles, shared::BoxBlurParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot ao{this, "ao"}, out{this, "out"};
-        render::Param<int64_t> size{this, "size"};
-    };
-    explicit BoxBlurPass(const Handles& h) : h_(h) {}
+    using FullscreenPass::FullscreenPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::ImageBinding images[] = {
@@ -96,21 +95,19 @@ class BoxBlurPass final : public FullscreenPass<shared::BoxBlurParams> {
         params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
-
-  private:
-    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class FetchCalibrationPass final : public FullscreenPass<shared::CalibrationParams> {
+struct FetchCalibrationHandles : render::PassHandles {
+    render::Slot depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+    render::Param<int64_t> samples{this, "samples"};
+    render::Param<float> spread{this, "spread_pixels"};
+};
+
+class FetchCalibrationPass final : public FullscreenPass<FetchCalibrationHandles, shared::CalibrationParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
-        render::Param<int64_t> samples{this, "samples"};
-        render::Param<float> spread{this, "spread_pixels"};
-    };
-    explicit FetchCalibrationPass(const Handles& h) : h_(h) {}
+    using FullscreenPass::FullscreenPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
@@ -140,7 +137,6 @@ class FetchCalibrationPass final : public FullscreenPass<shared::CalibrationPara
     }
 
   private:
-    const Handles& h_;
     vk::Buffer offsets_;
 };
 

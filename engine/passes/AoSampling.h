@@ -62,9 +62,17 @@ struct AoSampling {
 
 // The record half of a screen-space AO pass: `fragment` with fullscreen.vert writing slot ao, its
 // AoSampling and push constants `Params`, whose fields for AoHandles' parameters and the G-buffer's
-// size ratio create() fills; the subclass fills those of its occlusion model.
-template <class Params>
-class AoPass : public render::Pass {
+// size ratio create() fills; the subclass fills those of its occlusion model. Its handles `H` derive
+// from AoHandles.
+template <class H, class Params>
+class AoPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const render::RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
+    }
+
   protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
@@ -73,9 +81,9 @@ class AoPass : public render::Pass {
 
     // `name` names the pipeline, and with spaces for underscores the noise and kernel.
     bool create(const render::SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
-                const AoHandles& h, const char* name, std::vector<float> noise_rgba,
-                std::span<const float> kernel_xyzw, std::span<const render::ImageBinding> extra,
-                std::string* error) {
+                const char* name, std::vector<float> noise_rgba, std::span<const float> kernel_xyzw,
+                std::span<const render::ImageBinding> extra, std::string* error) {
+        const AoHandles& h = this->h_;
         if (!fullscreen_program(ctx, fragment, defines, h.ao, name, program_, pipeline_, error)) return false;
         std::string label = name;
         std::replace(label.begin(), label.end(), '_', ' ');
@@ -91,11 +99,6 @@ class AoPass : public render::Pass {
         params_.ratio_x = float(gbuffer.width) / float(ao.width);
         params_.ratio_y = float(gbuffer.height) / float(ao.height);
         return true;
-    }
-
-  public:
-    void record(const render::RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, sampling_.sets[ctx.frame_slot].handle(), params_);
     }
 };
 

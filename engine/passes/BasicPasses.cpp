@@ -23,14 +23,15 @@ std::string storage_qualifier(VkFormat f) {
     return std::string(info && !info->storage_qualifier.empty() ? info->storage_qualifier : "rgba8");
 }
 
-class TrianglePass final : public render::Pass {
+struct TriangleHandles : render::PassHandles {
+    render::Slot out{this, "out"}, depth{this, "depth"};
+    render::Param<render::Vector> color{this, "color"};
+    render::Param<float> depth_value{this, "depth"};
+};
+
+class TrianglePass final : public render::PassWith<TriangleHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot out{this, "out"}, depth{this, "depth"};
-        render::Param<render::Vector> color{this, "color"};
-        render::Param<float> depth_value{this, "depth"};
-    };
-    explicit TrianglePass(const Handles& h) : h_(h) {}
+    using PassWith::PassWith;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/triangle.vert", "passes/triangle.frag"}, error);
@@ -66,20 +67,20 @@ class TrianglePass final : public render::Pass {
         float color[4];
         float depth;
     };
-    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
 };
 
 // out = src * factor. Either image may be imported (an external image, the swapchain where it allows
 // storage): SlotSets makes their descriptor sets when a frame brings their views.
-class TintPass final : public render::Pass {
+struct TintHandles : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"};
+    render::Param<render::Vector> factor{this, "factor"};
+};
+
+class TintPass final : public render::PassWith<TintHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"};
-        render::Param<render::Vector> factor{this, "factor"};
-    };
-    explicit TintPass(const Handles& h) : h_(h) {}
+    using PassWith::PassWith;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         program_ = ctx.shaders.load({"passes/tint.comp"}, error,
@@ -108,19 +109,19 @@ class TintPass final : public render::Pass {
     }
 
   private:
-    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::SlotSets sets_;
 };
 
-class BlitPass final : public render::Pass {
+struct BlitHandles : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"};
+    render::Param<std::string> channel{this, "channel"};
+};
+
+class BlitPass final : public render::PassWith<BlitHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"};
-        render::Param<std::string> channel{this, "channel"};
-    };
-    explicit BlitPass(const Handles& h) : h_(h) {}
+    using PassWith::PassWith;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!fullscreen_program(ctx, "passes/blit.frag", {}, h_.out, "blit", program_, pipeline_, error))
@@ -138,7 +139,6 @@ class BlitPass final : public render::Pass {
     }
 
   private:
-    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::SlotSets sets_;

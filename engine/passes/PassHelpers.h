@@ -107,9 +107,16 @@ void draw_fullscreen(const render::RecordContext& ctx, const shader::Pipeline& p
 }
 
 // The record half most fullscreen passes are: `fragment` with fullscreen.vert, one descriptor set and
-// push constants `Params`. A subclass reads its handles, calls create() and fills params_.
-template <class Params>
-class FullscreenPass : public render::Pass {
+// push constants `Params`. A subclass reads its handles `H`, calls create() and fills params_.
+template <class H, class Params>
+class FullscreenPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const render::RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+
   protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
@@ -122,11 +129,6 @@ class FullscreenPass : public render::Pass {
                 std::span<const render::BufferBinding> buffers, const char* name, std::string* error) {
         return fullscreen_program(ctx, fragment, defines, out, name, program_, pipeline_, error) &&
                set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str());
-    }
-
-  public:
-    void record(const render::RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
     }
 };
 

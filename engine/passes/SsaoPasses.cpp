@@ -47,8 +47,18 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
 // ------------------------------------------------------------------------------------------------
 
 // A pass that draws the scene with shaders/ssao/scene.vert and `fragment`: its program, pipeline and
-// per-frame descriptor sets (Frame, Instances and `images`). Subclasses pick the shader and state.
-class SceneDrawPass : public render::Pass {
+// per-frame descriptor sets (Frame, Instances and `images`). Subclasses pick the shader and state and
+// read their handles `H`.
+template <class H>
+class SceneDrawPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
+    }
+
   protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
@@ -73,21 +83,16 @@ class SceneDrawPass : public render::Pass {
         }
         return true;
     }
-
-  public:
-    void record(const RecordContext& ctx) override {
-        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
-        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
-    }
 };
 
-class GBufferPass final : public SceneDrawPass {
+struct GBufferHandles : render::PassHandles {
+    render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"};
+    render::Param<std::string> cull{this, "cull"};
+};
+
+class GBufferPass final : public SceneDrawPass<GBufferHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"};
-        render::Param<std::string> cull{this, "cull"};
-    };
-    explicit GBufferPass(const Handles& h) : h_(h) {}
+    using SceneDrawPass::SceneDrawPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const VkFormat colors[] = {ctx.image(h_.linear_depth).format, ctx.image(h_.normals).format};
@@ -96,19 +101,17 @@ class GBufferPass final : public SceneDrawPass {
         return create(ctx, "ssao/gbuffer.frag", {}, colors, ctx.image(h_.depth).format, true, cull, {},
                       error);
     }
-
-  private:
-    const Handles& h_;
 };
 
 // Depth only: scene.vert and no fragment shader.
-class DepthOnlyPass final : public SceneDrawPass {
+struct DepthOnlyHandles : render::PassHandles {
+    render::Slot depth{this, "depth"};
+    render::Param<std::string> cull{this, "cull"};
+};
+
+class DepthOnlyPass final : public SceneDrawPass<DepthOnlyHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"};
-        render::Param<std::string> cull{this, "cull"};
-    };
-    explicit DepthOnlyPass(const Handles& h) : h_(h) {}
+    using SceneDrawPass::SceneDrawPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const std::string& c = ctx.params()[h_.cull];
@@ -117,19 +120,17 @@ class DepthOnlyPass final : public SceneDrawPass {
                                                     : VK_CULL_MODE_NONE;
         return create(ctx, nullptr, {}, {}, ctx.image(h_.depth).format, true, cull, {}, error);
     }
-
-  private:
-    const Handles& h_;
 };
 
 // Front faces culled, its own depth buffer: the nearest back face's linear depth. Solid meshes (the
 // terrain) are left out: SSAO treats a pixel with no back face as infinitely thick.
-class BackDepthPass final : public SceneDrawPass {
+struct BackDepthHandles : render::PassHandles {
+    render::Slot depth{this, "depth"}, front{this, "front"}, back_depth{this, "back_depth"};
+};
+
+class BackDepthPass final : public SceneDrawPass<BackDepthHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot depth{this, "depth"}, front{this, "front"}, back_depth{this, "back_depth"};
-    };
-    explicit BackDepthPass(const Handles& h) : h_(h) {}
+    using SceneDrawPass::SceneDrawPass;
 
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
@@ -144,22 +145,19 @@ class BackDepthPass final : public SceneDrawPass {
         return create(ctx, "ssao/back_depth.frag", {}, std::span(&color, 1), ctx.image(h_.depth).format, true,
                       VK_CULL_MODE_FRONT_BIT, std::span(&front, 1), error);
     }
-
-  private:
-    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class SsaoPass final : public AoPass<shared::SsaoParams> {
+struct SsaoHandles : AoHandles {
+    render::Slot back_depth{this, "back_depth"};
+    render::Param<float> epsilon{this, "epsilon"}, full_threshold{this, "full_threshold"},
+        no_threshold{this, "no_threshold"}, power{this, "power"}, normal_influence{this, "normal_influence"};
+};
+
+class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
   public:
-    struct Handles : AoHandles {
-        render::Slot back_depth{this, "back_depth"};
-        render::Param<float> epsilon{this, "epsilon"}, full_threshold{this, "full_threshold"},
-            no_threshold{this, "no_threshold"}, power{this, "power"},
-            normal_influence{this, "normal_influence"};
-    };
-    explicit SsaoPass(const Handles& h) : h_(h) {}
+    using AoPass::AoPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
@@ -173,7 +171,7 @@ class SsaoPass final : public AoPass<shared::SsaoParams> {
                     {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
                      {"PACKED", packed ? "1" : "0"},
                      {"FALLOFF_SQUARE", p[h_.power] == 2.0f ? "1" : "0"}},
-                    h_, "ssao", ssao_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
+                    "ssao", ssao_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
                     ssao_kernel(shared::kSsaoMaxSamples, seed),
                     has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(), error))
             return false;
@@ -184,9 +182,6 @@ class SsaoPass final : public AoPass<shared::SsaoParams> {
         params_.normal_influence = p[h_.normal_influence];
         return true;
     }
-
-  private:
-    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -212,19 +207,19 @@ shared::PackedBlurParams packed_params(const SetupContext& ctx, const render::Pa
     return b;
 }
 
-class BlurPass final : public FullscreenPass<shared::BlurParams> {
+struct BlurHandles : render::PassHandles {
+    render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+    render::Param<std::string> direction{this, "direction"};
+    render::Param<int64_t> kernel{this, "kernel"}, interleave{this, "interleave"};
+    render::Param<float> sigma{this, "sigma"}, depth_threshold{this, "depth_threshold"},
+        normal_threshold{this, "normal_threshold"};
+};
+
+class BlurPass final : public FullscreenPass<BlurHandles, shared::BlurParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
-        render::Param<std::string> direction{this, "direction"};
-        render::Param<int64_t> kernel{this, "kernel"}, interleave{this, "interleave"};
-        render::Param<float> sigma{this, "sigma"}, depth_threshold{this, "depth_threshold"},
-            normal_threshold{this, "normal_threshold"};
-    };
-    explicit BlurPass(const Handles& h) : h_(h) {}
+    using FullscreenPass::FullscreenPass;
 
   private:
-    const Handles& h_;
     shared::PackedBlurParams packed_params_{};
     bool packed_ = false;
 
@@ -291,14 +286,14 @@ class BlurPass final : public FullscreenPass<shared::BlurParams> {
 
 // ------------------------------------------------------------------------------------------------
 
-class AoUpsamplePass final : public FullscreenPass<shared::PackedBlurParams> {
+struct AoUpsampleHandles : render::PassHandles {
+    render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
+    render::Param<float> depth_threshold{this, "depth_threshold"}, normal_threshold{this, "normal_threshold"};
+};
+
+class AoUpsamplePass final : public FullscreenPass<AoUpsampleHandles, shared::PackedBlurParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot ao{this, "ao"}, depth{this, "depth"}, normals{this, "normals"}, out{this, "out"};
-        render::Param<float> depth_threshold{this, "depth_threshold"},
-            normal_threshold{this, "normal_threshold"};
-    };
-    explicit AoUpsamplePass(const Handles& h) : h_(h) {}
+    using FullscreenPass::FullscreenPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         if (!same_size(ctx, h_.depth, h_.normals, error)) return false;
@@ -306,24 +301,22 @@ class AoUpsamplePass final : public FullscreenPass<shared::PackedBlurParams> {
         return create(ctx, "ssao/ao_upsample.frag", {}, h_.out,
                       guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), {}, "ao_upsample", error);
     }
-
-  private:
-    const Handles& h_;
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class PhongPass final : public SceneDrawPass {
+struct PhongHandles : render::PassHandles {
+    render::Slot out{this, "out"}, depth{this, "depth"}, ao{this, "ao"};
+    render::Param<float> ambient{this, "ambient"}, diffuse{this, "diffuse"}, specular{this, "specular"},
+        shininess{this, "shininess"}, ao_strength{this, "ao_strength"},
+        ao_depth_threshold{this, "ao_depth_threshold"}, ao_normal_threshold{this, "ao_normal_threshold"};
+    render::Param<bool> occlude_ambient{this, "occlude_ambient"}, occlude_diffuse{this, "occlude_diffuse"},
+        occlude_specular{this, "occlude_specular"};
+};
+
+class PhongPass final : public SceneDrawPass<PhongHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot out{this, "out"}, depth{this, "depth"}, ao{this, "ao"};
-        render::Param<float> ambient{this, "ambient"}, diffuse{this, "diffuse"}, specular{this, "specular"},
-            shininess{this, "shininess"}, ao_strength{this, "ao_strength"},
-            ao_depth_threshold{this, "ao_depth_threshold"}, ao_normal_threshold{this, "ao_normal_threshold"};
-        render::Param<bool> occlude_ambient{this, "occlude_ambient"},
-            occlude_diffuse{this, "occlude_diffuse"}, occlude_specular{this, "occlude_specular"};
-    };
-    explicit PhongPass(const Handles& h) : h_(h) {}
+    using SceneDrawPass::SceneDrawPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const bool has_ao = ctx.bound(h_.ao);
@@ -358,20 +351,20 @@ class PhongPass final : public SceneDrawPass {
     }
 
   private:
-    const Handles& h_;
     shared::PhongParams params_{};
 };
 
 // ------------------------------------------------------------------------------------------------
 
-class ViewPass final : public FullscreenPass<shared::ViewParams> {
+struct ViewHandles : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"};
+    render::Param<std::string> mode{this, "mode"};
+    render::Param<float> depth_scale{this, "depth_scale"};
+};
+
+class ViewPass final : public FullscreenPass<ViewHandles, shared::ViewParams> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"};
-        render::Param<std::string> mode{this, "mode"};
-        render::Param<float> depth_scale{this, "depth_scale"};
-    };
-    explicit ViewPass(const Handles& h) : h_(h) {}
+    using FullscreenPass::FullscreenPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const std::string& mode = ctx.params()[h_.mode];
@@ -391,9 +384,6 @@ class ViewPass final : public FullscreenPass<shared::ViewParams> {
         params_.target_h = float(ctx.image(h_.out).extent.height);
         return true;
     }
-
-  private:
-    const Handles& h_;
 };
 
 } // namespace

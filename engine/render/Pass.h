@@ -113,6 +113,32 @@ class Pass {
     virtual void record(const RecordContext& ctx) = 0;
 };
 
+// The base of a pass that reads its slots and parameters through handles (PassHandles.h): it keeps the
+// `H` that PassFactories resolved when the type was registered (they outlive the pass, as the factories
+// do) and supplies the constructor PassFactories makes the pass with. A pass declares its handles, then
+// itself:
+//
+//     struct BlurHandles : render::PassHandles {
+//         render::Slot src{this, "src"}, out{this, "out"};
+//     };
+//     class BlurPass final : public render::PassWith<BlurHandles> {
+//       public:
+//         using PassWith::PassWith;
+//         bool setup(const render::SetupContext& ctx, std::string* error) override; // ctx.image(h_.src)
+//         void record(const render::RecordContext& ctx) override;
+//     };
+//
+// The helper bases in engine/passes (FullscreenPass, SceneDrawPass, AoPass) derive from it.
+template <class H>
+class PassWith : public Pass {
+  public:
+    using Handles = H;
+    explicit PassWith(const Handles& h) : h_(h) {}
+
+  protected:
+    const Handles& h_;
+};
+
 using PassFactory = std::function<std::unique_ptr<Pass>()>;
 
 // The pass types a graph may use: their declarations (a graph::PassRegistry) and their record halves.
@@ -131,7 +157,8 @@ class PassFactories {
 
     // A type declared and implemented in one place (one file): P::declaration() gives its PassTypeInfo,
     // P::Handles (a PassHandles) its handles, which must match the declaration, and P(const Handles&)
-    // makes a pass. False, with the reasons, when the name is taken or the handles do not match.
+    // makes a pass (PassWith<Handles> supplies P::Handles and that constructor). False, with the
+    // reasons, when the name is taken or the handles do not match.
     template <class P>
     bool add(std::string* error) {
         graph::PassTypeInfo info = P::declaration();

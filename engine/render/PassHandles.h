@@ -1,7 +1,8 @@
 // Typed handles to a pass type's slots and parameters, for record halves written in C++.
 //
-// A pass keeps its handles in one struct derived from PassHandles; each handle names a slot or a
-// parameter of the declaration and, for a parameter, the C++ type it is read as:
+// A pass keeps its handles in one struct derived from PassHandles (render::PassWith<Handles>, Pass.h,
+// holds it for the pass); each handle names a slot or a parameter of the declaration and, for a
+// parameter, the C++ type it is read as:
 //
 //     struct Handles : render::PassHandles {
 //         render::Slot src{this, "src"}, out{this, "out"};

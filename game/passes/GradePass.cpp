@@ -14,8 +14,20 @@
 namespace shroud::game {
 namespace {
 
-class GradePass final : public render::Pass {
+// The handles: what the record half reads, each by name and type.
+struct GradeHandles : render::PassHandles {
+    render::Slot src{this, "src"}, out{this, "out"};
+    render::Param<float> exposure{this, "exposure"}, contrast{this, "contrast"},
+        saturation{this, "saturation"};
+    render::Param<render::Vector> tint{this, "tint"};
+    render::Param<std::string> curve{this, "curve"};
+};
+
+// PassWith keeps the handles PassFactories resolved (as h_) and supplies the constructor it calls.
+class GradePass final : public render::PassWith<GradeHandles> {
   public:
+    using PassWith::PassWith;
+
     static graph::PassTypeInfo declaration() {
         using namespace graph::decl;
         return {.name = "grade",
@@ -39,15 +51,6 @@ class GradePass final : public render::Pass {
                             .doc = "tone curve after the grade"}},
                 .doc = "Colour grade: exposure, white balance, contrast, saturation and a tone curve."};
     }
-
-    struct Handles : render::PassHandles {
-        render::Slot src{this, "src"}, out{this, "out"};
-        render::Param<float> exposure{this, "exposure"}, contrast{this, "contrast"},
-            saturation{this, "saturation"};
-        render::Param<render::Vector> tint{this, "tint"};
-        render::Param<std::string> curve{this, "curve"};
-    };
-    explicit GradePass(const Handles& h) : h_(h) {}
 
     bool setup(const render::SetupContext& ctx, std::string* error) override {
         if (!passes::same_size(ctx, h_.src, h_.out, error)) return false;
@@ -77,7 +80,6 @@ class GradePass final : public render::Pass {
         float tint_exposure[4];
         float contrast, saturation;
     };
-    const Handles& h_;
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::SlotSets sets_;
