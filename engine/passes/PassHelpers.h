@@ -49,10 +49,8 @@ inline shader::Pipeline graphics_pipeline(const render::SetupContext& ctx,
 // The compute pipeline of `program`, whose one shader is a compute shader.
 inline shader::Pipeline compute_pipeline(const render::SetupContext& ctx, const shader::Program& program,
                                          const char* name, std::string* error) {
-    shader::ComputePipelineDesc d;
-    d.layout = program.layout.handle();
-    d.module = program.modules[0].handle();
-    d.name = name;
+    const shader::ComputePipelineDesc d{
+        .layout = program.layout.handle(), .module = program.modules[0].handle(), .name = name};
     std::vector<std::string> errors;
     shader::Pipeline p = shader::create_compute_pipeline(ctx.vk.device(), d, ctx.namer(), &errors);
     *error += errors_text(errors);
@@ -64,12 +62,9 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
                                             std::span<const VkFormat> colors, const char* name,
                                             std::string* error) {
     const std::vector<shader::PipelineStage> stages = program.stages();
-    shader::GraphicsPipelineDesc d;
-    d.layout = program.layout.handle();
-    d.stages = stages;
-    d.color_formats = colors;
-    d.name = name;
-    return graphics_pipeline(ctx, d, error);
+    return graphics_pipeline(
+        ctx, {.layout = program.layout.handle(), .stages = stages, .color_formats = colors, .name = name},
+        error);
 }
 // The same with one colour attachment.
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
@@ -112,9 +107,16 @@ void draw_fullscreen(const render::RecordContext& ctx, const shader::Pipeline& p
 }
 
 // The record half most fullscreen passes are: `fragment` with fullscreen.vert, one descriptor set and
-// push constants `Params`. A subclass reads its handles, calls create() and fills params_.
-template <class Params>
-class FullscreenPass : public render::Pass {
+// push constants `Params`. A subclass reads its handles `H`, calls create() and fills params_.
+template <class H, class Params>
+class FullscreenPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const render::RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
+    }
+
   protected:
     shader::Program program_;
     shader::Pipeline pipeline_;
@@ -127,11 +129,6 @@ class FullscreenPass : public render::Pass {
                 std::span<const render::BufferBinding> buffers, const char* name, std::string* error) {
         return fullscreen_program(ctx, fragment, defines, out, name, program_, pipeline_, error) &&
                set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str());
-    }
-
-  public:
-    void record(const render::RecordContext& ctx) override {
-        draw_fullscreen(ctx, pipeline_, program_, set_.handle(), params_);
     }
 };
 
