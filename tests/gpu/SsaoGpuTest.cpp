@@ -1,5 +1,6 @@
 // The StarCraft II SSAO graph on lavapipe, with validation and synchronization validation on: what AO
 // does on flat floors, in creases, across depth edges, in the Phong ambient term, and on hard inputs.
+#include "engine/passes/AoPacking.h"
 #include "engine/render/Renderer.h"
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Context.h"
@@ -85,14 +86,7 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
         std::string error;
         EXPECT_TRUE(renderer_->read_resource(name, img.v, &img.channels, &img.extent, &error)) << error;
         if (std::string_view(name).starts_with("ao") && img.channels == 4) {
-            const size_t n = size_t(img.extent.width) * img.extent.height;
-            for (size_t i = 0; i < n; ++i) {
-                const float* t = &img.v[4 * i];
-                const bool finite =
-                    std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
-                img.v[i] = finite ? std::fabs(t[0]) - 1.0f : NAN;
-            }
-            img.v.resize(n);
+            passes::unpack_ao_texels(img.v);
             img.channels = 1;
         }
         return img;

@@ -1,12 +1,16 @@
 #include "tools/aobench/AoHarness.h"
 
+#include "engine/passes/AoPacking.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace shroud::aobench {
 
 AoHarness::AoHarness(vk::Context& context, VkExtent2D extent)
-    : vk_(context), renderer_(context, 1), extent_(extent) {}
+    : renderer_(context, 1), options_{.include_roots = {std::string(SHROUD_SOURCE_DIR) + "/assets/graphs"},
+                                      .extent = extent,
+                                      .output_format = VK_FORMAT_R8G8B8A8_UNORM} {}
 
 bool AoHarness::set_scene(const scene::SceneData& scene, std::string* error) {
     return renderer_.set_scene(scene, error);
@@ -14,14 +18,10 @@ bool AoHarness::set_scene(const scene::SceneData& scene, std::string* error) {
 
 bool AoHarness::load(const std::string& graph_path, const std::vector<std::string>& overrides,
                      const std::vector<std::string>& outputs, std::string* error) {
-    const render::GraphOptions go{
-        .path = graph_path,
-        .overrides = overrides,
-        .include_roots = include_roots_,
-        .extra_outputs = outputs,
-        .extent = extent_,
-        .output_format = VK_FORMAT_R8G8B8A8_UNORM,
-    };
+    render::GraphOptions go = options_;
+    go.path = graph_path;
+    go.overrides = overrides;
+    go.extra_outputs = outputs;
     graph::Diagnostics diags;
     if (!renderer_.load_graph(go, diags, error)) {
         if (error) *error += diags.format_all(renderer_.diagnostic_files());
@@ -75,19 +75,13 @@ bool AoHarness::read_ao(const std::string& resource, Image& out, std::string* er
 
 void unpack_ao(Image& img) {
     if (img.channels != 4) return;
-    const size_t n = size_t(img.width) * img.height;
-    for (size_t i = 0; i < n; ++i) {
-        const float* t = &img.v[4 * i];
-        const bool finite =
-            std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && std::isfinite(t[3]);
-        img.v[i] = finite ? std::fabs(t[0]) - 1.0f : NAN;
-    }
-    img.v.resize(n);
+    passes::unpack_ao_texels(img.v);
     img.channels = 1;
 }
 
 reference::ViewInfo AoHarness::view_info(const scene::Camera& camera) const {
-    const render::FrameData f = render::Renderer::frame_data(camera, scene::Light{}, extent_, 0.0f, 0);
+    const render::FrameData f =
+        render::Renderer::frame_data(camera, scene::Light{}, options_.extent, 0.0f, 0);
     reference::ViewInfo v;
     v.view = f.view;
     v.proj_scale = f.proj_scale;

@@ -35,12 +35,12 @@ class AoHarness {
 
     bool set_scene(const scene::SceneData& scene, std::string* error);
     const scene::SceneData& scene() const { return *renderer_.scene(); }
-    VkExtent2D extent() const { return extent_; }
-    void set_extent(VkExtent2D e) { extent_ = e; }
+    VkExtent2D extent() const { return options_.extent; }
+    void set_extent(VkExtent2D e) { options_.extent = e; }
 
     // Folders a loaded graph's includes may come from besides its own folder tree (GraphOptions).
     // Default: the source tree's stock graphs, which the benchmark's own graphs build on.
-    void set_include_roots(std::vector<std::string> roots) { include_roots_ = std::move(roots); }
+    void set_include_roots(std::vector<std::string> roots) { options_.include_roots = std::move(roots); }
 
     // Loads a graph with `pass.param=value` overrides, keeping `outputs` readable.
     bool load(const std::string& graph_path, const std::vector<std::string>& overrides,
@@ -67,10 +67,10 @@ class AoHarness {
     render::Renderer& renderer() { return renderer_; }
 
   private:
-    std::vector<std::string> include_roots_ = {std::string(SHROUD_SOURCE_DIR) + "/assets/graphs"};
-    vk::Context& vk_;
     render::Renderer renderer_;
-    VkExtent2D extent_;
+    // What every graph it loads shares: the extent, the include roots and an RGBA8 output; load() adds
+    // the file, its overrides and the outputs to keep.
+    render::GraphOptions options_;
 };
 
 // The median of `v` (which it reorders); NaN when empty.
