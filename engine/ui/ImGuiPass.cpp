@@ -14,12 +14,13 @@ namespace {
 
 OverlayHook* g_hook = nullptr;
 
-class ImGuiPass final : public render::Pass {
+struct ImGuiHandles : render::PassHandles {
+    render::Slot out{this, "out"};
+};
+
+class ImGuiPass final : public render::PassWith<ImGuiHandles> {
   public:
-    struct Handles : render::PassHandles {
-        render::Slot out{this, "out"};
-    };
-    explicit ImGuiPass(const Handles& h) : h_(h) {}
+    using PassWith::PassWith;
     ~ImGuiPass() override {
         for (auto& [view, fb] : framebuffers_)
             if (fb) vkDestroyFramebuffer(device_, fb, nullptr);
@@ -70,7 +71,6 @@ class ImGuiPass final : public render::Pass {
         return fb;
     }
 
-    const Handles& h_;
     VkDevice device_ = VK_NULL_HANDLE;
     VkRenderPass render_pass_ = VK_NULL_HANDLE; // borrowed from the hook
     std::vector<std::pair<VkImageView, VkFramebuffer>> framebuffers_;
