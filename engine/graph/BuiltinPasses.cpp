@@ -15,82 +15,54 @@ namespace {
 using namespace decl;
 
 void add_ssao_types(PassRegistry& r) {
-    r.add(
-        {.name = "gbuffer",
-         .queue = QueueKind::graphics,
-         .slots = {{.name = "depth",
-                    .accesses = access_bit(Access::depth),
-                    .formats = kDepthFormats,
-                    .doc = "hardware depth buffer for the depth test"},
-                   {.name = "linear_depth",
-                    .accesses = kColor,
-                    .formats = kLinearDepth,
-                    .doc =
-                        "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
-                        "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
-                        "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"},
-                   {.name = "normals",
-                    .accesses = kColor,
-                    .formats = kNormals,
-                    .doc = "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)"}},
-         .params = {{.name = "cull",
-                     .type = ParamType::string,
-                     .default_value = std::string("back"),
-                     .choices = {"back", "none"},
-                     .doc = "face culling"}},
-         .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
+    r.add({.name = "gbuffer",
+           .queue = QueueKind::graphics,
+           .slots = {depth_output("depth", "hardware depth buffer for the depth test"),
+                     color_output(
+                         "linear_depth", kLinearDepth,
+                         "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
+                         "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
+                         "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"),
+                     color_output(
+                         "normals", kNormals,
+                         "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)")},
+           .params = {choice("cull", "back", {"back", "none"}, "face culling")},
+           .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
     r.add({.name = "back_depth",
            .queue = QueueKind::graphics,
-           .slots = {{.name = "depth",
-                      .accesses = access_bit(Access::depth),
-                      .formats = kDepthFormats,
-                      .doc = "this pass's own depth buffer (clear it to 1), not the G-buffer's"},
-                     {.name = "front",
-                      .accesses = kSampled,
-                      .formats = kLinearDepth,
-                      .doc = "the G-buffer's linear depth, same size: back faces at or in front of it are "
-                             "not the visible object's and are skipped"},
-                     {.name = "back_depth",
-                      .accesses = kColor,
-                      .formats = kLinearDepth,
-                      .doc = "linear depth of the nearest back face behind the visible surface, world units; "
-                             "0 where there is none (clear it to 0). Same size and format as front"}},
+           .slots =
+               {depth_output("depth", "this pass's own depth buffer (clear it to 1), not the G-buffer's"),
+                sampled_input("front", kLinearDepth,
+                              "the G-buffer's linear depth, same size: back faces at or in front of it are "
+                              "not the visible object's and are skipped"),
+                color_output("back_depth", kLinearDepth,
+                             "linear depth of the nearest back face behind the visible surface, world units; "
+                             "0 where there is none (clear it to 0). Same size and format as front")},
            .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
                   "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
                   "behind a thin pole from one inside a wall."});
     r.add({.name = "depth_only",
            .queue = QueueKind::graphics,
-           .slots = {{.name = "depth",
-                      .accesses = access_bit(Access::depth),
-                      .formats = kDepthFormats,
-                      .doc = "depth buffer (clear it to 1)"}},
-           .params = {{.name = "cull",
-                       .type = ParamType::string,
-                       .default_value = std::string("back"),
-                       .choices = {"back", "front", "none"},
-                       .doc = "face culling"}},
+           .slots = {depth_output("depth", "depth buffer (clear it to 1)")},
+           .params = {choice("cull", "back", {"back", "front", "none"}, "face culling")},
            .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
                   "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
                   "for benchmarks)."});
     r.add(
         {.name = "ssao",
          .queue = QueueKind::graphics,
-         .slots =
-             {{.name = "depth", .accesses = kSampled, .formats = kLinearDepth, .doc = "linear depth"},
-              {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "view-space normals"},
-              {.name = "ao",
-               .accesses = kColor,
-               .formats = kAoOrPacked,
-               .doc = "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default). "
-                      "rgba16_sfloat: packed with the linear depth and octahedral normal of its texel, "
-                      "for the packed blur and ao_upsample"},
-              {.name = "back_depth",
-               .accesses = kSampled,
-               .formats = kLinearDepth,
-               .required = false,
-               .doc = "a back_depth pass's output; a sample behind the back face there is in free space "
-                      "and does not occlude. Unbound: every surface is infinitely thick (SC2)"}},
-         .params =
+         .slots = {sampled_input("depth", kLinearDepth, "linear depth"),
+                   sampled_input("normals", kNormals, "view-space normals"),
+                   color_output(
+                       "ao", kAoOrPacked,
+                       "ambient occlusion, 1 = unoccluded; any size (0.5 of the output by default). "
+                       "rgba16_sfloat: packed with the linear depth and octahedral normal of its texel, "
+                       "for the packed blur and ao_upsample"),
+                   optional(sampled_input(
+                       "back_depth", kLinearDepth,
+                       "a back_depth pass's output; a sample behind the back face there is in free space "
+                       "and does not occlude. Unbound: every surface is infinitely thick (SC2)"))},
+         .params = concat(
              {integer("samples", 16, 1, 64, "samples per pixel"),
               number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),
               number("epsilon", 0.02, 0.0, 10.0,
@@ -102,17 +74,12 @@ void add_ssao_types(PassRegistry& r) {
               number("power", 2.0, 0.1, 16.0, "exponent of the fall-off (2: quadratic, as in the SC2 notes)"),
               number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
               number("normal_influence", 1.0, 0.0, 1.0,
-                     "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
-              number("max_radius_pixels", 64.0, 1.0, 4096.0,
-                     "clamp of the projected radius, in AO pixels (bounds the cost near the camera)"),
-              integer("noise_size", 4, 1, 64, "side of the tiled random-normal texture, texels"),
-              integer("seed", 1, 0, 1e9, "seed of the sample kernel and the random normals"),
-              {.name = "fixed_noise",
-               .type = ParamType::vector,
-               .default_value = std::vector<double>{},
-               .sizes = {0, 3},
-               .doc = "[x, y, z]: use this view-space vector as every pixel's random normal (for tests "
-                      "and comparisons); empty = random"}},
+                     "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)")},
+             ao_sampling_params({.noise_size = "side of the tiled random-normal texture, texels",
+                                 .seed = "seed of the sample kernel and the random normals",
+                                 .fixed_noise =
+                                     "[x, y, z]: use this view-space vector as every pixel's random "
+                                     "normal (for tests and comparisons); empty = random"})),
          .rules = {{.lower = "full_threshold",
                     .upper = "no_threshold",
                     .why =
@@ -120,29 +87,17 @@ void add_ssao_types(PassRegistry& r) {
          .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
     r.add({.name = "blur",
            .queue = QueueKind::graphics,
-           .slots =
-               {{.name = "ao",
-                 .accesses = kSampled,
-                 .formats = kAoOrPacked,
-                 .doc = "AO to blur, any size; rgba16_sfloat: packed (one fetch per tap), then out must be "
-                        "packed and of the same size, and depth and normals stay unbound"},
-                {.name = "depth",
-                 .accesses = kSampled,
-                 .formats = kLinearDepth,
-                 .required = false,
-                 .doc = "full-size linear depth (required unless ao is packed)"},
-                {.name = "normals",
-                 .accesses = kSampled,
-                 .formats = kNormals,
-                 .required = false,
-                 .doc = "full-size normals (required unless ao is packed)"},
-                {.name = "out", .accesses = kColor, .formats = kAoOrPacked, .doc = "blurred AO, any size"}},
+           .slots = {sampled_input(
+                         "ao", kAoOrPacked,
+                         "AO to blur, any size; rgba16_sfloat: packed (one fetch per tap), then out must be "
+                         "packed and of the same size, and depth and normals stay unbound"),
+                     optional(sampled_input("depth", kLinearDepth,
+                                            "full-size linear depth (required unless ao is packed)")),
+                     optional(sampled_input("normals", kNormals,
+                                            "full-size normals (required unless ao is packed)")),
+                     color_output("out", kAoOrPacked, "blurred AO, any size")},
            .params =
-               {{.name = "direction",
-                 .type = ParamType::string,
-                 .default_value = std::string("x"),
-                 .choices = {"x", "y", "2d"},
-                 .doc = "separable pass along x or y, or one 2D pass"},
+               {choice("direction", "x", {"x", "y", "2d"}, "separable pass along x or y, or one 2D pass"),
                 integer("kernel", 31, 1, 63, "Gaussian kernel size in taps (odd; even sizes round up)"),
                 number("sigma", 0.0, 0.0, 64.0, "Gaussian sigma in taps; 0 = (kernel + 1) / 6"),
                 number("depth_threshold", 0.1, 0.0, 100.0,
@@ -156,16 +111,11 @@ void add_ssao_types(PassRegistry& r) {
     r.add(
         {.name = "ao_upsample",
          .queue = QueueKind::graphics,
-         .slots = {{.name = "ao",
-                    .accesses = kSampled,
-                    .formats = {VK_FORMAT_R16G16B16A16_SFLOAT},
-                    .doc = "packed reduced-size AO (AO, linear depth, octahedral normal)"},
-                   {.name = "depth",
-                    .accesses = kSampled,
-                    .formats = kLinearDepth,
-                    .doc = "full-size linear depth"},
-                   {.name = "normals", .accesses = kSampled, .formats = kNormals, .doc = "full-size normals"},
-                   {.name = "out", .accesses = kColor, .formats = kAo, .doc = "AO at the full size"}},
+         .slots = {sampled_input("ao", {VK_FORMAT_R16G16B16A16_SFLOAT},
+                                 "packed reduced-size AO (AO, linear depth, octahedral normal)"),
+                   sampled_input("depth", kLinearDepth, "full-size linear depth"),
+                   sampled_input("normals", kNormals, "full-size normals"),
+                   color_output("out", kAo, "AO at the full size")},
          .params = {number("depth_threshold", 0.1, 0.0, 100.0,
                            "AO texels whose depth differs from the pixel's by more than this fraction get no "
                            "weight"),
@@ -177,17 +127,12 @@ void add_ssao_types(PassRegistry& r) {
     r.add(
         {.name = "phong",
          .queue = QueueKind::graphics,
-         .slots = {{.name = "out", .accesses = kColor, .doc = "lit colour; clear it to the sky colour"},
-                   {.name = "depth",
-                    .accesses = kDepthRead,
-                    .formats = kDepthFormats,
-                    .doc = "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"},
-                   {.name = "ao",
-                    .accesses = kSampled,
-                    .formats = kAoOrPacked,
-                    .required = false,
-                    .doc = "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
-                           "the packed blur's reduced-size output, upsampled here (joint bilateral)"}},
+         .slots = {color_output("out", "lit colour; clear it to the sky colour"),
+                   depth_input("depth", "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"),
+                   optional(sampled_input(
+                       "ao", kAoOrPacked,
+                       "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
+                       "the packed blur's reduced-size output, upsampled here (joint bilateral)"))},
          .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
                     number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
                     number("specular", 0.9, 0.0, 10.0, "specular contribution"),
@@ -206,13 +151,8 @@ void add_ssao_types(PassRegistry& r) {
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,
-           .slots = {{.name = "src", .accesses = kSampled, .doc = "image to show"},
-                     {.name = "out", .accesses = kColor, .doc = "target"}},
-           .params = {{.name = "mode",
-                       .type = ParamType::string,
-                       .default_value = std::string("color"),
-                       .choices = {"color", "depth", "normals", "ao"},
-                       .doc = "how to show src"},
+           .slots = {sampled_input("src", "image to show"), color_output("out", "target")},
+           .params = {choice("mode", "color", {"color", "depth", "normals", "ao"}, "how to show src"),
                       number("depth_scale", 0.05, 0.0, 100.0,
                              "linear depth d is shown as exp(-d * depth_scale)")},
            .doc = "Shows an image: colour, linear depth, octahedral normals or AO."});
@@ -236,46 +176,26 @@ PassRegistry make_builtin() {
                   "= \"file.comp\"; its sampler2D and image2D uniforms are the slots, its push constant "
                   "members the parameters (docs/writing-a-pass.md).",
            .from_shader = true});
-    r.add(
-        {.name = "triangle",
-         .queue = QueueKind::graphics,
-         .slots = {{.name = "out", .accesses = kColor, .doc = "colour target"},
-                   {.name = "depth", .accesses = kDepth, .required = false, .doc = "optional depth buffer"}},
-         .params = {{.name = "color",
-                     .type = ParamType::vector,
-                     .default_value = std::vector<double>{1.0, 0.5, 0.0, 1.0},
-                     .min = 0.0,
-                     .max = 1.0,
-                     .sizes = {4},
-                     .doc = "RGBA colour of the triangle, linear, 0..1"},
-                    {.name = "depth",
-                     .type = ParamType::number,
-                     .default_value = 0.5,
-                     .min = 0.0,
-                     .max = 1.0,
-                     .doc = "depth of the triangle in NDC, 0..1"}},
-         .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
-    r.add(
-        {.name = "tint",
-         .queue = QueueKind::compute,
-         .slots =
-             {{.name = "src", .accesses = kSampled, .doc = "image to read"},
-              {.name = "out", .accesses = kStorage, .formats = kStorageColor, .doc = "result, src * factor"}},
-         .params = {{.name = "factor",
-                     .type = ParamType::vector,
-                     .default_value = std::vector<double>{1.0, 1.0, 1.0, 1.0},
-                     .sizes = {4},
-                     .doc = "per-channel multiplier, unitless"}},
-         .doc = "Compute pass: out = src * factor, one invocation per texel of out."});
+    r.add({.name = "triangle",
+           .queue = QueueKind::graphics,
+           .slots = {color_output("out", "colour target"),
+                     optional({.name = "depth", .accesses = kDepth, .doc = "optional depth buffer"})},
+           .params = {vector("color", {1.0, 0.5, 0.0, 1.0}, 0.0, 1.0, {4},
+                             "RGBA colour of the triangle, linear, 0..1"),
+                      number("depth", 0.5, 0.0, 1.0, "depth of the triangle in NDC, 0..1")},
+           .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
+    r.add({.name = "tint",
+           .queue = QueueKind::compute,
+           .slots = {sampled_input("src", "image to read"),
+                     storage_output("out", kStorageColor, "result, src * factor")},
+           .params = {vector("factor", {1.0, 1.0, 1.0, 1.0}, {4}, "per-channel multiplier, unitless")},
+           .doc = "Compute pass: out = src * factor, one invocation per texel of out."});
     r.add({.name = "blit",
            .queue = QueueKind::graphics,
-           .slots = {{.name = "src", .accesses = kSampled, .doc = "image to sample (bilinear, clamped)"},
-                     {.name = "out", .accesses = kColor, .doc = "target, any size"}},
-           .params = {{.name = "channel",
-                       .type = ParamType::string,
-                       .default_value = std::string("rgba"),
-                       .choices = {"rgba", "r", "g", "b", "a"},
-                       .doc = "which channels to show; a single channel is shown as grey"}},
+           .slots = {sampled_input("src", "image to sample (bilinear, clamped)"),
+                     color_output("out", "target, any size")},
+           .params = {choice("channel", "rgba", {"rgba", "r", "g", "b", "a"},
+                             "which channels to show; a single channel is shown as grey")},
            .doc = "Fullscreen pass that samples src into out (scales when sizes differ)."});
     add_ssao_types(r);
     add_ao_bench_types(r);
