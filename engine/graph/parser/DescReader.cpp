@@ -84,12 +84,19 @@ struct Reader {
         out.slot = text.substr(dot + 1);
     }
 
-    void resource(const std::string& name, const toml::key& key, const toml::node& node) {
+    // Entry `name` of [section.name] as a table; null, with an error at its key, if it is not one.
+    const toml::table* entry_table(const char* kind, const char* section, const std::string& name,
+                                   const toml::key& key, const toml::node& node) {
         const toml::table* t = node.as_table();
-        if (!t) {
-            error(loc(key, node), "resource '" + name + "' must be a table: [resources." + name + "]");
-            return;
-        }
+        if (!t)
+            error(loc(key, node),
+                  std::string(kind) + " '" + name + "' must be a table: [" + section + "." + name + "]");
+        return t;
+    }
+
+    void resource(const std::string& name, const toml::key& key, const toml::node& node) {
+        const toml::table* t = entry_table("resource", "resources", name, key, node);
+        if (!t) return;
         ResourceDesc r;
         r.name = name;
         r.loc = loc(key, node);
@@ -191,11 +198,8 @@ struct Reader {
     }
 
     void pass(const std::string& name, const toml::key& key, const toml::node& node) {
-        const toml::table* t = node.as_table();
-        if (!t) {
-            error(loc(key, node), "pass '" + name + "' must be a table: [passes." + name + "]");
-            return;
-        }
+        const toml::table* t = entry_table("pass", "passes", name, key, node);
+        if (!t) return;
         PassDesc p;
         p.name = name;
         p.loc = loc(key, node);
@@ -267,11 +271,8 @@ struct Reader {
     }
 
     void view(const std::string& name, const toml::key& key, const toml::node& node) {
-        const toml::table* t = node.as_table();
-        if (!t) {
-            error(loc(key, node), "view '" + name + "' must be a table: [views." + name + "]");
-            return;
-        }
+        const toml::table* t = entry_table("view", "views", name, key, node);
+        if (!t) return;
         ViewDesc vd;
         vd.name = name;
         vd.loc = loc(key, node);
@@ -315,7 +316,7 @@ struct Reader {
     void graph(const toml::table& root) {
         for (auto&& [k, v] : root) {
             const std::string_view ks = k.str();
-            if (ks == "resources" || ks == "passes") {
+            if (ks == "resources" || ks == "passes" || ks == "views") {
                 const toml::table* t = v.as_table();
                 if (!t) {
                     const std::string key(ks); // an lvalue: GCC 12 misfires -Wrestrict on "'" + rvalue
@@ -325,16 +326,11 @@ struct Reader {
                 for (auto&& [name, entry] : *t) {
                     if (ks == "resources")
                         resource(std::string(name.str()), name, entry);
-                    else
+                    else if (ks == "passes")
                         pass(std::string(name.str()), name, entry);
+                    else
+                        view(std::string(name.str()), name, entry);
                 }
-            } else if (ks == "views") {
-                const toml::table* t = v.as_table();
-                if (!t) {
-                    error(loc(k, v), "'views' must be a table: [views.<name>]");
-                    continue;
-                }
-                for (auto&& [name, entry] : *t) view(std::string(name.str()), name, entry);
             } else if (ks == "view") {
                 ctx.desc.default_view.loc = loc(v);
                 get_string(v, "'view'", ctx.desc.default_view.name);
