@@ -33,31 +33,31 @@ glm::dmat4 scale(glm::dvec3 s) {
     return m;
 }
 
-glm::dmat4 rotate_x(double a) {
+namespace {
+
+// A rotation by `a` radians that turns axis u towards axis v: column u becomes cos a * u + sin a * v,
+// column v becomes -sin a * u + cos a * v, the third axis stays.
+glm::dmat4 rotate_towards(int u, int v, double a) {
     glm::dmat4 m(1.0);
-    m[1][1] = std::cos(a);
-    m[1][2] = std::sin(a);
-    m[2][1] = -std::sin(a);
-    m[2][2] = std::cos(a);
+    m[u][u] = std::cos(a);
+    m[u][v] = std::sin(a);
+    m[v][u] = -std::sin(a);
+    m[v][v] = std::cos(a);
     return m;
+}
+
+} // namespace
+
+glm::dmat4 rotate_x(double a) {
+    return rotate_towards(1, 2, a); // y towards z
 }
 
 glm::dmat4 rotate_y(double a) {
-    glm::dmat4 m(1.0);
-    m[0][0] = std::cos(a);
-    m[0][2] = -std::sin(a);
-    m[2][0] = std::sin(a);
-    m[2][2] = std::cos(a);
-    return m;
+    return rotate_towards(2, 0, a); // z towards x
 }
 
 glm::dmat4 rotate_z(double a) {
-    glm::dmat4 m(1.0);
-    m[0][0] = std::cos(a);
-    m[0][1] = std::sin(a);
-    m[1][0] = -std::sin(a);
-    m[1][1] = std::cos(a);
-    return m;
+    return rotate_towards(0, 1, a); // x towards y
 }
 
 namespace {
