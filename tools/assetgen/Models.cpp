@@ -24,6 +24,16 @@ Document single(const std::string& name, const MeshBuf& mesh, const Material& ma
     return doc;
 }
 
+// A building: its body, and trim in the team colour, as one mesh of two primitives.
+Document building(const std::string& name, const MeshBuf& body, const Material& body_material,
+                  const MeshBuf& trim, const std::string& trim_material) {
+    Document doc;
+    doc.materials.push_back(body_material);
+    doc.materials.push_back({trim_material, kTeamBlue, 0.3, 0.5});
+    doc.meshes.push_back({name, {{body, 0}, {trim, 1}}});
+    return doc;
+}
+
 } // namespace
 
 Document worker() {
@@ -78,11 +88,7 @@ Document command_center() {
     trim.append(cylinder(4.2, 0.45, 16), at({0.0, 3.2, 0.0}));    // roof overhang
     trim.append(frustum(1.6, 1.1, 1.2, 8), at({0.0, 3.65, 0.0})); // tower
     trim.append(box({0.5, 1.4, 0.5}), at({0.9, 5.55, 0.0}));      // antenna block
-    Document doc;
-    doc.materials.push_back({"cc_body", {0.62, 0.62, 0.64, 1.0}, 0.5, 0.5});
-    doc.materials.push_back({"cc_trim", kTeamBlue, 0.3, 0.5});
-    doc.meshes.push_back({"command_center", {{body, 0}, {trim, 1}}});
-    return doc;
+    return building("command_center", body, {"cc_body", {0.62, 0.62, 0.64, 1.0}, 0.5, 0.5}, trim, "cc_trim");
 }
 
 Document barracks() {
@@ -97,11 +103,8 @@ Document barracks() {
         trim.append(box({0.32, 2.2, 0.32}), at({2.45 * sx, 1.1, 2.05 * sz}));
     }
     trim.append(box({2.2, 0.25, 0.9}), at({0.0, 1.62, 2.0})); // porch canopy
-    Document doc;
-    doc.materials.push_back({"barracks_body", {0.55, 0.52, 0.48, 1.0}, 0.2, 0.7});
-    doc.materials.push_back({"barracks_trim", kTeamBlue, 0.3, 0.5});
-    doc.meshes.push_back({"barracks", {{body, 0}, {trim, 1}}});
-    return doc;
+    return building("barracks", body, {"barracks_body", {0.55, 0.52, 0.48, 1.0}, 0.2, 0.7}, trim,
+                    "barracks_trim");
 }
 
 Document rock() {
