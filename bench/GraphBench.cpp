@@ -134,6 +134,14 @@ std::string to_toml(const GraphDesc& d) {
     return s;
 }
 
+// The runs of both benchmarks: their argument is the graph's pass count, and they scale as O(N).
+void pass_counts(benchmark::internal::Benchmark* b) {
+    b->RangeMultiplier(10);
+    b->Range(10, 10000); // 10, 100, 1000 and 10000 passes
+    b->Unit(benchmark::kMicrosecond);
+    b->Complexity(benchmark::oN);
+}
+
 void BM_Compile(benchmark::State& state) {
     const GraphDesc desc = make_graph(static_cast<uint32_t>(state.range(0)));
     CompiledGraph plan;
@@ -152,11 +160,7 @@ void BM_Compile(benchmark::State& state) {
     }
     state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_Compile)
-    ->RangeMultiplier(10)
-    ->Range(10, 10000) // 10, 100, 1000 and 10000 passes
-    ->Unit(benchmark::kMicrosecond)
-    ->Complexity(benchmark::oN);
+BENCHMARK(BM_Compile)->Apply(pass_counts);
 
 void BM_Parse(benchmark::State& state) {
     const std::string text = to_toml(make_graph(static_cast<uint32_t>(state.range(0))));
@@ -177,11 +181,7 @@ void BM_Parse(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(text.size()));
     state.SetComplexityN(state.range(0));
 }
-BENCHMARK(BM_Parse)
-    ->RangeMultiplier(10)
-    ->Range(10, 10000) // 10, 100, 1000 and 10000 passes
-    ->Unit(benchmark::kMicrosecond)
-    ->Complexity(benchmark::oN);
+BENCHMARK(BM_Parse)->Apply(pass_counts);
 
 } // namespace
 
