@@ -26,25 +26,14 @@ bool make_builtin(const std::string& name, scene::SceneData& out, std::string* e
         scene::build_lods(out); // drawn at the level of detail its size on screen needs
         return true;
     }
-    if (name == "showcase" || name == "rts")
-        out = scene::showcase_scene();
-    else if (name == "plane")
-        out = scene::plane_scene();
-    else if (name == "box_on_plane")
-        out = scene::box_on_plane_scene();
-    else if (name == "depth_edge")
-        out = scene::depth_edge_scene();
-    else if (name == "thin_poles")
-        out = scene::thin_poles_scene();
-    else if (name == "bad_normals")
-        out = scene::bad_normals_scene();
-    else if (name == "far_plane")
-        out = scene::far_plane_scene(5000.0f);
-    else {
+    // Without the sim (no world), "rts" is the showcase scene.
+    const scene::TestScene* builtin = scene::find_test_scene(name == "rts" ? "showcase" : name);
+    if (!builtin) {
         *error =
             "unknown scene '" + name + "'; see --help for the built-in scenes, or give a .gltf/.glb file";
         return false;
     }
+    out = builtin->build();
     return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include "engine/platform/CommandLine.h"
 #include "engine/scene/Scene.h"
+#include "engine/scene/TestScenes.h"
 
 #include <cstring>
 
@@ -41,8 +42,7 @@ void add_options(CLI::App& app, Options& o) {
                    "debug view: linear_depth, normals, raw_ao, blurred_ao, final_no_ao, final")
         ->type_name("NAME");
     app.add_option("--scene", o.scene,
-                   "rts (the game world), showcase, plane, box_on_plane, depth_edge, thin_poles, "
-                   "bad_normals, far_plane, or a .gltf/.glb file")
+                   "rts (the game world), " + scene::test_scene_names() + ", or a .gltf/.glb file")
         ->type_name("NAME|FILE")
         ->capture_default_str();
     add_whole_number(app, "--units", o.units, "units in the rts world", 1, 100000)->capture_default_str();

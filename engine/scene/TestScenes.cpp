@@ -5,6 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <limits>
+#include <string>
 #include <utility>
 
 namespace shroud::scene {
@@ -172,6 +173,36 @@ SceneData bad_normals_scene() {
     scene.camera = reference.camera;
     scene.light = reference.light;
     return scene;
+}
+
+namespace {
+
+const TestScene kTestScenes[] = {
+    {"showcase", showcase_scene, true},
+    {"plane", plane_scene, true},
+    {"box_on_plane", box_on_plane_scene, true},
+    {"depth_edge", depth_edge_scene, true},
+    {"thin_poles", thin_poles_scene, true},
+    {"bad_normals", bad_normals_scene, false},
+    {"far_plane", [] { return far_plane_scene(5000.0f); }, false},
+};
+
+} // namespace
+
+const TestScene* find_test_scene(std::string_view name) {
+    for (const TestScene& s : kTestScenes)
+        if (name == s.name) return &s;
+    return nullptr;
+}
+
+std::string test_scene_names(bool ao_only) {
+    std::string names;
+    for (const TestScene& s : kTestScenes) {
+        if (ao_only && !s.shows_ao) continue;
+        if (!names.empty()) names += ", ";
+        names += s.name;
+    }
+    return names;
 }
 
 } // namespace shroud::scene

@@ -5,6 +5,9 @@
 
 #include "engine/scene/Scene.h"
 
+#include <string>
+#include <string_view>
+
 namespace shroud::scene {
 
 // A 400 x 400 ground plane in 64 x 64 cells. 1 mesh, 1 instance.
@@ -46,5 +49,17 @@ SceneData offset_scene(SceneData scene, glm::vec3 offset);
 // box_on_plane_scene() whose box has bad normals: per face, one vertex normal zero-length, one NaN,
 // one +Inf and one valid. Positions stay finite.
 SceneData bad_normals_scene();
+
+// The scenes above by the name a --scene option takes (shroud-rts, shroud-aobench): showcase, plane,
+// box_on_plane, depth_edge, thin_poles, bad_normals and far_plane (far_plane_scene(5000)).
+struct TestScene {
+    const char* name;
+    SceneData (*build)();
+    bool shows_ao; // made to show ambient occlusion; false: bad data or depth precision
+};
+// The scene called `name`, or null.
+const TestScene* find_test_scene(std::string_view name);
+// Their names in the order above, comma-separated ("showcase, plane, ..."); ao_only: those that show AO.
+std::string test_scene_names(bool ao_only = false);
 
 } // namespace shroud::scene

@@ -55,8 +55,7 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("--out", o.out, "where aobench.csv, aobench.md and aobench_pareto.png go")
         ->type_name("DIR")
         ->capture_default_str();
-    app.add_option("--scene", o.scene,
-                   "showcase, plane, box_on_plane, depth_edge, thin_poles, or a .gltf/.glb")
+    app.add_option("--scene", o.scene, scene::test_scene_names(/*ao_only=*/true) + ", or a .gltf/.glb")
         ->type_name("NAME|FILE")
         ->capture_default_str();
     app.add_option("--camera", o.cameras,
@@ -115,16 +114,8 @@ void add_options(CLI::App& app, Options& o) {
 }
 
 bool make_scene(const std::string& name, scene::SceneData& s, std::string& error) {
-    if (name == "showcase")
-        s = scene::showcase_scene();
-    else if (name == "plane")
-        s = scene::plane_scene();
-    else if (name == "box_on_plane")
-        s = scene::box_on_plane_scene();
-    else if (name == "depth_edge")
-        s = scene::depth_edge_scene();
-    else if (name == "thin_poles")
-        s = scene::thin_poles_scene();
+    if (const scene::TestScene* builtin = scene::find_test_scene(name); builtin && builtin->shows_ao)
+        s = builtin->build();
     else {
         s = scene::SceneData{};
         if (!scene::load_gltf(name, s, &error)) return false;
