@@ -45,7 +45,7 @@ void add_options(CLI::App& app, Options& o) {
                    "rts (the game world), " + scene::test_scene_names() + ", or a .gltf/.glb file")
         ->type_name("NAME|FILE")
         ->capture_default_str();
-    add_whole_number(app, "--units", o.units, "units in the rts world", 1, 100000)->capture_default_str();
+    add_whole_number(app, "--units", o.units, "units in the rts world", 1, 100000);
     // Checked here (numbers, finite, a direction, a field of view); applied by Game::create.
     app.add_option_function<std::string>(
            "--camera", [&o](const std::string& v) { o.camera = v; },
@@ -57,8 +57,7 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("--include-root", o.include_roots,
                    "let graph includes come from DIR too, besides the graph file's folder tree (repeatable)")
         ->type_name("DIR");
-    add_whole_number(app, "--seed", o.seed, "seed of the world and the scripted session", 0, 0xffffffffu)
-        ->capture_default_str();
+    add_whole_number(app, "--seed", o.seed, "seed of the world and the scripted session", 0, 0xffffffffu);
     app.add_option("--shaders", o.shader_dir,
                    "shader folder (default $SHROUD_SHADER_DIR, else the source tree's shaders/)")
         ->type_name("DIR");
@@ -98,8 +97,7 @@ void add_options(CLI::App& app, Options& o) {
         ->check(extent_list(16384))
         ->default_str(sizes_text(o.perf_sizes));
     add_whole_number(app, "--warmup", o.perf_warmup, "--perf: frames before measuring, reported apart", 0,
-                     1000)
-        ->capture_default_str();
+                     1000);
     add_whole_number(app, "--soak", o.soak_frames,
                      "headless: N frames, the graph reloaded every --soak-reload and resized every "
                      "--soak-resize frames; prints validation messages and resident memory growth after "
@@ -107,10 +105,8 @@ void add_options(CLI::App& app, Options& o) {
                      1, 100000000)
         ->excludes(perf); // two different runs
     add_whole_number(app, "--soak-reload", o.soak_reload, "--soak: frames between graph reloads", 1,
-                     100000000)
-        ->capture_default_str();
-    add_whole_number(app, "--soak-resize", o.soak_resize, "--soak: frames between resizes", 1, 100000000)
-        ->capture_default_str();
+                     100000000);
+    add_whole_number(app, "--soak-resize", o.soak_resize, "--soak: frames between resizes", 1, 100000000);
     app.add_option("--lod-error", o.lod_error_pixels,
                    "largest projected error of a level of detail (0: full meshes)")
         ->type_name("PIXELS")

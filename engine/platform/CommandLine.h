@@ -33,12 +33,16 @@ std::optional<int> parse_or_exit(CLI::App& app, int argc, const char* const* arg
 // take 0x10 and read 010 as octal, which a frame count or a seed never meant, so it rewrites 010 as
 // 10: give it with ->transform(), since ->check() throws the rewrite away.
 CLI::Validator whole_number(uint64_t lo, uint64_t hi);
-// An option taking whole_number(lo, hi), named N in --help; the caller adds the rest (its default
-// shown, what it excludes).
+// An option taking whole_number(lo, hi), named N in --help, with its default shown there unless that
+// lies outside lo..hi: then it stands for "not given" (a frame count of 0 where counts start at 1).
+// The caller adds the rest (what it excludes).
 template <class T>
 CLI::Option* add_whole_number(CLI::App& app, const std::string& flags, T& value,
                               const std::string& description, uint64_t lo, uint64_t hi) {
-    return app.add_option(flags, value, description)->type_name("N")->transform(whole_number(lo, hi));
+    CLI::Option* option =
+        app.add_option(flags, value, description)->type_name("N")->transform(whole_number(lo, hi));
+    if (value >= lo && value <= hi) option->capture_default_str();
+    return option;
 }
 // -w,--width and -h,--height: the image a program makes, each side from 1 to `max` pixels, defaults
 // shown.

@@ -64,15 +64,11 @@ void add_options(CLI::App& app, Options& o) {
         ->type_name("px,py,pz,tx,ty,tz[,fov]")
         ->check(scene::camera_error);
     platform::add_size_options(app, o.width, o.height, 8192, "render width", "render height");
-    add_whole_number(app, "--frames", o.sweep.frames, "timed frames (median)", 1, 10000)
-        ->capture_default_str();
-    add_whole_number(app, "--warmup", o.sweep.warmup, "warm-up frames before the timed ones", 0, 10000)
-        ->capture_default_str();
+    add_whole_number(app, "--frames", o.sweep.frames, "timed frames (median)", 1, 10000);
+    add_whole_number(app, "--warmup", o.sweep.warmup, "warm-up frames before the timed ones", 0, 10000);
     add_whole_number(app, "--rounds", o.sweep.rounds, "time in N round-robin rounds over the configurations",
-                     1, 100)
-        ->capture_default_str();
-    add_whole_number(app, "--rays", o.rays, "reference rays per pixel (rounded up to a square)", 1, 65536)
-        ->capture_default_str();
+                     1, 100);
+    add_whole_number(app, "--rays", o.rays, "reference rays per pixel (rounded up to a square)", 1, 65536);
     // A finite world distance: inf or "1x" would trace a reference nobody asked for.
     app.add_option("--radius", o.radius,
                    "AO radius of the reference, world units (the SSAO radius is fitted to it)")
@@ -80,8 +76,7 @@ void add_options(CLI::App& app, Options& o) {
         ->check(finite_number(0, 1000, true))
         ->capture_default_str();
     add_whole_number(app, "--fit-renders", o.sweep.fit_renders,
-                     "renders per technique for the parameter fit; 0: no fit", 0, 10000)
-        ->capture_default_str();
+                     "renders per technique for the parameter fit; 0: no fit", 0, 10000);
     app.add_flag("--quick", o.sweep.quick, "a handful of configurations (smoke test)");
     app.add_option("--cache", o.cache,
                    "reference cache (default $SHROUD_REFERENCE_CACHE, $XDG_CACHE_HOME/shroud/reference)")
