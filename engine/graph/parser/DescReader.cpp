@@ -53,6 +53,18 @@ struct Reader {
               "unknown key '" + std::string(k.str()) + "' in " + where + "; expected one of: " + expected);
     }
 
+    // A key of a resource, pass or view that none of its own keys matched: `doc` (a string for whoever
+    // reads the file, ignored) or else an unknown key.
+    void doc_or_unknown_key(const toml::key& k, const toml::node& v, const std::string& where,
+                            const char* expected) {
+        if (k.str() == "doc") {
+            std::string ignored;
+            get_string(v, where + ": 'doc'", ignored);
+        } else {
+            unknown_key(k, v, where, expected);
+        }
+    }
+
     void names(const toml::node& n, const std::string& what, std::vector<NameRef>& out) {
         if (n.is_string()) {
             out.push_back({**n.as_string(), loc(n)});
@@ -84,22 +96,24 @@ struct Reader {
         out.slot = text.substr(dot + 1);
     }
 
-    // Entry `name` of [section.name] as a table; null, with an error at its key, if it is not one.
-    const toml::table* entry_table(const char* kind, const char* section, const std::string& name,
-                                   const toml::key& key, const toml::node& node) {
+    // Entry `name` of [section.name]: `desc` gets its name and the location of its key, and the entry is
+    // returned as a table; null, with an error at the key, if it is not one.
+    template <class Desc>
+    const toml::table* open_entry(const char* kind, const char* section, const std::string& name,
+                                  const toml::key& key, const toml::node& node, Desc& desc) {
+        desc.name = name;
+        desc.loc = loc(key, node);
         const toml::table* t = node.as_table();
         if (!t)
-            error(loc(key, node),
+            error(desc.loc,
                   std::string(kind) + " '" + name + "' must be a table: [" + section + "." + name + "]");
         return t;
     }
 
     void resource(const std::string& name, const toml::key& key, const toml::node& node) {
-        const toml::table* t = entry_table("resource", "resources", name, key, node);
-        if (!t) return;
         ResourceDesc r;
-        r.name = name;
-        r.loc = loc(key, node);
+        const toml::table* t = open_entry("resource", "resources", name, key, node, r);
+        if (!t) return;
         r.format_loc = r.size_loc = r.import_loc = r.loc;
         const std::string where = "resource '" + name + "'";
         for (auto&& [k, v] : *t) {
@@ -172,11 +186,8 @@ struct Reader {
                 else
                     error(loc(v),
                           where + ": unknown import '" + kind + "'; expected swapchain, external or history");
-            } else if (ks == "doc") {
-                std::string ignored;
-                get_string(v, where + ": 'doc'", ignored);
             } else {
-                unknown_key(k, v, where, "format, scale, size, clear, import, doc");
+                doc_or_unknown_key(k, v, where, "format, scale, size, clear, import, doc");
             }
         }
         ctx.desc.resources.push_back(std::move(r));
@@ -198,11 +209,9 @@ struct Reader {
     }
 
     void pass(const std::string& name, const toml::key& key, const toml::node& node) {
-        const toml::table* t = entry_table("pass", "passes", name, key, node);
-        if (!t) return;
         PassDesc p;
-        p.name = name;
-        p.loc = loc(key, node);
+        const toml::table* t = open_entry("pass", "passes", name, key, node, p);
+        if (!t) return;
         p.type_loc = p.loc;
         const std::string where = "pass '" + name + "'";
         bool has_type = false;
@@ -251,13 +260,11 @@ struct Reader {
                 get_bool(v, where + ": 'side_effect'", p.side_effect);
             } else if (ks == "enabled") {
                 get_bool(v, where + ": 'enabled'", p.enabled);
-            } else if (ks == "doc") {
-                std::string ignored;
-                get_string(v, where + ": 'doc'", ignored);
             } else {
-                unknown_key(k, v, where,
-                            "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
-                            "after, side_effect, enabled, doc");
+                doc_or_unknown_key(
+                    k, v, where,
+                    "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
+                    "after, side_effect, enabled, doc");
             }
         }
         if (!has_type && p.type.empty())
@@ -271,11 +278,9 @@ struct Reader {
     }
 
     void view(const std::string& name, const toml::key& key, const toml::node& node) {
-        const toml::table* t = entry_table("view", "views", name, key, node);
-        if (!t) return;
         ViewDesc vd;
-        vd.name = name;
-        vd.loc = loc(key, node);
+        const toml::table* t = open_entry("view", "views", name, key, node, vd);
+        if (!t) return;
         const std::string where = "view '" + name + "'";
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
@@ -303,11 +308,8 @@ struct Reader {
                     param(scratch, toml::key(target.substr(dot + 1), pk.source()), pv);
                     for (ParamDesc& pd : scratch.params) vd.params.emplace_back(scratch.name, std::move(pd));
                 }
-            } else if (ks == "doc") {
-                std::string ignored;
-                get_string(v, where + ": 'doc'", ignored);
             } else {
-                unknown_key(k, v, where, "slot, resource, set, doc");
+                doc_or_unknown_key(k, v, where, "slot, resource, set, doc");
             }
         }
         ctx.desc.views.push_back(std::move(vd));
