@@ -158,24 +158,27 @@ void add_ssao_types(PassRegistry& r) {
            .doc = "Shows an image: colour, linear depth, octahedral normals or AO."});
 }
 
+// A placeholder for the pass types a graph's shaders declare.
+PassTypeInfo shader_declared(const char* name, QueueKind queue, const char* doc) {
+    return {.name = name, .queue = queue, .doc = doc, .from_shader = true};
+}
+
 const std::vector<VkFormat> kStorageColor = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_SFLOAT,
                                              VK_FORMAT_R32G32B32A32_SFLOAT};
 
 PassRegistry make_builtin() {
     PassRegistry r;
     // Placeholders: each graph gets one type per shader (render::derive_shader_pass_types).
-    r.add({.name = "fullscreen",
-           .queue = QueueKind::graphics,
-           .doc = "A fragment shader drawn over its colour outputs, declared in the graph file: shader = "
-                  "\"file.frag\"; its sampler2D and image2D uniforms and its outputs are the slots, its push "
-                  "constant members the parameters (docs/writing-a-pass.md).",
-           .from_shader = true});
-    r.add({.name = "compute",
-           .queue = QueueKind::compute,
-           .doc = "A compute shader over its first written storage image, declared in the graph file: shader "
-                  "= \"file.comp\"; its sampler2D and image2D uniforms are the slots, its push constant "
-                  "members the parameters (docs/writing-a-pass.md).",
-           .from_shader = true});
+    r.add(shader_declared(
+        "fullscreen", QueueKind::graphics,
+        "A fragment shader drawn over its colour outputs, declared in the graph file: shader = "
+        "\"file.frag\"; its sampler2D and image2D uniforms and its outputs are the slots, its "
+        "push constant members the parameters (docs/writing-a-pass.md)."));
+    r.add(
+        shader_declared("compute", QueueKind::compute,
+                        "A compute shader over its first written storage image, declared in the graph file: "
+                        "shader = \"file.comp\"; its sampler2D and image2D uniforms are the slots, its push "
+                        "constant members the parameters (docs/writing-a-pass.md)."));
     r.add({.name = "triangle",
            .queue = QueueKind::graphics,
            .slots = {color_output("out", "colour target"),

@@ -56,38 +56,39 @@ inline SlotInfo optional(SlotInfo slot) {
 }
 
 // Parameters; lo and hi bound a number, an integer or each element of a vector, inclusive.
+inline ParamInfo param(const char* name, ParamType type, ParamValue def, const char* doc) {
+    return {.name = name, .type = type, .default_value = std::move(def), .doc = doc};
+}
+inline ParamInfo in_range(ParamInfo p, double lo, double hi) {
+    p.min = lo;
+    p.max = hi;
+    return p;
+}
 inline ParamInfo number(const char* name, double def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::number, .default_value = def, .min = lo, .max = hi, .doc = doc};
+    return in_range(param(name, ParamType::number, def, doc), lo, hi);
 }
 inline ParamInfo integer(const char* name, int64_t def, double lo, double hi, const char* doc) {
-    return {.name = name, .type = ParamType::integer, .default_value = def, .min = lo, .max = hi, .doc = doc};
+    return in_range(param(name, ParamType::integer, def, doc), lo, hi);
 }
 inline ParamInfo boolean(const char* name, bool def, const char* doc) {
-    return {.name = name, .type = ParamType::boolean, .default_value = def, .doc = doc};
+    return param(name, ParamType::boolean, def, doc);
 }
 inline ParamInfo choice(const char* name, const char* def, std::vector<std::string> choices,
                         const char* doc) {
-    return {.name = name,
-            .type = ParamType::string,
-            .default_value = std::string(def),
-            .choices = std::move(choices),
-            .doc = doc};
+    ParamInfo p = param(name, ParamType::string, std::string(def), doc);
+    p.choices = std::move(choices);
+    return p;
 }
 // `sizes`: the element counts accepted.
 inline ParamInfo vector(const char* name, std::vector<double> def, std::vector<uint32_t> sizes,
                         const char* doc) {
-    return {.name = name,
-            .type = ParamType::vector,
-            .default_value = std::move(def),
-            .sizes = std::move(sizes),
-            .doc = doc};
+    ParamInfo p = param(name, ParamType::vector, std::move(def), doc);
+    p.sizes = std::move(sizes);
+    return p;
 }
 inline ParamInfo vector(const char* name, std::vector<double> def, double lo, double hi,
                         std::vector<uint32_t> sizes, const char* doc) {
-    ParamInfo p = vector(name, std::move(def), std::move(sizes), doc);
-    p.min = lo;
-    p.max = hi;
-    return p;
+    return in_range(vector(name, std::move(def), std::move(sizes), doc), lo, hi);
 }
 
 // The parameters of an AO pass's sampling that engine/passes/AoSampling.h reads (AoHandles) besides
