@@ -13,9 +13,7 @@ namespace shroud::graph {
 
 // Where a value came from. `file` indexes GraphDesc::files; line and column are 1-based; 0 means unknown.
 struct SourceLoc {
-    uint32_t file = 0;
-    uint32_t line = 0;
-    uint32_t column = 0;
+    uint32_t file = 0, line = 0, column = 0;
 };
 
 enum class Severity : uint8_t { error, warning, note };
