@@ -27,15 +27,8 @@ const std::vector<std::string> kHemiOutputs = {"linear_depth", "normals", "ao_ra
 class AoHardCases : public test_support::ValidatedGpuTest {
   protected:
     static void SetUpTestSuite() { create_context("shroud_aobench_tests"); }
-    void SetUp() override {
-        ValidatedGpuTest::SetUp();
-        if (HasFatalFailure()) return;
-        h_ = std::make_unique<AoHarness>(*context_, VkExtent2D{160, 90});
-    }
-    void TearDown() override {
-        h_.reset();
-        ValidatedGpuTest::TearDown();
-    }
+    void make_objects() override { h_ = std::make_unique<AoHarness>(*context_, VkExtent2D{160, 90}); }
+    void release_objects() override { h_.reset(); }
 
     // Uploads `s` (when it is not the current scene), loads `graph`, renders one frame of s.camera.
     bool render(const scene::SceneData& s, const std::string& graph, VkExtent2D extent,

@@ -33,16 +33,11 @@ struct Image {
 class SsaoGpuTest : public test_support::ValidatedGpuTest {
   protected:
     static void SetUpTestSuite() { create_context("shroud_ssao_tests"); }
-    void SetUp() override {
-        ValidatedGpuTest::SetUp();
-        if (HasFatalFailure()) return;
+    void make_objects() override {
         // The game's pass types too: assets/graphs/ are the game's graphs.
         renderer_ = std::make_unique<render::Renderer>(*context_, 2, &game::game_pass_factories());
     }
-    void TearDown() override {
-        renderer_.reset();
-        ValidatedGpuTest::TearDown();
-    }
+    void release_objects() override { renderer_.reset(); }
 
     // Renders `scene` through `graph` and keeps `outputs` readable.
     bool render(const scene::SceneData& scene, const std::string& graph, VkExtent2D extent,

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 
 namespace shroud::scene {
 namespace {
@@ -53,20 +55,23 @@ void expect_sane(const SceneData& s) {
     EXPECT_GT(glm::length(s.light.direction), 0.0f);
 }
 
+// The same, and the scene has this many meshes and instances.
+void expect_sane(const SceneData& s, size_t meshes, size_t instances) {
+    expect_sane(s);
+    EXPECT_EQ(s.meshes.size(), meshes);
+    EXPECT_EQ(s.instances.size(), instances);
+}
+
 TEST(TestScenes, Plane) {
     const SceneData s = plane_scene();
-    expect_sane(s);
-    EXPECT_EQ(s.meshes.size(), 1u);
-    EXPECT_EQ(s.instances.size(), 1u);
+    expect_sane(s, 1u, 1u);
     EXPECT_NEAR(s.bounds().max.x - s.bounds().min.x, 400.0f, 1e-3f);
     EXPECT_EQ(s.bounds().max.y, 0.0f);
 }
 
 TEST(TestScenes, BoxOnPlane) {
     const SceneData s = box_on_plane_scene();
-    expect_sane(s);
-    EXPECT_EQ(s.meshes.size(), 2u);
-    EXPECT_EQ(s.instances.size(), 2u);
+    expect_sane(s, 2u, 2u);
     // The box rests on the floor.
     const Aabb box = world_bounds(s, 1);
     EXPECT_NEAR(box.min.y, 0.0f, 1e-6f);
@@ -75,9 +80,7 @@ TEST(TestScenes, BoxOnPlane) {
 
 TEST(TestScenes, DepthEdge) {
     const SceneData s = depth_edge_scene();
-    expect_sane(s);
-    EXPECT_EQ(s.meshes.size(), 2u);
-    EXPECT_EQ(s.instances.size(), 2u);
+    expect_sane(s, 2u, 2u);
     const Aabb wall = world_bounds(s, 1);
     EXPECT_NEAR(wall.min.z, -60.0f, 1e-3f);
     EXPECT_NEAR(wall.max.z, -60.0f, 1e-3f);
@@ -85,9 +88,7 @@ TEST(TestScenes, DepthEdge) {
 
 TEST(TestScenes, Showcase) {
     const SceneData s = showcase_scene();
-    expect_sane(s);
-    EXPECT_EQ(s.meshes.size(), 5u);
-    EXPECT_EQ(s.instances.size(), kShowcaseInstances);
+    expect_sane(s, 5u, kShowcaseInstances);
     // Everything but the floor stands on or above it.
     for (size_t i = 1; i < s.instances.size(); ++i) {
         const Aabb b = world_bounds(s, i);
@@ -97,9 +98,7 @@ TEST(TestScenes, Showcase) {
 
 TEST(TestScenes, ThinPoles) {
     const SceneData s = thin_poles_scene();
-    expect_sane(s);
-    EXPECT_EQ(s.meshes.size(), 5u);
-    EXPECT_EQ(s.instances.size(), 1u + kThinPoles + 2u + kThinPickets + 1u);
+    expect_sane(s, 5u, 1u + kThinPoles + 2u + kThinPickets + 1u);
 }
 
 TEST(TestScenes, FarPlane) {
@@ -144,6 +143,34 @@ TEST(TestScenes, Deterministic) {
     ASSERT_EQ(a.vertices.size(), b.vertices.size());
     EXPECT_EQ(0, std::memcmp(a.vertices.data(), b.vertices.data(), a.vertices.size() * sizeof(Vertex)));
     EXPECT_EQ(a.indices, b.indices);
+}
+
+// The table the tools and the game look scenes up in: every name it lists builds a sane scene, the AO
+// list is the part of it made to show occlusion, and an unknown name finds nothing.
+TEST(TestScenes, ByName) {
+    const std::string all = test_scene_names();
+    const std::string ao = test_scene_names(true);
+    EXPECT_EQ(all.rfind("showcase, plane, ", 0), 0u) << all;
+    EXPECT_NE(all.find("bad_normals"), std::string::npos) << all;
+    EXPECT_EQ(ao.find("bad_normals"), std::string::npos) << ao;
+    EXPECT_NE(ao.find("thin_poles"), std::string::npos) << ao;
+    size_t start = 0, count = 0;
+    while (start < all.size()) {
+        const size_t end = std::min(all.find(", ", start), all.size());
+        const std::string name = all.substr(start, end - start);
+        start = end + 2;
+        ++count;
+        const TestScene* t = find_test_scene(name);
+        ASSERT_NE(t, nullptr) << name;
+        EXPECT_EQ(t->name, name);
+        EXPECT_EQ(ao.find(name) != std::string::npos, t->shows_ao) << name;
+        SCOPED_TRACE(name);
+        expect_sane(t->build());
+    }
+    EXPECT_EQ(count, 7u);
+    EXPECT_EQ(find_test_scene("nope"), nullptr);
+    EXPECT_EQ(find_test_scene(""), nullptr);
+    EXPECT_EQ(find_test_scene("plane "), nullptr);
 }
 
 } // namespace

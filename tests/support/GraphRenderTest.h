@@ -26,9 +26,7 @@ namespace shroud::test_support {
 
 class GraphRenderTest : public ValidatedGpuTest {
   protected:
-    void SetUp() override {
-        ValidatedGpuTest::SetUp();
-        if (HasFatalFailure()) return;
+    void make_objects() override {
         shaders_ = std::make_unique<render::ShaderLibrary>(
             context_->device(),
             [](VkObjectType t, uint64_t h, const char* n) { context_->set_name(t, h, n); });
@@ -36,11 +34,9 @@ class GraphRenderTest : public ValidatedGpuTest {
     }
     // The pass types graphs may use: a suite that registers its own overrides this.
     virtual const render::PassFactories& pass_types() const { return render::builtin_pass_factories(); }
-    void TearDown() override {
-        if (context_) vkDeviceWaitIdle(context_->device());
+    void release_objects() override {
         executor_.reset();
         shaders_.reset();
-        ValidatedGpuTest::TearDown();
     }
 
     graph::GraphDesc parse(const std::string& path) {

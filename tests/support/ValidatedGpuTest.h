@@ -1,7 +1,8 @@
 // The fixture of the GPU test suites: one vk::Context per suite with the Khronos validation layer and
 // synchronization validation on (SHROUD_VALIDATION=1, set by ctest), and a test that fails on any
-// validation message. A suite derives from it, creates the context in SetUpTestSuite and calls the
-// base's TearDown after releasing its own Vulkan objects.
+// validation message. A suite derives from it, creates the context in SetUpTestSuite, and makes the
+// objects its tests share in make_objects() and drops them in release_objects(): the fixture calls
+// them so that every Vulkan object a test made is gone before its messages are counted.
 #pragma once
 
 #include "engine/vk/Context.h"
@@ -25,14 +26,19 @@ class ValidatedGpuTest : public ::testing::Test {
     }
     static void TearDownTestSuite() { context_.reset(); }
 
+    // Per test, after the messages are cleared / after the device is idle and before they are counted.
+    virtual void make_objects() {}
+    virtual void release_objects() {}
+
     void SetUp() override {
         ASSERT_NE(context_, nullptr);
         context_->clear_validation_messages();
+        make_objects();
     }
-    // Call after the suite's own objects are gone.
     void TearDown() override {
         if (!context_) return;
         vkDeviceWaitIdle(context_->device());
+        release_objects();
         std::string all;
         for (const std::string& m : context_->validation_messages()) all += m + "\n";
         EXPECT_EQ(context_->validation_message_count(), 0u) << all;
