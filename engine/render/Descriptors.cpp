@@ -6,28 +6,12 @@
 
 namespace shroud::render {
 
-DescriptorSet& DescriptorSet::operator=(DescriptorSet&& o) noexcept {
-    if (this != &o) {
-        reset();
-        device_ = std::exchange(o.device_, VK_NULL_HANDLE);
-        pool_ = std::exchange(o.pool_, VK_NULL_HANDLE);
-        set_ = std::exchange(o.set_, VK_NULL_HANDLE);
-    }
-    return *this;
-}
-
-void DescriptorSet::reset() {
-    if (pool_) vkDestroyDescriptorPool(device_, pool_, nullptr);
-    pool_ = VK_NULL_HANDLE;
-    set_ = VK_NULL_HANDLE;
-}
-
 bool DescriptorSet::create(const vk::Context& context, const shader::PipelineLayout& layout, uint32_t set,
                            std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
                            std::string* error, const char* name) {
     if (!create(context.device(), layout, set, images, buffers, error)) return false;
     const std::string pool = std::string(name) + " descriptor pool";
-    context.set_name(pool_, pool.c_str());
+    context.set_name(pool_.get(), pool.c_str());
     context.set_name(set_, name);
     return true;
 }
@@ -36,7 +20,6 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
                            std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
                            std::string* error) {
     reset();
-    device_ = device;
     const auto& sets = layout.layout().sets;
     if (set >= sets.size()) {
         if (error) *error += "the shaders declare no descriptor set " + std::to_string(set) + "\n";
@@ -53,9 +36,11 @@ bool DescriptorSet::create(VkDevice device, const shader::PipelineLayout& layout
     pci.maxSets = 1;
     pci.poolSizeCount = static_cast<uint32_t>(sizes.size());
     pci.pPoolSizes = sizes.data();
-    SHROUD_VK_CHECK(vkCreateDescriptorPool(device, &pci, nullptr, &pool_));
+    VkDescriptorPool pool = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateDescriptorPool(device, &pci, nullptr, &pool));
+    pool_ = {device, pool};
     VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-    ai.descriptorPool = pool_;
+    ai.descriptorPool = pool;
     ai.descriptorSetCount = 1;
     ai.pSetLayouts = &layout.set_layouts()[set];
     SHROUD_VK_CHECK(vkAllocateDescriptorSets(device, &ai, &set_));

@@ -5,6 +5,7 @@
 
 #include "engine/shader/Program.h"
 #include "engine/vk/Context.h"
+#include "engine/vk/Unique.h"
 
 #include <span>
 #include <string>
@@ -25,15 +26,9 @@ struct BufferBinding {
     VkDeviceSize range = VK_WHOLE_SIZE;
 };
 
+// Move-only: it owns its descriptor pool, and the set is freed with the pool.
 class DescriptorSet {
   public:
-    DescriptorSet() = default;
-    ~DescriptorSet() { reset(); }
-    DescriptorSet(DescriptorSet&& o) noexcept { *this = std::move(o); }
-    DescriptorSet& operator=(DescriptorSet&& o) noexcept;
-    DescriptorSet(const DescriptorSet&) = delete;
-    DescriptorSet& operator=(const DescriptorSet&) = delete;
-
     // Allocates set `set` of `layout` and writes every binding. Fails (with a message) when a name is
     // not in the shader or a binding of the set is left unwritten.
     bool create(VkDevice device, const shader::PipelineLayout& layout, uint32_t set,
@@ -43,13 +38,12 @@ class DescriptorSet {
     bool create(const vk::Context& context, const shader::PipelineLayout& layout, uint32_t set,
                 std::span<const ImageBinding> images, std::span<const BufferBinding> buffers,
                 std::string* error, const char* name);
-    VkDescriptorSet handle() const { return set_; }
-    void reset();
+    VkDescriptorSet handle() const { return pool_ ? set_ : VK_NULL_HANDLE; }
+    void reset() { pool_.reset(); }
 
   private:
-    VkDevice device_ = VK_NULL_HANDLE;
-    VkDescriptorPool pool_ = VK_NULL_HANDLE;
-    VkDescriptorSet set_ = VK_NULL_HANDLE;
+    vk::Unique<vkDestroyDescriptorPool> pool_;
+    VkDescriptorSet set_ = VK_NULL_HANDLE; // allocated from pool_
 };
 
 } // namespace shroud::render

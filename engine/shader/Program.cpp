@@ -77,25 +77,9 @@ ShaderModule ShaderModule::create(VkDevice device, std::span<const uint32_t> spi
     VkShaderModule module = VK_NULL_HANDLE;
     if (!check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule", name, errors))
         return out;
-    out.device_ = device;
-    out.module_ = module;
+    out.module_ = {device, module};
     name_object(name_fn, VK_OBJECT_TYPE_SHADER_MODULE, module, name);
     return out;
-}
-
-ShaderModule& ShaderModule::operator=(ShaderModule&& other) noexcept {
-    if (this != &other) {
-        reset();
-        device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-        module_ = std::exchange(other.module_, VK_NULL_HANDLE);
-    }
-    return *this;
-}
-
-void ShaderModule::reset() {
-    if (module_ != VK_NULL_HANDLE) vkDestroyShaderModule(device_, module_, nullptr);
-    module_ = VK_NULL_HANDLE;
-    device_ = VK_NULL_HANDLE;
 }
 
 // --- PipelineLayout ---
@@ -111,7 +95,6 @@ PipelineLayout PipelineLayout::create(VkDevice device, const PipelineLayoutDesc&
             report(errors, (layout_name.empty() ? "" : "pipeline layout '" + layout_name + "': ") + e);
         return out;
     }
-    out.device_ = device;
     out.push_descriptor_ = desc.push_descriptor;
 
     // Vulkan needs a layout for every set number below the highest used, and push descriptors live in set 0.
@@ -168,6 +151,7 @@ PipelineLayout PipelineLayout::create(VkDevice device, const PipelineLayoutDesc&
             out.reset();
             return out;
         }
+        out.owned_set_layouts_.emplace_back(device, set_layout);
         out.set_layouts_.push_back(set_layout);
         name_object(name_fn, VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, set_layout, set_name.c_str());
     }
@@ -183,34 +167,10 @@ PipelineLayout PipelineLayout::create(VkDevice device, const PipelineLayoutDesc&
         out.reset();
         return out;
     }
-    out.layout_ = layout;
+    out.layout_ = {device, layout};
     out.merged_ = std::move(merged);
     name_object(name_fn, VK_OBJECT_TYPE_PIPELINE_LAYOUT, layout, desc.name);
     return out;
-}
-
-PipelineLayout& PipelineLayout::operator=(PipelineLayout&& other) noexcept {
-    if (this != &other) {
-        reset();
-        device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-        layout_ = std::exchange(other.layout_, VK_NULL_HANDLE);
-        set_layouts_ = std::move(other.set_layouts_);
-        other.set_layouts_.clear();
-        merged_ = std::move(other.merged_);
-        other.merged_ = {};
-        push_descriptor_ = std::exchange(other.push_descriptor_, false);
-    }
-    return *this;
-}
-
-void PipelineLayout::reset() {
-    if (layout_ != VK_NULL_HANDLE) vkDestroyPipelineLayout(device_, layout_, nullptr);
-    for (VkDescriptorSetLayout s : set_layouts_) vkDestroyDescriptorSetLayout(device_, s, nullptr);
-    layout_ = VK_NULL_HANDLE;
-    set_layouts_.clear();
-    merged_ = {};
-    device_ = VK_NULL_HANDLE;
-    push_descriptor_ = false;
 }
 
 const DescriptorBinding* PipelineLayout::find_binding(std::string_view name) const {
@@ -251,22 +211,6 @@ VkSpecializationInfo SpecializationConstants::info() const {
 }
 
 // --- Pipeline ---
-
-Pipeline& Pipeline::operator=(Pipeline&& other) noexcept {
-    if (this != &other) {
-        reset();
-        device_ = std::exchange(other.device_, VK_NULL_HANDLE);
-        pipeline_ = std::exchange(other.pipeline_, VK_NULL_HANDLE);
-        bind_point_ = other.bind_point_;
-    }
-    return *this;
-}
-
-void Pipeline::reset() {
-    if (pipeline_ != VK_NULL_HANDLE) vkDestroyPipeline(device_, pipeline_, nullptr);
-    pipeline_ = VK_NULL_HANDLE;
-    device_ = VK_NULL_HANDLE;
-}
 
 Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& desc, const NameFn& name_fn,
                                   std::vector<std::string>* errors) {

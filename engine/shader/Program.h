@@ -4,10 +4,10 @@
 // rendering and compute.
 //
 // These take a plain VkDevice so they do not depend on vk::Context; pass a NameFn (e.g. a lambda over
-// Context::set_name) to give the objects debug names. All objects are move-only RAII owners: they
-// destroy their handle in the destructor, so they must not outlive the VkDevice, and the GPU must be
-// done with a pipeline or layout before it is destroyed (the caller defers destruction past the frames
-// in flight).
+// Context::set_name) to give the objects debug names. All objects are move-only RAII owners (their
+// handles are vk::Unique members): they destroy their handle in the destructor or in reset(), which
+// leaves them empty, so they must not outlive the VkDevice, and the GPU must be done with a pipeline or
+// layout before it is destroyed (the caller defers destruction past the frames in flight).
 //
 // Failures (a VkResult other than VK_SUCCESS, conflicting bindings) return an empty object
 // (`!obj`, handle() == VK_NULL_HANDLE) and append a message to `errors` when it is non-null.
@@ -27,6 +27,7 @@
 
 #include "engine/shader/Reflection.h"
 #include "engine/shader/ShaderCompiler.h"
+#include "engine/vk/Unique.h"
 
 namespace shroud::shader {
 
@@ -39,19 +40,13 @@ class ShaderModule {
     // `spirv` must be valid SPIR-V (e.g. CompileResult::spirv); it is copied by Vulkan.
     static ShaderModule create(VkDevice device, std::span<const uint32_t> spirv, const char* name = nullptr,
                                const NameFn& name_fn = {}, std::vector<std::string>* errors = nullptr);
-    ShaderModule(ShaderModule&& other) noexcept { *this = std::move(other); }
-    ShaderModule& operator=(ShaderModule&& other) noexcept;
-    ShaderModule(const ShaderModule&) = delete;
-    ShaderModule& operator=(const ShaderModule&) = delete;
-    ~ShaderModule() { reset(); }
 
-    void reset();
-    VkShaderModule handle() const { return module_; }
-    explicit operator bool() const { return module_ != VK_NULL_HANDLE; }
+    void reset() { module_.reset(); }
+    VkShaderModule handle() const { return module_.get(); }
+    explicit operator bool() const { return static_cast<bool>(module_); }
 
   private:
-    VkDevice device_ = VK_NULL_HANDLE;
-    VkShaderModule module_ = VK_NULL_HANDLE;
+    vk::Unique<vkDestroyShaderModule> module_;
 };
 
 struct BindingIndex {
@@ -79,15 +74,10 @@ class PipelineLayout {
     PipelineLayout() = default;
     static PipelineLayout create(VkDevice device, const PipelineLayoutDesc& desc, const NameFn& name_fn = {},
                                  std::vector<std::string>* errors = nullptr);
-    PipelineLayout(PipelineLayout&& other) noexcept { *this = std::move(other); }
-    PipelineLayout& operator=(PipelineLayout&& other) noexcept;
-    PipelineLayout(const PipelineLayout&) = delete;
-    PipelineLayout& operator=(const PipelineLayout&) = delete;
-    ~PipelineLayout() { reset(); }
 
-    void reset();
-    VkPipelineLayout handle() const { return layout_; }
-    explicit operator bool() const { return layout_ != VK_NULL_HANDLE; }
+    void reset() { *this = PipelineLayout(); }
+    VkPipelineLayout handle() const { return layout_.get(); }
+    explicit operator bool() const { return static_cast<bool>(layout_); }
 
     // One per set number 0..N-1 (unused numbers get an empty layout); allocate descriptor sets with these.
     std::span<const VkDescriptorSetLayout> set_layouts() const { return set_layouts_; }
@@ -95,18 +85,20 @@ class PipelineLayout {
     const MergedLayout& layout() const { return merged_; }
     // The push constant range (size 0 when the pipeline has none).
     const VkPushConstantRange& push_constants() const { return merged_.push_constants; }
-    bool push_descriptor() const { return push_descriptor_; }
+    bool push_descriptor() const { return layout_ && push_descriptor_; }
     // {set, binding} of the descriptor whose GLSL variable (or, for an instance-less block, block type)
     // is called `name`; nullopt when no stage declares it. Resolve once when building a pass, not per frame.
     std::optional<BindingIndex> binding_index(std::string_view name) const;
     const DescriptorBinding* find_binding(std::string_view name) const;
 
   private:
-    VkDevice device_ = VK_NULL_HANDLE;
-    VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    std::vector<VkDescriptorSetLayout> set_layouts_;
     MergedLayout merged_;
     bool push_descriptor_ = false;
+    // The set layouts' owners, and their handles again as one array for set_layouts(). Declared before
+    // layout_, so the pipeline layout is destroyed first.
+    std::vector<vk::Unique<vkDestroyDescriptorSetLayout>> owned_set_layouts_;
+    std::vector<VkDescriptorSetLayout> set_layouts_;
+    vk::Unique<vkDestroyPipelineLayout> layout_;
 };
 
 // Specialization constant values, by constant_id. Values are 4 bytes (bool becomes VkBool32).
@@ -136,21 +128,15 @@ class Pipeline {
   public:
     Pipeline() = default;
     Pipeline(VkDevice device, VkPipeline pipeline, VkPipelineBindPoint bind_point)
-        : device_(device), pipeline_(pipeline), bind_point_(bind_point) {}
-    Pipeline(Pipeline&& other) noexcept { *this = std::move(other); }
-    Pipeline& operator=(Pipeline&& other) noexcept;
-    Pipeline(const Pipeline&) = delete;
-    Pipeline& operator=(const Pipeline&) = delete;
-    ~Pipeline() { reset(); }
+        : pipeline_(device, pipeline), bind_point_(bind_point) {}
 
-    void reset();
-    VkPipeline handle() const { return pipeline_; }
+    void reset() { pipeline_.reset(); }
+    VkPipeline handle() const { return pipeline_.get(); }
     VkPipelineBindPoint bind_point() const { return bind_point_; }
-    explicit operator bool() const { return pipeline_ != VK_NULL_HANDLE; }
+    explicit operator bool() const { return static_cast<bool>(pipeline_); }
 
   private:
-    VkDevice device_ = VK_NULL_HANDLE;
-    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    vk::Unique<vkDestroyPipeline> pipeline_;
     VkPipelineBindPoint bind_point_ = VK_PIPELINE_BIND_POINT_GRAPHICS;
 };
 

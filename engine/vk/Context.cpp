@@ -314,11 +314,11 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
         messenger_info.pNext = nullptr;
         if (create_messenger)
             SHROUD_VK_CHECK(create_messenger(instance_, &messenger_info, nullptr, &messenger_));
-        set_object_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+        debug_utils_.set_object_name = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
             vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
-        cmd_begin_label_ = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
+        debug_utils_.cmd_begin_label = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
             vkGetInstanceProcAddr(instance_, "vkCmdBeginDebugUtilsLabelEXT"));
-        cmd_end_label_ = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
+        debug_utils_.cmd_end_label = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
             vkGetInstanceProcAddr(instance_, "vkCmdEndDebugUtilsLabelEXT"));
     }
 
@@ -445,25 +445,28 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
     pool_info.queueFamilyIndex = queue_family_;
-    SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &immediate_pool_));
-    set_name(immediate_pool_, "immediate_submit pool");
+    VkCommandPool pool = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &pool));
+    immediate_.pool = {device_, pool};
+    set_name(pool, "immediate_submit pool");
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = immediate_pool_;
+    alloc.commandPool = pool;
     alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     alloc.commandBufferCount = 1;
-    SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &immediate_cmd_));
-    set_name(immediate_cmd_, "immediate_submit commands");
+    SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &immediate_.cmd));
+    set_name(immediate_.cmd, "immediate_submit commands");
     VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &immediate_fence_));
-    set_name(immediate_fence_, "immediate_submit fence");
+    VkFence fence = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &fence));
+    immediate_.fence = {device_, fence};
+    set_name(fence, "immediate_submit fence");
     return true;
 }
 
 Context::~Context() {
     if (device_) {
         vkDeviceWaitIdle(device_);
-        if (immediate_fence_) vkDestroyFence(device_, immediate_fence_, nullptr);
-        if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
+        immediate_ = {};
         vkDestroyDevice(device_, nullptr);
     }
     if (messenger_) {
@@ -514,23 +517,23 @@ uint64_t Context::process_message_count() {
 }
 
 void Context::set_name(VkObjectType type, uint64_t handle, const char* name) const {
-    if (!set_object_name_ || !device_ || handle == 0 || !name) return;
+    if (!debug_utils_.set_object_name || !device_ || handle == 0 || !name) return;
     VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
     info.objectType = type;
     info.objectHandle = handle;
     info.pObjectName = name;
-    SHROUD_VK_CHECK(set_object_name_(device_, &info));
+    SHROUD_VK_CHECK(debug_utils_.set_object_name(device_, &info));
 }
 
 void Context::begin_label(VkCommandBuffer cmd, const char* name) const {
-    if (!cmd_begin_label_) return;
+    if (!debug_utils_.cmd_begin_label) return;
     VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
     label.pLabelName = name ? name : "";
-    cmd_begin_label_(cmd, &label);
+    debug_utils_.cmd_begin_label(cmd, &label);
 }
 
 void Context::end_label(VkCommandBuffer cmd) const {
-    if (cmd_end_label_) cmd_end_label_(cmd);
+    if (debug_utils_.cmd_end_label) debug_utils_.cmd_end_label(cmd);
 }
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const {
@@ -543,21 +546,22 @@ uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags pro
 }
 
 void Context::immediate_submit(const std::function<void(VkCommandBuffer)>& fn) {
-    SHROUD_VK_CHECK(vkResetCommandBuffer(immediate_cmd_, 0));
+    VkFence fence = immediate_.fence.get();
+    SHROUD_VK_CHECK(vkResetCommandBuffer(immediate_.cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    SHROUD_VK_CHECK(vkBeginCommandBuffer(immediate_cmd_, &begin));
-    fn(immediate_cmd_);
-    SHROUD_VK_CHECK(vkEndCommandBuffer(immediate_cmd_));
+    SHROUD_VK_CHECK(vkBeginCommandBuffer(immediate_.cmd, &begin));
+    fn(immediate_.cmd);
+    SHROUD_VK_CHECK(vkEndCommandBuffer(immediate_.cmd));
 
     VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-    cmd_info.commandBuffer = immediate_cmd_;
+    cmd_info.commandBuffer = immediate_.cmd;
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmd_info;
-    SHROUD_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, immediate_fence_));
-    SHROUD_VK_CHECK(vkWaitForFences(device_, 1, &immediate_fence_, VK_TRUE, UINT64_MAX));
-    SHROUD_VK_CHECK(vkResetFences(device_, 1, &immediate_fence_));
+    SHROUD_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence));
+    SHROUD_VK_CHECK(vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX));
+    SHROUD_VK_CHECK(vkResetFences(device_, 1, &fence));
 }
 
 } // namespace shroud::vk

@@ -5,6 +5,8 @@
 // Threading: the const accessors, set_name() and the validation counters may be called from any
 // thread. immediate_submit() and the queue are externally synchronised: one thread at a time.
 
+#include "engine/vk/Unique.h"
+
 #include <vulkan/vulkan.h>
 
 #include <atomic>
@@ -81,7 +83,7 @@ class Context {
     // Number of meaningful bits in a timestamp of queue(); 0 when the queue has no timestamps.
     uint32_t timestamp_valid_bits() const { return timestamp_valid_bits_; }
     bool validation_enabled() const { return validation_; }
-    bool debug_utils_enabled() const { return set_object_name_ != nullptr; }
+    bool debug_utils_enabled() const { return debug_utils_.set_object_name != nullptr; }
 
     // Every validation-layer or loader message of severity WARNING or ERROR (types general,
     // validation and performance) is counted, stored and printed to stderr prefixed by "[vulkan]".
@@ -141,13 +143,21 @@ class Context {
     mutable std::atomic<VkDeviceSize> memory_allocated_{0};
     friend class Memory;
 
-    VkCommandPool immediate_pool_ = VK_NULL_HANDLE;
-    VkCommandBuffer immediate_cmd_ = VK_NULL_HANDLE;
-    VkFence immediate_fence_ = VK_NULL_HANDLE;
+    // What immediate_submit() records into and waits on; destroyed before the device.
+    struct ImmediateSubmit {
+        Unique<vkDestroyCommandPool> pool;
+        VkCommandBuffer cmd = VK_NULL_HANDLE; // freed with the pool
+        Unique<vkDestroyFence> fence;
+    };
+    ImmediateSubmit immediate_;
 
-    PFN_vkSetDebugUtilsObjectNameEXT set_object_name_ = nullptr;
-    PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label_ = nullptr;
-    PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label_ = nullptr;
+    // The VK_EXT_debug_utils entry points; null without the extension.
+    struct DebugUtils {
+        PFN_vkSetDebugUtilsObjectNameEXT set_object_name = nullptr;
+        PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label = nullptr;
+        PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label = nullptr;
+    };
+    DebugUtils debug_utils_;
 
     mutable std::mutex messages_mutex_;
     std::vector<std::string> messages_;

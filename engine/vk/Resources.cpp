@@ -3,7 +3,6 @@
 #include "engine/vk/Check.h"
 
 #include <cstring>
-#include <utility>
 
 namespace shroud::vk {
 namespace {
@@ -91,13 +90,13 @@ Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memo
     SHROUD_ASSERT(size > 0, "Memory::allocate: size must be > 0");
     SHROUD_ASSERT(memory_type_index < context.memory_properties().memoryTypeCount,
                   "Memory::allocate: memory type index out of range");
-    Memory m;
-    m.context_ = &context;
-    m.size_ = size;
-    m.type_ = memory_type_index;
-    SHROUD_VK_CHECK(allocate_memory(context, size, memory_type_index, &m.memory_, context.memory_allocated_,
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(allocate_memory(context, size, memory_type_index, &memory, context.memory_allocated_,
                                     context.memory_budget_));
-    context.set_name(m.memory_, name);
+    Memory m;
+    m.memory_ = {Allocation{&context, size}, memory};
+    m.type_ = memory_type_index;
+    context.set_name(memory, name);
     return m;
 }
 
@@ -116,45 +115,19 @@ Memory Memory::try_allocate(const Context& context, const VkMemoryRequirements& 
         *result = VK_ERROR_FEATURE_NOT_PRESENT;
         return m;
     }
-    *result = allocate_memory(context, requirements.size, type, &m.memory_, context.memory_allocated_,
+    VkDeviceMemory memory = VK_NULL_HANDLE;
+    *result = allocate_memory(context, requirements.size, type, &memory, context.memory_allocated_,
                               context.memory_budget_);
-    if (*result != VK_SUCCESS) {
-        m.memory_ = VK_NULL_HANDLE;
-        return m;
-    }
-    m.context_ = &context;
-    m.size_ = requirements.size;
+    if (*result != VK_SUCCESS) return m;
+    m.memory_ = {Allocation{&context, requirements.size}, memory};
     m.type_ = type;
-    context.set_name(m.memory_, name);
+    context.set_name(memory, name);
     return m;
 }
 
-Memory::~Memory() {
-    reset();
-}
-
-Memory::Memory(Memory&& other) noexcept
-    : context_(other.context_), memory_(std::exchange(other.memory_, VK_NULL_HANDLE)),
-      size_(std::exchange(other.size_, 0)), type_(other.type_) {}
-
-Memory& Memory::operator=(Memory&& other) noexcept {
-    if (this != &other) {
-        reset();
-        context_ = other.context_;
-        memory_ = std::exchange(other.memory_, VK_NULL_HANDLE);
-        size_ = std::exchange(other.size_, 0);
-        type_ = other.type_;
-    }
-    return *this;
-}
-
-void Memory::reset() {
-    if (memory_) {
-        vkFreeMemory(context_->device(), memory_, nullptr);
-        context_->memory_allocated_.fetch_sub(size_);
-    }
-    memory_ = VK_NULL_HANDLE;
-    size_ = 0;
+void Memory::free(Allocation allocation, VkDeviceMemory memory, const VkAllocationCallbacks* allocator) {
+    vkFreeMemory(allocation.context->device(), memory, allocator);
+    allocation.context->memory_allocated_.fetch_sub(allocation.size);
 }
 
 // ---- Image -------------------------------------------------------------------------------------
@@ -192,12 +165,11 @@ Image Image::try_create_unbound(const Context& context, const ImageDesc& desc, V
         *result = VK_ERROR_FORMAT_NOT_SUPPORTED;
         return Image{};
     }
-    *result = vkCreateImage(context.device(), &info, nullptr, &img.image_);
-    if (*result != VK_SUCCESS) {
-        img.image_ = VK_NULL_HANDLE;
-        return Image{};
-    }
-    if (!img.name_.empty()) context.set_name(img.image_, img.name_.c_str());
+    VkImage image = VK_NULL_HANDLE;
+    *result = vkCreateImage(context.device(), &info, nullptr, &image);
+    if (*result != VK_SUCCESS) return Image{};
+    img.image_ = {context.device(), image};
+    if (!img.name_.empty()) context.set_name(image, img.name_.c_str());
     return img;
 }
 
@@ -224,7 +196,7 @@ Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult*
 VkMemoryRequirements Image::memory_requirements() const {
     SHROUD_ASSERT(valid(), "Image::memory_requirements on an empty image");
     VkMemoryRequirements req{};
-    vkGetImageMemoryRequirements(context_->device(), image_, &req);
+    vkGetImageMemoryRequirements(context_->device(), image(), &req);
     return req;
 }
 
@@ -236,7 +208,7 @@ VkResult Image::try_bind(VkDeviceMemory memory, VkDeviceSize offset) {
     SHROUD_ASSERT(valid(), "Image::bind on an empty image");
     SHROUD_ASSERT(!bound(), "Image::bind called twice");
     SHROUD_ASSERT(memory != VK_NULL_HANDLE, "Image::bind: memory is null");
-    if (const VkResult r = vkBindImageMemory(context_->device(), image_, memory, offset); r != VK_SUCCESS)
+    if (const VkResult r = vkBindImageMemory(context_->device(), image(), memory, offset); r != VK_SUCCESS)
         return r;
     bound_ = true;
     constexpr VkImageUsageFlags kViewUsage =
@@ -246,19 +218,19 @@ VkResult Image::try_bind(VkDeviceMemory memory, VkDeviceSize offset) {
     if (!(desc_.usage & kViewUsage)) return VK_SUCCESS; // a transfer-only image has no view
 
     VkImageViewCreateInfo view{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    view.image = image_;
+    view.image = image();
     view.viewType = VK_IMAGE_VIEW_TYPE_2D;
     view.format = desc_.format;
     view.subresourceRange.aspectMask = desc_.aspect;
     view.subresourceRange.levelCount = desc_.mip_levels;
     view.subresourceRange.layerCount = 1;
-    if (const VkResult r = vkCreateImageView(context_->device(), &view, nullptr, &view_); r != VK_SUCCESS) {
-        view_ = VK_NULL_HANDLE;
+    VkImageView created = VK_NULL_HANDLE;
+    if (const VkResult r = vkCreateImageView(context_->device(), &view, nullptr, &created); r != VK_SUCCESS)
         return r;
-    }
+    view_ = {context_->device(), created};
     if (!name_.empty()) {
         const std::string view_name = name_ + " view";
-        context_->set_name(view_, view_name.c_str());
+        context_->set_name(created, view_name.c_str());
     }
     return VK_SUCCESS;
 }
@@ -271,59 +243,25 @@ VkImageSubresourceRange Image::subresource_range() const {
     return range;
 }
 
-Image::~Image() {
-    reset();
-}
-
-Image::Image(Image&& other) noexcept
-    : context_(other.context_), desc_(other.desc_), name_(std::move(other.name_)),
-      image_(std::exchange(other.image_, VK_NULL_HANDLE)), view_(std::exchange(other.view_, VK_NULL_HANDLE)),
-      bound_(std::exchange(other.bound_, false)), owned_memory_(std::move(other.owned_memory_)) {}
-
-Image& Image::operator=(Image&& other) noexcept {
-    if (this != &other) {
-        reset();
-        context_ = other.context_;
-        desc_ = other.desc_;
-        name_ = std::move(other.name_);
-        image_ = std::exchange(other.image_, VK_NULL_HANDLE);
-        view_ = std::exchange(other.view_, VK_NULL_HANDLE);
-        bound_ = std::exchange(other.bound_, false);
-        owned_memory_ = std::move(other.owned_memory_);
-    }
-    return *this;
-}
-
-void Image::reset() {
-    if (view_) vkDestroyImageView(context_->device(), view_, nullptr);
-    if (image_) vkDestroyImage(context_->device(), image_, nullptr);
-    view_ = VK_NULL_HANDLE;
-    image_ = VK_NULL_HANDLE;
-    bound_ = false;
-    owned_memory_ = Memory(); // after the image: memory is freed once nothing is bound to it
-}
-
 // ---- Buffer ------------------------------------------------------------------------------------
 
 Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResult* result) {
     SHROUD_ASSERT(desc.size > 0, "Buffer: size must be > 0");
     SHROUD_ASSERT(desc.usage != 0, "Buffer: usage must be set");
     Buffer b;
-    b.context_ = &context;
     b.size_ = desc.size;
     VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     info.size = desc.size;
     info.usage = desc.usage;
     info.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
-    *result = vkCreateBuffer(context.device(), &info, nullptr, &b.buffer_);
-    if (*result != VK_SUCCESS) {
-        b.buffer_ = VK_NULL_HANDLE;
-        return Buffer{};
-    }
-    context.set_name(b.buffer_, desc.name);
+    VkBuffer buffer = VK_NULL_HANDLE;
+    *result = vkCreateBuffer(context.device(), &info, nullptr, &buffer);
+    if (*result != VK_SUCCESS) return Buffer{};
+    b.buffer_ = {context.device(), buffer};
+    context.set_name(buffer, desc.name);
 
     VkMemoryRequirements req{};
-    vkGetBufferMemoryRequirements(context.device(), b.buffer_, &req);
+    vkGetBufferMemoryRequirements(context.device(), buffer, &req);
     constexpr VkMemoryPropertyFlags kHost =
         VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     uint32_t type = UINT32_MAX;
@@ -344,7 +282,7 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
     req.memoryTypeBits = 1u << type;
     b.memory_ = Memory::try_allocate(context, req, 0, memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Buffer{};
-    *result = vkBindBufferMemory(context.device(), b.buffer_, b.memory_.memory(), 0);
+    *result = vkBindBufferMemory(context.device(), buffer, b.memory_.memory(), 0);
     if (*result != VK_SUCCESS) return Buffer{};
     if (desc.memory != BufferMemory::device_local) {
         *result = vkMapMemory(context.device(), b.memory_.memory(), 0, VK_WHOLE_SIZE, 0, &b.mapped_);
@@ -357,41 +295,10 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
     return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
 }
 
-Buffer::~Buffer() {
-    reset();
-}
-
-Buffer::Buffer(Buffer&& other) noexcept
-    : context_(other.context_), buffer_(std::exchange(other.buffer_, VK_NULL_HANDLE)),
-      size_(std::exchange(other.size_, 0)), mapped_(std::exchange(other.mapped_, nullptr)),
-      memory_(std::move(other.memory_)) {}
-
-Buffer& Buffer::operator=(Buffer&& other) noexcept {
-    if (this != &other) {
-        reset();
-        context_ = other.context_;
-        buffer_ = std::exchange(other.buffer_, VK_NULL_HANDLE);
-        size_ = std::exchange(other.size_, 0);
-        mapped_ = std::exchange(other.mapped_, nullptr);
-        memory_ = std::move(other.memory_);
-    }
-    return *this;
-}
-
-void Buffer::reset() {
-    if (buffer_) vkDestroyBuffer(context_->device(), buffer_, nullptr);
-    buffer_ = VK_NULL_HANDLE;
-    mapped_ = nullptr; // freeing the memory unmaps it
-    memory_ = Memory();
-    size_ = 0;
-}
-
 // ---- Sampler -----------------------------------------------------------------------------------
 
 Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddressMode address_mode,
                         const char* name) {
-    Sampler s;
-    s.context_ = &context;
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = filter;
     info.minFilter = filter;
@@ -403,30 +310,12 @@ Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddres
     info.minLod = 0.0f;
     info.maxLod = VK_LOD_CLAMP_NONE;
     info.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
-    SHROUD_VK_CHECK(vkCreateSampler(context.device(), &info, nullptr, &s.sampler_));
-    context.set_name(s.sampler_, name);
+    VkSampler sampler = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateSampler(context.device(), &info, nullptr, &sampler));
+    context.set_name(sampler, name);
+    Sampler s;
+    s.sampler_ = {context.device(), sampler};
     return s;
-}
-
-Sampler::~Sampler() {
-    reset();
-}
-
-Sampler::Sampler(Sampler&& other) noexcept
-    : context_(other.context_), sampler_(std::exchange(other.sampler_, VK_NULL_HANDLE)) {}
-
-Sampler& Sampler::operator=(Sampler&& other) noexcept {
-    if (this != &other) {
-        reset();
-        context_ = other.context_;
-        sampler_ = std::exchange(other.sampler_, VK_NULL_HANDLE);
-    }
-    return *this;
-}
-
-void Sampler::reset() {
-    if (sampler_) vkDestroySampler(context_->device(), sampler_, nullptr);
-    sampler_ = VK_NULL_HANDLE;
 }
 
 // ---- Barriers ----------------------------------------------------------------------------------

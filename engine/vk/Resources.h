@@ -1,5 +1,6 @@
 #pragma once
-// RAII, move-only owners of Vulkan memory, images, buffers and samplers.
+// RAII, move-only owners of Vulkan memory, images, buffers and samplers (built from vk::Unique, which
+// gives them their moves and destructors).
 //
 // Every object borrows the Context it was created from; destroy it before the Context. Destruction
 // is immediate (no deferred deletion): the caller makes sure the GPU no longer uses the object, e.g.
@@ -8,6 +9,7 @@
 // through SHROUD_VK_CHECK; an impossible request (no memory type) is a SHROUD_ASSERT.
 
 #include "engine/vk/Context.h"
+#include "engine/vk/Unique.h"
 
 #include <vulkan/vulkan.h>
 
@@ -44,22 +46,22 @@ class Memory {
     // VK_ERROR_FEATURE_NOT_PRESENT when no memory type has `properties`.
     static Memory try_allocate(const Context& context, const VkMemoryRequirements& requirements,
                                VkMemoryPropertyFlags properties, const char* name, VkResult* result);
-    ~Memory();
-    Memory(Memory&& other) noexcept;
-    Memory& operator=(Memory&& other) noexcept;
-    Memory(const Memory&) = delete;
-    Memory& operator=(const Memory&) = delete;
 
-    bool valid() const { return memory_ != VK_NULL_HANDLE; }
-    VkDeviceMemory memory() const { return memory_; }
-    VkDeviceSize size() const { return size_; }
+    bool valid() const { return static_cast<bool>(memory_); }
+    VkDeviceMemory memory() const { return memory_.get(); }
+    VkDeviceSize size() const { return memory_.owner().size; }
     uint32_t memory_type() const { return type_; }
 
   private:
-    void reset();
-    const Context* context_ = nullptr;
-    VkDeviceMemory memory_ = VK_NULL_HANDLE;
-    VkDeviceSize size_ = 0;
+    // What freeing the memory needs besides its handle: the Context whose budget counts its bytes.
+    struct Allocation {
+        const Context* context = nullptr;
+        VkDeviceSize size = 0;
+    };
+    // vkFreeMemory, then the bytes go back to the budget (Context::memory_allocated()).
+    static void free(Allocation allocation, VkDeviceMemory memory, const VkAllocationCallbacks* allocator);
+
+    Unique<&Memory::free> memory_;
     uint32_t type_ = 0;
 };
 
@@ -88,11 +90,6 @@ class Image {
     // memory cannot be had (out of memory, or too large for the device).
     static Image try_create(const Context& context, const ImageDesc& desc, VkResult* result);
     static Image try_create_unbound(const Context& context, const ImageDesc& desc, VkResult* result);
-    ~Image();
-    Image(Image&& other) noexcept;
-    Image& operator=(Image&& other) noexcept;
-    Image(const Image&) = delete;
-    Image& operator=(const Image&) = delete;
 
     VkMemoryRequirements memory_requirements() const;
     // Binds to externally owned `memory` at `offset`, which must be a multiple of
@@ -108,11 +105,11 @@ class Image {
     // aborting; the image is then left unbound.
     VkResult try_bind(VkDeviceMemory memory, VkDeviceSize offset);
 
-    bool valid() const { return image_ != VK_NULL_HANDLE; }
-    bool bound() const { return bound_; }
-    VkImage image() const { return image_; }
+    bool valid() const { return static_cast<bool>(image_); }
+    bool bound() const { return valid() && bound_; }
+    VkImage image() const { return image_.get(); }
     // VK_NULL_HANDLE until bound, and when usage has no view usage (only TRANSFER_SRC/DST).
-    VkImageView view() const { return view_; }
+    VkImageView view() const { return view_.get(); }
     VkFormat format() const { return desc_.format; }
     VkExtent2D extent() const { return desc_.extent; }
     VkImageUsageFlags usage() const { return desc_.usage; }
@@ -125,14 +122,14 @@ class Image {
     VkImageSubresourceRange subresource_range() const;
 
   private:
-    void reset();
     const Context* context_ = nullptr;
     ImageDesc desc_{};
     std::string name_;
-    VkImage image_ = VK_NULL_HANDLE;
-    VkImageView view_ = VK_NULL_HANDLE;
     bool bound_ = false;
+    // Destroyed in reverse order: the view, the image, then the memory it was bound to.
     Memory owned_memory_; // empty when bound to external memory
+    Unique<vkDestroyImage> image_;
+    Unique<vkDestroyImageView> view_;
 };
 
 enum class BufferMemory {
@@ -155,26 +152,20 @@ class Buffer {
     static Buffer create(const Context& context, const BufferDesc& desc);
     // The same, returning an invalid Buffer and the VkResult instead of aborting when it cannot be had.
     static Buffer try_create(const Context& context, const BufferDesc& desc, VkResult* result);
-    ~Buffer();
-    Buffer(Buffer&& other) noexcept;
-    Buffer& operator=(Buffer&& other) noexcept;
-    Buffer(const Buffer&) = delete;
-    Buffer& operator=(const Buffer&) = delete;
 
-    bool valid() const { return buffer_ != VK_NULL_HANDLE; }
-    VkBuffer buffer() const { return buffer_; }
-    VkDeviceSize size() const { return size_; }
+    bool valid() const { return static_cast<bool>(buffer_); }
+    VkBuffer buffer() const { return buffer_.get(); }
+    VkDeviceSize size() const { return valid() ? size_ : 0; }
     // Host pointer to the whole buffer for host_upload/host_readback (coherent: no flush or
     // invalidate needed), nullptr for device_local. Valid for the buffer's lifetime.
-    void* mapped() const { return mapped_; }
+    void* mapped() const { return valid() ? mapped_ : nullptr; }
 
   private:
-    void reset();
-    const Context* context_ = nullptr;
-    VkBuffer buffer_ = VK_NULL_HANDLE;
     VkDeviceSize size_ = 0;
-    void* mapped_ = nullptr;
+    void* mapped_ = nullptr; // unmapped when the memory is freed
+    // Destroyed in reverse order: the buffer, then its memory.
     Memory memory_;
+    Unique<vkDestroyBuffer> buffer_;
 };
 
 // An immutable sampler. Mip filtering follows `filter`; LOD is unclamped; no anisotropy.
@@ -190,19 +181,12 @@ class Sampler {
     static Sampler nearest_clamp(const Context& context) {
         return create(context, VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "nearest clamp");
     }
-    ~Sampler();
-    Sampler(Sampler&& other) noexcept;
-    Sampler& operator=(Sampler&& other) noexcept;
-    Sampler(const Sampler&) = delete;
-    Sampler& operator=(const Sampler&) = delete;
 
-    bool valid() const { return sampler_ != VK_NULL_HANDLE; }
-    VkSampler sampler() const { return sampler_; }
+    bool valid() const { return static_cast<bool>(sampler_); }
+    VkSampler sampler() const { return sampler_.get(); }
 
   private:
-    void reset();
-    const Context* context_ = nullptr;
-    VkSampler sampler_ = VK_NULL_HANDLE;
+    Unique<vkDestroySampler> sampler_;
 };
 
 // ---- Barriers (synchronization2) -----------------------------------------------------------------

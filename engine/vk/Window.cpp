@@ -54,29 +54,6 @@ GlfwLibrary& glfw() {
 
 } // namespace
 
-// ---- Surface -----------------------------------------------------------------------------------
-
-Surface::~Surface() {
-    reset();
-}
-
-Surface::Surface(Surface&& other) noexcept
-    : instance_(other.instance_), surface_(std::exchange(other.surface_, VK_NULL_HANDLE)) {}
-
-Surface& Surface::operator=(Surface&& other) noexcept {
-    if (this != &other) {
-        reset();
-        instance_ = other.instance_;
-        surface_ = std::exchange(other.surface_, VK_NULL_HANDLE);
-    }
-    return *this;
-}
-
-void Surface::reset() {
-    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
-    surface_ = VK_NULL_HANDLE;
-}
-
 // ---- Window ------------------------------------------------------------------------------------
 
 bool Window::available() {

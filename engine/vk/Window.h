@@ -7,6 +7,7 @@
 // (a GLFW rule).
 
 #include "engine/vk/Context.h"
+#include "engine/vk/Unique.h"
 
 #include <vulkan/vulkan.h>
 
@@ -19,24 +20,17 @@ struct GLFWwindow;
 
 namespace shroud::vk {
 
-// Owns a VkSurfaceKHR; destroy before the Context.
+// Owns a VkSurfaceKHR (move-only); destroy before the Context.
 class Surface {
   public:
     Surface() = default;
-    Surface(VkInstance instance, VkSurfaceKHR surface) : instance_(instance), surface_(surface) {}
-    ~Surface();
-    Surface(Surface&& other) noexcept;
-    Surface& operator=(Surface&& other) noexcept;
-    Surface(const Surface&) = delete;
-    Surface& operator=(const Surface&) = delete;
+    Surface(VkInstance instance, VkSurfaceKHR surface) : surface_(instance, surface) {}
 
-    bool valid() const { return surface_ != VK_NULL_HANDLE; }
-    VkSurfaceKHR surface() const { return surface_; }
+    bool valid() const { return static_cast<bool>(surface_); }
+    VkSurfaceKHR surface() const { return surface_.get(); }
 
   private:
-    void reset();
-    VkInstance instance_ = VK_NULL_HANDLE;
-    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
+    Unique<vkDestroySurfaceKHR> surface_;
 };
 
 class Window {
