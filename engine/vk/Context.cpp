@@ -1,6 +1,7 @@
 #include "engine/vk/Context.h"
 
 #include "engine/vk/Check.h"
+#include "engine/vk/Enumerate.h"
 
 #include <algorithm>
 #include <cctype>
@@ -42,43 +43,40 @@ bool has_extension(const std::vector<VkExtensionProperties>& list, const char* n
 }
 
 std::vector<VkExtensionProperties> instance_extensions(const char* layer) {
-    uint32_t count = 0;
-    if (vkEnumerateInstanceExtensionProperties(layer, &count, nullptr) != VK_SUCCESS) return {};
-    std::vector<VkExtensionProperties> list(count);
-    if (vkEnumerateInstanceExtensionProperties(layer, &count, list.data()) < 0) return {};
-    list.resize(count);
+    std::vector<VkExtensionProperties> list;
+    if (enumerate(list, vkEnumerateInstanceExtensionProperties, layer) < 0) return {};
     return list;
 }
 
-const char* device_type_string(VkPhysicalDeviceType type) {
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
-        return "discrete";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
-        return "integrated";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
-        return "virtual";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU:
-        return "cpu";
-    default:
-        return "other";
-    }
+std::vector<VkExtensionProperties> device_extensions(VkPhysicalDevice device) {
+    std::vector<VkExtensionProperties> list;
+    if (enumerate(list, vkEnumerateDeviceExtensionProperties, device, nullptr) < 0) return {};
+    return list;
 }
 
-// Lower is preferred: discrete, integrated, virtual, CPU, other.
+// The device types in order of preference (a lower rank is preferred) with the name the device list
+// of an error message gives them. Any other type is "other", ranked last.
+struct DeviceType {
+    VkPhysicalDeviceType type;
+    const char* name;
+};
+constexpr DeviceType kDeviceTypes[] = {
+    {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, "discrete"},
+    {VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU, "integrated"},
+    {VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU, "virtual"},
+    {VK_PHYSICAL_DEVICE_TYPE_CPU, "cpu"},
+};
+constexpr int kOtherDeviceTypeRank = static_cast<int>(std::size(kDeviceTypes));
+
 int device_type_rank(VkPhysicalDeviceType type) {
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
-        return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
-        return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
-        return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU:
-        return 3;
-    default:
-        return 4;
-    }
+    for (int rank = 0; rank < kOtherDeviceTypeRank; ++rank)
+        if (kDeviceTypes[rank].type == type) return rank;
+    return kOtherDeviceTypeRank;
+}
+
+const char* device_type_string(VkPhysicalDeviceType type) {
+    const int rank = device_type_rank(type);
+    return rank < kOtherDeviceTypeRank ? kDeviceTypes[rank].name : "other";
 }
 
 struct FeatureChain {
@@ -129,12 +127,10 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
             return c;
         }
     }
-    uint32_t family_count = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, nullptr);
-    std::vector<VkQueueFamilyProperties> families(family_count);
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, families.data());
+    std::vector<VkQueueFamilyProperties> families;
+    enumerate(families, vkGetPhysicalDeviceQueueFamilyProperties, device);
     constexpr VkQueueFlags kNeeded = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-    for (uint32_t i = 0; i < family_count; ++i) {
+    for (uint32_t i = 0; i < families.size(); ++i) {
         if ((families[i].queueFlags & kNeeded) != kNeeded || families[i].queueCount == 0) continue;
         // Prefer a family with timestamps.
         if (c.queue_family == UINT32_MAX || (c.timestamp_valid_bits == 0 && families[i].timestampValidBits)) {
@@ -146,15 +142,9 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
         c.unsuitable = "has no queue family with both graphics and compute";
         return c;
     }
-    if (want_swapchain) {
-        uint32_t count = 0;
-        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
-        std::vector<VkExtensionProperties> exts(count);
-        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, exts.data());
-        if (!has_extension(exts, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
-            c.unsuitable = "lacks VK_KHR_swapchain";
-            return c;
-        }
+    if (want_swapchain && !has_extension(device_extensions(device), VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+        c.unsuitable = "lacks VK_KHR_swapchain";
+        return c;
     }
     return c;
 }
@@ -222,10 +212,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     std::vector<VkExtensionProperties> available = instance_extensions(nullptr);
     std::vector<VkExtensionProperties> layer_extensions;
     if (validation_) {
-        uint32_t count = 0;
-        vkEnumerateInstanceLayerProperties(&count, nullptr);
-        std::vector<VkLayerProperties> props(count);
-        vkEnumerateInstanceLayerProperties(&count, props.data());
+        std::vector<VkLayerProperties> props;
+        enumerate(props, vkEnumerateInstanceLayerProperties);
         const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
             return std::strcmp(p.layerName, kValidationLayer) == 0;
         });
@@ -323,11 +311,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     }
 
     // ---- Physical device -------------------------------------------------------------------------
-    uint32_t device_count = 0;
-    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, nullptr));
-    std::vector<VkPhysicalDevice> devices(device_count);
-    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, devices.data()));
-    devices.resize(device_count);
+    std::vector<VkPhysicalDevice> devices;
+    SHROUD_VK_CHECK(enumerate(devices, vkEnumeratePhysicalDevices, instance_));
     if (devices.empty()) {
         set_error(error, "no Vulkan device found (install a driver, e.g. mesa-vulkan-drivers for lavapipe)");
         return false;

@@ -1,6 +1,7 @@
 #include "engine/vk/Window.h"
 
 #include "engine/vk/Check.h"
+#include "engine/vk/Enumerate.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -191,15 +192,10 @@ bool Swapchain::build(std::string* error) {
         return false;
     }
 
-    uint32_t count = 0;
-    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, nullptr),
+    std::vector<VkSurfaceFormatKHR> formats;
+    if (!query(enumerate(formats, vkGetPhysicalDeviceSurfaceFormatsKHR, gpu, surface_),
                "vkGetPhysicalDeviceSurfaceFormatsKHR"))
         return false;
-    std::vector<VkSurfaceFormatKHR> formats(count);
-    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, formats.data()),
-               "vkGetPhysicalDeviceSurfaceFormatsKHR"))
-        return false;
-    formats.resize(count);
     if (formats.empty()) {
         set_error(error, "the surface reports no formats");
         return false;
@@ -223,14 +219,10 @@ bool Swapchain::build(std::string* error) {
         if (found) break;
     }
 
-    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, nullptr),
+    std::vector<VkPresentModeKHR> modes;
+    if (!query(enumerate(modes, vkGetPhysicalDeviceSurfacePresentModesKHR, gpu, surface_),
                "vkGetPhysicalDeviceSurfacePresentModesKHR"))
         return false;
-    std::vector<VkPresentModeKHR> modes(count);
-    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data()),
-               "vkGetPhysicalDeviceSurfacePresentModesKHR"))
-        return false;
-    modes.resize(count);
     auto has_mode = [&](VkPresentModeKHR m) {
         return std::find(modes.begin(), modes.end(), m) != modes.end();
     };
@@ -298,10 +290,8 @@ bool Swapchain::build(std::string* error) {
     present_mode_ = mode;
     context_.set_name(swapchain_, "swapchain");
 
-    SHROUD_VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &count, nullptr));
-    images_.resize(count);
-    SHROUD_VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &count, images_.data()));
-    images_.resize(count);
+    SHROUD_VK_CHECK(enumerate(images_, vkGetSwapchainImagesKHR, device, swapchain_));
+    const uint32_t count = static_cast<uint32_t>(images_.size());
     views_.resize(count);
     render_finished_.resize(count);
     for (uint32_t i = 0; i < count; ++i) {
