@@ -162,8 +162,9 @@ std::string describe(const std::vector<Candidate>& candidates) {
     return out;
 }
 
-} // namespace
-
+// What a Context asks of the Khronos validation layer: a messenger for warnings and errors of the
+// general, validation and performance types, sent to `callback` with `user`; and synchronization
+// validation, to chain into VkInstanceCreateInfo (its pNext is left null).
 VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
                                                              void* user) {
     VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -186,6 +187,8 @@ VkValidationFeaturesEXT synchronization_validation_features() {
     features.pEnabledValidationFeatures = kEnables;
     return features;
 }
+
+} // namespace
 
 std::unique_ptr<Context> Context::create(const ContextDesc& desc, std::string* error) {
     std::unique_ptr<Context> context(new Context());
@@ -406,15 +409,21 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
 
-    std::vector<const char*> device_extensions;
-    if (desc.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    if (desc.want_swapchain) device_extensions_.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    const std::vector<VkExtensionProperties> available_device_extensions =
+        device_extensions(physical_device_);
+    for (const char* name : desc.optional_device_extensions)
+        if (has_extension(available_device_extensions, name) && !device_extension_enabled(name))
+            device_extensions_.push_back(name);
+    std::vector<const char*> extension_names;
+    for (const std::string& name : device_extensions_) extension_names.push_back(name.c_str());
 
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     device_info.pNext = &enabled.features2;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
-    device_info.enabledExtensionCount = static_cast<uint32_t>(device_extensions.size());
-    device_info.ppEnabledExtensionNames = device_extensions.data();
+    device_info.enabledExtensionCount = static_cast<uint32_t>(extension_names.size());
+    device_info.ppEnabledExtensionNames = extension_names.data();
     if (const VkResult r = vkCreateDevice(physical_device_, &device_info, nullptr, &device_);
         r != VK_SUCCESS) {
         device_ = VK_NULL_HANDLE;
@@ -519,6 +528,10 @@ void Context::begin_label(VkCommandBuffer cmd, const char* name) const {
 
 void Context::end_label(VkCommandBuffer cmd) const {
     if (debug_utils_.cmd_end_label) debug_utils_.cmd_end_label(cmd);
+}
+
+bool Context::device_extension_enabled(const char* name) const {
+    return std::find(device_extensions_.begin(), device_extensions_.end(), name) != device_extensions_.end();
 }
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const {

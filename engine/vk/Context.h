@@ -19,14 +19,6 @@
 
 namespace shroud::vk {
 
-// What every instance the project makes (a Context, the shader tests' own) asks of the Khronos
-// validation layer: a messenger for warnings and errors of the general, validation and performance
-// types, sent to `callback` with `user`; and synchronization validation, to chain into
-// VkInstanceCreateInfo (its pNext is left null).
-VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
-                                                             void* user);
-VkValidationFeaturesEXT synchronization_validation_features();
-
 struct ContextDesc {
     const char* app_name = "shroud";
     // Khronos validation with synchronization validation. The environment variable SHROUD_VALIDATION
@@ -41,6 +33,10 @@ struct ContextDesc {
     std::vector<const char*> instance_extensions;
     // Enable VK_KHR_swapchain on the device (the device must support it).
     bool want_swapchain = false;
+    // Device extensions enabled when the chosen device has them (a device without them is not passed
+    // over), e.g. VK_KHR_push_descriptor for the shader tests. Context::device_extension_enabled()
+    // says which were.
+    std::vector<const char*> optional_device_extensions;
 };
 
 // Features beyond the required Vulkan 1.3 ones (dynamicRendering, synchronization2, maintenance4),
@@ -84,6 +80,9 @@ class Context {
     uint32_t timestamp_valid_bits() const { return timestamp_valid_bits_; }
     bool validation_enabled() const { return validation_; }
     bool debug_utils_enabled() const { return debug_utils_.set_object_name != nullptr; }
+    // Whether the device extension `name` is enabled: VK_KHR_swapchain with want_swapchain, or one of
+    // ContextDesc::optional_device_extensions that the device has.
+    bool device_extension_enabled(const char* name) const;
 
     // Every validation-layer or loader message of severity WARNING or ERROR (types general,
     // validation and performance) is counted, stored and printed to stderr prefixed by "[vulkan]".
@@ -138,6 +137,7 @@ class Context {
     VkPhysicalDeviceProperties properties_{};
     VkPhysicalDeviceMemoryProperties memory_properties_{};
     OptionalFeatures optional_{};
+    std::vector<std::string> device_extensions_; // enabled on device_
     bool validation_ = false;
     VkDeviceSize memory_budget_ = ~VkDeviceSize(0);
     mutable std::atomic<VkDeviceSize> memory_allocated_{0};

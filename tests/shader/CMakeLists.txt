@@ -1,5 +1,5 @@
-# Shader compiler, SPIR-V cache, reflection and pipeline creation. The GPU tests make their own
-# VkInstance/VkDevice (lavapipe in CI) and fail on any validation message when SHROUD_VALIDATION=1.
+# Shader compiler, SPIR-V cache, reflection and pipeline creation. The GPU tests run on a vk::Context
+# (lavapipe in CI; VulkanDevice.h) and fail on any validation message when SHROUD_VALIDATION=1.
 file(GLOB SHROUD_SHADER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(shroud_shader_tests ${SHROUD_SHADER_TEST_SOURCES})
 target_link_libraries(shroud_shader_tests PRIVATE shroud_vk GTest::gtest_main shroud_warnings)

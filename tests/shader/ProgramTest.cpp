@@ -29,7 +29,7 @@ class ProgramTest : public ::testing::Test {
     VkDevice device() const { return gpu_->device(); }
 
     static std::unique_ptr<test::VulkanDevice> gpu_;
-    int messages_before_ = 0;
+    uint32_t messages_before_ = 0;
 };
 std::unique_ptr<test::VulkanDevice> ProgramTest::gpu_;
 

@@ -1,51 +1,38 @@
 #pragma once
-// A minimal Vulkan 1.3 instance and device for the shader tests (lavapipe in CI), apart from
-// vk::Context (it enables VK_KHR_push_descriptor, which a Context does not). With SHROUD_VALIDATION=1
-// the Khronos validation layer is enabled as a Context enables it (vk::validation_messenger_info,
-// vk::synchronization_validation_features) and every warning or error it reports is counted; tests
-// assert the count stays zero.
+// The shader tests' Vulkan 1.3 device (lavapipe in CI): a vk::Context that also enables
+// VK_KHR_push_descriptor where the device has it. Validation follows SHROUD_VALIDATION as for every
+// Context: with SHROUD_VALIDATION=1 (the tests' environment) the Khronos validation layer runs with
+// synchronization validation, and every warning or error it reports is counted; tests assert the count
+// stays the same.
+
+#include "engine/vk/Context.h"
 
 #include <vulkan/vulkan.h>
 
-#include <atomic>
+#include <cstdint>
+#include <memory>
 #include <string>
 
 namespace shroud::shader::test {
 
 class VulkanDevice {
   public:
-    // Creates the instance and device; on failure device() is VK_NULL_HANDLE and why() says why.
+    // Creates the context; on failure device() is VK_NULL_HANDLE and why() says why.
     VulkanDevice();
-    ~VulkanDevice();
-    VulkanDevice(const VulkanDevice&) = delete;
-    VulkanDevice& operator=(const VulkanDevice&) = delete;
 
-    VkDevice device() const { return device_; }
-    VkPhysicalDevice physical_device() const { return physical_; }
-    VkQueue queue() const { return queue_; }
-    uint32_t queue_family() const { return queue_family_; }
-    bool validation() const { return messenger_ != VK_NULL_HANDLE; }
-    bool push_descriptor() const { return push_descriptor_; }
+    VkDevice device() const { return context_ ? context_->device() : VK_NULL_HANDLE; }
+    VkPhysicalDevice physical_device() const { return context_->physical_device(); }
+    VkQueue queue() const { return context_->queue(); }
+    uint32_t queue_family() const { return context_->queue_family(); }
+    bool push_descriptor() const;
     const std::string& why() const { return why_; }
 
     // Validation warnings and errors so far (printed to stderr as they arrive).
-    int messages() const { return messages_.load(); }
+    uint32_t messages() const { return context_ ? context_->validation_message_count() : 0; }
 
   private:
-    static VKAPI_ATTR VkBool32 VKAPI_CALL on_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
-                                                     VkDebugUtilsMessageTypeFlagsEXT types,
-                                                     const VkDebugUtilsMessengerCallbackDataEXT* data,
-                                                     void* user);
-
-    VkInstance instance_ = VK_NULL_HANDLE;
-    VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
-    VkPhysicalDevice physical_ = VK_NULL_HANDLE;
-    VkDevice device_ = VK_NULL_HANDLE;
-    VkQueue queue_ = VK_NULL_HANDLE;
-    uint32_t queue_family_ = 0;
-    bool push_descriptor_ = false;
+    std::unique_ptr<vk::Context> context_;
     std::string why_;
-    std::atomic<int> messages_{0};
 };
 
 } // namespace shroud::shader::test
