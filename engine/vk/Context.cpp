@@ -1,6 +1,7 @@
 #include "engine/vk/Context.h"
 
 #include "engine/vk/Check.h"
+#include "engine/vk/Enumerate.h"
 
 #include <algorithm>
 #include <cctype>
@@ -42,43 +43,40 @@ bool has_extension(const std::vector<VkExtensionProperties>& list, const char* n
 }
 
 std::vector<VkExtensionProperties> instance_extensions(const char* layer) {
-    uint32_t count = 0;
-    if (vkEnumerateInstanceExtensionProperties(layer, &count, nullptr) != VK_SUCCESS) return {};
-    std::vector<VkExtensionProperties> list(count);
-    if (vkEnumerateInstanceExtensionProperties(layer, &count, list.data()) < 0) return {};
-    list.resize(count);
+    std::vector<VkExtensionProperties> list;
+    if (enumerate(list, vkEnumerateInstanceExtensionProperties, layer) < 0) return {};
     return list;
 }
 
-const char* device_type_string(VkPhysicalDeviceType type) {
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
-        return "discrete";
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
-        return "integrated";
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
-        return "virtual";
-    case VK_PHYSICAL_DEVICE_TYPE_CPU:
-        return "cpu";
-    default:
-        return "other";
-    }
+std::vector<VkExtensionProperties> device_extensions(VkPhysicalDevice device) {
+    std::vector<VkExtensionProperties> list;
+    if (enumerate(list, vkEnumerateDeviceExtensionProperties, device, nullptr) < 0) return {};
+    return list;
 }
 
-// Lower is preferred: discrete, integrated, virtual, CPU, other.
+// The device types in order of preference (a lower rank is preferred) with the name the device list
+// of an error message gives them. Any other type is "other", ranked last.
+struct DeviceType {
+    VkPhysicalDeviceType type;
+    const char* name;
+};
+constexpr DeviceType kDeviceTypes[] = {
+    {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, "discrete"},
+    {VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU, "integrated"},
+    {VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU, "virtual"},
+    {VK_PHYSICAL_DEVICE_TYPE_CPU, "cpu"},
+};
+constexpr int kOtherDeviceTypeRank = static_cast<int>(std::size(kDeviceTypes));
+
 int device_type_rank(VkPhysicalDeviceType type) {
-    switch (type) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
-        return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
-        return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
-        return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU:
-        return 3;
-    default:
-        return 4;
-    }
+    for (int rank = 0; rank < kOtherDeviceTypeRank; ++rank)
+        if (kDeviceTypes[rank].type == type) return rank;
+    return kOtherDeviceTypeRank;
+}
+
+const char* device_type_string(VkPhysicalDeviceType type) {
+    const int rank = device_type_rank(type);
+    return rank < kOtherDeviceTypeRank ? kDeviceTypes[rank].name : "other";
 }
 
 struct FeatureChain {
@@ -129,12 +127,10 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
             return c;
         }
     }
-    uint32_t family_count = 0;
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, nullptr);
-    std::vector<VkQueueFamilyProperties> families(family_count);
-    vkGetPhysicalDeviceQueueFamilyProperties(device, &family_count, families.data());
+    std::vector<VkQueueFamilyProperties> families;
+    enumerate(families, vkGetPhysicalDeviceQueueFamilyProperties, device);
     constexpr VkQueueFlags kNeeded = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
-    for (uint32_t i = 0; i < family_count; ++i) {
+    for (uint32_t i = 0; i < families.size(); ++i) {
         if ((families[i].queueFlags & kNeeded) != kNeeded || families[i].queueCount == 0) continue;
         // Prefer a family with timestamps.
         if (c.queue_family == UINT32_MAX || (c.timestamp_valid_bits == 0 && families[i].timestampValidBits)) {
@@ -146,15 +142,9 @@ Candidate inspect(VkPhysicalDevice device, bool want_swapchain) {
         c.unsuitable = "has no queue family with both graphics and compute";
         return c;
     }
-    if (want_swapchain) {
-        uint32_t count = 0;
-        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, nullptr);
-        std::vector<VkExtensionProperties> exts(count);
-        vkEnumerateDeviceExtensionProperties(device, nullptr, &count, exts.data());
-        if (!has_extension(exts, VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
-            c.unsuitable = "lacks VK_KHR_swapchain";
-            return c;
-        }
+    if (want_swapchain && !has_extension(device_extensions(device), VK_KHR_SWAPCHAIN_EXTENSION_NAME)) {
+        c.unsuitable = "lacks VK_KHR_swapchain";
+        return c;
     }
     return c;
 }
@@ -172,8 +162,9 @@ std::string describe(const std::vector<Candidate>& candidates) {
     return out;
 }
 
-} // namespace
-
+// What a Context asks of the Khronos validation layer: a messenger for warnings and errors of the
+// general, validation and performance types, sent to `callback` with `user`; and synchronization
+// validation, to chain into VkInstanceCreateInfo (its pNext is left null).
 VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
                                                              void* user) {
     VkDebugUtilsMessengerCreateInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_MESSENGER_CREATE_INFO_EXT};
@@ -196,6 +187,8 @@ VkValidationFeaturesEXT synchronization_validation_features() {
     features.pEnabledValidationFeatures = kEnables;
     return features;
 }
+
+} // namespace
 
 std::unique_ptr<Context> Context::create(const ContextDesc& desc, std::string* error) {
     std::unique_ptr<Context> context(new Context());
@@ -222,10 +215,8 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     std::vector<VkExtensionProperties> available = instance_extensions(nullptr);
     std::vector<VkExtensionProperties> layer_extensions;
     if (validation_) {
-        uint32_t count = 0;
-        vkEnumerateInstanceLayerProperties(&count, nullptr);
-        std::vector<VkLayerProperties> props(count);
-        vkEnumerateInstanceLayerProperties(&count, props.data());
+        std::vector<VkLayerProperties> props;
+        enumerate(props, vkEnumerateInstanceLayerProperties);
         const bool found = std::any_of(props.begin(), props.end(), [](const VkLayerProperties& p) {
             return std::strcmp(p.layerName, kValidationLayer) == 0;
         });
@@ -314,20 +305,17 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
         messenger_info.pNext = nullptr;
         if (create_messenger)
             SHROUD_VK_CHECK(create_messenger(instance_, &messenger_info, nullptr, &messenger_));
-        set_object_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+        debug_utils_.set_object_name = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
             vkGetInstanceProcAddr(instance_, "vkSetDebugUtilsObjectNameEXT"));
-        cmd_begin_label_ = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
+        debug_utils_.cmd_begin_label = reinterpret_cast<PFN_vkCmdBeginDebugUtilsLabelEXT>(
             vkGetInstanceProcAddr(instance_, "vkCmdBeginDebugUtilsLabelEXT"));
-        cmd_end_label_ = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
+        debug_utils_.cmd_end_label = reinterpret_cast<PFN_vkCmdEndDebugUtilsLabelEXT>(
             vkGetInstanceProcAddr(instance_, "vkCmdEndDebugUtilsLabelEXT"));
     }
 
     // ---- Physical device -------------------------------------------------------------------------
-    uint32_t device_count = 0;
-    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, nullptr));
-    std::vector<VkPhysicalDevice> devices(device_count);
-    SHROUD_VK_CHECK(vkEnumeratePhysicalDevices(instance_, &device_count, devices.data()));
-    devices.resize(device_count);
+    std::vector<VkPhysicalDevice> devices;
+    SHROUD_VK_CHECK(enumerate(devices, vkEnumeratePhysicalDevices, instance_));
     if (devices.empty()) {
         set_error(error, "no Vulkan device found (install a driver, e.g. mesa-vulkan-drivers for lavapipe)");
         return false;
@@ -421,15 +409,21 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     queue_info.queueCount = 1;
     queue_info.pQueuePriorities = &priority;
 
-    std::vector<const char*> device_extensions;
-    if (desc.want_swapchain) device_extensions.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    if (desc.want_swapchain) device_extensions_.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+    const std::vector<VkExtensionProperties> available_device_extensions =
+        device_extensions(physical_device_);
+    for (const char* name : desc.optional_device_extensions)
+        if (has_extension(available_device_extensions, name) && !device_extension_enabled(name))
+            device_extensions_.push_back(name);
+    std::vector<const char*> extension_names;
+    for (const std::string& name : device_extensions_) extension_names.push_back(name.c_str());
 
     VkDeviceCreateInfo device_info{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
     device_info.pNext = &enabled.features2;
     device_info.queueCreateInfoCount = 1;
     device_info.pQueueCreateInfos = &queue_info;
-    device_info.enabledExtensionCount = static_cast<uint32_t>(device_extensions.size());
-    device_info.ppEnabledExtensionNames = device_extensions.data();
+    device_info.enabledExtensionCount = static_cast<uint32_t>(extension_names.size());
+    device_info.ppEnabledExtensionNames = extension_names.data();
     if (const VkResult r = vkCreateDevice(physical_device_, &device_info, nullptr, &device_);
         r != VK_SUCCESS) {
         device_ = VK_NULL_HANDLE;
@@ -445,25 +439,28 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
     pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT | VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
     pool_info.queueFamilyIndex = queue_family_;
-    SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &immediate_pool_));
-    set_name(immediate_pool_, "immediate_submit pool");
+    VkCommandPool pool = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &pool));
+    immediate_.pool = {device_, pool};
+    set_name(pool, "immediate_submit pool");
     VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-    alloc.commandPool = immediate_pool_;
+    alloc.commandPool = pool;
     alloc.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
     alloc.commandBufferCount = 1;
-    SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &immediate_cmd_));
-    set_name(immediate_cmd_, "immediate_submit commands");
+    SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &immediate_.cmd));
+    set_name(immediate_.cmd, "immediate_submit commands");
     VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-    SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &immediate_fence_));
-    set_name(immediate_fence_, "immediate_submit fence");
+    VkFence fence = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &fence));
+    immediate_.fence = {device_, fence};
+    set_name(fence, "immediate_submit fence");
     return true;
 }
 
 Context::~Context() {
     if (device_) {
         vkDeviceWaitIdle(device_);
-        if (immediate_fence_) vkDestroyFence(device_, immediate_fence_, nullptr);
-        if (immediate_pool_) vkDestroyCommandPool(device_, immediate_pool_, nullptr);
+        immediate_ = {};
         vkDestroyDevice(device_, nullptr);
     }
     if (messenger_) {
@@ -514,23 +511,27 @@ uint64_t Context::process_message_count() {
 }
 
 void Context::set_name(VkObjectType type, uint64_t handle, const char* name) const {
-    if (!set_object_name_ || !device_ || handle == 0 || !name) return;
+    if (!debug_utils_.set_object_name || !device_ || handle == 0 || !name) return;
     VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
     info.objectType = type;
     info.objectHandle = handle;
     info.pObjectName = name;
-    SHROUD_VK_CHECK(set_object_name_(device_, &info));
+    SHROUD_VK_CHECK(debug_utils_.set_object_name(device_, &info));
 }
 
 void Context::begin_label(VkCommandBuffer cmd, const char* name) const {
-    if (!cmd_begin_label_) return;
+    if (!debug_utils_.cmd_begin_label) return;
     VkDebugUtilsLabelEXT label{VK_STRUCTURE_TYPE_DEBUG_UTILS_LABEL_EXT};
     label.pLabelName = name ? name : "";
-    cmd_begin_label_(cmd, &label);
+    debug_utils_.cmd_begin_label(cmd, &label);
 }
 
 void Context::end_label(VkCommandBuffer cmd) const {
-    if (cmd_end_label_) cmd_end_label_(cmd);
+    if (debug_utils_.cmd_end_label) debug_utils_.cmd_end_label(cmd);
+}
+
+bool Context::device_extension_enabled(const char* name) const {
+    return std::find(device_extensions_.begin(), device_extensions_.end(), name) != device_extensions_.end();
 }
 
 uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const {
@@ -543,21 +544,22 @@ uint32_t Context::find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags pro
 }
 
 void Context::immediate_submit(const std::function<void(VkCommandBuffer)>& fn) {
-    SHROUD_VK_CHECK(vkResetCommandBuffer(immediate_cmd_, 0));
+    VkFence fence = immediate_.fence.get();
+    SHROUD_VK_CHECK(vkResetCommandBuffer(immediate_.cmd, 0));
     VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-    SHROUD_VK_CHECK(vkBeginCommandBuffer(immediate_cmd_, &begin));
-    fn(immediate_cmd_);
-    SHROUD_VK_CHECK(vkEndCommandBuffer(immediate_cmd_));
+    SHROUD_VK_CHECK(vkBeginCommandBuffer(immediate_.cmd, &begin));
+    fn(immediate_.cmd);
+    SHROUD_VK_CHECK(vkEndCommandBuffer(immediate_.cmd));
 
     VkCommandBufferSubmitInfo cmd_info{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-    cmd_info.commandBuffer = immediate_cmd_;
+    cmd_info.commandBuffer = immediate_.cmd;
     VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
     submit.commandBufferInfoCount = 1;
     submit.pCommandBufferInfos = &cmd_info;
-    SHROUD_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, immediate_fence_));
-    SHROUD_VK_CHECK(vkWaitForFences(device_, 1, &immediate_fence_, VK_TRUE, UINT64_MAX));
-    SHROUD_VK_CHECK(vkResetFences(device_, 1, &immediate_fence_));
+    SHROUD_VK_CHECK(vkQueueSubmit2(queue_, 1, &submit, fence));
+    SHROUD_VK_CHECK(vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX));
+    SHROUD_VK_CHECK(vkResetFences(device_, 1, &fence));
 }
 
 } // namespace shroud::vk

@@ -5,6 +5,8 @@
 // Threading: the const accessors, set_name() and the validation counters may be called from any
 // thread. immediate_submit() and the queue are externally synchronised: one thread at a time.
 
+#include "engine/vk/Unique.h"
+
 #include <vulkan/vulkan.h>
 
 #include <atomic>
@@ -16,14 +18,6 @@
 #include <vector>
 
 namespace shroud::vk {
-
-// What every instance the project makes (a Context, the shader tests' own) asks of the Khronos
-// validation layer: a messenger for warnings and errors of the general, validation and performance
-// types, sent to `callback` with `user`; and synchronization validation, to chain into
-// VkInstanceCreateInfo (its pNext is left null).
-VkDebugUtilsMessengerCreateInfoEXT validation_messenger_info(PFN_vkDebugUtilsMessengerCallbackEXT callback,
-                                                             void* user);
-VkValidationFeaturesEXT synchronization_validation_features();
 
 struct ContextDesc {
     const char* app_name = "shroud";
@@ -39,6 +33,10 @@ struct ContextDesc {
     std::vector<const char*> instance_extensions;
     // Enable VK_KHR_swapchain on the device (the device must support it).
     bool want_swapchain = false;
+    // Device extensions enabled when the chosen device has them (a device without them is not passed
+    // over), e.g. VK_KHR_push_descriptor for the shader tests. Context::device_extension_enabled()
+    // says which were.
+    std::vector<const char*> optional_device_extensions;
 };
 
 // Features beyond the required Vulkan 1.3 ones (dynamicRendering, synchronization2, maintenance4),
@@ -81,7 +79,10 @@ class Context {
     // Number of meaningful bits in a timestamp of queue(); 0 when the queue has no timestamps.
     uint32_t timestamp_valid_bits() const { return timestamp_valid_bits_; }
     bool validation_enabled() const { return validation_; }
-    bool debug_utils_enabled() const { return set_object_name_ != nullptr; }
+    bool debug_utils_enabled() const { return debug_utils_.set_object_name != nullptr; }
+    // Whether the device extension `name` is enabled: VK_KHR_swapchain with want_swapchain, or one of
+    // ContextDesc::optional_device_extensions that the device has.
+    bool device_extension_enabled(const char* name) const;
 
     // Every validation-layer or loader message of severity WARNING or ERROR (types general,
     // validation and performance) is counted, stored and printed to stderr prefixed by "[vulkan]".
@@ -136,18 +137,27 @@ class Context {
     VkPhysicalDeviceProperties properties_{};
     VkPhysicalDeviceMemoryProperties memory_properties_{};
     OptionalFeatures optional_{};
+    std::vector<std::string> device_extensions_; // enabled on device_
     bool validation_ = false;
     VkDeviceSize memory_budget_ = ~VkDeviceSize(0);
     mutable std::atomic<VkDeviceSize> memory_allocated_{0};
     friend class Memory;
 
-    VkCommandPool immediate_pool_ = VK_NULL_HANDLE;
-    VkCommandBuffer immediate_cmd_ = VK_NULL_HANDLE;
-    VkFence immediate_fence_ = VK_NULL_HANDLE;
+    // What immediate_submit() records into and waits on; destroyed before the device.
+    struct ImmediateSubmit {
+        Unique<vkDestroyCommandPool> pool;
+        VkCommandBuffer cmd = VK_NULL_HANDLE; // freed with the pool
+        Unique<vkDestroyFence> fence;
+    };
+    ImmediateSubmit immediate_;
 
-    PFN_vkSetDebugUtilsObjectNameEXT set_object_name_ = nullptr;
-    PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label_ = nullptr;
-    PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label_ = nullptr;
+    // The VK_EXT_debug_utils entry points; null without the extension.
+    struct DebugUtils {
+        PFN_vkSetDebugUtilsObjectNameEXT set_object_name = nullptr;
+        PFN_vkCmdBeginDebugUtilsLabelEXT cmd_begin_label = nullptr;
+        PFN_vkCmdEndDebugUtilsLabelEXT cmd_end_label = nullptr;
+    };
+    DebugUtils debug_utils_;
 
     mutable std::mutex messages_mutex_;
     std::vector<std::string> messages_;

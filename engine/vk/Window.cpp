@@ -1,6 +1,7 @@
 #include "engine/vk/Window.h"
 
 #include "engine/vk/Check.h"
+#include "engine/vk/Enumerate.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -53,29 +54,6 @@ GlfwLibrary& glfw() {
 }
 
 } // namespace
-
-// ---- Surface -----------------------------------------------------------------------------------
-
-Surface::~Surface() {
-    reset();
-}
-
-Surface::Surface(Surface&& other) noexcept
-    : instance_(other.instance_), surface_(std::exchange(other.surface_, VK_NULL_HANDLE)) {}
-
-Surface& Surface::operator=(Surface&& other) noexcept {
-    if (this != &other) {
-        reset();
-        instance_ = other.instance_;
-        surface_ = std::exchange(other.surface_, VK_NULL_HANDLE);
-    }
-    return *this;
-}
-
-void Surface::reset() {
-    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
-    surface_ = VK_NULL_HANDLE;
-}
 
 // ---- Window ------------------------------------------------------------------------------------
 
@@ -214,15 +192,10 @@ bool Swapchain::build(std::string* error) {
         return false;
     }
 
-    uint32_t count = 0;
-    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, nullptr),
+    std::vector<VkSurfaceFormatKHR> formats;
+    if (!query(enumerate(formats, vkGetPhysicalDeviceSurfaceFormatsKHR, gpu, surface_),
                "vkGetPhysicalDeviceSurfaceFormatsKHR"))
         return false;
-    std::vector<VkSurfaceFormatKHR> formats(count);
-    if (!query(vkGetPhysicalDeviceSurfaceFormatsKHR(gpu, surface_, &count, formats.data()),
-               "vkGetPhysicalDeviceSurfaceFormatsKHR"))
-        return false;
-    formats.resize(count);
     if (formats.empty()) {
         set_error(error, "the surface reports no formats");
         return false;
@@ -246,14 +219,10 @@ bool Swapchain::build(std::string* error) {
         if (found) break;
     }
 
-    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, nullptr),
+    std::vector<VkPresentModeKHR> modes;
+    if (!query(enumerate(modes, vkGetPhysicalDeviceSurfacePresentModesKHR, gpu, surface_),
                "vkGetPhysicalDeviceSurfacePresentModesKHR"))
         return false;
-    std::vector<VkPresentModeKHR> modes(count);
-    if (!query(vkGetPhysicalDeviceSurfacePresentModesKHR(gpu, surface_, &count, modes.data()),
-               "vkGetPhysicalDeviceSurfacePresentModesKHR"))
-        return false;
-    modes.resize(count);
     auto has_mode = [&](VkPresentModeKHR m) {
         return std::find(modes.begin(), modes.end(), m) != modes.end();
     };
@@ -321,10 +290,8 @@ bool Swapchain::build(std::string* error) {
     present_mode_ = mode;
     context_.set_name(swapchain_, "swapchain");
 
-    SHROUD_VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &count, nullptr));
-    images_.resize(count);
-    SHROUD_VK_CHECK(vkGetSwapchainImagesKHR(device, swapchain_, &count, images_.data()));
-    images_.resize(count);
+    SHROUD_VK_CHECK(enumerate(images_, vkGetSwapchainImagesKHR, device, swapchain_));
+    const uint32_t count = static_cast<uint32_t>(images_.size());
     views_.resize(count);
     render_finished_.resize(count);
     for (uint32_t i = 0; i < count; ++i) {
