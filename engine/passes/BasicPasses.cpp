@@ -44,8 +44,8 @@ class TrianglePass final : public render::PassWith<TriangleHandles> {
         d.color_formats = std::span(&color, 1);
         if (ctx.bound(h_.depth)) {
             d.depth_format = ctx.image(h_.depth).format;
-            d.depth_test = true;
-            d.depth_write = ctx.access(h_.depth) == graph::Access::depth;
+            d.depth.test = true;
+            d.depth.write = ctx.access(h_.depth) == graph::Access::depth;
         }
         d.name = "triangle";
         pipeline_ = graphics_pipeline(ctx, d, error);

@@ -27,6 +27,15 @@ void name_object(const NameFn& name_fn, VkObjectType type, Handle handle, const 
     if (name_fn && name && *name) name_fn(type, reinterpret_cast<uint64_t>(handle), name);
 }
 
+// How both pipeline creates end: the create call's result checked, the pipeline named and owned.
+Pipeline own_pipeline(VkDevice device, VkResult created, const char* call, VkPipeline pipeline,
+                      VkPipelineBindPoint bind_point, const char* name, const NameFn& name_fn,
+                      std::vector<std::string>* errors) {
+    if (!check(created, call, name, errors)) return {};
+    name_object(name_fn, VK_OBJECT_TYPE_PIPELINE, pipeline, name);
+    return Pipeline(device, pipeline, bind_point);
+}
+
 VkPipelineColorBlendAttachmentState blend_state(BlendMode mode) {
     VkPipelineColorBlendAttachmentState s{};
     s.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
@@ -273,9 +282,9 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
     multisample.rasterizationSamples = desc.samples;
 
     VkPipelineDepthStencilStateCreateInfo depth{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-    depth.depthTestEnable = desc.depth_test ? VK_TRUE : VK_FALSE;
-    depth.depthWriteEnable = desc.depth_write ? VK_TRUE : VK_FALSE;
-    depth.depthCompareOp = desc.depth_test ? desc.depth_compare : VK_COMPARE_OP_ALWAYS;
+    depth.depthTestEnable = desc.depth.test ? VK_TRUE : VK_FALSE;
+    depth.depthWriteEnable = desc.depth.write ? VK_TRUE : VK_FALSE;
+    depth.depthCompareOp = desc.depth.test ? desc.depth.compare : VK_COMPARE_OP_ALWAYS;
     depth.minDepthBounds = 0.0f;
     depth.maxDepthBounds = 1.0f;
 
@@ -315,11 +324,9 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
     info.layout = desc.layout;
 
     VkPipeline pipeline = VK_NULL_HANDLE;
-    if (!check(vkCreateGraphicsPipelines(device, desc.cache, 1, &info, nullptr, &pipeline),
-               "vkCreateGraphicsPipelines", desc.name, errors))
-        return {};
-    name_object(name_fn, VK_OBJECT_TYPE_PIPELINE, pipeline, desc.name);
-    return Pipeline(device, pipeline, VK_PIPELINE_BIND_POINT_GRAPHICS);
+    const VkResult created = vkCreateGraphicsPipelines(device, desc.cache, 1, &info, nullptr, &pipeline);
+    return own_pipeline(device, created, "vkCreateGraphicsPipelines", pipeline,
+                        VK_PIPELINE_BIND_POINT_GRAPHICS, desc.name, name_fn, errors);
 }
 
 Pipeline create_compute_pipeline(VkDevice device, const ComputePipelineDesc& desc, const NameFn& name_fn,
@@ -338,11 +345,9 @@ Pipeline create_compute_pipeline(VkDevice device, const ComputePipelineDesc& des
     }
     info.layout = desc.layout;
     VkPipeline pipeline = VK_NULL_HANDLE;
-    if (!check(vkCreateComputePipelines(device, desc.cache, 1, &info, nullptr, &pipeline),
-               "vkCreateComputePipelines", desc.name, errors))
-        return {};
-    name_object(name_fn, VK_OBJECT_TYPE_PIPELINE, pipeline, desc.name);
-    return Pipeline(device, pipeline, VK_PIPELINE_BIND_POINT_COMPUTE);
+    const VkResult created = vkCreateComputePipelines(device, desc.cache, 1, &info, nullptr, &pipeline);
+    return own_pipeline(device, created, "vkCreateComputePipelines", pipeline, VK_PIPELINE_BIND_POINT_COMPUTE,
+                        desc.name, name_fn, errors);
 }
 
 // --- Program ---

@@ -156,6 +156,14 @@ enum class BlendMode {
 
 // Graphics pipeline for dynamic rendering (no VkRenderPass). Viewport and scissor are dynamic state
 // (one each): set them with vkCmdSetViewport / vkCmdSetScissor. Spans only need to live for the call.
+// The depth test of a pipeline (VkPipelineDepthStencilStateCreateInfo's depth half). Vulkan writes
+// depth only where the test is on, so `write` without `test` writes nothing.
+struct DepthState {
+    bool test = false;
+    bool write = false;
+    VkCompareOp compare = VK_COMPARE_OP_LESS_OR_EQUAL; // use GREATER_OR_EQUAL for reverse Z
+};
+
 struct GraphicsPipelineDesc {
     VkPipelineLayout layout = VK_NULL_HANDLE;
     std::span<const PipelineStage> stages; // vertex required; fragment optional (depth-only passes)
@@ -170,9 +178,7 @@ struct GraphicsPipelineDesc {
     // The front face is dynamic state (vkCmdSetFrontFace): render::GpuScene::draw sets it per batch,
     // clockwise for mirrored instances. Pipelines that draw a GpuScene need it.
     bool dynamic_front_face = false;
-    bool depth_test = false;
-    bool depth_write = false;
-    VkCompareOp depth_compare = VK_COMPARE_OP_LESS_OR_EQUAL; // use GREATER_OR_EQUAL for reverse Z
+    DepthState depth;
     bool depth_clamp = false;
     // Attachment formats of the dynamic rendering pass this pipeline draws in.
     std::span<const VkFormat> color_formats;

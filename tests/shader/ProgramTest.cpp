@@ -299,8 +299,7 @@ TEST_F(ProgramTest, GraphicsPipelinesForDynamicRendering) {
     const VkFormat two_colors[] = {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R16G16B16A16_SFLOAT};
     desc.color_formats = two_colors;
     desc.depth_format = VK_FORMAT_D32_SFLOAT;
-    desc.depth_test = desc.depth_write = true;
-    desc.depth_compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
+    desc.depth = {.test = true, .write = true, .compare = VK_COMPARE_OP_GREATER_OR_EQUAL};
     desc.cull_mode = VK_CULL_MODE_BACK_BIT;
     desc.front_face = VK_FRONT_FACE_CLOCKWISE;
     desc.blend = BlendMode::off;
