@@ -7,8 +7,8 @@
 #include "engine/render/Renderer.h"
 #include "engine/scene/Lod.h"
 #include "engine/scene/TestScenes.h"
-#include "engine/vk/Check.h"
 #include "engine/vk/Context.h"
+#include "tests/support/CommandKit.h"
 
 #include <gtest/gtest.h>
 
@@ -46,12 +46,24 @@ void* operator new(std::size_t n, std::align_val_t a) {
     if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
     throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+    std::free(p);
+}
 #endif
 
 namespace {
@@ -79,20 +91,7 @@ TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
         std::vector<uint8_t> rgba;
         ASSERT_TRUE(renderer.render_offscreen(s.camera, rgba, &error)) << error; // creates the target
 
-        const VkDevice device = context->device();
-        VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-        pci.queueFamilyIndex = context->queue_family();
-        VkCommandPool pool = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkCreateCommandPool(device, &pci, nullptr, &pool));
-        VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        ai.commandPool = pool;
-        ai.commandBufferCount = 1;
-        VkCommandBuffer cmd = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkAllocateCommandBuffers(device, &ai, &cmd));
-        VkFenceCreateInfo fci{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        VkFence fence = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkCreateFence(device, &fci, nullptr, &fence));
+        const test_support::CommandKit kit(*context);
 
         scene::Camera camera = s.camera;
         std::vector<double> ms;
@@ -102,18 +101,11 @@ TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
             camera.position.x += 0.25f;
             const uint64_t before = g_allocations.load();
             const uint32_t slot = frame % 2;
-            SHROUD_VK_CHECK(vkResetCommandBuffer(cmd, 0));
-            VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-            bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-            SHROUD_VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
-            renderer.record(cmd, slot, camera, float(frame) / 60.0f, frame);
-            SHROUD_VK_CHECK(vkEndCommandBuffer(cmd));
-            VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-            si.commandBufferCount = 1;
-            si.pCommandBuffers = &cmd;
-            SHROUD_VK_CHECK(vkQueueSubmit(context->queue(), 1, &si, fence));
-            SHROUD_VK_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
-            SHROUD_VK_CHECK(vkResetFences(device, 1, &fence));
+            kit.begin();
+            renderer.record(kit.cmd(), slot, camera, float(frame) / 60.0f, frame);
+            kit.end();
+            kit.submit(context->queue());
+            kit.wait();
             renderer.executor().read_timings(slot, ms); // as the window reads them, after the fence
             if (frame >= 4) counted += g_allocations.load() - before; // steady state
         }
@@ -123,9 +115,6 @@ TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
         std::vector<int>* v = new std::vector<int>(100);
         delete v;
         EXPECT_GE(g_allocations.load() - before, 2u);
-
-        vkDestroyFence(device, fence, nullptr);
-        vkDestroyCommandPool(device, pool, nullptr);
     }
 }
 

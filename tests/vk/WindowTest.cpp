@@ -2,7 +2,9 @@
 
 #include "engine/vk/Check.h"
 #include "engine/vk/Resources.h"
+#include "engine/vk/Unique.h"
 #include "engine/vk/Window.h"
+#include "tests/support/CommandKit.h"
 
 namespace shroud::vk::test {
 namespace {
@@ -42,23 +44,11 @@ TEST(Window, SwapchainPresentsClearedFrames) {
         EXPECT_TRUE(swapchain->usage() & VK_IMAGE_USAGE_TRANSFER_DST_BIT);
         EXPECT_GT(swapchain->extent().width, 0u);
 
-        VkDevice device = context->device();
-        VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-        pool_info.queueFamilyIndex = context->queue_family();
-        VkCommandPool pool = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkCreateCommandPool(device, &pool_info, nullptr, &pool));
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = pool;
-        alloc.commandBufferCount = 1;
-        VkCommandBuffer cmd = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkAllocateCommandBuffers(device, &alloc, &cmd));
+        const test_support::CommandKit kit(*context);
         VkSemaphoreCreateInfo sem_info{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
-        VkSemaphore acquired = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkCreateSemaphore(device, &sem_info, nullptr, &acquired));
-        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        VkFence fence = VK_NULL_HANDLE;
-        SHROUD_VK_CHECK(vkCreateFence(device, &fence_info, nullptr, &fence));
+        VkSemaphore semaphore = VK_NULL_HANDLE;
+        SHROUD_VK_CHECK(vkCreateSemaphore(context->device(), &sem_info, nullptr, &semaphore));
+        const Unique<vkDestroySemaphore> acquired{context->device(), semaphore};
 
         int presented = 0;
         for (int frame = 0; frame < 6; ++frame) {
@@ -67,15 +57,13 @@ TEST(Window, SwapchainPresentsClearedFrames) {
             }
             window->poll_events();
             uint32_t index = 0;
-            const SwapchainStatus acquire = swapchain->acquire(acquired, &index);
+            const SwapchainStatus acquire = swapchain->acquire(acquired.get(), &index);
             if (acquire == SwapchainStatus::out_of_date) {
                 ASSERT_TRUE(swapchain->recreate(&error)) << error;
                 continue;
             }
-            SHROUD_VK_CHECK(vkResetCommandBuffer(cmd, 0));
-            VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-            begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-            SHROUD_VK_CHECK(vkBeginCommandBuffer(cmd, &begin));
+            kit.begin();
+            const VkCommandBuffer cmd = kit.cmd();
             const VkImage image = swapchain->images()[index];
             pipeline_barrier(
                 cmd, image_barrier(image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
@@ -90,20 +78,16 @@ TEST(Window, SwapchainPresentsClearedFrames) {
                                            VK_IMAGE_LAYOUT_PRESENT_SRC_KHR,
                                            {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
                                            {})); // the semaphore signal follows
-            SHROUD_VK_CHECK(vkEndCommandBuffer(cmd));
+            kit.end();
 
-            swapchain->submit(cmd, acquired, VK_PIPELINE_STAGE_2_CLEAR_BIT, index, fence);
+            swapchain->submit(cmd, acquired.get(), VK_PIPELINE_STAGE_2_CLEAR_BIT, index, kit.fence());
             const SwapchainStatus present = swapchain->present(swapchain->render_finished(index), index);
             EXPECT_NE(present, SwapchainStatus::out_of_date);
             ++presented;
-            SHROUD_VK_CHECK(vkWaitForFences(device, 1, &fence, VK_TRUE, UINT64_MAX));
-            SHROUD_VK_CHECK(vkResetFences(device, 1, &fence));
+            kit.wait();
         }
         EXPECT_GT(presented, 0);
-        vkDeviceWaitIdle(device);
-        vkDestroyFence(device, fence, nullptr);
-        vkDestroySemaphore(device, acquired, nullptr);
-        vkDestroyCommandPool(device, pool, nullptr);
+        vkDeviceWaitIdle(context->device()); // before the kit, the semaphore and the swapchain are destroyed
     }
     expect_no_validation_messages(*context);
 }
