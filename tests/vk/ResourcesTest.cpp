@@ -8,13 +8,23 @@
 namespace shroud::vk::test {
 namespace {
 
-// Records a transition from `old_layout` to TRANSFER_DST_OPTIMAL and a clear of the whole image.
-void clear_image(VkCommandBuffer cmd, VkImage image, VkImageLayout old_layout,
-                 VkPipelineStageFlags2 src_stage, VkAccessFlags2 src_access, const VkClearColorValue& color) {
-    pipeline_barrier(cmd, image_barrier(image, old_layout, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                        {src_stage, src_access},
-                                        {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}));
-    vkCmdClearColorImage(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1, &kColorRange);
+// Clears the whole image to `color`, discarding what it held (a transition from UNDEFINED that waits
+// for the work of `src_stage`), and reads it back: its texels' bytes, tightly packed. The image is left
+// in `final_layout`, its last use the clear.
+std::vector<uint8_t> clear_and_read_back(Context& context, const Image& image,
+                                         VkPipelineStageFlags2 src_stage, const VkClearColorValue& color,
+                                         VkImageLayout final_layout) {
+    context.immediate_submit([&](VkCommandBuffer cmd) {
+        pipeline_barrier(cmd,
+                         image_barrier(image.image(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                       VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {src_stage, VK_ACCESS_2_NONE},
+                                       {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}));
+        vkCmdClearColorImage(cmd, image.image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &color, 1,
+                             &kColorRange);
+    });
+    return read_back_image(context, image.image(), image.format(), image.extent(),
+                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                           VK_ACCESS_2_TRANSFER_WRITE_BIT, final_layout);
 }
 
 TEST(Formats, TexelSizes) {
@@ -57,14 +67,8 @@ TEST_F(VkTest, ClearAndReadBackRgba8) {
     color.float32[1] = 0.5f;
     color.float32[2] = 0.25f;
     color.float32[3] = 1.0f;
-    context_->immediate_submit([&](VkCommandBuffer cmd) {
-        clear_image(cmd, image.image(), VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                    color);
-    });
-    const std::vector<uint8_t> pixels =
-        read_back_image(*context_, image.image(), image.format(), extent,
-                        VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,
-                        VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+    const std::vector<uint8_t> pixels = clear_and_read_back(*context_, image, VK_PIPELINE_STAGE_2_NONE, color,
+                                                            VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     ASSERT_EQ(pixels.size(), size_t(extent.width) * extent.height * 4);
     for (size_t i = 0; i < pixels.size(); i += 4) {
         ASSERT_EQ(pixels[i + 0], 255) << "texel " << i / 4;
@@ -91,13 +95,8 @@ TEST_F(VkTest, ClearAndReadBackFloat) {
     color.float32[1] = 2.25f;
     color.float32[2] = 1e6f;
     color.float32[3] = 0.125f;
-    context_->immediate_submit([&](VkCommandBuffer cmd) {
-        clear_image(cmd, image.image(), VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                    color);
-    });
-    const std::vector<uint8_t> bytes = read_back_image(
-        *context_, image.image(), image.format(), extent, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-        VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+    const std::vector<uint8_t> bytes = clear_and_read_back(*context_, image, VK_PIPELINE_STAGE_2_NONE, color,
+                                                           VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
     ASSERT_EQ(bytes.size(), size_t(extent.width) * extent.height * 16);
     for (size_t t = 0; t < size_t(extent.width) * extent.height; ++t) {
         float texel[4];
@@ -140,23 +139,13 @@ TEST_F(VkTest, AliasedImagesShareMemory) {
     VkClearColorValue blue{};
     blue.float32[2] = 1.0f;
     blue.float32[3] = 1.0f;
-    context_->immediate_submit([&](VkCommandBuffer cmd) {
-        clear_image(cmd, a.image(), VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
-                    red);
-    });
-    std::vector<uint8_t> pa = read_back_image(
-        *context_, a.image(), a.format(), a.extent(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-        VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    std::vector<uint8_t> pa = clear_and_read_back(*context_, a, VK_PIPELINE_STAGE_2_NONE, red,
+                                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     EXPECT_EQ(pa[0], 255);
     EXPECT_EQ(pa[2], 0);
     // B takes over the bytes: its first use discards them (UNDEFINED), after A's last use (the copy).
-    context_->immediate_submit([&](VkCommandBuffer cmd) {
-        clear_image(cmd, b.image(), VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE,
-                    blue);
-    });
-    std::vector<uint8_t> pb = read_back_image(
-        *context_, b.image(), b.format(), b.extent(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-        VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
+    std::vector<uint8_t> pb = clear_and_read_back(*context_, b, VK_PIPELINE_STAGE_2_COPY_BIT, blue,
+                                                  VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     EXPECT_EQ(pb[0], 0);
     EXPECT_EQ(pb[2], 255);
 }
