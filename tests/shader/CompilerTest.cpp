@@ -30,6 +30,22 @@ bool starts_with(const std::string& s, const std::string& prefix) {
     return s.rfind(prefix, 0) == 0;
 }
 
+// Whether `r` failed with a first error located as "<file>:<line>: error: " (file under data_dir())
+// that mentions `needle`.
+::testing::AssertionResult first_error_at(const CompileResult& r, const char* file, int line,
+                                          std::string_view needle) {
+    if (r.ok) return ::testing::AssertionFailure() << "the compile succeeded";
+    if (r.errors.empty()) return ::testing::AssertionFailure() << "it failed with no error";
+    const std::string& first = r.errors[0];
+    const std::string where =
+        (data_dir() / file).lexically_normal().string() + ":" + std::to_string(line) + ": error: ";
+    if (!starts_with(first, where))
+        return ::testing::AssertionFailure() << "not at " << where << ": " << first;
+    if (first.find(needle) == std::string::npos)
+        return ::testing::AssertionFailure() << "does not mention " << needle << ": " << first;
+    return ::testing::AssertionSuccess();
+}
+
 TEST(ShaderCompiler, StageFromExtension) {
     EXPECT_EQ(stage_from_path("a.vert"), Stage::vertex);
     EXPECT_EQ(stage_from_path("dir/a.frag"), Stage::fragment);
@@ -78,31 +94,20 @@ TEST(ShaderCompiler, NestedRelativeAndSystemIncludes) {
 
 TEST(ShaderCompiler, ErrorInIncludedFileNamesThatFileAndLine) {
     const CompileResult r = compile_file(data_dir() / "error_in_include.frag", test_options());
-    EXPECT_FALSE(r.ok);
-    ASSERT_FALSE(r.errors.empty());
-    const std::string header = (data_dir() / "lib/broken.h").lexically_normal().string();
-    EXPECT_TRUE(starts_with(r.errors[0], header + ":4: error: ")) << r.errors[0];
-    EXPECT_NE(r.errors[0].find("undeclared_identifier"), std::string::npos) << r.errors[0];
+    EXPECT_TRUE(first_error_at(r, "lib/broken.h", 4, "undeclared_identifier"));
     // The dependencies are known even though the compile failed (hot reload watches the broken header).
     EXPECT_EQ(r.dependencies.size(), 2u);
 }
 
 TEST(ShaderCompiler, ErrorInMainFileAfterInclude) {
     const CompileResult r = compile_file(data_dir() / "error_main.frag", test_options());
-    EXPECT_FALSE(r.ok);
     ASSERT_EQ(r.errors.size(), 1u) << joined(r.errors);
-    const std::string file = (data_dir() / "error_main.frag").lexically_normal().string();
-    EXPECT_TRUE(starts_with(r.errors[0], file + ":5: error: ")) << r.errors[0];
-    EXPECT_NE(r.errors[0].find("not_declared"), std::string::npos);
+    EXPECT_TRUE(first_error_at(r, "error_main.frag", 5, "not_declared"));
 }
 
 TEST(ShaderCompiler, MissingIncludeIsAnError) {
     const CompileResult r = compile_file(data_dir() / "missing_include.frag", test_options());
-    EXPECT_FALSE(r.ok);
-    ASSERT_FALSE(r.errors.empty());
-    const std::string file = (data_dir() / "missing_include.frag").lexically_normal().string();
-    EXPECT_TRUE(starts_with(r.errors[0], file + ":2: error: ")) << r.errors[0];
-    EXPECT_NE(r.errors[0].find("does_not_exist.h"), std::string::npos) << r.errors[0];
+    EXPECT_TRUE(first_error_at(r, "missing_include.frag", 2, "does_not_exist.h"));
 }
 
 TEST(ShaderCompiler, IncludeCycleIsAnError) {
@@ -114,7 +119,8 @@ TEST(ShaderCompiler, IncludeCycleIsAnError) {
 // scan_file resolves includes exactly as compile_file does, without compiling: the same files in the
 // same order, the same located errors, and a GLSL error past the includes is not its business.
 TEST(ShaderScan, SameDependenciesAndIncludeErrorsAsTheCompile) {
-    for (const char* name : {"includes.frag", "error_in_include.frag", "missing_include.frag", "cycle.frag"}) {
+    for (const char* name :
+         {"includes.frag", "error_in_include.frag", "missing_include.frag", "cycle.frag"}) {
         const CompileResult compiled = compile_file(data_dir() / name, test_options());
         const CompileResult scanned = scan_file(data_dir() / name, test_options());
         EXPECT_EQ(scanned.dependencies, compiled.dependencies) << name;
@@ -123,12 +129,8 @@ TEST(ShaderScan, SameDependenciesAndIncludeErrorsAsTheCompile) {
     EXPECT_TRUE(scan_file(data_dir() / "includes.frag", test_options()).ok);
     // A type error in an included header is the compiler's to find; the includes resolve.
     EXPECT_TRUE(scan_file(data_dir() / "error_in_include.frag", test_options()).ok);
-    const CompileResult missing = scan_file(data_dir() / "missing_include.frag", test_options());
-    EXPECT_FALSE(missing.ok);
-    ASSERT_FALSE(missing.errors.empty());
-    const std::string file = (data_dir() / "missing_include.frag").lexically_normal().string();
-    EXPECT_TRUE(starts_with(missing.errors[0], file + ":2: error: ")) << missing.errors[0];
-    EXPECT_NE(missing.errors[0].find("does_not_exist.h"), std::string::npos) << missing.errors[0];
+    EXPECT_TRUE(first_error_at(scan_file(data_dir() / "missing_include.frag", test_options()),
+                               "missing_include.frag", 2, "does_not_exist.h"));
     const CompileResult cycle = scan_file(data_dir() / "cycle.frag", test_options());
     EXPECT_FALSE(cycle.ok);
     EXPECT_TRUE(any_contains(cycle.errors, "nested deeper than 32")) << joined(cycle.errors);
@@ -137,7 +139,7 @@ TEST(ShaderScan, SameDependenciesAndIncludeErrorsAsTheCompile) {
 TEST(SpirvEntryPoint, FindsMainOfTheStageAndNeverReadsPastTheEnd) {
     const CompileResult r = compile_file(data_dir() / "ok.frag", test_options());
     ASSERT_TRUE(r.ok) << joined(r.errors);
-    EXPECT_TRUE(spirv_has_entry_point(r.spirv, 4)); // Fragment
+    EXPECT_TRUE(spirv_has_entry_point(r.spirv, 4));  // Fragment
     EXPECT_FALSE(spirv_has_entry_point(r.spirv, 0)); // not a vertex shader
     // Every truncation: false until the OpEntryPoint instruction is whole, true after; never an
     // overread (the sanitizer run would catch one).
@@ -352,7 +354,7 @@ TEST_F(ShaderCache, AWellFormedWrongEntryIsNotTrusted) {
     const auto plant = [&](bool with_check) {
         std::ifstream in(other, std::ios::binary);
         std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        std::memcpy(bytes.data() + 8, header_of_first.data() + 8, 8); // key
+        std::memcpy(bytes.data() + 8, header_of_first.data() + 8, 8);                   // key
         if (with_check) std::memcpy(bytes.data() + 20, header_of_first.data() + 20, 4); // second hash
         test::write_file(entry, bytes);
     };
