@@ -42,6 +42,19 @@ struct Defer {
 template <class F>
 Defer(F) -> Defer<F>;
 
+// load_program on the engine's fullscreen.vert and `fragment`, a fragment shader of the test data,
+// compiled with the test options.
+Program load_fullscreen_program(VkDevice device, const char* fragment, const char* name,
+                                const NameFn& name_fn, std::vector<std::string>* errors) {
+    const std::filesystem::path files[] = {test::shaders_dir() / "fullscreen.vert",
+                                           test::data_dir() / fragment};
+    ProgramDesc desc;
+    desc.files = files;
+    desc.compile = test::test_options();
+    desc.name = name;
+    return load_program(device, desc, name_fn, errors);
+}
+
 TEST_F(ProgramTest, PipelineLayoutFromMergedReflection) {
     const std::vector<Reflection> stages = {reflect_or_fail("merge.vert"), reflect_or_fail("reflect.frag")};
     std::vector<std::string> named;
@@ -264,16 +277,10 @@ TEST_F(ProgramTest, SpecializedComputeDispatch) {
 }
 
 TEST_F(ProgramTest, GraphicsPipelinesForDynamicRendering) {
-    const std::filesystem::path files[] = {test::shaders_dir() / "fullscreen.vert",
-                                           test::data_dir() / "reflect.frag"};
-    ProgramDesc program_desc;
-    program_desc.files = files;
-    program_desc.compile = test::test_options();
-    program_desc.name = "lit";
     std::vector<std::string> errors;
     int named = 0;
     const NameFn name_fn = [&](VkObjectType, uint64_t, const char*) { ++named; };
-    Program program = load_program(device(), program_desc, name_fn, &errors);
+    Program program = load_fullscreen_program(device(), "reflect.frag", "lit", name_fn, &errors);
     ASSERT_TRUE(program) << joined(errors);
     EXPECT_EQ(program.modules.size(), 2u);
     EXPECT_EQ(program.layout.binding_index("shadow_map"), (BindingIndex{1, 1}));
@@ -314,13 +321,8 @@ TEST_F(ProgramTest, GraphicsPipelinesForDynamicRendering) {
 }
 
 TEST_F(ProgramTest, LoadProgramReportsCompileErrors) {
-    const std::filesystem::path files[] = {test::shaders_dir() / "fullscreen.vert",
-                                           test::data_dir() / "error_in_include.frag"};
-    ProgramDesc desc;
-    desc.files = files;
-    desc.compile = test::test_options();
     std::vector<std::string> errors;
-    const Program program = load_program(device(), desc, {}, &errors);
+    const Program program = load_fullscreen_program(device(), "error_in_include.frag", nullptr, {}, &errors);
     EXPECT_FALSE(program);
     ASSERT_FALSE(errors.empty());
     EXPECT_NE(errors[0].find("broken.h:4: error:"), std::string::npos) << errors[0];
