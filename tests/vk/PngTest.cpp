@@ -14,32 +14,36 @@ std::string temp_path(const char* name) {
     return ::testing::TempDir() + "shroud_vk_png_" + std::to_string(::getpid()) + "_" + name;
 }
 
+// Writes `pixels` (w x h texels of `channels` bytes) to the temporary PNG file `name`, reads it back
+// into `rgba` (RGBA8), checks that it keeps its size, and removes the file.
+void write_and_read_back(const char* name, uint32_t w, uint32_t h, uint32_t channels,
+                         const std::vector<uint8_t>& pixels, std::vector<uint8_t>* rgba) {
+    const std::string path = temp_path(name);
+    std::string error;
+    ASSERT_TRUE(write_png(path, w, h, channels, pixels.data(), &error)) << error;
+    uint32_t rw = 0, rh = 0;
+    const bool read = read_png(path, &rw, &rh, rgba, &error);
+    std::remove(path.c_str());
+    ASSERT_TRUE(read) << error;
+    EXPECT_EQ(rw, w);
+    EXPECT_EQ(rh, h);
+}
+
 TEST(Png, RgbaRoundTrip) {
     const uint32_t w = 13, h = 7;
     std::vector<uint8_t> pixels(w * h * 4);
     for (size_t i = 0; i < pixels.size(); ++i) pixels[i] = uint8_t(i * 31 + 5);
-    const std::string path = temp_path("rgba.png");
-    std::string error;
-    ASSERT_TRUE(write_png(path, w, h, 4, pixels.data(), &error)) << error;
-    uint32_t rw = 0, rh = 0;
     std::vector<uint8_t> back;
-    ASSERT_TRUE(read_png(path, &rw, &rh, &back, &error)) << error;
-    EXPECT_EQ(rw, w);
-    EXPECT_EQ(rh, h);
+    ASSERT_NO_FATAL_FAILURE(write_and_read_back("rgba.png", w, h, 4, pixels, &back));
     EXPECT_EQ(back, pixels);
-    std::remove(path.c_str());
 }
 
 TEST(Png, RgbIsExpandedToOpaqueRgba) {
     const uint32_t w = 4, h = 3;
     std::vector<uint8_t> rgb(w * h * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 11);
-    const std::string path = temp_path("rgb.png");
-    std::string error;
-    ASSERT_TRUE(write_png(path, w, h, 3, rgb.data(), &error)) << error;
-    uint32_t rw = 0, rh = 0;
     std::vector<uint8_t> back;
-    ASSERT_TRUE(read_png(path, &rw, &rh, &back, &error)) << error;
+    ASSERT_NO_FATAL_FAILURE(write_and_read_back("rgb.png", w, h, 3, rgb, &back));
     ASSERT_EQ(back.size(), size_t(w) * h * 4);
     for (size_t t = 0; t < size_t(w) * h; ++t) {
         EXPECT_EQ(back[t * 4 + 0], rgb[t * 3 + 0]);
@@ -47,7 +51,6 @@ TEST(Png, RgbIsExpandedToOpaqueRgba) {
         EXPECT_EQ(back[t * 4 + 2], rgb[t * 3 + 2]);
         EXPECT_EQ(back[t * 4 + 3], 255);
     }
-    std::remove(path.c_str());
 }
 
 TEST(Png, ErrorsNameTheFile) {
