@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <memory>
 #include <string>
 
 namespace shroud::vk::test {
@@ -13,6 +14,15 @@ namespace {
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return s;
+}
+
+// Creates a context whose ContextDesc asks for the device `gpu` while the environment's SHROUD_GPU is
+// `environment_gpu` (nullptr: unset).
+std::unique_ptr<Context> create_asking_for(const char* gpu, const char* environment_gpu, std::string* error) {
+    ScopedEnv environment("SHROUD_GPU", environment_gpu);
+    ContextDesc desc = test_context_desc();
+    desc.gpu = gpu;
+    return Context::create(desc, error);
 }
 
 TEST_F(VkTest, CreatesDeviceQueueAndValidation) {
@@ -51,32 +61,23 @@ TEST_F(VkTest, NamesAndLabelsAreQuiet) {
 }
 
 TEST(ContextSelection, PicksDeviceByCaseInsensitiveSubstring) {
-    ScopedEnv no_override("SHROUD_GPU", nullptr);
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "LLVMpipe";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("LLVMpipe", nullptr, &error);
     ASSERT_NE(context, nullptr) << error;
     EXPECT_NE(lower(context->device_name()).find("llvmpipe"), std::string::npos) << context->device_name();
     expect_no_validation_messages(*context);
 }
 
 TEST(ContextSelection, EnvironmentOverridesName) {
-    ScopedEnv override_gpu("SHROUD_GPU", "llvmpipe");
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "no-such-gpu";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("no-such-gpu", "llvmpipe", &error);
     ASSERT_NE(context, nullptr) << error;
     EXPECT_NE(lower(context->device_name()).find("llvmpipe"), std::string::npos);
 }
 
 TEST(ContextSelection, UnknownNameFailsAndListsDevices) {
-    ScopedEnv no_override("SHROUD_GPU", nullptr);
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "bogus-gpu-4711";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("bogus-gpu-4711", nullptr, &error);
     EXPECT_EQ(context, nullptr);
     EXPECT_NE(error.find("bogus-gpu-4711"), std::string::npos) << error;
     EXPECT_NE(lower(error).find("llvmpipe"), std::string::npos) << "the message lists the devices: " << error;
