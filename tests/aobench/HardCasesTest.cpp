@@ -2,6 +2,7 @@
 // validation layer on and zero messages asserted. Each test has a numerical bound; the numbers are
 // also printed so docs/AOBENCH.md can quote them. Resolutions are small to keep the suite fast.
 #include "engine/scene/TestScenes.h"
+#include "tests/support/GeometryAo.h"
 #include "tests/support/ValidatedGpuTest.h"
 #include "tools/aobench/AoHarness.h"
 
@@ -117,28 +118,19 @@ TEST_F(AoHardCases, GrazingPlaneToFar5000IsUnoccluded) {
     const VkExtent2D e{192, 108};
     for (const char* g : {"sc2.toml", "bench_sc2_r16.toml"}) {
         ASSERT_TRUE(render(s, g, e, kSc2Outputs));
-        const Image depth = read("linear_depth"), raw = read("ao_raw"), blurred = read("ao");
-        float worst_raw = 1, worst_blurred = 1, far = 0;
-        uint32_t geometry = 0;
-        for (uint32_t y = 0; y < e.height; ++y)
-            for (uint32_t x = 0; x < e.width; ++x) {
-                if (!(depth.at(x, y) > 0)) continue;
-                ++geometry;
-                far = std::max(far, depth.at(x, y));
-                worst_blurred = std::min(worst_blurred, blurred.at(x, y));
-                worst_raw = std::min(worst_raw,
-                                     raw.at(std::min(x / 2, raw.width - 1), std::min(y / 2, raw.height - 1)));
-            }
+        const Image raw = read("ao_raw");
+        const test_support::GeometryAo ao =
+            test_support::geometry_ao(e, read("linear_depth"), raw, {raw.width, raw.height}, read("ao"));
         std::printf(
             "[aobench] grazing plane (%s): %u geometry px, depth up to %.0f, min AO raw %.4f blurred %.4f\n",
-            g, geometry, far, worst_raw, worst_blurred);
-        EXPECT_GT(geometry, e.width * e.height / 3) << g;
+            g, ao.pixels, ao.farthest, ao.worst_raw, ao.worst_blurred);
+        EXPECT_GT(ao.pixels, e.width * e.height / 3) << g;
         // At 108 rows the row nearest the horizon sees the plane ~300 units away; the far plane of 5000
         // is what stresses the depth precision.
-        EXPECT_GT(far, 200.0f) << g << ": the plane must reach far away";
+        EXPECT_GT(ao.farthest, 200.0f) << g << ": the plane must reach far away";
         if (std::string(g) == "sc2.toml") { // r16 is reported, not bound (docs/AOBENCH.md)
-            EXPECT_GE(worst_raw, 0.98f) << g;
-            EXPECT_GE(worst_blurred, 0.98f) << g;
+            EXPECT_GE(ao.worst_raw, 0.98f) << g;
+            EXPECT_GE(ao.worst_blurred, 0.98f) << g;
         }
     }
 }

@@ -6,6 +6,7 @@
 #include "engine/vk/Context.h"
 #include "engine/vk/Png.h"
 #include "game/passes/GamePasses.h"
+#include "tests/support/GeometryAo.h"
 #include "tests/support/ValidatedGpuTest.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -117,19 +118,12 @@ TEST_F(SsaoGpuTest, FlatPlaneIsUnoccluded) {
         scene::SceneData s = grazing ? scene::far_plane_scene(500.0f) : scene::plane_scene();
         const VkExtent2D e{192, 108};
         ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"ao_raw", "ao", "linear_depth"}));
-        const Image raw = read("ao_raw"), blurred = read("ao"), depth = read("linear_depth");
-        float worst_raw = 1, worst_blurred = 1;
-        uint32_t geometry = 0;
-        for (uint32_t y = 0; y < e.height; ++y)
-            for (uint32_t x = 0; x < e.width; ++x) {
-                if (!(depth.at(x, y) > 0)) continue;
-                ++geometry;
-                worst_blurred = std::min(worst_blurred, blurred.at(x, y));
-                worst_raw = std::min(worst_raw, raw.at(x / 2, y / 2));
-            }
-        EXPECT_GT(geometry, e.width * e.height / 3) << "the plane covers the view";
-        EXPECT_GE(worst_raw, 0.98f) << (grazing ? "grazing" : "top-down");
-        EXPECT_GE(worst_blurred, 0.98f) << (grazing ? "grazing" : "top-down");
+        const Image raw = read("ao_raw");
+        const test_support::GeometryAo ao =
+            test_support::geometry_ao(e, read("linear_depth"), raw, raw.extent, read("ao"));
+        EXPECT_GT(ao.pixels, e.width * e.height / 3) << "the plane covers the view";
+        EXPECT_GE(ao.worst_raw, 0.98f) << (grazing ? "grazing" : "top-down");
+        EXPECT_GE(ao.worst_blurred, 0.98f) << (grazing ? "grazing" : "top-down");
     }
 }
 
