@@ -70,10 +70,13 @@ struct Derived {
     std::string text() const { return diags.format_all(desc.files); }
 };
 
-Derived derive(const Folder& folder, const std::string& graph, const std::string& shader) {
+// Writes the graph and, unless it is empty, the shader (as `shader_name`, the name the graph gives it),
+// parses the graph and derives its shader-declared pass types.
+Derived derive(const Folder& folder, const std::string& graph, const std::string& shader,
+               const char* shader_name = "mine.frag") {
     Derived d;
     const std::string path = folder.write("graph.toml", graph);
-    if (!shader.empty()) folder.write("mine.frag", shader);
+    if (!shader.empty()) folder.write(shader_name, shader);
     EXPECT_TRUE(parse_graph_file(path, d.desc, d.diags)) << d.text();
     const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
     d.ok = render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags);
@@ -313,15 +316,11 @@ sampled = { image = "src" }
 storage = { dst = "out" }
 )";
 
+// kStoreGraph with resource 'out' of `format`: its types derived and, if that succeeds, compiled.
 Derived derive_compute(const Folder& folder, const std::string& format, const std::string& shader) {
     std::string graph = kStoreGraph;
     graph.replace(graph.find("FORMAT"), 6, format);
-    Derived d;
-    const std::string path = folder.write("graph.toml", graph);
-    folder.write("mine.comp", shader);
-    EXPECT_TRUE(parse_graph_file(path, d.desc, d.diags)) << d.text();
-    const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
-    d.ok = render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags);
+    Derived d = derive(folder, graph, shader, "mine.comp");
     if (d.ok) {
         CompiledGraph plan;
         d.ok = compile(d.desc, d.registry, {}, plan, d.diags);
