@@ -15,17 +15,18 @@ namespace shroud::test_support {
 class CommandKit {
   public:
     explicit CommandKit(const vk::Context& context) : device_(context.device()) {
-        VkCommandPoolCreateInfo pool_info{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        pool_info.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-        pool_info.queueFamilyIndex = context.queue_family();
+        const VkCommandPoolCreateInfo pool_info{.sType = VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO,
+                                                .flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT,
+                                                .queueFamilyIndex = context.queue_family()};
         VkCommandPool pool = VK_NULL_HANDLE;
         SHROUD_VK_CHECK(vkCreateCommandPool(device_, &pool_info, nullptr, &pool));
         pool_ = {device_, pool};
-        VkCommandBufferAllocateInfo alloc{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        alloc.commandPool = pool;
-        alloc.commandBufferCount = 1;
+        const VkCommandBufferAllocateInfo alloc{.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO,
+                                                .commandPool = pool,
+                                                .level = VK_COMMAND_BUFFER_LEVEL_PRIMARY,
+                                                .commandBufferCount = 1};
         SHROUD_VK_CHECK(vkAllocateCommandBuffers(device_, &alloc, &cmd_));
-        VkFenceCreateInfo fence_info{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        const VkFenceCreateInfo fence_info{.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
         VkFence fence = VK_NULL_HANDLE;
         SHROUD_VK_CHECK(vkCreateFence(device_, &fence_info, nullptr, &fence));
         fence_ = {device_, fence};

@@ -25,6 +25,15 @@ std::unique_ptr<Context> create_asking_for(const char* gpu, const char* environm
     return Context::create(desc, error);
 }
 
+// A 4x4 RGBA8 image whose one use is as a transfer destination (a clear), for the tests that misuse it
+// on purpose.
+Image clear_only_image(Context& context, const char* name) {
+    return Image::create(context, {.format = VK_FORMAT_R8G8B8A8_UNORM,
+                                   .extent = {4, 4},
+                                   .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                   .name = name});
+}
+
 TEST_F(VkTest, CreatesDeviceQueueAndValidation) {
     EXPECT_NE(context_->instance(), VK_NULL_HANDLE);
     EXPECT_NE(context_->physical_device(), VK_NULL_HANDLE);
@@ -125,10 +134,7 @@ TEST(ContextValidation, EnvironmentTurnsValidationOn) {
 // A clear of an image that is still in UNDEFINED while the command claims TRANSFER_DST_OPTIMAL:
 // the layer must report it, and the counter must see it.
 TEST_F(VkTest, WrongLayoutIsCountedAndCleared) {
-    Image image = Image::create(*context_, {.format = VK_FORMAT_R8G8B8A8_UNORM,
-                                            .extent = {4, 4},
-                                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                            .name = "deliberately misused"});
+    Image image = clear_only_image(*context_, "deliberately misused");
     context_->immediate_submit([&](VkCommandBuffer cmd) {
         const VkClearColorValue color{};
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -151,10 +157,7 @@ TEST_F(VkTest, WrongLayoutIsCountedAndCleared) {
 // Two clears of one image with no barrier between them: a write-after-write hazard that only
 // synchronization validation reports, so this proves it is on.
 TEST_F(VkTest, SynchronizationValidationIsOn) {
-    Image image = Image::create(*context_, {.format = VK_FORMAT_R8G8B8A8_UNORM,
-                                            .extent = {4, 4},
-                                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                            .name = "hazard"});
+    Image image = clear_only_image(*context_, "hazard");
     context_->immediate_submit([&](VkCommandBuffer cmd) {
         pipeline_barrier(cmd, image_barrier(image.image(), VK_IMAGE_LAYOUT_UNDEFINED,
                                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {},

@@ -62,11 +62,7 @@ TEST_F(VkTest, ClearAndReadBackRgba8) {
                                   .name = "clear target"});
     ASSERT_TRUE(image.bound());
     EXPECT_NE(image.view(), VK_NULL_HANDLE);
-    VkClearColorValue color{};
-    color.float32[0] = 1.0f;
-    color.float32[1] = 0.5f;
-    color.float32[2] = 0.25f;
-    color.float32[3] = 1.0f;
+    const VkClearColorValue color{{1.0f, 0.5f, 0.25f, 1.0f}};
     const std::vector<uint8_t> pixels = clear_and_read_back(*context_, image, VK_PIPELINE_STAGE_2_NONE, color,
                                                             VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
     ASSERT_EQ(pixels.size(), size_t(extent.width) * extent.height * 4);
@@ -90,11 +86,7 @@ TEST_F(VkTest, ClearAndReadBackFloat) {
                                   .extent = extent,
                                   .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                                   .name = "float target"});
-    VkClearColorValue color{};
-    color.float32[0] = -1.5f;
-    color.float32[1] = 2.25f;
-    color.float32[2] = 1e6f;
-    color.float32[3] = 0.125f;
+    const VkClearColorValue color{{-1.5f, 2.25f, 1e6f, 0.125f}};
     const std::vector<uint8_t> bytes = clear_and_read_back(*context_, image, VK_PIPELINE_STAGE_2_NONE, color,
                                                            VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
     ASSERT_EQ(bytes.size(), size_t(extent.width) * extent.height * 16);
@@ -133,12 +125,8 @@ TEST_F(VkTest, AliasedImagesShareMemory) {
     ASSERT_TRUE(a.bound() && b.bound());
     EXPECT_EQ(a.view(), VK_NULL_HANDLE) << "transfer-only images have no view";
 
-    VkClearColorValue red{};
-    red.float32[0] = 1.0f;
-    red.float32[3] = 1.0f;
-    VkClearColorValue blue{};
-    blue.float32[2] = 1.0f;
-    blue.float32[3] = 1.0f;
+    const VkClearColorValue red{{1.0f, 0.0f, 0.0f, 1.0f}};
+    const VkClearColorValue blue{{0.0f, 0.0f, 1.0f, 1.0f}};
     std::vector<uint8_t> pa = clear_and_read_back(*context_, a, VK_PIPELINE_STAGE_2_NONE, red,
                                                   VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
     EXPECT_EQ(pa[0], 255);
