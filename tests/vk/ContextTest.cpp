@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <memory>
 #include <string>
 
 namespace shroud::vk::test {
@@ -13,6 +14,24 @@ namespace {
 std::string lower(std::string s) {
     std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return s;
+}
+
+// Creates a context whose ContextDesc asks for the device `gpu` while the environment's SHROUD_GPU is
+// `environment_gpu` (nullptr: unset).
+std::unique_ptr<Context> create_asking_for(const char* gpu, const char* environment_gpu, std::string* error) {
+    ScopedEnv environment("SHROUD_GPU", environment_gpu);
+    ContextDesc desc = test_context_desc();
+    desc.gpu = gpu;
+    return Context::create(desc, error);
+}
+
+// A 4x4 RGBA8 image whose one use is as a transfer destination (a clear), for the tests that misuse it
+// on purpose.
+Image clear_only_image(Context& context, const char* name) {
+    return Image::create(context, {.format = VK_FORMAT_R8G8B8A8_UNORM,
+                                   .extent = {4, 4},
+                                   .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                   .name = name});
 }
 
 TEST_F(VkTest, CreatesDeviceQueueAndValidation) {
@@ -51,32 +70,23 @@ TEST_F(VkTest, NamesAndLabelsAreQuiet) {
 }
 
 TEST(ContextSelection, PicksDeviceByCaseInsensitiveSubstring) {
-    ScopedEnv no_override("SHROUD_GPU", nullptr);
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "LLVMpipe";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("LLVMpipe", nullptr, &error);
     ASSERT_NE(context, nullptr) << error;
     EXPECT_NE(lower(context->device_name()).find("llvmpipe"), std::string::npos) << context->device_name();
     expect_no_validation_messages(*context);
 }
 
 TEST(ContextSelection, EnvironmentOverridesName) {
-    ScopedEnv override_gpu("SHROUD_GPU", "llvmpipe");
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "no-such-gpu";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("no-such-gpu", "llvmpipe", &error);
     ASSERT_NE(context, nullptr) << error;
     EXPECT_NE(lower(context->device_name()).find("llvmpipe"), std::string::npos);
 }
 
 TEST(ContextSelection, UnknownNameFailsAndListsDevices) {
-    ScopedEnv no_override("SHROUD_GPU", nullptr);
-    ContextDesc desc = test_context_desc();
-    desc.gpu = "bogus-gpu-4711";
     std::string error;
-    auto context = Context::create(desc, &error);
+    auto context = create_asking_for("bogus-gpu-4711", nullptr, &error);
     EXPECT_EQ(context, nullptr);
     EXPECT_NE(error.find("bogus-gpu-4711"), std::string::npos) << error;
     EXPECT_NE(lower(error).find("llvmpipe"), std::string::npos) << "the message lists the devices: " << error;
@@ -124,10 +134,7 @@ TEST(ContextValidation, EnvironmentTurnsValidationOn) {
 // A clear of an image that is still in UNDEFINED while the command claims TRANSFER_DST_OPTIMAL:
 // the layer must report it, and the counter must see it.
 TEST_F(VkTest, WrongLayoutIsCountedAndCleared) {
-    Image image = Image::create(*context_, {.format = VK_FORMAT_R8G8B8A8_UNORM,
-                                            .extent = {4, 4},
-                                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                            .name = "deliberately misused"});
+    Image image = clear_only_image(*context_, "deliberately misused");
     context_->immediate_submit([&](VkCommandBuffer cmd) {
         const VkClearColorValue color{};
         const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
@@ -150,10 +157,7 @@ TEST_F(VkTest, WrongLayoutIsCountedAndCleared) {
 // Two clears of one image with no barrier between them: a write-after-write hazard that only
 // synchronization validation reports, so this proves it is on.
 TEST_F(VkTest, SynchronizationValidationIsOn) {
-    Image image = Image::create(*context_, {.format = VK_FORMAT_R8G8B8A8_UNORM,
-                                            .extent = {4, 4},
-                                            .usage = VK_IMAGE_USAGE_TRANSFER_DST_BIT,
-                                            .name = "hazard"});
+    Image image = clear_only_image(*context_, "hazard");
     context_->immediate_submit([&](VkCommandBuffer cmd) {
         pipeline_barrier(cmd, image_barrier(image.image(), VK_IMAGE_LAYOUT_UNDEFINED,
                                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {},
