@@ -119,30 +119,22 @@ struct BlitHandles : render::PassHandles {
     render::Param<std::string> channel{this, "channel"};
 };
 
-class BlitPass final : public render::PassWith<BlitHandles> {
+// src may be imported (an external image, the swapchain): FullscreenSlotsPass binds it per frame.
+class BlitPass final : public FullscreenSlotsPass<BlitHandles, int32_t> {
   public:
-    using PassWith::PassWith;
+    using FullscreenSlotsPass::FullscreenSlotsPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!fullscreen_program(ctx, "passes/blit.frag", {}, h_.out, "blit", program_, pipeline_, error))
-            return false;
         const std::string& channel = ctx.params()[h_.channel];
         channel_ = channel == "rgba" ? -1 : static_cast<int32_t>(std::string("rgba").find(channel));
-        return sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.linear_sampler}}, false,
-                            error);
-    }
-
-    void record(const RecordContext& ctx) override {
-        const VkDescriptorSet set = sets_.get(ctx);
-        if (!set) return;
-        draw_fullscreen(ctx, pipeline_, program_, set, channel_);
+        return create(ctx, "passes/blit.frag", {}, h_.out, {{h_.src.index(), "src", ctx.linear_sampler}},
+                      "blit", error);
     }
 
   private:
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::SlotSets sets_;
-    int32_t channel_ = -1;
+    int32_t push_constants(const RecordContext&) const override { return channel_; }
+
+    int32_t channel_ = -1; // the channel shown in every channel; -1: all four as they are
 };
 
 } // namespace

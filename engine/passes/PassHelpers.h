@@ -1,9 +1,11 @@
 // Helpers shared by the built-in passes: error reporting, slot checks, pipelines, binding, push
-// constants and the common fullscreen pass (FullscreenPass). What AO passes share is in AoSampling.h.
+// constants and the common fullscreen passes (FullscreenPass, FullscreenSlotsPass). What AO passes
+// share is in AoSampling.h.
 #pragma once
 
 #include "engine/render/Descriptors.h"
 #include "engine/render/Pass.h"
+#include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/render/Upload.h"
 
@@ -130,6 +132,37 @@ class FullscreenPass : public render::PassWith<H> {
         return fullscreen_program(ctx, fragment, defines, out, name, program_, pipeline_, error) &&
                set_.create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str());
     }
+};
+
+// A fullscreen pass that binds its slots by their GLSL names (render::SlotSets), so any of them may be
+// an imported image (the swapchain, an external image): `fragment` with fullscreen.vert and push
+// constants `Push`. A subclass reads its handles `H`, calls create() in setup() and gives each frame's
+// push constants; record() draws nothing in a frame whose imported image has no view.
+template <class H, class Push>
+class FullscreenSlotsPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const render::RecordContext& ctx) override {
+        const VkDescriptorSet set = sets_.get(ctx);
+        if (set) draw_fullscreen(ctx, pipeline_, program_, set, push_constants(ctx));
+    }
+
+  protected:
+    virtual Push push_constants(const render::RecordContext& ctx) const = 0;
+
+    // fullscreen_program() and the sets that bind `images` (slots of this pass).
+    bool create(const render::SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
+                const render::Slot& out, std::vector<render::SlotSets::Image> images, const char* name,
+                std::string* error) {
+        return fullscreen_program(ctx, fragment, defines, out, name, program_, pipeline_, error) &&
+               sets_.create(ctx, program_.layout, std::move(images), false, error);
+    }
+
+  private:
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    render::SlotSets sets_;
 };
 
 } // namespace shroud::passes

@@ -23,10 +23,18 @@ struct GradeHandles : render::PassHandles {
     render::Param<std::string> curve{this, "curve"};
 };
 
-// PassWith keeps the handles PassFactories resolved (as h_) and supplies the constructor it calls.
-class GradePass final : public render::PassWith<GradeHandles> {
+// Its push constants: grade.frag's block.
+struct GradePush {
+    float tint_exposure[4]; // white-balance gains; w: 2^exposure
+    float contrast, saturation;
+};
+
+// FullscreenSlotsPass (engine/passes/PassHelpers.h) is a render::PassWith: it keeps the handles
+// PassFactories resolved (as h_) and supplies the constructor it calls. It draws grade.frag over `out`
+// with `src` bound by its GLSL name, so src may be an imported image.
+class GradePass final : public passes::FullscreenSlotsPass<GradeHandles, GradePush> {
   public:
-    using PassWith::PassWith;
+    using FullscreenSlotsPass::FullscreenSlotsPass;
 
     static graph::PassTypeInfo declaration() {
         using namespace graph::decl;
@@ -55,34 +63,20 @@ class GradePass final : public render::PassWith<GradeHandles> {
     bool setup(const render::SetupContext& ctx, std::string* error) override {
         if (!passes::same_size(ctx, h_.src, h_.out, error)) return false;
         const std::string& curve = ctx.params()[h_.curve];
-        return passes::fullscreen_program(ctx, "game/grade.frag",
-                                          {{"CURVE", curve == "reinhard" ? "1"
-                                                     : curve == "aces"   ? "2"
-                                                                         : "0"}},
-                                          h_.out, "grade", program_, pipeline_, error) &&
-               sets_.create(ctx, program_.layout, {{h_.src.index(), "src", ctx.nearest_sampler}}, false,
-                            error);
-    }
-
-    void record(const render::RecordContext& ctx) override {
-        const VkDescriptorSet set = sets_.get(ctx);
-        if (!set) return;
-        const render::PassParams p = ctx.params();
-        const Push push{
-            {p.element(h_.tint, 0), p.element(h_.tint, 1), p.element(h_.tint, 2), std::exp2(p[h_.exposure])},
-            p[h_.contrast],
-            p[h_.saturation]};
-        passes::draw_fullscreen(ctx, pipeline_, program_, set, push);
+        const char* curve_define = curve == "reinhard" ? "1" : curve == "aces" ? "2" : "0";
+        return create(ctx, "game/grade.frag", {{"CURVE", curve_define}}, h_.out,
+                      {{h_.src.index(), "src", ctx.nearest_sampler}}, "grade", error);
     }
 
   private:
-    struct Push {
-        float tint_exposure[4];
-        float contrast, saturation;
-    };
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    render::SlotSets sets_;
+    // Every frame: the parameters as the shader reads them (a live edit changes them without a rebuild).
+    GradePush push_constants(const render::RecordContext& ctx) const override {
+        const render::PassParams p = ctx.params();
+        return {
+            {p.element(h_.tint, 0), p.element(h_.tint, 1), p.element(h_.tint, 2), std::exp2(p[h_.exposure])},
+            p[h_.contrast],
+            p[h_.saturation]};
+    }
 };
 
 } // namespace
