@@ -138,13 +138,6 @@ class BlitPass final : public FullscreenSlotsPass<BlitHandles, int32_t> {
 };
 
 } // namespace
-
-void register_basic_passes(render::PassFactories& factories) {
-    factories.implement<TrianglePass>("triangle");
-    factories.implement<TintPass>("tint");
-    factories.implement<BlitPass>("blit");
-}
-
 } // namespace shroud::passes
 
 namespace shroud::render {
@@ -152,7 +145,10 @@ namespace shroud::render {
 const PassFactories& builtin_pass_factories() {
     static const PassFactories factories = [] {
         PassFactories f(graph::builtin_pass_registry());
-        passes::register_basic_passes(f);
+        // This file's types, then each other file's (it registers the types it implements).
+        f.implement<passes::TrianglePass>("triangle");
+        f.implement<passes::TintPass>("tint");
+        f.implement<passes::BlitPass>("blit");
         passes::register_ssao_passes(f);
         passes::register_ao_bench_passes(f);
         ui::register_ui_passes(f);
