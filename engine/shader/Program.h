@@ -84,7 +84,10 @@ class PipelineLayout {
     // The merged reflection the layout was made from: per set the bindings, types, counts and stages.
     const MergedLayout& layout() const { return merged_; }
     // The push constant range (size 0 when the pipeline has none).
-    const VkPushConstantRange& push_constants() const { return merged_.push_constants; }
+    // Empty on a moved-from layout, as push_descriptor() is false.
+    VkPushConstantRange push_constants() const {
+        return layout_ ? merged_.push_constants : VkPushConstantRange{};
+    }
     bool push_descriptor() const { return layout_ && push_descriptor_; }
     // {set, binding} of the descriptor whose GLSL variable (or, for an instance-less block, block type)
     // is called `name`; nullopt when no stage declares it. Resolve once when building a pass, not per frame.
@@ -154,8 +157,6 @@ enum class BlendMode {
     additive,      // src + dst
 };
 
-// Graphics pipeline for dynamic rendering (no VkRenderPass). Viewport and scissor are dynamic state
-// (one each): set them with vkCmdSetViewport / vkCmdSetScissor. Spans only need to live for the call.
 // The depth test of a pipeline (VkPipelineDepthStencilStateCreateInfo's depth half). Vulkan writes
 // depth only where the test is on, so `write` without `test` writes nothing.
 struct DepthState {
@@ -164,6 +165,8 @@ struct DepthState {
     VkCompareOp compare = VK_COMPARE_OP_LESS_OR_EQUAL; // use GREATER_OR_EQUAL for reverse Z
 };
 
+// Graphics pipeline for dynamic rendering (no VkRenderPass). Viewport and scissor are dynamic state
+// (one each): set them with vkCmdSetViewport / vkCmdSetScissor. Spans only need to live for the call.
 struct GraphicsPipelineDesc {
     VkPipelineLayout layout = VK_NULL_HANDLE;
     std::span<const PipelineStage> stages; // vertex required; fragment optional (depth-only passes)

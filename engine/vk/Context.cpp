@@ -1,5 +1,6 @@
 #include "engine/vk/Context.h"
 
+#include "engine/platform/LookupTable.h"
 #include "engine/vk/Check.h"
 #include "engine/vk/Enumerate.h"
 
@@ -56,27 +57,19 @@ std::vector<VkExtensionProperties> device_extensions(VkPhysicalDevice device) {
 
 // The device types in order of preference (a lower rank is preferred) with the name the device list
 // of an error message gives them. Any other type is "other", ranked last.
-struct DeviceType {
-    VkPhysicalDeviceType type;
-    const char* name;
-};
-constexpr DeviceType kDeviceTypes[] = {
+constexpr platform::KeyName<VkPhysicalDeviceType> kDeviceTypes[] = {
     {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, "discrete"},
     {VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU, "integrated"},
     {VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU, "virtual"},
     {VK_PHYSICAL_DEVICE_TYPE_CPU, "cpu"},
 };
-constexpr int kOtherDeviceTypeRank = static_cast<int>(std::size(kDeviceTypes));
-
 int device_type_rank(VkPhysicalDeviceType type) {
-    for (int rank = 0; rank < kOtherDeviceTypeRank; ++rank)
-        if (kDeviceTypes[rank].type == type) return rank;
-    return kOtherDeviceTypeRank;
+    const auto* row = platform::find_row(kDeviceTypes, type);
+    return static_cast<int>(row ? row - kDeviceTypes : std::size(kDeviceTypes));
 }
 
 const char* device_type_string(VkPhysicalDeviceType type) {
-    const int rank = device_type_rank(type);
-    return rank < kOtherDeviceTypeRank ? kDeviceTypes[rank].name : "other";
+    return platform::name_of(kDeviceTypes, type, "other");
 }
 
 struct FeatureChain {
@@ -410,11 +403,12 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     queue_info.pQueuePriorities = &priority;
 
     if (desc.want_swapchain) device_extensions_.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
-    const std::vector<VkExtensionProperties> available_device_extensions =
-        device_extensions(physical_device_);
-    for (const char* name : desc.optional_device_extensions)
-        if (has_extension(available_device_extensions, name) && !device_extension_enabled(name))
-            device_extensions_.push_back(name);
+    if (!desc.optional_device_extensions.empty()) {
+        const std::vector<VkExtensionProperties> offered = device_extensions(physical_device_);
+        for (const char* name : desc.optional_device_extensions)
+            if (has_extension(offered, name) && !device_extension_enabled(name))
+                device_extensions_.push_back(name);
+    }
     std::vector<const char*> extension_names;
     for (const std::string& name : device_extensions_) extension_names.push_back(name.c_str());
 

@@ -19,12 +19,10 @@ GpuTimer::GpuTimer(Context& context, uint32_t max_regions, uint32_t frames_in_fl
     VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
     info.queryType = VK_QUERY_TYPE_TIMESTAMP;
     info.queryCount = 2 * max_regions * frames_in_flight;
-    SHROUD_VK_CHECK(vkCreateQueryPool(context.device(), &info, nullptr, &pool_));
-    context.set_name(pool_, "GpuTimer timestamps");
-}
-
-GpuTimer::~GpuTimer() {
-    if (pool_) vkDestroyQueryPool(context_.device(), pool_, nullptr);
+    VkQueryPool pool = VK_NULL_HANDLE;
+    SHROUD_VK_CHECK(vkCreateQueryPool(context.device(), &info, nullptr, &pool));
+    pool_ = {context.device(), pool};
+    context.set_name(pool, "GpuTimer timestamps");
 }
 
 void GpuTimer::begin_frame(VkCommandBuffer cmd, uint32_t frame_index) {
@@ -33,21 +31,21 @@ void GpuTimer::begin_frame(VkCommandBuffer cmd, uint32_t frame_index) {
     std::fill_n(timed_.begin() + size_t(frame_index) * max_regions_, max_regions_, uint8_t(0));
     if (!pool_) return;
     recorded_[frame_index] = 1;
-    vkCmdResetQueryPool(cmd, pool_, frame_index * max_regions_ * 2, max_regions_ * 2);
+    vkCmdResetQueryPool(cmd, pool_.get(), frame_index * max_regions_ * 2, max_regions_ * 2);
 }
 
 void GpuTimer::begin(VkCommandBuffer cmd, uint32_t region) {
     SHROUD_ASSERT(region < max_regions_, "GpuTimer::begin: region out of range");
     if (!pool_) return;
     const uint32_t query = (current_frame_ * max_regions_ + region) * 2;
-    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, query);
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_.get(), query);
 }
 
 void GpuTimer::end(VkCommandBuffer cmd, uint32_t region) {
     SHROUD_ASSERT(region < max_regions_, "GpuTimer::end: region out of range");
     if (!pool_) return;
     const uint32_t query = (current_frame_ * max_regions_ + region) * 2 + 1;
-    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, query);
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_.get(), query);
     timed_[size_t(current_frame_) * max_regions_ + region] = 1;
 }
 
@@ -61,8 +59,8 @@ bool GpuTimer::read(uint32_t frame_index, std::span<double> ms_out) {
         if (!timed[r]) continue;
         uint64_t* pair = results_.data() + size_t(r) * 4; // begin value, begin avail, end value, end avail
         const VkResult result = vkGetQueryPoolResults(
-            context_.device(), pool_, (frame_index * max_regions_ + r) * 2, 2, 4 * sizeof(uint64_t), pair,
-            2 * sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WITH_AVAILABILITY_BIT);
+            context_.device(), pool_.get(), (frame_index * max_regions_ + r) * 2, 2, 4 * sizeof(uint64_t),
+            pair, 2 * sizeof(uint64_t), VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WITH_AVAILABILITY_BIT);
         if (result == VK_NOT_READY) return false;
         SHROUD_VK_CHECK(result);
         if (pair[1] == 0 || pair[3] == 0) return false;

@@ -16,6 +16,7 @@
 // stall the work that follows.
 
 #include "engine/vk/Context.h"
+#include "engine/vk/Unique.h"
 
 #include <vulkan/vulkan.h>
 
@@ -31,11 +32,10 @@ class GpuTimer {
     // timestamps (Context::timestamp_valid_bits() == 0) the timer records nothing and read() returns
     // false. Preconditions: max_regions > 0, frames_in_flight > 0.
     GpuTimer(Context& context, uint32_t max_regions, uint32_t frames_in_flight);
-    ~GpuTimer();
     GpuTimer(const GpuTimer&) = delete;
     GpuTimer& operator=(const GpuTimer&) = delete;
 
-    bool supported() const { return pool_ != VK_NULL_HANDLE; }
+    bool supported() const { return static_cast<bool>(pool_); }
     uint32_t max_regions() const { return max_regions_; }
     uint32_t frames_in_flight() const { return frames_; }
 
@@ -53,7 +53,7 @@ class GpuTimer {
 
   private:
     Context& context_;
-    VkQueryPool pool_ = VK_NULL_HANDLE;
+    Unique<vkDestroyQueryPool> pool_;
     uint32_t max_regions_ = 0;
     uint32_t frames_ = 0;
     uint32_t current_frame_ = 0;

@@ -1,8 +1,9 @@
 #pragma once
-// Unique<Destroy>: the one owner of a Vulkan handle that every RAII class of shroud::vk and
-// shroud::shader is built from. It holds the handle and the owner that Destroy needs besides it (the
-// VkDevice or VkInstance the handle was created from), and calls Destroy(owner, handle, nullptr) on
-// reset() and on destruction. It is move-only: a moved-from Unique is empty (null handle, value-
+// Unique<Destroy>: the one owner of a Vulkan handle that the RAII classes of shroud::vk and
+// shroud::shader are built from (the Context's own device and instance, and the Swapchain, whose
+// views() hands out plain handles, manage theirs by hand). It holds the handle and the owner that Destroy
+// needs besides it (the VkDevice or VkInstance the handle was created from), and calls Destroy(owner, handle,
+// nullptr) on reset() and on destruction. It is move-only: a moved-from Unique is empty (null handle, value-
 // initialised owner) and destroys nothing. A class whose handles are Unique members therefore needs
 // no destructor or move operations of its own.
 //

@@ -2,6 +2,7 @@
 
 #include "engine/vk/Check.h"
 #include "engine/vk/Enumerate.h"
+#include "engine/vk/Resources.h"
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
@@ -302,7 +303,7 @@ bool Swapchain::build(std::string* error) {
         view.image = images_[i];
         view.viewType = VK_IMAGE_VIEW_TYPE_2D;
         view.format = format_;
-        view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+        view.subresourceRange = kColorRange;
         SHROUD_VK_CHECK(vkCreateImageView(device, &view, nullptr, &views_[i]));
         context_.set_name(views_[i], ("swapchain view " + index).c_str());
 
