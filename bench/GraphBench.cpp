@@ -20,25 +20,22 @@ using namespace shroud::graph;
 const PassRegistry& bench_registry() {
     static const PassRegistry registry = [] {
         using namespace decl;
-        const auto optional = [](const char* name, uint32_t accesses) {
-            return SlotInfo{.name = name, .accesses = accesses, .required = false};
-        };
         PassRegistry r;
         r.add({.name = "draw",
                .queue = QueueKind::graphics,
                .slots = {{.name = "c0", .accesses = kColor},
-                         optional("c1", kColor),
-                         optional("s0", kSampled),
-                         optional("s1", kSampled),
-                         optional("s2", kSampled)},
+                         optional({.name = "c1", .accesses = kColor}),
+                         optional({.name = "s0", .accesses = kSampled}),
+                         optional({.name = "s1", .accesses = kSampled}),
+                         optional({.name = "s2", .accesses = kSampled})},
                .params = {number("strength", 1.0, 0, 4, "")}});
         r.add({.name = "comp",
                .queue = QueueKind::compute,
-               .slots = {optional("s0", kSampled),
-                         optional("s1", kSampled),
-                         optional("s2", kSampled),
+               .slots = {optional({.name = "s0", .accesses = kSampled}),
+                         optional({.name = "s1", .accesses = kSampled}),
+                         optional({.name = "s2", .accesses = kSampled}),
                          {.name = "w0", .accesses = kStorage},
-                         optional("w1", kStorage)},
+                         optional({.name = "w1", .accesses = kStorage})},
                .params = {integer("radius", 4, 1, 64, "")}});
         return r;
     }();

@@ -1,5 +1,5 @@
-// The basic pass types (triangle, tint, blit) are implemented in BasicPasses.cpp, which also builds the
-// built-in set (render::builtin_pass_factories) from them and the other files' registrations.
+// What BasicPasses.cpp, which implements the basic pass types (triangle, tint, blit) and builds the
+// built-in set (render::builtin_pass_factories), registers from other files.
 #pragma once
 
 #include "engine/render/Pass.h"

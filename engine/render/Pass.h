@@ -128,7 +128,8 @@ class Pass {
 //         void record(const render::RecordContext& ctx) override;
 //     };
 //
-// The helper bases in engine/passes (FullscreenPass, SceneDrawPass, AoPass) derive from it.
+// The helper bases in engine/passes (FullscreenPass, FullscreenSlotsPass, SceneDrawPass, AoPass) derive
+// from it.
 template <class H>
 class PassWith : public Pass {
   public:

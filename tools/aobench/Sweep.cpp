@@ -305,18 +305,18 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
     return best;
 }
 
-bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
-                 std::string* error) {
+const Technique* load_config(AoHarness& h, const SweepOptions& o, const Config& c,
+                             const std::vector<Technique>& techs, std::string* error) {
     const Technique* t = find_technique(techs, c.technique);
     if (!t) {
         if (error) *error = "configuration '" + c.label + "': unknown technique '" + c.technique + "'";
-        return false;
+        return nullptr;
     }
     std::vector<std::string> ov;
     if (c.fitted) ov = param_overrides(*t);
     ov.insert(ov.end(), c.overrides.begin(), c.overrides.end());
     const std::string graph = o.graphs_dir + "/" + c.graph;
-    return h.load(graph, ov, outputs_of(graph, t->raw, c.blurred), error);
+    return h.load(graph, ov, outputs_of(graph, t->raw, c.blurred), error) ? t : nullptr;
 }
 
 bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
@@ -358,8 +358,9 @@ void pool_timings(const std::vector<Config>& configs, std::vector<Timings>& timi
 bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
                 const std::vector<NamedCamera>& cams, const std::vector<CameraData>& data,
                 const Timings& timings, std::vector<Row>& rows, std::string* error) {
-    if (!load_config(h, o, c, techs, error)) return false;
-    const Technique& t = *find_technique(techs, c.technique); // load_config checked it
+    const Technique* loaded = load_config(h, o, c, techs, error);
+    if (!loaded) return false;
+    const Technique& t = *loaded;
     const std::string params_text = c.fitted ? param_overrides_text(t) : "preset";
     std::vector<reference::AoMetrics> raw_test, raw_train, blur_test, blur_train;
     std::vector<double> gbuffer_ms, thickness_ms, ao_ms, blur_ms, calib_ms;

@@ -94,9 +94,9 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
 using Timings = std::vector<std::map<std::string, std::vector<double>>>;
 
 // Loads a configuration's graph (with the technique's fitted parameters unless the configuration is
-// a preset).
-bool load_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
-                 std::string* error);
+// a preset). Its technique, or null on failure (an unknown technique, a graph that does not build).
+const Technique* load_config(AoHarness& h, const SweepOptions& o, const Config& c,
+                             const std::vector<Technique>& techs, std::string* error);
 // One round of timing: loads the configuration and appends o.warmup + frames frames per camera.
 bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std::vector<Technique>& techs,
                  const std::vector<NamedCamera>& cams, uint32_t frames, Timings& timings, std::string* error);
