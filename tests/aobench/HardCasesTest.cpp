@@ -466,6 +466,15 @@ TEST_F(AoHardCases, GtaoIsFiniteAndLeavesAnOpenPlaneUnoccluded) {
     // The worst pixels are near the horizon, where a sample snapped to its texel's centre lies up to half
     // a pixel off the slice, and the depth across that half pixel is large (the SC2 pass: 0.98).
     EXPECT_GE(worst, 0.85f);
+    // And gtao.toml as shipped (power 1.25): its power darkens the same plane only a little more.
+    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs));
+    const Image preset = read("ao");
+    double preset_sum = 0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x)
+            if (depth.at(x, y) > 0) preset_sum += preset.at(x, y);
+    std::printf("[aobench] gtao.toml as shipped, grazing plane: mean AO %.4f\n", preset_sum / geometry);
+    EXPECT_GE(preset_sum / geometry, 0.96);
 
     const scene::SceneData s = scene::showcase_scene();
     std::map<std::string, Image> raws;

@@ -148,7 +148,9 @@ TEST(ResolvePhase, RulesBetweenParametersAreCheckedAfterDefaults) {
     ASSERT_EQ(r->diags.error_count(), 1u) << r->errors();
     EXPECT_EQ(r->diags.items()[0].message, "pass 'band': parameter 'low' (0.8) must be less than 'high' "
                                            "(0.75): the band runs from low to high");
-    EXPECT_EQ(r->diags.items()[0].loc.line, line_of(graph, "params = { low = 0.8 }"));
+    const uint32_t params_line = line_of(graph, "params = { low = 0.8 }");
+    ASSERT_NE(params_line, 0u); // the text is in the graph, so 0 (no location) cannot pass
+    EXPECT_EQ(r->diags.items()[0].loc.line, params_line);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -67,7 +67,6 @@ GraphText& GraphText::images(std::string_view format, const std::vector<std::str
 GraphText& GraphText::pass(std::string_view name, std::string_view type, const PassKeys& keys) {
     text_ += "[passes." + std::string(name) + "]\n";
     write_string(text_, "type", type);
-    write_string(text_, "shader", keys.shader);
     const std::pair<const char*, const Bindings*> accesses[] = {{"sampled", &keys.sampled},
                                                                 {"storage_read", &keys.storage_read},
                                                                 {"storage", &keys.storage},

@@ -31,7 +31,6 @@ struct ImageKeys {
 
 // The keys of a [passes.NAME] table besides its type; an empty or default one is left out.
 struct PassKeys {
-    std::string shader;
     Bindings sampled, storage_read, storage, color, depth;
     std::string params; // the inline table's contents as written: R"(sigma = 2, mode = "slow")"
     std::vector<std::string> after;
@@ -49,7 +48,7 @@ class GraphText {
     GraphText& image(std::string_view name, std::string_view format, const ImageKeys& keys = {});
     // image() for each of `names`, all of one format.
     GraphText& images(std::string_view format, const std::vector<std::string>& names);
-    // [passes.NAME]: type, shader, sampled, storage_read, storage, color, depth, params, after,
+    // [passes.NAME]: type, sampled, storage_read, storage, color, depth, params, after,
     // side_effect, enabled, in that order.
     GraphText& pass(std::string_view name, std::string_view type, const PassKeys& keys = {});
     // A pass of the test registry's type "draw" that samples `sampled` in s0, s1, ... and writes the

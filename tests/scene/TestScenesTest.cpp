@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <vector>
 
 namespace shroud::scene {
 namespace {
@@ -145,29 +146,38 @@ TEST(TestScenes, Deterministic) {
     EXPECT_EQ(a.indices, b.indices);
 }
 
-// The table the tools and the game look scenes up in: every name it lists builds a sane scene, the AO
-// list is the part of it made to show occlusion, and an unknown name finds nothing.
-TEST(TestScenes, ByName) {
-    const std::string all = test_scene_names();
-    const std::string ao = test_scene_names(true);
-    EXPECT_EQ(all.rfind("showcase, plane, ", 0), 0u) << all;
-    EXPECT_NE(all.find("bad_normals"), std::string::npos) << all;
-    EXPECT_EQ(ao.find("bad_normals"), std::string::npos) << ao;
-    EXPECT_NE(ao.find("thin_poles"), std::string::npos) << ao;
-    size_t start = 0, count = 0;
-    while (start < all.size()) {
-        const size_t end = std::min(all.find(", ", start), all.size());
-        const std::string name = all.substr(start, end - start);
+// The names in a list that test_scene_names() writes ("showcase, plane, ..."), in order.
+std::vector<std::string> split_names(const std::string& list) {
+    std::vector<std::string> names;
+    for (size_t start = 0; start < list.size();) {
+        const size_t end = std::min(list.find(", ", start), list.size());
+        names.push_back(list.substr(start, end - start));
         start = end + 2;
-        ++count;
-        const TestScene* t = find_test_scene(name);
-        ASSERT_NE(t, nullptr) << name;
-        EXPECT_EQ(t->name, name);
-        EXPECT_EQ(ao.find(name) != std::string::npos, t->shows_ao) << name;
+    }
+    return names;
+}
+
+// The table the tools and the game look scenes up in: every name it lists builds a sane scene, the AO
+// list is exactly the scenes made to show occlusion, in the same order, and an unknown name finds
+// nothing.
+TEST(TestScenes, ByName) {
+    const std::vector<std::string> all = split_names(test_scene_names());
+    const std::vector<std::string> ao = split_names(test_scene_names(true));
+    ASSERT_EQ(all.size(), 7u) << test_scene_names();
+    EXPECT_EQ(all[0], "showcase");
+    EXPECT_EQ(all[1], "plane");
+    std::vector<std::string> expected_ao;
+    for (const std::string& name : all) {
         SCOPED_TRACE(name);
+        const TestScene* t = find_test_scene(name);
+        ASSERT_NE(t, nullptr);
+        EXPECT_EQ(t->name, name);
+        if (t->shows_ao) expected_ao.push_back(name);
         expect_sane(t->build());
     }
-    EXPECT_EQ(count, 7u);
+    EXPECT_EQ(ao, expected_ao);
+    EXPECT_EQ(std::count(ao.begin(), ao.end(), "bad_normals"), 0);
+    EXPECT_EQ(std::count(ao.begin(), ao.end(), "thin_poles"), 1);
     EXPECT_EQ(find_test_scene("nope"), nullptr);
     EXPECT_EQ(find_test_scene(""), nullptr);
     EXPECT_EQ(find_test_scene("plane "), nullptr);

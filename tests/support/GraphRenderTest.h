@@ -36,6 +36,7 @@ class GraphRenderTest : public ValidatedGpuTest {
     virtual const render::PassFactories& pass_types() const { return render::builtin_pass_factories(); }
     void release_objects() override {
         executor_.reset();
+        targets_.clear();
         shaders_.reset();
     }
 
