@@ -16,6 +16,24 @@ namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
+// The device types in order of preference (a lower rank is preferred) with the name the device list
+// of an error message gives them. Any other type is "other", ranked last.
+constexpr platform::KeyName<VkPhysicalDeviceType> kDeviceTypes[] = {
+    {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, "discrete"},
+    {VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU, "integrated"},
+    {VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU, "virtual"},
+    {VK_PHYSICAL_DEVICE_TYPE_CPU, "cpu"},
+};
+
+int device_type_rank(VkPhysicalDeviceType type) {
+    const auto* row = platform::find_row(kDeviceTypes, type);
+    return static_cast<int>(row ? row - kDeviceTypes : std::size(kDeviceTypes));
+}
+
+const char* device_type_string(VkPhysicalDeviceType type) {
+    return platform::name_of(kDeviceTypes, type, "other");
+}
+
 std::atomic<uint64_t> g_process_message_count{0};
 
 void set_error(std::string* error, std::string message) {
@@ -53,23 +71,6 @@ std::vector<VkExtensionProperties> device_extensions(VkPhysicalDevice device) {
     std::vector<VkExtensionProperties> list;
     if (enumerate(list, vkEnumerateDeviceExtensionProperties, device, nullptr) < 0) return {};
     return list;
-}
-
-// The device types in order of preference (a lower rank is preferred) with the name the device list
-// of an error message gives them. Any other type is "other", ranked last.
-constexpr platform::KeyName<VkPhysicalDeviceType> kDeviceTypes[] = {
-    {VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU, "discrete"},
-    {VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU, "integrated"},
-    {VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU, "virtual"},
-    {VK_PHYSICAL_DEVICE_TYPE_CPU, "cpu"},
-};
-int device_type_rank(VkPhysicalDeviceType type) {
-    const auto* row = platform::find_row(kDeviceTypes, type);
-    return static_cast<int>(row ? row - kDeviceTypes : std::size(kDeviceTypes));
-}
-
-const char* device_type_string(VkPhysicalDeviceType type) {
-    return platform::name_of(kDeviceTypes, type, "other");
 }
 
 struct FeatureChain {
