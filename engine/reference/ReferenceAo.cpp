@@ -16,6 +16,8 @@
 #include <mutex>
 #include <thread>
 
+#include <unistd.h>
+
 namespace shroud::reference {
 namespace {
 
@@ -83,12 +85,17 @@ void basis(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
     b = {c, s + n.y * n.y * a, -n.y};
 }
 
+// A bar redrawn in place on a terminal; in a log (stderr not a terminal), one line when the trace ends.
 class Progress {
   public:
-    Progress(bool on, uint32_t total) : on_(on), total_(total) {}
+    Progress(bool on, uint32_t total) : on_(on), terminal_(isatty(fileno(stderr)) != 0), total_(total) {}
     void step() {
         const uint32_t done = ++done_;
         if (!on_) return;
+        if (!terminal_) {
+            if (done == total_) std::fprintf(stderr, "reference AO: %u rows traced\n", total_);
+            return;
+        }
         const uint32_t percent = uint32_t(uint64_t(done) * 100 / total_);
         std::lock_guard<std::mutex> lock(mutex_);
         if (percent / 5 == shown_ / 5 && done != total_) return;
@@ -101,7 +108,7 @@ class Progress {
     }
 
   private:
-    bool on_;
+    bool on_, terminal_;
     uint32_t total_;
     std::atomic<uint32_t> done_{0};
     std::mutex mutex_;

@@ -13,11 +13,28 @@ AoHarness::AoHarness(vk::Context& context, VkExtent2D extent)
                                       .output_format = VK_FORMAT_R8G8B8A8_UNORM} {}
 
 bool AoHarness::set_scene(const scene::SceneData& scene, std::string* error) {
+    current_ = kNoScene;
+    graph_.clear();
     return renderer_.set_scene(scene, error);
+}
+
+bool AoHarness::use_scene(size_t index, std::string* error) {
+    if (index == current_ || scenes_.empty()) return true;
+    if (index >= scenes_.size()) {
+        if (error) *error = "scene " + std::to_string(index) + " of " + std::to_string(scenes_.size());
+        return false;
+    }
+    if (!renderer_.set_scene(*scenes_[index], error)) return false;
+    current_ = index;
+    if (graph_.empty()) return true;
+    const std::string graph = graph_;
+    const std::vector<std::string> overrides = overrides_, outputs = outputs_;
+    return load(graph, overrides, outputs, error);
 }
 
 bool AoHarness::load(const std::string& graph_path, const std::vector<std::string>& overrides,
                      const std::vector<std::string>& outputs, std::string* error) {
+    graph_ = graph_path, overrides_ = overrides, outputs_ = outputs;
     render::GraphOptions go = options_;
     go.path = graph_path;
     go.overrides = overrides;

@@ -35,6 +35,11 @@ class AoHarness {
 
     bool set_scene(const scene::SceneData& scene, std::string* error);
     const scene::SceneData& scene() const { return *renderer_.scene(); }
+    // Several scenes (the validation suite): use_scene(i) uploads scene i when it is not the current
+    // one and loads the last graph again (a new scene drops the graph's passes). Scenes are kept by
+    // pointer: they must outlive the harness's use of them.
+    void set_scenes(std::vector<const scene::SceneData*> scenes) { scenes_ = std::move(scenes), current_ = kNoScene; }
+    bool use_scene(size_t index, std::string* error);
     VkExtent2D extent() const { return options_.extent; }
     void set_extent(VkExtent2D e) { options_.extent = e; }
 
@@ -67,7 +72,13 @@ class AoHarness {
     render::Renderer& renderer() { return renderer_; }
 
   private:
+    static constexpr size_t kNoScene = ~size_t(0);
     render::Renderer renderer_;
+    std::vector<const scene::SceneData*> scenes_;
+    size_t current_ = kNoScene;
+    // The last load(), repeated after use_scene() uploads another scene.
+    std::string graph_;
+    std::vector<std::string> overrides_, outputs_;
     // What every graph it loads shares: the extent, the include roots and an RGBA8 output; load() adds
     // the file, its overrides and the outputs to keep.
     render::GraphOptions options_;

@@ -62,6 +62,31 @@ Config config(const char* technique, uint32_t samples, const char* scale, std::s
 
 } // namespace
 
+double ViewStats::class_weighted() const {
+    double sum = 0;
+    int n = 0;
+    for (double r : rms)
+        if (!std::isnan(r)) sum += r * r, ++n;
+    return n ? std::sqrt(sum / n) : NAN;
+}
+
+ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view, const std::vector<const NamedCamera*>& views) {
+    ViewStats v;
+    std::array<double, 3> sum{0, 0, 0};
+    std::array<int, 3> count{0, 0, 0};
+    double total = 0;
+    for (size_t i = 0; i < per_view.size() && i < views.size(); ++i) {
+        const double e = per_view[i].rmse;
+        const size_t c = size_t(views[i]->distance);
+        sum[c] += e * e, ++count[c], total += e * e;
+        if (std::isnan(v.worst) || e > v.worst) v.worst = e, v.worst_view = views[i]->name;
+    }
+    for (size_t c = 0; c < 3; ++c)
+        if (count[c]) v.rms[c] = std::sqrt(sum[c] / count[c]);
+    if (!per_view.empty()) v.all = std::sqrt(total / double(per_view.size()));
+    return v;
+}
+
 reference::AoMetrics pool(const std::vector<reference::AoMetrics>& ms) {
     reference::AoMetrics p;
     double se = 0, ae = 0, ss = 0, mean = 0, mref = 0, se_e = 0, se_b = 0, se_i = 0;
@@ -256,8 +281,9 @@ bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string*
 double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const std::vector<NamedCamera>& cams,
                      const std::vector<CameraData>& data, std::vector<std::string>& log, std::string* error) {
     std::vector<size_t> train;
+    std::vector<const NamedCamera*> train_views;
     for (size_t i = 0; i < cams.size(); ++i)
-        if (cams[i].train) train.push_back(i);
+        if (cams[i].train) train.push_back(i), train_views.push_back(&cams[i]);
     const std::string graph = o.graphs_dir + "/" + t.fit_graph;
     const auto evaluate = [&](const Technique& cand, double& rmse) {
         std::vector<std::string> ov = t.fit_overrides;
@@ -266,11 +292,13 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
         std::vector<reference::AoMetrics> ms;
         for (size_t i : train) {
             Image ao;
-            if (!h.render(cams[i].camera, error) || !h.read_ao(t.blurred, ao, error)) return false;
+            if (!h.use_scene(cams[i].scene, error) || !h.render(cams[i].camera, error) ||
+                !h.read_ao(t.blurred, ao, error))
+                return false;
             ms.push_back(metrics_of(ao, data[i]));
         }
-        rmse = pool(ms).rmse;
-        log.push_back(t.name + ": " + param_overrides_text(cand) + " -> train RMSE " + fmt("%.5f", rmse));
+        rmse = view_stats(ms, train_views).class_weighted();
+        log.push_back(t.name + ": " + param_overrides_text(cand) + " -> train loss " + fmt("%.5f", rmse));
         std::fprintf(stderr, "fit %s\n", log.back().c_str());
         return true;
     };
@@ -325,7 +353,9 @@ bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
     if (!load_config(h, o, c, techs, error)) return false;
     timings.resize(cams.size());
     for (size_t i = 0; i < cams.size(); ++i)
-        if (!h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)) return false;
+        if (cams[i].timed &&
+            (!h.use_scene(cams[i].scene, error) || !h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)))
+            return false;
     return true;
 }
 
@@ -363,27 +393,32 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     const Technique& t = *loaded;
     const std::string params_text = c.fitted ? param_overrides_text(t) : "preset";
     std::vector<reference::AoMetrics> raw_test, raw_train, blur_test, blur_train;
+    std::vector<const NamedCamera*> test_views, train_views;
     std::vector<double> gbuffer_ms, thickness_ms, ao_ms, blur_ms, calib_ms;
     for (size_t i = 0; i < cams.size(); ++i) {
-        std::map<std::string, double> ms;
-        if (i < timings.size())
-            for (const auto& [name, v] : timings[i]) ms[name] = median(v);
-        if (!h.render(cams[i].camera, error)) return false;
-        gbuffer_ms.push_back(ms["gbuffer"]);
-        thickness_ms.push_back(ms["back_depth"]);
-        ao_ms.push_back(ms[t.ao_pass]);
-        double b = 0;
-        for (const std::string& p : c.blur_passes) b += ms[p];
-        blur_ms.push_back(b);
-        calib_ms.push_back(ms["calibration"]);
+        if (!h.use_scene(cams[i].scene, error) || !h.render(cams[i].camera, error)) return false;
+        if (cams[i].timed) {
+            std::map<std::string, double> ms;
+            if (i < timings.size())
+                for (const auto& [name, v] : timings[i]) ms[name] = median(v);
+            gbuffer_ms.push_back(ms["gbuffer"]);
+            thickness_ms.push_back(ms["back_depth"]);
+            ao_ms.push_back(ms[t.ao_pass]);
+            double b = 0;
+            for (const std::string& p : c.blur_passes) b += ms[p];
+            blur_ms.push_back(b);
+            calib_ms.push_back(ms["calibration"]);
+        }
         Image raw, blurred;
         if (!h.read_ao(t.raw, raw, error) || !h.read_ao(c.blurred, blurred, error)) return false;
         (cams[i].train ? raw_train : raw_test).push_back(metrics_of(raw, data[i]));
         (cams[i].train ? blur_train : blur_test).push_back(metrics_of(blurred, data[i]));
+        (cams[i].train ? train_views : test_views).push_back(&cams[i]);
     }
     if (raw_test.empty()) { // every camera trains: report on them (the report says so)
         raw_test = raw_train;
         blur_test = blur_train;
+        test_views = train_views;
     }
     const auto mean = [](const std::vector<double>& v) {
         double s = 0;
@@ -412,6 +447,7 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
         r.total_ms = r.thickness_ms + r.ao_ms;
         r.test = pool(raw_test);
         r.train = pool(raw_train);
+        r.test_views = view_stats(raw_test, test_views);
         rows.push_back(r);
     }
     Row r = base;
@@ -421,10 +457,14 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     r.total_ms = r.thickness_ms + r.ao_ms + r.blur_ms;
     r.test = pool(blur_test);
     r.train = pool(blur_train);
+    r.test_views = view_stats(blur_test, test_views);
     rows.push_back(r);
-    std::fprintf(stderr, "%-32s  AO %.3f ms  blur %.3f ms  calib %.3f ms  test RMSE raw %.4f blurred %.4f\n",
+    std::fprintf(stderr,
+                 "%-32s  AO %.3f ms  blur %.3f ms  calib %.3f ms  held-out RMS of view RMSE raw %.4f blurred %.4f "
+                 "(close %.4f mid %.4f rts %.4f, worst %.4f %s)\n",
                  c.label.c_str(), base.ao_ms, r.blur_ms, base.calib_ms,
-                 c.raw_row ? rows[rows.size() - 2].test.rmse : NAN, r.test.rmse);
+                 c.raw_row ? rows[rows.size() - 2].test_views.all : NAN, r.test_views.all, r.test_views.rms[0],
+                 r.test_views.rms[1], r.test_views.rms[2], r.test_views.worst, r.test_views.worst_view.c_str());
     return true;
 }
 
@@ -433,8 +473,8 @@ void mark_pareto(std::vector<Row>& rows) {
         a.pareto = true;
         for (const Row& b : rows) {
             if (&a == &b) continue;
-            const bool no_worse = b.total_ms <= a.total_ms && b.test.rmse <= a.test.rmse;
-            const bool better = b.total_ms < a.total_ms || b.test.rmse < a.test.rmse;
+            const bool no_worse = b.total_ms <= a.total_ms && b.test_views.all <= a.test_views.all;
+            const bool better = b.total_ms < a.total_ms || b.test_views.all < a.test_views.all;
             if (no_worse && better) {
                 a.pareto = false;
                 break;
@@ -449,7 +489,7 @@ std::string rows_csv(const std::vector<Row>& rows) {
          "blur_ms,"
          "total_ms,"
          "calib_ms,fetch_ratio,rmse,mae,p99,ssim,rmse_edge,rmse_border,rmse_interior,nan,inf,rmse_train,"
-         "pareto\n";
+         "pareto,rmse_views,rmse_close,rmse_mid,rmse_rts,rmse_worst,worst_view\n";
     for (const Row& r : rows) {
         s << r.technique << ',' << '"' << r.label << '"' << ',' << r.graph << ',' << r.samples << ','
           << r.scale << ',' << r.blur << ',' << r.depth_format << ',' << (r.fitted ? 1 : 0) << ',' << '"'
@@ -460,25 +500,27 @@ std::string rows_csv(const std::vector<Row>& rows) {
           << fmt("%.4f", r.test.ssim) << ',' << fmt("%.5f", r.test.rmse_edge) << ','
           << fmt("%.5f", r.test.rmse_border) << ',' << fmt("%.5f", r.test.rmse_interior) << ','
           << r.test.nan_count << ',' << r.test.inf_count << ',' << fmt("%.5f", r.train.rmse) << ','
-          << (r.pareto ? 1 : 0) << '\n';
+          << (r.pareto ? 1 : 0) << ',' << fmt("%.5f", r.test_views.all) << ',' << fmt("%.5f", r.test_views.rms[0])
+          << ',' << fmt("%.5f", r.test_views.rms[1]) << ',' << fmt("%.5f", r.test_views.rms[2]) << ','
+          << fmt("%.5f", r.test_views.worst) << ',' << r.test_views.worst_view << '\n';
     }
     return s.str();
 }
 
 std::string rows_markdown(const std::vector<Row>& rows) {
     std::ostringstream s;
-    s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | RMSE | "
-         "MAE "
-         "| p99 | SSIM "
-         "| "
-         "RMSE edge | RMSE border | NaN/Inf | train RMSE | front |\n";
-    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
+    s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | views | "
+         "close | mid | rts | worst view | RMSE | MAE | p99 | SSIM | RMSE edge | RMSE border | NaN/Inf | "
+         "train RMSE | front |\n";
+    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
     for (const Row& r : rows) {
         s << "| " << r.technique << " | " << r.label
           << (r.blur == "none" && r.label.find("none") == std::string::npos ? "" : "") << " | "
           << fmt("%.3f", r.thickness_ms) << " | " << fmt("%.3f", r.ao_ms) << " | " << fmt("%.3f", r.blur_ms)
           << " | " << fmt("%.3f", r.total_ms) << " | " << fmt("%.2f", r.fetch_ratio) << " | "
-          << fmt("%.4f", r.test.rmse) << " | " << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99)
+          << fmt("%.4f", r.test_views.all) << " | " << fmt("%.4f", r.test_views.rms[0]) << " | "
+          << fmt("%.4f", r.test_views.rms[1]) << " | " << fmt("%.4f", r.test_views.rms[2]) << " | "
+          << fmt("%.3f", r.test_views.worst) << " " << r.test_views.worst_view << " | " << fmt("%.4f", r.test.rmse) << " | " << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99)
           << " | " << fmt("%.3f", r.test.ssim) << " | " << fmt("%.4f", r.test.rmse_edge) << " | "
           << fmt("%.4f", r.test.rmse_border) << " | " << r.test.nan_count + r.test.inf_count << " | "
           << fmt("%.4f", r.train.rmse) << " | " << (r.pareto ? "**yes**" : "") << " |\n";

@@ -4,7 +4,10 @@
 #pragma once
 
 #include "tools/aobench/AoHarness.h"
+#include "tools/aobench/Suite.h"
 
+#include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -14,7 +17,23 @@ struct NamedCamera {
     std::string name;
     scene::Camera camera;
     bool train = true; // used by the fit; the others are held out
+    size_t scene = 0;  // AoHarness::use_scene index (the validation suite; 0 with one scene)
+    Distance distance = Distance::mid;
+    bool timed = true; // the sweep times its configurations on the timed cameras only
 };
+
+// Errors of one configuration over a set of views, each view weighing the same: the RMS of the views'
+// RMSE in each distance class and over all of them, and the worst view. NaN for a class with no view.
+struct ViewStats {
+    std::array<double, 3> rms{NAN, NAN, NAN}; // by Distance
+    double all = NAN;
+    double worst = NAN;
+    std::string worst_view;
+    // What the fit minimises: the classes weigh the same whatever their view counts (the root of the
+    // mean of the classes' mean squares).
+    double class_weighted() const;
+};
+ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view, const std::vector<const NamedCamera*>& views);
 
 // One camera's inputs to the error metrics.
 struct CameraData {
@@ -63,6 +82,7 @@ struct Row {
     double gbuffer_ms = 0, thickness_ms = 0, ao_ms = 0, blur_ms = 0, total_ms = 0, calib_ms = 0,
            fetch_ratio = 0;
     reference::AoMetrics test, train; // pooled over the held-out / training cameras
+    ViewStats test_views;              // the held-out cameras view by view, by distance class
     bool pareto = false;
 };
 
@@ -86,7 +106,8 @@ bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string*
 std::vector<Config> configurations(bool quick);
 
 // Fits `t.params` in place: coordinate descent in log space, at most `max_renders` renders over the
-// training cameras. Returns the best training RMSE; appends a log line per evaluation to `log`.
+// training cameras, minimising ViewStats::class_weighted() of the training views. Returns that loss;
+// appends a log line per evaluation to `log`.
 double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const std::vector<NamedCamera>& cams,
                      const std::vector<CameraData>& data, std::vector<std::string>& log, std::string* error);
 

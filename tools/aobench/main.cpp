@@ -43,6 +43,8 @@ struct Options {
     std::string inspect_ao = "ao";      // its final (blurred) AO resource
     std::string inspect_raw = "ao_raw"; // and what its AO estimator writes
     std::vector<std::string> overrides; // --set pass.param=value, for --inspect
+    bool suite = false;                 // the validation suite instead of --scene and --camera
+    std::string only;                   // --suite: only the views whose name contains this
     SweepOptions sweep;
     bool plot = true;
 };
@@ -55,14 +57,26 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("--out", o.out, "where aobench.csv, aobench.md and aobench_pareto.png go")
         ->type_name("DIR")
         ->capture_default_str();
-    app.add_option("--scene", o.scene, scene::test_scene_names(/*ao_only=*/true) + ", or a .gltf/.glb")
-        ->type_name("NAME|FILE")
-        ->capture_default_str();
-    app.add_option("--camera", o.cameras,
-                   "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
-                   "rest are held out; one camera does both")
-        ->type_name("px,py,pz,tx,ty,tz[,fov]")
-        ->check(scene::camera_error);
+    CLI::Option* scene_opt =
+        app.add_option("--scene", o.scene, scene::test_scene_names(/*ao_only=*/true) + ", or a .gltf/.glb")
+            ->type_name("NAME|FILE")
+            ->capture_default_str();
+    CLI::Option* camera_opt =
+        app.add_option("--camera", o.cameras,
+                       "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
+                       "rest are held out; one camera does both")
+            ->type_name("px,py,pz,tx,ty,tz[,fov]")
+            ->check(scene::camera_error);
+    CLI::Option* suite =
+        app.add_flag("--suite", o.suite,
+                     "the validation suite (docs/AOBENCH.md): 14 scenes, cameras close, mid and at the RTS "
+                     "distance; the fit trains on the training scenes, errors are reported on the others "
+                     "by distance class")
+            ->excludes(scene_opt)
+            ->excludes(camera_opt);
+    app.add_option("--only", o.only, "with --suite: only the views whose name contains TEXT (e.g. stairs/, /close)")
+        ->type_name("TEXT")
+        ->needs(suite);
     platform::add_size_options(app, o.width, o.height, 8192, "render width", "render height");
     add_whole_number(app, "--frames", o.sweep.frames, "timed frames (median)", 1, 10000);
     add_whole_number(app, "--warmup", o.sweep.warmup, "warm-up frames before the timed ones", 0, 10000);
@@ -180,12 +194,19 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
-    std::printf("%-12s %8s %8s %8s %8s %8s %8s %8s %6s %6s\n", "camera", "rmse", "raw", "interior", "edge",
-                "border", "mean", "ref", "edge/i", "bord/i");
+    const int name_width = int(std::max<size_t>(
+        12, std::max_element(cams.begin(), cams.end(), [](const NamedCamera& a, const NamedCamera& b) {
+                return a.name.size() < b.name.size();
+            })->name.size()));
+    std::printf("%-*s %7s %7s %7s %6s %6s %7s %7s %7s %7s %7s %6s %6s %5s %5s\n", name_width, "camera", "rmse",
+                "raw", "mae", "p99", "ssim", "interior", "edge", "border", "mean", "ref", "edge/i", "bord/i",
+                "nan", "inf");
+    std::vector<reference::AoMetrics> all, all_raw;
+    std::vector<const NamedCamera*> views;
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
-        if (!h.render(cams[c].camera, &error) || !h.read_ao(o.inspect_ao, ao, &error) ||
-            !h.read_ao(o.inspect_raw, raw, &error)) {
+        if (!h.use_scene(cams[c].scene, &error) || !h.render(cams[c].camera, &error) ||
+            !h.read_ao(o.inspect_ao, ao, &error) || !h.read_ao(o.inspect_raw, raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
@@ -203,9 +224,11 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 cams[c].name.c_str());
             return 1;
         }
-        std::printf("%-12s %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %8.4f %6.2f %6.2f\n", cams[c].name.c_str(),
-                    m.rmse, mr.rmse, m.rmse_interior, m.rmse_edge, m.rmse_border, m.mean, m.mean_reference,
-                    ratio(m.rmse_edge), ratio(m.rmse_border));
+        std::printf("%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6.2f %6.2f %5llu %5llu\n",
+                    name_width, cams[c].name.c_str(), m.rmse, mr.rmse, m.mae, m.p99, m.ssim, m.rmse_interior,
+                    m.rmse_edge, m.rmse_border, m.mean, m.mean_reference, ratio(m.rmse_edge),
+                    ratio(m.rmse_border), (unsigned long long)m.nan_count, (unsigned long long)m.inf_count);
+        all.push_back(m), all_raw.push_back(mr), views.push_back(&cams[c]);
         const uint32_t W = g.width, H = g.height;
         const std::vector<float> full = reference::upsample_nearest(ao.v, ao.width, ao.height, W, H);
         const std::vector<uint8_t> edge = reference::depth_edge_mask(g.linear_depth, W, H);
@@ -223,7 +246,9 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 bands[3 * i + 1] = geometry && border ? 255 : 0;
                 bands[3 * i + 2] = geometry && !edge[i] && !border ? 160 : 0;
             }
-        const std::string base = o.out + "/" + cams[c].name;
+        std::string file = cams[c].name;
+        std::replace(file.begin(), file.end(), '/', '_');
+        const std::string base = o.out + "/" + file;
         std::vector<float> shade(g.linear_depth.size());
         for (size_t i = 0; i < shade.size(); ++i) shade[i] = std::exp(-g.linear_depth[i] * 0.1f);
         if (!write_grey(base + "_ao.png", full, W, H, g.linear_depth, &error) ||
@@ -234,6 +259,28 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
+    }
+    // Pooled over every camera, weighted by pixels; then each view weighing the same, by distance class.
+    const reference::AoMetrics p = pool(all), pr = pool(all_raw);
+    std::printf("%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6s %6s %5llu %5llu\n", name_width,
+                "pooled", p.rmse, pr.rmse, p.mae, p.p99, p.ssim, p.rmse_interior, p.rmse_edge, p.rmse_border, p.mean,
+                p.mean_reference, "", "", (unsigned long long)p.nan_count, (unsigned long long)p.inf_count);
+    const ViewStats v = view_stats(all, views), vr = view_stats(all_raw, views);
+    std::printf("RMS of the views' RMSE: all %.4f (raw %.4f)", v.all, vr.all);
+    for (Distance d : kDistances)
+        if (!std::isnan(v.rms[size_t(d)]))
+            std::printf(", %s %.4f (raw %.4f)", distance_name(d), v.rms[size_t(d)], vr.rms[size_t(d)]);
+    std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
+    if (o.suite) {
+        std::vector<reference::AoMetrics> held;
+        std::vector<const NamedCamera*> held_views;
+        for (size_t i = 0; i < views.size(); ++i)
+            if (!views[i]->train) held.push_back(all[i]), held_views.push_back(views[i]);
+        const ViewStats hv = view_stats(held, held_views);
+        std::printf("validation scenes only: all %.4f", hv.all);
+        for (Distance d : kDistances)
+            if (!std::isnan(hv.rms[size_t(d)])) std::printf(", %s %.4f", distance_name(d), hv.rms[size_t(d)]);
+        std::printf("; worst view %s %.4f\n", hv.worst_view.c_str(), hv.worst);
     }
     std::fprintf(stderr, "wrote %s/<camera>_{ao,reference,error,bands,depth}.png\n", o.out.c_str());
     return 0;
@@ -267,12 +314,30 @@ int main(int argc, char** argv) {
     }
     scene::SceneData s;
     std::string error;
-    if (!make_scene(o.scene, s, error)) {
+    std::vector<SuiteScene> suite;
+    std::vector<NamedCamera> cams;
+    if (o.suite) {
+        if (!build_suite(std::string(SHROUD_SOURCE_DIR) + "/assets/models", suite, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+        for (size_t i = 0; i < suite.size(); ++i)
+            for (const SuiteView& v : suite[i].views) {
+                if (!o.only.empty() && v.name.find(o.only) == std::string::npos) continue;
+                // The sweep times its configurations on the RTS scene, the game's frame.
+                cams.push_back({v.name, v.camera, suite[i].train, i, v.distance, suite[i].name == "rts"});
+            }
+        if (cams.empty()) {
+            std::fprintf(stderr, "shroud-aobench: --only %s: no view of the suite matches\n", o.only.c_str());
+            return 2;
+        }
+        if (std::none_of(cams.begin(), cams.end(), [](const NamedCamera& c) { return c.timed; }))
+            for (NamedCamera& c : cams) c.timed = true;
+    } else if (!make_scene(o.scene, s, error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
-    std::vector<NamedCamera> cams;
-    if (!o.cameras.empty()) {
+    if (!o.suite && !o.cameras.empty()) {
         for (size_t i = 0; i < o.cameras.size(); ++i) {
             scene::Camera cam = s.camera;
             scene::parse_camera(o.cameras[i], cam, nullptr); // checked when parsed
@@ -281,9 +346,9 @@ int main(int argc, char** argv) {
             cams.push_back(
                 {"camera" + std::to_string(i), cam, o.cameras.size() == 1 || i < (o.cameras.size() + 1) / 2});
         }
-    } else if (o.scene == "showcase")
+    } else if (!o.suite && o.scene == "showcase")
         cams = showcase_cameras(s.camera);
-    else
+    else if (!o.suite)
         cams = framed_cameras(s);
 
     vk::ContextDesc d;
@@ -297,7 +362,15 @@ int main(int argc, char** argv) {
                  cams.size());
     AoHarness h(*context, {o.width, o.height});
     h.set_include_roots({o.graphs}); // a graph given to --inspect may build on the stock graphs
-    if (!h.set_scene(s, &error)) {
+    if (o.suite) {
+        std::vector<const scene::SceneData*> scenes;
+        for (const SuiteScene& sc : suite) scenes.push_back(&sc.data);
+        h.set_scenes(std::move(scenes));
+        if (!h.use_scene(cams.front().scene, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
+            return 1;
+        }
+    } else if (!h.set_scene(s, &error)) {
         std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
         return 1;
     }
@@ -314,7 +387,8 @@ int main(int argc, char** argv) {
         return 1;
     }
     for (size_t i = 0; i < cams.size(); ++i) {
-        if (!h.render(cams[i].camera, &error) || !h.gbuffer(data[i].gbuffer, &error)) {
+        if (!h.use_scene(cams[i].scene, &error) || !h.render(cams[i].camera, &error) ||
+            !h.gbuffer(data[i].gbuffer, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }
@@ -384,8 +458,10 @@ int main(int argc, char** argv) {
         std::ostringstream m;
         m << "# AO benchmark results\n\n"
           << "Generated by `shroud-aobench` (" << now_text() << ") on " << context->device_name() << ", "
-          << o.width << "x" << o.height << ", scene `" << std::filesystem::path(o.scene).filename().string()
-          << "`, reference " << rp.rays << " rays/pixel, radius " << o.radius << ". GPU times: median of "
+          << o.width << "x" << o.height << ", "
+          << (o.suite ? std::string("the validation suite")
+                      : "scene `" + std::filesystem::path(o.scene).filename().string() + "`")
+          << ", reference " << rp.rays << " rays/pixel, radius " << o.radius << ". GPU times: median of "
           << o.sweep.frames << " frames per camera, timed in " << rounds
           << " round-robin rounds over the configurations, each after " << o.sweep.warmup
           << " warm-up frames, mean over the cameras. Errors on the held-out "
