@@ -75,7 +75,7 @@ void BM_SceneUpdate(benchmark::State& state) {
     const render::FrameData fd = render::Renderer::frame_data(camera, {}, {1280, 720}, 0.0f, 0);
     // Camera-relative, as Renderer::record passes them.
     std::vector<scene::Instance> relative = f.world.scene().instances;
-    for (scene::Instance& i : relative) i.model[3] -= glm::vec4(camera.position, 0.0f);
+    for (scene::Instance& i : relative) i.model[3] -= glm::vec4(glm::vec3(camera.position), 0.0f);
     const render::LodSelection lod{0.5f * 720.0f * std::abs(fd.proj[1][1]), 1.0f};
     for (auto _ : state) {
         gpu.update(0, relative, fd.view_proj, lod);

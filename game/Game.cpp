@@ -99,7 +99,7 @@ bool Game::create(const Options& o, std::string* error) {
         // Start from the world's default view (player A's main base).
         const scene::Camera& c = m.world->scene().camera;
         const glm::vec3 offset = c.position - c.target;
-        m.rts->set_focus({c.target.x, c.target.z});
+        m.rts->set_focus(glm::vec2(c.target.x, c.target.z));
         m.rts->set_distance(glm::length(offset));
         m.rts->set_yaw(std::atan2(offset.x, offset.z));
     }
@@ -194,7 +194,8 @@ bool Game::order_move(glm::vec2 ndc, float aspect) {
 #if SHROUD_HAVE_SIM
     if (!impl_->world) return false;
     const glm::mat4 inv = glm::inverse(world_view_proj(aspect));
-    glm::vec4 n = inv * glm::vec4(ndc, 0.0f, 1.0f), f = inv * glm::vec4(ndc, 1.0f, 1.0f);
+    // Reverse Z: the near plane is at depth 1, the far plane at 0.
+    glm::vec4 n = inv * glm::vec4(ndc, scene::kDepthNear, 1.0f), f = inv * glm::vec4(ndc, scene::kDepthFar, 1.0f);
     n /= n.w;
     f /= f.w;
     const glm::vec3 origin(n), dir = glm::normalize(glm::vec3(f) - glm::vec3(n));

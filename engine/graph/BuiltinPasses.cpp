@@ -17,7 +17,7 @@ using namespace decl;
 void add_ssao_types(PassRegistry& r) {
     r.add({.name = "gbuffer",
            .queue = QueueKind::graphics,
-           .slots = {depth_output("depth", "hardware depth buffer for the depth test"),
+           .slots = {depth_output("depth", "hardware depth buffer for the depth test (reverse Z: clear it to 0)"),
                      color_output(
                          "linear_depth", kLinearDepth,
                          "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
@@ -31,7 +31,7 @@ void add_ssao_types(PassRegistry& r) {
     r.add({.name = "back_depth",
            .queue = QueueKind::graphics,
            .slots =
-               {depth_output("depth", "this pass's own depth buffer (clear it to 1), not the G-buffer's"),
+               {depth_output("depth", "this pass's own depth buffer (reverse Z: clear it to 0), not the G-buffer's"),
                 sampled_input("front", kLinearDepth,
                               "the G-buffer's linear depth, same size: back faces at or in front of it are "
                               "not the visible object's and are skipped"),
@@ -43,7 +43,7 @@ void add_ssao_types(PassRegistry& r) {
                   "behind a thin pole from one inside a wall."});
     r.add({.name = "depth_only",
            .queue = QueueKind::graphics,
-           .slots = {depth_output("depth", "depth buffer (clear it to 1)")},
+           .slots = {depth_output("depth", "depth buffer (reverse Z: clear it to 0)")},
            .params = {choice("cull", "back", {"back", "front", "none"}, "face culling")},
            .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
                   "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
@@ -128,7 +128,7 @@ void add_ssao_types(PassRegistry& r) {
         {.name = "phong",
          .queue = QueueKind::graphics,
          .slots = {color_output("out", "lit colour; clear it to the sky colour"),
-                   depth_input("depth", "the G-buffer's depth, tested read-only (LESS_OR_EQUAL)"),
+                   depth_input("depth", "the G-buffer's depth, tested read-only (reverse Z: GREATER_OR_EQUAL)"),
                    optional(sampled_input(
                        "ao", kAoOrPacked,
                        "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
@@ -182,10 +182,10 @@ PassRegistry make_builtin() {
     r.add({.name = "triangle",
            .queue = QueueKind::graphics,
            .slots = {color_output("out", "colour target"),
-                     optional({.name = "depth", .accesses = kDepth, .doc = "optional depth buffer"})},
+                     optional({.name = "depth", .accesses = kDepth, .doc = "optional depth buffer, tested GREATER_OR_EQUAL (reverse Z)"})},
            .params = {vector("color", {1.0, 0.5, 0.0, 1.0}, 0.0, 1.0, {4},
                              "RGBA colour of the triangle, linear, 0..1"),
-                      number("depth", 0.5, 0.0, 1.0, "depth of the triangle in NDC, 0..1")},
+                      number("depth", 0.5, 0.0, 1.0, "depth of the triangle in NDC, 0..1 (reverse Z: 1 is nearest)")},
            .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
     r.add({.name = "tint",
            .queue = QueueKind::compute,

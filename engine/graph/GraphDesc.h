@@ -52,7 +52,10 @@ struct ResourceDesc {
     uint32_t width = 0, height = 0;
     float scale_x = 1.0f, scale_y = 1.0f;
     SourceLoc size_loc;
-    std::optional<std::array<float, 4>> clear; // clear colour, or {depth, stencil, 0, 0}
+    // Clear colour, or {depth, stencil, 0, 0}. Depth is reverse Z (scene::kDepthFar = 0 is the far
+    // plane, 1 the near plane): a depth buffer for the scene passes is cleared to 0.
+    std::optional<std::array<float, 4>> clear;
+    SourceLoc clear_loc;
     ImportKind import = ImportKind::none;
     SourceLoc import_loc;
 };

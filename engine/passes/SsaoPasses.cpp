@@ -34,7 +34,8 @@ shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& 
         .cull_mode = cull,
         .front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE,
         .dynamic_front_face = true, // GpuScene::draw flips it for mirrored instances
-        .depth = {.test = true, .write = depth_write, .compare = VK_COMPARE_OP_LESS_OR_EQUAL},
+        // Reverse Z (Camera::projection): nearer is greater, depth buffers are cleared to 0.
+        .depth = {.test = true, .write = depth_write, .compare = VK_COMPARE_OP_GREATER_OR_EQUAL},
         .color_formats = colors,
         .depth_format = depth,
         .name = name,

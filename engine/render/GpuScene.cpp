@@ -28,7 +28,8 @@ constexpr std::array<VkVertexInputAttributeDescription, 3> kAttributes{{
 }};
 
 // True when the box (object space) lies entirely outside one plane of the clip volume of `mvp`:
-// -w <= x <= w, -w <= y <= w, 0 <= z <= w. Non-finite corners never cull.
+// -w <= x <= w, -w <= y <= w, 0 <= z <= w (reverse Z: z = w on the near plane, 0 on the far plane).
+// Non-finite corners never cull.
 bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
     uint32_t out_left = 0, out_right = 0, out_bottom = 0, out_top = 0, out_near = 0, out_far = 0;
     for (int i = 0; i < 8; ++i) {
@@ -39,8 +40,8 @@ bool outside(const scene::Aabb& box, const glm::mat4& mvp) {
         out_right += c.x > c.w;
         out_bottom += c.y < -c.w;
         out_top += c.y > c.w;
-        out_near += c.z < 0.0f;
-        out_far += c.z > c.w;
+        out_near += c.z > c.w;
+        out_far += c.z < 0.0f;
     }
     return out_left == 8 || out_right == 8 || out_bottom == 8 || out_top == 8 || out_near == 8 ||
            out_far == 8;

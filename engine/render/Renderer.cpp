@@ -81,11 +81,12 @@ FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& 
                                float seconds, uint32_t frame) {
     FrameData f{};
     const float aspect = float(extent.width) / float(std::max(1u, extent.height));
-    f.view = glm::lookAt(glm::vec3(0.0f), camera.target - camera.position, camera.view_up());
+    // Camera-relative: the eye at the origin, the view direction taken in double.
+    f.view = glm::lookAt(glm::vec3(0.0f), glm::vec3(camera.target - camera.position), camera.view_up());
     f.proj = camera.projection(aspect);
     f.view_proj = f.proj * f.view;
     f.inv_proj = glm::inverse(f.proj);
-    f.camera_pos = glm::vec4(camera.position, 1.0f);
+    f.camera_pos = glm::vec4(glm::vec3(camera.position), 1.0f);
     const glm::vec3 to_light = glm::mat3(f.view) * -light.direction;
     f.light_dir_view =
         glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
@@ -103,7 +104,7 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
                                    seconds, frame);
     if (gpu_scene_ && scene_data_) {
         // Camera-relative transforms, computed in double precision.
-        const glm::dvec3 origin(camera.position);
+        const glm::dvec3 origin = camera.position;
         relative_.resize(scene_data_->instances.size());
         for (size_t i = 0; i < relative_.size(); ++i) {
             const scene::Instance& in = scene_data_->instances[i];

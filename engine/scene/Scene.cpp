@@ -11,11 +11,11 @@
 namespace shroud::scene {
 
 glm::mat4 Camera::view() const {
-    return glm::lookAt(position, target, view_up());
+    return glm::mat4(glm::lookAt(position, target, glm::dvec3(view_up())));
 }
 
 glm::vec3 Camera::view_up() const {
-    const glm::vec3 d = target - position;
+    const glm::vec3 d(target - position); // the difference in double, then float
     const float ld = glm::length(d), lu = glm::length(up);
     if (!(ld > 0.0f) || !(lu > 0.0f) || !std::isfinite(ld) || !std::isfinite(lu)) return up;
     if (std::abs(glm::dot(d / ld, up / lu)) < 0.9999f) return up;
@@ -28,15 +28,20 @@ glm::vec3 Camera::view_up() const {
 
 void Camera::fit_depth_range(const Aabb& bounds) {
     if (!bounds.valid()) return;
-    float farthest = 0.0f;
+    double farthest = 0.0;
     for (int i = 0; i < 8; ++i) {
-        const glm::vec3 c{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
-                          (i & 4) ? bounds.max.z : bounds.min.z};
+        const glm::dvec3 c{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                           (i & 4) ? bounds.max.z : bounds.min.z};
         farthest = std::max(farthest, glm::length(c - position));
     }
-    if (!std::isfinite(farthest) || !(farthest > 0.0f)) return;
-    far = farthest * 1.05f + 1e-3f;
-    near = std::max(far * 1e-4f, 1e-3f);
+    if (!std::isfinite(farthest) || !(farthest > 0.0)) return;
+    // The closest point of the box: nothing in it is nearer than that. A tenth of it, since reverse Z
+    // loses next to nothing to a small near plane, and a point that close to the edge of the view lies
+    // nearer along the view axis than its distance.
+    const glm::dvec3 closest = glm::clamp(position, glm::dvec3(bounds.min), glm::dvec3(bounds.max));
+    const double nearest = glm::length(closest - position);
+    far = static_cast<float>(farthest * 1.05 + 1e-3);
+    near = static_cast<float>(std::max(0.1 * nearest, 1e-3));
 }
 
 bool parse_camera(const std::string& text, Camera& camera, std::string* error) {
@@ -45,27 +50,27 @@ bool parse_camera(const std::string& text, Camera& camera, std::string* error) {
         if (error) *error = "'" + text + "': " + m + " (px,py,pz,tx,ty,tz[,fov_degrees])";
         return false;
     };
-    std::vector<float> v;
+    std::vector<double> v;
     size_t start = 0;
     while (start <= text.size()) {
         const size_t comma = std::min(text.find(',', start), text.size());
         const std::string field = text.substr(start, comma - start);
         char* end = nullptr;
-        const float x = std::strtof(field.c_str(), &end);
+        const double x = std::strtod(field.c_str(), &end);
         if (field.empty() || !end || *end != '\0') return fail("'" + field + "' is not a number");
         if (!std::isfinite(x)) return fail("'" + field + "' is not finite");
         v.push_back(x);
         start = comma + 1;
     }
     if (v.size() != 6 && v.size() != 7) return fail(std::to_string(v.size()) + " numbers, not 6 or 7");
-    const glm::vec3 position{v[0], v[1], v[2]}, target{v[3], v[4], v[5]};
-    if (glm::length(target - position) <= 1e-6f * std::max(1.0f, glm::length(position)))
+    const glm::dvec3 position{v[0], v[1], v[2]}, target{v[3], v[4], v[5]};
+    if (glm::length(target - position) <= 1e-6 * std::max(1.0, glm::length(position)))
         return fail("the position is the target: there is no direction to look in");
-    if (v.size() == 7 && !(v[6] >= 1.0f && v[6] <= 179.0f))
+    if (v.size() == 7 && !(v[6] >= 1.0 && v[6] <= 179.0))
         return fail("a field of view of " + text.substr(text.rfind(',') + 1) + " degrees, not 1 to 179");
     camera.position = position;
     camera.target = target;
-    if (v.size() == 7) camera.fov_y = glm::radians(v[6]);
+    if (v.size() == 7) camera.fov_y = static_cast<float>(glm::radians(v[6]));
     return true;
 }
 
@@ -76,11 +81,18 @@ std::string camera_error(const std::string& text) {
 }
 
 glm::mat4 Camera::projection(float aspect) const {
-    // GLM_FORCE_DEPTH_ZERO_TO_ONE (a PUBLIC definition of shroud_scene) gives Vulkan's 0..1 depth:
-    // the near plane maps to 0, the far plane to 1. Vulkan's framebuffer y points down: flip it.
-    glm::mat4 proj = glm::perspective(fov_y, aspect, near, far);
-    proj[1][1] *= -1.0f;
-    return proj;
+    // Reverse Z (kDepthNear = 1, kDepthFar = 0): for a point at distance d in front of the eye
+    // (view z = -d), clip z = near * far / (far - near) - d * near / (far - near) and w = d, so NDC
+    // depth = near / (far - near) * (far / d - 1): 1 at d = near, 0 at d = far. Computed in double.
+    // Vulkan's framebuffer y points down: y is flipped.
+    const double n = near, f = far, t = std::tan(0.5 * double(fov_y));
+    glm::dmat4 proj(0.0);
+    proj[0][0] = 1.0 / (double(aspect) * t);
+    proj[1][1] = -1.0 / t;
+    proj[2][2] = n / (f - n);
+    proj[2][3] = -1.0;
+    proj[3][2] = n * f / (f - n);
+    return glm::mat4(proj);
 }
 
 Aabb transform_aabb(const Aabb& box, const glm::mat4& m) {

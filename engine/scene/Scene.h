@@ -63,27 +63,41 @@ struct Instance {
     glm::vec4 base_color{0.8f, 0.8f, 0.8f, 1.0f}; // linear RGBA
 };
 
+// Depth is reverse Z in a float buffer: the near plane maps to depth 1 and the far plane to 0, depth
+// buffers are cleared to kDepthFar and tested GREATER_OR_EQUAL, so a float's exponent spends its
+// precision where perspective takes it away and the near plane can be tiny whatever the far plane.
+inline constexpr float kDepthNear = 1.0f; // NDC depth of the near plane
+inline constexpr float kDepthFar = 0.0f;  // NDC depth of the far plane; the depth clear value
+
 struct Camera {
-    glm::vec3 position{0.0f, 5.0f, 10.0f};
-    glm::vec3 target{0.0f};
+    // World space, double precision: a camera 100,000 units from the origin keeps sub-millimetre
+    // placement. The renderer is camera-relative (instances are rebased on `position` in double), so
+    // only offsets from the camera ever reach the GPU in float.
+    glm::dvec3 position{0.0, 5.0, 10.0};
+    glm::dvec3 target{0.0};
     glm::vec3 up{0.0f, 1.0f, 0.0f};
     float fov_y = 0.8f; // radians
     float near = 0.1f;  // world units, > 0
     float far = 200.0f; // world units, > near
 
+    // World to view; the translation is rounded to float, so far from the origin use the
+    // camera-relative view (the renderer's: eye at the origin, `target - position` in double).
     glm::mat4 view() const;
-    // Vulkan conventions: depth 0..1, y down in framebuffer space.
+    // Vulkan conventions, reverse Z: NDC depth 1 (kDepthNear) at the near plane, 0 (kDepthFar) at the
+    // far plane, decreasing monotonically in between; y down in framebuffer space.
     glm::mat4 projection(float aspect) const;
     // `up`, or another axis when `up` is parallel to the view direction (an RTS camera looking
     // straight down), so the view matrix stays defined.
     glm::vec3 view_up() const;
     // Near and far planes around `bounds` (world space) as seen from `position`: far just past the
-    // farthest corner, near 1/10000 of it (at least 0.001), so every part of the scene in front of the
-    // camera lies between them. An invalid box leaves them as they are.
+    // farthest corner; near a tenth of the distance to the box, at least 0.001 (the camera inside the
+    // box: 0.001), so every part of the scene in front of the camera lies between them. Reverse Z keeps
+    // depth precise with a near plane that small. An invalid box leaves them as they are.
     void fit_depth_range(const Aabb& bounds);
 };
 
-// "px,py,pz,tx,ty,tz[,fov_degrees]" into `camera` (position, target and, when given, fov_y). False with
+// "px,py,pz,tx,ty,tz[,fov_degrees]" into `camera` (position, target and, when given, fov_y), read as
+// doubles (std::strtod), so a camera 1e5 from the origin is not rounded onto float's 1/128 grid. False with
 // a message when a field is not a number, there are not 6 or 7, a value is not finite, the position
 // equals the target, or the field of view is outside 1..179 degrees; `camera` is unchanged then.
 bool parse_camera(const std::string& text, Camera& camera, std::string* error);

@@ -162,7 +162,8 @@ enum class BlendMode {
 struct DepthState {
     bool test = false;
     bool write = false;
-    VkCompareOp compare = VK_COMPARE_OP_LESS_OR_EQUAL; // use GREATER_OR_EQUAL for reverse Z
+    // The engine's reverse Z (scene::kDepthNear = 1, kDepthFar = 0): nearer is greater.
+    VkCompareOp compare = VK_COMPARE_OP_GREATER_OR_EQUAL;
 };
 
 // Graphics pipeline for dynamic rendering (no VkRenderPass). Viewport and scissor are dynamic state

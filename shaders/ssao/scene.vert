@@ -1,6 +1,7 @@
 #version 460
 // Scene geometry for the gbuffer, back_depth and phong passes. All use this shader so positions match
-// exactly (phong tests against the gbuffer's depth with LESS_OR_EQUAL, back_depth compares with it).
+// exactly (phong tests against the gbuffer's depth with GREATER_OR_EQUAL, reverse Z; back_depth compares
+// with it).
 #define SHROUD_WITH_INSTANCES
 #include "shared/frame.glsl"
 

@@ -3,12 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 namespace shroud::scene {
 namespace {
 
-glm::vec3 project(const Camera& camera, float aspect, glm::vec3 world) {
-    const glm::vec4 clip = camera.projection(aspect) * camera.view() * glm::vec4(world, 1.0f);
+glm::vec3 project(const Camera& camera, float aspect, glm::dvec3 world) {
+    const glm::vec4 clip = camera.projection(aspect) * camera.view() * glm::vec4(glm::vec3(world), 1.0f);
     return glm::vec3(clip) / clip.w;
 }
 
@@ -46,8 +47,8 @@ TEST(Camera, ParseAcceptsOnlyWhatMakesAView) {
     Camera c;
     std::string error;
     ASSERT_TRUE(parse_camera("6,4,8,0,0.5,0", c, &error)) << error;
-    EXPECT_EQ(c.position, glm::vec3(6, 4, 8));
-    EXPECT_EQ(c.target, glm::vec3(0, 0.5f, 0));
+    EXPECT_EQ(c.position, glm::dvec3(6, 4, 8));
+    EXPECT_EQ(c.target, glm::dvec3(0, 0.5, 0));
     ASSERT_TRUE(parse_camera("1,2,3,0,0,0,45", c, &error)) << error;
     EXPECT_NEAR(c.fov_y, glm::radians(45.0f), 1e-6f);
     const Camera before = c;
@@ -77,25 +78,65 @@ TEST(Camera, FitDepthRangeContainsTheScene) {
     EXPECT_GT(c.near, 0.0f);
     for (int i = 0; i < 8; ++i) {
         const glm::vec3 corner{(i & 1) ? 20.f : -20.f, (i & 2) ? 5.f : 0.f, (i & 4) ? 20.f : -20.f};
-        EXPECT_LT(glm::length(corner - c.position), c.far);
+        EXPECT_LT(glm::length(glm::dvec3(corner) - c.position), c.far);
     }
     const glm::vec3 ndc = project(c, 1.0f, c.target);
     EXPECT_GT(ndc.z, 0.0f);
     EXPECT_LT(ndc.z, 1.0f);
 }
 
-TEST(Camera, NearMapsToZeroAndFarToOne) {
-    Camera camera;
-    camera.position = {0.0f, 1.0f, 5.0f};
-    camera.target = {0.0f, 1.0f, -5.0f}; // looking down -Z
-    camera.near = 0.25f;
-    camera.far = 300.0f;
-    const glm::vec3 forward{0.0f, 0.0f, -1.0f};
-    EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * camera.near).z, 0.0f, 1e-5f);
-    EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * camera.far).z, 1.0f, 1e-5f);
-    // Depth grows monotonically in between.
-    EXPECT_LT(project(camera, 1.5f, camera.position + forward * 1.0f).z,
-              project(camera, 1.5f, camera.position + forward * 2.0f).z);
+// Reverse Z: the near plane maps to depth 1 (kDepthNear), the far plane to 0 (kDepthFar), and depth
+// falls monotonically in between, from a tiny near plane to a far plane kilometres away.
+TEST(Camera, NearMapsToOneAndFarToZero) {
+    for (const auto& [near, far] : {std::pair{0.25f, 300.0f}, std::pair{1e-3f, 30000.0f}}) {
+        Camera camera;
+        camera.position = {0.0, 0.0, 0.0}; // points in front of it are exact in float
+        camera.target = {0.0, 0.0, -5.0};  // looking down -Z
+        camera.near = near;
+        camera.far = far;
+        const glm::dvec3 forward{0.0, 0.0, -1.0};
+        EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * double(near)).z, kDepthNear, 1e-5f);
+        EXPECT_NEAR(project(camera, 1.5f, camera.position + forward * double(far)).z, kDepthFar, 1e-5f);
+        float previous = 2.0f;
+        for (double d = near; d <= far; d *= 1.5) {
+            const float z = project(camera, 1.5f, camera.position + forward * d).z;
+            EXPECT_LT(z, previous) << "distance " << d << ", near " << near << ", far " << far;
+            EXPECT_GE(z, 0.0f);
+            EXPECT_LE(z, 1.0f + 1e-6f);
+            previous = z;
+        }
+    }
+}
+
+// A camera 0.05 above a 20 km ground plane, looking slightly down: the near plane fitted to the scene
+// is small enough that the ground at the bottom of the view (about 0.13 away) is not clipped. The
+// forward-Z fit (near = far / 1e4) put it at 1.5.
+TEST(Camera, FitDepthRangeOnAHugeGroundKeepsTheNearGround) {
+    Aabb ground;
+    ground.extend({-10000, 0, -10000});
+    ground.extend({10000, 0, 10000});
+    Camera c;
+    c.position = {0.0, 0.05, 0.0};
+    c.target = {0.0, 0.0, -30.0};
+    c.fit_depth_range(ground);
+    EXPECT_GT(c.near, 0.0f);
+    EXPECT_LE(c.near, 0.01f);
+    EXPECT_GT(c.far, 14142.0f); // the far corners
+    // The ground under the bottom edge of the view is between the planes.
+    const double below = std::atan(0.05 / 30.0) + 0.5 * double(c.fov_y);
+    const glm::dvec3 bottom{0.0, 0.0, -0.05 / std::tan(below)};
+    const glm::vec3 ndc = project(c, 16.0f / 9.0f, bottom);
+    EXPECT_LT(ndc.z, kDepthNear);
+    EXPECT_GT(ndc.z, kDepthFar);
+}
+
+// --camera reads doubles: a camera 100,000 units from the origin keeps its centimetres.
+TEST(Camera, ParseKeepsDoublePrecision) {
+    Camera c;
+    std::string error;
+    ASSERT_TRUE(parse_camera("100000.013,2.5,100000.007,100010,0,100000", c, &error)) << error;
+    EXPECT_EQ(c.position, glm::dvec3(100000.013, 2.5, 100000.007));
+    EXPECT_EQ(c.target, glm::dvec3(100010, 0, 100000));
 }
 
 TEST(Camera, VulkanYPointsDown) {
@@ -144,7 +185,7 @@ TEST(SceneData, AddMeshBoundsAndAppend) {
 
     scene.frame_camera();
     const glm::vec3 centre = 0.5f * (scene.bounds().min + scene.bounds().max);
-    EXPECT_EQ(scene.camera.target, centre);
+    EXPECT_EQ(scene.camera.target, glm::dvec3(centre));
     EXPECT_GT(scene.camera.near, 0.0f);
     EXPECT_GT(scene.camera.far, scene.camera.near);
 }

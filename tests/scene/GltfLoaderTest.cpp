@@ -170,7 +170,7 @@ TEST(GltfLoader, AppendsToExistingScene) {
     ASSERT_EQ(s.instances.size(), 6u);
     EXPECT_EQ(s.instances[3].mesh, 2u);
     EXPECT_EQ(s.instances[4].mesh, 3u);
-    EXPECT_EQ(s.camera.position, glm::vec3(1, 2, 3)); // untouched
+    EXPECT_EQ(s.camera.position, glm::dvec3(1, 2, 3)); // untouched
 }
 
 TEST(GltfLoader, NonFiniteNormalsAreKept) {

@@ -117,8 +117,8 @@ TEST(TestScenes, OffsetMovesEverything) {
     const SceneData base = showcase_scene();
     const SceneData s = offset_scene(base, offset);
     expect_sane(s);
-    EXPECT_EQ(s.camera.position, base.camera.position + offset);
-    EXPECT_EQ(s.camera.target, base.camera.target + offset);
+    EXPECT_EQ(s.camera.position, base.camera.position + glm::dvec3(offset));
+    EXPECT_EQ(s.camera.target, base.camera.target + glm::dvec3(offset));
     EXPECT_EQ(s.vertices.size(), base.vertices.size());
     EXPECT_NEAR(s.bounds().min.x, base.bounds().min.x + offset.x, 0.05f);
     EXPECT_NEAR(s.bounds().max.z, base.bounds().max.z + offset.z, 0.05f);

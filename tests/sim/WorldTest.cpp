@@ -277,7 +277,7 @@ TEST(World, RectangleSelectionPicksExactlyTheUnitsInside) {
     int selected = 0;
     for (const Unit& u : w.units()) {
         const glm::vec3 p{u.position.x, w.terrain().height(u.position.x, u.position.y), u.position.y};
-        if (glm::dot(p - cam.position, forward) < 0.0f) {
+        if (glm::dot(p - glm::vec3(cam.position), forward) < 0.0f) {
             EXPECT_FALSE(u.selected);
         }
         selected += u.selected;

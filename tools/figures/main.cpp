@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
     }
     // The close-up looks along the colonnade, where poles stand in front of the wall and the floor.
     scene::Camera close_up = s.camera;
-    close_up.position = s.camera.target + (s.camera.position - s.camera.target) * 0.35f;
+    close_up.position = s.camera.target + (s.camera.position - s.camera.target) * 0.35;
     std::vector<uint8_t> rgba;
     for (const Figure& f : kFigures) {
         render::GraphOptions go;

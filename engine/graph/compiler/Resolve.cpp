@@ -65,6 +65,13 @@ struct Resolver {
             }
             g.res_format[i] = f->vk;
             g.res_info[i] = f;
+            // Reverse Z: 1 is the near plane, so a depth buffer cleared to it hides every fragment
+            // (the forward-Z habit). Other values are a deliberate depth test and are kept.
+            if (f->aspect != FormatAspect::color && r.clear && (*r.clear)[0] == 1.0f)
+                error(r.clear_loc, "resource '" + r.name +
+                                       "': depth cleared to 1, the near plane: depth is reverse Z (near 1, "
+                                       "far 0, tested greater-or-equal), so nothing would pass the test; "
+                                       "use clear = 0.0");
             if (r.width && r.height)
                 g.res_extent[i] = {r.width, r.height};
             else {

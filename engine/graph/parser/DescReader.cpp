@@ -154,6 +154,7 @@ struct Reader {
                 r.width = static_cast<uint32_t>(w);
                 r.height = static_cast<uint32_t>(h);
             } else if (ks == "clear") {
+                r.clear_loc = loc(v);
                 std::array<float, 4> c{0, 0, 0, 0};
                 const toml::array* a = v.as_array();
                 double d = 0;
