@@ -29,12 +29,30 @@ vec3 view_position(vec2 uv, float linear_depth, vec4 proj_scale) {
 
 #ifndef SHROUD_SAFE_NORMAL
 #define SHROUD_SAFE_NORMAL
-// A unit normal facing the camera from an interpolated vertex normal that may be zero or non-finite
-// (bad vertex data): falls back to the face normal, then to +Z.
+// A unit normal on the side of the surface the camera sees, from an interpolated vertex normal that
+// may be zero or non-finite (bad vertex data: falls back to the face normal, then to +Z).
+// The side is the triangle's: the normal is negated only when it points away from the face the camera
+// sees (a one-sided surface seen from behind). A smooth normal that merely tips past the view ray at
+// a silhouette (a rounded rim, a rock's outline: the triangle still faces the camera) is not negated,
+// which would point it into the surface and make AO see only solid ground (AO 0, black): its
+// component along the view ray is clamped so that it faces the camera by a hair, its tangential
+// direction kept.
 vec3 safe_view_normal(vec3 n, vec3 view_pos) {
-    if (!is_finite(n) || !(dot(n, n) > 1e-12)) n = cross(dFdx(view_pos), dFdy(view_pos));
+    const vec3 face = cross(dFdx(view_pos), dFdy(view_pos));
+    if (!is_finite(n) || !(dot(n, n) > 1e-12)) n = face;
     if (!is_finite(n) || !(dot(n, n) > 1e-24)) n = vec3(0.0, 0.0, 1.0);
     n = normalize(n);
-    return dot(n, -view_pos) < 0.0 ? -n : n;
+    const vec3 to_eye = normalize(-view_pos);
+    const float facing = dot(face, to_eye);
+    const bool face_known = is_finite(facing) && abs(facing) > 1e-6 * dot(face, face) + 1e-30;
+    // The face's side, towards the camera; without a usable face (degenerate derivatives), the eye's.
+    const vec3 seen = face_known ? face * sign(facing) : to_eye;
+    if (dot(n, seen) < 0.0) n = -n;
+    const float v = dot(n, to_eye);
+    if (v < 0.01) {
+        const vec3 bent = n + to_eye * (0.01 - v);
+        n = dot(bent, bent) > 1e-12 ? normalize(bent) : to_eye;
+    }
+    return n;
 }
 #endif

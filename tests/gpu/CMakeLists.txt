@@ -18,3 +18,11 @@ add_executable(shroud_memory_budget_tests MemoryBudgetTest.cpp)
 target_link_libraries(shroud_memory_budget_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_memory_budget_tests PRIVATE SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")
 gtest_discover_tests(shroud_memory_budget_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+
+# The sample RTS scene's frames (game/sim builds it): AO never blackens a pixel.
+if(TARGET shroud_sim)
+  add_executable(shroud_ao_frame_tests AoFrameTest.cpp)
+  target_link_libraries(shroud_ao_frame_tests PRIVATE shroud_render shroud_game_passes shroud_sim GTest::gtest_main
+                                                      shroud_warnings)
+  gtest_discover_tests(shroud_ao_frame_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+endif()
