@@ -195,7 +195,8 @@ bool Game::order_move(glm::vec2 ndc, float aspect) {
     if (!impl_->world) return false;
     const glm::mat4 inv = glm::inverse(world_view_proj(aspect));
     // Reverse Z: the near plane is at depth 1, the far plane at 0.
-    glm::vec4 n = inv * glm::vec4(ndc, scene::kDepthNear, 1.0f), f = inv * glm::vec4(ndc, scene::kDepthFar, 1.0f);
+    glm::vec4 n = inv * glm::vec4(ndc, scene::kDepthNear, 1.0f),
+              f = inv * glm::vec4(ndc, scene::kDepthFar, 1.0f);
     n /= n.w;
     f /= f.w;
     const glm::vec3 origin(n), dir = glm::normalize(glm::vec3(f) - glm::vec3(n));

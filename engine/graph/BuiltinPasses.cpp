@@ -17,21 +17,22 @@ using namespace decl;
 void add_ssao_types(PassRegistry& r) {
     r.add({.name = "gbuffer",
            .queue = QueueKind::graphics,
-           .slots = {depth_output("depth", "hardware depth buffer for the depth test (reverse Z: clear it to 0)"),
-                     color_output(
-                         "linear_depth", kLinearDepth,
-                         "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
-                         "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
-                         "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"),
-                     color_output(
-                         "normals", kNormals,
-                         "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)")},
+           .slots =
+               {depth_output("depth", "hardware depth buffer for the depth test (reverse Z: clear it to 0)"),
+                color_output(
+                    "linear_depth", kLinearDepth,
+                    "view-space depth along -Z, world units; 0 where nothing was drawn (clear it to 0). "
+                    "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
+                    "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"),
+                color_output("normals", kNormals,
+                             "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)")},
            .params = {choice("cull", "back", {"back", "none"}, "face culling")},
            .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
     r.add({.name = "back_depth",
            .queue = QueueKind::graphics,
            .slots =
-               {depth_output("depth", "this pass's own depth buffer (reverse Z: clear it to 0), not the G-buffer's"),
+               {depth_output("depth",
+                             "this pass's own depth buffer (reverse Z: clear it to 0), not the G-buffer's"),
                 sampled_input("front", kLinearDepth,
                               "the G-buffer's linear depth, same size: back faces at or in front of it are "
                               "not the visible object's and are skipped"),
@@ -128,7 +129,8 @@ void add_ssao_types(PassRegistry& r) {
         {.name = "phong",
          .queue = QueueKind::graphics,
          .slots = {color_output("out", "lit colour; clear it to the sky colour"),
-                   depth_input("depth", "the G-buffer's depth, tested read-only (reverse Z: GREATER_OR_EQUAL)"),
+                   depth_input("depth",
+                               "the G-buffer's depth, tested read-only (reverse Z: GREATER_OR_EQUAL)"),
                    optional(sampled_input(
                        "ao", kAoOrPacked,
                        "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
@@ -182,10 +184,13 @@ PassRegistry make_builtin() {
     r.add({.name = "triangle",
            .queue = QueueKind::graphics,
            .slots = {color_output("out", "colour target"),
-                     optional({.name = "depth", .accesses = kDepth, .doc = "optional depth buffer, tested GREATER_OR_EQUAL (reverse Z)"})},
+                     optional({.name = "depth",
+                               .accesses = kDepth,
+                               .doc = "optional depth buffer, tested GREATER_OR_EQUAL (reverse Z)"})},
            .params = {vector("color", {1.0, 0.5, 0.0, 1.0}, 0.0, 1.0, {4},
                              "RGBA colour of the triangle, linear, 0..1"),
-                      number("depth", 0.5, 0.0, 1.0, "depth of the triangle in NDC, 0..1 (reverse Z: 1 is nearest)")},
+                      number("depth", 0.5, 0.0, 1.0,
+                             "depth of the triangle in NDC, 0..1 (reverse Z: 1 is nearest)")},
            .doc = "Draws one triangle covering the centre of the target. A test and example pass."});
     r.add({.name = "tint",
            .queue = QueueKind::compute,

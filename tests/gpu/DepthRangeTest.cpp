@@ -19,7 +19,7 @@ TEST_F(DepthRangeTest, GroundJustBelowTheCameraIsNotClipped) {
     const scene::SceneData plane = scene::far_plane_scene(10000.0f); // 20 km across
     scene::Camera camera = plane.camera;
     camera.position = {0.0, 0.05, 0.0};
-    camera.target = {0.0, 0.0, -30.0}; // slightly down: the horizon is just above the centre
+    camera.target = {0.0, 0.0, -30.0};      // slightly down: the horizon is just above the centre
     camera.fit_depth_range(plane.bounds()); // as the game does for --camera
     EXPECT_LE(camera.near, 0.01f);
     const VkExtent2D e{160, 90};

@@ -91,7 +91,8 @@ class SsaoGpuTest : public test_support::ValidatedGpuTest {
     // Pixel of a world point for the scene's camera at `extent`.
     static glm::ivec2 project(const scene::SceneData& s, glm::vec3 world, VkExtent2D extent) {
         const render::FrameData f = render::Renderer::frame_data(s.camera, s.light, extent, 0, 0);
-        const glm::vec4 clip = f.view_proj * glm::vec4(glm::vec3(glm::dvec3(world) - s.camera.position), 1.0f);
+        const glm::vec4 clip =
+            f.view_proj * glm::vec4(glm::vec3(glm::dvec3(world) - s.camera.position), 1.0f);
         const glm::vec2 ndc = glm::vec2(clip) / clip.w;
         return glm::ivec2((ndc * 0.5f + 0.5f) * glm::vec2(extent.width, extent.height));
     }

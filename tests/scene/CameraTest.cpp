@@ -52,9 +52,9 @@ TEST(Camera, ParseAcceptsOnlyWhatMakesAView) {
     ASSERT_TRUE(parse_camera("1,2,3,0,0,0,45", c, &error)) << error;
     EXPECT_NEAR(c.fov_y, glm::radians(45.0f), 1e-6f);
     const Camera before = c;
-    for (const char* bad : {"nan,0,0,0,0,0", "inf,0,0,0,0,0", "1,1,1,1,1,1", "a,b,c,d,e,f", "1,2,3,4,5",
-                            "1,2,3,4,5,6,7,8", "1,2,3,0,0,0,0", "1,2,3,0,0,0,180", "1,2,3,0,0,0,nan",
-                            "1,2,3,0,0,0x", "1,,3,0,0,0", ""}) {
+    for (const char* bad :
+         {"nan,0,0,0,0,0", "inf,0,0,0,0,0", "1,1,1,1,1,1", "a,b,c,d,e,f", "1,2,3,4,5", "1,2,3,4,5,6,7,8",
+          "1,2,3,0,0,0,0", "1,2,3,0,0,0,180", "1,2,3,0,0,0,nan", "1,2,3,0,0,0x", "1,,3,0,0,0", ""}) {
         EXPECT_FALSE(parse_camera(bad, c, &error)) << bad;
         EXPECT_NE(error.find(std::string("'") + bad + "'"), std::string::npos) << error;
         EXPECT_EQ(c.position, before.position) << bad;

@@ -74,7 +74,7 @@ class SceneRenderTest : public ValidatedGpuTest {
 
     std::unique_ptr<render::Renderer> renderer_;
     const scene::SceneData* uploaded_ = nullptr; // the caller's scene the renderer holds a copy of
-    std::vector<uint8_t> rgba_;               // the last frame's output, RGBA8
+    std::vector<uint8_t> rgba_;                  // the last frame's output, RGBA8
 };
 
 } // namespace shroud::test_support
