@@ -75,7 +75,18 @@ void add_ssao_types(PassRegistry& r) {
               number("power", 2.0, 0.1, 16.0, "exponent of the fall-off (2: quadratic, as in the SC2 notes)"),
               number("intensity", 1.0, 0.0, 16.0, "scales the mean occlusion, unitless"),
               number("normal_influence", 1.0, 0.0, 1.0,
-                     "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)")},
+                     "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
+              number("far_boost", 1.0, 0.1, 16.0,
+                     "intensity factor where the radius shrinks to a pixel (1: the same intensity at every "
+                     "distance); blended in as boost_pixels / (boost_pixels + radius in AO pixels)"),
+              number("boost_pixels", 8.0, 0.01, 1e4, "radius in AO pixels where half of far_boost applies"),
+              number("thin_limit", 1e4, 0.0, 1e4,
+                     "with back_depth: objects thinner than this (fraction of the radius) are thin, a sample "
+                     "behind their back face is free; thicker ones count as solid"),
+              number(
+                  "coplanar_band", 1e4, 1e-3, 1e4,
+                  "the normal term applies to surfaces within this (fraction of the radius) of the pixel's "
+                  "tangent plane; a parallel surface further in front occludes in full")},
              ao_sampling_params({.noise_size = "side of the tiled random-normal texture, texels",
                                  .seed = "seed of the sample kernel and the random normals",
                                  .fixed_noise =

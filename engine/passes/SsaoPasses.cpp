@@ -151,7 +151,9 @@ class BackDepthPass final : public SceneDrawPass<BackDepthHandles> {
 struct SsaoHandles : AoHandles {
     render::Slot back_depth{this, "back_depth"};
     render::Param<float> epsilon{this, "epsilon"}, full_threshold{this, "full_threshold"},
-        no_threshold{this, "no_threshold"}, power{this, "power"}, normal_influence{this, "normal_influence"};
+        no_threshold{this, "no_threshold"}, power{this, "power"}, normal_influence{this, "normal_influence"},
+        far_boost{this, "far_boost"}, boost_pixels{this, "boost_pixels"}, thin_limit{this, "thin_limit"},
+        coplanar_band{this, "coplanar_band"};
 };
 
 class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
@@ -179,6 +181,10 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
         params_.no_threshold = p[h_.no_threshold];
         params_.falloff_power = p[h_.power];
         params_.normal_influence = p[h_.normal_influence];
+        params_.far_boost = p[h_.far_boost];
+        params_.boost_pixels = p[h_.boost_pixels];
+        params_.thin_limit = p[h_.thin_limit];
+        params_.coplanar_band = p[h_.coplanar_band];
         return true;
     }
 };

@@ -52,8 +52,6 @@ bool back_face(const RTCRayHit& rh, glm::dvec3 w) {
     return double(rh.hit.Ng_x) * w.x + double(rh.hit.Ng_y) * w.y + double(rh.hit.Ng_z) * w.z > 0.0;
 }
 
-
-
 // FNV-1a, 64 bits.
 struct Hasher {
     uint64_t h = 0xcbf29ce484222325ull;
@@ -222,7 +220,8 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                 // ray straight into the surface meets a back face first, and the hemisphere's rays
                 // pass through back faces to the first front face. Elsewhere every face occludes,
                 // so one-sided geometry (a ceiling quad seen from below) still counts.
-                const RTCRayHit into = intersect(rtc, ctx, o, -n, 0.0f, std::numeric_limits<float>::infinity());
+                const RTCRayHit into =
+                    intersect(rtc, ctx, o, -n, 0.0f, std::numeric_limits<float>::infinity());
                 const bool inside = into.hit.geomID != RTC_INVALID_GEOMETRY_ID && back_face(into, -n);
                 Random rng{mix64(uint64_t(params.seed) * 0x9e3779b97f4a7c15ull + i)};
                 double occlusion = 0.0;

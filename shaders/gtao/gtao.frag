@@ -10,7 +10,9 @@
 // the slices see of an open surface): a few slices of a tilted normal do not integrate its hemisphere
 // to exactly 1, and without the ratio an open plane came out 4% darker on average, 18% at worst.
 // Robustness: sky gives 1; samples off screen or on sky keep the tangent-plane horizon; the screen
-// radius is clamped to max_radius_pixels; a normal facing away from the viewer gives no occlusion.
+// radius is clamped to max_radius_pixels; a normal facing away from the viewer gives no occlusion; a
+// sample barely above the tangent plane (tangent_bias) does not occlude, so an open plane stays open at
+// grazing angles; thin_compensation weakens thin occluders in front (no halo behind poles).
 #include "shared/frame.glsl"
 #include "shared/gbuffer.glsl"
 #include "shared/ao_packing.glsl"
@@ -25,6 +27,14 @@ layout(push_constant) uniform Params {
     float max_radius_pixels; // the radius on screen is clamped to this
     int slices;              // directions per pixel, 1..8
     int steps;               // samples per side of a slice, 1..16
+    // Thin occluders (XeGTAO's ThinOccluderCompensation): a sample's distance for the fall-off counts its
+    // depth difference (1 + this) times, so a pole or a rail standing in front of the pixel, far in
+    // depth and near on screen, raises the horizon less; 0: off.
+    float thin_compensation;
+    // A sample less than this far above the tangent plane (the sine of its elevation) does not raise the
+    // horizon: the quantised normal and depth of an open plane seen at a grazing angle put its own
+    // samples a hair above its tangent plane. Faded in over as much again.
+    float tangent_bias;
 } params;
 
 layout(location = 0) in vec2 in_uv;
@@ -93,7 +103,10 @@ void main() {
                 const vec3 delta = view_position((vec2(st) + 0.5) / vec2(full), sd, frame.proj_scale) - p;
                 const float len = length(delta);
                 if (!(len > 1e-6)) continue;
-                const float weight = clamp(len * falloff_mul + falloff_add, 0.0, 1.0);
+                const float thin_len = length(vec3(delta.xy, delta.z * (1.0 + params.thin_compensation)));
+                const float lift = dot(delta / len, n) - params.tangent_bias;
+                const float weight = clamp(thin_len * falloff_mul + falloff_add, 0.0, 1.0) *
+                                     clamp(lift / max(params.tangent_bias, 1e-6), 0.0, 1.0);
                 const float c = dot(delta / len, v);
                 if (side == 0)
                     h_pos = max(h_pos, mix(low_pos, c, weight));

@@ -25,6 +25,21 @@ struct SsaoParams {
     uint sample_count;       // 1..kSsaoMaxSamples
     uint noise_size;         // side of the tiled random-normal texture, texels
     float ratio_x, ratio_y;  // G-buffer size / AO target size (1, 2 or 4 for the usual scales)
+    // Intensity across distance: intensity * (1 + (far_boost - 1) * w), w = boost_pixels / (boost_pixels +
+    // the radius in AO pixels): `intensity` where the radius covers many pixels (close up), up to
+    // intensity * far_boost where it shrinks to a pixel (far away, where half-resolution texels and the
+    // blur lose the thin creases). far_boost 1: one intensity at every distance.
+    float far_boost;
+    float boost_pixels;
+    // Back-face thickness: an object thinner than thin_limit * radius where a sample lands is thin (the
+    // sample behind its back face is in free space); a thicker one counts as solid, as do objects built of
+    // touching parts (steps, walls of boxes) whose inner back faces are no thickness at all.
+    float thin_limit;
+    // The normal term (1 - normal_influence * dot(n, n_sample)) keeps a surface from occluding itself.
+    // It is meant for coplanar samples: a parallel surface lying in front of the tangent plane by more
+    // than coplanar_band * radius (the step below a riser, seen through its own riser) occludes in
+    // full, fading in over that band.
+    float coplanar_band;
 };
 
 // blur.frag: a depth- and normal-aware Gaussian, X, Y or 2D.
@@ -70,7 +85,7 @@ struct ViewParams {
 SHROUD_SHARED_END
 
 #ifdef __cplusplus
-static_assert(sizeof(shroud::shared::SsaoParams) == 48);
+static_assert(sizeof(shroud::shared::SsaoParams) == 64);
 static_assert(sizeof(shroud::shared::BlurParams) == 48);
 static_assert(sizeof(shroud::shared::ViewParams) == 16);
 static_assert(sizeof(shroud::shared::PackedBlurParams) == 16);

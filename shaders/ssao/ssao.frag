@@ -8,10 +8,12 @@
 //  - the depth delta (sample depth - depth read) turned into occlusion: 0 for deltas at or below
 //    epsilon, full occlusion up to full_threshold, then falling as a power (2: quadratic) to 0 at
 //    no_threshold; scaled by how much the normals differ (a smaller dot gives more occlusion);
-//  - AO = 1 - intensity * mean occlusion.
+//  - AO = 1 - intensity * mean occlusion, the intensity raised (far_boost) as the radius shrinks on
+//    screen, where half-resolution texels and the blur lose thin creases (not in the SC2 notes).
 // Thickness (not in the SC2 notes): with a back_depth pass's output bound, a sample that lies behind
 // the back face of the object it projects onto is in free space and does not occlude, so thin poles,
-// rails and pickets no longer darken everything behind them within the radius.
+// rails and pickets no longer darken everything behind them within the radius; an object thicker than
+// thin_limit * radius counts as solid (steps and walls built of touching boxes have back faces inside).
 // Robustness: sky pixels give 1; samples off screen or behind the camera are skipped; the projected
 // radius is clamped to max_radius_pixels; a random normal parallel to the surface normal is fine
 // (reflect() only needs it to be unit length).
@@ -82,6 +84,8 @@ void main() {
     const float ao_height = float(full.y) / p.ratio_y;
     const float radius_px = radius / (depth * abs(frame.proj_scale.y)) * 0.5 * ao_height;
     if (radius_px > p.max_radius_pixels) radius *= p.max_radius_pixels / radius_px;
+    const float intensity =
+        p.intensity * (1.0 + (p.far_boost - 1.0) * p.boost_pixels / (p.boost_pixels + min(radius_px, p.max_radius_pixels)));
 
     // Screen position of a view-space point: (xy / (-z * proj_scale.xy) * 0.5 + 0.5) * full, the
     // inverse of view_position (a symmetric perspective), folded into one scale.
@@ -90,6 +94,14 @@ void main() {
     const float inv_radius = 1.0 / radius;
     const float inv_range = 1.0 / max(p.no_threshold - p.full_threshold, 1e-6);
     const float back_margin = p.epsilon * radius;
+    const float thin = p.thin_limit * radius;
+    const float inv_band = 1.0 / max(p.coplanar_band * radius, 1e-6);
+    // The height of the surface seen at texel st (depth d) above this pixel's tangent plane, folded:
+    // dot(view_position((st + 0.5) / full, d) - pos, normal) = d * (dot(st, plane_xy) + plane_z) - plane_w.
+    const vec2 texel_to_view = 2.0 * frame.proj_scale.xy / vec2(full);
+    const vec2 plane_xy = texel_to_view * normal.xy;
+    const float plane_z = dot(frame.proj_scale.xy * (1.0 / vec2(full) - 1.0), normal.xy) - normal.z;
+    const float plane_w = dot(pos, normal);
 
     float occlusion = 0.0, valid = 0.0;
     const uint count = min(p.sample_count, kSsaoMaxSamples);
@@ -106,12 +118,17 @@ void main() {
         occ = inside && scene_depth > 0.0 ? occ : 0.0;
 #if HAS_BACK_DEPTH
         const float back = texelFetch(back_depth, st, 0).r;
-        occ = (back >= scene_depth && -s.z > back + back_margin) ? 0.0 : occ;
+        occ = (back >= scene_depth && back - scene_depth < thin && -s.z > back + back_margin) ? 0.0 : occ;
 #endif
         const vec3 sample_normal = oct_decode(texelFetch(normals, st, 0).xy);
-        occlusion += occ * (1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0));
+        // How far the surface seen at the sample lies in front of this pixel's tangent plane: 0 for the
+        // pixel's own plane (the normal term applies in full), 1 past the band (it does not).
+        const float height = scene_depth * (dot(vec2(st), plane_xy) + plane_z) - plane_w;
+        const float apart = clamp(height * inv_band, 0.0, 1.0);
+        occlusion +=
+            occ * (1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0) * (1.0 - apart));
     }
-    const float ao = valid > 0.0 ? 1.0 - p.intensity * occlusion / valid : 1.0;
+    const float ao = valid > 0.0 ? 1.0 - intensity * occlusion / valid : 1.0;
 #if PACKED
     out_ao = pack_ao(clamp(ao, 0.0, 1.0), depth, normal);
 #else

@@ -57,11 +57,30 @@ TEST(Sweep, ConfigurationsRunningTheSamePassesShareTheirTimings) {
     EXPECT_TRUE(t[2][1].empty());
 }
 
+// The front ranks rows by the RMS of the held-out views' RMSE.
 Row row(double ms, double rmse) {
     Row r;
     r.total_ms = ms;
-    r.test.rmse = rmse;
+    r.test_views.all = rmse;
     return r;
+}
+
+// Each view weighs the same within its distance class, and each class the same in the fit's loss,
+// whatever its view count; the worst view is named.
+TEST(Sweep, ViewStatsWeighViewsAndClasses) {
+    const NamedCamera a{"a/close", {}, true, 0, Distance::close}, b{"b/close", {}, true, 0, Distance::close},
+        c{"c/mid", {}, true, 0, Distance::mid};
+    std::vector<reference::AoMetrics> m(3);
+    m[0].rmse = 0.1, m[1].rmse = 0.2, m[2].rmse = 0.05;
+    m[0].pixels = 1, m[1].pixels = 1000, m[2].pixels = 10; // pixel counts do not weigh
+    const ViewStats v = view_stats(m, {&a, &b, &c});
+    EXPECT_NEAR(v.rms[size_t(Distance::close)], std::sqrt((0.01 + 0.04) / 2), 1e-12);
+    EXPECT_NEAR(v.rms[size_t(Distance::mid)], 0.05, 1e-12);
+    EXPECT_TRUE(std::isnan(v.rms[size_t(Distance::rts)]));
+    EXPECT_NEAR(v.all, std::sqrt((0.01 + 0.04 + 0.0025) / 3), 1e-12);
+    EXPECT_NEAR(v.class_weighted(), std::sqrt((0.025 + 0.0025) / 2), 1e-12);
+    EXPECT_DOUBLE_EQ(v.worst, 0.2);
+    EXPECT_EQ(v.worst_view, "b/close");
 }
 
 TEST(Sweep, ParetoFrontKeepsTiesAndDropsDominatedRows) {

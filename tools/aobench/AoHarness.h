@@ -38,7 +38,9 @@ class AoHarness {
     // Several scenes (the validation suite): use_scene(i) uploads scene i when it is not the current
     // one and loads the last graph again (a new scene drops the graph's passes). Scenes are kept by
     // pointer: they must outlive the harness's use of them.
-    void set_scenes(std::vector<const scene::SceneData*> scenes) { scenes_ = std::move(scenes), current_ = kNoScene; }
+    void set_scenes(std::vector<const scene::SceneData*> scenes) {
+        scenes_ = std::move(scenes), current_ = kNoScene;
+    }
     bool use_scene(size_t index, std::string* error);
     VkExtent2D extent() const { return options_.extent; }
     void set_extent(VkExtent2D e) { options_.extent = e; }

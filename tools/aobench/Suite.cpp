@@ -45,7 +45,8 @@ scene::Camera orbit(glm::vec3 target, float yaw, float pitch, float distance) {
     scene::Camera c;
     const float y = glm::radians(yaw), p = glm::radians(pitch);
     c.target = target;
-    c.position = target + distance * glm::vec3(std::sin(y) * std::cos(p), std::sin(p), std::cos(y) * std::cos(p));
+    c.position =
+        target + distance * glm::vec3(std::sin(y) * std::cos(p), std::sin(p), std::cos(y) * std::cos(p));
     c.fov_y = 0.8f;
     return c;
 }
@@ -94,7 +95,8 @@ scene::SceneData pole_grid_scene() {
     scene::SceneData s = ground();
     const uint32_t pole = add(s, "pole", scene::build_box({0.06f, 2.0f, 0.06f}));
     for (int i = 0; i < 9; ++i)
-        for (int j = 0; j < 9; ++j) place(s, pole, trs({-2.0f + 0.5f * float(i), 1.0f, -2.0f + 0.5f * float(j)}));
+        for (int j = 0; j < 9; ++j)
+            place(s, pole, trs({-2.0f + 0.5f * float(i), 1.0f, -2.0f + 0.5f * float(j)}));
     return s;
 }
 
@@ -132,7 +134,8 @@ scene::SceneData curved_scene() {
 // A 60 x 60 heightfield: rolling hills, a ridge with steep flanks, a pit; a few boulders on it.
 scene::SceneData terrain_scene(float& height_at_origin) {
     const auto h = [](float x, float z) {
-        const float hills = 0.6f * std::sin(0.35f * x) * std::cos(0.3f * z) + 0.3f * std::sin(0.9f * x + 0.5f * z);
+        const float hills =
+            0.6f * std::sin(0.35f * x) * std::cos(0.3f * z) + 0.3f * std::sin(0.9f * x + 0.5f * z);
         const float ridge = 2.0f * std::exp(-0.5f * std::pow((x - 0.3f * z - 4.0f) / 0.9f, 2.0f));
         const float pit = -1.2f * std::exp(-(x * x + (z + 6.0f) * (z + 6.0f)) / 3.0f);
         return hills + ridge + pit;
@@ -144,7 +147,8 @@ scene::SceneData terrain_scene(float& height_at_origin) {
         for (uint32_t i = 0; i <= n; ++i) {
             const float x = -0.5f * size + cell * float(i), z = -0.5f * size + cell * float(j);
             const float e = 0.5f * cell;
-            const glm::vec3 nrm = glm::normalize(glm::vec3(h(x - e, z) - h(x + e, z), 2.0f * e, h(x, z - e) - h(x, z + e)));
+            const glm::vec3 nrm =
+                glm::normalize(glm::vec3(h(x - e, z) - h(x + e, z), 2.0f * e, h(x, z - e) - h(x, z + e)));
             m.vertices.push_back({{x, h(x, z), z}, nrm, {float(i) / float(n), float(j) / float(n)}});
         }
     for (uint32_t j = 0; j < n; ++j)
@@ -187,8 +191,8 @@ scene::SceneData room_scene() {
     place(s, box, trs({3.1f, 1.25f, 0.0f}, 0.0f, {0.2f, 2.5f, 6.0f}), kSand);
     place(s, box, trs({-1.9f, 1.25f, 3.1f}, 0.0f, {2.6f, 2.5f, 0.2f}), kSand); // the front wall, a doorway
     place(s, box, trs({1.9f, 1.25f, 3.1f}, 0.0f, {2.6f, 2.5f, 0.2f}), kSand);
-    place(s, box, trs({0.0f, 2.35f, 0.0f}, 0.0f, {6.0f, 0.3f, 0.3f}));        // a beam
-    place(s, box, trs({-0.8f, 0.77f, -1.2f}, 0.0f, {1.2f, 0.05f, 0.7f}));     // the table top
+    place(s, box, trs({0.0f, 2.35f, 0.0f}, 0.0f, {6.0f, 0.3f, 0.3f}));    // a beam
+    place(s, box, trs({-0.8f, 0.77f, -1.2f}, 0.0f, {1.2f, 0.05f, 0.7f})); // the table top
     for (const glm::vec2 p : {glm::vec2(-1.35f, -1.5f), glm::vec2(-0.25f, -1.5f), glm::vec2(-1.35f, -0.9f),
                               glm::vec2(-0.25f, -0.9f)})
         place(s, leg, trs({p.x, 0.0f, p.y}));
@@ -206,9 +210,10 @@ scene::SceneData layers_scene() {
     place(s, box, trs({-1.0f, 1.6f, -1.4f}, 0.0f, {2.0f, 1.2f, 0.1f}));
     place(s, box, trs({0.4f, 1.2f, -1.0f}, 0.0f, {1.6f, 1.0f, 0.1f}));
     place(s, box, trs({1.2f, 1.8f, -0.3f}, 10.0f, {1.2f, 0.8f, 0.1f}));
-    place(s, box, trs({-0.5f, 0.9f, 0.3f}, -15.0f, {1.0f, 0.1f, 0.8f}));             // a floating shelf
-    for (int i = 0; i < 4; ++i) place(s, box, trs({-0.85f + 0.25f * float(i), 1.05f, 0.3f}, 0.0f, glm::vec3(0.2f)));
-    place(s, box, trs({2.0f, 0.6f, 0.8f}, 0.0f, {0.8f, 0.1f, 0.8f}));                // a low table top
+    place(s, box, trs({-0.5f, 0.9f, 0.3f}, -15.0f, {1.0f, 0.1f, 0.8f})); // a floating shelf
+    for (int i = 0; i < 4; ++i)
+        place(s, box, trs({-0.85f + 0.25f * float(i), 1.05f, 0.3f}, 0.0f, glm::vec3(0.2f)));
+    place(s, box, trs({2.0f, 0.6f, 0.8f}, 0.0f, {0.8f, 0.1f, 0.8f})); // a low table top
     place(s, box, trs({2.0f, 0.25f, 0.8f}, 0.0f, {0.2f, 0.5f, 0.2f}));
     return s;
 }
@@ -229,15 +234,18 @@ bool units_scene(const std::string& assets, scene::SceneData& s, std::string* er
         if (!scene::load_gltf((std::filesystem::path(assets) / g.file).string(), model, error)) return false;
         const size_t first = s.instances.size();
         s.append(model);
-        const std::vector<scene::Instance> parts(s.instances.begin() + std::ptrdiff_t(first), s.instances.end());
+        const std::vector<scene::Instance> parts(s.instances.begin() + std::ptrdiff_t(first),
+                                                 s.instances.end());
         s.instances.resize(first);
         for (int i = 0; i < g.side; ++i)
             for (int j = 0; j < g.side; ++j) {
                 const float jitter = 0.15f * std::sin(float(7 * i + 3 * j));
-                const glm::vec3 p{g.centre.x + g.spacing * (float(i) - 0.5f * float(g.side - 1)) + jitter, 0.0f,
+                const glm::vec3 p{g.centre.x + g.spacing * (float(i) - 0.5f * float(g.side - 1)) + jitter,
+                                  0.0f,
                                   g.centre.y + g.spacing * (float(j) - 0.5f * float(g.side - 1)) - jitter};
                 const glm::mat4 m = trs(p, float(37 * (i + j)));
-                for (const scene::Instance& part : parts) s.instances.push_back({part.mesh, m * part.model, part.base_color});
+                for (const scene::Instance& part : parts)
+                    s.instances.push_back({part.mesh, m * part.model, part.base_color});
             }
     }
     return true;
@@ -247,9 +255,12 @@ bool units_scene(const std::string& assets, scene::SceneData& s, std::string* er
 
 const char* distance_name(Distance d) {
     switch (d) {
-    case Distance::close: return "close";
-    case Distance::mid: return "mid";
-    case Distance::rts: return "rts";
+    case Distance::close:
+        return "close";
+    case Distance::mid:
+        return "mid";
+    case Distance::rts:
+        return "rts";
     }
     return "?";
 }
@@ -265,7 +276,8 @@ bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string
     // coarser level drawn under the traced surface would start every ray inside the ground).
     for (scene::Mesh& m : out.meshes) m.lods.clear();
     // Hidden selection rings are scaled to zero: leave them out of what is drawn and traced.
-    std::erase_if(out.instances, [](const scene::Instance& i) { return glm::determinant(glm::mat3(i.model)) == 0.0f; });
+    std::erase_if(out.instances,
+                  [](const scene::Instance& i) { return glm::determinant(glm::mat3(i.model)) == 0.0f; });
     return true;
 }
 

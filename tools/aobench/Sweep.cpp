@@ -70,7 +70,8 @@ double ViewStats::class_weighted() const {
     return n ? std::sqrt(sum / n) : NAN;
 }
 
-ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view, const std::vector<const NamedCamera*>& views) {
+ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view,
+                     const std::vector<const NamedCamera*>& views) {
     ViewStats v;
     std::array<double, 3> sum{0, 0, 0};
     std::array<int, 3> count{0, 0, 0};
@@ -119,12 +120,13 @@ std::vector<Technique> techniques() {
     sc2.fit_graph = "bench_sc2_half.toml";
     // Start values are replaced by the graph's preset (read_preset). epsilon and full_threshold stay, and
     // so does power: the seed's occlusion "drops along a quadratic function of depth delta" (power 2).
-    sc2.params = {{"ssao.radius", 0.6, 0.1, 3.0},
-                  {"ssao.intensity", 1.4, 0.2, 4.0},
-                  {"ssao.no_threshold", 1.0, 0.2, 4.0}};
+    sc2.params = {{"ssao.radius", 0.6, 0.1, 3.0},         {"ssao.intensity", 1.4, 0.2, 4.0},
+                  {"ssao.no_threshold", 1.0, 0.2, 4.0},   {"ssao.far_boost", 1.0, 0.5, 8.0},
+                  {"ssao.coplanar_band", 0.3, 0.01, 1e4}, {"ssao.thin_limit", 0.5, 0.02, 1e4}};
     // The same estimator without the back-face thickness: fitted on its own, since without thickness
     // a large no_threshold haloes (docs/AOBENCH.md).
     Technique classic = sc2;
+    classic.params.pop_back(); // thin_limit (the last): no back_depth to apply it to
     classic.name = "sc2_classic";
     classic.fit_graph = "bench_sc2_classic.toml";
     Technique hemi;
@@ -135,14 +137,17 @@ std::vector<Technique> techniques() {
                    {"ssao.bias", 0.025, 0.001, 0.3},
                    {"ssao.intensity", 1.0, 0.2, 4.0},
                    {"ssao.power", 1.0, 0.5, 8.0}};
-    // GTAO (assets/graphs/gtao.toml, a pass its shader declares): its radius and the power on its
-    // visibility; slices, steps and the fall-off range stay as configured.
+    // GTAO (assets/graphs/gtao.toml, a pass its shader declares): its radius, the power on its
+    // visibility and the thin-occluder compensation; slices, steps, the fall-off range and the tangent
+    // bias (a robustness margin: the fit was indifferent between 0.005 and 0.02) stay as configured.
     Technique gtao;
     gtao.name = "gtao";
     gtao.fit_graph = "bench_gtao.toml";
     gtao.ao_pass = "gtao";
     gtao.raw = "gtao_raw";
-    gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0}, {"gtao.power", 1.5, 0.3, 4.0}};
+    gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0},
+                   {"gtao.power", 1.5, 0.3, 4.0},
+                   {"gtao.thin_compensation", 0.5, 0.02, 4.0}};
     return {sc2, classic, hemi, gtao};
 }
 
@@ -353,8 +358,8 @@ bool time_config(AoHarness& h, const SweepOptions& o, const Config& c, const std
     if (!load_config(h, o, c, techs, error)) return false;
     timings.resize(cams.size());
     for (size_t i = 0; i < cams.size(); ++i)
-        if (cams[i].timed &&
-            (!h.use_scene(cams[i].scene, error) || !h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)))
+        if (cams[i].timed && (!h.use_scene(cams[i].scene, error) ||
+                              !h.time_samples(cams[i].camera, o.warmup, frames, timings[i], error)))
             return false;
     return true;
 }
@@ -459,12 +464,13 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
     r.train = pool(blur_train);
     r.test_views = view_stats(blur_test, test_views);
     rows.push_back(r);
-    std::fprintf(stderr,
-                 "%-32s  AO %.3f ms  blur %.3f ms  calib %.3f ms  held-out RMS of view RMSE raw %.4f blurred %.4f "
-                 "(close %.4f mid %.4f rts %.4f, worst %.4f %s)\n",
-                 c.label.c_str(), base.ao_ms, r.blur_ms, base.calib_ms,
-                 c.raw_row ? rows[rows.size() - 2].test_views.all : NAN, r.test_views.all, r.test_views.rms[0],
-                 r.test_views.rms[1], r.test_views.rms[2], r.test_views.worst, r.test_views.worst_view.c_str());
+    std::fprintf(
+        stderr,
+        "%-32s  AO %.3f ms  blur %.3f ms  calib %.3f ms  held-out RMS of view RMSE raw %.4f blurred %.4f "
+        "(close %.4f mid %.4f rts %.4f, worst %.4f %s)\n",
+        c.label.c_str(), base.ao_ms, r.blur_ms, base.calib_ms,
+        c.raw_row ? rows[rows.size() - 2].test_views.all : NAN, r.test_views.all, r.test_views.rms[0],
+        r.test_views.rms[1], r.test_views.rms[2], r.test_views.worst, r.test_views.worst_view.c_str());
     return true;
 }
 
@@ -500,9 +506,10 @@ std::string rows_csv(const std::vector<Row>& rows) {
           << fmt("%.4f", r.test.ssim) << ',' << fmt("%.5f", r.test.rmse_edge) << ','
           << fmt("%.5f", r.test.rmse_border) << ',' << fmt("%.5f", r.test.rmse_interior) << ','
           << r.test.nan_count << ',' << r.test.inf_count << ',' << fmt("%.5f", r.train.rmse) << ','
-          << (r.pareto ? 1 : 0) << ',' << fmt("%.5f", r.test_views.all) << ',' << fmt("%.5f", r.test_views.rms[0])
-          << ',' << fmt("%.5f", r.test_views.rms[1]) << ',' << fmt("%.5f", r.test_views.rms[2]) << ','
-          << fmt("%.5f", r.test_views.worst) << ',' << r.test_views.worst_view << '\n';
+          << (r.pareto ? 1 : 0) << ',' << fmt("%.5f", r.test_views.all) << ','
+          << fmt("%.5f", r.test_views.rms[0]) << ',' << fmt("%.5f", r.test_views.rms[1]) << ','
+          << fmt("%.5f", r.test_views.rms[2]) << ',' << fmt("%.5f", r.test_views.worst) << ','
+          << r.test_views.worst_view << '\n';
     }
     return s.str();
 }
@@ -512,7 +519,8 @@ std::string rows_markdown(const std::vector<Row>& rows) {
     s << "| technique | configuration | thickness ms | AO ms | blur ms | total ms | x fetch floor | views | "
          "close | mid | rts | worst view | RMSE | MAE | p99 | SSIM | RMSE edge | RMSE border | NaN/Inf | "
          "train RMSE | front |\n";
-    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|:---:|\n";
+    s << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|:"
+         "---:|\n";
     for (const Row& r : rows) {
         s << "| " << r.technique << " | " << r.label
           << (r.blur == "none" && r.label.find("none") == std::string::npos ? "" : "") << " | "
@@ -520,7 +528,8 @@ std::string rows_markdown(const std::vector<Row>& rows) {
           << " | " << fmt("%.3f", r.total_ms) << " | " << fmt("%.2f", r.fetch_ratio) << " | "
           << fmt("%.4f", r.test_views.all) << " | " << fmt("%.4f", r.test_views.rms[0]) << " | "
           << fmt("%.4f", r.test_views.rms[1]) << " | " << fmt("%.4f", r.test_views.rms[2]) << " | "
-          << fmt("%.3f", r.test_views.worst) << " " << r.test_views.worst_view << " | " << fmt("%.4f", r.test.rmse) << " | " << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99)
+          << fmt("%.3f", r.test_views.worst) << " " << r.test_views.worst_view << " | "
+          << fmt("%.4f", r.test.rmse) << " | " << fmt("%.4f", r.test.mae) << " | " << fmt("%.3f", r.test.p99)
           << " | " << fmt("%.3f", r.test.ssim) << " | " << fmt("%.4f", r.test.rmse_edge) << " | "
           << fmt("%.4f", r.test.rmse_border) << " | " << r.test.nan_count + r.test.inf_count << " | "
           << fmt("%.4f", r.train.rmse) << " | " << (r.pareto ? "**yes**" : "") << " |\n";

@@ -33,7 +33,8 @@ struct ViewStats {
     // mean of the classes' mean squares).
     double class_weighted() const;
 };
-ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view, const std::vector<const NamedCamera*>& views);
+ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view,
+                     const std::vector<const NamedCamera*>& views);
 
 // One camera's inputs to the error metrics.
 struct CameraData {
@@ -82,7 +83,7 @@ struct Row {
     double gbuffer_ms = 0, thickness_ms = 0, ao_ms = 0, blur_ms = 0, total_ms = 0, calib_ms = 0,
            fetch_ratio = 0;
     reference::AoMetrics test, train; // pooled over the held-out / training cameras
-    ViewStats test_views;              // the held-out cameras view by view, by distance class
+    ViewStats test_views;             // the held-out cameras view by view, by distance class
     bool pareto = false;
 };
 

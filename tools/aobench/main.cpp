@@ -13,6 +13,7 @@
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Png.h"
+#include "tools/aobench/ScreenFloor.h"
 #include "tools/aobench/Sweep.h"
 
 #include <algorithm>
@@ -45,8 +46,10 @@ struct Options {
     std::vector<std::string> overrides; // --set pass.param=value, for --inspect
     bool suite = false;                 // the validation suite instead of --scene and --camera
     std::string only;                   // --suite: only the views whose name contains this
+    std::string fit_only;               // fit one technique and stop
     SweepOptions sweep;
     bool plot = true;
+    bool floor = false; // --inspect: also the depth-layer trace of every camera (ScreenFloor.h)
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -62,9 +65,10 @@ void add_options(CLI::App& app, Options& o) {
             ->type_name("NAME|FILE")
             ->capture_default_str();
     CLI::Option* camera_opt =
-        app.add_option("--camera", o.cameras,
-                       "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
-                       "rest are held out; one camera does both")
+        app.add_option(
+               "--camera", o.cameras,
+               "a camera (repeatable; fov in degrees). The first half of the cameras train the fit, the "
+               "rest are held out; one camera does both")
             ->type_name("px,py,pz,tx,ty,tz[,fov]")
             ->check(scene::camera_error);
     CLI::Option* suite =
@@ -74,7 +78,8 @@ void add_options(CLI::App& app, Options& o) {
                      "by distance class")
             ->excludes(scene_opt)
             ->excludes(camera_opt);
-    app.add_option("--only", o.only, "with --suite: only the views whose name contains TEXT (e.g. stairs/, /close)")
+    app.add_option("--only", o.only,
+                   "with --suite: only the views whose name contains TEXT (e.g. stairs/, /close)")
         ->type_name("TEXT")
         ->needs(suite);
     platform::add_size_options(app, o.width, o.height, 8192, "render width", "render height");
@@ -92,6 +97,11 @@ void add_options(CLI::App& app, Options& o) {
     add_whole_number(app, "--fit-renders", o.sweep.fit_renders,
                      "renders per technique for the parameter fit; 0: no fit", 0, 10000);
     app.add_flag("--quick", o.sweep.quick, "a handful of configurations (smoke test)");
+    app.add_option(
+           "--fit-only", o.fit_only,
+           "fit this technique (sc2, sc2_classic, hemisphere, gtao) on the training cameras, print its "
+           "fitted parameters and stop: no sweep, no files")
+        ->type_name("TECHNIQUE");
     app.add_option("--cache", o.cache,
                    "reference cache (default $SHROUD_REFERENCE_CACHE, $XDG_CACHE_HOME/shroud/reference)")
         ->type_name("DIR");
@@ -114,6 +124,11 @@ void add_options(CLI::App& app, Options& o) {
                    "the blurred AO resource --inspect reads (ao_x for the 2D-blur graphs)")
         ->type_name("RESOURCE")
         ->capture_default_str()
+        ->needs(inspect);
+    app.add_flag("--floor", o.floor,
+                 "with --inspect: also trace the reference against the depth buffer alone (one layer of "
+                 "thin sheets, nothing behind it or off screen) and print its error: how much of the "
+                 "reference's occlusion comes from what the screen does not show")
         ->needs(inspect);
     app.add_option("--raw", o.inspect_raw,
                    "the raw AO resource --inspect reads (gtao_raw for the GTAO graphs)")
@@ -180,7 +195,8 @@ bool write_grey(const std::string& path, const std::vector<float>& v, uint32_t w
 
 // --inspect: one graph, every camera: metrics on stdout, images in o.out.
 int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
-            const std::vector<CameraData>& data) {
+            const std::vector<CameraData>& data, const reference::ReferenceParams& rp,
+            const std::string& cache) {
     // A path as given, else a name in the graphs folder.
     std::string error, graph = o.inspect;
     if (!std::filesystem::exists(graph) && std::filesystem::exists(o.graphs + "/" + o.inspect))
@@ -198,10 +214,10 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         12, std::max_element(cams.begin(), cams.end(), [](const NamedCamera& a, const NamedCamera& b) {
                 return a.name.size() < b.name.size();
             })->name.size()));
-    std::printf("%-*s %7s %7s %7s %6s %6s %7s %7s %7s %7s %7s %6s %6s %5s %5s\n", name_width, "camera", "rmse",
-                "raw", "mae", "p99", "ssim", "interior", "edge", "border", "mean", "ref", "edge/i", "bord/i",
-                "nan", "inf");
-    std::vector<reference::AoMetrics> all, all_raw;
+    std::printf("%-*s %7s %7s %7s %6s %6s %7s %7s %7s %7s %7s %6s %6s %5s %5s\n", name_width, "camera",
+                "rmse", "raw", "mae", "p99", "ssim", "interior", "edge", "border", "mean", "ref", "edge/i",
+                "bord/i", "nan", "inf");
+    std::vector<reference::AoMetrics> all, all_raw, floors;
     std::vector<const NamedCamera*> views;
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
@@ -224,11 +240,25 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 cams[c].name.c_str());
             return 1;
         }
-        std::printf("%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6.2f %6.2f %5llu %5llu\n",
-                    name_width, cams[c].name.c_str(), m.rmse, mr.rmse, m.mae, m.p99, m.ssim, m.rmse_interior,
-                    m.rmse_edge, m.rmse_border, m.mean, m.mean_reference, ratio(m.rmse_edge),
-                    ratio(m.rmse_border), (unsigned long long)m.nan_count, (unsigned long long)m.inf_count);
+        std::printf(
+            "%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6.2f %6.2f %5llu %5llu\n",
+            name_width, cams[c].name.c_str(), m.rmse, mr.rmse, m.mae, m.p99, m.ssim, m.rmse_interior,
+            m.rmse_edge, m.rmse_border, m.mean, m.mean_reference, ratio(m.rmse_edge), ratio(m.rmse_border),
+            (unsigned long long)m.nan_count, (unsigned long long)m.inf_count);
         all.push_back(m), all_raw.push_back(mr), views.push_back(&cams[c]);
+        if (o.floor) {
+            const reference::ViewInfo vi = h.view_info(cams[c].camera);
+            const std::vector<float> sheet_ao =
+                reference::cached_reference_ao(depth_sheet(g, vi), vi, g, rp, cache, &error);
+            if (sheet_ao.empty()) {
+                std::fprintf(stderr, "shroud-aobench: depth-layer trace: %s\n", error.c_str());
+                return 1;
+            }
+            floors.push_back(reference::compute_metrics(sheet_ao, g.width, g.height, ref, g.linear_depth,
+                                                        g.width, g.height));
+            std::printf("%-*s floor: rmse %.4f, mean %.4f (the depth buffer alone, traced)\n", name_width, "",
+                        floors.back().rmse, floors.back().mean);
+        }
         const uint32_t W = g.width, H = g.height;
         const std::vector<float> full = reference::upsample_nearest(ao.v, ao.width, ao.height, W, H);
         const std::vector<uint8_t> edge = reference::depth_edge_mask(g.linear_depth, W, H);
@@ -262,15 +292,23 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     }
     // Pooled over every camera, weighted by pixels; then each view weighing the same, by distance class.
     const reference::AoMetrics p = pool(all), pr = pool(all_raw);
-    std::printf("%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6s %6s %5llu %5llu\n", name_width,
-                "pooled", p.rmse, pr.rmse, p.mae, p.p99, p.ssim, p.rmse_interior, p.rmse_edge, p.rmse_border, p.mean,
-                p.mean_reference, "", "", (unsigned long long)p.nan_count, (unsigned long long)p.inf_count);
+    std::printf("%-*s %7.4f %7.4f %7.4f %6.3f %6.3f %7.4f %7.4f %7.4f %7.4f %7.4f %6s %6s %5llu %5llu\n",
+                name_width, "pooled", p.rmse, pr.rmse, p.mae, p.p99, p.ssim, p.rmse_interior, p.rmse_edge,
+                p.rmse_border, p.mean, p.mean_reference, "", "", (unsigned long long)p.nan_count,
+                (unsigned long long)p.inf_count);
     const ViewStats v = view_stats(all, views), vr = view_stats(all_raw, views);
     std::printf("RMS of the views' RMSE: all %.4f (raw %.4f)", v.all, vr.all);
     for (Distance d : kDistances)
         if (!std::isnan(v.rms[size_t(d)]))
             std::printf(", %s %.4f (raw %.4f)", distance_name(d), v.rms[size_t(d)], vr.rms[size_t(d)]);
     std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
+    if (o.floor) {
+        const ViewStats f = view_stats(floors, views);
+        std::printf("depth layer traced, RMS of the views' RMSE: all %.4f", f.all);
+        for (Distance d : kDistances)
+            if (!std::isnan(f.rms[size_t(d)])) std::printf(", %s %.4f", distance_name(d), f.rms[size_t(d)]);
+        std::printf("; worst view %s %.4f\n", f.worst_view.c_str(), f.worst);
+    }
     if (o.suite) {
         std::vector<reference::AoMetrics> held;
         std::vector<const NamedCamera*> held_views;
@@ -405,7 +443,7 @@ int main(int argc, char** argv) {
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
 
-    if (!o.inspect.empty()) return inspect(h, o, cams, data);
+    if (!o.inspect.empty()) return inspect(h, o, cams, data, rp, cache);
 
     std::vector<Technique> techs = techniques();
     for (Technique& t : techs)
@@ -414,6 +452,22 @@ int main(int argc, char** argv) {
             return 1;
         }
     std::vector<std::string> fit_log;
+    if (!o.fit_only.empty()) {
+        for (Technique& t : techs) {
+            if (t.name != o.fit_only) continue;
+            const double loss = fit_technique(h, o.sweep, t, cams, data, fit_log, &error);
+            if (std::isnan(loss)) {
+                std::fprintf(stderr, "shroud-aobench: fit of %s: %s\n", t.name.c_str(), error.c_str());
+                return 1;
+            }
+            std::printf("%s: training loss %.5f:", t.name.c_str(), loss);
+            for (const FreeParam& p : t.params) std::printf(" --set %s=%.4g", p.pass_param.c_str(), p.value);
+            std::printf("\n");
+            return 0;
+        }
+        std::fprintf(stderr, "shroud-aobench: --fit-only %s: no such technique\n", o.fit_only.c_str());
+        return 2;
+    }
     const std::vector<Technique> presets = techs;
     if (o.sweep.fit)
         for (Technique& t : techs) {
