@@ -77,8 +77,8 @@ void add_ssao_types(PassRegistry& r) {
               number("normal_influence", 1.0, 0.0, 1.0,
                      "0: normals ignored; 1: each sample scaled by 1 - dot(n, n_sample)"),
               number("far_boost", 1.0, 0.1, 16.0,
-                     "intensity factor where the radius shrinks to a pixel (1: the same intensity at every "
-                     "distance); blended in as boost_pixels / (boost_pixels + radius in AO pixels)"),
+                     "how much darker faint AO is bent where the radius shrinks to a pixel (1: the same at "
+                     "every distance); blended in as boost_pixels / (boost_pixels + radius in AO pixels)"),
               number("boost_pixels", 8.0, 0.01, 1e4, "radius in AO pixels where half of far_boost applies"),
               number("thin_limit", 1e4, 0.0, 1e4,
                      "with back_depth: objects thinner than this (fraction of the radius) are thin, a sample "

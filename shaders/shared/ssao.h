@@ -25,10 +25,10 @@ struct SsaoParams {
     uint sample_count;       // 1..kSsaoMaxSamples
     uint noise_size;         // side of the tiled random-normal texture, texels
     float ratio_x, ratio_y;  // G-buffer size / AO target size (1, 2 or 4 for the usual scales)
-    // Intensity across distance: intensity * (1 + (far_boost - 1) * w), w = boost_pixels / (boost_pixels +
-    // the radius in AO pixels): `intensity` where the radius covers many pixels (close up), up to
-    // intensity * far_boost where it shrinks to a pixel (far away, where half-resolution texels and the
-    // blur lose the thin creases). far_boost 1: one intensity at every distance.
+    // Occlusion across distance: AO bent to a / (b - (b - 1) a), b = 1 + (far_boost - 1) * w, w =
+    // boost_pixels / (boost_pixels + the radius in AO pixels): as it is where the radius covers many
+    // pixels (close up), darker up to b = far_boost where it shrinks to a pixel (far away, where
+    // half-resolution texels and the blur lose thin creases). far_boost 1: the same at every distance.
     float far_boost;
     float boost_pixels;
     // Back-face thickness: an object thinner than thin_limit * radius where a sample lands is thin (the

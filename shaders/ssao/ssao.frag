@@ -8,8 +8,8 @@
 //  - the depth delta (sample depth - depth read) turned into occlusion: 0 for deltas at or below
 //    epsilon, full occlusion up to full_threshold, then falling as a power (2: quadratic) to 0 at
 //    no_threshold; scaled by how much the normals differ (a smaller dot gives more occlusion);
-//  - AO = 1 - intensity * mean occlusion, the intensity raised (far_boost) as the radius shrinks on
-//    screen, where half-resolution texels and the blur lose thin creases (not in the SC2 notes).
+//  - AO = 1 - intensity * mean occlusion, bent darker (up to far_boost) as the radius shrinks on screen,
+//    where half-resolution texels and the blur lose thin creases (not in the SC2 notes).
 // Thickness (not in the SC2 notes): with a back_depth pass's output bound, a sample that lies behind
 // the back face of the object it projects onto is in free space and does not occlude, so thin poles,
 // rails and pickets no longer darken everything behind them within the radius; an object thicker than
@@ -84,8 +84,8 @@ void main() {
     const float ao_height = float(full.y) / p.ratio_y;
     const float radius_px = radius / (depth * abs(frame.proj_scale.y)) * 0.5 * ao_height;
     if (radius_px > p.max_radius_pixels) radius *= p.max_radius_pixels / radius_px;
-    const float intensity =
-        p.intensity * (1.0 + (p.far_boost - 1.0) * p.boost_pixels / (p.boost_pixels + min(radius_px, p.max_radius_pixels)));
+    const float boost =
+        1.0 + (p.far_boost - 1.0) * p.boost_pixels / (p.boost_pixels + min(radius_px, p.max_radius_pixels));
 
     // Screen position of a view-space point: (xy / (-z * proj_scale.xy) * 0.5 + 0.5) * full, the
     // inverse of view_position (a symmetric perspective), folded into one scale.
@@ -128,7 +128,11 @@ void main() {
         occlusion +=
             occ * (1.0 - p.normal_influence * clamp(dot(normal, sample_normal), 0.0, 1.0) * (1.0 - apart));
     }
-    const float ao = valid > 0.0 ? 1.0 - intensity * occlusion / valid : 1.0;
+    // The boost bends the AO, a / (b - (b - 1) a): faint occlusion is raised as by a factor (slope b at
+    // a = 1, so 1 - x becomes about 1 - b x), but a crease does not saturate to black the way 1 - b x
+    // does once x reaches 1 / b (0 only where a is). One division: pow() cost 3% of the pass here.
+    const float a = valid > 0.0 ? clamp(1.0 - p.intensity * occlusion / valid, 0.0, 1.0) : 1.0;
+    const float ao = a / (boost - (boost - 1.0) * a);
 #if PACKED
     out_ao = pack_ao(clamp(ao, 0.0, 1.0), depth, normal);
 #else

@@ -32,8 +32,14 @@ class AoFrameTest : public test_support::SceneRenderTest {
         wd.assets_dir = std::string(SHROUD_SOURCE_DIR) + "/assets/models";
         std::string error;
         ASSERT_TRUE(sim::World::create(wd, *world_, &error)) << error;
+        // The frame the game shows: every unit selected, so the selection rings are drawn too (hidden
+        // rings are scaled to nothing).
+        world_->select_all();
+        scene_ = std::make_unique<scene::SceneData>(world_->scene());
+        world_->write_instances(scene_->instances);
     }
     static void TearDownTestSuite() {
+        scene_.reset();
         world_.reset();
         SceneRenderTest::TearDownTestSuite();
     }
@@ -49,7 +55,7 @@ class AoFrameTest : public test_support::SceneRenderTest {
 
     // Pixels black in `final` (all channels < 8/255) that are not black in `final_no_ao`.
     uint32_t blackened_pixels(const scene::Camera& camera, const char* graph, VkExtent2D e) {
-        const scene::SceneData& s = world_->scene();
+        const scene::SceneData& s = *scene_;
         if (!render(s, camera, graph, e, {}, "final_no_ao")) return ~0u;
         const std::vector<uint8_t> no_ao = rgba_;
         if (!render(s, camera, graph, e, {}, "final")) return ~0u;
@@ -60,8 +66,10 @@ class AoFrameTest : public test_support::SceneRenderTest {
     }
 
     static std::unique_ptr<sim::World> world_;
+    static std::unique_ptr<scene::SceneData> scene_;
 };
 std::unique_ptr<sim::World> AoFrameTest::world_;
+std::unique_ptr<scene::SceneData> AoFrameTest::scene_;
 
 // The default view (player A's main base), and two close ones: a few units from the south rim of the
 // main plateau (height 5, over the natural expansion at 2.5), looking along and over it, and a few

@@ -1,6 +1,7 @@
-// Reverse Z through the default graph: a camera a few centimetres above a ground plane 20 km across
-// sees the ground all the way down to the bottom of the image. With forward Z the fitted near plane
-// (far / 1e4, 1.5 units here) cut the near ground away and the bottom rows showed sky.
+// Reverse Z through every shipped AO graph: a camera a few centimetres above a ground plane 20 km
+// across sees the ground all the way down to the bottom of the image, and the AO there is open ground.
+// With forward Z the fitted near plane (far / 1e4, 1.5 units here) cut the near ground away and the
+// bottom rows showed sky.
 #include "engine/scene/TestScenes.h"
 #include "tests/support/SceneRenderTest.h"
 
@@ -23,14 +24,18 @@ TEST_F(DepthRangeTest, GroundJustBelowTheCameraIsNotClipped) {
     camera.fit_depth_range(plane.bounds()); // as the game does for --camera
     EXPECT_LE(camera.near, 0.01f);
     const VkExtent2D e{160, 90};
-    ASSERT_TRUE(render(plane, camera, "sc2.toml", e, {"linear_depth"}));
-    const Image depth = read("linear_depth");
-    ASSERT_EQ(depth.extent.width, e.width);
-    uint32_t sky = 0;
-    for (uint32_t x = 0; x < e.width; ++x) sky += !(depth.at(x, e.height - 1) > 0.0f);
-    EXPECT_EQ(sky, 0u) << "pixels of the bottom row without geometry (near plane " << camera.near << ")";
-    // The top row is sky: the far plane does not bring the horizon down.
-    EXPECT_FALSE(depth.at(e.width / 2, 0) > 0.0f);
+    for (const char* graph : {"sc2.toml", "sc2_fullres.toml", "sc2_blur2d.toml", "sc2_interleaved.toml",
+                              "sc2_classic.toml", "gtao.toml", "gtao_raw.toml"}) {
+        ASSERT_TRUE(render(plane, camera, graph, e, {"linear_depth"})) << graph;
+        const Image depth = read("linear_depth");
+        ASSERT_EQ(depth.extent.width, e.width);
+        uint32_t sky = 0;
+        for (uint32_t x = 0; x < e.width; ++x) sky += !(depth.at(x, e.height - 1) > 0.0f);
+        EXPECT_EQ(sky, 0u) << graph << ": pixels of the bottom row without geometry (near plane "
+                           << camera.near << ")";
+        // The top row is sky: the far plane does not bring the horizon down.
+        EXPECT_FALSE(depth.at(e.width / 2, 0) > 0.0f) << graph;
+    }
 }
 
 } // namespace
