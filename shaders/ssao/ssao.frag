@@ -130,7 +130,7 @@ void main() {
     }
     // The boost bends the AO, a / (b - (b - 1) a): faint occlusion is raised as by a factor (slope b at
     // a = 1, so 1 - x becomes about 1 - b x), but a crease does not saturate to black the way 1 - b x
-    // does once x reaches 1 / b (0 only where a is). One division: pow() cost 3% of the pass here.
+    // does once x reaches 1 / b (0 only where a is).
     const float a = valid > 0.0 ? clamp(1.0 - p.intensity * occlusion / valid, 0.0, 1.0) : 1.0;
     const float ao = a / (boost - (boost - 1.0) * a);
 #if PACKED
