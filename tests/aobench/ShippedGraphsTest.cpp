@@ -202,8 +202,8 @@ TEST_P(ShippedAoGraphs, NoHaloBehindThinOccluders) {
 }
 
 // Stairs seen from 1.5 units: the risers' feet are occluded as in the reference, within 1.35x on
-// average (before the coplanar band the SC2 graphs gave half: the normal term took the step below,
-// seen through its own riser, for the riser itself), and the view's RMSE stays under 0.12.
+// average (without the coplanar band an SC2 intensity near 1 gave half: the normal term took the step
+// below, seen through its own riser, for the riser itself), and the view's RMSE stays under 0.12.
 TEST_P(ShippedAoGraphs, StairsSeenClose) {
     Frame f;
     ASSERT_TRUE(render("stairs/close", f));
