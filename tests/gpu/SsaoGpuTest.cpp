@@ -7,6 +7,7 @@
 #include "engine/vk/Png.h"
 #include "game/passes/GamePasses.h"
 #include "tests/support/GeometryAo.h"
+#include "tests/support/ReadbackImage.h"
 #include "tests/support/ValidatedGpuTest.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -22,14 +23,7 @@ using namespace shroud;
 const std::string kGraphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 const std::string kData = std::string(SHROUD_GPU_TEST_DATA) + "/";
 
-struct Image {
-    std::vector<float> v;
-    uint32_t channels = 0;
-    VkExtent2D extent{};
-    float at(uint32_t x, uint32_t y, uint32_t c = 0) const {
-        return v[(size_t(y) * extent.width + x) * channels + c];
-    }
-};
+using Image = test_support::ReadbackImage;
 
 class SsaoGpuTest : public test_support::ValidatedGpuTest {
   protected:

@@ -6,6 +6,7 @@
 
 #include "engine/render/Renderer.h"
 #include "game/passes/GamePasses.h"
+#include "tests/support/ReadbackImage.h"
 #include "tests/support/ValidatedGpuTest.h"
 
 #include <gtest/gtest.h>
@@ -18,14 +19,7 @@ namespace shroud::test_support {
 
 class SceneRenderTest : public ValidatedGpuTest {
   protected:
-    struct Image {
-        std::vector<float> v;
-        uint32_t channels = 0;
-        VkExtent2D extent{};
-        float at(uint32_t x, uint32_t y, uint32_t c = 0) const {
-            return v[(size_t(y) * extent.width + x) * channels + c];
-        }
-    };
+    using Image = ReadbackImage;
 
     void make_objects() override {
         renderer_ = std::make_unique<render::Renderer>(*context_, 2, &game::game_pass_factories());
