@@ -24,12 +24,15 @@ bool AoHarness::use_scene(size_t index, std::string* error) {
         if (error) *error = "scene " + std::to_string(index) + " of " + std::to_string(scenes_.size());
         return false;
     }
+    current_ = kNoScene; // until the scene and its graph are both in place
     if (!renderer_.set_scene(*scenes_[index], error)) return false;
+    if (!graph_.empty()) {
+        const std::string graph = graph_;
+        const std::vector<std::string> overrides = overrides_, outputs = outputs_;
+        if (!load(graph, overrides, outputs, error)) return false;
+    }
     current_ = index;
-    if (graph_.empty()) return true;
-    const std::string graph = graph_;
-    const std::vector<std::string> overrides = overrides_, outputs = outputs_;
-    return load(graph, overrides, outputs, error);
+    return true;
 }
 
 bool AoHarness::load(const std::string& graph_path, const std::vector<std::string>& overrides,

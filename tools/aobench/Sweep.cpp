@@ -76,7 +76,8 @@ ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view,
     std::array<double, 3> sum{0, 0, 0};
     std::array<int, 3> count{0, 0, 0};
     double total = 0;
-    for (size_t i = 0; i < per_view.size() && i < views.size(); ++i) {
+    const size_t n = std::min(per_view.size(), views.size()); // the callers pass them in step
+    for (size_t i = 0; i < n; ++i) {
         const double e = per_view[i].rmse;
         const size_t c = size_t(views[i]->distance);
         sum[c] += e * e, ++count[c], total += e * e;
@@ -84,7 +85,7 @@ ViewStats view_stats(const std::vector<reference::AoMetrics>& per_view,
     }
     for (size_t c = 0; c < 3; ++c)
         if (count[c]) v.rms[c] = std::sqrt(sum[c] / count[c]);
-    if (!per_view.empty()) v.all = std::sqrt(total / double(per_view.size()));
+    if (n) v.all = std::sqrt(total / double(n));
     return v;
 }
 
@@ -307,6 +308,10 @@ double fit_technique(AoHarness& h, const SweepOptions& o, Technique& t, const st
         std::fprintf(stderr, "fit %s\n", log.back().c_str());
         return true;
     };
+    if (train.empty()) {
+        if (error) *error = "no training camera to fit on (--only keeps none of the training scenes' views?)";
+        return NAN;
+    }
     const uint32_t per_eval = uint32_t(std::max<size_t>(1, train.size()));
     const uint32_t budget = std::max(1u, o.fit_renders / per_eval);
     double best = 0;

@@ -97,11 +97,12 @@ void add_options(CLI::App& app, Options& o) {
     add_whole_number(app, "--fit-renders", o.sweep.fit_renders,
                      "renders per technique for the parameter fit; 0: no fit", 0, 10000);
     app.add_flag("--quick", o.sweep.quick, "a handful of configurations (smoke test)");
-    app.add_option(
-           "--fit-only", o.fit_only,
-           "fit this technique (sc2, sc2_classic, hemisphere, gtao) on the training cameras, print its "
-           "fitted parameters and stop: no sweep, no files")
-        ->type_name("TECHNIQUE");
+    CLI::Option* fit_only =
+        app.add_option("--fit-only", o.fit_only,
+                       "fit this technique on the training cameras, print its fitted parameters and stop: no "
+                       "sweep, no files")
+            ->type_name("TECHNIQUE")
+            ->check(CLI::IsMember({"sc2", "sc2_classic", "hemisphere", "gtao"}));
     app.add_option("--cache", o.cache,
                    "reference cache (default $SHROUD_REFERENCE_CACHE, $XDG_CACHE_HOME/shroud/reference)")
         ->type_name("DIR");
@@ -116,6 +117,7 @@ void add_options(CLI::App& app, Options& o) {
                        "(bands: red depth edges, green border, blue interior; error: red = too dark, blue = "
                        "too bright, full scale 0.5)")
             ->type_name("GRAPH");
+    fit_only->excludes(inspect);
     // The sweep sets its own parameters: these go with --inspect only.
     app.add_option("--set", o.overrides, "a parameter override for --inspect (repeatable)")
         ->type_name("PASS.PARAM=VALUE")
@@ -340,8 +342,13 @@ int main(int argc, char** argv) {
     if (const std::optional<int> status = platform::parse_or_exit(app, argc, argv)) return *status;
     o.sweep.fit = o.sweep.fit_renders > 0;
     o.sweep.graphs_dir = o.graphs;
-    // The output folder is made (or refused) before any work: a sweep takes minutes.
-    {
+    if (!o.fit_only.empty() && !o.sweep.fit) {
+        std::fprintf(stderr, "shroud-aobench: --fit-only needs --fit-renders above 0\n");
+        return 2;
+    }
+    // The output folder is made (or refused) before any work: a sweep takes minutes. --fit-only writes
+    // no file.
+    if (o.fit_only.empty()) {
         std::error_code ec;
         std::filesystem::create_directories(o.out, ec);
         if (ec || !std::filesystem::is_directory(o.out, ec)) {
@@ -466,7 +473,7 @@ int main(int argc, char** argv) {
             return 0;
         }
         std::fprintf(stderr, "shroud-aobench: --fit-only %s: no such technique\n", o.fit_only.c_str());
-        return 2;
+        return 2; // (refused when parsed already)
     }
     const std::vector<Technique> presets = techs;
     if (o.sweep.fit)
