@@ -346,17 +346,6 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "shroud-aobench: --fit-only needs --fit-renders above 0\n");
         return 2;
     }
-    // The output folder is made (or refused) before any work: a sweep takes minutes. --fit-only writes
-    // no file.
-    if (o.fit_only.empty()) {
-        std::error_code ec;
-        std::filesystem::create_directories(o.out, ec);
-        if (ec || !std::filesystem::is_directory(o.out, ec)) {
-            std::fprintf(stderr, "shroud-aobench: error: cannot create the output folder %s: %s\n",
-                         o.out.c_str(), ec ? ec.message().c_str() : "not a folder");
-            return 1;
-        }
-    }
     scene::SceneData s;
     std::string error;
     std::vector<SuiteScene> suite;
@@ -396,6 +385,17 @@ int main(int argc, char** argv) {
     else if (!o.suite)
         cams = framed_cameras(s);
 
+    // The output folder is made (or refused) once the options and cameras are known, before any work: a
+    // sweep takes minutes. --fit-only writes no file.
+    if (o.fit_only.empty()) {
+        std::error_code ec;
+        std::filesystem::create_directories(o.out, ec);
+        if (ec || !std::filesystem::is_directory(o.out, ec)) {
+            std::fprintf(stderr, "shroud-aobench: error: cannot create the output folder %s: %s\n",
+                         o.out.c_str(), ec ? ec.message().c_str() : "not a folder");
+            return 1;
+        }
+    }
     vk::ContextDesc d;
     d.app_name = "shroud-aobench";
     std::unique_ptr<vk::Context> context = vk::Context::create(d, &error);
