@@ -1,6 +1,7 @@
 #include "engine/scene/TestScenes.h"
 
 #include "engine/scene/MeshBuilders.h"
+#include "engine/scene/SceneBuilding.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -11,20 +12,6 @@
 namespace shroud::scene {
 namespace {
 
-uint32_t add(SceneData& scene, const char* name, const MeshData& mesh) {
-    return scene.add_mesh(name, mesh.vertices, mesh.indices);
-}
-
-void place(SceneData& scene, uint32_t mesh, const glm::mat4& model, glm::vec4 color) {
-    scene.instances.push_back({mesh, model, color});
-}
-
-glm::mat4 trs(glm::vec3 t, float angle_y = 0.0f, glm::vec3 s = glm::vec3(1.0f)) {
-    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
-    m = glm::rotate(m, angle_y, glm::vec3(0, 1, 0));
-    return glm::scale(m, s);
-}
-
 // The test scenes' camera: from `position` towards `target`, near plane 0.1.
 void aim(Camera& camera, glm::vec3 position, glm::vec3 target, float far) {
     camera.position = position;
@@ -33,29 +20,18 @@ void aim(Camera& camera, glm::vec3 position, glm::vec3 target, float far) {
     camera.far = far;
 }
 
-constexpr glm::vec4 kFloor{0.75f, 0.75f, 0.72f, 1.0f};
-constexpr glm::vec4 kGrey{0.8f, 0.8f, 0.8f, 1.0f};
-
-SceneData with_ground(float size = 400.0f, uint32_t cells = 64) {
-    SceneData scene;
-    const uint32_t plane = add(scene, "ground", build_plane(size, size, cells, cells));
-    place(scene, plane, glm::mat4(1.0f), kFloor);
-    scene.light.direction = glm::vec3(-0.4f, -1.0f, -0.3f);
-    return scene;
-}
-
 } // namespace
 
 SceneData plane_scene() {
-    SceneData scene = with_ground();
+    SceneData scene = ground_scene();
     aim(scene.camera, {0.0f, 3.0f, 10.0f}, {0.0f, 0.0f, 0.0f}, 500.0f);
     return scene;
 }
 
 SceneData box_on_plane_scene() {
-    SceneData scene = with_ground();
+    SceneData scene = ground_scene();
     const uint32_t box = add(scene, "box", build_box());
-    place(scene, box, trs({0.0f, 0.5f, 0.0f}), kGrey);
+    place(scene, box, trs({0.0f, 0.5f, 0.0f}), kGreyColor);
     // Look at the crease between the box's +Z face and the floor, from the front and slightly right.
     aim(scene.camera, {1.2f, 0.9f, 2.6f}, {0.0f, 0.15f, 0.5f}, 500.0f);
     return scene;
@@ -65,18 +41,18 @@ SceneData depth_edge_scene() {
     SceneData scene;
     const uint32_t box = add(scene, "box", build_box());
     const uint32_t wall = add(scene, "wall", build_plane(200.0f, 200.0f, 8, 8));
-    place(scene, box, glm::mat4(1.0f), kGrey);
+    place(scene, box, glm::mat4(1.0f), kGreyColor);
     // The plane faces +Y; rotating +90 degrees about X turns it to face +Z, towards the camera.
     const glm::mat4 wall_model = glm::rotate(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, -60.0f}),
                                              glm::radians(90.0f), glm::vec3(1, 0, 0));
-    place(scene, wall, wall_model, kFloor);
+    place(scene, wall, wall_model, kFloorColor);
     aim(scene.camera, {0.0f, 0.0f, 5.0f}, {0.0f, 0.0f, 0.0f}, 200.0f);
     scene.light.direction = glm::vec3(-0.3f, -0.5f, -1.0f);
     return scene;
 }
 
 SceneData showcase_scene() {
-    SceneData scene = with_ground();
+    SceneData scene = ground_scene();
     const uint32_t box = add(scene, "box", build_box());
     const uint32_t sphere = add(scene, "sphere", build_uv_sphere(1.0f, 48, 24));
     const uint32_t cylinder = add(scene, "cylinder", build_cylinder(1.0f, 1.0f, 32));
@@ -123,26 +99,26 @@ SceneData showcase_scene() {
 }
 
 SceneData thin_poles_scene() {
-    SceneData scene = with_ground();
+    SceneData scene = ground_scene();
     const uint32_t pole = add(scene, "pole", build_cylinder(0.03f, 3.0f, 12));
     const uint32_t rail = add(scene, "rail", build_box({12.0f, 0.06f, 0.06f}));
     const uint32_t picket = add(scene, "picket", build_box({0.04f, 1.2f, 0.04f}));
     const uint32_t wall = add(scene, "wall", build_box({14.0f, 4.0f, 0.3f}));
     for (uint32_t i = 0; i < kThinPoles; ++i) {
-        place(scene, pole, trs({-5.5f + static_cast<float>(i), 0.0f, 0.0f}), kGrey);
+        place(scene, pole, trs({-5.5f + static_cast<float>(i), 0.0f, 0.0f}), kGreyColor);
     }
-    place(scene, rail, trs({0.0f, 0.4f, -1.0f}), kGrey);
-    place(scene, rail, trs({0.0f, 1.0f, -1.0f}), kGrey);
+    place(scene, rail, trs({0.0f, 0.4f, -1.0f}), kGreyColor);
+    place(scene, rail, trs({0.0f, 1.0f, -1.0f}), kGreyColor);
     for (uint32_t i = 0; i < kThinPickets; ++i) {
-        place(scene, picket, trs({-5.75f + 0.5f * static_cast<float>(i), 0.6f, -1.0f}), kGrey);
+        place(scene, picket, trs({-5.75f + 0.5f * static_cast<float>(i), 0.6f, -1.0f}), kGreyColor);
     }
-    place(scene, wall, trs({0.0f, 2.0f, -12.0f}, 0.0f, {2.0f, 1.0f, 1.0f}), kFloor);
+    place(scene, wall, trs({0.0f, 2.0f, -12.0f}, 0.0f, {2.0f, 1.0f, 1.0f}), kFloorColor);
     aim(scene.camera, {0.0f, 3.0f, 7.0f}, {0.0f, 0.5f, 0.0f}, 200.0f);
     return scene;
 }
 
 SceneData far_plane_scene(float far) {
-    SceneData scene = with_ground(2.0f * far, 256);
+    SceneData scene = ground_scene(2.0f * far, 256);
     aim(scene.camera, {0.0f, 1.7f, 0.0f}, {0.0f, 0.0f, -30.0f}, far); // about 3 degrees below the horizon
     return scene;
 }
@@ -158,7 +134,7 @@ SceneData offset_scene(SceneData scene, glm::vec3 offset) {
 }
 
 SceneData bad_normals_scene() {
-    SceneData scene = with_ground();
+    SceneData scene = ground_scene();
     MeshData box = build_box();
     const float nan = std::numeric_limits<float>::quiet_NaN();
     const float inf = std::numeric_limits<float>::infinity();
@@ -168,7 +144,7 @@ SceneData bad_normals_scene() {
         box.vertices[face + 2].normal = glm::vec3(inf, 0.0f, 0.0f);
     }
     const uint32_t mesh = add(scene, "bad normals box", box);
-    place(scene, mesh, trs({0.0f, 0.5f, 0.0f}), kGrey);
+    place(scene, mesh, trs({0.0f, 0.5f, 0.0f}), kGreyColor);
     const SceneData reference = box_on_plane_scene();
     scene.camera = reference.camera;
     scene.light = reference.light;

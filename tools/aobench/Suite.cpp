@@ -2,6 +2,7 @@
 
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/MeshBuilders.h"
+#include "engine/scene/SceneBuilding.h"
 #include "engine/scene/TestScenes.h"
 #include "game/sim/World.h"
 
@@ -13,31 +14,12 @@
 namespace shroud::aobench {
 namespace {
 
-constexpr glm::vec4 kFloor{0.75f, 0.75f, 0.72f, 1.0f};
-constexpr glm::vec4 kGrey{0.8f, 0.8f, 0.8f, 1.0f};
+using scene::add;
+using scene::ground_scene;
+using scene::kGreyColor;
+using scene::place;
+using scene::trs;
 constexpr glm::vec4 kSand{0.82f, 0.72f, 0.55f, 1.0f};
-
-glm::mat4 trs(glm::vec3 t, float yaw_degrees = 0.0f, glm::vec3 s = glm::vec3(1.0f)) {
-    glm::mat4 m = glm::translate(glm::mat4(1.0f), t);
-    m = glm::rotate(m, glm::radians(yaw_degrees), glm::vec3(0, 1, 0));
-    return glm::scale(m, s);
-}
-
-uint32_t add(scene::SceneData& s, const char* name, const scene::MeshData& mesh) {
-    return s.add_mesh(name, mesh.vertices, mesh.indices);
-}
-
-void place(scene::SceneData& s, uint32_t mesh, const glm::mat4& model, glm::vec4 color = kGrey) {
-    s.instances.push_back({mesh, model, color});
-}
-
-// A 400 x 400 ground plane, as the engine's test scenes have.
-scene::SceneData ground(float size = 400.0f, uint32_t cells = 64) {
-    scene::SceneData s;
-    place(s, add(s, "ground", scene::build_plane(size, size, cells, cells)), glm::mat4(1.0f), kFloor);
-    s.light.direction = glm::vec3(-0.4f, -1.0f, -0.3f);
-    return s;
-}
 
 // A camera `distance` from `target`, `yaw` degrees about +Y (0: on the +Z side) and `pitch` degrees
 // above the horizon. fov 0.8 rad as the game's.
@@ -80,19 +62,19 @@ SuiteScene make(std::string name, bool train, scene::SceneData data,
 // Floor and two walls meeting in an inside corner at the origin (walls along -X and -Z), a unit box
 // in the corner and a small one in the open.
 scene::SceneData corner_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t wall = add(s, "wall", scene::build_box({6.0f, 3.0f, 0.3f}));
     const uint32_t box = add(s, "box", scene::build_box());
     place(s, wall, trs({3.0f, 1.5f, -0.15f}), kSand);
-    place(s, wall, trs({-0.15f, 1.5f, 3.0f}, 90.0f), kSand);
+    place(s, wall, trs({-0.15f, 1.5f, 3.0f}, glm::radians(90.0f)), kSand);
     place(s, box, trs({0.5f, 0.5f, 0.5f}));
-    place(s, box, trs({2.5f, 0.2f, 2.0f}, 30.0f, glm::vec3(0.4f)));
+    place(s, box, trs({2.5f, 0.2f, 2.0f}, glm::radians(30.0f), glm::vec3(0.4f)));
     return s;
 }
 
 // A 9 x 9 grid of square poles 0.06 wide and 2 high, 0.5 apart.
 scene::SceneData pole_grid_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t pole = add(s, "pole", scene::build_box({0.06f, 2.0f, 0.06f}));
     for (int i = 0; i < 9; ++i)
         for (int j = 0; j < 9; ++j)
@@ -102,13 +84,13 @@ scene::SceneData pole_grid_scene() {
 
 // A long wall with small boxes, a sphere and a slab at its foot.
 scene::SceneData wall_foot_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t wall = add(s, "wall", scene::build_box({10.0f, 3.0f, 0.4f}));
     const uint32_t box = add(s, "box", scene::build_box());
     const uint32_t sphere = add(s, "sphere", scene::build_uv_sphere(1.0f, 32, 16));
     place(s, wall, trs({0.0f, 1.5f, -0.2f}), kSand);
     place(s, box, trs({-2.0f, 0.15f, 0.2f}, 0.0f, glm::vec3(0.3f)));
-    place(s, box, trs({-1.2f, 0.1f, 0.35f}, 25.0f, glm::vec3(0.2f)));
+    place(s, box, trs({-1.2f, 0.1f, 0.35f}, glm::radians(25.0f), glm::vec3(0.2f)));
     place(s, box, trs({0.5f, 0.2f, 0.25f}, 0.0f, {0.8f, 0.4f, 0.5f}));
     place(s, sphere, trs({1.8f, 0.25f, 0.3f}, 0.0f, glm::vec3(0.25f)));
     place(s, box, trs({3.0f, 0.05f, 0.6f}, 0.0f, {1.2f, 0.1f, 1.2f}));
@@ -117,7 +99,7 @@ scene::SceneData wall_foot_scene() {
 
 // Spheres and tori of several sizes on the floor, one torus standing, a sphere resting on a torus.
 scene::SceneData curved_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t sphere = add(s, "sphere", scene::build_uv_sphere(1.0f, 48, 24));
     const uint32_t torus = add(s, "torus", scene::build_torus(0.8f, 0.25f, 48, 16));
     place(s, sphere, trs({0.0f, 1.0f, 0.0f}), kSand);
@@ -161,8 +143,8 @@ scene::SceneData terrain_scene(float& height_at_origin) {
     s.meshes[field].solid = true; // ground all the way down, as the game's terrain
     place(s, field, glm::mat4(1.0f), kSand);
     const uint32_t rock = add(s, "boulder", scene::build_uv_sphere(1.0f, 24, 12));
-    place(s, rock, trs({2.0f, h(2.0f, 3.0f) + 0.2f, 3.0f}, 0.0f, {0.6f, 0.45f, 0.5f}), kGrey);
-    place(s, rock, trs({-3.0f, h(-3.0f, 1.0f) + 0.1f, 1.0f}, 0.0f, {0.9f, 0.5f, 0.7f}), kGrey);
+    place(s, rock, trs({2.0f, h(2.0f, 3.0f) + 0.2f, 3.0f}, 0.0f, {0.6f, 0.45f, 0.5f}), kGreyColor);
+    place(s, rock, trs({-3.0f, h(-3.0f, 1.0f) + 0.1f, 1.0f}, 0.0f, {0.9f, 0.5f, 0.7f}), kGreyColor);
     s.light.direction = glm::vec3(-0.4f, -1.0f, -0.3f);
     height_at_origin = h(0.0f, 0.0f);
     return s;
@@ -170,7 +152,7 @@ scene::SceneData terrain_scene(float& height_at_origin) {
 
 // Eight steps (rise 0.18, run 0.3, 3 wide) up to a landing, a wall along one side.
 scene::SceneData stairs_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t step = add(s, "step", scene::build_box());
     for (int i = 0; i < 8; ++i) {
         const float top = 0.18f * float(i + 1);
@@ -183,7 +165,7 @@ scene::SceneData stairs_scene() {
 
 // A room 6 x 6 with walls 2.5 high, a doorway, a beam across the top, a table and a pillar inside.
 scene::SceneData room_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t box = add(s, "box", scene::build_box());
     const uint32_t leg = add(s, "leg", scene::build_cylinder(0.04f, 0.75f, 12));
     place(s, box, trs({0.0f, 1.25f, -3.1f}, 0.0f, {6.4f, 2.5f, 0.2f}), kSand);
@@ -204,13 +186,13 @@ scene::SceneData room_scene() {
 // Overlapping depth layers: panels floating at several depths in front of each other and of a back
 // wall, gaps of 0.2 to 1 unit between them, a shelf of boxes.
 scene::SceneData layers_scene() {
-    scene::SceneData s = ground();
+    scene::SceneData s = ground_scene();
     const uint32_t box = add(s, "box", scene::build_box());
     place(s, box, trs({0.0f, 2.0f, -2.0f}, 0.0f, {8.0f, 4.0f, 0.2f}), kSand);
     place(s, box, trs({-1.0f, 1.6f, -1.4f}, 0.0f, {2.0f, 1.2f, 0.1f}));
     place(s, box, trs({0.4f, 1.2f, -1.0f}, 0.0f, {1.6f, 1.0f, 0.1f}));
-    place(s, box, trs({1.2f, 1.8f, -0.3f}, 10.0f, {1.2f, 0.8f, 0.1f}));
-    place(s, box, trs({-0.5f, 0.9f, 0.3f}, -15.0f, {1.0f, 0.1f, 0.8f})); // a floating shelf
+    place(s, box, trs({1.2f, 1.8f, -0.3f}, glm::radians(10.0f), {1.2f, 0.8f, 0.1f}));
+    place(s, box, trs({-0.5f, 0.9f, 0.3f}, glm::radians(-15.0f), {1.0f, 0.1f, 0.8f})); // a floating shelf
     for (int i = 0; i < 4; ++i)
         place(s, box, trs({-0.85f + 0.25f * float(i), 1.05f, 0.3f}, 0.0f, glm::vec3(0.2f)));
     place(s, box, trs({2.0f, 0.6f, 0.8f}, 0.0f, {0.8f, 0.1f, 0.8f})); // a low table top
@@ -220,7 +202,7 @@ scene::SceneData layers_scene() {
 
 // The game's three unit models in tight clusters of 25, 9 and 12 on the ground.
 bool units_scene(const std::string& assets, scene::SceneData& s, std::string* error) {
-    s = ground();
+    s = ground_scene();
     const struct {
         const char* file;
         glm::vec2 centre;
@@ -243,7 +225,7 @@ bool units_scene(const std::string& assets, scene::SceneData& s, std::string* er
                 const glm::vec3 p{g.centre.x + g.spacing * (float(i) - 0.5f * float(g.side - 1)) + jitter,
                                   0.0f,
                                   g.centre.y + g.spacing * (float(j) - 0.5f * float(g.side - 1)) - jitter};
-                const glm::mat4 m = trs(p, float(37 * (i + j)));
+                const glm::mat4 m = trs(p, glm::radians(float(37 * (i + j))));
                 for (const scene::Instance& part : parts)
                     s.instances.push_back({part.mesh, m * part.model, part.base_color});
             }

@@ -127,7 +127,8 @@ std::vector<Technique> techniques() {
     // The same estimator without the back-face thickness: fitted on its own, since without thickness
     // a large no_threshold haloes (docs/AOBENCH.md).
     Technique classic = sc2;
-    classic.params.pop_back(); // thin_limit (the last): no back_depth to apply it to
+    std::erase_if(classic.params,
+                  [](const FreeParam& p) { return p.pass_param == "ssao.thin_limit"; }); // no back_depth
     classic.name = "sc2_classic";
     classic.fit_graph = "bench_sc2_classic.toml";
     Technique hemi;
@@ -150,6 +151,12 @@ std::vector<Technique> techniques() {
                    {"gtao.power", 1.5, 0.3, 4.0},
                    {"gtao.thin_compensation", 0.5, 0.02, 4.0}};
     return {sc2, classic, hemi, gtao};
+}
+
+std::vector<std::string> technique_names() {
+    std::vector<std::string> names;
+    for (const Technique& t : techniques()) names.push_back(t.name);
+    return names;
 }
 
 std::vector<Config> configurations(bool quick) {

@@ -102,6 +102,7 @@ struct SweepOptions {
 reference::AoMetrics pool(const std::vector<reference::AoMetrics>& m);
 
 std::vector<Technique> techniques();
+std::vector<std::string> technique_names(); // of techniques(), in order
 // Replaces each FreeParam's start value by the value the technique's fit graph sets (its preset).
 bool read_preset(AoHarness& h, const SweepOptions& o, Technique& t, std::string* error);
 std::vector<Config> configurations(bool quick);

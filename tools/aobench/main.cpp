@@ -102,7 +102,7 @@ void add_options(CLI::App& app, Options& o) {
                        "fit this technique on the training cameras, print its fitted parameters and stop: no "
                        "sweep, no files")
             ->type_name("TECHNIQUE")
-            ->check(CLI::IsMember({"sc2", "sc2_classic", "hemisphere", "gtao"}));
+            ->check(CLI::IsMember(technique_names()));
     app.add_option("--cache", o.cache,
                    "reference cache (default $SHROUD_REFERENCE_CACHE, $XDG_CACHE_HOME/shroud/reference)")
         ->type_name("DIR");
@@ -193,6 +193,25 @@ bool write_grey(const std::string& path, const std::vector<float>& v, uint32_t w
         px[3 * i + 2] = geometry ? unorm8(v[i]) : 96; // sky in dark blue
     }
     return vk::write_png(path, w, h, 3, px.data(), error);
+}
+
+// "LABEL: all x, close x, mid x, rts x; worst view NAME x" (classes without a view left out), with the
+// raw AO's figures in brackets when given.
+void print_view_stats(const char* label, const ViewStats& v, const ViewStats* raw = nullptr) {
+    const auto one = [&](double x, double r) {
+        if (raw)
+            std::printf(" %.4f (raw %.4f)", x, r);
+        else
+            std::printf(" %.4f", x);
+    };
+    std::printf("%s: all", label);
+    one(v.all, raw ? raw->all : NAN);
+    for (Distance d : kDistances)
+        if (!std::isnan(v.rms[size_t(d)])) {
+            std::printf(", %s", distance_name(d));
+            one(v.rms[size_t(d)], raw ? raw->rms[size_t(d)] : NAN);
+        }
+    std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
 }
 
 // --inspect: one graph, every camera: metrics on stdout, images in o.out.
@@ -298,29 +317,15 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 name_width, "pooled", p.rmse, pr.rmse, p.mae, p.p99, p.ssim, p.rmse_interior, p.rmse_edge,
                 p.rmse_border, p.mean, p.mean_reference, "", "", (unsigned long long)p.nan_count,
                 (unsigned long long)p.inf_count);
-    const ViewStats v = view_stats(all, views), vr = view_stats(all_raw, views);
-    std::printf("RMS of the views' RMSE: all %.4f (raw %.4f)", v.all, vr.all);
-    for (Distance d : kDistances)
-        if (!std::isnan(v.rms[size_t(d)]))
-            std::printf(", %s %.4f (raw %.4f)", distance_name(d), v.rms[size_t(d)], vr.rms[size_t(d)]);
-    std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
-    if (o.floor) {
-        const ViewStats f = view_stats(floors, views);
-        std::printf("depth layer traced, RMS of the views' RMSE: all %.4f", f.all);
-        for (Distance d : kDistances)
-            if (!std::isnan(f.rms[size_t(d)])) std::printf(", %s %.4f", distance_name(d), f.rms[size_t(d)]);
-        std::printf("; worst view %s %.4f\n", f.worst_view.c_str(), f.worst);
-    }
+    const ViewStats raw_stats = view_stats(all_raw, views);
+    print_view_stats("RMS of the views' RMSE", view_stats(all, views), &raw_stats);
+    if (o.floor) print_view_stats("depth layer traced, RMS of the views' RMSE", view_stats(floors, views));
     if (o.suite) {
         std::vector<reference::AoMetrics> held;
         std::vector<const NamedCamera*> held_views;
         for (size_t i = 0; i < views.size(); ++i)
             if (!views[i]->train) held.push_back(all[i]), held_views.push_back(views[i]);
-        const ViewStats hv = view_stats(held, held_views);
-        std::printf("validation scenes only: all %.4f", hv.all);
-        for (Distance d : kDistances)
-            if (!std::isnan(hv.rms[size_t(d)])) std::printf(", %s %.4f", distance_name(d), hv.rms[size_t(d)]);
-        std::printf("; worst view %s %.4f\n", hv.worst_view.c_str(), hv.worst);
+        print_view_stats("validation scenes only", view_stats(held, held_views));
     }
     std::fprintf(stderr, "wrote %s/<camera>_{ao,reference,error,bands,depth}.png\n", o.out.c_str());
     return 0;
@@ -370,8 +375,7 @@ int main(int argc, char** argv) {
     } else if (!make_scene(o.scene, s, error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
-    }
-    if (!o.suite && !o.cameras.empty()) {
+    } else if (!o.cameras.empty()) {
         for (size_t i = 0; i < o.cameras.size(); ++i) {
             scene::Camera cam = s.camera;
             scene::parse_camera(o.cameras[i], cam, nullptr); // checked when parsed
@@ -380,9 +384,9 @@ int main(int argc, char** argv) {
             cams.push_back(
                 {"camera" + std::to_string(i), cam, o.cameras.size() == 1 || i < (o.cameras.size() + 1) / 2});
         }
-    } else if (!o.suite && o.scene == "showcase")
+    } else if (o.scene == "showcase")
         cams = showcase_cameras(s.camera);
-    else if (!o.suite)
+    else
         cams = framed_cameras(s);
 
     // The output folder is made (or refused) once the options and cameras are known, before any work: a
@@ -472,8 +476,7 @@ int main(int argc, char** argv) {
             std::printf("\n");
             return 0;
         }
-        std::fprintf(stderr, "shroud-aobench: --fit-only %s: no such technique\n", o.fit_only.c_str());
-        return 2; // (refused when parsed already)
+        return 2; // not reached: the name was checked against technique_names() when parsed
     }
     const std::vector<Technique> presets = techs;
     if (o.sweep.fit)
