@@ -325,7 +325,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         std::vector<const NamedCamera*> held_views;
         for (size_t i = 0; i < views.size(); ++i)
             if (!views[i]->train) held.push_back(all[i]), held_views.push_back(views[i]);
-        print_view_stats("validation scenes only", view_stats(held, held_views));
+        if (!held.empty()) print_view_stats("validation scenes only", view_stats(held, held_views));
     }
     std::fprintf(stderr, "wrote %s/<camera>_{ao,reference,error,bands,depth}.png\n", o.out.c_str());
     return 0;
