@@ -105,7 +105,10 @@ class ShippedAoGraphs : public test_support::ValidatedGpuTest,
         ValidatedGpuTest::TearDownTestSuite();
     }
     void make_objects() override { h_ = std::make_unique<AoHarness>(*context_, VkExtent2D{256, 144}); }
-    void release_objects() override { h_.reset(); }
+    void release_objects() override {
+        h_.reset();
+        uploaded_ = nullptr;
+    }
 
     // The suite's view `name` ("corner/close") through the graph under test.
     bool render(const std::string& name, Frame& f, VkExtent2D extent = {256, 144}) {
@@ -115,7 +118,10 @@ class ShippedAoGraphs : public test_support::ValidatedGpuTest,
                 std::string error;
                 h_->set_extent(extent);
                 const ShippedGraph& g = GetParam();
-                const bool ok = h_->set_scene(s.data, &error) &&
+                // Uploaded once for all the views of a scene (a new scene drops the graph: load follows).
+                const bool uploaded = &s.data == uploaded_ || h_->set_scene(s.data, &error);
+                if (uploaded) uploaded_ = &s.data;
+                const bool ok = uploaded &&
                                 h_->load(kGraphs + g.file, {}, {"linear_depth", "normals", g.ao}, &error) &&
                                 h_->render(v.camera, &error) && h_->read_ao(g.ao, f.ao, &error) &&
                                 h_->gbuffer(f.g, &error);
@@ -139,6 +145,7 @@ class ShippedAoGraphs : public test_support::ValidatedGpuTest,
 
     static inline std::unique_ptr<std::vector<aobench::SuiteScene>> suite_;
     std::unique_ptr<AoHarness> h_;
+    const scene::SceneData* uploaded_ = nullptr; // the scene h_ holds
 };
 
 // An inside corner (two walls and the floor, a box in it) seen from under 3 units: the mean occlusion
