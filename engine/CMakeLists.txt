@@ -24,6 +24,9 @@ target_include_directories(shroud_vk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 if(SHROUD_SANITIZE)
   set_source_files_properties(shader/ShaderCompiler.cpp PROPERTIES COMPILE_OPTIONS -fno-sanitize=vptr)
 endif()
+# Where the compiler child is when it is not beside the running program (tests run from the build tree).
+set_property(SOURCE shader/ShaderCompiler.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+             SHROUD_SHADERC_BUILD_PATH="${CMAKE_BINARY_DIR}/tools/shaderc/shroud-shaderc")
 target_link_libraries(shroud_vk PUBLIC Vulkan::Vulkan glfw
                       PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits
                               shroud_platform shroud_warnings)
@@ -61,4 +64,4 @@ find_package(embree 3 REQUIRED)
 file(GLOB SHROUD_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
 add_library(shroud_reference STATIC ${SHROUD_REFERENCE_SOURCES})
 target_include_directories(shroud_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(shroud_reference PUBLIC shroud_scene PRIVATE embree Threads::Threads shroud_warnings)
+target_link_libraries(shroud_reference PUBLIC shroud_scene PRIVATE embree Threads::Threads shroud_platform shroud_warnings)

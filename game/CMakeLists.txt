@@ -15,8 +15,7 @@ target_link_libraries(shroud_game_passes PUBLIC shroud_render PRIVATE shroud_war
 add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Perf.cpp Soak.cpp Window.cpp OverlayPanel.cpp)
 target_include_directories(shroud-rts PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud-rts PRIVATE shroud_game_passes shroud_render shroud_ui shroud_warnings)
-target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM}
-                                              SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
+target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM})
 add_dependencies(shroud-rts shroud-shaderc)
 if(SHROUD_HAVE_SIM)
   target_link_libraries(shroud-rts PRIVATE shroud_sim)

@@ -6,6 +6,8 @@
 #include "engine/shader/ShaderCompiler.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 #include <cstdio>
 
 namespace shroud::game {
@@ -65,7 +67,8 @@ void LiveGraph::warn_view_culls() const {
     for (const std::string& o : options_.overrides) graph::apply_param_override(plain, o, diags);
     graph::PassRegistry registry;
     const render::ShaderPassOptions shaders{renderer_.shaders().root(),
-                                            shader::CompileOptions::default_cache_dir(), nullptr};
+                                            shader::CompileOptions::default_cache_dir(), nullptr,
+                                            shader::device_limits(renderer_.context().properties())};
     if (!render::derive_shader_pass_types(plain, renderer_.executor().factories().registry(), shaders,
                                           registry, diags))
         return; // the build reports it
@@ -87,7 +90,7 @@ bool LiveGraph::rebuild() {
     rewatch();
     if (!ok) {
         fail("graph '" + options_.path + "' failed to build" + still_running(),
-             diags.format_all(desc.files) + error);
+             diags.format_all(renderer_.diagnostic_files()) + error);
         return false;
     }
     errors_.clear();
@@ -100,33 +103,94 @@ void LiveGraph::rewatch() {
     shader_watch_.watch(renderer_.shaders().dependencies());
 }
 
-bool LiveGraph::poll() {
-    const std::vector<fs::path> graphs = graph_watch_.poll();
-    const std::vector<fs::path> shaders = shader_watch_.poll();
-    if (graphs.empty() && shaders.empty()) return false;
-    if (!shaders.empty()) {
-        // Check every shader stage the graph uses (an edited header reaches several) in a child first.
-        const render::ShaderCheck check =
-            render::check_shaders(shaderc_, render::shader_stage_files(renderer_.shaders().dependencies()),
-                                  renderer_.shaders().root());
-        if (!check.ok) {
-            fail(std::string("shader ") + shaders.front().filename().string() +
-                     (check.signal ? " crashed the shader compiler" : " has errors") + still_running(),
-                 check.output);
-            return false;
+// What a reload compiles off the frame loop. The worker owns copies of all it reads (the requests, the
+// options, the pass registry), so it may outlive the LiveGraph (a quit while it runs): the compiler
+// child it waits for is bounded by its own limits.
+struct LiveGraph::ReloadJob {
+    // In
+    std::vector<shader::CompileRequest> requests;
+    bool graph_changed = false;
+    render::GraphOptions options;
+    graph::PassRegistry registry;
+    render::ShaderPassOptions shader_options;
+    std::string trigger; // the file whose change started it
+    // Out, once done
+    std::atomic<bool> done{false};
+    std::string errors;
+    std::vector<fs::path> graph_files; // what a failed graph edit read, watched for a fix
+    bool crashed = false;
+
+    void run() {
+        for (const shader::CompileRequest& r : requests) {
+            // Compiled ahead, so the rebuild finds it in the cache. A graph edit may drop a broken
+            // shader: then only the new graph's own compiles (below) count.
+            const shader::CompileResult c = shader::compile_file(r.file, r.options);
+            if (c.ok || graph_changed) continue;
+            for (const std::string& e : c.errors) {
+                errors += e + "\n";
+                crashed = crashed || e.find("the shader compiler crashed") != std::string::npos;
+            }
         }
+        if (graph_changed) {
+            graph::GraphDesc desc;
+            graph::Diagnostics diags;
+            const bool ok = render::parse_graph(options, desc, diags); // as the rebuild will
+            graph::PassRegistry derived;
+            if (ok) render::derive_shader_pass_types(desc, registry, shader_options, derived, diags);
+            if (diags.error_count() > 0) errors += diags.format_all(desc.files);
+            graph_files.assign(desc.files.begin(), desc.files.end());
+            if (graph_files.empty()) graph_files.push_back(options.path);
+        }
+        done = true;
     }
-    bool ok;
-    if (!graphs.empty())
-        ok = load(options_);
-    else
-        ok = rebuild();
+};
+
+void LiveGraph::start_job(const std::vector<fs::path>& graphs, const std::vector<fs::path>& shaders) {
+    auto job = std::make_shared<ReloadJob>();
+    job->requests = renderer_.shaders().requests();
+    if (!shaderc_.empty())
+        for (shader::CompileRequest& r : job->requests) r.options.compiler = shaderc_;
+    job->graph_changed = !graphs.empty();
+    job->options = options_;
+    job->registry = renderer_.executor().factories().registry();
+    job->shader_options = {renderer_.shaders().root(), shader::CompileOptions::default_cache_dir(), nullptr,
+                           shader::device_limits(renderer_.context().properties())};
+    job->trigger = (graphs.empty() ? shaders.front() : graphs.front()).filename().string();
+    job_ = job;
+    status_ = "compiling " + job->trigger;
+    std::fprintf(stderr, "shroud-rts: hot reload: %s\n", status_.c_str());
+    std::thread([job] { job->run(); }).detach();
+}
+
+bool LiveGraph::finish_job() {
+    const std::shared_ptr<ReloadJob> job = std::move(job_);
+    if (!job->errors.empty()) {
+        if (job->graph_changed) {
+            fail("graph '" + options_.path + "' has errors" + still_running(), job->errors);
+            graph_watch_.watch(job->graph_files);
+        } else {
+            fail("shader " + job->trigger + (job->crashed ? " crashed the shader compiler" : " has errors") +
+                     still_running(),
+                 job->errors);
+        }
+        return false;
+    }
+    const bool ok = job->graph_changed ? load(options_) : rebuild();
     if (ok) {
         ++reloads_;
-        status_ = "reloaded " + (graphs.empty() ? shaders.front() : graphs.front()).filename().string();
+        status_ = "reloaded " + job->trigger;
         std::fprintf(stderr, "shroud-rts: hot reload: %s\n", status_.c_str());
     }
     return ok;
+}
+
+bool LiveGraph::poll() {
+    if (job_) return job_->done ? finish_job() : false; // the frame loop renders on meanwhile
+    const std::vector<fs::path> graphs = graph_watch_.poll();
+    const std::vector<fs::path> shaders = shader_watch_.poll();
+    if (graphs.empty() && shaders.empty()) return false;
+    start_job(graphs, shaders);
+    return false;
 }
 
 std::vector<std::string> LiveGraph::view_names() const {

@@ -11,6 +11,7 @@
 #include "engine/render/Renderer.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,14 @@ class LiveGraph {
     // Builds the current description again (after edits, a view change, a new extent or format).
     bool rebuild();
     void warn_view_culls() const;
-    // Hot reload: every ~250 ms, checks the graph files and shader sources; reloads what changed
-    // (shaders only once a child shroud-shaderc accepted them). Returns true when the graph changed.
+    // Hot reload: every ~250 ms, checks the graph files and shader sources. A change starts a job on a
+    // worker thread that compiles, in the compiler child, every shader the running graph compiled and,
+    // for a graph edit, the shaders the new graph declares; the frame loop renders on meanwhile. When
+    // the job is done, a failure (errors, a crash of the compiler, a time-out) is reported and the graph
+    // stays; otherwise the graph is rebuilt here, finding every shader in the cache. Returns true when
+    // the graph changed.
     bool poll();
+    bool reload_pending() const { return job_ != nullptr; }
 
     graph::GraphDesc& desc() { return desc_; } // the parsed file; edit, then rebuild()
     render::GraphOptions& options() { return options_; }
@@ -38,6 +44,9 @@ class LiveGraph {
     uint32_t reloads() const { return reloads_; }
 
   private:
+    struct ReloadJob;
+    void start_job(const std::vector<std::filesystem::path>& graphs, const std::vector<std::filesystem::path>& shaders);
+    bool finish_job();
     void rewatch();
     void fail(const std::string& what, const std::string& message);
     std::string still_running() const;
@@ -49,6 +58,8 @@ class LiveGraph {
     render::FileWatcher graph_watch_, shader_watch_;
     std::string errors_, status_;
     uint32_t reloads_ = 0;
+    std::shared_ptr<ReloadJob> job_; // the reload being compiled, if any
+
 };
 
 } // namespace shroud::game

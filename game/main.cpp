@@ -1,7 +1,8 @@
 // shroud-rts: the RTS scene with StarCraft II SSAO, in a window (with the ImGui overlay and hot
 // reload) or headless (a deterministic scripted session written to PNG frames). See docs/GAME.md.
+#include "engine/platform/Main.h"
 #include "engine/platform/Signals.h"
-#include "engine/render/HotReload.h"
+#include "engine/shader/ShaderCompiler.h"
 #include "game/App.h"
 
 #include <csignal>
@@ -31,7 +32,8 @@ bool quit_requested() {
 
 } // namespace shroud::game
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
     using namespace shroud;
     game::Options o;
     std::string message;
@@ -52,11 +54,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
         return 1;
     }
-#ifdef SHROUD_SHADERC_PATH
-    const std::filesystem::path shaderc = render::find_shaderc(argv[0], SHROUD_SHADERC_PATH);
-#else
-    const std::filesystem::path shaderc = render::find_shaderc(argv[0]);
-#endif
+    // The compiler child every shader compile runs in ($SHROUD_SHADERC, beside this program, or the
+    // build's); every compile fails with a message naming it when there is none.
+    const std::filesystem::path shaderc = shader::CompileOptions::default_compiler();
     if (!o.headless && !o.perf && !o.soak_frames) return game::run_window(o, world, shaderc);
 
     vk::ContextDesc cd;
@@ -74,4 +74,9 @@ int main(int argc, char** argv) {
         return game::run_perf(o, *context, shaderc);
     }
     return game::run_headless(o, *context, world, shaderc);
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-rts", [&] { return run(argc, argv); });
 }

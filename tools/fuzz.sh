@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets (the `fuzz` preset: clang, ASan, UBSan) and runs each for a given time,
 # then prints how many inputs each ran and what it found. Usage:
 #   tools/fuzz.sh [SECONDS_PER_TARGET] [TARGET...]     (default 60 s; targets: graph gltf
-#                                                       shader_include spirv_cache)
+#                                                       shader_include spirv_cache shader_pass)
 # The corpus grows in build/fuzz/corpus/<target>/ from run to run, seeded from assets/, shaders/ and
 # tests/ (tools/fuzz/seeds.py). A crash is written to build/fuzz/crashes/<target>/; add it to
 # tests/fuzz/regressions/<target>/ so the test suite replays it. Exits non-zero when any target found
@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(graph gltf shader_include spirv_cache)
+((${#targets[@]})) || targets=(graph gltf shader_include spirv_cache shader_pass)
 jobs="${SHROUD_FUZZ_JOBS:-2}"
 runs="${SHROUD_FUZZ_RUNS:--1}"
 

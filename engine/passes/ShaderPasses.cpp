@@ -8,6 +8,8 @@
 #include "engine/render/ShaderLibrary.h"
 
 #include <array>
+#include <cstdint>
+#include <memory>
 #include <cstdio>
 #include <cstring>
 
@@ -23,9 +25,12 @@ class ShaderPass final : public render::Pass {
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const std::string& shader = ctx.type.shader;
-        program_ = compute_ ? ctx.shaders.load({shader.c_str()}, error)
-                            : ctx.shaders.load({"fullscreen.vert", shader.c_str()}, error);
-        if (!program_) return false;
+        // Shared by every pass of this shader (ShaderLibrary::load_shared): one program, and one
+        // pipeline per colour formats, however many passes use it.
+        shared_program_ = compute_ ? ctx.shaders.load_shared({shader.c_str()}, error)
+                                   : ctx.shaders.load_shared({"fullscreen.vert", shader.c_str()}, error);
+        if (!shared_program_ || !*shared_program_) return false;
+        const shader::Program& program_ = *shared_program_;
         const shader::Reflection& r = program_.reflections.back();
         if (!map_params(ctx, r, error)) return false;
         // Parameters change only with a rebuild: their bytes are written once, here.
@@ -63,19 +68,27 @@ class ShaderPass final : public render::Pass {
             !sets_.create(ctx, program_.layout, std::move(images), frame_block, error, std::move(buffers)))
             return false;
 
+        std::string key = std::to_string(reinterpret_cast<uintptr_t>(shared_program_.get()));
+        for (VkFormat f : colors) {
+            key += ',';
+            key += std::to_string(int(f));
+        }
         if (compute_) {
-            pipeline_ = compute_pipeline(ctx, program_, ctx.pass.name.c_str(), error);
+            pipeline_ = ctx.shaders.shared_pipeline(
+                key, [&] { return compute_pipeline(ctx, program_, ctx.pass.name.c_str(), error); });
             for (int k = 0; k < 3; ++k) local_size_[k] = std::max(1u, r.local_size[k]);
         } else {
-            pipeline_ = fullscreen_pipeline(ctx, program_, colors, ctx.pass.name.c_str(), error);
+            pipeline_ = ctx.shaders.shared_pipeline(
+                key, [&] { return fullscreen_pipeline(ctx, program_, colors, ctx.pass.name.c_str(), error); });
         }
-        return static_cast<bool>(pipeline_);
+        return pipeline_ != nullptr;
     }
 
     void record(const RecordContext& ctx) override {
+        const shader::Program& program_ = *shared_program_;
         const VkPipelineBindPoint point =
             compute_ ? VK_PIPELINE_BIND_POINT_COMPUTE : VK_PIPELINE_BIND_POINT_GRAPHICS;
-        vkCmdBindPipeline(ctx.cmd, point, pipeline_.handle());
+        vkCmdBindPipeline(ctx.cmd, point, pipeline_->handle());
         if (has_sets_) {
             const VkDescriptorSet set = sets_.get(ctx);
             if (!set) return; // said once by SlotSets: nothing valid to draw with
@@ -105,7 +118,7 @@ class ShaderPass final : public render::Pass {
     // Each parameter's place in the push constant block, found by name (the type was derived from
     // this shader; a mismatch means it changed on disk in between, and the next reload sees it).
     bool map_params(const SetupContext& ctx, const shader::Reflection& r, std::string* error) {
-        const VkPushConstantRange& range = program_.layout.push_constants();
+        const VkPushConstantRange& range = shared_program_->layout.push_constants();
         push_.assign(range.offset + range.size, 0);
         members_.clear();
         params_block_ = nullptr;
@@ -175,8 +188,8 @@ class ShaderPass final : public render::Pass {
     }
 
     bool compute_;
-    shader::Program program_;
-    shader::Pipeline pipeline_;
+    std::shared_ptr<const shader::Program> shared_program_;
+    std::shared_ptr<const shader::Pipeline> pipeline_;
     render::SlotSets sets_;
     bool has_sets_ = false;
     std::vector<uint8_t> push_;

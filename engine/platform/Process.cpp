@@ -1,17 +1,20 @@
 #include "engine/platform/Process.h"
 #include "engine/platform/Signals.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace shroud::platform {
 
-ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout, bool search_path) {
+ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout, bool search_path,
+                          const ProcessLimits& limits) {
     ProcessResult result;
     if (args.empty()) {
         result.output = "run_process: no program given\n";
@@ -42,6 +45,14 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         reset_quit_handlers_in_child();
         ::dup2(pipefd[1], STDOUT_FILENO);
         ::dup2(pipefd[1], STDERR_FILENO);
+        if (limits.address_space_bytes) {
+            const rlimit as{limits.address_space_bytes, limits.address_space_bytes};
+            ::setrlimit(RLIMIT_AS, &as);
+        }
+        if (limits.cpu_seconds) {
+            const rlimit cpu{limits.cpu_seconds, limits.cpu_seconds + 1};
+            ::setrlimit(RLIMIT_CPU, &cpu);
+        }
         if (search_path)
             ::execvp(argv[0], argv.data());
         else
@@ -79,7 +90,10 @@ ProcessResult run_process(const std::vector<std::string>& args, std::chrono::mil
         const ssize_t n = ::read(pipefd[0], buf, sizeof buf);
         if (n < 0 && errno == EINTR) continue;
         if (n <= 0) break; // EOF: the child closed its end (exited)
-        result.output.append(buf, static_cast<size_t>(n));
+        if (result.output.size() < kMaxProcessOutput) {
+            result.output.append(buf, std::min(static_cast<size_t>(n), kMaxProcessOutput - result.output.size()));
+            if (result.output.size() == kMaxProcessOutput) result.output += "\n[output cut at 1 MiB]\n";
+        }
     }
     ::close(pipefd[0]);
     // The output is closed, but the program may run on (it closed its stdout): wait for it until the

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,10 +19,21 @@ struct ProcessResult {
     bool ok() const { return started && !timed_out && exit_code == 0; }
 };
 
+// What the child may use, set (setrlimit) between fork and exec. 0: no limit.
+struct ProcessLimits {
+    uint64_t address_space_bytes = 0; // RLIMIT_AS: past it allocations fail (std::bad_alloc)
+    uint64_t cpu_seconds = 0;         // RLIMIT_CPU: past it the kernel ends the child, even one whose
+                                      // parent is gone (the time-out is the parent's to enforce)
+};
+
+// At most this much of a child's output is kept (the rest is read and dropped, with a note), so a
+// child that prints without end cannot exhaust the caller's memory.
+inline constexpr size_t kMaxProcessOutput = size_t(1) << 20;
+
 // Runs args[0] with arguments args[1..]: a path, or with `search_path` a name looked up in $PATH
 // (execvp). Waits for it, at most `timeout`, then kills its process group (the program and what it
-// started). Precondition: args is not empty.
+// started). Precondition: args is not empty. Safe to call from several threads at once.
 ProcessResult run_process(const std::vector<std::string>& args, std::chrono::milliseconds timeout,
-                          bool search_path = false);
+                          bool search_path = false, const ProcessLimits& limits = {});
 
 } // namespace shroud::platform

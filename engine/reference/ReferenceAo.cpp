@@ -1,5 +1,6 @@
 #include "engine/reference/ReferenceAo.h"
 
+#include "engine/platform/File.h"
 #include "engine/scene/Random.h"
 
 #include <embree3/rtcore.h>
@@ -64,6 +65,48 @@ struct Hasher {
         bytes(&v, sizeof(T));
     }
 };
+
+// A cache entry: a header (magic, width, height, the key and an FNV-1a checksum of the values, each as
+// two 32-bit halves), then width x height floats.
+constexpr uint32_t kCacheMagic = 0x32415253u; // "SRA2"
+constexpr size_t kCacheHeaderWords = 7;
+
+uint64_t values_checksum(const std::vector<float>& ao) {
+    Hasher h;
+    h.bytes(ao.data(), ao.size() * sizeof(float));
+    return h.h;
+}
+
+// Verified like the SPIR-V cache: a regular file of exactly the right size (a FIFO, a folder or a
+// truncated file is a miss, never a wait or a short read), this key and size, the checksum, and every
+// value a finite number in [0, 1]. Anything else is a miss, traced again and replaced.
+bool read_cache_entry(const std::filesystem::path& file, uint64_t key, uint32_t width, uint32_t height,
+                      std::vector<float>& ao) {
+    const size_t n = size_t(width) * height;
+    const size_t bytes = kCacheHeaderWords * 4 + n * sizeof(float);
+    const platform::InputFile entry = platform::read_input_file(file, {.max_bytes = bytes});
+    if (!entry.ok() || entry.bytes.size() != bytes) return false;
+    uint32_t header[kCacheHeaderWords];
+    std::memcpy(header, entry.bytes.data(), sizeof header);
+    const auto join = [](uint32_t lo, uint32_t hi) { return uint64_t(lo) | uint64_t(hi) << 32; };
+    if (header[0] != kCacheMagic || header[1] != width || header[2] != height || join(header[3], header[4]) != key)
+        return false;
+    ao.resize(n);
+    std::memcpy(ao.data(), entry.bytes.data() + sizeof header, n * sizeof(float));
+    if (values_checksum(ao) != join(header[5], header[6])) return false;
+    return std::all_of(ao.begin(), ao.end(), [](float v) { return std::isfinite(v) && v >= 0.0f && v <= 1.0f; });
+}
+
+void write_cache_entry(const std::filesystem::path& file, uint64_t key, uint32_t width, uint32_t height,
+                       const std::vector<float>& ao) {
+    const uint64_t sum = values_checksum(ao);
+    const uint32_t header[kCacheHeaderWords] = {kCacheMagic,       width,          height, uint32_t(key),
+                                                uint32_t(key >> 32), uint32_t(sum), uint32_t(sum >> 32)};
+    std::string bytes(sizeof header + ao.size() * sizeof(float), '\0');
+    std::memcpy(bytes.data(), header, sizeof header);
+    std::memcpy(bytes.data() + sizeof header, ao.data(), ao.size() * sizeof(float));
+    platform::write_file_atomic(file.string(), bytes, nullptr);
+}
 
 bool check_gbuffer(const GBuffer& g, std::string* error) {
     const size_t n = size_t(g.width) * g.height;
@@ -302,38 +345,25 @@ std::vector<float> cached_reference_ao(const scene::SceneData& scene, const View
     namespace fs = std::filesystem;
     if (from_cache) *from_cache = false;
     if (!check_gbuffer(g, error)) return {};
-    const size_t n = size_t(g.width) * g.height;
     fs::path file;
+    const uint64_t key = reference_key(scene, view, g, params);
     if (!cache_dir.empty()) {
         char name[32];
-        std::snprintf(name, sizeof name, "%016llx.ao",
-                      static_cast<unsigned long long>(reference_key(scene, view, g, params)));
+        std::snprintf(name, sizeof name, "%016llx.ao", static_cast<unsigned long long>(key));
         file = fs::path(cache_dir) / name;
-        std::ifstream in(file, std::ios::binary);
-        uint32_t header[3] = {0, 0, 0};
-        if (in.read(reinterpret_cast<char*>(header), sizeof header) && header[0] == 0x4f415253u &&
-            header[1] == g.width && header[2] == g.height) {
-            std::vector<float> ao(n);
-            if (in.read(reinterpret_cast<char*>(ao.data()), std::streamsize(n * sizeof(float)))) {
-                if (from_cache) *from_cache = true;
-                return ao;
-            }
+        std::vector<float> ao;
+        if (read_cache_entry(file, key, g.width, g.height, ao)) {
+            if (from_cache) *from_cache = true;
+            return ao;
         }
     }
     std::vector<float> ao = compute_reference_ao(scene, view, g, params, error);
     if (ao.empty() || file.empty()) return ao;
     std::error_code ec;
     fs::create_directories(file.parent_path(), ec);
-    const fs::path tmp = file.string() + ".tmp" + std::to_string(reinterpret_cast<uintptr_t>(&ao));
-    {
-        std::ofstream out(tmp, std::ios::binary);
-        const uint32_t header[3] = {0x4f415253u, g.width, g.height};
-        out.write(reinterpret_cast<const char*>(header), sizeof header);
-        out.write(reinterpret_cast<const char*>(ao.data()), std::streamsize(n * sizeof(float)));
-        if (!out) return ao; // an unwritable cache is not an error
-    }
-    fs::rename(tmp, file, ec);
-    if (ec) fs::remove(tmp, ec);
+    // Replaces a bad entry too; a failed write removes its temporary file (an unwritable cache is not
+    // an error: the image was traced).
+    write_cache_entry(file, key, g.width, g.height, ao);
     return ao;
 }
 

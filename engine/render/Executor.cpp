@@ -15,8 +15,8 @@ struct GraphExecutor::Built {
     graph::GraphDesc desc;
     graph::PassRegistry registry; // the factories' registry plus this graph's shader-declared types
     graph::CompiledGraph plan;
+    std::vector<vk::Memory> blocks;             // per memory block of the plan; declared first, so freed after the images bound to it
     std::vector<vk::Image> images;              // per plan resource; empty for swapchain and external imports
-    std::vector<vk::Memory> blocks;             // per memory block of the plan
     std::vector<ImportedImage> current;         // per plan resource: the image and view recorded this frame
     std::vector<std::vector<BoundImage>> slots; // per pass, per slot
     std::vector<std::unique_ptr<Pass>> passes;
@@ -130,9 +130,13 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
     auto b = std::make_unique<Built>();
     b->desc = desc;
     std::vector<std::filesystem::path> shader_files;
-    const ShaderPassOptions spo{shaders_.root(), shader::CompileOptions::default_cache_dir(), &shader_files};
+    std::vector<shader::CompileRequest> requests;
+    const ShaderPassOptions spo{shaders_.root(), shader::CompileOptions::default_cache_dir(), &shader_files,
+                                shader::device_limits(vk_.properties()), &requests};
     const bool derived = derive_shader_pass_types(b->desc, factories_.registry(), spo, b->registry, diags);
+    attempt_files_ = b->desc.files;
     shaders_.watch(shader_files); // a broken shader is watched too, so fixing it reloads
+    for (const shader::CompileRequest& r : requests) shaders_.remember(r);
     if (!derived) return false;
     if (!graph::compile(b->desc, b->registry, options, b->plan, diags)) return false;
     for (const graph::PlanPass& p : b->plan.passes) {
@@ -170,10 +174,45 @@ std::string memory_error(const vk::Context& context, VkResult r, const std::stri
 
 } // namespace
 
+namespace {
+
+// What the plan's images will take: its aliased transient blocks (the compiler's figure, each block its
+// largest member) and each history image, which owns its memory. Known before any Vulkan object exists.
+VkDeviceSize estimated_image_bytes(const graph::CompiledGraph& plan) {
+    VkDeviceSize total = plan.transient_bytes_aliased;
+    for (const graph::PlanResource& pr : plan.resources)
+        if (pr.import == graph::ImportKind::history) total += pr.bytes;
+    return total;
+}
+
+// Device memory a graph may plan for: the budget, and no more than the device-local heap.
+VkDeviceSize device_memory_limit(const vk::Context& context) {
+    VkDeviceSize heap = 0;
+    const VkPhysicalDeviceMemoryProperties& mp = context.memory_properties();
+    for (uint32_t t = 0; t < mp.memoryTypeCount; ++t)
+        if (mp.memoryTypes[t].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)
+            heap = std::max(heap, mp.memoryHeaps[mp.memoryTypes[t].heapIndex].size);
+    return std::min(context.memory_budget(), heap ? heap : ~VkDeviceSize(0));
+}
+
+} // namespace
+
 bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene) {
     b.scene = scene;
     const graph::CompiledGraph& plan = b.plan;
     const size_t nr = plan.resources.size();
+    // Refused before anything is made when the images alone cannot fit (a 16384x16384 frame).
+    if (const VkDeviceSize need = estimated_image_bytes(plan); need > device_memory_limit(vk_)) {
+        if (error) {
+            std::string what = "the graph's images (" + std::to_string(plan.memory_blocks.size()) +
+                               " memory blocks after aliasing, estimated before any is made)";
+            *error += memory_error(vk_, VK_ERROR_OUT_OF_DEVICE_MEMORY, what, need);
+            if (vk_.memory_budget() == ~VkDeviceSize(0))
+                error->insert(error->size() - 1, std::string(" (the device has ") +
+                                                     std::to_string(device_memory_limit(vk_) >> 20) + " MiB)");
+        }
+        return false;
+    }
     b.images.resize(nr);
     b.current.resize(nr);
 

@@ -44,6 +44,9 @@ class GraphExecutor {
     // Compiles and realises `desc`. On failure returns false, fills `diags` (graph errors) and/or
     // `error` (shader or device errors), and keeps the previous graph. The device must be idle for the
     // old graph's resources (the caller waits before rebuilding).
+    // File names for the diagnostics of the last build(): the graph's files and the shaders of its
+    // shader-declared passes, whose errors are placed in them.
+    const std::vector<std::string>& attempt_files() const { return attempt_files_; }
     bool build(const graph::GraphDesc& desc, const graph::CompileOptions& options, graph::Diagnostics& diags,
                std::string* error, const GpuScene* scene = nullptr);
 
@@ -81,6 +84,7 @@ class GraphExecutor {
     PassFactory factory(const graph::PassRegistry& registry, uint32_t type) const;
 
     vk::Context& vk_;
+    std::vector<std::string> attempt_files_;
     const PassFactories& factories_;
     ShaderLibrary& shaders_;
     ExecutorDesc desc_;

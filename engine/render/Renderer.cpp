@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <new>
 
 namespace shroud::render {
 namespace {
@@ -31,6 +32,7 @@ Renderer::Renderer(vk::Context& context, uint32_t frames_in_flight, const PassFa
     vk::Context* ctx = &vk_;
     shaders_ = std::make_unique<ShaderLibrary>(
         vk_.device(), [ctx](VkObjectType t, uint64_t h, const char* n) { ctx->set_name(t, h, n); });
+    shaders_->set_limits(shader::device_limits(vk_.properties()));
     executor_ = std::make_unique<GraphExecutor>(vk_, passes_, *shaders_, ExecutorDesc{frames_in_flight_});
 }
 
@@ -51,11 +53,16 @@ bool Renderer::set_scene(const scene::SceneData& data, std::string* error) {
     return true;
 }
 
-bool Renderer::load_graph(const GraphOptions& options, graph::Diagnostics& diags, std::string* error) {
-    graph::GraphDesc desc;
+bool parse_graph(const GraphOptions& options, graph::GraphDesc& desc, graph::Diagnostics& diags) {
     bool ok = graph::parse_graph_file(options.path, desc, diags, {options.include_roots});
     if (ok) ok = graph::apply_view(desc, options.view, diags);
     for (const std::string& o : options.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
+    return ok;
+}
+
+bool Renderer::load_graph(const GraphOptions& options, graph::Diagnostics& diags, std::string* error) {
+    graph::GraphDesc desc;
+    const bool ok = parse_graph(options, desc, diags);
     attempt_files_ = desc.files;
     if (!ok) return false;
     return build_graph(desc, options, diags, error);
@@ -71,7 +78,19 @@ bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& o
     co.swapchain_format = options.output_format;
     co.swapchain_final_layout = options.output_final_layout;
     vkDeviceWaitIdle(vk_.device());
-    if (!executor_->build(desc, co, diags, error, gpu_scene_.get())) return false;
+    // A build that runs out of memory (host or device) fails like any other: the graph that ran keeps
+    // running (the executor installs a graph only once all of it was built).
+    try {
+        const bool built = executor_->build(desc, co, diags, error, gpu_scene_.get());
+        attempt_files_ = executor_->attempt_files();
+        if (!built) return false;
+    } catch (const std::bad_alloc&) {
+        if (error) *error += "out of memory while building the graph\n";
+        return false;
+    } catch (const vk::VulkanError& e) {
+        if (error) *error += std::string(e.what()) + "\n";
+        return false;
+    }
     options_ = options;
     files_ = desc.files;
     return true;

@@ -29,6 +29,11 @@ struct GraphOptions {
     VkImageLayout output_final_layout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
 };
 
+// What load_graph() does before it builds: parses options.path (includes from options.include_roots),
+// applies options.view and then options.overrides. False when `diags` gained an error; `desc` holds
+// what was read (its files name the diagnostics).
+bool parse_graph(const GraphOptions& options, graph::GraphDesc& desc, graph::Diagnostics& diags);
+
 class Renderer {
   public:
     // `passes`: the pass types graphs may use (default: the built-ins); it must outlive the renderer.
@@ -80,6 +85,7 @@ class Renderer {
     GraphExecutor& executor() { return *executor_; }
     GpuScene* gpu_scene() { return gpu_scene_.get(); }
     ShaderLibrary& shaders() { return *shaders_; }
+    vk::Context& context() { return vk_; }
 
   private:
     vk::Context& vk_;

@@ -8,10 +8,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
-#include <fstream>
 #include <iterator>
 #include <map>
 #include <regex>
+#include <utility>
 
 namespace shroud::render {
 namespace {
@@ -32,14 +32,17 @@ using graph::PassTypeInfo;
 using graph::SlotInfo;
 using graph::SourceLoc;
 
-// `path` inside `folder` (both made absolute and normal, links resolved), else empty.
-fs::path inside(const fs::path& folder, const fs::path& relative) {
-    std::error_code ec;
-    const fs::path base = fs::weakly_canonical(fs::absolute(folder, ec), ec);
-    if (ec) return {};
-    const fs::path path = fs::weakly_canonical(base / relative, ec);
-    if (ec || !platform::is_within(path, base)) return {};
-    return fs::is_regular_file(path, ec) ? path : fs::path();
+// `relative` looked up in `folder`: the canonical path when it is a readable shader inside it, else
+// empty with *why set when the file is there but refused (a folder, a FIFO, a link leading out).
+fs::path inside(const fs::path& folder, const fs::path& relative, std::string* why) {
+    const std::vector<fs::path> roots = platform::canonical_roots(std::span(&folder, 1));
+    if (roots.empty()) return {};
+    const platform::InputFile f = platform::check_input_file(
+        roots[0] / relative, {.max_bytes = shader::kMaxSourceBytes, .roots = roots});
+    if (f.ok()) return f.canonical;
+    if (f.refusal != platform::InputRefusal::not_found && why && why->empty())
+        *why = (roots[0] / relative).lexically_normal().string() + " " + f.reason;
+    return {};
 }
 
 // Line and column of the first whole-word `name` in `text` (for reflection problems, which SPIR-V
@@ -79,12 +82,14 @@ class Deriver {
                                            " shader, named *" + extension + ", not '" + p.shader + "'");
             return;
         }
-        fs::path graph_folder = p.shader_loc.file < desc_.files.size()
-                                    ? fs::path(desc_.files[p.shader_loc.file]).parent_path()
-                                    : fs::path();
-        if (graph_folder.empty()) graph_folder = "."; // a graph named without a folder
-        fs::path path = written.is_absolute() ? fs::path() : inside(graph_folder, written);
-        if (path.empty() && !written.is_absolute()) path = inside(options_.shader_root, written);
+        const fs::path graph_folder = this->graph_folder(p);
+        std::string refused;
+        fs::path path = written.is_absolute() ? fs::path() : inside(graph_folder, written, &refused);
+        if (path.empty() && !written.is_absolute()) path = inside(options_.shader_root, written, &refused);
+        if (path.empty() && !refused.empty()) {
+            diags_.error(p.shader_loc, "pass '" + p.name + "': shader '" + p.shader + "' is refused: " + refused);
+            return;
+        }
         if (path.empty()) {
             diags_.error(p.shader_loc, "pass '" + p.name + "': shader '" + p.shader + "' not found in " +
                                            graph_folder.string() + " (the graph's folder) or " +
@@ -109,6 +114,13 @@ class Deriver {
     }
 
   private:
+    // The folder of the graph file that names the pass's shader.
+    fs::path graph_folder(const graph::PassDesc& p) const {
+        fs::path folder = p.shader_loc.file < desc_.files.size()
+                              ? fs::path(desc_.files[p.shader_loc.file]).parent_path()
+                              : fs::path();
+        return folder.empty() ? fs::path(".") : folder; // a graph named without a folder
+    }
     uint32_t file_index(const fs::path& path) {
         const std::string s = path.string();
         for (uint32_t i = 0; i < desc_.files.size(); ++i)
@@ -127,7 +139,11 @@ class Deriver {
                 PassTypeInfo& type) {
         shader::CompileOptions co;
         co.include_dirs = {options_.shader_root};
+        // The shader and its includes are read from the graph's folder and the shader folder only.
+        co.read_roots = {graph_folder(p), options_.shader_root};
         co.cache_dir = options_.cache_dir;
+        co.compiler = options_.compiler;
+        if (options_.requests) options_.requests->push_back({path, co});
         const shader::CompileResult compiled = shader::compile_file(path, co);
         if (options_.dependencies)
             for (const fs::path& d : compiled.dependencies) options_.dependencies->push_back(d);
@@ -150,16 +166,24 @@ class Deriver {
         }
         const shader::Reflection& r = reflected.reflection;
         bool ok = true;
-        std::string text; // the source, read only to place a problem (SPIR-V carries no lines)
+        // The source, read only when needed: to place a problem (SPIR-V carries no lines) and to tell a
+        // bool parameter from a uint (SPIR-V has no bool in a block).
+        std::string text;
+        bool text_read = false;
+        const auto source = [&]() -> const std::string& {
+            if (!std::exchange(text_read, true))
+                text = platform::read_input_file(path, {.max_bytes = shader::kMaxSourceBytes}).bytes;
+            return text;
+        };
         const auto problem = [&](const std::string& name, const std::string& message) {
-            if (ok) {
-                std::ifstream file(path, std::ios::binary);
-                text.assign(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-            }
-            const auto [line, column] = find_word(text, name);
+            const auto [line, column] = find_word(source(), name);
             shader_error(p, path, line, column, message);
             ok = false;
         };
+
+        for (const shader::LimitProblem& limit : shader::check_limits(r, options_.limits))
+            problem(limit.name, limit.message);
+        if (!ok) return false; // past a limit nothing below can be trusted to describe a working pass
 
         type.queue = placeholder.queue;
         type.from_shader = true;
@@ -293,6 +317,13 @@ class Deriver {
                     param.default_value = int64_t{0};
                     param.min = m.type.kind == shader::ValueType::Kind::uint32 ? 0.0 : -2147483648.0;
                     param.max = m.type.kind == shader::ValueType::Kind::uint32 ? 4294967295.0 : 2147483647.0;
+                    // A `bool` member is a uint in SPIR-V; its declaration in the source says which:
+                    // then only 0 and 1 are values (2 would be "true" to one driver and UB to another).
+                    if (m.type.kind == shader::ValueType::Kind::uint32 &&
+                        std::regex_search(source(), std::regex("\\bbool\\s+" + m.name + "\\b"))) {
+                        param.max = 1.0;
+                        param.doc = where + " bool " + m.name + " (0 or 1)";
+                    }
                     break;
                 case shader::ValueType::Kind::boolean:
                     if (m.type.components != 1) {

@@ -22,6 +22,8 @@
 #include "engine/graph/Diagnostics.h"
 #include "engine/graph/GraphDesc.h"
 #include "engine/graph/PassRegistry.h"
+#include "engine/shader/Limits.h"
+#include "engine/shader/ShaderCompiler.h"
 
 #include <filesystem>
 #include <vector>
@@ -32,12 +34,19 @@ struct ShaderPassOptions {
     std::filesystem::path shader_root; // include folder and the second place looked in
     std::filesystem::path cache_dir;   // SPIR-V cache; empty: none
     std::vector<std::filesystem::path>* dependencies = nullptr; // files read, appended (hot reload)
+    // What the device can bind and run: every shader is checked against it before a pipeline exists.
+    shader::DeviceLimits limits = shader::portable_limits();
+    std::vector<shader::CompileRequest>* requests = nullptr; // each compile made, appended (hot reload)
+    // The compiler child (shader::CompileOptions::compiler). Empty: glslang in this process, for the
+    // shader-pass fuzzer only (it is the child of nothing; a crash there is a finding).
+    std::filesystem::path compiler = shader::CompileOptions::default_compiler();
 };
 
 // For every enabled pass whose type is a from_shader placeholder (`fullscreen`, `compute`): finds and
 // compiles its shader, derives a pass type from the reflection and points the pass at it. `out`
 // becomes `base` plus one type per distinct shader. A shader's own errors are reported at their line
-// in the shader (the file is added to desc.files) with a note at the graph line that names it.
+// in the shader (the file is added to desc.files) with a note at the graph line that names it; so is
+// every way it passes options.limits (shader::check_limits) or binds an image type no resource is.
 // Returns false when `diags` gained an error.
 bool derive_shader_pass_types(graph::GraphDesc& desc, const graph::PassRegistry& base,
                               const ShaderPassOptions& options, graph::PassRegistry& out,

@@ -113,36 +113,19 @@ uint32_t read_u32(const std::vector<unsigned char>& bytes, size_t at) {
 } // namespace
 
 bool read_file(const fs::path& path, std::vector<unsigned char>& out, std::string& why) {
-    std::error_code ec;
-    const fs::file_status status = fs::status(path, ec);
-    if (ec || !fs::exists(status)) {
-        why = "file not found";
-        return false;
-    }
-    if (!fs::is_regular_file(status)) {
-        why = "not a regular file";
-        return false;
-    }
-    const uintmax_t size = fs::file_size(path, ec);
-    if (ec) {
-        why = "cannot read its size: " + ec.message();
-        return false;
-    }
-    if (size > kGltfMaxFileBytes) {
+    platform::InputFile file = platform::read_input_file(path, {.max_bytes = kGltfMaxFileBytes});
+    switch (file.refusal) {
+    case platform::InputRefusal::none:
+        out.assign(file.bytes.begin(), file.bytes.end());
+        return true;
+    case platform::InputRefusal::not_found: why = "file not found"; break;
+    case platform::InputRefusal::not_regular: why = "it " + file.reason; break;
+    case platform::InputRefusal::too_large:
         why = "file is larger than " + std::to_string(kGltfMaxFileBytes) + " bytes";
-        return false;
+        break;
+    default: why = "it " + file.reason; break;
     }
-    std::ifstream file(path, std::ios::binary);
-    if (!file) {
-        why = "cannot open the file";
-        return false;
-    }
-    out.resize(static_cast<size_t>(size));
-    if (size > 0 && !file.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(size))) {
-        why = "read error";
-        return false;
-    }
-    return true;
+    return false;
 }
 
 void install_file_callbacks(tinygltf::TinyGLTF& loader, FsState& state) {

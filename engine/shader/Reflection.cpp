@@ -35,6 +35,13 @@ constexpr uint32_t kSpirvMagic = 0x07230203;
 constexpr uint32_t kExecModeLocalSize = 17, kExecModeLocalSizeId = 38;
 constexpr uint32_t kBuiltInWorkgroupSize = 25;
 constexpr uint32_t kDimBuffer = 5, kDimSubpassData = 6;
+
+// OpTypeImage operands: result, sampled type, Dim, Depth, Arrayed, MS, ...
+void image_shape(const std::vector<uint32_t>& operands, DescriptorBinding& b) {
+    b.image_dim = operands[2] <= kDimSubpassData ? static_cast<ImageDim>(operands[2]) : ImageDim::other;
+    b.image_arrayed = operands[4] == 1;
+    b.image_multisampled = operands[5] == 1;
+}
 constexpr uint32_t kMaxIdBound = 1u << 22;
 constexpr int kMaxTypeDepth = 64;
 constexpr uint32_t kMaxStructMembers = 16383;
@@ -646,6 +653,7 @@ class Parser {
             const IdInfo* image =
                 type->operands.size() >= 2 ? get(type->operands[1], op::TypeImage) : nullptr;
             if (image && image->operands.size() >= 2) b.sampled_kind = value_type(image->operands[1]).kind;
+            if (image && image->operands.size() >= 6) image_shape(image->operands, b);
             break;
         }
         case op::TypeSampler:
@@ -660,6 +668,7 @@ class Parser {
             const uint32_t dim = type->operands[2], sampled = type->operands[6];
             b.image_format = vk_format(type->operands[7]);
             b.sampled_kind = value_type(type->operands[1]).kind;
+            image_shape(type->operands, b);
             if (dim == kDimSubpassData)
                 b.type = VK_DESCRIPTOR_TYPE_INPUT_ATTACHMENT;
             else if (sampled == 2)

@@ -27,6 +27,9 @@ struct BlockMember {
     ValueType type;
 };
 
+// SPIR-V's Dim of an image type, in its numbering.
+enum class ImageDim : uint8_t { d1, d2, d3, cube, rect, buffer, subpass_data, other };
+
 struct DescriptorBinding {
     uint32_t set = 0;
     uint32_t binding = 0;
@@ -47,6 +50,10 @@ struct DescriptorBinding {
     // isampler2D, uint32 for usampler2D and uimage2D).
     VkFormat image_format = VK_FORMAT_UNDEFINED;
     ValueType::Kind sampled_kind = ValueType::Kind::other;
+    // Images: the shape of the image type (sampler2D: d2, not arrayed, not multisampled).
+    ImageDim image_dim = ImageDim::other;
+    bool image_arrayed = false;
+    bool image_multisampled = false;
     // Uniform buffers: the block's members, in declaration order (nested structs and arrays are `other`).
     std::vector<BlockMember> members;
     // The stage of the reflected module; after merge_layouts(), every stage that uses the binding.

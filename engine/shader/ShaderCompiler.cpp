@@ -5,9 +5,11 @@
 #include <glslang/SPIRV/GlslangToSpv.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cstdlib>
 #include <cstring>
+#include <unistd.h>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -15,7 +17,9 @@
 #include <string_view>
 #include <utility>
 
+#include "engine/platform/File.h"
 #include "engine/platform/LookupTable.h"
+#include "engine/platform/Process.h"
 #include "engine/shader/SpirvCache.h"
 
 namespace shroud::shader {
@@ -28,7 +32,6 @@ constexpr size_t kMaxIncludeDepth = 32;
 // Includes one compile may expand, counting a header included twice twice: without it a header that
 // includes itself twice (no include guard) expands 2^32 times before the depth limit (found by fuzzing).
 constexpr size_t kMaxIncludes = 256; // the sample shaders expand at most a dozen
-constexpr size_t kMaxIncludedBytes = size_t(4) << 20;
 
 void init_glslang_once() {
     static std::once_flag once;
@@ -62,16 +65,6 @@ static_assert(platform::rows_follow_enum(kStages, Stage::compute), "a row per St
 EShLanguage to_glslang(Stage stage) {
     const StageFacts* facts = platform::find_row(kStages, stage);
     return facts ? facts->glslang : EShLangVertex;
-}
-
-bool read_file(const fs::path& path, std::string& out) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) return false;
-    out = std::move(ss).str();
-    return true;
 }
 
 fs::path normalise(const fs::path& path) {
@@ -147,21 +140,28 @@ uint32_t stray_conditional_line(std::string_view text) {
 }
 
 // Every file the compiler read during one compile_file() call, keyed by normalised path. Both the
-// dependency scan and the compile read through it, so they see one snapshot of the files.
+// dependency scan and the compile read through it, so they see one snapshot of the files. Files are
+// read only inside `roots` (canonical), each through platform::read_input_file().
 class SourceSet {
   public:
     struct File {
         std::string text;
         uint32_t stray_line = 0; // stray_conditional_line(text), found once per file
     };
-    // Returns nullptr when the file cannot be read.
-    const File* load(const fs::path& path) {
+    explicit SourceSet(std::vector<fs::path> roots = {}) : roots_(std::move(roots)) {}
+    void set_roots(std::vector<fs::path> roots) { roots_ = std::move(roots); }
+    // Returns nullptr when the file cannot be read or is refused (*refusal says why; not_found for a
+    // file that is not there). A file already read is returned again whatever `max_bytes`.
+    const File* load(const fs::path& path, size_t max_bytes, platform::InputFile* refusal = nullptr) {
         const std::string key = path.string();
         if (auto it = files_.find(key); it != files_.end()) return &it->second;
-        std::error_code ec;
-        if (!fs::is_regular_file(path, ec)) return nullptr;
+        platform::InputFile input = platform::read_input_file(path, {.max_bytes = max_bytes, .roots = roots_});
+        if (!input.ok()) {
+            if (refusal) *refusal = std::move(input);
+            return nullptr;
+        }
         File file;
-        if (!read_file(path, file.text)) return nullptr;
+        file.text = std::move(input.bytes);
         file.stray_line = stray_conditional_line(file.text);
         auto [it, inserted] = files_.emplace(key, std::move(file));
         order_.push_back(path);
@@ -171,6 +171,7 @@ class SourceSet {
     const std::string& text(const fs::path& path) const { return files_.at(path.string()).text; }
 
   private:
+    std::vector<fs::path> roots_;
     std::map<std::string, File> files_;
     std::vector<fs::path> order_;
 };
@@ -194,10 +195,10 @@ class Includer final : public glslang::TShader::Includer {
     IncludeResult* includeSystem(const char* header, const char* /*includer*/, size_t depth) override {
         if (depth > kMaxIncludeDepth) return too_deep(header);
         if (IncludeResult* r = too_many(header)) return r;
-        if (!stray_error_.empty()) return error(std::exchange(stray_error_, std::string()));
+        if (!refused_.empty()) return error(std::exchange(refused_, std::string()));
         for (const fs::path& dir : include_dirs_)
             if (IncludeResult* r = try_open(normalise(dir) / header)) return r;
-        if (!stray_error_.empty()) return error(std::exchange(stray_error_, std::string()));
+        if (!refused_.empty()) return error(std::exchange(refused_, std::string()));
         // includeLocal ran first for a quoted include and searched the includer's directory.
         std::string searched = std::exchange(last_local_dir_, std::string());
         for (const fs::path& dir : include_dirs_)
@@ -213,14 +214,31 @@ class Includer final : public glslang::TShader::Includer {
     }
 
   private:
+    // A file found but refused (outside the roots, not a regular file, too large, a stray #endif)
+    // ends the search: its message is kept in refused_, which includeSystem (asked by glslang after a
+    // failed includeLocal) reports. The first refusal wins.
     IncludeResult* try_open(const fs::path& candidate) {
         const fs::path path = normalise(candidate);
-        const SourceSet::File* file = sources_.load(path);
-        if (!file) return nullptr;
+        platform::InputFile refusal;
+        const size_t budget = kMaxIncludedBytes - std::min(kMaxIncludedBytes, expanded_bytes_);
+        const SourceSet::File* file = sources_.load(path, std::min(kMaxSourceBytes, budget), &refusal);
+        if (!file) {
+            if (refusal.refusal == platform::InputRefusal::too_large && budget < kMaxSourceBytes)
+                refusal.reason += " (the rest of the " + std::to_string(kMaxIncludedBytes >> 20) +
+                                  " MiB all of one shader's includes may add up to)";
+            if (refusal.refusal != platform::InputRefusal::not_found && refused_.empty())
+                refused_ = path.string() + " " + refusal.reason;
+            return nullptr;
+        }
+        if (!refused_.empty()) return nullptr;
+        if (file->text.size() > budget) { // read before, by an earlier include of the same header
+            refused_ = path.string() + " would pass the " + std::to_string(kMaxIncludedBytes >> 20) +
+                       " MiB all of one shader's includes may add up to";
+            return nullptr;
+        }
         if (file->stray_line) {
-            // Reported by includeSystem, which glslang asks after a failed includeLocal.
-            stray_error_ =
-                path.string() + ", line " + std::to_string(file->stray_line) + ": " + kStrayConditional;
+            if (refused_.empty())
+                refused_ = path.string() + ", line " + std::to_string(file->stray_line) + ": " + kStrayConditional;
             return nullptr;
         }
         ++expanded_, expanded_bytes_ += file->text.size();
@@ -246,7 +264,7 @@ class Includer final : public glslang::TShader::Includer {
     SourceSet& sources_;
     const std::vector<fs::path>& include_dirs_;
     std::string last_local_dir_;
-    std::string stray_error_; // a file found but refused (stray_conditional_line)
+    std::string refused_; // why a file found was refused (see try_open)
     size_t expanded_ = 0, expanded_bytes_ = 0;
 };
 
@@ -464,12 +482,14 @@ fs::path CompileOptions::default_cache_dir() {
 }
 
 const std::string& compiler_version() {
-    static const std::string version = [] {
+    // Never destroyed (as the caches below): a hot-reload worker may still compile while the program
+    // exits.
+    static const std::string& version = *new std::string([] {
         const glslang::Version v = glslang::GetVersion();
         return "glslang " + std::to_string(v.major) + "." + std::to_string(v.minor) + "." +
                std::to_string(v.patch) + (v.flavor ? v.flavor : "") +
                " vulkan1.3 spirv1.6 glsl460core cache" + std::to_string(kSpirvCacheFormatVersion);
-    }();
+    }());
     return version;
 }
 
@@ -484,6 +504,7 @@ struct Prepared {
     SourceSet sources;
     const std::string* source = nullptr;
     std::string preamble;
+    std::vector<fs::path> roots; // canonical: where the source and its includes may be read from
 
     // What glslang reads; it refers to this object's strings.
     GlslangInput glslang_input() const { return {to_glslang(stage), source, path_str, preamble}; }
@@ -503,8 +524,16 @@ bool prepare(const fs::path& input, const CompileOptions& options, Prepared& p, 
         return fail("cannot tell the shader stage from the extension '" + p.path.extension().string() +
                     "' (use .vert, .tesc, .tese, .geom, .frag or .comp)");
     p.stage = *stage;
-    const SourceSet::File* file = p.sources.load(p.path);
-    if (!file) return fail("cannot read the file");
+    std::vector<fs::path> roots = options.read_roots;
+    if (roots.empty()) {
+        roots = options.include_dirs;
+        roots.push_back(p.path.parent_path());
+    }
+    p.roots = platform::canonical_roots(roots);
+    p.sources.set_roots(p.roots);
+    platform::InputFile refusal;
+    const SourceSet::File* file = p.sources.load(p.path, kMaxSourceBytes, &refusal);
+    if (!file) return fail("cannot read the shader: it " + refusal.reason);
     p.source = &file->text;
     result.dependencies.push_back(p.path);
     if (is_blank(*p.source)) return fail("the file is empty");
@@ -534,55 +563,386 @@ CompileResult scan_file(const fs::path& input, const CompileOptions& options) {
     return result;
 }
 
-CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
+namespace {
+
+// The SPIR-V cache key of a compile and the second hash its entry must carry: the compiler, the
+// stage, the options and every file read, by content.
+struct CacheKeys {
+    uint64_t key = 0;
+    uint32_t check = 0;
+};
+CacheKeys cache_keys(const Prepared& p, const CompileOptions& options, const std::vector<fs::path>& files) {
+    Fnv key, check;
+    check.h = 0x6c62272e07bb0142ull;
+    for (Fnv* f : {&key, &check}) {
+        f->str(compiler_version());
+        f->u64(static_cast<uint64_t>(p.stage));
+        f->u64(options.debug_info ? 1 : 0);
+        f->u64(options.defines.size());
+        for (const auto& [name, value] : options.defines) f->str(name), f->str(value);
+        for (const fs::path& dep : files) {
+            if (options.debug_info) f->str(dep.string()); // debug info embeds the file names
+            f->str(p.sources.text(dep));
+        }
+    }
+    return {key.h, static_cast<uint32_t>(check.h ^ (check.h >> 32))};
+}
+
+std::vector<uint64_t> content_hashes(const SourceSet& sources) {
+    std::vector<uint64_t> out;
+    for (const fs::path& f : sources.order()) out.push_back(fnv1a64(sources.text(f).data(), sources.text(f).size()));
+    return out;
+}
+
+// glslang in this process: a dependency scan (preprocessor only) for the cache key, then the compile.
+CompileResult compile_in_process(const fs::path& input, const CompileOptions& options) {
     CompileResult result;
     Prepared p;
     if (!prepare(input, options, p, result)) return result;
     SourceSet& sources = p.sources;
-
-    // 1. Dependency scan (preprocessor only) to build the cache key from every file's contents.
     const GlslangInput in = p.glslang_input();
     SpirvCache cache(options.cache_dir);
     bool use_cache = cache.enabled();
-    uint32_t cache_check = 0;
+    CacheKeys keys;
     if (use_cache) {
         if (scan_includes(in, sources, options.include_dirs)) {
-            // The key, and a second hash of the same material from another basis that the entry must
-            // also carry.
-            Fnv key, check;
-            check.h = 0x6c62272e07bb0142ull;
-            for (Fnv* f : {&key, &check}) {
-                f->str(compiler_version());
-                f->u64(static_cast<uint64_t>(p.stage));
-                f->u64(options.debug_info ? 1 : 0);
-                f->u64(options.defines.size());
-                for (const auto& [name, value] : options.defines) f->str(name), f->str(value);
-                for (const fs::path& dep : sources.order()) {
-                    if (options.debug_info) f->str(dep.string()); // debug info embeds the file names
-                    f->str(sources.text(dep));
-                }
-            }
-            result.cache_key = key.h;
-            cache_check = static_cast<uint32_t>(check.h ^ (check.h >> 32));
+            keys = cache_keys(p, options, sources.order());
+            result.cache_key = keys.key;
             // What comes back must be this stage's `main`; anything else is a miss, recompiled and
             // overwritten below.
-            if (cache.load(result.cache_key, cache_check, result.spirv) &&
+            if (cache.load(keys.key, keys.check, result.spirv) &&
                 spirv_has_entry_point(result.spirv, static_cast<uint32_t>(p.stage))) {
                 result.ok = true;
                 result.from_cache = true;
                 result.dependencies = sources.order();
+                result.dependency_hashes = content_hashes(sources);
                 return result;
             }
         } else {
             use_cache = false; // the full compile below reports the errors
         }
     }
-
-    // 2. Compile, link and generate SPIR-V.
     compile_glslang(in, sources, options, result);
     result.dependencies = sources.order();
-    if (result.ok && use_cache) cache.store(result.cache_key, cache_check, result.spirv);
+    result.dependency_hashes = content_hashes(sources);
+    if (result.ok && use_cache) cache.store(keys.key, keys.check, result.spirv);
     return result;
+}
+
+// --- Compiles in the child, and the caches that spare them ---
+
+// The files one compile read, each with the hash of its contents: the source first.
+using Manifest = std::vector<std::pair<fs::path, uint64_t>>;
+// The last few compiles of one file (the newest first), so that undoing an edit finds the old SPIR-V.
+using Manifests = std::vector<Manifest>;
+constexpr size_t kManifestVersions = 8;
+
+void add_version(Manifests& versions, const Manifest& m) {
+    versions.erase(std::remove(versions.begin(), versions.end(), m), versions.end());
+    versions.insert(versions.begin(), m);
+    if (versions.size() > kManifestVersions) versions.resize(kManifestVersions);
+}
+
+// Names a compile by everything but the files' contents: which file, how, from where.
+uint64_t manifest_key(const Prepared& p, const CompileOptions& options) {
+    Fnv f;
+    f.str("shroud-manifest-1");
+    f.str(compiler_version());
+    f.u64(static_cast<uint64_t>(p.stage));
+    f.u64(options.debug_info ? 1 : 0);
+    f.u64(options.defines.size());
+    for (const auto& [name, value] : options.defines) f.str(name), f.str(value);
+    f.str(p.path_str);
+    for (const fs::path& d : options.include_dirs) f.str(normalise(d).string());
+    for (const fs::path& r : p.roots) f.str(r.string());
+    return f.h;
+}
+
+// This process's copy of what it compiled, used when the disk cache is off (SHROUD_SHADER_CACHE="") so
+// that a compile is still paid once a process (a hot reload compiled ahead in a worker thread is found
+// by the rebuild): manifests by manifest key, SPIR-V by cache key. With the disk cache on, the disk is
+// the one cache, verified on every read.
+class MemoryCache {
+  public:
+    bool manifests(uint64_t key, Manifests& out) {
+        std::lock_guard lock(mutex_);
+        const auto it = manifests_.find(key);
+        if (it == manifests_.end()) return false;
+        out = it->second;
+        return true;
+    }
+    bool spirv(const CacheKeys& keys, std::vector<uint32_t>& out) {
+        std::lock_guard lock(mutex_);
+        const auto it = spirv_.find(keys.key);
+        if (it == spirv_.end() || it->second.first != keys.check) return false;
+        out = it->second.second;
+        return true;
+    }
+    void remember(uint64_t manifest_key, const Manifest& m, const CacheKeys& keys, const std::vector<uint32_t>& spirv) {
+        std::lock_guard lock(mutex_);
+        if (manifests_.size() > kMaxEntries || spirv_.size() > kMaxEntries) manifests_.clear(), spirv_.clear();
+        add_version(manifests_[manifest_key], m);
+        spirv_[keys.key] = {keys.check, spirv};
+    }
+
+  private:
+    static constexpr size_t kMaxEntries = 1024; // the sample graphs compile about 40 shaders
+    std::mutex mutex_;
+    std::map<uint64_t, Manifests> manifests_;
+    std::map<uint64_t, std::pair<uint32_t, std::vector<uint32_t>>> spirv_;
+};
+MemoryCache& memory_cache() {
+    static MemoryCache& cache = *new MemoryCache; // never destroyed: see compiler_version()
+    return cache;
+}
+
+fs::path manifest_path(const CompileOptions& options, uint64_t key) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%016llx.deps", static_cast<unsigned long long>(key));
+    return options.cache_dir / name;
+}
+
+constexpr std::string_view kManifestHeader = "shroud-deps 2\n";
+
+// "shroud-deps 2", then each version: lines "<16 hex digits> <absolute path>", and an empty line.
+bool read_manifests(const CompileOptions& options, uint64_t key, Manifests& out) {
+    out.clear();
+    if (options.cache_dir.empty()) return false;
+    const platform::InputFile f = platform::read_input_file(manifest_path(options, key), {.max_bytes = 1u << 20});
+    if (!f.ok() || f.bytes.compare(0, kManifestHeader.size(), kManifestHeader) != 0) return false;
+    std::istringstream in(f.bytes.substr(kManifestHeader.size()));
+    std::string line;
+    Manifest m;
+    while (std::getline(in, line)) {
+        if (line.empty()) {
+            if (!m.empty()) out.push_back(std::move(m));
+            m.clear();
+            continue;
+        }
+        if (line.size() < 18 || line[16] != ' ' || line[17] != '/') return false;
+        char* end = nullptr;
+        const std::string digits = line.substr(0, 16);
+        const uint64_t hash = std::strtoull(digits.c_str(), &end, 16);
+        if (!end || *end != '\0') return false;
+        m.emplace_back(fs::path(line.substr(17)), hash);
+    }
+    if (!m.empty()) out.push_back(std::move(m));
+    return !out.empty();
+}
+
+void write_manifests(const CompileOptions& options, uint64_t key, const Manifests& versions) {
+    if (options.cache_dir.empty()) return;
+    std::string text(kManifestHeader);
+    for (const Manifest& m : versions) {
+        for (const auto& [path, hash] : m) {
+            if (path.string().find('\n') != std::string::npos) return; // cannot be written as a line
+            char h[20];
+            std::snprintf(h, sizeof h, "%016llx ", static_cast<unsigned long long>(hash));
+            text += h + path.string() + "\n";
+        }
+        text += "\n";
+    }
+    std::error_code ec;
+    fs::create_directories(options.cache_dir, ec);
+    platform::write_file_atomic(manifest_path(options, key).string(), text, nullptr); // a cache: best effort
+}
+
+// The files of `m` as they are now (read through p.sources, so inside the roots and within the size
+// limits) match the hashes it recorded.
+bool manifest_holds(Prepared& p, const Manifest& m) {
+    if (m.empty() || m.front().first != p.path) return false;
+    for (const auto& [path, hash] : m) {
+        const SourceSet::File* file = p.sources.load(path, kMaxSourceBytes);
+        if (!file || fnv1a64(file->text.data(), file->text.size()) != hash) return false;
+    }
+    return true;
+}
+
+// Finds the compile in the memory cache or, through its manifest, in the disk cache, without running
+// the preprocessor.
+bool lookup(Prepared& p, const CompileOptions& options, uint64_t mkey, CompileResult& result) {
+    const bool memory = options.cache_dir.empty();
+    Manifests versions;
+    if (!(memory ? memory_cache().manifests(mkey, versions) : read_manifests(options, mkey, versions)))
+        return false;
+    const auto held = std::find_if(versions.begin(), versions.end(), [&](const Manifest& v) { return manifest_holds(p, v); });
+    if (held == versions.end()) return false;
+    const Manifest& m = *held;
+    std::vector<fs::path> files;
+    for (const auto& entry : m) files.push_back(entry.first);
+    const CacheKeys keys = cache_keys(p, options, files);
+    std::vector<uint32_t> spirv;
+    if (!(memory ? memory_cache().spirv(keys, spirv) : SpirvCache(options.cache_dir).load(keys.key, keys.check, spirv)))
+        return false;
+    if (!spirv_has_entry_point(spirv, static_cast<uint32_t>(p.stage))) return false;
+    result.ok = true;
+    result.from_cache = true;
+    result.spirv = std::move(spirv);
+    result.cache_key = keys.key;
+    result.dependencies = files;
+    for (const auto& entry : m) result.dependency_hashes.push_back(entry.second);
+    return true;
+}
+
+std::string seconds_text(std::chrono::milliseconds t) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g s", double(t.count()) / 1000.0);
+    return buf;
+}
+
+// A folder of this process's own for the child's output file, removed with it.
+struct TempFolder {
+    fs::path path;
+    TempFolder() {
+        static std::atomic<uint64_t> counter{0};
+        std::error_code ec;
+        path = fs::temp_directory_path(ec) /
+               ("shroud-shaderc-" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1)));
+        fs::remove_all(path, ec);
+        if (!fs::create_directories(path, ec)) path.clear();
+    }
+    ~TempFolder() {
+        std::error_code ec;
+        if (!path.empty()) fs::remove_all(path, ec);
+    }
+};
+
+// Runs options.compiler on the prepared file: its diagnostics become result's, its "dependency:" lines
+// the dependencies, its output file the SPIR-V.
+void compile_in_child(const Prepared& p, const CompileOptions& options, CompileResult& result) {
+    const auto error = [&](std::string message) { result.errors.push_back(p.path_str + ": error: " + std::move(message)); };
+    std::error_code ec;
+    if (!fs::is_regular_file(options.compiler, ec)) {
+        error("the shader compiler '" + options.compiler.string() +
+              "' was not found (build the shroud-shaderc target, or set SHROUD_SHADERC)");
+        return;
+    }
+    TempFolder tmp;
+    if (tmp.path.empty()) {
+        error("cannot make a temporary folder for the shader compiler's output");
+        return;
+    }
+    const fs::path out = tmp.path / "out.spv";
+    std::vector<std::string> args = {options.compiler.string()};
+    for (const fs::path& d : options.include_dirs) args.insert(args.end(), {"-I", d.string()});
+    for (const fs::path& r : p.roots) args.insert(args.end(), {"--read-root", r.string()});
+    for (const auto& [name, value] : options.defines)
+        args.insert(args.end(), {"-D", value.empty() ? name : name + "=" + value});
+    if (options.debug_info) args.push_back("-g");
+    args.insert(args.end(), {"--dependencies", "-o", out.string(), "--", p.path_str});
+    platform::ProcessLimits limits;
+    limits.cpu_seconds = uint64_t(options.time_limit.count() / 1000) + 2;
+#if !defined(__SANITIZE_ADDRESS__)
+    limits.address_space_bytes = options.memory_limit;
+#endif
+    const platform::ProcessResult run = platform::run_process(args, options.time_limit, false, limits);
+
+    std::istringstream lines(run.output);
+    std::string line, other;
+    Manifest deps;
+    while (std::getline(lines, line)) {
+        constexpr std::string_view kDep = "dependency: ";
+        if (line.compare(0, kDep.size(), kDep) == 0 && line.size() > kDep.size() + 17) {
+            const uint64_t hash = std::strtoull(line.substr(kDep.size(), 16).c_str(), nullptr, 16);
+            deps.emplace_back(fs::path(line.substr(kDep.size() + 17)), hash);
+        } else if (line.find(": error: ") != std::string::npos) {
+            result.errors.push_back(line);
+        } else if (line.find(": warning: ") != std::string::npos) {
+            result.warnings.push_back(line);
+        } else if (!line.empty()) {
+            other += line + "\n";
+        }
+    }
+    result.dependencies.clear(); // prepare() put the source there; the child's list starts with it
+    for (const auto& [path, hash] : deps) {
+        result.dependencies.push_back(path);
+        result.dependency_hashes.push_back(hash);
+    }
+    if (result.dependencies.empty()) result.dependencies.push_back(p.path);
+    if (!run.started) {
+        error("cannot run the shader compiler: " + run.output);
+    } else if (run.timed_out) {
+        error("the shader compiler ran past its " + seconds_text(options.time_limit) +
+              " limit and was stopped (an include or a macro that expands without end?)");
+    } else if (run.signal != 0) {
+        error("the shader compiler crashed (signal " + std::to_string(run.signal) + ": " + strsignal(run.signal) +
+              ") on this shader" + (other.empty() ? "" : "\n" + other));
+    } else if (run.exit_code != 0) {
+        if (result.errors.empty()) error("the shader compiler failed (exit " + std::to_string(run.exit_code) + ")" +
+                                         (other.empty() ? "" : ": " + other));
+    } else {
+        const platform::InputFile spv = platform::read_input_file(out, {.max_bytes = uint64_t(64) << 20});
+        if (!spv.ok() || spv.bytes.size() < 20 || spv.bytes.size() % 4 != 0) {
+            error("the shader compiler wrote no SPIR-V");
+            return;
+        }
+        result.spirv.resize(spv.bytes.size() / 4);
+        std::memcpy(result.spirv.data(), spv.bytes.data(), spv.bytes.size());
+        if (!spirv_has_entry_point(result.spirv, static_cast<uint32_t>(p.stage))) {
+            result.spirv.clear();
+            error("the shader compiler's SPIR-V has no entry point 'main' for this stage");
+            return;
+        }
+        result.ok = result.errors.empty();
+    }
+}
+
+} // namespace
+
+CompileResult compile_file(const fs::path& input, const CompileOptions& options) {
+    if (options.compiler.empty()) return compile_in_process(input, options);
+    CompileResult result;
+    Prepared p;
+    if (!prepare(input, options, p, result)) return result;
+    const uint64_t mkey = manifest_key(p, options);
+    if (lookup(p, options, mkey, result)) return result;
+    compile_in_child(p, options, result);
+    if (!result.ok) return result;
+    // Cached under the contents this process reads now, and only when they are the ones the child
+    // compiled (a file saved again meanwhile is compiled again next time).
+    Manifest m;
+    for (size_t i = 0; i < result.dependencies.size() && i < result.dependency_hashes.size(); ++i)
+        m.emplace_back(result.dependencies[i], result.dependency_hashes[i]);
+    if (!manifest_holds(p, m)) return result;
+    const CacheKeys keys = cache_keys(p, options, result.dependencies);
+    SpirvCache cache(options.cache_dir);
+    if (!cache.enabled()) {
+        memory_cache().remember(mkey, m, keys, result.spirv);
+        return result;
+    }
+    result.cache_key = keys.key;
+    if (cache.store(keys.key, keys.check, result.spirv)) {
+        Manifests versions;
+        read_manifests(options, mkey, versions);
+        add_version(versions, m);
+        write_manifests(options, mkey, versions);
+    }
+    return result;
+}
+
+std::chrono::milliseconds CompileOptions::default_time_limit() {
+    if (const char* env = std::getenv("SHROUD_SHADER_TIME_LIMIT"); env && *env) {
+        char* end = nullptr;
+        const double seconds = std::strtod(env, &end);
+        if (end && *end == '\0' && seconds > 0.0 && seconds < 86400.0)
+            return std::chrono::milliseconds(static_cast<int64_t>(seconds * 1000.0));
+    }
+    return std::chrono::milliseconds(30000);
+}
+
+fs::path CompileOptions::default_compiler() {
+    if (const char* env = std::getenv("SHROUD_SHADERC"); env && *env) return fs::path(env);
+    static const fs::path& found = *new fs::path([] {
+        std::error_code ec;
+        const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+        if (!ec && fs::is_regular_file(self.parent_path() / "shroud-shaderc", ec))
+            return self.parent_path() / "shroud-shaderc";
+#ifdef SHROUD_SHADERC_BUILD_PATH
+        if (fs::is_regular_file(SHROUD_SHADERC_BUILD_PATH, ec)) return fs::path(SHROUD_SHADERC_BUILD_PATH);
+#endif
+        return fs::path();
+    }());
+    return found;
 }
 
 } // namespace shroud::shader

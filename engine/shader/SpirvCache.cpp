@@ -9,6 +9,7 @@
 #include <string_view>
 #include <thread>
 
+#include "engine/platform/File.h"
 #include "engine/shader/ShaderCompiler.h"
 
 namespace shroud::shader {
@@ -19,6 +20,7 @@ namespace {
 
 constexpr uint32_t kMagic = 0x43524853; // "SHRC" little-endian
 constexpr uint32_t kSpirvMagic = 0x07230203;
+constexpr uintmax_t kMaxEntryBytes = uintmax_t(64) << 20; // the sample shaders' SPIR-V is < 100 KiB
 
 struct Header {
     uint32_t magic;
@@ -44,21 +46,18 @@ fs::path SpirvCache::path_for(uint64_t key) const {
 
 bool SpirvCache::load(uint64_t key, uint32_t check, std::vector<uint32_t>& spirv) const {
     if (!enabled()) return false;
-    const fs::path path = path_for(key);
-    std::error_code ec;
-    const auto size = fs::file_size(path, ec);
-    if (ec || size < sizeof(Header) + sizeof(uint32_t)) return false;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return false;
+    // Regular files of a sane size only (a FIFO or a huge file planted in the cache is a miss).
+    const platform::InputFile file = platform::read_input_file(path_for(key), {.max_bytes = kMaxEntryBytes});
+    const std::string& bytes = file.bytes;
+    if (!file.ok() || bytes.size() < sizeof(Header) + sizeof(uint32_t)) return false;
     Header header{};
-    if (!in.read(reinterpret_cast<char*>(&header), sizeof header)) return false;
+    std::memcpy(&header, bytes.data(), sizeof header);
     if (header.magic != kMagic || header.version != kSpirvCacheFormatVersion || header.key != key ||
         header.check != check)
         return false;
-    if (size != sizeof(Header) + uint64_t(header.word_count) * sizeof(uint32_t)) return false;
+    if (bytes.size() != sizeof(Header) + uint64_t(header.word_count) * sizeof(uint32_t)) return false;
     std::vector<uint32_t> words(header.word_count);
-    if (!in.read(reinterpret_cast<char*>(words.data()), std::streamsize(words.size() * sizeof(uint32_t))))
-        return false;
+    std::memcpy(words.data(), bytes.data() + sizeof header, words.size() * sizeof(uint32_t));
     if (words[0] != kSpirvMagic || checksum(words) != header.checksum) return false;
     spirv = std::move(words);
     return true;

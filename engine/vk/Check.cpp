@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 namespace shroud::vk {
 
@@ -58,10 +59,9 @@ const char* result_string(VkResult result) {
 namespace detail {
 
 void vk_check_failed(const char* call, VkResult result, const char* file, int line) {
-    std::fprintf(stderr, "%s:%d: Vulkan call '%s' failed: %s (%d)\n", file, line, call, result_string(result),
-                 static_cast<int>(result));
-    std::fflush(stderr);
-    std::abort();
+    throw VulkanError(std::string(file) + ":" + std::to_string(line) + ": Vulkan call '" + call +
+                          "' failed: " + result_string(result) + " (" + std::to_string(int(result)) + ")",
+                      result);
 }
 
 void assert_failed(const char* cond, const char* msg, const char* file, int line) {

@@ -2,7 +2,9 @@
 // Error checking for Vulkan calls and programmer errors.
 //
 // SHROUD_VK_CHECK(call): evaluates `call` (a VkResult expression) once. A negative result (an error
-// code) prints "file:line: Vulkan call 'call' failed: VK_ERROR_..." to stderr and aborts. Positive
+// code: out of memory, a lost device) throws VulkanError, "file:line: Vulkan call 'call' failed:
+// VK_ERROR_...", which a program's guarded_main (platform/Main.h) turns into a message and exit 1,
+// and a graph build into a failed build that leaves the last good graph running. Positive
 // results (VK_SUBOPTIMAL_KHR, VK_NOT_READY, VK_TIMEOUT, VK_INCOMPLETE) are not errors and pass;
 // code that must react to them (swapchain acquire/present, fences with timeouts) checks the result
 // itself instead of using this macro.
@@ -10,9 +12,21 @@
 // SHROUD_ASSERT(cond, msg): a programmer error (a broken precondition), never bad user content.
 // Active in every build type: prints "file:line: assertion 'cond' failed: msg" and aborts.
 
+#include <stdexcept>
+#include <string>
+
 #include <vulkan/vulkan.h>
 
 namespace shroud::vk {
+
+class VulkanError : public std::runtime_error {
+  public:
+    VulkanError(const std::string& what, VkResult result) : std::runtime_error(what), result_(result) {}
+    VkResult result() const { return result_; }
+
+  private:
+    VkResult result_;
+};
 
 // The enumerator's name ("VK_ERROR_DEVICE_LOST"); "VK_RESULT_<unknown>" for values it does not know.
 // The returned string is static.

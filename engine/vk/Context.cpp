@@ -456,6 +456,7 @@ Context::~Context() {
     if (device_) {
         vkDeviceWaitIdle(device_);
         immediate_ = {};
+        release_blocks();
         vkDestroyDevice(device_, nullptr);
     }
     if (messenger_) {
@@ -464,6 +465,126 @@ Context::~Context() {
         if (destroy_messenger) destroy_messenger(instance_, messenger_, nullptr);
     }
     if (instance_) vkDestroyInstance(instance_, nullptr);
+}
+
+VkResult Context::allocate_counted(VkDeviceSize size, uint32_t type, VkDeviceMemory* out) const {
+    VkDeviceSize before = memory_allocated_.load();
+    do {
+        if (size > memory_budget_ || before > memory_budget_ - size) return VK_ERROR_OUT_OF_DEVICE_MEMORY;
+    } while (!memory_allocated_.compare_exchange_weak(before, before + size));
+    if (allocation_count_.fetch_add(1) >= properties_.limits.maxMemoryAllocationCount) {
+        allocation_count_.fetch_sub(1);
+        memory_allocated_.fetch_sub(size);
+        return VK_ERROR_TOO_MANY_OBJECTS;
+    }
+    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    info.allocationSize = size;
+    info.memoryTypeIndex = type;
+    const VkResult r = vkAllocateMemory(device_, &info, nullptr, out);
+    if (r != VK_SUCCESS) {
+        allocation_count_.fetch_sub(1);
+        memory_allocated_.fetch_sub(size);
+    }
+    return r;
+}
+
+void Context::free_counted(VkDeviceMemory memory, VkDeviceSize size) const {
+    vkFreeMemory(device_, memory, nullptr);
+    allocation_count_.fetch_sub(1);
+    memory_allocated_.fetch_sub(size);
+}
+
+VkResult Context::sub_allocate(const VkMemoryRequirements& req, uint32_t type, SubAllocation& out) const {
+    SHROUD_ASSERT(req.size > 0 && req.size <= kSubAllocationLimit, "sub_allocate: size out of range");
+    const VkDeviceSize align = std::max<VkDeviceSize>(1, req.alignment);
+    std::lock_guard lock(blocks_mutex_);
+    // First fit in the blocks of this type, then a new block.
+    const auto take = [&](uint32_t index) {
+        SubBlock& b = blocks_[index];
+        for (size_t i = 0; i < b.free.size(); ++i) {
+            auto [offset, size] = b.free[i];
+            const VkDeviceSize start = (offset + align - 1) / align * align;
+            if (start + req.size > offset + size) continue;
+            // Split the free range around [start, start + req.size).
+            b.free.erase(b.free.begin() + std::ptrdiff_t(i));
+            if (start + req.size < offset + size)
+                b.free.insert(b.free.begin() + std::ptrdiff_t(i), {start + req.size, offset + size - start - req.size});
+            if (start > offset) b.free.insert(b.free.begin() + std::ptrdiff_t(i), {offset, start - offset});
+            ++b.live;
+            out = {b.memory, start, req.size, b.mapped ? static_cast<char*>(b.mapped) + start : nullptr, index};
+            return true;
+        }
+        return false;
+    };
+    for (uint32_t i = 0; i < blocks_.size(); ++i)
+        if (blocks_[i].memory && blocks_[i].type == type && take(i)) return VK_SUCCESS;
+    SubBlock block;
+    block.type = type;
+    block.size = kSubAllocationBlock;
+    VkResult r = allocate_counted(block.size, type, &block.memory);
+    if (r == VK_ERROR_OUT_OF_DEVICE_MEMORY) {
+        // No room in the budget for a whole block: one just large enough (64 KiB steps).
+        block.size = (req.size + align + 0xffff) & ~VkDeviceSize(0xffff);
+        r = allocate_counted(block.size, type, &block.memory);
+    }
+    if (r != VK_SUCCESS) return r;
+    if (memory_properties_.memoryTypes[type].propertyFlags & VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT) {
+        if (r = vkMapMemory(device_, block.memory, 0, VK_WHOLE_SIZE, 0, &block.mapped); r != VK_SUCCESS) {
+            free_counted(block.memory, block.size);
+            return r;
+        }
+    }
+    set_name(block.memory, "small resources block");
+    block.free = {{0, block.size}};
+    uint32_t index = 0;
+    while (index < blocks_.size() && blocks_[index].memory) ++index;
+    if (index == blocks_.size()) blocks_.emplace_back();
+    blocks_[index] = std::move(block);
+    take(index);
+    return VK_SUCCESS;
+}
+
+void Context::sub_free(const SubAllocation& a) const {
+    if (!a.valid()) return;
+    std::lock_guard lock(blocks_mutex_);
+    SHROUD_ASSERT(a.block < blocks_.size() && blocks_[a.block].memory == a.memory, "sub_free: not a live range");
+    SubBlock& b = blocks_[a.block];
+    auto at = std::lower_bound(b.free.begin(), b.free.end(), std::pair{a.offset, VkDeviceSize(0)});
+    at = b.free.insert(at, {a.offset, a.size});
+    // Coalesce with the neighbours.
+    if (at + 1 != b.free.end() && at->first + at->second == (at + 1)->first) {
+        at->second += (at + 1)->second;
+        b.free.erase(at + 1);
+    }
+    if (at != b.free.begin() && (at - 1)->first + (at - 1)->second == at->first) {
+        (at - 1)->second += at->second;
+        b.free.erase(at);
+    }
+    if (--b.live > 0) return;
+    // An empty block goes back unless it is the only one of its type (kept for the next rebuild).
+    const bool another = std::any_of(blocks_.begin(), blocks_.end(), [&](const SubBlock& o) {
+        return &o != &b && o.memory && o.type == b.type;
+    });
+    if (another) {
+        if (b.mapped) vkUnmapMemory(device_, b.memory);
+        free_counted(b.memory, b.size);
+        b = SubBlock{};
+    }
+}
+
+uint32_t Context::sub_allocation_blocks() const {
+    std::lock_guard lock(blocks_mutex_);
+    return uint32_t(std::count_if(blocks_.begin(), blocks_.end(), [](const SubBlock& b) { return b.memory != VK_NULL_HANDLE; }));
+}
+
+void Context::release_blocks() {
+    std::lock_guard lock(blocks_mutex_);
+    for (SubBlock& b : blocks_) {
+        if (!b.memory) continue;
+        if (b.mapped) vkUnmapMemory(device_, b.memory);
+        free_counted(b.memory, b.size);
+        b = SubBlock{};
+    }
 }
 
 VKAPI_ATTR VkBool32 VKAPI_CALL Context::debug_callback(VkDebugUtilsMessageSeverityFlagBitsEXT severity,

@@ -110,6 +110,30 @@ class Context {
     VkDeviceSize memory_budget() const { return memory_budget_; }
     VkDeviceSize memory_allocated() const { return memory_allocated_.load(); }
 
+    // Small resources' memory. A buffer or image under kSubAllocationLimit bytes takes a range of a
+    // shared block (kSubAllocationBlock bytes, one list of blocks per memory type; host-visible
+    // blocks are mapped once, whole), so a scene and its graph make a few dozen vkAllocateMemory calls
+    // however many small buffers they have: real drivers cap allocations (maxMemoryAllocationCount,
+    // often 4096) and warn about small ones. Blocks count toward the budget like any allocation; where
+    // the budget has no room for a whole block, a block just large enough is made.
+    static constexpr VkDeviceSize kSubAllocationLimit = VkDeviceSize(1) << 20;
+    static constexpr VkDeviceSize kSubAllocationBlock = VkDeviceSize(4) << 20;
+    struct SubAllocation {
+        VkDeviceMemory memory = VK_NULL_HANDLE; // the block's
+        VkDeviceSize offset = 0, size = 0;
+        void* mapped = nullptr; // host-visible blocks: the range's bytes
+        uint32_t block = 0;     // for sub_free()
+        bool valid() const { return memory != VK_NULL_HANDLE; }
+    };
+    // A range of `requirements.size` bytes at `requirements.alignment` in memory type `type`.
+    // VK_ERROR_OUT_OF_DEVICE_MEMORY past the budget, VK_ERROR_TOO_MANY_OBJECTS past
+    // maxMemoryAllocationCount. Thread-safe.
+    VkResult sub_allocate(const VkMemoryRequirements& requirements, uint32_t type, SubAllocation& out) const;
+    void sub_free(const SubAllocation& allocation) const;
+    // vkAllocateMemory allocations this context holds now (dedicated ones and blocks).
+    uint32_t allocation_count() const { return allocation_count_.load(); }
+    uint32_t sub_allocation_blocks() const;
+
     // The first memory type allowed by `type_bits` (VkMemoryRequirements::memoryTypeBits) with all of
     // `properties`; UINT32_MAX when none.
     uint32_t find_memory_type(uint32_t type_bits, VkMemoryPropertyFlags properties) const;
@@ -141,7 +165,23 @@ class Context {
     bool validation_ = false;
     VkDeviceSize memory_budget_ = ~VkDeviceSize(0);
     mutable std::atomic<VkDeviceSize> memory_allocated_{0};
+    mutable std::atomic<uint32_t> allocation_count_{0};
     friend class Memory;
+    // Allocates `size` bytes of `type` under the budget and maxMemoryAllocationCount, counting both.
+    VkResult allocate_counted(VkDeviceSize size, uint32_t type, VkDeviceMemory* out) const;
+    void free_counted(VkDeviceMemory memory, VkDeviceSize size) const;
+
+    struct SubBlock {
+        VkDeviceMemory memory = VK_NULL_HANDLE;
+        VkDeviceSize size = 0; // kSubAllocationBlock, or less when the budget had no room for one
+        uint32_t type = 0;
+        void* mapped = nullptr;
+        std::vector<std::pair<VkDeviceSize, VkDeviceSize>> free; // (offset, size), sorted, coalesced
+        uint32_t live = 0;                                       // ranges handed out
+    };
+    mutable std::mutex blocks_mutex_;
+    mutable std::vector<SubBlock> blocks_; // a freed block keeps its slot (memory null) until reused
+    void release_blocks();
 
     // What immediate_submit() records into and waits on; destroyed before the device.
     struct ImmediateSubmit {

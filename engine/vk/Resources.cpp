@@ -2,18 +2,33 @@
 
 #include "engine/vk/Check.h"
 
+#include <algorithm>
 #include <cstring>
+#include <string>
 
 namespace shroud::vk {
 namespace {
 
-// What create() adds to try_create(): a failure of the driver aborts (see Resources.h).
+// What create() adds to try_create(): a failure throws VulkanError naming what could not be made,
+// its size and the budget (see Resources.h), which ends a program with that message and exit 1.
 template <class TryCreate>
-auto or_abort(TryCreate&& try_create) {
+auto or_throw(const Context& context, const std::string& what, VkDeviceSize bytes, TryCreate&& try_create) {
     VkResult r = VK_SUCCESS;
     auto object = try_create(&r);
-    SHROUD_VK_CHECK(r);
+    if (r < 0) {
+        std::string message = "cannot create " + what;
+        if (bytes) message += " (" + std::to_string(bytes) + " bytes";
+        if (bytes && context.memory_budget() != ~VkDeviceSize(0))
+            message += "; " + std::to_string(context.memory_allocated() >> 10) + " KiB of a " +
+                       std::to_string(context.memory_budget() >> 20) + " MiB device-memory budget in use";
+        if (bytes) message += ")";
+        throw VulkanError(message + ": " + result_string(r), r);
+    }
     return object;
+}
+
+std::string named(const char* kind, const char* name) {
+    return std::string(kind) + (name && *name ? std::string(" '") + name + "'" : std::string());
 }
 
 } // namespace
@@ -66,33 +81,14 @@ VkImageAspectFlags format_aspects(VkFormat format) {
 
 // ---- Memory ------------------------------------------------------------------------------------
 
-namespace {
-
-// The one place device memory is allocated: the budget is checked and counted here.
-VkResult allocate_memory(const Context& context, VkDeviceSize size, uint32_t type, VkDeviceMemory* out,
-                         std::atomic<VkDeviceSize>& allocated, VkDeviceSize budget) {
-    VkDeviceSize before = allocated.load();
-    do {
-        if (size > budget || before > budget - size) return VK_ERROR_OUT_OF_DEVICE_MEMORY;
-    } while (!allocated.compare_exchange_weak(before, before + size));
-    VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    info.allocationSize = size;
-    info.memoryTypeIndex = type;
-    const VkResult r = vkAllocateMemory(context.device(), &info, nullptr, out);
-    if (r != VK_SUCCESS) allocated.fetch_sub(size);
-    return r;
-}
-
-} // namespace
-
 Memory Memory::allocate(const Context& context, VkDeviceSize size, uint32_t memory_type_index,
                         const char* name) {
     SHROUD_ASSERT(size > 0, "Memory::allocate: size must be > 0");
     SHROUD_ASSERT(memory_type_index < context.memory_properties().memoryTypeCount,
                   "Memory::allocate: memory type index out of range");
     VkDeviceMemory memory = VK_NULL_HANDLE;
-    SHROUD_VK_CHECK(allocate_memory(context, size, memory_type_index, &memory, context.memory_allocated_,
-                                    context.memory_budget_));
+    // The budget and the allocation count are checked and counted by the context.
+    SHROUD_VK_CHECK(context.allocate_counted(size, memory_type_index, &memory));
     Memory m;
     m.memory_ = {Allocation{&context, size}, memory};
     m.type_ = memory_type_index;
@@ -116,8 +112,7 @@ Memory Memory::try_allocate(const Context& context, const VkMemoryRequirements& 
         return m;
     }
     VkDeviceMemory memory = VK_NULL_HANDLE;
-    *result = allocate_memory(context, requirements.size, type, &memory, context.memory_allocated_,
-                              context.memory_budget_);
+    *result = context.allocate_counted(requirements.size, type, &memory);
     if (*result != VK_SUCCESS) return m;
     m.memory_ = {Allocation{&context, requirements.size}, memory};
     m.type_ = type;
@@ -125,9 +120,8 @@ Memory Memory::try_allocate(const Context& context, const VkMemoryRequirements& 
     return m;
 }
 
-void Memory::free(Allocation allocation, VkDeviceMemory memory, const VkAllocationCallbacks* allocator) {
-    vkFreeMemory(allocation.context->device(), memory, allocator);
-    allocation.context->memory_allocated_.fetch_sub(allocation.size);
+void Memory::free(Allocation allocation, VkDeviceMemory memory, const VkAllocationCallbacks*) {
+    allocation.context->free_counted(memory, allocation.size);
 }
 
 // ---- Image -------------------------------------------------------------------------------------
@@ -174,19 +168,35 @@ Image Image::try_create_unbound(const Context& context, const ImageDesc& desc, V
 }
 
 Image Image::create_unbound(const Context& context, const ImageDesc& desc) {
-    return or_abort([&](VkResult* r) { return try_create_unbound(context, desc, r); });
+    return or_throw(context, named("image", desc.name), 0,
+                    [&](VkResult* r) { return try_create_unbound(context, desc, r); });
 }
 
 Image Image::create(const Context& context, const ImageDesc& desc) {
-    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
+    const VkDeviceSize bytes =
+        VkDeviceSize(desc.extent.width) * desc.extent.height * std::max(1u, format_texel_size(desc.format));
+    return or_throw(context, named("image", desc.name), bytes, [&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 Image Image::try_create(const Context& context, const ImageDesc& desc, VkResult* result) {
     Image img = try_create_unbound(context, desc, result);
     if (*result != VK_SUCCESS) return img;
+    const VkMemoryRequirements req = img.memory_requirements();
+    if (req.size <= Context::kSubAllocationLimit) {
+        const uint32_t type = context.find_memory_type(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+        if (type == UINT32_MAX) {
+            *result = VK_ERROR_FEATURE_NOT_PRESENT;
+            return Image{};
+        }
+        *result = img.owned_slice_.allocate(context, req, type);
+        if (*result != VK_SUCCESS) return Image{};
+        *result = img.try_bind(img.owned_slice_.get().memory, img.owned_slice_.get().offset);
+        if (*result != VK_SUCCESS) return Image{};
+        return img;
+    }
     const std::string memory_name = img.name_ + " memory";
-    img.owned_memory_ = Memory::try_allocate(
-        context, img.memory_requirements(), VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, memory_name.c_str(), result);
+    img.owned_memory_ = Memory::try_allocate(context, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT,
+                                             memory_name.c_str(), result);
     if (*result != VK_SUCCESS) return Image{};
     *result = img.try_bind(img.owned_memory_.memory(), 0);
     if (*result != VK_SUCCESS) return Image{};
@@ -278,6 +288,15 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
         break;
     }
     SHROUD_ASSERT(type != UINT32_MAX, "Buffer: no memory type fits the requested BufferMemory");
+    if (req.size <= Context::kSubAllocationLimit) {
+        // A range of a shared block, mapped with it.
+        *result = b.slice_.allocate(context, req, type);
+        if (*result != VK_SUCCESS) return Buffer{};
+        *result = vkBindBufferMemory(context.device(), buffer, b.slice_.get().memory, b.slice_.get().offset);
+        if (*result != VK_SUCCESS) return Buffer{};
+        b.mapped_ = desc.memory != BufferMemory::device_local ? b.slice_.get().mapped : nullptr;
+        return b;
+    }
     const std::string memory_name = std::string(desc.name ? desc.name : "buffer") + " memory";
     req.memoryTypeBits = 1u << type;
     b.memory_ = Memory::try_allocate(context, req, 0, memory_name.c_str(), result);
@@ -292,7 +311,8 @@ Buffer Buffer::try_create(const Context& context, const BufferDesc& desc, VkResu
 }
 
 Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
-    return or_abort([&](VkResult* r) { return try_create(context, desc, r); });
+    return or_throw(context, named("buffer", desc.name), desc.size,
+                    [&](VkResult* r) { return try_create(context, desc, r); });
 }
 
 // ---- Sampler -----------------------------------------------------------------------------------

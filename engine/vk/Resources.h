@@ -5,8 +5,10 @@
 // Every object borrows the Context it was created from; destroy it before the Context. Destruction
 // is immediate (no deferred deletion): the caller makes sure the GPU no longer uses the object, e.g.
 // by waiting on the frame's fence. A default-constructed or moved-from object is empty (valid() is
-// false) and its destructor does nothing. Creation failures of the driver (out of memory) abort
-// through SHROUD_VK_CHECK; an impossible request (no memory type) is a SHROUD_ASSERT.
+// false) and its destructor does nothing. Creation failures of the driver (out of memory, past the
+// budget) throw VulkanError naming the object and its size (engine/vk/Check.h): a program ends with
+// that message and exit 1, a graph build fails and keeps the last good graph; an impossible request
+// (no memory type) is a SHROUD_ASSERT.
 
 #include "engine/vk/Context.h"
 #include "engine/vk/Unique.h"
@@ -16,6 +18,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace shroud::vk {
@@ -41,7 +44,7 @@ class Memory {
     // `properties`. Asserts when there is none.
     static Memory allocate(const Context& context, const VkMemoryRequirements& requirements,
                            VkMemoryPropertyFlags properties, const char* name);
-    // Like allocate(), but a failure is returned instead of aborting: an invalid Memory, with `result`
+    // Like allocate(), but a failure is returned instead of thrown: an invalid Memory, with `result`
     // set to the driver's error, VK_ERROR_OUT_OF_DEVICE_MEMORY past Context::memory_budget(), or
     // VK_ERROR_FEATURE_NOT_PRESENT when no memory type has `properties`.
     static Memory try_allocate(const Context& context, const VkMemoryRequirements& requirements,
@@ -65,6 +68,37 @@ class Memory {
     uint32_t type_ = 0;
 };
 
+// A range of one of the context's shared blocks (Context::sub_allocate), returned when destroyed.
+class SubMemory {
+  public:
+    SubMemory() = default;
+    ~SubMemory() { reset(); }
+    SubMemory(SubMemory&& o) noexcept : context_(std::exchange(o.context_, nullptr)), range_(o.range_) {}
+    SubMemory& operator=(SubMemory&& o) noexcept {
+        if (this != &o) {
+            reset();
+            context_ = std::exchange(o.context_, nullptr);
+            range_ = o.range_;
+        }
+        return *this;
+    }
+    VkResult allocate(const Context& context, const VkMemoryRequirements& requirements, uint32_t type) {
+        reset();
+        const VkResult r = context.sub_allocate(requirements, type, range_);
+        if (r == VK_SUCCESS) context_ = &context;
+        return r;
+    }
+    const Context::SubAllocation& get() const { return range_; }
+
+  private:
+    void reset() {
+        if (context_) context_->sub_free(range_);
+        context_ = nullptr;
+    }
+    const Context* context_ = nullptr;
+    Context::SubAllocation range_;
+};
+
 // Description of a 2D image. Zero/default fields mean defaults.
 struct ImageDesc {
     VkFormat format = VK_FORMAT_UNDEFINED;
@@ -86,7 +120,7 @@ class Image {
     static Image create_unbound(const Context& context, const ImageDesc& desc);
     // One step: creates the image, allocates its own device-local memory and binds it.
     static Image create(const Context& context, const ImageDesc& desc);
-    // The same, returning an invalid Image and the VkResult instead of aborting when the image or its
+    // The same, returning an invalid Image and the VkResult instead of throwing when the image or its
     // memory cannot be had (out of memory, or too large for the device).
     static Image try_create(const Context& context, const ImageDesc& desc, VkResult* result);
     static Image try_create_unbound(const Context& context, const ImageDesc& desc, VkResult* result);
@@ -102,7 +136,7 @@ class Image {
     // if it wrote, its write access), so the new writes cannot overtake the old accesses.
     void bind(VkDeviceMemory memory, VkDeviceSize offset);
     // The same, returning the driver's error (out of memory for the bind or the view) instead of
-    // aborting; the image is then left unbound.
+    // throwing; the image is then left unbound.
     VkResult try_bind(VkDeviceMemory memory, VkDeviceSize offset);
 
     bool valid() const { return static_cast<bool>(image_); }
@@ -127,7 +161,8 @@ class Image {
     std::string name_;
     bool bound_ = false;
     // Destroyed in reverse order: the view, the image, then the memory it was bound to.
-    Memory owned_memory_; // empty when bound to external memory
+    Memory owned_memory_; // empty when bound to external memory or to a range of a shared block
+    SubMemory owned_slice_; // a small image's range of a shared block
     Unique<vkDestroyImage> image_;
     Unique<vkDestroyImageView> view_;
 };
@@ -145,12 +180,13 @@ struct BufferDesc {
     const char* name = nullptr;
 };
 
-// A buffer with its own dedicated memory.
+// A buffer: one under Context::kSubAllocationLimit bytes takes a range of a shared block, a larger
+// one memory of its own.
 class Buffer {
   public:
     Buffer() = default;
     static Buffer create(const Context& context, const BufferDesc& desc);
-    // The same, returning an invalid Buffer and the VkResult instead of aborting when it cannot be had.
+    // The same, returning an invalid Buffer and the VkResult instead of throwing when it cannot be had.
     static Buffer try_create(const Context& context, const BufferDesc& desc, VkResult* result);
 
     bool valid() const { return static_cast<bool>(buffer_); }
@@ -165,6 +201,7 @@ class Buffer {
     void* mapped_ = nullptr; // unmapped when the memory is freed
     // Destroyed in reverse order: the buffer, then its memory.
     Memory memory_;
+    SubMemory slice_;
     Unique<vkDestroyBuffer> buffer_;
 };
 

@@ -7,6 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
+#include <limits>
+#include <sys/stat.h>
 #include <filesystem>
 #include <utility>
 
@@ -139,6 +145,61 @@ TEST(Reference, CacheRoundTrip) {
     c.scene.instances[1].model[3].y += 0.01f;
     p.radius = 0.6f;
     EXPECT_NE(k, reference::reference_key(c.scene, c.view, c.gbuffer, p));
+}
+
+// The cache is verified like the SPIR-V cache: an entry that is a FIFO (which would block a read), a
+// folder, truncated, has a flipped byte or holds NaN is a miss, traced again and replaced, and leaves no
+// temporary file.
+TEST(Reference, BadCacheEntriesAreTracedAgainAndReplaced) {
+    namespace fs = std::filesystem;
+    Ceiling c = ceiling_case(0.3f);
+    reference::ReferenceParams p;
+    p.rays = 16;
+    const fs::path dir = fs::path(SHROUD_AOBENCH_CACHE) / "bad-entries";
+    fs::remove_all(dir);
+    std::string error;
+    bool cached = true;
+    const std::vector<float> good = reference::cached_reference_ao(c.scene, c.view, c.gbuffer, p, dir, &error, &cached);
+    ASSERT_FALSE(good.empty()) << error;
+    char name[32];
+    std::snprintf(name, sizeof name, "%016llx.ao",
+                  static_cast<unsigned long long>(reference::reference_key(c.scene, c.view, c.gbuffer, p)));
+    const fs::path entry = dir / name;
+    ASSERT_TRUE(fs::is_regular_file(entry));
+    const auto bytes = [&] {
+        std::ifstream in(entry, std::ios::binary);
+        return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    };
+    const std::string whole = bytes();
+    const auto put = [&](const std::string& text) {
+        fs::remove_all(entry);
+        std::ofstream(entry, std::ios::binary) << text;
+    };
+    float nan = std::numeric_limits<float>::quiet_NaN();
+    std::string with_nan = whole;
+    std::memcpy(with_nan.data() + whole.size() - 4, &nan, 4);
+    std::string flipped = whole;
+    flipped[whole.size() / 2] ^= 0x10;
+    const std::vector<std::pair<std::string, std::function<void()>>> cases = {
+        {"truncated", [&] { put(whole.substr(0, whole.size() - 8)); }},
+        {"flipped byte", [&] { put(flipped); }},
+        {"NaN", [&] { put(with_nan); }},
+        {"folder", [&] { fs::remove_all(entry); fs::create_directories(entry / "x"); }},
+        {"FIFO", [&] { fs::remove_all(entry); ASSERT_EQ(::mkfifo(entry.c_str(), 0600), 0); }},
+    };
+    for (const auto& [what, spoil] : cases) {
+        spoil();
+        const std::vector<float> again =
+            reference::cached_reference_ao(c.scene, c.view, c.gbuffer, p, dir, &error, &cached);
+        EXPECT_FALSE(cached) << what;
+        EXPECT_EQ(again, good) << what;
+        if (what != "folder") { // a folder in its place cannot be replaced by a rename; it stays a miss
+            EXPECT_EQ(bytes(), whole) << what << ": the entry was not replaced";
+        }
+        for (const auto& e : fs::directory_iterator(dir))
+            EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << what << ": " << e.path();
+    }
+    fs::remove_all(dir);
 }
 
 TEST(Reference, RejectsInconsistentGBuffer) {

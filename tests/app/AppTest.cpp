@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -167,6 +168,28 @@ TEST(App, SignalsEndTheRunWithinASecondAndKeepWhatWasWritten) {
 // Faults a user can meet: a device without a required feature, device memory running out (simulated
 // with a budget), a graph file that is not there. Each is a message and exit status 1, no crash, and no
 // frame written.
+// A shader-declared pass whose shader does not compile is reported at the shader's own line, as
+// shroud-graph check reports it, with a note at the graph line that names it.
+TEST(App, AShaderErrorIsReportedInTheShader) {
+    const std::string dir = temp_dir("shader_error");
+    fs::copy(std::string(SHROUD_SOURCE_DIR) + "/assets/graphs", dir + "/graphs", fs::copy_options::recursive);
+    fs::copy(std::string(SHROUD_SOURCE_DIR) + "/shaders", dir + "/shaders", fs::copy_options::recursive);
+    const std::string frag = dir + "/shaders/examples/fog.frag";
+    std::string text = read_file(frag);
+    const size_t line = 1 + size_t(std::count(text.begin(), text.begin() + std::ptrdiff_t(text.find("void main()")), '\n'));
+    text.replace(text.find("void main()"), 11, "void main() { nope; }\nvoid other()");
+    std::ofstream(frag) << text;
+    const Exit e = run({kRts, "--headless", "--frames", "1", "--graph", dir + "/graphs/fog.toml", "--shaders",
+                        dir + "/shaders", "--out", dir + "/out"},
+                       {"SHROUD_VALIDATION=0"}, dir, "shader_error");
+    EXPECT_EQ(e.code, 1) << e.err;
+    EXPECT_NE(e.err.find("shaders/examples/fog.frag:" + std::to_string(line) + ":1: error: 'nope' : undeclared identifier"),
+              std::string::npos)
+        << e.err;
+    EXPECT_NE(e.err.find("fog.toml:11:10: note: pass 'fog' uses this shader"), std::string::npos) << e.err;
+    EXPECT_EQ(e.err.find("<graph>"), std::string::npos) << e.err;
+}
+
 TEST(App, FaultsGiveAMessageAndExitOne) {
     const std::string dir = temp_dir("faults");
     struct Case {
@@ -181,6 +204,11 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
          "lacks the Vulkan 1.3 feature synchronization2"},
         {"out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=12"}, "out of device memory"},
         {"scene out of device memory", {}, {"SHROUD_DEVICE_MEMORY_BUDGET_MB=2"}, "cannot be allocated"},
+        // Nothing fits, not even the first small buffer (this aborted): the object and the budget named.
+        {"no device memory at all",
+         {},
+         {"SHROUD_DEVICE_MEMORY_BUDGET_MB=0"},
+         "error: cannot create buffer 'frame uniforms 0' (352 bytes; 0 KiB of a 0 MiB device-memory budget in use)"},
         {"missing graph", {"--graph", dir + "/no_such_graph.toml"}, {}, "cannot open graph file"},
     };
     for (const Case& c : cases) {

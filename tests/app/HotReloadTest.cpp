@@ -151,14 +151,49 @@ TEST(HotReload, AShaderDeclaredPassReloadsWithItsShader) {
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
 }
 
+// An edit that takes a shader past the device's limits (here 40 samplers, where lavapipe has 32 and
+// crashed) is refused at the shader's line before any pipeline exists; the last good graph runs on.
+TEST(HotReload, AShaderPastTheDeviceLimitsIsRefusedAndTheGraphRunsOn) {
+    Session s;
+    ASSERT_NO_FATAL_FAILURE(s.start("limits", {"SHROUD_VALIDATION=1"}, "fog.toml"));
+    const std::string frag = s.shaders + "/examples/fog.frag";
+    std::string text = read_file(frag);
+    std::string samplers, sum;
+    for (int i = 0; i < 40; ++i) {
+        samplers += "layout(set = 0, binding = " + std::to_string(20 + i) + ") uniform sampler2D extra" +
+                    std::to_string(i) + ";\n";
+        sum += " + texture(extra" + std::to_string(i) + ", vec2(0.5)).r";
+    }
+    text.replace(text.find("void main()"), 0, samplers + "float extras() { return 0.0" + sum + "; }\n");
+    text.replace(text.find("{", text.find("void main()")) + 1, 0, " float used_extras = extras();");
+    write(frag, text);
+    EXPECT_TRUE(s.expect_and_keep_running("samplers; the device allows")) << read_file(s.child.err_path);
+    EXPECT_EQ(read_file(s.child.err_path).find("hot reload: reloaded"), std::string::npos)
+        << read_file(s.child.err_path);
+    const Exit e = s.stop();
+    EXPECT_EQ(e.code, 128 + SIGTERM) << e.err;
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
+}
+
+// A stand-in for shroud-shaderc in a fresh folder: the real compiler until the file `marker` exists,
+// then `misbehave` (a shell command). Every compile runs in the compiler child, so the program must
+// start with a working one. Returns the stand-in's path.
+std::string stand_in_compiler(const std::string& folder, const std::string& marker, const std::string& misbehave) {
+    const std::string tools = temp_dir(folder);
+    const std::string fake = tools + "/shroud-shaderc";
+    std::ofstream(fake) << "#!/bin/sh\n[ -e '" << marker << "' ] && " << misbehave << "\nexec '" << SHROUD_SHADERC_PATH
+                        << "' \"$@\"\n";
+    fs::permissions(fake, fs::perms::owner_all);
+    return fake;
+}
+
 // A shader compiler that crashes (as glslang can on malformed input) is reported; the program runs on.
 TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
-    const std::string tools = temp_dir("crashing_tool");
-    const std::string fake = tools + "/shroud-shaderc";
-    std::ofstream(fake) << "#!/bin/sh\nkill -SEGV $$\n";
-    fs::permissions(fake, fs::perms::owner_all);
+    const std::string marker = temp_dir("crash_marker") + "/crash-now";
+    const std::string fake = stand_in_compiler("crashing_tool", marker, "kill -SEGV $$");
     Session s;
     ASSERT_NO_FATAL_FAILURE(s.start("crash", {"SHROUD_VALIDATION=0", "SHROUD_SHADERC=" + fake}));
+    std::ofstream(marker) << "";
     const std::string frag = s.shaders + "/ssao/blur_packed.frag";
     write(frag, read_file(frag) + "\n// edited\n");
     EXPECT_TRUE(s.expect_and_keep_running("crashed the shader compiler")) << read_file(s.child.err_path);
@@ -170,6 +205,32 @@ TEST(HotReload, CrashingShaderCompilerDoesNotStopTheProgram) {
     EXPECT_TRUE(e.err.find("interrupted by signal 15") != std::string::npos ||
                 e.err.find("still running a second after the signal") != std::string::npos)
         << e.err;
+}
+
+// A compile that never ends runs in the compiler child, off the frame loop: frames go on while it
+// runs, and it is stopped at the time limit and reported as a time-out, not a crash.
+TEST(HotReload, AHangingShaderCompileKeepsFramesGoingAndIsATimeOut) {
+    const std::string marker = temp_dir("hang_marker") + "/hang-now";
+    const std::string fake = stand_in_compiler("hanging_tool", marker, "exec sleep 600");
+    Session s;
+    ASSERT_NO_FATAL_FAILURE(
+        s.start("hang", {"SHROUD_VALIDATION=0", "SHROUD_SHADERC=" + fake, "SHROUD_SHADER_TIME_LIMIT=4"}));
+    std::ofstream(marker) << "";
+    const std::string frag = s.shaders + "/ssao/blur_packed.frag";
+    write(frag, read_file(frag) + "\n// edited\n");
+    const std::string timed_out = "ran past its 4 s limit and was stopped";
+    EXPECT_TRUE(s.expect_and_keep_running(timed_out)) << read_file(s.child.err_path);
+    const std::string err = read_file(s.child.err_path);
+    const size_t compiling = err.find("hot reload: compiling blur_packed.frag");
+    const size_t stopped = err.find(timed_out);
+    ASSERT_NE(compiling, std::string::npos) << err;
+    ASSERT_NE(stopped, std::string::npos) << err;
+    // 4 s of frames at 160x90 while the child hung (a line every 30 frames; about 12 lines in a
+    // release build, fewer under ASan on a busy machine), where a blocking compile renders none.
+    EXPECT_GE(count(err.substr(compiling, stopped - compiling), "shroud-rts: frame "), 1u) << err;
+    EXPECT_EQ(err.find("crashed", compiling), std::string::npos) << err;
+    const Exit e = s.stop();
+    EXPECT_EQ(e.code, 128 + SIGTERM) << e.err;
 }
 
 } // namespace

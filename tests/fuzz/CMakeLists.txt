@@ -2,7 +2,7 @@
 # UBSan) each is a libFuzzer binary, shroud_fuzz_<name>, run by tools/fuzz.sh. In every other build
 # each is a replay binary, shroud_fuzz_replay_<name>, and a test that runs it over the inputs the
 # fuzzer started from (assets/, shaders/, tests/) and every crash it found (regressions/<name>/).
-set(SHROUD_FUZZ_TARGETS graph gltf shader_include spirv_cache)
+set(SHROUD_FUZZ_TARGETS graph gltf shader_include spirv_cache shader_pass)
 set(SHROUD_FUZZ_SOURCES_graph GraphFuzz.cpp)
 set(SHROUD_FUZZ_LIBS_graph shroud_graph)
 set(SHROUD_FUZZ_SOURCES_gltf GltfFuzz.cpp)
@@ -11,12 +11,15 @@ set(SHROUD_FUZZ_SOURCES_shader_include ShaderIncludeFuzz.cpp)
 set(SHROUD_FUZZ_LIBS_shader_include shroud_vk)
 set(SHROUD_FUZZ_SOURCES_spirv_cache SpirvCacheFuzz.cpp)
 set(SHROUD_FUZZ_LIBS_spirv_cache shroud_vk)
+set(SHROUD_FUZZ_SOURCES_shader_pass ShaderPassFuzz.cpp)
+set(SHROUD_FUZZ_LIBS_shader_pass shroud_render)
 
 # What each replay test runs over, besides regressions/<name>/.
 set(SHROUD_FUZZ_REPLAY_graph ${PROJECT_SOURCE_DIR}/assets/graphs ${PROJECT_SOURCE_DIR}/tests/graph/data)
 set(SHROUD_FUZZ_REPLAY_gltf ${PROJECT_SOURCE_DIR}/assets/models)
 set(SHROUD_FUZZ_REPLAY_shader_include ${PROJECT_SOURCE_DIR}/shaders)
 set(SHROUD_FUZZ_REPLAY_spirv_cache ${CMAKE_CURRENT_SOURCE_DIR}/regressions/spirv_cache)
+set(SHROUD_FUZZ_REPLAY_shader_pass ${CMAKE_CURRENT_SOURCE_DIR}/inputs/shader_pass)
 
 foreach(name ${SHROUD_FUZZ_TARGETS})
   if(SHROUD_FUZZ)

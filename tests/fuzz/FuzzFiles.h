@@ -13,6 +13,13 @@ namespace shroud::fuzz {
 
 inline constexpr std::string_view kPartSeparator = "\n#~~~\n";
 
+// The output size a target compiles a graph for, taken from the input: small, so allocations stay
+// small, and odd, so the rounding of relative sizes is reached.
+inline void output_extent_for(size_t size, uint32_t& width, uint32_t& height) {
+    width = 1 + uint32_t(size % 97);
+    height = 1 + uint32_t(size % 61);
+}
+
 // Splits `data` at each separator, keeping at most `max_parts` parts (the last keeps the rest).
 std::vector<std::string_view> split_parts(const uint8_t* data, size_t size, size_t max_parts);
 

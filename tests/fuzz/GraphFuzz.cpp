@@ -18,8 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     graph::Diagnostics diags;
     if (!graph::parse_graph_file(files.path(0), desc, diags)) return 0;
     graph::CompileOptions options;
-    // A small output keeps allocations small; odd sizes reach the rounding of relative sizes.
-    options.output_extent = {1 + uint32_t(size % 97), 1 + uint32_t(size % 61)};
+    fuzz::output_extent_for(size, options.output_extent.width, options.output_extent.height);
     graph::CompiledGraph plan;
     graph::compile(desc, graph::builtin_pass_registry(), options, plan, diags);
     return 0;

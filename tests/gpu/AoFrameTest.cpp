@@ -9,8 +9,7 @@
 // crease between a selection ring's side wall and the ground, where the estimators' AO saturates at 0
 // on a wall that faces away from the light. The bound, 0.05% of the frame, holds those and catches the
 // dashes (the default view had 277 with sc2.toml and 393 with gtao.toml, the rim view 3,263 and 3,708).
-#include "engine/scene/Scene.h"
-#include "game/sim/World.h"
+#include "tests/support/RtsFrame.h"
 #include "tests/support/SceneRenderTest.h"
 
 #include <gtest/gtest.h>
@@ -27,16 +26,8 @@ class AoFrameTest : public test_support::SceneRenderTest {
   protected:
     static void SetUpTestSuite() {
         create_context("shroud_ao_frame_tests");
-        world_ = std::make_unique<sim::World>();
-        sim::WorldDesc wd;
-        wd.assets_dir = std::string(SHROUD_SOURCE_DIR) + "/assets/models";
-        std::string error;
-        ASSERT_TRUE(sim::World::create(wd, *world_, &error)) << error;
-        // The frame the game shows: every unit selected, so the selection rings are drawn too (hidden
-        // rings are scaled to nothing).
-        world_->select_all();
-        scene_ = std::make_unique<scene::SceneData>(world_->scene());
-        world_->write_instances(scene_->instances);
+        // The frame the game shows: every unit selected, so the selection rings are drawn too.
+        test_support::create_rts_frame(world_, scene_, true);
     }
     static void TearDownTestSuite() {
         scene_.reset();

@@ -25,4 +25,9 @@ if(TARGET shroud_sim)
   target_link_libraries(shroud_ao_frame_tests PRIVATE shroud_render shroud_game_passes shroud_sim GTest::gtest_main
                                                       shroud_warnings)
   gtest_discover_tests(shroud_ao_frame_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+  # Its own binary: the best-practices checks are chosen when the context is created.
+  add_executable(shroud_best_practices_tests BestPracticesTest.cpp)
+  target_link_libraries(shroud_best_practices_tests PRIVATE shroud_render shroud_game_passes shroud_sim
+                                                            GTest::gtest_main shroud_warnings)
+  gtest_discover_tests(shroud_best_practices_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60)
 endif()

@@ -49,6 +49,9 @@ TEST_F(MemoryBudgetTest, AGraphThatDoesNotFitIsRefusedAndThePreviousOneKeepsRunn
     EXPECT_NE(error.find("of a 24 MiB budget"), std::string::npos) << error;
     EXPECT_EQ(context_->memory_allocated(), held) << "the failed build kept some of its memory";
 
+    // Refused from the plan's estimate, before any image exists: the figure is in the message.
+    EXPECT_NE(error.find("the graph's images ("), std::string::npos) << error;
+
     std::vector<uint8_t> after;
     ASSERT_TRUE(renderer.render_offscreen(scene.camera, after, &error)) << error;
     EXPECT_EQ(after, before) << "the previous graph must keep rendering the same frame";

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace shroud {
 namespace {
@@ -59,6 +62,60 @@ TEST_F(ShaderPassTest, ParametersReachTheShader) {
     const std::vector<uint8_t> clear = render(desc, e, std::vector<std::string>{"fogged", "vignetted"})[0];
     ASSERT_FALSE(clear.empty());
     expect_near(pixel(clear, e, 16, 16), {1.0f, 0.5f, 0.0f, 1.0f}, "no fog at density 0");
+}
+
+// Passes of one shader share its program and pipeline: a chain of 40 makes one of each (3,000 made
+// 3,000 compiles and pipelines, 1 GB and 19 s for a frame), and still draws each pass.
+TEST_F(ShaderPassTest, PassesOfOneShaderShareTheirProgramAndPipeline) {
+    const std::string dir = ::testing::TempDir() + "/shroud-shared-pipelines";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir + "/half.frag") << R"(#version 460
+layout(set = 0, binding = 0) uniform sampler2D src;
+layout(location = 0) in vec2 in_uv;
+layout(location = 0) out vec4 result;
+void main() { result = vec4(texture(src, in_uv).rgb * 0.5 + 0.25, 1.0); }
+)";
+    std::ostringstream graph;
+    graph << "outputs = [\"out\"]\n[resources.out]\nimport = \"external\"\nformat = \"rgba8_unorm\"\n"
+          << "[resources.r0]\nformat = \"rgba8_unorm\"\nclear = [1.0, 1.0, 1.0, 1.0]\n"
+          << "[passes.seed]\ntype = \"triangle\"\ncolor = { out = \"r0\" }\n";
+    constexpr int kPasses = 40;
+    for (int i = 1; i <= kPasses; ++i) {
+        if (i < kPasses) graph << "[resources.r" << i << "]\nformat = \"rgba8_unorm\"\n";
+        graph << "[passes.p" << i << "]\ntype = \"fullscreen\"\nshader = \"half.frag\"\nsampled = { src = \"r"
+              << i - 1 << "\" }\ncolor = { result = \"";
+        if (i == kPasses)
+            graph << "out";
+        else
+            graph << "r" << i;
+        graph << "\" }\n";
+    }
+    std::ofstream(dir + "/chain.toml") << graph.str();
+    const VkExtent2D e{16, 16};
+    const std::vector<uint8_t> img = render(parse(dir + "/chain.toml"), e, std::vector<std::string>{"out"})[0];
+    ASSERT_FALSE(img.empty());
+    EXPECT_EQ(shaders_->shared_programs(), 1u);
+    EXPECT_EQ(shaders_->shared_pipelines(), 1u);
+    // x -> x/2 + 1/4 forty times converges on 1/2, whatever the triangle drew: every pass ran.
+    expect_near(pixel(img, e, 8, 8), {0.5f, 0.5f, 0.5f, 1.0f}, "the chain's fixed point");
+}
+
+// The engine's own passes load their programs through the same library: a program past the device's
+// limits (an engine shader edited during a hot reload) is refused before a pipeline exists.
+TEST_F(ShaderPassTest, ProgramsPastTheLimitsAreRefusedBeforeAPipeline) {
+    shader::DeviceLimits tight = shader::portable_limits();
+    tight.source = "a test device";
+    tight.samplers_per_stage = 1;
+    shaders_->set_limits(tight);
+    std::string error;
+    const shader::Program p = shaders_->load({"fullscreen.vert", "ssao/blur.frag"}, &error);
+    EXPECT_FALSE(p);
+    EXPECT_NE(error.find("blur.frag: error: the shader binds 3 samplers; the device allows 1 (a test device)"),
+              std::string::npos)
+        << error;
+    shaders_->set_limits(shader::portable_limits());
+    error.clear();
+    EXPECT_TRUE(shaders_->load({"fullscreen.vert", "ssao/blur.frag"}, &error)) << error;
 }
 
 // An imported image has a view only at record time: the pass binds it then (one descriptor set per frame

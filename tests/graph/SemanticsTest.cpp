@@ -485,7 +485,11 @@ TEST(Params, CommandLineOverrides) {
     EXPECT_FALSE(apply_param_override(desc, "ghost.radius=3", bad));
     EXPECT_FALSE(apply_param_override(desc, "radius=3", bad));
     EXPECT_FALSE(apply_param_override(desc, "blur.radius=[", bad));
-    ASSERT_EQ(bad.items().size(), 3u) << bad.format_all(desc.files);
+    // A line break would let one --set carry more TOML than its value ("3\nsneaky = 1" parsed as two keys).
+    EXPECT_FALSE(apply_param_override(desc, "blur.radius=3\nsneaky = 1", bad));
+    ASSERT_EQ(bad.items().size(), 4u) << bad.format_all(desc.files);
+    EXPECT_NE(bad.items()[3].message.find("contains a control character (a line break)"), std::string::npos)
+        << bad.format_all(desc.files);
     EXPECT_NE(Diagnostics::format(bad.items()[0], desc.files).find("<command line>:1:1: error: override"),
               std::string::npos);
     // An override to an out-of-range value is caught by compile(), at the command line.

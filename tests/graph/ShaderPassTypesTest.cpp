@@ -6,12 +6,14 @@
 #include "engine/graph/GraphParser.h"
 #include "engine/render/Pass.h"
 #include "engine/render/ShaderPassTypes.h"
+#include "engine/shader/Limits.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace shroud::graph::test {
@@ -191,7 +193,8 @@ TEST(ShaderPassTypes, TheShaderFileMustBeFoundInsideItsFolders) {
         graph.replace(graph.find("\"mine.frag\""), 11, "\"../../etc/x.frag\"");
         Derived d = derive(folder, graph, kShader);
         EXPECT_FALSE(d.ok);
-        expect_error(d, "graph.toml", 13, 10, "shader '../../etc/x.frag' not found");
+        expect_error(d, "graph.toml", 13, 10, "shader '../../etc/x.frag' is refused:");
+        EXPECT_NE(d.text().find("lies outside the folders files may be read from"), std::string::npos) << d.text();
     }
     {
         graph = kGraph;
@@ -356,6 +359,148 @@ void main() { imageStore(dst, ivec2(gl_GlobalInvocationID.xy), texelFetch(image,
         EXPECT_FALSE(d.ok);
         expect_error(d, "graph.toml", 13, 21,
                      "cannot accept format rgba8_unorm of resource 'src'; it accepts: r32_uint");
+    }
+}
+
+// A `bool` in a block is a uint in SPIR-V; the declaration makes it a parameter of 0 or 1 only.
+TEST(ShaderPassTypes, ABoolParameterIsZeroOrOne) {
+    Folder folder;
+    std::string shader = kShader;
+    shader.replace(shader.find("    uint enabled;"), 17, "    bool enabled;");
+    shader.replace(shader.find("params.enabled != 0u"), 20, "params.enabled");
+    {
+        Derived d = derive(folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3, mask = 7, enabled = 1 }"), shader);
+        ASSERT_TRUE(d.ok) << d.text();
+        CompiledGraph plan;
+        EXPECT_TRUE(compile(d.desc, d.registry, {}, plan, d.diags)) << d.text();
+    }
+    Derived d = derive(folder, params("{ tint = [1, 0, 0], gain = 2.0, steps = 3, mask = 7, enabled = 2 }"), shader);
+    ASSERT_TRUE(d.ok) << d.text();
+    CompiledGraph plan;
+    EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
+    EXPECT_NE(d.text().find("parameter 'enabled' = 2 is out of range [0, 1]"), std::string::npos) << d.text();
+}
+
+// A shader and what it includes are user input: they are read from the graph's folder and the shader
+// folder only, regular files within a size limit, and a refusal never shows a byte of the file.
+TEST(ShaderPassTypes, AShaderReadsOnlyInsideItsFolders) {
+    Folder folder;
+    const auto with_include = [&](const std::string& include) {
+        std::string shader = kShader;
+        shader.replace(shader.find("layout(set"), 0, "#include \"" + include + "\"\n");
+        return derive(folder, params("{}"), shader);
+    };
+    for (const std::string& outside : {std::string("../../../../../../../../etc/passwd"),
+                                       std::string("/etc/passwd"), std::string("/proc/self/environ")}) {
+        const Derived d = with_include(outside);
+        EXPECT_FALSE(d.ok) << outside;
+        expect_error(d, "mine.frag", 2, 1, "lies outside the folders files may be read from");
+        EXPECT_EQ(d.text().find("root"), std::string::npos) << d.text(); // nothing of the file is shown
+    }
+    {
+        // A link inside the folder that leads out is refused too.
+        fs::create_symlink("/etc/passwd", folder.path / "leak.h");
+        const Derived d = with_include("leak.h");
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 2, 1, "once its links are resolved");
+    }
+    {
+        ASSERT_EQ(::mkfifo((folder.path / "pipe.h").c_str(), 0600), 0);
+        const Derived d = with_include("pipe.h"); // would block forever if it were opened for reading
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 2, 1, "is a FIFO, not a regular file");
+    }
+    {
+        // Refused by its size before it is read: 2 MiB of comment.
+        folder.write("big.h", "// " + std::string(size_t(2) << 20, 'x') + "\n");
+        const Derived d = with_include("big.h");
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 2, 1, "is larger than 1 MiB");
+    }
+    {
+        // The shader file itself: a folder, a FIFO and a link leading out each say which rule refused it.
+        fs::create_directories(folder.path / "dir.frag");
+        ASSERT_EQ(::mkfifo((folder.path / "fifo.frag").c_str(), 0600), 0);
+        const fs::path outside = fs::temp_directory_path() / ("shroud-outside-" + std::to_string(getpid()) + ".frag");
+        std::ofstream(outside) << kShader;
+        fs::create_symlink(outside, folder.path / "link.frag");
+        for (const auto& [name, why] : {std::pair{"dir.frag", "is a folder, not a regular file"},
+                                        std::pair{"fifo.frag", "is a FIFO, not a regular file"},
+                                        std::pair{"link.frag", "once its links are resolved"}}) {
+            std::string graph = kGraph;
+            graph.replace(graph.find("\"mine.frag\""), 11, std::string("\"") + name + "\"");
+            const Derived d = derive(folder, graph, "");
+            EXPECT_FALSE(d.ok) << name;
+            expect_error(d, "graph.toml", 13, 10, why);
+        }
+        fs::remove(outside);
+    }
+}
+
+// Past a device limit lavapipe crashes rather than failing, so every reflected shader is checked
+// against the limits (here the portable ones every program starts from) before a pipeline exists.
+TEST(ShaderPassTypes, ShadersAreCheckedAgainstTheDeviceLimits) {
+    Folder folder;
+    const shader::DeviceLimits limits = shader::portable_limits();
+    {
+        std::string many = "#version 460\n";
+        std::string sum;
+        for (uint32_t i = 0; i <= limits.samplers_per_stage; ++i) {
+            many += "layout(set = 0, binding = " + std::to_string(i) + ") uniform sampler2D s" + std::to_string(i) + ";\n";
+            sum += " + texture(s" + std::to_string(i) + ", in_uv)";
+        }
+        many += "layout(location = 0) in vec2 in_uv;\nlayout(location = 0) out vec4 result;\n"
+                "void main() { result = vec4(0.0)" + sum + "; }\n";
+        const Derived d = derive(folder, kGraph, many);
+        EXPECT_FALSE(d.ok);
+        EXPECT_NE(d.text().find("binds " + std::to_string(limits.samplers_per_stage + 1) +
+                                " samplers; the device allows " + std::to_string(limits.samplers_per_stage) +
+                                " (portable limits)"),
+                  std::string::npos)
+            << d.text();
+    }
+    {
+        std::string outputs = "#version 460\n";
+        for (uint32_t i = 0; i <= limits.color_outputs; ++i)
+            outputs += "layout(location = " + std::to_string(i) + ") out vec4 o" + std::to_string(i) + ";\n";
+        outputs += "void main() {";
+        for (uint32_t i = 0; i <= limits.color_outputs; ++i) outputs += " o" + std::to_string(i) + " = vec4(1.0);";
+        outputs += " }\n";
+        const Derived d = derive(folder, kGraph, outputs);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", limits.color_outputs + 2, 31,
+                     "writes " + std::to_string(limits.color_outputs + 1) + " colour outputs");
+    }
+    {
+        // A push constant block that ends past the limit (here by a huge offset).
+        std::string shader = kShader;
+        shader.replace(shader.find("    vec3 tint;"), 14, "    layout(offset = 4096) vec3 tint;");
+        const Derived d = derive(folder, params("{}"), shader);
+        EXPECT_FALSE(d.ok);
+        EXPECT_NE(d.text().find("bytes of push constants (to the end of its block); the device allows 128"),
+                  std::string::npos)
+            << d.text();
+    }
+    {
+        const Derived d = derive_compute(folder, "rgba16_sfloat", R"(#version 460
+layout(local_size_x = 32, local_size_y = 32) in;
+layout(set = 0, binding = 0) uniform sampler2D image;
+layout(set = 0, binding = 1, rgba16f) uniform writeonly image2D dst;
+void main() { imageStore(dst, ivec2(gl_GlobalInvocationID.xy), texelFetch(image, ivec2(0), 0)); }
+)");
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.comp", 2, 8, "runs 1024 invocations a workgroup; the device allows 256");
+    }
+    // Sampler types no graph resource is: each would bind a 2D image to a cube, array or multisampled view.
+    for (const std::string type : {"samplerCube", "sampler2DArray", "sampler2DMS", "sampler3D"}) {
+        std::string shader = kShader;
+        shader.replace(shader.find("uniform sampler2D image"), 23, "uniform " + type + " image");
+        shader.replace(shader.find("texture(image, in_uv)"), 21,
+                       type == "sampler2DMS" ? "texelFetch(image, ivec2(0), 0)" : "vec4(textureSize(image, 0).x)");
+        const Derived d = derive(folder, params("{}"), shader);
+        EXPECT_FALSE(d.ok) << type;
+        EXPECT_NE(d.text().find("image type; graph resources are 2D images"), std::string::npos)
+            << type << "\n" << d.text();
     }
 }
 

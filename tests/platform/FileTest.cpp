@@ -9,6 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <vector>
+
+#include <sys/stat.h>
 
 namespace shroud::platform {
 namespace {
@@ -31,6 +34,43 @@ TEST(File, IsWithinComparesWholePathElements) {
     EXPECT_FALSE(is_within("/a/bc/d.toml", "/a/b")); // a sibling that shares a prefix
     EXPECT_FALSE(is_within("/a", "/a/b"));
     EXPECT_FALSE(is_within("/etc/passwd", "/a/b"));
+}
+
+// The one reader of every input file: each rule refuses with its own reason, never the contents.
+TEST(File, ReadInputFileRefusesByRule) {
+    const fs::path dir = test::fresh_dir("read-input");
+    const std::vector<fs::path> roots = canonical_roots(std::vector<fs::path>{dir / "in"});
+    fs::create_directories(dir / "in" / "folder");
+    std::ofstream(dir / "in" / "ok.txt") << "hello";
+    std::ofstream(dir / "in" / "big.txt") << std::string(2000, 'x');
+    std::ofstream(dir / "secret.txt") << "secret";
+    fs::create_symlink(dir / "secret.txt", dir / "in" / "link.txt");
+    ASSERT_EQ(::mkfifo((dir / "in" / "fifo").c_str(), 0600), 0);
+    const InputRules rules{.max_bytes = 1000, .roots = roots};
+
+    const InputFile ok = read_input_file(dir / "in" / "ok.txt", rules);
+    EXPECT_TRUE(ok.ok()) << ok.reason;
+    EXPECT_EQ(ok.bytes, "hello");
+    const auto refused = [&](const fs::path& p, InputRefusal why, const std::string& reason) {
+        const InputFile f = read_input_file(p, rules);
+        EXPECT_EQ(f.refusal, why) << p << ": " << f.reason;
+        EXPECT_NE(f.reason.find(reason), std::string::npos) << p << ": " << f.reason;
+        EXPECT_TRUE(f.bytes.empty());
+        EXPECT_EQ(f.reason.find("secret"), std::string::npos) << f.reason;
+    };
+    refused(dir / "in" / "missing.txt", InputRefusal::not_found, "does not exist");
+    refused(dir / "in" / "big.txt", InputRefusal::too_large, "is larger than 1000 bytes");
+    refused(dir / "in" / "folder", InputRefusal::not_regular, "is a folder");
+    refused(dir / "in" / "fifo", InputRefusal::not_regular, "is a FIFO"); // returns at once
+    refused(dir / "secret.txt", InputRefusal::outside_roots, "lies outside");
+    refused(dir / "in" / ".." / "secret.txt", InputRefusal::outside_roots, "lies outside");
+    refused(dir / "in" / "link.txt", InputRefusal::outside_roots, "once its links are resolved");
+    refused("/dev/zero", InputRefusal::outside_roots, "lies outside");
+    // Without roots only the file's kind and size count: a device is refused, not read forever.
+    const InputFile zero = read_input_file("/dev/zero", {.max_bytes = 1000});
+    EXPECT_EQ(zero.refusal, InputRefusal::not_regular) << zero.reason;
+    EXPECT_TRUE(check_input_file(dir / "in" / "ok.txt", rules).ok());
+    EXPECT_TRUE(check_input_file(dir / "in" / "ok.txt", rules).bytes.empty());
 }
 
 TEST(File, AtomicWriteReplacesWholeOrNotAtAll) {

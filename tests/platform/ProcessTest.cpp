@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstdlib>
 #include <fstream>
+#include <iterator>
 
 namespace shroud::platform {
 namespace {
@@ -87,6 +89,51 @@ TEST(ShroudGraph, DotOutputNameIsNotACommand) {
                     std::chrono::seconds(60));
     EXPECT_EQ(bad.exit_code, 1) << bad.output;
     EXPECT_NE(bad.output.find("cannot write"), std::string::npos) << bad.output;
+}
+
+// `check` holds a graph to the portable device limits (a 16384-texel image is past their 8192), and
+// with --device to the first device's (lavapipe's 16384), so a file that checks also builds there.
+TEST(ShroudGraph, CheckHoldsImagesToTheDeviceLimits) {
+    const std::string graph = std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml";
+    const ProcessResult portable =
+        run_process({SHROUD_GRAPH_PATH, "check", "--size", "16384x16384", graph}, std::chrono::seconds(60));
+    EXPECT_EQ(portable.exit_code, 1) << portable.output;
+    EXPECT_NE(portable.output.find("is 16384x16384; the device allows images up to 8192 on a side (portable limits)"),
+              std::string::npos)
+        << portable.output;
+    const ProcessResult device = run_process({SHROUD_GRAPH_PATH, "check", "--device", "--size", "16384x16384", graph},
+                                             std::chrono::seconds(60));
+    EXPECT_EQ(device.exit_code, 0) << device.output;
+}
+
+// The SVG that GraphViz writes is a child's output: a dot that fails half-way (a full disk) leaves the
+// previous SVG whole, no temporary file behind, and a non-zero exit.
+TEST(ShroudGraph, AFailedDotLeavesTheOldSvgAndFails) {
+    const fs::path dir = test::fresh_dir("dot-fails");
+    const fs::path bin = dir / "bin";
+    fs::create_directories(bin);
+    {
+        // Writes a truncated file where it was told to, then fails.
+        std::ofstream script(bin / "dot");
+        script << "#!/bin/sh\nfor a; do case $a in -o*) printf '<svg trunc' > \"${a#-o}\";; esac; done\nexit 1\n";
+    }
+    fs::permissions(bin / "dot", fs::perms::owner_all);
+    const std::string svg = (dir / "g.svg").string();
+    std::ofstream(svg) << "<svg>the good one</svg>";
+    const char* old_path = std::getenv("PATH");
+    const std::string saved = old_path ? old_path : "";
+    setenv("PATH", (bin.string() + ":" + saved).c_str(), 1);
+    const ProcessResult r = run_process(
+        {SHROUD_GRAPH_PATH, "dot", std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml", "-o", (dir / "g.dot").string()},
+        std::chrono::seconds(60));
+    setenv("PATH", saved.c_str(), 1);
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("is unchanged"), std::string::npos) << r.output;
+    std::ifstream in(svg);
+    const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(kept, "<svg>the good one</svg>");
+    for (const auto& entry : fs::directory_iterator(dir))
+        EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
 
 // `plan` shows what shroud-rts runs: the file's default view applied (sc2.toml's "final" shows lit),

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <iterator>
 
 #include <cstring>
@@ -181,6 +183,56 @@ TEST(ShaderCompiler, StrayConditionalIsAnErrorNotACrash) {
         << joined(in_main.errors);
 }
 
+// A short shader whose macros expand past any machine (2^40 tokens). glslang runs only in the compiler
+// child, which is stopped at its time limit, or whose allocations fail at its memory limit: either
+// way the caller hears why, soon, and this process never ran glslang on it.
+std::string exploding_shader() {
+    std::string text = "#version 460\n#define A0 x+x\n";
+    for (int i = 1; i < 40; ++i)
+        text += "#define A" + std::to_string(i) + " A" + std::to_string(i - 1) + "+A" + std::to_string(i - 1) + "\n";
+    return text + "layout(location = 0) out vec4 o;\nvoid main() { float x = 1.0; o = vec4(A39); }\n";
+}
+
+TEST(ShaderCompiler, AnExplodingShaderIsStoppedAtTheTimeLimit) {
+    test::TempDir tmp;
+    test::write_file(tmp.path() / "bomb.frag", exploding_shader());
+    CompileOptions options = test_options();
+    options.time_limit = std::chrono::milliseconds(500);
+    const auto start = std::chrono::steady_clock::now();
+    const CompileResult r = compile_file(tmp.path() / "bomb.frag", options);
+    EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+    EXPECT_FALSE(r.ok);
+    EXPECT_TRUE(any_contains(r.errors, "bomb.frag: error: the shader compiler ran past its 0.5 s limit and was stopped"))
+        << joined(r.errors);
+}
+
+TEST(ShaderCompiler, AnExplodingShaderIsStoppedAtTheMemoryLimit) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "no address-space limit under AddressSanitizer (its shadow memory needs terabytes of it)";
+#endif
+    test::TempDir tmp;
+    test::write_file(tmp.path() / "bomb.frag", exploding_shader());
+    CompileOptions options = test_options();
+    options.memory_limit = uint64_t(256) << 20;
+    const CompileResult r = compile_file(tmp.path() / "bomb.frag", options);
+    EXPECT_FALSE(r.ok);
+    EXPECT_TRUE(any_contains(r.errors, "bomb.frag: error: the shader compiler ran out of memory")) << joined(r.errors);
+}
+
+// Without the compiler child nothing is compiled, and the error says what to do.
+TEST(ShaderCompiler, AMissingCompilerIsAnError) {
+    // A shader no cache holds (a compile earlier in this process would be found in memory).
+    test::TempDir tmp;
+    test::write_file(tmp.path() / "fresh.frag",
+                     "#version 460\nlayout(location = 0) out vec4 o;\nvoid main() { o = vec4(0.125); }\n");
+    CompileOptions options = test_options();
+    options.compiler = "/nonexistent/shroud-shaderc";
+    const CompileResult r = compile_file(tmp.path() / "fresh.frag", options);
+    EXPECT_FALSE(r.ok);
+    EXPECT_TRUE(any_contains(r.errors, "was not found (build the shroud-shaderc target, or set SHROUD_SHADERC)"))
+        << joined(r.errors);
+}
+
 TEST(ShaderCompiler, BadInputsAreErrorsNotCrashes) {
     const CompileResult empty = compile_file(data_dir() / "empty.frag", test_options());
     EXPECT_FALSE(empty.ok);
@@ -261,7 +313,7 @@ TEST_F(ShaderCache, SecondCompileIsAHit) {
     ASSERT_TRUE(first.ok) << joined(first.errors);
     EXPECT_FALSE(first.from_cache);
     EXPECT_NE(first.cache_key, 0u);
-    EXPECT_EQ(cache_files(), 1u); // and no temporary file left behind
+    EXPECT_EQ(cache_files(), 2u); // the SPIR-V, its manifest and no temporary file left behind
 
     const CompileResult second = compile();
     ASSERT_TRUE(second.ok) << joined(second.errors);
@@ -368,13 +420,23 @@ TEST_F(ShaderCache, AWellFormedWrongEntryIsNotTrusted) {
     }
 }
 
-TEST_F(ShaderCache, EmptyDirectoryDisablesTheCache) {
+// With no cache folder nothing is written; a compile is still paid once a process (the memory copy),
+// and an edit is still seen.
+TEST_F(ShaderCache, EmptyDirectoryDisablesTheDiskCache) {
     options_.cache_dir.clear();
     const CompileResult a = compile();
     const CompileResult b = compile();
     ASSERT_TRUE(a.ok && b.ok);
-    EXPECT_FALSE(b.from_cache);
-    EXPECT_EQ(b.cache_key, 0u);
+    EXPECT_FALSE(a.from_cache);
+    EXPECT_EQ(a.cache_key, 0u);
+    EXPECT_TRUE(b.from_cache);
+    EXPECT_EQ(b.spirv, a.spirv);
+    EXPECT_FALSE(fs::exists(tmp_.path() / "cache"));
+    test::write_file(src_ / "lib/c.h", "#define VALUE_C 0.75\n");
+    const CompileResult edited = compile();
+    ASSERT_TRUE(edited.ok);
+    EXPECT_FALSE(edited.from_cache);
+    EXPECT_NE(edited.spirv, a.spirv);
 }
 
 TEST_F(ShaderCache, ErrorsAreNotCached) {

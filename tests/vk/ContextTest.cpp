@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <memory>
+#include <regex>
 #include <string>
 
 namespace shroud::vk::test {
@@ -183,10 +184,19 @@ TEST(Check, ResultStrings) {
     EXPECT_STREQ(result_string(static_cast<VkResult>(-123456)), "VK_RESULT_<unknown>");
 }
 
-TEST(CheckDeathTest, FailedCallPrintsCallFileAndLine) {
+// A failed call is a runtime condition (out of memory, a lost device): an exception naming the call,
+// file and line, which programs turn into a message and exit 1. A broken precondition still aborts.
+TEST(CheckDeathTest, FailedCallThrowsWithCallFileAndLine) {
+    try {
+        SHROUD_VK_CHECK(VK_ERROR_DEVICE_LOST);
+        ADD_FAILURE() << "no exception";
+    } catch (const VulkanError& e) {
+        EXPECT_EQ(e.result(), VK_ERROR_DEVICE_LOST);
+        EXPECT_TRUE(std::regex_search(
+            e.what(), std::regex("ContextTest.cpp:[0-9]+: Vulkan call 'VK_ERROR_DEVICE_LOST' failed: VK_ERROR_DEVICE_LOST")))
+            << e.what();
+    }
     GTEST_FLAG_SET(death_test_style, "threadsafe");
-    EXPECT_DEATH(SHROUD_VK_CHECK(VK_ERROR_DEVICE_LOST),
-                 "ContextTest.cpp:[0-9]+: Vulkan call 'VK_ERROR_DEVICE_LOST' failed: VK_ERROR_DEVICE_LOST");
     EXPECT_DEATH(SHROUD_ASSERT(1 + 1 == 3, "arithmetic"), "assertion '1 \\+ 1 == 3' failed: arithmetic");
 }
 

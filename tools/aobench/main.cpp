@@ -7,6 +7,7 @@
 // after --warmup), compares the AO with a ray-traced reference (Embree, cached on disk), fits each
 // technique's free parameters on the training cameras, and writes aobench.csv, aobench.md and, via
 // plot.py, aobench_pareto.png.
+#include "engine/platform/Main.h"
 #include "engine/platform/CommandLine.h"
 #include "engine/platform/File.h"
 #include "engine/platform/Process.h"
@@ -340,7 +341,8 @@ std::string now_text() {
 
 } // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
     Options o;
     CLI::App app("Speed against error for every AO configuration (docs/AOBENCH.md).", "shroud-aobench");
     add_options(app, o);
@@ -561,10 +563,19 @@ int main(int argc, char** argv) {
         for (const std::string& py : pythons) {
             if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok())
                 continue;
+            // Into a temporary file, renamed over the plot only when the script succeeded: a failed or
+            // killed script (a full disk) leaves the previous plot whole and fails the run. It keeps the
+            // .png extension, which tells matplotlib the format.
+            const std::string tmp = platform::temporary_name(png) + ".png";
             const platform::ProcessResult run =
-                platform::run_process({py, script, csv, png}, std::chrono::minutes(5), true);
-            if (!run.ok()) std::fputs(run.output.c_str(), stderr);
-            plotted = run.ok();
+                platform::run_process({py, script, csv, tmp}, std::chrono::minutes(5), true);
+            if (!run.ok() || !platform::rename_file(tmp, png, &error)) {
+                std::remove(tmp.c_str());
+                std::fprintf(stderr, "%sshroud-aobench: error: the plot failed; %s is unchanged%s%s\n",
+                             run.output.c_str(), png.c_str(), error.empty() ? "" : ": ", error.c_str());
+                return 1;
+            }
+            plotted = true;
             break;
         }
         if (plotted)
@@ -573,4 +584,9 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "shroud-aobench: no plot (needs python3 with matplotlib)\n");
     }
     return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-aobench", [&] { return run(argc, argv); });
 }

@@ -2,6 +2,7 @@
 // into a folder, by default assets/models of the source tree. Deterministic: the same bytes every run.
 //
 //   shroud-assetgen <output folder>
+#include "engine/platform/Main.h"
 #include "Models.h"
 #include "engine/platform/CommandLine.h"
 
@@ -20,7 +21,8 @@ struct Output {
 
 } // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
     using namespace shroud::assetgen;
     std::string folder;
     CLI::App app("Writes every model of the RTS scene as glTF 2.0 into a folder (docs/ASSETS.md).",
@@ -54,4 +56,9 @@ int main(int argc, char** argv) {
         }
     }
     return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-assetgen", [&] { return run(argc, argv); });
 }

@@ -3,6 +3,7 @@
 //   edges_raw.png, edges_blurred.png a close-up: the blur keeps depth and normal edges sharp
 //   phong_no_ao.png, phong_ao.png    Phong shading without and with SSAO (only ambient occluded)
 // Everything is rendered headless through assets/graphs/sc2.toml with its debug views.
+#include "engine/platform/Main.h"
 #include "engine/platform/CommandLine.h"
 #include "engine/render/Renderer.h"
 #include "engine/scene/TestScenes.h"
@@ -29,7 +30,8 @@ constexpr Figure kFigures[] = {
 
 } // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
     std::string out = std::string(SHROUD_SOURCE_DIR) + "/docs/images";
     uint32_t width = 960, height = 540;
     CLI::App app("Regenerates the SSAO figures of the docs, rendered headless through sc2.toml.",
@@ -81,4 +83,9 @@ int main(int argc, char** argv) {
         std::printf("wrote %s\n", path.c_str());
     }
     return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-figures", [&] { return run(argc, argv); });
 }

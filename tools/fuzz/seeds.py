@@ -70,6 +70,23 @@ def shader_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
             write(out, SEP.join(parts))
 
 
+def shader_pass_seeds(src: pathlib.Path, out: pathlib.Path) -> None:
+    """The graphs with a shader-declared pass, their shader renamed to the target's pass.frag or
+    pass.comp (parts: graph.toml, pass.frag, pass.comp, lib.h)."""
+    for f in sorted((src / "assets/graphs").glob("*.toml")):
+        text = f.read_bytes()
+        m = re.search(rb'shader\s*=\s*"([^"]+\.(frag|comp))"', text)
+        if not m:
+            continue
+        shader = src / "shaders" / m.group(1).decode()
+        if not shader.is_file():
+            continue
+        renamed = text.replace(m.group(0), b'shader = "pass.' + m.group(2) + b'"', 1)
+        parts = [renamed, shader.read_bytes()] if m.group(2) == b"frag" else [renamed, b"", shader.read_bytes()]
+        write(out, SEP.join(parts))
+    out.mkdir(parents=True, exist_ok=True)
+
+
 def spirv_seeds(cache, out: pathlib.Path) -> None:
     if cache is not None and cache.is_dir():
         for f in sorted(cache.glob("*.spv"), key=lambda p: p.stat().st_size)[:16]:
@@ -86,7 +103,8 @@ def main() -> int:
     gltf_seeds(src, out / "gltf")
     shader_seeds(src, out / "shader_include")
     spirv_seeds(pathlib.Path(sys.argv[3]) if len(sys.argv) > 3 else None, out / "spirv_cache")
-    for t in ("graph", "gltf", "shader_include", "spirv_cache"):
+    shader_pass_seeds(src, out / "shader_pass")
+    for t in ("graph", "gltf", "shader_include", "spirv_cache", "shader_pass"):
         print(f"seeds: {t}: {len(list((out / t).iterdir()))}")
     return 0
 

@@ -1,13 +1,16 @@
 // shroud-graph: check, plan and draw graph files without a GPU.
 //
-//   shroud-graph check FILE...            diagnostics; exit 1 on any error
+//   shroud-graph check FILE... [--device]  diagnostics; exit 1 on any error
 //   shroud-graph plan FILE [--size WxH]    the compiled plan: order, culling, aliasing, barriers
 //   shroud-graph dot FILE [-o OUT.dot]     GraphViz, plus OUT.svg when `dot` is installed
 //   shroud-graph [COMMAND] --help          the options (CLI11: platform/CommandLine.h)
 //
 // Each applies the file's default view, as shroud-rts does (--view NAME another, --no-view none), and
 // reads the shaders of the passes they declare (--shaders DIR: the shader folder), so what it shows is
-// what the program runs. A view that culls a pass the plain graph runs is a warning.
+// what the program runs. A view that culls a pass the plain graph runs is a warning. Shaders are checked
+// against the portable device limits (shader/Limits.h), or with --device against the first Vulkan
+// device's, so a graph that checks also builds.
+#include "engine/platform/Main.h"
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
 #include "engine/platform/CommandLine.h"
@@ -25,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include <vulkan/vulkan.h>
+
 namespace {
 
 using namespace shroud::graph;
@@ -36,7 +41,35 @@ struct Settings {
     std::string view;     // empty: the file's default view
     bool no_view = false; // the plain graph
     std::string shaders;  // empty: render::default_shader_root()
+    shroud::shader::DeviceLimits limits = shroud::shader::portable_limits();
 };
+
+// The limits of the first Vulkan device (the one shroud-rts picks when there is one), or an error.
+bool first_device_limits(shroud::shader::DeviceLimits& out, std::string& error) {
+    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
+    app.pApplicationName = "shroud-graph";
+    app.apiVersion = VK_API_VERSION_1_3;
+    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
+    info.pApplicationInfo = &app;
+    VkInstance instance = VK_NULL_HANDLE;
+    if (const VkResult r = vkCreateInstance(&info, nullptr, &instance); r != VK_SUCCESS) {
+        error = "cannot create a Vulkan instance (VkResult " + std::to_string(r) + ")";
+        return false;
+    }
+    uint32_t count = 1;
+    VkPhysicalDevice device = VK_NULL_HANDLE;
+    const VkResult r = vkEnumeratePhysicalDevices(instance, &count, &device);
+    if ((r != VK_SUCCESS && r != VK_INCOMPLETE) || count == 0) {
+        vkDestroyInstance(instance, nullptr);
+        error = "no Vulkan device found";
+        return false;
+    }
+    VkPhysicalDeviceProperties properties{};
+    vkGetPhysicalDeviceProperties(device, &properties);
+    vkDestroyInstance(instance, nullptr);
+    out = shroud::shader::device_limits(properties);
+    return true;
+}
 
 struct Loaded {
     GraphDesc desc;
@@ -53,7 +86,7 @@ Loaded load(const std::string& path, const Settings& s) {
     bool ok = parse_graph_file(path, l.desc, diags, s.parse);
     const shroud::render::ShaderPassOptions shader_options{
         s.shaders.empty() ? shroud::render::default_shader_root() : std::filesystem::path(s.shaders),
-        shroud::shader::CompileOptions::default_cache_dir(), nullptr};
+        shroud::shader::CompileOptions::default_cache_dir(), nullptr, s.limits};
     if (ok)
         ok = shroud::render::derive_shader_pass_types(l.desc, shroud::game::game_pass_factories().registry(), shader_options,
                                                       l.registry, diags);
@@ -68,6 +101,18 @@ Loaded load(const std::string& path, const Settings& s) {
     if (ok && !s.no_view) ok = apply_view(l.desc, s.view, diags);
     for (const std::string& set : s.sets) ok = apply_param_override(l.desc, set, diags) && ok;
     if (ok) ok = compile(l.desc, l.registry, options, l.plan, diags);
+    // Every image within the device's largest 2D image, as the program will need (a resource scaled
+    // past the output, or a large --size).
+    if (ok)
+        for (const PlanResource& r : l.plan.resources) {
+            const uint32_t max = s.limits.image_dimension_2d;
+            if (r.extent.width <= max && r.extent.height <= max) continue;
+            const SourceLoc at = r.desc_index < l.desc.resources.size() ? l.desc.resources[r.desc_index].loc : SourceLoc{};
+            diags.error(at, "resource '" + r.name + "' is " + std::to_string(r.extent.width) + "x" +
+                                std::to_string(r.extent.height) + "; the device allows images up to " +
+                                std::to_string(max) + " on a side (" + s.limits.source + ")");
+            ok = false;
+        }
     diags.sort();
     std::fputs(diags.format_all(l.desc.files).c_str(), stderr);
     l.ok = ok;
@@ -76,7 +121,8 @@ Loaded load(const std::string& path, const Settings& s) {
 
 } // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
     Settings settings;
     std::string out_path;
     std::vector<std::string> files; // check
@@ -113,6 +159,9 @@ int main(int argc, char** argv) {
     CLI::App* check_cmd =
         app.add_subcommand("check", "diagnostics; exit 1 on any error")->fallthrough()->footer(shared);
     check_cmd->add_option("FILE", files, "graph files")->required();
+    bool device = false;
+    check_cmd->add_flag("--device", device,
+                        "check shaders against the first Vulkan device's limits, not the portable ones");
     CLI::App* plan_cmd = app.add_subcommand("plan", "the compiled plan: order, culling, aliasing, barriers")
                              ->fallthrough()
                              ->footer(shared);
@@ -126,6 +175,11 @@ int main(int argc, char** argv) {
     if (const std::optional<int> status = shroud::platform::parse_or_exit(app, argc, argv)) return *status;
 
     if (check_cmd->parsed()) {
+        std::string error;
+        if (device && !first_device_limits(settings.limits, error)) {
+            std::fprintf(stderr, "shroud-graph: error: --device: %s\n", error.c_str());
+            return 1;
+        }
         int failed = 0;
         for (const std::string& f : files) failed += !load(f, settings).ok;
         if (!failed) std::printf("%zu file(s) ok\n", files.size());
@@ -150,14 +204,30 @@ int main(int argc, char** argv) {
     }
     std::printf("wrote %s\n", out_path.c_str());
     const std::string svg = out_path.substr(0, out_path.rfind('.')) + ".svg";
-    // GraphViz by its argument vector: a file name is never read as a command.
+    // GraphViz by its argument vector: a file name is never read as a command. It writes a temporary
+    // file beside the SVG, renamed over it only when dot succeeded: a failed or killed dot (a full
+    // disk) leaves the previous SVG whole, and the exit status says so.
     // A name that starts with '-' would read as an option of dot: pass it as ./-name.
     const auto operand = [](const std::string& p) { return !p.empty() && p[0] == '-' ? "./" + p : p; };
+    const std::string tmp = shroud::platform::temporary_name(svg);
     const shroud::platform::ProcessResult run = shroud::platform::run_process(
-        {"dot", "-Tsvg", operand(out_path), "-o" + operand(svg)}, std::chrono::seconds(60), true);
-    if (run.ok())
-        std::printf("wrote %s\n", svg.c_str());
-    else if (run.started)
-        std::fprintf(stderr, "shroud-graph: dot failed on %s\n%s", out_path.c_str(), run.output.c_str());
+        {"dot", "-Tsvg", operand(out_path), "-o" + operand(tmp)}, std::chrono::seconds(60), true);
+    if (!run.started) {
+        std::remove(tmp.c_str());
+        std::printf("no SVG: GraphViz's dot is not installed\n");
+        return 0;
+    }
+    if (!run.ok() || !shroud::platform::rename_file(tmp, svg, &error)) {
+        std::remove(tmp.c_str());
+        std::fprintf(stderr, "shroud-graph: error: dot failed on %s; %s is unchanged\n%s%s", out_path.c_str(),
+                     svg.c_str(), run.output.c_str(), error.empty() ? "" : (error + "\n").c_str());
+        return 1;
+    }
+    std::printf("wrote %s\n", svg.c_str());
     return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-graph", [&] { return run(argc, argv); });
 }

@@ -1,37 +1,31 @@
-// shroud-shaderc [-I dir]... [-D NAME[=VALUE]]... [-o out.spv] file...
+// shroud-shaderc [-I dir]... [-D NAME[=VALUE]]... [--read-root dir]... [-g] [--dependencies]
+//                [-o out.spv] file...
 //
-// Compiles each GLSL file with the engine's compiler (no SPIR-V cache) and prints every diagnostic as
-// "file:line: error: message". Exits 1 if any file fails, 2 on bad usage (CLI11's message). -o writes
-// the SPIR-V of the (single) input file; without it the files are only checked.
+// Compiles each GLSL file with glslang in this process (no SPIR-V cache) and prints every diagnostic
+// as "file:line: error: message". Exits 1 if any file fails (or memory runs out), 2 on bad usage
+// (CLI11's message). -o writes the SPIR-V of the (single) input file; without it the files are only
+// checked. --dependencies prints "dependency: HASH PATH" for every file read (HASH: fnv1a64 of its
+// contents, 16 hex digits). This is the child every compile of the engine runs in
+// (engine/shader/ShaderCompiler.h), under its time and memory limits.
 
+#include "engine/platform/Main.h"
 #include <cstdio>
-#include <fstream>
+#include <new>
+#include <string_view>
 #include <string>
 #include <vector>
 
 #include "engine/platform/CommandLine.h"
+#include "engine/platform/File.h"
 #include "engine/shader/ShaderCompiler.h"
 
+
 namespace {
-
-bool write_spirv(const std::string& path, const std::vector<uint32_t>& spirv) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return false;
-        out.write(reinterpret_cast<const char*>(spirv.data()),
-                  std::streamsize(spirv.size() * sizeof(uint32_t)));
-        if (!out) return false;
-    }
-    return std::rename(tmp.c_str(), path.c_str()) == 0;
-}
-
-} // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
     namespace sh = shroud::shader;
     sh::CompileOptions options;
     options.cache_dir.clear(); // a build step must not depend on a user cache
+    options.compiler.clear();  // glslang here: this is the child
     std::string output;
     std::vector<std::string> inputs;
     CLI::App app("Compiles GLSL with the engine's compiler and prints every diagnostic as\n"
@@ -57,6 +51,17 @@ int main(int argc, char** argv) {
            },
            "a preprocessor definition (repeatable; -DNAME too)")
         ->type_name("NAME[=VALUE]");
+    app.add_option_function<std::vector<std::string>>(
+           "--read-root",
+           [&](const std::vector<std::string>& dirs) {
+               options.read_roots.assign(dirs.begin(), dirs.end());
+           },
+           "a folder the shaders and their includes may be read from (repeatable; default: each "
+           "shader's folder and the -I folders)")
+        ->type_name("DIR");
+    bool dependencies = false;
+    app.add_flag("--dependencies", dependencies, "print \"dependency: HASH PATH\" for every file read");
+    app.add_flag("-g", options.debug_info, "emit debug information (OpLine, OpSource)");
     CLI::Option* out = app.add_option("-o", output,
                                       "write the SPIR-V of the (single) input file; without it the files are "
                                       "only checked")
@@ -70,18 +75,37 @@ int main(int argc, char** argv) {
     if (const std::optional<int> status = shroud::platform::parse_or_exit(app, argc, argv)) return *status;
 
     bool failed = false;
-    for (const std::string& input : inputs) {
-        const sh::CompileResult result = sh::compile_file(input, options);
-        for (const std::string& w : result.warnings) std::fprintf(stderr, "%s\n", w.c_str());
-        for (const std::string& e : result.errors) std::fprintf(stderr, "%s\n", e.c_str());
-        if (!result.ok) {
-            failed = true;
-            continue;
+    try {
+        for (const std::string& input : inputs) {
+            const sh::CompileResult result = sh::compile_file(input, options);
+            if (dependencies)
+                for (size_t i = 0; i < result.dependencies.size() && i < result.dependency_hashes.size(); ++i)
+                    std::printf("dependency: %016llx %s\n", static_cast<unsigned long long>(result.dependency_hashes[i]),
+                                result.dependencies[i].c_str());
+            for (const std::string& w : result.warnings) std::fprintf(stderr, "%s\n", w.c_str());
+            for (const std::string& e : result.errors) std::fprintf(stderr, "%s\n", e.c_str());
+            if (!result.ok) {
+                failed = true;
+                continue;
+            }
+            std::string error;
+            const std::string_view bytes(reinterpret_cast<const char*>(result.spirv.data()),
+                                         result.spirv.size() * sizeof(uint32_t));
+            if (!output.empty() && !shroud::platform::write_file_atomic(output, bytes, &error)) {
+                std::fprintf(stderr, "%s: error: %s\n", input.c_str(), error.c_str());
+                failed = true;
+            }
         }
-        if (!output.empty() && !write_spirv(output, result.spirv)) {
-            std::fprintf(stderr, "%s: error: cannot write %s\n", input.c_str(), output.c_str());
-            failed = true;
-        }
+    } catch (const std::bad_alloc&) {
+        std::fflush(stdout);
+        std::fprintf(stderr, "%s: error: the shader compiler ran out of memory (the shader needs more than its "
+                     "limit; a macro that expands without end?)\n", inputs.empty() ? "shroud-shaderc" : inputs.front().c_str());
+        return 1;
     }
     return failed ? 1 : 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+    return shroud::platform::guarded_main("shroud-shaderc", [&] { return run(argc, argv); });
 }

@@ -25,6 +25,10 @@ struct Reader {
             return false;
         }
         out = **n.as_string();
+        if (has_control_character(out)) {
+            error(loc(n), what + " '" + printable(out) + "' contains a control character (NUL, tab or line break)");
+            return false;
+        }
         return true;
     }
 
@@ -103,6 +107,13 @@ struct Reader {
                                   const toml::key& key, const toml::node& node, Desc& desc) {
         desc.name = name;
         desc.loc = loc(key, node);
+        if (has_control_character(name)) {
+            error(desc.loc, std::string(kind) + " name '" + printable(name) +
+                                "' contains a control character (NUL, tab or line break); names are printed in "
+                                "messages, plans and DOT files");
+            desc.name = printable(name);
+            return nullptr;
+        }
         const toml::table* t = node.as_table();
         if (!t)
             error(desc.loc,

@@ -19,6 +19,28 @@
 
 namespace shroud::graph::parser {
 
+// True when `text` holds a control character (NUL, a tab, a line break, DEL), which no name may: names
+// are printed in messages, plans and DOT files.
+inline bool has_control_character(std::string_view text) {
+    for (char c : text)
+        if ((unsigned char)c < 0x20 || c == 0x7f) return true;
+    return false;
+}
+
+// `text` with each control character written as \xNN, for messages.
+inline std::string printable(std::string_view text) {
+    static const char* kHex = "0123456789abcdef";
+    std::string out;
+    for (char c : text) {
+        const unsigned char u = (unsigned char)c;
+        if (u < 0x20 || u == 0x7f)
+            out += std::string("\\x") + kHex[u >> 4] + kHex[u & 15];
+        else
+            out += c;
+    }
+    return out;
+}
+
 constexpr uint32_t kMaxIncludeDepth = 16;
 // Limits checked before toml++ sees a file: it recurses once per level of nesting (a file of 50,000
 // dotted keys `a.a.a...` overflowed the stack), and includes may fan out (8 includes of 8 files of 8

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
 #include <utility>
 
 namespace shroud::graph::parser {
@@ -171,39 +170,42 @@ bool load_file(Context& ctx, const std::string& given, uint32_t depth, SourceLoc
         }
         path = resolved.string();
     }
-    // Regular files only, checked before opening: a FIFO would block the open, a device never ends.
-    const fs::file_status st = fs::status(path, ec);
-    if (ec || !fs::exists(st)) {
-        ctx.diags.error(from, "cannot open graph file '" + path +
-                                  "'; check the path (includes are relative to the "
-                                  "including file)");
-        return false;
-    }
-    if (!fs::is_regular_file(st)) {
-        ctx.diags.error(from, "graph file '" + path + "' is not a regular file (a folder, device or pipe)");
-        return false;
-    }
-    const uintmax_t size = fs::file_size(path, ec);
-    if (ec || size > kMaxGraphFileBytes) {
-        ctx.diags.error(from, "graph file '" + path + "' is larger than " +
-                                  std::to_string(kMaxGraphFileBytes >> 20) + " MiB");
-        return false;
-    }
-    if (ctx.bytes_read + size > kMaxTotalBytes || ++ctx.files_parsed > kMaxFilesParsed) {
+    // Regular files only (a FIFO never blocks, a device never streams), within the size limits before
+    // a byte is read: platform::read_input_file.
+    if (ctx.bytes_read >= kMaxTotalBytes || ++ctx.files_parsed > kMaxFilesParsed) {
         if (std::exchange(ctx.limit_reported, true)) return false;
         ctx.diags.error(from, "the graph and its includes pass " + std::to_string(kMaxTotalBytes >> 20) +
                                   " MiB or " + std::to_string(kMaxFilesParsed) +
                                   " files; is a file included over and over?");
         return false;
     }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        ctx.diags.error(from, "cannot open graph file '" + path + "'");
+    const uint64_t budget = std::min<uint64_t>(kMaxGraphFileBytes, kMaxTotalBytes - ctx.bytes_read);
+    platform::InputFile file = platform::read_input_file(path, {.max_bytes = budget});
+    switch (file.refusal) {
+    case platform::InputRefusal::none: break;
+    case platform::InputRefusal::not_found:
+        ctx.diags.error(from, "cannot open graph file '" + path +
+                                  "'; check the path (includes are relative to the including file)");
+        return false;
+    case platform::InputRefusal::not_regular:
+        ctx.diags.error(from, "graph file '" + path + "' " + file.reason.substr(0, file.reason.find(',')) +
+                                  ", which is not a regular file");
+        return false;
+    case platform::InputRefusal::too_large:
+        if (budget < kMaxGraphFileBytes) {
+            if (std::exchange(ctx.limit_reported, true)) return false;
+            ctx.diags.error(from, "the graph and its includes pass " + std::to_string(kMaxTotalBytes >> 20) +
+                                      " MiB; is a file included over and over?");
+            return false;
+        }
+        ctx.diags.error(from, "graph file '" + path + "' is larger than " +
+                                  std::to_string(kMaxGraphFileBytes >> 20) + " MiB");
+        return false;
+    default:
+        ctx.diags.error(from, "graph file '" + path + "' " + file.reason);
         return false;
     }
-    std::string text(static_cast<size_t>(size), '\0');
-    in.read(text.data(), std::streamsize(size));
-    text.resize(static_cast<size_t>(in.gcount()));
+    std::string text = std::move(file.bytes);
     ctx.bytes_read += text.size();
     return load_table(ctx, text, path, depth, from, out);
 }

@@ -75,6 +75,15 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     const uint32_t file = static_cast<uint32_t>(desc.files.size());
     desc.files.push_back("<command line>");
     const SourceLoc at{file, 1, 1};
+    // One line, one value: a line break would let the value carry more TOML than the one value.
+    if (const auto c = std::find_if(assignment.begin(), assignment.end(),
+                                    [](char ch) { return (unsigned char)ch < 0x20 || ch == 0x7f; });
+        c != assignment.end()) {
+        diags.error(at, "override '" + parser::printable(assignment) + "' contains a control character (" +
+                            (*c == '\n' || *c == '\r' ? "a line break" : *c == '\0' ? "NUL" : "not printable") +
+                            "); an override is one pass.param=value");
+        return false;
+    }
     const size_t dot = assignment.find('.');
     const size_t eq = assignment.find('=');
     if (dot == std::string_view::npos || eq == std::string_view::npos || dot > eq) {
