@@ -12,7 +12,7 @@ add_library(shroud_game_passes STATIC passes/GamePasses.cpp passes/GradePass.cpp
 target_include_directories(shroud_game_passes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud_game_passes PUBLIC shroud_render PRIVATE shroud_warnings)
 
-add_executable(shroud-rts main.cpp Options.cpp Game.cpp LiveGraph.cpp Headless.cpp Perf.cpp Soak.cpp Window.cpp OverlayPanel.cpp)
+add_executable(shroud-rts main.cpp Options.cpp Game.cpp Input.cpp LiveGraph.cpp Headless.cpp Perf.cpp Soak.cpp Window.cpp OverlayPanel.cpp)
 target_include_directories(shroud-rts PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud-rts PRIVATE shroud_game_passes shroud_render shroud_ui shroud_warnings)
 target_compile_definitions(shroud-rts PRIVATE SHROUD_HAVE_SIM=${SHROUD_HAVE_SIM})

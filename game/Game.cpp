@@ -136,20 +136,27 @@ void Game::update(float dt, const ControlInput& in) {
 #if SHROUD_HAVE_SIM
     if (m.world) {
         m.world->update(dt);
-        if (!m.fixed) m.rts->update(dt, sim::CameraInput{in.pan, in.zoom, in.rotate}, m.world->terrain());
+        if (m.fixed) return;
+        sim::CameraInput ci{in.pan, in.zoom, in.rotate, std::nullopt};
+        if (in.zoom_at && in.zoom != 0.0f) {
+            if (const std::optional<glm::vec3> hit = ground_under(*in.zoom_at, in.aspect))
+                ci.zoom_towards = glm::vec2(hit->x, hit->z);
+        }
+        m.rts->update(dt, ci, m.world->terrain());
         return;
     }
 #endif
     if (!m.fixed) m.orbit.update(dt, in);
 }
 
-void Game::write_instances(std::vector<scene::Instance>& instances) const {
+void Game::write_instances(std::vector<scene::Instance>& instances, bool interpolated) const {
 #if SHROUD_HAVE_SIM
     if (impl_->world) {
-        impl_->world->write_instances(instances);
+        impl_->world->write_instances(instances, interpolated ? impl_->world->step_blend() : 1.0f);
         return;
     }
 #endif
+    (void)interpolated;
     instances = impl_->data.instances;
 }
 
@@ -190,9 +197,9 @@ void Game::select_all() {
 #endif
 }
 
-bool Game::order_move(glm::vec2 ndc, float aspect) {
+std::optional<glm::vec3> Game::ground_under(glm::vec2 ndc, float aspect) const {
 #if SHROUD_HAVE_SIM
-    if (!impl_->world) return false;
+    if (!impl_->world) return std::nullopt;
     const glm::mat4 inv = glm::inverse(world_view_proj(aspect));
     // Reverse Z: the near plane is at depth 1, the far plane at 0.
     glm::vec4 n = inv * glm::vec4(ndc, scene::kDepthNear, 1.0f),
@@ -200,13 +207,36 @@ bool Game::order_move(glm::vec2 ndc, float aspect) {
     n /= n.w;
     f /= f.w;
     const glm::vec3 origin(n), dir = glm::normalize(glm::vec3(f) - glm::vec3(n));
-    const std::optional<glm::vec3> hit = impl_->world->terrain().raycast(origin, dir);
+    return impl_->world->terrain().raycast(origin, dir);
+#else
+    (void)ndc, (void)aspect;
+    return std::nullopt;
+#endif
+}
+
+bool Game::order_move(glm::vec2 ndc, float aspect) {
+#if SHROUD_HAVE_SIM
+    const std::optional<glm::vec3> hit = ground_under(ndc, aspect);
     if (!hit) return false;
     impl_->world->order_move(*hit);
     return true;
 #else
     (void)ndc, (void)aspect;
     return false;
+#endif
+}
+
+std::optional<glm::vec2> Game::unit_ndc(uint32_t id, float aspect) const {
+#if SHROUD_HAVE_SIM
+    if (!impl_->world || id >= impl_->world->units().size()) return std::nullopt;
+    const glm::vec2 p = impl_->world->units()[id].position;
+    const glm::vec4 clip =
+        world_view_proj(aspect) * glm::vec4(p.x, impl_->world->terrain().height(p.x, p.y), p.y, 1.0f);
+    if (clip.w <= 1e-6f) return std::nullopt;
+    return glm::vec2(clip) / clip.w;
+#else
+    (void)id, (void)aspect;
+    return std::nullopt;
 #endif
 }
 

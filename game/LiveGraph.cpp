@@ -80,10 +80,44 @@ void LiveGraph::warn_view_culls() const {
         std::fprintf(stderr, "%s", warnings.format_all(plain.files).c_str());
 }
 
+// The window's overlay, for a graph that does not draw it itself: an `imgui` pass over the presented
+// image, after every pass that writes it (as assets/graphs/rts.toml declares it).
+void add_overlay_pass(graph::GraphDesc& desc) {
+    for (const graph::PassDesc& p : desc.passes)
+        if (p.enabled && p.type == "imgui") return;
+    std::string target;
+    for (const graph::ResourceDesc& r : desc.resources)
+        if (r.import == graph::ImportKind::swapchain) {
+            target = r.name;
+            break;
+        }
+    if (target.empty()) return;
+    graph::PassDesc overlay;
+    overlay.name = "overlay";
+    overlay.type = "imgui";
+    overlay.side_effect = true;
+    for (const graph::PassDesc& p : desc.passes) {
+        if (!p.enabled) continue;
+        for (const graph::SlotUse& u : p.uses)
+            if (u.resource == target && graph::access_writes(u.access)) {
+                overlay.after.push_back({p.name, {}});
+                break;
+            }
+    }
+    if (overlay.after.empty()) return; // the graph never writes the window's image: nothing to draw on
+    graph::SlotUse out;
+    out.access = graph::Access::color;
+    out.slot = "out";
+    out.resource = target;
+    overlay.uses.push_back(out);
+    desc.passes.push_back(std::move(overlay));
+}
+
 bool LiveGraph::rebuild() {
     graph::GraphDesc desc = desc_;
     graph::Diagnostics diags;
     bool ok = graph::apply_view(desc, options_.view, diags);
+    if (ok && add_overlay_) add_overlay_pass(desc);
     for (const std::string& o : options_.overrides) ok = ok && graph::apply_param_override(desc, o, diags);
     std::string error;
     if (ok) ok = renderer_.build_graph(desc, options_, diags, &error);

@@ -17,6 +17,10 @@
 
 namespace shroud::game {
 
+// Adds an `imgui` pass drawing onto the graph's swapchain image after every pass that writes it, unless
+// the graph has one already (or has no swapchain image, or never writes it).
+void add_overlay_pass(graph::GraphDesc& desc);
+
 class LiveGraph {
   public:
     // `shaderc`: the shroud-shaderc tool that checks edited shaders in a child process.
@@ -35,6 +39,9 @@ class LiveGraph {
     // the graph changed.
     bool poll();
     bool reload_pending() const { return job_ != nullptr; }
+    // The window: every graph it runs gets the overlay pass (add_overlay_pass), so that any graph
+    // chosen keeps the panel. Takes effect at the next rebuild.
+    void set_add_overlay(bool on) { add_overlay_ = on; }
 
     graph::GraphDesc& desc() { return desc_; } // the parsed file; edit, then rebuild()
     render::GraphOptions& options() { return options_; }
@@ -58,6 +65,7 @@ class LiveGraph {
     render::FileWatcher graph_watch_, shader_watch_;
     std::string errors_, status_;
     uint32_t reloads_ = 0;
+    bool add_overlay_ = false;
     std::shared_ptr<ReloadJob> job_; // the reload being compiled, if any
 
 };

@@ -69,6 +69,8 @@ void add_options(CLI::App& app, Options& o) {
         ->delimiter(',')
         ->check(CLI::IsMember(
             {"resize", "minimise", "fullscreen", "vsync", "screenshot", "select", "order", "lose-surface"}));
+    app.add_flag("--log-input", o.log_input,
+                 "window: print each click, box selection, order and shortcut key as the game takes it");
     app.add_flag("-v,--validation", o.validation, "Khronos validation layer with synchronization validation");
     // Each --vsync (or -vs, rewritten by parse_options) toggles, as in the Sascha Willems examples.
     app.add_flag_function(

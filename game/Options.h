@@ -42,6 +42,7 @@ struct Options {
     // Test hooks (window mode): steps run one after another, a few frames apart, e.g.
     // "resize,minimise,fullscreen,vsync,screenshot,select,order".
     std::vector<std::string> test_script;
+    bool log_input = false; // --log-input: print every input action the window loop takes (tests)
 };
 
 // Parses argv with CLI11 (platform::parse_command_line). Returns false when the program should exit:

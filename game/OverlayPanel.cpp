@@ -1,12 +1,14 @@
 #include "game/OverlayPanel.h"
 #include "game/passes/GamePasses.h"
 
+#include "engine/graph/GraphParser.h"
 #include "engine/graph/PassRegistry.h"
 #include "game/App.h"
 
 #include <imgui.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <variant>
 
@@ -80,7 +82,9 @@ bool param_slider(const char* label, std::vector<graph::PassDesc*>& passes, cons
     return changed;
 }
 
-std::vector<std::string> graph_files(const std::string& current) {
+} // namespace
+
+std::vector<std::string> window_graphs(const std::string& current, const std::vector<std::string>& include_roots) {
     std::vector<std::string> out;
     std::error_code ec;
     std::vector<fs::path> folders = {graphs_folder()};
@@ -88,12 +92,29 @@ std::vector<std::string> graph_files(const std::string& current) {
     if (!here.empty() && !fs::equivalent(here, graphs_folder(), ec)) folders.push_back(here);
     for (const fs::path& folder : folders)
         for (const fs::directory_entry& e : fs::directory_iterator(folder, ec))
-            if (e.path().extension() == ".toml") out.push_back(e.path().string());
+            if (e.path().extension() == ".toml") {
+                graph::GraphDesc desc;
+                graph::Diagnostics diags;
+                if (!graph::parse_graph_file(e.path().string(), desc, diags, {include_roots})) continue;
+                // A graph the window can run: it presents to the swapchain image (the overlay pass is
+                // added to it, add_overlay_pass).
+                add_overlay_pass(desc);
+                const bool presents = std::any_of(desc.passes.begin(), desc.passes.end(),
+                                                  [](const graph::PassDesc& p) { return p.type == "imgui"; });
+                if (presents) out.push_back(e.path().string());
+            }
     std::sort(out.begin(), out.end());
     return out;
 }
 
-} // namespace
+bool toggle_ao(LiveGraph& live) {
+    constexpr const char* kNoAo = "final_no_ao";
+    const std::vector<std::string> views = live.view_names();
+    if (std::find(views.begin(), views.end(), kNoAo) == views.end()) return false;
+    live.options().view = live.options().view == kNoAo ? "" : kNoAo;
+    live.rebuild();
+    return true;
+}
 
 void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, const FrameStats& stats) {
     if (!live.errors().empty()) {
@@ -107,12 +128,26 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
         ImGui::End();
     }
     if (!state.visible) return;
+    // Sized to its content, at most 45% of the view's width and its height less a margin (then it
+    // scrolls); collapsible from its title bar, which always shows the frame rate.
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
     ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(340, 0), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowSizeConstraints(ImVec2(0, 0), ImVec2(std::max(200.0f, display.x * 0.45f),
+                                                           std::max(100.0f, display.y - 20.0f)));
     ImGui::SetNextWindowBgAlpha(0.8f);
-    ImGui::Begin("Shroud (F1)");
-    ImGui::Text("%.2f ms/frame (%.0f fps)  %ux%u", stats.frame_ms,
-                stats.frame_ms > 0 ? 1000.0 / stats.frame_ms : 0.0, stats.extent.width, stats.extent.height);
+    // A small view starts with the panel's sections closed.
+    const ImGuiTreeNodeFlags open = display.y >= 600.0f ? ImGuiTreeNodeFlags_DefaultOpen : 0;
+    char title[96];
+    std::snprintf(title, sizeof title, "Shroud  %.1f ms  %.0f fps  (F1)###panel", stats.frame_ms,
+                  stats.frame_ms > 0 ? 1000.0 / stats.frame_ms : 0.0);
+    if (!ImGui::Begin(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::End();
+        return;
+    }
+    // Sliders and combos a fixed width: the labels right of them always fit.
+    ImGui::PushItemWidth(ImGui::GetFontSize() * 11.0f);
+    ImGui::Text("%ux%u, AO %s (O)", stats.extent.width, stats.extent.height,
+                live.options().view == "final_no_ao" ? "off" : "on");
     ImGui::Text("instances drawn %u, culled %u, %u batches", stats.drawn, stats.culled, stats.batches);
     if (stats.units) ImGui::Text("units %u, selected %u", stats.units, stats.selected);
     bool vsync = stats.vsync, fullscreen = stats.fullscreen;
@@ -123,11 +158,11 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
     if (ImGui::Button("screenshot (F12)")) state.screenshot = true;
     if (!stats.screenshot_message.empty()) ImGui::TextDisabled("%s", stats.screenshot_message.c_str());
 
-    if (ImGui::CollapsingHeader("GPU time per pass", ImGuiTreeNodeFlags_DefaultOpen) &&
+    if (ImGui::CollapsingHeader("GPU time per pass", open) &&
         renderer.executor().valid()) {
         const graph::CompiledGraph& plan = renderer.executor().plan();
         double total = 0.0;
-        if (ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingStretchProp)) {
+        if (ImGui::BeginTable("passes", 2, ImGuiTableFlags_SizingFixedFit)) {
             for (size_t i = 0; i < plan.passes.size(); ++i) {
                 const double ms = i < state.pass_ms.size() ? state.pass_ms[i] : 0.0;
                 total += ms;
@@ -164,16 +199,18 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
 
     bool rebuild = false;
     graph::GraphDesc& desc = live.desc();
-    if (ImGui::CollapsingHeader("Graph and view", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if (ImGui::CollapsingHeader("Graph and view", open)) {
         const std::string current = live.options().path;
         const std::string shown = fs::path(current).filename().string();
         if (ImGui::BeginCombo("graph", shown.c_str())) {
-            for (const std::string& f : graph_files(current)) {
+            if (ImGui::IsWindowAppearing()) state.graphs = window_graphs(current, live.options().include_roots);
+            for (const std::string& f : state.graphs) {
                 const bool selected = f == current;
                 if (ImGui::Selectable(fs::path(f).filename().string().c_str(), selected) && !selected) {
                     render::GraphOptions o = live.options();
                     o.path = f;
                     o.overrides.clear(); // --set names passes of the first graph
+                    o.view.clear();      // the new graph's own view (the old one's may not exist)
                     live.load(o);        // on failure the errors window says why
                 }
             }
@@ -196,7 +233,7 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
 
     std::vector<graph::PassDesc*> ssao = passes_of_type(desc, "ssao");
     std::vector<graph::PassDesc*> blur = passes_of_type(desc, "blur");
-    if ((!ssao.empty() || !blur.empty()) && ImGui::CollapsingHeader("SSAO", ImGuiTreeNodeFlags_DefaultOpen)) {
+    if ((!ssao.empty() || !blur.empty()) && ImGui::CollapsingHeader("SSAO", open)) {
         rebuild |= param_slider("radius", ssao, "radius", 0.05f, 8.0f, false, true);
         rebuild |= param_slider("samples", ssao, "samples", 1, 64, true);
         rebuild |= param_slider("intensity", ssao, "intensity", 0.0f, 4.0f, false);
@@ -248,6 +285,7 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
         rebuild |= param_slider("blur normal threshold", blur, "normal_threshold", -1.0f, 1.0f, false);
         rebuild |= param_slider("blur interleave", blur, "interleave", 1, 8, true);
     }
+    ImGui::PopItemWidth();
     ImGui::End();
     if (rebuild) live.rebuild();
 }

@@ -27,8 +27,16 @@ struct FrameStats {
 struct PanelState {
     bool visible = true;
     std::vector<double> pass_ms; // last GPU times read back
-    bool toggle_vsync = false, toggle_fullscreen = false, screenshot = false;
+    bool toggle_vsync = false, toggle_fullscreen = false, screenshot = false, toggle_ao = false;
+    std::vector<std::string> graphs; // what the graph chooser lists, found when it opens
 };
+
+// The graph files the chooser offers: the .toml files of the graphs folder (and of the current graph's
+// folder) that parse and present to a window (they import the swapchain image and write it), sorted.
+std::vector<std::string> window_graphs(const std::string& current, const std::vector<std::string>& include_roots);
+// The AO on and off: between the graph's own view and its `final_no_ao` view (when it has one).
+// False when the graph has no such view.
+bool toggle_ao(LiveGraph& live);
 
 // Draws the panel (between Overlay::begin_frame and end_frame) and applies edits: parameter changes,
 // view and graph choices rebuild the graph through `live` right away.

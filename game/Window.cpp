@@ -1,6 +1,7 @@
 // The window loop: GLFW input, the RTS controls, the ImGui overlay, hot reload, resize, minimise,
 // fullscreen (F11), vsync (V) and screenshots (F12).
 #include "game/App.h"
+#include "game/Input.h"
 #include "game/LiveGraph.h"
 #include "game/OverlayPanel.h"
 
@@ -29,28 +30,12 @@ namespace shroud::game {
 namespace {
 
 constexpr uint32_t kFrames = 2;
-float g_scroll = 0.0f; // wheel steps since the last frame (GLFW callbacks have no context pointer to spare)
-
-void on_scroll(GLFWwindow*, double, double dy) {
-    g_scroll += static_cast<float>(dy);
-}
 
 struct FrameSync {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     VkSemaphore acquired = VK_NULL_HANDLE;
     bool screenshot = false; // this slot's frame copied its swapchain image into the read-back buffer
-};
-
-// Edge-triggered keys.
-struct Keys {
-    bool down[GLFW_KEY_LAST + 1] = {};
-    bool pressed(GLFWwindow* w, int key) {
-        const bool now = glfwGetKey(w, key) == GLFW_PRESS;
-        const bool was = down[key];
-        down[key] = now;
-        return now && !was;
-    }
 };
 
 // Fullscreen on the primary monitor and back to the window's last position and size.
@@ -152,7 +137,8 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             std::fprintf(stderr, "shroud-rts: %s\n", error.c_str());
             return 1;
         }
-        glfwSetScrollCallback(win, on_scroll); // before ImGui, which chains to it
+        InputQueue input;
+        input.attach(win); // before ImGui, whose GLFW backend chains to its callbacks
         std::unique_ptr<ui::Overlay> overlay = ui::Overlay::create(
             *context, win, swapchain->format(), std::max(kFrames + 1, swapchain->image_count()), &error);
         if (!overlay) {
@@ -160,6 +146,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             return 1;
         }
         LiveGraph live(renderer, shaderc);
+        live.set_add_overlay(true); // any graph chosen keeps the panel
         render::GraphOptions go = graph_options(o, swapchain->extent());
         go.output_final_layout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
         go.output_format = swapchain->format();
@@ -252,10 +239,10 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             std::printf("shroud-rts: %s\n", shot_message.c_str());
         };
 
-        Keys keys;
         PanelState panel;
-        bool selecting = false, rmb_was = false;
-        double sel_x0 = 0, sel_y0 = 0;
+        Controls controls;
+        std::vector<InputEvent> events;
+        events.reserve(InputQueue::kCapacity);
         size_t script_step = 0;
         uint32_t restore_in = 0; // test hook: loop turns until a minimised window is restored
         auto last = std::chrono::steady_clock::now();
@@ -318,7 +305,9 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             const auto now = std::chrono::steady_clock::now();
             // The simulation steps at most 0.1 s a frame; the overlay shows the real present-to-present time.
             const float elapsed = std::chrono::duration<float>(now - last).count();
-            const float dt = std::min(0.1f, elapsed);
+            // Real time at any frame rate: the world steps at its fixed rate for the whole time that
+            // passed (World::update catches up at most half a second after a stall).
+            const float dt = std::min(0.5f, elapsed);
             frame_ms = frame_ms * 0.9 + 0.1 * 1000.0 * double(elapsed);
             last = now;
 
@@ -365,78 +354,127 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             draw_panel(panel, live, renderer, stats);
             const bool ui_mouse = overlay->wants_mouse(), ui_keys = overlay->wants_keyboard();
 
-            // Keys.
-            if (!ui_keys) {
-                if (keys.pressed(win, GLFW_KEY_F11)) panel.toggle_fullscreen = true;
-                if (keys.pressed(win, GLFW_KEY_V)) panel.toggle_vsync = true;
-                if (keys.pressed(win, GLFW_KEY_F12)) screenshot_requested = true;
-                if (keys.pressed(win, GLFW_KEY_ESCAPE)) glfwSetWindowShouldClose(win, GLFW_TRUE);
-                if (keys.pressed(win, GLFW_KEY_F1)) panel.visible = !panel.visible;
+            // Input: this frame's events in order (nothing shorter than a frame is lost).
+            input.take(events);
+            int ww = 0, wh = 0;
+            glfwGetWindowSize(win, &ww, &wh);
+            const float aspect = float(fb.width) / float(fb.height);
+            struct Sink final : ControlSink {
+                Game& game;
+                PanelState& panel;
+                GLFWwindow* win;
+                bool& screenshot;
+                bool log;
+                glm::dvec2 window_size;
+                float aspect;
+                ControlInput& in;
+                Sink(Game& g, PanelState& p, GLFWwindow* w, bool& shot, bool lg, glm::dvec2 size, float a,
+                     ControlInput& i)
+                    : game(g), panel(p), win(w), screenshot(shot), log(lg), window_size(glm::max(size, 1.0)),
+                      aspect(a), in(i) {}
+                // Window coordinates to Vulkan NDC (y down).
+                glm::vec2 to_ndc(glm::dvec2 p) const { return glm::vec2(2.0 * p / window_size - 1.0); }
+                void click(glm::dvec2 at, bool add) override {
+                    game.select_at(to_ndc(at), add, aspect);
+                    if (log) {
+                        std::printf("shroud-rts: input: click %.0f,%.0f: %u selected\n", at.x, at.y, game.selected_count());
+                        std::fflush(stdout);
+                    }
+                }
+                void box(glm::dvec2 from, glm::dvec2 to, bool add) override {
+                    game.select_rect(to_ndc(from), to_ndc(to), add, aspect);
+                    if (log)
+                        std::printf("shroud-rts: input: box %.0f,%.0f to %.0f,%.0f: %u selected\n", from.x, from.y, to.x,
+                                    to.y, game.selected_count());
+                }
+                void order(glm::dvec2 at) override {
+                    const bool hit = game.order_move(to_ndc(at), aspect);
+                    if (log) std::printf("shroud-rts: input: order %.0f,%.0f%s\n", at.x, at.y, hit ? "" : ": off the ground");
+                }
+                void zoom(double steps, glm::dvec2 at) override {
+                    in.zoom += float(steps);
+                    in.zoom_at = to_ndc(at);
+                }
+                void key(int k, int mods) override {
+                    const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
+                    if (k == GLFW_KEY_F1) panel.visible = !panel.visible;
+                    else if (k == GLFW_KEY_F11) panel.toggle_fullscreen = true;
+                    else if (k == GLFW_KEY_V) panel.toggle_vsync = true;
+                    else if (k == GLFW_KEY_F12) screenshot = true;
+                    else if (k == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(win, GLFW_TRUE);
+                    else if (k == GLFW_KEY_O) panel.toggle_ao = true;
+                    else if (k == GLFW_KEY_A && ctrl) game.select_all();
+                    else return;
+                    if (log) std::printf("shroud-rts: input: key %d\n", k);
+                }
+            };
+            if (o.log_input && frame == 2) { // after the camera has settled (its first update constrains it)
+                // For tests that click a unit: the unit nearest the view's centre with no other unit
+                // within 0.1 NDC, in window coordinates.
+                int pick = -1;
+                float best = 0.5f;
+                for (uint32_t i = 0; i < game.unit_count(); ++i) {
+                    const std::optional<glm::vec2> p = game.unit_ndc(i, aspect);
+                    if (!p || glm::length(*p) >= best) continue;
+                    bool alone = true;
+                    for (uint32_t j = 0; j < game.unit_count() && alone; ++j) {
+                        const std::optional<glm::vec2> q = j == i ? std::nullopt : game.unit_ndc(j, aspect);
+                        alone = !q || glm::length(*q - *p) > 0.1f;
+                    }
+                    if (alone) best = glm::length(*p), pick = int(i);
+                }
+                if (pick >= 0) {
+                    const glm::vec2 p = *game.unit_ndc(uint32_t(pick), aspect);
+                    std::printf("shroud-rts: input: ready; unit %d at %.0f,%.0f\n", pick, (p.x + 1.0) * 0.5 * ww,
+                                (p.y + 1.0) * 0.5 * wh);
+                } else {
+                    std::printf("shroud-rts: input: ready\n");
+                }
+                std::fflush(stdout);
             }
-            if (panel.screenshot) screenshot_requested = true, panel.screenshot = false;
             ControlInput in;
+            Sink sink(game, panel, win, screenshot_requested, o.log_input, glm::dvec2(ww, wh), aspect, in);
+            controls.consume(events, ui_mouse, ui_keys, sink);
+            if (panel.screenshot) screenshot_requested = true, panel.screenshot = false;
             // With Ctrl held, letters are shortcuts (Ctrl+A selects all), not camera keys.
-            const bool ctrl = glfwGetKey(win, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS ||
-                              glfwGetKey(win, GLFW_KEY_RIGHT_CONTROL) == GLFW_PRESS;
+            const bool ctrl = controls.held(GLFW_KEY_LEFT_CONTROL) || controls.held(GLFW_KEY_RIGHT_CONTROL);
             const auto key = [&](int k) {
                 const bool letter = k >= GLFW_KEY_A && k <= GLFW_KEY_Z;
-                return !ui_keys && !(ctrl && letter) && glfwGetKey(win, k) == GLFW_PRESS;
+                return !(ctrl && letter) && controls.held(k);
             };
             in.pan.x =
                 float(key(GLFW_KEY_D) || key(GLFW_KEY_RIGHT)) - float(key(GLFW_KEY_A) || key(GLFW_KEY_LEFT));
             in.pan.y =
                 float(key(GLFW_KEY_W) || key(GLFW_KEY_UP)) - float(key(GLFW_KEY_S) || key(GLFW_KEY_DOWN));
             in.rotate = float(key(GLFW_KEY_Q)) - float(key(GLFW_KEY_E));
-            int ww = 0, wh = 0;
-            glfwGetWindowSize(win, &ww, &wh);
-            double mx = 0, my = 0;
-            glfwGetCursorPos(win, &mx, &my);
+            const glm::dvec2 mouse = controls.cursor();
             const bool hovered =
                 glfwGetWindowAttrib(win, GLFW_HOVERED) && glfwGetWindowAttrib(win, GLFW_FOCUSED);
-            if (hovered && !ui_mouse && !selecting && ww > 0 && wh > 0) {
+            if (hovered && !ui_mouse && !controls.left_down() && ww > 0 && wh > 0) {
                 constexpr double kEdge = 6.0; // pixels
-                if (mx <= kEdge) in.pan.x -= 1.0f;
-                if (mx >= ww - 1 - kEdge) in.pan.x += 1.0f;
-                if (my <= kEdge) in.pan.y += 1.0f;
-                if (my >= wh - 1 - kEdge) in.pan.y -= 1.0f;
+                if (mouse.x <= kEdge) in.pan.x -= 1.0f;
+                if (mouse.x >= ww - 1 - kEdge) in.pan.x += 1.0f;
+                if (mouse.y <= kEdge) in.pan.y += 1.0f;
+                if (mouse.y >= wh - 1 - kEdge) in.pan.y -= 1.0f;
             }
             in.pan = glm::clamp(in.pan, glm::vec2(-1.0f), glm::vec2(1.0f));
-            if (!ui_mouse) in.zoom = g_scroll;
-            g_scroll = 0.0f;
-
-            // Mouse: box select with the left button, move order with the right.
-            const auto ndc = [&](double x, double y) {
-                return glm::vec2(float(2.0 * x / std::max(1, ww) - 1.0),
-                                 float(2.0 * y / std::max(1, wh) - 1.0));
-            };
-            const float aspect = float(fb.width) / float(fb.height);
-            const bool lmb = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
-            if (lmb && !selecting && !ui_mouse) selecting = true, sel_x0 = mx, sel_y0 = my;
-            if (selecting && lmb) {
+            in.aspect = aspect;
+            if (controls.dragging()) {
+                // The box selection in progress.
                 ImDrawList* dl = ImGui::GetForegroundDrawList();
-                const ImVec2 a(float(std::min(sel_x0, mx)), float(std::min(sel_y0, my)));
-                const ImVec2 b(float(std::max(sel_x0, mx)), float(std::max(sel_y0, my)));
+                const glm::dvec2 from = controls.drag_from();
+                const ImVec2 a(float(std::min(from.x, mouse.x)), float(std::min(from.y, mouse.y)));
+                const ImVec2 b(float(std::max(from.x, mouse.x)), float(std::max(from.y, mouse.y)));
                 dl->AddRectFilled(a, b, IM_COL32(80, 220, 90, 40));
                 dl->AddRect(a, b, IM_COL32(80, 240, 90, 230), 0.0f, 0, 1.5f);
             }
-            if (selecting && !lmb) {
-                selecting = false;
-                const bool add = glfwGetKey(win, GLFW_KEY_LEFT_SHIFT) == GLFW_PRESS ||
-                                 glfwGetKey(win, GLFW_KEY_RIGHT_SHIFT) == GLFW_PRESS;
-                if (std::abs(mx - sel_x0) + std::abs(my - sel_y0) < 4.0)
-                    game.select_at(ndc(mx, my), add, aspect);
-                else
-                    game.select_rect(ndc(sel_x0, sel_y0), ndc(mx, my), add, aspect);
+            if (panel.toggle_ao) {
+                panel.toggle_ao = false;
+                toggle_ao(live);
             }
-            const bool rmb = glfwGetMouseButton(win, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
-            if (rmb && !rmb_was && !ui_mouse) game.order_move(ndc(mx, my), aspect);
-            rmb_was = rmb;
-            if (!ui_keys && keys.pressed(win, GLFW_KEY_A) &&
-                glfwGetKey(win, GLFW_KEY_LEFT_CONTROL) == GLFW_PRESS)
-                game.select_all();
 
             game.update(dt, in);
-            game.write_instances(renderer.mutable_scene()->instances);
+            game.write_instances(renderer.mutable_scene()->instances, /*interpolated=*/true);
             overlay->end_frame();
 
             // Window state changes, each with the swapchain rebuilt (and the graph with it).

@@ -11,7 +11,7 @@ packages=(
   glslang-dev glslang-tools libglfw3-dev libglm-dev libtinygltf-dev libmeshoptimizer-dev libtomlplusplus-dev libstb-dev
   libimgui-dev libembree-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  xvfb xauth graphviz python3-matplotlib
+  xvfb xauth xdotool graphviz python3-matplotlib
 )
 # The fuzz preset builds with clang and links libFuzzer (tools/fuzz.sh).
 [ "$preset" != fuzz ] || packages+=(clang libclang-rt-14-dev python3)

@@ -29,7 +29,14 @@ void RtsCamera::update(float dt, const CameraInput& input, const Terrain& terrai
     const float rotate = std::clamp(finite_or(input.rotate, 0.0f), -1.0f, 1.0f);
 
     yaw_ = std::remainder(yaw_ + rotate * kRotateSpeed * dt, 6.2831853f);
+    const float before = distance_;
     distance_ = std::clamp(distance_ * std::pow(kZoomStep, zoom), kMinDistance, kMaxDistance);
+    if (input.zoom_towards && std::isfinite(input.zoom_towards->x) && std::isfinite(input.zoom_towards->y)) {
+        // Scaling the camera about the point keeps it under the cursor (exactly on a flat ground at
+        // the focus's height; the terrain's relief moves it a little).
+        const glm::vec2 p = *input.zoom_towards;
+        focus_ = p + (focus_ - p) * (distance_ / before);
+    }
     const glm::vec2 forward = -glm::vec2(std::sin(yaw_), std::cos(yaw_));
     const glm::vec2 right{-forward.y, forward.x};
     focus_ += (right * pan.x + forward * pan.y) * (kPanSpeed * distance_ * dt);

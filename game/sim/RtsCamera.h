@@ -6,6 +6,8 @@
 
 #include <glm/glm.hpp>
 
+#include <optional>
+
 namespace shroud::sim {
 
 class Terrain;
@@ -14,6 +16,9 @@ struct CameraInput {
     glm::vec2 pan{0.0f}; // -1..1 per axis: x = right, y = forward (away from the camera); larger is clamped
     float zoom = 0.0f;   // wheel steps, positive = closer; clamped to +-20 per update
     float rotate = 0.0f; // -1..1, positive = counter-clockwise seen from above
+    // The ground point (x/z) under the cursor when the wheel turned: the zoom moves the focus so that
+    // it stays where it is on screen (the camera scales about it).
+    std::optional<glm::vec2> zoom_towards;
 };
 
 class RtsCamera {

@@ -106,7 +106,10 @@ bool World::line_walkable(glm::vec2 a, glm::vec2 b) const {
 void World::step() {
     const float h = kStep;
     ++tick_;
-    for (size_t i = 0; i < units_.size(); ++i) previous_[i] = units_[i].position;
+    for (size_t i = 0; i < units_.size(); ++i) {
+        previous_[i] = units_[i].position;
+        previous_heading_[i] = units_[i].heading;
+    }
 
     for (size_t i = 0; i < units_.size(); ++i) {
         Unit& u = units_[i];
@@ -274,6 +277,10 @@ void World::enforce() {
         }
         if (!changed) break;
     }
+}
+
+float World::step_blend() const {
+    return std::clamp(static_cast<float>(accumulator_ / static_cast<double>(kStep)), 0.0f, 1.0f);
 }
 
 // ---------------------------------------------------------------------------------------------------

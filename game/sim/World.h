@@ -85,7 +85,13 @@ class World {
     // Rewrites the unit and ring instances of `instances` (same layout as scene().instances; grown to
     // it when shorter) for the current state: bodies placed from position, terrain height and heading,
     // selected units tinted brighter and their rings visible (hidden rings are scaled to zero).
-    void write_instances(std::vector<scene::Instance>& instances) const;
+    //
+    // `blend` 0..1 draws the units between the state before the last step (0) and the current one
+    // (1): a window renders at its own rate between steps with blend = step_blend(), so that motion
+    // is smooth at any frame rate; tests and scripted sessions draw the current state.
+    void write_instances(std::vector<scene::Instance>& instances, float blend = 1.0f) const;
+    // The time carried to the next step, in steps (0..1).
+    float step_blend() const;
     uint32_t unit_instance_begin() const { return unit_instance_begin_; }
 
     // FNV-1a over the bit patterns of every unit's position: equal for equal states.
@@ -123,7 +129,8 @@ class World {
     uint64_t tick_ = 0;
 
     // Scratch reused by every step (no allocation per step once sized).
-    std::vector<glm::vec2> previous_;
+    std::vector<glm::vec2> previous_;      // positions before the last step
+    std::vector<float> previous_heading_; // headings before the last step
     std::vector<uint8_t> reverted_;
     float hash_cell_ = 2.5f; // >= the largest sum of two radii
     glm::ivec2 hash_size_{1, 1};

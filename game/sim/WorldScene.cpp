@@ -299,6 +299,11 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
         w.obstacle_start_.push_back(static_cast<uint32_t>(w.obstacle_ids_.size()));
     }
     w.previous_.resize(n);
+    w.previous_heading_.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        w.previous_[i] = w.units_[i].position;
+        w.previous_heading_[i] = w.units_[i].heading;
+    }
     w.reverted_.resize(n);
 
     // A default RTS view of player A's main base, lit from above and one side.
@@ -320,16 +325,23 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
 // ---------------------------------------------------------------------------------------------------
 // Rendering
 
-void World::write_instances(std::vector<scene::Instance>& instances) const {
+void World::write_instances(std::vector<scene::Instance>& instances, float blend) const {
     const size_t n = units_.size();
     if (instances.size() < unit_instance_begin_ + 2 * n) instances.resize(unit_instance_begin_ + 2 * n);
+    blend = std::isfinite(blend) ? std::clamp(blend, 0.0f, 1.0f) : 1.0f;
     for (size_t i = 0; i < n; ++i) {
         const Unit& u = units_[i];
         const scene::Instance& model = kind_models_[static_cast<int>(u.kind)];
-        const glm::vec3 feet{u.position.x, terrain_.height(u.position.x, u.position.y), u.position.y};
+        glm::vec2 p = u.position;
+        float heading = u.heading;
+        if (blend < 1.0f && i < previous_.size()) {
+            p = glm::mix(previous_[i], u.position, blend);
+            heading = previous_heading_[i] + blend * std::remainder(u.heading - previous_heading_[i], 2.0f * kPi);
+        }
+        const glm::vec3 feet{p.x, terrain_.height(p.x, p.y), p.y};
         const glm::mat4 at = glm::translate(glm::mat4(1.0f), feet);
         instances[unit_instance_begin_ + i] = {model.mesh,
-                                               glm::rotate(at, u.heading, glm::vec3(0, 1, 0)) * model.model,
+                                               glm::rotate(at, heading, glm::vec3(0, 1, 0)) * model.model,
                                                u.selected ? brighten(model.base_color) : model.base_color};
         const float ring = u.selected ? u.radius * 1.2f : 0.0f;
         instances[unit_instance_begin_ + n + i] = {

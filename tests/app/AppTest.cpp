@@ -379,5 +379,37 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
     expect_not_blank(out + "/screenshot_0000.png");
 }
 
+// Input is never lost at a few frames a second: in a 1920x1080 window under Xvfb (lavapipe draws it at
+// about 4 fps on 2 cores), 20 taps of F1 and 20 clicks, each 30 ms, all register, and a click on a
+// unit followed at once by a move selects that one unit (tests/app/data/input_session.sh drives it
+// with xdotool).
+TEST(App, WindowTakesEveryShortTapAndClickAtAFewFramesASecond) {
+    for (const char* tool : {"xvfb-run", "xdotool"})
+        if (!have_program(tool))
+            FAIL() << tool << " is not installed: tools/setup.sh installs it (Debian packages xvfb, xdotool)";
+    const std::string dir = temp_dir("window_input");
+    const std::string log = dir + "/rts.log";
+    const Exit e = run({"/usr/bin/env", "xvfb-run", "-a", "-s", "-screen 0 1920x1080x24", "bash",
+                        std::string(SHROUD_SOURCE_DIR) + "/tests/app/data/input_session.sh", kRts, dir + "/out", log},
+                       {}, dir, "window_input", std::chrono::seconds(480));
+    const std::string out = read_file(log);
+    ASSERT_FALSE(e.timed_out) << out << e.err;
+    ASSERT_EQ(e.code, 0) << out << e.out << e.err;
+    const auto count = [&](const std::string& pattern) {
+        const std::regex re(pattern);
+        return std::distance(std::sregex_iterator(out.begin(), out.end(), re), std::sregex_iterator());
+    };
+    EXPECT_EQ(count("input: key " + std::to_string(290) + "\\n"), 20) << out; // GLFW_KEY_F1
+    EXPECT_EQ(count("input: click 1500,850: "), 20) << out;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(out, m, std::regex("input: ready; unit \\d+ at (\\d+),(\\d+)"))) << out;
+    const std::string unit_click = "input: click " + m[1].str() + "," + m[2].str() + ": 1 selected";
+    EXPECT_NE(out.find(unit_click), std::string::npos) << "wanted '" << unit_click << "' in\n" << out;
+    EXPECT_EQ(out.find("input: box"), std::string::npos) << "a click became a box selection\n" << out;
+    // The frame rate it ran at (the goal is taps at 5 fps or slower).
+    if (std::regex_search(out, m, std::regex("present-to-present median ([0-9.]+) ms")))
+        std::printf("window input test: present-to-present median %s ms\n", m[1].str().c_str());
+}
+
 } // namespace
 } // namespace shroud::test

@@ -1,8 +1,9 @@
 # shroud-rts as a user runs it: the headless scripted session, a window under Xvfb, hot reload with
 # broken files, bad glTF files. Each test starts the program as a child process. And the command line
-# of every program (OptionsTest.cpp; shroud-rts's options also parsed in-process, from game/).
-add_executable(shroud_app_tests AppTest.cpp HotReloadTest.cpp OptionsTest.cpp Spawn.cpp
-                                ${PROJECT_SOURCE_DIR}/game/Options.cpp)
+# of every program (OptionsTest.cpp; shroud-rts's options also parsed in-process, from game/), and the
+# window's controls fed made-up events (ControlsTest.cpp, game/Input.cpp).
+add_executable(shroud_app_tests AppTest.cpp ControlsTest.cpp HotReloadTest.cpp OptionsTest.cpp Spawn.cpp
+                                ${PROJECT_SOURCE_DIR}/game/Options.cpp ${PROJECT_SOURCE_DIR}/game/Input.cpp)
 target_include_directories(shroud_app_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(shroud_app_tests PRIVATE shroud_render GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_app_tests PRIVATE SHROUD_RTS_PATH="$<TARGET_FILE:shroud-rts>"
