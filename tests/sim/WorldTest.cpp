@@ -319,5 +319,47 @@ TEST(World, OrdersToCliffsAndOffTheMapGoSomewhereWalkable) {
     EXPECT_EQ(check_invariants(w, "after odd time steps"), 0);
 }
 
+// Real time at any frame rate: the world steps at its fixed rate whatever the frame time (up to half a
+// second a frame), so a unit walks as far in 10 s at 5 fps as at 30 fps; between steps a window draws
+// the units interpolated by the time carried over.
+TEST(World, UnitsWalkInRealTimeAtFiveAndThirtyFramesASecond) {
+    const auto walked = [](float frame_seconds) {
+        World w = make();
+        const glm::vec2 ndc = ndc_of(w, 0, top_down());
+        w.select_in_rect(ndc - 1e-4f, ndc + 1e-4f, top_down(), false);
+        const glm::vec2 start = w.units()[0].position;
+        w.order_move({start.x + 20.0f, 0.0f, start.y}); // further than it walks in 3 s
+        const int frames = static_cast<int>(std::lround(3.0f / frame_seconds));
+        for (int f = 0; f < frames; ++f) w.update(frame_seconds);
+        return glm::length(w.units()[0].position - start);
+    };
+    const float slow = walked(0.2f), fast = walked(1.0f / 30.0f), stalled = walked(0.5f);
+    EXPECT_GT(fast, 3.0f) << "the unit must have walked";
+    EXPECT_NEAR(slow / fast, 1.0f, 0.05f) << slow << " at 5 fps against " << fast << " at 30 fps";
+    EXPECT_NEAR(stalled / fast, 1.0f, 0.05f) << stalled << " at 2 fps against " << fast << " at 30 fps";
+
+    // Between steps: blend 0 draws the state before the last step, 1 the current one, 0.5 halfway.
+    World w = make();
+    w.select_all();
+    w.order_move({-20.0f, 0.0f, -30.0f});
+    w.update(World::kStep * 10.5f);
+    EXPECT_NEAR(w.step_blend(), 0.5f, 1e-3f);
+    std::vector<scene::Instance> now = w.scene().instances, half = now, before = now;
+    w.write_instances(now, 1.0f);
+    w.write_instances(half, w.step_blend());
+    w.write_instances(before, 0.0f);
+    int moving = 0;
+    for (size_t i = 0; i < w.units().size(); ++i) {
+        const size_t k = w.unit_instance_begin() + i;
+        const glm::vec3 a{before[k].model[3]}, b{now[k].model[3]}, m{half[k].model[3]};
+        EXPECT_NEAR(b.x, w.units()[i].position.x, 1e-4f);
+        if (glm::length(b - a) < 1e-4f) continue;
+        ++moving;
+        EXPECT_NEAR(m.x, 0.5f * (a.x + b.x), 1e-3f) << "unit " << i;
+        EXPECT_NEAR(m.z, 0.5f * (a.z + b.z), 1e-3f) << "unit " << i;
+    }
+    EXPECT_GT(moving, 50);
+}
+
 } // namespace
 } // namespace shroud::sim
