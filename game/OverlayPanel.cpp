@@ -148,14 +148,13 @@ void draw_panel(PanelState& state, LiveGraph& live, render::Renderer& renderer, 
     ImGui::PushItemWidth(ImGui::GetFontSize() * 11.0f);
     ImGui::Text("%ux%u, AO %s (O)", stats.extent.width, stats.extent.height,
                 live.options().view == "final_no_ao" ? "off" : "on");
-    ImGui::Text("instances drawn %u, culled %u, %u batches", stats.drawn, stats.culled, stats.batches);
+    ImGui::Text("drawn %u, culled %u, %u batches", stats.drawn, stats.culled, stats.batches);
     if (stats.units) ImGui::Text("units %u, selected %u", stats.units, stats.selected);
     bool vsync = stats.vsync, fullscreen = stats.fullscreen;
     if (ImGui::Checkbox("vsync (V)", &vsync)) state.toggle_vsync = true;
     ImGui::SameLine();
     if (ImGui::Checkbox("fullscreen (F11)", &fullscreen)) state.toggle_fullscreen = true;
-    ImGui::SameLine();
-    if (ImGui::Button("screenshot (F12)")) state.screenshot = true;
+    if (ImGui::Button("screenshot (F12)")) state.screenshot = true; // its own line: fits a small view
     if (!stats.screenshot_message.empty()) ImGui::TextDisabled("%s", stats.screenshot_message.c_str());
 
     if (ImGui::CollapsingHeader("GPU time per pass", open) &&
