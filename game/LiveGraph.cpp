@@ -82,16 +82,16 @@ void LiveGraph::warn_view_culls() const {
 
 // The window's overlay, for a graph that does not draw it itself: an `imgui` pass over the presented
 // image, after every pass that writes it (as assets/graphs/rts.toml declares it).
-void add_overlay_pass(graph::GraphDesc& desc) {
+bool add_overlay_pass(graph::GraphDesc& desc) {
     for (const graph::PassDesc& p : desc.passes)
-        if (p.enabled && p.type == "imgui") return;
+        if (p.enabled && p.type == "imgui") return true;
     std::string target;
     for (const graph::ResourceDesc& r : desc.resources)
         if (r.import == graph::ImportKind::swapchain) {
             target = r.name;
             break;
         }
-    if (target.empty()) return;
+    if (target.empty()) return false;
     graph::PassDesc overlay;
     overlay.name = "overlay";
     overlay.type = "imgui";
@@ -104,13 +104,14 @@ void add_overlay_pass(graph::GraphDesc& desc) {
                 break;
             }
     }
-    if (overlay.after.empty()) return; // the graph never writes the window's image: nothing to draw on
+    if (overlay.after.empty()) return false; // the graph never writes the window's image: nothing to draw on
     graph::SlotUse out;
     out.access = graph::Access::color;
     out.slot = "out";
     out.resource = target;
     overlay.uses.push_back(out);
     desc.passes.push_back(std::move(overlay));
+    return true;
 }
 
 bool LiveGraph::rebuild() {

@@ -18,8 +18,9 @@
 namespace shroud::game {
 
 // Adds an `imgui` pass drawing onto the graph's swapchain image after every pass that writes it, unless
-// the graph has one already (or has no swapchain image, or never writes it).
-void add_overlay_pass(graph::GraphDesc& desc);
+// the graph has one already (or has no swapchain image, or never writes it). True when the graph then
+// has an overlay pass: it presents to a window.
+bool add_overlay_pass(graph::GraphDesc& desc);
 
 class LiveGraph {
   public:

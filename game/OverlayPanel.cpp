@@ -96,12 +96,8 @@ std::vector<std::string> window_graphs(const std::string& current, const std::ve
                 graph::GraphDesc desc;
                 graph::Diagnostics diags;
                 if (!graph::parse_graph_file(e.path().string(), desc, diags, {include_roots})) continue;
-                // A graph the window can run: it presents to the swapchain image (the overlay pass is
-                // added to it, add_overlay_pass).
-                add_overlay_pass(desc);
-                const bool presents = std::any_of(desc.passes.begin(), desc.passes.end(),
-                                                  [](const graph::PassDesc& p) { return p.type == "imgui"; });
-                if (presents) out.push_back(e.path().string());
+                // A graph the window can run: it presents to the swapchain image (and gets the overlay).
+                if (add_overlay_pass(desc)) out.push_back(e.path().string());
             }
     std::sort(out.begin(), out.end());
     return out;

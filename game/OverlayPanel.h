@@ -27,7 +27,7 @@ struct FrameStats {
 struct PanelState {
     bool visible = true;
     std::vector<double> pass_ms; // last GPU times read back
-    bool toggle_vsync = false, toggle_fullscreen = false, screenshot = false, toggle_ao = false;
+    bool toggle_vsync = false, toggle_fullscreen = false, screenshot = false;
     std::vector<std::string> graphs; // what the graph chooser lists, found when it opens
 };
 

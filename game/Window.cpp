@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numeric>
+#include <optional>
 #include <vector>
 
 namespace shroud::game {
@@ -94,6 +95,94 @@ void record_screenshot(VkCommandBuffer cmd, VkImage image, VkExtent2D extent, Vk
         vk::buffer_barrier(buffer, {VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
                            {VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT});
     vk::pipeline_barrier(cmd, std::span(&back, 1), std::span(&host, 1));
+}
+
+// What the controls ask for, applied to the game and the window (game/Input.h). `log`: --log-input.
+class WindowActions final : public ControlSink {
+  public:
+    WindowActions(Game& game, PanelState& panel, LiveGraph& live, GLFWwindow* win, bool& screenshot, bool log,
+                  glm::dvec2 window_size, float aspect, ControlInput& in)
+        : game_(game), panel_(panel), live_(live), win_(win), screenshot_(screenshot), log_(log),
+          window_size_(glm::max(window_size, 1.0)), aspect_(aspect), in_(in) {}
+
+    void click(glm::dvec2 at, bool add) override {
+        game_.select_at(to_ndc(at), add, aspect_);
+        if (log_) print("click %.0f,%.0f: %u selected", at.x, at.y, game_.selected_count());
+    }
+    void box(glm::dvec2 from, glm::dvec2 to, bool add) override {
+        game_.select_rect(to_ndc(from), to_ndc(to), add, aspect_);
+        if (log_) print("box %.0f,%.0f to %.0f,%.0f: %u selected", from.x, from.y, to.x, to.y, game_.selected_count());
+    }
+    void order(glm::dvec2 at) override {
+        const bool hit = game_.order_move(to_ndc(at), aspect_);
+        if (log_) print("order %.0f,%.0f%s", at.x, at.y, hit ? "" : ": off the ground");
+    }
+    void zoom(double steps, glm::dvec2 at) override {
+        in_.zoom += float(steps);
+        in_.zoom_at = to_ndc(at);
+    }
+    void key(int k, int mods) override {
+        if (k == GLFW_KEY_F1)
+            panel_.visible = !panel_.visible;
+        else if (k == GLFW_KEY_F11)
+            panel_.toggle_fullscreen = true;
+        else if (k == GLFW_KEY_V)
+            panel_.toggle_vsync = true;
+        else if (k == GLFW_KEY_F12)
+            screenshot_ = true;
+        else if (k == GLFW_KEY_ESCAPE)
+            glfwSetWindowShouldClose(win_, GLFW_TRUE);
+        else if (k == GLFW_KEY_O)
+            toggle_ao(live_);
+        else if (k == GLFW_KEY_A && (mods & GLFW_MOD_CONTROL))
+            game_.select_all();
+        else
+            return;
+        if (log_) print("key %d", k);
+    }
+
+  private:
+    // Window coordinates to Vulkan NDC (y down).
+    glm::vec2 to_ndc(glm::dvec2 p) const { return glm::vec2(2.0 * p / window_size_ - 1.0); }
+    template <typename... Args>
+    static void print(const char* format, Args... args) {
+        std::printf("shroud-rts: input: ");
+        std::printf(format, args...);
+        std::printf("\n");
+        std::fflush(stdout); // a test reads it while the window runs
+    }
+
+    Game& game_;
+    PanelState& panel_;
+    LiveGraph& live_;
+    GLFWwindow* win_;
+    bool& screenshot_;
+    bool log_;
+    glm::dvec2 window_size_;
+    float aspect_;
+    ControlInput& in_;
+};
+
+// --log-input's first line, for tests that click a unit: the unit nearest the view's centre with no
+// other unit within 0.1 NDC, in window coordinates.
+void print_input_ready(const Game& game, float aspect, int ww, int wh) {
+    std::vector<std::optional<glm::vec2>> at(game.unit_count());
+    for (uint32_t i = 0; i < game.unit_count(); ++i) at[i] = game.unit_ndc(i, aspect);
+    int pick = -1;
+    float best = 0.5f;
+    for (size_t i = 0; i < at.size(); ++i) {
+        if (!at[i] || glm::length(*at[i]) >= best) continue;
+        bool alone = true;
+        for (size_t j = 0; j < at.size() && alone; ++j)
+            alone = j == i || !at[j] || glm::length(*at[j] - *at[i]) > 0.1f;
+        if (alone) best = glm::length(*at[i]), pick = int(i);
+    }
+    if (pick >= 0)
+        std::printf("shroud-rts: input: ready; unit %d at %.0f,%.0f\n", pick, (at[size_t(pick)]->x + 1.0) * 0.5 * ww,
+                    (at[size_t(pick)]->y + 1.0) * 0.5 * wh);
+    else
+        std::printf("shroud-rts: input: ready\n");
+    std::fflush(stdout);
 }
 
 } // namespace
@@ -303,7 +392,7 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 continue;
             }
             const auto now = std::chrono::steady_clock::now();
-            // The simulation steps at most 0.1 s a frame; the overlay shows the real present-to-present time.
+            // The overlay shows the real present-to-present time.
             const float elapsed = std::chrono::duration<float>(now - last).count();
             // Real time at any frame rate: the world steps at its fixed rate for the whole time that
             // passed (World::update catches up at most half a second after a stall).
@@ -359,82 +448,12 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
             int ww = 0, wh = 0;
             glfwGetWindowSize(win, &ww, &wh);
             const float aspect = float(fb.width) / float(fb.height);
-            struct Sink final : ControlSink {
-                Game& game;
-                PanelState& panel;
-                GLFWwindow* win;
-                bool& screenshot;
-                bool log;
-                glm::dvec2 window_size;
-                float aspect;
-                ControlInput& in;
-                Sink(Game& g, PanelState& p, GLFWwindow* w, bool& shot, bool lg, glm::dvec2 size, float a,
-                     ControlInput& i)
-                    : game(g), panel(p), win(w), screenshot(shot), log(lg), window_size(glm::max(size, 1.0)),
-                      aspect(a), in(i) {}
-                // Window coordinates to Vulkan NDC (y down).
-                glm::vec2 to_ndc(glm::dvec2 p) const { return glm::vec2(2.0 * p / window_size - 1.0); }
-                void click(glm::dvec2 at, bool add) override {
-                    game.select_at(to_ndc(at), add, aspect);
-                    if (log) {
-                        std::printf("shroud-rts: input: click %.0f,%.0f: %u selected\n", at.x, at.y, game.selected_count());
-                        std::fflush(stdout);
-                    }
-                }
-                void box(glm::dvec2 from, glm::dvec2 to, bool add) override {
-                    game.select_rect(to_ndc(from), to_ndc(to), add, aspect);
-                    if (log)
-                        std::printf("shroud-rts: input: box %.0f,%.0f to %.0f,%.0f: %u selected\n", from.x, from.y, to.x,
-                                    to.y, game.selected_count());
-                }
-                void order(glm::dvec2 at) override {
-                    const bool hit = game.order_move(to_ndc(at), aspect);
-                    if (log) std::printf("shroud-rts: input: order %.0f,%.0f%s\n", at.x, at.y, hit ? "" : ": off the ground");
-                }
-                void zoom(double steps, glm::dvec2 at) override {
-                    in.zoom += float(steps);
-                    in.zoom_at = to_ndc(at);
-                }
-                void key(int k, int mods) override {
-                    const bool ctrl = (mods & GLFW_MOD_CONTROL) != 0;
-                    if (k == GLFW_KEY_F1) panel.visible = !panel.visible;
-                    else if (k == GLFW_KEY_F11) panel.toggle_fullscreen = true;
-                    else if (k == GLFW_KEY_V) panel.toggle_vsync = true;
-                    else if (k == GLFW_KEY_F12) screenshot = true;
-                    else if (k == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(win, GLFW_TRUE);
-                    else if (k == GLFW_KEY_O) panel.toggle_ao = true;
-                    else if (k == GLFW_KEY_A && ctrl) game.select_all();
-                    else return;
-                    if (log) std::printf("shroud-rts: input: key %d\n", k);
-                }
-            };
-            if (o.log_input && frame == 2) { // after the camera has settled (its first update constrains it)
-                // For tests that click a unit: the unit nearest the view's centre with no other unit
-                // within 0.1 NDC, in window coordinates.
-                int pick = -1;
-                float best = 0.5f;
-                for (uint32_t i = 0; i < game.unit_count(); ++i) {
-                    const std::optional<glm::vec2> p = game.unit_ndc(i, aspect);
-                    if (!p || glm::length(*p) >= best) continue;
-                    bool alone = true;
-                    for (uint32_t j = 0; j < game.unit_count() && alone; ++j) {
-                        const std::optional<glm::vec2> q = j == i ? std::nullopt : game.unit_ndc(j, aspect);
-                        alone = !q || glm::length(*q - *p) > 0.1f;
-                    }
-                    if (alone) best = glm::length(*p), pick = int(i);
-                }
-                if (pick >= 0) {
-                    const glm::vec2 p = *game.unit_ndc(uint32_t(pick), aspect);
-                    std::printf("shroud-rts: input: ready; unit %d at %.0f,%.0f\n", pick, (p.x + 1.0) * 0.5 * ww,
-                                (p.y + 1.0) * 0.5 * wh);
-                } else {
-                    std::printf("shroud-rts: input: ready\n");
-                }
-                std::fflush(stdout);
-            }
+            // After the camera has settled (its first update constrains it).
+            if (o.log_input && frame == 2) print_input_ready(game, aspect, ww, wh);
             ControlInput in;
-            Sink sink(game, panel, win, screenshot_requested, o.log_input, glm::dvec2(ww, wh), aspect, in);
-            controls.consume(events, ui_mouse, ui_keys, sink);
+            WindowActions actions(game, panel, live, win, screenshot_requested, o.log_input, glm::dvec2(ww, wh),
+                                  aspect, in);
+            controls.consume(events, ui_mouse, ui_keys, actions);
             if (panel.screenshot) screenshot_requested = true, panel.screenshot = false;
             // With Ctrl held, letters are shortcuts (Ctrl+A selects all), not camera keys.
             const bool ctrl = controls.held(GLFW_KEY_LEFT_CONTROL) || controls.held(GLFW_KEY_RIGHT_CONTROL);
@@ -467,10 +486,6 @@ int run_window(const Options& o, Game& game, const std::filesystem::path& shader
                 const ImVec2 b(float(std::max(from.x, mouse.x)), float(std::max(from.y, mouse.y)));
                 dl->AddRectFilled(a, b, IM_COL32(80, 220, 90, 40));
                 dl->AddRect(a, b, IM_COL32(80, 240, 90, 230), 0.0f, 0, 1.5f);
-            }
-            if (panel.toggle_ao) {
-                panel.toggle_ao = false;
-                toggle_ao(live);
             }
 
             game.update(dt, in);
