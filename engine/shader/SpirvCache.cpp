@@ -1,13 +1,9 @@
 #include "engine/shader/SpirvCache.h"
 
-#include <atomic>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <functional>
-#include <random>
+#include <string>
 #include <string_view>
-#include <thread>
 
 #include "engine/platform/File.h"
 #include "engine/shader/ShaderCompiler.h"
@@ -68,37 +64,13 @@ bool SpirvCache::store(uint64_t key, uint32_t check, const std::vector<uint32_t>
     std::error_code ec;
     fs::create_directories(dir_, ec);
     if (ec) return false;
-    const fs::path final_path = path_for(key);
-
-    // A name unique to this process and call: readers only ever see complete files.
-    static std::atomic<uint64_t> counter{0};
-    const uint64_t unique = std::hash<std::thread::id>{}(std::this_thread::get_id()) ^
-                            (std::random_device{}() * 0x9e3779b97f4a7c15ull) ^ counter.fetch_add(1);
-    char suffix[40];
-    std::snprintf(suffix, sizeof suffix, ".tmp%016llx", static_cast<unsigned long long>(unique));
-    fs::path tmp = final_path;
-    tmp += suffix;
-
     Header header{kMagic, kSpirvCacheFormatVersion, key, static_cast<uint32_t>(spirv.size()),
                   check,  checksum(spirv)};
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return false;
-        out.write(reinterpret_cast<const char*>(&header), sizeof header);
-        out.write(reinterpret_cast<const char*>(spirv.data()),
-                  std::streamsize(spirv.size() * sizeof(uint32_t)));
-        out.close();
-        if (!out) {
-            fs::remove(tmp, ec);
-            return false;
-        }
-    }
-    fs::rename(tmp, final_path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return false;
-    }
-    return true;
+    std::string bytes(sizeof header + spirv.size() * sizeof(uint32_t), '\0');
+    std::memcpy(bytes.data(), &header, sizeof header);
+    std::memcpy(bytes.data() + sizeof header, spirv.data(), spirv.size() * sizeof(uint32_t));
+    // Through a temporary unique to this process and call: readers only ever see complete files.
+    return platform::write_file_atomic(path_for(key).string(), bytes, nullptr);
 }
 
 bool spirv_has_entry_point(const std::vector<uint32_t>& words, uint32_t execution_model) {
