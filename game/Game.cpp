@@ -229,11 +229,7 @@ bool Game::order_move(glm::vec2 ndc, float aspect) {
 std::optional<glm::vec2> Game::unit_ndc(uint32_t id, float aspect) const {
 #if SHROUD_HAVE_SIM
     if (!impl_->world || id >= impl_->world->units().size()) return std::nullopt;
-    const glm::vec2 p = impl_->world->units()[id].position;
-    const glm::vec4 clip =
-        world_view_proj(aspect) * glm::vec4(p.x, impl_->world->terrain().height(p.x, p.y), p.y, 1.0f);
-    if (clip.w <= 1e-6f) return std::nullopt;
-    return glm::vec2(clip) / clip.w;
+    return impl_->world->project(id, world_view_proj(aspect));
 #else
     (void)id, (void)aspect;
     return std::nullopt;

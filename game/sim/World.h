@@ -12,6 +12,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,9 @@ class World {
     bool select_at(glm::vec2 ndc, const glm::mat4& world_view_proj, float max_ndc_distance, bool add);
     void select_all();
     void clear_selection();
+    // Where unit `id` stands (x, terrain height, z) in NDC through world_view_proj; none when it is
+    // behind the camera. Selection uses it.
+    std::optional<glm::vec2> project(uint32_t id, const glm::mat4& world_view_proj) const;
     // Sends the selected units to `world_target` (x/z used), each to its own slot of a formation
     // spread around it on walkable ground reachable from the target. Targets off the map are clamped,
     // targets on a cliff or building move to the nearest free cell. No-op when nothing is selected.

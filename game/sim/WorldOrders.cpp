@@ -17,17 +17,18 @@ glm::vec2 xz(glm::vec3 v) {
 
 } // namespace
 
+std::optional<glm::vec2> World::project(uint32_t id, const glm::mat4& world_view_proj) const {
+    const glm::vec2 p = units_[id].position;
+    const glm::vec4 clip = world_view_proj * glm::vec4(p.x, terrain_.height(p.x, p.y), p.y, 1.0f);
+    if (clip.w <= 1e-6f) return std::nullopt;
+    return glm::vec2(clip) / clip.w;
+}
+
 void World::select_in_rect(glm::vec2 ndc_a, glm::vec2 ndc_b, const glm::mat4& world_view_proj, bool add) {
     const glm::vec2 lo = glm::min(ndc_a, ndc_b), hi = glm::max(ndc_a, ndc_b);
     for (Unit& u : units_) {
-        const glm::vec4 clip =
-            world_view_proj *
-            glm::vec4(u.position.x, terrain_.height(u.position.x, u.position.y), u.position.y, 1.0f);
-        bool inside = false;
-        if (clip.w > 1e-6f) {
-            const glm::vec2 ndc = glm::vec2(clip) / clip.w;
-            inside = ndc.x >= lo.x && ndc.x <= hi.x && ndc.y >= lo.y && ndc.y <= hi.y;
-        }
+        const std::optional<glm::vec2> ndc = project(u.id, world_view_proj);
+        const bool inside = ndc && ndc->x >= lo.x && ndc->x <= hi.x && ndc->y >= lo.y && ndc->y <= hi.y;
         if (inside) {
             u.selected = true;
         } else if (!add) {
@@ -40,11 +41,9 @@ bool World::select_at(glm::vec2 ndc, const glm::mat4& world_view_proj, float max
     float best = max_ndc_distance;
     int pick = -1;
     for (const Unit& u : units_) {
-        const glm::vec4 clip =
-            world_view_proj *
-            glm::vec4(u.position.x, terrain_.height(u.position.x, u.position.y), u.position.y, 1.0f);
-        if (clip.w <= 1e-6f) continue;
-        const float d = glm::length(glm::vec2(clip) / clip.w - ndc);
+        const std::optional<glm::vec2> at = project(u.id, world_view_proj);
+        if (!at) continue;
+        const float d = glm::length(*at - ndc);
         if (d <= best) {
             best = d;
             pick = static_cast<int>(u.id);
