@@ -92,7 +92,8 @@ TEST(ShroudGraph, DotOutputNameIsNotACommand) {
 }
 
 // `check` holds a graph to the portable device limits (a 16384-texel image is past their 8192), and
-// with --device to the first device's (lavapipe's 16384), so a file that checks also builds there.
+// with --device to those of the device shroud-rts would use (lavapipe's 16384), so a file that checks
+// also builds there.
 TEST(ShroudGraph, CheckHoldsImagesToTheDeviceLimits) {
     const std::string graph = std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml";
     const ProcessResult portable =

@@ -8,8 +8,8 @@
 // Each applies the file's default view, as shroud-rts does (--view NAME another, --no-view none), and
 // reads the shaders of the passes they declare (--shaders DIR: the shader folder), so what it shows is
 // what the program runs. A view that culls a pass the plain graph runs is a warning. Shaders are checked
-// against the portable device limits (shader/Limits.h), or with --device against the first Vulkan
-// device's, so a graph that checks also builds.
+// against the portable device limits (shader/Limits.h), or with --device against those of the device
+// shroud-rts would use, so a graph that checks also builds.
 #include "engine/platform/Main.h"
 #include "engine/graph/GraphCompiler.h"
 #include "engine/graph/GraphParser.h"
@@ -18,6 +18,7 @@
 #include "engine/platform/Process.h"
 #include "engine/render/ShaderPassTypes.h"
 #include "engine/shader/ShaderCompiler.h"
+#include "engine/vk/Context.h"
 #include "game/passes/GamePasses.h"
 
 #include <chrono>
@@ -25,6 +26,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -44,30 +46,13 @@ struct Settings {
     shroud::shader::DeviceLimits limits = shroud::shader::portable_limits();
 };
 
-// The limits of the first Vulkan device (the one shroud-rts picks when there is one), or an error.
-bool first_device_limits(shroud::shader::DeviceLimits& out, std::string& error) {
-    VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
-    app.pApplicationName = "shroud-graph";
-    app.apiVersion = VK_API_VERSION_1_3;
-    VkInstanceCreateInfo info{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
-    info.pApplicationInfo = &app;
-    VkInstance instance = VK_NULL_HANDLE;
-    if (const VkResult r = vkCreateInstance(&info, nullptr, &instance); r != VK_SUCCESS) {
-        error = "cannot create a Vulkan instance (VkResult " + std::to_string(r) + ")";
-        return false;
-    }
-    uint32_t count = 1;
-    VkPhysicalDevice device = VK_NULL_HANDLE;
-    const VkResult r = vkEnumeratePhysicalDevices(instance, &count, &device);
-    if ((r != VK_SUCCESS && r != VK_INCOMPLETE) || count == 0) {
-        vkDestroyInstance(instance, nullptr);
-        error = "no Vulkan device found";
-        return false;
-    }
-    VkPhysicalDeviceProperties properties{};
-    vkGetPhysicalDeviceProperties(device, &properties);
-    vkDestroyInstance(instance, nullptr);
-    out = shroud::shader::device_limits(properties);
+// The limits of the device shroud-rts would pick (vk::Context's choice, SHROUD_GPU too), or an error.
+bool device_limits(shroud::shader::DeviceLimits& out, std::string& error) {
+    shroud::vk::ContextDesc desc;
+    desc.app_name = "shroud-graph";
+    const std::unique_ptr<shroud::vk::Context> context = shroud::vk::Context::create(desc, &error);
+    if (!context) return false;
+    out = shroud::shader::device_limits(context->properties());
     return true;
 }
 
@@ -161,7 +146,7 @@ int run(int argc, char** argv) {
     check_cmd->add_option("FILE", files, "graph files")->required();
     bool device = false;
     check_cmd->add_flag("--device", device,
-                        "check shaders against the first Vulkan device's limits, not the portable ones");
+                        "check shaders against the limits of the device shroud-rts would use, not the portable ones");
     CLI::App* plan_cmd = app.add_subcommand("plan", "the compiled plan: order, culling, aliasing, barriers")
                              ->fallthrough()
                              ->footer(shared);
@@ -176,7 +161,7 @@ int run(int argc, char** argv) {
 
     if (check_cmd->parsed()) {
         std::string error;
-        if (device && !first_device_limits(settings.limits, error)) {
+        if (device && !device_limits(settings.limits, error)) {
             std::fprintf(stderr, "shroud-graph: error: --device: %s\n", error.c_str());
             return 1;
         }
