@@ -137,7 +137,7 @@ void Game::update(float dt, const ControlInput& in) {
     if (m.world) {
         m.world->update(dt);
         if (m.fixed) return;
-        sim::CameraInput ci{in.pan, in.zoom, in.rotate, std::nullopt};
+        sim::CameraInput ci{in.pan, in.zoom, in.rotate, std::nullopt, in.aspect};
         if (in.zoom_at && in.zoom != 0.0f) {
             if (const std::optional<glm::vec3> hit = ground_under(*in.zoom_at, in.aspect))
                 ci.zoom_towards = glm::vec2(hit->x, hit->z);

@@ -19,7 +19,7 @@ namespace shroud::game {
 // Camera controls for one update, in the sim's units: pan in screen directions (-1..1 per axis, x
 // right, y forward), zoom in wheel steps (+ = closer), rotate in -1..1 (+ = counter-clockwise).
 // zoom_at: where the wheel turned, NDC (Vulkan, y down); the zoom keeps the ground point under it
-// where it is on screen. aspect: of the view, for zoom_at.
+// where it is on screen. aspect: of the view, for zoom_at and for keeping the view over the map.
 struct ControlInput {
     glm::vec2 pan{0.0f};
     float zoom = 0.0f;

@@ -45,7 +45,7 @@ void add_options(CLI::App& app, Options& o) {
                    "rts (the game world), " + scene::test_scene_names() + ", or a .gltf/.glb file")
         ->type_name("NAME|FILE")
         ->capture_default_str();
-    add_whole_number(app, "--units", o.units, "units in the rts world", 1, 100000);
+    add_whole_number(app, "--units", o.units, "units per army in the rts world", 1, 100000);
     // Checked here (numbers, finite, a direction, a field of view); applied by Game::create.
     app.add_option_function<std::string>(
            "--camera", [&o](const std::string& v) { o.camera = v; },

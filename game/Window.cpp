@@ -169,7 +169,7 @@ void print_input_ready(const Game& game, float aspect, int ww, int wh) {
     std::vector<std::optional<glm::vec2>> at(game.unit_count());
     for (uint32_t i = 0; i < game.unit_count(); ++i) at[i] = game.unit_ndc(i, aspect);
     int pick = -1;
-    float best = 0.5f;
+    float best = 0.9f; // NDC from the centre
     for (size_t i = 0; i < at.size(); ++i) {
         if (!at[i] || glm::length(*at[i]) >= best) continue;
         bool alone = true;

@@ -27,6 +27,7 @@ void RtsCamera::update(float dt, const CameraInput& input, const Terrain& terrai
                         std::clamp(finite_or(input.pan.y, 0.0f), -1.0f, 1.0f)};
     const float zoom = std::clamp(finite_or(input.zoom, 0.0f), -20.0f, 20.0f);
     const float rotate = std::clamp(finite_or(input.rotate, 0.0f), -1.0f, 1.0f);
+    aspect_ = std::clamp(finite_or(input.aspect, aspect_), 0.2f, 5.0f);
 
     yaw_ = std::remainder(yaw_ + rotate * kRotateSpeed * dt, 6.2831853f);
     const float before = distance_;
@@ -51,12 +52,35 @@ void RtsCamera::update(float dt, const CameraInput& input, const Terrain& terrai
     constrain(terrain);
 }
 
+std::optional<glm::vec2> RtsCamera::ground_offset(float x, float y) const {
+    const glm::vec2 back = glm::normalize(offset_xz());
+    const glm::vec3 eye{back.x * distance_ * std::cos(kPitch), distance_ * std::sin(kPitch),
+                        back.y * distance_ * std::cos(kPitch)};
+    const glm::vec3 forward = glm::normalize(-eye);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f)));
+    const glm::vec3 up = glm::cross(right, forward);
+    const float t = std::tan(0.5f * kFovY);
+    const glm::vec3 ray = forward + right * (x * t * aspect_) + up * (y * t);
+    if (ray.y >= -1e-4f) return std::nullopt;
+    const glm::vec3 hit = eye + ray * (-eye.y / ray.y);
+    return glm::vec2(hit.x, hit.z);
+}
+
 void RtsCamera::constrain(const Terrain& terrain) {
-    // The focus must lie where both it and the camera above it are over the map.
+    // The focus must lie where the camera and the ground under the key screen points are over the map.
     const glm::vec2 offset = offset_xz();
+    glm::vec2 reach_lo = glm::min(offset, glm::vec2(0.0f)), reach_hi = glm::max(offset, glm::vec2(0.0f));
+    for (const glm::vec2 screen : {glm::vec2(-1.0f, 0.0f), glm::vec2(1.0f, 0.0f), glm::vec2(0.0f, -1.0f),
+                                   glm::vec2(-1.0f, -1.0f), glm::vec2(1.0f, -1.0f), glm::vec2(0.0f, 1.0f),
+                                   glm::vec2(-1.0f, 0.6f), glm::vec2(1.0f, 0.6f)}) {
+        if (const std::optional<glm::vec2> g = ground_offset(screen.x, screen.y)) {
+            reach_lo = glm::min(reach_lo, *g);
+            reach_hi = glm::max(reach_hi, *g);
+        }
+    }
     for (int a = 0; a < 2; ++a) {
-        float lo = std::max(min_[a], min_[a] - offset[a]);
-        float hi = std::min(max_[a], max_[a] - offset[a]);
+        float lo = min_[a] - reach_lo[a];
+        float hi = max_[a] - reach_hi[a];
         if (lo > hi) lo = hi = 0.5f * (min_[a] + max_[a]); // the view is wider than the map
         focus_[a] = std::clamp(finite_or(focus_[a], 0.5f * (min_[a] + max_[a])), lo, hi);
     }
@@ -72,7 +96,7 @@ scene::Camera RtsCamera::camera() const {
     c.position = {eye.x, focus_y_ + distance_ * std::sin(kPitch) + lift_, eye.y};
     c.target = {focus_.x, focus_y_, focus_.y};
     c.up = {0.0f, 1.0f, 0.0f};
-    c.fov_y = 0.8f;
+    c.fov_y = kFovY;
     c.near = 0.1f;
     c.far = 400.0f;
     return c;

@@ -19,13 +19,15 @@ struct CameraInput {
     // The ground point (x/z) under the cursor when the wheel turned: the zoom moves the focus so that
     // it stays where it is on screen (the camera scales about it).
     std::optional<glm::vec2> zoom_towards;
+    float aspect = 16.0f / 9.0f; // of the view (width / height): how wide the ground it shows is
 };
 
 class RtsCamera {
   public:
     static constexpr float kPitch = 0.9f;        // radians above the horizon (about 52 degrees)
     static constexpr float kMinDistance = 10.0f; // world units from the focus
-    static constexpr float kMaxDistance = 70.0f;
+    static constexpr float kMaxDistance = 60.0f;
+    static constexpr float kFovY = 0.8f; // radians
     static constexpr float kClearance = 2.0f;   // the camera stays this far above the terrain
     static constexpr float kPanSpeed = 1.0f;    // map units per second per unit of distance
     static constexpr float kRotateSpeed = 1.6f; // radians per second
@@ -34,8 +36,10 @@ class RtsCamera {
     explicit RtsCamera(glm::vec2 map_min, glm::vec2 map_max);
 
     // Pans in the view's ground plane (faster when further away), zooms between kMinDistance and
-    // kMaxDistance, rotates about the focus, then keeps the focus and the camera over the map and the
-    // camera kClearance above the terrain. dt in seconds, clamped to 0..0.25; non-finite input is
+    // kMaxDistance, rotates about the focus, then keeps the view over the map (the ground under the
+    // bottom corners, the middles of the four screen edges and the side edges 80% of the way up lies
+    // on the map; where the map is too small for that, the focus goes to its middle on that axis),
+    // the camera over it and kClearance above the terrain. dt in seconds, clamped to 0..0.25; non-finite input is
     // ignored. The focus height follows the terrain smoothly (at once after set_focus()).
     void update(float dt, const CameraInput& input, const Terrain& terrain);
 
@@ -51,6 +55,9 @@ class RtsCamera {
 
   private:
     glm::vec2 offset_xz() const; // from the focus to the camera, horizontal
+    // Where the ray through the screen point (x, y in -1..1) meets the ground plane at the focus's
+    // height, relative to the focus (x/z); none when it points above the horizon.
+    std::optional<glm::vec2> ground_offset(float x, float y) const;
     void constrain(const Terrain& terrain);
 
     glm::vec2 min_, max_;
@@ -59,6 +66,7 @@ class RtsCamera {
     float lift_ = 0.0f; // extra height that keeps the camera above the terrain
     float distance_ = 40.0f;
     float yaw_ = 0.0f;
+    float aspect_ = 16.0f / 9.0f;
     bool snap_height_ = true;
 };
 

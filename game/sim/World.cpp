@@ -15,8 +15,10 @@ namespace {
 
 using world_detail::kPi;
 constexpr float kTurnRate = 12.0f;         // radians per second
-constexpr float kGiveUpSeconds = 6.0f;     // without progress, near the target (its slot is taken)
+constexpr float kBackOnSpot = 0.1f;        // how near a pushed unit walking back must get to its spot
 constexpr float kGiveUpFarSeconds = 20.0f; // without progress anywhere (queues are slow, not stuck)
+constexpr float kSettleSeconds = 0.5f;     // slow inside the order's room, touching standing units: stop
+constexpr float kTouch = 0.3f;             // a gap this small to a standing unit blocks a walking one
 constexpr float kOverlapSlack = 1e-4f;     // what enforce() tolerates; tests allow a little more
 constexpr uint32_t kRelaxIterations = 12;  // at most; stops once nothing overlaps
 
@@ -98,7 +100,7 @@ bool World::line_walkable(glm::vec2 a, glm::vec2 b) const {
     for (int k = 1; k <= samples; ++k) {
         const glm::ivec2 c =
             terrain_.cell_of(a + (b - a) * (static_cast<float>(k) / static_cast<float>(samples)));
-        if (blocked_[static_cast<size_t>(c.y) * width + c.x]) return false;
+        if (blocked_[static_cast<size_t>(c.y) * width + c.x] == kCellBlocked) return false;
     }
     return true;
 }
@@ -115,35 +117,50 @@ void World::step() {
         Unit& u = units_[i];
         Agent& a = agents_[i];
         if (!u.moving) {
-            // Pushed off its slot by passers-by: walk back (standing units make way for it, and a
+            // Pushed off its spot by passers-by: walk back (standing units make way for it, and a
             // unit that cannot get there for a while gives up).
             const bool displaced = glm::length(u.position - u.target) > std::max(0.5f * u.radius, 0.25f);
-            if (!a.field || (tick_ + i) % 15 != 0 || !displaced) continue;
+            if ((tick_ + i) % 15 != 0 || !displaced) continue;
+            if (a.arrived && a.order->walking > 0) {
+                // Pushed by the later units of its own order: the crowd spreads, this is its place now.
+                u.target = u.position;
+                continue;
+            }
             u.moving = true;
-            a.best_distance = glm::length(u.target - u.position);
-            a.stuck_time = 0.0f;
+            a.returning = true;
+            a.best_distance = a.last_distance = glm::length(u.target - u.position);
+            a.stuck_time = a.slow_time = 0.0f;
             a.sight_countdown = 0;
         }
-        const glm::vec2 to = u.target - u.position;
+        if (a.settling) {
+            a.stuck_time += h; // stands still until nothing overlaps it (arrive())
+            a.slow_time += h;
+            continue;
+        }
+        const bool to_goal = !a.returning && a.order;
+        const glm::vec2 destination = to_goal ? a.order->goal : u.target;
+        const glm::vec2 to = destination - u.position;
         const float d = glm::length(to);
         if (d < 1e-3f) {
             u.moving = false;
+            u.target = u.position;
+            a.arrived = a.arrived || to_goal;
             continue;
         }
         if (a.sight_countdown == 0) {
-            // In sight: no cliff or obstacle on the way, except close to the target (a slot may lie
-            // near an obstacle; pushing out of it slides the unit around). At the goal the field
+            // In sight: no cliff or obstacle on the way, except close to the destination (a goal may
+            // lie near an obstacle; pushing out of it slides the unit around). At the goal the field
             // only leads back to the goal, so from there units walk straight too.
             const float near_end = std::min(d, 2.5f);
-            a.direct = d < 2.0f || !a.field || a.field->distance(u.position) < 2.0f ||
-                       line_walkable(u.position, u.target - to / d * near_end);
+            a.direct = d < 2.0f || !to_goal || a.order->field.distance(u.position) < 2.0f ||
+                       line_walkable(u.position, destination - to / d * near_end);
             a.sight_countdown = 12;
         } else {
             --a.sight_countdown;
         }
         glm::vec2 dir = to / d;
-        if (!a.direct && a.field) {
-            const glm::vec2 along = a.field->direction(u.position);
+        if (!a.direct && to_goal) {
+            const glm::vec2 along = a.order->field.direction(u.position);
             if (along != glm::vec2(0.0f)) dir = along;
         }
         if (a.stuck_time > 0.5f) {
@@ -177,25 +194,113 @@ void World::step() {
                 std::remainder(u.heading + std::clamp(turn, -kTurnRate * h, kTurnRate * h), 2.0f * kPi);
         }
         u.position = next;
-        if (advance >= d && next == u.target) {
-            u.moving = false;
-            continue;
-        }
-        const float now = glm::length(u.target - u.position);
+        const float now = glm::length(destination - u.position);
+        // Slow: this step brought it less than a third of a free step closer (pressed in a crowd).
+        a.slow_time = now < a.last_distance - u.speed * h / 3.0f ? 0.0f : a.slow_time + h;
+        a.last_distance = now;
         if (now < a.best_distance - 0.05f) {
             a.best_distance = now;
             a.stuck_time = 0.0f;
         } else {
             a.stuck_time += h;
-            const bool near = now < 2.0f * u.radius + 1.0f;
-            if (a.stuck_time > (near ? kGiveUpSeconds : kGiveUpFarSeconds)) {
-                u.moving = false; // give up where it stands
-                u.target = u.position;
-            }
         }
     }
     relax();
     enforce();
+    arrive();
+}
+
+std::optional<glm::vec2> World::free_spot_near(const Unit& u) const {
+    constexpr float kGolden = 2.39996323f;
+    for (int k = 1; k <= 600; ++k) {
+        const float r = 0.22f * std::sqrt(static_cast<float>(k));
+        Unit at = u;
+        at.position = u.position + r * glm::vec2(std::cos(kGolden * static_cast<float>(k)),
+                                                 std::sin(kGolden * static_cast<float>(k)));
+        if (!place_ok(at) || !line_walkable(u.position, at.position)) continue;
+        bool free = true;
+        for_neighbours(at.position, [&](uint32_t j) {
+            free = free && (j == u.id ||
+                            glm::length(units_[j].position - at.position) >= u.radius + units_[j].radius + 0.05f);
+        });
+        if (free) return at.position;
+    }
+    return std::nullopt;
+}
+
+bool World::walks_to_goal(uint32_t id) const {
+    const Agent& a = agents_[id];
+    return units_[id].moving && a.order && !a.returning && !a.settling;
+}
+
+void World::arrive() {
+    for (Unit& u : units_) {
+        Agent& a = agents_[u.id];
+        if (a.order) a.order->walking = 0;
+    }
+    for (Unit& u : units_) {
+        Agent& a = agents_[u.id];
+        if (u.moving && !a.returning && a.order) ++a.order->walking;
+    }
+    build_hash();
+    auto overlaps = [&](const Unit& u) {
+        bool any = false;
+        for_neighbours(u.position, [&](uint32_t j) {
+            const Unit& v = units_[j];
+            any = any || (j != u.id && glm::length(v.position - u.position) < u.radius + v.radius - kOverlapSlack);
+        });
+        return any;
+    };
+    auto touches_standing = [&](const Unit& u) {
+        bool any = false;
+        for_neighbours(u.position, [&](uint32_t j) {
+            const Unit& v = units_[j];
+            any = any || (j != u.id && (!v.moving || agents_[j].settling) &&
+                          glm::length(v.position - u.position) < u.radius + v.radius + kTouch);
+        });
+        return any;
+    };
+    for (Unit& u : units_) {
+        Agent& a = agents_[u.id];
+        if (!u.moving) continue;
+        bool done = false;
+        if (a.returning) {
+            // Back on its spot, or kept off it (by units that have stopped there since): stay here.
+            const float d = glm::length(u.target - u.position);
+            done = d < kBackOnSpot || a.stuck_time > (d < 2.0f * u.radius + 1.0f ? kSettleSeconds : kGiveUpFarSeconds);
+        } else if (a.order) {
+            const Order& order = *a.order;
+            const float straight = glm::length(order.goal - u.position);
+            // Blocked inside the room by units that have stopped (not by a queue that still moves).
+            const bool blocked = a.slow_time > kSettleSeconds &&
+                                 order.field.distance_near(u.position) <= order.room && touches_standing(u);
+            done = straight < 0.5f * u.radius || blocked || a.stuck_time > kGiveUpFarSeconds;
+        }
+        if (a.settling && a.slow_time > kSettleSeconds) {
+            // Still pressed into another unit: walk to the nearest spot where it overlaps nothing.
+            if (const std::optional<glm::vec2> spot = free_spot_near(u)) {
+                u.target = *spot;
+                a.returning = true;
+                a.settling = false;
+                a.best_distance = a.last_distance = glm::length(*spot - u.position);
+                a.stuck_time = a.slow_time = 0.0f;
+                continue;
+            }
+        }
+        if (!done) continue;
+        // Units at rest never overlap: one pressed against another stands still, still counted as
+        // walking, until the crowd around it has spread (or it walks to a free spot, above).
+        if (overlaps(u)) {
+            if (!a.settling) a.slow_time = 0.0f;
+            a.settling = true;
+            continue;
+        }
+        u.moving = false;
+        u.target = u.position;
+        a.arrived = a.arrived || !a.returning;
+        a.returning = false;
+        a.settling = false;
+    }
 }
 
 void World::relax() {
@@ -211,13 +316,15 @@ void World::relax() {
                 const float dist = glm::length(d);
                 const float want = u.radius + v.radius + 0.01f;
                 if (dist >= want) return;
-                overlapped = overlapped || dist < want - 0.005f;
+                overlapped = overlapped || dist < want - 0.009f;
                 const glm::vec2 n = dist > 1e-6f ? d / dist
                                                  : glm::vec2(std::cos(static_cast<float>(u.id) * 2.4f),
                                                              std::sin(static_cast<float>(u.id) * 2.4f));
                 const float push = want - dist;
-                // Standing units make way for walking ones (they walk back to their slots later).
-                const float share_u = u.moving == v.moving ? 0.5f : (u.moving ? 0.15f : 0.85f);
+                // Standing units make way for units walking to a goal (they walk back to their spots
+                // later); the rest (standing, walking back, settling) push each other equally.
+                const bool u_walks = walks_to_goal(u.id), v_walks = walks_to_goal(v.id);
+                const float share_u = u_walks == v_walks ? 0.5f : (u_walks ? 0.15f : 0.85f);
                 const glm::vec2 pu = u.position - n * (share_u * push),
                                 pv = v.position + n * ((1.0f - share_u) * push);
                 const bool u_ok = terrain_.walkable(pu.x, pu.y), v_ok = terrain_.walkable(pv.x, pv.y);
@@ -228,6 +335,15 @@ void World::relax() {
                     u.position -= n * push; // the other stands at a cliff: this one gives way
                 } else if (v_ok) {
                     v.position += n * push;
+                } else {
+                    // Both against a cliff (a concave foot of one): the one that can steps aside along it.
+                    const glm::vec2 side{-n.y, n.x};
+                    for (const glm::vec2 q : {u.position + side * push, u.position - side * push}) {
+                        if (terrain_.walkable(q.x, q.y)) {
+                            u.position = q;
+                            break;
+                        }
+                    }
                 }
             });
         }
@@ -247,9 +363,12 @@ void World::relax() {
 }
 
 void World::enforce() {
-    // The previous step's positions satisfied every constraint. Send back whoever breaks one now;
-    // repeat, since a unit sent back may now overlap one that moved into its old place. Each round
-    // sends back at least one more unit, so this ends, at worst with the previous state.
+    // The previous step's positions satisfied every constraint (on the map, on walkable ground, off
+    // obstacles, no two standing units overlapping and no walking one pressed into another by more
+    // than kMaxWalkingOverlap). Send back whoever
+    // breaks one now; repeat, since a unit sent back may now overlap one that moved into its old
+    // place. Each round sends back at least one more unit, so this ends, at worst with the previous
+    // state.
     std::fill(reverted_.begin(), reverted_.end(), uint8_t{0});
     for (size_t round = 0; round <= units_.size(); ++round) {
         bool changed = false;
@@ -270,7 +389,9 @@ void World::enforce() {
                 if (j <= u.id) return;
                 const Unit& v = units_[j];
                 if (u_still && v.position == previous_[j]) return;
-                if (glm::length(v.position - u.position) >= u.radius + v.radius - kOverlapSlack) return;
+                const float sum = u.radius + v.radius;
+                const float allowed = u.moving || v.moving ? kMaxWalkingOverlap * sum : 0.0f;
+                if (glm::length(v.position - u.position) >= sum - allowed - kOverlapSlack) return;
                 revert(u.id);
                 revert(j);
             });

@@ -25,25 +25,27 @@ enum class UnitKind : uint8_t { worker, marine, tank };
 struct Unit {
     uint32_t id; // index in World::units()
     UnitKind kind;
+    uint8_t team; // 0: player A, the player's army (selectable); 1: player B
     glm::vec2 position; // x/z, world units; y is the terrain height there
     float heading;      // radians about +Y, 0 = facing +Z, pi/2 = facing +X
-    glm::vec2 target;   // where the unit walks to (its slot of the last order), x/z
+    glm::vec2 target;   // where it stopped or, pushed off that spot, walks back to; x/z
     bool moving;
     bool selected;
-    float radius; // world units; units never overlap: distance >= r_i + r_j
+    float radius; // world units; units at rest never overlap: distance >= r_i + r_j
     float speed;  // world units per second
 };
 
 struct WorldDesc {
     std::string assets_dir; // folder with the models (terrain.glb, worker.gltf, ...): assets/models
     uint64_t seed = 1;
-    uint32_t unit_count = 120;
+    uint32_t unit_count = 120; // per player: player A's army around its bases, player B's around its own
 };
 
 class World {
   public:
     static constexpr float kStep = 1.0f / 60.0f;       // seconds per simulation step
     static constexpr uint32_t kMaxStepsPerUpdate = 30; // update() drops time beyond this (a stall)
+    static constexpr float kMarkerSeconds = 0.75f;     // how long the order marker shows
 
     World();
     ~World();
@@ -56,13 +58,22 @@ class World {
     static bool create(const WorldDesc& desc, World& out, std::string* error);
 
     // Advances by `dt` seconds (>= 0) in fixed kStep sub-steps; the remainder carries to the next call.
-    // Each step: moving units walk towards their targets over walkable terrain (along the order's flow
-    // field until they see their target), face where they walk, then are pushed apart and out of
-    // buildings and props; a unit that would still overlap anything, leave the map or stand on a cliff
-    // goes back to where it was, so units never overlap. Units stop at their target; a unit that makes
-    // no progress for 4 s gives up and stops where it is.
+    // Each step: ordered units walk towards their order's goal over walkable terrain (along its flow
+    // field until they see the goal), face where they walk, then are pushed apart and out of buildings
+    // and props; standing units make way for walking ones and walk back afterwards. A unit that would
+    // leave the map, stand on a cliff or in an obstacle, or press into another unit by more than
+    // kMaxWalkingOverlap of their radii, goes back to where it was. A unit stops at the goal, on
+    // touching a unit of its order that has stopped, or when blocked for a second, once it is within
+    // the order's room (the walking distance from the goal whose ground holds the whole order); so
+    // a crowd settles as a blob around the goal that grows as its units arrive, and at rest nothing
+    // overlaps.
     void update(float dt);
+    // How far two walking units may press into each other, as a fraction of the sum of their radii
+    // (a crowd squeezing through a ramp); standing units are pushed apart until they do not overlap.
+    static constexpr float kMaxWalkingOverlap = 0.2f;
 
+    // Selection takes player A's units only (team 0).
+    //
     // Selects the units whose world position (x, terrain height, z) projects, through
     // world_view_proj, inside the NDC rectangle with corners ndc_a and ndc_b (any two opposite
     // corners). Units behind the camera are never selected. Without `add` the rest are deselected.
@@ -75,20 +86,31 @@ class World {
     // Where unit `id` stands (x, terrain height, z) in NDC through world_view_proj; none when it is
     // behind the camera. Selection uses it.
     std::optional<glm::vec2> project(uint32_t id, const glm::mat4& world_view_proj) const;
-    // Sends the selected units to `world_target` (x/z used), each to its own slot of a formation
-    // spread around it on walkable ground reachable from the target. Targets off the map are clamped,
-    // targets on a cliff or building move to the nearest free cell. No-op when nothing is selected.
+    // Sends the selected units to `world_target` (x/z used). Targets off the map are clamped; the
+    // goal is the nearest point to the target that the units can walk to (units on separate pieces
+    // of ground each go to their own nearest point), so a target on a cliff, a building or the
+    // ramp-less mesa moves to the ground beside it. No-op when nothing is selected.
     void order_move(glm::vec3 world_target);
+    // Where the last order's units go (its goal, after the moves above) and when it was given (the
+    // step count); none before the first order. The window draws a marker there.
+    struct OrderMark {
+        glm::vec2 goal;
+        uint64_t tick;
+    };
+    std::optional<OrderMark> last_order() const { return last_order_; }
+    uint64_t tick() const { return tick_; }
 
     const std::vector<Unit>& units() const { return units_; }
     const Terrain& terrain() const { return terrain_; }
 
     // The render scene: the terrain, buildings and props first, then unit i's body at
-    // unit_instance_begin() + i and its selection ring at unit_instance_begin() + units().size() + i.
+    // unit_instance_begin() + i, its selection ring at unit_instance_begin() + units().size() + i,
+    // and last the order marker (a ring at the last order's goal, shown for kMarkerSeconds).
     const scene::SceneData& scene() const { return scene_; }
-    // Rewrites the unit and ring instances of `instances` (same layout as scene().instances; grown to
-    // it when shorter) for the current state: bodies placed from position, terrain height and heading,
-    // selected units tinted brighter and their rings visible (hidden rings are scaled to zero).
+    // Rewrites the unit, ring and marker instances of `instances` (same layout as scene().instances;
+    // grown to it when shorter) for the current state: bodies placed from position, terrain height and
+    // heading in their team's colour (selected ones a little lighter), the rings of selected units
+    // lying on the ground (hidden rings are scaled to zero), the marker shrinking as it ages.
     //
     // `blend` 0..1 draws the units between the state before the last step (0) and the current one
     // (1): a window renders at its own rate between steps with blend = step_blend(), so that motion
@@ -110,10 +132,15 @@ class World {
 
   private:
     struct Agent;
+    struct Order;
 
     void step();
     void relax();                                       // pushes units apart and out of obstacles
     void enforce();                                     // sends units that break a constraint back
+    void arrive();                                      // stops the units that have arrived
+    bool walks_to_goal(uint32_t id) const;              // moving, neither walking back nor settling
+    std::optional<glm::vec2> free_spot_near(const Unit& u) const; // within 5.4 units, overlapping nothing
+    uint32_t component_near(glm::vec2 p) const;         // label of the free cell under or beside p
     bool place_ok(const Unit& u) const;                 // walkable, inside the map, off obstacles
     bool line_walkable(glm::vec2 a, glm::vec2 b) const; // no blocked cell along the segment
     void build_hash();                                  // buckets units by hash_cell_ (counting sort)
@@ -128,7 +155,9 @@ class World {
     std::array<scene::Instance, 3> kind_models_{}; // mesh, model-relative transform and colour per kind
     uint32_t ring_mesh_ = 0;
     uint32_t unit_instance_begin_ = 0;
-    std::vector<uint8_t> blocked_; // per terrain cell: a cliff or inside an obstacle
+    std::vector<uint8_t> blocked_;     // per terrain cell: a cliff or inside an obstacle
+    std::vector<uint32_t> component_; // per terrain cell: label_components(terrain_, blocked_)
+    std::optional<OrderMark> last_order_;
     double accumulator_ = 0.0;
     uint64_t tick_ = 0;
 

@@ -6,6 +6,7 @@
 #include "engine/scene/Lod.h"
 #include "engine/scene/MeshBuilders.h"
 #include "engine/scene/Random.h"
+#include "game/sim/FlowField.h"
 #include "game/sim/MapLayout.h"
 #include "game/sim/RtsCamera.h"
 #include "game/sim/WorldDetail.h"
@@ -36,7 +37,7 @@ float distance_to_segment(glm::vec2 p, glm::vec2 a, glm::vec2 b) {
 }
 
 glm::vec4 brighten(glm::vec4 c) {
-    return glm::vec4(glm::mix(glm::vec3(c), glm::vec3(1.0f), 0.45f), c.a);
+    return glm::vec4(glm::mix(glm::vec3(c), glm::vec3(1.0f), 0.2f), c.a);
 }
 
 // Player B's team colour: blue-dominant colours become red.
@@ -220,36 +221,53 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
         ++placed;
     }
 
-    // Cells the flow fields avoid: cliffs and the area around obstacles.
-    const uint32_t cx = terrain.cells_x(), cz = terrain.cells_z();
-    w.blocked_.assign(static_cast<size_t>(cx) * cz, 0);
-    for (uint32_t j = 0; j < cz; ++j) {
-        for (uint32_t i = 0; i < cx; ++i) {
-            const glm::ivec2 cell{static_cast<int>(i), static_cast<int>(j)};
-            w.blocked_[static_cast<size_t>(j) * cx + i] =
-                !terrain.cell_walkable(cell) || !off_obstacles(terrain.cell_center(cell), 0.0f, 0.5f);
+    // Cells the flow fields avoid (cliffs and the area around obstacles) and those they would rather
+    // not walk (beside a cliff).
+    const int cx = static_cast<int>(terrain.cells_x()), cz = static_cast<int>(terrain.cells_z());
+    w.blocked_.assign(static_cast<size_t>(cx) * cz, kCellFree);
+    for (int j = 0; j < cz; ++j) {
+        for (int i = 0; i < cx; ++i) {
+            const glm::ivec2 cell{i, j};
+            uint8_t& c = w.blocked_[static_cast<size_t>(j) * cx + i];
+            if (!terrain.cell_walkable(cell) || !off_obstacles(terrain.cell_center(cell), 0.0f, 0.5f)) {
+                c = kCellBlocked;
+                continue;
+            }
+            for (int y = std::max(j - 1, 0); y <= std::min(j + 1, cz - 1); ++y) {
+                for (int x = std::max(i - 1, 0); x <= std::min(i + 1, cx - 1); ++x) {
+                    if (!terrain.cell_walkable({x, y})) c = kCellEdge;
+                }
+            }
         }
     }
 
-    // Units around player A's main and natural.
+    w.component_ = label_components(terrain, w.blocked_);
+
+    // Each player's army around its main and natural, on the ground connected to its main base and
+    // well clear of buildings and props (never in a mineral line). Player A's units come first.
     w.unit_instance_begin_ = static_cast<uint32_t>(w.scene_.instances.size());
-    for (uint32_t i = 0; i < desc.unit_count; ++i) {
-        const UnitKind kind = i % 5 == 4 ? UnitKind::tank : (i % 5 < 2 ? UnitKind::worker : UnitKind::marine);
+    for (uint32_t i = 0; i < 2 * desc.unit_count; ++i) {
+        const uint32_t n = i % desc.unit_count;
+        const uint8_t team = i < desc.unit_count ? 0 : 1;
+        const float s = team == 0 ? 1.0f : -1.0f;
+        const UnitKind kind = n % 5 == 4 ? UnitKind::tank : (n % 5 < 2 ? UnitKind::worker : UnitKind::marine);
         const KindInfo& info = kKinds[static_cast<int>(kind)];
-        Unit u{i, kind, glm::vec2(0.0f), 0.0f, glm::vec2(0.0f), false, false, info.radius, info.speed};
+        Unit u{i, kind, team, glm::vec2(0.0f), 0.0f, glm::vec2(0.0f), false, false, info.radius, info.speed};
         bool found = false;
         for (int attempt = 0; attempt < 4000 && !found; ++attempt) {
             glm::vec2 p;
             if (attempt < 1000) {
                 const bool main = rng.uniform() < 0.6f;
-                const glm::vec2 centre = main ? main_a : natural_a;
+                const glm::vec2 centre = (main ? main_a : natural_a) * s;
                 const float radius = (main ? 16.0f : 11.0f) * std::sqrt(rng.uniform());
                 const float a = rng.range(0.0f, 2.0f * kPi);
                 p = centre + radius * glm::vec2(std::cos(a), std::sin(a));
             } else {
                 p = {rng.range(-60.0f, 60.0f), rng.range(-60.0f, 60.0f)};
             }
-            if (!level_ground(p, u.radius) || !off_obstacles(p, u.radius, 0.3f)) continue;
+            if (!level_ground(p, u.radius) || !off_obstacles(p, u.radius, 1.2f) ||
+                w.component_near(p) != w.component_near(main_a * s))
+                continue;
             found = true;
             for (const Unit& other : w.units_) {
                 if (glm::length(other.position - p) < other.radius + u.radius + 0.15f) {
@@ -261,8 +279,9 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
         }
         if (!found) {
             if (error)
-                *error = desc.assets_dir + ": error: no room for unit " + std::to_string(i) + " of " +
-                         std::to_string(desc.unit_count) + " on the map; ask for fewer units";
+                *error = desc.assets_dir + ": error: no room for unit " + std::to_string(n) + " of " +
+                         std::to_string(desc.unit_count) + " of player " + (team == 0 ? "A" : "B") +
+                         " on the map; ask for fewer units";
             return false;
         }
         u.heading = rng.range(-kPi, kPi);
@@ -270,7 +289,7 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
     }
     w.agents_.resize(w.units_.size());
     const size_t n = w.units_.size();
-    w.scene_.instances.resize(w.unit_instance_begin_ + 2 * n);
+    w.scene_.instances.resize(w.unit_instance_begin_ + 2 * n + 1);
     w.write_instances(w.scene_.instances);
 
     // Spatial hash over the map.
@@ -325,9 +344,29 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
 // ---------------------------------------------------------------------------------------------------
 // Rendering
 
+namespace {
+
+// Places a ring mesh (a torus about +Y, radius 1) at `feet`, lying on the ground: tilted to the
+// terrain's normal there and lifted off it, scaled to `radius` (0 hides it).
+glm::mat4 ground_ring(const Terrain& terrain, glm::vec2 p, float radius) {
+    const glm::vec3 up = terrain.normal(p.x, p.y);
+    const glm::vec3 side = glm::normalize(glm::cross(up, glm::vec3(0.0f, 0.0f, 1.0f)));
+    const glm::vec3 forward = glm::cross(side, up);
+    glm::mat4 m(1.0f);
+    m[0] = glm::vec4(side * radius, 0.0f);
+    m[1] = glm::vec4(up * radius, 0.0f);
+    m[2] = glm::vec4(forward * radius, 0.0f);
+    // Lifted by the height change across the ring on a slope, so that it never cuts into the ground.
+    const float lift = 0.05f + radius * std::sqrt(std::max(0.0f, 1.0f - up.y * up.y)) * 0.3f;
+    m[3] = glm::vec4(p.x, terrain.height(p.x, p.y) + lift, p.y, 1.0f);
+    return m;
+}
+
+} // namespace
+
 void World::write_instances(std::vector<scene::Instance>& instances, float blend) const {
     const size_t n = units_.size();
-    if (instances.size() < unit_instance_begin_ + 2 * n) instances.resize(unit_instance_begin_ + 2 * n);
+    if (instances.size() < unit_instance_begin_ + 2 * n + 1) instances.resize(unit_instance_begin_ + 2 * n + 1);
     blend = std::isfinite(blend) ? std::clamp(blend, 0.0f, 1.0f) : 1.0f;
     for (size_t i = 0; i < n; ++i) {
         const Unit& u = units_[i];
@@ -340,15 +379,23 @@ void World::write_instances(std::vector<scene::Instance>& instances, float blend
         }
         const glm::vec3 feet{p.x, terrain_.height(p.x, p.y), p.y};
         const glm::mat4 at = glm::translate(glm::mat4(1.0f), feet);
-        instances[unit_instance_begin_ + i] = {model.mesh,
-                                               glm::rotate(at, heading, glm::vec3(0, 1, 0)) * model.model,
-                                               u.selected ? brighten(model.base_color) : model.base_color};
-        const float ring = u.selected ? u.radius * 1.2f : 0.0f;
-        instances[unit_instance_begin_ + n + i] = {
-            ring_mesh_,
-            glm::scale(glm::translate(at, {0.0f, 0.05f, 0.0f}), glm::vec3(ring)),
-            {0.25f, 1.0f, 0.35f, 1.0f}};
+        // The team colour stays; selection lightens it a little and shows the ring.
+        glm::vec4 colour = u.team == 0 ? model.base_color : enemy_tint(model.base_color);
+        if (u.selected) colour = brighten(colour);
+        instances[unit_instance_begin_ + i] = {model.mesh, glm::rotate(at, heading, glm::vec3(0, 1, 0)) * model.model,
+                                               colour};
+        instances[unit_instance_begin_ + n + i] = {ring_mesh_, ground_ring(terrain_, p, u.selected ? u.radius * 1.1f : 0.0f),
+                                                   {0.25f, 1.0f, 0.35f, 1.0f}};
     }
+    // The order marker: a ring that shrinks onto the last order's goal for kMarkerSeconds.
+    float marker = 0.0f;
+    glm::vec2 at{0.0f};
+    if (last_order_) {
+        const float age = (static_cast<float>(tick_ - last_order_->tick) + blend - 1.0f) * kStep;
+        if (age >= 0.0f && age < kMarkerSeconds) marker = glm::mix(1.6f, 0.4f, age / kMarkerSeconds);
+        at = last_order_->goal;
+    }
+    instances[unit_instance_begin_ + 2 * n] = {ring_mesh_, ground_ring(terrain_, at, marker), {0.3f, 1.0f, 0.3f, 1.0f}};
 }
 
 } // namespace shroud::sim

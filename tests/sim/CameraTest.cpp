@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -97,6 +98,52 @@ TEST(RtsCamera, StaysOverTheMapAndAboveTheTerrainForExtremeInputs) {
             expect_sane(rts, t, "corner");
         }
     }
+}
+
+// The share of the screen that shows no map (rays through a grid of pixels that miss the terrain).
+float off_map_share(const RtsCamera& rts, const Terrain& t, float aspect) {
+    const scene::Camera c = rts.camera();
+    const glm::vec3 forward = glm::normalize(c.target - c.position);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, c.up));
+    const glm::vec3 up = glm::cross(right, forward);
+    const float tan_half = std::tan(0.5f * c.fov_y);
+    int off = 0, all = 0;
+    for (int j = 0; j < 27; ++j) {
+        for (int i = 0; i < 48; ++i) {
+            const float x = (static_cast<float>(i) + 0.5f) / 24.0f - 1.0f, y = (static_cast<float>(j) + 0.5f) / 13.5f - 1.0f;
+            const glm::vec3 ray = forward + right * (x * tan_half * aspect) + up * (y * tan_half);
+            off += t.raycast(c.position, ray).has_value() ? 0 : 1;
+            ++all;
+        }
+    }
+    return static_cast<float>(off) / static_cast<float>(all);
+}
+
+// Zoomed fully out and pushed into each corner of the map, at every yaw and for a wide and a square
+// window, the view still shows the map: at most a tenth of the screen is beyond its edge (it was three
+// quarters before the focus was kept in by the view's footprint).
+TEST(RtsCamera, ViewStaysOverTheMapInTheCornersAtEveryZoom) {
+    const Terrain& t = terrain();
+    float worst = 0.0f;
+    for (float aspect : {16.0f / 9.0f, 1.0f}) {
+        for (float distance : {RtsCamera::kMinDistance, 30.0f, RtsCamera::kMaxDistance}) {
+            for (glm::vec2 corner : {t.min(), t.max(), glm::vec2(t.min().x, t.max().y), glm::vec2(t.max().x, t.min().y)}) {
+                for (int y = 0; y < 8; ++y) {
+                    RtsCamera rts(t.min(), t.max());
+                    rts.set_yaw(static_cast<float>(y) * 0.785f);
+                    rts.set_distance(distance);
+                    rts.set_focus(corner);
+                    CameraInput in;
+                    in.pan = glm::normalize(corner); // pushing on outwards
+                    in.aspect = aspect;
+                    rts.update(0.1f, in, t);
+                    worst = std::max(worst, off_map_share(rts, t, aspect));
+                }
+            }
+        }
+    }
+    std::printf("worst share of the screen beyond the map, in a corner: %.3f\n", static_cast<double>(worst));
+    EXPECT_LE(worst, 0.10f);
 }
 
 } // namespace

@@ -1,6 +1,7 @@
-// The simulation: the scene it builds, move orders (units reach their slots, over ramps too), the
-// invariants of every step (no overlap, on the map, on walkable ground, on the terrain surface in the
-// render instances), determinism, and selection.
+// The simulation: the scene it builds, move orders (crowds through ramps, to unreachable and crowded
+// places), the invariants of every step (no overlap at rest and little while walking, on the map, on
+// walkable ground, on the terrain surface in the render instances), determinism, selection, and how
+// units, rings and the order marker are drawn.
 #include "game/sim/World.h"
 #include "game/sim/MapLayout.h"
 
@@ -50,7 +51,9 @@ int check_invariants(const World& w, const std::string& when) {
         for (size_t j = i + 1; j < units.size(); ++j) {
             const Unit& b = units[j];
             const float d = glm::length(a.position - b.position);
-            if (d < a.radius + b.radius - kEpsilon) {
+            // Walking units may press into each other a little (a crowd on a ramp); at rest, not at all.
+            const float allowed = a.moving || b.moving ? World::kMaxWalkingOverlap * (a.radius + b.radius) : 0.0f;
+            if (d < a.radius + b.radius - allowed - kEpsilon) {
                 if (broken++ < 5)
                     ADD_FAILURE() << when << ": units " << i << " and " << j << " overlap by "
                                   << a.radius + b.radius - d;
@@ -67,18 +70,27 @@ int check_invariants(const World& w, const std::string& when) {
 
 TEST(World, BuildsTheSceneWithUnitsBuildingsAndProps) {
     const World w = make();
-    ASSERT_EQ(w.units().size(), 120u);
-    std::set<UnitKind> kinds;
+    ASSERT_EQ(w.units().size(), 240u);
+    std::set<UnitKind> kinds[2];
     for (const Unit& u : w.units()) {
-        kinds.insert(u.kind);
+        ASSERT_LT(u.team, 2);
+        EXPECT_EQ(u.team, u.id < 120 ? 0 : 1) << "player A's army first, then player B's";
+        kinds[u.team].insert(u.kind);
         EXPECT_FALSE(u.moving);
         EXPECT_FALSE(u.selected);
         EXPECT_GT(u.radius, 0.0f);
         EXPECT_GT(u.speed, 0.0f);
+        // Each army starts at home: player A in the north-west (x < 0, z > 0), player B mirrored.
+        const glm::vec2 home = u.team == 0 ? glm::vec2(-1.0f, 1.0f) : glm::vec2(1.0f, -1.0f);
+        EXPECT_GT(glm::dot(u.position, home), 0.0f) << "unit " << u.id;
+        // Well clear of every building and prop: none starts in a mineral line or between rocks.
+        for (const World::Obstacle& o : w.obstacles())
+            EXPECT_GE(glm::length(u.position - o.center), u.radius + o.radius + 1.0f) << "unit " << u.id;
     }
-    EXPECT_EQ(kinds.size(), 3u);
+    EXPECT_EQ(kinds[0].size(), 3u);
+    EXPECT_EQ(kinds[1].size(), 3u);
     const scene::SceneData& s = w.scene();
-    ASSERT_EQ(s.instances.size(), w.unit_instance_begin() + 2 * w.units().size());
+    ASSERT_EQ(s.instances.size(), w.unit_instance_begin() + 2 * w.units().size() + 1);
     for (const scene::Instance& instance : s.instances) ASSERT_LT(instance.mesh, s.meshes.size());
     // Static part: the terrain, 6 buildings of 2 primitives, crystals, walls and rocks.
     EXPECT_GE(w.unit_instance_begin(), 1u + 12u + 20u);
@@ -107,50 +119,115 @@ TEST(World, ReportsMissingModels) {
     EXPECT_NE(error.find("terrain.glb"), std::string::npos) << error;
 }
 
-// All 120 units from the main base and the natural, down the ramps to the low ground: they arrive,
-// and every step keeps every invariant.
-TEST(World, OrderedUnitsReachTheirTargetsAndNeverOverlap) {
-    World w = make();
-    w.select_all();
-    w.order_move({-20.0f, 0.0f, -30.0f});
-    std::vector<glm::vec2> targets;
-    for (const Unit& u : w.units()) {
-        targets.push_back(u.target);
-        EXPECT_TRUE(u.moving);
-    }
-    int steps = 0, stopped_for = 0;
-    bool all_stopped = false;
-    // Until every unit has stood still for 2 s (a pushed unit walks back to its slot), at most 100 s.
-    for (; steps < 60 * 100 && stopped_for < 120; ++steps) {
+// Steps `w` until every unit has stood still for 2 s (a pushed unit walks back to its spot) or
+// `max_seconds` have passed, checking every invariant at every step and that the render instances
+// stand on the terrain. Returns the seconds until the last unit stopped, or a negative number when
+// some never did (or an invariant broke); `arrived`, when given, is called after every step and the
+// time it first returned true is stored in `arrived_after`.
+template <typename Arrived>
+float settle(World& w, float max_seconds, Arrived&& arrived, float* arrived_after) {
+    int steps = 0, stopped_for = 0, last_moving = 0;
+    for (; steps < static_cast<int>(max_seconds * 60.0f) && stopped_for < 120; ++steps) {
         w.update(World::kStep);
-        if (check_invariants(w, "step " + std::to_string(steps)) > 0) return;
+        if (check_invariants(w, "step " + std::to_string(steps)) > 0) return -1.0f;
         if (steps % 30 == 0) {
             std::vector<scene::Instance> instances = w.scene().instances;
             w.write_instances(instances);
             for (size_t i = 0; i < w.units().size(); ++i) {
                 const Unit& u = w.units()[i];
                 const glm::vec3 p{instances[w.unit_instance_begin() + i].model[3]};
-                ASSERT_NEAR(p.x, u.position.x, 1e-4f);
-                ASSERT_NEAR(p.z, u.position.y, 1e-4f);
-                ASSERT_NEAR(p.y, w.terrain().height(u.position.x, u.position.y), 1e-4f) << "unit " << i;
+                EXPECT_NEAR(p.x, u.position.x, 1e-4f);
+                EXPECT_NEAR(p.z, u.position.y, 1e-4f);
+                EXPECT_NEAR(p.y, w.terrain().height(u.position.x, u.position.y), 1e-4f) << "unit " << i;
             }
         }
-        all_stopped = true;
-        for (const Unit& u : w.units()) all_stopped = all_stopped && !u.moving;
-        stopped_for = all_stopped ? stopped_for + 1 : 0;
+        if (arrived_after && *arrived_after < 0.0f && arrived(w))
+            *arrived_after = static_cast<float>(steps + 1) * World::kStep;
+        bool any = false;
+        for (const Unit& u : w.units()) any = any || u.moving;
+        if (any) last_moving = steps + 1;
+        stopped_for = any ? 0 : stopped_for + 1;
     }
-    EXPECT_TRUE(all_stopped) << "still moving after " << steps << " steps";
-    int far = 0;
-    for (size_t i = 0; i < w.units().size(); ++i) {
-        const Unit& u = w.units()[i];
-        const float d = glm::length(u.position - targets[i]);
-        if (d > u.radius) {
-            ++far;
-            ADD_FAILURE() << "unit " << i << " stopped " << d << " from its target";
+    return stopped_for >= 120 ? static_cast<float>(last_moving) * World::kStep : -1.0f;
+}
+
+float settle(World& w, float max_seconds) {
+    return settle(w, max_seconds, [](const World&) { return true; }, nullptr);
+}
+
+// Player A's whole army (120 units, most of them in the main base) ordered to the natural at the foot
+// of the main ramp, for eight different starts: the army crowds through the 6-unit ramp and is down,
+// gathered round the goal, within 30 simulated seconds; within 45 every unit stands still and none
+// overlaps another; none is left on the high ground. The other player's army does not move.
+TEST(World, ArmyGoesDownTheMainRampWithinThirtySeconds) {
+    float worst_arrival = 0.0f, worst_rest = 0.0f;
+    for (uint64_t seed = 1; seed <= 8; ++seed) {
+        World w = make(seed);
+        w.select_all();
+        const glm::vec2 goal{-30.0f, 4.0f};
+        w.order_move({goal.x, 0.0f, goal.y});
+        int high = 0;
+        for (const Unit& u : w.units()) {
+            EXPECT_EQ(u.moving, u.team == 0);
+            high += u.team == 0 && w.terrain().height(u.position.x, u.position.y) > layout::kHigh - 0.5f;
         }
+        EXPECT_GT(high, 50) << "most of the army starts in the main base";
+        // Arrived: every unit of the army within 16 units of the goal and down from the high ground
+        // (the crowd's edge may reach the foot of the ramp).
+        const auto arrived = [&](const World& world) {
+            for (const Unit& u : world.units()) {
+                if (u.team != 0) continue;
+                if (glm::length(u.position - goal) > 16.0f ||
+                    world.terrain().height(u.position.x, u.position.y) > layout::kHigh - 1.0f)
+                    return false;
+            }
+            return true;
+        };
+        float arrival = -1.0f;
+        const float rest = settle(w, 45.0f, arrived, &arrival);
+        if (arrival < 0.0f) {
+            for (const Unit& u : w.units()) {
+                if (u.team == 0 && (glm::length(u.position - goal) > 16.0f ||
+                                    w.terrain().height(u.position.x, u.position.y) > layout::kHigh - 1.0f))
+                    ADD_FAILURE() << "seed " << seed << ": unit " << u.id << " stands at " << u.position.x << ", "
+                                  << u.position.y << " (height " << w.terrain().height(u.position.x, u.position.y) << ")";
+            }
+        }
+        ASSERT_GT(arrival, 0.0f) << "seed " << seed << ": the army never arrived";
+        ASSERT_GT(rest, 0.0f) << "seed " << seed << ": units still walking after 45 s";
+        EXPECT_LT(arrival, 30.0f) << "seed " << seed;
+        worst_arrival = std::max(worst_arrival, arrival);
+        worst_rest = std::max(worst_rest, rest);
+        for (const Unit& u : w.units()) {
+            if (u.team != 0) {
+                EXPECT_FALSE(u.moving);
+                continue;
+            }
+            EXPECT_LT(w.terrain().height(u.position.x, u.position.y), layout::kHigh - 1.0f)
+                << "seed " << seed << ": unit " << u.id << " stayed up at " << u.position.x << ", " << u.position.y;
+            EXPECT_LT(glm::length(u.position - u.target), u.radius) << "seed " << seed << ": unit " << u.id;
+        }
+        EXPECT_EQ(check_invariants(w, "at rest, seed " + std::to_string(seed)), 0);
     }
-    EXPECT_EQ(far, 0);
-    std::printf("all units arrived after %.1f s\n", static_cast<double>(steps) * World::kStep);
+    std::printf("120 units down the main ramp, 8 starts: all arrived within %.1f s, all at rest within %.1f s\n",
+                static_cast<double>(worst_arrival), static_cast<double>(worst_rest));
+}
+
+// The same army across the low ground, down both ramps, to an open field: a round crowd around the goal.
+TEST(World, ArmyCrossesToTheLowGroundAndGathersRoundTheGoal) {
+    World w = make();
+    w.select_all();
+    const glm::vec2 goal{-20.0f, -30.0f};
+    w.order_move({goal.x, 0.0f, goal.y});
+    const float seconds = settle(w, 90.0f);
+    ASSERT_GT(seconds, 0.0f) << "units still walking after 90 s";
+    std::printf("120 units to the low ground: the last stopped after %.1f s\n", static_cast<double>(seconds));
+    float farthest = 0.0f;
+    for (const Unit& u : w.units()) {
+        if (u.team == 0) farthest = std::max(farthest, glm::length(u.position - goal));
+    }
+    // 120 units at a loose packing cover a disc of radius about 10.
+    EXPECT_LT(farthest, 14.0f);
 }
 
 // Top-down orthographic view of the whole map: NDC x = world x / 64, NDC y = -world z / 64.
@@ -359,6 +436,116 @@ TEST(World, UnitsWalkInRealTimeAtFiveAndThirtyFramesASecond) {
         EXPECT_NEAR(m.z, 0.5f * (a.z + b.z), 1e-3f) << "unit " << i;
     }
     EXPECT_GT(moving, 50);
+}
+
+// The central mesa has no ramp: an order onto it sends the army to the ground at its foot, the
+// nearest walkable point, and nobody climbs it or stands on its cliff.
+TEST(World, AnOrderOntoTheRamplessMesaGoesToTheGroundBesideIt) {
+    World w = make();
+    w.select_all();
+    w.order_move({layout::kCentralMesa.x, 0.0f, layout::kCentralMesa.z});
+    const float seconds = settle(w, 90.0f);
+    ASSERT_GT(seconds, 0.0f) << "units still walking after 90 s";
+    for (const Unit& u : w.units()) {
+        if (u.team != 0) continue;
+        EXPECT_LT(w.terrain().height(u.position.x, u.position.y), 1.0f) << "unit " << u.id << " is not on the low ground";
+        const float from_centre = glm::length(u.position - glm::vec2(layout::kCentralMesa.x, layout::kCentralMesa.z));
+        EXPECT_GT(from_centre, layout::kCentralMesa.radius - layout::kCentralMesa.wobble) << "unit " << u.id;
+        EXPECT_LT(from_centre, 26.0f) << "unit " << u.id << " stopped far from the mesa";
+    }
+}
+
+// Both armies are drawn in their team's colour, selected or not; a selected unit's ring lies on the
+// ground (tilted with its slope), and an order shows a marker at its goal that shrinks and goes.
+TEST(World, TeamColoursSelectionRingsAndTheOrderMarker) {
+    World w = make();
+    w.select_all();
+    int selected[2] = {0, 0};
+    for (const Unit& u : w.units()) selected[u.team] += u.selected;
+    EXPECT_EQ(selected[0], 120);
+    EXPECT_EQ(selected[1], 0) << "player B's units are not the player's to select";
+    w.select_in_rect({-1.0f, -1.0f}, {1.0f, 1.0f}, top_down(), false); // the whole map
+    for (const Unit& u : w.units()) EXPECT_EQ(u.selected, u.team == 0);
+
+    std::vector<scene::Instance> instances = w.scene().instances;
+    w.write_instances(instances);
+    const size_t n = w.units().size();
+    ASSERT_EQ(instances.size(), w.unit_instance_begin() + 2 * n + 1);
+    for (size_t i = 0; i < n; ++i) {
+        const Unit& u = w.units()[i];
+        const glm::vec4 c = instances[w.unit_instance_begin() + i].base_color;
+        // Player A blue, player B red, selected or not.
+        if (u.team == 0) {
+            EXPECT_GT(c.b, c.r + 0.1f) << "unit " << i;
+        } else {
+            EXPECT_GT(c.r, c.b + 0.1f) << "unit " << i;
+        }
+        const glm::mat4& ring = instances[w.unit_instance_begin() + n + i].model;
+        if (!u.selected) {
+            EXPECT_EQ(glm::length(glm::vec3(ring[1])), 0.0f);
+            continue;
+        }
+        const glm::vec3 axis = glm::normalize(glm::vec3(ring[1]));
+        const glm::vec3 normal = w.terrain().normal(u.position.x, u.position.y);
+        EXPECT_GT(glm::dot(axis, normal), 0.999f) << "unit " << i << "'s ring does not lie on the ground";
+        EXPECT_GT(ring[3].y, w.terrain().height(u.position.x, u.position.y)) << "unit " << i;
+    }
+    // No order yet: no marker. After one, a marker at the goal, shrinking, gone after kMarkerSeconds.
+    EXPECT_EQ(glm::length(glm::vec3(instances.back().model[0])), 0.0f);
+    w.order_move({-20.0f, 0.0f, -30.0f});
+    ASSERT_TRUE(w.last_order().has_value());
+    float last = 1e9f;
+    for (int s = 0; s < 60; ++s) {
+        w.update(World::kStep);
+        w.write_instances(instances);
+        const float scale = glm::length(glm::vec3(instances.back().model[0]));
+        const float age = static_cast<float>(s + 1) * World::kStep;
+        if (age < World::kMarkerSeconds - 1e-3f) {
+            EXPECT_GT(scale, 0.0f) << "step " << s;
+            EXPECT_LT(scale, last) << "step " << s;
+            EXPECT_NEAR(instances.back().model[3].x, -20.0f, 1e-3f);
+            EXPECT_NEAR(instances.back().model[3].z, -30.0f, 1e-3f);
+        } else if (age > World::kMarkerSeconds + 1e-3f) {
+            EXPECT_EQ(scale, 0.0f) << "step " << s;
+        }
+        last = scale;
+    }
+}
+
+// A thousand units a side (player A's overflow starts spread over the map, some among player B's
+// army), all ordered to the low ground: within the bounds that docs/GAME.md states, the whole crowd
+// comes to rest with nothing overlapping, and all but 4% (stragglers: units that found no way on for
+// 20 s and stopped where they were) arrive within 40 units of the goal within 120 s (1000 units at a
+// loose packing fill a disc of radius about 28). Under the sanitizers the same test runs a
+// quarter of the units, and says so.
+TEST(World, ThousandUnitsArriveAndComeToRest) {
+#if SHROUD_SANITIZED
+    const uint32_t count = 250;
+    std::printf("a sanitizer build: %u units a side instead of 1000\n", count);
+#else
+    const uint32_t count = 1000;
+#endif
+    World w = make(1, count);
+    w.select_all();
+    const glm::vec2 goal{-20.0f, -30.0f};
+    w.order_move({goal.x, 0.0f, goal.y});
+    const uint32_t allowed_stragglers = count * 4 / 100;
+    const auto stragglers = [&](const World& world) {
+        uint32_t n = 0;
+        for (const Unit& u : world.units()) n += u.team == 0 && glm::length(u.position - goal) > 40.0f;
+        return n;
+    };
+    float arrival = -1.0f;
+    const float rest =
+        settle(w, 150.0f, [&](const World& world) { return stragglers(world) <= allowed_stragglers; }, &arrival);
+    std::printf("%u units to the low ground: all but %u within 40 units after %.1f s, all at rest after %.1f s, "
+                "%u stragglers at rest\n",
+                count, allowed_stragglers, static_cast<double>(arrival), static_cast<double>(rest), stragglers(w));
+    ASSERT_GT(arrival, 0.0f) << "too many units never arrived";
+    EXPECT_LT(arrival, 120.0f);
+    ASSERT_GT(rest, 0.0f) << "units still walking after 150 s";
+    EXPECT_LE(stragglers(w), allowed_stragglers);
+    EXPECT_EQ(check_invariants(w, "at rest"), 0);
 }
 
 } // namespace
