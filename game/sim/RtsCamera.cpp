@@ -53,9 +53,8 @@ void RtsCamera::update(float dt, const CameraInput& input, const Terrain& terrai
 }
 
 std::optional<glm::vec2> RtsCamera::ground_offset(float x, float y) const {
-    const glm::vec2 back = glm::normalize(offset_xz());
-    const glm::vec3 eye{back.x * distance_ * std::cos(kPitch), distance_ * std::sin(kPitch),
-                        back.y * distance_ * std::cos(kPitch)};
+    const glm::vec2 back = offset_xz();
+    const glm::vec3 eye{back.x, distance_ * std::sin(kPitch), back.y};
     const glm::vec3 forward = glm::normalize(-eye);
     const glm::vec3 right = glm::normalize(glm::cross(forward, glm::vec3(0.0f, 1.0f, 0.0f)));
     const glm::vec3 up = glm::cross(right, forward);

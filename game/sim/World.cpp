@@ -128,8 +128,7 @@ void World::step() {
             }
             u.moving = true;
             a.returning = true;
-            a.best_distance = a.last_distance = glm::length(u.target - u.position);
-            a.stuck_time = a.slow_time = 0.0f;
+            a.set_off(glm::length(u.target - u.position));
             a.sight_countdown = 0;
         }
         if (a.settling) {
@@ -282,8 +281,7 @@ void World::arrive() {
                 u.target = *spot;
                 a.returning = true;
                 a.settling = false;
-                a.best_distance = a.last_distance = glm::length(*spot - u.position);
-                a.stuck_time = a.slow_time = 0.0f;
+                a.set_off(glm::length(*spot - u.position));
                 continue;
             }
         }

@@ -32,6 +32,12 @@ struct World::Agent {
     bool returning = false;             // walking back to the spot it was pushed off (Unit::target)
     bool settling = false;              // done walking but pressed against another unit: stands still
     bool arrived = false;               // stopped for its order: the order's later units stop on touching it
+
+    // Sets off towards a place `distance` away: no progress measured yet.
+    void set_off(float distance) {
+        best_distance = last_distance = distance;
+        stuck_time = slow_time = 0.0f;
+    }
 };
 
 namespace world_detail {

@@ -139,7 +139,7 @@ void World::order_move(glm::vec3 world_target) {
             u.target = order->goal;
             a = Agent{};
             a.order = order;
-            a.best_distance = a.last_distance = glm::length(order->goal - u.position);
+            a.set_off(glm::length(order->goal - u.position));
         }
         last_order_ = OrderMark{order->goal, tick_};
     }
