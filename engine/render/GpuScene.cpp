@@ -21,10 +21,11 @@ using shared::InstanceData;
 constexpr std::array<VkVertexInputBindingDescription, 1> kBindings{{
     {0, sizeof(scene::Vertex), VK_VERTEX_INPUT_RATE_VERTEX},
 }};
-constexpr std::array<VkVertexInputAttributeDescription, 3> kAttributes{{
+constexpr std::array<VkVertexInputAttributeDescription, 4> kAttributes{{
     {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, position)},
     {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(scene::Vertex, normal)},
     {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(scene::Vertex, uv)},
+    {3, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(scene::Vertex, color)},
 }};
 
 // True when the box (object space) lies entirely outside one plane of the clip volume of `mvp`:
@@ -313,6 +314,7 @@ uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> in
         d.model = inst.model;
         d.normal = normal_matrix(inst.model);
         d.base_color = inst.base_color;
+        d.material = {inst.specular, 0.0f, 0.0f, 0.0f};
         std::memcpy(&out[mesh_cursor_[key]++], &d, sizeof(d));
     }
     slot.drawn = drawn;

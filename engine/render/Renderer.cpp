@@ -129,7 +129,8 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             const scene::Instance& in = scene_data_->instances[i];
             glm::dmat4 m(in.model);
             m[3] -= glm::dvec4(origin, 0.0);
-            relative_[i] = {in.mesh, glm::mat4(m), in.base_color};
+            relative_[i] = in;
+            relative_[i].model = glm::mat4(m);
         }
         LodSelection lod;
         lod.pixels_at_1 =

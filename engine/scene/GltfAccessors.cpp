@@ -5,6 +5,7 @@
 
 #include <tiny_gltf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <initializer_list>
@@ -203,7 +204,7 @@ struct AccessorReader : ModelReader {
             return false;
         }
         const size_t n = positions.count;
-        vertices.assign(n, Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)});
+        vertices.assign(n, Vertex{glm::vec3(0.0f), glm::vec3(0.0f), glm::vec2(0.0f)}); // white COLOR_0
         for (size_t i = 0; i < n; ++i) {
             const glm::vec3 p{positions.get(i, 0), positions.get(i, 1), positions.get(i, 2)};
             if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
@@ -250,6 +251,40 @@ struct AccessorReader : ModelReader {
             }
             for (size_t i = 0; i < n; ++i) {
                 vertices[i].uv = {uvs.get(i, 0), uvs.get(i, 1)};
+            }
+        }
+
+        const auto color = prim.attributes.find("COLOR_0");
+        if (color != prim.attributes.end()) {
+            const std::string role = "COLOR_0 of " + label;
+            const int index = color->second;
+            const bool rgba = index >= 0 && static_cast<size_t>(index) < model.accessors.size() &&
+                              model.accessors[static_cast<size_t>(index)].type == TINYGLTF_TYPE_VEC4;
+            View colors;
+            if (!view(index, role, rgba ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3,
+                      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                      true, colors)) {
+                return false;
+            }
+            const std::string what = "accessor " + std::to_string(index) + " (" + role + ")";
+            if (colors.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT && !colors.normalized) {
+                return fail(what + " has integer components that are not normalized");
+            }
+            if (colors.count != n) {
+                return fail(what + " has " + std::to_string(colors.count) + " elements but POSITION has " +
+                            std::to_string(n));
+            }
+            for (size_t i = 0; i < n; ++i) {
+                for (uint32_t c = 0; c < 4; ++c) {
+                    const float v = c < colors.components ? colors.get(i, c) : 1.0f;
+                    if (!std::isfinite(v)) {
+                        return fail(what + " has a non-finite colour at element " + std::to_string(i));
+                    }
+                    // Linear, as glTF stores it; clamped as the base colour is.
+                    vertices[i].color[static_cast<int>(c)] =
+                        static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+                }
             }
         }
 

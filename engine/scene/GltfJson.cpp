@@ -553,6 +553,12 @@ class Rules {
         one_of(m, at, "alphaMode", {"OPAQUE", "MASK", "BLEND"}, false);
         number(m, at, "alphaCutoff", 0.0, HUGE_VAL);
         boolean(m, at, "doubleSided");
+        if (const Value* extensions = object_member(m, at, "extensions", false)) {
+            const std::string e = at + ".extensions";
+            if (const Value* specular = object_member(*extensions, e, "KHR_materials_specular", false)) {
+                number(*specular, e + ".KHR_materials_specular", "specularFactor", 0.0, 1.0);
+            }
+        }
     }
 
     std::optional<JsonProblem> problem_;

@@ -45,23 +45,34 @@ std::string one_line(std::string text) {
 struct Converter : gltf::ModelReader {
     using ModelReader::ModelReader;
 
-    bool color(int material, glm::vec4& out) {
+    // The material's base colour and specular weight into `out` (Instance's defaults without one).
+    bool material(int material, Instance& out) {
         if (material < 0) {
-            return true; // keep Instance's default
+            return true; // keep Instance's defaults
         }
         if (static_cast<size_t>(material) >= model.materials.size()) {
             return fail("material " + std::to_string(material) + " does not exist (the file has " +
                         std::to_string(model.materials.size()) + ")");
         }
-        const std::vector<double>& f =
-            model.materials[static_cast<size_t>(material)].pbrMetallicRoughness.baseColorFactor;
+        const tinygltf::Material& m = model.materials[static_cast<size_t>(material)];
+        const std::vector<double>& f = m.pbrMetallicRoughness.baseColorFactor;
         if (f.size() != 4 || !all_finite(f)) {
             return fail("material " + std::to_string(material) +
                         " has a baseColorFactor that is not 4 finite numbers");
         }
-        out = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]),
-                                   static_cast<float>(f[2]), static_cast<float>(f[3])),
-                         0.0f, 1.0f);
+        out.base_color = glm::clamp(glm::vec4(static_cast<float>(f[0]), static_cast<float>(f[1]),
+                                              static_cast<float>(f[2]), static_cast<float>(f[3])),
+                                    0.0f, 1.0f);
+        const auto specular = m.extensions.find("KHR_materials_specular");
+        if (specular != m.extensions.end() && specular->second.Has("specularFactor")) {
+            const tinygltf::Value& factor = specular->second.Get("specularFactor");
+            const double v = factor.IsNumber() ? factor.GetNumberAsDouble() : -1.0;
+            if (!std::isfinite(v) || v < 0.0 || v > 1.0) {
+                return fail("material " + std::to_string(material) +
+                            " has a KHR_materials_specular specularFactor that is not a number from 0 to 1");
+            }
+            out.specular = static_cast<float>(v);
+        }
         return true;
     }
 
@@ -299,7 +310,7 @@ struct Converter : gltf::ModelReader {
                     Instance instance;
                     instance.mesh = scene_mesh;
                     instance.model = world;
-                    if (!color(mesh.primitives[p].material, instance.base_color)) {
+                    if (!material(mesh.primitives[p].material, instance)) {
                         return false;
                     }
                     if (staged.instances.size() >= kGltfMaxInstances) {

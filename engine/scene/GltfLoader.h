@@ -21,11 +21,13 @@ inline constexpr uint32_t kGltfMaxJsonDepth = 128;        // nesting of JSON arr
 //   primitives of other modes (points, lines, strips, fans) are skipped. POSITION is required (float
 //   VEC3, finite); NORMAL (float VEC3) is optional and computed, area-weighted and smooth over shared
 //   vertices, when absent; non-finite normals in the file are kept. TEXCOORD_0 (float, or normalised
-//   unsigned byte/short VEC2) is optional. Indices (unsigned byte/short/int) are optional.
+//   unsigned byte/short VEC2) is optional. COLOR_0 (float, or normalised unsigned byte/short, VEC3
+//   or VEC4, linear, finite, clamped to [0, 1]) is optional, white when absent. Indices (unsigned
+//   byte/short/int) are optional.
 // - Every node of the default scene (scene 0 when none is named, every root node when the file has no
 //   scene) with a mesh gives one Instance per loaded primitive, with the node's world transform
-//   (matrix or TRS down the hierarchy) and its material's baseColorFactor (Instance's default when the
-//   primitive has no material).
+//   (matrix or TRS down the hierarchy), its material's baseColorFactor and KHR_materials_specular
+//   specularFactor (Instance's defaults when the primitive has no material or the factor is absent).
 // - Buffer uris: data: URIs, or files inside the folder of `path` (after resolving symbolic links).
 //   Absolute paths and paths that leave the folder are rejected; uris are never expanded or run by a
 //   shell. Images are not decoded (the renderer uses base colours only).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <glm/glm.hpp>
+#include <glm/ext/vector_uint4_sized.hpp>
 
 #include <cstdint>
 #include <string>
@@ -15,8 +16,11 @@ struct Vertex {
     glm::vec3 position; // object space, world units
     glm::vec3 normal;   // object space; may be zero or non-finite in bad input (shaders cope)
     glm::vec2 uv;
+    // Linear RGBA, unorm8 (glTF COLOR_0, white when the file has none); multiplies the instance's
+    // base colour, as glTF's baseColorFactor multiplies COLOR_0.
+    glm::u8vec4 color{255, 255, 255, 255};
 };
-static_assert(sizeof(Vertex) == 32);
+static_assert(sizeof(Vertex) == 36);
 
 struct Aabb {
     glm::vec3 min{1e30f};
@@ -61,6 +65,9 @@ struct Instance {
     uint32_t mesh = 0;
     glm::mat4 model{1.0f};
     glm::vec4 base_color{0.8f, 0.8f, 0.8f, 1.0f}; // linear RGBA
+    // Weight of the Phong pass's specular term for this material, in [0, 1] (glTF
+    // KHR_materials_specular's specularFactor; 1 without it, the pass's own strength and shininess).
+    float specular = 1.0f;
 };
 
 // Depth is reverse Z in a float buffer: the near plane maps to depth 1 and the far plane to 0, depth

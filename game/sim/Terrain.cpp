@@ -134,8 +134,14 @@ void Terrain::finish() {
         for (uint32_t i = 0; i < cx; ++i) {
             const glm::vec3 p00{0.0f, at(i, j), 0.0f}, p10{step_.x, at(i + 1, j), 0.0f};
             const glm::vec3 p01{0.0f, at(i, j + 1), step_.y}, p11{step_.x, at(i + 1, j + 1), step_.y};
-            const glm::vec3 lower = glm::normalize(glm::cross(p01 - p00, p10 - p00));
-            const glm::vec3 upper = glm::normalize(glm::cross(p01 - p10, p11 - p10));
+            glm::vec3 lower, upper; // half() 0 and 1, up-facing
+            if (split(i, j)) {
+                lower = glm::normalize(glm::cross(p11 - p00, p10 - p00));
+                upper = glm::normalize(glm::cross(p01 - p00, p11 - p00));
+            } else {
+                lower = glm::normalize(glm::cross(p01 - p00, p10 - p00));
+                upper = glm::normalize(glm::cross(p01 - p10, p11 - p10));
+            }
             const size_t c = static_cast<size_t>(j) * cx + i;
             tri_walkable_[2 * c] = lower.y >= min_up;
             tri_walkable_[2 * c + 1] = upper.y >= min_up;
@@ -158,12 +164,13 @@ float Terrain::height(float x, float z) const {
     uint32_t i, j;
     float tx, tz;
     locate(x, z, i, j, tx, tz);
-    if (tx + tz <= 1.0f) {
-        const float h00 = at(i, j);
-        return h00 + (at(i + 1, j) - h00) * tx + (at(i, j + 1) - h00) * tz;
+    const float h00 = at(i, j), h10 = at(i + 1, j), h01 = at(i, j + 1), h11 = at(i + 1, j + 1);
+    if (split(i, j)) {
+        if (tx >= tz) return h00 + (h10 - h00) * tx + (h11 - h10) * tz; // (00, 10, 11)
+        return h00 + (h01 - h00) * tz + (h11 - h01) * tx;                // (00, 01, 11)
     }
-    const float h11 = at(i + 1, j + 1);
-    return h11 + (at(i, j + 1) - h11) * (1.0f - tx) + (at(i + 1, j) - h11) * (1.0f - tz);
+    if (tx + tz <= 1.0f) return h00 + (h10 - h00) * tx + (h01 - h00) * tz;
+    return h11 + (h01 - h11) * (1.0f - tx) + (h10 - h11) * (1.0f - tz);
 }
 
 glm::vec3 Terrain::normal(float x, float z) const {
@@ -184,7 +191,7 @@ bool Terrain::walkable(float x, float z) const {
     float tx, tz;
     locate(x, z, i, j, tx, tz);
     const size_t c = static_cast<size_t>(j) * cells_x() + i;
-    return tri_walkable_[2 * c + (tx + tz <= 1.0f ? 0 : 1)];
+    return tri_walkable_[2 * c + half(i, j, tx, tz)];
 }
 
 glm::ivec2 Terrain::cell_of(glm::vec2 xz) const {

@@ -1,7 +1,7 @@
 // The terrain as the simulation sees it: a regular height grid read back from the vertices of the
 // terrain mesh in a glTF file (assets/models/terrain.glb, written by tools/assetgen). Heights are
-// interpolated on the same two triangles per cell as the mesh (split along the diagonal from
-// (i+1, j) to (i, j+1)), so what stands on height() stands on the rendered surface.
+// interpolated on the same two triangles per cell as the mesh (split along the diagonal that
+// splits_00_11() picks), so what stands on height() stands on the rendered surface.
 #pragma once
 
 #include <glm/glm.hpp>
@@ -17,6 +17,16 @@ class Terrain {
   public:
     // The steepest walkable slope; cliffs are steeper.
     static constexpr float kMaxWalkableSlopeDegrees = 35.0f;
+
+    // The diagonal of a grid cell with corner heights h00 (i, j), h10 (i+1, j), h01 (i, j+1) and
+    // h11 (i+1, j+1): true for (i, j)-(i+1, j+1), false for (i+1, j)-(i, j+1). The one whose ends
+    // differ less, so that a cliff edge running either way across the grid follows a diagonal
+    // instead of zigzagging across cells; ties keep (i+1, j)-(i, j+1). The terrain generator
+    // triangulates with the same rule.
+    static constexpr bool splits_00_11(float h00, float h10, float h01, float h11) {
+        const float a = h00 - h11, b = h10 - h01;
+        return (a < 0 ? -a : a) < (b < 0 ? -b : b);
+    }
 
     // Builds the height grid from the first mesh of the glTF file at `gltf_path` (through
     // scene::load_gltf, with its node transform). The mesh must be a regular grid: nx by nz vertices
@@ -56,6 +66,13 @@ class Terrain {
   private:
     float at(uint32_t i, uint32_t j) const { return heights_[static_cast<size_t>(j) * nx_ + i]; }
     void finish(); // normals, walkability and bounds from heights_
+    bool split(uint32_t i, uint32_t j) const {
+        return splits_00_11(at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1));
+    }
+    // Which of the cell's two triangles (0 or 1) holds the point at (tx, tz) inside it.
+    int half(uint32_t i, uint32_t j, float tx, float tz) const {
+        return split(i, j) ? (tx >= tz ? 0 : 1) : (tx + tz <= 1.0f ? 0 : 1);
+    }
     // Cell and position inside it (0..1) of a clamped point.
     void locate(float x, float z, uint32_t& i, uint32_t& j, float& tx, float& tz) const;
 
@@ -65,7 +82,7 @@ class Terrain {
     std::vector<float> heights_;
     std::vector<glm::vec3> normals_;
     std::vector<uint8_t> cell_walkable_;
-    std::vector<uint8_t> tri_walkable_; // two per cell: lower (tx + tz <= 1) then upper
+    std::vector<uint8_t> tri_walkable_; // two per cell, in half() order
 };
 
 } // namespace shroud::sim

@@ -17,6 +17,7 @@ using world_detail::kPi;
 constexpr float kTurnRate = 12.0f;         // radians per second
 constexpr float kBackOnSpot = 0.1f;        // how near a pushed unit walking back must get to its spot
 constexpr float kGiveUpFarSeconds = 20.0f; // without progress anywhere (queues are slow, not stuck)
+constexpr float kGiveUpBackSeconds = 3.0f; // walking back to a spot (not an order) without progress
 constexpr float kSettleSeconds = 0.5f;     // slow inside the order's room, touching standing units: stop
 constexpr float kTouch = 0.3f;             // a gap this small to a standing unit blocks a walking one
 constexpr float kOverlapSlack = 1e-4f;     // what enforce() tolerates; tests allow a little more
@@ -123,6 +124,15 @@ void World::step() {
             if ((tick_ + i) % 15 != 0 || !displaced) continue;
             if (a.arrived && a.order->walking > 0) {
                 // Pushed by the later units of its own order: the crowd spreads, this is its place now.
+                u.target = u.position;
+                continue;
+            }
+            bool taken = false; // another unit has stopped on the spot: this is its place now
+            for_neighbours(u.target, [&](uint32_t j) {
+                const Unit& v = units_[j];
+                taken = taken || (j != u.id && !v.moving && glm::length(v.position - u.target) < u.radius + v.radius);
+            });
+            if (taken) {
                 u.target = u.position;
                 continue;
             }
@@ -266,7 +276,7 @@ void World::arrive() {
         if (a.returning) {
             // Back on its spot, or kept off it (by units that have stopped there since): stay here.
             const float d = glm::length(u.target - u.position);
-            done = d < kBackOnSpot || a.stuck_time > (d < 2.0f * u.radius + 1.0f ? kSettleSeconds : kGiveUpFarSeconds);
+            done = d < kBackOnSpot || a.stuck_time > (d < 2.0f * u.radius + 1.0f ? kSettleSeconds : kGiveUpBackSeconds);
         } else if (a.order) {
             const Order& order = *a.order;
             const float straight = glm::length(order.goal - u.position);

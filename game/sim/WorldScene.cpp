@@ -92,7 +92,11 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
             const std::vector<uint32_t> chunks =
                 scene::split_into_chunks(w.scene_, file_instance.mesh, kTerrainChunks);
             if (chunks.empty()) chunked.push_back(file_instance);
-            for (uint32_t c : chunks) chunked.push_back({c, file_instance.model, file_instance.base_color});
+            for (uint32_t c : chunks) {
+                scene::Instance chunk = file_instance;
+                chunk.mesh = c;
+                chunked.push_back(chunk);
+            }
         }
         terrain_parts = std::move(chunked);
     }
@@ -110,9 +114,10 @@ bool World::create(const WorldDesc& desc, World& out, std::string* error) {
         }
         glm::mat4 m = glm::translate(glm::mat4(1.0f), {p.x, ground - 0.03f, p.y});
         m = glm::scale(glm::rotate(m, yaw, glm::vec3(0, 1, 0)), glm::vec3(scale));
-        for (const scene::Instance& part : parts) {
-            w.scene_.instances.push_back(
-                {part.mesh, m * part.model, enemy ? enemy_tint(part.base_color) : part.base_color});
+        for (scene::Instance part : parts) {
+            part.model = m * part.model;
+            if (enemy) part.base_color = enemy_tint(part.base_color);
+            w.scene_.instances.push_back(part);
         }
     };
     // Walkable and nearly level under a disc (the centre and 8 points on the rim).
@@ -383,7 +388,7 @@ void World::write_instances(std::vector<scene::Instance>& instances, float blend
         glm::vec4 colour = u.team == 0 ? model.base_color : enemy_tint(model.base_color);
         if (u.selected) colour = brighten(colour);
         instances[unit_instance_begin_ + i] = {model.mesh, glm::rotate(at, heading, glm::vec3(0, 1, 0)) * model.model,
-                                               colour};
+                                               colour, model.specular};
         instances[unit_instance_begin_ + n + i] = {ring_mesh_, ground_ring(terrain_, p, u.selected ? u.radius * 1.1f : 0.0f),
                                                    {0.25f, 1.0f, 0.35f, 1.0f}};
     }

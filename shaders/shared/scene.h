@@ -38,13 +38,14 @@ struct InstanceData {
     SHROUD_MAT4 model;      // object -> world
     SHROUD_MAT4 normal;     // inverse transpose of model (upper 3x3 used)
     SHROUD_VEC4 base_color; // linear RGBA
+    SHROUD_VEC4 material;   // x: specular weight in [0, 1] (scene::Instance::specular); yzw unused
 };
 
 SHROUD_SHARED_END
 
 #ifdef __cplusplus
 static_assert(sizeof(shroud::shared::FrameData) == 4 * 64 + 6 * 16);
-static_assert(sizeof(shroud::shared::InstanceData) == 2 * 64 + 16);
+static_assert(sizeof(shroud::shared::InstanceData) == 2 * 64 + 2 * 16);
 #endif
 
 #endif

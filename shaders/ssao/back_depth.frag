@@ -11,7 +11,7 @@ layout(set = 0, binding = 2) uniform sampler2D front_depth;
 
 layout(location = 0) in vec3 in_view_pos;
 layout(location = 1) in vec3 in_view_normal;
-layout(location = 2) flat in vec4 in_color;
+layout(location = 2) in vec4 in_color;
 
 layout(location = 0) out float out_back_depth; // view units along -Z, > 0 on geometry, 0 = none
 

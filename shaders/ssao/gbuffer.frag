@@ -5,7 +5,7 @@
 
 layout(location = 0) in vec3 in_view_pos;
 layout(location = 1) in vec3 in_view_normal;
-layout(location = 2) flat in vec4 in_color;
+layout(location = 2) in vec4 in_color;
 
 layout(location = 0) out float out_linear_depth; // view units along -Z, > 0 on geometry, 0 = sky
 layout(location = 1) out vec2 out_normal;        // octahedral, view space

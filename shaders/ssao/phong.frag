@@ -22,7 +22,8 @@ layout(push_constant) uniform Push { PhongParams p; };
 
 layout(location = 0) in vec3 in_view_pos;
 layout(location = 1) in vec3 in_view_normal;
-layout(location = 2) flat in vec4 in_color;
+layout(location = 2) in vec4 in_color;
+layout(location = 3) flat in float in_specular;
 layout(location = 0) out vec4 out_color;
 
 void main() {
@@ -43,7 +44,7 @@ void main() {
 #endif
     const float a = p.ambient * ((p.occlude_flags & 1u) != 0u ? ao : 1.0);
     const float d = p.diffuse * diff * ((p.occlude_flags & 2u) != 0u ? ao : 1.0);
-    const float s = p.specular * spec * ((p.occlude_flags & 4u) != 0u ? ao : 1.0);
+    const float s = p.specular * in_specular * spec * ((p.occlude_flags & 4u) != 0u ? ao : 1.0);
     const vec3 light = frame.light_color.rgb * frame.light_color.w;
     out_color = vec4(in_color.rgb * (a + d) * light + s * light, 1.0);
 }

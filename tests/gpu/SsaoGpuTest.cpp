@@ -351,6 +351,58 @@ TEST_F(SsaoGpuTest, AoOnlyChangesAmbient) {
     EXPECT_LT(worst, 4e-3f); // fp16 storage of lit
 }
 
+// Phong's colour is the instance's base colour times the vertex colour (glTF COLOR_0), and its
+// specular term is scaled by the material's weight (KHR_materials_specular): with the specular off,
+// tinting every vertex tints every lit pixel by the same factor; with it on, the highlights of weight
+// 0.5 are half those of weight 1, and weight 0 leaves none.
+TEST_F(SsaoGpuTest, PhongUsesVertexColoursAndMaterialSpecular) {
+    scene::SceneData s = scene::showcase_scene();
+    const VkExtent2D e{160, 96};
+    std::string error;
+    const auto lit = [&](const scene::SceneData& scene, std::vector<std::string> overrides) {
+        EXPECT_TRUE(renderer_->set_scene(scene, &error)) << error;
+        EXPECT_TRUE(render(scene, kGraphs + "sc2.toml", e, {"lit", "linear_depth"}, std::move(overrides)));
+        return read("lit");
+    };
+    const Image white = lit(s, {"phong.specular=0.0"});
+    const Image depth = read("linear_depth"); // 0: sky, which is not tinted
+    scene::SceneData tinted = s;
+    for (scene::Vertex& v : tinted.vertices) v.color = {255, 128, 64, 255};
+    const Image coloured = lit(tinted, {"phong.specular=0.0"});
+    const glm::vec3 tint{1.0f, 128.0f / 255.0f, 64.0f / 255.0f};
+    float worst = 0.0f;
+    double lit_sum = 0.0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x)
+            for (uint32_t c = 0; c < 3 && depth.at(x, y) > 0.0f; ++c) {
+                lit_sum += white.at(x, y, c);
+                worst = std::max(worst, std::abs(coloured.at(x, y, c) - white.at(x, y, c) * tint[static_cast<int>(c)]));
+            }
+    EXPECT_GT(lit_sum, 0.1 * e.width * e.height) << "the frame must show lit geometry for this to mean anything";
+    EXPECT_LT(worst, 4e-3f); // fp16 storage of lit
+
+    const auto with_specular = [&](float weight) {
+        scene::SceneData w = s;
+        for (scene::Instance& i : w.instances) i.specular = weight;
+        return lit(w, {});
+    };
+    const Image none = with_specular(0.0f), half = with_specular(0.5f), full = with_specular(1.0f);
+    double highlight = 0.0;
+    worst = 0.0f;
+    float worst_none = 0.0f;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x)
+            for (uint32_t c = 0; c < 3; ++c) {
+                const float s1 = full.at(x, y, c) - none.at(x, y, c), s_half = half.at(x, y, c) - none.at(x, y, c);
+                highlight += s1;
+                worst = std::max(worst, std::abs(s_half - 0.5f * s1));
+                worst_none = std::max(worst_none, std::abs(none.at(x, y, c) - white.at(x, y, c)));
+            }
+    EXPECT_GT(highlight, 5.0) << "the showcase must show highlights for this to mean anything";
+    EXPECT_LT(worst, 4e-3f);
+    EXPECT_LT(worst_none, 4e-3f) << "weight 0 is the same as the pass's specular 0";
+}
+
 // Occluding diffuse as well changes lit pixels beyond the ambient term.
 TEST_F(SsaoGpuTest, OccludeDiffuseOptionDarkensMore) {
     const scene::SceneData s = scene::showcase_scene();

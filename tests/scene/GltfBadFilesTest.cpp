@@ -129,6 +129,42 @@ TEST(GltfBadFiles, WrongTypes) {
                       {"material 5 does not exist"});
 }
 
+// COLOR_0 as the loader reads it: VEC3 or VEC4, float or normalised integers, one per vertex.
+TEST(GltfBadFiles, VertexColours) {
+    TempDir dir;
+    // triangle_bytes() then 3 VEC4 unsigned-byte colours at offset 44.
+    std::vector<uint8_t> bin = triangle_bytes();
+    for (uint8_t v : {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255}) append(bin, v);
+    const auto with_colors = [](std::string accessor) {
+        return [accessor](const std::string& json) {
+            std::string out = replace(json, R"({"buffer": 0, "byteOffset": 36, "byteLength": 6})",
+                                      R"({"buffer": 0, "byteOffset": 36, "byteLength": 6}, {"buffer": 0, "byteOffset": 44, "byteLength": 12})");
+            out = replace(out, R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"})",
+                          R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}, )" + accessor);
+            return replace(out, R"("POSITION": 0})", R"("POSITION": 0, "COLOR_0": 2})");
+        };
+    };
+    expect_gltf_fails(dir, "colour-not-normalized.gltf", bin,
+                      with_colors(R"({"bufferView": 2, "componentType": 5121, "count": 3, "type": "VEC4"})"),
+                      {"accessor 2 (COLOR_0 of mesh 'rock') has integer components that are not normalized"});
+    expect_gltf_fails(dir, "colour-count.gltf", bin,
+                      with_colors(R"({"bufferView": 2, "componentType": 5121, "normalized": true, "count": 2, "type": "VEC4"})"),
+                      {"accessor 2 (COLOR_0 of mesh 'rock') has 2 elements but POSITION has 3"});
+    expect_gltf_fails(dir, "colour-vec2.gltf", bin,
+                      with_colors(R"({"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC2"})"),
+                      {"accessor 2 (COLOR_0 of mesh 'rock') has type VEC2, expected VEC3"});
+    // The same accessor, valid, loads red, green and blue vertices.
+    const std::string path = dir.file("colours.gltf");
+    write_file(path, with_colors(R"({"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC4"})")(
+                         triangle_gltf(data_uri(bin), bin.size())));
+    SceneData s;
+    ASSERT_TRUE(loads(path, s));
+    ASSERT_EQ(s.vertices.size(), 3u);
+    EXPECT_EQ(s.vertices[0].color, glm::u8vec4(255, 0, 0, 255));
+    EXPECT_EQ(s.vertices[1].color, glm::u8vec4(0, 255, 0, 255));
+    EXPECT_EQ(s.vertices[2].color, glm::u8vec4(0, 0, 255, 255));
+}
+
 TEST(GltfBadFiles, NonFinitePositions) {
     TempDir dir;
     expect_gltf_fails(dir, "inf.gltf", triangle_bytes(std::numeric_limits<float>::infinity()), same,
@@ -443,6 +479,10 @@ TEST(GltfBadFiles, NumbersAFieldCannotHoldAreErrorsAtTheirPlace) {
          R"("scene": [0])",
          "[0]",
          {"scene: expected a whole number", "found an array of 1"}},
+        {R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0]})",
+         R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0]}, "extensions": {"KHR_materials_specular": {"specularFactor": 1.5}})",
+         "1.5",
+         {"materials[0].extensions.KHR_materials_specular.specularFactor: expected a number from 0 to 1, found 1.5"}},
         {R"({"buffer": 0, "byteOffset": 36, "byteLength": 6})",
          R"({"buffer": 0, "byteOffset": 36})",
          "{\"buffer\": 0, \"byteOffset\": 36}",

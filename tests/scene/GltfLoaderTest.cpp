@@ -173,6 +173,18 @@ TEST(GltfLoader, AppendsToExistingScene) {
     EXPECT_EQ(s.camera.position, glm::dvec3(1, 2, 3)); // untouched
 }
 
+// triangle_gltf() with a second float VEC3 attribute of the triangle, 3 elements at byte 44 of the
+// buffer (accessor 2).
+std::string with_vec3_attribute(std::string json, const std::string& attribute) {
+    json = replace(
+        json, R"({"buffer": 0, "byteOffset": 36, "byteLength": 6})",
+        R"({"buffer": 0, "byteOffset": 36, "byteLength": 6}, {"buffer": 0, "byteOffset": 44, "byteLength": 36})");
+    json = replace(
+        json, R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"})",
+        R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}, {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3"})");
+    return replace(json, R"("POSITION": 0})", R"("POSITION": 0, ")" + attribute + R"(": 2})");
+}
+
 TEST(GltfLoader, NonFiniteNormalsAreKept) {
     TempDir dir;
     std::vector<uint8_t> bin = triangle_bytes();
@@ -182,13 +194,7 @@ TEST(GltfLoader, NonFiniteNormalsAreKept) {
         append(bin, v); // 44 .. 80
     }
     std::string json = triangle_gltf(data_uri(bin), bin.size());
-    json = replace(
-        json, R"({"buffer": 0, "byteOffset": 36, "byteLength": 6})",
-        R"({"buffer": 0, "byteOffset": 36, "byteLength": 6}, {"buffer": 0, "byteOffset": 44, "byteLength": 36})");
-    json = replace(
-        json, R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"})",
-        R"({"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}, {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC3"})");
-    json = replace(json, R"("POSITION": 0})", R"("POSITION": 0, "NORMAL": 2})");
+    json = with_vec3_attribute(json, "NORMAL");
     const std::string path = dir.file("normals.gltf");
     write_file(path, json);
     SceneData s;
@@ -197,6 +203,36 @@ TEST(GltfLoader, NonFiniteNormalsAreKept) {
     EXPECT_TRUE(std::isnan(s.vertices[0].normal.x));
     EXPECT_TRUE(std::isinf(s.vertices[1].normal.y));
     EXPECT_EQ(s.vertices[2].normal, glm::vec3(0.0f));
+}
+
+// COLOR_0 as floats (VEC3: alpha 1), linear and clamped, and KHR_materials_specular's factor per
+// material; without either, white vertices and a specular weight of 1.
+TEST(GltfLoader, VertexColoursAndSpecularFactor) {
+    TempDir dir;
+    std::vector<uint8_t> bin = triangle_bytes();
+    for (float v : {0.5f, 0.25f, 1.0f, 2.0f, -1.0f, 0.0f, 0.0f, 0.0f, 0.0f}) append(bin, v); // 44 .. 80
+    std::string json = triangle_gltf(data_uri(bin), bin.size());
+    json = with_vec3_attribute(json, "COLOR_0");
+    json = replace(json, R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0]})",
+                   R"("baseColorFactor": [0.25, 0.5, 0.75, 1.0]}, "extensions": {"KHR_materials_specular": {"specularFactor": 0.125}})");
+    const std::string path = dir.file("coloured.gltf");
+    write_file(path, json);
+    SceneData s;
+    ASSERT_TRUE(loads(path, s));
+    ASSERT_EQ(s.vertices.size(), 3u);
+    EXPECT_EQ(s.vertices[0].color, glm::u8vec4(128, 64, 255, 255));
+    EXPECT_EQ(s.vertices[1].color, glm::u8vec4(255, 0, 0, 255)); // 2 and -1 clamped
+    EXPECT_EQ(s.vertices[2].color, glm::u8vec4(0, 0, 0, 255));
+    ASSERT_EQ(s.instances.size(), 1u);
+    EXPECT_FLOAT_EQ(s.instances[0].specular, 0.125f);
+    EXPECT_EQ(s.instances[0].base_color, glm::vec4(0.25f, 0.5f, 0.75f, 1.0f));
+
+    const std::string plain = dir.file("plain.gltf");
+    write_file(plain, triangle_gltf(data_uri(triangle_bytes()), 44));
+    SceneData p;
+    ASSERT_TRUE(loads(plain, p));
+    for (const Vertex& v : p.vertices) EXPECT_EQ(v.color, glm::u8vec4(255));
+    EXPECT_FLOAT_EQ(p.instances[0].specular, 1.0f);
 }
 
 TEST(GltfLoader, SkipsNonTrianglePrimitivesAndLoadsRootsWithoutScenes) {

@@ -84,6 +84,22 @@ TEST(Terrain, HeightFollowsTheMeshTrianglesAndClamps) {
     EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
 }
 
+TEST(Terrain, CellsSplitAlongTheDiagonalWhoseEndsDifferLess) {
+    // h00 = 1, h10 = 0, h01 = 4, h11 = 1: the ends of (0,0)-(1,1) are level, so the split is there.
+    EXPECT_TRUE(Terrain::splits_00_11(1.0f, 0.0f, 4.0f, 1.0f));
+    EXPECT_FALSE(Terrain::splits_00_11(0.0f, 1.0f, 1.0f, 4.0f));
+    EXPECT_FALSE(Terrain::splits_00_11(0.0f, 1.0f, 1.0f, 0.0f)); // a tie keeps (1,0)-(0,1)
+    const Terrain t = Terrain::from_grid(2, 2, {0.0f, 0.0f}, {1.0f, 1.0f}, {1.0f, 0.0f, 4.0f, 1.0f});
+    EXPECT_FLOAT_EQ(t.height(0.5f, 0.5f), 1.0f);   // on the diagonal between the two vertices of height 1
+    EXPECT_FLOAT_EQ(t.height(0.75f, 0.25f), 0.5f); // (00, 10, 11): 1 - 0.75 + 0.25
+    EXPECT_FLOAT_EQ(t.height(0.25f, 0.75f), 2.5f); // (00, 01, 11): 1 + 3 * 0.75 - 3 * 0.25
+    // Walkability is per triangle of that split: a peak at (0, 1) leaves (00, 10, 11) flat, where the
+    // other split would put (0.75, 0.25) on a triangle with the peak.
+    const Terrain g = Terrain::from_grid(2, 2, {0.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 0.0f, 3.0f, 0.0f});
+    EXPECT_TRUE(g.walkable(0.75f, 0.25f));  // (00, 10, 11) is flat
+    EXPECT_FALSE(g.walkable(0.25f, 0.75f)); // (00, 01, 11) holds the peak
+}
+
 TEST(Terrain, RaycastHitsTheSurface) {
     const Terrain& t = terrain();
     for (glm::vec2 p : {glm::vec2(-38.0f, 38.0f), glm::vec2(-20.0f, -30.0f), glm::vec2(10.5f, 3.25f)}) {

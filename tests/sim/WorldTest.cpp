@@ -157,7 +157,7 @@ float settle(World& w, float max_seconds) {
 
 // Player A's whole army (120 units, most of them in the main base) ordered to the natural at the foot
 // of the main ramp, for eight different starts: the army crowds through the 6-unit ramp and is down,
-// gathered round the goal, within 30 simulated seconds; within 45 every unit stands still and none
+// gathered round the goal, within 30 simulated seconds; within 35 every unit stands still and none
 // overlaps another; none is left on the high ground. The other player's army does not move.
 TEST(World, ArmyGoesDownTheMainRampWithinThirtySeconds) {
     float worst_arrival = 0.0f, worst_rest = 0.0f;
@@ -184,7 +184,7 @@ TEST(World, ArmyGoesDownTheMainRampWithinThirtySeconds) {
             return true;
         };
         float arrival = -1.0f;
-        const float rest = settle(w, 45.0f, arrived, &arrival);
+        const float rest = settle(w, 35.0f, arrived, &arrival);
         if (arrival < 0.0f) {
             for (const Unit& u : w.units()) {
                 if (u.team == 0 && (glm::length(u.position - goal) > 16.0f ||
@@ -194,7 +194,7 @@ TEST(World, ArmyGoesDownTheMainRampWithinThirtySeconds) {
             }
         }
         ASSERT_GT(arrival, 0.0f) << "seed " << seed << ": the army never arrived";
-        ASSERT_GT(rest, 0.0f) << "seed " << seed << ": units still walking after 45 s";
+        ASSERT_GT(rest, 0.0f) << "seed " << seed << ": units still walking after 35 s";
         EXPECT_LT(arrival, 30.0f) << "seed " << seed;
         worst_arrival = std::max(worst_arrival, arrival);
         worst_rest = std::max(worst_rest, rest);
@@ -514,10 +514,11 @@ TEST(World, TeamColoursSelectionRingsAndTheOrderMarker) {
 
 // A thousand units a side (player A's overflow starts spread over the map, some among player B's
 // army), all ordered to the low ground: within the bounds that docs/GAME.md states, the whole crowd
-// comes to rest with nothing overlapping, and all but 4% (stragglers: units that found no way on for
-// 20 s and stopped where they were) arrive within 40 units of the goal within 120 s (1000 units at a
-// loose packing fill a disc of radius about 28). Under the sanitizers the same test runs a
-// quarter of the units, and says so.
+// comes to rest with nothing overlapping, and all but 2% (stragglers: units that found no way on for
+// 20 s and stopped where they were) arrive within 50 units of the goal within 120 s (1000 units at a
+// loose packing fill a disc of radius about 28 on open ground; between the cliffs and the central
+// mesa the crowd's edge reaches 45). Under the sanitizers the same test runs a quarter of the units,
+// and says so.
 TEST(World, ThousandUnitsArriveAndComeToRest) {
 #if SHROUD_SANITIZED
     const uint32_t count = 250;
@@ -529,16 +530,16 @@ TEST(World, ThousandUnitsArriveAndComeToRest) {
     w.select_all();
     const glm::vec2 goal{-20.0f, -30.0f};
     w.order_move({goal.x, 0.0f, goal.y});
-    const uint32_t allowed_stragglers = count * 4 / 100;
+    const uint32_t allowed_stragglers = count * 2 / 100;
     const auto stragglers = [&](const World& world) {
         uint32_t n = 0;
-        for (const Unit& u : world.units()) n += u.team == 0 && glm::length(u.position - goal) > 40.0f;
+        for (const Unit& u : world.units()) n += u.team == 0 && glm::length(u.position - goal) > 50.0f;
         return n;
     };
     float arrival = -1.0f;
     const float rest =
         settle(w, 150.0f, [&](const World& world) { return stragglers(world) <= allowed_stragglers; }, &arrival);
-    std::printf("%u units to the low ground: all but %u within 40 units after %.1f s, all at rest after %.1f s, "
+    std::printf("%u units to the low ground: all but %u within 50 units after %.1f s, all at rest after %.1f s, "
                 "%u stragglers at rest\n",
                 count, allowed_stragglers, static_cast<double>(arrival), static_cast<double>(rest), stragglers(w));
     ASSERT_GT(arrival, 0.0f) << "too many units never arrived";

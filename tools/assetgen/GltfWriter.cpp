@@ -1,5 +1,6 @@
 #include "GltfWriter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -12,6 +13,7 @@ namespace {
 constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
 constexpr int kFloat = 5126;
+constexpr int kUnsignedByte = 5121;
 constexpr int kUnsignedShort = 5123;
 constexpr int kUnsignedInt = 5125;
 
@@ -109,6 +111,23 @@ struct Builder {
         return static_cast<int>(accessors.size() - 1);
     }
 
+    // Linear RGB as normalised unsigned bytes, VEC4 (alpha 1) so that each element is 4-byte aligned.
+    int add_colors(const std::vector<glm::dvec3>& data) {
+        pad(bin, 4);
+        const size_t offset = bin.size();
+        for (const glm::dvec3& c : data) {
+            for (int k = 0; k < 3; ++k)
+                bin.push_back(static_cast<uint8_t>(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0)));
+            bin.push_back(255);
+        }
+        const int view = add_view(offset, bin.size() - offset, kArrayBuffer);
+        accessors.push_back("{\"bufferView\":" + std::to_string(view) +
+                            ",\"componentType\":" + std::to_string(kUnsignedByte) +
+                            ",\"normalized\":true,\"count\":" + std::to_string(data.size()) +
+                            ",\"type\":\"VEC4\"}");
+        return static_cast<int>(accessors.size() - 1);
+    }
+
     int add_indices(const std::vector<uint32_t>& data, size_t vertex_count) {
         pad(bin, 4);
         const size_t offset = bin.size();
@@ -155,10 +174,12 @@ bool write_gltf(const Document& doc, const std::string& folder, const std::strin
             for (const glm::dvec3& n : p.mesh.normals) nrm.push_back(glm::vec3(glm::normalize(n)));
             const int ap = b.add_vec3(pos, true);
             const int an = b.add_vec3(nrm, false);
+            std::string colors;
+            if (!p.mesh.colors.empty()) colors = ",\"COLOR_0\":" + std::to_string(b.add_colors(p.mesh.colors));
             const int ai = b.add_indices(p.mesh.indices, pos.size());
             if (!prims.empty()) prims += ",";
             prims += "{\"attributes\":{\"POSITION\":" + std::to_string(ap) +
-                     ",\"NORMAL\":" + std::to_string(an) + "},\"indices\":" + std::to_string(ai) +
+                     ",\"NORMAL\":" + std::to_string(an) + colors + "},\"indices\":" + std::to_string(ai) +
                      ",\"material\":" + std::to_string(p.material) + ",\"mode\":4}";
         }
         if (m > 0) meshes += ",";
@@ -167,13 +188,19 @@ bool write_gltf(const Document& doc, const std::string& folder, const std::strin
     pad(b.bin, 4);
 
     std::string materials;
+    bool uses_specular = false;
     for (size_t i = 0; i < doc.materials.size(); ++i) {
         const Material& mat = doc.materials[i];
         if (i > 0) materials += ",";
         materials += "{\"name\":" + quoted(mat.name) + ",\"pbrMetallicRoughness\":{\"baseColorFactor\":[" +
                      num(mat.base_color.r) + "," + num(mat.base_color.g) + "," + num(mat.base_color.b) + "," +
                      num(mat.base_color.a) + "],\"metallicFactor\":" + num(mat.metallic) +
-                     ",\"roughnessFactor\":" + num(mat.roughness) + "}}";
+                     ",\"roughnessFactor\":" + num(mat.roughness) + "}";
+        if (mat.specular != 1.0) {
+            materials += ",\"extensions\":{\"KHR_materials_specular\":{\"specularFactor\":" + num(mat.specular) + "}}";
+            uses_specular = true;
+        }
+        materials += "}";
     }
     std::string nodes, scene_nodes;
     for (size_t i = 0; i < doc.meshes.size(); ++i) {
@@ -202,7 +229,9 @@ bool write_gltf(const Document& doc, const std::string& folder, const std::strin
     buffer += "}";
 
     std::string json =
-        "{\n  \"asset\":{\"version\":\"2.0\",\"generator\":\"shroud-assetgen\"},\n  \"scene\":0,\n"
+        "{\n  \"asset\":{\"version\":\"2.0\",\"generator\":\"shroud-assetgen\"},\n" +
+        std::string(uses_specular ? "  \"extensionsUsed\":[\"KHR_materials_specular\"],\n" : "") +
+        "  \"scene\":0,\n"
         "  \"scenes\":[{\"name\":" +
         quoted(stem) + ",\"nodes\":[" + scene_nodes +
         "]}],\n"

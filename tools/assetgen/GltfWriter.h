@@ -16,6 +16,7 @@ struct Material {
     glm::dvec4 base_color{0.8, 0.8, 0.8, 1.0}; // linear RGBA
     double metallic = 0.0;
     double roughness = 0.8;
+    double specular = 1.0; // KHR_materials_specular specularFactor, written when not 1
 };
 
 struct Primitive {

@@ -17,6 +17,11 @@ void MeshBuf::append(const MeshBuf& other, const glm::dmat4& xf) {
         normals.push_back(glm::normalize(nxf * other.normals[i]));
     }
     for (uint32_t index : other.indices) indices.push_back(base + index);
+    if (!colors.empty() || !other.colors.empty()) {
+        colors.resize(base, glm::dvec3(1.0));
+        for (size_t i = 0; i < other.positions.size(); ++i)
+            colors.push_back(other.colors.empty() ? glm::dvec3(1.0) : other.colors[i]);
+    }
 }
 
 glm::dmat4 translate(glm::dvec3 t) {

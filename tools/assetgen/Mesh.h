@@ -13,6 +13,8 @@ struct MeshBuf {
     std::vector<glm::dvec3> positions;
     std::vector<glm::dvec3> normals;
     std::vector<uint32_t> indices;
+    // Linear RGB per vertex, written as COLOR_0; empty: none (white).
+    std::vector<glm::dvec3> colors;
 
     // Appends `other` transformed by `xf` (normals by its inverse transpose). `xf` must not mirror.
     void append(const MeshBuf& other, const glm::dmat4& xf = glm::dmat4(1.0));

@@ -119,7 +119,7 @@ Document rock() {
     MeshBuf out;
     out.append(m, at({0.0, 0.3, 0.0}, {1.3, 0.75, 1.0})); // sunk into the ground by a third
     smooth_normals(out);
-    return single("rock", out, {"rock", {0.42, 0.4, 0.37, 1.0}, 0.0, 0.9});
+    return single("rock", out, {"rock", {0.42, 0.4, 0.37, 1.0}, 0.0, 0.9, 0.3});
 }
 
 Document crystal() {
@@ -150,7 +150,7 @@ Document wall() {
     for (int p = 0; p < 5; ++p) { // posts between segments
         m.append(box({0.5, 1.8, 0.8}), at({-4.4 + 2.2 * p, 0.9, 0.0}));
     }
-    return single("wall", m, {"wall", {0.5, 0.48, 0.45, 1.0}, 0.0, 0.85});
+    return single("wall", m, {"wall", {0.5, 0.48, 0.45, 1.0}, 0.0, 0.85, 0.3});
 }
 
 } // namespace shroud::assetgen

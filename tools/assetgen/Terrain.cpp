@@ -3,6 +3,7 @@
 #include "Models.h"
 
 #include "game/sim/MapLayout.h"
+#include "game/sim/Terrain.h"
 
 #include <algorithm>
 #include <cmath>
@@ -68,6 +69,22 @@ double value_noise(double x, double z, double cell, uint32_t seed) {
     return (a + (b - a) * tx) + ((c + (d - c) * tx) - (a + (b - a) * tx)) * tz;
 }
 
+// Linear RGB of the ground at (x, height, z) with a normal whose y component is `up`: earth that
+// darkens and greens towards the low ground, and rock on cliff faces (steeper than about 35 degrees)
+// and the rim, so that a cliff reads as a cliff and not only through the AO line on its rim.
+glm::dvec3 ground_color(double x, double height, double z, double up) {
+    const glm::dvec3 low{0.25, 0.27, 0.17}, mid{0.38, 0.33, 0.22}, high{0.50, 0.42, 0.29};
+    const glm::dvec3 rock{0.20, 0.18, 0.17};
+    const double level = std::clamp(height / layout::kHigh, 0.0, 1.0) * 2.0;
+    glm::dvec3 earth = level < 1.0 ? glm::mix(low, mid, smoothstep01(level)) : glm::mix(mid, high, smoothstep01(level - 1.0));
+    // Patches a few units across, and a finer grain, so that flat ground shows motion when panning.
+    earth *= 1.0 + 0.10 * value_noise(x, z, 5.0, 21) + 0.05 * value_noise(x, z, 1.7, 22);
+    const double steep = smoothstep01((0.86 - up) / 0.16);
+    const double rim = smoothstep01((height - (layout::kHigh + 0.8)) / 1.2);
+    const glm::dvec3 stone = rock * (1.0 + 0.12 * value_noise(x + z, height * 3.0, 1.3, 23));
+    return glm::mix(earth, stone, std::max(steep, rim));
+}
+
 } // namespace
 
 double terrain_height(double x, double z) {
@@ -114,11 +131,23 @@ Document terrain() {
     for (uint32_t j = 0; j + 1 < static_cast<uint32_t>(n); ++j) {
         for (uint32_t i = 0; i + 1 < static_cast<uint32_t>(n); ++i) {
             const uint32_t v00 = j * n + i, v10 = v00 + 1, v01 = v00 + n, v11 = v01 + 1;
-            for (uint32_t v : {v00, v01, v10, v10, v01, v11}) mesh.indices.push_back(v);
+            // The simulation's rule (sim::Terrain::splits_00_11), on the heights as written.
+            const auto height = [&](uint32_t v) { return static_cast<float>(mesh.positions[v].y); };
+            if (sim::Terrain::splits_00_11(height(v00), height(v10), height(v01), height(v11))) {
+                for (uint32_t v : {v00, v01, v11, v00, v11, v10}) mesh.indices.push_back(v);
+            } else {
+                for (uint32_t v : {v00, v01, v10, v10, v01, v11}) mesh.indices.push_back(v);
+            }
         }
     }
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+        const glm::dvec3 p = mesh.positions[v];
+        mesh.colors.push_back(ground_color(p.x, p.y, p.z, mesh.normals[v].y));
+    }
     Document doc;
-    doc.materials.push_back({"ground", {0.42, 0.36, 0.27, 1.0}, 0.0, 0.95});
+    // The colour is the vertices' (COLOR_0); the ground is nearly matte: 3% of the units' specular (a
+    // highlight of the seed's strength and sharpness draws bright lines along every crease).
+    doc.materials.push_back({"ground", {1.0, 1.0, 1.0, 1.0}, 0.0, 0.95, 0.03});
     doc.meshes.push_back({"terrain", {{std::move(mesh), 0}}});
     return doc;
 }
