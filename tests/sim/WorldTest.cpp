@@ -436,6 +436,23 @@ TEST(World, UnitsWalkInRealTimeAtFiveAndThirtyFramesASecond) {
         EXPECT_NEAR(m.z, 0.5f * (a.z + b.z), 1e-3f) << "unit " << i;
     }
     EXPECT_GT(moving, 50);
+
+    // A stall (a 2 s frame) catches up at most kMaxStepsPerUpdate steps (0.5 s) and drops the rest:
+    // the unit walks as far as in 0.5 s of 1/60 s frames, and the next frame carries nothing over.
+    const auto after_stall = [](float stall) {
+        World v = make();
+        const glm::vec2 ndc = ndc_of(v, 0, top_down());
+        v.select_in_rect(ndc - 1e-4f, ndc + 1e-4f, top_down(), false);
+        const glm::vec2 start = v.units()[0].position;
+        v.order_move({start.x + 20.0f, 0.0f, start.y});
+        v.update(stall);
+        return std::pair(glm::length(v.units()[0].position - start), v.step_blend());
+    };
+    const auto [stalled_far, blend_after] = after_stall(2.0f);
+    const auto [half_second, _] = after_stall(World::kStep * static_cast<float>(World::kMaxStepsPerUpdate));
+    EXPECT_GT(half_second, 0.5f) << "the unit must have walked";
+    EXPECT_NEAR(stalled_far, half_second, 1e-5f) << "a 2 s frame walks what 0.5 s does";
+    EXPECT_EQ(blend_after, 0.0f) << "the dropped time is not carried over";
 }
 
 // The central mesa has no ramp: an order onto it sends the army to the ground at its foot, the
