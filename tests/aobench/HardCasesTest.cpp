@@ -157,14 +157,19 @@ TEST_F(AoHardCases, FarFromTheOriginMatchesTheOrigin) {
     std::printf("[aobench] 100,000 units away: SSAO RMSE vs origin %.5f, reference RMSE vs origin %.5f\n",
                 ssao.rmse, ref.rmse);
     EXPECT_GT(ssao.pixels, e.width * e.height / 2);
-    EXPECT_LE(ssao.rmse, 0.01);
-    EXPECT_LE(ref.rmse, 0.01);
+    // What is left (0.0027) is the scene's own float transforms 1e5 away (a 1/128-unit grid); world-space
+    // rendering in float would add its error on top (0.0085 measured), which this bound catches.
+    EXPECT_LE(ssao.rmse, 0.005);
+    EXPECT_LE(ref.rmse, 0.005);
 }
 
 // No halo: the RMSE against the reference in the band along depth edges, and in the band along the
-// screen border, are at most 1.5 times the interior RMSE, on thin poles and fences and on a unit in
-// front of a distant wall, for the engine's default graph. 384x216 keeps the poles about 2 pixels
-// wide (thin) while the SC2 blur's 31 taps are not a third of the screen.
+// screen border, are at most 1.5 times the interior RMSE, on thin poles and fences, on a unit in
+// front of a distant wall and on a box on a floor, for the engine's default graph. Where the scene
+// has real occlusion (the poles' feet, the box's foot, whose silhouette lies over the floor behind
+// it) the bounds are absolute too: the mean occlusion within 1.25x of the reference's and the RMSE
+// under 0.05, so an AO of 1 everywhere, or one uniformly too dark, fails. 384x216 keeps the poles
+// about 2 pixels wide (thin) while the SC2 blur's 31 taps are not a third of the screen.
 TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
     const VkExtent2D e{384, 216};
     struct Case {
@@ -172,7 +177,8 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
         scene::SceneData scene;
     };
     const Case cases[] = {{"thin_poles", scene::thin_poles_scene()},
-                          {"depth_edge", scene::depth_edge_scene()}};
+                          {"depth_edge", scene::depth_edge_scene()},
+                          {"box_on_plane", scene::box_on_plane_scene()}};
     for (const Case& c : cases) {
         ASSERT_TRUE(render(c.scene, "sc2.toml", e, kSc2Outputs));
         const Image ao = read("ao");
@@ -191,6 +197,17 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
         EXPECT_GT(m.interior_pixels, 1000u) << c.name;
         EXPECT_LE(m.rmse_edge, 1.5 * m.rmse_interior) << c.name << ": halo along depth edges";
         EXPECT_LE(m.rmse_border, 1.5 * m.rmse_interior) << c.name << ": error along the screen border";
+        const double occlusion = 1.0 - m.mean, occlusion_ref = 1.0 - m.mean_reference;
+        std::printf("[aobench] %s: mean AO %.4f, reference %.4f\n", c.name, m.mean, m.mean_reference);
+        if (std::string(c.name) == "depth_edge") {
+            EXPECT_LT(occlusion_ref, 1e-3) << "the box and the wall do not occlude each other";
+            EXPECT_LE(m.rmse, 0.01) << c.name;
+            continue;
+        }
+        ASSERT_GT(occlusion_ref, 0.01) << c.name << ": the case must have occlusion for this to mean anything";
+        EXPECT_GE(occlusion, occlusion_ref / 1.25) << c.name << ": too little occlusion";
+        EXPECT_LE(occlusion, occlusion_ref * 1.25) << c.name << ": too much occlusion";
+        EXPECT_LE(m.rmse, 0.05) << c.name;
     }
 }
 
@@ -259,9 +276,11 @@ TEST_F(AoHardCases, BackDepthOfAnotherSizeIsRefused) {
 TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
     const VkExtent2D e{384, 216};
     const scene::SceneData s = scene::thin_poles_scene();
+    // False when the graph did not render (the failure is recorded): the caller stops there.
+    double occlusion = 0, occlusion_ref = 0; // of the last measure(), over the whole frame
     const auto measure = [&](const char* graph, const std::vector<std::string>& overrides, double& edge,
                              double& interior, double& dark) {
-        ASSERT_TRUE(render(s, graph, e, kSc2Outputs, overrides));
+        if (!render(s, graph, e, kSc2Outputs, overrides)) return false;
         const Image ao = read("ao");
         const reference::GBuffer g = gbuffer();
         const std::vector<float> ref = reference_ao(s, g);
@@ -272,16 +291,42 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
         uint64_t n = 0;
         for (size_t p = 0; p < band.size(); ++p)
             if (band[p]) signed_sum += double(ao.v[p]) - double(ref[p]), ++n;
-        ASSERT_GT(n, 1000u);
+        EXPECT_GT(n, 1000u);
+        if (n <= 1000u) return false;
         edge = m.rmse_edge, interior = m.rmse_interior, dark = signed_sum / double(n);
+        occlusion = 1.0 - m.mean, occlusion_ref = 1.0 - m.mean_reference;
         std::printf("[aobench] thin poles, %s%s%s: edge RMSE %.4f (%.2fx interior %.4f), mean signed error "
                     "in the band %+.4f\n",
                     graph, overrides.empty() ? "" : " with ", overrides.empty() ? "" : overrides[0].c_str(),
                     edge, edge / interior, interior, dark);
+        std::printf("[aobench] thin poles, %s: mean occlusion %.4f, reference %.4f\n", graph, occlusion,
+                    occlusion_ref);
+        return true;
     };
     double edge = 0, interior = 0, dark = 0;
-    measure("sc2.toml", {}, edge, interior, dark);
+    ASSERT_TRUE(measure("sc2.toml", {}, edge, interior, dark));
+    // Thickness frees the samples behind thin objects, not real occlusion: the frame's mean occlusion
+    // (the poles' feet, the fences' bases) stays within 1.25x of the reference's, and the band behind
+    // them is not lighter than the reference on average either.
+    EXPECT_GE(occlusion, occlusion_ref / 1.25) << "thickness must not free real occlusion";
+    EXPECT_LE(occlusion, occlusion_ref * 1.25);
+    EXPECT_LT(dark, 0.01) << "the band behind the poles is too light";
+    {
+        // A closed box on the floor: the floor's samples inside the box lie between its front and back
+        // faces, which is real occlusion (the crease at its foot), and stays.
+        const scene::SceneData box = scene::box_on_plane_scene();
+        ASSERT_TRUE(render(box, "sc2.toml", e, kSc2Outputs));
+        const Image ao = read("ao");
+        const reference::GBuffer g = gbuffer();
+        const std::vector<float> ref = reference_ao(box, g);
+        const reference::AoMetrics m =
+            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        std::printf("[aobench] box on a plane, sc2.toml: mean occlusion %.4f, reference %.4f\n", 1.0 - m.mean,
+                    1.0 - m.mean_reference);
+        EXPECT_GE(1.0 - m.mean, (1.0 - m.mean_reference) / 1.25) << "thickness must not free the box's crease";
+    }
     const graph::CompiledGraph& plan = h_->renderer().executor().plan();
+    ASSERT_NE(plan.find_pass("ssao"), graph::kNone);
     const graph::PlanPass& ssao = plan.passes[plan.find_pass("ssao")];
     const int index = graph::builtin_pass_registry().type(ssao.type).find_param("no_threshold");
     ASSERT_GE(index, 0);
@@ -289,12 +334,12 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
         "ssao.no_threshold=" + std::to_string(std::get<double>(ssao.params[size_t(index)]));
 
     double edge_off = 0, interior_off = 0, dark_off = 0;
-    measure("sc2_classic.toml", {same}, edge_off, interior_off, dark_off);
+    ASSERT_TRUE(measure("sc2_classic.toml", {same}, edge_off, interior_off, dark_off));
     EXPECT_LE(edge * 1.25, edge_off) << "the thickness should cut the edge band's error by a fifth or more";
     EXPECT_LT(dark_off, dark - 0.01) << "without thickness the edge band should be darker (a halo)";
 
     double edge_classic = 0, interior_classic = 0, dark_classic = 0;
-    measure("sc2_classic.toml", {}, edge_classic, interior_classic, dark_classic);
+    ASSERT_TRUE(measure("sc2_classic.toml", {}, edge_classic, interior_classic, dark_classic));
     EXPECT_LE(edge_classic, 1.5 * interior_classic) << "sc2_classic.toml as shipped haloes";
 }
 

@@ -85,9 +85,9 @@ void check_golden(const std::string& graph_path, const PassRegistry& registry, V
     const std::string actual = plan_to_text(c.plan, used);
     const std::string golden_path = std::string(SHROUD_GOLDEN_DIR) + "/" + golden_name;
     if (update_golden()) {
+        // Not a test run: reported as skipped, so that a run in this mode never reads as passing.
         std::ofstream(golden_path, std::ios::binary) << actual;
-        std::printf("wrote %s\n", golden_path.c_str());
-        return;
+        GTEST_SKIP() << "SHROUD_UPDATE_GOLDEN=1: wrote " << golden_path;
     }
     std::ifstream in(golden_path, std::ios::binary);
     ASSERT_TRUE(in.good()) << "no golden file " << golden_path

@@ -112,6 +112,32 @@ TEST(Barriers, SecondReadInTheSameStageNeedsNoBarrierANewStageDoes) {
     EXPECT_TRUE(barriers_of(c, "present", "a").empty()) << "fragment still sees a";
 }
 
+// A history image (GENERAL) read as storage in a fragment shader and then in compute, then written
+// this frame in compute: the write waits for both reads, in both stages (the read half of a write
+// barrier's source; a write-after-read needs no source access), in GENERAL throughout.
+TEST(Barriers, WriteAfterStorageReadsInTwoStagesWaitsForBoth) {
+    const Compiled c = must_compile(
+        to_swapchain()
+            .line("[resources.h]\nformat = \"rgba16_sfloat\"\nimport = \"history\"")
+            .images("rgba16_sfloat", {"x", "y"})
+            .pass("fr", "fsread", {.storage_read = {{"r0", "h"}}, .color = {{"c0", "x"}}})
+            .pass("cr", "comp", {.storage_read = {{"r0", "h"}, {"r1", "x"}}, .storage = {{"w0", "y"}}})
+            .pass("w2", "comp", {.storage_read = {{"r0", "y"}}, .storage = {{"w0", "h"}}})
+            .present({"y"}));
+    const std::vector<PlanBarrier> first = barriers_of(c, "fr", "h");
+    ASSERT_EQ(first.size(), 1u);
+    EXPECT_EQ(first[0].dst, (ImageState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                                        VK_ACCESS_2_SHADER_STORAGE_READ_BIT, kGeneral}));
+    const std::vector<PlanBarrier> second = barriers_of(c, "cr", "h");
+    ASSERT_EQ(second.size(), 1u) << "compute is a new stage";
+    EXPECT_EQ(second[0].dst, kComputeStorageRead);
+    const std::vector<PlanBarrier> write = barriers_of(c, "w2", "h");
+    ASSERT_EQ(write.size(), 1u);
+    EXPECT_EQ(write[0].src, (ImageState{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                        VK_ACCESS_2_NONE, kGeneral}));
+    EXPECT_EQ(write[0].dst, kComputeStorageWrite);
+}
+
 TEST(Barriers, SlotStagesAreUsed) {
     const Compiled c = must_compile(
         to_swapchain()
@@ -502,14 +528,12 @@ TEST(Params, CommandLineOverrides) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Known compiler bugs (see the test author's report). Each test states the behaviour we expect;
-// enable it (remove ) once engine/graph is fixed.
+// Regressions: bugs found and fixed, each pinned by the behaviour it broke.
 
 // A GraphDesc is plain data: code can build one with a pass that has no type (the parser reports
-// that as an error, but compile() must not rely on it). Today compile() reports nothing for the
-// empty type (resolve_passes skips the "unknown pass type" error when p.type is empty) and then
-// dereferences the null PassTypeInfo in emit(): a segfault.
-TEST(KnownBugs, PassWithoutTypeIsAnErrorNotACrash) {
+// that as an error, but compile() must not rely on it): one error, and no null pass type
+// dereferenced later (the crash this once was).
+TEST(Regressions, PassWithoutTypeIsAnErrorNotACrash) {
     GraphDesc desc;
     desc.files = {"code"};
     desc.resources.push_back({.name = "swapchain", .import = ImportKind::swapchain});
@@ -526,10 +550,9 @@ TEST(KnownBugs, PassWithoutTypeIsAnErrorNotACrash) {
 }
 
 // One colour image read through a sampled slot and a storage_read slot of one pass: the two uses
-// need SHADER_READ_ONLY_OPTIMAL and GENERAL. The compiler merges them into one state but keeps the
-// layout of whichever slot comes first, so the storage read happens in SHADER_READ_ONLY_OPTIMAL
-// (invalid). Expected: GENERAL, which serves both.
-TEST(KnownBugs, SampledAndStorageReadInOnePassUseGeneral) {
+// need SHADER_READ_ONLY_OPTIMAL and GENERAL, and the merged state is GENERAL, which serves both
+// (keeping the first slot's layout once made the storage read happen in SHADER_READ_ONLY_OPTIMAL).
+TEST(Regressions, SampledAndStorageReadInOnePassUseGeneral) {
     const Compiled c = must_compile(
         to_swapchain()
             .images("rgba16_sfloat", {"a", "b"})

@@ -71,6 +71,10 @@ PassRegistry make_test_registry() {
            .doc = "compute pass with restricted output formats"});
     constexpr VkPipelineStageFlags2 kVertexAndFragment =
         VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    r.add({.name = "fsread",
+           .queue = QueueKind::graphics,
+           .slots = {{.name = "c0", .accesses = kColor}, {.name = "r0", .accesses = kStorageRead}},
+           .doc = "graphics pass that reads a storage image in its fragment shader"});
     r.add({.name = "vsdraw",
            .queue = QueueKind::graphics,
            .slots = {{.name = "out", .accesses = kColor},

@@ -18,7 +18,8 @@ class ProgramTest : public ::testing::Test {
     static void SetUpTestSuite() { gpu_ = std::make_unique<test::VulkanDevice>(); }
     static void TearDownTestSuite() { gpu_.reset(); }
     void SetUp() override {
-        if (!gpu_->device()) GTEST_SKIP() << "no usable Vulkan device: " << gpu_->why();
+        // Like every GPU suite: no device is a failure, never a skip (lavapipe is always there).
+        ASSERT_TRUE(gpu_->device()) << "no usable Vulkan device: " << gpu_->why();
         messages_before_ = gpu_->messages();
     }
     void TearDown() override {
