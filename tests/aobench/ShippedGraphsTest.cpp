@@ -23,19 +23,24 @@ using aobench::Image;
 const std::string kGraphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 
 // A shipped AO graph and the AO its Phong pass reads (half-size and packed where Phong upsamples it).
+// `crease_rmse`: its RMSE bounds on the two close crease views, 1.15x what it measures today, so that
+// a change that makes one of its parts worse by a fifth fails (the SC2 flip of samples below the
+// surface removed: 0.063 -> 0.101 on corner/close; GTAO's horizon searched on one side of each slice:
+// 20-40% more error).
 struct ShippedGraph {
     const char* file;
     const char* ao;
     const char* raw;
+    double crease_rmse[2]; // corner/close, corner/close1
 };
 const ShippedGraph kShipped[] = {
-    {"sc2.toml", "ao", "ao_raw"},
-    {"sc2_fullres.toml", "ao", "ao_raw"},
-    {"sc2_blur2d.toml", "ao_x", "ao_raw"},
-    {"sc2_interleaved.toml", "ao", "ao_raw"},
-    {"sc2_classic.toml", "ao", "ao_raw"},
-    {"gtao.toml", "ao", "gtao_raw"},
-    {"gtao_raw.toml", "gtao_raw", "gtao_raw"},
+    {"sc2.toml", "ao", "ao_raw", {0.073, 0.049}},
+    {"sc2_fullres.toml", "ao", "ao_raw", {0.072, 0.050}},
+    {"sc2_blur2d.toml", "ao_x", "ao_raw", {0.072, 0.050}},
+    {"sc2_interleaved.toml", "ao", "ao_raw", {0.076, 0.059}},
+    {"sc2_classic.toml", "ao", "ao_raw", {0.086, 0.049}},
+    {"gtao.toml", "ao", "gtao_raw", {0.098, 0.046}},
+    {"gtao_raw.toml", "gtao_raw", "gtao_raw", {0.121, 0.082}},
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {
@@ -149,9 +154,13 @@ class ShippedAoGraphs : public test_support::ValidatedGpuTest,
 };
 
 // An inside corner (two walls and the floor, a box in it) seen from under 3 units: the mean occlusion
-// is within 1.2x of the reference's, neither a black band nor a missing crease.
+// is within 1.2x of the reference's, neither a black band nor a missing crease, and the RMSE within
+// the graph's bound. (Without the SC2 flip of samples below the surface, half the samples are lost to
+// the normal term: the crease keeps 0.77-0.84 of its occlusion, and this fails.)
 TEST_P(ShippedAoGraphs, CloseCreaseOccludesAsTheReference) {
-    for (const char* view : {"corner/close", "corner/close1"}) {
+    const char* const views[] = {"corner/close", "corner/close1"};
+    for (int k = 0; k < 2; ++k) {
+        const char* view = views[k];
         Frame f;
         ASSERT_TRUE(render(view, f));
         const reference::AoMetrics m = f.metrics();
@@ -159,6 +168,7 @@ TEST_P(ShippedAoGraphs, CloseCreaseOccludesAsTheReference) {
                     GetParam().file, view, m.mean, m.mean_reference, occlusion_ratio(m), m.rmse);
         EXPECT_GE(occlusion_ratio(m), 1.0 / 1.2) << GetParam().file << " " << view;
         EXPECT_LE(occlusion_ratio(m), 1.2) << GetParam().file << " " << view;
+        EXPECT_LE(m.rmse, GetParam().crease_rmse[k]) << GetParam().file << " " << view;
     }
 }
 

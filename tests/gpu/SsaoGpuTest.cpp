@@ -403,6 +403,43 @@ TEST_F(SsaoGpuTest, PhongUsesVertexColoursAndMaterialSpecular) {
     EXPECT_LT(worst_none, 4e-3f) << "weight 0 is the same as the pass's specular 0";
 }
 
+// The G-buffer's guard against bad vertex normals: a box whose faces have zero, NaN and infinite
+// vertex normals (bad_normals_scene) writes the normals, AO and lit colour that the same box with
+// good normals does (box_on_plane_scene: the same geometry, camera and light): the guard falls back to
+// the face normal, which is what a box's good normals are. Compared per pixel, so a guard that writes
+// any fixed direction (or lets NaN through, which rg16_snorm stores as 0) fails.
+TEST_F(SsaoGpuTest, BadVertexNormalsShadeAsTheFaceNormal) {
+    const VkExtent2D e{160, 96};
+    const scene::SceneData bad = scene::bad_normals_scene(), good = scene::box_on_plane_scene();
+    ASSERT_EQ(bad.camera.position, good.camera.position);
+    const std::vector<std::string> outputs = {"linear_depth", "normals", "ao", "lit"};
+    std::string error;
+    ASSERT_TRUE(renderer_->set_scene(good, &error)) << error;
+    ASSERT_TRUE(render(good, kGraphs + "sc2.toml", e, outputs));
+    const Image depth = read("linear_depth"), n_good = read("normals"), ao_good = read("ao"), lit_good = read("lit");
+    ASSERT_TRUE(renderer_->set_scene(bad, &error)) << error;
+    ASSERT_TRUE(render(bad, kGraphs + "sc2.toml", e, outputs));
+    const Image n_bad = read("normals"), ao_bad = read("ao"), lit_bad = read("lit");
+    uint32_t near = 0; // the box and the floor round it
+    float worst_normal = 0, worst_ao = 0, worst_lit = 0;
+    for (uint32_t y = 0; y < e.height; ++y)
+        for (uint32_t x = 0; x < e.width; ++x) {
+            if (!(depth.at(x, y) > 0.0f)) continue;
+            near += depth.at(x, y) < 3.5f;
+            for (uint32_t c = 0; c < 2; ++c)
+                worst_normal = std::max(worst_normal, std::abs(n_bad.at(x, y, c) - n_good.at(x, y, c)));
+            worst_ao = std::max(worst_ao, std::abs(ao_bad.at(x, y) - ao_good.at(x, y)));
+            for (uint32_t c = 0; c < 3; ++c)
+                worst_lit = std::max(worst_lit, std::abs(lit_bad.at(x, y, c) - lit_good.at(x, y, c)));
+        }
+    std::printf("bad normals against good: %u pixels nearer than 3.5, worst normal %.4f, AO %.4f, lit %.4f\n",
+                near, worst_normal, worst_ao, worst_lit);
+    EXPECT_GT(near, 1000u) << "the box must fill much of the view for this to mean anything";
+    EXPECT_LT(worst_normal, 0.02f);
+    EXPECT_LT(worst_ao, 0.02f);
+    EXPECT_LT(worst_lit, 0.02f);
+}
+
 // Occluding diffuse as well changes lit pixels beyond the ambient term.
 TEST_F(SsaoGpuTest, OccludeDiffuseOptionDarkensMore) {
     const scene::SceneData s = scene::showcase_scene();
