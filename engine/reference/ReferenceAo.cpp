@@ -304,10 +304,15 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
     return ao;
 }
 
+std::string_view tracer_source_sha256() {
+    return SHROUD_TRACER_SHA256;
+}
+
 uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
                        const ReferenceParams& params) {
     Hasher h;
-    h.bytes("shroud-reference-ao-v3", 22);
+    const std::string_view tracer = tracer_source_sha256();
+    h.bytes(tracer.data(), tracer.size());
     for (const scene::Vertex& v : scene.vertices) h.value(v.position);
     h.bytes(scene.indices.data(), scene.indices.size() * sizeof(uint32_t));
     for (const scene::Mesh& m : scene.meshes) {

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -145,6 +146,20 @@ TEST(Reference, CacheRoundTrip) {
     c.scene.instances[1].model[3].y += 0.01f;
     p.radius = 0.6f;
     EXPECT_NE(k, reference::reference_key(c.scene, c.view, c.gbuffer, p));
+}
+
+// The cache key holds the tracer itself: the SHA-256 of engine/reference/ReferenceAo.cpp as built,
+// which is the file's as it is now (the build reconfigures when it changes), so an edited tracer
+// never reads what the old one traced (a hand-bumped version string once stood here).
+TEST(Reference, TheCacheKeyHoldsTheTracersSource) {
+    const std::string source = std::string(SHROUD_SOURCE_DIR) + "/engine/reference/ReferenceAo.cpp";
+    FILE* pipe = popen(("sha256sum '" + source + "'").c_str(), "r");
+    ASSERT_NE(pipe, nullptr);
+    char digest[65] = {};
+    const size_t n = std::fread(digest, 1, 64, pipe);
+    pclose(pipe);
+    ASSERT_EQ(n, 64u) << "sha256sum (coreutils) gave no digest";
+    EXPECT_EQ(reference::tracer_source_sha256(), std::string_view(digest, 64));
 }
 
 // The cache is verified like the SPIR-V cache: an entry that is a FIFO (which would block a read), a
