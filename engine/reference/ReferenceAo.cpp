@@ -309,9 +309,8 @@ std::string_view tracer_source_sha256() {
 }
 
 uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& g,
-                       const ReferenceParams& params) {
+                       const ReferenceParams& params, std::string_view tracer) {
     Hasher h;
-    const std::string_view tracer = tracer_source_sha256();
     h.bytes(tracer.data(), tracer.size());
     for (const scene::Vertex& v : scene.vertices) h.value(v.position);
     h.bytes(scene.indices.data(), scene.indices.size() * sizeof(uint32_t));

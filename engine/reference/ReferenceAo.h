@@ -65,13 +65,15 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                                         const GBuffer& gbuffer, const ReferenceParams& params,
                                         std::string* error);
 
+// The SHA-256 (hex) of the tracer's source, engine/reference/ReferenceAo.cpp, as it was built.
+std::string_view tracer_source_sha256();
+
 // Key of a reference image: a hash of the tracer (tracer_source_sha256()), the scene geometry
 // (vertices, indices, meshes, instance matrices), the view, the G-buffer contents (which encode
 // resolution and camera) and the parameters (not threads or progress).
+// `tracer` stands for the tracer's digest (tests give another to see the key follow it).
 uint64_t reference_key(const scene::SceneData& scene, const ViewInfo& view, const GBuffer& gbuffer,
-                       const ReferenceParams& params);
-// The SHA-256 (hex) of the tracer's source, engine/reference/ReferenceAo.cpp, as it was built.
-std::string_view tracer_source_sha256();
+                       const ReferenceParams& params, std::string_view tracer = tracer_source_sha256());
 
 // Cache folder: $SHROUD_REFERENCE_CACHE when set, else $XDG_CACHE_HOME/shroud/reference, else
 // $HOME/.cache/shroud/reference, else `fallback` (callers pass their build folder).

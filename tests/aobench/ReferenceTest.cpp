@@ -160,6 +160,12 @@ TEST(Reference, TheCacheKeyHoldsTheTracersSource) {
     pclose(pipe);
     ASSERT_EQ(n, 64u) << "sha256sum (coreutils) gave no digest";
     EXPECT_EQ(reference::tracer_source_sha256(), std::string_view(digest, 64));
+    Ceiling c = ceiling_case(0.3f);
+    const reference::ReferenceParams p;
+    EXPECT_EQ(reference::reference_key(c.scene, c.view, c.gbuffer, p),
+              reference::reference_key(c.scene, c.view, c.gbuffer, p, reference::tracer_source_sha256()));
+    EXPECT_NE(reference::reference_key(c.scene, c.view, c.gbuffer, p),
+              reference::reference_key(c.scene, c.view, c.gbuffer, p, "another tracer"));
 }
 
 // The cache is verified like the SPIR-V cache: an entry that is a FIFO (which would block a read), a
