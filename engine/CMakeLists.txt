@@ -65,9 +65,15 @@ file(GLOB SHROUD_REFERENCE_SOURCES CONFIGURE_DEPENDS reference/*.cpp)
 add_library(shroud_reference STATIC ${SHROUD_REFERENCE_SOURCES})
 target_include_directories(shroud_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(shroud_reference PUBLIC shroud_scene PRIVATE embree Threads::Threads shroud_platform shroud_warnings)
-# The reference cache is keyed by what the tracer computes: the SHA-256 of its source, taken at
-# configure time (which an edit of the file triggers again), so an edited tracer never reads images
-# the old one traced.
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS reference/ReferenceAo.cpp)
-file(SHA256 ${CMAKE_CURRENT_SOURCE_DIR}/reference/ReferenceAo.cpp SHROUD_TRACER_SHA256)
+# The reference cache is keyed by what the tracer computes: the SHA-256 of its sources (the tracer,
+# its header and the sampling it draws from, concatenated), taken at configure time (which an edit of
+# any of them triggers again), so an edited tracer never reads images the old one traced.
+set(SHROUD_TRACER_FILES reference/ReferenceAo.cpp reference/ReferenceAo.h scene/Random.h)
+set(SHROUD_TRACER_TEXT "")
+foreach(f ${SHROUD_TRACER_FILES})
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${f})
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${f} text)
+  string(APPEND SHROUD_TRACER_TEXT "${text}")
+endforeach()
+string(SHA256 SHROUD_TRACER_SHA256 "${SHROUD_TRACER_TEXT}")
 target_compile_definitions(shroud_reference PRIVATE SHROUD_TRACER_SHA256="${SHROUD_TRACER_SHA256}")

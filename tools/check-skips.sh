@@ -10,8 +10,9 @@ allowed="$(dirname "$0")/../tests/allowed-skips.txt"
 mapfile -t skipped < <(sed -n 's/^[[:space:]]*[0-9][0-9]* - \(.*\) (\(Skipped\|Disabled\|Not Run\))$/\1/p' "$log")
 bad=0
 for name in "${skipped[@]}"; do
-    reason=$(awk -v p="$preset" -v n="$name" '!/^#/ && ($1 == p || $1 == "*") && $2 == n {
-                 $1 = ""; $2 = ""; sub(/^  /, ""); print; exit }' "$allowed")
+    # "preset | name | reason": names may hold spaces (parameterised tests), so split on " | ".
+    reason=$(awk -F' [|] ' -v p="$preset" -v n="$name" '!/^#/ && NF >= 3 && ($1 == p || $1 == "*") && $2 == n {
+                 print $3; exit }' "$allowed")
     if [ -n "$reason" ]; then
         echo "skipped, allowed: $name: $reason"
     else

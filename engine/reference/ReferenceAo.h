@@ -65,7 +65,8 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                                         const GBuffer& gbuffer, const ReferenceParams& params,
                                         std::string* error);
 
-// The SHA-256 (hex) of the tracer's source, engine/reference/ReferenceAo.cpp, as it was built.
+// The SHA-256 (hex) of the tracer's sources as they were built: engine/reference/ReferenceAo.cpp,
+// ReferenceAo.h and engine/scene/Random.h, concatenated in that order.
 std::string_view tracer_source_sha256();
 
 // Key of a reference image: a hash of the tracer (tracer_source_sha256()), the scene geometry

@@ -1,5 +1,7 @@
 #include "engine/render/Executor.h"
 
+#include "engine/graph/Format.h"
+
 #include "engine/render/ShaderPassTypes.h"
 
 #include "engine/shader/Program.h"
@@ -295,17 +297,49 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
     for (size_t r = 0; r < nr; ++r)
         if (b.images[r].valid()) b.current[r] = {b.images[r].image(), b.images[r].view()};
 
-    // History images start in the layout their first use expects from the previous frame.
-    std::vector<VkImageMemoryBarrier2> init;
+    // History images hold defined contents before their first read: on creation, and so after every
+    // rebuild and resize, they are cleared to their declared clear value (zero without one), then
+    // handed to the layout their first use expects from "the previous frame".
+    std::vector<VkImageMemoryBarrier2> to_clear, to_first_use;
+    std::vector<uint32_t> history;
     for (size_t r = 0; r < nr; ++r) {
         const graph::PlanResource& pr = plan.resources[r];
         if (pr.import != graph::ImportKind::history) continue;
-        init.push_back(vk::image_barrier(b.images[r].image(), VK_IMAGE_LAYOUT_UNDEFINED,
-                                         pr.final_state.layout, {}, {pr.final_state.stages},
-                                         {pr.aspect, 0, 1, 0, 1}));
+        history.push_back(static_cast<uint32_t>(r));
+        const VkImageSubresourceRange range{pr.aspect, 0, 1, 0, 1};
+        to_clear.push_back(vk::image_barrier(b.images[r].image(), VK_IMAGE_LAYOUT_UNDEFINED,
+                                             VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {},
+                                             {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
+                                             range));
+        to_first_use.push_back(vk::image_barrier(
+            b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, pr.final_state.layout,
+            {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}, {pr.final_state.stages}, range));
     }
-    if (!init.empty()) {
-        vk_.immediate_submit([&](VkCommandBuffer cmd) { vk::pipeline_barrier(cmd, init); });
+    if (!history.empty()) {
+        vk_.immediate_submit([&](VkCommandBuffer cmd) {
+            vk::pipeline_barrier(cmd, to_clear);
+            for (uint32_t r : history) {
+                const graph::PlanResource& pr = plan.resources[r];
+                const VkImageSubresourceRange range{pr.aspect, 0, 1, 0, 1};
+                if (pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT) {
+                    const VkClearDepthStencilValue v{pr.clear[0], 0};
+                    vkCmdClearDepthStencilImage(cmd, b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                                &v, 1, &range);
+                } else {
+                    VkClearColorValue v{};
+                    const graph::FormatInfo* f = graph::find_format(pr.format);
+                    const bool integer = f && graph::is_integer(*f);
+                    for (int c = 0; c < 4; ++c) {
+                        const float x = pr.clear[static_cast<size_t>(c)];
+                        if (integer) v.int32[c] = static_cast<int32_t>(x); // uint values below 2^31 alike
+                        else v.float32[c] = x;
+                    }
+                    vkCmdClearColorImage(cmd, b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &v,
+                                         1, &range);
+                }
+            }
+            vk::pipeline_barrier(cmd, to_first_use);
+        });
     }
 
     // Barriers and attachments, flattened; images are filled in per frame (imports change).

@@ -260,6 +260,12 @@ struct AccessorReader : ModelReader {
             const int index = color->second;
             const bool rgba = index >= 0 && static_cast<size_t>(index) < model.accessors.size() &&
                               model.accessors[static_cast<size_t>(index)].type == TINYGLTF_TYPE_VEC4;
+            if (index >= 0 && static_cast<size_t>(index) < model.accessors.size() && !rgba &&
+                model.accessors[static_cast<size_t>(index)].type != TINYGLTF_TYPE_VEC3) {
+                return fail("accessor " + std::to_string(index) + " (" + role + ") has type " +
+                            element_type(model.accessors[static_cast<size_t>(index)].type).name +
+                            ", expected VEC3 or VEC4");
+            }
             View colors;
             if (!view(index, role, rgba ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3,
                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,

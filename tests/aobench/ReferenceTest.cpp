@@ -148,12 +148,16 @@ TEST(Reference, CacheRoundTrip) {
     EXPECT_NE(k, reference::reference_key(c.scene, c.view, c.gbuffer, p));
 }
 
-// The cache key holds the tracer itself: the SHA-256 of engine/reference/ReferenceAo.cpp as built,
-// which is the file's as it is now (the build reconfigures when it changes), so an edited tracer
-// never reads what the old one traced (a hand-bumped version string once stood here).
+// The cache key holds the tracer itself: the SHA-256 of its sources as built (ReferenceAo.cpp, its
+// header and scene/Random.h, concatenated), which are the files as they are now (the build
+// reconfigures when one changes), so an edited tracer never reads what the old one traced (a
+// hand-bumped version string once stood here).
 TEST(Reference, TheCacheKeyHoldsTheTracersSource) {
-    const std::string source = std::string(SHROUD_SOURCE_DIR) + "/engine/reference/ReferenceAo.cpp";
-    FILE* pipe = popen(("sha256sum '" + source + "'").c_str(), "r");
+    const std::string engine = std::string(SHROUD_SOURCE_DIR) + "/engine/";
+    FILE* pipe = popen(("cat '" + engine + "reference/ReferenceAo.cpp' '" + engine + "reference/ReferenceAo.h' '" +
+                        engine + "scene/Random.h' | sha256sum")
+                           .c_str(),
+                       "r");
     ASSERT_NE(pipe, nullptr);
     char digest[65] = {};
     const size_t n = std::fread(digest, 1, 64, pipe);

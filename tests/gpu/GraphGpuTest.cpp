@@ -43,6 +43,21 @@ TEST_F(GraphGpuTest, ResizeRecompiles) {
     }
 }
 
+// A history image holds its declared clear value before its first read, on creation and after every
+// rebuild: the first frame's "previous" is the clear colour everywhere (never the memory's leftovers,
+// nor the last build's frame).
+TEST_F(GraphGpuTest, HistoryStartsAsItsClearValueOnCreationAndRebuild) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/history.toml");
+    for (const VkExtent2D e : {VkExtent2D{64, 32}, VkExtent2D{64, 32}, VkExtent2D{48, 40}}) {
+        const std::vector<uint8_t> img = render(desc, e, "previous");
+        ASSERT_EQ(img.size(), size_t(e.width) * e.height * 4);
+        ASSERT_NE(executor_->plan().find_pass("store"), graph::kNone) << "the history's writer must run";
+        for (uint32_t y = 0; y < e.height; y += 7)
+            for (uint32_t x = 0; x < e.width; x += 5)
+                expect_near(pixel(img, e, x, y), {0.25f, 0.5f, 0.75f, 1.0f}, "first frame");
+    }
+}
+
 // Transients whose lifetimes do not overlap share memory; the hand-over barriers keep it correct.
 TEST_F(GraphGpuTest, AliasedChainRendersExpectedPixels) {
     const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/alias_chain.toml");

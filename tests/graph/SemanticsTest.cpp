@@ -331,6 +331,18 @@ TEST(History, ReadersRunBeforeTheWriterAndSeeLastFrame) {
     EXPECT_EQ(color_attachment(c, "store_history", "history")->store, VK_ATTACHMENT_STORE_OP_STORE);
 }
 
+// A history that no pass writes would hold its clear value every frame: an error at the read.
+TEST(History, AHistoryNothingWritesIsAnError) {
+    const std::string text = to_swapchain()
+                                 .line("[resources.h]\nformat = \"rgba16_sfloat\"\nimport = \"history\"")
+                                 .pass("r", "draw", {.sampled = {{"s0", "h"}}, .color = {{"c0", "swapchain"}}});
+    const Compiled c = compile_text(text);
+    EXPECT_FALSE(c.ok);
+    EXPECT_NE(c.errors().find("pass 'r' reads history 'h' but no pass writes it"), std::string::npos) << c.errors();
+    EXPECT_NE(c.errors().find("test.toml:" + std::to_string(line_of(text, "sampled")) + ":"), std::string::npos)
+        << c.errors();
+}
+
 TEST(Culling, UnreadBranchesAreCulledSideEffectsKept) {
     const Compiled c = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_cull.toml", test_registry());
     ASSERT_TRUE(c.ok) << c.errors();

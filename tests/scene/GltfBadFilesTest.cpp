@@ -152,7 +152,7 @@ TEST(GltfBadFiles, VertexColours) {
                       {"accessor 2 (COLOR_0 of mesh 'rock') has 2 elements but POSITION has 3"});
     expect_gltf_fails(dir, "colour-vec2.gltf", bin,
                       with_colors(R"({"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC2"})"),
-                      {"accessor 2 (COLOR_0 of mesh 'rock') has type VEC2, expected VEC3"});
+                      {"accessor 2 (COLOR_0 of mesh 'rock') has type VEC2, expected VEC3 or VEC4"});
     // The same accessor, valid, loads red, green and blue vertices.
     const std::string path = dir.file("colours.gltf");
     write_file(path, with_colors(R"({"bufferView": 2, "componentType": 5121, "normalized": true, "count": 3, "type": "VEC4"})")(

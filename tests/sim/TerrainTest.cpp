@@ -2,11 +2,13 @@
 // game/sim/MapLayout.h, interpolation on the mesh's triangles, ray casts, and bad files.
 #include "game/sim/Terrain.h"
 #include "game/sim/MapLayout.h"
+#include "engine/scene/GltfLoader.h"
 
 #include <gtest/gtest.h>
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -98,6 +100,30 @@ TEST(Terrain, CellsSplitAlongTheDiagonalWhoseEndsDifferLess) {
     const Terrain g = Terrain::from_grid(2, 2, {0.0f, 0.0f}, {1.0f, 1.0f}, {0.0f, 0.0f, 3.0f, 0.0f});
     EXPECT_TRUE(g.walkable(0.75f, 0.25f));  // (00, 10, 11) is flat
     EXPECT_FALSE(g.walkable(0.25f, 0.75f)); // (00, 01, 11) holds the peak
+}
+
+// The committed mesh is triangulated as the simulation interpolates: at the centroid of every
+// triangle of terrain.glb, height() is the triangle's own height (a stale or wrongly generated file,
+// or a rule that differs between tools/assetgen and sim::Terrain, puts units above or below the
+// rendered ground).
+TEST(Terrain, TheMeshIsTheSurfaceUnitsStandOn) {
+    scene::SceneData s;
+    std::string error;
+    ASSERT_TRUE(scene::load_gltf(kModels + "/terrain.glb", s, &error)) << error;
+    ASSERT_FALSE(s.meshes.empty());
+    const scene::Mesh& m = s.meshes[0];
+    const Terrain& t = terrain();
+    float worst = 0.0f;
+    uint32_t triangles = 0;
+    for (uint32_t k = 0; k + 2 < m.index_count; k += 3) {
+        glm::vec3 c(0.0f);
+        for (uint32_t v = 0; v < 3; ++v)
+            c += s.vertices[static_cast<size_t>(m.vertex_offset) + s.indices[m.first_index + k + v]].position / 3.0f;
+        worst = std::max(worst, std::abs(t.height(c.x, c.z) - c.y));
+        ++triangles;
+    }
+    EXPECT_EQ(triangles, 2u * layout::kCells * layout::kCells);
+    EXPECT_LT(worst, 1e-4f) << "the simulation's surface leaves the rendered one";
 }
 
 TEST(Terrain, RaycastHitsTheSurface) {

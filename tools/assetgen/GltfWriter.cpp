@@ -174,6 +174,11 @@ bool write_gltf(const Document& doc, const std::string& folder, const std::strin
             for (const glm::dvec3& n : p.mesh.normals) nrm.push_back(glm::vec3(glm::normalize(n)));
             const int ap = b.add_vec3(pos, true);
             const int an = b.add_vec3(nrm, false);
+            if (!p.mesh.colors.empty() && p.mesh.colors.size() != p.mesh.positions.size()) {
+                if (error) *error = desc.name + ": error: " + std::to_string(p.mesh.colors.size()) +
+                                    " vertex colours for " + std::to_string(p.mesh.positions.size()) + " vertices";
+                return false;
+            }
             std::string colors;
             if (!p.mesh.colors.empty()) colors = ",\"COLOR_0\":" + std::to_string(b.add_colors(p.mesh.colors));
             const int ai = b.add_indices(p.mesh.indices, pos.size());

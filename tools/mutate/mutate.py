@@ -4,14 +4,15 @@
 Reads tools/mutate/mutations.txt (see its header), and for each mutation: replaces one exact line
 fragment in one file (it must occur exactly once), rebuilds when the file is not a shader (shaders
 compile at run time), runs `ctest -R <tests>` on the release build, and puts the file back. A mutation
-is *caught* when those tests fail (or the build fails: "no build"), and *survived* when they pass.
-Prints one line a mutation and a summary; exits 1 when any survived.
+is *caught* when those tests fail and *survived* when they pass; one that does not build tests
+nothing and is *invalid*. Prints one line a mutation and a summary; exits 1 unless every mutation
+was caught.
 
     python3 tools/mutate/mutate.py [--build build/release] [--only ID[,ID...]] [--list]
 
 The checkout must be clean in the files it mutates; each file is restored even on Ctrl-C, and the
-build is brought back to the clean tree at the end. Not part of CI (about half an hour on 2 cores):
-run it on demand (docs/TESTING.md).
+build is brought back to the clean tree at the end. Not part of CI (about 5 minutes on 2 cores):
+run it on demand (README, Tests).
 """
 import argparse
 import os
@@ -94,23 +95,28 @@ def main():
         if text.count(m["from"]) != 1:
             sys.exit(f"mutate: {m['id']}: the fragment occurs {text.count(m['from'])} times in {m['file']}, "
                      f"not once: {m['from']!r}")
-    results, rebuilt = [], False
+    results = []
+    dirty = False  # the binaries hold a C++ mutation that has been undone in the source since
     print(f"{len(mutations)} mutations; log in {os.path.relpath(log, ROOT)}", flush=True)
     for m in mutations:
         path = os.path.join(ROOT, m["file"])
         original = open(path, encoding="utf-8").read()
         start = time.time()
+        shader = m["file"].startswith("shaders/")
+        if shader and dirty:
+            # A shader mutation must run against the clean binaries.
+            run(["cmake", "--build", build, "-j2"], log)
+            dirty = False
         try:
             with open(path, "w", encoding="utf-8") as f:
                 f.write(original.replace(m["from"], m["to"], 1))
-            shader = m["file"].startswith("shaders/")
             with open(log, "a") as out:
                 out.write(f"\n=== {m['id']}: {m['what']}\n")
             if not shader:
-                rebuilt = True
+                dirty = True
                 if run(["cmake", "--build", build, "-j2"], log) != 0:
-                    results.append((m, "caught (no build)", time.time() - start))
-                    print(f"{m['id']:<28} caught (no build)", flush=True)
+                    results.append((m, "INVALID (no build)", time.time() - start))
+                    print(f"{m['id']:<28} INVALID (no build): the mutation does not compile", flush=True)
                     continue
             rc = run(["ctest", "--test-dir", build, "-R", m["tests"], "--timeout", "600", "-j2"], log,
                      env=env)
@@ -125,16 +131,20 @@ def main():
                 f.write(original)
         results.append((m, verdict, time.time() - start))
         print(f"{m['id']:<28} {verdict:<16} {time.time() - start:6.0f} s  {m['what']}", flush=True)
-    if rebuilt:
+    if dirty:
         print("rebuilding the clean tree...", flush=True)
         run(["cmake", "--build", build, "-j2"], log)
-    caught = sum(1 for _, v, _ in results if v.startswith("caught"))
+    caught = sum(1 for _, v, _ in results if v == "caught")
     print(f"\n{caught} of {len(results)} mutations caught by the tests that claim them")
     for m, v, _ in results:
-        if not v.startswith("caught"):
+        if v != "caught":
             print(f"  {v}: {m['id']} ({m['file']}): {m['what']}; tests {m['tests']}")
     return 0 if caught == len(results) else 1
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:
+        # The file under mutation was restored on the way out; the binaries may still hold it.
+        sys.exit("mutate: interrupted; rebuild (cmake --build build/release) before trusting the binaries")

@@ -65,7 +65,7 @@ struct Edges {
     std::vector<uint32_t> begin, target;
     std::vector<uint32_t> topo;            // live indices, stable topological order; partial when cyclic
     std::vector<uint32_t> topo_pos;        // live index -> position in topo (kNone: on or behind a cycle)
-    std::vector<uint32_t> unwritten_reads; // uses (indices) reading a transient nothing writes
+    std::vector<uint32_t> unwritten_reads; // uses (indices) reading a transient or history nothing writes
     bool acyclic = true;
 };
 Edges build_edges(const GraphDesc& desc, const ResolvedGraph& graph, Diagnostics& diags);

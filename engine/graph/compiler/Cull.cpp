@@ -19,13 +19,16 @@ void report_unwritten_reads(const GraphDesc& desc, const ResolvedGraph& g, const
             for (const SlotUse& su : d.uses)
                 if (su.resource == rn && access_writes(su.access)) disabled = d.name;
         }
-        diags.error(u.loc, "pass '" + desc.passes[g.live[u.pass]].name + "' reads resource '" + rn +
-                               "' but no pass writes it" +
-                               (disabled.empty()
-                                    ? "; add a pass that writes it, or import it with import = \"external\""
-                                    : "; its writer '" + disabled +
-                                          "' is disabled (enabled = false): re-enable it or read another "
-                                          "resource"));
+        const bool history = desc.resources[u.resource].import == ImportKind::history;
+        std::string fix;
+        if (!disabled.empty())
+            fix = "; its writer '" + disabled + "' is disabled (enabled = false): re-enable it or read another resource";
+        else if (history)
+            fix = " (it would hold its clear value every frame); add the pass that stores this frame's result in it";
+        else
+            fix = "; add a pass that writes it, or import it with import = \"external\"";
+        diags.error(u.loc, "pass '" + desc.passes[g.live[u.pass]].name + "' reads " +
+                               (history ? "history" : "resource") + " '" + rn + "' but no pass writes it" + fix);
     }
 }
 

@@ -42,7 +42,8 @@ struct EdgeBuilder {
             for (uint32_t k = g.use_begin[r]; k < g.use_begin[r + 1]; ++k) {
                 const Use& u = g.uses[g.uses_by_resource[k]];
                 if (access_writes(u.access) || pass_writes(u.pass, r)) continue;
-                if (writers.empty() && desc.resources[r].import == ImportKind::none)
+                // A history nothing writes would hold its first-frame clear for ever: an error too.
+                if (writers.empty() && (desc.resources[r].import == ImportKind::none || history))
                     e.unwritten_reads.push_back(g.uses_by_resource[k]);
                 for (uint32_t w : writers) edges.emplace_back(history ? u.pass : w, history ? w : u.pass);
             }

@@ -106,6 +106,9 @@ Lifetimes lifetimes_and_aliasing(const GraphDesc& desc, const ResolvedGraph& g, 
             if (access_writes(s.access) && first_write[s.resource] == kNone) first_write[s.resource] = pi;
         }
     }
+    // History images are cleared when they are created (the executor), before their first read.
+    for (PlanResource& r : out.resources)
+        if (r.import == ImportKind::history) r.usage |= VK_IMAGE_USAGE_TRANSFER_DST_BIT;
     // Outputs live to the end of the frame (they are read after it), so their memory is never reused.
     for (uint32_t o : out.outputs) {
         out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
