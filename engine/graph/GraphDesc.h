@@ -134,6 +134,9 @@ struct GraphDesc {
     std::vector<ViewDesc> views;
     NameRef default_view; // empty name: no view applied
     SlotRef view_slot;    // `view_slot = "pass.slot"`: what views rebind unless they name their own
+    // `jitter = true`: the projection moves by a sub-pixel offset each frame (Halton 2, 3), for passes
+    // that accumulate over time; Frame.jitter and Frame.proj_unjittered describe it.
+    bool jitter = false;
 };
 
 } // namespace shroud::graph

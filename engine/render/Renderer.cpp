@@ -93,33 +93,20 @@ bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& o
     }
     options_ = options;
     files_ = desc.files;
+    // New history images start over (the executor cleared them): so does time.
+    timeline_.reset();
+    timeline_.set_jitter(desc.jitter);
     return true;
 }
 
 FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent,
                                float seconds, uint32_t frame) {
-    FrameData f{};
-    const float aspect = float(extent.width) / float(std::max(1u, extent.height));
-    // Camera-relative: the eye at the origin, the view direction taken in double.
-    f.view = glm::lookAt(glm::vec3(0.0f), glm::vec3(camera.target - camera.position), camera.view_up());
-    f.proj = camera.projection(aspect);
-    f.view_proj = f.proj * f.view;
-    f.inv_proj = glm::inverse(f.proj);
-    f.camera_pos = glm::vec4(glm::vec3(camera.position), 1.0f);
-    const glm::vec3 to_light = glm::mat3(f.view) * -light.direction;
-    f.light_dir_view =
-        glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
-    f.light_color = glm::vec4(light.color, 1.0f);
-    f.proj_scale = glm::vec4(1.0f / f.proj[0][0], 1.0f / f.proj[1][1], camera.near, camera.far);
-    f.viewport = glm::vec4(float(extent.width), float(extent.height), 1.0f / float(extent.width),
-                           1.0f / float(extent.height));
-    f.time = glm::vec4(seconds, float(frame), 0.0f, 0.0f);
-    return f;
+    return FrameTimeline().next(camera, light, extent, seconds, frame);
 }
 
 void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds,
                       uint32_t frame) {
-    const FrameData f = frame_data(camera, scene_data_ ? scene_data_->light : scene::Light{}, options_.extent,
+    const FrameData f = timeline_.next(camera, scene_data_ ? scene_data_->light : scene::Light{}, options_.extent,
                                    seconds, frame);
     if (gpu_scene_ && scene_data_) {
         // Camera-relative transforms, computed in double precision.

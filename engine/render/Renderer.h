@@ -8,6 +8,7 @@
 
 #include "engine/graph/Diagnostics.h"
 #include "engine/render/Executor.h"
+#include "engine/render/FrameTimeline.h"
 #include "engine/render/GpuScene.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/scene/Scene.h"
@@ -57,7 +58,8 @@ class Renderer {
     // File names for the diagnostics of the last load_graph()/build_graph() call (format_all needs them).
     const std::vector<std::string>& diagnostic_files() const { return attempt_files_; }
 
-    // The per-frame uniforms for a camera (camera-relative view matrix).
+    // The per-frame uniforms for a camera (camera-relative view matrix), as a first frame (no previous
+    // frame, no jitter). record() uses the renderer's FrameTimeline instead.
     static FrameData frame_data(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent,
                                 float seconds, uint32_t frame);
 
@@ -102,6 +104,7 @@ class Renderer {
     vk::Image target_;
     uint32_t frame_ = 0;
     float lod_error_pixels_ = 1.0f;
+    FrameTimeline timeline_; // reset by every build_graph()
     uint32_t instances_left_out_ = 0;
 };
 

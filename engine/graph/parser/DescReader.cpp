@@ -355,13 +355,15 @@ struct Reader {
                 ctx.desc.outputs.clear();
                 ctx.desc.outputs_loc = loc(v);
                 names(v, "'outputs'", ctx.desc.outputs);
+            } else if (ks == "jitter") {
+                get_bool(v, "'jitter'", ctx.desc.jitter);
             } else if (ks == "name" || ks == "doc") {
                 std::string ignored;
                 const std::string key(ks);
                 get_string(v, "'" + key + "'", ignored);
             } else {
                 unknown_key(k, v, "the graph file",
-                            "include, outputs, resources, passes, views, view, view_slot, name, doc");
+                            "include, outputs, resources, passes, views, view, view_slot, jitter, name, doc");
             }
         }
     }

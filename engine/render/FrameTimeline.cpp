@@ -1,0 +1,78 @@
+#include "engine/render/FrameTimeline.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+
+namespace shroud::render {
+namespace {
+
+float halton(uint32_t index, uint32_t base) {
+    float f = 1.0f, r = 0.0f;
+    for (uint32_t i = index; i > 0; i /= base) {
+        f /= static_cast<float>(base);
+        r += f * static_cast<float>(i % base);
+    }
+    return r;
+}
+
+} // namespace
+
+glm::vec2 FrameTimeline::jitter_pixels(uint32_t index) {
+    // Points 1..16 of the sequence, repeating (point 0 is the origin, which would bias a corner).
+    const uint32_t i = index % 16u + 1u;
+    return {halton(i, 2) - 0.5f, halton(i, 3) - 0.5f};
+}
+
+FrameData FrameTimeline::next(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent,
+                              float seconds, uint32_t frame) {
+    FrameData f{};
+    const float width = float(std::max(1u, extent.width)), height = float(std::max(1u, extent.height));
+    const float aspect = width / height;
+    // Camera-relative: the eye at the origin, the view direction taken in double.
+    f.view = glm::lookAt(glm::vec3(0.0f), glm::vec3(camera.target - camera.position), camera.view_up());
+    f.proj_unjittered = camera.projection(aspect);
+    f.proj = f.proj_unjittered;
+    if (jitter_) {
+        const glm::vec2 px = jitter_pixels(frame);
+        const glm::vec2 ndc = 2.0f * px / glm::vec2(width, height);
+        // x_clip += ndc.x * w_clip, where w_clip = -z_view: the third column's x and y.
+        f.proj[2][0] -= ndc.x;
+        f.proj[2][1] -= ndc.y;
+        f.jitter = glm::vec4(px, ndc);
+    }
+    f.view_proj = f.proj * f.view;
+    f.inv_proj = glm::inverse(f.proj);
+    f.inv_view = glm::transpose(f.view); // a rotation
+    f.camera_pos = glm::vec4(glm::vec3(camera.position), 1.0f);
+    const glm::vec3 to_light = glm::mat3(f.view) * -light.direction;
+    f.light_dir_view =
+        glm::vec4(glm::length(to_light) > 0 ? glm::normalize(to_light) : glm::vec3(0, 0, 1), 0.0f);
+    f.light_color = glm::vec4(light.color, 1.0f);
+    f.proj_scale = glm::vec4(1.0f / f.proj[0][0], 1.0f / f.proj[1][1], camera.near, camera.far);
+    f.viewport = glm::vec4(width, height, 1.0f / width, 1.0f / height);
+    f.time = glm::vec4(seconds, float(frame), 0.0f, 0.0f);
+
+    if (!has_previous_) {
+        previous_position_ = camera.position;
+        previous_view_ = f.view;
+        previous_proj_ = f.proj;
+    }
+    const glm::dvec3 motion = camera.position - previous_position_;
+    f.camera_motion = glm::vec4(glm::vec3(motion), 0.0f);
+    f.prev_view = previous_view_;
+    f.prev_proj = previous_proj_;
+    f.prev_view_proj = previous_proj_ * previous_view_;
+    // relative + motion = world - previous camera position: the previous frame's relative space.
+    f.reproject = f.prev_view_proj * glm::translate(glm::mat4(1.0f), glm::vec3(motion));
+    f.temporal = glm::vec4(float(frame), float(since_reset_), jitter_ ? 1.0f : 0.0f, 0.0f);
+
+    has_previous_ = true;
+    ++since_reset_;
+    previous_position_ = camera.position;
+    previous_view_ = f.view;
+    previous_proj_ = f.proj;
+    return f;
+}
+
+} // namespace shroud::render

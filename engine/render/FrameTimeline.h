@@ -1,0 +1,43 @@
+// The frame's uniforms over time: each frame's FrameData (shaders/shared/scene.h documents every
+// space) with the previous frame's camera and projection, the camera's motion, a sub-pixel jitter and
+// the frames since the histories were last reset. The renderer keeps one and resets it whenever the
+// graph is built (a reload, a resize, a view change), when history images start over.
+#pragma once
+
+#include "engine/render/Pass.h"
+#include "engine/scene/Scene.h"
+
+#include <vulkan/vulkan.h>
+
+#include <cstdint>
+
+namespace shroud::render {
+
+class FrameTimeline {
+  public:
+    // The next frame has no previous one: its previous matrices are its own, no camera motion, and
+    // frames since reset 0.
+    void reset() {
+        has_previous_ = false;
+        since_reset_ = 0;
+    }
+    // With jitter, each frame's projection moves by jitter_pixels(frame index).
+    void set_jitter(bool on) { jitter_ = on; }
+    bool jitter() const { return jitter_; }
+
+    // This frame's uniforms; the next call sees them as the previous frame's.
+    FrameData next(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent, float seconds,
+                   uint32_t frame);
+
+    // The sub-pixel offset of frame `index`: the Halton (2, 3) sequence from its second point, minus
+    // 0.5, so in [-0.5, 0.5) pixels, evenly covering the pixel over 8 or 16 frames.
+    static glm::vec2 jitter_pixels(uint32_t index);
+
+  private:
+    bool has_previous_ = false, jitter_ = false;
+    uint32_t since_reset_ = 0;
+    glm::dvec3 previous_position_{0.0};
+    glm::mat4 previous_view_{1.0f}, previous_proj_{1.0f};
+};
+
+} // namespace shroud::render

@@ -1,0 +1,118 @@
+// FrameTimeline (engine/render/FrameTimeline.h): the time fields of Frame, on the CPU. A point of the
+// world reprojects into the previous frame's clip space exactly as that frame projected it, the
+// camera's motion is taken in double far from the origin, the jitter moves every pixel by its offset,
+// and a reset starts time over.
+#include "engine/render/FrameTimeline.h"
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <gtest/gtest.h>
+
+#include <set>
+
+namespace shroud::render {
+namespace {
+
+scene::Camera camera_at(glm::dvec3 position, glm::dvec3 target) {
+    scene::Camera c;
+    c.position = position;
+    c.target = target;
+    c.near = 0.1f;
+    c.far = 500.0f;
+    return c;
+}
+
+// Clip coordinates of world point `w` for a frame whose camera stood at `eye` (relative space).
+glm::vec4 clip_of(const glm::mat4& view_proj, glm::dvec3 w, glm::dvec3 eye) {
+    return view_proj * glm::vec4(glm::vec3(w - eye), 1.0f);
+}
+
+void expect_near(const glm::vec4& a, const glm::vec4& b, float tolerance, const char* what) {
+    for (int i = 0; i < 4; ++i) EXPECT_NEAR(a[i], b[i], tolerance) << what << " [" << i << "]";
+}
+
+TEST(FrameTimeline, TheFirstFrameIsItsOwnPrevious) {
+    FrameTimeline t;
+    const scene::Camera c = camera_at({3.0, 4.0, 9.0}, {0.0, 0.5, 0.0});
+    const FrameData f = t.next(c, {}, {320, 180}, 0.0f, 7);
+    EXPECT_EQ(f.prev_view, f.view);
+    EXPECT_EQ(f.prev_proj, f.proj);
+    EXPECT_EQ(f.reproject, f.view_proj);
+    EXPECT_EQ(f.camera_motion, glm::vec4(0.0f));
+    EXPECT_EQ(f.temporal, glm::vec4(7.0f, 0.0f, 0.0f, 0.0f));
+    EXPECT_EQ(f.jitter, glm::vec4(0.0f));
+    EXPECT_EQ(f.proj, f.proj_unjittered);
+    const glm::mat4 identity = f.inv_view * f.view;
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j) EXPECT_NEAR(identity[i][j], i == j ? 1.0f : 0.0f, 1e-6f);
+}
+
+TEST(FrameTimeline, AWorldPointReprojectsWhereThePreviousFrameDrewIt) {
+    for (const glm::dvec3 origin : {glm::dvec3(0.0), glm::dvec3(1e5, 0.0, -1e5)}) {
+        FrameTimeline t;
+        const FrameData a = t.next(camera_at(origin + glm::dvec3(3, 4, 9), origin), {}, {320, 180}, 0.0f, 0);
+        // The camera moves and turns.
+        const scene::Camera moved = camera_at(origin + glm::dvec3(3.25, 3.9, 8.6), origin + glm::dvec3(0.3, 0.1, 0));
+        const FrameData b = t.next(moved, {}, {320, 180}, 1.0f / 60.0f, 1);
+        EXPECT_EQ(b.temporal.y, 1.0f);
+        EXPECT_NEAR(b.camera_motion.x, 0.25f, 1e-6f) << "taken in double, also 1e5 from the origin";
+        EXPECT_NEAR(b.camera_motion.y, -0.1f, 1e-6f);
+        EXPECT_NEAR(b.camera_motion.z, -0.4f, 1e-6f);
+        EXPECT_EQ(b.prev_view, a.view);
+        EXPECT_EQ(b.prev_proj, a.proj);
+        for (const glm::dvec3 w : {origin + glm::dvec3(0.5, 0.2, -0.3), origin + glm::dvec3(-1, 0, 2)}) {
+            const glm::vec4 before = clip_of(a.view_proj, w, origin + glm::dvec3(3, 4, 9));
+            const glm::vec4 now_relative{glm::vec3(w - moved.position), 1.0f};
+            expect_near(b.reproject * now_relative, before, 1e-4f, "reprojected");
+            expect_near(b.prev_view_proj * (now_relative + b.camera_motion), before, 1e-4f, "by the motion");
+            EXPECT_GT(glm::length(glm::vec2(b.view_proj * now_relative) / (b.view_proj * now_relative).w -
+                                  glm::vec2(before) / before.w),
+                      0.01f)
+                << "the camera's motion must move the point on screen for this to mean anything";
+        }
+    }
+}
+
+TEST(FrameTimeline, AResetStartsTimeOver) {
+    FrameTimeline t;
+    const scene::Camera c = camera_at({3.0, 4.0, 9.0}, {0.0, 0.5, 0.0});
+    for (uint32_t i = 0; i < 5; ++i) EXPECT_EQ(t.next(c, {}, {64, 64}, 0.0f, i).temporal.y, float(i));
+    t.reset();
+    const FrameData f = t.next(camera_at({9.0, 1.0, 0.0}, {0.0, 0.0, 0.0}), {}, {64, 64}, 0.0f, 5);
+    EXPECT_EQ(f.temporal.y, 0.0f);
+    EXPECT_EQ(f.reproject, f.view_proj) << "no previous frame after a reset";
+    EXPECT_EQ(f.camera_motion, glm::vec4(0.0f));
+}
+
+TEST(FrameTimeline, JitterMovesEveryPixelByItsOffset) {
+    FrameTimeline t;
+    t.set_jitter(true);
+    const scene::Camera c = camera_at({3.0, 4.0, 9.0}, {0.0, 0.5, 0.0});
+    const VkExtent2D e{320, 180};
+    std::set<std::pair<float, float>> offsets;
+    glm::vec2 mean(0.0f);
+    for (uint32_t i = 0; i < 16; ++i) {
+        const FrameData f = t.next(c, {}, e, 0.0f, i);
+        const glm::vec2 px{f.jitter.x, f.jitter.y};
+        EXPECT_GE(px.x, -0.5f);
+        EXPECT_LT(px.x, 0.5f);
+        EXPECT_GE(px.y, -0.5f);
+        EXPECT_LT(px.y, 0.5f);
+        EXPECT_EQ(f.temporal.z, 1.0f);
+        offsets.insert({px.x, px.y});
+        mean += px / 16.0f;
+        EXPECT_EQ(f.proj_unjittered, c.projection(320.0f / 180.0f));
+        // A point's pixel moves by exactly the offset (x right, y down the framebuffer).
+        const glm::vec4 p{0.4f, -0.3f, -6.0f, 1.0f}; // view space
+        const glm::vec4 jittered = f.proj * p, plain = f.proj_unjittered * p;
+        const glm::vec2 shift = (glm::vec2(jittered) / jittered.w - glm::vec2(plain) / plain.w) * 0.5f *
+                                glm::vec2(float(e.width), float(e.height));
+        EXPECT_NEAR(shift.x, px.x, 1e-3f);
+        EXPECT_NEAR(shift.y, px.y, 1e-3f);
+        EXPECT_NEAR(jittered.z / jittered.w, plain.z / plain.w, 1e-6f) << "depth is not jittered";
+    }
+    EXPECT_EQ(offsets.size(), 16u) << "16 frames, 16 different offsets";
+    EXPECT_LT(glm::length(mean), 0.05f) << "centred on the pixel";
+}
+
+} // namespace
+} // namespace shroud::render
