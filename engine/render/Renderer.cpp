@@ -106,7 +106,7 @@ FrameData Renderer::frame_data(const scene::Camera& camera, const scene::Light& 
 
 void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds,
                       uint32_t frame) {
-    const FrameData f = timeline_.next(camera, scene_data_ ? scene_data_->light : scene::Light{}, options_.extent,
+    const FrameData& f = last_frame_ = timeline_.next(camera, scene_data_ ? scene_data_->light : scene::Light{}, options_.extent,
                                    seconds, frame);
     if (gpu_scene_ && scene_data_) {
         // Camera-relative transforms, computed in double precision.

@@ -63,6 +63,9 @@ class Renderer {
     static FrameData frame_data(const scene::Camera& camera, const scene::Light& light, VkExtent2D extent,
                                 float seconds, uint32_t frame);
 
+    // The uniforms of the last frame record() made (its time fields: frames since the last build...).
+    const FrameData& last_frame() const { return last_frame_; }
+
     // Updates instances for this frame slot and records the graph. The caller has waited for the slot.
     void record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Camera& camera, float seconds,
                 uint32_t frame);
@@ -105,6 +108,7 @@ class Renderer {
     uint32_t frame_ = 0;
     float lod_error_pixels_ = 1.0f;
     FrameTimeline timeline_; // reset by every build_graph()
+    FrameData last_frame_{};
     uint32_t instances_left_out_ = 0;
 };
 

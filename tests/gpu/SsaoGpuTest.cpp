@@ -440,6 +440,25 @@ TEST_F(SsaoGpuTest, BadVertexNormalsShadeAsTheFaceNormal) {
     EXPECT_LT(worst_lit, 0.02f);
 }
 
+// Time starts over at every build: the frames since reset count 0, 1, 2 and back to 0 after the graph
+// is built again (when history images are cleared), and with jitter = true the projection moves.
+TEST_F(SsaoGpuTest, FramesSinceResetCountFromEveryBuild) {
+    const scene::SceneData s = scene::box_on_plane_scene();
+    const VkExtent2D e{64, 48};
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}));
+    EXPECT_EQ(renderer_->last_frame().temporal.y, 0.0f);
+    std::vector<uint8_t> rgba;
+    std::string error;
+    for (float n : {1.0f, 2.0f}) {
+        ASSERT_TRUE(renderer_->render_offscreen(s.camera, rgba, &error)) << error;
+        EXPECT_EQ(renderer_->last_frame().temporal.y, n);
+    }
+    EXPECT_EQ(renderer_->last_frame().temporal.z, 0.0f) << "sc2.toml does not jitter";
+    EXPECT_EQ(renderer_->last_frame().proj, renderer_->last_frame().proj_unjittered);
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"})); // built again
+    EXPECT_EQ(renderer_->last_frame().temporal.y, 0.0f);
+}
+
 // Occluding diffuse as well changes lit pixels beyond the ambient term.
 TEST_F(SsaoGpuTest, OccludeDiffuseOptionDarkensMore) {
     const scene::SceneData s = scene::showcase_scene();
