@@ -2,6 +2,8 @@
 // under Xvfb (resize, minimise, fullscreen, vsync, screenshot), and files that must fail cleanly.
 #include "Spawn.h"
 
+#include "shared/scene.h" // FrameData: the size of the first buffer the faults name
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -195,7 +197,7 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
     struct Case {
         const char* what;
         std::vector<std::string> args, env;
-        const char* message;
+        std::string message;
     };
     const Case cases[] = {
         {"missing feature",
@@ -208,7 +210,8 @@ TEST(App, FaultsGiveAMessageAndExitOne) {
         {"no device memory at all",
          {},
          {"SHROUD_DEVICE_MEMORY_BUDGET_MB=0"},
-         "error: cannot create buffer 'frame uniforms 0' (352 bytes; 0 KiB of a 0 MiB device-memory budget in use)"},
+         "error: cannot create buffer 'frame uniforms 0' (" + std::to_string(sizeof(shared::FrameData)) +
+             " bytes; 0 KiB of a 0 MiB device-memory budget in use)"},
         {"missing graph", {"--graph", dir + "/no_such_graph.toml"}, {}, "cannot open graph file"},
     };
     for (const Case& c : cases) {
