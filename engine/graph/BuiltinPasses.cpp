@@ -86,7 +86,10 @@ void add_ssao_types(PassRegistry& r) {
               number(
                   "coplanar_band", 1e4, 1e-3, 1e4,
                   "the normal term applies to surfaces within this (fraction of the radius) of the pixel's "
-                  "tangent plane; a parallel surface further in front occludes in full")},
+                  "tangent plane; a parallel surface further in front occludes in full"),
+              boolean("temporal_noise", false,
+                      "turn the random normals by a different uniformly random rotation every frame, so that "
+                      "frames accumulated over time converge; off: the same pattern every frame")},
              ao_sampling_params({.noise_size = "side of the tiled random-normal texture, texels",
                                  .seed = "seed of the sample kernel and the random normals",
                                  .fixed_noise =

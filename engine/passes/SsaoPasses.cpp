@@ -154,6 +154,7 @@ struct SsaoHandles : AoHandles {
         no_threshold{this, "no_threshold"}, power{this, "power"}, normal_influence{this, "normal_influence"},
         far_boost{this, "far_boost"}, boost_pixels{this, "boost_pixels"}, thin_limit{this, "thin_limit"},
         coplanar_band{this, "coplanar_band"};
+    render::Param<bool> temporal_noise{this, "temporal_noise"};
 };
 
 class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
@@ -185,6 +186,7 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
         params_.boost_pixels = p[h_.boost_pixels];
         params_.thin_limit = p[h_.thin_limit];
         params_.coplanar_band = p[h_.coplanar_band];
+        params_.temporal_noise = p[h_.temporal_noise] ? 1u : 0u;
         return true;
     }
 };

@@ -40,6 +40,9 @@ struct SsaoParams {
     // than coplanar_band * radius (the step below a riser, seen through its own riser) occludes in
     // full, fading in over that band.
     float coplanar_band;
+    // 1: every frame turns the random normals by its own uniformly random rotation (from the frame
+    // index, Frame.temporal.x), so frames accumulated over time converge; 0: the same every frame.
+    uint temporal_noise;
 };
 
 // blur.frag: a depth- and normal-aware Gaussian, X, Y or 2D.
@@ -85,7 +88,7 @@ struct ViewParams {
 SHROUD_SHARED_END
 
 #ifdef __cplusplus
-static_assert(sizeof(shroud::shared::SsaoParams) == 64);
+static_assert(sizeof(shroud::shared::SsaoParams) == 68);
 static_assert(sizeof(shroud::shared::BlurParams) == 48);
 static_assert(sizeof(shroud::shared::ViewParams) == 16);
 static_assert(sizeof(shroud::shared::PackedBlurParams) == 16);

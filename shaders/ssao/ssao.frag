@@ -78,6 +78,15 @@ void main() {
 
     vec3 rnd = texelFetch(noise, ivec2(gl_FragCoord.xy) % int(p.noise_size), 0).xyz;
     rnd = dot(rnd, rnd) > 1e-12 ? normalize(rnd) : vec3(0.0, 0.0, 1.0);
+    if (p.temporal_noise != 0u) {
+        // This frame's own rotation, uniform over all rotations (Shoemake's quaternion from three
+        // numbers of an R3 low-discrepancy sequence of the frame index), applied to every pixel's
+        // random normal: each frame a new set of kernels, so their average converges.
+        const vec3 u = fract(frame.temporal.x * vec3(0.8191725134, 0.6710436067, 0.5497004779) + 0.5);
+        const float a = sqrt(1.0 - u.x), b = sqrt(u.x), t1 = 6.2831853 * u.y, t2 = 6.2831853 * u.z;
+        const vec4 q = vec4(a * sin(t1), a * cos(t1), b * sin(t2), b * cos(t2)); // (x, y, z, w)
+        rnd = rnd + 2.0 * cross(q.xyz, cross(q.xyz, rnd) + q.w * rnd);
+    }
 
     // Clamp the radius on screen: a world-space radius near the camera would cover many pixels.
     float radius = p.radius;

@@ -343,6 +343,60 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
     EXPECT_LE(edge_classic, 1.5 * interior_classic) << "sc2_classic.toml as shipped haloes";
 }
 
+// temporal_noise: each frame turns the random normals by its own rotation, so an average over frames
+// converges (the fixed pattern of the default only low-passes itself): two 8-frame averages agree far
+// better than two single frames do, and the 16-frame average is at least as close to the reference
+// as one frame. Without it, every frame is the same.
+TEST_F(AoHardCases, TemporalNoiseConvergesOverFrames) {
+    const VkExtent2D e{160, 90};
+    const scene::SceneData s = scene::box_on_plane_scene();
+    const auto frames = [&](bool temporal, int n) {
+        std::vector<Image> out;
+        for (int i = 0; i < n; ++i) {
+            if (i == 0) {
+                EXPECT_TRUE(render(s, "sc2.toml", e, kSc2Outputs,
+                                   {std::string("ssao.temporal_noise=") + (temporal ? "true" : "false")}));
+            } else {
+                std::string error;
+                EXPECT_TRUE(h_->render(s.camera, &error)) << error;
+            }
+            out.push_back(read("ao_raw"));
+        }
+        return out;
+    };
+    const auto mean_abs_diff = [](const std::vector<float>& a, const std::vector<float>& b) {
+        double sum = 0;
+        for (size_t i = 0; i < a.size(); ++i) sum += std::abs(double(a[i]) - double(b[i]));
+        return sum / double(a.size());
+    };
+    const auto average = [](const std::vector<Image>& f, size_t from, size_t to) {
+        std::vector<float> avg(f[from].v.size(), 0.0f);
+        for (size_t k = from; k < to; ++k)
+            for (size_t i = 0; i < avg.size(); ++i) avg[i] += f[k].v[i] / float(to - from);
+        return avg;
+    };
+    const std::vector<Image> fixed = frames(false, 2);
+    EXPECT_EQ(fixed[0].v, fixed[1].v) << "without temporal_noise every frame is the same";
+
+    const std::vector<Image> moving = frames(true, 16);
+    const reference::GBuffer g = gbuffer();
+    const std::vector<float> ref = reference_ao(s, g);
+    const double single = mean_abs_diff(moving[0].v, moving[1].v);
+    const double halves = mean_abs_diff(average(moving, 0, 8), average(moving, 8, 16));
+    const std::vector<float> all = average(moving, 0, 16);
+    const Image& raw = moving[0];
+    const reference::AoMetrics one =
+        reference::compute_metrics(raw.v, raw.width, raw.height, ref, g.linear_depth, g.width, g.height);
+    const reference::AoMetrics many =
+        reference::compute_metrics(all, raw.width, raw.height, ref, g.linear_depth, g.width, g.height);
+    std::printf("[aobench] temporal noise: frame-to-frame %.4f, 8-frame averages %.4f; RMSE one frame %.4f, "
+                "16 frames %.4f\n",
+                single, halves, one.rmse, many.rmse);
+    EXPECT_GT(single, 1e-3) << "the frames must differ";
+    EXPECT_LT(halves, 0.5 * single) << "averages over frames must converge";
+    EXPECT_LE(many.rmse, one.rmse) << "the average must be no further from the reference";
+}
+
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel
 // to the surface normal: no NaN or infinity in any pass, for both techniques.
 TEST_F(AoHardCases, NoNanOrInfInAnyPass) {
