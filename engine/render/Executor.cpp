@@ -156,6 +156,24 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
 
 namespace {
 
+// The declared clear value of `pr` as Vulkan takes it, for an attachment's load and for a history's
+// first contents alike: depth and stencil, or colour as floats, or as integers for *_uint and *_sint
+// formats (clear values below 2^31 read the same as int32 and uint32).
+VkClearValue clear_value(const graph::PlanResource& pr) {
+    VkClearValue v{};
+    if (pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT) {
+        v.depthStencil = {pr.clear[0], static_cast<uint32_t>(pr.clear[1])};
+        return v;
+    }
+    const graph::FormatInfo* f = graph::find_format(pr.format);
+    const bool integer = f && graph::is_integer(*f);
+    for (size_t c = 0; c < 4; ++c) {
+        if (integer) v.color.int32[c] = static_cast<int32_t>(pr.clear[c]);
+        else v.color.float32[c] = pr.clear[c];
+    }
+    return v;
+}
+
 // "out of device memory (VK_ERROR_OUT_OF_DEVICE_MEMORY) for image 'ao' (1280x720 r8_unorm, 0.9 MiB)
 // with 512.0 MiB held: use a smaller size, fewer or smaller images"
 std::string memory_error(const vk::Context& context, VkResult r, const std::string& what,
@@ -321,22 +339,13 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             for (uint32_t r : history) {
                 const graph::PlanResource& pr = plan.resources[r];
                 const VkImageSubresourceRange range{pr.aspect, 0, 1, 0, 1};
-                if (pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT) {
-                    const VkClearDepthStencilValue v{pr.clear[0], 0};
+                const VkClearValue v = clear_value(pr);
+                if (pr.aspect & VK_IMAGE_ASPECT_DEPTH_BIT)
                     vkCmdClearDepthStencilImage(cmd, b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
-                                                &v, 1, &range);
-                } else {
-                    VkClearColorValue v{};
-                    const graph::FormatInfo* f = graph::find_format(pr.format);
-                    const bool integer = f && graph::is_integer(*f);
-                    for (int c = 0; c < 4; ++c) {
-                        const float x = pr.clear[static_cast<size_t>(c)];
-                        if (integer) v.int32[c] = static_cast<int32_t>(x); // uint values below 2^31 alike
-                        else v.float32[c] = x;
-                    }
-                    vkCmdClearColorImage(cmd, b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &v,
-                                         1, &range);
-                }
+                                                &v.depthStencil, 1, &range);
+                else
+                    vkCmdClearColorImage(cmd, b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                                         &v.color, 1, &range);
             }
             vk::pipeline_barrier(cmd, to_first_use);
         });
@@ -362,10 +371,7 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                                  : VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         info.loadOp = a.load;
         info.storeOp = a.store;
-        if (depth)
-            info.clearValue.depthStencil = {pr.clear[0], static_cast<uint32_t>(pr.clear[1])};
-        else
-            info.clearValue.color = {{pr.clear[0], pr.clear[1], pr.clear[2], pr.clear[3]}};
+        info.clearValue = clear_value(pr);
         b.attachments.push_back(info);
         b.attachment_resource.push_back(a.resource);
     };

@@ -74,6 +74,12 @@ class AoHardCases : public test_support::ValidatedGpuTest {
         EXPECT_FALSE(ao.empty()) << error;
         return ao;
     }
+    // `ao` of the frame just rendered of `s` against the reference (its G-buffer must be among the outputs).
+    reference::AoMetrics against_reference(const scene::SceneData& s, const Image& ao) {
+        const reference::GBuffer g = gbuffer();
+        const std::vector<float> ref = reference_ao(s, g);
+        return reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+    }
     static uint32_t non_finite(const Image& img) {
         uint32_t n = 0;
         for (float v : img.v) n += !std::isfinite(v);
@@ -181,11 +187,7 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
                           {"box_on_plane", scene::box_on_plane_scene()}};
     for (const Case& c : cases) {
         ASSERT_TRUE(render(c.scene, "sc2.toml", e, kSc2Outputs));
-        const Image ao = read("ao");
-        const reference::GBuffer g = gbuffer();
-        const std::vector<float> ref = reference_ao(c.scene, g);
-        const reference::AoMetrics m =
-            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        const reference::AoMetrics m = against_reference(c.scene, read("ao"));
         const auto ratio = [&](double x) { return m.rmse_interior > 0 ? x / m.rmse_interior : 0.0; };
         std::printf("[aobench] %s: RMSE %.4f interior %.4f (%llu px) edge %.4f (%llu px, %.2fx) border %.4f "
                     "(%llu px, "
@@ -316,11 +318,7 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
         // faces, which is real occlusion (the crease at its foot), and stays.
         const scene::SceneData box = scene::box_on_plane_scene();
         ASSERT_TRUE(render(box, "sc2.toml", e, kSc2Outputs));
-        const Image ao = read("ao");
-        const reference::GBuffer g = gbuffer();
-        const std::vector<float> ref = reference_ao(box, g);
-        const reference::AoMetrics m =
-            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        const reference::AoMetrics m = against_reference(box, read("ao"));
         std::printf("[aobench] box on a plane, sc2.toml: mean occlusion %.4f, reference %.4f\n", 1.0 - m.mean,
                     1.0 - m.mean_reference);
         EXPECT_GE(1.0 - m.mean, (1.0 - m.mean_reference) / 1.25) << "thickness must not free the box's crease";

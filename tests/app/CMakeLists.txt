@@ -20,7 +20,7 @@ gtest_discover_tests(shroud_app_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}
 # Hot reload in-process, by the frame's pixels (LiveGraph on lavapipe, validation on).
 add_executable(shroud_live_graph_tests LiveGraphTest.cpp ${PROJECT_SOURCE_DIR}/game/LiveGraph.cpp)
 target_include_directories(shroud_live_graph_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(shroud_live_graph_tests PRIVATE shroud_game_passes shroud_render GTest::gtest_main shroud_warnings)
+target_link_libraries(shroud_live_graph_tests PRIVATE shroud_game_passes shroud_render shroud_platform GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_live_graph_tests PRIVATE SHROUD_SHADERC_PATH="$<TARGET_FILE:shroud-shaderc>")
 add_dependencies(shroud_live_graph_tests shroud-shaderc)
 gtest_discover_tests(shroud_live_graph_tests PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}" DISCOVERY_TIMEOUT 60 TIMEOUT 600)

@@ -4,6 +4,7 @@
 // rebuild the last good description (each frame equal to what a fresh renderer makes of the good
 // file), never the broken one; the fixed file is picked up.
 #include "game/LiveGraph.h"
+#include "engine/platform/File.h"
 #include "game/passes/GamePasses.h"
 #include "engine/scene/TestScenes.h"
 #include "tests/support/ValidatedGpuTest.h"
@@ -32,8 +33,8 @@ std::string read_text(const fs::path& p) {
 
 // A new file renamed over the old one, as editors save; the modification time changes.
 void write_text(const fs::path& p, const std::string& text) {
-    std::ofstream(p.string() + ".new", std::ios::binary) << text;
-    fs::rename(p.string() + ".new", p);
+    std::string error;
+    ASSERT_TRUE(platform::write_file_atomic(p.string(), text, &error)) << error;
 }
 
 class LiveGraphTest : public test_support::ValidatedGpuTest {
