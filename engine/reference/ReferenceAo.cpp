@@ -53,6 +53,54 @@ bool back_face(const RTCRayHit& rh, glm::dvec3 w) {
     return double(rh.hit.Ng_x) * w.x + double(rh.hit.Ng_y) * w.y + double(rh.hit.Ng_z) * w.z > 0.0;
 }
 
+// The scene's triangles, every instance's, camera-relative (in double, then float), as one Embree
+// geometry; the scene committed.
+RTCScene build_scene(RTCDevice device, const scene::SceneData& scene, glm::dvec3 camera_position) {
+    RTCScene rtc = rtcNewScene(device);
+    rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_HIGH);
+
+    // One triangle geometry with every instance's triangles, camera-relative, in double then float.
+    size_t triangle_count = 0;
+    for (const scene::Instance& inst : scene.instances)
+        if (inst.mesh < scene.meshes.size()) triangle_count += scene.meshes[inst.mesh].index_count / 3;
+    if (triangle_count > 0) {
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), triangle_count * 3));
+        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangle_count));
+        size_t t = 0;
+        for (const scene::Instance& inst : scene.instances) {
+            if (inst.mesh >= scene.meshes.size()) continue;
+            const scene::Mesh& m = scene.meshes[inst.mesh];
+            glm::dmat4 model(inst.model);
+            model[3] -= glm::dvec4(camera_position, 0.0);
+            // A mirroring transform turns counter-clockwise (front) triangles clockwise (glTF 2.0,
+            // "Meshes"): swap two corners so the geometry normal still leaves the front face.
+            const bool mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
+            for (uint32_t k = 0; k + 2 < m.index_count; k += 3, ++t) {
+                for (uint32_t c = 0; c < 3; ++c) {
+                    const uint32_t corner = mirrored && c > 0 ? 3 - c : c;
+                    const int64_t vi = int64_t(scene.indices[m.first_index + k + corner]) + m.vertex_offset;
+                    glm::dvec3 p(0.0);
+                    if (vi >= 0 && size_t(vi) < scene.vertices.size())
+                        p = glm::dvec3(model *
+                                       glm::dvec4(glm::dvec3(scene.vertices[size_t(vi)].position), 1.0));
+                    vb[(t * 3 + c) * 3 + 0] = float(p.x);
+                    vb[(t * 3 + c) * 3 + 1] = float(p.y);
+                    vb[(t * 3 + c) * 3 + 2] = float(p.z);
+                    ib[t * 3 + c] = uint32_t(t * 3 + c);
+                }
+            }
+        }
+        rtcCommitGeometry(geom);
+        rtcAttachGeometry(rtc, geom);
+        rtcReleaseGeometry(geom);
+    }
+    rtcCommitScene(rtc);
+    return rtc;
+}
+
 // FNV-1a, 64 bits.
 struct Hasher {
     uint64_t h = 0xcbf29ce484222325ull;
@@ -185,48 +233,7 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
         if (error) *error += "reference AO: rtcNewDevice failed\n";
         return {};
     }
-    RTCScene rtc = rtcNewScene(device);
-    rtcSetSceneBuildQuality(rtc, RTC_BUILD_QUALITY_HIGH);
-
-    // One triangle geometry with every instance's triangles, camera-relative, in double then float.
-    size_t triangle_count = 0;
-    for (const scene::Instance& inst : scene.instances)
-        if (inst.mesh < scene.meshes.size()) triangle_count += scene.meshes[inst.mesh].index_count / 3;
-    if (triangle_count > 0) {
-        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), triangle_count * 3));
-        auto* ib = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), triangle_count));
-        size_t t = 0;
-        for (const scene::Instance& inst : scene.instances) {
-            if (inst.mesh >= scene.meshes.size()) continue;
-            const scene::Mesh& m = scene.meshes[inst.mesh];
-            glm::dmat4 model(inst.model);
-            model[3] -= glm::dvec4(view.camera_position, 0.0);
-            // A mirroring transform turns counter-clockwise (front) triangles clockwise (glTF 2.0,
-            // "Meshes"): swap two corners so the geometry normal still leaves the front face.
-            const bool mirrored = glm::determinant(glm::dmat3(model)) < 0.0;
-            for (uint32_t k = 0; k + 2 < m.index_count; k += 3, ++t) {
-                for (uint32_t c = 0; c < 3; ++c) {
-                    const uint32_t corner = mirrored && c > 0 ? 3 - c : c;
-                    const int64_t vi = int64_t(scene.indices[m.first_index + k + corner]) + m.vertex_offset;
-                    glm::dvec3 p(0.0);
-                    if (vi >= 0 && size_t(vi) < scene.vertices.size())
-                        p = glm::dvec3(model *
-                                       glm::dvec4(glm::dvec3(scene.vertices[size_t(vi)].position), 1.0));
-                    vb[(t * 3 + c) * 3 + 0] = float(p.x);
-                    vb[(t * 3 + c) * 3 + 1] = float(p.y);
-                    vb[(t * 3 + c) * 3 + 2] = float(p.z);
-                    ib[t * 3 + c] = uint32_t(t * 3 + c);
-                }
-            }
-        }
-        rtcCommitGeometry(geom);
-        rtcAttachGeometry(rtc, geom);
-        rtcReleaseGeometry(geom);
-    }
-    rtcCommitScene(rtc);
+    RTCScene rtc = build_scene(device, scene, view.camera_position);
 
     // View space -> camera-relative world space: the inverse of FrameData::view, in double.
     const glm::dmat4 inv_view = glm::inverse(glm::dmat4(view.view));
@@ -302,6 +309,40 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
     rtcReleaseScene(rtc);
     rtcReleaseDevice(device);
     return ao;
+}
+
+std::vector<std::vector<float>> trace_depth_layers(const scene::SceneData& scene, const ViewInfo& view,
+                                                   uint32_t width, uint32_t height, uint32_t count,
+                                                   std::string* error) {
+    std::vector<std::vector<float>> layers(count, std::vector<float>(size_t(width) * height, 0.0f));
+    RTCDevice device = rtcNewDevice("threads=1");
+    if (!device) {
+        if (error) *error += "depth layers: rtcNewDevice failed\n";
+        return {};
+    }
+    RTCScene rtc = build_scene(device, scene, view.camera_position);
+    const glm::dmat3 inv_rot(glm::inverse(glm::dmat4(view.view)));
+    RTCIntersectContext ctx;
+    for (uint32_t y = 0; y < height; ++y)
+        for (uint32_t x = 0; x < width; ++x) {
+            const double u = (double(x) + 0.5) / double(width), v = (double(y) + 0.5) / double(height);
+            // The view ray whose parameter is the linear depth (its view-space z is -1).
+            const glm::dvec3 w = inv_rot * glm::dvec3((u * 2.0 - 1.0) * double(view.proj_scale.x),
+                                                      (v * 2.0 - 1.0) * double(view.proj_scale.y), -1.0);
+            float tnear = 0.0f;
+            uint32_t layer = 0; // the next layer wanted: even a front face, odd a back face (0: any face)
+            for (int hit = 0; hit < 64 && layer < count; ++hit) {
+                const RTCRayHit rh =
+                    intersect(rtc, ctx, glm::dvec3(0.0), w, tnear, std::numeric_limits<float>::infinity());
+                if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+                if (layer == 0 || back_face(rh, w) == (layer % 2 == 1))
+                    layers[layer++][size_t(y) * width + x] = rh.ray.tfar;
+                tnear = std::nextafter(rh.ray.tfar, std::numeric_limits<float>::infinity()) * (1.0f + 1e-6f);
+            }
+        }
+    rtcReleaseScene(rtc);
+    rtcReleaseDevice(device);
+    return layers;
 }
 
 std::string_view tracer_source_sha256() {

@@ -65,6 +65,15 @@ std::vector<float> compute_reference_ao(const scene::SceneData& scene, const Vie
                                         const GBuffer& gbuffer, const ReferenceParams& params,
                                         std::string* error);
 
+// Depth layers along the view rays through the pixel centres of a width x height image of `view`:
+// layer 0 the nearest face, then alternately the nearest back face behind the last layer (1, 3) and the
+// nearest front face behind that (2): an object's thickness, then what hides behind it. Linear depth
+// along -Z, 0 where a ray has no such face. A depth-peeling oracle for the AO benchmark's floor
+// (tools/aobench/ScreenFloor.h); empty with `error` set when Embree fails.
+std::vector<std::vector<float>> trace_depth_layers(const scene::SceneData& scene, const ViewInfo& view,
+                                                   uint32_t width, uint32_t height, uint32_t count,
+                                                   std::string* error);
+
 // The SHA-256 (hex) of the tracer's sources as they were built: engine/reference/ReferenceAo.cpp,
 // ReferenceAo.h and engine/scene/Random.h, concatenated in that order.
 std::string_view tracer_source_sha256();

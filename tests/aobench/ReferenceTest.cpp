@@ -125,6 +125,42 @@ TEST(Reference, OriginInsideAClosedMeshPassesThroughBackFaces) {
     for (float v : ao) EXPECT_LT(v, 0.2f);
 }
 
+// A one-sided panel at y = 4 over a unit box at y = 2 on a floor, seen straight down from y = 10. Along
+// the centre ray: the panel (layer 0), the box's bottom (layer 1: the nearest back face; the box's top,
+// a front face, is not one), the floor (layer 2: the next front face), and no back face behind it.
+// Beside the panel and box only the floor is there.
+TEST(Reference, DepthLayersPeelFrontsAndBacksInOrder) {
+    Ceiling c = ceiling_case(5.0f);
+    c.scene = scene::SceneData{};
+    const std::vector<scene::Vertex> quad = {{{-100, 0, -100}, {0, 1, 0}, {0, 0}},
+                                             {{100, 0, -100}, {0, 1, 0}, {1, 0}},
+                                             {{100, 0, 100}, {0, 1, 0}, {1, 1}},
+                                             {{-100, 0, 100}, {0, 1, 0}, {0, 1}}};
+    c.scene.instances.push_back({c.scene.add_mesh("floor", quad, {0, 2, 1, 0, 3, 2}), glm::mat4(1.0f), {1, 1, 1, 1}});
+    const scene::MeshData box = scene::build_box(glm::vec3(1.0f));
+    const uint32_t mesh = c.scene.add_mesh("box", box.vertices, box.indices);
+    c.scene.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0, 2, 0)), {1, 1, 1, 1}});
+    c.scene.instances.push_back({0, glm::translate(glm::mat4(1.0f), glm::vec3(0, 4, 0)) *
+                                        glm::scale(glm::mat4(1.0f), glm::vec3(0.005f, 1.0f, 0.005f)),
+                                 {1, 1, 1, 1}});
+    // 9 x 1 pixels across 10 units at depth 10: the centre pixel sees the boxes, the ends the floor.
+    c.view.proj_scale = glm::vec4(0.5f, -0.05f, 0.1f, 100.0f);
+    std::string error;
+    const std::vector<std::vector<float>> layers = reference::trace_depth_layers(c.scene, c.view, 9, 1, 4, &error);
+    ASSERT_EQ(layers.size(), 4u) << error;
+    const float centre[4] = {6.0f, 8.5f, 10.0f, 0.0f};
+    for (uint32_t l = 0; l < 4; ++l) {
+        ASSERT_EQ(layers[l].size(), 9u);
+        EXPECT_NEAR(layers[l][4], centre[l], 1e-4f) << "layer " << l;
+        EXPECT_NEAR(layers[l][0], l == 0 ? 10.0f : 0.0f, 1e-4f) << "layer " << l;
+        EXPECT_NEAR(layers[l][8], l == 0 ? 10.0f : 0.0f, 1e-4f) << "layer " << l;
+    }
+    // Three layers of the same rays: the fourth is not traced, the first three are the same.
+    const std::vector<std::vector<float>> three = reference::trace_depth_layers(c.scene, c.view, 9, 1, 3, &error);
+    ASSERT_EQ(three.size(), 3u) << error;
+    for (uint32_t l = 0; l < 3; ++l) EXPECT_EQ(three[l], layers[l]);
+}
+
 TEST(Reference, CacheRoundTrip) {
     Ceiling c = ceiling_case(0.3f);
     reference::ReferenceParams p;

@@ -15,4 +15,17 @@ namespace shroud::aobench {
 scene::SceneData depth_sheet(const reference::GBuffer& g, const reference::ViewInfo& view,
                              float edge_ratio = 0.1f);
 
+// What more screen-space data would hold, traced the same way: `layers` depth layers peeled from the
+// scene itself (reference::trace_depth_layers: the front, the back of what it shows, the next front
+// behind that, its back) over a field of view `guard` times wider than the screen's (a guard band at
+// the screen's pixel size). layers = 1 and guard = 1 give depth_sheet(). Returns false (and `error`)
+// when the tracer fails.
+struct FloorOptions {
+    uint32_t layers = 1; // 1 to 4
+    float guard = 1.0f;  // >= 1
+    float edge_ratio = 0.1f;
+};
+bool layered_sheets(const scene::SceneData& scene, const reference::GBuffer& g, const reference::ViewInfo& view,
+                    const FloorOptions& options, scene::SceneData& out, std::string* error);
+
 } // namespace shroud::aobench

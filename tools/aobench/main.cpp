@@ -51,6 +51,7 @@ struct Options {
     SweepOptions sweep;
     bool plot = true;
     bool floor = false; // --inspect: also the depth-layer trace of every camera (ScreenFloor.h)
+    FloorOptions floor_options; // --floor-layers, --floor-guard
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -128,11 +129,23 @@ void add_options(CLI::App& app, Options& o) {
         ->type_name("RESOURCE")
         ->capture_default_str()
         ->needs(inspect);
-    app.add_flag("--floor", o.floor,
+    CLI::Option* floor_opt = app.add_flag("--floor", o.floor,
                  "with --inspect: also trace the reference against the depth buffer alone (one layer of "
                  "thin sheets, nothing behind it or off screen) and print its error: how much of the "
                  "reference's occlusion comes from what the screen does not show")
         ->needs(inspect);
+    app.add_option("--floor-layers", o.floor_options.layers,
+                   "with --floor: trace this many depth layers peeled from the scene (1: the depth buffer; "
+                   "2: and the back faces behind it; 3: and the next front faces; 4: and their back faces)")
+        ->check(CLI::Range(1, 4))
+        ->capture_default_str()
+        ->needs(floor_opt);
+    app.add_option("--floor-guard", o.floor_options.guard,
+                   "with --floor: trace the layers over a field of view this many times the screen's (a "
+                   "guard band at the screen's pixel size)")
+        ->check(CLI::Range(1.0, 3.0))
+        ->capture_default_str()
+        ->needs(floor_opt);
     app.add_option("--raw", o.inspect_raw,
                    "the raw AO resource --inspect reads (gtao_raw for the GTAO graphs)")
         ->type_name("RESOURCE")
@@ -270,16 +283,19 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         all.push_back(m), all_raw.push_back(mr), views.push_back(&cams[c]);
         if (o.floor) {
             const reference::ViewInfo vi = h.view_info(cams[c].camera);
-            const std::vector<float> sheet_ao =
-                reference::cached_reference_ao(depth_sheet(g, vi), vi, g, rp, cache, &error);
+            scene::SceneData sheets;
+            std::vector<float> sheet_ao;
+            if (layered_sheets(h.scene(), g, vi, o.floor_options, sheets, &error))
+                sheet_ao = reference::cached_reference_ao(sheets, vi, g, rp, cache, &error);
             if (sheet_ao.empty()) {
                 std::fprintf(stderr, "shroud-aobench: depth-layer trace: %s\n", error.c_str());
                 return 1;
             }
             floors.push_back(reference::compute_metrics(sheet_ao, g.width, g.height, ref, g.linear_depth,
                                                         g.width, g.height));
-            std::printf("%-*s floor: rmse %.4f, mean %.4f (the depth buffer alone, traced)\n", name_width, "",
-                        floors.back().rmse, floors.back().mean);
+            std::printf("%-*s floor: rmse %.4f, mean %.4f (%u depth layer%s, guard band %.2fx, traced)\n",
+                        name_width, "", floors.back().rmse, floors.back().mean, o.floor_options.layers,
+                        o.floor_options.layers == 1 ? "" : "s", double(o.floor_options.guard));
         }
         const uint32_t W = g.width, H = g.height;
         const std::vector<float> full = reference::upsample_nearest(ao.v, ao.width, ao.height, W, H);
@@ -320,7 +336,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                 (unsigned long long)p.inf_count);
     const ViewStats raw_stats = view_stats(all_raw, views);
     print_view_stats("RMS of the views' RMSE", view_stats(all, views), &raw_stats);
-    if (o.floor) print_view_stats("depth layer traced, RMS of the views' RMSE", view_stats(floors, views));
+    if (o.floor) print_view_stats("depth layers traced, RMS of the views' RMSE", view_stats(floors, views));
     if (o.suite) {
         std::vector<reference::AoMetrics> held;
         std::vector<const NamedCamera*> held_views;
