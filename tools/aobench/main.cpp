@@ -52,6 +52,7 @@ struct Options {
     bool plot = true;
     bool floor = false; // --inspect: also the depth-layer trace of every camera (ScreenFloor.h)
     FloorOptions floor_options; // --floor-layers, --floor-guard
+    float guard = 1.0f;         // --inspect --guard: also render a guard band this many times as wide
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -134,6 +135,13 @@ void add_options(CLI::App& app, Options& o) {
                  "thin sheets, nothing behind it or off screen) and print its error: how much of the "
                  "reference's occlusion comes from what the screen does not show")
         ->needs(inspect);
+    app.add_option("--guard", o.guard,
+                   "with --inspect: also render every camera with a field of view this many times as wide "
+                   "over as many more pixels, and score the screen's part of its AO: what a guard band "
+                   "would give the graph")
+        ->check(CLI::Range(1.0, 2.0))
+        ->capture_default_str()
+        ->needs(inspect);
     app.add_option("--floor-layers", o.floor_options.layers,
                    "with --floor: trace this many depth layers peeled from the scene (1: the depth buffer; "
                    "2: and the back faces behind it; 3: and the next front faces; 4: and their back faces)")
@@ -194,6 +202,12 @@ std::vector<NamedCamera> framed_cameras(scene::SceneData s) {
     return out;
 }
 
+// A guard band's frame size: `size` times `guard`, rounded to a multiple of 4, so the screen sits at
+// a whole offset of 2 in its half-resolution images.
+uint32_t guard_size(uint32_t size, float guard) {
+    return std::max(size, uint32_t(std::lround(double(size) * double(guard) / 4.0)) * 4);
+}
+
 uint8_t unorm8(double v) {
     return uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
 }
@@ -241,7 +255,8 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
                      o.graphs.c_str());
         return 1;
     }
-    if (!h.load(graph, o.overrides, {"linear_depth", "normals", o.inspect_raw, o.inspect_ao}, &error)) {
+    const std::vector<std::string> keep = {"linear_depth", "normals", o.inspect_raw, o.inspect_ao};
+    if (!h.load(graph, o.overrides, keep, &error)) {
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
@@ -252,7 +267,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     std::printf("%-*s %7s %7s %7s %6s %6s %7s %7s %7s %7s %7s %6s %6s %5s %5s\n", name_width, "camera",
                 "rmse", "raw", "mae", "p99", "ssim", "interior", "edge", "border", "mean", "ref", "edge/i",
                 "bord/i", "nan", "inf");
-    std::vector<reference::AoMetrics> all, all_raw, floors;
+    std::vector<reference::AoMetrics> all, all_raw, floors, guards;
     std::vector<const NamedCamera*> views;
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
@@ -281,6 +296,33 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
             m.rmse_edge, m.rmse_border, m.mean, m.mean_reference, ratio(m.rmse_edge), ratio(m.rmse_border),
             (unsigned long long)m.nan_count, (unsigned long long)m.inf_count);
         all.push_back(m), all_raw.push_back(mr), views.push_back(&cams[c]);
+        if (o.guard > 1.0f) {
+            // The same camera with a wider field of view over more pixels, so the screen's pixels are
+            // the centre of the wider image (the same rays) and its AO sees geometry off screen.
+            const VkExtent2D e0 = h.extent();
+            const uint32_t W2 = guard_size(e0.width, o.guard), H2 = guard_size(e0.height, o.guard);
+            const uint32_t ox = (W2 - e0.width) / 2, oy = (H2 - e0.height) / 2;
+            scene::Camera wide = cams[c].camera;
+            wide.fov_y = float(2.0 * std::atan(std::tan(0.5 * double(wide.fov_y)) * double(H2) / double(e0.height)));
+            h.set_extent({W2, H2});
+            Image gao;
+            const bool ok = h.load(graph, o.overrides, keep, &error) && h.render(wide, &error) &&
+                            h.read_ao(o.inspect_ao, gao, &error);
+            h.set_extent(e0);
+            if (!ok || !h.load(graph, o.overrides, keep, &error)) {
+                std::fprintf(stderr, "shroud-aobench: --guard: %s\n", error.c_str());
+                return 1;
+            }
+            // The AO image may be smaller than the frame by a whole factor (half resolution).
+            const uint32_t f = std::max(1u, W2 / std::max(1u, gao.width));
+            const uint32_t cw = e0.width / f, ch = e0.height / f;
+            std::vector<float> crop(size_t(cw) * ch);
+            for (uint32_t y = 0; y < ch; ++y)
+                for (uint32_t x = 0; x < cw; ++x) crop[size_t(y) * cw + x] = gao.at(x + ox / f, y + oy / f);
+            guards.push_back(reference::compute_metrics(crop, cw, ch, ref, g.linear_depth, g.width, g.height));
+            std::printf("%-*s guard: rmse %.4f, mean %.4f (the centre of a %ux%u frame %.2fx as wide)\n",
+                        name_width, "", guards.back().rmse, guards.back().mean, W2, H2, double(o.guard));
+        }
         if (o.floor) {
             const reference::ViewInfo vi = h.view_info(cams[c].camera);
             scene::SceneData sheets;
@@ -337,6 +379,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     const ViewStats raw_stats = view_stats(all_raw, views);
     print_view_stats("RMS of the views' RMSE", view_stats(all, views), &raw_stats);
     if (o.floor) print_view_stats("depth layers traced, RMS of the views' RMSE", view_stats(floors, views));
+    if (o.guard > 1.0f) print_view_stats("with a guard band, RMS of the views' RMSE", view_stats(guards, views));
     if (o.suite) {
         std::vector<reference::AoMetrics> held;
         std::vector<const NamedCamera*> held_views;
