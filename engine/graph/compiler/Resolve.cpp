@@ -339,6 +339,17 @@ struct Resolver {
                     uses.push_back(unchecked);
                     continue;
                 }
+                // Built-in passes sample through float samplers (sampler2D): an integer image read
+                // that way is undefined (black on most drivers). Shader passes declare usampler2D.
+                if (u.access == Access::sampled && !t->from_shader && slot.formats.empty() && is_integer(*f)) {
+                    error(u.resource_loc, "pass '" + p.name + "', slot '" + u.slot + "': pass type '" +
+                                              t->name + "' samples it as floating point, but resource '" +
+                                              u.resource + "' has the integer format " + std::string(f->name) +
+                                              " (it would read as black); use a float, unorm or snorm format, "
+                                              "or read it in a shader pass with a usampler2D or isampler2D");
+                    uses.push_back(unchecked);
+                    continue;
+                }
                 if (!slot.formats.empty() &&
                     std::find(slot.formats.begin(), slot.formats.end(), f->vk) == slot.formats.end()) {
                     std::string known;
@@ -413,6 +424,28 @@ struct Resolver {
         }
     }
 
+    // `clear` applies where a pass first writes the resource as an attachment (its load op) and to
+    // history images before their first frame. A resource no pass binds as an attachment (a storage
+    // image) would silently keep whatever its writer leaves: an error at the clear.
+    void check_clears() {
+        for (uint32_t i = 0; i < desc.resources.size(); ++i) {
+            const ResourceDesc& r = desc.resources[i];
+            if (!r.clear || r.import == ImportKind::history) continue;
+            bool attachment = false, storage_write = false;
+            for (uint32_t k = g.use_begin[i]; k < g.use_begin[i + 1]; ++k) {
+                const Use& u = g.uses[g.uses_by_resource[k]];
+                attachment = attachment || is_attachment(u.access);
+                storage_write = storage_write || (access_writes(u.access) && !is_attachment(u.access));
+            }
+            if (storage_write && !attachment)
+                error(r.clear_loc, "resource '" + r.name +
+                                       "': 'clear' is applied when a pass writes it as a color or depth "
+                                       "attachment, and no pass does (storage images are not cleared); "
+                                       "remove 'clear' and write every texel in the pass, or import it as "
+                                       "a history, which is cleared before its first frame");
+        }
+    }
+
     // The uses of every resource, CSR, for the later phases' per-resource walks.
     void group_uses_by_resource() {
         const size_t nr = desc.resources.size();
@@ -434,6 +467,7 @@ ResolvedGraph resolve(const GraphDesc& desc, const PassRegistry& registry, const
     r.resolve_resources();
     r.resolve_passes();
     r.group_uses_by_resource();
+    r.check_clears();
     return graph;
 }
 

@@ -127,12 +127,14 @@ struct Reader {
         if (!t) return;
         r.format_loc = r.size_loc = r.import_loc = r.loc;
         const std::string where = "resource '" + name + "'";
+        SourceLoc scale_key, size_key; // line 0: not in the table
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
             if (ks == "format") {
                 get_string(v, where + ": 'format'", r.format);
                 r.format_loc = loc(v);
             } else if (ks == "scale") {
+                scale_key = loc(k, v);
                 r.size_loc = loc(v);
                 double sx = 0, sy = 0;
                 if (get_number(v, sx))
@@ -151,6 +153,7 @@ struct Reader {
                 r.scale_x = static_cast<float>(sx);
                 r.scale_y = static_cast<float>(sy);
             } else if (ks == "size") {
+                size_key = loc(k, v);
                 r.size_loc = loc(v);
                 const toml::array* a = v.as_array();
                 if (!a || a->size() != 2 || !a->get(0)->is_integer() || !a->get(1)->is_integer()) {
@@ -201,6 +204,12 @@ struct Reader {
             } else {
                 doc_or_unknown_key(k, v, where, "format, scale, size, clear, import, doc");
             }
+        }
+        // Both 'size' and 'scale': the one further down the file is the error (it would be ignored).
+        if (scale_key.line && size_key.line) {
+            const bool size_later = std::tie(size_key.line, size_key.column) > std::tie(scale_key.line, scale_key.column);
+            error(size_later ? size_key : scale_key,
+                  where + ": has both 'size' and 'scale'; keep one (size: texels, scale: relative to the output)");
         }
         ctx.desc.resources.push_back(std::move(r));
     }
