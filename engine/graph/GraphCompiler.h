@@ -35,8 +35,9 @@ bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileO
 
 // Warns, at each pass, about passes that `plain` runs and `plain` with its file's default view applied
 // culls, so the view a graph opens with never drops a pass the user added without a word (a debug
-// view asked for by name culls what it does not show by design). Returns how many; 0 when there is
-// no default view or either graph does not compile (the caller reports that).
+// view asked for by name culls what it does not show by design); and about passes that neither
+// `plain` nor any of its views runs (a pass added with nothing pointed at its result). Returns how
+// many; 0 when the graph does not compile (the caller reports that).
 uint32_t warn_view_culls(const GraphDesc& plain, const PassRegistry& registry, const CompileOptions& options,
                          Diagnostics& diags);
 

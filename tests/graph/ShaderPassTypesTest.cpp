@@ -262,6 +262,38 @@ TEST(ShaderPassTypes, AViewThatCullsAnAddedPassIsAWarning) {
     }
 }
 
+// fog.toml with neither its present rebind nor its view: no view of the file runs the fog pass, and
+// the plain graph does not either. Also a warning at the pass (before, only one of the two was).
+TEST(ShaderPassTypes, APassNothingRunsIsAWarning) {
+    std::ifstream in(std::string(SHROUD_GRAPHS_DIR) + "/fog.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t present = text.find("[passes.present]");
+    ASSERT_NE(present, std::string::npos);
+    GraphDesc desc;
+    Diagnostics diags;
+    ASSERT_TRUE(parse_graph_string(text.substr(0, present), std::string(SHROUD_GRAPHS_DIR) + "/fog_test.toml",
+                                   desc, diags))
+        << diags.format_all(desc.files);
+    PassRegistry registry;
+    const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+    ASSERT_TRUE(render::derive_shader_pass_types(desc, builtin_pass_registry(), options, registry, diags))
+        << diags.format_all(desc.files);
+    EXPECT_EQ(warn_view_culls(desc, registry, {}, diags), 1u);
+    ASSERT_EQ(diags.items().size(), 1u) << diags.format_all(desc.files);
+    EXPECT_EQ(diags.items()[0].severity, Severity::warning);
+    EXPECT_EQ(diags.items()[0].loc.line, 9u);
+    EXPECT_NE(diags.items()[0].message.find("pass 'fog' never runs"), std::string::npos)
+        << diags.items()[0].message;
+    // The passes sc2.toml declares and this file leaves unread are not the file's own: no word on them.
+    // Pointing one view at the fog's result is enough.
+    GraphDesc viewed;
+    Diagnostics quiet;
+    ASSERT_TRUE(parse_graph_string(text.substr(0, present) + "[views.fog]\nresource = \"fogged\"\n",
+                                   std::string(SHROUD_GRAPHS_DIR) + "/fog_test.toml", viewed, quiet));
+    ASSERT_TRUE(render::derive_shader_pass_types(viewed, builtin_pass_registry(), options, registry, quiet));
+    EXPECT_EQ(warn_view_culls(viewed, registry, {}, quiet), 0u) << quiet.format_all(viewed.files);
+}
+
 // Parameters may be the members of a uniform block instead of (or besides) push constants: the pass
 // writes them into a buffer of its own. One such block; a second is an error at its declaration.
 TEST(ShaderPassTypes, ParametersMayBeMembersOfAUniformBlock) {
