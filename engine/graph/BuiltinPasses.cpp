@@ -27,6 +27,7 @@ void add_ssao_types(PassRegistry& r) {
                 color_output("normals", kNormals,
                              "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)")},
            .params = {choice("cull", "back", {"back", "none"}, "face culling")},
+           .draws_scene = true,
            .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});
     r.add({.name = "back_depth",
            .queue = QueueKind::graphics,
@@ -39,6 +40,7 @@ void add_ssao_types(PassRegistry& r) {
                 color_output("back_depth", kLinearDepth,
                              "linear depth of the nearest back face behind the visible surface, world units; "
                              "0 where there is none (clear it to 0). Same size and format as front")},
+           .draws_scene = true,
            .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
                   "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
                   "behind a thin pole from one inside a wall."});
@@ -46,6 +48,7 @@ void add_ssao_types(PassRegistry& r) {
            .queue = QueueKind::graphics,
            .slots = {depth_output("depth", "depth buffer (reverse Z: clear it to 0)")},
            .params = {choice("cull", "back", {"back", "front", "none"}, "face culling")},
+           .draws_scene = true,
            .doc = "Draws the scene into a depth buffer only, with the scene passes' vertex shader and no "
                   "fragment shader: the geometry floor of a scene pass (a depth pre-pass, or a calibration "
                   "for benchmarks)."});
@@ -62,7 +65,17 @@ void add_ssao_types(PassRegistry& r) {
                    optional(sampled_input(
                        "back_depth", kLinearDepth,
                        "a back_depth pass's output; a sample behind the back face there is in free space "
-                       "and does not occlude. Unbound: every surface is infinitely thick (SC2)"))},
+                       "and does not occlude. Unbound: every surface is infinitely thick (SC2)")),
+                   optional(sampled_input(
+                       "guard_depth", kLinearDepth,
+                       "a guard band: the linear depth of a gbuffer pass drawn from a widened camera "
+                       "([cameras], kind widened). The samples read it (and guard_normals, "
+                       "guard_back_depth) instead of depth, so geometry just off screen occludes")),
+                   optional(sampled_input("guard_normals", kNormals,
+                                          "the widened camera's normals (with guard_depth)")),
+                   optional(sampled_input("guard_back_depth", kLinearDepth,
+                                          "the widened camera's back_depth (with guard_depth; back_depth "
+                                          "then stays unbound)"))},
          .params = concat(
              {integer("samples", 16, 1, 64, "samples per pixel"),
               number("radius", 0.5, 1e-4, 1e4, "radius of the sampling sphere, world units"),
@@ -164,6 +177,7 @@ void add_ssao_types(PassRegistry& r) {
                     number("ao_normal_threshold", 0.8, -1.0, 1.0,
                            "packed AO: texels whose normal has a smaller dot product with the pixel's get no "
                            "weight when upsampling")},
+         .draws_scene = true,
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,

@@ -152,7 +152,8 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
         const PlanPass& p = plan.passes[i];
         const PassTypeInfo& t = registry.type(p.type);
         s += "  " + std::to_string(i) + ". " + p.name + " [" + t.name + "] " +
-             (p.queue == QueueKind::compute ? "compute " : "graphics ") + extent_text(p.extent) + "\n";
+             (p.queue == QueueKind::compute ? "compute " : "graphics ") + extent_text(p.extent) +
+             (p.camera ? " camera " + plan.cameras[p.camera - 1].name : "") + "\n";
         for (const PlanBarrier& b : p.barriers) s += "       barrier " + barrier_text(plan, b) + "\n";
         for (size_t si = 0; si < p.slots.size(); ++si) {
             if (p.slots[si].resource == kNone) continue;
@@ -180,6 +181,10 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
              std::to_string(r.first_pass) + ".." + std::to_string(r.last_pass);
         if (r.memory_block != kNone) s += " block " + std::to_string(r.memory_block);
         s += " bytes " + std::to_string(r.bytes) + " final " + layout_name(r.final_state.layout) + "\n";
+    }
+    if (!plan.cameras.empty()) {
+        s += "cameras (" + std::to_string(plan.cameras.size()) + "):\n";
+        for (const PlanCamera& c : plan.cameras) s += "  " + c.name + " widened " + number_text(c.widen) + "\n";
     }
     s += "outputs:";
     for (uint32_t o : plan.outputs) s += " " + plan.resources[o].name;

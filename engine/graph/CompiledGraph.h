@@ -74,6 +74,14 @@ struct PlanPass {
     std::vector<PlanAttachment> colors;
     PlanAttachment depth;    // resource == kNone when the pass has no depth attachment
     VkExtent2D extent{0, 0}; // render area (graphics) or the size of the first written image (compute)
+    uint32_t camera = 0;     // scene passes: 0 the main camera, else CompiledGraph::cameras[camera - 1]
+};
+
+// A camera besides the main one that some pass of the plan draws from (GraphDesc::cameras).
+struct PlanCamera {
+    std::string name;
+    uint32_t desc_index = 0; // into GraphDesc::cameras
+    double widen = 1.0;      // kind "widened": the main camera's field of view this many times as wide
 };
 
 struct MemoryBlock {
@@ -93,6 +101,7 @@ struct CompiledGraph {
     std::vector<PlanResource> resources; // every resource some live pass uses, in declaration order
     std::vector<uint32_t> outputs;       // indices into resources
     std::vector<MemoryBlock> memory_blocks;
+    std::vector<PlanCamera> cameras;        // those some pass draws from, in declaration order
     std::vector<PlanBarrier> final_barriers; // after the last pass: the swapchain to PRESENT_SRC_KHR
     uint64_t transient_bytes_unaliased = 0;
     uint64_t transient_bytes_aliased = 0;

@@ -103,6 +103,7 @@ struct PassDesc {
     std::vector<SlotUse> uses;
     std::vector<ParamDesc> params;
     std::vector<NameRef> after; // explicit ordering: this pass runs after each named pass
+    NameRef camera;             // scene passes: the [cameras] entry it draws from; empty = the main camera
     bool side_effect = false;   // kept even when no output needs it
     bool enabled = true;        // a variant may switch a pass off; disabled passes do not exist
 };
@@ -125,6 +126,20 @@ struct ViewDesc {
     std::vector<std::pair<std::string, ParamDesc>> params; // (pass name, parameter)
 };
 
+// A camera besides the main one (`[cameras.name]`), for scene passes that draw from it (`camera =
+// "name"` on the pass). Each camera culls the scene and picks levels of detail for its own frustum; its
+// matrices fill the Frame block of the passes that draw from it.
+//   widened: the main camera with a field of view `widen` times as wide (the tangent of each
+//            half-angle scaled), the screen at its centre: a guard band for screen-space effects.
+struct CameraDesc {
+    std::string name;
+    SourceLoc loc;
+    std::string kind = "widened";
+    SourceLoc kind_loc;
+    double widen = 1.25;
+    SourceLoc widen_loc;
+};
+
 struct GraphDesc {
     std::vector<std::string> files; // SourceLoc::file indexes this; [0] is the top-level file
     std::vector<ResourceDesc> resources;
@@ -132,6 +147,7 @@ struct GraphDesc {
     std::vector<NameRef> outputs;
     SourceLoc outputs_loc;
     std::vector<ViewDesc> views;
+    std::vector<CameraDesc> cameras; // in declaration order (merged includes first)
     NameRef default_view; // empty name: no view applied
     SlotRef view_slot;    // `view_slot = "pass.slot"`: what views rebind unless they name their own
     // `jitter = true`: the projection moves by a sub-pixel offset each frame (Halton 2, 3), for passes

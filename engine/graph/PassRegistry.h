@@ -55,6 +55,9 @@ struct PassTypeInfo {
     std::vector<SlotInfo> slots;
     std::vector<ParamInfo> params;
     std::vector<ParamRule> rules;
+    // Draws the scene's meshes (GpuScene::draw): the pass may name a camera to draw from (`camera =
+    // "name"`, a [cameras] entry) instead of the main one.
+    bool draws_scene = false;
     std::string doc;
     // Graphics passes only: the pass begins its own render pass (a VkRenderPass, for libraries such
     // as Dear ImGui 1.86 that need one), so the executor records neither vkCmdBeginRendering nor the

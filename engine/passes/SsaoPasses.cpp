@@ -55,7 +55,7 @@ class SceneDrawPass : public render::PassWith<H> {
 
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
-        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::all, ctx.pass.camera);
     }
 
   protected:
@@ -76,7 +76,7 @@ class SceneDrawPass : public render::PassWith<H> {
         if (!pipeline_) return false;
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
             const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Instances", ctx.scene->instance_buffer(f)}};
+                                                     {"Instances", ctx.scene->instance_buffer(f, ctx.pass.camera)}};
             if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
                 return false;
         }
@@ -133,7 +133,7 @@ class BackDepthPass final : public SceneDrawPass<BackDepthHandles> {
 
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
-        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::skip_solid);
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::skip_solid, ctx.pass.camera);
     }
 
     bool setup(const SetupContext& ctx, std::string* error) override {
@@ -149,7 +149,8 @@ class BackDepthPass final : public SceneDrawPass<BackDepthHandles> {
 // ------------------------------------------------------------------------------------------------
 
 struct SsaoHandles : AoHandles {
-    render::Slot back_depth{this, "back_depth"};
+    render::Slot back_depth{this, "back_depth"}, guard_depth{this, "guard_depth"},
+        guard_normals{this, "guard_normals"}, guard_back_depth{this, "guard_back_depth"};
     render::Param<float> epsilon{this, "epsilon"}, full_threshold{this, "full_threshold"},
         no_threshold{this, "no_threshold"}, power{this, "power"}, normal_influence{this, "normal_influence"},
         far_boost{this, "far_boost"}, boost_pixels{this, "boost_pixels"}, thin_limit{this, "thin_limit"},
@@ -157,26 +158,66 @@ struct SsaoHandles : AoHandles {
     render::Param<bool> temporal_noise{this, "temporal_noise"};
 };
 
+// The field-of-view factor of the camera that drew `slot`'s image: the plan's pass writing it as a
+// colour attachment draws from that camera (1: the main camera). An error when no pass draws it.
+bool writer_widen(const SetupContext& ctx, const render::Slot& slot, float& widen, std::string* error) {
+    const uint32_t resource = ctx.pass.slots[slot.index()].resource;
+    for (const graph::PlanPass& writer : ctx.graph.passes)
+        for (const graph::PlanSlot& s : writer.slots)
+            if (s.resource == resource && s.access == graph::Access::color) {
+                widen = writer.camera ? float(ctx.graph.cameras[writer.camera - 1].widen) : 1.0f;
+                return true;
+            }
+    return fail(error, "slot " + std::string(slot.name()) + ": no pass of the graph draws its image (a gbuffer pass "
+                       "with camera = \"<a widened camera>\")");
+}
+
 class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
   public:
     using AoPass::AoPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const render::PassParams p = ctx.params();
-        const bool has_back = ctx.bound(h_.back_depth);
-        if (has_back && !same_size(ctx, h_.depth, h_.back_depth, error)) return false;
+        const bool guard = ctx.bound(h_.guard_depth);
+        float widen = 1.0f;
+        if (guard) {
+            if (!ctx.bound(h_.guard_normals))
+                return fail(error, "slot guard_depth is bound but guard_normals is not: the guard band's samples "
+                                   "read both (the G-buffer of one widened camera)");
+            if (ctx.bound(h_.back_depth))
+                return fail(error, "with a guard band the samples' thickness comes from guard_back_depth (drawn "
+                                   "by the same camera); leave back_depth unbound");
+            if (!same_size(ctx, h_.guard_depth, h_.guard_normals, error)) return false;
+            if (ctx.bound(h_.guard_back_depth) && !same_size(ctx, h_.guard_depth, h_.guard_back_depth, error))
+                return false;
+            if (!writer_widen(ctx, h_.guard_depth, widen, error)) return false;
+        } else if (ctx.bound(h_.guard_normals) || ctx.bound(h_.guard_back_depth)) {
+            return fail(error, "slots guard_normals and guard_back_depth need guard_depth bound too");
+        }
+        const bool has_back = guard ? ctx.bound(h_.guard_back_depth) : ctx.bound(h_.back_depth);
+        if (!guard && has_back && !same_size(ctx, h_.depth, h_.back_depth, error)) return false;
         const bool packed = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
-        const render::ImageBinding back = {"back_depth", ctx.image(h_.back_depth).view,
-                                           ctx.image(h_.back_depth).layout, ctx.nearest_sampler};
+        std::vector<render::ImageBinding> extra;
+        const auto bind = [&](const char* name, const render::Slot& slot) {
+            extra.push_back({name, ctx.image(slot).view, ctx.image(slot).layout, ctx.nearest_sampler});
+        };
+        if (guard) {
+            bind("guard_depth", h_.guard_depth);
+            bind("guard_normals", h_.guard_normals);
+            if (has_back) bind("guard_back_depth", h_.guard_back_depth);
+        } else if (has_back) {
+            bind("back_depth", h_.back_depth);
+        }
         if (!create(ctx, "ssao/ssao.frag",
                     {{"HAS_BACK_DEPTH", has_back ? "1" : "0"},
+                     {"GUARD", guard ? "1" : "0"},
                      {"PACKED", packed ? "1" : "0"},
                      {"FALLOFF_SQUARE", p[h_.power] == 2.0f ? "1" : "0"}},
                     "ssao", ssao_noise(static_cast<uint32_t>(p[h_.noise_size]), seed),
-                    ssao_kernel(shared::kSsaoMaxSamples, seed),
-                    has_back ? std::span(&back, 1) : std::span<const render::ImageBinding>(), error))
+                    ssao_kernel(shared::kSsaoMaxSamples, seed), extra, error))
             return false;
+        params_.guard_widen = widen;
         params_.epsilon = p[h_.epsilon];
         params_.full_threshold = p[h_.full_threshold];
         params_.no_threshold = p[h_.no_threshold];
@@ -354,7 +395,7 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
     void record(const RecordContext& ctx) override {
         bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
         push(ctx, program_, params_);
-        ctx.scene->draw(ctx.cmd, ctx.frame_slot);
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::all, ctx.pass.camera);
     }
 
   private:

@@ -73,11 +73,18 @@ GraphExecutor::GraphExecutor(vk::Context& context, const PassFactories& factorie
       linear_(vk::Sampler::linear_clamp(context)), nearest_(vk::Sampler::nearest_clamp(context)) {
     SHROUD_ASSERT(desc_.frames_in_flight >= 1 && desc_.frames_in_flight <= kMaxFramesInFlight,
                   "frames in flight out of range (passes keep per-frame arrays of kMaxFramesInFlight)");
-    for (uint32_t i = 0; i < desc_.frames_in_flight; ++i) {
-        const std::string name = "frame uniforms " + std::to_string(i);
+    add_frame_buffers(1);
+}
+
+void GraphExecutor::add_frame_buffers(uint32_t cameras) {
+    // Grow only: a build that fails keeps the previous graph, whose passes hold these buffers.
+    while (frame_buffers_.size() < size_t(cameras) * desc_.frames_in_flight) {
+        const size_t i = frame_buffers_.size();
+        const std::string name = "frame uniforms " + std::to_string(i % desc_.frames_in_flight) +
+                                 (i < desc_.frames_in_flight ? "" : ", camera " + std::to_string(i / desc_.frames_in_flight));
         frame_buffers_.push_back(
-            vk::Buffer::create(context, {sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
-                                         vk::BufferMemory::host_upload, name.c_str()}));
+            vk::Buffer::create(vk_, {sizeof(FrameData), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT,
+                                     vk::BufferMemory::host_upload, name.c_str()}));
         *static_cast<FrameData*>(frame_buffers_.back().mapped()) = FrameData{};
         frame_buffer_handles_.push_back(frame_buffers_.back().buffer());
     }
@@ -401,6 +408,7 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             }
             b.slots[i].push_back(bi);
         }
+        add_frame_buffers(uint32_t(plan.cameras.size()) + 1);
         std::unique_ptr<Pass> pass = factory(b.registry, p.type)();
         SetupContext ctx{vk_,
                          shaders_,
@@ -412,7 +420,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                          nearest_.sampler(),
                          scene,
                          desc_.frames_in_flight,
-                         frame_buffer_handles_};
+                         std::span(frame_buffer_handles_).subspan(size_t(p.camera) * desc_.frames_in_flight,
+                                                                  desc_.frames_in_flight)};
         std::string pass_error;
         if (!pass->setup(ctx, &pass_error)) {
             if (error)
@@ -426,12 +435,15 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
     return true;
 }
 
-void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame) {
+void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame,
+                           std::span<const FrameData> cameras) {
     SHROUD_ASSERT(current_, "record() before a successful build()");
     Built& b = *current_;
     const graph::CompiledGraph& plan = b.plan;
     SHROUD_ASSERT(frame_slot < desc_.frames_in_flight, "frame slot out of range");
     if (frame) *static_cast<FrameData*>(frame_buffers_[frame_slot].mapped()) = *frame;
+    for (size_t c = 0; c < cameras.size() && c < plan.cameras.size(); ++c)
+        *static_cast<FrameData*>(frame_buffers_[(c + 1) * desc_.frames_in_flight + frame_slot].mapped()) = cameras[c];
     for (size_t i = 0; i < b.barriers.size(); ++i)
         b.barriers[i].image = b.current[b.barrier_resource[i]].image;
     for (size_t i = 0; i < b.attachments.size(); ++i)

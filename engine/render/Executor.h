@@ -19,6 +19,7 @@
 
 #include <memory>
 #include <string>
+#include <span>
 #include <vector>
 
 namespace shroud::render {
@@ -65,7 +66,10 @@ class GraphExecutor {
     // Records the whole graph. `frame_slot` (0..frames_in_flight-1) selects the timestamp queries and
     // the copy of the frame uniforms, which `frame` (when not null) is written into before recording:
     // the caller must have waited for the GPU to finish the slot's previous frame.
-    void record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame = nullptr);
+    // `cameras`: the Frame of each of the plan's cameras (CompiledGraph::cameras), for the passes that
+    // draw from them; the main camera's is `frame`.
+    void record(VkCommandBuffer cmd, uint32_t frame_slot, const FrameData* frame = nullptr,
+                std::span<const FrameData> cameras = {});
     uint32_t frames_in_flight() const { return desc_.frames_in_flight; }
 
     // GPU milliseconds per pass (plan order) of the frame last recorded in `frame_slot`, once the GPU
@@ -89,7 +93,9 @@ class GraphExecutor {
     ShaderLibrary& shaders_;
     ExecutorDesc desc_;
     vk::Sampler linear_, nearest_;
-    std::vector<vk::Buffer> frame_buffers_; // one FrameData uniform buffer per frame slot
+    // One FrameData uniform buffer per camera (0: the main one) and frame slot: [camera * frames + slot].
+    void add_frame_buffers(uint32_t cameras);
+    std::vector<vk::Buffer> frame_buffers_;
     std::vector<VkBuffer> frame_buffer_handles_;
     std::unique_ptr<Built> current_;
 };

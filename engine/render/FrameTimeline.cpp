@@ -75,4 +75,21 @@ FrameData FrameTimeline::next(const scene::Camera& camera, const scene::Light& l
     return f;
 }
 
+FrameData widened(const FrameData& f, float widen) {
+    FrameData w = f;
+    const glm::mat4 squeeze = glm::scale(glm::mat4(1.0f), glm::vec3(1.0f / widen, 1.0f / widen, 1.0f));
+    w.proj = squeeze * f.proj;
+    w.view_proj = squeeze * f.view_proj;
+    w.inv_proj = glm::inverse(w.proj);
+    w.proj_scale.x = f.proj_scale.x * widen;
+    w.proj_scale.y = f.proj_scale.y * widen;
+    w.prev_proj = squeeze * f.prev_proj;
+    w.prev_view_proj = squeeze * f.prev_view_proj;
+    w.reproject = squeeze * f.reproject;
+    w.proj_unjittered = squeeze * f.proj_unjittered;
+    w.jitter.z = f.jitter.z / widen;
+    w.jitter.w = f.jitter.w / widen;
+    return w;
+}
+
 } // namespace shroud::render

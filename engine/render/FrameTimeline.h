@@ -40,4 +40,10 @@ class FrameTimeline {
     glm::mat4 previous_view_{1.0f}, previous_proj_{1.0f};
 };
 
+// A graph camera of kind "widened" (graph::CameraDesc): `f` with its field of view `widen` times as
+// wide, the same eye and view (clip x and y divided by widen in every projection, proj_scale.xy and the
+// NDC jitter scaled to match). The screen is the centre 1 / widen of its image on each axis: a view-space
+// point at screen uv is at 0.5 + (uv - 0.5) / widen in the widened camera's image.
+FrameData widened(const FrameData& f, float widen);
+
 } // namespace shroud::render

@@ -204,6 +204,7 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
 
     const uint32_t capacity = std::max(
         {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
+    scene->frames_ = frames_in_flight;
     scene->slots_.resize(frames_in_flight);
     scene->mesh_cursor_.resize(kKeysPerMesh * data.meshes.size());
     for (uint32_t f = 0; f < frames_in_flight; ++f) {
@@ -217,6 +218,31 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
 }
 
 GpuScene::~GpuScene() = default;
+
+bool GpuScene::add_cameras(uint32_t cameras, std::string* error) {
+    const uint32_t capacity = slots_.empty() ? 1u : slots_[0].capacity;
+    while (slots_.size() < size_t(cameras) * frames_) {
+        const uint32_t s = static_cast<uint32_t>(slots_.size());
+        slots_.emplace_back();
+        slots_[s].batches.reserve(kKeysPerMesh * data_.meshes.size());
+        if (grow(s, capacity) != VK_SUCCESS) {
+            slots_.pop_back();
+            if (error)
+                *error += "out of device memory for a camera's instance buffer (" +
+                          std::to_string(VkDeviceSize{capacity} * sizeof(InstanceData)) + " bytes)\n";
+            return false;
+        }
+        slots_[s].generation = 0;
+        fill(s, data_.instances, nullptr, {});
+    }
+    return true;
+}
+
+uint32_t GpuScene::index(uint32_t frame_slot, uint32_t camera) const {
+    SHROUD_ASSERT(frame_slot < frames_ && size_t(camera) * frames_ + frame_slot < slots_.size(),
+                  "GpuScene: frame slot or camera out of range (add_cameras)");
+    return camera * frames_ + frame_slot;
+}
 
 VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
     Slot& slot = slots_[frame_slot];
@@ -238,8 +264,8 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
 }
 
 uint32_t GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                          const glm::mat4& view_proj, const LodSelection& lod) {
-    return fill(frame_slot, instances, &view_proj, lod);
+                          const glm::mat4& view_proj, const LodSelection& lod, uint32_t camera) {
+    return fill(index(frame_slot, camera), instances, &view_proj, lod);
 }
 
 uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
@@ -322,9 +348,8 @@ uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> in
     return static_cast<uint32_t>(instances.size()) - count;
 }
 
-void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::draw: frame_slot out of range");
-    const Slot& slot = slots_[frame_slot];
+void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter, uint32_t camera) const {
+    const Slot& slot = slots_[index(frame_slot, camera)];
     if (slot.batches.empty()) {
         return;
     }
@@ -354,8 +379,8 @@ const GpuScene::Slot& GpuScene::slot(uint32_t frame_slot) const {
     return slots_[frame_slot];
 }
 
-VkBuffer GpuScene::instance_buffer(uint32_t frame_slot) const {
-    return slot(frame_slot).instances.buffer();
+VkBuffer GpuScene::instance_buffer(uint32_t frame_slot, uint32_t camera) const {
+    return slots_[index(frame_slot, camera)].instances.buffer();
 }
 
 VkDeviceSize GpuScene::instance_buffer_size(uint32_t frame_slot) const {

@@ -65,8 +65,16 @@ class GpuScene {
     // hold instance_buffer(frame_slot) must then be rewritten. When the larger buffer cannot be
     // allocated (out of device memory) the slot keeps its buffer and the instances past its capacity
     // are left out: returns how many, 0 when all were considered.
+    //
+    // `camera`: the cameras besides the main one (a graph's [cameras], add_cameras()) cull and pick
+    // levels into instance buffers of their own; 0 is the main camera.
     uint32_t update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                    const glm::mat4& view_proj, const LodSelection& lod = {});
+                    const glm::mat4& view_proj, const LodSelection& lod = {}, uint32_t camera = 0);
+
+    // Instance buffers for `cameras` cameras in all (the main one included) in every frame slot,
+    // filled unculled; grow-only. False (and `error`) when out of device memory.
+    bool add_cameras(uint32_t cameras, std::string* error);
+    uint32_t cameras() const { return frames_ ? static_cast<uint32_t>(slots_.size()) / frames_ : 0; }
 
     // Binds vertex buffer 0 and the index buffer (uint32) and issues one vkCmdDrawIndexed per batch of
     // the slot's last update(), with firstInstance = the batch's first element in the instance buffer
@@ -76,9 +84,11 @@ class GpuScene {
     // determinant) are batched apart and drawn with a clockwise front face (glTF 2.0, "Meshes"), so
     // the pipeline must have a dynamic front face (GraphicsPipelineDesc::dynamic_front_face).
     // `filter` leaves out the batches of solid meshes (for the back-face thickness pass).
-    void draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter = DrawFilter::all) const;
+    // `camera`: whose culled instances (update()'s camera).
+    void draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter = DrawFilter::all,
+              uint32_t camera = 0) const;
 
-    VkBuffer instance_buffer(uint32_t frame_slot) const;
+    VkBuffer instance_buffer(uint32_t frame_slot, uint32_t camera = 0) const;
     VkDeviceSize instance_buffer_size(uint32_t frame_slot) const;   // bytes of the whole buffer
     uint32_t instance_capacity(uint32_t frame_slot) const;          // elements
     uint64_t instance_buffer_generation(uint32_t frame_slot) const; // starts at 0, +1 per growth
@@ -87,7 +97,7 @@ class GpuScene {
     const shared::InstanceData* mapped_instances(uint32_t frame_slot) const;
     VkBuffer vertex_buffer() const { return vertices_.buffer(); }
     VkBuffer index_buffer() const { return indices_.buffer(); }
-    uint32_t frames_in_flight() const { return static_cast<uint32_t>(slots_.size()); }
+    uint32_t frames_in_flight() const { return frames_; }
 
     // Binding 0: scene::Vertex, per vertex. Locations 0 position vec3, 1 normal vec3, 2 uv vec2.
     static std::span<const VkVertexInputBindingDescription> vertex_bindings();
@@ -125,6 +135,8 @@ class GpuScene {
     GpuScene(vk::Context& context, scene::SceneData data) : context_(context), data_(std::move(data)) {}
     // The slot of `frame_slot`, asserted to exist: what every per-slot accessor reads.
     const Slot& slot(uint32_t frame_slot) const;
+    // The slot of (frame_slot, camera) in slots_, asserted to exist.
+    uint32_t index(uint32_t frame_slot, uint32_t camera) const;
     VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
     uint32_t fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
@@ -134,7 +146,8 @@ class GpuScene {
     scene::SceneData data_;
     vk::Buffer vertices_;
     vk::Buffer indices_;
-    std::vector<Slot> slots_;
+    uint32_t frames_ = 0;
+    std::vector<Slot> slots_; // [camera * frames_ + frame_slot]
     // Scratch of update(), sized at creation and when the instance count grows.
     std::vector<uint32_t> mesh_cursor_; // per batch key ((mesh * (kMaxLods + 1) + level) * 2 + mirrored)
     std::vector<uint32_t> visible_;     // per input instance: its batch key, or UINT32_MAX when culled

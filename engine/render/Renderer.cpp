@@ -81,6 +81,8 @@ bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& o
     // A build that runs out of memory (host or device) fails like any other: the graph that ran keeps
     // running (the executor installs a graph only once all of it was built).
     try {
+        // Instance buffers for every camera the graph declares, before its passes bind them.
+        if (gpu_scene_ && !gpu_scene_->add_cameras(uint32_t(desc.cameras.size()) + 1, error)) return false;
         const bool built = executor_->build(desc, co, diags, error, gpu_scene_.get());
         attempt_files_ = executor_->attempt_files();
         if (!built) return false;
@@ -124,8 +126,19 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
         lod.max_error_pixels = lod_error_pixels_;
         instances_left_out_ = gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
+        // The graph's other cameras cull and pick levels for their own frusta (their levels keep the
+        // main camera's pixel size).
+        static const std::vector<graph::PlanCamera> kNoCameras;
+        const std::vector<graph::PlanCamera>& cameras = executor_->valid() ? executor_->plan().cameras : kNoCameras;
+        camera_frames_.resize(cameras.size());
+        for (size_t c = 0; c < cameras.size(); ++c) {
+            camera_frames_[c] = widened(f, float(cameras[c].widen));
+            instances_left_out_ = std::max(
+                instances_left_out_,
+                gpu_scene_->update(frame_slot, relative_, camera_frames_[c].view_proj, lod, uint32_t(c) + 1));
+        }
     }
-    executor_->record(cmd, frame_slot, &f);
+    executor_->record(cmd, frame_slot, &f, camera_frames_);
 }
 
 bool Renderer::render_offscreen(const scene::Camera& camera, std::vector<uint8_t>& rgba, std::string* error) {

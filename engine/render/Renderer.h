@@ -101,6 +101,7 @@ class Renderer {
     std::unique_ptr<scene::SceneData> scene_data_;
     std::unique_ptr<GpuScene> gpu_scene_;
     std::vector<scene::Instance> relative_; // camera-relative instances, reused every frame
+    std::vector<FrameData> camera_frames_;  // the plan's other cameras' uniforms, this frame
     GraphOptions options_;
     std::vector<std::string> files_;
     std::vector<std::string> attempt_files_;

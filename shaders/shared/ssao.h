@@ -43,6 +43,10 @@ struct SsaoParams {
     // 1: every frame turns the random normals by its own uniformly random rotation (from the frame
     // index, Frame.temporal.x), so frames accumulated over time converge; 0: the same every frame.
     uint temporal_noise;
+    // Guard band (the GUARD define): the samples read a G-buffer drawn by a widened camera (the main
+    // camera's field of view this many times as wide, the screen at its centre), so geometry just off
+    // screen occludes. 1 without one.
+    float guard_widen;
 };
 
 // blur.frag: a depth- and normal-aware Gaussian, X, Y or 2D.
@@ -88,7 +92,7 @@ struct ViewParams {
 SHROUD_SHARED_END
 
 #ifdef __cplusplus
-static_assert(sizeof(shroud::shared::SsaoParams) == 68);
+static_assert(sizeof(shroud::shared::SsaoParams) == 72);
 static_assert(sizeof(shroud::shared::BlurParams) == 48);
 static_assert(sizeof(shroud::shared::ViewParams) == 16);
 static_assert(sizeof(shroud::shared::PackedBlurParams) == 16);

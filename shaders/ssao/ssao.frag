@@ -14,7 +14,9 @@
 // the back face of the object it projects onto is in free space and does not occlude, so thin poles,
 // rails and pickets no longer darken everything behind them within the radius; an object thicker than
 // thin_limit * radius counts as solid (steps and walls built of touching boxes have back faces inside).
-// Robustness: sky pixels give 1; samples off screen or behind the camera are skipped; the projected
+// Guard band (GUARD): the samples read a G-buffer drawn by a widened camera (graph [cameras]), so what
+// stands just off screen occludes; without one, samples off screen are skipped.
+// Robustness: sky pixels give 1; samples off the image or behind the camera are skipped; the projected
 // radius is clamped to max_radius_pixels; a random normal parallel to the surface normal is fine
 // (reflect() only needs it to be unit length).
 #include "shared/frame.glsl"
@@ -29,7 +31,18 @@ layout(set = 0, binding = 4, std140) uniform Kernel { vec4 offsets[kSsaoMaxSampl
 #ifndef HAS_BACK_DEPTH
 #define HAS_BACK_DEPTH 0
 #endif
+#ifndef GUARD
+#define GUARD 0
+#endif
+#if GUARD
+// A guard band: the samples read the G-buffer (and back faces) of a camera whose field of view is
+// p.guard_widen times the screen's, the screen at its centre; the pixel itself still reads the screen's.
+layout(set = 0, binding = 6) uniform sampler2D guard_depth;
+layout(set = 0, binding = 7) uniform sampler2D guard_normals;
 #if HAS_BACK_DEPTH
+layout(set = 0, binding = 8) uniform sampler2D guard_back_depth;
+#endif
+#elif HAS_BACK_DEPTH
 layout(set = 0, binding = 5) uniform sampler2D back_depth;
 #endif
 #ifndef PACKED
@@ -112,6 +125,14 @@ void main() {
     const float plane_z = dot(frame.proj_scale.xy * (1.0 / vec2(full) - 1.0), normal.xy) - normal.z;
     const float plane_w = dot(pos, normal);
 
+#if GUARD
+    // Screen pixels to the guard image's pixels: uv_g = 0.5 + (uv - 0.5) / widen.
+    const ivec2 guard_size = textureSize(guard_depth, 0);
+    const vec2 to_guard = vec2(guard_size) / (vec2(full) * p.guard_widen);
+    const vec2 guard_centre = 0.5 * vec2(guard_size);
+    // ...and back: the screen texel coordinate (continuous) of a guard texel's centre.
+    const vec2 guard_to_screen = vec2(full) * p.guard_widen / vec2(guard_size);
+#endif
     float occlusion = 0.0, valid = 0.0;
     const uint count = min(p.sample_count, kSsaoMaxSamples);
     for (uint i = 0u; i < count; ++i) {
@@ -119,17 +140,34 @@ void main() {
         offset = dot(offset, normal) < 0.0 ? -offset : offset;
         const vec3 s = pos + offset * radius;
         const vec2 sp = s.xy * (to_pixels / max(-s.z, 1e-6)) + centre;
+#if GUARD
+        const vec2 gp = (sp - centre) * to_guard + guard_centre;
+        const bool inside =
+            -s.z > 1e-6 && all(greaterThanEqual(gp, vec2(0.0))) && all(lessThan(gp, vec2(guard_size)));
+        const ivec2 gt = clamp(ivec2(gp), ivec2(0), guard_size - 1);
+        const float scene_depth = texelFetch(guard_depth, gt, 0).r;
+        const vec2 st = (vec2(gt) + 0.5 - guard_centre) * guard_to_screen + centre - 0.5;
+#else
         const bool inside = -s.z > 1e-6 && all(greaterThanEqual(sp, vec2(0.0))) && all(lessThan(sp, vec2(full)));
         const ivec2 st = clamp(ivec2(sp), ivec2(0), full - 1);
         const float scene_depth = texelFetch(linear_depth, st, 0).r;
+#endif
         valid += inside ? 1.0 : 0.0;
         float occ = occlusion_function((-s.z - scene_depth) * inv_radius, inv_range);
         occ = inside && scene_depth > 0.0 ? occ : 0.0;
-#if HAS_BACK_DEPTH
+#if HAS_BACK_DEPTH && GUARD
+        const float back = texelFetch(guard_back_depth, gt, 0).r;
+#elif HAS_BACK_DEPTH
         const float back = texelFetch(back_depth, st, 0).r;
+#endif
+#if HAS_BACK_DEPTH
         occ = (back >= scene_depth && back - scene_depth < thin && -s.z > back + back_margin) ? 0.0 : occ;
 #endif
+#if GUARD
+        const vec3 sample_normal = oct_decode(texelFetch(guard_normals, gt, 0).xy);
+#else
         const vec3 sample_normal = oct_decode(texelFetch(normals, st, 0).xy);
+#endif
         // How far the surface seen at the sample lies in front of this pixel's tangent plane: 0 for the
         // pixel's own plane (the normal term applies in full), 1 past the band (it does not).
         const float height = scene_depth * (dot(vec2(st), plane_xy) + plane_z) - plane_w;

@@ -1,6 +1,7 @@
 // Hard cases of screen-space AO (issue: speed against error), on lavapipe with the Khronos
 // validation layer on and zero messages asserted. Each test has a numerical bound; the numbers are
 // also printed so docs/AOBENCH.md can quote them. Resolutions are small to keep the suite fast.
+#include "engine/scene/MeshBuilders.h"
 #include "engine/scene/TestScenes.h"
 #include "tests/support/GeometryAo.h"
 #include "tests/support/ValidatedGpuTest.h"
@@ -595,4 +596,83 @@ TEST_F(AoHardCases, GtaoIsFiniteAndLeavesAnOpenPlaneUnoccluded) {
     float darkest = 1.0f;
     for (float v : raws["0.0001"].v) darkest = std::min(darkest, v);
     EXPECT_GE(darkest, 0.95f);
+}
+
+namespace {
+
+// A floor seen from a camera 1 unit above it looking level along -Z, and a 0.6 cube standing on it
+// just outside the right edge of the screen (every corner beyond the frustum's right plane), near
+// enough that the floor at the screen's right edge lies within the AO radius of it.
+scene::SceneData cube_off_screen_scene() {
+    scene::SceneData s = scene::plane_scene();
+    s.camera.position = glm::dvec3(0.0, 1.0, 0.0);
+    s.camera.target = glm::dvec3(0.0, 1.0, -1.0);
+    s.camera.far = 200.0f;
+    // The right plane at 16:9 is x = tan(fov_y / 2) * 16 / 9 * depth; the cube spans depths 2.7 to 3.3.
+    const double right = std::tan(0.5 * double(s.camera.fov_y)) * 16.0 / 9.0;
+    const float x_min = float(right * 3.3 + 0.05);
+    const scene::MeshData cube = scene::build_box(glm::vec3(0.6f));
+    const uint32_t mesh = s.add_mesh("cube", cube.vertices, cube.indices);
+    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(x_min + 0.3f, 0.3f, -3.0f)),
+                           {0.8f, 0.8f, 0.8f, 1.0f}});
+    return s;
+}
+
+// Texels of an octahedral view-space normal image whose x is below -0.9 (facing left: the cube's
+// left face), in columns from `first_column` on.
+uint32_t left_facing(const aobench::Image& normals, uint32_t first_column) {
+    uint32_t n = 0;
+    for (uint32_t y = 0; y < normals.height; ++y)
+        for (uint32_t x = first_column; x < normals.width; ++x)
+            n += reference::oct_decode(normals.at(x, y, 0), normals.at(x, y, 1)).x < -0.9;
+    return n;
+}
+
+} // namespace
+
+// A camera of the graph's own (sc2_guard.toml's `guard`, widened 1.25 times) culls for its own frustum
+// and draws with its own matrices: the cube just off screen, which the main camera culls, is in the
+// guard G-buffer's right margin and not on the screen.
+TEST_F(AoHardCases, AWidenedCameraDrawsWhatTheScreenCulls) {
+    const scene::SceneData s = cube_off_screen_scene();
+    ASSERT_TRUE(render(s, "sc2_guard.toml", {256, 144}, {"linear_depth", "normals", "guard_normals", "ao"}));
+    const Image screen = read("normals"), guard = read("guard_normals");
+    ASSERT_EQ(guard.width, 160u);
+    ASSERT_EQ(guard.height, 90u);
+    const uint32_t on_screen = left_facing(screen, 0), in_margin = left_facing(guard, 144);
+    std::printf("[aobench] cube off screen: %u left-facing screen pixels, %u in the guard band's right margin\n",
+                on_screen, in_margin);
+    EXPECT_EQ(on_screen, 0u);
+    EXPECT_GE(in_margin, 20u);
+    EXPECT_EQ(h_->renderer().executor().plan().cameras.size(), 1u);
+}
+
+// What the guard band is for: the floor at the screen's right edge, beside the cube off screen, is
+// occluded as in the reference; without the guard band its samples off screen are skipped.
+TEST_F(AoHardCases, TheGuardBandOccludesFromOffScreen) {
+    const scene::SceneData s = cube_off_screen_scene();
+    double err[2] = {0, 0}, occ[2] = {0, 0}, occ_ref = 0;
+    const char* graphs[2] = {"sc2.toml", "sc2_guard.toml"};
+    for (int i = 0; i < 2; ++i) {
+        ASSERT_TRUE(render(s, graphs[i], {256, 144}, {"linear_depth", "normals", "ao"}));
+        const Image ao = read("ao");
+        const reference::GBuffer g = gbuffer();
+        const std::vector<float> ref = reference_ao(s, g);
+        // The last 16 columns, the floor at the cube's depths (2.7 to 3.3, and a radius around).
+        double sum = 0, sum_ref = 0;
+        uint32_t n = 0;
+        for (uint32_t y = 0; y < g.height; ++y)
+            for (uint32_t x = g.width - 16; x < g.width; ++x) {
+                const size_t p = size_t(y) * g.width + x;
+                if (!(g.linear_depth[p] > 2.4f && g.linear_depth[p] < 3.8f)) continue;
+                sum += 1.0 - double(ao.v[p]), sum_ref += 1.0 - double(ref[p]), ++n;
+            }
+        ASSERT_GT(n, 100u);
+        occ[i] = sum / n, occ_ref = sum_ref / n, err[i] = std::abs(occ[i] - occ_ref);
+        std::printf("[aobench] floor beside a cube off screen, %s: occlusion %.4f, reference %.4f\n", graphs[i],
+                    occ[i], occ_ref);
+    }
+    EXPECT_GT(occ_ref, 0.02);
+    EXPECT_LT(err[1], 0.5 * err[0]);
+    EXPECT_GT(occ[1], 0.5 * occ_ref);
 }

@@ -544,9 +544,9 @@ std::unique_ptr<render::Pass> no_pass() {
 TEST(PassRegistration, ADeclaredTypeWithoutAnImplementationIsNamed) {
     EXPECT_EQ(render::builtin_pass_factories().missing(), "");
     render::PassFactories partial(test_registry());
-    EXPECT_EQ(partial.missing(), "draw, comp, tinted, narrow, fsread, vsdraw");
+    EXPECT_EQ(partial.missing(), "draw, comp, tinted, narrow, fsread, vsdraw, scene");
     partial.set("draw", &no_pass);
-    EXPECT_EQ(partial.missing(), "comp, tinted, narrow, fsread, vsdraw");
+    EXPECT_EQ(partial.missing(), "comp, tinted, narrow, fsread, vsdraw, scene");
 }
 
 } // namespace

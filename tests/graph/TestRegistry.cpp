@@ -80,6 +80,11 @@ PassRegistry make_test_registry() {
            .slots = {{.name = "out", .accesses = kColor},
                      {.name = "v0", .accesses = kSampled, .required = false, .stages = kVertexAndFragment}},
            .doc = "graphics pass that samples in the vertex shader too"});
+    r.add({.name = "scene",
+           .queue = QueueKind::graphics,
+           .slots = {optional("c0", kColor), optional("depth", kDepth)},
+           .draws_scene = true,
+           .doc = "graphics pass that draws the scene (may name a camera)"});
     return r;
 }
 

@@ -49,6 +49,7 @@ struct ResolvedGraph {
     std::vector<uint32_t> pass_type_index;
     std::vector<std::vector<PlanSlot>> pass_slots;    // PlanSlot::resource: a GraphDesc index
     std::vector<std::vector<ParamValue>> pass_params; // defaults filled in, typed
+    std::vector<uint32_t> pass_camera;                // 0: the main camera, else GraphDesc::cameras index + 1
 
     // Uses grouped by pass in live order (uses that fail a check are kept, without a slot, so that
     // the edges stay right), and the same uses grouped by resource (CSR: the uses of resource r are

@@ -234,6 +234,7 @@ struct Resolver {
         g.pass_type_index.assign(n, 0);
         g.pass_slots.assign(n, {});
         g.pass_params.assign(n, {});
+        g.pass_camera.assign(n, 0);
         g.pass_by_name.reserve(n);
         for (uint32_t lp = 0; lp < n; ++lp) {
             const PassDesc& p = desc.passes[g.live[lp]];
@@ -262,6 +263,7 @@ struct Resolver {
                                         "shader (fullscreen, compute); type '" +
                                         t->name + "' has its own");
             }
+            if (!p.camera.name.empty()) resolve_camera(lp, p, t);
             g.pass_type[lp] = t;
             g.pass_type_index[lp] = type_index;
             if (t) {
@@ -269,6 +271,27 @@ struct Resolver {
                 resolve_params(lp, p, *t);
             }
             resolve_uses(lp, p, t);
+        }
+    }
+
+    // `camera = "name"`: a [cameras] entry, on a pass type that draws the scene.
+    void resolve_camera(uint32_t lp, const PassDesc& p, const PassTypeInfo* t) {
+        std::vector<std::string_view> names;
+        for (uint32_t c = 0; c < desc.cameras.size(); ++c) {
+            if (desc.cameras[c].name == p.camera.name) g.pass_camera[lp] = c + 1;
+            names.push_back(desc.cameras[c].name);
+        }
+        if (g.pass_camera[lp] == 0) {
+            std::string known;
+            for (std::string_view n : names) known += (known.empty() ? "" : ", ") + std::string(n);
+            error(p.camera.loc, "pass '" + p.name + "': no camera '" + p.camera.name + "'" +
+                                    suggestion(p.camera.name, names) +
+                                    (known.empty() ? "; declare it as [cameras." + p.camera.name + "]"
+                                                   : "; the graph's cameras are: " + known));
+        } else if (t && !t->draws_scene) {
+            error(p.camera.loc, "pass '" + p.name + "': pass type '" + t->name +
+                                    "' does not draw the scene, so it has no camera to choose; 'camera' is for "
+                                    "scene passes (gbuffer, back_depth, depth_only, phong)");
         }
     }
 

@@ -277,6 +277,9 @@ struct Reader {
                 p.shader_loc = loc(v);
             } else if (ks == "after") {
                 names(v, where + ": 'after'", p.after);
+            } else if (ks == "camera") {
+                p.camera.loc = loc(v);
+                get_string(v, where + ": 'camera'", p.camera.name);
             } else if (ks == "side_effect") {
                 get_bool(v, where + ": 'side_effect'", p.side_effect);
             } else if (ks == "enabled") {
@@ -285,7 +288,7 @@ struct Reader {
                 doc_or_unknown_key(
                     k, v, where,
                     "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
-                    "after, side_effect, enabled, doc");
+                    "camera, after, side_effect, enabled, doc");
             }
         }
         if (!has_type && p.type.empty())
@@ -336,10 +339,38 @@ struct Reader {
         ctx.desc.views.push_back(std::move(vd));
     }
 
+    void camera(const std::string& name, const toml::key& key, const toml::node& node) {
+        CameraDesc c;
+        const toml::table* t = open_entry("camera", "cameras", name, key, node, c);
+        if (!t) return;
+        c.kind_loc = c.widen_loc = c.loc;
+        const std::string where = "camera '" + name + "'";
+        for (auto&& [k, v] : *t) {
+            const std::string_view ks = k.str();
+            if (ks == "kind") {
+                c.kind_loc = loc(v);
+                if (get_string(v, where + ": 'kind'", c.kind) && c.kind != "widened")
+                    error(loc(v), where + ": unknown kind '" + c.kind +
+                                      "'; expected widened (the main camera with a wider field of view)");
+            } else if (ks == "widen") {
+                c.widen_loc = loc(v);
+                double w = 0;
+                if (!get_number(v, w) || !(w >= 1.0 && w <= 4.0))
+                    error(loc(v), where + ": 'widen' must be a number from 1 to 4: how many times the "
+                                          "main camera's field of view (the tangent of each half-angle)");
+                else
+                    c.widen = w;
+            } else {
+                doc_or_unknown_key(k, v, where, "kind, widen, doc");
+            }
+        }
+        ctx.desc.cameras.push_back(std::move(c));
+    }
+
     void graph(const toml::table& root) {
         for (auto&& [k, v] : root) {
             const std::string_view ks = k.str();
-            if (ks == "resources" || ks == "passes" || ks == "views") {
+            if (ks == "resources" || ks == "passes" || ks == "views" || ks == "cameras") {
                 const toml::table* t = v.as_table();
                 if (!t) {
                     const std::string key(ks); // an lvalue: GCC 12 misfires -Wrestrict on "'" + rvalue
@@ -351,6 +382,8 @@ struct Reader {
                         resource(std::string(name.str()), name, entry);
                     else if (ks == "passes")
                         pass(std::string(name.str()), name, entry);
+                    else if (ks == "cameras")
+                        camera(std::string(name.str()), name, entry);
                     else
                         view(std::string(name.str()), name, entry);
                 }
@@ -372,7 +405,8 @@ struct Reader {
                 get_string(v, "'" + key + "'", ignored);
             } else {
                 unknown_key(k, v, "the graph file",
-                            "include, outputs, resources, passes, views, view, view_slot, jitter, name, doc");
+                            "include, outputs, resources, passes, views, cameras, view, view_slot, jitter, name, "
+                            "doc");
             }
         }
     }
