@@ -39,6 +39,7 @@ const ShippedGraph kShipped[] = {
     {"sc2_blur2d.toml", "ao_x", "ao_raw", {0.072, 0.050}},
     {"sc2_interleaved.toml", "ao", "ao_raw", {0.076, 0.059}},
     {"sc2_classic.toml", "ao", "ao_raw", {0.086, 0.049}},
+    {"sc2_guard.toml", "ao", "ao_raw", {0.051, 0.048}},
     {"gtao.toml", "ao", "gtao_raw", {0.098, 0.046}},
     {"gtao_raw.toml", "gtao_raw", "gtao_raw", {0.121, 0.082}},
 };

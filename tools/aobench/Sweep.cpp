@@ -131,6 +131,11 @@ std::vector<Technique> techniques() {
                   [](const FreeParam& p) { return p.pass_param == "ssao.thin_limit"; }); // no back_depth
     classic.name = "sc2_classic";
     classic.fit_graph = "bench_sc2_classic.toml";
+    // The same estimator with a 1.25x guard band (sc2_guard.toml): samples off screen now land, so it
+    // is fitted on its own.
+    Technique guard = sc2;
+    guard.name = "sc2_guard";
+    guard.fit_graph = "bench_sc2_guard.toml";
     Technique hemi;
     hemi.name = "hemisphere";
     hemi.fit_graph = "bench_hemisphere.toml";
@@ -150,7 +155,7 @@ std::vector<Technique> techniques() {
     gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0},
                    {"gtao.power", 1.5, 0.3, 4.0},
                    {"gtao.thin_compensation", 0.5, 0.02, 4.0}};
-    return {sc2, classic, hemi, gtao};
+    return {sc2, classic, guard, hemi, gtao};
 }
 
 std::vector<std::string> technique_names() {
@@ -219,6 +224,13 @@ std::vector<Config> configurations(bool quick) {
         // The SC2 notes' SSAO without the back_depth thickness (sc2_classic.toml's change).
         Config c = config("sc2_classic", 16, "half", "bench_sc2_classic.toml", "sep15",
                           "s16 half sep15 no thickness");
+        c.overrides = samples_overrides(16);
+        c.raw_row = false;
+        out.push_back(c);
+    }
+    {
+        // sc2.toml with a 1.25x guard band (sc2_guard.toml), fitted on its own.
+        Config c = config("sc2_guard", 16, "half", "bench_sc2_guard.toml", "sep15", "s16 half sep15 guard 1.25x");
         c.overrides = samples_overrides(16);
         c.raw_row = false;
         out.push_back(c);
@@ -419,7 +431,9 @@ bool run_config(AoHarness& h, const SweepOptions& o, const Config& c, const std:
             if (i < timings.size())
                 for (const auto& [name, v] : timings[i]) ms[name] = median(v);
             gbuffer_ms.push_back(ms["gbuffer"]);
-            thickness_ms.push_back(ms["back_depth"]);
+            // The thickness and what feeds the samples besides the frame's own G-buffer: back_depth, and
+            // a guard band's G-buffer and back faces (sc2_guard.toml).
+            thickness_ms.push_back(ms["back_depth"] + ms["guard_gbuffer"] + ms["guard_back_depth"]);
             ao_ms.push_back(ms[t.ao_pass]);
             double b = 0;
             for (const std::string& p : c.blur_passes) b += ms[p];
