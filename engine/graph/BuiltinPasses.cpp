@@ -161,7 +161,12 @@ void add_ssao_types(PassRegistry& r) {
                    optional(sampled_input(
                        "ao", kAoOrPacked,
                        "ambient occlusion; unbound: no AO (and the AO passes are culled). rgba16_sfloat: "
-                       "the packed blur's reduced-size output, upsampled here (joint bilateral)"))},
+                       "the packed blur's reduced-size output, upsampled here (joint bilateral)")),
+                   optional(sampled_input(
+                       "shadow", kDepthFormats,
+                       "a directional light's shadow map: the depth a depth_only pass drew from a camera of "
+                       "kind sun ([cameras]); lit where the fragment is not behind it (3x3 filtered "
+                       "comparisons). Unbound: no shadows"))},
          .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
                     number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
                     number("specular", 0.9, 0.0, 10.0, "specular contribution"),
@@ -176,7 +181,15 @@ void add_ssao_types(PassRegistry& r) {
                         "get no weight when upsampling"),
                     number("ao_normal_threshold", 0.8, -1.0, 1.0,
                            "packed AO: texels whose normal has a smaller dot product with the pixel's get no "
-                           "weight when upsampling")},
+                           "weight when upsampling"),
+                    number("shadow_bias", 1.5, 0.0, 100.0,
+                           "with shadow: the point tested is moved this many shadow-map texels along its normal "
+                           "(no acne on lit surfaces)"),
+                    number("shadow_strength", 1.0, 0.0, 1.0,
+                           "with shadow: how much of the diffuse and specular light a shadow takes away"),
+                    choice("shadow_filter", "nearest", {"nearest", "bilinear", "3x3"},
+                           "with shadow: one texel's comparison; one comparison filtered over 2x2 texels "
+                           "(about 3 times the cost on lavapipe); or 3x3 of those (softer edges)")},
          .draws_scene = true,
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",

@@ -184,7 +184,9 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
     }
     if (!plan.cameras.empty()) {
         s += "cameras (" + std::to_string(plan.cameras.size()) + "):\n";
-        for (const PlanCamera& c : plan.cameras) s += "  " + c.name + " widened " + number_text(c.widen) + "\n";
+        for (const PlanCamera& c : plan.cameras)
+            s += "  " + c.name + (c.kind == CameraKind::sun ? std::string(" sun") : " widened " + number_text(c.widen)) +
+                 "\n";
     }
     s += "outputs:";
     for (uint32_t o : plan.outputs) s += " " + plan.resources[o].name;

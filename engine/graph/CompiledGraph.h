@@ -78,10 +78,12 @@ struct PlanPass {
 };
 
 // A camera besides the main one that some pass of the plan draws from (GraphDesc::cameras).
+enum class CameraKind : uint8_t { widened, sun };
 struct PlanCamera {
     std::string name;
     uint32_t desc_index = 0; // into GraphDesc::cameras
-    double widen = 1.0;      // kind "widened": the main camera's field of view this many times as wide
+    CameraKind kind = CameraKind::widened;
+    double widen = 1.0; // widened: the main camera's field of view this many times as wide
 };
 
 struct MemoryBlock {

@@ -131,6 +131,8 @@ struct ViewDesc {
 // matrices fill the Frame block of the passes that draw from it.
 //   widened: the main camera with a field of view `widen` times as wide (the tangent of each
 //            half-angle scaled), the screen at its centre: a guard band for screen-space effects.
+//   sun:     an orthographic camera looking along the scene's light, its box fitted to the bounds of
+//            every instance each frame: a directional light's shadow map.
 struct CameraDesc {
     std::string name;
     SourceLoc loc;

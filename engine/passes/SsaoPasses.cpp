@@ -63,9 +63,12 @@ class SceneDrawPass : public render::PassWith<H> {
     shader::Pipeline pipeline_;
     std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets_;
 
+    // `camera_block`: also bind that uniform block to the Frame of the plan's camera `camera` (Phong's
+    // "Sun", the shadow map's camera).
     bool create(const SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
                 std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
-                std::span<const render::ImageBinding> images, std::string* error) {
+                std::span<const render::ImageBinding> images, std::string* error,
+                const char* camera_block = nullptr, uint32_t camera = 0) {
         if (!ctx.scene)
             return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
         program_ = fragment ? ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines)
@@ -75,8 +78,10 @@ class SceneDrawPass : public render::PassWith<H> {
             scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
         if (!pipeline_) return false;
         for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
-                                                     {"Instances", ctx.scene->instance_buffer(f, ctx.pass.camera)}};
+            std::vector<render::BufferBinding> buffers = {{"Frame", ctx.frame_buffers[f]},
+                                                          {"Instances", ctx.scene->instance_buffer(f, ctx.pass.camera)}};
+            if (camera_block)
+                buffers.push_back({camera_block, ctx.camera_frame_buffers[size_t(camera) * ctx.frames_in_flight + f]});
             if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
                 return false;
         }
@@ -158,18 +163,30 @@ struct SsaoHandles : AoHandles {
     render::Param<bool> temporal_noise{this, "temporal_noise"};
 };
 
-// The field-of-view factor of the camera that drew `slot`'s image: the plan's pass writing it as a
-// colour attachment draws from that camera (1: the main camera). An error when no pass draws it.
-bool writer_widen(const SetupContext& ctx, const render::Slot& slot, float& widen, std::string* error) {
+// The camera (0: the main one, else the plan's cameras[camera - 1]) of the pass that writes `slot`'s
+// image as `access` (a colour or depth attachment): the image is that camera's view. An error when no
+// pass of the plan writes it so.
+bool writer_camera(const SetupContext& ctx, const render::Slot& slot, graph::Access access, uint32_t& camera,
+                   std::string* error) {
     const uint32_t resource = ctx.pass.slots[slot.index()].resource;
     for (const graph::PlanPass& writer : ctx.graph.passes)
         for (const graph::PlanSlot& s : writer.slots)
-            if (s.resource == resource && s.access == graph::Access::color) {
-                widen = writer.camera ? float(ctx.graph.cameras[writer.camera - 1].widen) : 1.0f;
+            if (s.resource == resource && s.access == access) {
+                camera = writer.camera;
                 return true;
             }
-    return fail(error, "slot " + std::string(slot.name()) + ": no pass of the graph draws its image (a gbuffer pass "
-                       "with camera = \"<a widened camera>\")");
+    return fail(error, "slot " + std::string(slot.name()) + ": no pass of the graph draws its image");
+}
+
+// The field-of-view factor of the camera that drew `slot`'s image as a colour attachment (1: the main
+// camera, or one of another kind).
+bool writer_widen(const SetupContext& ctx, const render::Slot& slot, float& widen, std::string* error) {
+    uint32_t camera = 0;
+    if (!writer_camera(ctx, slot, graph::Access::color, camera, error)) return false;
+    widen = camera && ctx.graph.cameras[camera - 1].kind == graph::CameraKind::widened
+                ? float(ctx.graph.cameras[camera - 1].widen)
+                : 1.0f;
+    return true;
 }
 
 class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
@@ -354,10 +371,12 @@ class AoUpsamplePass final : public FullscreenPass<AoUpsampleHandles, shared::Pa
 // ------------------------------------------------------------------------------------------------
 
 struct PhongHandles : render::PassHandles {
-    render::Slot out{this, "out"}, depth{this, "depth"}, ao{this, "ao"};
+    render::Slot out{this, "out"}, depth{this, "depth"}, ao{this, "ao"}, shadow{this, "shadow"};
     render::Param<float> ambient{this, "ambient"}, diffuse{this, "diffuse"}, specular{this, "specular"},
         shininess{this, "shininess"}, ao_strength{this, "ao_strength"},
-        ao_depth_threshold{this, "ao_depth_threshold"}, ao_normal_threshold{this, "ao_normal_threshold"};
+        ao_depth_threshold{this, "ao_depth_threshold"}, ao_normal_threshold{this, "ao_normal_threshold"},
+        shadow_bias{this, "shadow_bias"}, shadow_strength{this, "shadow_strength"};
+    render::Param<std::string> shadow_filter{this, "shadow_filter"};
     render::Param<bool> occlude_ambient{this, "occlude_ambient"}, occlude_diffuse{this, "occlude_diffuse"},
         occlude_specular{this, "occlude_specular"};
 };
@@ -373,10 +392,29 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
         const render::ImageBinding ao = {"ao_tex", ctx.image(h_.ao).view, ctx.image(h_.ao).layout,
                                          packed ? ctx.nearest_sampler : ctx.linear_sampler};
         const render::PassParams p = ctx.params();
-        const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"}, {"AO_PACKED", packed ? "1" : "0"}};
+        const bool has_shadow = ctx.bound(h_.shadow);
+        uint32_t sun = 0;
+        if (has_shadow) {
+            if (!writer_camera(ctx, h_.shadow, graph::Access::depth, sun, error)) return false;
+            if (sun == 0 || ctx.graph.cameras[sun - 1].kind != graph::CameraKind::sun)
+                return fail(error, "slot shadow: the pass that draws its image must draw from a camera of kind "
+                                   "sun ([cameras.<name>] kind = 'sun', and camera = '<name>' on that pass)");
+            // Reverse Z: lit where the point is at least as near the light as the map's depth.
+            // nearest: one texel's comparison; bilinear and 3x3: each comparison filtered over 2x2 texels.
+            shadow_sampler_ = vk::Sampler::create(
+                ctx.vk, p[h_.shadow_filter] == "nearest" ? VK_FILTER_NEAREST : VK_FILTER_LINEAR,
+                VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "shadow comparison", VK_COMPARE_OP_GREATER_OR_EQUAL);
+        }
+        const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"},
+                                       {"AO_PACKED", packed ? "1" : "0"},
+                                       {"HAS_SHADOW", has_shadow ? "1" : "0"}};
+        std::vector<render::ImageBinding> images;
+        if (has_ao) images.push_back(ao);
+        if (has_shadow)
+            images.push_back({"shadow_map", ctx.image(h_.shadow).view, ctx.image(h_.shadow).layout,
+                              shadow_sampler_.sampler()});
         if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.image(h_.depth).format, false,
-                    VK_CULL_MODE_BACK_BIT,
-                    has_ao ? std::span(&ao, 1) : std::span<const render::ImageBinding>(), error))
+                    VK_CULL_MODE_BACK_BIT, images, error, has_shadow ? "Sun" : nullptr, sun))
             return false;
         params_ = {
             .ambient = p[h_.ambient],
@@ -386,8 +424,14 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
             .ao_strength = p[h_.ao_strength],
             .occlude_flags = (p[h_.occlude_ambient] ? 1u : 0u) | (p[h_.occlude_diffuse] ? 2u : 0u) |
                              (p[h_.occlude_specular] ? 4u : 0u),
+            .shadow_bias = p[h_.shadow_bias],
+            .shadow_strength = p[h_.shadow_strength],
             .ao_depth_threshold = p[h_.ao_depth_threshold],
             .ao_normal_threshold = p[h_.ao_normal_threshold],
+            .shadow_taps = p[h_.shadow_filter] == "3x3" ? 3u : 1u,
+            .shadow_map_size = has_shadow ? float(std::max(ctx.image(h_.shadow).extent.width,
+                                                           ctx.image(h_.shadow).extent.height))
+                                          : 0.0f,
         };
         return true;
     }
@@ -399,6 +443,7 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
     }
 
   private:
+    vk::Sampler shadow_sampler_;
     shared::PhongParams params_{};
 };
 

@@ -421,7 +421,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                          scene,
                          desc_.frames_in_flight,
                          std::span(frame_buffer_handles_).subspan(size_t(p.camera) * desc_.frames_in_flight,
-                                                                  desc_.frames_in_flight)};
+                                                                  desc_.frames_in_flight),
+                         frame_buffer_handles_};
         std::string pass_error;
         if (!pass->setup(ctx, &pass_error)) {
             if (error)

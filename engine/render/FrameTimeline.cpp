@@ -92,4 +92,43 @@ FrameData widened(const FrameData& f, float widen) {
     return w;
 }
 
+FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light) {
+    FrameData s = f;
+    const glm::vec3 dir = glm::length(light.direction) > 0.0f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
+    const glm::vec3 up = std::abs(dir.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::mat4 rotation = glm::lookAt(glm::vec3(0.0f), dir, up);
+    glm::vec3 lo(INFINITY), hi(-INFINITY);
+    if (bounds.valid())
+        for (int i = 0; i < 8; ++i) {
+            const glm::vec3 corner{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                                   (i & 4) ? bounds.max.z : bounds.min.z};
+            const glm::vec3 p = glm::vec3(rotation * glm::vec4(corner, 1.0f));
+            lo = glm::min(lo, p), hi = glm::max(hi, p);
+        }
+    else
+        lo = glm::vec3(-1.0f), hi = glm::vec3(1.0f);
+    // A margin, so geometry on the box's faces is inside it.
+    const glm::vec3 pad = 0.01f * glm::max(hi - lo, glm::vec3(1e-3f)) + 1e-3f;
+    lo -= pad, hi += pad;
+    const glm::vec3 centre = 0.5f * (lo + hi), half = 0.5f * (hi - lo);
+    // Light view: centred on the box. Orthographic: x, y to [-1, 1]; z (the light looks along -z) to
+    // depth 1 at hi.z (towards the light) and 0 at lo.z.
+    s.view = glm::translate(glm::mat4(1.0f), -centre) * rotation;
+    glm::mat4 proj(1.0f);
+    proj[0][0] = 1.0f / half.x;
+    proj[1][1] = -1.0f / half.y; // y flipped as Camera::projection flips it: the same winding
+    proj[2][2] = 0.5f / half.z;
+    proj[3][2] = 0.5f;
+    s.proj = s.proj_unjittered = proj;
+    s.view_proj = proj * s.view;
+    s.inv_proj = glm::inverse(proj);
+    s.inv_view = glm::inverse(s.view);
+    s.proj_scale = glm::vec4(half.x, half.y, 0.0f, 2.0f * half.z);
+    s.light_dir_view = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
+    s.prev_view = s.view, s.prev_proj = proj, s.prev_view_proj = s.view_proj, s.reproject = s.view_proj;
+    s.camera_motion = glm::vec4(0.0f);
+    s.jitter = glm::vec4(0.0f);
+    return s;
+}
+
 } // namespace shroud::render

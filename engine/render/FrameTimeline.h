@@ -46,4 +46,11 @@ class FrameTimeline {
 // point at screen uv is at 0.5 + (uv - 0.5) / widen in the widened camera's image.
 FrameData widened(const FrameData& f, float widen);
 
+// A graph camera of kind "sun": an orthographic view along `light` (its travel direction) whose box holds
+// `bounds` (camera-relative: the main camera's eye at the origin, as `f`'s spaces), reverse Z (depth 1 at
+// the side the light comes from). view maps camera-relative points to the light's view (a rotation and
+// a translation); proj is orthographic, so proj_scale holds the box's half-extents. Time fields as `f`'s,
+// with no motion (the box follows the scene).
+FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light);
+
 } // namespace shroud::render

@@ -82,6 +82,9 @@ struct SetupContext {
     const GpuScene* scene; // may be null: passes that draw the scene then fail setup with a message
     uint32_t frames_in_flight;
     std::span<const VkBuffer> frame_buffers; // per frame slot: a uniform buffer holding one FrameData
+    // Every camera's: [camera * frames_in_flight + slot], camera 0 the main one, c the plan's
+    // cameras[c - 1] (a pass that reads another camera's matrices, as Phong reads the sun's).
+    std::span<const VkBuffer> camera_frame_buffers;
     PassParams params() const { return PassParams(pass.params); }
     shader::NameFn namer() const;
     const BoundImage& image(const Slot& s) const { return slots[s.index()]; }

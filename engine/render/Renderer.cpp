@@ -131,8 +131,20 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
         static const std::vector<graph::PlanCamera> kNoCameras;
         const std::vector<graph::PlanCamera>& cameras = executor_->valid() ? executor_->plan().cameras : kNoCameras;
         camera_frames_.resize(cameras.size());
+        scene::Aabb relative_bounds; // of every instance, camera-relative (for sun cameras)
+        for (const graph::PlanCamera& c : cameras)
+            if (c.kind == graph::CameraKind::sun) {
+                for (const scene::Instance& in : relative_)
+                    if (in.mesh < scene_data_->meshes.size()) {
+                        const scene::Aabb b = scene::transform_aabb(scene_data_->meshes[in.mesh].bounds, in.model);
+                        if (b.valid()) relative_bounds.extend(b.min), relative_bounds.extend(b.max);
+                    }
+                break;
+            }
         for (size_t c = 0; c < cameras.size(); ++c) {
-            camera_frames_[c] = widened(f, float(cameras[c].widen));
+            camera_frames_[c] = cameras[c].kind == graph::CameraKind::sun
+                                    ? sun_frame(f, relative_bounds, scene_data_->light)
+                                    : widened(f, float(cameras[c].widen));
             instances_left_out_ = std::max(
                 instances_left_out_,
                 gpu_scene_->update(frame_slot, relative_, camera_frames_[c].view_proj, lod, uint32_t(c) + 1));

@@ -318,7 +318,7 @@ Buffer Buffer::create(const Context& context, const BufferDesc& desc) {
 // ---- Sampler -----------------------------------------------------------------------------------
 
 Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddressMode address_mode,
-                        const char* name) {
+                        const char* name, VkCompareOp compare) {
     VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
     info.magFilter = filter;
     info.minFilter = filter;
@@ -330,6 +330,8 @@ Sampler Sampler::create(const Context& context, VkFilter filter, VkSamplerAddres
     info.minLod = 0.0f;
     info.maxLod = VK_LOD_CLAMP_NONE;
     info.borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+    info.compareEnable = compare != VK_COMPARE_OP_NEVER ? VK_TRUE : VK_FALSE;
+    info.compareOp = compare;
     VkSampler sampler = VK_NULL_HANDLE;
     SHROUD_VK_CHECK(vkCreateSampler(context.device(), &info, nullptr, &sampler));
     context.set_name(sampler, name);

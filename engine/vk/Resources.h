@@ -209,9 +209,11 @@ class Buffer {
 class Sampler {
   public:
     Sampler() = default;
+    // `compare`: a depth-comparison sampler (sampler2DShadow) with that operator, VK_COMPARE_OP_NEVER
+    // for none.
     static Sampler create(const Context& context, VkFilter filter,
                           VkSamplerAddressMode address_mode = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
-                          const char* name = nullptr);
+                          const char* name = nullptr, VkCompareOp compare = VK_COMPARE_OP_NEVER);
     static Sampler linear_clamp(const Context& context) {
         return create(context, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "linear clamp");
     }

@@ -75,11 +75,15 @@ struct PhongParams {
     float ambient, diffuse, specular, shininess;
     float ao_strength;  // 0: AO ignored, 1: AO applied
     uint occlude_flags; // bit 0: ambient, bit 1: diffuse, bit 2: specular
-    float pad0, pad1;   // (whether an AO image is bound is the HAS_AO define)
+    // HAS_SHADOW: the point tested against the shadow map moves this many of its texels along the
+    // normal; a shadow takes this fraction of the diffuse and specular light. (Whether an AO image and
+    // a shadow map are bound are the HAS_AO and HAS_SHADOW defines.)
+    float shadow_bias, shadow_strength;
     // Packed reduced-resolution AO only: the upsampling thresholds (see shared/ao_upsample.glsl).
     float ao_depth_threshold;  // relative
     float ao_normal_threshold; // dot product
-    float pad2, pad3;
+    uint shadow_taps;          // HAS_SHADOW: 1 (one comparison) or 3 (3x3 of them)
+    float shadow_map_size;     // HAS_SHADOW: the shadow map's larger side, texels
 };
 
 // view.frag: debug views.

@@ -1,6 +1,7 @@
 #version 460
 // Forward Phong shading with a directional light; the AO occludes the ambient term (SC2 notes: "only
-// ambient light is occluded"), and optionally diffuse and specular (occlude_flags).
+// ambient light is occluded"), and optionally diffuse and specular (occlude_flags). HAS_SHADOW: the
+// light's shadow map darkens the diffuse and specular terms.
 // AO_PACKED: the AO image is the blur's packed reduced-resolution output (AO, linear depth, octahedral
 // normal), upsampled here with the fragment's own depth and normal as the guide
 // (shared/ao_upsample.glsl), which saves a full-size pass; otherwise a full-size AO image, sampled.
@@ -19,6 +20,31 @@
 layout(set = 0, binding = 2) uniform sampler2D ao_tex;
 #endif
 layout(push_constant) uniform Push { PhongParams p; };
+
+#ifndef HAS_SHADOW
+#define HAS_SHADOW 0
+#endif
+#if HAS_SHADOW
+// The sun's shadow map: a depth_only pass from a [cameras] entry of kind sun, reverse Z (1 towards the
+// light); scene.vert projects each vertex into it with that camera's matrices (its Sun block).
+layout(set = 0, binding = 3) uniform sampler2DShadow shadow_map;
+
+layout(location = 4) in vec3 in_sun_map; // scene.vert: uv and depth in the shadow map, biased
+
+// The fraction of the sun's light reaching the fragment: one comparison (of the nearest texel, or
+// filtered bilinearly over 2x2 texels: the sampler's filter), or (p.shadow_taps = 3) 3x3 of them.
+// Outside the map: lit.
+float sun_visibility() {
+    const vec2 uv = in_sun_map.xy;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
+    if (p.shadow_taps < 3u) return texture(shadow_map, in_sun_map);
+    const vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) lit += texture(shadow_map, vec3(uv + vec2(x, y) * texel, in_sun_map.z));
+    return lit / 9.0;
+}
+#endif
 
 layout(location = 0) in vec3 in_view_pos;
 layout(location = 1) in vec3 in_view_normal;
@@ -42,9 +68,14 @@ void main() {
 #elif HAS_AO
     ao = mix(1.0, textureLod(ao_tex, gl_FragCoord.xy * frame.viewport.zw, 0.0).r, p.ao_strength);
 #endif
+#if HAS_SHADOW
+    const float shadow = mix(1.0, sun_visibility(), p.shadow_strength);
+#else
+    const float shadow = 1.0;
+#endif
     const float a = p.ambient * ((p.occlude_flags & 1u) != 0u ? ao : 1.0);
-    const float d = p.diffuse * diff * ((p.occlude_flags & 2u) != 0u ? ao : 1.0);
-    const float s = p.specular * in_specular * spec * ((p.occlude_flags & 4u) != 0u ? ao : 1.0);
+    const float d = p.diffuse * diff * shadow * ((p.occlude_flags & 2u) != 0u ? ao : 1.0);
+    const float s = p.specular * in_specular * spec * shadow * ((p.occlude_flags & 4u) != 0u ? ao : 1.0);
     const vec3 light = frame.light_color.rgb * frame.light_color.w;
     out_color = vec4(in_color.rgb * (a + d) * light + s * light, 1.0);
 }

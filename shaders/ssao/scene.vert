@@ -15,6 +15,19 @@ layout(location = 1) out vec3 out_view_normal;
 layout(location = 2) out vec4 out_color;      // instance base colour * vertex colour
 layout(location = 3) flat out float out_specular; // the material's specular weight
 
+#ifndef HAS_SHADOW
+#define HAS_SHADOW 0
+#endif
+#if HAS_SHADOW
+// Phong with a shadow map: the sun camera's matrices, and where this vertex falls in its map (uv and
+// reverse-Z depth; linear across the triangle, as the sun's projection is orthographic), moved
+// p.shadow_bias map texels along the normal so a lit surface does not shadow itself.
+#include "shared/ssao.h"
+layout(push_constant) uniform Push { PhongParams p; };
+layout(set = 0, binding = 4, std140) uniform Sun { FrameData sun; };
+layout(location = 4) out vec3 out_sun_map;
+#endif
+
 
 void main() {
     const InstanceData inst = instances[gl_InstanceIndex];
@@ -25,5 +38,12 @@ void main() {
     out_view_normal = mat3(frame.view) * (mat3(inst.normal) * in_normal);
     out_color = inst.base_color * in_color;
     out_specular = inst.material.x;
+#if HAS_SHADOW
+    const vec3 n_rel = mat3(inst.normal) * in_normal;
+    const float texel = 2.0 * max(sun.proj_scale.x, sun.proj_scale.y) / max(p.shadow_map_size, 1.0);
+    const vec3 offset = dot(n_rel, n_rel) > 1e-20 ? normalize(n_rel) * (p.shadow_bias * texel) : vec3(0.0);
+    const vec4 sun_clip = sun.view_proj * vec4(world.xyz + offset, 1.0);
+    out_sun_map = vec3(sun_clip.xy * 0.5 + 0.5, sun_clip.z);
+#endif
     gl_Position = frame.proj * view;
 }

@@ -676,3 +676,95 @@ TEST_F(AoHardCases, TheGuardBandOccludesFromOffScreen) {
     EXPECT_LT(err[1], 0.5 * err[0]);
     EXPECT_GT(occ[1], 0.5 * occ_ref);
 }
+
+namespace {
+
+// A unit box floating 2 above the ground (its centre at (0, 2, 0)), the sun shining along `light`.
+scene::SceneData floating_box_scene(glm::vec3 light) {
+    scene::SceneData s = scene::plane_scene();
+    const scene::MeshData box = scene::build_box(glm::vec3(1.0f));
+    const uint32_t mesh = s.add_mesh("box", box.vertices, box.indices);
+    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 2.0f, 0.0f)), {0.8f, 0.8f, 0.8f, 1.0f}});
+    s.camera.position = glm::dvec3(0.0, 6.0, 6.0);
+    s.camera.target = glm::dvec3(0.0, 0.0, 0.0);
+    s.camera.far = 200.0f;
+    s.light.direction = light;
+    return s;
+}
+
+// The pixel of world point `w` in an image of `extent` from `s`'s camera.
+glm::uvec2 pixel_of(const scene::SceneData& s, VkExtent2D extent, glm::dvec3 w) {
+    const render::FrameData f = render::Renderer::frame_data(s.camera, s.light, extent, 0.0f, 0);
+    const glm::vec4 clip = f.view_proj * glm::vec4(glm::vec3(w - s.camera.position), 1.0f);
+    const glm::vec2 ndc = glm::vec2(clip) / clip.w;
+    return glm::uvec2((ndc * 0.5f + 0.5f) * glm::vec2(extent.width, extent.height));
+}
+
+// The lit image's luminance-ish mean over a 3x3 block around pixel `p`.
+double lit_at(const aobench::Image& lit, glm::uvec2 p) {
+    double sum = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+            for (uint32_t c = 0; c < 3; ++c) sum += lit.at(p.x + dx, p.y + dy, c);
+    return sum / 27.0;
+}
+
+} // namespace
+
+// shadows.toml: the sun's shadow map, drawn by a camera of kind sun fitted to the scene, darkens the
+// ground where the floating box stops the light (the box's centre followed along the light to the
+// ground) and nowhere in the open; an open plane under the sun renders exactly as without shadows.
+TEST_F(AoHardCases, TheSunsShadowFallsWhereTheLightIsBlocked) {
+    const VkExtent2D e{256, 144};
+    const glm::vec3 light(-0.3f, -1.0f, -0.2f);
+    const scene::SceneData s = floating_box_scene(light);
+    ASSERT_TRUE(render(s, "sc2.toml", e, {"lit"}));
+    const Image plain = read("lit");
+    ASSERT_TRUE(render(s, "shadows.toml", e, {"lit", "shadow_map"}));
+    const Image shadowed = read("lit");
+    ASSERT_EQ(h_->renderer().executor().plan().cameras.size(), 1u);
+    // From the box's centre along the light to y = 0: t = 2 / 1.
+    const glm::dvec3 spot = glm::dvec3(0.0, 2.0, 0.0) + glm::dvec3(light) * 2.0;
+    const glm::uvec2 under = pixel_of(s, e, spot), open = pixel_of(s, e, {3.0, 0.0, 2.5});
+    const double in_shadow = lit_at(shadowed, under) / lit_at(plain, under);
+    const double in_open = lit_at(shadowed, open) / lit_at(plain, open);
+    std::printf("[aobench] sun shadow: the ground under the box at %.3f of its unshadowed light (pixel %u,%u), "
+                "the open ground at %.4f\n",
+                in_shadow, under.x, under.y, in_open);
+    // Ambient 0.3 stays, the diffuse 0.6 * cos goes: about a third.
+    EXPECT_LT(in_shadow, 0.5);
+    EXPECT_NEAR(in_open, 1.0, 0.005);
+
+    // No box: not a texel of the open plane darkens (no shadow acne).
+    const scene::SceneData ground = floating_box_scene(light);
+    scene::SceneData open_plane = scene::plane_scene();
+    open_plane.camera = ground.camera;
+    open_plane.light = ground.light;
+    ASSERT_TRUE(render(open_plane, "sc2.toml", e, {"lit"}));
+    const Image open_plain = read("lit");
+    ASSERT_TRUE(render(open_plane, "shadows.toml", e, {"lit"}));
+    const Image open_shadowed = read("lit");
+    ASSERT_EQ(open_plain.v.size(), open_shadowed.v.size());
+    double worst = 0;
+    for (size_t i = 0; i < open_plain.v.size(); ++i)
+        worst = std::max(worst, double(open_plain.v[i]) - double(open_shadowed.v[i]));
+    std::printf("[aobench] sun shadow on an open plane: largest darkening %.5f\n", worst);
+    EXPECT_LE(worst, 1e-3);
+}
+
+// Phong's shadow slot must hold a map drawn by a sun camera: one drawn by the main camera (the shadow
+// pass's camera unset) is refused when the graph is built, with the slot named.
+TEST_F(AoHardCases, AShadowMapFromAnotherCameraIsRefused) {
+    const std::string path = std::string(SHROUD_AOBENCH_CACHE) + "/shadow_main_camera.toml";
+    std::filesystem::create_directories(SHROUD_AOBENCH_CACHE);
+    std::ofstream(path) << "include = \"" << kGraphs << "shadows.toml\"\n[passes.shadow]\ncamera = \"\"\n";
+    const scene::SceneData s = floating_box_scene({-0.3f, -1.0f, -0.2f});
+    std::string error;
+    ASSERT_TRUE(h_->set_scene(s, &error)) << error;
+    scene_ = &s;
+    h_->set_extent({128, 72});
+    EXPECT_FALSE(h_->load(path, {}, {"lit"}, &error));
+    EXPECT_NE(error.find("slot shadow: the pass that draws its image must draw from a camera of kind sun"),
+              std::string::npos)
+        << error;
+}

@@ -116,3 +116,47 @@ TEST(FrameTimeline, JitterMovesEveryPixelByItsOffset) {
 
 } // namespace
 } // namespace shroud::render
+
+namespace shroud::render {
+namespace {
+
+// A sun camera's box holds the bounds it was fitted to: every corner lands inside its clip volume, and
+// of two points on the light's path the one nearer the light has the greater (reverse-Z) depth and the
+// same place in the map.
+TEST(FrameTimeline, ASunCameraFitsItsBoxToTheBoundsAlongTheLight) {
+    scene::Camera camera;
+    camera.position = {10.0, 20.0, 30.0};
+    scene::Light light;
+    light.direction = {-0.3f, -1.0f, -0.2f};
+    const FrameData f = FrameTimeline().next(camera, light, {320, 180}, 0.0f, 0);
+    scene::Aabb bounds; // camera-relative
+    bounds.extend({-15.0f, -22.0f, -40.0f});
+    bounds.extend({5.0f, -15.0f, -25.0f});
+    const FrameData sun = sun_frame(f, bounds, light);
+    for (int i = 0; i < 8; ++i) {
+        const glm::vec3 c{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
+                          (i & 4) ? bounds.max.z : bounds.min.z};
+        const glm::vec4 clip = sun.view_proj * glm::vec4(c, 1.0f);
+        EXPECT_EQ(clip.w, 1.0f);
+        EXPECT_GT(clip.x, -1.0f);
+        EXPECT_LT(clip.x, 1.0f);
+        EXPECT_GT(clip.y, -1.0f);
+        EXPECT_LT(clip.y, 1.0f);
+        EXPECT_GT(clip.z, 0.0f);
+        EXPECT_LT(clip.z, 1.0f);
+    }
+    const glm::vec3 low{-5.0f, -20.0f, -30.0f};
+    const glm::vec3 high = low - 3.0f * glm::normalize(light.direction); // towards the light
+    const glm::vec4 a = sun.view_proj * glm::vec4(low, 1.0f), b = sun.view_proj * glm::vec4(high, 1.0f);
+    EXPECT_GT(b.z, a.z);
+    EXPECT_NEAR(a.x, b.x, 1e-5f);
+    EXPECT_NEAR(a.y, b.y, 1e-5f);
+    // A widened camera sees the screen in its centre: a point at the screen's edge is at 1 / widen.
+    const FrameData w = widened(f, 1.25f);
+    const glm::vec4 edge_view(f.proj_scale.x * 10.0f, 0.0f, -10.0f, 1.0f); // screen x = 1 at depth 10
+    const glm::vec4 clip = w.proj * edge_view;
+    EXPECT_NEAR(clip.x / clip.w, 1.0f / 1.25f, 1e-5f);
+}
+
+} // namespace
+} // namespace shroud::render

@@ -110,7 +110,9 @@ void order(const GraphDesc& desc, ResolvedGraph& g, const Edges& edges, const Cu
             const auto known = std::find_if(out.cameras.begin(), out.cameras.end(),
                                             [&](const PlanCamera& pc) { return pc.desc_index == c - 1; });
             if (known == out.cameras.end())
-                out.cameras.push_back({desc.cameras[c - 1].name, c - 1, desc.cameras[c - 1].widen});
+                out.cameras.push_back({desc.cameras[c - 1].name, c - 1,
+                                       desc.cameras[c - 1].kind == "sun" ? CameraKind::sun : CameraKind::widened,
+                                       desc.cameras[c - 1].widen});
             pp.camera = c; // the GraphDesc index + 1 until renumbered below
         }
         out.passes.push_back(std::move(pp));

@@ -349,9 +349,10 @@ struct Reader {
             const std::string_view ks = k.str();
             if (ks == "kind") {
                 c.kind_loc = loc(v);
-                if (get_string(v, where + ": 'kind'", c.kind) && c.kind != "widened")
+                if (get_string(v, where + ": 'kind'", c.kind) && c.kind != "widened" && c.kind != "sun")
                     error(loc(v), where + ": unknown kind '" + c.kind +
-                                      "'; expected widened (the main camera with a wider field of view)");
+                                      "'; expected widened (the main camera with a wider field of view) or sun "
+                                      "(orthographic along the light, fitted to the scene)");
             } else if (ks == "widen") {
                 c.widen_loc = loc(v);
                 double w = 0;
