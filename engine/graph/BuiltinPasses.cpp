@@ -165,8 +165,8 @@ void add_ssao_types(PassRegistry& r) {
                    optional(sampled_input(
                        "shadow", kDepthFormats,
                        "a directional light's shadow map: the depth a depth_only pass drew from a camera of "
-                       "kind sun ([cameras]); lit where the fragment is not behind it (3x3 filtered "
-                       "comparisons). Unbound: no shadows"))},
+                       "kind sun ([cameras]); lit where the fragment is not behind it (3x3 comparisons "
+                       "averaged by default; see shadow_filter). Unbound: no shadows"))},
          .params = {number("ambient", 0.3, 0.0, 10.0, "ambient contribution"),
                     number("diffuse", 0.6, 0.0, 10.0, "diffuse contribution"),
                     number("specular", 0.9, 0.0, 10.0, "specular contribution"),
@@ -187,10 +187,10 @@ void add_ssao_types(PassRegistry& r) {
                            "(no acne on lit surfaces)"),
                     number("shadow_strength", 1.0, 0.0, 1.0,
                            "with shadow: how much of the diffuse and specular light a shadow takes away"),
-                    choice("shadow_filter", "nearest", {"nearest", "bilinear", "3x3"},
-                           "with shadow: one texel's comparison; one comparison filtered over 2x2 texels "
-                           "(about 3 times the cost on lavapipe); or 3x3 of those (softer edges)")},
-         .draws_scene = true,
+                    choice("shadow_filter", "3x3", {"3x3", "nearest", "bilinear"},
+                           "with shadow: the comparisons of the 3x3 texels around the point, averaged (soft "
+                           "edges; on lavapipe no dearer than one); one texel's; or one filtered over 2x2 texels, "
+                           "where the device filters the map's format linearly (lavapipe does not: refused)")},
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,

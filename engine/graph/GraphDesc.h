@@ -133,6 +133,7 @@ struct ViewDesc {
 //            half-angle scaled), the screen at its centre: a guard band for screen-space effects.
 //   sun:     an orthographic camera looking along the scene's light, its box fitted to the bounds of
 //            every instance each frame: a directional light's shadow map.
+inline constexpr size_t kMaxCameras = 8; // [cameras] entries a graph may declare
 struct CameraDesc {
     std::string name;
     SourceLoc loc;

@@ -31,6 +31,7 @@ bool finish(Context& ctx, toml::table& root, bool ok) {
     sort_by_declaration(ctx.desc.resources, ctx.file_rank);
     sort_by_declaration(ctx.desc.passes, ctx.file_rank);
     sort_by_declaration(ctx.desc.views, ctx.file_rank);
+    sort_by_declaration(ctx.desc.cameras, ctx.file_rank);
     ctx.diags.sort();
     return ok && ctx.diags.error_count() == errors_before;
 }

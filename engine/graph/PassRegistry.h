@@ -55,8 +55,9 @@ struct PassTypeInfo {
     std::vector<SlotInfo> slots;
     std::vector<ParamInfo> params;
     std::vector<ParamRule> rules;
-    // Draws the scene's meshes (GpuScene::draw): the pass may name a camera to draw from (`camera =
-    // "name"`, a [cameras] entry) instead of the main one.
+    // Draws the scene's meshes (GpuScene::draw) into images other passes read: the pass may name a
+    // camera to draw from (`camera = "name"`, a [cameras] entry) instead of the main one. (Phong draws
+    // the scene too, but into the frame, whose viewport and AO are the main camera's.)
     bool draws_scene = false;
     std::string doc;
     // Graphics passes only: the pass begins its own render pass (a VkRenderPass, for libraries such

@@ -208,6 +208,15 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
             if (ctx.bound(h_.guard_back_depth) && !same_size(ctx, h_.guard_depth, h_.guard_back_depth, error))
                 return false;
             if (!writer_widen(ctx, h_.guard_depth, widen, error)) return false;
+            uint32_t depth_camera = 0, other = 0;
+            if (!writer_camera(ctx, h_.guard_depth, graph::Access::color, depth_camera, error)) return false;
+            for (const render::Slot* s : {&h_.guard_normals, &h_.guard_back_depth}) {
+                if (!ctx.bound(*s)) continue;
+                if (!writer_camera(ctx, *s, graph::Access::color, other, error)) return false;
+                if (other != depth_camera)
+                    return fail(error, "slot " + std::string(s->name()) + " is drawn from another camera than "
+                                       "guard_depth; the guard band's images must come from one camera");
+            }
         } else if (ctx.bound(h_.guard_normals) || ctx.bound(h_.guard_back_depth)) {
             return fail(error, "slots guard_normals and guard_back_depth need guard_depth bound too");
         }
@@ -400,9 +409,19 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
                 return fail(error, "slot shadow: the pass that draws its image must draw from a camera of kind "
                                    "sun ([cameras.<name>] kind = 'sun', and camera = '<name>' on that pass)");
             // Reverse Z: lit where the point is at least as near the light as the map's depth.
-            // nearest: one texel's comparison; bilinear and 3x3: each comparison filtered over 2x2 texels.
+            // bilinear filters the comparison over 2x2 texels: the format must allow linear filtering
+            // (lavapipe's depth formats do not).
+            if (p[h_.shadow_filter] == "bilinear") {
+                VkFormatProperties props{};
+                vkGetPhysicalDeviceFormatProperties(ctx.vk.physical_device(), ctx.image(h_.shadow).format, &props);
+                if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
+                    return fail(error, "shadow_filter \"" + p[h_.shadow_filter] +
+                                           "\" filters the shadow map linearly, which this device does not do for "
+                                           "its format; use shadow_filter = \"nearest\" or \"3x3\"");
+            }
+            // nearest: one texel's comparison; 3x3: nine of them; bilinear: one filtered over 2x2 texels.
             shadow_sampler_ = vk::Sampler::create(
-                ctx.vk, p[h_.shadow_filter] == "nearest" ? VK_FILTER_NEAREST : VK_FILTER_LINEAR,
+                ctx.vk, p[h_.shadow_filter] == "bilinear" ? VK_FILTER_LINEAR : VK_FILTER_NEAREST,
                 VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "shadow comparison", VK_COMPARE_OP_GREATER_OR_EQUAL);
         }
         const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"},

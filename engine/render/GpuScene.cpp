@@ -375,8 +375,7 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter,
 }
 
 const GpuScene::Slot& GpuScene::slot(uint32_t frame_slot) const {
-    SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene: frame_slot out of range");
-    return slots_[frame_slot];
+    return slots_[index(frame_slot, 0)];
 }
 
 VkBuffer GpuScene::instance_buffer(uint32_t frame_slot, uint32_t camera) const {

@@ -11,7 +11,8 @@ bool SlotSets::create(const SetupContext& ctx, const shader::PipelineLayout& lay
     buffers_ = std::move(buffers);
     images_ = std::move(images);
     frame_block_ = frame_block;
-    frame_buffers_ = ctx.frame_buffers;
+    for (size_t f = 0; f < ctx.frame_buffers.size() && f < frame_buffers_.size(); ++f)
+        frame_buffers_[f] = ctx.frame_buffers[f];
     name_ = ctx.pass.name;
     reported_ = false;
     bindings_.clear();

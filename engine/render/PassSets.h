@@ -52,7 +52,8 @@ class SlotSets {
     std::vector<ImageBinding> bindings_; // images_ as written, views filled in per frame for imports
     std::vector<uint32_t> imported_;     // indices into images_
     std::vector<Buffer> buffers_;
-    std::span<const VkBuffer> frame_buffers_;
+    // Copied: the executor's buffer list grows (a graph with more cameras) while this one still runs.
+    std::array<VkBuffer, kMaxFramesInFlight> frame_buffers_{};
     bool frame_block_ = false, reported_ = false;
     std::string name_;
     std::array<DescriptorSet, kMaxFramesInFlight> sets_;

@@ -32,16 +32,16 @@ layout(set = 0, binding = 3) uniform sampler2DShadow shadow_map;
 layout(location = 4) in vec3 in_sun_map; // scene.vert: uv and depth in the shadow map, biased
 
 // The fraction of the sun's light reaching the fragment: one comparison (of the nearest texel, or
-// filtered bilinearly over 2x2 texels: the sampler's filter), or (p.shadow_taps = 3) 3x3 of them.
-// Outside the map: lit.
+// filtered bilinearly over 2x2 texels: the sampler's filter), or (p.shadow_taps = 3) the nearest
+// texels' of the 3x3 around it. Outside the map: lit.
 float sun_visibility() {
     const vec2 uv = in_sun_map.xy;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
-    if (p.shadow_taps < 3u) return texture(shadow_map, in_sun_map);
+    if (p.shadow_taps < 3u) return textureLod(shadow_map, in_sun_map, 0.0);
     const vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
     float lit = 0.0;
     for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) lit += texture(shadow_map, vec3(uv + vec2(x, y) * texel, in_sun_map.z));
+        for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, in_sun_map.z), 0.0);
     return lit / 9.0;
 }
 #endif

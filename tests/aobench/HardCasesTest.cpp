@@ -679,11 +679,15 @@ TEST_F(AoHardCases, TheGuardBandOccludesFromOffScreen) {
 
 namespace {
 
-// A unit box floating 2 above the ground (its centre at (0, 2, 0)), the sun shining along `light`.
+// A unit box floating 2 above a 20 x 20 floor (its centre at (0, 2, 0)), the sun shining along `light`.
+// (The sun's box is fitted to the scene: on this floor a shadow-map texel is 0.02 units.)
 scene::SceneData floating_box_scene(glm::vec3 light) {
-    scene::SceneData s = scene::plane_scene();
+    scene::SceneData s;
     const scene::MeshData box = scene::build_box(glm::vec3(1.0f));
     const uint32_t mesh = s.add_mesh("box", box.vertices, box.indices);
+    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.05f, 0.0f)) *
+                                     glm::scale(glm::mat4(1.0f), glm::vec3(20.0f, 0.1f, 20.0f)),
+                           {0.75f, 0.75f, 0.72f, 1.0f}});
     s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 2.0f, 0.0f)), {0.8f, 0.8f, 0.8f, 1.0f}});
     s.camera.position = glm::dvec3(0.0, 6.0, 6.0);
     s.camera.target = glm::dvec3(0.0, 0.0, 0.0);
@@ -735,11 +739,9 @@ TEST_F(AoHardCases, TheSunsShadowFallsWhereTheLightIsBlocked) {
     EXPECT_LT(in_shadow, 0.5);
     EXPECT_NEAR(in_open, 1.0, 0.005);
 
-    // No box: not a texel of the open plane darkens (no shadow acne).
-    const scene::SceneData ground = floating_box_scene(light);
-    scene::SceneData open_plane = scene::plane_scene();
-    open_plane.camera = ground.camera;
-    open_plane.light = ground.light;
+    // No box: not a texel of the open floor darkens (no shadow acne).
+    scene::SceneData open_plane = floating_box_scene(light);
+    open_plane.instances.pop_back();
     ASSERT_TRUE(render(open_plane, "sc2.toml", e, {"lit"}));
     const Image open_plain = read("lit");
     ASSERT_TRUE(render(open_plane, "shadows.toml", e, {"lit"}));

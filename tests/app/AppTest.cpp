@@ -383,9 +383,9 @@ TEST(App, WindowSurvivesResizeMinimiseAndTakesAScreenshot) {
 }
 
 // Input is never lost at a few frames a second: in a 1920x1080 window under Xvfb (lavapipe draws it at
-// about 4 fps on 2 cores), 20 taps of F1 and 20 clicks, each 30 ms, all register, and a click on a
+// about 4 fps on 2 cores), 21 taps of F1 and 20 clicks, each 30 ms, all register, and a click on a
 // unit followed at once by a move selects that one unit (tests/app/data/input_session.sh drives it
-// with xdotool).
+// with xdotool; the odd number of taps hides the overlay panel, which takes the presses over it).
 TEST(App, WindowTakesEveryShortTapAndClickAtAFewFramesASecond) {
     for (const char* tool : {"xvfb-run", "xdotool"})
         if (!have_program(tool))
@@ -402,7 +402,7 @@ TEST(App, WindowTakesEveryShortTapAndClickAtAFewFramesASecond) {
         const std::regex re(pattern);
         return std::distance(std::sregex_iterator(out.begin(), out.end(), re), std::sregex_iterator());
     };
-    EXPECT_EQ(count("input: key " + std::to_string(290) + "\\n"), 20) << out; // GLFW_KEY_F1
+    EXPECT_EQ(count("input: key " + std::to_string(290) + "\\n"), 21) << out; // GLFW_KEY_F1
     EXPECT_EQ(count("input: click 1500,850: "), 20) << out;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(out, m, std::regex("input: ready; unit \\d+ at (\\d+),(\\d+)"))) << out;

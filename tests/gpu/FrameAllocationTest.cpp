@@ -70,6 +70,8 @@ namespace {
 
 using namespace shroud;
 
+// The default frame, and the frames with cameras of their own (a guard band, the sun's shadow map),
+// whose culling and frame uniforms run per camera.
 TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
     if (!SHROUD_COUNTING_NEW) GTEST_SKIP() << "AddressSanitizer replaces operator new";
     vk::ContextDesc d;
@@ -78,13 +80,14 @@ TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
     std::string error;
     std::unique_ptr<vk::Context> context = vk::Context::create(d, &error);
     ASSERT_NE(context, nullptr) << error;
-    {
+    for (const char* graph_file : {"sc2.toml", "sc2_guard.toml", "shadows.toml"}) {
+        SCOPED_TRACE(graph_file);
         scene::SceneData s = scene::showcase_scene();
         scene::build_lods(s);
         render::Renderer renderer(*context, 2);
         ASSERT_TRUE(renderer.set_scene(s, &error)) << error;
         render::GraphOptions go;
-        go.path = std::string(SHROUD_GRAPHS_DIR) + "/sc2.toml";
+        go.path = std::string(SHROUD_GRAPHS_DIR) + "/" + graph_file;
         go.extent = {64, 36};
         graph::Diagnostics diags;
         ASSERT_TRUE(renderer.load_graph(go, diags, &error)) << error;

@@ -202,10 +202,10 @@ std::vector<NamedCamera> framed_cameras(scene::SceneData s) {
     return out;
 }
 
-// A guard band's frame size: `size` times `guard`, rounded to a multiple of 4, so the screen sits at
-// a whole offset of 2 in its half-resolution images.
+// A guard band's frame size: `size` and a margin of about (guard - 1) * size, a multiple of 4, so the
+// screen sits at a whole, even offset (a whole texel of its half-resolution images too).
 uint32_t guard_size(uint32_t size, float guard) {
-    return std::max(size, uint32_t(std::lround(double(size) * double(guard) / 4.0)) * 4);
+    return size + uint32_t(std::lround(double(size) * (double(guard) - 1.0) / 4.0)) * 4;
 }
 
 uint8_t unorm8(double v) {

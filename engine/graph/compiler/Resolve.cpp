@@ -290,8 +290,8 @@ struct Resolver {
                                                    : "; the graph's cameras are: " + known));
         } else if (t && !t->draws_scene) {
             error(p.camera.loc, "pass '" + p.name + "': pass type '" + t->name +
-                                    "' does not draw the scene, so it has no camera to choose; 'camera' is for "
-                                    "scene passes (gbuffer, back_depth, depth_only, phong)");
+                                    "' draws from the main camera only; 'camera' is for the scene passes that "
+                                    "feed others (gbuffer, back_depth, depth_only)");
         }
     }
 

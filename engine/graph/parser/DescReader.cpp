@@ -205,11 +205,20 @@ struct Reader {
                 doc_or_unknown_key(k, v, where, "format, scale, size, clear, import, doc");
             }
         }
-        // Both 'size' and 'scale': the one further down the file is the error (it would be ignored).
+        // Both 'size' and 'scale'. In one file, the one further down is the error (it would be ignored).
+        // From two files, an including graph replaces its include's choice: the key of the file nearer
+        // the top (file 0 is the top-level one, includes come after) wins.
         if (scale_key.line && size_key.line) {
-            const bool size_later = std::tie(size_key.line, size_key.column) > std::tie(scale_key.line, scale_key.column);
-            error(size_later ? size_key : scale_key,
-                  where + ": has both 'size' and 'scale'; keep one (size: texels, scale: relative to the output)");
+            if (scale_key.file == size_key.file) {
+                const bool size_later =
+                    std::tie(size_key.line, size_key.column) > std::tie(scale_key.line, scale_key.column);
+                error(size_later ? size_key : scale_key,
+                      where + ": has both 'size' and 'scale'; keep one (size: texels, scale: relative to the output)");
+            } else if (size_key.file < scale_key.file) {
+                r.scale_x = r.scale_y = 1.0f;
+            } else {
+                r.width = r.height = 0;
+            }
         }
         ctx.desc.resources.push_back(std::move(r));
     }
@@ -364,6 +373,11 @@ struct Reader {
             } else {
                 doc_or_unknown_key(k, v, where, "kind, widen, doc");
             }
+        }
+        if (ctx.desc.cameras.size() >= kMaxCameras) {
+            error(c.loc, where + ": a graph declares at most " + std::to_string(kMaxCameras) +
+                             " cameras (each keeps an instance buffer per frame in flight)");
+            return;
         }
         ctx.desc.cameras.push_back(std::move(c));
     }
