@@ -78,7 +78,6 @@ struct PlanPass {
 };
 
 // A camera besides the main one that some pass of the plan draws from (GraphDesc::cameras).
-enum class CameraKind : uint8_t { widened, sun };
 struct PlanCamera {
     std::string name;
     uint32_t desc_index = 0; // into GraphDesc::cameras

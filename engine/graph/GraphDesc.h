@@ -134,13 +134,12 @@ struct ViewDesc {
 //   sun:     an orthographic camera looking along the scene's light, its box fitted to the bounds of
 //            every instance each frame: a directional light's shadow map.
 inline constexpr size_t kMaxCameras = 8; // [cameras] entries a graph may declare
+enum class CameraKind : uint8_t { widened, sun };
 struct CameraDesc {
     std::string name;
     SourceLoc loc;
-    std::string kind = "widened";
-    SourceLoc kind_loc;
-    double widen = 1.25;
-    SourceLoc widen_loc;
+    CameraKind kind = CameraKind::widened;
+    double widen = 1.25; // widened only
 };
 
 struct GraphDesc {

@@ -178,17 +178,6 @@ bool writer_camera(const SetupContext& ctx, const render::Slot& slot, graph::Acc
     return fail(error, "slot " + std::string(slot.name()) + ": no pass of the graph draws its image");
 }
 
-// The field-of-view factor of the camera that drew `slot`'s image as a colour attachment (1: the main
-// camera, or one of another kind).
-bool writer_widen(const SetupContext& ctx, const render::Slot& slot, float& widen, std::string* error) {
-    uint32_t camera = 0;
-    if (!writer_camera(ctx, slot, graph::Access::color, camera, error)) return false;
-    widen = camera && ctx.graph.cameras[camera - 1].kind == graph::CameraKind::widened
-                ? float(ctx.graph.cameras[camera - 1].widen)
-                : 1.0f;
-    return true;
-}
-
 class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
   public:
     using AoPass::AoPass;
@@ -207,9 +196,11 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
             if (!same_size(ctx, h_.guard_depth, h_.guard_normals, error)) return false;
             if (ctx.bound(h_.guard_back_depth) && !same_size(ctx, h_.guard_depth, h_.guard_back_depth, error))
                 return false;
-            if (!writer_widen(ctx, h_.guard_depth, widen, error)) return false;
+            // The widening of the camera that drew guard_depth (1: the main camera, or another kind).
             uint32_t depth_camera = 0, other = 0;
             if (!writer_camera(ctx, h_.guard_depth, graph::Access::color, depth_camera, error)) return false;
+            if (depth_camera && ctx.graph.cameras[depth_camera - 1].kind == graph::CameraKind::widened)
+                widen = float(ctx.graph.cameras[depth_camera - 1].widen);
             for (const render::Slot* s : {&h_.guard_normals, &h_.guard_back_depth}) {
                 if (!ctx.bound(*s)) continue;
                 if (!writer_camera(ctx, *s, graph::Access::color, other, error)) return false;

@@ -395,7 +395,8 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
     b.barrier_begin.push_back(static_cast<uint32_t>(b.barriers.size()));
     b.attachment_begin.push_back(static_cast<uint32_t>(b.attachments.size()));
 
-    // Passes.
+    // Passes, with a Frame buffer per camera they may draw from.
+    add_frame_buffers(uint32_t(plan.cameras.size()) + 1);
     b.slots.resize(plan.passes.size());
     for (size_t i = 0; i < plan.passes.size(); ++i) {
         const graph::PlanPass& p = plan.passes[i];
@@ -408,7 +409,6 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
             }
             b.slots[i].push_back(bi);
         }
-        add_frame_buffers(uint32_t(plan.cameras.size()) + 1);
         std::unique_ptr<Pass> pass = factory(b.registry, p.type)();
         SetupContext ctx{vk_,
                          shaders_,

@@ -97,16 +97,9 @@ FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::
     const glm::vec3 dir = glm::length(light.direction) > 0.0f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
     const glm::vec3 up = std::abs(dir.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
     const glm::mat4 rotation = glm::lookAt(glm::vec3(0.0f), dir, up);
-    glm::vec3 lo(INFINITY), hi(-INFINITY);
-    if (bounds.valid())
-        for (int i = 0; i < 8; ++i) {
-            const glm::vec3 corner{(i & 1) ? bounds.max.x : bounds.min.x, (i & 2) ? bounds.max.y : bounds.min.y,
-                                   (i & 4) ? bounds.max.z : bounds.min.z};
-            const glm::vec3 p = glm::vec3(rotation * glm::vec4(corner, 1.0f));
-            lo = glm::min(lo, p), hi = glm::max(hi, p);
-        }
-    else
-        lo = glm::vec3(-1.0f), hi = glm::vec3(1.0f);
+    const scene::Aabb in_light = scene::transform_aabb(bounds, rotation);
+    glm::vec3 lo = in_light.valid() ? in_light.min : glm::vec3(-1.0f);
+    glm::vec3 hi = in_light.valid() ? in_light.max : glm::vec3(1.0f);
     // A margin, so geometry on the box's faces is inside it.
     const glm::vec3 pad = 0.01f * glm::max(hi - lo, glm::vec3(1e-3f)) + 1e-3f;
     lo -= pad, hi += pad;

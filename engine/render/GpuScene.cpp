@@ -205,36 +205,37 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     const uint32_t capacity = std::max(
         {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
     scene->frames_ = frames_in_flight;
-    scene->slots_.resize(frames_in_flight);
     scene->mesh_cursor_.resize(kKeysPerMesh * data.meshes.size());
-    for (uint32_t f = 0; f < frames_in_flight; ++f) {
-        scene->slots_[f].batches.reserve(kKeysPerMesh * data.meshes.size());
-        if ((result = scene->grow(f, capacity)) != VK_SUCCESS)
+    for (uint32_t f = 0; f < frames_in_flight; ++f)
+        if ((result = scene->add_slot(capacity)) != VK_SUCCESS)
             return out_of_memory("instance buffer", VkDeviceSize{capacity} * sizeof(InstanceData));
-        scene->slots_[f].generation = 0;
-        scene->fill(f, scene->data_.instances, nullptr, {});
-    }
     return scene;
 }
 
 GpuScene::~GpuScene() = default;
 
+VkResult GpuScene::add_slot(uint32_t capacity) {
+    const uint32_t s = static_cast<uint32_t>(slots_.size());
+    slots_.emplace_back();
+    slots_[s].batches.reserve(kKeysPerMesh * data_.meshes.size());
+    if (const VkResult r = grow(s, capacity); r != VK_SUCCESS) {
+        slots_.pop_back();
+        return r;
+    }
+    slots_[s].generation = 0;
+    fill(s, data_.instances, nullptr, {});
+    return VK_SUCCESS;
+}
+
 bool GpuScene::add_cameras(uint32_t cameras, std::string* error) {
     const uint32_t capacity = slots_.empty() ? 1u : slots_[0].capacity;
-    while (slots_.size() < size_t(cameras) * frames_) {
-        const uint32_t s = static_cast<uint32_t>(slots_.size());
-        slots_.emplace_back();
-        slots_[s].batches.reserve(kKeysPerMesh * data_.meshes.size());
-        if (grow(s, capacity) != VK_SUCCESS) {
-            slots_.pop_back();
+    while (slots_.size() < size_t(cameras) * frames_)
+        if (add_slot(capacity) != VK_SUCCESS) {
             if (error)
                 *error += "out of device memory for a camera's instance buffer (" +
                           std::to_string(VkDeviceSize{capacity} * sizeof(InstanceData)) + " bytes)\n";
             return false;
         }
-        slots_[s].generation = 0;
-        fill(s, data_.instances, nullptr, {});
-    }
     return true;
 }
 

@@ -137,6 +137,8 @@ class GpuScene {
     const Slot& slot(uint32_t frame_slot) const;
     // The slot of (frame_slot, camera) in slots_, asserted to exist.
     uint32_t index(uint32_t frame_slot, uint32_t camera) const;
+    // Appends a slot with an instance buffer of `capacity`, filled unculled; on failure adds nothing.
+    VkResult add_slot(uint32_t capacity);
     VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
     uint32_t fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,

@@ -5,6 +5,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -131,16 +132,11 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
         static const std::vector<graph::PlanCamera> kNoCameras;
         const std::vector<graph::PlanCamera>& cameras = executor_->valid() ? executor_->plan().cameras : kNoCameras;
         camera_frames_.resize(cameras.size());
-        scene::Aabb relative_bounds; // of every instance, camera-relative (for sun cameras)
-        for (const graph::PlanCamera& c : cameras)
-            if (c.kind == graph::CameraKind::sun) {
-                for (const scene::Instance& in : relative_)
-                    if (in.mesh < scene_data_->meshes.size()) {
-                        const scene::Aabb b = scene::transform_aabb(scene_data_->meshes[in.mesh].bounds, in.model);
-                        if (b.valid()) relative_bounds.extend(b.min), relative_bounds.extend(b.max);
-                    }
-                break;
-            }
+        // Sun cameras fit their box to every instance, camera-relative.
+        const bool sun = std::any_of(cameras.begin(), cameras.end(),
+                                     [](const graph::PlanCamera& c) { return c.kind == graph::CameraKind::sun; });
+        const scene::Aabb relative_bounds =
+            sun ? scene::instances_bounds(scene_data_->meshes, relative_) : scene::Aabb{};
         for (size_t c = 0; c < cameras.size(); ++c) {
             camera_frames_[c] = cameras[c].kind == graph::CameraKind::sun
                                     ? sun_frame(f, relative_bounds, scene_data_->light)

@@ -128,19 +128,23 @@ uint32_t SceneData::add_mesh(std::string name, const std::vector<Vertex>& mesh_v
     return static_cast<uint32_t>(meshes.size() - 1);
 }
 
-Aabb SceneData::bounds() const {
+Aabb instances_bounds(std::span<const Mesh> meshes, std::span<const Instance> instances) {
     Aabb out;
     for (const Instance& instance : instances) {
         if (instance.mesh >= meshes.size()) {
             continue;
         }
-        const Aabb world = transform_aabb(meshes[instance.mesh].bounds, instance.model);
-        if (world.valid()) {
-            out.extend(world.min);
-            out.extend(world.max);
+        const Aabb box = transform_aabb(meshes[instance.mesh].bounds, instance.model);
+        if (box.valid()) {
+            out.extend(box.min);
+            out.extend(box.max);
         }
     }
     return out;
+}
+
+Aabb SceneData::bounds() const {
+    return instances_bounds(meshes, instances);
 }
 
 void SceneData::append(const SceneData& other) {

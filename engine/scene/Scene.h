@@ -7,6 +7,7 @@
 #include <glm/ext/vector_uint4_sized.hpp>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,10 @@ struct Light {
     glm::vec3 color{1.0f, 1.0f, 1.0f};
 };
 
+// The bounds of every instance in `instances` (of `meshes`, in the space of their matrices; instances
+// naming no mesh are left out).
+Aabb instances_bounds(std::span<const Mesh> meshes, std::span<const Instance> instances);
+
 struct SceneData {
     std::vector<Vertex> vertices;
     std::vector<uint32_t> indices;
@@ -127,7 +132,7 @@ struct SceneData {
     // Appends a mesh (vertices and triangle-list indices relative to its first vertex); returns its index.
     uint32_t add_mesh(std::string name, const std::vector<Vertex>& vertices,
                       const std::vector<uint32_t>& indices);
-    Aabb bounds() const; // world-space bounds of every instance
+    Aabb bounds() const; // world-space bounds of every instance (instances_bounds of its own)
     // Appends other's meshes and instances (re-based onto this scene's pools); camera and light stay.
     void append(const SceneData& other);
 

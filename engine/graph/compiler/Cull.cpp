@@ -4,8 +4,6 @@
 #include "engine/graph/compiler/CompileHelpers.h"
 #include "engine/graph/compiler/CompilerPhases.h"
 
-#include <algorithm>
-
 namespace shroud::graph::compiler {
 namespace {
 
@@ -105,25 +103,19 @@ void order(const GraphDesc& desc, ResolvedGraph& g, const Edges& edges, const Cu
         pp.queue = g.pass_type[lp]->queue;
         pp.slots = std::move(g.pass_slots[lp]);
         pp.params = std::move(g.pass_params[lp]);
-        if (const uint32_t c = g.pass_camera[lp]) {
-            // Plan cameras: those a kept pass draws from, in declaration order (sorted below).
-            const auto known = std::find_if(out.cameras.begin(), out.cameras.end(),
-                                            [&](const PlanCamera& pc) { return pc.desc_index == c - 1; });
-            if (known == out.cameras.end())
-                out.cameras.push_back({desc.cameras[c - 1].name, c - 1,
-                                       desc.cameras[c - 1].kind == "sun" ? CameraKind::sun : CameraKind::widened,
-                                       desc.cameras[c - 1].widen});
-            pp.camera = c; // the GraphDesc index + 1 until renumbered below
-        }
+        pp.camera = g.pass_camera[lp]; // the GraphDesc index + 1 until renumbered below
         out.passes.push_back(std::move(pp));
     }
-    std::sort(out.cameras.begin(), out.cameras.end(),
-              [](const PlanCamera& a, const PlanCamera& b) { return a.desc_index < b.desc_index; });
-    for (PlanPass& pp : out.passes)
-        if (pp.camera)
-            pp.camera = 1 + uint32_t(std::find_if(out.cameras.begin(), out.cameras.end(),
-                                                  [&](const PlanCamera& pc) { return pc.desc_index == pp.camera - 1; }) -
-                                     out.cameras.begin());
+    // Plan cameras: those a kept pass draws from, in declaration order.
+    std::vector<uint32_t> plan_camera(desc.cameras.size() + 1, 0); // GraphDesc index + 1 -> plan's + 1
+    for (const PlanPass& pp : out.passes)
+        if (pp.camera) plan_camera[pp.camera] = 1; // 0, the main camera, stays 0
+    for (uint32_t c = 0; c < desc.cameras.size(); ++c)
+        if (plan_camera[c + 1]) {
+            out.cameras.push_back({desc.cameras[c].name, c, desc.cameras[c].kind, desc.cameras[c].widen});
+            plan_camera[c + 1] = uint32_t(out.cameras.size());
+        }
+    for (PlanPass& pp : out.passes) pp.camera = plan_camera[pp.camera];
     for (uint32_t lp = 0; lp < g.live.size(); ++lp)
         if (!culling.keep[lp]) out.culled.push_back({desc.passes[g.live[lp]].name, g.live[lp]});
 }

@@ -352,18 +352,21 @@ struct Reader {
         CameraDesc c;
         const toml::table* t = open_entry("camera", "cameras", name, key, node, c);
         if (!t) return;
-        c.kind_loc = c.widen_loc = c.loc;
         const std::string where = "camera '" + name + "'";
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
             if (ks == "kind") {
-                c.kind_loc = loc(v);
-                if (get_string(v, where + ": 'kind'", c.kind) && c.kind != "widened" && c.kind != "sun")
-                    error(loc(v), where + ": unknown kind '" + c.kind +
+                std::string kind;
+                if (!get_string(v, where + ": 'kind'", kind)) continue;
+                if (kind == "widened")
+                    c.kind = CameraKind::widened;
+                else if (kind == "sun")
+                    c.kind = CameraKind::sun;
+                else
+                    error(loc(v), where + ": unknown kind '" + kind +
                                       "'; expected widened (the main camera with a wider field of view) or sun "
                                       "(orthographic along the light, fitted to the scene)");
             } else if (ks == "widen") {
-                c.widen_loc = loc(v);
                 double w = 0;
                 if (!get_number(v, w) || !(w >= 1.0 && w <= 4.0))
                     error(loc(v), where + ": 'widen' must be a number from 1 to 4: how many times the "
