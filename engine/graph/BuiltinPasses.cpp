@@ -246,6 +246,15 @@ PassRegistry make_builtin() {
            .params = {choice("channel", "rgba", {"rgba", "r", "g", "b", "a"},
                              "which channels to show; a single channel is shown as grey")},
            .doc = "Fullscreen pass that samples src into out (scales when sizes differ)."});
+    PassTypeInfo scene = shader_declared(
+        "scene", QueueKind::graphics,
+        "Draws the scene's meshes with a vertex shader (vertex = \"file.vert\", else the engine's "
+        "ssao/scene.vert) and a fragment shader (shader = \"file.frag\"; none: depth only), declared in the "
+        "graph file: from any camera, with the state its parameters set (cull, depth_compare, depth_bias, "
+        "depth_clamp, meshes); a depth slot and the shaders' sampler2D and image2D uniforms and outputs are "
+        "the slots, their push constant members more parameters (docs/writing-a-pass.md).");
+    scene.draws_scene = true;
+    r.add(std::move(scene));
     add_ssao_types(r);
     add_ao_bench_types(r);
     add_ui_types(r);

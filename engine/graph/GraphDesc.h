@@ -100,6 +100,9 @@ struct PassDesc {
     // graph file that names it, else to the shader folder.
     std::string shader;
     SourceLoc shader_loc;
+    // `scene` passes: the vertex shader (found as `shader` is); empty = the engine's ssao/scene.vert.
+    std::string vertex;
+    SourceLoc vertex_loc;
     std::vector<SlotUse> uses;
     std::vector<ParamDesc> params;
     std::vector<NameRef> after; // explicit ordering: this pass runs after each named pass

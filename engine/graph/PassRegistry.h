@@ -64,11 +64,14 @@ struct PassTypeInfo {
     // as Dear ImGui 1.86 that need one), so the executor records neither vkCmdBeginRendering nor the
     // viewport and scissor. Barriers still come from the compiler, with graphics stages.
     bool custom_rendering = false;
-    // Declared by a shader: `fullscreen` and `compute` as registered are placeholders, which
+    // Declared by a shader: `fullscreen`, `compute` and `scene` as registered are placeholders, which
     // render::derive_shader_pass_types() replaces for each graph by one type per shader (then
-    // `shader` is the shader's resolved path), with the slots and parameters its reflection shows.
+    // `shader` is the shader's resolved path, and for `scene` `vertex_shader` too, with `shader` empty
+    // for a depth-only scene pass), with the slots and parameters its reflection shows.
     bool from_shader = false;
     std::string shader;
+    std::string vertex_shader;
+    bool is_placeholder() const { return from_shader && shader.empty() && vertex_shader.empty(); }
 
     int find_slot(std::string_view slot) const;
     int find_param(std::string_view param) const;

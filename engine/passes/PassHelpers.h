@@ -4,6 +4,7 @@
 #pragma once
 
 #include "engine/render/Descriptors.h"
+#include "engine/render/GpuScene.h"
 #include "engine/render/Pass.h"
 #include "engine/render/PassSets.h"
 #include "engine/render/ShaderLibrary.h"
@@ -72,6 +73,49 @@ inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, con
 inline shader::Pipeline fullscreen_pipeline(const render::SetupContext& ctx, const shader::Program& program,
                                             VkFormat color, const char* name, std::string* error) {
     return fullscreen_pipeline(ctx, program, std::span(&color, 1), name, error);
+}
+
+// The fixed-function state of a pass that draws the scene (render::GpuScene::draw).
+struct SceneDrawState {
+    VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+    bool depth_test = true; // with a depth attachment
+    bool depth_write = true;
+    VkCompareOp compare = VK_COMPARE_OP_GREATER_OR_EQUAL; // reverse Z: nearer is greater
+    float bias_constant = 0.0f, bias_slope = 0.0f;
+    bool depth_clamp = false; // the caller checks the device has it
+};
+
+// Graphics pipeline for a pass that draws the scene: GpuScene's vertex input, a dynamic front face
+// (GpuScene::draw flips it for mirrored instances), colour attachments `colors` and depth `depth`
+// (VK_FORMAT_UNDEFINED: none, and no depth test).
+inline shader::Pipeline scene_pipeline(const render::SetupContext& ctx, const shader::Program& program,
+                                       std::span<const VkFormat> colors, VkFormat depth, const SceneDrawState& s,
+                                       const char* name, std::string* error) {
+    const std::vector<shader::PipelineStage> stages = program.stages();
+    const bool has_depth = depth != VK_FORMAT_UNDEFINED;
+    // The attributes the vertex shader reads (a shader of a scene pass's own may read fewer).
+    std::vector<VkVertexInputAttributeDescription> attributes;
+    for (const VkVertexInputAttributeDescription& a : render::GpuScene::vertex_attributes())
+        for (const shader::Reflection& r : program.reflections)
+            for (const shader::StageOutput& in : r.inputs)
+                if (r.stage == VK_SHADER_STAGE_VERTEX_BIT && in.location == a.location) attributes.push_back(a);
+    const shader::GraphicsPipelineDesc d{
+        .layout = program.layout.handle(),
+        .stages = stages,
+        .vertex_bindings = render::GpuScene::vertex_bindings(),
+        .vertex_attributes = attributes,
+        .cull_mode = s.cull,
+        .front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE,
+        .dynamic_front_face = true,
+        .depth = {.test = has_depth && s.depth_test, .write = has_depth && s.depth_write, .compare = s.compare},
+        .depth_clamp = s.depth_clamp,
+        .depth_bias_constant = s.bias_constant,
+        .depth_bias_slope = s.bias_slope,
+        .color_formats = colors,
+        .depth_format = depth,
+        .name = name,
+    };
+    return graphics_pipeline(ctx, d, error);
 }
 
 using ShaderDefines = std::vector<std::pair<std::string, std::string>>;
@@ -163,6 +207,53 @@ class FullscreenSlotsPass : public render::PassWith<H> {
     shader::Program program_;
     shader::Pipeline pipeline_;
     render::SlotSets sets_;
+};
+
+// ------------------------------------------------------------------------------------------------
+// The base of a C++ pass that draws the scene with shaders/ssao/scene.vert and `fragment` (the built-in
+// gbuffer, back_depth, depth_only and phong passes): its program, pipeline and per-frame descriptor sets
+// (Frame and Instances of the pass's camera, and `images`). Subclasses pick the shader and state and
+// read their handles `H`; record() draws every mesh. `type = "scene"` passes declared by their shaders
+// (ShaderPasses.cpp) use the same scene_pipeline() and GpuScene::draw().
+template <class H>
+class SceneDrawPass : public render::PassWith<H> {
+  public:
+    using render::PassWith<H>::PassWith;
+
+    void record(const render::RecordContext& ctx) override {
+        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
+        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::all, ctx.pass.camera);
+    }
+
+  protected:
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets_;
+
+    // `camera_block`: also bind that uniform block to the Frame of the plan's camera `camera` (Phong's
+    // "Sun", the shadow map's camera).
+    bool create(const render::SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
+                std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
+                std::span<const render::ImageBinding> images, std::string* error,
+                const char* camera_block = nullptr, uint32_t camera = 0) {
+        if (!ctx.scene)
+            return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
+        program_ = fragment ? ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines)
+                            : ctx.shaders.load({"ssao/scene.vert"}, error, defines);
+        if (!program_) return false;
+        pipeline_ = scene_pipeline(ctx, program_, colors, depth,
+                                   {.cull = cull, .depth_write = depth_write}, ctx.pass.name.c_str(), error);
+        if (!pipeline_) return false;
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            std::vector<render::BufferBinding> buffers = {{"Frame", ctx.frame_buffers[f]},
+                                                          {"Instances", ctx.scene->instance_buffer(f, ctx.pass.camera)}};
+            if (camera_block)
+                buffers.push_back({camera_block, ctx.camera_frame_buffers[size_t(camera) * ctx.frames_in_flight + f]});
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+                return false;
+        }
+        return true;
+    }
 };
 
 } // namespace shroud::passes

@@ -1,10 +1,13 @@
 // Record halves of the pass types a shader declares (engine/render/ShaderPassTypes.h): `fullscreen`
 // draws shaders/fullscreen.vert and the pass's fragment shader over its colour outputs; `compute`
-// dispatches its compute shader over its first written storage image. Slots are bound by their GLSL
+// dispatches its compute shader over its first written storage image; `scene` draws the scene's meshes
+// from the pass's camera with its vertex shader (and fragment shader, if any) and state parameters. Slots are bound by their GLSL
 // names and parameters written by member name into the push constant block or the uniform block (a
 // buffer of the pass's own, written once per build), as the type was derived.
 #include "engine/passes/PassHelpers.h"
+#include "engine/render/GpuScene.h"
 #include "engine/render/PassSets.h"
+#include "engine/render/ShaderPassTypes.h"
 #include "engine/render/ShaderLibrary.h"
 
 #include <array>
@@ -19,20 +22,56 @@ namespace {
 using render::RecordContext;
 using render::SetupContext;
 
+enum class ShaderKind : uint8_t { fullscreen, compute, scene };
+
+// A scene pass's state parameters (render::SceneState), as pipeline state.
+bool scene_state(const SetupContext& ctx, SceneDrawState& s, render::DrawFilter& meshes, std::string* error) {
+    const auto text = [&](render::SceneState i) -> const std::string& {
+        return std::get<std::string>(ctx.pass.params[uint32_t(i)]);
+    };
+    const auto number = [&](render::SceneState i) { return float(std::get<double>(ctx.pass.params[uint32_t(i)])); };
+    const std::string& cull = text(render::SceneState::cull);
+    s.cull = cull == "back" ? VK_CULL_MODE_BACK_BIT : cull == "front" ? VK_CULL_MODE_FRONT_BIT : VK_CULL_MODE_NONE;
+    static constexpr std::pair<std::string_view, VkCompareOp> kCompare[] = {
+        {"greater_or_equal", VK_COMPARE_OP_GREATER_OR_EQUAL}, {"greater", VK_COMPARE_OP_GREATER},
+        {"equal", VK_COMPARE_OP_EQUAL},       {"less_or_equal", VK_COMPARE_OP_LESS_OR_EQUAL},
+        {"less", VK_COMPARE_OP_LESS},         {"always", VK_COMPARE_OP_ALWAYS}};
+    for (const auto& [name, op] : kCompare)
+        if (text(render::SceneState::depth_compare) == name) s.compare = op;
+    s.bias_constant = number(render::SceneState::depth_bias);
+    s.bias_slope = number(render::SceneState::depth_bias_slope);
+    s.depth_clamp = std::get<bool>(ctx.pass.params[uint32_t(render::SceneState::depth_clamp)]);
+    if (s.depth_clamp && !ctx.vk.optional_features().depth_clamp)
+        return fail(error, "depth_clamp = true: this device has no depthClamp feature; leave it false (geometry "
+                           "outside the near and far planes is then clipped)");
+    const std::string& m = text(render::SceneState::meshes);
+    meshes = m == "solid" ? render::DrawFilter::only_solid
+             : m == "units" ? render::DrawFilter::skip_solid
+                            : render::DrawFilter::all;
+    return true;
+}
+
 class ShaderPass final : public render::Pass {
   public:
-    explicit ShaderPass(bool compute) : compute_(compute) {}
+    explicit ShaderPass(ShaderKind kind) : kind_(kind), compute_(kind == ShaderKind::compute) {}
 
     bool setup(const SetupContext& ctx, std::string* error) override {
         const std::string& shader = ctx.type.shader;
         // Shared by every pass of this shader (ShaderLibrary::load_shared): one program, and one
         // pipeline per colour formats, however many passes use it.
-        shared_program_ = compute_ ? ctx.shaders.load_shared({shader.c_str()}, error)
-                                   : ctx.shaders.load_shared({"fullscreen.vert", shader.c_str()}, error);
+        if (kind_ == ShaderKind::scene) {
+            if (!ctx.scene) return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
+            const std::string& vertex = ctx.type.vertex_shader;
+            shared_program_ = shader.empty() ? ctx.shaders.load_shared({vertex.c_str()}, error)
+                                             : ctx.shaders.load_shared({vertex.c_str(), shader.c_str()}, error);
+        } else {
+            shared_program_ = compute_ ? ctx.shaders.load_shared({shader.c_str()}, error)
+                                       : ctx.shaders.load_shared({"fullscreen.vert", shader.c_str()}, error);
+        }
         if (!shared_program_ || !*shared_program_) return false;
         const shader::Program& program_ = *shared_program_;
         const shader::Reflection& r = program_.reflections.back();
-        if (!map_params(ctx, r, error)) return false;
+        if (!map_params(ctx, error)) return false;
         // Parameters change only with a rebuild: their bytes are written once, here.
         write_params(ctx.params());
         std::vector<render::SlotSets::Buffer> buffers;
@@ -43,6 +82,15 @@ class ShaderPass final : public render::Pass {
             std::memcpy(uniforms_.mapped(), uniform_bytes_.data(), uniform_bytes_.size());
             buffers.push_back({params_block_->name, uniforms_.buffer()});
         }
+        SceneDrawState state;
+        VkFormat depth = VK_FORMAT_UNDEFINED;
+        if (kind_ == ShaderKind::scene) {
+            if (!scene_state(ctx, state, meshes_, error)) return false;
+            render::SlotSets::Buffer instances{.name = "Instances", .buffer = VK_NULL_HANDLE};
+            for (uint32_t f = 0; f < ctx.frames_in_flight; ++f)
+                instances.per_frame[f] = ctx.scene->instance_buffer(f, ctx.pass.camera);
+            if (program_.layout.find_binding("Instances")) buffers.push_back(std::move(instances));
+        }
 
         std::vector<VkFormat> colors;
         std::vector<render::SlotSets::Image> images;
@@ -50,6 +98,13 @@ class ShaderPass final : public render::Pass {
             const graph::SlotInfo& slot = ctx.type.slots[i];
             if (slot.accesses == graph::access_bit(graph::Access::color)) {
                 colors.push_back(ctx.slots[i].format);
+                continue;
+            }
+            if (kind_ == ShaderKind::scene && slot.name == render::kSceneDepthSlot) {
+                if (ctx.pass.slots[i].resource != graph::kNone) {
+                    depth = ctx.slots[i].format;
+                    state.depth_write = ctx.pass.slots[i].access == graph::Access::depth;
+                }
                 continue;
             }
             const bool sampled = slot.accesses == graph::access_bit(graph::Access::sampled);
@@ -61,9 +116,8 @@ class ShaderPass final : public render::Pass {
                               : integer ? ctx.nearest_sampler
                                         : ctx.linear_sampler});
         }
-        bool frame_block = false;
-        for (const shader::DescriptorBinding& b : r.bindings) frame_block = frame_block || b.name == "Frame";
-        has_sets_ = !r.bindings.empty();
+        const bool frame_block = program_.layout.find_binding("Frame") != nullptr;
+        has_sets_ = frame_block || !images.empty() || !buffers.empty();
         if (has_sets_ &&
             !sets_.create(ctx, program_.layout, std::move(images), frame_block, error, std::move(buffers)))
             return false;
@@ -73,7 +127,16 @@ class ShaderPass final : public render::Pass {
             key += ',';
             key += std::to_string(int(f));
         }
-        if (compute_) {
+        if (kind_ == ShaderKind::scene) {
+            char state_key[160];
+            std::snprintf(state_key, sizeof state_key, ";%d,%d,%d,%d,%d,%a,%a,%d", int(depth), int(state.cull),
+                          int(state.depth_write), int(state.depth_test), int(state.compare), state.bias_constant,
+                          state.bias_slope, int(state.depth_clamp));
+            key += state_key;
+            pipeline_ = ctx.shaders.shared_pipeline(key, [&] {
+                return scene_pipeline(ctx, program_, colors, depth, state, ctx.pass.name.c_str(), error);
+            });
+        } else if (compute_) {
             pipeline_ = ctx.shaders.shared_pipeline(
                 key, [&] { return compute_pipeline(ctx, program_, ctx.pass.name.c_str(), error); });
             for (int k = 0; k < 3; ++k) local_size_[k] = std::max(1u, r.local_size[k]);
@@ -99,7 +162,9 @@ class ShaderPass final : public render::Pass {
             vkCmdPushConstants(ctx.cmd, program_.layout.handle(), range.stageFlags, range.offset, range.size,
                                push_.data() + range.offset);
         }
-        if (compute_) {
+        if (kind_ == ShaderKind::scene) {
+            ctx.scene->draw(ctx.cmd, ctx.frame_slot, meshes_, ctx.pass.camera);
+        } else if (compute_) {
             const VkExtent2D e = ctx.pass.extent;
             vkCmdDispatch(ctx.cmd, (e.width + local_size_[0] - 1) / local_size_[0],
                           (e.height + local_size_[1] - 1) / local_size_[1], 1);
@@ -117,26 +182,34 @@ class ShaderPass final : public render::Pass {
 
     // Each parameter's place in the push constant block, found by name (the type was derived from
     // this shader; a mismatch means it changed on disk in between, and the next reload sees it).
-    bool map_params(const SetupContext& ctx, const shader::Reflection& r, std::string* error) {
+    bool map_params(const SetupContext& ctx, std::string* error) {
         const VkPushConstantRange& range = shared_program_->layout.push_constants();
         push_.assign(range.offset + range.size, 0);
         members_.clear();
         params_block_ = nullptr;
-        for (const shader::DescriptorBinding& b : r.bindings)
-            if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name != "Frame") params_block_ = &b;
+        for (const shader::Reflection& r : shared_program_->reflections)
+            for (const shader::DescriptorBinding& b : r.bindings)
+                if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name != "Frame") params_block_ = &b;
         uniform_bytes_.assign(params_block_ ? params_block_->block_size : 0, 0);
-        const auto find = [&](const std::vector<shader::BlockMember>& members, const std::string& name) {
-            return std::find_if(members.begin(), members.end(),
-                                [&](const shader::BlockMember& m) { return m.name == name; });
+        // A member by name in any stage's push constant block, else in the uniform block.
+        const auto find = [&](const std::string& name, bool& uniform) -> const shader::BlockMember* {
+            const auto in = [&](const std::vector<shader::BlockMember>& members) -> const shader::BlockMember* {
+                for (const shader::BlockMember& m : members)
+                    if (m.name == name) return &m;
+                return nullptr;
+            };
+            uniform = false;
+            for (const shader::Reflection& r : shared_program_->reflections)
+                if (const shader::BlockMember* m = in(r.push_constants.members)) return m;
+            uniform = true;
+            return params_block_ ? in(params_block_->members) : nullptr;
         };
-        for (const graph::ParamInfo& p : ctx.type.params) {
-            auto it = find(r.push_constants.members, p.name);
+        first_param_ = kind_ == ShaderKind::scene ? render::kSceneStateCount : 0;
+        for (size_t i = first_param_; i < ctx.type.params.size(); ++i) {
+            const graph::ParamInfo& p = ctx.type.params[i];
             bool uniform = false;
-            if (it == r.push_constants.members.end() && params_block_) {
-                it = find(params_block_->members, p.name);
-                uniform = it != params_block_->members.end();
-            }
-            if (!uniform && it == r.push_constants.members.end())
+            const shader::BlockMember* it = find(p.name, uniform);
+            if (!it)
                 return fail(error, "parameter '" + p.name +
                                        "' is no longer in the shader's push constants or "
                                        "uniform block");
@@ -166,7 +239,7 @@ class ShaderPass final : public render::Pass {
         for (uint32_t i = 0; i < members_.size(); ++i) {
             const Member& m = members_[i];
             uint8_t* at = (m.uniform ? uniform_bytes_.data() : push_.data()) + m.offset;
-            const graph::ParamValue& v = params.value(i);
+            const graph::ParamValue& v = params.value(first_param_ + i);
             uint32_t word = 0;
             if (const double* x = std::get_if<double>(&v)) {
                 const float f = static_cast<float>(*x);
@@ -187,7 +260,10 @@ class ShaderPass final : public render::Pass {
         }
     }
 
+    ShaderKind kind_;
     bool compute_;
+    render::DrawFilter meshes_ = render::DrawFilter::all;
+    uint32_t first_param_ = 0; // a scene pass's state parameters come first (render::SceneState)
     std::shared_ptr<const shader::Program> shared_program_;
     std::shared_ptr<const shader::Pipeline> pipeline_;
     render::SlotSets sets_;
@@ -201,10 +277,13 @@ class ShaderPass final : public render::Pass {
 };
 
 std::unique_ptr<render::Pass> make_fullscreen() {
-    return std::make_unique<ShaderPass>(false);
+    return std::make_unique<ShaderPass>(ShaderKind::fullscreen);
 }
 std::unique_ptr<render::Pass> make_compute() {
-    return std::make_unique<ShaderPass>(true);
+    return std::make_unique<ShaderPass>(ShaderKind::compute);
+}
+std::unique_ptr<render::Pass> make_scene() {
+    return std::make_unique<ShaderPass>(ShaderKind::scene);
 }
 
 } // namespace
@@ -217,6 +296,9 @@ PassFactory shader_fullscreen_pass_factory() {
 }
 PassFactory shader_compute_pass_factory() {
     return &passes::make_compute;
+}
+PassFactory shader_scene_pass_factory() {
+    return &passes::make_scene;
 }
 
 } // namespace shroud::render

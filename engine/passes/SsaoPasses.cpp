@@ -21,73 +21,7 @@ namespace {
 using render::RecordContext;
 using render::SetupContext;
 
-// Graphics pipeline for a pass that draws the scene with shaders/ssao/scene.vert.
-shader::Pipeline scene_pipeline(const SetupContext& ctx, const shader::Program& program,
-                                std::span<const VkFormat> colors, VkFormat depth, bool depth_write,
-                                VkCullModeFlags cull, const char* name, std::string* error) {
-    const std::vector<shader::PipelineStage> stages = program.stages();
-    const shader::GraphicsPipelineDesc d{
-        .layout = program.layout.handle(),
-        .stages = stages,
-        .vertex_bindings = render::GpuScene::vertex_bindings(),
-        .vertex_attributes = render::GpuScene::vertex_attributes(),
-        .cull_mode = cull,
-        .front_face = VK_FRONT_FACE_COUNTER_CLOCKWISE,
-        .dynamic_front_face = true, // GpuScene::draw flips it for mirrored instances
-        // Reverse Z (Camera::projection): nearer is greater, depth buffers are cleared to 0.
-        .depth = {.test = true, .write = depth_write, .compare = VK_COMPARE_OP_GREATER_OR_EQUAL},
-        .color_formats = colors,
-        .depth_format = depth,
-        .name = name,
-    };
-    return graphics_pipeline(ctx, d, error);
-}
-
 // ------------------------------------------------------------------------------------------------
-
-// A pass that draws the scene with shaders/ssao/scene.vert and `fragment`: its program, pipeline and
-// per-frame descriptor sets (Frame, Instances and `images`). Subclasses pick the shader and state and
-// read their handles `H`.
-template <class H>
-class SceneDrawPass : public render::PassWith<H> {
-  public:
-    using render::PassWith<H>::PassWith;
-
-    void record(const RecordContext& ctx) override {
-        bind(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle());
-        ctx.scene->draw(ctx.cmd, ctx.frame_slot, render::DrawFilter::all, ctx.pass.camera);
-    }
-
-  protected:
-    shader::Program program_;
-    shader::Pipeline pipeline_;
-    std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets_;
-
-    // `camera_block`: also bind that uniform block to the Frame of the plan's camera `camera` (Phong's
-    // "Sun", the shadow map's camera).
-    bool create(const SetupContext& ctx, const char* fragment, const ShaderDefines& defines,
-                std::span<const VkFormat> colors, VkFormat depth, bool depth_write, VkCullModeFlags cull,
-                std::span<const render::ImageBinding> images, std::string* error,
-                const char* camera_block = nullptr, uint32_t camera = 0) {
-        if (!ctx.scene)
-            return fail(error, "pass " + ctx.pass.name + " draws the scene, but no scene was given");
-        program_ = fragment ? ctx.shaders.load({"ssao/scene.vert", fragment}, error, defines)
-                            : ctx.shaders.load({"ssao/scene.vert"}, error, defines);
-        if (!program_) return false;
-        pipeline_ =
-            scene_pipeline(ctx, program_, colors, depth, depth_write, cull, ctx.pass.name.c_str(), error);
-        if (!pipeline_) return false;
-        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
-            std::vector<render::BufferBinding> buffers = {{"Frame", ctx.frame_buffers[f]},
-                                                          {"Instances", ctx.scene->instance_buffer(f, ctx.pass.camera)}};
-            if (camera_block)
-                buffers.push_back({camera_block, ctx.camera_frame_buffers[size_t(camera) * ctx.frames_in_flight + f]});
-            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
-                return false;
-        }
-        return true;
-    }
-};
 
 struct GBufferHandles : render::PassHandles {
     render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"};

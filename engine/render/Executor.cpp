@@ -130,8 +130,9 @@ PassFactory GraphExecutor::factory(const graph::PassRegistry& registry, uint32_t
     if (type < factories_.registry().size()) return factories_.get(type);
     const graph::PassTypeInfo& t = registry.type(type);
     if (!t.from_shader) return nullptr;
-    return t.queue == graph::QueueKind::compute ? shader_compute_pass_factory()
-                                                : shader_fullscreen_pass_factory();
+    return t.draws_scene                         ? shader_scene_pass_factory()
+           : t.queue == graph::QueueKind::compute ? shader_compute_pass_factory()
+                                                  : shader_fullscreen_pass_factory();
 }
 
 bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOptions& options,

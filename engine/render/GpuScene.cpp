@@ -361,7 +361,7 @@ void GpuScene::draw(VkCommandBuffer cmd, uint32_t frame_slot, DrawFilter filter,
     bool first = true, mirrored = false;
     for (const Batch& batch : slot.batches) {
         const scene::Mesh& mesh = data_.meshes[batch.mesh];
-        if (filter == DrawFilter::skip_solid && mesh.solid) {
+        if ((filter == DrawFilter::skip_solid && mesh.solid) || (filter == DrawFilter::only_solid && !mesh.solid)) {
             continue;
         }
         if (first || batch.mirrored != mirrored) {

@@ -35,6 +35,7 @@ struct LodSelection {
 enum class DrawFilter {
     all,
     skip_solid, // meshes with scene::Mesh::solid set (the back-face thickness pass)
+    only_solid, // those meshes alone (the terrain)
 };
 
 class GpuScene {

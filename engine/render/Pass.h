@@ -212,5 +212,6 @@ const PassFactories& builtin_pass_factories();
 // (engine/passes/ShaderPasses.cpp).
 PassFactory shader_fullscreen_pass_factory();
 PassFactory shader_compute_pass_factory();
+PassFactory shader_scene_pass_factory();
 
 } // namespace shroud::render

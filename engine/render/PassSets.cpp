@@ -36,7 +36,7 @@ bool SlotSets::write(const vk::Context& vk, uint32_t frame_slot, DescriptorSet& 
                      std::string* error) const {
     std::vector<BufferBinding> buffers;
     if (frame_block_) buffers.push_back({"Frame", frame_buffers_[frame_slot]});
-    for (const Buffer& b : buffers_) buffers.push_back({b.name.c_str(), b.buffer});
+    for (const Buffer& b : buffers_) buffers.push_back({b.name.c_str(), b.per_frame[frame_slot] ? b.per_frame[frame_slot] : b.buffer});
     return set.create(vk, *layout_, 0, bindings_, buffers, error, name_.c_str());
 }
 

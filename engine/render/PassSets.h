@@ -31,6 +31,8 @@ class SlotSets {
     struct Buffer {
         std::string name; // the GLSL block
         VkBuffer buffer;  // bound whole; must outlive this object
+        // Else one buffer per frame slot (an instance buffer); `buffer` then is unused.
+        std::array<VkBuffer, kMaxFramesInFlight> per_frame{};
     };
 
     // `layout` must outlive this object (it is the pass's own program's). `frame_block`: also bind the

@@ -8,6 +8,14 @@
 //   color = { out = "fogged" }
 //   params = { density = 0.05, color = [0.6, 0.65, 0.7] }
 //
+//   [passes.shadow_map]
+//   type = "scene"                 # draws the scene's meshes
+//   camera = "sun"                 # a [cameras] entry; else the main camera
+//   vertex = "my.vert"             # optional: the engine's ssao/scene.vert by default
+//   shader = "my.frag"             # optional: none draws depth only
+//   depth = { depth = "shadow_map" }
+//   params = { cull = "front", depth_bias = -2.0 }
+//
 // The shader's reflection is the declaration: every sampled image (`sampler2D`) is a sampled slot,
 // every storage image a storage slot (`readonly`: storage_read), every fragment output a colour slot,
 // each by its GLSL name; every member of the push constant block is a parameter of its type (float:
@@ -16,7 +24,9 @@
 // uniform block named `Frame` receives the engine's FrameData (shaders/shared/scene.h). A compute
 // pass dispatches one invocation per texel of its first written storage image, in workgroups of the
 // shader's local size. Everything is on descriptor set 0. docs/writing-a-pass.md walks through one
-// of each.
+// of each. A scene pass binds `Frame` (its camera's) and the `Instances` buffer (instances culled and
+// levels of detail picked for its camera), reads the vertex attributes of render::GpuScene at
+// locations 0-3, and has a `depth` slot and the state parameters below.
 #pragma once
 
 #include "engine/graph/Diagnostics.h"
@@ -26,9 +36,18 @@
 #include "engine/shader/ShaderCompiler.h"
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace shroud::render {
+
+// A `scene` pass: its default vertex shader (in the shader folder), its depth slot, and the state
+// parameters every scene pass has ahead of its shaders' own, in this order (their values are
+// PlanPass::params[SceneState::...]).
+inline constexpr std::string_view kSceneVertexShader = "ssao/scene.vert";
+inline constexpr std::string_view kSceneDepthSlot = "depth";
+enum class SceneState : uint32_t { cull, depth_compare, depth_bias, depth_bias_slope, depth_clamp, meshes };
+inline constexpr uint32_t kSceneStateCount = 6;
 
 struct ShaderPassOptions {
     std::filesystem::path shader_root; // include folder and the second place looked in
@@ -42,7 +61,7 @@ struct ShaderPassOptions {
     std::filesystem::path compiler = shader::CompileOptions::default_compiler();
 };
 
-// For every enabled pass whose type is a from_shader placeholder (`fullscreen`, `compute`): finds and
+// For every enabled pass whose type is a from_shader placeholder (`fullscreen`, `compute`, `scene`): finds and
 // compiles its shader, derives a pass type from the reflection and points the pass at it. `out`
 // becomes `base` plus one type per distinct shader. A shader's own errors are reported at their line
 // in the shader (the file is added to desc.files) with a note at the graph line that names it; so is

@@ -276,6 +276,9 @@ Pipeline create_graphics_pipeline(VkDevice device, const GraphicsPipelineDesc& d
     raster.cullMode = desc.cull_mode;
     raster.frontFace = desc.front_face;
     raster.lineWidth = 1.0f;
+    raster.depthBiasEnable = desc.depth_bias_constant != 0.0f || desc.depth_bias_slope != 0.0f ? VK_TRUE : VK_FALSE;
+    raster.depthBiasConstantFactor = desc.depth_bias_constant;
+    raster.depthBiasSlopeFactor = desc.depth_bias_slope;
 
     VkPipelineMultisampleStateCreateInfo multisample{
         VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};

@@ -183,7 +183,11 @@ struct GraphicsPipelineDesc {
     // clockwise for mirrored instances. Pipelines that draw a GpuScene need it.
     bool dynamic_front_face = false;
     DepthState depth;
-    bool depth_clamp = false;
+    bool depth_clamp = false; // needs the device's depthClamp feature (vk::OptionalFeatures::depth_clamp)
+    // Depth bias (enabled when either is non-zero): constant, in the depth format's smallest steps,
+    // and times the polygon's depth slope.
+    float depth_bias_constant = 0.0f;
+    float depth_bias_slope = 0.0f;
     // Attachment formats of the dynamic rendering pass this pipeline draws in.
     std::span<const VkFormat> color_formats;
     VkFormat depth_format = VK_FORMAT_UNDEFINED;

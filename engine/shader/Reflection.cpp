@@ -29,7 +29,7 @@ constexpr uint32_t SpecId = 1, Block = 2, BufferBlock = 3, RowMajor = 4, ArraySt
                    DescriptorSet = 34, Offset = 35;
 }
 namespace sc {
-constexpr uint32_t UniformConstant = 0, Output = 3, Uniform = 2, PushConstant = 9, StorageBuffer = 12;
+constexpr uint32_t UniformConstant = 0, Input = 1, Output = 3, Uniform = 2, PushConstant = 9, StorageBuffer = 12;
 }
 constexpr uint32_t kSpirvMagic = 0x07230203;
 constexpr uint32_t kExecModeLocalSize = 17, kExecModeLocalSizeId = 38;
@@ -392,6 +392,10 @@ class Parser {
                 if (var.location) out.outputs.push_back({*var.location, var.name, value_type(pointee(var))});
                 continue;
             }
+            if (storage == sc::Input) {
+                if (var.location) out.inputs.push_back({*var.location, var.name, value_type(pointee(var))});
+                continue;
+            }
             if (storage != sc::UniformConstant && storage != sc::Uniform && storage != sc::StorageBuffer)
                 continue;
             DescriptorBinding b;
@@ -402,8 +406,9 @@ class Parser {
         std::sort(out.bindings.begin(), out.bindings.end(), [](const auto& a, const auto& b) {
             return a.set != b.set ? a.set < b.set : a.binding < b.binding;
         });
-        std::sort(out.outputs.begin(), out.outputs.end(),
-                  [](const auto& a, const auto& b) { return a.location < b.location; });
+        const auto by_location = [](const auto& a, const auto& b) { return a.location < b.location; };
+        std::sort(out.outputs.begin(), out.outputs.end(), by_location);
+        std::sort(out.inputs.begin(), out.inputs.end(), by_location);
 
         for (const auto& [id, info] : ids_) {
             const bool spec = info.opcode == op::SpecConstant || info.opcode == op::SpecConstantTrue ||

@@ -96,6 +96,7 @@ struct Reflection {
     std::vector<DescriptorBinding> bindings;
     PushConstantBlock push_constants;
     std::vector<StageOutput> outputs;         // Output variables with a Location (not built-ins)
+    std::vector<StageOutput> inputs;          // Input variables with a Location (vertex attributes...)
     std::vector<SpecConstant> spec_constants; // sorted by constant_id
 };
 

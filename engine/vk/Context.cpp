@@ -388,6 +388,7 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     e10.shaderStorageImageReadWithoutFormat = s10.shaderStorageImageReadWithoutFormat;
     e10.fragmentStoresAndAtomics = s10.fragmentStoresAndAtomics;
     e10.pipelineStatisticsQuery = s10.pipelineStatisticsQuery;
+    e10.depthClamp = s10.depthClamp;
     optional_.host_query_reset = enabled.v12.hostQueryReset;
     optional_.timeline_semaphore = enabled.v12.timelineSemaphore;
     optional_.scalar_block_layout = enabled.v12.scalarBlockLayout;
@@ -396,6 +397,7 @@ bool Context::init(const ContextDesc& desc, std::string* error) {
     optional_.storage_image_read_without_format = e10.shaderStorageImageReadWithoutFormat;
     optional_.fragment_stores_and_atomics = e10.fragmentStoresAndAtomics;
     optional_.pipeline_statistics_query = e10.pipelineStatisticsQuery;
+    optional_.depth_clamp = e10.depthClamp;
 
     const float priority = 1.0f;
     VkDeviceQueueCreateInfo queue_info{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};

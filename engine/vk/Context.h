@@ -50,6 +50,7 @@ struct OptionalFeatures {
     bool storage_image_read_without_format = false;
     bool fragment_stores_and_atomics = false;
     bool pipeline_statistics_query = false;
+    bool depth_clamp = false; // Vulkan 1.0 depthClamp (GraphicsPipelineDesc::depth_clamp)
 };
 
 class Context {

@@ -1,5 +1,5 @@
 add_executable(shroud_gpu_tests GraphGpuTest.cpp SsaoGpuTest.cpp GoldenImageTest.cpp ShaderPassTest.cpp CppPassTest.cpp FrameTimelineTest.cpp
-                                DepthRangeTest.cpp)
+                                DepthRangeTest.cpp ScenePassTest.cpp)
 target_link_libraries(shroud_gpu_tests PRIVATE shroud_render shroud_game_passes GTest::gtest_main shroud_warnings)
 target_compile_definitions(shroud_gpu_tests PRIVATE SHROUD_GPU_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                     SHROUD_GRAPHS_DIR="${PROJECT_SOURCE_DIR}/assets/graphs")

@@ -551,3 +551,116 @@ TEST(PassRegistration, ADeclaredTypeWithoutAnImplementationIsNamed) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+constexpr const char* kSceneGraph = R"(outputs = ["out"]
+[resources.z]
+format = "d32_sfloat"
+clear = 0.0
+[resources.out]
+import = "external"
+format = "rgba8_unorm"
+[passes.mine]
+type = "scene"
+shader = "mine.frag"
+depth = { depth = "z" }
+color = { result = "out" }
+)";
+
+constexpr const char* kSceneFragment = R"(#version 460
+layout(location = 2) in vec4 in_color;
+layout(push_constant) uniform Params { float gain; } params;
+layout(location = 0) out vec4 result;
+void main() { result = in_color * params.gain; }
+)";
+
+// A scene pass: the engine's vertex shader by default, a depth slot and the state parameters first,
+// then the shaders' own slots and parameters.
+TEST(ShaderPassTypes, AScenePassTakesItsStateAndTheShadersDeclarations) {
+    Folder folder;
+    Derived d = derive(folder, kSceneGraph, kSceneFragment);
+    ASSERT_TRUE(d.ok) << d.text();
+    const PassTypeInfo* t = d.registry.find("scene(ssao/scene.vert,mine.frag)");
+    ASSERT_NE(t, nullptr) << d.text();
+    EXPECT_TRUE(t->draws_scene);
+    EXPECT_NE(t->vertex_shader.find("ssao/scene.vert"), std::string::npos);
+    ASSERT_EQ(t->slots.size(), 2u);
+    EXPECT_EQ(t->slots[0].name, "depth");
+    EXPECT_FALSE(t->slots[0].required); // with a fragment shader
+    EXPECT_EQ(t->slots[1].name, "result");
+    std::vector<std::string> names;
+    for (const ParamInfo& p : t->params) names.push_back(p.name);
+    EXPECT_EQ(names, (std::vector<std::string>{"cull", "depth_compare", "depth_bias", "depth_bias_slope",
+                                               "depth_clamp", "meshes", "gain"}));
+    CompiledGraph plan;
+    EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags)) << "gain has no default";
+    // Depth only: no fragment shader, and then the depth slot is required.
+    std::string depth_only = kSceneGraph;
+    depth_only.erase(depth_only.find("shader = \"mine.frag\"\n"), 21);
+    depth_only.erase(depth_only.find("color = { result = \"out\" }\n"));
+    depth_only.replace(depth_only.find("outputs = [\"out\"]"), 17, "outputs = [\"z\"]");
+    Derived only = derive(folder, depth_only, "");
+    ASSERT_TRUE(only.ok) << only.text();
+    const PassTypeInfo* z = only.registry.find("scene(ssao/scene.vert)");
+    ASSERT_NE(z, nullptr);
+    ASSERT_EQ(z->slots.size(), 1u);
+    EXPECT_TRUE(z->slots[0].required);
+}
+
+TEST(ShaderPassTypes, AScenePassesShadersMustFitTheSceneAndEachOther) {
+    Folder folder;
+    {   // an input the vertex shader does not write
+        std::string frag = kSceneFragment;
+        frag.replace(frag.find("location = 2) in vec4"), 21, "location = 7) in vec4");
+        Derived d = derive(folder, kSceneGraph, frag);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 2, 30, "fragment input 'in_color' (location 7) is not written by the vertex shader");
+    }
+    {   // a type the vertex shader does not write
+        std::string frag = kSceneFragment;
+        frag.replace(frag.find("location = 2) in vec4"), 21, "location = 2) in vec2");
+        frag.replace(frag.find("in_color * params.gain"), 22, "vec4(in_color, 0.0, 1.0)");
+        Derived d = derive(folder, kSceneGraph, frag);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 2, 30, "fragment input 'in_color' is a vec2 but the vertex shader's output");
+    }
+    {   // a parameter named as a state parameter
+        std::string frag = kSceneFragment;
+        frag.replace(frag.find("float gain;"), 11, "float cull;");
+        frag.replace(frag.find("params.gain"), 11, "params.cull");
+        Derived d = derive(folder, kSceneGraph, frag);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 3, 46, "'cull' is a scene pass's own parameter");
+    }
+    {   // a vertex shader reading an attribute the scene does not have
+        std::string graph = kSceneGraph;
+        graph.replace(graph.find("shader = \"mine.frag\""), 0, "vertex = \"mine.vert\"\n");
+        folder.write("mine.vert", "#version 460\nlayout(location = 5) in vec4 tangent;\n"
+                                  "layout(location = 2) out vec4 color;\n"
+                                  "void main() { gl_Position = tangent; color = tangent; }\n");
+        Derived d = derive(folder, graph, kSceneFragment);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.vert", 2, 30, "vertex input 'tangent' (location 5, vec4) is not a scene attribute");
+    }
+    {   // a vertex shader named as a fragment shader
+        std::string graph = kSceneGraph;
+        graph.replace(graph.find("shader = \"mine.frag\""), 0, "vertex = \"mine.frag\"\n");
+        Derived d = derive(folder, graph, kSceneFragment);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "graph.toml", 10, 10, "'vertex' of a 'scene' pass is a vertex shader, named *.vert");
+    }
+    {   // `vertex` on a type that draws with its own
+        std::string graph = params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }");
+        graph.replace(graph.find("type = \"triangle\""), 17, "type = \"triangle\"\nvertex = \"mine.vert\"");
+        Derived d = derive(folder, graph, kShader);
+        ASSERT_TRUE(d.ok) << d.text();
+        CompiledGraph plan;
+        EXPECT_FALSE(compile(d.desc, d.registry, {}, plan, d.diags));
+        expect_error(d, "graph.toml", 10, 10, "'vertex' names the vertex shader of a 'scene' pass");
+    }
+}
+
+} // namespace
+} // namespace shroud::graph::test

@@ -30,9 +30,11 @@ class SceneRenderTest : public ValidatedGpuTest {
     }
 
     // Renders `scene` from `camera` through the stock graph `graph` (a file name in assets/graphs/)
-    // with debug view `view` (empty: the file's own) into rgba_, keeping `outputs` readable.
+    // with debug view `view` (empty: the file's own) and parameter overrides `sets` ("pass.param=value")
+    // into rgba_, keeping `outputs` readable.
     bool render(const scene::SceneData& scene, const scene::Camera& camera, const std::string& graph,
-                VkExtent2D extent, std::vector<std::string> outputs = {}, std::string view = {}) {
+                VkExtent2D extent, std::vector<std::string> outputs = {}, std::string view = {},
+                std::vector<std::string> sets = {}) {
         std::string error;
         if (&scene != uploaded_ || !renderer_->scene()) { // uploaded once per scene object
             if (!renderer_->set_scene(scene, &error)) {
@@ -46,6 +48,7 @@ class SceneRenderTest : public ValidatedGpuTest {
         go.extent = extent;
         go.extra_outputs = std::move(outputs);
         go.view = std::move(view);
+        go.overrides = std::move(sets);
         go.output_format = VK_FORMAT_R8G8B8A8_UNORM;
         graph::Diagnostics diags;
         if (!renderer_->load_graph(go, diags, &error)) {

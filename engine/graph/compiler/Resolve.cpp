@@ -252,7 +252,7 @@ struct Resolver {
                 error(p.type_loc, "pass '" + p.name + "': unknown pass type '" + p.type + "'" +
                                       suggestion(p.type, names) + "; registered types: " + registry.names());
             }
-            if (t && t->from_shader && t->shader.empty()) {
+            if (t && t->is_placeholder()) {
                 error(p.type_loc, "pass '" + p.name + "': a '" + t->name +
                                       "' pass takes its slots and parameters from its shader, which this "
                                       "program did not read (render::derive_shader_pass_types)");
@@ -260,9 +260,12 @@ struct Resolver {
             } else if (t && !t->from_shader && !p.shader.empty()) {
                 error(p.shader_loc, "pass '" + p.name +
                                         "': 'shader' is for pass types declared by their "
-                                        "shader (fullscreen, compute); type '" +
+                                        "shader (fullscreen, compute, scene); type '" +
                                         t->name + "' has its own");
             }
+            if (t && !p.vertex.empty() && !(t->from_shader && t->draws_scene))
+                error(p.vertex_loc, "pass '" + p.name + "': 'vertex' names the vertex shader of a 'scene' pass; "
+                                    "type '" + t->name + "' draws with its own");
             if (!p.camera.name.empty()) resolve_camera(lp, p, t);
             g.pass_type[lp] = t;
             g.pass_type_index[lp] = type_index;

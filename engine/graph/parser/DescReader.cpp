@@ -284,6 +284,9 @@ struct Reader {
             } else if (ks == "shader") {
                 get_string(v, where + ": 'shader'", p.shader);
                 p.shader_loc = loc(v);
+            } else if (ks == "vertex") {
+                get_string(v, where + ": 'vertex'", p.vertex);
+                p.vertex_loc = loc(v);
             } else if (ks == "after") {
                 names(v, where + ": 'after'", p.after);
             } else if (ks == "camera") {
@@ -296,8 +299,8 @@ struct Reader {
             } else {
                 doc_or_unknown_key(
                     k, v, where,
-                    "type, shader, sampled, storage_read, storage, color, depth, depth_read, params, "
-                    "camera, after, side_effect, enabled, doc");
+                    "type, shader, vertex, sampled, storage_read, storage, color, depth, depth_read, "
+                    "params, camera, after, side_effect, enabled, doc");
             }
         }
         if (!has_type && p.type.empty())
