@@ -22,6 +22,9 @@ struct SlotInfo {
     std::vector<VkFormat> formats; // accepted formats; empty = any format of the right aspect
     bool required = true;
     VkPipelineStageFlags2 stages = 0; // shader stages that touch it; 0 = fragment (graphics) or compute
+    // A storage slot the shader also reads (imageLoad, atomics: not `writeonly`): its barriers make
+    // earlier writes visible to SHADER_STORAGE_READ as well as order them before this pass's writes.
+    bool storage_reads = false;
     std::string doc;
 };
 

@@ -331,6 +331,21 @@ class Deriver {
                 }
             }
         }
+        // One descriptor per binding number: two names on one binding (a sampler on the Frame block's
+        // binding 0, say) would fail only when the pipeline layout is made.
+        for (size_t i = 0; i < bindings.size(); ++i)
+            for (size_t j = 0; j < i; ++j)
+                if (bindings[i].first->set == bindings[j].first->set &&
+                    bindings[i].first->binding == bindings[j].first->binding) {
+                    // Placed at the user's own uniform: the engine's blocks come from an include.
+                    const bool engine_i = bindings[i].first->name == "Frame" || bindings[i].first->name == "Instances";
+                    const std::string& mine = (engine_i ? bindings[j] : bindings[i]).first->name;
+                    const std::string& other = (engine_i ? bindings[i] : bindings[j]).first->name;
+                    problem(mine, "'" + mine + "' and '" + other + "' both use binding " +
+                                std::to_string(bindings[i].first->binding) +
+                                " of set 0; give each its own (the Frame block takes 0 and the scene passes' "
+                                "Instances 1, as shared/frame.glsl declares them)");
+                }
         for (const auto& [bp, stage_bits] : bindings) {
             const shader::DescriptorBinding& b = *bp;
             if (b.set != 0) {
@@ -365,6 +380,7 @@ class Deriver {
                              : "sampler2D " + b.name + " (bilinear, clamped)";
             } else if (b.type == VK_DESCRIPTOR_TYPE_STORAGE_IMAGE) {
                 s.accesses = graph::access_bit(b.non_writable ? Access::storage_read : Access::storage);
+                s.storage_reads = !b.non_writable && !b.non_readable; // read and written: atomics, imageLoad
                 writes = writes || !b.non_writable;
                 // The format qualifier (rgba16f, r32ui) is the resource's format; without one, any format
                 // the shader's image type can read (float or integer).
@@ -380,7 +396,7 @@ class Deriver {
                         return f.aspect == graph::FormatAspect::color && graph::is_integer(f) == integer;
                     });
                 }
-                s.doc = std::string(b.non_writable ? "readonly " : "") + "image2D " + b.name;
+                s.doc = std::string(b.non_writable ? "readonly " : b.non_readable ? "writeonly " : "") + "image2D " + b.name;
             } else if (b.type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER && b.name == "Frame") {
                 continue; // the engine's FrameData (of the pass's camera)
             } else if (scene && b.type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER && b.name == "Instances") {

@@ -664,3 +664,72 @@ TEST(ShaderPassTypes, AScenePassesShadersMustFitTheSceneAndEachOther) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// A storage image the shader reads as well as writes (an atomic here) gets barriers that make the
+// earlier write visible to its reads; a `writeonly` one only orders the writes.
+TEST(ShaderPassTypes, AReadWriteStorageImageGetsReadAccessInItsBarriers) {
+    Folder folder;
+    folder.write("fill.comp", "#version 460\nlayout(local_size_x = 8, local_size_y = 8) in;\n"
+                              "layout(set = 0, binding = 0, r32ui) uniform writeonly uimage2D counts;\n"
+                              "void main() { imageStore(counts, ivec2(gl_GlobalInvocationID.xy), uvec4(1)); }\n");
+    folder.write("count.comp", "#version 460\nlayout(local_size_x = 8, local_size_y = 8) in;\n"
+                               "layout(set = 0, binding = 0, r32ui) uniform uimage2D counts;\n"
+                               "void main() { imageAtomicAdd(counts, ivec2(0, 0), 1u); }\n");
+    const std::string graph = R"(outputs = ["counts"]
+[resources.counts]
+format = "r32_uint"
+size = [16, 16]
+[passes.fill]
+type = "compute"
+shader = "fill.comp"
+storage = { counts = "counts" }
+[passes.count]
+type = "compute"
+shader = "count.comp"
+storage = { counts = "counts" }
+after = ["fill"]
+)";
+    Derived d = derive(folder, graph, "");
+    ASSERT_TRUE(d.ok) << d.text();
+    CompiledGraph plan;
+    ASSERT_TRUE(compile(d.desc, d.registry, {}, plan, d.diags)) << d.text();
+    const auto barrier_of = [&](const char* pass) -> const PlanBarrier* {
+        for (const PlanPass& p : plan.passes)
+            if (p.name == pass && !p.barriers.empty()) return &p.barriers[0];
+        return nullptr;
+    };
+    const PlanBarrier* fill = barrier_of("fill");
+    const PlanBarrier* count = barrier_of("count");
+    ASSERT_NE(fill, nullptr);
+    ASSERT_NE(count, nullptr) << plan_to_text(plan, d.registry);
+    EXPECT_EQ(fill->dst.access, VkAccessFlags2(VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+    EXPECT_EQ(count->src.access, VkAccessFlags2(VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+    EXPECT_EQ(count->dst.access,
+              VkAccessFlags2(VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+}
+
+} // namespace
+} // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// A sampler on the Frame block's binding: an error at the sampler, when the graph is checked, not
+// when the pipeline layout is made.
+TEST(ShaderPassTypes, TwoUniformsOnOneBindingAreAnError) {
+    Folder folder;
+    std::string shader = kShader;
+    shader.replace(shader.find("layout(set = 0, binding = 0) uniform sampler2D image;"), 53,
+                   "#include \"shared/frame.glsl\"\nlayout(set = 0, binding = 0) uniform sampler2D image;");
+    shader.replace(shader.find("texture(image, in_uv)"), 21, "texture(image, in_uv) * frame.viewport.x");
+    Derived d = derive(folder, params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }"),
+                       shader);
+    EXPECT_FALSE(d.ok);
+    expect_error(d, "mine.frag", 3, 48, "'image' and 'Frame' both use binding 0 of set 0");
+}
+
+} // namespace
+} // namespace shroud::graph::test

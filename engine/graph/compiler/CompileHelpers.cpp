@@ -54,7 +54,9 @@ ImageState use_state(Access a, QueueKind queue, const SlotInfo& slot, FormatAspe
     case Access::storage_read:
         return {shader, VK_ACCESS_2_SHADER_STORAGE_READ_BIT, VK_IMAGE_LAYOUT_GENERAL};
     case Access::storage:
-        return {shader, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT, VK_IMAGE_LAYOUT_GENERAL};
+        return {shader,
+                VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | (slot.storage_reads ? VK_ACCESS_2_SHADER_STORAGE_READ_BIT : 0),
+                VK_IMAGE_LAYOUT_GENERAL};
     case Access::color:
         return {VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                 VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | (loads ? VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT : 0),
