@@ -187,10 +187,11 @@ void add_ssao_types(PassRegistry& r) {
                            "(no acne on lit surfaces)"),
                     number("shadow_strength", 1.0, 0.0, 1.0,
                            "with shadow: how much of the diffuse and specular light a shadow takes away"),
-                    choice("shadow_filter", "3x3", {"3x3", "nearest", "bilinear"},
-                           "with shadow: the comparisons of the 3x3 texels around the point, averaged (soft "
-                           "edges; on lavapipe no dearer than one); one texel's; or one filtered over 2x2 texels, "
-                           "where the device filters the map's format linearly (lavapipe does not: refused)")},
+                    choice("shadow_filter", "bilinear", {"bilinear", "3x3", "nearest"},
+                           "with shadow: the comparisons of the 2x2 texels around the point weighted "
+                           "bilinearly (by the sampler where the device filters the map's format linearly, "
+                           "else from one textureGather); the nine of the 3x3 texels, averaged (softer, nine "
+                           "lookups); or the nearest texel's")},
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
     r.add({.name = "view",
            .queue = QueueKind::graphics,

@@ -153,7 +153,12 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
         const PassTypeInfo& t = registry.type(p.type);
         s += "  " + std::to_string(i) + ". " + p.name + " [" + t.name + "] " +
              (p.queue == QueueKind::compute ? "compute " : "graphics ") + extent_text(p.extent) +
-             (p.camera ? " camera " + plan.cameras[p.camera - 1].name : "") + "\n";
+             (p.camera ? " camera " + plan.cameras[p.camera - 1].name : "") +
+             (p.groups[0] ? " dispatch " + std::to_string(p.groups[0]) + "x" + std::to_string(p.groups[1]) + "x" +
+                                std::to_string(p.groups[2]) + " groups"
+              : p.dispatch_over != kNone ? std::string(" dispatch over its ") + extent_text(p.extent)
+                                         : std::string()) +
+             "\n";
         for (const PlanBarrier& b : p.barriers) s += "       barrier " + barrier_text(plan, b) + "\n";
         for (size_t si = 0; si < p.slots.size(); ++si) {
             if (p.slots[si].resource == kNone) continue;
@@ -184,9 +189,20 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
     }
     if (!plan.cameras.empty()) {
         s += "cameras (" + std::to_string(plan.cameras.size()) + "):\n";
-        for (const PlanCamera& c : plan.cameras)
-            s += "  " + c.name + (c.kind == CameraKind::sun ? std::string(" sun") : " widened " + number_text(c.widen)) +
-                 "\n";
+        const auto point = [](const std::array<double, 3>& p) {
+            return "[" + number_text(p[0]) + ", " + number_text(p[1]) + ", " + number_text(p[2]) + "]";
+        };
+        for (const PlanCamera& c : plan.cameras) {
+            const CameraDesc& d = c.desc;
+            s += "  " + c.name;
+            if (d.kind == CameraKind::widened) s += " widened " + number_text(d.widen);
+            if (d.kind == CameraKind::sun)
+                s += d.fit == SunFit::scene ? std::string(" sun fit scene") : " sun fit view range " + number_text(d.range);
+            if (d.kind == CameraKind::fixed)
+                s += " fixed position " + point(d.position) + " target " + point(d.target) + " fov " +
+                     number_text(d.fov) + (d.aspect > 0 ? " aspect " + number_text(d.aspect) : std::string());
+            s += "\n";
+        }
     }
     s += "outputs:";
     for (uint32_t o : plan.outputs) s += " " + plan.resources[o].name;
@@ -269,6 +285,48 @@ std::string plan_to_dot(const CompiledGraph& plan, const GraphDesc& desc, const 
     }
     s += "}\n";
     return s;
+}
+
+// ---- PlanCheck -------------------------------------------------------------------------------------
+
+const PlanSlot* PlanCheck::slot(std::string_view name) const {
+    const int i = type_.find_slot(name);
+    if (i < 0 || size_t(i) >= pass_.slots.size() || pass_.slots[size_t(i)].resource == kNone) return nullptr;
+    return &pass_.slots[size_t(i)];
+}
+
+bool PlanCheck::bound(std::string_view name) const {
+    return slot(name) != nullptr;
+}
+
+VkFormat PlanCheck::format(std::string_view name) const {
+    const PlanSlot* s = slot(name);
+    return s ? plan_.resources[s->resource].format : VK_FORMAT_UNDEFINED;
+}
+
+VkExtent2D PlanCheck::extent(std::string_view name) const {
+    const PlanSlot* s = slot(name);
+    return s ? plan_.resources[s->resource].extent : VkExtent2D{0, 0};
+}
+
+uint32_t PlanCheck::writer_camera(std::string_view name, Access access) const {
+    const PlanSlot* s = slot(name);
+    if (!s) return kNone;
+    for (const PlanPass& writer : plan_.passes)
+        for (const PlanSlot& w : writer.slots)
+            if (w.resource == s->resource && w.access == access) return writer.camera;
+    return kNone;
+}
+
+void PlanCheck::error(std::string_view name, std::string message) const {
+    errors_.emplace_back(std::string(name), std::move(message));
+}
+
+void PlanCheck::same_size(std::string_view a, std::string_view b) const {
+    const VkExtent2D ea = extent(a), eb = extent(b);
+    if (!bound(a) || !bound(b) || (ea.width == eb.width && ea.height == eb.height)) return;
+    error(b, "slot " + std::string(b) + " (" + extent_text(eb) + ") must have the size of slot " + std::string(a) +
+                 " (" + extent_text(ea) + ")");
 }
 
 } // namespace shroud::graph

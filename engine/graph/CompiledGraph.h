@@ -75,14 +75,17 @@ struct PlanPass {
     PlanAttachment depth;    // resource == kNone when the pass has no depth attachment
     VkExtent2D extent{0, 0}; // render area (graphics) or the size of the first written image (compute)
     uint32_t camera = 0;     // scene passes: 0 the main camera, else CompiledGraph::cameras[camera - 1]
+    // Compute passes: the GraphDesc resource whose extent the dispatch covers (kNone: the first written
+    // image's), or explicit workgroup counts (groups[0] == 0: none).
+    uint32_t dispatch_over = kNone;
+    std::array<uint32_t, 3> groups{0, 0, 0};
 };
 
 // A camera besides the main one that some pass of the plan draws from (GraphDesc::cameras).
 struct PlanCamera {
     std::string name;
     uint32_t desc_index = 0; // into GraphDesc::cameras
-    CameraKind kind = CameraKind::widened;
-    double widen = 1.0; // widened: the main camera's field of view this many times as wide
+    CameraDesc desc;         // its kind and settings, as declared
 };
 
 struct MemoryBlock {

@@ -1,6 +1,8 @@
 // compile(): the phases of engine/graph/compiler/ (CompilerPhases.h), in order.
 #include "engine/graph/GraphCompiler.h"
 
+#include <algorithm>
+
 #include "engine/graph/compiler/CompilerPhases.h"
 
 namespace shroud::graph {
@@ -25,6 +27,22 @@ bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileO
     compiler::order(desc, graph, edges, culling, out);
     const compiler::Lifetimes lifetimes = compiler::lifetimes_and_aliasing(desc, graph, culling, out);
     compiler::barriers_and_attachments(registry, options, lifetimes, out);
+    // What each pass type checks of its place in the plan, at the graph line that binds the slot.
+    for (const PlanPass& pp : out.passes) {
+        const PassTypeInfo& t = registry.type(pp.type);
+        if (!t.check) continue;
+        const PlanCheck check(out, pp, t);
+        t.check(check);
+        const PassDesc& p = desc.passes[pp.desc_index];
+        for (const auto& [slot, message] : check.errors()) {
+            const auto use = std::find_if(p.uses.begin(), p.uses.end(), [&](const SlotUse& u) { return u.slot == slot; });
+            diags.error(use != p.uses.end() ? use->slot_loc : p.loc, "pass '" + p.name + "': " + message);
+        }
+    }
+    if (diags.error_count() != errors_before) {
+        diags.sort();
+        return false;
+    }
     return true;
 }
 

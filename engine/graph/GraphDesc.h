@@ -84,6 +84,9 @@ struct ParamDesc {
     ParamValue value;
     SourceLoc loc;     // the value (type and range errors)
     SourceLoc key_loc; // the name (unknown parameters); line 0: use loc
+    // `name = { from = "value" }`: the graph's shared value of that name ([values]), resolved when the
+    // graph is compiled (after overrides, so `--set value=...` reaches every pass that reads it).
+    std::string from;
 };
 
 struct NameRef {
@@ -107,6 +110,12 @@ struct PassDesc {
     std::vector<ParamDesc> params;
     std::vector<NameRef> after; // explicit ordering: this pass runs after each named pass
     NameRef camera;             // scene passes: the [cameras] entry it draws from; empty = the main camera
+    // Compute passes declared by their shader: `dispatch = "resource"` (one invocation per texel of a
+    // resource the pass binds) or `dispatch = [x, y, z]` (workgroup counts); default: over its first
+    // written storage image.
+    NameRef dispatch_over;
+    std::array<uint32_t, 3> dispatch_groups{0, 0, 0}; // 0: not given
+    SourceLoc dispatch_loc;
     bool side_effect = false;   // kept even when no output needs it
     bool enabled = true;        // a variant may switch a pass off; disabled passes do not exist
 };
@@ -134,17 +143,26 @@ struct ViewDesc {
 // matrices fill the Frame block of the passes that draw from it.
 //   widened: the main camera with a field of view `widen` times as wide (the tangent of each
 //            half-angle scaled), the screen at its centre: a guard band for screen-space effects.
-//   sun:     an orthographic camera looking along the scene's light, its box fitted to the bounds of
-//            every instance each frame: a directional light's shadow map.
+//   sun:     an orthographic camera looking along the scene's light: a directional light's shadow map.
+//            `fit = "scene"`: its box holds every instance, each frame; `fit = "view"`: across the light
+//            it holds the main camera's frustum up to `range` world units (so a shadow map's texels go
+//            where the player looks), along the light still every instance that can cast into it.
+//   fixed:   a perspective camera at world `position` looking at `target`, `fov` degrees vertically,
+//            near and far fitted to the scene; its aspect `aspect`, else the output's.
 inline constexpr size_t kMaxCameras = 8; // [cameras] entries a graph may declare
-enum class CameraKind : uint8_t { widened, sun };
+enum class CameraKind : uint8_t { widened, sun, fixed };
+enum class SunFit : uint8_t { scene, view };
 struct CameraDesc {
     std::string name;
     SourceLoc loc;
     CameraKind kind = CameraKind::widened;
     double widen = 1.25; // widened only
+    SunFit fit = SunFit::scene; // sun only
+    double range = 100.0;       // sun, fit view: world units
+    std::array<double, 3> position{}, target{}; // fixed only: world units
+    double fov = 60.0;    // fixed: degrees
+    double aspect = 0.0;  // fixed: width / height; 0: the output's
 };
-
 struct GraphDesc {
     std::vector<std::string> files; // SourceLoc::file indexes this; [0] is the top-level file
     std::vector<ResourceDesc> resources;
@@ -153,6 +171,9 @@ struct GraphDesc {
     SourceLoc outputs_loc;
     std::vector<ViewDesc> views;
     std::vector<CameraDesc> cameras; // in declaration order (merged includes first)
+    // `[values]`: shared values several passes read (`param = { from = "name" }`), written once; an
+    // including file's value replaces an included one's. Their `name` and `value` and `loc`.
+    std::vector<ParamDesc> values;
     NameRef default_view; // empty name: no view applied
     SlotRef view_slot;    // `view_slot = "pass.slot"`: what views rebind unless they name their own
     // `jitter = true`: the projection moves by a sub-pixel offset each frame (Halton 2, 3), for passes

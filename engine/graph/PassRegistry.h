@@ -52,6 +52,39 @@ struct ParamRule {
 
 enum class QueueKind : uint8_t { graphics, compute };
 
+struct CompiledGraph;
+struct PlanPass;
+struct PassTypeInfo;
+
+// What a pass type checks of its place in a compiled plan, beyond what its declaration says (slots
+// bound together, sizes that must agree, the kind of camera that drew an input): run by
+// graph::compile() for every pass whose type has a `check`, so `shroud-graph check` reports at the
+// graph line what would otherwise fail only when the pass is set up on a device.
+class PlanCheck {
+  public:
+    PlanCheck(const CompiledGraph& plan, const PlanPass& pass, const PassTypeInfo& type)
+        : plan_(plan), pass_(pass), type_(type) {}
+    const CompiledGraph& plan() const { return plan_; }
+    bool bound(std::string_view slot) const;
+    VkFormat format(std::string_view slot) const;  // VK_FORMAT_UNDEFINED when unbound
+    VkExtent2D extent(std::string_view slot) const; // 0x0 when unbound
+    // The plan camera (0: the main one, else CompiledGraph::cameras[c - 1]) of the pass that writes the
+    // slot's image as `access`; kNone when no pass does.
+    uint32_t writer_camera(std::string_view slot, Access access) const;
+    // An error at the slot's line in the graph file (at the pass when the file does not bind it).
+    void error(std::string_view slot, std::string message) const;
+    // An error unless the two bound slots have one size.
+    void same_size(std::string_view a, std::string_view b) const;
+    const std::vector<std::pair<std::string, std::string>>& errors() const { return errors_; }
+
+  private:
+    const struct PlanSlot* slot(std::string_view name) const;
+    const CompiledGraph& plan_;
+    const PlanPass& pass_;
+    const PassTypeInfo& type_;
+    mutable std::vector<std::pair<std::string, std::string>> errors_; // (slot, message)
+};
+
 struct PassTypeInfo {
     std::string name;
     QueueKind queue = QueueKind::graphics;
@@ -71,6 +104,8 @@ struct PassTypeInfo {
     // render::derive_shader_pass_types() replaces for each graph by one type per shader (then
     // `shader` is the shader's resolved path, and for `scene` `vertex_shader` too, with `shader` empty
     // for a depth-only scene pass), with the slots and parameters its reflection shows.
+    // Checks of the pass's place in the compiled plan (PlanCheck); null: none.
+    void (*check)(const PlanCheck&) = nullptr;
     bool from_shader = false;
     std::string shader;
     std::string vertex_shader;

@@ -164,6 +164,8 @@ class ShaderPass final : public render::Pass {
         }
         if (kind_ == ShaderKind::scene) {
             ctx.scene->draw(ctx.cmd, ctx.frame_slot, meshes_, ctx.pass.camera);
+        } else if (compute_ && ctx.pass.groups[0]) {
+            vkCmdDispatch(ctx.cmd, ctx.pass.groups[0], ctx.pass.groups[1], ctx.pass.groups[2]);
         } else if (compute_) {
             const VkExtent2D e = ctx.pass.extent;
             vkCmdDispatch(ctx.cmd, (e.width + local_size_[0] - 1) / local_size_[0],

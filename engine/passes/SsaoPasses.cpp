@@ -133,8 +133,8 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
             // The widening of the camera that drew guard_depth (1: the main camera, or another kind).
             uint32_t depth_camera = 0, other = 0;
             if (!writer_camera(ctx, h_.guard_depth, graph::Access::color, depth_camera, error)) return false;
-            if (depth_camera && ctx.graph.cameras[depth_camera - 1].kind == graph::CameraKind::widened)
-                widen = float(ctx.graph.cameras[depth_camera - 1].widen);
+            if (depth_camera && ctx.graph.cameras[depth_camera - 1].desc.kind == graph::CameraKind::widened)
+                widen = float(ctx.graph.cameras[depth_camera - 1].desc.widen);
             for (const render::Slot* s : {&h_.guard_normals, &h_.guard_back_depth}) {
                 if (!ctx.bound(*s)) continue;
                 if (!writer_camera(ctx, *s, graph::Access::color, other, error)) return false;
@@ -330,23 +330,20 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
         uint32_t sun = 0;
         if (has_shadow) {
             if (!writer_camera(ctx, h_.shadow, graph::Access::depth, sun, error)) return false;
-            if (sun == 0 || ctx.graph.cameras[sun - 1].kind != graph::CameraKind::sun)
+            if (sun == 0 || ctx.graph.cameras[sun - 1].desc.kind != graph::CameraKind::sun)
                 return fail(error, "slot shadow: the pass that draws its image must draw from a camera of kind "
                                    "sun ([cameras.<name>] kind = 'sun', and camera = '<name>' on that pass)");
             // Reverse Z: lit where the point is at least as near the light as the map's depth.
-            // bilinear filters the comparison over 2x2 texels: the format must allow linear filtering
-            // (lavapipe's depth formats do not).
-            if (p[h_.shadow_filter] == "bilinear") {
-                VkFormatProperties props{};
-                vkGetPhysicalDeviceFormatProperties(ctx.vk.physical_device(), ctx.image(h_.shadow).format, &props);
-                if (!(props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT))
-                    return fail(error, "shadow_filter \"" + p[h_.shadow_filter] +
-                                           "\" filters the shadow map linearly, which this device does not do for "
-                                           "its format; use shadow_filter = \"nearest\" or \"3x3\"");
-            }
-            // nearest: one texel's comparison; 3x3: nine of them; bilinear: one filtered over 2x2 texels.
+            // bilinear filters the comparison over 2x2 texels: in the sampler where the device filters the
+            // map's format linearly, else from a textureGather's four comparisons (lavapipe's depth
+            // formats are not filterable).
+            const std::string& filter = p[h_.shadow_filter];
+            VkFormatProperties props{};
+            vkGetPhysicalDeviceFormatProperties(ctx.vk.physical_device(), ctx.image(h_.shadow).format, &props);
+            const bool linear = (props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
+            shadow_taps_ = filter == "3x3" ? 3u : filter == "bilinear" && !linear ? 2u : 1u;
             shadow_sampler_ = vk::Sampler::create(
-                ctx.vk, p[h_.shadow_filter] == "bilinear" ? VK_FILTER_LINEAR : VK_FILTER_NEAREST,
+                ctx.vk, filter == "bilinear" && linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST,
                 VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "shadow comparison", VK_COMPARE_OP_GREATER_OR_EQUAL);
         }
         const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"},
@@ -372,7 +369,7 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
             .shadow_strength = p[h_.shadow_strength],
             .ao_depth_threshold = p[h_.ao_depth_threshold],
             .ao_normal_threshold = p[h_.ao_normal_threshold],
-            .shadow_taps = p[h_.shadow_filter] == "3x3" ? 3u : 1u,
+            .shadow_taps = shadow_taps_,
             .shadow_map_size = has_shadow ? float(std::max(ctx.image(h_.shadow).extent.width,
                                                            ctx.image(h_.shadow).extent.height))
                                           : 0.0f,
@@ -388,6 +385,7 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
 
   private:
     vk::Sampler shadow_sampler_;
+    uint32_t shadow_taps_ = 1; // shared::PhongParams::shadow_taps
     shared::PhongParams params_{};
 };
 

@@ -3,6 +3,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 
 namespace shroud::render {
 namespace {
@@ -92,7 +94,21 @@ FrameData widened(const FrameData& f, float widen) {
     return w;
 }
 
-FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light) {
+// The corners of `f`'s frustum from the eye out to `range` world units (camera-relative).
+std::array<glm::vec3, 8> frustum_corners(const FrameData& f, float range) {
+    std::array<glm::vec3, 8> out{};
+    const float near = std::max(f.proj_scale.z, 1e-4f);
+    const float far = std::min(range, f.proj_scale.w > 0.0f ? f.proj_scale.w : range);
+    const glm::mat3 to_relative = glm::transpose(glm::mat3(f.view));
+    for (int i = 0; i < 8; ++i) {
+        const float d = (i & 4) ? far : near;
+        const glm::vec3 p_view((i & 1 ? 1.0f : -1.0f) * f.proj_scale.x * d, (i & 2 ? 1.0f : -1.0f) * f.proj_scale.y * d, -d);
+        out[size_t(i)] = to_relative * p_view;
+    }
+    return out;
+}
+
+FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light, float view_range) {
     FrameData s = f;
     const glm::vec3 dir = glm::length(light.direction) > 0.0f ? glm::normalize(light.direction) : glm::vec3(0, -1, 0);
     const glm::vec3 up = std::abs(dir.y) < 0.99f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
@@ -100,6 +116,17 @@ FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::
     const scene::Aabb in_light = scene::transform_aabb(bounds, rotation);
     glm::vec3 lo = in_light.valid() ? in_light.min : glm::vec3(-1.0f);
     glm::vec3 hi = in_light.valid() ? in_light.max : glm::vec3(1.0f);
+    if (view_range > 0.0f && in_light.valid()) {
+        // Across the light: the visible part of the scene only (the frustum's box in light space,
+        // clipped to the scene's); along it, the whole scene, so casters outside the view still cast.
+        glm::vec3 vlo(INFINITY), vhi(-INFINITY);
+        for (const glm::vec3& c : frustum_corners(f, view_range)) {
+            const glm::vec3 l = glm::mat3(rotation) * c;
+            vlo = glm::min(vlo, l), vhi = glm::max(vhi, l);
+        }
+        const glm::vec2 clo = glm::max(glm::vec2(lo), glm::vec2(vlo)), chi = glm::min(glm::vec2(hi), glm::vec2(vhi));
+        if (clo.x < chi.x && clo.y < chi.y) lo.x = clo.x, lo.y = clo.y, hi.x = chi.x, hi.y = chi.y;
+    }
     // A margin, so geometry on the box's faces is inside it.
     const glm::vec3 pad = 0.01f * glm::max(hi - lo, glm::vec3(1e-3f)) + 1e-3f;
     lo -= pad, hi += pad;
@@ -122,6 +149,35 @@ FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::
     s.camera_motion = glm::vec4(0.0f);
     s.jitter = glm::vec4(0.0f);
     return s;
+}
+
+FrameData fixed_frame(const FrameData& f, const glm::dvec3& main_position, const glm::dvec3& position,
+                      const glm::dvec3& target, float fov_y, float aspect, const scene::Aabb& bounds) {
+    FrameData c = f;
+    scene::Camera cam;
+    cam.position = position;
+    cam.target = target;
+    cam.fov_y = fov_y;
+    // Near and far around the scene as this camera sees it (bounds are relative to the main eye).
+    const glm::vec3 eye = glm::vec3(position - main_position);
+    if (bounds.valid()) {
+        cam.position = glm::dvec3(eye);
+        cam.target = glm::dvec3(eye) + (target - position);
+        cam.fit_depth_range(bounds);
+    }
+    const glm::mat4 rotation = glm::lookAt(glm::vec3(0.0f), glm::vec3(target - position), cam.view_up());
+    c.view = rotation * glm::translate(glm::mat4(1.0f), -eye);
+    c.proj = c.proj_unjittered = cam.projection(aspect);
+    c.view_proj = c.proj * c.view;
+    c.inv_proj = glm::inverse(c.proj);
+    c.inv_view = glm::inverse(c.view);
+    c.camera_pos = glm::vec4(glm::vec3(position), 1.0f);
+    c.light_dir_view = glm::vec4(glm::mat3(rotation) * glm::vec3(glm::transpose(glm::mat3(f.view)) * glm::vec3(f.light_dir_view)), 0.0f);
+    c.proj_scale = glm::vec4(1.0f / c.proj[0][0], 1.0f / c.proj[1][1], cam.near, cam.far);
+    c.prev_view = c.view, c.prev_proj = c.proj, c.prev_view_proj = c.view_proj, c.reproject = c.view_proj;
+    c.camera_motion = glm::vec4(0.0f);
+    c.jitter = glm::vec4(0.0f);
+    return c;
 }
 
 } // namespace shroud::render

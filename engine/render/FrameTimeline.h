@@ -51,6 +51,19 @@ FrameData widened(const FrameData& f, float widen);
 // the side the light comes from). view maps camera-relative points to the light's view (a rotation and
 // a translation); proj is orthographic, so proj_scale holds the box's half-extents. Time fields as `f`'s,
 // with no motion (the box follows the scene).
-FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light);
+//
+// `view_range` > 0 (fit = "view"): across the light the box holds only the part of `bounds` inside the
+// main camera's frustum (`f`'s) up to `view_range` world units from the eye, so the map's texels cover
+// what the player sees; along the light it still holds all of `bounds` (casters off screen).
+FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::Light& light,
+                    float view_range = 0.0f);
+
+// A graph camera of kind "fixed": a perspective camera at world `position` looking at `target` with a
+// vertical field of view of `fov_y` radians and `aspect` (width / height), near and far fitted to
+// `bounds` (camera-relative, as `f`'s spaces; `main_position` is the main camera's world position, the
+// origin of those spaces). Its view maps camera-relative points to its own view space (a rotation and a
+// translation, the offset taken in double); no motion.
+FrameData fixed_frame(const FrameData& f, const glm::dvec3& main_position, const glm::dvec3& position,
+                      const glm::dvec3& target, float fov_y, float aspect, const scene::Aabb& bounds);
 
 } // namespace shroud::render

@@ -60,13 +60,14 @@ bool degenerate(const glm::mat4& model) {
 // Pixels covered by one object-space unit of an instance whose bounds are `box` under `model`
 // (camera-relative: the eye at the origin), when one unit at distance 1 covers `pixels_at_1`: the
 // largest axis scale over the distance to the nearest point of the world-space box. Inside the box: +inf.
-float pixels_per_unit(const scene::Aabb& box, const glm::mat4& model, float pixels_at_1) {
-    const scene::Aabb world = scene::transform_aabb(box, model);
-    const glm::vec3 nearest = glm::clamp(glm::vec3(0.0f), world.min, world.max);
-    const float distance = glm::length(nearest);
+float pixels_per_unit(const scene::Aabb& box, const glm::mat4& model, const LodSelection& lod) {
     const float scale = std::max({glm::length(glm::vec3(model[0])), glm::length(glm::vec3(model[1])),
                                   glm::length(glm::vec3(model[2]))});
-    return distance > 0.0f ? pixels_at_1 * scale / distance : INFINITY;
+    if (lod.ortho_pixels_per_unit > 0.0f) return lod.ortho_pixels_per_unit * scale;
+    const scene::Aabb world = scene::transform_aabb(box, model);
+    const glm::vec3 nearest = glm::clamp(lod.eye, world.min, world.max);
+    const float distance = glm::length(nearest - lod.eye);
+    return distance > 0.0f ? lod.pixels_at_1 * scale / distance : INFINITY;
 }
 
 bool fail(std::string* error, std::string message) {
@@ -294,9 +295,9 @@ uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> in
             !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
             const scene::Mesh& m = data_.meshes[mesh];
             const uint32_t level =
-                m.lods.empty() || !(lod.pixels_at_1 > 0.0f)
+                m.lods.empty() || !(lod.pixels_at_1 > 0.0f || lod.ortho_pixels_per_unit > 0.0f)
                     ? 0u
-                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod.pixels_at_1),
+                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod),
                                         lod.max_error_pixels);
             key = (mesh * (scene::kMaxLods + 1) + level) * 2 +
                   (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);

@@ -29,6 +29,11 @@ struct LodSelection {
     float pixels_at_1 = 0.0f;
     // The coarsest level whose error, projected at the instance's nearest point, stays below this.
     float max_error_pixels = 1.0f;
+    // The eye, in the instances' space (camera-relative: the main camera's is the origin); distances
+    // are measured from it.
+    glm::vec3 eye{0.0f};
+    // An orthographic camera: pixels per world unit everywhere (pixels_at_1 unused); 0: perspective.
+    float ortho_pixels_per_unit = 0.0f;
 };
 
 // Which batches draw() issues.

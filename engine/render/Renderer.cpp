@@ -127,23 +127,54 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
         lod.max_error_pixels = lod_error_pixels_;
         instances_left_out_ = gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
-        // The graph's other cameras cull and pick levels for their own frusta (their levels keep the
-        // main camera's pixel size).
+        // The graph's other cameras cull for their own frusta. A widened camera keeps the main camera's
+        // levels of detail (its G-buffer must match the screen's); the others pick their own, at the
+        // main camera's error in pixels of their own images (a sun's orthographic map: its texels).
         static const std::vector<graph::PlanCamera> kNoCameras;
         const std::vector<graph::PlanCamera>& cameras = executor_->valid() ? executor_->plan().cameras : kNoCameras;
         camera_frames_.resize(cameras.size());
-        // Sun cameras fit their box to every instance, camera-relative.
-        const bool sun = std::any_of(cameras.begin(), cameras.end(),
-                                     [](const graph::PlanCamera& c) { return c.kind == graph::CameraKind::sun; });
+        const bool needs_bounds = std::any_of(cameras.begin(), cameras.end(), [](const graph::PlanCamera& c) {
+            return c.desc.kind != graph::CameraKind::widened;
+        });
         const scene::Aabb relative_bounds =
-            sun ? scene::instances_bounds(scene_data_->meshes, relative_) : scene::Aabb{};
+            needs_bounds ? scene::instances_bounds(scene_data_->meshes, relative_) : scene::Aabb{};
         for (size_t c = 0; c < cameras.size(); ++c) {
-            camera_frames_[c] = cameras[c].kind == graph::CameraKind::sun
-                                    ? sun_frame(f, relative_bounds, scene_data_->light)
-                                    : widened(f, float(cameras[c].widen));
+            const graph::CameraDesc& d = cameras[c].desc;
+            // The image its passes draw into (the first such pass's render area).
+            VkExtent2D image = options_.extent;
+            for (const graph::PlanPass& p : executor_->plan().passes)
+                if (p.camera == c + 1) {
+                    image = p.extent;
+                    break;
+                }
+            LodSelection own = lod;
+            FrameData& cf = camera_frames_[c];
+            switch (d.kind) {
+            case graph::CameraKind::widened:
+                cf = widened(f, float(d.widen)); // the main camera's levels: its G-buffer matches the screen's
+                break;
+            case graph::CameraKind::sun:
+                cf = sun_frame(f, relative_bounds, scene_data_->light,
+                               d.fit == graph::SunFit::view ? float(d.range) : 0.0f);
+                own.ortho_pixels_per_unit =
+                    lod.pixels_at_1 > 0.0f ? 0.5f * float(std::min(image.width, image.height)) /
+                                                 std::max(cf.proj_scale.x, cf.proj_scale.y)
+                                           : 0.0f;
+                break;
+            case graph::CameraKind::fixed: {
+                const float aspect = d.aspect > 0.0 ? float(d.aspect) : float(image.width) / float(std::max(1u, image.height));
+                cf = fixed_frame(f, camera.position, {d.position[0], d.position[1], d.position[2]},
+                                 {d.target[0], d.target[1], d.target[2]}, float(glm::radians(d.fov)), aspect,
+                                 relative_bounds);
+                cf.viewport = glm::vec4(float(image.width), float(image.height), 1.0f / float(image.width),
+                                        1.0f / float(image.height));
+                own.eye = glm::vec3(glm::dvec3(d.position[0], d.position[1], d.position[2]) - camera.position);
+                own.pixels_at_1 = lod.pixels_at_1 > 0.0f ? 0.5f * float(image.height) * std::abs(cf.proj[1][1]) : 0.0f;
+                break;
+            }
+            }
             instances_left_out_ = std::max(
-                instances_left_out_,
-                gpu_scene_->update(frame_slot, relative_, camera_frames_[c].view_proj, lod, uint32_t(c) + 1));
+                instances_left_out_, gpu_scene_->update(frame_slot, relative_, cf.view_proj, own, uint32_t(c) + 1));
         }
     }
     executor_->record(cmd, frame_slot, &f, camera_frames_);

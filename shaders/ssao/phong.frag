@@ -21,35 +21,48 @@ layout(set = 0, binding = 2) uniform sampler2D ao_tex;
 #endif
 layout(push_constant) uniform Push { PhongParams p; };
 
-#ifndef HAS_SHADOW
-#define HAS_SHADOW 0
-#endif
-#if HAS_SHADOW
-// The sun's shadow map: a depth_only pass from a [cameras] entry of kind sun, reverse Z (1 towards the
-// light); scene.vert projects each vertex into it with that camera's matrices (its Sun block).
-layout(set = 0, binding = 3) uniform sampler2DShadow shadow_map;
-
-layout(location = 4) in vec3 in_sun_map; // scene.vert: uv and depth in the shadow map, biased
-
-// The fraction of the sun's light reaching the fragment: one comparison (of the nearest texel, or
-// filtered bilinearly over 2x2 texels: the sampler's filter), or (p.shadow_taps = 3) the nearest
-// texels' of the 3x3 around it. Outside the map: lit.
-float sun_visibility() {
-    const vec2 uv = in_sun_map.xy;
-    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
-    if (p.shadow_taps < 3u) return textureLod(shadow_map, in_sun_map, 0.0);
-    const vec2 texel = 1.0 / vec2(textureSize(shadow_map, 0));
-    float lit = 0.0;
-    for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, in_sun_map.z), 0.0);
-    return lit / 9.0;
-}
-#endif
-
 layout(location = 0) in vec3 in_view_pos;
 layout(location = 1) in vec3 in_view_normal;
 layout(location = 2) in vec4 in_color;
 layout(location = 3) flat in float in_specular;
+
+#ifndef HAS_SHADOW
+#define HAS_SHADOW 0
+#endif
+#if HAS_SHADOW
+// The sun's shadow map: a depth-only pass from a [cameras] entry of kind sun, reverse Z (1 towards the
+// light); scene.vert projects each vertex into it with that camera's matrices (its Sun block). Per
+// vertex: on llvmpipe the same projection per fragment made this pass 5.5 ms slower at 1280x720.
+layout(set = 0, binding = 3) uniform sampler2DShadow shadow_map;
+
+layout(location = 4) in vec3 in_sun_map; // scene.vert: uv and depth in the shadow map, biased
+
+// The fraction of the sun's light reaching the point at `map` (uv and depth in the shadow map): one
+// comparison (of the nearest texel, or filtered bilinearly over 2x2 texels by the sampler:
+// p.shadow_taps = 1), the four comparisons of one textureGather weighted bilinearly (2: the same filter
+// where the device cannot filter the map's format linearly), or the nearest texels' of the 3x3 around
+// it (3). Outside the map: lit.
+float sun_visibility(vec3 map) {
+    const vec2 uv = map.xy;
+    if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
+    if (p.shadow_taps == 1u) return textureLod(shadow_map, map, 0.0);
+    const vec2 size = vec2(textureSize(shadow_map, 0));
+    if (p.shadow_taps == 2u) {
+        // The 2x2 texels whose centres surround uv: gathered at their shared corner, (i0, j1), (i1, j1),
+        // (i1, j0), (i0, j0) in x, y, z, w.
+        const vec2 st = uv * size - 0.5;
+        const vec2 f = fract(st);
+        const vec4 g = textureGather(shadow_map, (floor(st) + 1.0) / size, map.z);
+        return mix(mix(g.w, g.z, f.x), mix(g.x, g.y, f.x), f.y);
+    }
+    const vec2 texel = 1.0 / size;
+    float lit = 0.0;
+    for (int y = -1; y <= 1; ++y)
+        for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, map.z), 0.0);
+    return lit / 9.0;
+}
+#endif
+
 layout(location = 0) out vec4 out_color;
 
 void main() {
@@ -69,7 +82,7 @@ void main() {
     ao = mix(1.0, textureLod(ao_tex, gl_FragCoord.xy * frame.viewport.zw, 0.0).r, p.ao_strength);
 #endif
 #if HAS_SHADOW
-    const float shadow = mix(1.0, sun_visibility(), p.shadow_strength);
+    const float shadow = mix(1.0, sun_visibility(in_sun_map), p.shadow_strength);
 #else
     const float shadow = 1.0;
 #endif

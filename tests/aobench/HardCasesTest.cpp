@@ -754,6 +754,48 @@ TEST_F(AoHardCases, TheSunsShadowFallsWhereTheLightIsBlocked) {
     EXPECT_LE(worst, 1e-3);
 }
 
+// The shadow filters at the floating box's shadow edge: `nearest` gives each pixel one comparison, so
+// the ground is either in shadow or lit; `bilinear` (on lavapipe from a textureGather, its depth formats
+// not being filterable) and `3x3` give partly lit pixels along the edge. All three darken the same area
+// (the gather's weights neither grow nor shift the shadow) and their shadows share one centre.
+TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
+    const VkExtent2D e{256, 144};
+    const glm::vec3 light(-0.3f, -1.0f, -0.2f);
+    const scene::SceneData s = floating_box_scene(light);
+    ASSERT_TRUE(render(s, "sc2.toml", e, {"lit"}));
+    const Image plain = read("lit");
+    struct Shadow {
+        double area = 0, partial = 0, cx = 0, cy = 0;
+    };
+    const auto measure = [&](const char* filter) {
+        Shadow out;
+        EXPECT_TRUE(render(s, "shadows.toml", e, {"lit"}, {std::string("phong.shadow_filter=\"") + filter + "\""}));
+        const Image lit = read("lit");
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                const double ratio = lit.at(x, y, 1) / std::max(plain.at(x, y, 1), 1e-6f);
+                const double dark = std::clamp((1.0 - ratio) / (1.0 - 0.347), 0.0, 1.0); // 1: fully shadowed
+                out.area += dark;
+                out.partial += dark > 0.1 && dark < 0.9;
+                out.cx += dark * x, out.cy += dark * y;
+            }
+        out.cx /= std::max(out.area, 1e-9), out.cy /= std::max(out.area, 1e-9);
+        std::printf("[aobench] shadow filter %-8s: area %.1f px, %.0f partly lit, centre (%.2f, %.2f)\n", filter, out.area,
+                    out.partial, out.cx, out.cy);
+        return out;
+    };
+    const Shadow nearest = measure("nearest"), bilinear = measure("bilinear"), wide = measure("3x3");
+    ASSERT_GT(nearest.area, 100.0);
+    EXPECT_LT(nearest.partial, 0.05 * nearest.area) << "one comparison: no soft edge";
+    EXPECT_GT(bilinear.partial, nearest.partial + 10.0); // a texel-wide edge (the map: 0.02 units a texel)
+    EXPECT_GT(wide.partial, 2.0 * bilinear.partial); // three texels wide
+    for (const Shadow* f : {&bilinear, &wide}) {
+        EXPECT_NEAR(f->area, nearest.area, 0.05 * nearest.area);
+        EXPECT_NEAR(f->cx, nearest.cx, 0.5);
+        EXPECT_NEAR(f->cy, nearest.cy, 0.5);
+    }
+}
+
 // Phong's shadow slot must hold a map drawn by a sun camera: one drawn by the main camera (the shadow
 // pass's camera unset) is refused when the graph is built, with the slot named.
 TEST_F(AoHardCases, AShadowMapFromAnotherCameraIsRefused) {

@@ -151,6 +151,47 @@ TEST(HotReload, AShaderDeclaredPassReloadsWithItsShader) {
     EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
 }
 
+// A scene pass added while the scene runs: the sun's shadow map written into the running graph file
+// (shadows.toml's lines, no C++, no rebuild) is picked up; then an edit of the x-ray example's scene
+// shader is checked against the graph like any shader-declared pass's, and the graph fixed after it
+// reloads.
+TEST(HotReload, AScenePassIsAddedAndReloadedWhileTheSceneRuns) {
+    Session s;
+    const std::string env_shaderc = std::string("SHROUD_SHADERC=") + SHROUD_SHADERC_PATH;
+    ASSERT_NO_FATAL_FAILURE(s.start("reload-scene", {"SHROUD_VALIDATION=1", env_shaderc}, "xray.toml"));
+    const std::string graph = s.graphs + "/xray.toml";
+    const std::string shadows = read_file(s.graphs + "/shadows.toml");
+    std::string with_shadows = read_file(graph);
+    // shadows.toml's camera, map, pass and Phong binding, appended to the running x-ray graph.
+    with_shadows += shadows.substr(shadows.find("[cameras.sun]"));
+    with_shadows.erase(with_shadows.find("[views.shadow_map]"));
+    write(graph, with_shadows);
+    EXPECT_TRUE(s.expect_and_keep_running("hot reload: reloaded xray.toml")) << read_file(s.child.err_path);
+
+    const std::string frag = s.shaders + "/examples/xray.frag";
+    std::string renamed = read_file(frag);
+    for (size_t p = renamed.find("strength"); p != std::string::npos; p = renamed.find("strength", p))
+        renamed.replace(p, 8, "weight");
+    write(frag, renamed);
+    EXPECT_TRUE(s.expect_and_keep_running("keeps running")) << read_file(s.child.err_path);
+    EXPECT_TRUE(std::regex_search(read_file(s.child.err_path),
+                                  std::regex("xray\\.toml:\\d+:\\d+: error: pass 'xray': pass type "
+                                             "'scene\\(ssao/scene\\.vert,examples/xray\\.frag\\)' has no "
+                                             "parameter 'strength'")))
+        << read_file(s.child.err_path);
+    std::string fixed = read_file(graph);
+    fixed.replace(fixed.find("strength ="), 10, "weight =");
+    write(graph, fixed);
+    const size_t reloads = count(read_file(s.child.err_path), "hot reload: reloaded xray.toml");
+    EXPECT_TRUE(wait_for(
+        s.child.err_path,
+        [&](const std::string& text) { return count(text, "hot reload: reloaded xray.toml") > reloads; },
+        std::chrono::seconds(30)))
+        << read_file(s.child.err_path);
+    const Exit e = s.stop();
+    EXPECT_EQ(e.err.find("validation messages"), std::string::npos) << e.err;
+}
+
 // An edit that takes a shader past the device's limits (here 40 samplers, where lavapipe has 32 and
 // crashed) is refused at the shader's line before any pipeline exists; the last good graph runs on.
 TEST(HotReload, AShaderPastTheDeviceLimitsIsRefusedAndTheGraphRunsOn) {

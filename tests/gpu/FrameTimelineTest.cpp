@@ -160,3 +160,66 @@ TEST(FrameTimeline, ASunCameraFitsItsBoxToTheBoundsAlongTheLight) {
 
 } // namespace
 } // namespace shroud::render
+
+namespace shroud::render {
+namespace {
+
+// fit = "view": across the light the box holds the main camera's frustum out to the range (every
+// point of the view within it lands in the map) and no more of a large scene; along the light it still
+// holds the whole scene (a caster above the view is in front of the map's far side).
+TEST(FrameTimeline, AViewFittedSunHoldsTheViewNotTheWholeScene) {
+    scene::Camera camera;
+    camera.position = {0.0, 30.0, 20.0};
+    camera.target = {0.0, 0.0, 0.0};
+    camera.near = 0.5f;
+    camera.far = 600.0f;
+    scene::Light light;
+    light.direction = {-0.3f, -1.0f, -0.2f};
+    const FrameData f = FrameTimeline().next(camera, light, {320, 180}, 0.0f, 0);
+    scene::Aabb bounds; // camera-relative: a 1000 x 1000 map, 40 high
+    bounds.extend({-500.0f, -30.0f, -520.0f});
+    bounds.extend({500.0f, 10.0f, 480.0f});
+    const FrameData whole = sun_frame(f, bounds, light);
+    const FrameData view = sun_frame(f, bounds, light, 60.0f);
+    EXPECT_LT(view.proj_scale.x * view.proj_scale.y, 0.05f * whole.proj_scale.x * whole.proj_scale.y);
+    EXPECT_NEAR(view.proj_scale.w, whole.proj_scale.w, 1e-3f * whole.proj_scale.w) << "the same depth range";
+    // Points the camera sees, up to 60 units away: inside the map.
+    for (float u : {-1.0f, 0.0f, 1.0f})
+        for (float v : {-1.0f, 0.0f, 1.0f})
+            for (float d : {1.0f, 30.0f, 59.0f}) {
+                const glm::vec3 p_view(u * f.proj_scale.x * d, v * f.proj_scale.y * d, -d);
+                const glm::vec3 rel = glm::transpose(glm::mat3(f.view)) * p_view;
+                if (rel.y < -30.0f || rel.y > 10.0f) continue; // outside the scene's bounds
+                const glm::vec4 clip = view.view_proj * glm::vec4(rel, 1.0f);
+                EXPECT_LE(std::abs(clip.x), 1.0f) << u << "," << v << "," << d;
+                EXPECT_LE(std::abs(clip.y), 1.0f) << u << "," << v << "," << d;
+            }
+}
+
+// A fixed camera sees its target at the centre of its image from its own position, whatever the main
+// camera's, and its view holds the offset between the two eyes (camera-relative, taken in double).
+TEST(FrameTimeline, AFixedCameraLooksAtItsTargetFromItsPosition) {
+    const scene::Camera main = camera_at({1.0e5, 20.0, 1.0e5}, {1.0e5, 0.0, 1.0e5 - 10.0});
+    const FrameData f = FrameTimeline().next(main, {}, {320, 180}, 0.0f, 0);
+    scene::Aabb bounds;
+    bounds.extend({-50.0f, -30.0f, -50.0f});
+    bounds.extend({50.0f, 10.0f, 50.0f});
+    const glm::dvec3 position{1.0e5 + 10.0, 5.0, 1.0e5}, target{1.0e5, 0.0, 1.0e5};
+    const FrameData c = fixed_frame(f, main.position, position, target, glm::radians(40.0f), 1.0f, bounds);
+    const glm::vec4 t = clip_of(c.view_proj, target, main.position);
+    EXPECT_NEAR(t.x / t.w, 0.0f, 1e-4f);
+    EXPECT_NEAR(t.y / t.w, 0.0f, 1e-4f);
+    EXPECT_GT(t.z / t.w, 0.0f); // between near and far (reverse Z)
+    EXPECT_LT(t.z / t.w, 1.0f);
+    // A point 1 unit above the target: where a double-precision look-at from the fixed camera's own
+    // position puts it (y down in NDC).
+    const glm::dvec3 above = target + glm::dvec3(0.0, 1.0, 0.0);
+    const glm::dvec3 in_view = glm::dmat3(glm::lookAt(position, target, glm::dvec3(0.0, 1.0, 0.0))) * (above - position);
+    const double want_y = -(in_view.y / -in_view.z) / std::tan(glm::radians(20.0));
+    const glm::vec4 up = clip_of(c.view_proj, above, main.position);
+    EXPECT_NEAR(up.y / up.w, want_y, 1e-3);
+    EXPECT_LT(up.y / up.w, -0.1);
+}
+
+} // namespace
+} // namespace shroud::render

@@ -121,6 +121,25 @@ TEST_F(ScenePassTest, TheMeshFilterPicksSolidOrUnitMeshes) {
     EXPECT_EQ(covered(solid), covered(all)) << "the floor fills the view behind the box";
 }
 
+// A fixed camera of the graph's: the unit box seen from 6 units along +x fills the middle of its
+// 64 x 64 image symmetrically, culled and drawn for that camera though the main camera looks away.
+TEST_F(ScenePassTest, AFixedCameraDrawsFromItsOwnPlace) {
+    scene::SceneData s = box_scene();
+    s.camera.position = {0.0, 1.0, -4.0};
+    s.camera.target = {0.0, 1.0, -10.0}; // the box is behind the main camera
+    const Image side = draw(s, std::string(SHROUD_GPU_TEST_DATA) + "/scene/fixed.toml", "side");
+    ASSERT_EQ(side.extent.width, 64u);
+    // tan(15 degrees) * 5.5 = 1.47 units of half-height at the box's near face (5.5 away): the unit box
+    // spans about 1 / 1.47 of it, 22 pixels across the middle.
+    EXPECT_EQ(side.at(32, 32, 0), 1.0f);
+    EXPECT_EQ(side.at(2, 2, 0), 0.0f);
+    EXPECT_EQ(side.at(61, 61, 0), 0.0f);
+    uint32_t row = 0, column = 0;
+    for (uint32_t i = 0; i < 64; ++i) row += side.at(i, 32, 0) > 0.5f, column += side.at(32, i, 0) > 0.5f;
+    EXPECT_NEAR(double(row), 22.0, 3.0);
+    EXPECT_EQ(row, column) << "a square face, seen square";
+}
+
 // The x-ray example: a unit hidden behind a wall shows in its own colour at the example's strength; a
 // unit in the open, the wall and the (solid) floor behind it do not; the composite mixes the colour
 // over the lit frame by that weight.

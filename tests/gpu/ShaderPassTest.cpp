@@ -151,3 +151,38 @@ TEST_F(ShaderPassTest, UniformBlockParametersReachTheShader) {
 }
 
 } // namespace shroud
+
+namespace shroud {
+namespace {
+
+// A reduction sized by the graph: the histogram pass dispatches over its 64 x 48 input (dispatch =
+// "lit"), so every texel is counted once, 3072 in all; over the 16 x 1 image it writes (the default)
+// it would count 16. Explicit workgroup counts ([8, 6, 1] of 8 x 8) do the same.
+TEST_F(ShaderPassTest, AComputePassDispatchesOverTheResourceItNames) {
+    const VkExtent2D e{16, 1};
+    graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/histogram.toml");
+    const auto bins = [&](const graph::GraphDesc& d) {
+        const std::vector<uint8_t> img = render(d, e, "shown");
+        std::vector<uint32_t> out;
+        for (size_t i = 0; i + 3 < img.size(); i += 4) out.push_back(img[i] + 256u * img[i + 1] + 65536u * img[i + 2]);
+        return out;
+    };
+    for (int form = 0; form < 2; ++form) {
+        if (form == 1) {
+            for (graph::PassDesc& p : desc.passes)
+                if (p.name == "count") p.dispatch_over = {}, p.dispatch_groups = {8, 6, 1};
+        }
+        const std::vector<uint32_t> counts = bins(desc);
+        ASSERT_EQ(counts.size(), 16u);
+        uint32_t total = 0;
+        for (uint32_t c : counts) total += c;
+        EXPECT_EQ(total, 64u * 48u) << (form ? "groups" : "over lit");
+        // The background's red 0.2 falls in bin 3, the triangle's 1.0 in bin 15; nothing else.
+        EXPECT_GT(counts[3], 0u);
+        EXPECT_GT(counts[15], 0u);
+        EXPECT_EQ(counts[3] + counts[15], total);
+    }
+}
+
+} // namespace
+} // namespace shroud

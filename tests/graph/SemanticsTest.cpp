@@ -580,3 +580,60 @@ TEST(Regressions, SampledAndStorageReadInOnePassUseGeneral) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// [values]: one value read by two passes (`{ from = "name" }`), written once; `--set name=value`
+// reaches both, after which a wrong type is reported at the command line.
+TEST(Params, SharedValuesReachEveryPassThatReadsThem) {
+    const std::string text = R"(outputs = ["b"]
+[values]
+blur_radius = 6
+[resources.a]
+format = "rgba16_sfloat"
+[resources.b]
+format = "rgba16_sfloat"
+[passes.one]
+type = "comp"
+storage = { w0 = "a" }
+params = { radius = { from = "blur_radius" } }
+[passes.two]
+type = "comp"
+storage = { w0 = "b" }
+storage_read = { r0 = "a" }
+params = { radius = { from = "blur_radius" }, sigma = 2.0 }
+)";
+    GraphDesc desc;
+    Diagnostics diags;
+    ASSERT_TRUE(parse_graph_string(text, "shared.toml", desc, diags)) << diags.format_all(desc.files);
+    const PassTypeInfo& comp = *test_registry().find("comp");
+    const auto radius = [&](const CompiledGraph& plan, const char* pass) {
+        return std::get<int64_t>(plan.passes[plan.find_pass(pass)].params[comp.find_param("radius")]);
+    };
+    CompiledGraph plan;
+    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags)) << diags.format_all(desc.files);
+    EXPECT_EQ(radius(plan, "one"), 6);
+    EXPECT_EQ(radius(plan, "two"), 6);
+    EXPECT_EQ(diags.items().size(), 0u) << diags.format_all(desc.files);
+    ASSERT_TRUE(apply_param_override(desc, "blur_radius=9", diags)) << diags.format_all(desc.files);
+    ASSERT_TRUE(compile(desc, test_registry(), {}, plan, diags)) << diags.format_all(desc.files);
+    EXPECT_EQ(radius(plan, "one"), 9);
+    EXPECT_EQ(radius(plan, "two"), 9);
+    Diagnostics bad;
+    EXPECT_FALSE(apply_param_override(desc, "blur_raduis=9", bad));
+    EXPECT_NE(bad.format_all(desc.files).find("the graph has no value 'blur_raduis' in [values] (it has: blur_radius)"),
+              std::string::npos)
+        << bad.format_all(desc.files);
+    ASSERT_TRUE(apply_param_override(desc, "blur_radius=\"six\"", bad));
+    Diagnostics typed;
+    EXPECT_FALSE(compile(desc, test_registry(), {}, plan, typed));
+    ASSERT_EQ(typed.items().size(), 2u) << typed.format_all(desc.files); // once for each pass
+    EXPECT_NE(Diagnostics::format(typed.items()[0], desc.files).find("<command line>:1:1: error: pass 'one': parameter "
+                                                                       "'radius' must be an integer"),
+              std::string::npos)
+        << typed.format_all(desc.files);
+}
+
+} // namespace
+} // namespace shroud::graph::test

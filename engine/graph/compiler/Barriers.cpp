@@ -54,6 +54,10 @@ void derive_attachments(const std::vector<uint32_t>& first_write, CompiledGraph&
                 pp.depth = a;
             if (pp.extent.width == 0) pp.extent = r.extent;
         }
+        for (const PlanSlot& s : pp.slots) // a compute pass's `dispatch` over a resource
+            if (pp.extent.width == 0 && pp.dispatch_over != kNone && s.resource != kNone &&
+                out.resources[s.resource].desc_index == pp.dispatch_over)
+                pp.extent = out.resources[s.resource].extent;
         if (pp.extent.width == 0) {
             for (const PlanSlot& s : pp.slots)
                 if (s.resource != kNone && access_writes(s.access)) {

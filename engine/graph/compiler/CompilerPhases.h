@@ -50,6 +50,8 @@ struct ResolvedGraph {
     std::vector<std::vector<PlanSlot>> pass_slots;    // PlanSlot::resource: a GraphDesc index
     std::vector<std::vector<ParamValue>> pass_params; // defaults filled in, typed
     std::vector<uint32_t> pass_camera;                // 0: the main camera, else GraphDesc::cameras index + 1
+    std::vector<uint8_t> values_read;
+    std::vector<uint32_t> pass_dispatch;              // GraphDesc resource a compute pass dispatches over, or kNone                 // per GraphDesc::values: a live pass reads it
 
     // Uses grouped by pass in live order (uses that fail a check are kept, without a slot, so that
     // the edges stay right), and the same uses grouped by resource (CSR: the uses of resource r are

@@ -104,6 +104,8 @@ void order(const GraphDesc& desc, ResolvedGraph& g, const Edges& edges, const Cu
         pp.slots = std::move(g.pass_slots[lp]);
         pp.params = std::move(g.pass_params[lp]);
         pp.camera = g.pass_camera[lp]; // the GraphDesc index + 1 until renumbered below
+        pp.dispatch_over = g.pass_dispatch[lp];
+        pp.groups = desc.passes[g.live[lp]].dispatch_groups;
         out.passes.push_back(std::move(pp));
     }
     // Plan cameras: those a kept pass draws from, in declaration order.
@@ -112,7 +114,7 @@ void order(const GraphDesc& desc, ResolvedGraph& g, const Edges& edges, const Cu
         if (pp.camera) plan_camera[pp.camera] = 1; // 0, the main camera, stays 0
     for (uint32_t c = 0; c < desc.cameras.size(); ++c)
         if (plan_camera[c + 1]) {
-            out.cameras.push_back({desc.cameras[c].name, c, desc.cameras[c].kind, desc.cameras[c].widen});
+            out.cameras.push_back({desc.cameras[c].name, c, desc.cameras[c]});
             plan_camera[c + 1] = uint32_t(out.cameras.size());
         }
     for (PlanPass& pp : out.passes) pp.camera = plan_camera[pp.camera];

@@ -150,22 +150,37 @@ struct Resolver {
             const ParamInfo& info = t.params[pi];
             set[pi] = true; // reported here when wrong, not again as missing
             ParamValue v = d.value;
+            SourceLoc at = d.loc; // where a wrong value was written: the shared value's own line for a `from`
+            if (!d.from.empty()) {
+                const auto shared = std::find_if(desc.values.begin(), desc.values.end(),
+                                                 [&](const ParamDesc& sv) { return sv.name == d.from; });
+                if (shared == desc.values.end()) {
+                    std::vector<std::string_view> names;
+                    for (const ParamDesc& sv : desc.values) names.push_back(sv.name);
+                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name + "' reads value '" + d.from +
+                                     "', which the graph's [values] does not declare" + suggestion(d.from, names));
+                    continue;
+                }
+                g.values_read[size_t(shared - desc.values.begin())] = 1;
+                v = shared->value;
+                at = shared->loc;
+            }
             // A number parameter accepts an integer (`sigma = 2`).
             if (const int64_t* i = std::get_if<int64_t>(&v); i && info.type == ParamType::number)
                 v = static_cast<double>(*i);
             if (!has_type(v, info.type)) {
                 const char* type_name = param_type_name(info.type);
                 const bool vowel = std::string_view("aeiou").find(type_name[0]) != std::string_view::npos;
-                error(d.loc,
+                error(at,
                       "pass '" + p.name + "': parameter '" + d.name + "' must be " + (vowel ? "an " : "a ") +
-                          type_name + ", not " + param_value_text(d.value, ValueText::message) +
+                          type_name + ", not " + param_value_text(v, ValueText::message) +
                           " (default: " + param_value_text(info.default_value, ValueText::message) + ")");
                 continue;
             }
             if (std::holds_alternative<int64_t>(v) || std::holds_alternative<double>(v)) {
                 const double x = as_number(v);
                 if (!(x >= info.min && x <= info.max)) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                    error(at, "pass '" + p.name + "': parameter '" + d.name +
                                      "' = " + param_value_text(v, ValueText::message) + " is out of range [" +
                                      number_text(info.min) + ", " + number_text(info.max) + "]");
                     continue;
@@ -173,7 +188,7 @@ struct Resolver {
             }
             if (const std::vector<double>* xs = std::get_if<std::vector<double>>(&v)) {
                 if (std::any_of(xs->begin(), xs->end(), [](double x) { return !std::isfinite(x); })) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                    error(at, "pass '" + p.name + "': parameter '" + d.name +
                                      "' = " + param_value_text(v, ValueText::message) +
                                      " has a value that is not a finite number");
                     continue;
@@ -186,14 +201,14 @@ struct Resolver {
                                    : k + 1 == info.sizes.size() ? " or "
                                                                 : ", ") +
                                   std::to_string(info.sizes[k]);
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                    error(at, "pass '" + p.name + "': parameter '" + d.name +
                                      "' = " + param_value_text(v, ValueText::message) + " has " +
                                      std::to_string(xs->size()) + " element(s); it takes " + counts);
                     continue;
                 }
                 const auto outside = [&](double x) { return !(x >= info.min && x <= info.max); };
                 if (const auto it = std::find_if(xs->begin(), xs->end(), outside); it != xs->end()) {
-                    error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                    error(at, "pass '" + p.name + "': parameter '" + d.name +
                                      "' = " + param_value_text(v, ValueText::message) + ": element " +
                                      std::to_string(it - xs->begin()) + " (" + number_text(*it) +
                                      ") is out of range [" + number_text(info.min) + ", " +
@@ -206,7 +221,7 @@ struct Resolver {
                 std::find(info.choices.begin(), info.choices.end(), *s) == info.choices.end()) {
                 std::string known;
                 for (const std::string& c : info.choices) known += (known.empty() ? "" : ", ") + c;
-                error(d.loc, "pass '" + p.name + "': parameter '" + d.name +
+                error(at, "pass '" + p.name + "': parameter '" + d.name +
                                  "' = " + param_value_text(v, ValueText::message) +
                                  " is not one of: " + known + suggestion(*s, info.choices));
                 continue;
@@ -235,6 +250,8 @@ struct Resolver {
         g.pass_slots.assign(n, {});
         g.pass_params.assign(n, {});
         g.pass_camera.assign(n, 0);
+        g.values_read.assign(desc.values.size(), 0);
+        g.pass_dispatch.assign(n, kNone);
         g.pass_by_name.reserve(n);
         for (uint32_t lp = 0; lp < n; ++lp) {
             const PassDesc& p = desc.passes[g.live[lp]];
@@ -267,6 +284,11 @@ struct Resolver {
                 error(p.vertex_loc, "pass '" + p.name + "': 'vertex' names the vertex shader of a 'scene' pass; "
                                     "type '" + t->name + "' draws with its own");
             if (!p.camera.name.empty()) resolve_camera(lp, p, t);
+            if (t && (!p.dispatch_over.name.empty() || p.dispatch_groups[0]) &&
+                !(t->from_shader && t->queue == QueueKind::compute))
+                error(p.dispatch_loc, "pass '" + p.name + "': 'dispatch' sizes a compute pass declared by its shader; "
+                                      "type '" + t->name + "' sizes its own work");
+            if (!p.dispatch_over.name.empty()) resolve_dispatch(lp, p);
             g.pass_type[lp] = t;
             g.pass_type_index[lp] = type_index;
             if (t) {
@@ -275,6 +297,20 @@ struct Resolver {
             }
             resolve_uses(lp, p, t);
         }
+    }
+
+    // `dispatch = "resource"`: a resource the pass binds, whose texels the dispatch covers.
+    void resolve_dispatch(uint32_t lp, const PassDesc& p) {
+        const bool bound = std::any_of(p.uses.begin(), p.uses.end(),
+                                       [&](const SlotUse& u) { return u.resource == p.dispatch_over.name; });
+        std::vector<std::string_view> names;
+        for (const SlotUse& u : p.uses) names.push_back(u.resource);
+        for (uint32_t r = 0; r < desc.resources.size(); ++r)
+            if (desc.resources[r].name == p.dispatch_over.name && bound) g.pass_dispatch[lp] = r;
+        if (g.pass_dispatch[lp] == kNone)
+            error(p.dispatch_over.loc, "pass '" + p.name + "': 'dispatch' over '" + p.dispatch_over.name +
+                                           "', which the pass does not bind" + suggestion(p.dispatch_over.name, names) +
+                                           "; name one of its resources, or give [x, y, z] workgroup counts");
     }
 
     // `camera = "name"`: a [cameras] entry, on a pass type that draws the scene.
@@ -492,6 +528,13 @@ ResolvedGraph resolve(const GraphDesc& desc, const PassRegistry& registry, const
     Resolver r{desc, registry, options, diags, graph, {}, {}};
     r.resolve_resources();
     r.resolve_passes();
+    // A shared value of the top-level file that nothing reads is a typo in a `from`, or one left behind
+    // (an included file's may be for passes the including graph switched off).
+    for (size_t i = 0; i < desc.values.size(); ++i)
+        if (!graph.values_read[i] && desc.values[i].key_loc.file == 0)
+            diags.warning(desc.values[i].key_loc, "value '" + desc.values[i].name +
+                                                      "' of [values] is read by no pass (param = { from = \"" +
+                                                      desc.values[i].name + "\" })");
     r.group_uses_by_resource();
     r.check_clears();
     return graph;

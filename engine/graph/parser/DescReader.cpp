@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <iterator>
 #include <utility>
 
@@ -228,6 +229,19 @@ struct Reader {
         d.name = std::string(k.str());
         d.loc = loc(v);
         d.key_loc = loc(k, v);
+        if (const toml::table* ref = v.as_table()) {
+            // { from = "name" }: a shared value of the graph's [values].
+            const toml::node* from = ref->get("from");
+            if (ref->size() != 1 || !from || !from->is_string()) {
+                error(loc(v), "pass '" + p.name + "': parameter '" + d.name +
+                                  "' as a table must be { from = \"name\" }, naming one of the graph's [values]");
+                return;
+            }
+            d.from = **from->as_string();
+            d.loc = loc(*from);
+            p.params.push_back(std::move(d));
+            return;
+        }
         bool list = false;
         if (const toml::node* bad = to_param_value(v, d.value, list)) {
             error(loc(*bad), "pass '" + p.name + "': parameter '" + d.name +
@@ -287,6 +301,26 @@ struct Reader {
             } else if (ks == "vertex") {
                 get_string(v, where + ": 'vertex'", p.vertex);
                 p.vertex_loc = loc(v);
+            } else if (ks == "dispatch") {
+                p.dispatch_loc = loc(v);
+                if (v.is_string()) {
+                    p.dispatch_over = {**v.as_string(), loc(v)};
+                } else if (const toml::array* a = v.as_array(); a && !a->empty() && a->size() <= 3) {
+                    p.dispatch_groups = {1, 1, 1};
+                    for (size_t i = 0; i < a->size(); ++i) {
+                        const toml::node& g = *a->get(i);
+                        if (!g.is_integer() || **g.as_integer() < 1 || **g.as_integer() > 65535) {
+                            error(loc(g), where + ": 'dispatch' group counts are integers from 1 to 65535 "
+                                                  "(the portable maxComputeWorkGroupCount)");
+                            p.dispatch_groups = {0, 0, 0};
+                            break;
+                        }
+                        p.dispatch_groups[i] = uint32_t(**g.as_integer());
+                    }
+                } else {
+                    error(loc(v), where + ": 'dispatch' is a resource name (one invocation per texel) or [x, y, z] "
+                                          "workgroup counts");
+                }
             } else if (ks == "after") {
                 names(v, where + ": 'after'", p.after);
             } else if (ks == "camera") {
@@ -300,7 +334,7 @@ struct Reader {
                 doc_or_unknown_key(
                     k, v, where,
                     "type, shader, vertex, sampled, storage_read, storage, color, depth, depth_read, "
-                    "params, camera, after, side_effect, enabled, doc");
+                    "params, camera, dispatch, after, side_effect, enabled, doc");
             }
         }
         if (!has_type && p.type.empty())
@@ -356,6 +390,23 @@ struct Reader {
         const toml::table* t = open_entry("camera", "cameras", name, key, node, c);
         if (!t) return;
         const std::string where = "camera '" + name + "'";
+        // Keys that belong to one kind, with where they were, checked once the kind is known.
+        std::vector<std::pair<std::string, SourceLoc>> kind_keys;
+        bool has_position = false, has_target = false;
+        const auto number_in = [&](const toml::node& v, double lo, double hi, const std::string& what, double& out) {
+            double x = 0;
+            if (!get_number(v, x) || !(x >= lo && x <= hi))
+                error(loc(v), where + ": '" + what);
+            else
+                out = x;
+        };
+        const auto point = [&](const toml::node& v, const char* what, std::array<double, 3>& out) {
+            const toml::array* a = v.as_array();
+            bool ok = a && a->size() == 3;
+            for (size_t i = 0; ok && i < 3; ++i) ok = get_number(*a->get(i), out[i]) && std::isfinite(out[i]);
+            if (!ok) error(loc(v), where + ": '" + what + "' must be [x, y, z], three finite numbers (world units)");
+            return ok;
+        };
         for (auto&& [k, v] : *t) {
             const std::string_view ks = k.str();
             if (ks == "kind") {
@@ -365,21 +416,65 @@ struct Reader {
                     c.kind = CameraKind::widened;
                 else if (kind == "sun")
                     c.kind = CameraKind::sun;
+                else if (kind == "fixed")
+                    c.kind = CameraKind::fixed;
                 else
                     error(loc(v), where + ": unknown kind '" + kind +
-                                      "'; expected widened (the main camera with a wider field of view) or sun "
-                                      "(orthographic along the light, fitted to the scene)");
-            } else if (ks == "widen") {
-                double w = 0;
-                if (!get_number(v, w) || !(w >= 1.0 && w <= 4.0))
-                    error(loc(v), where + ": 'widen' must be a number from 1 to 4: how many times the "
-                                          "main camera's field of view (the tangent of each half-angle)");
+                                      "'; expected widened (the main camera with a wider field of view), sun "
+                                      "(orthographic along the light) or fixed (a perspective camera at a point)");
+                continue;
+            }
+            kind_keys.emplace_back(std::string(ks), loc(k, v));
+            if (ks == "widen") {
+                number_in(v, 1.0, 4.0, "widen' must be a number from 1 to 4: how many times the main camera's "
+                                       "field of view (the tangent of each half-angle)", c.widen);
+            } else if (ks == "fit") {
+                std::string fit;
+                if (!get_string(v, where + ": 'fit'", fit)) continue;
+                if (fit == "scene")
+                    c.fit = SunFit::scene;
+                else if (fit == "view")
+                    c.fit = SunFit::view;
                 else
-                    c.widen = w;
+                    error(loc(v), where + ": unknown fit '" + fit +
+                                      "'; expected scene (the box holds every instance) or view (the main "
+                                      "camera's frustum up to `range`)");
+            } else if (ks == "range") {
+                number_in(v, 0.01, 1e7, "range' must be a number from 0.01 to 1e7: world units of the main "
+                                        "camera's view the box holds", c.range);
+            } else if (ks == "position") {
+                has_position = point(v, "position", c.position);
+            } else if (ks == "target") {
+                has_target = point(v, "target", c.target);
+            } else if (ks == "fov") {
+                number_in(v, 1.0, 179.0, "fov' must be a number from 1 to 179: the vertical field of view in "
+                                         "degrees", c.fov);
+            } else if (ks == "aspect") {
+                number_in(v, 0.01, 100.0, "aspect' must be a number from 0.01 to 100: width / height", c.aspect);
             } else {
-                doc_or_unknown_key(k, v, where, "kind, widen, doc");
+                kind_keys.pop_back();
+                doc_or_unknown_key(k, v, where, "kind, widen, fit, range, position, target, fov, aspect, doc");
             }
         }
+        // Each key to its kind: a key of another kind would be ignored, so it is an error.
+        static constexpr std::pair<std::string_view, CameraKind> kKeyKind[] = {
+            {"widen", CameraKind::widened}, {"fit", CameraKind::sun},      {"range", CameraKind::sun},
+            {"position", CameraKind::fixed}, {"target", CameraKind::fixed}, {"fov", CameraKind::fixed},
+            {"aspect", CameraKind::fixed}};
+        static constexpr const char* kKindNames[] = {"widened", "sun", "fixed"};
+        for (const auto& [key_name, key_loc] : kind_keys)
+            for (const auto& [k, kind] : kKeyKind)
+                if (k == key_name && kind != c.kind)
+                    error(key_loc, where + ": '" + key_name + "' is for cameras of kind " + kKindNames[int(kind)] +
+                                       "; this one is " + kKindNames[int(c.kind)]);
+        for (const auto& [key_name, key_loc] : kind_keys)
+            if (key_name == "range" && c.kind == CameraKind::sun && c.fit == SunFit::scene)
+                error(key_loc, where + ": 'range' applies with fit = \"view\"; with fit = \"scene\" the box holds "
+                                       "the whole scene");
+        if (c.kind == CameraKind::fixed && (!has_position || !has_target))
+            error(c.loc, where + ": a fixed camera needs position = [x, y, z] and target = [x, y, z]");
+        if (c.kind == CameraKind::fixed && has_position && has_target && c.position == c.target)
+            error(c.loc, where + ": position and target are the same point");
         if (ctx.desc.cameras.size() >= kMaxCameras) {
             error(c.loc, where + ": a graph declares at most " + std::to_string(kMaxCameras) +
                              " cameras (each keeps an instance buffer per frame in flight)");
@@ -408,6 +503,23 @@ struct Reader {
                     else
                         view(std::string(name.str()), name, entry);
                 }
+            } else if (ks == "values") {
+                const toml::table* t = v.as_table();
+                if (!t) {
+                    error(loc(k, v), "'values' must be a table: [values] name = value");
+                    continue;
+                }
+                for (auto&& [name, value] : *t) {
+                    ParamDesc d{.name = std::string(name.str()), .loc = loc(value), .key_loc = loc(name, value)};
+                    bool list = false;
+                    if (const toml::node* bad = to_param_value(value, d.value, list)) {
+                        error(loc(*bad), "value '" + d.name + (list ? "' must be a list of numbers"
+                                                                    : "' must be a boolean, number, string or "
+                                                                      "list of numbers"));
+                        continue;
+                    }
+                    ctx.desc.values.push_back(std::move(d));
+                }
             } else if (ks == "view") {
                 ctx.desc.default_view.loc = loc(v);
                 get_string(v, "'view'", ctx.desc.default_view.name);
@@ -426,8 +538,8 @@ struct Reader {
                 get_string(v, "'" + key + "'", ignored);
             } else {
                 unknown_key(k, v, "the graph file",
-                            "include, outputs, resources, passes, views, cameras, view, view_slot, jitter, name, "
-                            "doc");
+                            "include, outputs, resources, passes, views, cameras, values, view, view_slot, jitter, "
+                            "name, doc");
             }
         }
     }

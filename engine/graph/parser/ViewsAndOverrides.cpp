@@ -86,12 +86,15 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     }
     const size_t dot = assignment.find('.');
     const size_t eq = assignment.find('=');
-    if (dot == std::string_view::npos || eq == std::string_view::npos || dot > eq) {
-        diags.error(at, "override '" + std::string(assignment) + "' must look like pass.param=value");
+    // name=value with no dot: one of the graph's shared [values].
+    const bool shared = eq != std::string_view::npos && (dot == std::string_view::npos || dot > eq);
+    if (eq == std::string_view::npos || (!shared && dot > eq)) {
+        diags.error(at, "override '" + std::string(assignment) +
+                            "' must look like pass.param=value (or name=value for one of the graph's [values])");
         return false;
     }
-    const std::string pass(assignment.substr(0, dot));
-    const std::string param(assignment.substr(dot + 1, eq - dot - 1));
+    const std::string pass(shared ? std::string_view() : assignment.substr(0, dot));
+    const std::string param(shared ? assignment.substr(0, eq) : assignment.substr(dot + 1, eq - dot - 1));
     const std::string text = "v = " + std::string(assignment.substr(eq + 1));
     uint32_t line = 0, column = 0;
     if (!nesting_within(text, kMaxNesting, line, column)) {
@@ -106,6 +109,28 @@ bool apply_param_override(GraphDesc& desc, std::string_view assignment, Diagnost
     } catch (const toml::parse_error& e) {
         diags.error(at, "override '" + std::string(assignment) + "': " + std::string(e.description()));
         return false;
+    }
+    if (shared) {
+        auto value = std::find_if(desc.values.begin(), desc.values.end(),
+                                  [&](const ParamDesc& d) { return d.name == param; });
+        if (value == desc.values.end()) {
+            std::string known;
+            for (const ParamDesc& d : desc.values) known += (known.empty() ? "" : ", ") + d.name;
+            diags.error(at, "override '" + std::string(assignment) + "': the graph has no value '" + param +
+                                "' in [values] (it has: " + (known.empty() ? std::string("none") : known) +
+                                "); a pass's parameter is pass.param=value");
+            return false;
+        }
+        ParamDesc d{param, {}, at, at};
+        bool list = false;
+        if (to_param_value(*t.get("v"), d.value, list)) {
+            diags.error(at, "override '" + std::string(assignment) +
+                                (list ? "': a list must hold numbers"
+                                      : "': value must be a boolean, number, string or list of numbers"));
+            return false;
+        }
+        *value = std::move(d);
+        return true;
     }
     auto it = std::find_if(desc.passes.begin(), desc.passes.end(),
                            [&](const PassDesc& p) { return p.name == pass; });
