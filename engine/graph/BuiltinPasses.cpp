@@ -1,6 +1,7 @@
 // Declarations of the built-in pass types: slots, accepted formats and parameters.
 // The record halves live in engine/passes/, registered under the same names.
 #include "engine/graph/PassRegistry.h"
+#include "engine/graph/CompiledGraph.h"
 #include "engine/graph/PassTypeHelpers.h"
 
 namespace shroud::graph {
@@ -13,6 +14,70 @@ void add_ui_types(PassRegistry& r);
 namespace {
 
 using namespace decl;
+
+// ---- What the SSAO types check of their place in the plan (PlanCheck) ----------------------------------
+
+bool packed(const PlanCheck& c, const char* slot) {
+    return c.format(slot) == VK_FORMAT_R16G16B16A16_SFLOAT;
+}
+
+void check_back_depth(const PlanCheck& c) {
+    c.same_size("front", "back_depth");
+}
+
+// The guard band's three images come from one camera's passes; back_depth then stays unbound.
+void check_ssao(const PlanCheck& c) {
+    if (c.bound("guard_depth")) {
+        if (!c.bound("guard_normals"))
+            c.error("guard_depth", "slot guard_depth is bound but guard_normals is not: the guard band's samples "
+                                   "read both (the G-buffer of one widened camera)");
+        if (c.bound("back_depth"))
+            c.error("back_depth", "with a guard band the samples' thickness comes from guard_back_depth (drawn by "
+                                  "the same camera); leave back_depth unbound");
+        c.same_size("guard_depth", "guard_normals");
+        c.same_size("guard_depth", "guard_back_depth");
+        const uint32_t camera = c.writer_camera("guard_depth", Access::color);
+        if (camera == kNone) c.error("guard_depth", "slot guard_depth: no pass of the graph draws its image");
+        for (const char* other : {"guard_normals", "guard_back_depth"})
+            if (c.bound(other) && c.writer_camera(other, Access::color) != camera)
+                c.error(other, "slot " + std::string(other) +
+                                   " is drawn from another camera than guard_depth; the guard band's images must "
+                                   "come from one camera");
+    } else if (c.bound("guard_normals") || c.bound("guard_back_depth")) {
+        c.error(c.bound("guard_normals") ? "guard_normals" : "guard_back_depth",
+                "slots guard_normals and guard_back_depth need guard_depth bound too");
+    } else {
+        c.same_size("depth", "back_depth");
+    }
+}
+
+// Packed AO (rgba16_sfloat) carries its depth and normals; unpacked AO is guided by the G-buffer's.
+void check_blur(const PlanCheck& c) {
+    if (packed(c, "ao")) {
+        if (!packed(c, "out")) c.error("out", "slot out must be rgba16_sfloat (packed) when slot ao is packed");
+        c.same_size("ao", "out");
+        if (c.bound("depth") || c.bound("normals"))
+            c.error(c.bound("depth") ? "depth" : "normals",
+                    "packed ao carries its depth and normals: leave slots depth and normals unbound");
+    } else {
+        if (packed(c, "out")) c.error("out", "slot out is packed (rgba16_sfloat): slot ao must be packed too");
+        if (!c.bound("depth") || !c.bound("normals"))
+            c.error("ao", "unpacked ao needs slots depth and normals (the full-size G-buffer)");
+    }
+}
+
+void check_ao_upsample(const PlanCheck& c) {
+    c.same_size("depth", "normals");
+}
+
+// The shadow map is a sun camera's: Phong projects into it with that camera's matrices.
+void check_phong(const PlanCheck& c) {
+    if (!c.bound("shadow")) return;
+    const uint32_t camera = c.writer_camera("shadow", Access::depth);
+    if (camera == kNone || camera == 0 || c.plan().cameras[camera - 1].desc.kind != CameraKind::sun)
+        c.error("shadow", "slot shadow: the pass that draws its image must draw from a camera of kind sun "
+                          "([cameras.<name>] kind = 'sun', and camera = '<name>' on that pass)");
+}
 
 void add_ssao_types(PassRegistry& r) {
     r.add({.name = "gbuffer",
@@ -43,7 +108,8 @@ void add_ssao_types(PassRegistry& r) {
            .draws_scene = true,
            .doc = "Draws the back faces of the scene (front faces culled): with the G-buffer's linear depth "
                   "it gives the thickness of the front object at each pixel, so SSAO can tell a sample "
-                  "behind a thin pole from one inside a wall."});
+                  "behind a thin pole from one inside a wall.",
+           .check = &check_back_depth});
     r.add({.name = "depth_only",
            .queue = QueueKind::graphics,
            .slots = {depth_output("depth", "depth buffer (reverse Z: clear it to 0)")},
@@ -112,7 +178,8 @@ void add_ssao_types(PassRegistry& r) {
                     .upper = "no_threshold",
                     .why =
                         "the fall-off runs from full occlusion at full_threshold to none at no_threshold"}},
-         .doc = "StarCraft II SSAO (Filion and McNaughton 2008)."});
+         .doc = "StarCraft II SSAO (Filion and McNaughton 2008).",
+         .check = &check_ssao});
     r.add({.name = "blur",
            .queue = QueueKind::graphics,
            .slots = {sampled_input(
@@ -135,7 +202,8 @@ void add_ssao_types(PassRegistry& r) {
                 integer("interleave", 1, 1, 8, "interleaved sampling: every k-th tap, phase per pixel")},
            .doc =
                "Depth- and normal-aware bilateral Gaussian blur; upsamples to its target size (unpacked AO) "
-               "or blurs packed AO at its own size."});
+               "or blurs packed AO at its own size.",
+           .check = &check_blur});
     r.add(
         {.name = "ao_upsample",
          .queue = QueueKind::graphics,
@@ -151,7 +219,8 @@ void add_ssao_types(PassRegistry& r) {
                         "normal_threshold", 0.8, -1.0, 1.0,
                         "AO texels whose normal has a smaller dot product with the pixel's get no weight")},
          .doc = "Joint bilateral upsampling of packed AO to the full size, guided by the full-size depth "
-                "and normals."});
+                "and normals.",
+         .check = &check_ao_upsample});
     r.add(
         {.name = "phong",
          .queue = QueueKind::graphics,
@@ -192,7 +261,8 @@ void add_ssao_types(PassRegistry& r) {
                            "bilinearly (by the sampler where the device filters the map's format linearly, "
                            "else from one textureGather); the nine of the 3x3 texels, averaged (softer, nine "
                            "lookups); or the nearest texel's")},
-         .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term."});
+         .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term.",
+         .check = &check_phong});
     r.add({.name = "view",
            .queue = QueueKind::graphics,
            .slots = {sampled_input("src", "image to show"), color_output("out", "target")},

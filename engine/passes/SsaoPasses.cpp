@@ -76,7 +76,6 @@ class BackDepthPass final : public SceneDrawPass<BackDepthHandles> {
     }
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!same_size(ctx, h_.front, h_.back_depth, error)) return false;
         const VkFormat color = ctx.image(h_.back_depth).format;
         const render::ImageBinding front = {"front_depth", ctx.image(h_.front).view,
                                             ctx.image(h_.front).layout, ctx.nearest_sampler};
@@ -121,32 +120,14 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
         const bool guard = ctx.bound(h_.guard_depth);
         float widen = 1.0f;
         if (guard) {
-            if (!ctx.bound(h_.guard_normals))
-                return fail(error, "slot guard_depth is bound but guard_normals is not: the guard band's samples "
-                                   "read both (the G-buffer of one widened camera)");
-            if (ctx.bound(h_.back_depth))
-                return fail(error, "with a guard band the samples' thickness comes from guard_back_depth (drawn "
-                                   "by the same camera); leave back_depth unbound");
-            if (!same_size(ctx, h_.guard_depth, h_.guard_normals, error)) return false;
-            if (ctx.bound(h_.guard_back_depth) && !same_size(ctx, h_.guard_depth, h_.guard_back_depth, error))
-                return false;
-            // The widening of the camera that drew guard_depth (1: the main camera, or another kind).
-            uint32_t depth_camera = 0, other = 0;
+            // The widening of the camera that drew guard_depth (1: the main camera, or another kind). The
+            // guard slots' combinations, sizes and cameras are the type's plan check (check_ssao).
+            uint32_t depth_camera = 0;
             if (!writer_camera(ctx, h_.guard_depth, graph::Access::color, depth_camera, error)) return false;
             if (depth_camera && ctx.graph.cameras[depth_camera - 1].desc.kind == graph::CameraKind::widened)
                 widen = float(ctx.graph.cameras[depth_camera - 1].desc.widen);
-            for (const render::Slot* s : {&h_.guard_normals, &h_.guard_back_depth}) {
-                if (!ctx.bound(*s)) continue;
-                if (!writer_camera(ctx, *s, graph::Access::color, other, error)) return false;
-                if (other != depth_camera)
-                    return fail(error, "slot " + std::string(s->name()) + " is drawn from another camera than "
-                                       "guard_depth; the guard band's images must come from one camera");
-            }
-        } else if (ctx.bound(h_.guard_normals) || ctx.bound(h_.guard_back_depth)) {
-            return fail(error, "slots guard_normals and guard_back_depth need guard_depth bound too");
         }
         const bool has_back = guard ? ctx.bound(h_.guard_back_depth) : ctx.bound(h_.back_depth);
-        if (!guard && has_back && !same_size(ctx, h_.depth, h_.back_depth, error)) return false;
         const bool packed = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         const uint64_t seed = static_cast<uint64_t>(p[h_.seed]);
         std::vector<render::ImageBinding> extra;
@@ -223,13 +204,8 @@ class BlurPass final : public FullscreenPass<BlurHandles, shared::BlurParams> {
     bool packed_ = false;
 
     // Packed AO: one fetch per tap at the AO's own size, the kernel compiled into the shader.
+    // (Which slots and formats go together is the type's plan check, check_blur.)
     bool setup_packed(const SetupContext& ctx, std::string* error) {
-        if (ctx.image(h_.out).format != VK_FORMAT_R16G16B16A16_SFLOAT)
-            return fail(error, "slot out must be rgba16_sfloat (packed) when slot ao is packed");
-        if (!same_size(ctx, h_.ao, h_.out, error)) return false;
-        if (ctx.bound(h_.depth) || ctx.bound(h_.normals))
-            return fail(error,
-                        "packed ao carries its depth and normals: leave slots depth and normals unbound");
         const render::PassParams p = ctx.params();
         const std::string& dir = p[h_.direction];
         const int radius = std::min(static_cast<int>(p[h_.kernel] / 2), int(shared::kBlurMaxRadius));
@@ -252,10 +228,6 @@ class BlurPass final : public FullscreenPass<BlurHandles, shared::BlurParams> {
     bool setup(const SetupContext& ctx, std::string* error) override {
         packed_ = ctx.image(h_.ao).format == VK_FORMAT_R16G16B16A16_SFLOAT;
         if (packed_) return setup_packed(ctx, error);
-        if (ctx.image(h_.out).format == VK_FORMAT_R16G16B16A16_SFLOAT)
-            return fail(error, "slot out is packed (rgba16_sfloat): slot ao must be packed too");
-        if (!ctx.bound(h_.depth) || !ctx.bound(h_.normals))
-            return fail(error, "unpacked ao needs slots depth and normals (the full-size G-buffer)");
         if (!create(ctx, "ssao/blur.frag", {}, h_.out, guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), {},
                     "blur", error))
             return false;
@@ -295,7 +267,6 @@ class AoUpsamplePass final : public FullscreenPass<AoUpsampleHandles, shared::Pa
     using FullscreenPass::FullscreenPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        if (!same_size(ctx, h_.depth, h_.normals, error)) return false;
         params_ = packed_params(ctx, h_.depth_threshold, h_.normal_threshold, h_.out);
         return create(ctx, "ssao/ao_upsample.frag", {}, h_.out,
                       guided_ao_images(ctx, h_.ao, h_.depth, h_.normals), {}, "ao_upsample", error);
@@ -329,10 +300,8 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
         const bool has_shadow = ctx.bound(h_.shadow);
         uint32_t sun = 0;
         if (has_shadow) {
+            // A sun camera's map (the type's plan check, check_phong).
             if (!writer_camera(ctx, h_.shadow, graph::Access::depth, sun, error)) return false;
-            if (sun == 0 || ctx.graph.cameras[sun - 1].desc.kind != graph::CameraKind::sun)
-                return fail(error, "slot shadow: the pass that draws its image must draw from a camera of kind "
-                                   "sun ([cameras.<name>] kind = 'sun', and camera = '<name>' on that pass)");
             // Reverse Z: lit where the point is at least as near the light as the map's depth.
             // bilinear filters the comparison over 2x2 texels: in the sampler where the device filters the
             // map's format linearly, else from a textureGather's four comparisons (lavapipe's depth

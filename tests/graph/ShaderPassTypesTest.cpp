@@ -733,3 +733,62 @@ TEST(ShaderPassTypes, TwoUniformsOnOneBindingAreAnError) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// What the built-in SSAO types check of their place in the plan is reported by compile(), so by
+// `shroud-graph check`, at the graph line that binds the slot: without a device, before any setup.
+// An error of `d` in `file` whose message holds `text`, on a line of that file that names `slot`.
+void expect_at_slot(const Derived& d, const std::string& file, const std::string& slot, const std::string& text) {
+    bool found = false;
+    for (const Diagnostic& g : d.diags.items()) {
+        if (g.severity != Severity::error || fs::path(d.desc.files[g.loc.file]).filename() != file ||
+            g.message.find(text) == std::string::npos)
+            continue;
+        std::ifstream in(d.desc.files[g.loc.file]);
+        std::string line;
+        for (uint32_t i = 0; i < g.loc.line && std::getline(in, line); ++i) {
+        }
+        found = found || line.find(slot + " =") != std::string::npos;
+    }
+    EXPECT_TRUE(found) << "wanted " << file << ", at the line binding " << slot << ": " << text << "\n" << d.text();
+}
+
+TEST(PlanChecks, MiswiredSsaoPassesAreErrorsAtTheirSlots) {
+    Folder folder;
+    const std::string graphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
+    const auto check = [&](const std::string& text) {
+        Derived d;
+        const std::string path = folder.write("graph.toml", text);
+        EXPECT_TRUE(parse_graph_file(path, d.desc, d.diags, {.include_roots = {graphs}})) << d.text();
+        const render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+        EXPECT_TRUE(render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags));
+        CompiledGraph plan;
+        d.ok = compile(d.desc, d.registry, {.output_extent = {1280, 720}}, plan, d.diags);
+        return d;
+    };
+    {   // a back depth at half the size of the linear depth it is compared with
+        Derived d = check("include = \"" + graphs + "sc2.toml\"\n[resources.back_depth]\nscale = 0.5\n"
+                          "[resources.back_z]\nscale = 0.5\n");
+        EXPECT_FALSE(d.ok);
+        expect_at_slot(d, "sc2.toml", "back_depth",
+                       "pass 'back_depth': slot back_depth (640x360) must have the size of slot front (1280x720)");
+        expect_at_slot(d, "sc2.toml", "back_depth",
+                       "pass 'ssao': slot back_depth (640x360) must have the size of slot depth (1280x720)");
+    }
+    {   // a shadow map drawn from the main camera
+        Derived d = check("include = \"" + graphs + "shadows.toml\"\n[passes.shadow]\ncamera = \"\"\n");
+        EXPECT_FALSE(d.ok);
+        expect_at_slot(d, "shadows.toml", "shadow",
+                       "pass 'phong': slot shadow: the pass that draws its image must draw from a camera of kind sun");
+    }
+    {   // a guard band without its normals
+        Derived d = check("include = \"" + graphs + "sc2_guard.toml\"\n[passes.ssao]\nsampled = { guard_normals = \"\" }\n");
+        EXPECT_FALSE(d.ok);
+        expect_at_slot(d, "sc2_guard.toml", "guard_depth", "slot guard_depth is bound but guard_normals is not");
+    }
+}
+
+} // namespace
+} // namespace shroud::graph::test
