@@ -761,27 +761,40 @@ TEST_F(AoHardCases, TheSunsShadowFallsWhereTheLightIsBlocked) {
 TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
     const VkExtent2D e{256, 144};
     const glm::vec3 light(-0.3f, -1.0f, -0.2f);
-    const scene::SceneData s = floating_box_scene(light);
+    scene::SceneData s = floating_box_scene(light);
+    // Close over the shadow's edge (at (-0.1, 0, -0.4)), below the box: a map texel (0.02 units) spans
+    // about 4 pixels, so each filter's ramp is drawn out.
+    s.camera.position = glm::dvec3(-0.1, 0.8, 0.2);
+    s.camera.target = glm::dvec3(-0.1, 0.0, -0.4);
     ASSERT_TRUE(render(s, "sc2.toml", e, {"lit"}));
     const Image plain = read("lit");
     struct Shadow {
         double area = 0, partial = 0, cx = 0, cy = 0;
+        double variation = 0; // sum of |change| of darkness between neighbouring pixels, along rows and columns
     };
     const auto measure = [&](const char* filter) {
         Shadow out;
         EXPECT_TRUE(render(s, "shadows.toml", e, {"lit"}, {std::string("phong.shadow_filter=\"") + filter + "\""}));
         const Image lit = read("lit");
+        std::vector<double> darkness(size_t(e.width) * e.height);
         for (uint32_t y = 0; y < e.height; ++y)
             for (uint32_t x = 0; x < e.width; ++x) {
                 const double ratio = lit.at(x, y, 1) / std::max(plain.at(x, y, 1), 1e-6f);
                 const double dark = std::clamp((1.0 - ratio) / (1.0 - 0.347), 0.0, 1.0); // 1: fully shadowed
+                darkness[size_t(y) * e.width + x] = dark;
                 out.area += dark;
                 out.partial += dark > 0.1 && dark < 0.9;
                 out.cx += dark * x, out.cy += dark * y;
             }
+        for (uint32_t y = 0; y + 1 < e.height; ++y)
+            for (uint32_t x = 0; x + 1 < e.width; ++x) {
+                const double d = darkness[size_t(y) * e.width + x];
+                out.variation += std::abs(darkness[size_t(y) * e.width + x + 1] - d) +
+                                 std::abs(darkness[size_t(y + 1) * e.width + x] - d);
+            }
         out.cx /= std::max(out.area, 1e-9), out.cy /= std::max(out.area, 1e-9);
-        std::printf("[aobench] shadow filter %-8s: area %.1f px, %.0f partly lit, centre (%.2f, %.2f)\n", filter, out.area,
-                    out.partial, out.cx, out.cy);
+        std::printf("[aobench] shadow filter %-8s: area %.1f px, %.0f partly lit, centre (%.2f, %.2f), variation %.1f\n",
+                    filter, out.area, out.partial, out.cx, out.cy, out.variation);
         return out;
     };
     const Shadow nearest = measure("nearest"), bilinear = measure("bilinear"), wide = measure("3x3");
@@ -789,6 +802,9 @@ TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
     EXPECT_LT(nearest.partial, 0.05 * nearest.area) << "one comparison: no soft edge";
     EXPECT_GT(bilinear.partial, nearest.partial + 10.0); // a texel-wide edge (the map: 0.02 units a texel)
     EXPECT_GT(wide.partial, 2.0 * bilinear.partial); // three texels wide
+    // Bilinear weights ramp from lit to shadowed once across the edge: no more change than nearest's one step
+    // (weights the wrong way round would ramp backwards inside each edge texel, and jump at its sides).
+    EXPECT_LT(bilinear.variation, nearest.variation);
     for (const Shadow* f : {&bilinear, &wide}) {
         EXPECT_NEAR(f->area, nearest.area, 0.05 * nearest.area);
         EXPECT_NEAR(f->cx, nearest.cx, 0.5);
