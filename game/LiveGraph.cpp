@@ -68,7 +68,7 @@ void LiveGraph::warn_view_culls() const {
     graph::PassRegistry registry;
     const render::ShaderPassOptions shaders{renderer_.shaders().root(),
                                             shader::CompileOptions::default_cache_dir(), nullptr,
-                                            shader::device_limits(renderer_.context().properties())};
+                                            shader::device_limits(renderer_.context().properties(), renderer_.context().optional_features().depth_clamp)};
     if (!render::derive_shader_pass_types(plain, renderer_.executor().factories().registry(), shaders,
                                           registry, diags))
         return; // the build reports it
@@ -189,7 +189,7 @@ void LiveGraph::start_job(const std::vector<fs::path>& graphs, const std::vector
     job->options = options_;
     job->registry = renderer_.executor().factories().registry();
     job->shader_options = {renderer_.shaders().root(), shader::CompileOptions::default_cache_dir(), nullptr,
-                           shader::device_limits(renderer_.context().properties())};
+                           shader::device_limits(renderer_.context().properties(), renderer_.context().optional_features().depth_clamp)};
     job->trigger = (graphs.empty() ? shaders.front() : graphs.front()).filename().string();
     job_ = job;
     status_ = "compiling " + job->trigger;

@@ -302,27 +302,29 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
         if (has_shadow) {
             // A sun camera's map (the type's plan check, check_phong).
             if (!writer_camera(ctx, h_.shadow, graph::Access::depth, sun, error)) return false;
-            // Reverse Z: lit where the point is at least as near the light as the map's depth.
-            // bilinear filters the comparison over 2x2 texels: in the sampler where the device filters the
-            // map's format linearly, else from a textureGather's four comparisons (lavapipe's depth
-            // formats are not filterable).
+            // bilinear where the device filters the map's format linearly: one lookup through a comparison
+            // sampler (reverse Z: lit where the point is at least as near the light); every other filter,
+            // and bilinear where it cannot (lavapipe's depth formats), fetches the depths and compares
+            // them in the shader (SHADOW_FILTER 1 nearest, 2 the 2x2 bilinearly, 3 the 3x3).
             const std::string& filter = p[h_.shadow_filter];
             VkFormatProperties props{};
             vkGetPhysicalDeviceFormatProperties(ctx.vk.physical_device(), ctx.image(h_.shadow).format, &props);
             const bool linear = (props.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT) != 0;
-            shadow_taps_ = filter == "3x3" ? 3u : filter == "bilinear" && !linear ? 2u : 1u;
-            shadow_sampler_ = vk::Sampler::create(
-                ctx.vk, filter == "bilinear" && linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST,
-                VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, "shadow comparison", VK_COMPARE_OP_GREATER_OR_EQUAL);
+            shadow_compare_ = filter == "bilinear" && linear;
+            shadow_filter_ = shadow_compare_ ? 0 : filter == "3x3" ? 3 : filter == "bilinear" ? 2 : 1;
+            if (shadow_compare_)
+                shadow_sampler_ = vk::Sampler::create(ctx.vk, VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE,
+                                                      "shadow comparison", VK_COMPARE_OP_GREATER_OR_EQUAL);
         }
         const ShaderDefines defines = {{"HAS_AO", has_ao ? "1" : "0"},
                                        {"AO_PACKED", packed ? "1" : "0"},
-                                       {"HAS_SHADOW", has_shadow ? "1" : "0"}};
+                                       {"HAS_SHADOW", has_shadow ? "1" : "0"},
+                                       {"SHADOW_FILTER", std::to_string(has_shadow ? shadow_filter_ : 0)}};
         std::vector<render::ImageBinding> images;
         if (has_ao) images.push_back(ao);
         if (has_shadow)
             images.push_back({"shadow_map", ctx.image(h_.shadow).view, ctx.image(h_.shadow).layout,
-                              shadow_sampler_.sampler()});
+                              shadow_compare_ ? shadow_sampler_.sampler() : ctx.nearest_sampler});
         if (!create(ctx, "ssao/phong.frag", defines, std::span(&color, 1), ctx.image(h_.depth).format, false,
                     VK_CULL_MODE_BACK_BIT, images, error, has_shadow ? "Sun" : nullptr, sun))
             return false;
@@ -338,7 +340,6 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
             .shadow_strength = p[h_.shadow_strength],
             .ao_depth_threshold = p[h_.ao_depth_threshold],
             .ao_normal_threshold = p[h_.ao_normal_threshold],
-            .shadow_taps = shadow_taps_,
             .shadow_map_size = has_shadow ? float(std::max(ctx.image(h_.shadow).extent.width,
                                                            ctx.image(h_.shadow).extent.height))
                                           : 0.0f,
@@ -354,7 +355,8 @@ class PhongPass final : public SceneDrawPass<PhongHandles> {
 
   private:
     vk::Sampler shadow_sampler_;
-    uint32_t shadow_taps_ = 1; // shared::PhongParams::shadow_taps
+    int shadow_filter_ = 0;       // phong.frag's SHADOW_FILTER
+    bool shadow_compare_ = false; // the comparison sampler (SHADOW_FILTER 0)
     shared::PhongParams params_{};
 };
 

@@ -142,7 +142,7 @@ bool GraphExecutor::build(const graph::GraphDesc& desc, const graph::CompileOpti
     std::vector<std::filesystem::path> shader_files;
     std::vector<shader::CompileRequest> requests;
     const ShaderPassOptions spo{shaders_.root(), shader::CompileOptions::default_cache_dir(), &shader_files,
-                                shader::device_limits(vk_.properties()), &requests};
+                                shader::device_limits(vk_.properties(), vk_.optional_features().depth_clamp), &requests};
     const bool derived = derive_shader_pass_types(b->desc, factories_.registry(), spo, b->registry, diags);
     attempt_files_ = b->desc.files;
     shaders_.watch(shader_files); // a broken shader is watched too, so fixing it reloads

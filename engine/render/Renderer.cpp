@@ -33,7 +33,7 @@ Renderer::Renderer(vk::Context& context, uint32_t frames_in_flight, const PassFa
     vk::Context* ctx = &vk_;
     shaders_ = std::make_unique<ShaderLibrary>(
         vk_.device(), [ctx](VkObjectType t, uint64_t h, const char* n) { ctx->set_name(t, h, n); });
-    shaders_->set_limits(shader::device_limits(vk_.properties()));
+    shaders_->set_limits(shader::device_limits(vk_.properties(), vk_.optional_features().depth_clamp));
     executor_ = std::make_unique<GraphExecutor>(vk_, passes_, *shaders_, ExecutorDesc{frames_in_flight_});
 }
 

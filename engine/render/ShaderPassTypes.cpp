@@ -293,6 +293,15 @@ class Deriver {
         const bool scene = kind == ShaderPassKind::scene;
         Stage* fragment = kind == ShaderPassKind::compute || (scene && stages.size() == 1) ? nullptr : &stages.back();
         if (scene) {
+            // depth_clamp needs the device's feature: an error at the parameter, when the graph is checked.
+            for (const graph::ParamDesc& d : p.params)
+                if (d.name == "depth_clamp" && std::holds_alternative<bool>(d.value) && std::get<bool>(d.value) &&
+                    !options_.limits.depth_clamp) {
+                    diags_.error(d.loc, "pass '" + p.name + "': depth_clamp = true needs the depthClamp feature, which " +
+                                            options_.limits.source + " does not have; leave it false (geometry "
+                                            "outside the near and far planes is then clipped)");
+                    ok = false;
+                }
             type.vertex_shader = stages[0].path.string();
             type.shader = fragment ? fragment->path.string() : std::string();
             type.doc = "declared by " + stages[0].written + (fragment ? " and " + fragment->written : "");

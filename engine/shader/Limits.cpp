@@ -18,10 +18,11 @@ DeviceLimits portable_limits() {
     l.workgroup_size = {256, 256, 64}; // Roadmap 2022; lavapipe: 1024 each
     l.workgroup_invocations = 256;    // Roadmap 2022; lavapipe: 1024
     l.image_dimension_2d = 8192;      // Roadmap 2022; lavapipe: 16384
+    l.depth_clamp = true;             // lavapipe and desktop drivers have it (many mobile ones do not: --device)
     return l;
 }
 
-DeviceLimits device_limits(const VkPhysicalDeviceProperties& properties) {
+DeviceLimits device_limits(const VkPhysicalDeviceProperties& properties, bool depth_clamp) {
     const VkPhysicalDeviceLimits& v = properties.limits;
     DeviceLimits l;
     l.source = properties.deviceName;
@@ -37,6 +38,7 @@ DeviceLimits device_limits(const VkPhysicalDeviceProperties& properties) {
                         v.maxComputeWorkGroupSize[2]};
     l.workgroup_invocations = v.maxComputeWorkGroupInvocations;
     l.image_dimension_2d = v.maxImageDimension2D;
+    l.depth_clamp = depth_clamp;
     return l;
 }
 

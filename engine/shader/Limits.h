@@ -28,6 +28,7 @@ struct DeviceLimits {
     std::array<uint32_t, 3> workgroup_size = {0, 0, 0}; // maxComputeWorkGroupSize
     uint32_t workgroup_invocations = 0;     // maxComputeWorkGroupInvocations
     uint32_t image_dimension_2d = 0;        // maxImageDimension2D
+    bool depth_clamp = false;               // the depthClamp feature (a scene pass's depth_clamp = true)
 };
 
 // The limits `shroud-graph check` uses without --device: for each value the smaller of the Vulkan
@@ -36,7 +37,7 @@ struct DeviceLimits {
 DeviceLimits portable_limits();
 
 // A device's own limits.
-DeviceLimits device_limits(const VkPhysicalDeviceProperties& properties);
+DeviceLimits device_limits(const VkPhysicalDeviceProperties& properties, bool depth_clamp);
 
 struct LimitProblem {
     std::string name;    // the GLSL name to place the problem at (a uniform, an output, "local_size_x")

@@ -82,7 +82,7 @@ struct PhongParams {
     // Packed reduced-resolution AO only: the upsampling thresholds (see shared/ao_upsample.glsl).
     float ao_depth_threshold;  // relative
     float ao_normal_threshold; // dot product
-    uint shadow_taps;          // HAS_SHADOW: 1 (one comparison), 2 (a gather, weighted bilinearly) or 3 (3x3)
+    uint shadow_unused;        // (the filter is the SHADOW_FILTER define: one variant per filter)
     float shadow_map_size;     // HAS_SHADOW: the shadow map's larger side, texels
 };
 

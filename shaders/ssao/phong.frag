@@ -33,33 +33,51 @@ layout(location = 3) flat in float in_specular;
 // The sun's shadow map: a depth-only pass from a [cameras] entry of kind sun, reverse Z (1 towards the
 // light); scene.vert projects each vertex into it with that camera's matrices (its Sun block). Per
 // vertex: on llvmpipe the same projection per fragment made this pass 5.5 ms slower at 1280x720.
+#ifndef SHADOW_FILTER
+#define SHADOW_FILTER 0
+#endif
+#if SHADOW_FILTER != 0
+layout(set = 0, binding = 3) uniform sampler2D shadow_map; // depths, fetched and compared here
+#else
 layout(set = 0, binding = 3) uniform sampler2DShadow shadow_map;
+#endif
 
 layout(location = 4) in vec3 in_sun_map; // scene.vert: uv and depth in the shadow map, biased
 
-// The fraction of the sun's light reaching the point at `map` (uv and depth in the shadow map): one
-// comparison (of the nearest texel, or filtered bilinearly over 2x2 texels by the sampler:
-// p.shadow_taps = 1), the four comparisons of one textureGather weighted bilinearly (2: the same filter
-// where the device cannot filter the map's format linearly), or the nearest texels' of the 3x3 around
-// it (3). Outside the map: lit.
+// The fraction of the sun's light reaching the point at `map` (uv and depth in the shadow map; outside
+// the map: lit). SHADOW_FILTER 0: one comparison through the comparison sampler, which filters it
+// bilinearly over 2x2 texels (a device that filters the map's format linearly). Else the depths are
+// fetched and compared here, reverse Z (lit where the point is at least as near the light): 1, the
+// nearest texel; 2, the 2x2 around the point weighted bilinearly; 3, the 3x3 around it averaged. A
+// define, not a parameter: llvmpipe runs every side of a branch, so one program held all three costs.
+// (And on lavapipe a fetch costs far less than a comparison sampler's lookup.)
 float sun_visibility(vec3 map) {
     const vec2 uv = map.xy;
     if (any(lessThan(uv, vec2(0.0))) || any(greaterThan(uv, vec2(1.0)))) return 1.0;
-    if (p.shadow_taps == 1u) return textureLod(shadow_map, map, 0.0);
-    const vec2 size = vec2(textureSize(shadow_map, 0));
-    if (p.shadow_taps == 2u) {
-        // The 2x2 texels whose centres surround uv: gathered at their shared corner, (i0, j1), (i1, j1),
-        // (i1, j0), (i0, j0) in x, y, z, w.
-        const vec2 st = uv * size - 0.5;
-        const vec2 f = fract(st);
-        const vec4 g = textureGather(shadow_map, (floor(st) + 1.0) / size, map.z);
-        return mix(mix(g.w, g.z, f.x), mix(g.x, g.y, f.x), f.y);
-    }
-    const vec2 texel = 1.0 / size;
+#if SHADOW_FILTER == 0
+    return textureLod(shadow_map, map, 0.0);
+#else
+    const ivec2 size = textureSize(shadow_map, 0);
+    const ivec2 last = size - 1;
+#endif
+#if SHADOW_FILTER == 1
+    return step(texelFetch(shadow_map, clamp(ivec2(uv * vec2(size)), ivec2(0), last), 0).r, map.z);
+#elif SHADOW_FILTER == 2
+    const vec2 st = uv * vec2(size) - 0.5;
+    const vec2 f = fract(st);
+    const ivec2 i0 = clamp(ivec2(floor(st)), ivec2(0), last), i1 = clamp(ivec2(floor(st)) + 1, ivec2(0), last);
+    const vec4 lit = step(vec4(texelFetch(shadow_map, i0, 0).r, texelFetch(shadow_map, ivec2(i1.x, i0.y), 0).r,
+                               texelFetch(shadow_map, ivec2(i0.x, i1.y), 0).r, texelFetch(shadow_map, i1, 0).r),
+                          vec4(map.z));
+    return mix(mix(lit.x, lit.y, f.x), mix(lit.z, lit.w, f.x), f.y);
+#elif SHADOW_FILTER == 3
+    const ivec2 centre = ivec2(uv * vec2(size));
     float lit = 0.0;
     for (int y = -1; y <= 1; ++y)
-        for (int x = -1; x <= 1; ++x) lit += textureLod(shadow_map, vec3(uv + vec2(x, y) * texel, map.z), 0.0);
+        for (int x = -1; x <= 1; ++x)
+            lit += step(texelFetch(shadow_map, clamp(centre + ivec2(x, y), ivec2(0), last), 0).r, map.z);
     return lit / 9.0;
+#endif
 }
 #endif
 

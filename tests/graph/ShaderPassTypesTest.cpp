@@ -792,3 +792,28 @@ TEST(PlanChecks, MiswiredSsaoPassesAreErrorsAtTheirSlots) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// depth_clamp = true on a device without the depthClamp feature is an error at the parameter when the
+// graph is checked (`shroud-graph check --device`), not a validation error or a silent clip on a device.
+TEST(ShaderPassTypes, DepthClampNeedsTheDevicesFeature) {
+    Folder folder;
+    const std::string graph = std::string(kSceneGraph) + "params = { gain = 1.0, depth_clamp = true }\n";
+    folder.write("mine.frag", kSceneFragment);
+    Derived d;
+    ASSERT_TRUE(parse_graph_file(folder.write("graph.toml", graph), d.desc, d.diags)) << d.text();
+    render::ShaderPassOptions options{render::default_shader_root(), {}, nullptr};
+    options.limits.depth_clamp = false;
+    options.limits.source = "a device";
+    EXPECT_FALSE(render::derive_shader_pass_types(d.desc, builtin_pass_registry(), options, d.registry, d.diags));
+    expect_error(d, "graph.toml", 13, 38, "pass 'mine': depth_clamp = true needs the depthClamp feature, which a "
+                                          "device does not have");
+    // With the feature (the portable limits have it): no error.
+    Derived ok = derive(folder, graph, kSceneFragment);
+    EXPECT_TRUE(ok.ok) << ok.text();
+}
+
+} // namespace
+} // namespace shroud::graph::test

@@ -52,7 +52,7 @@ bool device_limits(shroud::shader::DeviceLimits& out, std::string& error) {
     desc.app_name = "shroud-graph";
     const std::unique_ptr<shroud::vk::Context> context = shroud::vk::Context::create(desc, &error);
     if (!context) return false;
-    out = shroud::shader::device_limits(context->properties());
+    out = shroud::shader::device_limits(context->properties(), context->optional_features().depth_clamp);
     return true;
 }
 
