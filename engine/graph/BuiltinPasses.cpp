@@ -90,7 +90,13 @@ void add_ssao_types(PassRegistry& r) {
                     "r16_sfloat: 11-bit mantissa, a step of 4 units at 5000 and overflow above 65504; "
                     "r32_sfloat: 24-bit mantissa, a step of 0.0005 at 5000"),
                 color_output("normals", kNormals,
-                             "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)")},
+                             "view-space normal, octahedral in rg16_snorm (about 0.002 degrees of error)"),
+                optional(color_output(
+                    "velocity", {VK_FORMAT_R16G16_SFLOAT, VK_FORMAT_R32G32_SFLOAT},
+                    "motion vectors: the fragment's uv now minus its uv in the previous frame, neither with "
+                    "its frame's jitter (the previous frame drew the point at uv - velocity), from each "
+                    "instance's previous transform and the camera's motion; 0 on the first frame after a "
+                    "reset. Unbound: the G-buffer pays nothing for it"))},
            .params = {choice("cull", "back", {"back", "none"}, "face culling")},
            .draws_scene = true,
            .doc = "Draws the scene into linear depth and normals (SC2 notes, SSAO section, first pass)."});

@@ -24,7 +24,8 @@ using render::SetupContext;
 // ------------------------------------------------------------------------------------------------
 
 struct GBufferHandles : render::PassHandles {
-    render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"};
+    render::Slot depth{this, "depth"}, linear_depth{this, "linear_depth"}, normals{this, "normals"},
+        velocity{this, "velocity"};
     render::Param<std::string> cull{this, "cull"};
 };
 
@@ -33,11 +34,13 @@ class GBufferPass final : public SceneDrawPass<GBufferHandles> {
     using SceneDrawPass::SceneDrawPass;
 
     bool setup(const SetupContext& ctx, std::string* error) override {
-        const VkFormat colors[] = {ctx.image(h_.linear_depth).format, ctx.image(h_.normals).format};
+        const bool velocity = ctx.bound(h_.velocity);
+        const VkFormat colors[] = {ctx.image(h_.linear_depth).format, ctx.image(h_.normals).format,
+                                   velocity ? ctx.image(h_.velocity).format : VK_FORMAT_UNDEFINED};
         const VkCullModeFlags cull =
             ctx.params()[h_.cull] == "back" ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
-        return create(ctx, "ssao/gbuffer.frag", {}, colors, ctx.image(h_.depth).format, true, cull, {},
-                      error);
+        return create(ctx, "ssao/gbuffer.frag", {{"HAS_VELOCITY", velocity ? "1" : "0"}},
+                      std::span(colors, velocity ? 3 : 2), ctx.image(h_.depth).format, true, cull, {}, error);
     }
 };
 

@@ -59,7 +59,9 @@ FrameData FrameTimeline::next(const scene::Camera& camera, const scene::Light& l
         previous_position_ = camera.position;
         previous_view_ = f.view;
         previous_proj_ = f.proj;
+        previous_jitter_ = f.jitter;
     }
+    f.prev_jitter = previous_jitter_;
     const glm::dvec3 motion = camera.position - previous_position_;
     f.camera_motion = glm::vec4(glm::vec3(motion), 0.0f);
     f.prev_view = previous_view_;
@@ -74,6 +76,7 @@ FrameData FrameTimeline::next(const scene::Camera& camera, const scene::Light& l
     previous_position_ = camera.position;
     previous_view_ = f.view;
     previous_proj_ = f.proj;
+    previous_jitter_ = f.jitter;
     return f;
 }
 

@@ -38,6 +38,7 @@ class FrameTimeline {
     uint32_t since_reset_ = 0;
     glm::dvec3 previous_position_{0.0};
     glm::mat4 previous_view_{1.0f}, previous_proj_{1.0f};
+    glm::vec4 previous_jitter_{0.0f};
 };
 
 // A graph camera of kind "widened" (graph::CameraDesc): `f` with its field of view `widen` times as

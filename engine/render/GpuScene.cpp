@@ -266,12 +266,14 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
 }
 
 uint32_t GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                          const glm::mat4& view_proj, const LodSelection& lod, uint32_t camera) {
-    return fill(index(frame_slot, camera), instances, &view_proj, lod);
+                          const glm::mat4& view_proj, const LodSelection& lod, uint32_t camera,
+                          std::span<const glm::mat4> previous) {
+    return fill(index(frame_slot, camera), instances, &view_proj, lod, previous);
 }
 
 uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                        const glm::mat4* view_proj, const LodSelection& lod) {
+                        const glm::mat4* view_proj, const LodSelection& lod, std::span<const glm::mat4> previous) {
+    if (previous.size() != instances.size()) previous = {};
     SHROUD_ASSERT(frame_slot < slots_.size(), "GpuScene::update: frame_slot out of range");
     SHROUD_ASSERT(instances.size() <= UINT32_MAX, "GpuScene::update: more than 2^32 instances");
     uint32_t count = static_cast<uint32_t>(instances.size());
@@ -343,6 +345,7 @@ uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> in
         d.normal = normal_matrix(inst.model);
         d.base_color = inst.base_color;
         d.material = {inst.specular, 0.0f, 0.0f, 0.0f};
+        d.prev_model = previous.empty() ? inst.model : previous[i];
         std::memcpy(&out[mesh_cursor_[key]++], &d, sizeof(d));
     }
     slot.drawn = drawn;

@@ -74,8 +74,12 @@ class GpuScene {
     //
     // `camera`: the cameras besides the main one (a graph's [cameras], add_cameras()) cull and pick
     // levels into instance buffers of their own; 0 is the main camera.
+    //
+    // `previous`: each instance's model matrix in the previous frame (InstanceData::prev_model, for
+    // motion vectors), index for index with `instances`; empty, or of another length: each its own.
     uint32_t update(uint32_t frame_slot, std::span<const scene::Instance> instances,
-                    const glm::mat4& view_proj, const LodSelection& lod = {}, uint32_t camera = 0);
+                    const glm::mat4& view_proj, const LodSelection& lod = {}, uint32_t camera = 0,
+                    std::span<const glm::mat4> previous = {});
 
     // Instance buffers for `cameras` cameras in all (the main one included) in every frame slot,
     // filled unculled; grow-only. False (and `error`) when out of device memory.
@@ -148,7 +152,7 @@ class GpuScene {
     VkResult grow(uint32_t frame_slot, uint32_t capacity);
     // update() with culling against *view_proj, or none when view_proj is null.
     uint32_t fill(uint32_t frame_slot, std::span<const scene::Instance> instances, const glm::mat4* view_proj,
-                  const LodSelection& lod);
+                  const LodSelection& lod, std::span<const glm::mat4> previous = {});
 
     vk::Context& context_;
     scene::SceneData data_;

@@ -99,6 +99,7 @@ bool Renderer::build_graph(const graph::GraphDesc& source, const GraphOptions& o
     // New history images start over (the executor cleared them): so does time.
     timeline_.reset();
     timeline_.set_jitter(desc.jitter);
+    previous_world_.clear(); // no previous frame: motion vectors start at zero
     return true;
 }
 
@@ -114,19 +115,32 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
     if (gpu_scene_ && scene_data_) {
         // Camera-relative transforms, computed in double precision.
         const glm::dvec3 origin = camera.position;
-        relative_.resize(scene_data_->instances.size());
-        for (size_t i = 0; i < relative_.size(); ++i) {
+        const size_t n = scene_data_->instances.size();
+        relative_.resize(n);
+        current_world_.resize(n);
+        // Last frame's transforms rebased on this frame's camera (an instance list of another length:
+        // none, every instance its own previous).
+        const bool has_previous = previous_world_.size() == n && f.temporal.y > 0.0f;
+        previous_relative_.resize(has_previous ? n : 0);
+        for (size_t i = 0; i < n; ++i) {
             const scene::Instance& in = scene_data_->instances[i];
-            glm::dmat4 m(in.model);
+            current_world_[i] = glm::dmat4(in.model);
+            glm::dmat4 m = current_world_[i];
             m[3] -= glm::dvec4(origin, 0.0);
             relative_[i] = in;
             relative_[i].model = glm::mat4(m);
+            if (has_previous) {
+                glm::dmat4 p = previous_world_[i];
+                p[3] -= glm::dvec4(origin, 0.0);
+                previous_relative_[i] = glm::mat4(p);
+            }
         }
+        std::swap(previous_world_, current_world_);
         LodSelection lod;
         lod.pixels_at_1 =
             lod_error_pixels_ > 0.0f ? 0.5f * float(options_.extent.height) * std::abs(f.proj[1][1]) : 0.0f;
         lod.max_error_pixels = lod_error_pixels_;
-        instances_left_out_ = gpu_scene_->update(frame_slot, relative_, f.view_proj, lod);
+        instances_left_out_ = gpu_scene_->update(frame_slot, relative_, f.view_proj, lod, 0, previous_relative_);
         // The graph's other cameras cull for their own frusta. A widened camera keeps the main camera's
         // levels of detail (its G-buffer must match the screen's); the others pick their own, at the
         // main camera's error in pixels of their own images (a sun's orthographic map: its texels).
@@ -174,7 +188,8 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             }
             }
             instances_left_out_ = std::max(
-                instances_left_out_, gpu_scene_->update(frame_slot, relative_, cf.view_proj, own, uint32_t(c) + 1));
+                instances_left_out_,
+                gpu_scene_->update(frame_slot, relative_, cf.view_proj, own, uint32_t(c) + 1, previous_relative_));
         }
     }
     executor_->record(cmd, frame_slot, &f, camera_frames_);
@@ -262,8 +277,9 @@ bool Renderer::read_resource(std::string_view name, std::vector<float>& values, 
         for (uint8_t b : bytes) values.push_back(float(b) / 255.0f);
         break;
     case VK_FORMAT_R16_SFLOAT:
+    case VK_FORMAT_R16G16_SFLOAT:
     case VK_FORMAT_R16G16B16A16_SFLOAT: {
-        c = r.format == VK_FORMAT_R16_SFLOAT ? 1 : 4;
+        c = r.format == VK_FORMAT_R16_SFLOAT ? 1 : r.format == VK_FORMAT_R16G16_SFLOAT ? 2 : 4;
         for (size_t i = 0; i + 1 < bytes.size(); i += 2) {
             uint16_t h;
             std::memcpy(&h, &bytes[i], 2);
@@ -280,8 +296,9 @@ bool Renderer::read_resource(std::string_view name, std::vector<float>& values, 
         }
         break;
     case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32G32_SFLOAT:
     case VK_FORMAT_R32G32B32A32_SFLOAT:
-        c = r.format == VK_FORMAT_R32_SFLOAT ? 1 : 4;
+        c = r.format == VK_FORMAT_R32_SFLOAT ? 1 : r.format == VK_FORMAT_R32G32_SFLOAT ? 2 : 4;
         values.resize(bytes.size() / 4);
         std::memcpy(values.data(), bytes.data(), values.size() * 4);
         break;

@@ -101,6 +101,10 @@ class Renderer {
     std::unique_ptr<scene::SceneData> scene_data_;
     std::unique_ptr<GpuScene> gpu_scene_;
     std::vector<scene::Instance> relative_; // camera-relative instances, reused every frame
+    // Motion vectors: each instance's world transform last frame (double), and this frame's previous
+    // transforms relative to this frame's camera; cleared when time starts over.
+    std::vector<glm::dmat4> previous_world_, current_world_;
+    std::vector<glm::mat4> previous_relative_;
     std::vector<FrameData> camera_frames_;  // the plan's other cameras' uniforms, this frame
     GraphOptions options_;
     std::vector<std::string> files_;

@@ -56,6 +56,7 @@ struct FrameData {
     SHROUD_VEC4 camera_motion;   // camera_pos - previous camera_pos, world units (taken in double); w 0
     SHROUD_VEC4 jitter;          // this frame's offset: (x, y) in pixels in [-0.5, 0.5), (z, w) in NDC
     SHROUD_VEC4 temporal;        // (frame index, frames since reset, jitter on (1) or off (0), 0)
+    SHROUD_VEC4 prev_jitter;     // the previous frame's jitter, as `jitter` (this frame's on the first)
 };
 
 // One element of the instance storage buffer, indexed by gl_InstanceIndex.
@@ -64,13 +65,18 @@ struct InstanceData {
     SHROUD_MAT4 normal;     // inverse transpose of model (upper 3x3 used)
     SHROUD_VEC4 base_color; // linear RGBA
     SHROUD_VEC4 material;   // x: specular weight in [0, 1] (scene::Instance::specular); yzw unused
+    // Object -> world as the previous frame placed the instance, in this frame's camera-relative space
+    // (the previous world transform minus this frame's camera position, taken in double): with
+    // Frame.reproject it gives where the previous frame drew a vertex (motion vectors). `model` on the
+    // first frame after a reset and for an instance the previous frame did not have.
+    SHROUD_MAT4 prev_model;
 };
 
 SHROUD_SHARED_END
 
 #ifdef __cplusplus
-static_assert(sizeof(shroud::shared::FrameData) == 10 * 64 + 9 * 16);
-static_assert(sizeof(shroud::shared::InstanceData) == 2 * 64 + 2 * 16);
+static_assert(sizeof(shroud::shared::FrameData) == 10 * 64 + 10 * 16);
+static_assert(sizeof(shroud::shared::InstanceData) == 3 * 64 + 2 * 16);
 #endif
 
 #endif

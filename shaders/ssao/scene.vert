@@ -18,6 +18,16 @@ layout(location = 3) flat out float out_specular; // the material's specular wei
 #ifndef HAS_SHADOW
 #define HAS_SHADOW 0
 #endif
+#ifndef HAS_VELOCITY
+#define HAS_VELOCITY 0
+#endif
+#if HAS_VELOCITY
+// Motion vectors (the G-buffer's velocity slot): where this frame draws the vertex and where the
+// previous frame drew it (the instance's previous transform through Frame.reproject), both in clip
+// space; the fragment shader divides and takes the jitter out.
+layout(location = 4) out vec4 out_clip;
+layout(location = 5) out vec4 out_prev_clip;
+#endif
 #if HAS_SHADOW
 // Phong with a shadow map: the sun camera's matrices, and where this vertex falls in its map (uv and
 // reverse-Z depth; linear across the triangle, as the sun's projection is orthographic), moved
@@ -44,6 +54,10 @@ void main() {
     const vec3 offset = dot(n_rel, n_rel) > 1e-20 ? normalize(n_rel) * (p.shadow_bias * texel) : vec3(0.0);
     const vec4 sun_clip = sun.view_proj * vec4(world.xyz + offset, 1.0);
     out_sun_map = vec3(sun_clip.xy * 0.5 + 0.5, sun_clip.z);
+#endif
+#if HAS_VELOCITY
+    out_clip = frame.proj * view;
+    out_prev_clip = frame.reproject * (inst.prev_model * vec4(in_position, 1.0));
 #endif
     gl_Position = frame.proj * view;
 }

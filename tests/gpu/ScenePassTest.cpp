@@ -140,6 +140,61 @@ TEST_F(ScenePassTest, AFixedCameraDrawsFromItsOwnPlace) {
     EXPECT_EQ(row, column) << "a square face, seen square";
 }
 
+// Motion vectors: a box moves and the camera moves (and jitters) between two frames; at the box's face
+// and at a static wall behind it the G-buffer's velocity is exactly where the point was drawn the frame
+// before (uv now minus uv then, as projected here without jitter), to a hundredth of a pixel. On the
+// first frame after the graph is built there is no previous frame: zero everywhere.
+TEST_F(ScenePassTest, VelocityIsWhereThePreviousFrameDrewThePoint) {
+    scene::SceneData s;
+    const uint32_t box = scene::add(s, "box", scene::build_box(glm::vec3(1.0f)));
+    scene::place(s, box, scene::trs({0.0f, 0.0f, -10.0f}, 0.0f, {30.0f, 30.0f, 0.2f})); // the wall
+    scene::place(s, box, glm::mat4(1.0f), {0.2f, 0.4f, 0.9f, 1.0f});                     // the box
+    s.camera.near = 0.1f;
+    s.camera.far = 100.0f;
+    scene::Camera first = s.camera, second = s.camera;
+    first.position = {1.0e5, 0.0, 5.0}; // far from the origin: the motion is taken in double
+    first.target = {1.0e5, 0.0, 0.0};
+    second.position = {1.0e5 + 0.3, 0.2, 5.0};
+    second.target = second.position - glm::dvec3(0.0, 0.0, 5.0); // moved, not turned
+    for (scene::Instance& in : s.instances) in.model[3] += glm::vec4(1.0e5f, 0.0f, 0.0f, 0.0f);
+    const glm::mat4 box_first = s.instances[1].model;
+    const glm::vec3 box_move(0.5f, -0.25f, 0.0f);
+    const std::string graph = "../../tests/gpu/data/scene/velocity.toml";
+    ASSERT_TRUE(render(s, first, graph, kExtent, {"velocity"}));
+    const Image still = read("velocity");
+    ASSERT_EQ(still.extent.width, kExtent.width);
+    for (size_t i = 0; i < still.v.size(); ++i) ASSERT_EQ(still.v[i], 0.0f) << "no previous frame: no motion";
+
+    renderer_->mutable_scene()->instances[1].model = glm::translate(glm::mat4(1.0f), box_move) * box_first;
+    std::string error;
+    ASSERT_TRUE(renderer_->render_offscreen(second, rgba_, &error)) << error;
+    const Image moved = read("velocity");
+    // uv of world point w from camera c (no jitter).
+    const auto uv = [&](const scene::Camera& c, glm::dvec3 w) {
+        const render::FrameData f = render::Renderer::frame_data(c, s.light, kExtent, 0.0f, 0);
+        const glm::vec4 clip = f.view_proj * glm::vec4(glm::vec3(w - c.position), 1.0f);
+        return glm::dvec2(glm::vec2(clip) / clip.w) * 0.5 + 0.5;
+    };
+    const auto check = [&](glm::dvec3 before, glm::dvec3 now, const char* what) {
+        const glm::dvec2 at = uv(second, now);
+        const glm::dvec2 want = at - uv(first, before);
+        const uint32_t x = uint32_t(at.x * kExtent.width), y = uint32_t(at.y * kExtent.height);
+        ASSERT_LT(x, kExtent.width);
+        ASSERT_LT(y, kExtent.height);
+        std::printf("[scene] velocity, %s: (%.5f, %.5f), projected (%.5f, %.5f)\n", what, moved.at(x, y, 0),
+                    moved.at(x, y, 1), want.x, want.y);
+        EXPECT_NEAR(moved.at(x, y, 0), want.x, 0.01 / kExtent.width) << what;
+        EXPECT_NEAR(moved.at(x, y, 1), want.y, 0.01 / kExtent.height) << what;
+        EXPECT_GT(std::abs(want.x) + std::abs(want.y), 0.01) << what << ": the case must move";
+    };
+    // The box's front face (z = 0.5, facing the camera: one depth, so one velocity over it).
+    const glm::dvec3 face(1.0e5 + 0.1, 0.1, 0.5);
+    check(face, face + glm::dvec3(box_move), "the moving box");
+    // The wall's face (z = -9.9), static: the camera's motion only.
+    const glm::dvec3 wall(1.0e5 - 2.0, 1.5, -9.9);
+    check(wall, wall, "the static wall");
+}
+
 // The x-ray example: a unit hidden behind a wall shows in its own colour at the example's strength; a
 // unit in the open, the wall and the (solid) floor behind it do not; the composite mixes the colour
 // over the lit frame by that weight.
