@@ -264,9 +264,9 @@ void add_ssao_types(PassRegistry& r) {
                            "with shadow: how much of the diffuse and specular light a shadow takes away"),
                     choice("shadow_filter", "bilinear", {"bilinear", "3x3", "nearest"},
                            "with shadow: the comparisons of the 2x2 texels around the point weighted "
-                           "bilinearly (by the sampler where the device filters the map's format linearly, "
-                           "else from one textureGather); the nine of the 3x3 texels, averaged (softer, nine "
-                           "lookups); or the nearest texel's")},
+                           "bilinearly (by a comparison sampler where the device filters the map's format "
+                           "linearly, else from four fetches compared in the shader); the nine of the 3x3 "
+                           "texels, averaged (softer, nine fetches); or the nearest texel's (one fetch)")},
          .doc = "Forward Phong shading of the scene with one directional light; AO in the ambient term.",
          .check = &check_phong});
     r.add({.name = "view",

@@ -89,7 +89,8 @@ class ShaderPass final : public render::Pass {
             render::SlotSets::Buffer instances{.name = "Instances", .buffer = VK_NULL_HANDLE};
             for (uint32_t f = 0; f < ctx.frames_in_flight; ++f)
                 instances.per_frame[f] = ctx.scene->instance_buffer(f, ctx.pass.camera);
-            if (program_.layout.find_binding("Instances")) buffers.push_back(std::move(instances));
+            const shader::DescriptorBinding* ib = program_.layout.find_binding("Instances");
+            if (ib && ib->type == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER) buffers.push_back(std::move(instances));
         }
 
         std::vector<VkFormat> colors;
@@ -116,7 +117,8 @@ class ShaderPass final : public render::Pass {
                               : integer ? ctx.nearest_sampler
                                         : ctx.linear_sampler});
         }
-        const bool frame_block = program_.layout.find_binding("Frame") != nullptr;
+        const shader::DescriptorBinding* fb = program_.layout.find_binding("Frame");
+        const bool frame_block = fb && fb->type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
         has_sets_ = frame_block || !images.empty() || !buffers.empty();
         if (has_sets_ &&
             !sets_.create(ctx, program_.layout, std::move(images), frame_block, error, std::move(buffers)))

@@ -94,6 +94,8 @@ FrameData widened(const FrameData& f, float widen) {
     w.proj_unjittered = squeeze * f.proj_unjittered;
     w.jitter.z = f.jitter.z / widen;
     w.jitter.w = f.jitter.w / widen;
+    w.prev_jitter.z = f.prev_jitter.z / widen;
+    w.prev_jitter.w = f.prev_jitter.w / widen;
     return w;
 }
 
@@ -150,7 +152,8 @@ FrameData sun_frame(const FrameData& f, const scene::Aabb& bounds, const scene::
     s.light_dir_view = glm::vec4(0.0f, 0.0f, 1.0f, 0.0f);
     s.prev_view = s.view, s.prev_proj = proj, s.prev_view_proj = s.view_proj, s.reproject = s.view_proj;
     s.camera_motion = glm::vec4(0.0f);
-    s.jitter = glm::vec4(0.0f);
+    s.jitter = s.prev_jitter = glm::vec4(0.0f); // neither this camera's projection nor its reproject jitters
+    s.temporal.z = 0.0f;
     return s;
 }
 
@@ -179,7 +182,8 @@ FrameData fixed_frame(const FrameData& f, const glm::dvec3& main_position, const
     c.proj_scale = glm::vec4(1.0f / c.proj[0][0], 1.0f / c.proj[1][1], cam.near, cam.far);
     c.prev_view = c.view, c.prev_proj = c.proj, c.prev_view_proj = c.view_proj, c.reproject = c.view_proj;
     c.camera_motion = glm::vec4(0.0f);
-    c.jitter = glm::vec4(0.0f);
+    c.jitter = c.prev_jitter = glm::vec4(0.0f);
+    c.temporal.z = 0.0f;
     return c;
 }
 

@@ -180,13 +180,14 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
                 cf = fixed_frame(f, camera.position, {d.position[0], d.position[1], d.position[2]},
                                  {d.target[0], d.target[1], d.target[2]}, float(glm::radians(d.fov)), aspect,
                                  relative_bounds);
-                cf.viewport = glm::vec4(float(image.width), float(image.height), 1.0f / float(image.width),
-                                        1.0f / float(image.height));
                 own.eye = glm::vec3(glm::dvec3(d.position[0], d.position[1], d.position[2]) - camera.position);
                 own.pixels_at_1 = lod.pixels_at_1 > 0.0f ? 0.5f * float(image.height) * std::abs(cf.proj[1][1]) : 0.0f;
                 break;
             }
             }
+            // The camera's own image (Frame.viewport: what its passes' gl_FragCoord is in).
+            cf.viewport = glm::vec4(float(image.width), float(image.height), 1.0f / float(std::max(1u, image.width)),
+                                    1.0f / float(std::max(1u, image.height)));
             instances_left_out_ = std::max(
                 instances_left_out_,
                 gpu_scene_->update(frame_slot, relative_, cf.view_proj, own, uint32_t(c) + 1, previous_relative_));

@@ -144,6 +144,7 @@ class Deriver {
         }
         key += ")";
         shown += ")";
+        if (kind == ShaderPassKind::scene) check_depth_clamp(p); // per pass: its own parameters
         if (const auto it = derived_.find(key); it != derived_.end()) {
             if (it->second.empty()) return; // reported for the first pass that used it
             p.type = it->second;
@@ -208,6 +209,24 @@ class Deriver {
         }
         stage.path = path;
         return true;
+    }
+
+    // depth_clamp = true needs the device's feature: an error at the parameter when the graph is checked.
+    // (A value read with `from` is the shared value's; checked here too.)
+    void check_depth_clamp(const graph::PassDesc& p) {
+        if (options_.limits.depth_clamp) return;
+        for (const graph::ParamDesc& d : p.params) {
+            if (d.name != "depth_clamp") continue;
+            const graph::ParamValue* v = &d.value;
+            SourceLoc at = d.loc;
+            for (const graph::ParamDesc& shared : desc_.values)
+                if (!d.from.empty() && shared.name == d.from) v = &shared.value, at = shared.loc;
+            if (std::holds_alternative<bool>(*v) && std::get<bool>(*v))
+                diags_.error(at, "pass '" + p.name + "': depth_clamp = true needs the depthClamp feature, which " +
+                                     options_.limits.source +
+                                     " does not have; leave it false (geometry outside the near and far planes "
+                                     "is then clipped)");
+        }
     }
 
     // The folder of the graph file at `loc`.
@@ -293,15 +312,6 @@ class Deriver {
         const bool scene = kind == ShaderPassKind::scene;
         Stage* fragment = kind == ShaderPassKind::compute || (scene && stages.size() == 1) ? nullptr : &stages.back();
         if (scene) {
-            // depth_clamp needs the device's feature: an error at the parameter, when the graph is checked.
-            for (const graph::ParamDesc& d : p.params)
-                if (d.name == "depth_clamp" && std::holds_alternative<bool>(d.value) && std::get<bool>(d.value) &&
-                    !options_.limits.depth_clamp) {
-                    diags_.error(d.loc, "pass '" + p.name + "': depth_clamp = true needs the depthClamp feature, which " +
-                                            options_.limits.source + " does not have; leave it false (geometry "
-                                            "outside the near and far planes is then clipped)");
-                    ok = false;
-                }
             type.vertex_shader = stages[0].path.string();
             type.shader = fragment ? fragment->path.string() : std::string();
             type.doc = "declared by " + stages[0].written + (fragment ? " and " + fragment->written : "");
@@ -332,9 +342,10 @@ class Deriver {
                 if (same == bindings.end()) {
                     bindings.push_back({&b, stage_bit});
                 } else if (same->first->binding != b.binding || same->first->set != b.set ||
-                           same->first->type != b.type) {
+                           same->first->type != b.type || same->first->block_size != b.block_size) {
                     problem(b.name, "'" + b.name + "' is declared differently in the vertex and fragment "
-                                                   "shaders (set, binding or type)");
+                                                   "shaders (set, binding, type or size): declare it once, in "
+                                                   "a header both include");
                 } else {
                     same->second |= stage_bit;
                 }
@@ -365,6 +376,14 @@ class Deriver {
             if (b.count != 1) {
                 problem(b.name, "'" + b.name + "' is an array; a " + placeholder.name +
                                     " pass binds one image per name");
+                continue;
+            }
+            if ((b.name == "Frame" && b.type != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) ||
+                (b.name == "Instances" && b.type != VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)) {
+                problem(b.name, "'" + b.name + "' is the name of the engine's " +
+                                    (b.name == "Frame" ? "uniform block (shared/frame.glsl)"
+                                                       : "instance buffer (shared/frame.glsl)") +
+                                    "; rename this " + shader::descriptor_type_name(b.type));
                 continue;
             }
             if (scene && b.name == kSceneDepthSlot) {
@@ -469,6 +488,9 @@ class Deriver {
         // member two stages share (one block declared in both) is one parameter.
         const size_t state_params = type.params.size();
         std::map<std::string, std::pair<uint32_t, bool>> seen; // parameter -> (offset, in the uniform block)
+        std::map<std::string, shader::ValueType::Kind> seen_type;
+        std::map<std::string, uint32_t> seen_size;
+        std::vector<std::pair<std::string, std::pair<uint32_t, uint32_t>>> push_ranges; // name -> [begin, end)
         const auto add_params = [&](Stage& stage, const std::vector<shader::BlockMember>& members,
                                     const std::string& where, const std::string& block_word, bool uniform) {
             for (const shader::BlockMember& m : members) {
@@ -476,17 +498,34 @@ class Deriver {
                     problem_in(&stage, block_word, "a member of " + where + " has no name (was the SPIR-V stripped?)");
                     continue;
                 }
+                // Members of two stages' push constant blocks share one range of bytes: a member that
+                // overlaps another's bytes under another name (or type) would be written over.
+                const uint32_t size = 4 * std::max(1u, m.type.components);
+                if (!uniform)
+                    for (const auto& [other, range] : push_ranges)
+                        if (other != m.name && m.offset < range.second && range.first < m.offset + size) {
+                            problem_in(&stage, m.name, "push constant '" + m.name + "' shares bytes " +
+                                                           std::to_string(m.offset) + ".." +
+                                                           std::to_string(m.offset + size - 1) + " with '" + other +
+                                                           "' of the other stage; declare one block, in a header "
+                                                           "both shaders include");
+                            ok = false;
+                        }
                 if (const int at = type.find_param(m.name); at >= 0) {
                     if (size_t(at) < state_params)
                         problem_in(&stage, m.name, "'" + m.name + "' is a scene pass's own parameter (" +
                                                        type.params[size_t(at)].doc + "); rename the member");
-                    else if (seen[m.name] != std::pair(m.offset, uniform))
+                    else if (seen[m.name] != std::pair(m.offset, uniform) || seen_type[m.name] != m.type.kind ||
+                             seen_size[m.name] != size)
                         problem_in(&stage, m.name, "parameter '" + m.name +
                                                        "' is declared twice (push constants and uniform block, "
                                                        "or at two offsets)");
                     continue; // else the same member, seen from the other stage
                 }
                 seen[m.name] = {m.offset, uniform};
+                seen_type[m.name] = m.type.kind;
+                seen_size[m.name] = size;
+                if (!uniform) push_ranges.emplace_back(m.name, std::pair(m.offset, m.offset + size));
                 ParamInfo param{.name = m.name, .required = true};
                 const std::string declared = std::string(shader::value_type_name(m.type)) + " " + m.name;
                 param.doc = where + " " + declared;

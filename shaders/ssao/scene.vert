@@ -21,6 +21,9 @@ layout(location = 3) flat out float out_specular; // the material's specular wei
 #ifndef HAS_VELOCITY
 #define HAS_VELOCITY 0
 #endif
+#if HAS_VELOCITY && HAS_SHADOW
+#error "HAS_VELOCITY and HAS_SHADOW both use location 4: the G-buffer has velocity, Phong the shadow"
+#endif
 #if HAS_VELOCITY
 // Motion vectors (the G-buffer's velocity slot): where this frame draws the vertex and where the
 // previous frame drew it (the instance's previous transform through Frame.reproject), both in clip

@@ -223,3 +223,35 @@ TEST(FrameTimeline, AFixedCameraLooksAtItsTargetFromItsPosition) {
 
 } // namespace
 } // namespace shroud::render
+
+namespace shroud::render {
+namespace {
+
+// Motion vectors from another camera take out that camera's own jitter: a widened camera's is the main
+// camera's over the widening (previous frame's too); a sun's and a fixed camera's projections do not
+// jitter, so neither does their previous frame.
+TEST(FrameTimeline, OtherCamerasCarryTheirOwnJitter) {
+    FrameTimeline t;
+    t.set_jitter(true);
+    const scene::Camera c = camera_at({0.0, 5.0, 10.0}, {0.0, 0.0, 0.0});
+    t.next(c, {}, {320, 180}, 0.0f, 1); // frame 0's x offset is 0 (the Halton point 1/2 - 1/2)
+    const FrameData f = t.next(c, {}, {320, 180}, 0.016f, 2);
+    ASSERT_NE(f.prev_jitter.z, 0.0f);
+    ASSERT_NE(f.prev_jitter.z, f.jitter.z);
+    const FrameData w = widened(f, 2.0f);
+    EXPECT_FLOAT_EQ(w.prev_jitter.z, f.prev_jitter.z / 2.0f);
+    EXPECT_FLOAT_EQ(w.prev_jitter.w, f.prev_jitter.w / 2.0f);
+    scene::Aabb bounds;
+    bounds.extend({-5.0f, -5.0f, -15.0f});
+    bounds.extend({5.0f, 0.0f, -5.0f});
+    const FrameData s = sun_frame(f, bounds, {});
+    const FrameData x = fixed_frame(f, c.position, {3.0, 3.0, 3.0}, {0.0, 0.0, 0.0}, 1.0f, 1.5f, bounds);
+    for (const FrameData* o : {&s, &x}) {
+        EXPECT_EQ(o->jitter, glm::vec4(0.0f));
+        EXPECT_EQ(o->prev_jitter, glm::vec4(0.0f));
+        EXPECT_EQ(o->temporal.z, 0.0f);
+    }
+}
+
+} // namespace
+} // namespace shroud::render

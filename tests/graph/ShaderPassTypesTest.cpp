@@ -817,3 +817,36 @@ TEST(ShaderPassTypes, DepthClampNeedsTheDevicesFeature) {
 
 } // namespace
 } // namespace shroud::graph::test
+
+namespace shroud::graph::test {
+namespace {
+
+// The engine binds Frame and Instances by name: a uniform of another kind under one of those names is
+// an error at it (the engine's buffer would be written into a sampler's descriptor), and two stages'
+// push constant members that share bytes under different names would write over each other.
+TEST(ShaderPassTypes, ReservedNamesAndOverlappingPushConstantsAreErrors) {
+    Folder folder;
+    {   // a sampler named Frame in a fullscreen pass
+        std::string frag = kShader;
+        frag.replace(frag.find("layout(push_constant)"), 0, "layout(set = 0, binding = 1) uniform sampler2D Frame;\n");
+        frag.replace(frag.find("texture(image, in_uv)"), 21, "texture(image, in_uv) * texture(Frame, in_uv)");
+        Derived d = derive(folder, params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }"),
+                           frag);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 3, 48, "'Frame' is the name of the engine's uniform block");
+    }
+    {
+        std::string graph = kSceneGraph;
+        graph.replace(graph.find("shader = \"mine.frag\""), 0, "vertex = \"mine.vert\"\n");
+        folder.write("mine.vert", "#version 460\nlayout(location = 0) in vec3 position;\n"
+                                  "layout(location = 2) out vec4 color;\n"
+                                  "layout(push_constant) uniform P { float scale; } p;\n"
+                                  "void main() { gl_Position = vec4(position * p.scale, 1.0); color = vec4(1.0); }\n");
+        Derived d = derive(folder, graph, kSceneFragment);
+        EXPECT_FALSE(d.ok);
+        expect_error(d, "mine.frag", 3, 46, "push constant 'gain' shares bytes 0..3 with 'scale' of the other stage");
+    }
+}
+
+} // namespace
+} // namespace shroud::graph::test
