@@ -85,6 +85,9 @@ Derived derive(const Folder& folder, const std::string& graph, const std::string
     return d;
 }
 
+// A value for each of kShader's parameters.
+constexpr const char* kEveryParam = "{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }";
+
 std::string params(const std::string& values) {
     return std::string(kGraph) + "params = " + values + "\n";
 }
@@ -549,11 +552,6 @@ TEST(PassRegistration, ADeclaredTypeWithoutAnImplementationIsNamed) {
     EXPECT_EQ(partial.missing(), "comp, tinted, narrow, fsread, vsdraw, scene");
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 constexpr const char* kSceneGraph = R"(outputs = ["out"]
 [resources.z]
@@ -652,7 +650,7 @@ TEST(ShaderPassTypes, AScenePassesShadersMustFitTheSceneAndEachOther) {
         expect_error(d, "graph.toml", 10, 10, "'vertex' of a 'scene' pass is a vertex shader, named *.vert");
     }
     {   // `vertex` on a type that draws with its own
-        std::string graph = params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }");
+        std::string graph = params(kEveryParam);
         graph.replace(graph.find("type = \"triangle\""), 17, "type = \"triangle\"\nvertex = \"mine.vert\"");
         Derived d = derive(folder, graph, kShader);
         ASSERT_TRUE(d.ok) << d.text();
@@ -662,11 +660,6 @@ TEST(ShaderPassTypes, AScenePassesShadersMustFitTheSceneAndEachOther) {
     }
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // A storage image the shader reads as well as writes (an atomic here) gets barriers that make the
 // earlier write visible to its reads; a `writeonly` one only orders the writes.
@@ -711,11 +704,6 @@ after = ["fill"]
               VkAccessFlags2(VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // A sampler on the Frame block's binding: an error at the sampler, when the graph is checked, not
 // when the pipeline layout is made.
@@ -725,17 +713,12 @@ TEST(ShaderPassTypes, TwoUniformsOnOneBindingAreAnError) {
     shader.replace(shader.find("layout(set = 0, binding = 0) uniform sampler2D image;"), 53,
                    "#include \"shared/frame.glsl\"\nlayout(set = 0, binding = 0) uniform sampler2D image;");
     shader.replace(shader.find("texture(image, in_uv)"), 21, "texture(image, in_uv) * frame.viewport.x");
-    Derived d = derive(folder, params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }"),
+    Derived d = derive(folder, params(kEveryParam),
                        shader);
     EXPECT_FALSE(d.ok);
     expect_error(d, "mine.frag", 3, 48, "'image' and 'Frame' both use binding 0 of set 0");
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // What the built-in SSAO types check of their place in the plan is reported by compile(), so by
 // `shroud-graph check`, at the graph line that binds the slot: without a device, before any setup.
@@ -790,11 +773,6 @@ TEST(PlanChecks, MiswiredSsaoPassesAreErrorsAtTheirSlots) {
     }
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // depth_clamp = true on a device without the depthClamp feature is an error at the parameter when the
 // graph is checked (`shroud-graph check --device`), not a validation error or a silent clip on a device.
@@ -815,11 +793,6 @@ TEST(ShaderPassTypes, DepthClampNeedsTheDevicesFeature) {
     EXPECT_TRUE(ok.ok) << ok.text();
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // The engine binds Frame and Instances by name: a uniform of another kind under one of those names is
 // an error at it (the engine's buffer would be written into a sampler's descriptor), and two stages'
@@ -830,7 +803,7 @@ TEST(ShaderPassTypes, ReservedNamesAndOverlappingPushConstantsAreErrors) {
         std::string frag = kShader;
         frag.replace(frag.find("layout(push_constant)"), 0, "layout(set = 0, binding = 1) uniform sampler2D Frame;\n");
         frag.replace(frag.find("texture(image, in_uv)"), 21, "texture(image, in_uv) * texture(Frame, in_uv)");
-        Derived d = derive(folder, params("{ tint = [1.0, 1.0, 1.0], gain = 1.0, steps = 1, mask = 0, enabled = 0 }"),
+        Derived d = derive(folder, params(kEveryParam),
                            frag);
         EXPECT_FALSE(d.ok);
         expect_error(d, "mine.frag", 3, 48, "'Frame' is the name of the engine's uniform block");
