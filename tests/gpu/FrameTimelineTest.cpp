@@ -114,11 +114,6 @@ TEST(FrameTimeline, JitterMovesEveryPixelByItsOffset) {
     EXPECT_LT(glm::length(mean), 0.05f) << "centred on the pixel";
 }
 
-} // namespace
-} // namespace shroud::render
-
-namespace shroud::render {
-namespace {
 
 // A sun camera's box holds the bounds it was fitted to: every corner lands inside its clip volume, and
 // of two points on the light's path the one nearer the light has the greater (reverse-Z) depth and the
@@ -158,11 +153,6 @@ TEST(FrameTimeline, ASunCameraFitsItsBoxToTheBoundsAlongTheLight) {
     EXPECT_NEAR(clip.x / clip.w, 1.0f / 1.25f, 1e-5f);
 }
 
-} // namespace
-} // namespace shroud::render
-
-namespace shroud::render {
-namespace {
 
 // fit = "view": across the light the box holds the main camera's frustum out to the range (every
 // point of the view within it lands in the map) and no more of a large scene; along the light it still
@@ -221,11 +211,6 @@ TEST(FrameTimeline, AFixedCameraLooksAtItsTargetFromItsPosition) {
     EXPECT_LT(up.y / up.w, -0.1);
 }
 
-} // namespace
-} // namespace shroud::render
-
-namespace shroud::render {
-namespace {
 
 // Motion vectors from another camera take out that camera's own jitter: a widened camera's is the main
 // camera's over the widening (previous frame's too); a sun's and a fixed camera's projections do not

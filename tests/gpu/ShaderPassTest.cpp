@@ -134,7 +134,6 @@ TEST_F(ShaderPassTest, AComputePassStoresIntoAnImportedImage) {
     }
 }
 
-} // namespace
 // Parameters in a uniform block reach the shader through a buffer the pass writes once per build; a
 // rebuild with another value changes the picture.
 TEST_F(ShaderPassTest, UniformBlockParametersReachTheShader) {
@@ -149,11 +148,6 @@ TEST_F(ShaderPassTest, UniformBlockParametersReachTheShader) {
     ASSERT_FALSE(img.empty());
     expect_near(pixel(img, e, 3, 5), {0.1f, 0.2f, 0.4f, 0.5f}, "not flipped");
 }
-
-} // namespace shroud
-
-namespace shroud {
-namespace {
 
 // A reduction sized by the graph: the histogram pass dispatches over its 64 x 48 input (dispatch =
 // "lit"), so every texel is counted once, 3072 in all; over the 16 x 1 image it writes (the default)

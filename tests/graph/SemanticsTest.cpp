@@ -578,11 +578,6 @@ TEST(Regressions, SampledAndStorageReadInOnePassUseGeneral) {
     EXPECT_EQ(b[0].dst.access, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
 }
 
-} // namespace
-} // namespace shroud::graph::test
-
-namespace shroud::graph::test {
-namespace {
 
 // [values]: one value read by two passes (`{ from = "name" }`), written once; `--set name=value`
 // reaches both, after which a wrong type is reported at the command line.
