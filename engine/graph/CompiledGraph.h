@@ -86,6 +86,7 @@ struct PlanCamera {
     std::string name;
     uint32_t desc_index = 0; // into GraphDesc::cameras
     CameraDesc desc;         // its kind and settings, as declared
+    VkExtent2D extent{0, 0}; // the image it draws: the render area of the first pass that draws from it
 };
 
 struct MemoryBlock {

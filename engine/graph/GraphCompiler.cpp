@@ -27,6 +27,8 @@ bool compile(const GraphDesc& desc, const PassRegistry& registry, const CompileO
     compiler::order(desc, graph, edges, culling, out);
     const compiler::Lifetimes lifetimes = compiler::lifetimes_and_aliasing(desc, graph, culling, out);
     compiler::barriers_and_attachments(registry, options, lifetimes, out);
+    for (const PlanPass& pp : out.passes)
+        if (pp.camera && out.cameras[pp.camera - 1].extent.width == 0) out.cameras[pp.camera - 1].extent = pp.extent;
     // What each pass type checks of its place in the plan, at the graph line that binds the slot.
     for (const PlanPass& pp : out.passes) {
         const PassTypeInfo& t = registry.type(pp.type);

@@ -154,13 +154,7 @@ void Renderer::record(VkCommandBuffer cmd, uint32_t frame_slot, const scene::Cam
             needs_bounds ? scene::instances_bounds(scene_data_->meshes, relative_) : scene::Aabb{};
         for (size_t c = 0; c < cameras.size(); ++c) {
             const graph::CameraDesc& d = cameras[c].desc;
-            // The image its passes draw into (the first such pass's render area).
-            VkExtent2D image = options_.extent;
-            for (const graph::PlanPass& p : executor_->plan().passes)
-                if (p.camera == c + 1) {
-                    image = p.extent;
-                    break;
-                }
+            const VkExtent2D image = cameras[c].extent.width ? cameras[c].extent : options_.extent;
             LodSelection own = lod;
             FrameData& cf = camera_frames_[c];
             switch (d.kind) {
