@@ -207,7 +207,8 @@ TEST_F(AoHardCases, NoHaloAtDepthEdgesOrScreenBorder) {
             EXPECT_LE(m.rmse, 0.01) << c.name;
             continue;
         }
-        ASSERT_GT(occlusion_ref, 0.01) << c.name << ": the case must have occlusion for this to mean anything";
+        ASSERT_GT(occlusion_ref, 0.01)
+            << c.name << ": the case must have occlusion for this to mean anything";
         EXPECT_GE(occlusion, occlusion_ref / 1.25) << c.name << ": too little occlusion";
         EXPECT_LE(occlusion, occlusion_ref * 1.25) << c.name << ": too much occlusion";
         EXPECT_LE(m.rmse, 0.05) << c.name;
@@ -322,7 +323,8 @@ TEST_F(AoHardCases, BackFaceThicknessRemovesTheThinPoleHalo) {
         const reference::AoMetrics m = against_reference(box, read("ao"));
         std::printf("[aobench] box on a plane, sc2.toml: mean occlusion %.4f, reference %.4f\n", 1.0 - m.mean,
                     1.0 - m.mean_reference);
-        EXPECT_GE(1.0 - m.mean, (1.0 - m.mean_reference) / 1.25) << "thickness must not free the box's crease";
+        EXPECT_GE(1.0 - m.mean, (1.0 - m.mean_reference) / 1.25)
+            << "thickness must not free the box's crease";
     }
     const graph::CompiledGraph& plan = h_->renderer().executor().plan();
     ASSERT_NE(plan.find_pass("ssao"), graph::kNone);
@@ -525,77 +527,86 @@ TEST_F(AoHardCases, Depth16Against32) {
 
 } // namespace
 
-// GTAO (assets/graphs/gtao.toml, a pass declared by its shader) on the same hard cases: no NaN or
-// infinity and AO in [0, 1] on bad normals, sky and depth edges; a plane seen at a grazing angle out to
-// 5000 units is not darkened (nothing occludes it, so the horizon search must find the tangent plane);
-// and a radius past the max_radius_pixels clamp costs and changes nothing more.
+// GTAO (assets/graphs/gtao.toml, a pass declared by its shader) and its visibility-bitmask form
+// (gtao_bitmask.toml, which also reads the back faces) on the same hard cases: no NaN or infinity and AO
+// in [0, 1] on bad normals, sky and depth edges; a plane seen at a grazing angle out to 5000 units is not
+// darkened (nothing occludes it, so the search must find the tangent plane); and a radius past the
+// max_radius_pixels clamp costs and changes nothing more.
 TEST_F(AoHardCases, GtaoIsFiniteAndLeavesAnOpenPlaneUnoccluded) {
-    const std::vector<std::string> outputs = {"linear_depth", "normals", "gtao_raw", "ao", "lit"};
-    const scene::SceneData bad = scene::bad_normals_scene();
-    const scene::SceneData edge = scene::depth_edge_scene();
-    for (const scene::SceneData* s : {&bad, &edge}) {
-        ASSERT_TRUE(render(*s, "bench_gtao.toml", {97, 61}, outputs));
-        for (const std::string& name : outputs) {
-            const Image img = read(name);
-            EXPECT_EQ(non_finite(img), 0u) << name;
-            if (name.starts_with("ao") || name.starts_with("gtao")) {
-                EXPECT_EQ(outside_unit(img), 0u) << name;
+    const struct {
+        const char* file;
+        const char* bench;
+    } graphs[] = {{"gtao.toml", "bench_gtao.toml"}, {"gtao_bitmask.toml", "bench_gtao_bitmask.toml"}};
+    for (const auto& graph : graphs) {
+        SCOPED_TRACE(graph.file);
+        const std::vector<std::string> outputs = {"linear_depth", "normals", "gtao_raw", "ao", "lit"};
+        const scene::SceneData bad = scene::bad_normals_scene();
+        const scene::SceneData edge = scene::depth_edge_scene();
+        for (const scene::SceneData* s : {&bad, &edge}) {
+            ASSERT_TRUE(render(*s, graph.bench, {97, 61}, outputs));
+            for (const std::string& name : outputs) {
+                const Image img = read(name);
+                EXPECT_EQ(non_finite(img), 0u) << name;
+                if (name.starts_with("ao") || name.starts_with("gtao")) {
+                    EXPECT_EQ(outside_unit(img), 0u) << name;
+                }
             }
         }
-    }
 
-    const scene::SceneData plane = scene::far_plane_scene(5000.0f);
-    const VkExtent2D e{192, 108};
-    // The estimator itself: power 1 (the preset's fitted 1.25 darkens every value below 1 a little more).
-    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs, {"gtao.power=1.0"}));
-    const Image depth = read("linear_depth"), blurred = read("ao");
-    double sum = 0;
-    float worst = 1;
-    uint32_t geometry = 0;
-    for (uint32_t y = 0; y < e.height; ++y)
-        for (uint32_t x = 0; x < e.width; ++x) {
-            if (!(depth.at(x, y) > 0)) continue;
-            ++geometry, sum += blurred.at(x, y), worst = std::min(worst, blurred.at(x, y));
+        const scene::SceneData plane = scene::far_plane_scene(5000.0f);
+        const VkExtent2D e{192, 108};
+        // The estimator itself: power 1 (the preset's fitted 1.25 darkens every value below 1 a little more).
+        ASSERT_TRUE(render(plane, graph.file, e, outputs, {"gtao.power=1.0"}));
+        const Image depth = read("linear_depth"), blurred = read("ao");
+        double sum = 0;
+        float worst = 1;
+        uint32_t geometry = 0;
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x) {
+                if (!(depth.at(x, y) > 0)) continue;
+                ++geometry, sum += blurred.at(x, y), worst = std::min(worst, blurred.at(x, y));
+            }
+        std::printf("[aobench] %s at power 1, grazing plane: %u geometry px, mean AO %.4f, min %.4f\n",
+                    graph.file, geometry, sum / std::max(geometry, 1u), worst);
+        EXPECT_GT(geometry, e.width * e.height / 3);
+        EXPECT_GE(sum / geometry, 0.97);
+        // The worst pixels are near the horizon, where a sample snapped to its texel's centre lies up to half
+        // a pixel off the slice, and the depth across that half pixel is large (the SC2 pass: 0.98).
+        EXPECT_GE(worst, 0.85f);
+        // And gtao.toml as shipped (power 1.25): its power darkens the same plane only a little more.
+        ASSERT_TRUE(render(plane, graph.file, e, outputs));
+        const Image preset = read("ao");
+        double preset_sum = 0;
+        for (uint32_t y = 0; y < e.height; ++y)
+            for (uint32_t x = 0; x < e.width; ++x)
+                if (depth.at(x, y) > 0) preset_sum += preset.at(x, y);
+        std::printf("[aobench] %s as shipped, grazing plane: mean AO %.4f\n", graph.file,
+                    preset_sum / geometry);
+        EXPECT_GE(preset_sum / geometry, 0.96);
+
+        const scene::SceneData s = scene::showcase_scene();
+        std::map<std::string, Image> raws;
+        for (const char* radius : {"0.0001", "1.2", "500.0", "5000.0"}) {
+            ASSERT_TRUE(render(s, graph.file, {160, 90}, outputs, {std::string("gtao.radius=") + radius}));
+            const Image raw = read("gtao_raw");
+            EXPECT_EQ(non_finite(raw), 0u) << radius;
+            EXPECT_EQ(outside_unit(raw), 0u) << radius;
+            raws[radius] = raw;
         }
-    std::printf("[aobench] gtao, grazing plane: %u geometry px, mean AO %.4f, min %.4f\n", geometry,
-                sum / std::max(geometry, 1u), worst);
-    EXPECT_GT(geometry, e.width * e.height / 3);
-    EXPECT_GE(sum / geometry, 0.97);
-    // The worst pixels are near the horizon, where a sample snapped to its texel's centre lies up to half
-    // a pixel off the slice, and the depth across that half pixel is large (the SC2 pass: 0.98).
-    EXPECT_GE(worst, 0.85f);
-    // And gtao.toml as shipped (power 1.25): its power darkens the same plane only a little more.
-    ASSERT_TRUE(render(plane, "gtao.toml", e, outputs));
-    const Image preset = read("ao");
-    double preset_sum = 0;
-    for (uint32_t y = 0; y < e.height; ++y)
-        for (uint32_t x = 0; x < e.width; ++x)
-            if (depth.at(x, y) > 0) preset_sum += preset.at(x, y);
-    std::printf("[aobench] gtao.toml as shipped, grazing plane: mean AO %.4f\n", preset_sum / geometry);
-    EXPECT_GE(preset_sum / geometry, 0.96);
-
-    const scene::SceneData s = scene::showcase_scene();
-    std::map<std::string, Image> raws;
-    for (const char* radius : {"0.0001", "1.2", "500.0", "5000.0"}) {
-        ASSERT_TRUE(render(s, "gtao.toml", {160, 90}, outputs, {std::string("gtao.radius=") + radius}));
-        const Image raw = read("gtao_raw");
-        EXPECT_EQ(non_finite(raw), 0u) << radius;
-        EXPECT_EQ(outside_unit(raw), 0u) << radius;
-        raws[radius] = raw;
+        const auto max_difference = [](const Image& a, const Image& b) {
+            float worst_difference = 0.0f;
+            for (size_t i = 0; i < a.v.size() && i < b.v.size(); ++i)
+                worst_difference = std::max(worst_difference, std::abs(a.v[i] - b.v[i]));
+            return worst_difference;
+        };
+        EXPECT_LE(max_difference(raws["500.0"], raws["5000.0"]), 0.02f)
+            << "a radius past the clamp changed the AO";
+        EXPECT_GT(max_difference(raws["1.2"], raws["500.0"]), 0.05f) << "below the clamp the radius matters";
+        // A sub-pixel radius finds no occluder: open everywhere.
+        float darkest = 1.0f;
+        for (float v : raws["0.0001"].v) darkest = std::min(darkest, v);
+        EXPECT_GE(darkest, 0.95f);
     }
-    const auto max_difference = [](const Image& a, const Image& b) {
-        float worst_difference = 0.0f;
-        for (size_t i = 0; i < a.v.size() && i < b.v.size(); ++i)
-            worst_difference = std::max(worst_difference, std::abs(a.v[i] - b.v[i]));
-        return worst_difference;
-    };
-    EXPECT_LE(max_difference(raws["500.0"], raws["5000.0"]), 0.02f)
-        << "a radius past the clamp changed the AO";
-    EXPECT_GT(max_difference(raws["1.2"], raws["500.0"]), 0.05f) << "below the clamp the radius matters";
-    // A sub-pixel radius finds no occluder: open everywhere.
-    float darkest = 1.0f;
-    for (float v : raws["0.0001"].v) darkest = std::min(darkest, v);
-    EXPECT_GE(darkest, 0.95f);
 }
 
 namespace {
@@ -613,7 +624,8 @@ scene::SceneData cube_off_screen_scene() {
     const float x_min = float(right * 3.3 + 0.05);
     const scene::MeshData cube = scene::build_box(glm::vec3(0.6f));
     const uint32_t mesh = s.add_mesh("cube", cube.vertices, cube.indices);
-    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(x_min + 0.3f, 0.3f, -3.0f)),
+    s.instances.push_back({mesh,
+                           glm::translate(glm::mat4(1.0f), glm::vec3(x_min + 0.3f, 0.3f, -3.0f)),
                            {0.8f, 0.8f, 0.8f, 1.0f}});
     return s;
 }
@@ -640,8 +652,9 @@ TEST_F(AoHardCases, AWidenedCameraDrawsWhatTheScreenCulls) {
     ASSERT_EQ(guard.width, 160u);
     ASSERT_EQ(guard.height, 90u);
     const uint32_t on_screen = left_facing(screen, 0), in_margin = left_facing(guard, 144);
-    std::printf("[aobench] cube off screen: %u left-facing screen pixels, %u in the guard band's right margin\n",
-                on_screen, in_margin);
+    std::printf(
+        "[aobench] cube off screen: %u left-facing screen pixels, %u in the guard band's right margin\n",
+        on_screen, in_margin);
     EXPECT_EQ(on_screen, 0u);
     EXPECT_GE(in_margin, 20u);
     EXPECT_EQ(h_->renderer().executor().plan().cameras.size(), 1u);
@@ -669,8 +682,8 @@ TEST_F(AoHardCases, TheGuardBandOccludesFromOffScreen) {
             }
         ASSERT_GT(n, 100u);
         occ[i] = sum / n, occ_ref = sum_ref / n, err[i] = std::abs(occ[i] - occ_ref);
-        std::printf("[aobench] floor beside a cube off screen, %s: occlusion %.4f, reference %.4f\n", graphs[i],
-                    occ[i], occ_ref);
+        std::printf("[aobench] floor beside a cube off screen, %s: occlusion %.4f, reference %.4f\n",
+                    graphs[i], occ[i], occ_ref);
     }
     EXPECT_GT(occ_ref, 0.02);
     EXPECT_LT(err[1], 0.5 * err[0]);
@@ -685,10 +698,12 @@ scene::SceneData floating_box_scene(glm::vec3 light) {
     scene::SceneData s;
     const scene::MeshData box = scene::build_box(glm::vec3(1.0f));
     const uint32_t mesh = s.add_mesh("box", box.vertices, box.indices);
-    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.05f, 0.0f)) *
-                                     glm::scale(glm::mat4(1.0f), glm::vec3(20.0f, 0.1f, 20.0f)),
+    s.instances.push_back({mesh,
+                           glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, -0.05f, 0.0f)) *
+                               glm::scale(glm::mat4(1.0f), glm::vec3(20.0f, 0.1f, 20.0f)),
                            {0.75f, 0.75f, 0.72f, 1.0f}});
-    s.instances.push_back({mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 2.0f, 0.0f)), {0.8f, 0.8f, 0.8f, 1.0f}});
+    s.instances.push_back(
+        {mesh, glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 2.0f, 0.0f)), {0.8f, 0.8f, 0.8f, 1.0f}});
     s.camera.position = glm::dvec3(0.0, 6.0, 6.0);
     s.camera.target = glm::dvec3(0.0, 0.0, 0.0);
     s.camera.far = 200.0f;
@@ -732,9 +747,10 @@ TEST_F(AoHardCases, TheSunsShadowFallsWhereTheLightIsBlocked) {
     const glm::uvec2 under = pixel_of(s, e, spot), open = pixel_of(s, e, {3.0, 0.0, 2.5});
     const double in_shadow = lit_at(shadowed, under) / lit_at(plain, under);
     const double in_open = lit_at(shadowed, open) / lit_at(plain, open);
-    std::printf("[aobench] sun shadow: the ground under the box at %.3f of its unshadowed light (pixel %u,%u), "
-                "the open ground at %.4f\n",
-                in_shadow, under.x, under.y, in_open);
+    std::printf(
+        "[aobench] sun shadow: the ground under the box at %.3f of its unshadowed light (pixel %u,%u), "
+        "the open ground at %.4f\n",
+        in_shadow, under.x, under.y, in_open);
     // Ambient 0.3 stays, the diffuse 0.6 * cos goes: about a third.
     EXPECT_LT(in_shadow, 0.5);
     EXPECT_NEAR(in_open, 1.0, 0.005);
@@ -770,11 +786,13 @@ TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
     const Image plain = read("lit");
     struct Shadow {
         double area = 0, partial = 0, cx = 0, cy = 0;
-        double variation = 0; // sum of |change| of darkness between neighbouring pixels, along rows and columns
+        double variation =
+            0; // sum of |change| of darkness between neighbouring pixels, along rows and columns
     };
     const auto measure = [&](const char* filter) {
         Shadow out;
-        EXPECT_TRUE(render(s, "shadows.toml", e, {"lit"}, {std::string("phong.shadow_filter=\"") + filter + "\""}));
+        EXPECT_TRUE(
+            render(s, "shadows.toml", e, {"lit"}, {std::string("phong.shadow_filter=\"") + filter + "\""}));
         const Image lit = read("lit");
         std::vector<double> darkness(size_t(e.width) * e.height);
         for (uint32_t y = 0; y < e.height; ++y)
@@ -793,7 +811,8 @@ TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
                                  std::abs(darkness[size_t(y + 1) * e.width + x] - d);
             }
         out.cx /= std::max(out.area, 1e-9), out.cy /= std::max(out.area, 1e-9);
-        std::printf("[aobench] shadow filter %-8s: area %.1f px, %.0f partly lit, centre (%.2f, %.2f), variation %.1f\n",
+        std::printf("[aobench] shadow filter %-8s: area %.1f px, %.0f partly lit, centre (%.2f, %.2f), "
+                    "variation %.1f\n",
                     filter, out.area, out.partial, out.cx, out.cy, out.variation);
         return out;
     };
@@ -801,7 +820,7 @@ TEST_F(AoHardCases, ShadowFiltersSoftenTheEdgeWithoutMovingIt) {
     ASSERT_GT(nearest.area, 100.0);
     EXPECT_LT(nearest.partial, 0.05 * nearest.area) << "one comparison: no soft edge";
     EXPECT_GT(bilinear.partial, nearest.partial + 10.0); // a texel-wide edge (the map: 0.02 units a texel)
-    EXPECT_GT(wide.partial, 2.0 * bilinear.partial); // three texels wide
+    EXPECT_GT(wide.partial, 2.0 * bilinear.partial);     // three texels wide
     // Bilinear weights ramp from lit to shadowed once across the edge: no more change than nearest's one step
     // (weights the wrong way round would ramp backwards inside each edge texel, and jump at its sides).
     EXPECT_LT(bilinear.variation, nearest.variation);

@@ -42,6 +42,7 @@ const ShippedGraph kShipped[] = {
     {"sc2_guard.toml", "ao", "ao_raw", {0.051, 0.048}},
     {"gtao.toml", "ao", "gtao_raw", {0.098, 0.046}},
     {"gtao_raw.toml", "gtao_raw", "gtao_raw", {0.121, 0.082}},
+    {"gtao_bitmask.toml", "ao", "gtao_raw", {0.090, 0.053}},
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {

@@ -145,8 +145,8 @@ std::vector<Technique> techniques() {
                    {"ssao.intensity", 1.0, 0.2, 4.0},
                    {"ssao.power", 1.0, 0.5, 8.0}};
     // GTAO (assets/graphs/gtao.toml, a pass its shader declares): its radius, the power on its
-    // visibility and the thin-occluder compensation; slices, steps, the fall-off range and the tangent
-    // bias (a robustness margin: the fit was indifferent between 0.005 and 0.02) stay as configured.
+    // visibility, the fall-off range and the thickness above which an object counts as solid; slices,
+    // steps and the tangent bias (a robustness margin) stay as configured.
     Technique gtao;
     gtao.name = "gtao";
     gtao.fit_graph = "bench_gtao.toml";
@@ -154,8 +154,18 @@ std::vector<Technique> techniques() {
     gtao.raw = "gtao_raw";
     gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0},
                    {"gtao.power", 1.5, 0.3, 4.0},
-                   {"gtao.thin_compensation", 0.5, 0.02, 4.0}};
-    return {sc2, classic, guard, hemi, gtao};
+                   {"gtao.falloff", 0.6, 0.05, 1.0},
+                   {"gtao.thin_limit", 0.9, 0.05, 1e4}};
+    // GTAO with a visibility bitmask and the back faces' thickness (gtao_bitmask.toml): the fall-off
+    // range and the thickness above which an object counts as solid in place of the compensation.
+    Technique bitmask = gtao;
+    bitmask.name = "gtao_bitmask";
+    bitmask.fit_graph = "bench_gtao_bitmask.toml";
+    bitmask.params = {{"gtao.radius", 0.6, 0.1, 3.0},
+                      {"gtao.power", 1.5, 0.3, 4.0},
+                      {"gtao.falloff", 0.6, 0.05, 1.0},
+                      {"gtao.thin_limit", 0.9, 0.02, 1e4}};
+    return {sc2, classic, guard, hemi, gtao, bitmask};
 }
 
 std::vector<std::string> technique_names() {
@@ -230,7 +240,8 @@ std::vector<Config> configurations(bool quick) {
     }
     {
         // sc2.toml with a 1.25x guard band (sc2_guard.toml), fitted on its own.
-        Config c = config("sc2_guard", 16, "half", "bench_sc2_guard.toml", "sep15", "s16 half sep15 guard 1.25x");
+        Config c =
+            config("sc2_guard", 16, "half", "bench_sc2_guard.toml", "sep15", "s16 half sep15 guard 1.25x");
         c.overrides = samples_overrides(16);
         c.raw_row = false;
         out.push_back(c);
@@ -260,6 +271,27 @@ std::vector<Config> configurations(bool quick) {
         c.calibration_samples = 8;
         // gtao.toml's own slices and steps, spelled out so it is timed with the fitted 2x4 row.
         c.overrides = {"gtao.slices=2", "gtao.steps=4", "calibration.samples=8"};
+        c.fitted = false;
+        c.raw_row = false;
+        out.push_back(c);
+    }
+    // The same with a visibility bitmask and thickness: a depth and a back depth per sample.
+    const struct { uint32_t slices, steps; } bitmask_shapes[] = {{2, 2}, {2, 4}};
+    for (const auto& g : bitmask_shapes) {
+        if (quick && !(g.slices == 2 && g.steps == 4)) continue;
+        Config c = config("gtao_bitmask", 4 * g.slices * g.steps, "half", "bench_gtao_bitmask.toml", "sep15",
+                          "gtao bitmask " + std::to_string(g.slices) + "x" + std::to_string(g.steps) +
+                              " half sep15");
+        c.calibration_samples = 2 * g.slices * g.steps;
+        c.overrides = {"gtao.slices=" + std::to_string(g.slices), "gtao.steps=" + std::to_string(g.steps),
+                       "calibration.samples=" + std::to_string(c.calibration_samples)};
+        out.push_back(c);
+    }
+    if (!quick) {
+        Config c = config("gtao_bitmask", 32, "half", "bench_gtao_bitmask.toml", "sep15",
+                          "preset (gtao_bitmask.toml)");
+        c.calibration_samples = 16;
+        c.overrides = {"gtao.slices=2", "gtao.steps=4", "calibration.samples=16"};
         c.fitted = false;
         c.raw_row = false;
         out.push_back(c);
