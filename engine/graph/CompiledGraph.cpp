@@ -185,6 +185,10 @@ std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry
              import_name(r.import) + " usage " + usage_names(r.usage) + " lifetime " +
              std::to_string(r.first_pass) + ".." + std::to_string(r.last_pass);
         if (r.memory_block != kNone) s += " block " + std::to_string(r.memory_block);
+        if (r.history_pair != kNone)
+            s += std::string(r.previous ? " last frame's image, swaps with "
+                                        : " this frame's image, swaps with ") +
+                 plan.resources[r.history_pair].name;
         s += " bytes " + std::to_string(r.bytes) + " final " + layout_name(r.final_state.layout) + "\n";
     }
     if (!plan.cameras.empty()) {

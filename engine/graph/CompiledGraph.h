@@ -48,6 +48,12 @@ struct PlanResource {
     uint32_t memory_block = kNone;                  // transients only: index into memory_blocks
     uint64_t bytes = 0;                             // estimate: width * height * texel size
     ImageState final_state;                         // after the last pass (and final barriers)
+    // A two-image history (`images = 2`) is two plan resources: "NAME", this frame's image, which its
+    // writers write, and "NAME (previous)", last frame's, which its readers read (`previous`). Each
+    // names the other here; the executor swaps their images every frame, so each starts a frame in
+    // the state its partner ended the last one in. kNone for every other resource.
+    uint32_t history_pair = kNone;
+    bool previous = false;
 };
 
 struct PlanAttachment {
@@ -115,6 +121,12 @@ struct CompiledGraph {
     uint32_t find_resource(std::string_view name) const;
     uint32_t find_pass(std::string_view name) const;
 };
+
+// The resource whose end-of-frame state history resource `r` starts a frame in: its partner for a
+// two-image history (the executor swaps their images), else itself.
+inline uint32_t history_start(const CompiledGraph& plan, uint32_t r) {
+    return plan.resources[r].history_pair != kNone ? plan.resources[r].history_pair : r;
+}
 
 // Text of the plan, stable and diff-friendly: the golden-file format of tests/graph/golden/.
 std::string plan_to_text(const CompiledGraph& plan, const PassRegistry& registry);

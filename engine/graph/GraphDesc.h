@@ -58,6 +58,10 @@ struct ResourceDesc {
     SourceLoc clear_loc;
     ImportKind import = ImportKind::none;
     SourceLoc import_loc;
+    // A history of two images (`images = 2`): its readers see last frame's image while its writers
+    // write this frame's, so one pass may read and write it; the executor swaps the two every frame.
+    uint32_t images = 1;
+    SourceLoc images_loc;
 };
 
 // One `slot = "resource"` entry of a pass, under the access kind's table.

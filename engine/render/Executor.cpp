@@ -34,6 +34,10 @@ struct GraphExecutor::Built {
     std::unique_ptr<vk::GpuTimer> timer;
     uint64_t device_bytes = 0;
     const GpuScene* scene = nullptr;
+    // Two-image histories: (this frame's, last frame's) plan resources, whose images swap before every
+    // frame but the first after the build.
+    std::vector<std::pair<uint32_t, uint32_t>> swapped;
+    uint64_t frames_recorded = 0;
 };
 
 void PassFactories::set(const char* type_name, PassFactory factory) {
@@ -337,9 +341,12 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                                              VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {},
                                              {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT},
                                              range));
+        // A two-image history's image starts where its partner ends a frame (they swap every frame).
+        const graph::ImageState& start = plan.resources[graph::history_start(plan, uint32_t(r))].final_state;
         to_first_use.push_back(vk::image_barrier(
-            b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, pr.final_state.layout,
-            {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}, {pr.final_state.stages}, range));
+            b.images[r].image(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, start.layout,
+            {VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT}, {start.stages}, range));
+        if (pr.history_pair != kNone && !pr.previous) b.swapped.emplace_back(uint32_t(r), pr.history_pair);
     }
     if (!history.empty()) {
         vk_.immediate_submit([&](VkCommandBuffer cmd) {
@@ -407,6 +414,9 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
                 const graph::PlanResource& pr = plan.resources[s.resource];
                 bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent,
                       s.layout};
+                // A two-image history's view changes every frame: passes take it as they take an
+                // imported image's, per frame (SlotSets).
+                if (pr.history_pair != kNone) bi.image = VK_NULL_HANDLE, bi.view = VK_NULL_HANDLE;
             }
             b.slots[i].push_back(bi);
         }
@@ -443,6 +453,11 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
     Built& b = *current_;
     const graph::CompiledGraph& plan = b.plan;
     SHROUD_ASSERT(frame_slot < desc_.frames_in_flight, "frame slot out of range");
+    if (b.frames_recorded++ > 0)
+        for (const auto& [now, previous] : b.swapped) {
+            std::swap(b.images[now], b.images[previous]);
+            std::swap(b.current[now], b.current[previous]);
+        }
     if (frame) *static_cast<FrameData*>(frame_buffers_[frame_slot].mapped()) = *frame;
     for (size_t c = 0; c < cameras.size() && c < plan.cameras.size(); ++c)
         *static_cast<FrameData*>(frame_buffers_[(c + 1) * desc_.frames_in_flight + frame_slot].mapped()) = cameras[c];

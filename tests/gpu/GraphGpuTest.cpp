@@ -58,6 +58,34 @@ TEST_F(GraphGpuTest, HistoryStartsAsItsClearValueOnCreationAndRebuild) {
     }
 }
 
+// A two-image history read and written by one pass, with no copy: every frame sees the last one's
+// result, through frames in flight (alternating frame slots) and a rebuild (which starts the count
+// over from the clear value). Each frame is its own submission, as the game's are.
+TEST_F(GraphGpuTest, ATwoImageHistoryCountsFramesWithoutACopyPass) {
+    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/history2.toml");
+    const VkExtent2D e{40, 24};
+    for (int build = 0; build < 2; ++build) {
+        std::vector<uint8_t> img = render(desc, e, "shown"); // frame 0: last frame is the clear value
+        const graph::CompiledGraph& plan = executor_->plan();
+        ASSERT_EQ(plan.passes.size(), 2u) << "no copy pass";
+        ASSERT_NE(plan.find_resource("count (previous)"), graph::kNone);
+        expect_near(pixel(img, e, 5, 5), {0.125f, 0.125f, 0.125f, 1.0f}, "frame 0, left");
+        expect_near(pixel(img, e, 35, 5), {0.125f, 0.125f, 0.125f, 1.0f}, "frame 0, right");
+        const uint32_t shown = executor_->import_index("shown");
+        const graph::PlanResource& r = plan.resources[shown];
+        for (uint32_t frame = 1; frame <= 5; ++frame) {
+            context_->immediate_submit([&](VkCommandBuffer cmd) { executor_->record(cmd, frame % 2); });
+            img = vk::read_back_image(*context_, targets_[0].image(), VK_FORMAT_R8G8B8A8_UNORM, e,
+                                      r.final_state.layout, r.final_state.stages, r.final_state.access,
+                                      r.final_state.layout);
+            const float left = 0.125f + 0.0625f * float(frame), right = 0.125f + 0.125f * float(frame);
+            const std::string where = "build " + std::to_string(build) + ", frame " + std::to_string(frame);
+            expect_near(pixel(img, e, 5, 20), {left, left, left, 1.0f}, (where + ", left").c_str());
+            expect_near(pixel(img, e, 30, 20), {right, right, right, 1.0f}, (where + ", right").c_str());
+        }
+    }
+}
+
 // Transients whose lifetimes do not overlap share memory; the hand-over barriers keep it correct.
 TEST_F(GraphGpuTest, AliasedChainRendersExpectedPixels) {
     const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/alias_chain.toml");

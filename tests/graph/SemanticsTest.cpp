@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace shroud::graph::test {
 namespace {
 
@@ -216,7 +218,9 @@ void check_barrier_hygiene(const Compiled& c, const std::string& what) {
             EXPECT_EQ(b.src.layout, kUndefined) << where << ": first barrier of " << r.name;
         }
         if (!seen[b.resource] && r.import == ImportKind::history) {
-            EXPECT_EQ(b.src, r.final_state) << where << ": history starts where the last frame left it";
+            // ... or, for a two-image history, where its partner left it: the images swap every frame.
+            const PlanResource& start = r.history_pair != kNone ? c.plan.resources[r.history_pair] : r;
+            EXPECT_EQ(b.src, start.final_state) << where << ": history starts where the last frame left it";
         }
         seen[b.resource] = 1;
         // A barrier that neither changes the layout nor orders a write is dead weight... unless it
@@ -329,6 +333,49 @@ TEST(History, ReadersRunBeforeTheWriterAndSeeLastFrame) {
     EXPECT_EQ(b[0].src, h.final_state) << "the first barrier continues from the end of the last frame";
     EXPECT_EQ(b[0].src.layout, kColorOpt);
     EXPECT_EQ(color_attachment(c, "store_history", "history")->store, VK_ATTACHMENT_STORE_OP_STORE);
+}
+
+// A two-image history: one pass reads last frame's image and writes this frame's, with no copy pass
+// and no order against the other readers. Two plan resources, each starting a frame where the other
+// ended the last one (the executor swaps them); the written one is not loaded (it holds the frame
+// before last) and both are usable both ways.
+TEST(History, ATwoImageHistoryIsReadAndWrittenByOnePass) {
+    const Compiled c = compile_file(std::string(SHROUD_TEST_DATA_DIR) + "/ok_history2.toml", test_registry());
+    ASSERT_TRUE(c.ok) << c.errors();
+    const uint32_t now = res(c, "history"), previous = res(c, "history (previous)");
+    const PlanResource& h = c.plan.resources[now];
+    const PlanResource& p = c.plan.resources[previous];
+    EXPECT_EQ(h.history_pair, previous);
+    EXPECT_EQ(p.history_pair, now);
+    EXPECT_FALSE(h.previous);
+    EXPECT_TRUE(p.previous);
+    EXPECT_EQ(h.memory_block, kNone);
+    EXPECT_EQ(p.memory_block, kNone);
+    EXPECT_EQ(h.usage, p.usage) << "the images swap roles: each is sampled and rendered to";
+    const PlanPass& temporal = c.plan.passes[c.plan.find_pass("temporal")];
+    const PlanPass& present = c.plan.passes[c.plan.find_pass("present")];
+    // Every read is of last frame's image, every write of this frame's.
+    for (const PlanPass* pp : {&temporal, &present})
+        for (const PlanSlot& s : pp->slots)
+            if (s.resource == now || s.resource == previous) {
+                EXPECT_EQ(s.resource, access_writes(s.access) ? now : previous) << pp->name;
+            }
+    EXPECT_EQ(std::count_if(present.slots.begin(), present.slots.end(),
+                            [&](const PlanSlot& s) { return s.resource == previous; }),
+              1);
+    ASSERT_EQ(temporal.colors.size(), 1u);
+    EXPECT_EQ(temporal.colors[0].resource, now);
+    EXPECT_EQ(temporal.colors[0].load, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
+    EXPECT_EQ(temporal.colors[0].store, VK_ATTACHMENT_STORE_OP_STORE);
+    const std::vector<PlanBarrier> write = barriers_of(c, "temporal", "history");
+    const std::vector<PlanBarrier> read = barriers_of(c, "temporal", "history (previous)");
+    ASSERT_EQ(write.size(), 1u);
+    ASSERT_EQ(read.size(), 1u);
+    EXPECT_EQ(write[0].src, p.final_state) << "this frame's image was last frame's 'previous'";
+    EXPECT_EQ(read[0].src, h.final_state) << "last frame's image was written last frame";
+    EXPECT_EQ(read[0].src.layout, kColorOpt);
+    EXPECT_EQ(write[0].dst.layout, kColorOpt);
+    EXPECT_TRUE(barriers_of(c, "present", "history (previous)").empty()) << "already sampled by temporal";
 }
 
 // A history that no pass writes would hold its clear value every frame: an error at the read.

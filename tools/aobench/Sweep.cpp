@@ -145,8 +145,8 @@ std::vector<Technique> techniques() {
                    {"ssao.intensity", 1.0, 0.2, 4.0},
                    {"ssao.power", 1.0, 0.5, 8.0}};
     // GTAO (assets/graphs/gtao.toml, a pass its shader declares): its radius, the power on its
-    // visibility, the fall-off range and the thickness above which an object counts as solid; slices,
-    // steps and the tangent bias (a robustness margin) stay as configured.
+    // visibility and the thin-occluder compensation; slices, steps, the fall-off range and the tangent
+    // bias (a robustness margin: the fit was indifferent between 0.005 and 0.02) stay as configured.
     Technique gtao;
     gtao.name = "gtao";
     gtao.fit_graph = "bench_gtao.toml";
@@ -154,8 +154,7 @@ std::vector<Technique> techniques() {
     gtao.raw = "gtao_raw";
     gtao.params = {{"gtao.radius", 0.6, 0.1, 3.0},
                    {"gtao.power", 1.5, 0.3, 4.0},
-                   {"gtao.falloff", 0.6, 0.05, 1.0},
-                   {"gtao.thin_limit", 0.9, 0.05, 1e4}};
+                   {"gtao.thin_compensation", 0.5, 0.02, 4.0}};
     // GTAO with a visibility bitmask and the back faces' thickness (gtao_bitmask.toml): the fall-off
     // range and the thickness above which an object counts as solid in place of the compensation.
     Technique bitmask = gtao;

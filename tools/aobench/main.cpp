@@ -53,6 +53,7 @@ struct Options {
     bool floor = false; // --inspect: also the depth-layer trace of every camera (ScreenFloor.h)
     FloorOptions floor_options; // --floor-layers, --floor-guard
     float guard = 1.0f;         // --inspect --guard: also render a guard band this many times as wide
+    uint32_t accumulate = 1;    // --inspect: frames rendered per camera, from a reset, before measuring
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -134,6 +135,12 @@ void add_options(CLI::App& app, Options& o) {
                  "with --inspect: also trace the reference against the depth buffer alone (one layer of "
                  "thin sheets, nothing behind it or off screen) and print its error: how much of the "
                  "reference's occlusion comes from what the screen does not show")
+        ->needs(inspect);
+    add_whole_number(app, "--accumulate", o.accumulate,
+                     "with --inspect: render every camera this many frames from a reset of the graph's "
+                     "histories, standing still, and score the last (a temporal graph's converged AO)",
+                     1, 1000)
+        ->capture_default_str()
         ->needs(inspect);
     app.add_option("--guard", o.guard,
                    "with --inspect: also render every camera with a field of view this many times as wide "
@@ -271,8 +278,11 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     std::vector<const NamedCamera*> views;
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
-        if (!h.use_scene(cams[c].scene, &error) || !h.render(cams[c].camera, &error) ||
-            !h.read_ao(o.inspect_ao, ao, &error) || !h.read_ao(o.inspect_raw, raw, &error)) {
+        bool rendered = h.use_scene(cams[c].scene, &error);
+        // Every camera from a reset: loading the graph again starts its histories over.
+        if (rendered && o.accumulate > 1 && c > 0) rendered = h.load(graph, o.overrides, keep, &error);
+        for (uint32_t f = 0; rendered && f < o.accumulate; ++f) rendered = h.render(cams[c].camera, &error);
+        if (!rendered || !h.read_ao(o.inspect_ao, ao, &error) || !h.read_ao(o.inspect_raw, raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());
             return 1;
         }

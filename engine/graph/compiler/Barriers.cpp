@@ -34,7 +34,8 @@ void derive_attachments(const std::vector<uint32_t>& first_write, CompiledGraph&
             const bool first = first_write[s.resource] == pi;
             // Only history images keep their contents into the frame; an external image's first
             // write starts from UNDEFINED, so loading it would read discarded contents.
-            const bool keeps_history = r.import == ImportKind::history;
+            // A two-image history's image for this frame holds the frame before last: nothing to keep.
+            const bool keeps_history = r.import == ImportKind::history && r.history_pair == kNone;
             if (a.read_only)
                 a.load = VK_ATTACHMENT_LOAD_OP_LOAD;
             else if (first && r.has_clear)
@@ -193,9 +194,11 @@ void derive_barriers(const PassRegistry& registry, const CompileOptions& options
             pr.final_state = b.dst;
         }
     }
+    // A history image starts the frame as it ended the last one; a two-image history's image, as its
+    // partner did (they swap).
     for (size_t i = 0; i < history_first_barrier.size(); i += 2) {
         PlanBarrier& b = out.passes[history_first_barrier[i]].barriers[history_first_barrier[i + 1]];
-        b.src = out.resources[b.resource].final_state;
+        b.src = out.resources[history_start(out, b.resource)].final_state;
     }
 }
 

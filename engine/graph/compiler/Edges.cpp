@@ -1,6 +1,7 @@
 // Phase 2: the dependency edges between live passes (a reader after every writer of what it reads,
-// before them for history resources; `after` adds order), a stable topological order (Kahn's
-// algorithm, declaration order breaking ties) that finds any cycle, and writers left unordered.
+// before them for history resources, none for a two-image history's; `after` adds order), a stable
+// topological order (Kahn's algorithm, declaration order breaking ties) that finds any cycle, and writers
+// left unordered.
 #include "engine/graph/compiler/CompileHelpers.h"
 #include "engine/graph/compiler/CompilerPhases.h"
 
@@ -39,9 +40,17 @@ struct EdgeBuilder {
                     writers.push_back(u.pass);
             }
             const bool history = desc.resources[r].import == ImportKind::history;
+            const bool two_images = history && desc.resources[r].images == 2;
             for (uint32_t k = g.use_begin[r]; k < g.use_begin[r + 1]; ++k) {
                 const Use& u = g.uses[g.uses_by_resource[k]];
-                if (access_writes(u.access) || pass_writes(u.pass, r)) continue;
+                if (access_writes(u.access)) continue;
+                // Last frame's image of a two-image history: no order against this frame's writers, and
+                // the pass that writes this frame's image may read it.
+                if (two_images) {
+                    if (writers.empty()) e.unwritten_reads.push_back(g.uses_by_resource[k]);
+                    continue;
+                }
+                if (pass_writes(u.pass, r)) continue;
                 // A history nothing writes would hold its first-frame clear for ever: an error too.
                 if (writers.empty() && (desc.resources[r].import == ImportKind::none || history))
                     e.unwritten_reads.push_back(g.uses_by_resource[k]);

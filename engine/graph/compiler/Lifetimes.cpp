@@ -85,12 +85,33 @@ Lifetimes lifetimes_and_aliasing(const GraphDesc& desc, const ResolvedGraph& g, 
         pr.bytes = uint64_t(pr.extent.width) * pr.extent.height * (info ? info->texel_bytes : 4);
         out.resources.push_back(std::move(pr));
     }
+    // A two-image history read and written: last frame's image is a second plan resource, which the
+    // reads use (a two-image history only read, or only written, keeps one image).
+    std::vector<uint32_t> previous_index(desc.resources.size(), kNone);
+    for (uint32_t r = 0; r < desc.resources.size(); ++r) {
+        if (plan_index[r] == kNone || desc.resources[r].images != 2) continue;
+        bool reads = false, writes = false;
+        for (const PlanPass& pp : out.passes)
+            for (const PlanSlot& s : pp.slots)
+                if (s.resource == r) (access_writes(s.access) ? writes : reads) = true;
+        if (!reads || !writes) continue;
+        PlanResource prev = out.resources[plan_index[r]];
+        prev.name += " (previous)";
+        prev.previous = true;
+        prev.history_pair = plan_index[r];
+        previous_index[r] = static_cast<uint32_t>(out.resources.size());
+        out.resources[plan_index[r]].history_pair = previous_index[r];
+        out.resources.push_back(std::move(prev));
+    }
     out.outputs.reserve(culling.outputs.size());
     for (uint32_t o : culling.outputs)
         if (plan_index[o] != kNone) out.outputs.push_back(plan_index[o]);
     for (PlanPass& pp : out.passes)
         for (PlanSlot& s : pp.slots)
-            if (s.resource != kNone) s.resource = plan_index[s.resource];
+            if (s.resource != kNone)
+                s.resource = previous_index[s.resource] != kNone && !access_writes(s.access)
+                                 ? previous_index[s.resource]
+                                 : plan_index[s.resource];
 
     // Usage, lifetimes, first writer.
     Lifetimes lifetimes;
@@ -106,9 +127,12 @@ Lifetimes lifetimes_and_aliasing(const GraphDesc& desc, const ResolvedGraph& g, 
             if (access_writes(s.access) && first_write[s.resource] == kNone) first_write[s.resource] = pi;
         }
     }
-    // History images are cleared when they are created (the executor), before their first read.
+    // History images are cleared when they are created (the executor), before their first read. The
+    // two images of a two-image history swap roles every frame: each is used as both.
     for (PlanResource& r : out.resources)
         if (r.import == ImportKind::history) r.usage |= VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    for (PlanResource& r : out.resources)
+        if (r.history_pair != kNone) r.usage |= out.resources[r.history_pair].usage;
     // Outputs live to the end of the frame (they are read after it), so their memory is never reused.
     for (uint32_t o : out.outputs) {
         out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;

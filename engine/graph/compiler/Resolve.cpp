@@ -458,17 +458,22 @@ struct Resolver {
                                  s.name + " = \"<resource>\" }");
             }
         }
-        // One resource in two incompatible ways in one pass is a feedback loop.
+        // One resource in two incompatible ways in one pass is a feedback loop (a two-image history read
+        // and written is not: the read is last frame's image).
         for (size_t a = uses.size(); a-- > 0 && uses[a].pass == lp;) {
             for (size_t b = a; b-- > 0 && uses[b].pass == lp;) {
                 if (uses[a].resource != uses[b].resource || uses[a].slot == kNone || uses[b].slot == kNone)
                     continue;
                 const bool wa = access_writes(uses[a].access), wb = access_writes(uses[b].access);
+                // A two-image history's readers and writers use different images: last frame's and this
+                // one's.
+                const bool two_images = desc.resources[uses[a].resource].images == 2 && wa != wb;
                 const bool compatible =
-                    !wa && !wb &&
-                    ((uses[a].access == Access::depth_read) == (uses[b].access == Access::depth_read) ||
-                     g.res_info[uses[a].resource] == nullptr ||
-                     g.res_info[uses[a].resource]->aspect != FormatAspect::color);
+                    two_images ||
+                    (!wa && !wb &&
+                     ((uses[a].access == Access::depth_read) == (uses[b].access == Access::depth_read) ||
+                      g.res_info[uses[a].resource] == nullptr ||
+                      g.res_info[uses[a].resource]->aspect != FormatAspect::color));
                 if (!compatible) {
                     const std::string& rn = desc.resources[uses[a].resource].name;
                     if (wa && wb)

@@ -202,10 +202,22 @@ struct Reader {
                 else
                     error(loc(v),
                           where + ": unknown import '" + kind + "'; expected swapchain, external or history");
+            } else if (ks == "images") {
+                r.images_loc = loc(v);
+                const std::optional<int64_t> n = v.value<int64_t>();
+                if (!v.is_integer() || !n || (*n != 1 && *n != 2)) {
+                    error(loc(v), where + ": 'images' must be 1 or 2 (2: a history that one pass reads and "
+                                          "writes, last frame's image and this frame's)");
+                    continue;
+                }
+                r.images = static_cast<uint32_t>(*n);
             } else {
-                doc_or_unknown_key(k, v, where, "format, scale, size, clear, import, doc");
+                doc_or_unknown_key(k, v, where, "format, scale, size, clear, import, images, doc");
             }
         }
+        if (r.images == 2 && r.import != ImportKind::history)
+            error(r.images_loc, where + ": 'images = 2' is for a history (import = \"history\"): only a "
+                                        "history keeps last frame's image for its readers");
         // Both 'size' and 'scale'. In one file, the one further down is the error (it would be ignored).
         // From two files, an including graph replaces its include's choice: the key of the file nearer
         // the top (file 0 is the top-level one, includes come after) wins.
