@@ -12,7 +12,8 @@
 //    frame after a reset, the surface is new: its count starts again at 1;
 //  - a clamp of the history to this frame's 3x3 neighbourhood (widened by clamp_widen), so what the
 //    history holds of a surface that changed (a unit that walked off) fades at once;
-//  - the running mean over at most max_frames frames: the weight of this frame is 1 / count.
+//  - the running mean over at most max_frames frames: the weight of this frame is 1 / count; a texel
+//    with no history takes its surface's 3x3 mean (it has one frame's samples only).
 // out_ao is the packed texel the blur reads (shared/ao_packing.glsl); out_history the same, kept for
 // the next frame; out_frames the count.
 #include "shared/frame.glsl"
@@ -46,13 +47,16 @@ void main() {
         return;
     }
     const float a = packed_ao(c);
-    float lo = a, hi = a;
+    float lo = a, hi = a, sum = 0.0, weight = 0.0;
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
             const vec4 s = texelFetch(ao, clamp(t + ivec2(dx, dy), ivec2(0), size - 1), 0);
             if (!(s.y > 0.0)) continue;
             const float sa = packed_ao(s);
             lo = min(lo, sa), hi = max(hi, sa);
+            // The same surface (depth within depth_tolerance): its mean stands in for a new texel's AO.
+            const float w = abs(s.y - c.y) <= params.depth_tolerance * c.y ? 1.0 : 0.0;
+            sum += w * sa, weight += w;
         }
 
     const vec2 uv = (vec2(t) + 0.5) / vec2(size);
@@ -74,7 +78,10 @@ void main() {
         }
     }
     count += 1.0;
-    out_ao = with_ao(c, mix(previous, a, 1.0 / count));
+    // A texel with no history (a new surface) takes the mean of its surface's 3x3 neighbourhood: one
+    // frame's 16 samples alone are noisy, and the blur after this pass is narrower than sc2.toml's.
+    const float current = count == 1.0 && weight > 0.0 ? sum / weight : a;
+    out_ao = with_ao(c, mix(previous, current, 1.0 / count));
     out_history = out_ao;
     out_frames = vec4(count, 0.0, 0.0, 0.0);
 }

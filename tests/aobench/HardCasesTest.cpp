@@ -398,6 +398,99 @@ TEST_F(AoHardCases, TemporalNoiseConvergesOverFrames) {
     EXPECT_LE(many.rmse, one.rmse) << "the average must be no further from the reference";
 }
 
+// sc2_temporal.toml, the SC2 AO accumulated over frames through a two-image history: standing still,
+// every texel's count climbs to max_frames and the accumulated AO changes far less from frame to frame
+// than one frame's AO does, and ends nearer the reference; after a step sideways the texels the last
+// frame did not see start over (count 1) while the ones it saw keep their history; on a reload
+// (histories reset) everything starts over.
+TEST_F(AoHardCases, TemporalAoAccumulatesWhereTheSurfaceStaysAndStartsOverWhereItIsNew) {
+    const VkExtent2D e{160, 90};
+    const scene::SceneData s = scene::box_on_plane_scene();
+    const std::vector<std::string> outputs = {"linear_depth", "normals", "ao_raw", "ao_acc", "ao_frames"};
+    ASSERT_TRUE(render(s, "sc2_temporal.toml", e, outputs));
+    const auto geometry_texels = [](const Image& frames, const Image& packed, float count) {
+        uint32_t n = 0, total = 0;
+        for (uint32_t y = 0; y < frames.height; ++y)
+            for (uint32_t x = 0; x < frames.width; ++x) {
+                if (!(packed.at(x, y, 1) > 0.0f)) continue; // sky
+                ++total, n += frames.at(x, y) == count;
+            }
+        return std::pair<uint32_t, uint32_t>{n, total};
+    };
+    std::string error;
+    const auto packed_acc = [&] { // with its depth channel (0: sky)
+        Image img;
+        EXPECT_TRUE(h_->read("ao_acc", img, &error)) << error;
+        return img;
+    };
+    std::vector<Image> raw, acc;
+    Image frames, packed;
+    for (int i = 0; i < 10; ++i) {
+        if (i > 0) {
+            ASSERT_TRUE(h_->render(s.camera, &error)) << error;
+        }
+        frames = read("ao_frames"), packed = packed_acc();
+        raw.push_back(read("ao_raw")), acc.push_back(read("ao_acc"));
+        if (i == 0) {
+            const auto [new_texels, total] = geometry_texels(frames, packed, 1.0f);
+            EXPECT_EQ(new_texels, total) << "the first frame after a build has no history";
+        }
+    }
+    const auto [full, total] = geometry_texels(frames, packed, 8.0f);
+    std::printf("[aobench] temporal AO standing still: %u of %u texels at 8 frames\n", full, total);
+    EXPECT_GE(full, total * 99 / 100) << "standing still, the count reaches max_frames (8)";
+    const auto change = [](const Image& a, const Image& b) {
+        double sum = 0;
+        for (size_t i = 0; i < a.v.size(); ++i) sum += std::abs(double(a.v[i]) - double(b.v[i]));
+        return sum / double(a.v.size());
+    };
+    const double raw_change = change(raw[8], raw[9]), acc_change = change(acc[8], acc[9]);
+    const reference::GBuffer g = gbuffer();
+    const std::vector<float> ref = reference_ao(s, g);
+    const auto rmse = [&](const Image& img) {
+        return reference::compute_metrics(img.v, img.width, img.height, ref, g.linear_depth, g.width, g.height)
+            .rmse;
+    };
+    std::printf("[aobench] temporal AO: frame-to-frame change raw %.4f, accumulated %.4f; RMSE raw %.4f, "
+                "first frame %.4f, tenth %.4f\n",
+                raw_change, acc_change, rmse(raw[9]), rmse(acc[0]), rmse(acc[9]));
+    EXPECT_GT(raw_change, 1e-3) << "the ssao pass must turn its samples every frame";
+    EXPECT_LT(acc_change, 0.25 * raw_change) << "the accumulated AO must be steady";
+    EXPECT_LT(rmse(acc[9]), rmse(raw[9])) << "accumulated over frames, nearer the reference";
+    EXPECT_LE(rmse(acc[9]), rmse(acc[0])) << "the tenth frame no further than the first";
+
+    // A step sideways: the strip the last frame did not show is new, the rest keeps its history.
+    scene::Camera moved = s.camera;
+    const glm::dvec3 right = glm::normalize(glm::cross(moved.target - moved.position, glm::dvec3(0, 1, 0)));
+    moved.position += right * 0.6, moved.target += right * 0.6;
+    ASSERT_TRUE(h_->render(moved, &error)) << error;
+    frames = read("ao_frames"), packed = packed_acc();
+    uint32_t kept = 0, restarted_right = 0, right_total = 0, left_total = 0, disoccluded = 0;
+    for (uint32_t y = 0; y < frames.height; ++y)
+        for (uint32_t x = 0; x < frames.width; ++x) {
+            if (!(packed.at(x, y, 1) > 0.0f)) continue;
+            if (x >= frames.width - 4) ++right_total, restarted_right += frames.at(x, y) == 1.0f;
+            if (x < frames.width / 2) ++left_total, kept += frames.at(x, y) >= 8.0f;
+            // On screen in both frames but new: the ground the box hid last frame (its history there is
+            // the box's, at another depth: rejected).
+            if (x < frames.width - 8 && frames.at(x, y) == 1.0f) ++disoccluded;
+        }
+    std::printf("[aobench] temporal AO after a step right: %u of %u texels of the right edge new, %u of %u "
+                "of the left half kept, %u disoccluded texels new\n",
+                restarted_right, right_total, kept, left_total, disoccluded);
+    EXPECT_GE(restarted_right, right_total * 9 / 10) << "what the last frame did not see starts over";
+    EXPECT_GE(kept, left_total * 9 / 10) << "what it saw keeps its history";
+    // 330 here; 226 without the depth and normal test (texels whose last-frame texel was sky count 1
+    // either way): the ground the box uncovered makes the difference.
+    EXPECT_GE(disoccluded, 290u) << "what the box hid last frame starts over";
+
+    // A reload resets the histories.
+    ASSERT_TRUE(render(s, "sc2_temporal.toml", e, outputs));
+    frames = read("ao_frames"), packed = packed_acc();
+    const auto [restarted, all] = geometry_texels(frames, packed, 1.0f);
+    EXPECT_EQ(restarted, all);
+}
+
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel
 // to the surface normal: no NaN or infinity in any pass, for both techniques.
 TEST_F(AoHardCases, NoNanOrInfInAnyPass) {

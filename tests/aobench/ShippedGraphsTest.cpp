@@ -43,6 +43,7 @@ const ShippedGraph kShipped[] = {
     {"gtao.toml", "ao", "gtao_raw", {0.098, 0.046}},
     {"gtao_raw.toml", "gtao_raw", "gtao_raw", {0.121, 0.082}},
     {"gtao_bitmask.toml", "ao", "gtao_raw", {0.090, 0.053}},
+    {"sc2_temporal.toml", "ao", "ao_raw", {0.074, 0.049}},
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {

@@ -127,17 +127,18 @@ Lifetimes lifetimes_and_aliasing(const GraphDesc& desc, const ResolvedGraph& g, 
             if (access_writes(s.access) && first_write[s.resource] == kNone) first_write[s.resource] = pi;
         }
     }
-    // History images are cleared when they are created (the executor), before their first read. The
-    // two images of a two-image history swap roles every frame: each is used as both.
+    // History images are cleared when they are created (the executor), before their first read.
     for (PlanResource& r : out.resources)
         if (r.import == ImportKind::history) r.usage |= VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    for (PlanResource& r : out.resources)
-        if (r.history_pair != kNone) r.usage |= out.resources[r.history_pair].usage;
     // Outputs live to the end of the frame (they are read after it), so their memory is never reused.
     for (uint32_t o : out.outputs) {
         out.resources[o].usage |= VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
         if (!out.passes.empty()) out.resources[o].last_pass = static_cast<uint32_t>(out.passes.size() - 1);
     }
+    // The two images of a two-image history swap roles every frame: each is used as both (an output's
+    // read-back included).
+    for (PlanResource& r : out.resources)
+        if (r.history_pair != kNone) r.usage |= out.resources[r.history_pair].usage;
     alias(out);
     return lifetimes;
 }
