@@ -6,6 +6,7 @@
 #include "tests/support/GeometryAo.h"
 #include "tests/support/ValidatedGpuTest.h"
 #include "tools/aobench/AoHarness.h"
+#include "tools/aobench/Path.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -489,6 +490,46 @@ TEST_F(AoHardCases, TemporalAoAccumulatesWhereTheSurfaceStaysAndStartsOverWhereI
     frames = read("ao_frames"), packed = packed_acc();
     const auto [restarted, all] = geometry_texels(frames, packed, 1.0f);
     EXPECT_EQ(restarted, all);
+}
+
+// The path mode's measures (tools/aobench/Path.h) on a box on a plane: standing still, sc2.toml (its
+// noise fixed) renders the same frame every time, so it neither flickers nor ghosts; orbiting, the
+// box's edges uncover ground (ghosting pixels) and the AO changes with the reference (flicker above 0
+// but far under the AO's range); sc2_temporal.toml standing still changes its samples every frame
+// but its accumulated AO barely moves.
+TEST_F(AoHardCases, PathModeMeasuresFlickerAndGhosting) {
+    const scene::SceneData s = scene::box_on_plane_scene();
+    ASSERT_TRUE(render(s, "sc2.toml", {160, 90}, {"linear_depth", "normals", "ao"}));
+    aobench::PathOptions o;
+    o.frames = 10;
+    o.converged_from = 5;
+    o.cache = SHROUD_AOBENCH_CACHE;
+    o.reference.rays = 64;
+    o.reference.radius = 0.6f;
+    const auto score = [&](const char* graph, double degrees) {
+        o.graph = kGraphs + graph;
+        o.degrees = degrees;
+        aobench::PathScore sc;
+        std::string error;
+        EXPECT_TRUE(aobench::score_path(*h_, o, s.camera, sc, &error)) << error;
+        std::printf("[aobench] path %s, %.1f degrees a frame: first %.4f, converged %.4f, flicker %.4f, "
+                    "ghosting %.4f over %.2f%% of the pixels\n",
+                    graph, degrees, sc.first_rmse, sc.converged_rmse, sc.flicker, sc.ghosting,
+                    100.0 * sc.ghost_share);
+        return sc;
+    };
+    const aobench::PathScore still = score("sc2.toml", 0.0);
+    EXPECT_EQ(still.flicker, 0.0);
+    EXPECT_EQ(still.ghost_share, 0.0);
+    EXPECT_NEAR(still.converged_rmse, still.first_rmse, 1e-9);
+    const aobench::PathScore moving = score("sc2.toml", 1.0);
+    EXPECT_GT(moving.flicker, 0.0);
+    EXPECT_LT(moving.flicker, 0.1);
+    EXPECT_GT(moving.ghost_share, 0.0) << "the box's edges uncover ground as the camera turns";
+    EXPECT_TRUE(std::isfinite(moving.ghosting));
+    const aobench::PathScore temporal = score("sc2_temporal.toml", 0.0);
+    EXPECT_GT(temporal.flicker, 0.0) << "its samples turn every frame";
+    EXPECT_LT(temporal.flicker, 0.01) << "accumulated, the AO stays put";
 }
 
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel

@@ -14,6 +14,7 @@
 #include "engine/scene/GltfLoader.h"
 #include "engine/scene/TestScenes.h"
 #include "engine/vk/Png.h"
+#include "tools/aobench/Path.h"
 #include "tools/aobench/ScreenFloor.h"
 #include "tools/aobench/Sweep.h"
 
@@ -54,6 +55,8 @@ struct Options {
     FloorOptions floor_options; // --floor-layers, --floor-guard
     float guard = 1.0f;         // --inspect --guard: also render a guard band this many times as wide
     uint32_t accumulate = 1;    // --inspect: frames rendered per camera, from a reset, before measuring
+    uint32_t path = 0;          // --inspect --path N: every camera along an orbit of N frames (Path.h)
+    double path_degrees = 0.5;  // the orbit's step per frame
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -142,6 +145,15 @@ void add_options(CLI::App& app, Options& o) {
                      1, 1000)
         ->capture_default_str()
         ->needs(inspect);
+    add_whole_number(app, "--path", o.path,
+                     "with --inspect: move every camera along an orbit of N frames about its target, from "
+                     "a reset, each frame scored against its own reference: converged RMSE (frames 8 on), "
+                     "flicker and ghosting (docs/AOBENCH.md, \"Along a path\")",
+                     2, 1000)
+        ->needs(inspect);
+    app.add_option("--path-degrees", o.path_degrees, "with --path: the orbit's step per frame, degrees")
+        ->check(CLI::Range(-10.0, 10.0))
+        ->capture_default_str();
     app.add_option("--guard", o.guard,
                    "with --inspect: also render every camera with a field of view this many times as wide "
                    "over as many more pixels, and score the screen's part of its AO: what a guard band "
@@ -249,6 +261,53 @@ void print_view_stats(const char* label, const ViewStats& v, const ViewStats* ra
     std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
 }
 
+// --inspect --path: every camera along its orbit; per camera and pooled by distance class.
+int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams, const std::string& graph,
+                 const reference::ReferenceParams& rp, const std::string& cache) {
+    PathOptions po;
+    po.frames = o.path;
+    po.degrees = o.path_degrees;
+    po.converged_from = std::min(8u, o.path / 2);
+    po.graph = graph;
+    po.overrides = o.overrides;
+    po.ao = o.inspect_ao;
+    po.cache = cache;
+    po.reference = rp;
+    po.reference.progress = false;
+    std::printf("%u frames a camera, %.2f degrees a frame about its target; converged from frame %u\n",
+                po.frames, po.degrees, po.converged_from);
+    std::printf("%-22s %9s %9s %9s %9s %7s\n", "camera", "first", "converged", "flicker", "ghosting", "ghost%");
+    struct Sum {
+        double conv = 0, flick = 0, ghost = 0;
+        uint32_t n = 0, ghost_n = 0;
+    };
+    std::array<Sum, 4> sums{}; // per distance class, then all
+    for (const NamedCamera& c : cams) {
+        std::string error;
+        PathScore sc;
+        if (!h.use_scene(c.scene, &error) || !score_path(h, po, c.camera, sc, &error)) {
+            std::fprintf(stderr, "shroud-aobench: %s: %s\n", c.name.c_str(), error.c_str());
+            return 1;
+        }
+        std::printf("%-22s %9.4f %9.4f %9.4f %9.4f %6.2f%%\n", c.name.c_str(), sc.first_rmse, sc.converged_rmse,
+                    sc.flicker, sc.ghosting, 100.0 * sc.ghost_share);
+        std::fflush(stdout);
+        for (Sum* s : {&sums[size_t(c.distance)], &sums[3]}) {
+            s->conv += sc.converged_rmse * sc.converged_rmse, s->flick += sc.flicker * sc.flicker, ++s->n;
+            if (!std::isnan(sc.ghosting)) s->ghost += sc.ghosting * sc.ghosting, ++s->ghost_n;
+        }
+    }
+    const auto line = [](const char* what, const Sum& s) {
+        if (!s.n) return;
+        std::printf("%s: converged RMSE %.4f, flicker %.4f, ghosting %.4f (RMS over %u views)\n", what,
+                    std::sqrt(s.conv / s.n), std::sqrt(s.flick / s.n),
+                    s.ghost_n ? std::sqrt(s.ghost / s.ghost_n) : NAN, s.n);
+    };
+    line("all", sums[3]);
+    for (Distance d : kDistances) line(distance_name(d), sums[size_t(d)]);
+    return 0;
+}
+
 // --inspect: one graph, every camera: metrics on stdout, images in o.out.
 int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
             const std::vector<CameraData>& data, const reference::ReferenceParams& rp,
@@ -267,6 +326,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
+    if (o.path > 0) return inspect_path(h, o, cams, graph, rp, cache);
     const int name_width = int(std::max<size_t>(
         12, std::max_element(cams.begin(), cams.end(), [](const NamedCamera& a, const NamedCamera& b) {
                 return a.name.size() < b.name.size();
