@@ -106,6 +106,7 @@ TEST(Sweep, NonFiniteAoReachesTheCount) {
         graph::GraphDesc desc;
         graph::Diagnostics diags;
         ASSERT_TRUE(graph::parse_graph_file(graphs + name, desc, diags)) << diags.format_all(desc.files);
+        desc.outputs.push_back({"ao", {}}); // the benchmark reads it (Phong reads the half-size AO)
         graph::CompiledGraph plan;
         graph::CompileOptions options;
         options.output_extent = {320, 180};

@@ -70,7 +70,7 @@ TEST(App, HeadlessSessionIsCleanAndNotBlank) {
     EXPECT_NE(e.out.find(out), std::string::npos) << "must print where the images are: " << e.out;
     for (int f = 0; f < 4; ++f) expect_not_blank(frame_path(out, f));
     const std::string csv = read_file(out + "/gpu_times.csv");
-    EXPECT_EQ(csv.rfind("frame,gbuffer_ms,back_depth_ms,ssao_ms,blur_x_ms,blur_y_ms,upsample_ms,phong_ms,"
+    EXPECT_EQ(csv.rfind("frame,gbuffer_ms,back_depth_ms,ssao_ms,blur_x_ms,blur_y_ms,phong_ms,"
                         "present_ms,overlay_ms,"
                         "total_ms\n",
                         0),

@@ -302,14 +302,17 @@ TEST_F(SsaoGpuTest, UpsampleMatchesItsDefinition) {
     EXPECT_LT(worst, 1.5f / 255.0f) << "the upsampled AO differs from its definition";
 }
 
-// Phong reading the packed reduced-size AO and upsampling it itself lights the frame as phong reading
-// the upsample pass's full-size AO does (up to that image's 8-bit rounding); without AO it would not.
+// Phong reading the packed reduced-size AO and upsampling it itself (sc2.toml) lights the frame as
+// phong reading the upsample pass's full-size AO does (up to that image's 8-bit rounding); without AO
+// it would not.
 TEST_F(SsaoGpuTest, PhongUpsamplesPackedAoLikeTheUpsamplePass) {
     const scene::SceneData s = scene::showcase_scene();
     const VkExtent2D e{192, 128};
-    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}));
+    ASSERT_TRUE(render(s, kData + "separate_upsample.toml", e, {"lit"}));
+    ASSERT_NE(renderer_->executor().plan().find_pass("upsample"), graph::kNone);
     const Image separate = read("lit");
-    ASSERT_TRUE(render(s, kData + "fused_upsample.toml", e, {"lit"}));
+    ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}));
+    ASSERT_EQ(renderer_->executor().plan().find_pass("upsample"), graph::kNone) << "sc2.toml's Phong upsamples";
     const Image fused = read("lit");
     ASSERT_TRUE(render(s, kGraphs + "sc2.toml", e, {"lit"}, {"phong.ao_strength=0.0"}));
     const Image no_ao = read("lit");
