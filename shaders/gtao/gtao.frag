@@ -35,6 +35,9 @@ layout(push_constant) uniform Params {
     // horizon: the quantised normal and depth of an open plane seen at a grazing angle put its own
     // samples a hair above its tangent plane. Faded in over as much again.
     float tangent_bias;
+    // Turn every pixel's slices and steps by a new offset each frame (the frame index through the
+    // golden-ratio sequences), so frames accumulated over time see new directions (gtao_temporal.toml).
+    bool temporal_noise;
 } params;
 
 layout(location = 0) in vec2 in_uv;
@@ -73,7 +76,11 @@ void main() {
     const vec2 px_to_view = frame.proj_scale.xy / vec2(full);
 
     const int slices = clamp(params.slices, 1, 8), steps = clamp(params.steps, 1, 16);
-    const float jitter_slice = ign(gl_FragCoord.xy), jitter_step = ign(gl_FragCoord.yx + 17.0);
+    float jitter_slice = ign(gl_FragCoord.xy), jitter_step = ign(gl_FragCoord.yx + 17.0);
+    if (params.temporal_noise) {
+        jitter_slice = fract(jitter_slice + 0.6180339887 * frame.temporal.x);
+        jitter_step = fract(jitter_step + 0.7548776662 * frame.temporal.x);
+    }
     float visibility = 0.0, open = 0.0;
     for (int i = 0; i < slices; ++i) {
         const float phi = (float(i) + jitter_slice) * kPi / float(slices);

@@ -492,6 +492,36 @@ TEST_F(AoHardCases, TemporalAoAccumulatesWhereTheSurfaceStaysAndStartsOverWhereI
     EXPECT_EQ(restarted, all);
 }
 
+// gtao_temporal.toml: the same temporal pass after GTAO, whose slices and steps turn every frame
+// (temporal_noise): one frame's GTAO changes from frame to frame, the accumulated AO far less, and the
+// count climbs to 8 standing still.
+TEST_F(AoHardCases, TemporalGtaoTurnsItsSlicesAndAccumulates) {
+    const VkExtent2D e{160, 90};
+    const scene::SceneData s = scene::box_on_plane_scene();
+    ASSERT_TRUE(render(s, "gtao_temporal.toml", e, {"linear_depth", "normals", "gtao_raw", "ao_acc", "ao_frames"}));
+    std::string error;
+    std::vector<Image> raw, acc;
+    for (int i = 0; i < 10; ++i) {
+        if (i > 0) {
+            ASSERT_TRUE(h_->render(s.camera, &error)) << error;
+        }
+        raw.push_back(read("gtao_raw")), acc.push_back(read("ao_acc"));
+    }
+    const auto change = [](const Image& a, const Image& b) {
+        double sum = 0;
+        for (size_t i = 0; i < a.v.size(); ++i) sum += std::abs(double(a.v[i]) - double(b.v[i]));
+        return sum / double(a.v.size());
+    };
+    const Image frames = read("ao_frames");
+    float most = 0;
+    for (float f : frames.v) most = std::max(most, f);
+    std::printf("[aobench] temporal GTAO: frame-to-frame change raw %.4f, accumulated %.4f; count %.0f\n",
+                change(raw[8], raw[9]), change(acc[8], acc[9]), most);
+    EXPECT_GT(change(raw[8], raw[9]), 1e-3) << "the slices must turn every frame";
+    EXPECT_LT(change(acc[8], acc[9]), 0.25 * change(raw[8], raw[9]));
+    EXPECT_EQ(most, 8.0f);
+}
+
 // The path mode's measures (tools/aobench/Path.h) on a box on a plane: standing still, sc2.toml (its
 // noise fixed) renders the same frame every time, so it neither flickers nor ghosts; orbiting, the
 // box's edges uncover ground (ghosting pixels) and the AO changes with the reference (flicker above 0

@@ -44,6 +44,7 @@ const ShippedGraph kShipped[] = {
     {"gtao_raw.toml", "gtao_raw", "gtao_raw", {0.121, 0.082}},
     {"gtao_bitmask.toml", "ao", "gtao_raw", {0.090, 0.053}},
     {"sc2_temporal.toml", "ao", "ao_raw", {0.074, 0.049}},
+    {"gtao_temporal.toml", "ao", "gtao_raw", {0.097, 0.050}},
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {
@@ -71,6 +72,7 @@ const KnownGap kKnownGaps[] = {
     // GTAO's thin-occluder compensation halves its halo behind the pole grid, but does not remove it.
     {"gtao.toml", "halo.signed_min", -0.05},
     {"gtao_raw.toml", "halo.signed_min", -0.05},
+    {"gtao_temporal.toml", "halo.signed_min", -0.045}, // gtao.toml's estimator, a 3-tap blur
 };
 
 // The bound `check` holds `graph` to: the issue's, or the known gap's.
