@@ -38,6 +38,10 @@ struct GraphExecutor::Built {
     // frame but the first after the build.
     std::vector<std::pair<uint32_t, uint32_t>> swapped;
     uint64_t frames_recorded = 0;
+    // Per pass that binds one: the pass and its slots set up against the swapped images (null for the
+    // others), recorded on every other frame.
+    std::vector<std::unique_ptr<Pass>> swapped_passes;
+    std::vector<std::vector<BoundImage>> swapped_slots;
 };
 
 void PassFactories::set(const char* type_name, PassFactory factory) {
@@ -406,41 +410,59 @@ bool GraphExecutor::realize(Built& b, std::string* error, const GpuScene* scene)
     // Passes, with a Frame buffer per camera they may draw from.
     add_frame_buffers(uint32_t(plan.cameras.size()) + 1);
     b.slots.resize(plan.passes.size());
+    b.swapped_slots.resize(plan.passes.size());
+    b.swapped_passes.resize(plan.passes.size());
     for (size_t i = 0; i < plan.passes.size(); ++i) {
         const graph::PlanPass& p = plan.passes[i];
+        bool binds_pair = false;
         for (const graph::PlanSlot& s : p.slots) {
             BoundImage bi;
             if (s.resource != kNone) {
                 const graph::PlanResource& pr = plan.resources[s.resource];
                 bi = {b.current[s.resource].image, b.current[s.resource].view, pr.format, pr.extent,
                       s.layout};
-                // A two-image history's view changes every frame: passes take it as they take an
-                // imported image's, per frame (SlotSets).
-                if (pr.history_pair != kNone) bi.image = VK_NULL_HANDLE, bi.view = VK_NULL_HANDLE;
+                binds_pair = binds_pair || pr.history_pair != kNone;
             }
             b.slots[i].push_back(bi);
         }
-        std::unique_ptr<Pass> pass = factory(b.registry, p.type)();
-        SetupContext ctx{vk_,
-                         shaders_,
-                         plan,
-                         p,
-                         b.registry.type(p.type),
-                         b.slots[i],
-                         linear_.sampler(),
-                         nearest_.sampler(),
-                         scene,
-                         desc_.frames_in_flight,
-                         std::span(frame_buffer_handles_).subspan(size_t(p.camera) * desc_.frames_in_flight,
-                                                                  desc_.frames_in_flight),
-                         frame_buffer_handles_};
-        std::string pass_error;
-        if (!pass->setup(ctx, &pass_error)) {
-            if (error)
-                *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
-            return false;
+        // A pass that binds a two-image history is set up twice: against the images as they are now
+        // and as they are after a swap. record() uses the one that matches the frame, so every pass
+        // type's descriptor sets (those written once at setup too) see the right image.
+        if (binds_pair) {
+            b.swapped_slots[i] = b.slots[i];
+            for (size_t k = 0; k < p.slots.size(); ++k) {
+                const uint32_t r = p.slots[k].resource;
+                if (r == kNone || plan.resources[r].history_pair == kNone) continue;
+                const ImportedImage& other = b.current[plan.resources[r].history_pair];
+                b.swapped_slots[i][k].image = other.image, b.swapped_slots[i][k].view = other.view;
+            }
         }
-        b.passes.push_back(std::move(pass));
+        for (int swapped = 0; swapped < (binds_pair ? 2 : 1); ++swapped) {
+            std::unique_ptr<Pass> pass = factory(b.registry, p.type)();
+            SetupContext ctx{vk_,
+                             shaders_,
+                             plan,
+                             p,
+                             b.registry.type(p.type),
+                             swapped ? b.swapped_slots[i] : b.slots[i],
+                             linear_.sampler(),
+                             nearest_.sampler(),
+                             scene,
+                             desc_.frames_in_flight,
+                             std::span(frame_buffer_handles_)
+                                 .subspan(size_t(p.camera) * desc_.frames_in_flight, desc_.frames_in_flight),
+                             frame_buffer_handles_};
+            std::string pass_error;
+            if (!pass->setup(ctx, &pass_error)) {
+                if (error)
+                    *error += "pass '" + p.name + "': " + pass_error + (pass_error.ends_with('\n') ? "" : "\n");
+                return false;
+            }
+            if (swapped)
+                b.swapped_passes[i] = std::move(pass);
+            else
+                b.passes.push_back(std::move(pass));
+        }
     }
     b.timer = std::make_unique<vk::GpuTimer>(
         vk_, static_cast<uint32_t>(std::max<size_t>(1, plan.passes.size())), desc_.frames_in_flight);
@@ -458,6 +480,7 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
             std::swap(b.images[now], b.images[previous]);
             std::swap(b.current[now], b.current[previous]);
         }
+    const bool odd = (b.frames_recorded - 1) % 2 == 1; // the images are swapped from the build's
     if (frame) *static_cast<FrameData*>(frame_buffers_[frame_slot].mapped()) = *frame;
     for (size_t c = 0; c < cameras.size() && c < plan.cameras.size(); ++c)
         *static_cast<FrameData*>(frame_buffers_[(c + 1) * desc_.frames_in_flight + frame_slot].mapped()) = cameras[c];
@@ -473,7 +496,8 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
 
     for (uint32_t i = 0; i < plan.passes.size(); ++i) {
         const graph::PlanPass& p = plan.passes[i];
-        std::vector<BoundImage>& slots = b.slots[i];
+        Pass& pass = odd && b.swapped_passes[i] ? *b.swapped_passes[i] : *b.passes[i];
+        std::vector<BoundImage>& slots = odd && b.swapped_passes[i] ? b.swapped_slots[i] : b.slots[i];
         for (size_t s = 0; s < p.slots.size(); ++s) {
             if (p.slots[s].resource == kNone) continue;
             slots[s].image = b.current[p.slots[s].resource].image;
@@ -497,10 +521,10 @@ void GraphExecutor::record(VkCommandBuffer cmd, uint32_t frame_slot, const Frame
             const VkRect2D scissor{{0, 0}, p.extent};
             vkCmdSetViewport(cmd, 0, 1, &viewport);
             vkCmdSetScissor(cmd, 0, 1, &scissor);
-            b.passes[i]->record(ctx);
+            pass.record(ctx);
             vkCmdEndRendering(cmd);
         } else {
-            b.passes[i]->record(ctx);
+            pass.record(ctx);
         }
         b.timer->end(cmd, i);
         vk_.end_label(cmd);

@@ -136,7 +136,7 @@ void main() {
                 if (any(lessThan(sp, vec2(0.0))) || any(greaterThanEqual(sp, vec2(full)))) continue;
                 const ivec2 st = ivec2(sp);
                 const float sd = texelFetch(depth, st, 0).r;
-                if (!(sd > 0.0)) continue;
+                if (!(sd > 0.0) || !is_finite(sd)) continue;
                 const vec2 suv = (vec2(st) + 0.5) / vec2(full);
                 const vec3 delta = view_position(suv, sd, frame.proj_scale) - p;
                 const float len2 = dot(delta, delta);

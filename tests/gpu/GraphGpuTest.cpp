@@ -60,11 +60,14 @@ TEST_F(GraphGpuTest, HistoryStartsAsItsClearValueOnCreationAndRebuild) {
 
 // A two-image history read and written by one pass, with no copy: every frame sees the last one's
 // result, through frames in flight (alternating frame slots) and a rebuild (which starts the count
-// over from the clear value). Each frame is its own submission, as the game's are.
+// over from the clear value). Each frame is its own submission, as the game's are. Shown by a
+// shader-declared pass (descriptor sets per view) and by the built-in `view` pass (a set written once
+// at setup).
 TEST_F(GraphGpuTest, ATwoImageHistoryCountsFramesWithoutACopyPass) {
-    const graph::GraphDesc desc = parse(std::string(SHROUD_GPU_TEST_DATA) + "/history2.toml");
     const VkExtent2D e{40, 24};
-    for (int build = 0; build < 2; ++build) {
+    for (int build = 0; build < 4; ++build) {
+        const graph::GraphDesc desc =
+            parse(std::string(SHROUD_GPU_TEST_DATA) + (build < 2 ? "/history2.toml" : "/history2_view.toml"));
         std::vector<uint8_t> img = render(desc, e, "shown"); // frame 0: last frame is the clear value
         const graph::CompiledGraph& plan = executor_->plan();
         ASSERT_EQ(plan.passes.size(), 2u) << "no copy pass";

@@ -40,7 +40,7 @@ bool score_path(AoHarness& h, const PathOptions& o, const scene::Camera& camera,
             reference::compute_metrics(ao.v, ao.width, ao.height, fr.ref, g.linear_depth, g.width, g.height);
         if (f == 0) out.first_rmse = m.rmse;
         if (f >= o.converged_from) converged.push_back(m.rmse);
-        const bool scored = f >= o.converged_from;
+        const bool scored = f >= o.converged_from && !frames.empty();
         for (size_t i = 0; scored && i < fr.depth.size(); ++i) {
             const float d = fr.depth[i];
             if (!(d > 0.0f)) continue;

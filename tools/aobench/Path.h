@@ -2,6 +2,7 @@
 // frames (an orbit about its target) from a reset of the graph's histories, and each frame is scored
 // against its own reference. What it measures is what time does to an AO graph (docs/AOBENCH.md,
 // "Along a path"):
+// Flicker and ghosting are taken over the same frames as the converged RMSE.
 //   - converged RMSE: the RMS of the frames' RMSE from `converged_from` on;
 //   - flicker: the RMS, over pixels that show the same surface in two consecutive frames (linear depth
 //     within 2%), of the AO's change from one frame to the next minus the reference's own change;

@@ -147,13 +147,15 @@ void add_options(CLI::App& app, Options& o) {
         ->needs(inspect);
     add_whole_number(app, "--path", o.path,
                      "with --inspect: move every camera along an orbit of N frames about its target, from "
-                     "a reset, each frame scored against its own reference: converged RMSE (frames 8 on), "
+                     "a reset, each frame scored against its own reference: converged RMSE (from frame "
+                     "8, or N / 2 when that is sooner), "
                      "flicker and ghosting (docs/AOBENCH.md, \"Along a path\")",
                      2, 1000)
         ->needs(inspect);
     app.add_option("--path-degrees", o.path_degrees, "with --path: the orbit's step per frame, degrees")
         ->check(CLI::Range(-10.0, 10.0))
-        ->capture_default_str();
+        ->capture_default_str()
+        ->needs("--path");
     app.add_option("--guard", o.guard,
                    "with --inspect: also render every camera with a field of view this many times as wide "
                    "over as many more pixels, and score the screen's part of its AO: what a guard band "
@@ -279,7 +281,7 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
     std::printf("%-22s %9s %9s %9s %9s %7s\n", "camera", "first", "converged", "flicker", "ghosting", "ghost%");
     struct Sum {
         double conv = 0, flick = 0, ghost = 0;
-        uint32_t n = 0, ghost_n = 0;
+        uint32_t n = 0, flick_n = 0, ghost_n = 0;
     };
     std::array<Sum, 4> sums{}; // per distance class, then all
     for (const NamedCamera& c : cams) {
@@ -293,14 +295,15 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
                     sc.flicker, sc.ghosting, 100.0 * sc.ghost_share);
         std::fflush(stdout);
         for (Sum* s : {&sums[size_t(c.distance)], &sums[3]}) {
-            s->conv += sc.converged_rmse * sc.converged_rmse, s->flick += sc.flicker * sc.flicker, ++s->n;
+            s->conv += sc.converged_rmse * sc.converged_rmse, ++s->n;
+            if (!std::isnan(sc.flicker)) s->flick += sc.flicker * sc.flicker, ++s->flick_n;
             if (!std::isnan(sc.ghosting)) s->ghost += sc.ghosting * sc.ghosting, ++s->ghost_n;
         }
     }
     const auto line = [](const char* what, const Sum& s) {
         if (!s.n) return;
         std::printf("%s: converged RMSE %.4f, flicker %.4f, ghosting %.4f (RMS over %u views)\n", what,
-                    std::sqrt(s.conv / s.n), std::sqrt(s.flick / s.n),
+                    std::sqrt(s.conv / s.n), s.flick_n ? std::sqrt(s.flick / s.flick_n) : NAN,
                     s.ghost_n ? std::sqrt(s.ghost / s.ghost_n) : NAN, s.n);
     };
     line("all", sums[3]);
@@ -327,6 +330,9 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         return 1;
     }
     if (o.path > 0) return inspect_path(h, o, cams, graph, rp, cache);
+    bool has_history = false;
+    for (const graph::PlanResource& r : h.renderer().executor().plan().resources)
+        has_history = has_history || r.import == graph::ImportKind::history;
     const int name_width = int(std::max<size_t>(
         12, std::max_element(cams.begin(), cams.end(), [](const NamedCamera& a, const NamedCamera& b) {
                 return a.name.size() < b.name.size();
@@ -339,8 +345,9 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
     for (size_t c = 0; c < cams.size(); ++c) {
         Image ao, raw;
         bool rendered = h.use_scene(cams[c].scene, &error);
-        // Every camera from a reset: loading the graph again starts its histories over.
-        if (rendered && o.accumulate > 1 && c > 0) rendered = h.load(graph, o.overrides, keep, &error);
+        // Every camera from a reset: loading the graph again starts its histories over (a graph with
+        // none does not need it).
+        if (rendered && c > 0 && has_history) rendered = h.load(graph, o.overrides, keep, &error);
         for (uint32_t f = 0; rendered && f < o.accumulate; ++f) rendered = h.render(cams[c].camera, &error);
         if (!rendered || !h.read_ao(o.inspect_ao, ao, &error) || !h.read_ao(o.inspect_raw, raw, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s\n", error.c_str());

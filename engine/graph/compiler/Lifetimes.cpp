@@ -89,7 +89,9 @@ Lifetimes lifetimes_and_aliasing(const GraphDesc& desc, const ResolvedGraph& g, 
     // reads use (a two-image history only read, or only written, keeps one image).
     std::vector<uint32_t> previous_index(desc.resources.size(), kNone);
     for (uint32_t r = 0; r < desc.resources.size(); ++r) {
-        if (plan_index[r] == kNone || desc.resources[r].images != 2) continue;
+        if (plan_index[r] == kNone || desc.resources[r].images != 2 ||
+            desc.resources[r].import != ImportKind::history)
+            continue;
         bool reads = false, writes = false;
         for (const PlanPass& pp : out.passes)
             for (const PlanSlot& s : pp.slots)

@@ -467,7 +467,8 @@ struct Resolver {
                 const bool wa = access_writes(uses[a].access), wb = access_writes(uses[b].access);
                 // A two-image history's readers and writers use different images: last frame's and this
                 // one's.
-                const bool two_images = desc.resources[uses[a].resource].images == 2 && wa != wb;
+                const ResourceDesc& rd = desc.resources[uses[a].resource];
+                const bool two_images = rd.images == 2 && rd.import == ImportKind::history && wa != wb;
                 const bool compatible =
                     two_images ||
                     (!wa && !wb &&
