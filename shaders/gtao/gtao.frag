@@ -16,6 +16,7 @@
 #include "shared/frame.glsl"
 #include "shared/gbuffer.glsl"
 #include "shared/ao_packing.glsl"
+#include "shared/gtao_slice.glsl"
 
 layout(set = 0, binding = 1) uniform sampler2D depth;   // linear view depth, full size; 0 = sky
 layout(set = 0, binding = 2) uniform sampler2D normals; // octahedral view-space normals, full size
@@ -43,12 +44,7 @@ layout(push_constant) uniform Params {
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 ao;
 
-const float kPi = 3.14159265358979;
 
-// Interleaved gradient noise (Jimenez 2014): a per-pixel rotation that the bilateral blur averages out.
-float ign(vec2 p) {
-    return fract(52.9829189 * fract(dot(p, vec2(0.06711056, 0.00583715))));
-}
 
 float fast_acos(float x) {
     return acos(clamp(x, -1.0, 1.0));
@@ -84,16 +80,10 @@ void main() {
     float visibility = 0.0, open = 0.0;
     for (int i = 0; i < slices; ++i) {
         const float phi = (float(i) + jitter_slice) * kPi / float(slices);
-        const vec2 omega = vec2(cos(phi), sin(phi)); // screen direction, pixels
-        const vec3 dir = normalize(vec3(omega * px_to_view, 0.0));
-        // The slice plane holds v and dir; project the normal into it.
-        const vec3 ortho = dir - dot(dir, v) * v;
-        const vec3 axis = normalize(cross(ortho, v));
-        const vec3 pn = n - axis * dot(n, axis);
-        const float pn_len = length(pn);
-        if (!(pn_len > 1e-6)) continue;
-        const float cos_n = clamp(dot(pn, v) / pn_len, -1.0, 1.0);
-        const float angle_n = (dot(ortho, pn) < 0.0 ? -1.0 : 1.0) * fast_acos(cos_n);
+        Slice slice;
+        if (!gtao_slice(phi, n, v, px_to_view, slice)) continue;
+        const vec2 omega = slice.omega; // screen direction, pixels
+        const float pn_len = slice.pn_len, cos_n = slice.cos_n, angle_n = slice.angle_n;
         // Horizons start at the tangent plane (no occlusion) on each side: + along omega, - against it.
         const float low_pos = cos(angle_n + 0.5 * kPi), low_neg = cos(angle_n - 0.5 * kPi);
         float h_pos = low_pos, h_neg = low_neg;

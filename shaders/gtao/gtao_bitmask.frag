@@ -21,6 +21,7 @@
 #include "shared/frame.glsl"
 #include "shared/gbuffer.glsl"
 #include "shared/ao_packing.glsl"
+#include "shared/gtao_slice.glsl"
 
 layout(set = 0, binding = 1) uniform sampler2D depth;      // linear view depth, full size; 0 = sky
 layout(set = 0, binding = 2) uniform sampler2D normals;    // octahedral view-space normals, full size
@@ -40,12 +41,7 @@ layout(push_constant) uniform Params {
 layout(location = 0) in vec2 in_uv;
 layout(location = 0) out vec4 ao;
 
-const float kPi = 3.14159265358979;
 const float kSectors = 32.0;
-
-float ign(vec2 p) {
-    return fract(52.9829189 * fract(dot(p, vec2(0.06711056, 0.00583715))));
-}
 
 // acos to about 1e-4 radians with one square root (Lagarde; XeGTAO's fast acos): a sector is 1/32 of a
 // slice, and the library acos cost llvmpipe as much as the rest of a sample.
@@ -110,15 +106,10 @@ void main() {
     float visible = 0.0, open = 0.0;
     for (int i = 0; i < slices; ++i) {
         const float phi = (float(i) + jitter_slice) * kPi / float(slices);
-        const vec2 omega = vec2(cos(phi), sin(phi));
-        const vec3 dir = normalize(vec3(omega * px_to_view, 0.0));
-        const vec3 ortho = dir - dot(dir, v) * v;
-        const vec3 axis = normalize(cross(ortho, v));
-        const vec3 pn = n - axis * dot(n, axis);
-        const float pn_len = length(pn);
-        if (!(pn_len > 1e-6)) continue;
-        const float cos_n = clamp(dot(pn, v) / pn_len, -1.0, 1.0);
-        const float angle_n = (dot(ortho, pn) < 0.0 ? -1.0 : 1.0) * acos(cos_n);
+        Slice slice;
+        if (!gtao_slice(phi, n, v, px_to_view, slice)) continue;
+        const vec2 omega = slice.omega;
+        const float pn_len = slice.pn_len, cos_n = slice.cos_n, angle_n = slice.angle_n;
         const float sin_n = sin(angle_n);
         // Measures from the lower hemisphere edge: the edge to the view vector, and the whole slice.
         const float lower = slice_measure(angle_n - 0.5 * kPi, angle_n, cos_n, sin_n);

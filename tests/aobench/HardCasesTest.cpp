@@ -27,6 +27,13 @@ const std::string kGraphs = std::string(SHROUD_SOURCE_DIR) + "/assets/graphs/";
 const std::vector<std::string> kSc2Outputs = {"linear_depth", "normals", "ao_raw", "ao_x", "ao", "lit"};
 const std::vector<std::string> kHemiOutputs = {"linear_depth", "normals", "ao_raw", "ao", "lit"};
 
+// The mean absolute difference of two images of one size: how much an AO changes from frame to frame.
+double mean_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
+    double sum = 0;
+    for (size_t i = 0; i < a.size(); ++i) sum += std::abs(double(a[i]) - double(b[i]));
+    return sum / double(a.size());
+}
+
 class AoHardCases : public test_support::ValidatedGpuTest {
   protected:
     static void SetUpTestSuite() { create_context("shroud_aobench_tests"); }
@@ -366,11 +373,6 @@ TEST_F(AoHardCases, TemporalNoiseConvergesOverFrames) {
         }
         return out;
     };
-    const auto mean_abs_diff = [](const std::vector<float>& a, const std::vector<float>& b) {
-        double sum = 0;
-        for (size_t i = 0; i < a.size(); ++i) sum += std::abs(double(a[i]) - double(b[i]));
-        return sum / double(a.size());
-    };
     const auto average = [](const std::vector<Image>& f, size_t from, size_t to) {
         std::vector<float> avg(f[from].v.size(), 0.0f);
         for (size_t k = from; k < to; ++k)
@@ -383,8 +385,8 @@ TEST_F(AoHardCases, TemporalNoiseConvergesOverFrames) {
     const std::vector<Image> moving = frames(true, 16);
     const reference::GBuffer g = gbuffer();
     const std::vector<float> ref = reference_ao(s, g);
-    const double single = mean_abs_diff(moving[0].v, moving[1].v);
-    const double halves = mean_abs_diff(average(moving, 0, 8), average(moving, 8, 16));
+    const double single = mean_abs_difference(moving[0].v, moving[1].v);
+    const double halves = mean_abs_difference(average(moving, 0, 8), average(moving, 8, 16));
     const std::vector<float> all = average(moving, 0, 16);
     const Image& raw = moving[0];
     const reference::AoMetrics one =
@@ -440,11 +442,7 @@ TEST_F(AoHardCases, TemporalAoAccumulatesWhereTheSurfaceStaysAndStartsOverWhereI
     const auto [full, total] = geometry_texels(frames, packed, 8.0f);
     std::printf("[aobench] temporal AO standing still: %u of %u texels at 8 frames\n", full, total);
     EXPECT_GE(full, total * 99 / 100) << "standing still, the count reaches max_frames (8)";
-    const auto change = [](const Image& a, const Image& b) {
-        double sum = 0;
-        for (size_t i = 0; i < a.v.size(); ++i) sum += std::abs(double(a.v[i]) - double(b.v[i]));
-        return sum / double(a.v.size());
-    };
+    const auto change = [](const Image& a, const Image& b) { return mean_abs_difference(a.v, b.v); };
     const double raw_change = change(raw[8], raw[9]), acc_change = change(acc[8], acc[9]);
     const reference::GBuffer g = gbuffer();
     const std::vector<float> ref = reference_ao(s, g);
@@ -507,11 +505,7 @@ TEST_F(AoHardCases, TemporalGtaoTurnsItsSlicesAndAccumulates) {
         }
         raw.push_back(read("gtao_raw")), acc.push_back(read("ao_acc"));
     }
-    const auto change = [](const Image& a, const Image& b) {
-        double sum = 0;
-        for (size_t i = 0; i < a.v.size(); ++i) sum += std::abs(double(a.v[i]) - double(b.v[i]));
-        return sum / double(a.v.size());
-    };
+    const auto change = [](const Image& a, const Image& b) { return mean_abs_difference(a.v, b.v); };
     const Image frames = read("ao_frames");
     float most = 0;
     for (float f : frames.v) most = std::max(most, f);

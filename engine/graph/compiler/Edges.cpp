@@ -43,17 +43,13 @@ struct EdgeBuilder {
             const bool two_images = history && desc.resources[r].images == 2;
             for (uint32_t k = g.use_begin[r]; k < g.use_begin[r + 1]; ++k) {
                 const Use& u = g.uses[g.uses_by_resource[k]];
-                if (access_writes(u.access)) continue;
-                // Last frame's image of a two-image history: no order against this frame's writers, and
-                // the pass that writes this frame's image may read it.
-                if (two_images) {
-                    if (writers.empty()) e.unwritten_reads.push_back(g.uses_by_resource[k]);
-                    continue;
-                }
-                if (pass_writes(u.pass, r)) continue;
+                // The pass that writes a two-image history's image for this frame may read last frame's.
+                if (access_writes(u.access) || (!two_images && pass_writes(u.pass, r))) continue;
                 // A history nothing writes would hold its first-frame clear for ever: an error too.
                 if (writers.empty() && (desc.resources[r].import == ImportKind::none || history))
                     e.unwritten_reads.push_back(g.uses_by_resource[k]);
+                // Last frame's image of a two-image history: no order against this frame's writers.
+                if (two_images) continue;
                 for (uint32_t w : writers) edges.emplace_back(history ? u.pass : w, history ? w : u.pass);
             }
         }
