@@ -516,6 +516,17 @@ TEST_F(AoHardCases, TemporalGtaoTurnsItsSlicesAndAccumulates) {
     EXPECT_EQ(most, 8.0f);
 }
 
+// A path of `frames` frames, scored from converged_from on, against 64-ray references of radius 0.6.
+aobench::PathOptions box_path(uint32_t frames, uint32_t converged_from) {
+    aobench::PathOptions o;
+    o.frames = frames;
+    o.converged_from = converged_from;
+    o.cache = SHROUD_AOBENCH_CACHE;
+    o.reference.rays = 64;
+    o.reference.radius = 0.6f;
+    return o;
+}
+
 // The path mode's measures (tools/aobench/Path.h) on a box on a plane: standing still, sc2.toml (its
 // noise fixed) renders the same frame every time, so it neither flickers nor ghosts; orbiting, the
 // box's edges uncover ground (ghosting pixels) and the AO changes with the reference (flicker above 0
@@ -524,12 +535,7 @@ TEST_F(AoHardCases, TemporalGtaoTurnsItsSlicesAndAccumulates) {
 TEST_F(AoHardCases, PathModeMeasuresFlickerAndGhosting) {
     const scene::SceneData s = scene::box_on_plane_scene();
     ASSERT_TRUE(render(s, "sc2.toml", {160, 90}, {"linear_depth", "normals", "ao"}));
-    aobench::PathOptions o;
-    o.frames = 10;
-    o.converged_from = 5;
-    o.cache = SHROUD_AOBENCH_CACHE;
-    o.reference.rays = 64;
-    o.reference.radius = 0.6f;
+    aobench::PathOptions o = box_path(10, 5);
     const auto score = [&](const char* graph, double degrees) {
         o.graph = kGraphs + graph;
         o.degrees = degrees;
@@ -554,6 +560,44 @@ TEST_F(AoHardCases, PathModeMeasuresFlickerAndGhosting) {
     const aobench::PathScore temporal = score("sc2_temporal.toml", 0.0);
     EXPECT_GT(temporal.flicker, 0.0) << "its samples turn every frame";
     EXPECT_LT(temporal.flicker, 0.01) << "accumulated, the AO stays put";
+}
+
+// Moving objects along a path (PathOptions::motions): the camera stands still and the box slides along
+// the ground. The renderer draws it where it is each frame and the reference is traced there, so
+// sc2.toml's AO follows the reference (flicker above 0 but far under the AO's range) and the ground
+// it uncovers is scored as ghosting; the scene is put back as it was. sc2_temporal.toml finds the
+// box's own motion (motion_tiles.frag) and starts the history over within the AO radius of it, so its
+// converged error stays near the single-frame graph's: without that, the ground the box leaves keeps
+// its occlusion for frames (converged 0.045 against 0.020, a trail behind the box).
+TEST_F(AoHardCases, PathModeMovesObjects) {
+    const scene::SceneData s = scene::box_on_plane_scene();
+    ASSERT_TRUE(render(s, "sc2.toml", {160, 90}, {"linear_depth", "normals", "ao"}));
+    aobench::PathOptions o = box_path(12, 6);
+    o.degrees = 0.0;
+    o.motions = {{{1}, {0.04, 0.0, 0.02}, 1.0}}; // the box: instance 1, after the ground
+    const std::vector<scene::Instance> before = h_->scene().instances;
+    const auto score = [&](const char* graph) {
+        o.graph = kGraphs + graph;
+        aobench::PathScore sc;
+        std::string error;
+        EXPECT_TRUE(aobench::score_path(*h_, o, s.camera, sc, &error)) << error;
+        std::printf("[aobench] path %s, the box moving: first %.4f, converged %.4f, flicker %.4f, "
+                    "ghosting %.4f over %.2f%% of the pixels\n",
+                    graph, sc.first_rmse, sc.converged_rmse, sc.flicker, sc.ghosting, 100.0 * sc.ghost_share);
+        return sc;
+    };
+    const aobench::PathScore single = score("sc2.toml");
+    ASSERT_EQ(h_->scene().instances.size(), before.size());
+    for (size_t i = 0; i < before.size(); ++i)
+        EXPECT_EQ(h_->scene().instances[i].model, before[i].model) << "instance " << i << " put back";
+    EXPECT_GT(single.ghost_share, 0.0) << "the sliding box uncovers ground";
+    EXPECT_TRUE(std::isfinite(single.ghosting));
+    EXPECT_GT(single.flicker, 0.0);
+    EXPECT_LT(single.flicker, 0.1);
+    const aobench::PathScore temporal = score("sc2_temporal.toml");
+    EXPECT_GT(temporal.ghost_share, 0.0);
+    EXPECT_LT(temporal.converged_rmse, 1.2 * single.converged_rmse);
+    EXPECT_LT(temporal.ghosting, 1.5 * single.ghosting) << "what the box uncovers has one frame of samples";
 }
 
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel

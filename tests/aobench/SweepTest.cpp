@@ -2,6 +2,7 @@
 // Pareto front is "no other row is both no slower and no worse, and better in one".
 #include "tools/aobench/Sweep.h"
 #include "tools/aobench/AoHarness.h"
+#include "tools/aobench/Path.h"
 
 #include "engine/graph/CompiledGraph.h"
 #include "engine/graph/GraphCompiler.h"
@@ -9,6 +10,8 @@
 #include "engine/graph/PassRegistry.h"
 
 #include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
 
 #include <cmath>
 
@@ -129,6 +132,34 @@ TEST(Sweep, NonFiniteAoReachesTheCount) {
     EXPECT_FLOAT_EQ(packed.v[0], 0.25f);
     EXPECT_TRUE(std::isnan(packed.v[1]));
     EXPECT_FALSE(std::isfinite(packed.v[2]));
+}
+
+// A path's moving objects (Motion): a group is carried f steps along and wheeled f turns about the
+// mean of its origins; what no motion names keeps its matrix; frame 0 is the scene as built.
+TEST(PathMotion, GroupsMoveAndWheelAboutTheirCentre) {
+    std::vector<scene::Instance> still(4);
+    still[0].model = glm::translate(glm::mat4(1.0f), {100000.0f, 0.0f, 0.0f}); // not moved
+    still[1].model = glm::translate(glm::mat4(1.0f), {1.0f, 0.0f, 0.0f});
+    still[2].model = glm::translate(glm::mat4(1.0f), {3.0f, 0.0f, 0.0f});
+    still[3].model = glm::scale(glm::translate(glm::mat4(1.0f), {0.0f, 0.0f, 5.0f}), glm::vec3(2.0f));
+    const std::vector<Motion> motions = {{{1, 2}, {0.0, 0.0, 0.0}, 90.0}, // wheel about (2, 0, 0)
+                                         {{3}, {0.5, 0.0, -0.25}, 0.0}};
+    std::vector<scene::Instance> out;
+    ASSERT_TRUE(move_instances(still, motions, 0, out));
+    for (size_t i = 0; i < still.size(); ++i) EXPECT_EQ(out[i].model, still[i].model) << i;
+    ASSERT_TRUE(move_instances(still, motions, 1, out));
+    EXPECT_EQ(out[0].model, still[0].model);
+    // A quarter turn about +Y takes +X to -Z: the pair now lies along Z through its centre.
+    EXPECT_NEAR(out[1].model[3].x, 2.0f, 1e-6f);
+    EXPECT_NEAR(out[1].model[3].z, 1.0f, 1e-6f);
+    EXPECT_NEAR(out[2].model[3].z, -1.0f, 1e-6f);
+    EXPECT_NEAR(out[1].model[0].z, -1.0f, 1e-6f) << "the instance turns with its group";
+    ASSERT_TRUE(move_instances(still, motions, 4, out));
+    EXPECT_NEAR(out[3].model[3].x, 2.0f, 1e-6f);
+    EXPECT_NEAR(out[3].model[3].z, 4.0f, 1e-6f);
+    EXPECT_NEAR(out[3].model[0].x, 2.0f, 1e-6f) << "its scale stays";
+    EXPECT_NEAR(out[1].model[3].x, 1.0f, 1e-5f) << "four quarter turns: back where it started";
+    EXPECT_FALSE(move_instances(still, {{{4}, {1.0, 0.0, 0.0}, 0.0}}, 1, out)) << "no instance 4";
 }
 
 } // namespace

@@ -15,10 +15,38 @@ scene::Camera orbit(const scene::Camera& camera, double degrees) {
     return c;
 }
 
+bool move_instances(const std::vector<scene::Instance>& still, const std::vector<Motion>& motions,
+                    uint32_t frame, std::vector<scene::Instance>& out) {
+    out = still;
+    for (const Motion& m : motions) {
+        glm::dvec3 centre{0.0};
+        for (uint32_t i : m.instances) {
+            if (i >= still.size()) return false;
+            centre += glm::dvec3(glm::dmat4(still[i].model)[3]);
+        }
+        if (m.instances.empty()) continue;
+        centre /= double(m.instances.size());
+        const double f = double(frame);
+        const glm::dmat4 move =
+            glm::translate(glm::dmat4(1.0), centre + f * m.step) *
+            glm::rotate(glm::dmat4(1.0), glm::radians(f * m.turn_degrees), glm::dvec3(0.0, 1.0, 0.0)) *
+            glm::translate(glm::dmat4(1.0), -centre);
+        for (uint32_t i : m.instances) out[i].model = glm::mat4(move * glm::dmat4(still[i].model));
+    }
+    return true;
+}
+
 bool score_path(AoHarness& h, const PathOptions& o, const scene::Camera& camera, PathScore& out,
                 std::string* error) {
     // Loading the graph again starts its histories over.
     if (!h.load(o.graph, o.overrides, {"linear_depth", "normals", o.ao}, error)) return false;
+    std::vector<scene::Instance>& instances = h.renderer().mutable_scene()->instances;
+    // The instances as the scene holds them, put back however this returns.
+    struct Restore {
+        std::vector<scene::Instance>& instances;
+        std::vector<scene::Instance> still;
+        ~Restore() { instances = std::move(still); }
+    } restore{instances, instances};
     struct Frame {
         std::vector<float> ao, ref, depth; // full size
     };
@@ -28,6 +56,10 @@ bool score_path(AoHarness& h, const PathOptions& o, const scene::Camera& camera,
     uint64_t flicker_n = 0, ghost_n = 0, geometry_n = 0;
     for (uint32_t f = 0; f < o.frames; ++f) {
         const scene::Camera cam = orbit(camera, o.degrees * double(f));
+        if (!o.motions.empty() && !move_instances(restore.still, o.motions, f, instances)) {
+            if (error) *error = "a motion names an instance the scene does not have";
+            return false;
+        }
         Image ao;
         reference::GBuffer g;
         if (!h.render(cam, error) || !h.read_ao(o.ao, ao, error) || !h.gbuffer(g, error)) return false;

@@ -8,7 +8,9 @@
 //     within 2%), of the AO's change from one frame to the next minus the reference's own change;
 //   - ghosting: the RMSE over pixels disoccluded in the last 4 frames (their depth 10% or more away
 //     from what the same pixel showed in one of those frames, or sky there).
-// The scenes stand still; only the camera moves.
+// Objects move too where the options name a Motion (the suite's units, a table, a panel: SuiteScene::
+// motions): every frame the renderer's scene holds them where they are on that frame, so the
+// G-buffer's motion vectors follow them and the frame's reference is traced against them.
 #pragma once
 
 #include "engine/reference/ReferenceAo.h"
@@ -29,6 +31,7 @@ struct PathOptions {
     std::string ao = "ao";        // the AO resource scored
     std::string cache;            // the reference cache
     reference::ReferenceParams reference;
+    std::vector<Motion> motions; // what moves besides the camera (indices into the scene's instances)
 };
 
 struct PathScore {
@@ -42,7 +45,14 @@ struct PathScore {
 // The camera `camera` turned about its target by `degrees` (about world up).
 scene::Camera orbit(const scene::Camera& camera, double degrees);
 
+// `still` (the instances at frame 0) with every Motion applied `frame` times, into `out` (resized to
+// still's size; instances no motion names are copied). False when a motion names an instance that
+// does not exist.
+bool move_instances(const std::vector<scene::Instance>& still, const std::vector<Motion>& motions,
+                    uint32_t frame, std::vector<scene::Instance>& out);
+
 // Scores one camera's path. The harness holds the camera's scene; the graph is loaded again first.
+// The scene's instances are moved by o.motions frame by frame and put back as they were on return.
 bool score_path(AoHarness& h, const PathOptions& o, const scene::Camera& camera, PathScore& out,
                 std::string* error);
 

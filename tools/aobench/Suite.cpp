@@ -8,6 +8,7 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 
@@ -200,8 +201,10 @@ scene::SceneData layers_scene() {
     return s;
 }
 
-// The game's three unit models in tight clusters of 25, 9 and 12 on the ground.
-bool units_scene(const std::string& assets, scene::SceneData& s, std::string* error) {
+// The game's three unit models in tight clusters of 25, 9 and 12 on the ground. `clusters` receives
+// each cluster's instances (marines, tanks, workers).
+bool units_scene(const std::string& assets, scene::SceneData& s, std::string* error,
+                 std::array<std::vector<uint32_t>, 3>& clusters) {
     s = ground_scene();
     const struct {
         const char* file;
@@ -211,7 +214,8 @@ bool units_scene(const std::string& assets, scene::SceneData& s, std::string* er
     } groups[] = {{"marine.gltf", {0.0f, 0.0f}, 5, 0.9f},
                   {"tank.glb", {4.5f, -1.0f}, 3, 2.2f},
                   {"worker.gltf", {-4.0f, 1.0f}, 4, 0.9f}};
-    for (const auto& g : groups) {
+    for (size_t k = 0; k < std::size(groups); ++k) {
+        const auto& g = groups[k];
         scene::SceneData model;
         if (!scene::load_gltf((std::filesystem::path(assets) / g.file).string(), model, error)) return false;
         const size_t first = s.instances.size();
@@ -226,8 +230,10 @@ bool units_scene(const std::string& assets, scene::SceneData& s, std::string* er
                                   0.0f,
                                   g.centre.y + g.spacing * (float(j) - 0.5f * float(g.side - 1)) - jitter};
                 const glm::mat4 m = trs(p, glm::radians(float(37 * (i + j))));
-                for (const scene::Instance& part : parts)
+                for (const scene::Instance& part : parts) {
+                    clusters[k].push_back(uint32_t(s.instances.size()));
                     s.instances.push_back({part.mesh, m * part.model, part.base_color});
+                }
             }
     }
     return true;
@@ -247,19 +253,29 @@ const char* distance_name(Distance d) {
     return "?";
 }
 
-bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string* error) {
+bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string* error,
+               std::array<std::vector<uint32_t>, 2>* units) {
     sim::WorldDesc desc;
     desc.assets_dir = assets_dir;
     sim::World world;
     if (!sim::World::create(desc, world, error)) return false;
     out = world.scene();
-    world.write_instances(out.instances);
+    std::vector<scene::Instance> all;
+    world.write_instances(all);
     // The reference traces each mesh whole: draw it whole too, not at the game's levels of detail (a
     // coarser level drawn under the traced surface would start every ray inside the ground).
     for (scene::Mesh& m : out.meshes) m.lods.clear();
     // Hidden selection rings are scaled to zero: leave them out of what is drawn and traced.
-    std::erase_if(out.instances,
-                  [](const scene::Instance& i) { return glm::determinant(glm::mat3(i.model)) == 0.0f; });
+    out.instances.clear();
+    if (units) (*units)[0].clear(), (*units)[1].clear();
+    const size_t first_unit = world.unit_instance_begin();
+    for (size_t i = 0; i < all.size(); ++i) {
+        if (glm::determinant(glm::mat3(all[i].model)) == 0.0f) continue;
+        const size_t u = i - first_unit;
+        if (units && i >= first_unit && u < world.units().size())
+            (*units)[world.units()[u].team == 0 ? 0 : 1].push_back(uint32_t(out.instances.size()));
+        out.instances.push_back(all[i]);
+    }
     return true;
 }
 
@@ -315,31 +331,42 @@ bool build_suite(const std::string& assets, std::vector<SuiteScene>& out, std::s
                             {D::mid, look({0.0f, 1.7f, 0.0f}, {0.0f, 0.0f, -30.0f})},
                             {D::rts, rts_view({0.0f, 0.0f, 0.0f})}}));
     }
+    // What moves along a path (Motion): units walking and wheeling, a table pushed across the room, a
+    // panel sliding in front of the others. Steps are a unit's walk at 30 frames a second.
     out.push_back(make("room", false, room_scene(),
                        {{D::close, look({-1.4f, 1.2f, 0.4f}, {-2.9f, 0.3f, -1.4f})},
                         {D::close, look({0.2f, 0.9f, 0.4f}, {-0.8f, 0.5f, -1.2f})},
                         {D::mid, look({2.2f, 2.3f, 2.6f}, {-1.0f, 0.5f, -1.5f})},
                         {D::rts, rts_view({0.0f, 0.5f, 0.0f}, 25.0f)}}));
+    out.back().motions = {{{7, 8, 9, 10, 11}, {0.02, 0.0, 0.01}, 0.5}}; // the table top and its legs
     out.push_back(make("layers", false, layers_scene(),
                        {{D::close, look({0.3f, 1.4f, 1.6f}, {-0.3f, 1.0f, 0.0f})},
                         {D::mid, look({2.5f, 2.2f, 5.5f}, {0.0f, 1.2f, -1.0f})},
                         {D::rts, rts_view({0.0f, 1.0f, -0.5f}, -20.0f)}}));
+    out.back().motions = {{{3}, {0.03, 0.0, 0.0}, 0.0}}; // the middle panel
     {
         scene::SceneData units;
-        if (!units_scene(assets, units, error)) return false;
+        std::array<std::vector<uint32_t>, 3> clusters;
+        if (!units_scene(assets, units, error, clusters)) return false;
         out.push_back(make("units", false, std::move(units),
                            {{D::close, look({1.2f, 1.1f, 2.4f}, {0.0f, 0.4f, 0.5f})},
                             {D::mid, orbit({0.0f, 0.3f, 0.0f}, 25.0f, 35.0f, 9.0f)},
                             {D::rts, rts_view({0.0f, 0.0f, 0.0f})}}));
+        out.back().motions = {{std::move(clusters[0]), {0.04, 0.0, 0.0}, 0.0},
+                              {std::move(clusters[1]), {0.0, 0.0, 0.03}, 1.0},
+                              {std::move(clusters[2]), {0.0, 0.0, -0.04}, 0.0}};
     }
     {
         scene::SceneData rts;
-        if (!rts_scene(assets, rts, error)) return false;
+        std::array<std::vector<uint32_t>, 2> teams;
+        if (!rts_scene(assets, rts, error, &teams)) return false;
         out.push_back(make("rts", false, std::move(rts),
                            {{D::close, look({-33.0f, 6.6f, 42.0f}, {-36.0f, 5.5f, 40.0f})},
                             {D::mid, orbit({-30.0f, 4.0f, 20.0f}, 60.0f, 35.0f, 10.0f)},
                             {D::rts, rts_view({-38.0f, 5.0f, 38.0f})},
                             {D::rts, rts_view({0.0f, 1.0f, 5.0f}, 30.0f)}}));
+        out.back().motions = {{std::move(teams[0]), {0.03, 0.0, -0.03}, 0.0},
+                              {std::move(teams[1]), {-0.03, 0.0, 0.03}, 0.0}};
     }
     out.push_back(make("bad_normals", false, scene::bad_normals_scene(),
                        {{D::close, look({1.2f, 0.9f, 2.6f}, {0.0f, 0.15f, 0.5f})},

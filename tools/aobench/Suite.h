@@ -7,7 +7,10 @@
 
 #include "engine/scene/Scene.h"
 
+#include <glm/glm.hpp>
+
 #include <array>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,11 +32,22 @@ struct SuiteView {
     Distance distance = Distance::mid;
 };
 
+// What moves along a path (shroud-aobench --path, Path.h): a group of instances wheeled about its
+// centre (the mean of their origins) around +Y and carried along, by the same amounts every frame.
+// Frame f shows every instance of the group as T(centre + f * step) R_y(f * turn_degrees)
+// T(-centre) times its model matrix at frame 0.
+struct Motion {
+    std::vector<uint32_t> instances; // indices into SceneData::instances
+    glm::dvec3 step{0.0};            // world units a frame
+    double turn_degrees = 0.0;       // a frame
+};
+
 struct SuiteScene {
     std::string name;
     bool train = false; // the fit renders it; otherwise it is validation only
     scene::SceneData data;
     std::vector<SuiteView> views;
+    std::vector<Motion> motions; // what moves along a path; the still views ignore it
 };
 
 // Every scene of the suite, training scenes first. `assets_dir` holds the game's models
@@ -42,6 +56,8 @@ struct SuiteScene {
 bool build_suite(const std::string& assets_dir, std::vector<SuiteScene>& out, std::string* error);
 
 // The RTS sample scene as the game starts it (sim::World, seed 1, 120 units, rings hidden).
-bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string* error);
+// `units`, when given, receives the indices of the units' instances in `out`, team 0 first, then team 1.
+bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string* error,
+               std::array<std::vector<uint32_t>, 2>* units = nullptr);
 
 } // namespace shroud::aobench

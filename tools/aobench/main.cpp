@@ -57,6 +57,7 @@ struct Options {
     uint32_t accumulate = 1;    // --inspect: frames rendered per camera, from a reset, before measuring
     uint32_t path = 0;          // --inspect --path N: every camera along an orbit of N frames (Path.h)
     double path_degrees = 0.5;  // the orbit's step per frame
+    bool path_still = false;    // --path: the suite's moving objects stand still
 };
 
 // Every flag, in the order --help lists them, each with its check.
@@ -155,6 +156,10 @@ void add_options(CLI::App& app, Options& o) {
     app.add_option("--path-degrees", o.path_degrees, "with --path: the orbit's step per frame, degrees")
         ->check(CLI::Range(-10.0, 10.0))
         ->capture_default_str()
+        ->needs("--path");
+    app.add_flag("--path-still", o.path_still,
+                 "with --path: the suite's moving objects (units, a table, a panel) stand still; only the "
+                 "camera moves")
         ->needs("--path");
     app.add_option("--guard", o.guard,
                    "with --inspect: also render every camera with a field of view this many times as wide "
@@ -264,7 +269,9 @@ void print_view_stats(const char* label, const ViewStats& v, const ViewStats* ra
 }
 
 // --inspect --path: every camera along its orbit; per camera and pooled by distance class.
-int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams, const std::string& graph,
+// The suite's scenes move what their motions name (none with --path-still or outside the suite).
+int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
+                 const std::vector<SuiteScene>& suite, const std::string& graph,
                  const reference::ReferenceParams& rp, const std::string& cache) {
     PathOptions po;
     po.frames = o.path;
@@ -276,8 +283,11 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
     po.cache = cache;
     po.reference = rp;
     po.reference.progress = false;
-    std::printf("%u frames a camera, %.2f degrees a frame about its target; converged from frame %u\n",
-                po.frames, po.degrees, po.converged_from);
+    const bool moving = !o.path_still && std::any_of(suite.begin(), suite.end(),
+                                                     [](const SuiteScene& s) { return !s.motions.empty(); });
+    std::printf("%u frames a camera, %.2f degrees a frame about its target; converged from frame %u; %s\n",
+                po.frames, po.degrees, po.converged_from,
+                moving ? "the suite's units, table and panel move" : "the scenes stand still");
     std::printf("%-22s %9s %9s %9s %9s %7s\n", "camera", "first", "converged", "flicker", "ghosting", "ghost%");
     struct Sum {
         double conv = 0, flick = 0, ghost = 0;
@@ -287,6 +297,7 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
     for (const NamedCamera& c : cams) {
         std::string error;
         PathScore sc;
+        po.motions = moving && c.scene < suite.size() ? suite[c.scene].motions : std::vector<Motion>{};
         if (!h.use_scene(c.scene, &error) || !score_path(h, po, c.camera, sc, &error)) {
             std::fprintf(stderr, "shroud-aobench: %s: %s\n", c.name.c_str(), error.c_str());
             return 1;
@@ -313,8 +324,8 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
 
 // --inspect: one graph, every camera: metrics on stdout, images in o.out.
 int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
-            const std::vector<CameraData>& data, const reference::ReferenceParams& rp,
-            const std::string& cache) {
+            const std::vector<CameraData>& data, const std::vector<SuiteScene>& suite,
+            const reference::ReferenceParams& rp, const std::string& cache) {
     // A path as given, else a name in the graphs folder.
     std::string error, graph = o.inspect;
     if (!std::filesystem::exists(graph) && std::filesystem::exists(o.graphs + "/" + o.inspect))
@@ -329,7 +340,7 @@ int inspect(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams
         std::fprintf(stderr, "%s\n", error.c_str());
         return 1;
     }
-    if (o.path > 0) return inspect_path(h, o, cams, graph, rp, cache);
+    if (o.path > 0) return inspect_path(h, o, cams, suite, graph, rp, cache);
     bool has_history = false;
     for (const graph::PlanResource& r : h.renderer().executor().plan().resources)
         has_history = has_history || r.import == graph::ImportKind::history;
@@ -592,7 +603,7 @@ int run(int argc, char** argv) {
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
 
-    if (!o.inspect.empty()) return inspect(h, o, cams, data, rp, cache);
+    if (!o.inspect.empty()) return inspect(h, o, cams, data, suite, rp, cache);
 
     std::vector<Technique> techs = techniques();
     for (Technique& t : techs)
