@@ -278,6 +278,46 @@ TEST(App, AoBenchRefusesBadFlagsBeforeItStarts) {
     }
 }
 
+// The path mode's table (shroud-aobench --inspect G --path N): one row of OUT/path.csv per graph, size,
+// path, motion and view count, with the frame's GPU ms and the three temporal measures; a second run
+// of the same graph replaces its row, --path-still adds a row of its own.
+TEST(App, AoBenchPathModeKeepsOneRowPerGraph) {
+    const std::string dir = temp_dir("aobench_path");
+    const auto path = [&](const char* graph, bool still) {
+        std::vector<std::string> args = {SHROUD_AOBENCH_PATH, "--suite", "--only", "layers/close",
+                                         "--no-plot"};
+        for (const char* a : {"-w", "96", "-h", "54", "--rays", "16", "--path", "4"}) args.push_back(a);
+        args.insert(args.end(), {"--inspect", graph, "--cache", dir + "/cache", "--out", dir + "/out"});
+        if (still) args.push_back("--path-still");
+        const Exit e = run(args, {"SHROUD_VALIDATION=1"}, dir, "path", std::chrono::seconds(300));
+        ASSERT_EQ(e.code, 0) << e.out << e.err;
+        EXPECT_NE(e.out.find(still ? "the scenes stand still" : "the suite's units, table and panel move"),
+                  std::string::npos)
+            << e.out;
+    };
+    path("sc2.toml", false);
+    path("sc2_temporal.toml", false);
+    path("sc2.toml", false);
+    path("sc2.toml", true);
+    std::vector<std::string> rows;
+    std::istringstream csv(read_file(dir + "/out/path.csv"));
+    for (std::string l; std::getline(csv, l);) rows.push_back(l);
+    ASSERT_EQ(rows.size(), 4u) << read_file(dir + "/out/path.csv");
+    EXPECT_EQ(rows[0].rfind("graph,width,height,frames,objects,views,frame_ms,converged_rmse,", 0), 0u);
+    const std::regex row("([a-z0-9_]+\\.toml),96,54,4,(moving|still),1,([0-9.]+),([0-9.]+),.*");
+    std::vector<std::string> keys;
+    for (size_t i = 1; i < rows.size(); ++i) {
+        std::smatch m;
+        ASSERT_TRUE(std::regex_match(rows[i], m, row)) << rows[i];
+        EXPECT_GT(std::stod(m[3].str()), 0.0) << rows[i]; // the frame's ms
+        EXPECT_GT(std::stod(m[4].str()), 0.0) << rows[i]; // converged RMSE
+        EXPECT_LT(std::stod(m[4].str()), 0.5) << rows[i];
+        keys.push_back(m[1].str() + " " + m[2].str());
+    }
+    EXPECT_EQ(keys,
+              (std::vector<std::string>{"sc2_temporal.toml moving", "sc2.toml moving", "sc2.toml still"}));
+}
+
 // Cameras that make no view are refused with a message; a straight-down RTS view renders the ground.
 TEST(App, CamerasAreCheckedAndStraightDownRenders) {
     const std::string dir = temp_dir("cameras");

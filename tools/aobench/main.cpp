@@ -268,6 +268,37 @@ void print_view_stats(const char* label, const ViewStats& v, const ViewStats* ra
     std::printf("; worst view %s %.4f\n", v.worst_view.c_str(), v.worst);
 }
 
+// Runs `script CSV PNG` with the first of $SHROUD_PYTHON, python3 on PATH and the system python3 that
+// has matplotlib, each by its argument vector (no shell: the output path is never read as a command).
+// False (with a message) when the script failed; true when it drew the plot or no python has
+// matplotlib (a message says so).
+bool plot(const std::string& script, const std::string& csv, const std::string& png) {
+    std::vector<std::string> pythons;
+    if (const char* py = std::getenv("SHROUD_PYTHON"); py && *py) pythons.push_back(py);
+    pythons.insert(pythons.end(), {"python3", "/usr/bin/python3"});
+    for (const std::string& py : pythons) {
+        if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok())
+            continue;
+        // Into a temporary file, renamed over the plot only when the script succeeded: a failed or
+        // killed script (a full disk) leaves the previous plot whole and fails the run. It keeps the
+        // .png extension, which tells matplotlib the format.
+        const std::string tmp = platform::temporary_name(png) + ".png";
+        const platform::ProcessResult run =
+            platform::run_process({py, script, csv, tmp}, std::chrono::minutes(5), true);
+        std::string error;
+        if (!run.ok() || !platform::rename_file(tmp, png, &error)) {
+            std::remove(tmp.c_str());
+            std::fprintf(stderr, "%sshroud-aobench: error: the plot failed; %s is unchanged%s%s\n",
+                         run.output.c_str(), png.c_str(), error.empty() ? "" : ": ", error.c_str());
+            return false;
+        }
+        std::fprintf(stderr, "wrote %s\n", png.c_str());
+        return true;
+    }
+    std::fprintf(stderr, "shroud-aobench: no plot (needs python3 with matplotlib)\n");
+    return true;
+}
+
 // --inspect --path: every camera along its orbit; per camera and pooled by distance class.
 // The suite's scenes move what their motions name (none with --path-still or outside the suite).
 int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>& cams,
@@ -319,6 +350,58 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
     };
     line("all", sums[3]);
     for (Distance d : kDistances) line(distance_name(d), sums[size_t(d)]);
+    if (cams.empty()) return 0;
+
+    // What the graph costs: the GPU ms of the whole frame (every pass's median over 10 frames after 3,
+    // summed) on the first camera, so a temporal graph pays for its velocity target too.
+    std::string error;
+    std::map<std::string, double> ms;
+    if (!h.use_scene(cams[0].scene, &error) ||
+        !h.load(graph, o.overrides, {"linear_depth", "normals", o.inspect_ao}, &error) ||
+        !h.time(cams[0].camera, 3, 10, ms, &error)) {
+        std::fprintf(stderr, "shroud-aobench: timing %s: %s\n", cams[0].name.c_str(), error.c_str());
+        return 1;
+    }
+    double frame_ms = 0;
+    for (const auto& [pass, m] : ms) frame_ms += m;
+    std::printf("frame GPU ms (every pass, medians over 10 frames of %s): %.2f\n", cams[0].name.c_str(),
+                frame_ms);
+
+    // One row per graph, size, path, motion and number of views in OUT/path.csv (a row of the same key
+    // is replaced), and the plot of the rows like the last: ms against converged RMSE, flicker beside.
+    const auto rms = [](double sum, uint32_t n) { return n ? std::sqrt(sum / n) : NAN; };
+    char row[512];
+    std::snprintf(row, sizeof row, "%s,%u,%u,%u,%s,%u,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f",
+                  std::filesystem::path(graph).filename().string().c_str(), h.extent().width,
+                  h.extent().height, po.frames, moving ? "moving" : "still", sums[3].n, frame_ms,
+                  rms(sums[3].conv, sums[3].n), rms(sums[0].conv, sums[0].n), rms(sums[1].conv, sums[1].n),
+                  rms(sums[2].conv, sums[2].n), rms(sums[3].flick, sums[3].flick_n),
+                  rms(sums[3].ghost, sums[3].ghost_n));
+    const std::string header =
+        "graph,width,height,frames,objects,views,frame_ms,converged_rmse,converged_close,"
+        "converged_mid,converged_rts,flicker,ghosting";
+    const std::string csv = o.out + "/path.csv", png = o.out + "/path.png";
+    std::string text = header + "\n";
+    if (std::ifstream in(csv); in) {
+        const auto prefix = [](const std::string& r) { // graph,width,height,frames,objects,views
+            size_t at = 0;
+            for (int i = 0; i < 6 && at != std::string::npos; ++i) at = r.find(',', at + (i ? 1 : 0));
+            return r.substr(0, at);
+        };
+        std::string l;
+        std::getline(in, l); // the header
+        while (std::getline(in, l))
+            if (!l.empty() && prefix(l) != prefix(row)) text += l + "\n";
+    }
+    text += std::string(row) + "\n";
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (!platform::write_file_atomic(csv, text, &error)) {
+        std::fprintf(stderr, "shroud-aobench: error: %s\n", error.c_str());
+        return 1;
+    }
+    std::fprintf(stderr, "wrote %s\n", csv.c_str());
+    if (o.plot && !plot(std::string(SHROUD_SOURCE_DIR) + "/tools/aobench/plot_path.py", csv, png)) return 1;
     return 0;
 }
 
@@ -699,37 +782,7 @@ int run(int argc, char** argv) {
         }
     }
     std::fprintf(stderr, "wrote %s and %s\n", csv.c_str(), md.c_str());
-    if (o.plot) {
-        const std::string script = std::string(SHROUD_SOURCE_DIR) + "/tools/aobench/plot.py";
-        // The first of $SHROUD_PYTHON, python3 on PATH and the system python3 that has matplotlib, each
-        // run by its argument vector (no shell: the output path is never read as a command).
-        std::vector<std::string> pythons;
-        if (const char* py = std::getenv("SHROUD_PYTHON"); py && *py) pythons.push_back(py);
-        pythons.insert(pythons.end(), {"python3", "/usr/bin/python3"});
-        bool plotted = false;
-        for (const std::string& py : pythons) {
-            if (!platform::run_process({py, "-c", "import matplotlib"}, std::chrono::seconds(60), true).ok())
-                continue;
-            // Into a temporary file, renamed over the plot only when the script succeeded: a failed or
-            // killed script (a full disk) leaves the previous plot whole and fails the run. It keeps the
-            // .png extension, which tells matplotlib the format.
-            const std::string tmp = platform::temporary_name(png) + ".png";
-            const platform::ProcessResult run =
-                platform::run_process({py, script, csv, tmp}, std::chrono::minutes(5), true);
-            if (!run.ok() || !platform::rename_file(tmp, png, &error)) {
-                std::remove(tmp.c_str());
-                std::fprintf(stderr, "%sshroud-aobench: error: the plot failed; %s is unchanged%s%s\n",
-                             run.output.c_str(), png.c_str(), error.empty() ? "" : ": ", error.c_str());
-                return 1;
-            }
-            plotted = true;
-            break;
-        }
-        if (plotted)
-            std::fprintf(stderr, "wrote %s\n", png.c_str());
-        else
-            std::fprintf(stderr, "shroud-aobench: no plot (needs python3 with matplotlib)\n");
-    }
+    if (o.plot && !plot(std::string(SHROUD_SOURCE_DIR) + "/tools/aobench/plot.py", csv, png)) return 1;
     return 0;
 }
 } // namespace
