@@ -1,7 +1,7 @@
 #version 460
 // The motion tiles (motion_tiles.frag) spread over the AO's radius: each tile takes the largest object
 // motion of the tiles within the AO radius of its nearest point, projected to pixels (at most
-// max_radius_pixels, and 8 tiles), so a texel's AO learns that something within its reach moved.
+// max_radius_pixels, and 16 tiles), so a texel's AO learns that something within its reach moved.
 #include "shared/frame.glsl"
 
 layout(set = 0, binding = 1) uniform sampler2D tiles; // r: object motion in pixels, g: nearest depth
@@ -21,10 +21,11 @@ void main() {
         out_motion = vec4(0.0, c.g, 0.0, 0.0);
         return;
     }
-    // The radius at the nearest point, in full-size pixels: radius / (d * proj_scale.y) in NDC.
-    const float pixels = min(params.radius / (c.g * frame.proj_scale.y) * 0.5 * frame.viewport.y,
+    // The radius at the nearest point, in full-size pixels: radius / (d * |proj_scale.y|) in NDC
+    // (proj[1][1] is negative: Vulkan's y points down).
+    const float pixels = min(params.radius / (c.g * abs(frame.proj_scale.y)) * 0.5 * frame.viewport.y,
                              params.max_radius_pixels);
-    const int r = clamp(int(ceil(pixels / 8.0)), 1, 8);
+    const int r = clamp(int(ceil(pixels / 8.0)), 1, 16);
     float most = 0.0;
     for (int dy = -r; dy <= r; ++dy)
         for (int dx = -r; dx <= r; ++dx)

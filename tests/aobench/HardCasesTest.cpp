@@ -596,8 +596,60 @@ TEST_F(AoHardCases, PathModeMovesObjects) {
     EXPECT_LT(single.flicker, 0.1);
     const aobench::PathScore temporal = score("sc2_temporal.toml");
     EXPECT_GT(temporal.ghost_share, 0.0);
+    // A motion naming an instance the scene does not have: an error, and the scene as it was.
+    o.motions = {{{1}, {0.04, 0.0, 0.0}, 0.0}, {{99}, {0.04, 0.0, 0.0}, 0.0}};
+    aobench::PathScore bad;
+    std::string error;
+    EXPECT_FALSE(aobench::score_path(*h_, o, s.camera, bad, &error));
+    EXPECT_NE(error.find("instance"), std::string::npos) << error;
+    for (size_t i = 0; i < before.size(); ++i)
+        EXPECT_EQ(h_->scene().instances[i].model, before[i].model) << "instance " << i << " put back";
     EXPECT_LT(temporal.converged_rmse, 1.2 * single.converged_rmse);
     EXPECT_LT(temporal.ghosting, 1.5 * single.ghosting) << "what the box uncovers has one frame of samples";
+}
+
+// The motion tiles of sc2_temporal.toml (motion_tiles.frag, motion_dilate.frag): a camera step alone
+// flags no tile (what stands still has no motion of its own, however the camera moves); a box moved
+// between two frames flags its own tiles, and the dilation spreads them over the AO radius of each
+// tile's nearest point: 17 pixels at the box (more than two 8-pixel tiles), up to about 40 on the
+// ground at the bottom of the view.
+TEST_F(AoHardCases, MotionTilesFindObjectsThatMoveAndSpreadOverTheAoRadius) {
+    const scene::SceneData s = scene::box_on_plane_scene();
+    const std::vector<std::string> outputs = {"linear_depth", "normals", "ao", "motion_tiles", "motion_near"};
+    ASSERT_TRUE(render(s, "sc2_temporal.toml", {160, 90}, outputs));
+    const auto flagged = [&](const char* name) {
+        const Image img = read(name);
+        std::vector<glm::ivec2> tiles;
+        for (uint32_t y = 0; y < img.height; ++y)
+            for (uint32_t x = 0; x < img.width; ++x)
+                if (img.at(x, y, 0) > 0.25f) tiles.push_back({int(x), int(y)});
+        return tiles;
+    };
+    std::string error;
+    scene::Camera step = s.camera;
+    step.position += glm::dvec3(0.05, 0.02, 0.0);
+    ASSERT_TRUE(h_->render(step, &error)) << error;
+    EXPECT_TRUE(flagged("motion_tiles").empty()) << "the camera's motion is not the objects'";
+
+    std::vector<scene::Instance>& instances = h_->renderer().mutable_scene()->instances;
+    const glm::mat4 was = instances[1].model;
+    instances[1].model = glm::translate(glm::mat4(1.0f), glm::vec3(0.1f, 0.0f, 0.0f)) * was;
+    ASSERT_TRUE(h_->render(step, &error)) << error;
+    instances[1].model = was;
+    const std::vector<glm::ivec2> own = flagged("motion_tiles"), near = flagged("motion_near");
+    std::printf("[aobench] motion tiles: %zu flagged by the box, %zu after the dilation\n", own.size(),
+                near.size());
+    ASSERT_FALSE(own.empty()) << "the box moved";
+    EXPECT_LT(own.size(), 60u) << "only the box's tiles, of 20 x 12";
+    int reach = 0; // the dilated tiles' Chebyshev distance from the nearest tile the box flagged
+    for (const glm::ivec2 n : near) {
+        int nearest = 1 << 20;
+        for (const glm::ivec2 o : own)
+            nearest = std::min(nearest, std::max(std::abs(n.x - o.x), std::abs(n.y - o.y)));
+        reach = std::max(reach, nearest);
+    }
+    EXPECT_GE(reach, 2) << "the dilation spreads the motion over the AO radius";
+    EXPECT_LE(reach, 6);
 }
 
 // Sky and background pixels, zero-length and non-finite vertex normals, and a random vector parallel

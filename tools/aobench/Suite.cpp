@@ -260,7 +260,8 @@ bool rts_scene(const std::string& assets_dir, scene::SceneData& out, std::string
     sim::World world;
     if (!sim::World::create(desc, world, error)) return false;
     out = world.scene();
-    std::vector<scene::Instance> all;
+    // The world's instances (terrain chunks, buildings, rocks) with its units written into their slots.
+    std::vector<scene::Instance> all = std::move(out.instances);
     world.write_instances(all);
     // The reference traces each mesh whole: draw it whole too, not at the game's levels of detail (a
     // coarser level drawn under the traced surface would start every ray inside the ground).

@@ -314,8 +314,11 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
     po.cache = cache;
     po.reference = rp;
     po.reference.progress = false;
-    const bool moving = !o.path_still && std::any_of(suite.begin(), suite.end(),
-                                                     [](const SuiteScene& s) { return !s.motions.empty(); });
+    // Something moves when a view's scene has motions (not with --path-still, nor for --only views of
+    // still scenes).
+    const bool moving = !o.path_still && std::any_of(cams.begin(), cams.end(), [&](const NamedCamera& c) {
+        return c.scene < suite.size() && !suite[c.scene].motions.empty();
+    });
     std::printf("%u frames a camera, %.2f degrees a frame about its target; converged from frame %u; %s\n",
                 po.frames, po.degrees, po.converged_from,
                 moving ? "the suite's units, table and panel move" : "the scenes stand still");

@@ -47,7 +47,7 @@ def main():
                        facecolors="none" if temporal else None)
             ax.annotate(f"{r['graph'].removesuffix('.toml')}\nghosting {number(r, 'ghosting'):.3f}", (x, y),
                         textcoords="offset points", xytext=(5, 4), fontsize=7)
-        ax.set_xlabel(f"frame GPU ms at {last['width']}x{last['height']} (lavapipe)")
+        ax.set_xlabel(f"frame GPU ms at {last['width']}x{last['height']}")
         ax.set_ylabel(title)
         ax.set_title(f"{title} along a path of {last['frames']} frames, objects {last['objects']}")
         ax.grid(True, alpha=0.3)
