@@ -1,8 +1,10 @@
 // The sweep's bookkeeping on the CPU: configurations that run the same passes share one cost, and the
 // Pareto front is "no other row is both no slower and no worse, and better in one".
 #include "tools/aobench/Sweep.h"
+#include "game/sim/World.h"
 #include "tools/aobench/AoHarness.h"
 #include "tools/aobench/Path.h"
+#include "tools/aobench/Suite.h"
 
 #include "engine/graph/CompiledGraph.h"
 #include "engine/graph/GraphCompiler.h"
@@ -160,6 +162,34 @@ TEST(PathMotion, GroupsMoveAndWheelAboutTheirCentre) {
     EXPECT_NEAR(out[3].model[0].x, 2.0f, 1e-6f) << "its scale stays";
     EXPECT_NEAR(out[1].model[3].x, 1.0f, 1e-5f) << "four quarter turns: back where it started";
     EXPECT_FALSE(move_instances(still, {{{4}, {1.0, 0.0, 0.0}, 0.0}}, 1, out)) << "no instance 4";
+}
+
+// The suite's RTS scene is the game's world as it starts: every instance before the units' the
+// world's own (terrain chunks, buildings, rocks), then the units, whose indices the path's motions
+// name, team by team; hidden rings left out.
+TEST(Suite, RtsSceneHoldsTheWorldAndItsUnits) {
+    const std::string assets = std::string(SHROUD_SOURCE_DIR) + "/assets/models";
+    sim::WorldDesc desc;
+    desc.assets_dir = assets;
+    sim::World world;
+    std::string error;
+    ASSERT_TRUE(sim::World::create(desc, world, &error)) << error;
+    scene::SceneData s;
+    std::array<std::vector<uint32_t>, 2> teams;
+    ASSERT_TRUE(rts_scene(assets, s, &error, &teams)) << error;
+    const std::vector<scene::Instance>& w = world.scene().instances;
+    const uint32_t first_unit = world.unit_instance_begin();
+    ASSERT_GE(s.instances.size(), size_t(first_unit) + world.units().size());
+    for (uint32_t i = 0; i < first_unit; ++i) {
+        EXPECT_EQ(s.instances[i].mesh, w[i].mesh) << i;
+        EXPECT_EQ(s.instances[i].model, w[i].model) << i;
+    }
+    EXPECT_EQ(teams[0].size() + teams[1].size(), world.units().size());
+    for (size_t t = 0; t < 2; ++t)
+        for (uint32_t i : teams[t]) {
+            ASSERT_GE(i, first_unit);
+            EXPECT_EQ(world.units()[i - first_unit].team == 0 ? 0u : 1u, t) << i;
+        }
 }
 
 } // namespace
