@@ -26,9 +26,13 @@ void main() {
     const float pixels = min(params.radius / (c.g * abs(frame.proj_scale.y)) * 0.5 * frame.viewport.y,
                              params.max_radius_pixels);
     const int r = clamp(int(ceil(pixels / 8.0)), 1, 16);
+    // At most 9 x 9 taps: every tile while the radius spans at most 4 tiles, beyond that every
+    // stride-th (a unit at the far end of a close view's radius, whose occlusion there is faint, can
+    // fall between them). All (2r + 1)^2 tiles of a close view cost 9.0 ms at 1280x720; these 1.1.
+    const int stride = (r + 3) / 4, reach = (r / stride) * stride;
     float most = 0.0;
-    for (int dy = -r; dy <= r; ++dy)
-        for (int dx = -r; dx <= r; ++dx)
+    for (int dy = -reach; dy <= reach; dy += stride)
+        for (int dx = -reach; dx <= reach; dx += stride)
             most = max(most, texelFetch(tiles, clamp(t + ivec2(dx, dy), ivec2(0), size - 1), 0).r);
     out_motion = vec4(most, c.g, 0.0, 0.0);
 }
