@@ -345,11 +345,11 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
             if (!std::isnan(sc.ghosting)) s->ghost += sc.ghosting * sc.ghosting, ++s->ghost_n;
         }
     }
-    const auto line = [](const char* what, const Sum& s) {
+    const auto rms = [](double sum, uint32_t n) { return n ? std::sqrt(sum / n) : NAN; };
+    const auto line = [&](const char* what, const Sum& s) {
         if (!s.n) return;
         std::printf("%s: converged RMSE %.4f, flicker %.4f, ghosting %.4f (RMS over %u views)\n", what,
-                    std::sqrt(s.conv / s.n), s.flick_n ? std::sqrt(s.flick / s.flick_n) : NAN,
-                    s.ghost_n ? std::sqrt(s.ghost / s.ghost_n) : NAN, s.n);
+                    rms(s.conv, s.n), rms(s.flick, s.flick_n), rms(s.ghost, s.ghost_n), s.n);
     };
     line("all", sums[3]);
     for (Distance d : kDistances) line(distance_name(d), sums[size_t(d)]);
@@ -372,7 +372,6 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
 
     // One row per graph, size, path, motion and number of views in OUT/path.csv (a row of the same key
     // is replaced), and the plot of the rows like the last: ms against converged RMSE, flicker beside.
-    const auto rms = [](double sum, uint32_t n) { return n ? std::sqrt(sum / n) : NAN; };
     char row[512];
     std::snprintf(row, sizeof row, "%s,%u,%u,%u,%s,%u,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f",
                   std::filesystem::path(graph).filename().string().c_str(), h.extent().width,
@@ -397,9 +396,7 @@ int inspect_path(AoHarness& h, const Options& o, const std::vector<NamedCamera>&
             if (!l.empty() && prefix(l) != prefix(row)) text += l + "\n";
     }
     text += std::string(row) + "\n";
-    std::error_code ec;
-    std::filesystem::create_directories(o.out, ec);
-    if (!platform::write_file_atomic(csv, text, &error)) {
+    if (!platform::write_file_atomic(csv, text, &error)) { // main() made o.out before any work
         std::fprintf(stderr, "shroud-aobench: error: %s\n", error.c_str());
         return 1;
     }
