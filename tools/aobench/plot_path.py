@@ -28,10 +28,17 @@ def number(row, column):
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    with open(sys.argv[1], newline="") as f:
-        rows = list(csv.DictReader(f))
+    columns = ("graph", "width", "height", "frames", "objects", "views", "frame_ms", "converged_rmse", "flicker",
+               "ghosting")
+    try:
+        with open(sys.argv[1], newline="", encoding="utf-8") as f:
+            rows = list(csv.DictReader(f))
+    except (OSError, UnicodeDecodeError, csv.Error) as e:
+        sys.exit(f"{sys.argv[1]}: error: cannot read it as shroud-aobench's path.csv: {e}")
+    # Rows another program or a damaged file left (a missing column, a line of other text) are skipped.
+    rows = [r for r in rows if all(r.get(c) for c in columns)]
     if not rows:
-        sys.exit(f"{sys.argv[1]}: no rows")
+        sys.exit(f"{sys.argv[1]}: error: no row of shroud-aobench's path.csv")
     last = rows[-1]
     key = ("width", "height", "frames", "objects", "views")
     rows = [r for r in rows if all(r[k] == last[k] for k in key)]
