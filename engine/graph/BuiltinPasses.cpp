@@ -186,6 +186,26 @@ void add_ssao_types(PassRegistry& r) {
                         "the fall-off runs from full occlusion at full_threshold to none at no_threshold"}},
          .doc = "StarCraft II SSAO (Filion and McNaughton 2008).",
          .check = &check_ssao});
+    r.add({.name = "rtao",
+           .queue = QueueKind::graphics,
+           .slots = {sampled_input("depth", kLinearDepth, "linear depth, full size"),
+                     sampled_input("normals", kNormals, "view-space normals, full size"),
+                     color_output(
+                         "ao", {VK_FORMAT_R16G16B16A16_SFLOAT},
+                         "ambient occlusion packed with its texel's linear depth and normal (for the "
+                         "packed blur and ao_upsample); any size (0.5 of the G-buffer: one ray set per "
+                         "2x2 pixels)")},
+           .params = {integer("rays", 16, 1, 256, "rays per AO texel, cosine-weighted about the normal"),
+                      number("radius", 0.6, 1e-4, 1e4,
+                             "world units: a hit at distance t < radius occludes by 1 - (t / radius)^2"),
+                      boolean("temporal_noise", false,
+                              "turn every pixel's rays by a different rotation every frame, so frames "
+                              "accumulated over time converge; off: the same rays every frame"),
+                      integer("seed", 0, 0, 1e9, "turns every pixel's ray set (another set, as good)")},
+           .doc =
+               "Ray-traced ambient occlusion: the benchmark reference's definition traced on the GPU "
+               "against the scene's triangles (a two-level bounding volume hierarchy, rebuilt over the "
+               "instances every frame), so what stands off screen or behind the visible surface occludes."});
     r.add({.name = "blur",
            .queue = QueueKind::graphics,
            .slots = {sampled_input(

@@ -8,6 +8,7 @@
 #include "engine/render/GpuScene.h"
 #include "engine/render/ShaderLibrary.h"
 #include "engine/render/Upload.h"
+#include "shared/rtao.h"
 #include "shared/ssao.h"
 
 #include <algorithm>
@@ -165,6 +166,61 @@ class SsaoPass final : public AoPass<SsaoHandles, shared::SsaoParams> {
         params_.temporal_noise = p[h_.temporal_noise] ? 1u : 0u;
         return true;
     }
+};
+
+// ------------------------------------------------------------------------------------------------
+
+// Rays against the scene's own triangles (GpuScene::rays(): the meshes' hierarchies, and per frame slot
+// the instances' hierarchy that the main camera's update() rebuilds), from every AO texel's G-buffer
+// point: one descriptor set per frame slot, since the instances' buffers are per slot.
+struct RtaoHandles : render::PassHandles {
+    render::Slot depth{this, "depth"}, normals{this, "normals"}, ao{this, "ao"};
+    render::Param<int64_t> rays{this, "rays"}, seed{this, "seed"};
+    render::Param<float> radius{this, "radius"};
+    render::Param<bool> temporal_noise{this, "temporal_noise"};
+};
+
+class RtaoPass final : public render::PassWith<RtaoHandles> {
+  public:
+    using PassWith::PassWith;
+
+    bool setup(const SetupContext& ctx, std::string* error) override {
+        if (!ctx.scene)
+            return fail(error,
+                        "pass " + ctx.pass.name + " traces rays against the scene, but no scene was given");
+        const render::GpuScene::RayBuffers* rays = ctx.scene->rays(error);
+        if (!rays) return false;
+        if (!fullscreen_program(ctx, "rtao/rtao.frag", {}, h_.ao, "rtao", program_, pipeline_, error))
+            return false;
+        const render::ImageBinding images[] = {
+            {"depth", ctx.image(h_.depth).view, ctx.image(h_.depth).layout, ctx.nearest_sampler},
+            {"normals", ctx.image(h_.normals).view, ctx.image(h_.normals).layout, ctx.nearest_sampler}};
+        for (uint32_t f = 0; f < ctx.frames_in_flight; ++f) {
+            const render::BufferBinding buffers[] = {{"Frame", ctx.frame_buffers[f]},
+                                                     {"RayNodes", rays->nodes.buffer()},
+                                                     {"RayTriangles", rays->triangles.buffer()},
+                                                     {"InstanceNodes", rays->instance_nodes[f].buffer()},
+                                                     {"RayInstances", rays->instances[f].buffer()}};
+            if (!sets_[f].create(ctx.vk, program_.layout, 0, images, buffers, error, ctx.pass.name.c_str()))
+                return false;
+        }
+        const render::PassParams p = ctx.params();
+        params_.radius = p[h_.radius];
+        params_.rays = static_cast<uint32_t>(p[h_.rays]);
+        params_.temporal_noise = p[h_.temporal_noise] ? 1u : 0u;
+        params_.seed = static_cast<uint32_t>(p[h_.seed]);
+        return true;
+    }
+
+    void record(const RecordContext& ctx) override {
+        draw_fullscreen(ctx, pipeline_, program_, sets_[ctx.frame_slot].handle(), params_);
+    }
+
+  private:
+    shader::Program program_;
+    shader::Pipeline pipeline_;
+    std::array<render::DescriptorSet, render::kMaxFramesInFlight> sets_;
+    shared::RtaoParams params_{};
 };
 
 // ------------------------------------------------------------------------------------------------
@@ -429,6 +485,7 @@ void register_ssao_passes(render::PassFactories& factories) {
     factories.implement<BackDepthPass>("back_depth");
     factories.implement<DepthOnlyPass>("depth_only");
     factories.implement<SsaoPass>("ssao");
+    factories.implement<RtaoPass>("rtao");
     factories.implement<BlurPass>("blur");
     factories.implement<AoUpsamplePass>("ao_upsample");
     factories.implement<PhongPass>("phong");

@@ -70,6 +70,13 @@ float pixels_per_unit(const scene::Aabb& box, const glm::mat4& model, const LodS
     return distance > 0.0f ? lod.pixels_at_1 * scale / distance : INFINITY;
 }
 
+// The level of detail `lod` picks for an instance of `m` placed by `model` (0: the full mesh).
+uint32_t level_for(const scene::Mesh& m, const glm::mat4& model, const LodSelection& lod) {
+    return m.lods.empty() || !(lod.pixels_at_1 > 0.0f || lod.ortho_pixels_per_unit > 0.0f)
+               ? 0u
+               : scene::select_lod(m, pixels_per_unit(m.bounds, model, lod), lod.max_error_pixels);
+}
+
 bool fail(std::string* error, std::string message) {
     if (error) {
         *error = "GpuScene: " + std::move(message);
@@ -268,7 +275,114 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
 uint32_t GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
                           const glm::mat4& view_proj, const LodSelection& lod, uint32_t camera,
                           std::span<const glm::mat4> previous) {
+    if (camera == 0 && rays_) {
+        // The rays meet the level each instance is drawn at: a coarser level lies off the full mesh, and
+        // a G-buffer point under the full mesh would see its back faces at once (black).
+        ray_levels_.resize(instances.size());
+        for (size_t i = 0; i < instances.size(); ++i)
+            ray_levels_[i] = instances[i].mesh < data_.meshes.size()
+                                 ? level_for(data_.meshes[instances[i].mesh], instances[i].model, lod)
+                                 : 0u;
+        scene::build_ray_instances(ray_geometry_, data_.meshes, instances, ray_levels_, ray_scratch_);
+        write_rays(frame_slot);
+    }
     return fill(index(frame_slot, camera), instances, &view_proj, lod, previous);
+}
+
+void GpuScene::write_rays(uint32_t frame_slot) const {
+    const scene::RayInstances& r = ray_scratch_;
+    RayBuffers& b = *rays_;
+    const size_t kept = std::min<size_t>(r.instances.size(), b.capacity);
+    b.left_out[frame_slot] = static_cast<uint32_t>(r.instances.size() - kept);
+    auto* nodes = static_cast<scene::BvhNode*>(b.instance_nodes[frame_slot].mapped());
+    auto* out = static_cast<scene::RayInstance*>(b.instances[frame_slot].mapped());
+    if (kept == 0 || kept < r.instances.size()) {
+        // Nothing to hit (or too many to hold): a root leaf far beyond any ray's reach.
+        scene::BvhNode none;
+        none.min = none.max = glm::vec3(1e30f);
+        none.count = 1;
+        nodes[0] = none;
+        out[0] = scene::RayInstance{};
+        return;
+    }
+    std::memcpy(nodes, r.nodes.data(), r.nodes.size() * sizeof(scene::BvhNode));
+    std::memcpy(out, r.instances.data(), kept * sizeof(scene::RayInstance));
+}
+
+const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
+    if (rays_) return rays_.get();
+    ray_geometry_ = scene::build_ray_geometry(data_);
+    auto b = std::make_unique<RayBuffers>();
+    VkResult result = VK_SUCCESS;
+    const auto out_of_memory = [&](const char* what, VkDeviceSize bytes) -> const RayBuffers* {
+        fail(error, std::string("the rays' ") + what + " (" + std::to_string(bytes >> 10) +
+                        " KiB) cannot be allocated: " + vk::result_string(result));
+        ray_geometry_ = {};
+        return nullptr;
+    };
+    // The meshes' hierarchies and triangles, device local through one staging buffer (at least one
+    // element each, so the bindings are valid for an empty scene).
+    const VkDeviceSize node_bytes = std::max<size_t>(ray_geometry_.nodes.size(), 1) * sizeof(scene::BvhNode);
+    const VkDeviceSize tri_bytes = std::max<size_t>(ray_geometry_.triangles.size(), 3) * sizeof(glm::vec4);
+    const VkBufferUsageFlags usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    b->nodes = vk::Buffer::try_create(
+        context_, {node_bytes, usage, vk::BufferMemory::device_local, "ray nodes"}, &result);
+    if (result != VK_SUCCESS) return out_of_memory("mesh hierarchies", node_bytes);
+    b->triangles = vk::Buffer::try_create(
+        context_, {tri_bytes, usage, vk::BufferMemory::device_local, "ray triangles"}, &result);
+    if (result != VK_SUCCESS) return out_of_memory("triangles", tri_bytes);
+    {
+        vk::Buffer staging = vk::Buffer::try_create(context_,
+                                                    {node_bytes + tri_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                                                     vk::BufferMemory::host_upload, "ray upload staging"},
+                                                    &result);
+        if (result != VK_SUCCESS) return out_of_memory("upload staging buffer", node_bytes + tri_bytes);
+        auto* bytes = static_cast<unsigned char*>(staging.mapped());
+        std::memset(bytes, 0, static_cast<size_t>(node_bytes + tri_bytes));
+        std::memcpy(bytes, ray_geometry_.nodes.data(), ray_geometry_.nodes.size() * sizeof(scene::BvhNode));
+        std::memcpy(bytes + node_bytes, ray_geometry_.triangles.data(),
+                    ray_geometry_.triangles.size() * sizeof(glm::vec4));
+        const VkBuffer src = staging.buffer(), nodes = b->nodes.buffer(), tris = b->triangles.buffer();
+        context_.immediate_submit([&](VkCommandBuffer cmd) {
+            const VkBufferCopy node_copy{0, 0, node_bytes};
+            const VkBufferCopy tri_copy{node_bytes, 0, tri_bytes};
+            vkCmdCopyBuffer(cmd, src, nodes, 1, &node_copy);
+            vkCmdCopyBuffer(cmd, src, tris, 1, &tri_copy);
+            constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
+            constexpr vk::SyncScope read{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                                             VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
+            const VkBufferMemoryBarrier2 barriers[] = {vk::buffer_barrier(nodes, copied, read),
+                                                       vk::buffer_barrier(tris, copied, read)};
+            vk::pipeline_barrier(cmd, {}, barriers);
+        });
+    }
+    // Per frame slot, the instances' hierarchy: at most 2 n - 1 nodes over n instances.
+    b->capacity = std::max<uint32_t>(
+        static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)), 1u);
+    const VkDeviceSize inode_bytes = VkDeviceSize{2 * b->capacity} * sizeof(scene::BvhNode);
+    const VkDeviceSize inst_bytes = VkDeviceSize{b->capacity} * sizeof(scene::RayInstance);
+    for (uint32_t f = 0; f < frames_; ++f) {
+        const std::string slot = " (frame slot " + std::to_string(f) + ")";
+        b->instance_nodes.push_back(
+            vk::Buffer::try_create(context_,
+                                   {inode_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                    vk::BufferMemory::host_upload, ("ray instance nodes" + slot).c_str()},
+                                   &result));
+        if (result != VK_SUCCESS) return out_of_memory("instance hierarchy", inode_bytes);
+        b->instances.push_back(
+            vk::Buffer::try_create(context_,
+                                   {inst_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                    vk::BufferMemory::host_upload, ("ray instances" + slot).c_str()},
+                                   &result));
+        if (result != VK_SUCCESS) return out_of_memory("instances", inst_bytes);
+    }
+    b->left_out.assign(frames_, 0);
+    rays_ = std::move(b);
+    // Valid contents before the first update(): the scene's own instances, in world space.
+    scene::build_ray_instances(ray_geometry_, data_.meshes, data_.instances, {}, ray_scratch_);
+    for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
+    return rays_.get();
 }
 
 uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> instances,
@@ -296,11 +410,7 @@ uint32_t GpuScene::fill(uint32_t frame_slot, std::span<const scene::Instance> in
             !degenerate(inst.model) &&
             !(view_proj && outside(data_.meshes[mesh].bounds, *view_proj * inst.model))) {
             const scene::Mesh& m = data_.meshes[mesh];
-            const uint32_t level =
-                m.lods.empty() || !(lod.pixels_at_1 > 0.0f || lod.ortho_pixels_per_unit > 0.0f)
-                    ? 0u
-                    : scene::select_lod(m, pixels_per_unit(m.bounds, inst.model, lod),
-                                        lod.max_error_pixels);
+            const uint32_t level = level_for(m, inst.model, lod);
             key = (mesh * (scene::kMaxLods + 1) + level) * 2 +
                   (glm::determinant(glm::mat3(inst.model)) < 0.0f ? 1u : 0u);
             ++mesh_cursor_[key];

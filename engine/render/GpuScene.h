@@ -6,6 +6,7 @@
 // frees Vulkan objects at once: the GPU must be done with them (wait on the slot's fence).
 #pragma once
 
+#include "engine/scene/Bvh.h"
 #include "engine/scene/Scene.h"
 #include "engine/vk/Context.h"
 #include "engine/vk/Resources.h"
@@ -122,6 +123,22 @@ class GpuScene {
 
     const scene::SceneData& data() const { return data_; }
 
+    // What a pass that traces rays against the scene binds (the `rtao` pass; engine/scene/Bvh.h):
+    // "RayNodes" and "RayTriangles", every mesh's hierarchy and triangles in object space at each of its
+    // levels of detail (device local, built once), and per frame slot "InstanceNodes" and
+    // "RayInstances", the hierarchy over the instances of the main camera's last update(), unculled,
+    // camera-relative and each at the level that update() draws it at (host visible, rebuilt by every
+    // update() of camera 0 once the buffers exist). Built on the first call, which blocks on an
+    // upload; nullptr with a message when out of device memory. Instances past the capacity (the scene's
+    // instance count at that call) are left out of the rays.
+    struct RayBuffers {
+        vk::Buffer nodes, triangles;
+        std::vector<vk::Buffer> instance_nodes, instances; // per frame slot
+        uint32_t capacity = 0;                             // instances per slot
+        std::vector<uint32_t> left_out;                    // per slot: instances the last update dropped
+    };
+    const RayBuffers* rays(std::string* error) const;
+
   private:
     struct Batch {
         uint32_t mesh = 0;
@@ -163,6 +180,14 @@ class GpuScene {
     // Scratch of update(), sized at creation and when the instance count grows.
     std::vector<uint32_t> mesh_cursor_; // per batch key ((mesh * (kMaxLods + 1) + level) * 2 + mirrored)
     std::vector<uint32_t> visible_;     // per input instance: its batch key, or UINT32_MAX when culled
+    // Built on first use by rays() (a const accessor: passes see the scene const), then kept current by
+    // update(); the instances' hierarchy is rebuilt into ray_scratch_.
+    mutable std::unique_ptr<RayBuffers> rays_;
+    mutable scene::RayGeometry ray_geometry_;
+    mutable scene::RayInstances ray_scratch_;
+    std::vector<uint32_t> ray_levels_; // per instance of update(): the level it is drawn at
+    // Copies ray_scratch_ into the slot's instance buffers of rays_.
+    void write_rays(uint32_t frame_slot) const;
 };
 
 // The normal matrix of `model`: the inverse transpose of its upper 3x3, in a mat4. Identity when that

@@ -21,6 +21,17 @@ bool all_finite(const glm::mat<C, R, T, Q>& m) {
     return true;
 }
 
+// True when every component of the glm vector `v` is finite.
+template <glm::length_t L, class T, glm::qualifier Q>
+bool all_finite(const glm::vec<L, T, Q>& v) {
+    for (glm::length_t i = 0; i < L; ++i) {
+        if (!std::isfinite(v[i])) {
+            return false;
+        }
+    }
+    return true;
+}
+
 // True when every value is finite (true for none).
 inline bool all_finite(const std::vector<double>& values) {
     for (double v : values) {

@@ -944,6 +944,55 @@ TEST_F(AoHardCases, TheGuardBandOccludesFromOffScreen) {
     EXPECT_GT(occ[1], 0.5 * occ_ref);
 }
 
+// rtao.toml traces the scene's triangles: the cube off screen occludes the floor beside it as in the
+// reference (the guard band gets half of it, sc2.toml none), and when the cube moves to the other side
+// of the screen the rays find it there the next frame (the instances' hierarchy is rebuilt each frame)
+// and no longer where it was.
+TEST_F(AoHardCases, RaysOccludeFromOffScreenAndFollowTheInstances) {
+    const scene::SceneData s = cube_off_screen_scene();
+    // The floor's occlusion at the cube's depths in 16 columns at the left or right edge.
+    const auto edge_occlusion = [&](bool right, double& occ, double& occ_ref) {
+        const Image ao = read("ao");
+        const reference::GBuffer g = gbuffer();
+        const std::vector<float> ref = reference_ao(h_->scene(), g);
+        double sum = 0, sum_ref = 0;
+        uint32_t n = 0;
+        for (uint32_t y = 0; y < g.height; ++y)
+            for (uint32_t x = right ? g.width - 16 : 0; x < (right ? g.width : 16u); ++x) {
+                const size_t p = size_t(y) * g.width + x;
+                if (!(g.linear_depth[p] > 2.4f && g.linear_depth[p] < 3.8f)) continue;
+                sum += 1.0 - double(ao.v[p]), sum_ref += 1.0 - double(ref[p]), ++n;
+            }
+        ASSERT_GT(n, 100u);
+        occ = sum / n, occ_ref = sum_ref / n;
+        const reference::AoMetrics m =
+            reference::compute_metrics(ao.v, ao.width, ao.height, ref, g.linear_depth, g.width, g.height);
+        std::printf(
+            "[aobench] rtao, the cube off the %s edge: occlusion %.4f, reference %.4f, view RMSE %.4f\n",
+            right ? "right" : "left", occ, occ_ref, m.rmse);
+        EXPECT_LT(m.rmse, 0.03);
+        EXPECT_EQ(m.nan_count + m.inf_count, 0u);
+    };
+    ASSERT_TRUE(render(s, "rtao.toml", {256, 144}, {"linear_depth", "normals", "ao"}));
+    double occ = 0, occ_ref = 0;
+    edge_occlusion(true, occ, occ_ref);
+    EXPECT_GT(occ_ref, 0.02);
+    EXPECT_NEAR(occ, occ_ref,
+                0.25 * occ_ref); // 8 rays a texel, half size: 9% and 20% off (sc2_guard.toml: 41%)
+    // The cube mirrored to the left edge: occlusion there, none left at the right.
+    glm::mat4& cube = h_->renderer().mutable_scene()->instances[1].model;
+    cube[3].x = -cube[3].x;
+    ASSERT_TRUE(h_->render(s.camera, nullptr));
+    edge_occlusion(false, occ, occ_ref);
+    EXPECT_NEAR(occ, occ_ref,
+                0.25 * occ_ref); // 8 rays a texel, half size: 9% and 20% off (sc2_guard.toml: 41%)
+    double right = 0, right_ref = 0;
+    edge_occlusion(true, right, right_ref);
+    EXPECT_LT(right_ref, 0.005);
+    EXPECT_LT(right, 0.005);
+    cube[3].x = -cube[3].x;
+}
+
 namespace {
 
 // A unit box floating 2 above a 20 x 20 floor (its centre at (0, 2, 0)), the sun shining along `light`.

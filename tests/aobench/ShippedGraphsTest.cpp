@@ -45,6 +45,7 @@ const ShippedGraph kShipped[] = {
     {"gtao_bitmask.toml", "ao", "gtao_raw", {0.090, 0.053}},
     {"sc2_temporal.toml", "ao", "ao_raw", {0.074, 0.049}},
     {"gtao_temporal.toml", "ao", "gtao_raw", {0.097, 0.050}},
+    {"rtao.toml", "ao", "rtao_raw", {0.023, 0.020}},
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {

@@ -8,7 +8,8 @@ add_executable(shroud_scene_tests
   GltfLoaderTest.cpp
   GltfBadFilesTest.cpp
   GpuSceneTest.cpp
-  LodTest.cpp)
+  LodTest.cpp
+  BvhTest.cpp)
 target_link_libraries(shroud_scene_tests PRIVATE shroud_render shroud_scene shroud_warnings GTest::gtest_main)
 gtest_discover_tests(shroud_scene_tests TEST_PREFIX "scene." PROPERTIES ENVIRONMENT "${SHROUD_TEST_ENV}"
                      DISCOVERY_TIMEOUT 60)

@@ -164,7 +164,13 @@ std::vector<Technique> techniques() {
                       {"gtao.power", 1.5, 0.3, 4.0},
                       {"gtao.falloff", 0.6, 0.05, 1.0},
                       {"gtao.thin_limit", 0.9, 0.02, 1e4}};
-    return {sc2, classic, guard, hemi, gtao, bitmask};
+    // Rays against the scene's triangles (rtao.toml): the reference's own definition, so nothing to fit.
+    Technique rtao;
+    rtao.name = "rtao";
+    rtao.fit_graph = "bench_rtao.toml";
+    rtao.ao_pass = "rtao";
+    rtao.raw = "rtao_raw";
+    return {sc2, classic, guard, hemi, gtao, bitmask, rtao};
 }
 
 std::vector<std::string> technique_names() {
@@ -293,6 +299,16 @@ std::vector<Config> configurations(bool quick) {
         c.overrides = {"gtao.slices=2", "gtao.steps=4", "calibration.samples=16"};
         c.fitted = false;
         c.raw_row = false;
+        out.push_back(c);
+    }
+    // Ray-traced AO at half resolution through a 5-tap blur: rays per texel.
+    for (const uint32_t rays : {4u, 8u, 16u}) {
+        if (quick && rays != 8) continue;
+        Config c =
+            config("rtao", rays, "half", "bench_rtao.toml", "sep5",
+                   rays == 8 ? "preset (rtao.toml)" : "rtao " + std::to_string(rays) + " rays half sep5");
+        c.overrides = {"rtao.rays=" + std::to_string(rays)};
+        c.fitted = false;
         out.push_back(c);
     }
     const auto hemisphere = [](uint32_t samples, std::string label) {
