@@ -131,6 +131,45 @@ bool validate(const scene::SceneData& data, std::string* error) {
     return true;
 }
 
+// One device-local buffer filled through a staging buffer: `bytes` (the rest of `buffer` zero), then
+// made visible to `reader`.
+struct Fill {
+    std::span<const std::byte> bytes;
+    VkBuffer buffer;
+    VkDeviceSize size;
+    vk::SyncScope reader;
+};
+
+// Fills `fills` through one staging buffer and waits for the copies (Context::immediate_submit).
+VkResult upload(vk::Context& context, std::span<const Fill> fills, const char* name) {
+    VkDeviceSize total = 0;
+    for (const Fill& f : fills) total += f.size;
+    VkResult result = VK_SUCCESS;
+    vk::Buffer staging = vk::Buffer::try_create(
+        context, {total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, vk::BufferMemory::host_upload, name}, &result);
+    if (result != VK_SUCCESS) return result;
+    auto* bytes = static_cast<unsigned char*>(staging.mapped());
+    std::memset(bytes, 0, static_cast<size_t>(total));
+    VkDeviceSize at = 0;
+    for (const Fill& f : fills) {
+        if (!f.bytes.empty()) std::memcpy(bytes + at, f.bytes.data(), f.bytes.size());
+        at += f.size;
+    }
+    context.immediate_submit([&](VkCommandBuffer cmd) {
+        constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
+        std::vector<VkBufferMemoryBarrier2> barriers;
+        VkDeviceSize offset = 0;
+        for (const Fill& f : fills) {
+            const VkBufferCopy copy{offset, 0, f.size};
+            vkCmdCopyBuffer(cmd, staging.buffer(), f.buffer, 1, &copy);
+            barriers.push_back(vk::buffer_barrier(f.buffer, copied, f.reader));
+            offset += f.size;
+        }
+        vk::pipeline_barrier(cmd, {}, barriers);
+    });
+    return VK_SUCCESS; // the staging buffer is freed: immediate_submit waited for the copies
+}
+
 } // namespace
 
 glm::mat4 normal_matrix(const glm::mat4& model) {
@@ -176,39 +215,17 @@ std::unique_ptr<GpuScene> GpuScene::create(vk::Context& context, const scene::Sc
     if (result != VK_SUCCESS) return out_of_memory("vertices", vertex_bytes);
     scene->indices_ = create_pool(index_bytes, VK_BUFFER_USAGE_INDEX_BUFFER_BIT, "scene indices");
     if (result != VK_SUCCESS) return out_of_memory("indices", index_bytes);
-    {
-        vk::Buffer staging =
-            vk::Buffer::try_create(context,
-                                   {vertex_bytes + index_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                    vk::BufferMemory::host_upload, "scene upload staging"},
-                                   &result);
-        if (result != VK_SUCCESS) return out_of_memory("upload staging buffer", vertex_bytes + index_bytes);
-        auto* bytes = static_cast<unsigned char*>(staging.mapped());
-        std::memset(bytes, 0, static_cast<size_t>(vertex_bytes + index_bytes));
-        if (!data.vertices.empty()) {
-            std::memcpy(bytes, data.vertices.data(), data.vertices.size() * sizeof(scene::Vertex));
-        }
-        if (!data.indices.empty()) {
-            std::memcpy(bytes + vertex_bytes, data.indices.data(), data.indices.size() * sizeof(uint32_t));
-        }
-        const VkBuffer src = staging.buffer();
-        const VkBuffer vb = scene->vertices_.buffer();
-        const VkBuffer ib = scene->indices_.buffer();
-        context.immediate_submit([&](VkCommandBuffer cmd) {
-            const VkBufferCopy vertex_copy{0, 0, vertex_bytes};
-            const VkBufferCopy index_copy{vertex_bytes, 0, index_bytes};
-            vkCmdCopyBuffer(cmd, src, vb, 1, &vertex_copy);
-            vkCmdCopyBuffer(cmd, src, ib, 1, &index_copy);
-            constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
-            const VkBufferMemoryBarrier2 barriers[] = {
-                vk::buffer_barrier(
-                    vb, copied,
-                    {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}),
-                vk::buffer_barrier(ib, copied,
-                                   {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT})};
-            vk::pipeline_barrier(cmd, {}, barriers);
-        });
-    } // staging freed: immediate_submit waited for the copy
+    const Fill pools[] = {
+        {std::as_bytes(std::span(data.vertices)),
+         scene->vertices_.buffer(),
+         vertex_bytes,
+         {VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT, VK_ACCESS_2_VERTEX_ATTRIBUTE_READ_BIT}},
+        {std::as_bytes(std::span(data.indices)),
+         scene->indices_.buffer(),
+         index_bytes,
+         {VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT, VK_ACCESS_2_INDEX_READ_BIT}}};
+    if ((result = upload(context, pools, "scene upload staging")) != VK_SUCCESS)
+        return out_of_memory("upload staging buffer", vertex_bytes + index_bytes);
 
     const uint32_t capacity = std::max(
         {instance_capacity, static_cast<uint32_t>(std::min<size_t>(data.instances.size(), UINT32_MAX)), 1u});
@@ -331,32 +348,14 @@ const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
     b->triangles = vk::Buffer::try_create(
         context_, {tri_bytes, usage, vk::BufferMemory::device_local, "ray triangles"}, &result);
     if (result != VK_SUCCESS) return out_of_memory("triangles", tri_bytes);
-    {
-        vk::Buffer staging = vk::Buffer::try_create(context_,
-                                                    {node_bytes + tri_bytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
-                                                     vk::BufferMemory::host_upload, "ray upload staging"},
-                                                    &result);
-        if (result != VK_SUCCESS) return out_of_memory("upload staging buffer", node_bytes + tri_bytes);
-        auto* bytes = static_cast<unsigned char*>(staging.mapped());
-        std::memset(bytes, 0, static_cast<size_t>(node_bytes + tri_bytes));
-        std::memcpy(bytes, ray_geometry_.nodes.data(), ray_geometry_.nodes.size() * sizeof(scene::BvhNode));
-        std::memcpy(bytes + node_bytes, ray_geometry_.triangles.data(),
-                    ray_geometry_.triangles.size() * sizeof(glm::vec4));
-        const VkBuffer src = staging.buffer(), nodes = b->nodes.buffer(), tris = b->triangles.buffer();
-        context_.immediate_submit([&](VkCommandBuffer cmd) {
-            const VkBufferCopy node_copy{0, 0, node_bytes};
-            const VkBufferCopy tri_copy{node_bytes, 0, tri_bytes};
-            vkCmdCopyBuffer(cmd, src, nodes, 1, &node_copy);
-            vkCmdCopyBuffer(cmd, src, tris, 1, &tri_copy);
-            constexpr vk::SyncScope copied{VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT};
-            constexpr vk::SyncScope read{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
-                                             VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
-                                         VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
-            const VkBufferMemoryBarrier2 barriers[] = {vk::buffer_barrier(nodes, copied, read),
-                                                       vk::buffer_barrier(tris, copied, read)};
-            vk::pipeline_barrier(cmd, {}, barriers);
-        });
-    }
+    constexpr vk::SyncScope read{VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+                                     VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                 VK_ACCESS_2_SHADER_STORAGE_READ_BIT};
+    const Fill fills[] = {
+        {std::as_bytes(std::span(ray_geometry_.nodes)), b->nodes.buffer(), node_bytes, read},
+        {std::as_bytes(std::span(ray_geometry_.triangles)), b->triangles.buffer(), tri_bytes, read}};
+    if ((result = upload(context_, fills, "ray upload staging")) != VK_SUCCESS)
+        return out_of_memory("upload staging buffer", node_bytes + tri_bytes);
     // Per frame slot, the instances' hierarchy: at most 2 n - 1 nodes over n instances.
     b->capacity = std::max<uint32_t>(
         static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)), 1u);

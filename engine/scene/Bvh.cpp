@@ -230,34 +230,46 @@ glm::vec3 inverse_direction(glm::vec3 d) {
     return {inv(d.x), inv(d.y), inv(d.z)};
 }
 
-float trace_mesh(const RayGeometry& g, uint32_t root, glm::vec3 o, glm::vec3 d, float t_max) {
+// The nearest hit under `root` of `nodes`: every leaf's primitives go to leaf(first, count, t_max), which
+// returns the nearest hit so far (t_max when nothing nearer).
+template <class Leaf>
+float traverse(const std::vector<BvhNode>& nodes, uint32_t root, glm::vec3 o, glm::vec3 d, float t_max,
+               Leaf leaf) {
+    if (root >= nodes.size()) return t_max;
     const glm::vec3 inv = inverse_direction(d);
     uint32_t stack[64];
     uint32_t top = 0;
     stack[top++] = root;
     while (top) {
-        const BvhNode& n = g.nodes[stack[--top]];
+        const BvhNode& n = nodes[stack[--top]];
         if (enter(n, o, inv, t_max) == INFINITY) continue;
         if (n.count == 0) {
             stack[top++] = n.first;
             stack[top++] = n.first + 1;
-            continue;
+        } else {
+            t_max = leaf(n.first, n.count, t_max);
         }
-        for (uint32_t t = n.first; t < n.first + n.count; ++t) {
-            const glm::vec3 v0(g.triangles[3 * t]), e1(g.triangles[3 * t + 1]), e2(g.triangles[3 * t + 2]);
-            const glm::vec3 p = glm::cross(d, e2);
-            const float det = glm::dot(e1, p);
-            if (det == 0.0f) continue;
-            const float inv_det = 1.0f / det;
-            const glm::vec3 s = o - v0;
-            const float u = glm::dot(s, p) * inv_det;
-            if (u < 0.0f || u > 1.0f) continue;
-            const glm::vec3 q = glm::cross(s, e1);
-            const float v = glm::dot(d, q) * inv_det;
-            if (v < 0.0f || u + v > 1.0f) continue;
-            const float hit = glm::dot(e2, q) * inv_det;
-            if (hit > 0.0f && hit < t_max) t_max = hit;
-        }
+    }
+    return t_max;
+}
+
+// Möller and Trumbore against both sides of the leaf's triangles.
+float hit_triangles(const RayGeometry& g, uint32_t first, uint32_t count, glm::vec3 o, glm::vec3 d,
+                    float t_max) {
+    for (uint32_t t = first; t < first + count; ++t) {
+        const glm::vec3 v0(g.triangles[3 * t]), e1(g.triangles[3 * t + 1]), e2(g.triangles[3 * t + 2]);
+        const glm::vec3 p = glm::cross(d, e2);
+        const float det = glm::dot(e1, p);
+        if (det == 0.0f) continue;
+        const float inv_det = 1.0f / det;
+        const glm::vec3 s = o - v0;
+        const float u = glm::dot(s, p) * inv_det;
+        if (u < 0.0f || u > 1.0f) continue;
+        const glm::vec3 q = glm::cross(s, e1);
+        const float v = glm::dot(d, q) * inv_det;
+        if (v < 0.0f || u + v > 1.0f) continue;
+        const float hit = glm::dot(e2, q) * inv_det;
+        if (hit > 0.0f && hit < t_max) t_max = hit;
     }
     return t_max;
 }
@@ -266,28 +278,18 @@ float trace_mesh(const RayGeometry& g, uint32_t root, glm::vec3 o, glm::vec3 d, 
 
 float trace_nearest(const RayGeometry& geometry, const RayInstances& instances, glm::vec3 origin,
                     glm::vec3 direction, float t_max) {
-    if (instances.nodes.empty()) return t_max;
-    const glm::vec3 inv = inverse_direction(direction);
-    uint32_t stack[64];
-    uint32_t top = 0;
-    stack[top++] = 0;
-    while (top) {
-        const BvhNode& n = instances.nodes[stack[--top]];
-        if (enter(n, origin, inv, t_max) == INFINITY) continue;
-        if (n.count == 0) {
-            stack[top++] = n.first;
-            stack[top++] = n.first + 1;
-            continue;
-        }
-        // The ray in the instance's object space: t keeps its meaning (the direction is not normalised).
-        const RayInstance& r = instances.instances[n.first];
+    return traverse(instances.nodes, 0, origin, direction, t_max, [&](uint32_t first, uint32_t, float t) {
+        // One instance a leaf: the ray in its object space, where t keeps its meaning (the direction is
+        // not normalised).
+        const RayInstance& r = instances.instances[first];
         const auto apply = [&](glm::vec4 p) {
             return glm::vec3(glm::dot(r.rows[0], p), glm::dot(r.rows[1], p), glm::dot(r.rows[2], p));
         };
-        t_max = trace_mesh(geometry, r.root, apply(glm::vec4(origin, 1.0f)),
-                           apply(glm::vec4(direction, 0.0f)), t_max);
-    }
-    return t_max;
+        const glm::vec3 o = apply(glm::vec4(origin, 1.0f)), d = apply(glm::vec4(direction, 0.0f));
+        return traverse(geometry.nodes, r.root, o, d, t, [&](uint32_t tri, uint32_t count, float tm) {
+            return hit_triangles(geometry, tri, count, o, d, tm);
+        });
+    });
 }
 
 } // namespace shroud::scene

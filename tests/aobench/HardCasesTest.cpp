@@ -156,26 +156,31 @@ TEST_F(AoHardCases, FarFromTheOriginMatchesTheOrigin) {
     const VkExtent2D e{160, 90};
     const scene::SceneData near = scene::showcase_scene();
     const scene::SceneData far = scene::offset_scene(scene::showcase_scene(), {100000.0f, 0.0f, 0.0f});
-    ASSERT_TRUE(render(near, "sc2.toml", e, kSc2Outputs));
-    const Image ao0 = read("ao");
-    const reference::GBuffer g0 = gbuffer();
-    const std::vector<float> ref0 = reference_ao(near, g0);
-    ASSERT_TRUE(render(far, "sc2.toml", e, kSc2Outputs));
-    const Image ao1 = read("ao");
-    const reference::GBuffer g1 = gbuffer();
-    const std::vector<float> ref1 = reference_ao(far, g1);
-    ASSERT_EQ(ao0.v.size(), ao1.v.size());
-    const reference::AoMetrics ssao =
-        reference::compute_metrics(ao1.v, e.width, e.height, ao0.v, g0.linear_depth, e.width, e.height);
-    const reference::AoMetrics ref =
-        reference::compute_metrics(ref1, e.width, e.height, ref0, g0.linear_depth, e.width, e.height);
-    std::printf("[aobench] 100,000 units away: SSAO RMSE vs origin %.5f, reference RMSE vs origin %.5f\n",
-                ssao.rmse, ref.rmse);
-    EXPECT_GT(ssao.pixels, e.width * e.height / 2);
-    // What is left (0.0027) is the scene's own float transforms 1e5 away (a 1/128-unit grid); world-space
-    // rendering in float would add its error on top (0.0085 measured), which this bound catches.
-    EXPECT_LE(ssao.rmse, 0.005);
-    EXPECT_LE(ref.rmse, 0.005);
+    // rtao.toml too: its rays run in camera-relative space (the instances' hierarchy is rebuilt from the
+    // camera-relative matrices), so 1e5 away they meet the same triangles.
+    for (const char* graph : {"sc2.toml", "rtao.toml"}) {
+        ASSERT_TRUE(render(near, graph, e, kSc2Outputs));
+        const Image ao0 = read("ao");
+        const reference::GBuffer g0 = gbuffer();
+        const std::vector<float> ref0 = reference_ao(near, g0);
+        ASSERT_TRUE(render(far, graph, e, kSc2Outputs));
+        const Image ao1 = read("ao");
+        const reference::GBuffer g1 = gbuffer();
+        const std::vector<float> ref1 = reference_ao(far, g1);
+        ASSERT_EQ(ao0.v.size(), ao1.v.size());
+        const reference::AoMetrics ssao =
+            reference::compute_metrics(ao1.v, e.width, e.height, ao0.v, g0.linear_depth, e.width, e.height);
+        const reference::AoMetrics ref =
+            reference::compute_metrics(ref1, e.width, e.height, ref0, g0.linear_depth, e.width, e.height);
+        std::printf(
+            "[aobench] 100,000 units away, %s: AO RMSE vs origin %.5f, reference RMSE vs origin %.5f\n",
+            graph, ssao.rmse, ref.rmse);
+        EXPECT_GT(ssao.pixels, e.width * e.height / 2);
+        // What is left (0.0027) is the scene's own float transforms 1e5 away (a 1/128-unit grid); world-space
+        // rendering in float would add its error on top (0.0085 measured), which this bound catches.
+        EXPECT_LE(ssao.rmse, 0.005) << graph;
+        EXPECT_LE(ref.rmse, 0.005);
+    }
 }
 
 // No halo: the RMSE against the reference in the band along depth edges, and in the band along the
