@@ -357,8 +357,11 @@ const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
     if ((result = upload(context_, fills, "ray upload staging")) != VK_SUCCESS)
         return out_of_memory("upload staging buffer", node_bytes + tri_bytes);
     // Per frame slot, the instances' hierarchy: at most 2 n - 1 nodes over n instances.
-    b->capacity = std::max<uint32_t>(
-        static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)), 1u);
+    // As many instances as the instance buffers hold (the capacity create() was given for a scene that
+    // grows), so units added later are still traced.
+    b->capacity =
+        std::max<uint32_t>({static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)),
+                            slots_.empty() ? 0u : std::min(slots_[0].capacity, UINT32_MAX / 4), 1u});
     const VkDeviceSize inode_bytes = VkDeviceSize{2 * b->capacity} * sizeof(scene::BvhNode);
     const VkDeviceSize inst_bytes = VkDeviceSize{b->capacity} * sizeof(scene::RayInstance);
     for (uint32_t f = 0; f < frames_; ++f) {

@@ -129,8 +129,9 @@ class GpuScene {
     // "RayInstances", the hierarchy over the instances of the main camera's last update(), unculled,
     // camera-relative and each at the level that update() draws it at (host visible, rebuilt by every
     // update() of camera 0 once the buffers exist). Built on the first call, which blocks on an
-    // upload; nullptr with a message when out of device memory. Instances past the capacity (the scene's
-    // instance count at that call) are left out of the rays.
+    // upload; nullptr with a message when out of device memory. Past the capacity (the scene's instance
+    // count or the instance buffers' capacity at that call, the larger) the instances' hierarchy holds
+    // nothing a ray can meet, and left_out counts them.
     struct RayBuffers {
         vk::Buffer nodes, triangles;
         std::vector<vk::Buffer> instance_nodes, instances; // per frame slot

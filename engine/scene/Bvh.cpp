@@ -46,10 +46,14 @@ void build_bvh(std::span<const Aabb> boxes, uint32_t max_leaf, std::vector<BvhNo
     max_leaf = std::max(max_leaf, 1u);
     nodes.reserve(2 * order.size());
     nodes.emplace_back();
-    std::vector<Task> stack{{0, 0, static_cast<uint32_t>(order.size()), 0}};
-    while (!stack.empty()) {
-        const Task t = stack.back();
-        stack.pop_back();
+    // Pending nodes: one more than the depth at most (each pop pushes two), and the depth is at most
+    // kSahDepth + log2(2^32): a fixed array, so a rebuild every frame allocates nothing once `nodes` and
+    // `order` have grown.
+    std::array<Task, 2 * kSahDepth + 64> stack;
+    uint32_t top = 0;
+    stack[top++] = {0, 0, static_cast<uint32_t>(order.size()), 0};
+    while (top) {
+        const Task t = stack[--top];
         Aabb bounds, centres;
         for (uint32_t i = t.begin; i < t.end; ++i) {
             const Aabb& b = boxes[order[i]];
@@ -128,8 +132,8 @@ void build_bvh(std::span<const Aabb> boxes, uint32_t max_leaf, std::vector<BvhNo
         nodes[t.node].count = 0;
         nodes.emplace_back();
         nodes.emplace_back();
-        stack.push_back({left_child + 1, mid, t.end, t.depth + 1});
-        stack.push_back({left_child, t.begin, mid, t.depth + 1});
+        stack[top++] = {left_child + 1, mid, t.end, t.depth + 1};
+        stack[top++] = {left_child, t.begin, mid, t.depth + 1};
     }
 }
 

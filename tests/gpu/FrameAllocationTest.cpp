@@ -80,7 +80,7 @@ TEST(FrameAllocation, RecordAndSubmitAllocateNothingInSteadyState) {
     std::string error;
     std::unique_ptr<vk::Context> context = vk::Context::create(d, &error);
     ASSERT_NE(context, nullptr) << error;
-    for (const char* graph_file : {"sc2.toml", "sc2_guard.toml", "shadows.toml"}) {
+    for (const char* graph_file : {"sc2.toml", "sc2_guard.toml", "shadows.toml", "rtao.toml"}) {
         SCOPED_TRACE(graph_file);
         scene::SceneData s = scene::showcase_scene();
         scene::build_lods(s);
