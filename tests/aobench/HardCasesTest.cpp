@@ -998,6 +998,38 @@ TEST_F(AoHardCases, RaysOccludeFromOffScreenAndFollowTheInstances) {
     cube[3].x = -cube[3].x;
 }
 
+// rtao_temporal.toml turns its 2 rays a texel every frame and accumulates them: standing still on the
+// showcase scene, 8 frames take the RMSE from 0.043 to 0.034, below rtao.toml's 8 rays in one frame
+// (0.038; what is left is mostly the half-size texels at edges); with the same 2 rays every frame
+// (temporal_noise off) accumulating gains little (0.044 to 0.041).
+TEST_F(AoHardCases, AccumulatedRaysConvergeToTheirOwnEightRayFrame) {
+    const VkExtent2D e{256, 144};
+    const scene::SceneData s = scene::showcase_scene();
+    const std::vector<std::string> outputs = {"linear_depth", "normals", "ao"};
+    ASSERT_TRUE(render(s, "rtao.toml", e, outputs));
+    const double eight = against_reference(s, read("ao")).rmse;
+    const auto accumulated = [&](bool turn, int frames) {
+        EXPECT_TRUE(render(s, "rtao_temporal.toml", e, outputs,
+                           {turn ? "rtao.temporal_noise=true" : "rtao.temporal_noise=false"}));
+        const double first = against_reference(s, read("ao")).rmse;
+        for (int i = 1; i < frames; ++i) {
+            std::string error;
+            EXPECT_TRUE(h_->render(s.camera, &error)) << error;
+        }
+        const double last = against_reference(s, read("ao")).rmse;
+        std::printf("[aobench] rtao_temporal, temporal_noise %s: RMSE first frame %.4f, after %d frames %.4f "
+                    "(rtao.toml %.4f)\n",
+                    turn ? "on" : "off", first, frames, last, eight);
+        return std::pair(first, last);
+    };
+    const auto [first, last] = accumulated(true, 8);
+    EXPECT_LT(last, 0.85 * first);
+    EXPECT_LT(last, 1.05 * eight);
+    const auto [fixed_first, fixed_last] = accumulated(false, 8);
+    EXPECT_GT(fixed_last, 0.9 * fixed_first) << "the same rays every frame: little to accumulate";
+    EXPECT_LT(last, 0.9 * fixed_last) << "turning the rays is what accumulates";
+}
+
 namespace {
 
 // A unit box floating 2 above a 20 x 20 floor (its centre at (0, 2, 0)), the sun shining along `light`.

@@ -46,6 +46,7 @@ const ShippedGraph kShipped[] = {
     {"sc2_temporal.toml", "ao", "ao_raw", {0.074, 0.049}},
     {"gtao_temporal.toml", "ao", "gtao_raw", {0.097, 0.050}},
     {"rtao.toml", "ao", "rtao_raw", {0.023, 0.020}},
+    {"rtao_temporal.toml", "ao", "rtao_raw", {0.034, 0.031}}, // its first frame: 2 rays a texel
 };
 
 void PrintTo(const ShippedGraph& g, std::ostream* os) {

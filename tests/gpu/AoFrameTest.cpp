@@ -79,7 +79,7 @@ TEST_F(AoFrameTest, AoDoesNotBlackenRimsOrSilhouettes) {
     };
     const VkExtent2D e{640, 360};
     for (const char* graph : {"sc2.toml", "gtao.toml", "gtao_bitmask.toml", "sc2_temporal.toml",
-                              "gtao_temporal.toml", "rtao.toml"})
+                              "gtao_temporal.toml", "rtao.toml", "rtao_temporal.toml"})
         for (const auto& v : views) {
             const uint32_t n = blackened_pixels(v.camera, graph, e);
             std::printf("[ao frame] %s, %s (camera %g,%g,%g,%g,%g,%g): %u blackened pixels\n", graph, v.name,

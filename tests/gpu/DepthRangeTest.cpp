@@ -24,9 +24,10 @@ TEST_F(DepthRangeTest, GroundJustBelowTheCameraIsNotClipped) {
     camera.fit_depth_range(plane.bounds()); // as the game does for --camera
     EXPECT_LE(camera.near, 0.01f);
     const VkExtent2D e{160, 90};
-    for (const char* graph : {"sc2.toml", "sc2_fullres.toml", "sc2_blur2d.toml", "sc2_interleaved.toml",
-                              "sc2_classic.toml", "sc2_guard.toml", "gtao.toml", "gtao_raw.toml",
-                              "gtao_bitmask.toml", "sc2_temporal.toml", "gtao_temporal.toml", "rtao.toml"}) {
+    for (const char* graph :
+         {"sc2.toml", "sc2_fullres.toml", "sc2_blur2d.toml", "sc2_interleaved.toml", "sc2_classic.toml",
+          "sc2_guard.toml", "gtao.toml", "gtao_raw.toml", "gtao_bitmask.toml", "sc2_temporal.toml",
+          "gtao_temporal.toml", "rtao.toml", "rtao_temporal.toml"}) {
         ASSERT_TRUE(render(plane, camera, graph, e, {"linear_depth"})) << graph;
         const Image depth = read("linear_depth");
         ASSERT_EQ(depth.extent.width, e.width);
