@@ -768,6 +768,7 @@ int run(int argc, char** argv) {
         m << "\n\n## Fitted parameters\n\n";
         for (size_t i = 0; i < techs.size(); ++i) {
             m << "- " << techs[i].name << ":";
+            if (techs[i].params.empty()) m << " nothing to fit (the reference's own definition)";
             for (size_t j = 0; j < techs[i].params.size(); ++j)
                 m << " `" << techs[i].params[j].pass_param << "` " << presets[i].params[j].value << " -> "
                   << techs[i].params[j].value << (j + 1 < techs[i].params.size() ? "," : "");

@@ -17,7 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLES = {"sc2": ("tab:blue", "o"), "sc2_classic": ("tab:green", "^"), "hemisphere": ("tab:orange", "s"),
-          "gtao": ("tab:red", "D"), "gtao_bitmask": ("tab:purple", "P"), "sc2_guard": ("tab:cyan", "v")}
+          "gtao": ("tab:red", "D"), "gtao_bitmask": ("tab:purple", "P"), "sc2_guard": ("tab:cyan", "v"),
+          "rtao": ("tab:brown", "*")}
 
 
 def value(row, column):
