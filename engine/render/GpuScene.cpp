@@ -292,29 +292,35 @@ VkResult GpuScene::grow(uint32_t frame_slot, uint32_t capacity) {
 uint32_t GpuScene::update(uint32_t frame_slot, std::span<const scene::Instance> instances,
                           const glm::mat4& view_proj, const LodSelection& lod, uint32_t camera,
                           std::span<const glm::mat4> previous) {
+    uint32_t rays_left_out = 0;
     if (camera == 0 && rays_) {
+        SHROUD_ASSERT(frame_slot < frames_, "GpuScene::update: frame slot out of range");
+        // Past the ray buffers' capacity (a scene grown since the graph was built; the next build grows
+        // them) the first `capacity` instances are traced and the caller is told of the rest.
+        const std::span<const scene::Instance> traced =
+            instances.first(std::min<size_t>(instances.size(), rays_->capacity));
+        rays_left_out = static_cast<uint32_t>(instances.size() - traced.size());
         // The rays meet the level each instance is drawn at: a coarser level lies off the full mesh, and
         // a G-buffer point under the full mesh would see its back faces at once (black).
-        ray_levels_.resize(instances.size());
-        for (size_t i = 0; i < instances.size(); ++i)
-            ray_levels_[i] = instances[i].mesh < data_.meshes.size()
-                                 ? level_for(data_.meshes[instances[i].mesh], instances[i].model, lod)
+        ray_levels_.resize(traced.size());
+        for (size_t i = 0; i < traced.size(); ++i)
+            ray_levels_[i] = traced[i].mesh < data_.meshes.size()
+                                 ? level_for(data_.meshes[traced[i].mesh], traced[i].model, lod)
                                  : 0u;
-        scene::build_ray_instances(ray_geometry_, data_.meshes, instances, ray_levels_, ray_scratch_);
+        scene::build_ray_instances(ray_geometry_, data_.meshes, traced, ray_levels_, ray_scratch_);
         write_rays(frame_slot);
     }
-    return fill(index(frame_slot, camera), instances, &view_proj, lod, previous);
+    return std::max(rays_left_out, fill(index(frame_slot, camera), instances, &view_proj, lod, previous));
 }
 
 void GpuScene::write_rays(uint32_t frame_slot) const {
     const scene::RayInstances& r = ray_scratch_;
     RayBuffers& b = *rays_;
-    const size_t kept = std::min<size_t>(r.instances.size(), b.capacity);
-    b.left_out[frame_slot] = static_cast<uint32_t>(r.instances.size() - kept);
+    SHROUD_ASSERT(r.instances.size() <= b.capacity, "GpuScene: more ray instances than the buffers hold");
     auto* nodes = static_cast<scene::BvhNode*>(b.instance_nodes[frame_slot].mapped());
     auto* out = static_cast<scene::RayInstance*>(b.instances[frame_slot].mapped());
-    if (kept == 0 || kept < r.instances.size()) {
-        // Nothing to hit (or too many to hold): a root leaf far beyond any ray's reach.
+    if (r.instances.empty()) {
+        // Nothing to hit: a root leaf far beyond any ray's reach.
         scene::BvhNode none;
         none.min = none.max = glm::vec3(1e30f);
         none.count = 1;
@@ -323,11 +329,59 @@ void GpuScene::write_rays(uint32_t frame_slot) const {
         return;
     }
     std::memcpy(nodes, r.nodes.data(), r.nodes.size() * sizeof(scene::BvhNode));
-    std::memcpy(out, r.instances.data(), kept * sizeof(scene::RayInstance));
+    std::memcpy(out, r.instances.data(), r.instances.size() * sizeof(scene::RayInstance));
+}
+
+std::span<const scene::Instance> GpuScene::first_instances(uint32_t count) const {
+    return std::span(data_.instances).first(std::min<size_t>(data_.instances.size(), count));
+}
+
+VkResult GpuScene::make_ray_slots(RayBuffers& b, uint32_t capacity) const {
+    // Per frame slot, the instances' hierarchy: at most 2 n - 1 nodes over n instances.
+    const VkDeviceSize inode_bytes = VkDeviceSize{2 * capacity} * sizeof(scene::BvhNode);
+    const VkDeviceSize inst_bytes = VkDeviceSize{capacity} * sizeof(scene::RayInstance);
+    std::vector<vk::Buffer> nodes, instances;
+    VkResult result = VK_SUCCESS;
+    for (uint32_t f = 0; f < frames_; ++f) {
+        const std::string slot = " (frame slot " + std::to_string(f) + ")";
+        nodes.push_back(
+            vk::Buffer::try_create(context_,
+                                   {inode_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                    vk::BufferMemory::host_upload, ("ray instance nodes" + slot).c_str()},
+                                   &result));
+        if (result != VK_SUCCESS) return result;
+        instances.push_back(
+            vk::Buffer::try_create(context_,
+                                   {inst_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                    vk::BufferMemory::host_upload, ("ray instances" + slot).c_str()},
+                                   &result));
+        if (result != VK_SUCCESS) return result;
+    }
+    // The old buffers stay alive: a graph built before (still running when a rebuild fails) binds them.
+    for (std::vector<vk::Buffer>* old : {&b.instance_nodes, &b.instances})
+        for (vk::Buffer& buffer : *old) b.retired.push_back(std::move(buffer));
+    b.instance_nodes = std::move(nodes);
+    b.instances = std::move(instances);
+    b.capacity = capacity;
+    return VK_SUCCESS;
 }
 
 const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
-    if (rays_) return rays_.get();
+    // As many instances as the scene has and the instance buffers hold (they grow with the scene), so
+    // units added since are traced.
+    const uint32_t wanted =
+        std::max<uint32_t>({static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)),
+                            slots_.empty() ? 0u : std::min(slots_[0].capacity, UINT32_MAX / 4), 1u});
+    if (rays_) {
+        // Called while a graph is built, the GPU idle: the per-slot buffers may be replaced. Out of
+        // memory keeps the old ones, and update() traces what they hold.
+        if (wanted > rays_->capacity && make_ray_slots(*rays_, wanted) == VK_SUCCESS) {
+            scene::build_ray_instances(ray_geometry_, data_.meshes, first_instances(wanted), {},
+                                       ray_scratch_);
+            for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
+        }
+        return rays_.get();
+    }
     ray_geometry_ = scene::build_ray_geometry(data_);
     auto b = std::make_unique<RayBuffers>();
     VkResult result = VK_SUCCESS;
@@ -356,33 +410,12 @@ const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
         {std::as_bytes(std::span(ray_geometry_.triangles)), b->triangles.buffer(), tri_bytes, read}};
     if ((result = upload(context_, fills, "ray upload staging")) != VK_SUCCESS)
         return out_of_memory("upload staging buffer", node_bytes + tri_bytes);
-    // Per frame slot, the instances' hierarchy: at most 2 n - 1 nodes over n instances.
-    // As many instances as the instance buffers hold (the capacity create() was given for a scene that
-    // grows), so units added later are still traced.
-    b->capacity =
-        std::max<uint32_t>({static_cast<uint32_t>(std::min<size_t>(data_.instances.size(), UINT32_MAX / 4)),
-                            slots_.empty() ? 0u : std::min(slots_[0].capacity, UINT32_MAX / 4), 1u});
-    const VkDeviceSize inode_bytes = VkDeviceSize{2 * b->capacity} * sizeof(scene::BvhNode);
-    const VkDeviceSize inst_bytes = VkDeviceSize{b->capacity} * sizeof(scene::RayInstance);
-    for (uint32_t f = 0; f < frames_; ++f) {
-        const std::string slot = " (frame slot " + std::to_string(f) + ")";
-        b->instance_nodes.push_back(
-            vk::Buffer::try_create(context_,
-                                   {inode_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    vk::BufferMemory::host_upload, ("ray instance nodes" + slot).c_str()},
-                                   &result));
-        if (result != VK_SUCCESS) return out_of_memory("instance hierarchy", inode_bytes);
-        b->instances.push_back(
-            vk::Buffer::try_create(context_,
-                                   {inst_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    vk::BufferMemory::host_upload, ("ray instances" + slot).c_str()},
-                                   &result));
-        if (result != VK_SUCCESS) return out_of_memory("instances", inst_bytes);
-    }
-    b->left_out.assign(frames_, 0);
+    if ((result = make_ray_slots(*b, wanted)) != VK_SUCCESS)
+        return out_of_memory("instance hierarchy", VkDeviceSize{wanted} * (2 * sizeof(scene::BvhNode) +
+                                                                           sizeof(scene::RayInstance)));
     rays_ = std::move(b);
     // Valid contents before the first update(): the scene's own instances, in world space.
-    scene::build_ray_instances(ray_geometry_, data_.meshes, data_.instances, {}, ray_scratch_);
+    scene::build_ray_instances(ray_geometry_, data_.meshes, first_instances(wanted), {}, ray_scratch_);
     for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
     return rays_.get();
 }

@@ -128,15 +128,18 @@ class GpuScene {
     // levels of detail (device local, built once), and per frame slot "InstanceNodes" and
     // "RayInstances", the hierarchy over the instances of the main camera's last update(), unculled,
     // camera-relative and each at the level that update() draws it at (host visible, rebuilt by every
-    // update() of camera 0 once the buffers exist). Built on the first call, which blocks on an
-    // upload; nullptr with a message when out of device memory. Past the capacity (the scene's instance
-    // count or the instance buffers' capacity at that call, the larger) the instances' hierarchy holds
-    // nothing a ray can meet, and left_out counts them.
+    // update() of camera 0 once the buffers exist, whatever graph is loaded then). Built on the first
+    // call, which blocks on an upload; nullptr with a message when out of device memory. The per-slot
+    // buffers hold as many instances as the scene has and the instance buffers hold at the call; a later
+    // call (the next graph build: the GPU must be done with them) replaces them when the scene has grown.
+    // Until then update() traces the first `capacity` instances and counts the rest as left out.
     struct RayBuffers {
         vk::Buffer nodes, triangles;
         std::vector<vk::Buffer> instance_nodes, instances; // per frame slot
         uint32_t capacity = 0;                             // instances per slot
-        std::vector<uint32_t> left_out;                    // per slot: instances the last update dropped
+        // Replaced per-slot buffers, kept for the scene's lifetime: the descriptor sets of a graph built
+        // before the replacement (the last good one, while a rebuild fails) still bind them.
+        std::vector<vk::Buffer> retired;
     };
     const RayBuffers* rays(std::string* error) const;
 
@@ -189,6 +192,10 @@ class GpuScene {
     std::vector<uint32_t> ray_levels_; // per instance of update(): the level it is drawn at
     // Copies ray_scratch_ into the slot's instance buffers of rays_.
     void write_rays(uint32_t frame_slot) const;
+    // Replaces b's per-slot instance buffers by ones of `capacity`; on failure b is unchanged.
+    VkResult make_ray_slots(RayBuffers& b, uint32_t capacity) const;
+    // The scene's first `count` instances (all of them when it has fewer).
+    std::span<const scene::Instance> first_instances(uint32_t count) const;
 };
 
 // The normal matrix of `model`: the inverse transpose of its upper 3x3, in a mat4. Identity when that

@@ -22,6 +22,13 @@ void merge(Aabb& a, const Aabb& b) {
     a.max = glm::max(a.max, b.max);
 }
 
+// The bin of centre c among kBins over [lo, lo + extent] (extent finite and > 0), clamped before the
+// conversion so a rounding past the end never converts an out-of-range float.
+uint32_t bin_of(float c, float lo, float extent) {
+    const float x = std::clamp(float(kBins) * (c - lo) / extent, 0.0f, float(kBins - 1));
+    return static_cast<uint32_t>(x);
+}
+
 bool usable(const Aabb& b) {
     return b.valid() && all_finite(b.min) && all_finite(b.max);
 }
@@ -70,14 +77,13 @@ void build_bvh(std::span<const Aabb> boxes, uint32_t max_leaf, std::vector<BvhNo
         uint32_t best_bin = 0;
         for (int axis = 0; axis < 3 && n > 1 && t.depth < kSahDepth; ++axis) {
             const float lo = centres.min[axis], extent = centres.max[axis] - lo;
-            if (!(extent > 0.0f)) continue;
+            if (!(extent > 0.0f) || !std::isfinite(extent)) continue; // one centre, or a spread past float
             std::array<Aabb, kBins> bin_box;
             std::array<uint32_t, kBins> bin_count{};
             for (uint32_t i = t.begin; i < t.end; ++i) {
                 const Aabb& b = boxes[order[i]];
                 const float c = 0.5f * (b.min[axis] + b.max[axis]);
-                const uint32_t k =
-                    std::min(kBins - 1, static_cast<uint32_t>(float(kBins) * (c - lo) / extent));
+                const uint32_t k = bin_of(c, lo, extent);
                 merge(bin_box[k], b);
                 ++bin_count[k];
             }
@@ -115,14 +121,21 @@ void build_bvh(std::span<const Aabb> boxes, uint32_t max_leaf, std::vector<BvhNo
         }
         uint32_t mid;
         if (best_axis == 3) {
+            // Halves along the widest spread of centres (none: any halves).
+            const glm::vec3 spread = centres.max - centres.min;
+            const int axis = spread.x >= spread.y && spread.x >= spread.z ? 0 : spread.y >= spread.z ? 1 : 2;
             mid = t.begin + n / 2;
+            std::nth_element(order.begin() + t.begin, order.begin() + mid, order.begin() + t.end,
+                             [&](uint32_t a, uint32_t b) {
+                                 return boxes[a].min[axis] + boxes[a].max[axis] <
+                                        boxes[b].min[axis] + boxes[b].max[axis];
+                             });
         } else {
             const float lo = centres.min[best_axis], extent = centres.max[best_axis] - lo;
             const auto in_left = [&](uint32_t p) {
                 const Aabb& b = boxes[p];
                 const float c = 0.5f * (b.min[best_axis] + b.max[best_axis]);
-                return std::min(kBins - 1, static_cast<uint32_t>(float(kBins) * (c - lo) / extent)) <=
-                       best_bin;
+                return bin_of(c, lo, extent) <= best_bin;
             };
             mid = static_cast<uint32_t>(
                 std::partition(order.begin() + t.begin, order.begin() + t.end, in_left) - order.begin());

@@ -1,7 +1,7 @@
 // Bounding volume hierarchies for tracing rays against the scene on the GPU (the `rtao` pass): one per
-// mesh over its full-detail triangles in object space, built once, and one over the instances, rebuilt
-// every frame from their camera-relative matrices (a two-level hierarchy, so moving units cost a
-// rebuild over boxes, not triangles). Pure CPU; the layouts are what the shaders read (std430).
+// mesh and level of detail over its triangles in object space, built once, and one over the instances,
+// rebuilt every frame from their camera-relative matrices (a two-level hierarchy, so moving units cost
+// a rebuild over boxes, not triangles). Pure CPU; the layouts are what the shaders read (std430).
 #pragma once
 
 #include "engine/scene/Scene.h"

@@ -132,6 +132,7 @@ float trace(vec3 origin, vec3 dir, float t_max, bool front_only, out bool back) 
         }
         // A leaf is one instance: the ray in its object space, where t keeps its meaning.
         const RayInstance r = ray_instances[first];
+        if (r.root.x == 0xffffffffu) continue; // no triangles (scene::kNoBvh): never written so, but cheap
         const vec4 o = vec4(origin, 1.0), d = vec4(dir, 0.0);
         t_max = trace_mesh(r.root.x, vec3(dot(r.rows[0], o), dot(r.rows[1], o), dot(r.rows[2], o)),
                            vec3(dot(r.rows[0], d), dot(r.rows[1], d), dot(r.rows[2], d)), t_max, front_only,
@@ -158,15 +159,15 @@ void main() {
     const mat3 to_relative = mat3(frame.inv_view);
     const vec3 nr = normalize(to_relative * n);
     const float radius = params.radius, radius_of_inside_test = radius;
-    const vec3 origin = to_relative * p + nr * (1e-4 + 2e-4 * d);
+    const vec3 origin = (frame.inv_view * vec4(p, 1.0)).xyz + nr * (1e-4 + 2e-4 * d);
     // An orthonormal basis about the normal (Duff et al. 2017).
     const float s = nr.z >= 0.0 ? 1.0 : -1.0;
     const float a = -1.0 / (s + nr.z), b = nr.x * nr.y * a;
     const vec3 tx = vec3(1.0 + s * nr.x * nr.x * a, s * b, -s * nr.x), ty = vec3(b, s + nr.y * nr.y * a, -nr.y);
 
-    // A point rebuilt a hair inside a closed mesh (a face seen edge-on, a coarser level of detail drawn
-    // than the full mesh the rays meet, a pole under a pixel wide) would see every ray hit the inside at
-    // once: black on an open surface. As the reference does: the point is inside when the ray straight
+    // A point rebuilt a hair inside a closed mesh (a face seen edge-on, a pole under a pixel wide) would
+    // see every ray hit the inside at once: black on an open surface. (The levels of detail the G-buffer
+    // draws are the ones the rays meet: GpuScene::update picks each instance's.) As the reference does: the point is inside when the ray straight
     // into the surface first meets a back face, and then every ray passes through back faces to the
     // first front face.
     bool back = false;

@@ -86,6 +86,26 @@ TEST(Bvh, IdenticalBoxesStayWithinTheTraversalStack) {
     EXPECT_TRUE(nodes.empty());
 }
 
+TEST(Bvh, AdversarialSpacingStaysWithinTheTraversalStack) {
+    // Centres at 1.5^i: the heuristic peels one box off per level; past depth 32 the builder halves, so
+    // the depth stays under the 64-entry stacks. Centres spread past float's range (1e38 boxes at
+    // -3e38 and 3e38): no bin is computed from an infinite extent.
+    std::vector<Aabb> boxes;
+    for (int i = 0; i < 200; ++i) {
+        const float x = std::pow(1.5f, float(i));
+        boxes.push_back({glm::vec3(x, 0.0f, 0.0f), glm::vec3(x * 1.01f + 1e-3f, 1.0f, 1.0f)});
+    }
+    boxes.push_back({glm::vec3(-3e38f, 0.0f, 0.0f), glm::vec3(-2.9e38f, 1.0f, 1.0f)});
+    boxes.push_back({glm::vec3(2.9e38f, 0.0f, 0.0f), glm::vec3(3e38f, 1.0f, 1.0f)});
+    std::vector<BvhNode> nodes;
+    std::vector<uint32_t> order;
+    build_bvh(boxes, 1, nodes, order);
+    std::vector<uint32_t> seen(boxes.size(), 0);
+    const uint32_t depth = check_tree(nodes, order, boxes, seen);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), ptrdiff_t(boxes.size()));
+    EXPECT_LE(depth, 63u);
+}
+
 // A scene of boxes, spheres and a torus, placed rotated, scaled and mirrored.
 SceneData scene_for_rays() {
     SceneData s = ground_scene(40.0f, 4);

@@ -197,6 +197,38 @@ TEST_F(GpuSceneTest, CollapsedInstancesAreCulled) {
     EXPECT_EQ(gpu->culled_instances(0), 8u);
 }
 
+// The ray buffers (GpuScene::rays(), for the rtao pass): every instance is traced, culled or not, and
+// the hierarchy follows each update(); a scene grown past the buffers traces what they hold and says
+// how many it left out, until the next rays() call (a graph build) grows them.
+TEST_F(GpuSceneTest, RayBuffersHoldEveryInstanceAndGrowWithTheScene) {
+    const scene::SceneData data = row_scene();
+    std::string error;
+    auto gpu = GpuScene::create(*context_, data, 2, &error);
+    ASSERT_NE(gpu, nullptr) << error;
+    const GpuScene::RayBuffers* rays = gpu->rays(&error);
+    ASSERT_NE(rays, nullptr) << error;
+    EXPECT_EQ(rays->capacity, data.instances.size());
+    ASSERT_EQ(rays->instances.size(), 2u);
+    const glm::mat4 view_proj = data.camera.projection(16.0f / 9.0f) * data.camera.view();
+    EXPECT_EQ(gpu->update(1, data.instances, view_proj), 0u);
+    EXPECT_EQ(gpu->culled_instances(1), 6u);
+    // All 12 instances are in the slot's hierarchy, the culled ones too: 2 n - 1 nodes, one per leaf.
+    const auto* nodes = static_cast<const scene::BvhNode*>(rays->instance_nodes[1].mapped());
+    uint32_t leaves = 0;
+    for (uint32_t i = 0; i < 2 * data.instances.size() - 1; ++i) leaves += nodes[i].count;
+    EXPECT_EQ(leaves, data.instances.size());
+    // Three more instances than the buffers hold: the first 12 are traced, 3 are left out.
+    std::vector<scene::Instance> grown = data.instances;
+    for (int i = 0; i < 3; ++i) grown.push_back(data.instances[0]);
+    EXPECT_EQ(gpu->update(0, grown, view_proj), 3u);
+    // The next call grows them (the instance buffers grew with the scene), and nothing is left out.
+    rays = gpu->rays(&error);
+    ASSERT_NE(rays, nullptr) << error;
+    EXPECT_GE(rays->capacity, grown.size());
+    EXPECT_EQ(gpu->update(0, grown, view_proj), 0u);
+    EXPECT_EQ(gpu->update(1, grown, view_proj), 0u);
+}
+
 TEST_F(GpuSceneTest, ShowcaseUploadsAndCulls) {
     // The upload and its barrier go through validation; drawing needs a pipeline, which the render
     // pass GPU tests cover.
