@@ -332,8 +332,12 @@ void GpuScene::write_rays(uint32_t frame_slot) const {
     std::memcpy(out, r.instances.data(), r.instances.size() * sizeof(scene::RayInstance));
 }
 
-std::span<const scene::Instance> GpuScene::first_instances(uint32_t count) const {
-    return std::span(data_.instances).first(std::min<size_t>(data_.instances.size(), count));
+void GpuScene::write_all_rays() const {
+    // Valid contents before the next update(): the scene's own instances (world space), as many as fit.
+    const std::span<const scene::Instance> first =
+        std::span(data_.instances).first(std::min<size_t>(data_.instances.size(), rays_->capacity));
+    scene::build_ray_instances(ray_geometry_, data_.meshes, first, {}, ray_scratch_);
+    for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
 }
 
 VkResult GpuScene::make_ray_slots(RayBuffers& b, uint32_t capacity) const {
@@ -342,20 +346,18 @@ VkResult GpuScene::make_ray_slots(RayBuffers& b, uint32_t capacity) const {
     const VkDeviceSize inst_bytes = VkDeviceSize{capacity} * sizeof(scene::RayInstance);
     std::vector<vk::Buffer> nodes, instances;
     VkResult result = VK_SUCCESS;
+    const auto make = [&](std::vector<vk::Buffer>& out, VkDeviceSize bytes, const std::string& name) {
+        out.push_back(vk::Buffer::try_create(
+            context_,
+            {bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, vk::BufferMemory::host_upload, name.c_str()},
+            &result));
+        return result == VK_SUCCESS;
+    };
     for (uint32_t f = 0; f < frames_; ++f) {
         const std::string slot = " (frame slot " + std::to_string(f) + ")";
-        nodes.push_back(
-            vk::Buffer::try_create(context_,
-                                   {inode_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    vk::BufferMemory::host_upload, ("ray instance nodes" + slot).c_str()},
-                                   &result));
-        if (result != VK_SUCCESS) return result;
-        instances.push_back(
-            vk::Buffer::try_create(context_,
-                                   {inst_bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                                    vk::BufferMemory::host_upload, ("ray instances" + slot).c_str()},
-                                   &result));
-        if (result != VK_SUCCESS) return result;
+        if (!make(nodes, inode_bytes, "ray instance nodes" + slot) ||
+            !make(instances, inst_bytes, "ray instances" + slot))
+            return result;
     }
     // The old buffers stay alive: a graph built before (still running when a rebuild fails) binds them.
     for (std::vector<vk::Buffer>* old : {&b.instance_nodes, &b.instances})
@@ -375,11 +377,7 @@ const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
     if (rays_) {
         // Called while a graph is built, the GPU idle: the per-slot buffers may be replaced. Out of
         // memory keeps the old ones, and update() traces what they hold.
-        if (wanted > rays_->capacity && make_ray_slots(*rays_, wanted) == VK_SUCCESS) {
-            scene::build_ray_instances(ray_geometry_, data_.meshes, first_instances(wanted), {},
-                                       ray_scratch_);
-            for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
-        }
+        if (wanted > rays_->capacity && make_ray_slots(*rays_, wanted) == VK_SUCCESS) write_all_rays();
         return rays_.get();
     }
     ray_geometry_ = scene::build_ray_geometry(data_);
@@ -414,9 +412,7 @@ const GpuScene::RayBuffers* GpuScene::rays(std::string* error) const {
         return out_of_memory("instance hierarchy", VkDeviceSize{wanted} * (2 * sizeof(scene::BvhNode) +
                                                                            sizeof(scene::RayInstance)));
     rays_ = std::move(b);
-    // Valid contents before the first update(): the scene's own instances, in world space.
-    scene::build_ray_instances(ray_geometry_, data_.meshes, first_instances(wanted), {}, ray_scratch_);
-    for (uint32_t f = 0; f < frames_; ++f) write_rays(f);
+    write_all_rays();
     return rays_.get();
 }
 

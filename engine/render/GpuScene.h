@@ -194,8 +194,8 @@ class GpuScene {
     void write_rays(uint32_t frame_slot) const;
     // Replaces b's per-slot instance buffers by ones of `capacity`; on failure b is unchanged.
     VkResult make_ray_slots(RayBuffers& b, uint32_t capacity) const;
-    // The scene's first `count` instances (all of them when it has fewer).
-    std::span<const scene::Instance> first_instances(uint32_t count) const;
+    // Fills every slot's instance buffers of rays_ from the scene's own instances (those that fit).
+    void write_all_rays() const;
 };
 
 // The normal matrix of `model`: the inverse transpose of its upper 3x3, in a mat4. Identity when that

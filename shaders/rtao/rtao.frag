@@ -60,6 +60,17 @@ vec3 inverse_direction(vec3 d) {
     return 1.0 / mix(d, tiny, lessThan(abs(d), vec3(1e-20)));
 }
 
+// Of the children `first` and `first + 1`, entered at a and b (past t_max: missed), how many the ray
+// visits, in the order to push them (next.x first): both with the nearer one pushed last, so visited
+// first.
+uint children_to_visit(float a, float b, float t_max, uint first, out uvec2 next) {
+    const bool a_hit = a <= t_max, b_hit = b <= t_max;
+    next = a < b ? uvec2(first + 1u, first) : uvec2(first, first + 1u);
+    if (a_hit && b_hit) return 2u;
+    next.x = a_hit ? first : first + 1u;
+    return a_hit || b_hit ? 1u : 0u;
+}
+
 // The nearest hit of the ray within t_max in one mesh (object space, direction not normalised).
 // front_only: hits on back faces (the ray leaving a closed mesh: it meets the face from the side its
 // counter-clockwise winding turns away from) pass through. `back`: whether the nearest hit so far is one.
@@ -72,16 +83,12 @@ float trace_mesh(uint root, vec3 o, vec3 d, float t_max, bool front_only, inout 
         const Node n = mesh_nodes[stack[--top]];
         const uint first = floatBitsToUint(n.lo.w), count = floatBitsToUint(n.hi.w);
         if (count == 0u) {
-            // Both children tested here, the nearer one visited first.
-            const float a = enter(mesh_nodes[first], o, inv, t_max), b = enter(mesh_nodes[first + 1u], o, inv, t_max);
-            const bool a_hit = a <= t_max, b_hit = b <= t_max;
+            uvec2 next;
+            const uint k = children_to_visit(enter(mesh_nodes[first], o, inv, t_max),
+                                             enter(mesh_nodes[first + 1u], o, inv, t_max), t_max, first, next);
             if (top + 2u > kStack) continue; // never with the builder's depth bound; no write past the end
-            if (a_hit && b_hit) {
-                stack[top++] = a < b ? first + 1u : first;
-                stack[top++] = a < b ? first : first + 1u;
-            } else if (a_hit || b_hit) {
-                stack[top++] = a_hit ? first : first + 1u;
-            }
+            if (k > 0u) stack[top++] = next.x;
+            if (k > 1u) stack[top++] = next.y;
             continue;
         }
         for (uint t = first; t < first + count; ++t) {
@@ -118,16 +125,13 @@ float trace(vec3 origin, vec3 dir, float t_max, bool front_only, out bool back) 
         const Node n = instance_nodes[stack[--top]];
         const uint first = floatBitsToUint(n.lo.w), count = floatBitsToUint(n.hi.w);
         if (count == 0u) {
-            const float a = enter(instance_nodes[first], origin, inv, t_max);
-            const float b = enter(instance_nodes[first + 1u], origin, inv, t_max);
-            const bool a_hit = a <= t_max, b_hit = b <= t_max;
+            uvec2 next;
+            const uint k = children_to_visit(enter(instance_nodes[first], origin, inv, t_max),
+                                             enter(instance_nodes[first + 1u], origin, inv, t_max), t_max, first,
+                                             next);
             if (top + 2u > kStack) continue; // never with the builder's depth bound; no write past the end
-            if (a_hit && b_hit) {
-                stack[top++] = a < b ? first + 1u : first;
-                stack[top++] = a < b ? first : first + 1u;
-            } else if (a_hit || b_hit) {
-                stack[top++] = a_hit ? first : first + 1u;
-            }
+            if (k > 0u) stack[top++] = next.x;
+            if (k > 1u) stack[top++] = next.y;
             continue;
         }
         // A leaf is one instance: the ray in its object space, where t keeps its meaning.

@@ -49,6 +49,17 @@ uint32_t check_tree(const std::vector<BvhNode>& nodes, const std::vector<uint32_
     return deepest;
 }
 
+// Builds over `boxes` (all usable), checks the tree and that every box is in exactly one leaf; the depth.
+uint32_t build_every_box_once(std::span<const Aabb> boxes, uint32_t max_leaf) {
+    std::vector<BvhNode> nodes;
+    std::vector<uint32_t> order;
+    build_bvh(boxes, max_leaf, nodes, order);
+    std::vector<uint32_t> seen(boxes.size(), 0);
+    const uint32_t depth = check_tree(nodes, order, boxes, seen);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), ptrdiff_t(boxes.size()));
+    return depth;
+}
+
 TEST(Bvh, EveryBoxIsInOneLeafUnderBoxesThatHoldIt) {
     Random rng{7};
     std::vector<Aabb> boxes(3000);
@@ -74,14 +85,10 @@ TEST(Bvh, EveryBoxIsInOneLeafUnderBoxesThatHoldIt) {
 
 TEST(Bvh, IdenticalBoxesStayWithinTheTraversalStack) {
     // Every centre the same: no split pays, so the builder halves; the depth stays logarithmic.
-    std::vector<Aabb> boxes(100000, Aabb{glm::vec3(-1.0f), glm::vec3(1.0f)});
+    const std::vector<Aabb> boxes(100000, Aabb{glm::vec3(-1.0f), glm::vec3(1.0f)});
+    EXPECT_LE(build_every_box_once(boxes, 4), 20u); // log2(100000 / 4) + 1 is 15.6
     std::vector<BvhNode> nodes;
     std::vector<uint32_t> order;
-    build_bvh(boxes, 4, nodes, order);
-    std::vector<uint32_t> seen(boxes.size(), 0);
-    const uint32_t depth = check_tree(nodes, order, boxes, seen);
-    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), ptrdiff_t(boxes.size()));
-    EXPECT_LE(depth, 20u); // log2(100000 / 4) + 1 is 15.6
     build_bvh({}, 4, nodes, order);
     EXPECT_TRUE(nodes.empty());
 }
@@ -97,13 +104,7 @@ TEST(Bvh, AdversarialSpacingStaysWithinTheTraversalStack) {
     }
     boxes.push_back({glm::vec3(-3e38f, 0.0f, 0.0f), glm::vec3(-2.9e38f, 1.0f, 1.0f)});
     boxes.push_back({glm::vec3(2.9e38f, 0.0f, 0.0f), glm::vec3(3e38f, 1.0f, 1.0f)});
-    std::vector<BvhNode> nodes;
-    std::vector<uint32_t> order;
-    build_bvh(boxes, 1, nodes, order);
-    std::vector<uint32_t> seen(boxes.size(), 0);
-    const uint32_t depth = check_tree(nodes, order, boxes, seen);
-    EXPECT_EQ(std::count(seen.begin(), seen.end(), 1u), ptrdiff_t(boxes.size()));
-    EXPECT_LE(depth, 63u);
+    EXPECT_LE(build_every_box_once(boxes, 1), 63u);
 }
 
 // A scene of boxes, spheres and a torus, placed rotated, scaled and mirrored.
